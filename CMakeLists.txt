@@ -1,0 +1,35 @@
+cmake_minimum_required(VERSION 3.25)
+project(hstsim VERSION 0.1.0 LANGUAGES CXX)
+
+# Options: the engine always builds; the rest can be switched off for a lean build.
+option(HSTSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
+option(HSTSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+
+set(CMAKE_CXX_STANDARD 20)
+set(CMAKE_CXX_STANDARD_REQUIRED ON)
+set(CMAKE_CXX_EXTENSIONS OFF)
+set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
+if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
+  set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
+endif()
+
+find_program(CCACHE_PROGRAM ccache)
+if(CCACHE_PROGRAM)
+  set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")
+endif()
+
+# Warnings are a property of our targets, not of the directory (third-party headers stay quiet).
+add_library(hstsim_warnings INTERFACE)
+target_compile_options(hstsim_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
+
+find_package(Eigen3 3.3 REQUIRED NO_MODULE)
+find_package(Threads REQUIRED)
+
+add_subdirectory(engine)
+add_subdirectory(server)
+
+if(HSTSIM_BUILD_TESTS)
+  enable_testing()
+  find_package(GTest REQUIRED)
+  add_subdirectory(tests)
+endif()

@@ -1,0 +1,15 @@
+# engine/core: the train, the actuators, the controllers, the integrator. Links Eigen only.
+add_library(hstsim_engine STATIC
+  core/closed_loop.cpp
+  core/failure_projection.cpp
+  core/gain_rules.cpp
+  core/lyapunov_monitor.cpp
+  core/reference_profile.cpp
+  core/run_metrics.cpp
+  core/scenario_validation.cpp
+  core/simulation.cpp
+)
+target_include_directories(hstsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hstsim_engine PUBLIC Eigen3::Eigen PRIVATE hstsim_warnings)
+# Eigen's default assertions cost a factor in the inner loop; keep them in Debug only.
+target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)

@@ -1,0 +1,28 @@
+#pragma once
+// The actuator failure model (11)-(17) of one motor, plus two kinds beyond the paper.
+
+#include "engine/core/constants.hpp"
+#include "engine/core/signal.hpp"
+
+namespace hstsim {
+
+/// An actuator failure of motor `motor` on [from, to): (11) parametric force, (16) plus an
+/// unparameterizable bounded term, or (beyond the paper) loss of effectiveness / lock-in-place.
+/// Total failure is force 0; a stuck motor is a constant force.
+struct FaultSpec {
+  enum class Kind { force, effectiveness, lock_in_place };
+  int id = 0;        // assigned by the simulation, unique per run
+  int motor = 1;     // 1..n
+  double from = 0.0; // s
+  double to = kInf;  // s
+  Kind kind = Kind::force;
+  Signal force;               // N, Fbar_j0 + sum Fbar_jk f_k(t) (kind force)
+  double effectiveness = 1.0; // -, fraction of the command delivered (kind effectiveness)
+  Signal unparam;             // N, deltabar_j(t) of (16)
+  double unparam_bound = 0.0; // N, |deltabar_j| <= unparam_bound
+  bool operator==(const FaultSpec&) const = default;
+
+  bool active_at(double t) const { return from <= t && t < to; }
+};
+
+}  // namespace hstsim

@@ -1,0 +1,61 @@
+#include "engine/core/lyapunov_monitor.hpp"
+
+#include <cmath>
+#include <limits>
+#include <numbers>
+
+namespace hstsim {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+/// err^2 / (2 gamma) weighted by w, undefined (NaN) for gamma = 0 unless err = 0.
+double term(double err, double gamma, double w = 1.0) {
+  if (gamma > 0.0) return w * err * err / (2.0 * gamma);
+  return err == 0.0 ? 0.0 : kNaN;
+}
+
+}  // namespace
+
+double mode_mass_at(const Scenario& sc, double t) {
+  double mass = sc.train.mass;
+  for (const ModeSpec& m : sc.modes)
+    if (m.from <= t) mass = m.mass > 0 ? m.mass : sc.train.mass;
+  return mass;
+}
+
+double lyapunov_v2(const LyapunovInputs& in) {
+  const Scenario& sc = in.scenario;
+  const ControllerSpec& c = sc.controller;
+  const Segment& s = in.segment;
+  const Estimates& e = in.estimates;
+  if (c.kind != ControllerKind::adaptive || !s.xi_representable) return kNaN;
+  const AdaptationGains& G = c.gains;
+  const double g = c.failure_compensation ? s.k_cmd : s.k_cmd / sc.train.motors;
+  if (!(g > 0.0)) return kNaN;
+
+  double v = 0.5 * in.z1 * in.z1 + 0.5 * in.z2 * in.z2;
+  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+    const ModeSpec& m = sc.modes[i];
+    const ModeEstimates& h = e.mode[i];
+    const double mi = 1.0 / (m.mass > 0 ? m.mass : sc.train.mass);
+    v += term(m.a - h.a, G.a) + term(m.b - h.b, G.b) + term(m.c - h.c, G.c) +
+         term(std::sin(m.theta_deg * std::numbers::pi / 180.0) - h.vartheta, G.theta) + term(m.D - h.D, G.D);
+    v += term(1.0 / (mi * g) - h.rho, G.rho, mi * g);
+  }
+  if (c.failure_compensation) {
+    v += term(1.0 / g - e.rho_knu, G.rho_knu, s.m * g);
+    for (std::size_t k = 0; k < e.xi.size(); ++k) v += term(s.xi_true[k] - e.xi[k], G.xi, s.m);
+  }
+  if (c.unknown_disturbance_bounds) {
+    for (std::size_t j = 0; j < sc.disturbance.size(); ++j) {
+      const DisturbanceSpec& d = sc.disturbance[j];
+      const double lambda = d.signal.bound() / mode_mass_at(sc, d.from);
+      v += term(lambda - e.lambda[j], G.lambda);
+    }
+  }
+  return v;
+}
+
+}  // namespace hstsim

@@ -1,0 +1,227 @@
+// Semantic validation of a Scenario (INTERFACES.md): every rule names the field's path.
+
+#include <algorithm>
+#include <cmath>
+#include <map>
+#include <string>
+
+#include "engine/core/gain_rules.hpp"
+#include "engine/core/scenario.hpp"
+
+namespace hstsim {
+
+namespace {
+
+std::string idx(const std::string& base, std::size_t i) { return base + "[" + std::to_string(i) + "]"; }
+
+class Checker {
+ public:
+  std::vector<ValidationError> errors;
+
+  void fail(const std::string& path, const std::string& message) { errors.push_back({path, message}); }
+
+  bool finite(const std::string& path, double v) {
+    if (std::isfinite(v)) return true;
+    fail(path, "must be a finite number");
+    return false;
+  }
+  void positive(const std::string& path, double v) {
+    if (finite(path, v) && !(v > 0.0)) fail(path, "must be > 0");
+  }
+  void non_negative(const std::string& path, double v) {
+    if (finite(path, v) && v < 0.0) fail(path, "must be >= 0");
+  }
+  // A time interval [from, to) with to possibly +inf.
+  void interval(const std::string& path, double from, double to) {
+    non_negative(path + ".from", from);
+    if (std::isnan(to) || to == -kInf) {
+      fail(path + ".to", "must be a number or null");
+    } else if (!(to > from)) {
+      fail(path + ".to", "must be greater than from");
+    }
+  }
+  void signal(const std::string& path, const Signal& s) {
+    for (std::size_t i = 0; i < s.terms.size(); ++i) {
+      const SignalTerm& term = s.terms[i];
+      const std::string p = idx(path, i);
+      switch (term.kind) {
+        case SignalTerm::Kind::constant: finite(p + ".const", term.amp); break;
+        case SignalTerm::Kind::sine:
+          finite(p + ".sine.amp", term.amp);
+          finite(p + ".sine.omega", term.omega);
+          finite(p + ".sine.phase", term.phase);
+          break;
+        case SignalTerm::Kind::exp_rise:
+          finite(p + ".exp_rise.amp", term.amp);
+          non_negative(p + ".exp_rise.rate", term.rate);
+          break;
+      }
+    }
+  }
+};
+
+}  // namespace
+
+std::vector<ValidationError> validate(const Scenario& sc) {
+  Checker ck;
+
+  // Run length and grid.
+  ck.positive("duration", sc.duration);
+  ck.positive("dt", sc.dt);
+  ck.positive("output_every", sc.output_every);
+  if (sc.dt > 0 && sc.duration > 0 && std::isfinite(sc.dt) && std::isfinite(sc.duration)) {
+    if (sc.dt > sc.duration) ck.fail("dt", "must not exceed duration");
+    if (sc.duration / sc.dt > 1.0e10) ck.fail("dt", "too small for this duration (more than 1e10 steps)");
+  }
+  if (sc.output_every > 0 && sc.dt > 0 && sc.output_every < sc.dt) ck.fail("output_every", "must be >= dt");
+  if (sc.output_every > 0 && sc.duration > 0 && sc.duration / sc.output_every > 1.0e8)
+    ck.fail("output_every", "too small for this duration (more than 1e8 rows)");
+
+  // Train.
+  ck.positive("train.mass", sc.train.mass);
+  if (sc.train.motors < 1) ck.fail("train.motors", "must be >= 1");
+  if (sc.train.motors > 1024) ck.fail("train.motors", "must be <= 1024");
+  if (!(sc.train.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
+
+  // Reference.
+  ck.finite("reference.x0", sc.reference.x0);
+  for (std::size_t i = 0; i < sc.reference.transitions.size(); ++i) {
+    const ReferenceTransition& tr = sc.reference.transitions[i];
+    const std::string p = idx("reference.transitions", i);
+    bool ok = ck.finite(p + ".t0", tr.t0) & ck.finite(p + ".t1", tr.t1) & ck.finite(p + ".v0", tr.v0) &
+              ck.finite(p + ".v1", tr.v1);
+    if (!ok) continue;
+    if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
+    if (i > 0) {
+      const ReferenceTransition& prev = sc.reference.transitions[i - 1];
+      if (tr.t0 < prev.t1) ck.fail(p + ".t0", "overlaps the previous transition (t0 < previous t1)");
+      if (std::abs(tr.v0 - prev.v1) > 1e-9 * std::max(1.0, std::abs(prev.v1)))
+        ck.fail(p + ".v0", "must equal the previous transition's v1 (the cruise speed in between)");
+    }
+  }
+
+  // Modes.
+  if (sc.modes.empty()) ck.fail("modes", "must hold at least one mode");
+  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+    const ModeSpec& m = sc.modes[i];
+    const std::string p = idx("modes", i);
+    ck.non_negative(p + ".from", m.from);
+    if (i == 0 && m.from != 0.0) ck.fail(p + ".from", "the first mode must start at 0");
+    if (i > 0 && !(m.from > sc.modes[i - 1].from)) ck.fail(p + ".from", "overlaps the previous mode (from must increase)");
+    ck.non_negative(p + ".mass", m.mass);
+    ck.finite(p + ".a", m.a);
+    ck.finite(p + ".b", m.b);
+    ck.finite(p + ".c", m.c);
+    ck.finite(p + ".D", m.D);
+    if (ck.finite(p + ".theta_deg", m.theta_deg) && std::abs(m.theta_deg) >= 90.0)
+      ck.fail(p + ".theta_deg", "must be within (-90, 90) degrees");
+    static const char* names[kRampedParams] = {"a", "b", "c", "theta", "D"};
+    for (int k = 0; k < kRampedParams; ++k) {
+      const std::string rp = p + ".ramp." + names[k];
+      ck.non_negative(rp, m.ramp[k]);
+      if (i + 1 < sc.modes.size() && m.ramp[k] > sc.modes[i + 1].from - m.from)
+        ck.fail(rp, "ramp must end before the next mode starts");
+    }
+  }
+
+  // Disturbance.
+  std::size_t active_overlap = 0;
+  for (std::size_t i = 0; i < sc.disturbance.size(); ++i) {
+    const DisturbanceSpec& d = sc.disturbance[i];
+    const std::string p = idx("disturbance", i);
+    ck.interval(p, d.from, d.to);
+    if (d.bound && !(std::isfinite(*d.bound) && *d.bound >= 0.0)) ck.fail(p + ".bound", "must be >= 0 or null");
+    ck.signal(p + ".signal", d.signal);
+    std::size_t overlapping = 0;
+    for (const DisturbanceSpec& other : sc.disturbance)
+      if (other.from < d.to && d.from < other.to) ++overlapping;
+    active_overlap = std::max(active_overlap, overlapping);
+  }
+  if (active_overlap > 8) ck.fail("disturbance", "at most 8 entries may overlap in time");
+
+  // Faults.
+  const int n = sc.train.motors;
+  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
+    const FaultSpec& f = sc.faults[i];
+    const std::string p = idx("faults", i);
+    if (f.motor < 1 || f.motor > n)
+      ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
+    ck.interval(p, f.from, f.to);
+    if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
+      ck.fail(p + ".effectiveness", "must be within [0, 1]");
+    ck.signal(p + ".force", f.force);
+    ck.signal(p + ".unparam", f.unparam);
+    ck.non_negative(p + ".unparam_bound", f.unparam_bound);
+    for (std::size_t j = 0; j < i; ++j) {
+      const FaultSpec& g = sc.faults[j];
+      if (g.motor == f.motor && g.from < f.to && f.from < g.to)
+        ck.fail(p + ".from", "overlaps faults[" + std::to_string(j) + "] on the same motor");
+    }
+  }
+
+  // Uncertainty and initial state.
+  ck.signal("uncertainty.delta_b", sc.uncertainty.delta_b);
+  ck.signal("uncertainty.delta_c", sc.uncertainty.delta_c);
+  ck.finite("initial.x", sc.initial.x);
+  ck.finite("initial.v", sc.initial.v);
+  ck.positive("initial.estimate_ratio", sc.initial.estimate_ratio);
+
+  // Controller.
+  const ControllerSpec& c = sc.controller;
+  for (const CommandError& e : check_controller(c, n)) ck.fail("controller." + e.field, e.message);
+  for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(idx("controller.basis", i), c.basis[i]);
+
+  // Schedule: static checks; what depends on the run's state (overlaps, ids) is checked when
+  // the command is applied and reported as an event.
+  for (std::size_t i = 0; i < sc.schedule.size(); ++i) {
+    const ScheduledCommand& s = sc.schedule[i];
+    const std::string p = idx("schedule", i);
+    ck.non_negative(p + ".at", s.at);
+    if (i > 0 && s.at < sc.schedule[i - 1].at) ck.fail(p + ".at", "schedule must be sorted by time");
+    if (const auto* inj = std::get_if<InjectFault>(&s.command)) {
+      const FaultSpec& f = inj->fault;
+      if (f.motor < 1 || f.motor > n)
+        ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
+      if (f.from < s.at) ck.fail(p + ".from", "a fault cannot start before the command is applied");
+      if (!(f.to > f.from)) ck.fail(p + ".until", "must be greater than the start time");
+      if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
+        ck.fail(p + ".effectiveness", "must be within [0, 1]");
+      ck.signal(p + ".force", f.force);
+      ck.signal(p + ".unparam", f.unparam);
+      ck.non_negative(p + ".unparam_bound", f.unparam_bound);
+    } else if (const auto* g = std::get_if<GainUpdate>(&s.command)) {
+      ControllerSpec after = c;
+      if (auto err = apply_gains(after, *g); err) ck.fail(p + "." + err->field, err->message);
+    }
+  }
+
+  ck.positive("limits.max_abs_e", sc.limits.max_abs_e);
+  ck.positive("limits.max_abs_v", sc.limits.max_abs_v);
+  return ck.errors;
+}
+
+DesignBounds design_bounds(const Scenario& sc) {
+  const ControllerSpec& c = sc.controller;
+  DesignBounds b{};
+  double m_largest = 0.0;
+  for (const ModeSpec& m : sc.modes) m_largest = std::max(m_largest, m.mass > 0 ? m.mass : sc.train.mass);
+  if (sc.modes.empty()) m_largest = sc.train.mass;
+  b.mass_max = c.mass_max > 0 ? c.mass_max : 1.1 * m_largest;
+  b.max_failed = c.max_failed_motors >= 0 ? c.max_failed_motors : (c.failure_compensation ? 1 : 0);
+  if (c.delta0 >= 0) {
+    b.delta0 = c.delta0;
+  } else {
+    // One term per motor that may carry an unparameterizable failure: the largest bound seen
+    // on each motor, summed.
+    std::map<int, double> per_motor;
+    for (const FaultSpec& f : sc.faults) per_motor[f.motor] = std::max(per_motor[f.motor], f.unparam_bound);
+    b.delta0 = 0.0;
+    for (const auto& [motor, bound] : per_motor) b.delta0 += bound;
+  }
+  const int healthy_min = std::max(1, sc.train.motors - b.max_failed);
+  b.rho0_knu = healthy_min;
+  b.rho0 = c.failure_compensation ? healthy_min / b.mass_max : 1.0 / b.mass_max;
+  return b;
+}
+
+}  // namespace hstsim

@@ -1,0 +1,56 @@
+#pragma once
+// What stays fixed between two consecutive known switching instants: the active mode, the
+// active disturbance pieces and faults, the reference piece. The simulation rebuilds it at
+// every breakpoint, so that a step never straddles a switch and the right-hand side never
+// searches lists.
+
+#include <array>
+#include <vector>
+
+#include "engine/core/reference_profile.hpp"
+#include "engine/core/scenario.hpp"
+
+namespace hstsim {
+
+struct ActiveDisturbance {
+  const Signal* signal;
+  double from;  // s, origin of exp_rise terms
+};
+
+/// A failed motor whose output does not follow the command: Fbar(t) + deltabar(t), or a
+/// locked value + deltabar(t). Effectiveness faults only contribute their deltabar here.
+struct ActiveFaultForce {
+  const Signal* force;    // null for effectiveness / lock-in-place
+  const Signal* unparam;  // may be empty
+  double from;            // s
+};
+
+struct Segment {
+  double t_begin = 0.0;  // s
+
+  // Truth of the active mode i, the constants of (9)-(10).
+  int mode = 0;
+  double m = 0.0;  // 1/kg, m_i = 1 / M_i
+  double a = 0.0, b = 0.0, c = 0.0, vartheta = 0.0, D = 0.0;
+  double mode_from = 0.0;                   // s
+  std::array<double, kRampedParams> ramp{}; // s, > 0 while the parameter is still ramping
+
+  ReferenceProfile::Piece reference;
+
+  std::vector<ActiveDisturbance> disturbance;
+  double lambda_known = 0.0;       // m/s^2, sum of the known bounds of the active pieces / M_i
+  std::vector<int> lambda_index;   // active disturbance pieces (indices into the scenario list)
+
+  // Actuators: F = k_cmd clamp(nu0) + locked_force + sum of the active fault forces.
+  double k_cmd = 0.0;         // -, motors receiving the command, weighted by effectiveness
+  double locked_force = 0.0;  // N
+  std::vector<ActiveFaultForce> fault_forces;
+  std::vector<int> motor_fault;  // per motor (0-based): index into scenario faults, or -1
+
+  // The failed force expressed on the controller's basis [1, f_1, ...], when it lies in its span
+  // (the "true xi" of (13)); used by the Lyapunov monitor only.
+  std::vector<double> xi_true;
+  bool xi_representable = true;
+};
+
+}  // namespace hstsim

@@ -1,0 +1,170 @@
+#pragma once
+// One simulation run: the constant scenario (model) and the state that evolves (data), stepped by
+// fixed-step RK4 on a global grid t_k = k dt that also lands exactly on every known switching
+// instant (mode starts, ramp ends, disturbance pieces, fault starts and ends, reference
+// transitions, scheduled commands) and on every output time. Deterministic: the same scenario and
+// the same commands at the same step boundaries give a bit-identical trajectory.
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "engine/core/closed_loop.hpp"
+#include "engine/core/reference_profile.hpp"
+#include "engine/core/scenario.hpp"
+#include "engine/core/segment.hpp"
+
+namespace hstsim {
+
+/// The outputs at one step point, available after every step.
+struct StepPoint {
+  double t = 0.0;    // s
+  double x = 0.0;    // m, x1
+  double v = 0.0;    // m/s, x2
+  double xm = 0.0;   // m
+  double vm = 0.0;   // m/s
+  double e = 0.0;    // m, x1 - xm
+  double ev = 0.0;   // m/s, x2 - xm'
+  double z2 = 0.0;   // m/s
+  double F = 0.0;    // N
+  double nu0 = 0.0;  // N
+};
+
+/// Estimates of one mode (27)-(31), (37).
+struct ModeEstimates {
+  double a = 0, b = 0, c = 0, vartheta = 0, D = 0;  // same units as ModeSpec (vartheta = sin theta)
+  double rho = 0;                                  // kg, estimate of 1/(m_i k_nu) (or of M, Theorem 1)
+};
+
+/// Every adaptive estimate of the run.
+struct Estimates {
+  std::vector<ModeEstimates> mode;  // per mode
+  std::vector<double> lambda;       // m/s^2, per disturbance piece (Theorem 4)
+  std::vector<double> xi;           // N, coefficients on [1, f_1, ...] (41)
+  double rho_knu = 0.0;             // -, estimate of 1/k_nu (44)
+  double pid_integral = 0.0;        // m s, PID baseline
+};
+
+/// A rich sample: what the trace, the dashboard and the monitor show.
+struct Sample {
+  StepPoint p;
+  double am = 0.0;                // m/s^2, xm''
+  int mode = 0;                   // active mode index (0-based)
+  double healthy_true = 0.0;      // -, k_nu: motors following the command (effectiveness-weighted)
+  double healthy_est = 0.0;       // -, 1 / rho_knu estimate (NaN without failure compensation)
+  ModeEstimates est;              // estimates of the active mode
+  double rho_true = 0.0;          // kg, the true value the active rho estimate tracks
+  double lambda = 0.0;            // m/s^2, the disturbance bound the law uses now
+  std::vector<double> xi;         // N
+  std::vector<double> xi_true;    // N (empty when the failure is outside the basis span)
+  double v2 = 0.0;                // Lyapunov function (40)/(53) with true parameters; NaN if undefined
+  double dbar = 0.0;              // m/s^2, true disturbance per unit mass
+  std::vector<double> motor_force;  // N, per motor
+};
+
+enum class RunState { running, finished, diverged };
+
+struct SimStatus {
+  RunState state = RunState::running;
+  double t = 0.0;      // s, when it finished or diverged
+  std::string reason;  // why it diverged
+};
+
+/// Something that happened at a step boundary, for event logs.
+struct SimEvent {
+  enum class Kind { mode, fault_start, fault_end, gains, fault_injected, fault_repaired, command_error, diverged, finished };
+  Kind kind;
+  double t;          // s
+  int id = 0;        // fault id or mode index
+  std::string text;  // human-readable
+};
+
+class Simulation {
+ public:
+  /// Precondition: validate(scenario) is empty (checked with assert in debug builds).
+  explicit Simulation(Scenario scenario);
+  Simulation(const Simulation&) = delete;
+  Simulation& operator=(const Simulation&) = delete;
+
+  /// One step to the next grid point or switching instant. No-op once done().
+  void step();
+  /// Steps until done() or `max_steps` were taken; returns the number taken.
+  std::uint64_t advance(std::uint64_t max_steps);
+
+  bool done() const { return status_.state != RunState::running; }
+  const SimStatus& status() const { return status_; }
+  double time() const { return t_; }
+  std::uint64_t steps() const { return steps_; }
+  /// The step size of the step that led here (s).
+  double last_step() const { return last_h_; }
+
+  const StepPoint& point() const { return point_; }
+  /// True right after a step (or construction) landed on the output grid j * output_every.
+  bool at_output() const { return at_output_; }
+  Sample sample() const;
+  Estimates estimates() const;
+
+  /// Applies a command at the current step boundary. Invalid commands change nothing.
+  /// InjectFault with from < now is refused; from == now takes effect at once.
+  std::optional<CommandError> apply(const Command& command);
+  /// The id the next injected fault will get.
+  int next_fault_id() const { return next_fault_id_; }
+
+  /// The live scenario: injected faults appended (repairs shorten `to`), gains as updated.
+  const Scenario& scenario() const { return sc_; }
+  const DesignBounds& bounds() const { return bounds_; }
+
+  /// Events since the last call.
+  std::vector<SimEvent> take_events();
+
+ private:
+  void init_estimates();
+  void rebuild_segment();
+  void pack();
+  void unpack_into(Estimates& e) const;
+  void process_boundary(bool switching);
+  void evaluate_k1();
+  void check_divergence();
+  void add_breakpoint(double t);
+  double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
+  void emit(SimEvent::Kind kind, int id, std::string text);
+  std::optional<CommandError> apply_now(const Command& command);
+  StateVector initial_compact(const StateLayout& layout) const;
+
+  Scenario sc_;
+  ReferenceProfile reference_;
+  DesignBounds bounds_;
+  mutable ClosedLoop loop_;  // mutable: its time-signal cache is not observable state
+
+  // Time and the switching instants ahead.
+  double t_ = 0.0;
+  std::int64_t k_ = 0;  // index of the last grid point passed
+  std::vector<double> breakpoints_;  // sorted, unique; all > t_ from cursor on
+  std::size_t bp_cursor_ = 0;
+  std::int64_t out_j_ = 0;  // next output index
+  std::size_t sched_cursor_ = 0;
+  bool at_output_ = false;
+  double tol_ = 0.0;  // s, two instants closer than this are one
+  std::uint64_t steps_ = 0;
+  double last_h_ = 0.0;
+
+  // State.
+  Estimates est_;          // everything; the active part lives in y_ between boundaries
+  Estimates est0_;         // theta(0) for sigma-modification
+  Segment seg_;
+  Segment prev_seg_;
+  StateVector y_, k1_;
+  StageOutputs out_;
+  Rk4Scratch scratch_;
+  StepPoint point_;
+  std::vector<double> locked_value_;    // per fault, the lock-in-place force captured
+  std::vector<char> locked_captured_;   // per fault
+  std::vector<char> fault_was_active_;  // per fault, in the previous segment
+  int prev_mode_ = -1;
+  int next_fault_id_ = 1;
+  SimStatus status_;
+  std::vector<SimEvent> events_;
+};
+
+}  // namespace hstsim

@@ -1,0 +1,46 @@
+#pragma once
+// Parsed command lines of `hstsim run | serve | snapshot` (INTERFACES.md).
+
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hstsim::cli {
+
+struct RunOptions {
+  std::string scenario;                 // file or preset name
+  std::string out_dir = ".";            // trace.csv and metrics.json go here
+  std::optional<double> dt;             // s, overrides the scenario
+  std::optional<double> duration;       // s
+  std::optional<double> output_every;   // s
+  std::optional<std::string> controller;  // adaptive | fixed_gain | pid: run a baseline on the scenario
+  bool progress = true;                 // progress bar when stderr is a terminal
+};
+
+struct ServeOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8080;
+  std::string scenario = "paper-case2";
+  std::string token;
+  std::string web_root;                 // empty: the build's web output
+  std::vector<std::string> allow_origins;
+  std::vector<std::string> allow_hosts;
+  int threads = 1;
+};
+
+struct SnapshotOptions {
+  std::string scenario;
+  std::string out;
+  int width = 1280;
+  int height = 720;
+  std::string theme = "light";
+  std::string panels;                   // comma list, empty = default
+  std::optional<double> from, to;       // s
+};
+
+/// Each returns the process exit status (0 ok, 1 run failed, 2 bad input).
+int run_command(const RunOptions& opts);
+int serve_command(const ServeOptions& opts);
+int snapshot_command(const SnapshotOptions& opts);
+
+}  // namespace hstsim::cli

@@ -1,0 +1,63 @@
+// hstsim: one binary, three uses (INTERFACES.md). This file only parses the command line.
+
+#include <CLI/CLI.hpp>
+
+#include <cstdio>
+
+#include "server/cli/cli_options.hpp"
+
+int main(int argc, char** argv) {
+  using namespace hstsim::cli;
+  CLI::App app{"hstsim: adaptive fault-tolerant position tracking of a high-speed train (Mao et al., IEEE TVT 2018)"};
+  app.require_subcommand(1);
+
+  RunOptions run;
+  CLI::App* run_cmd = app.add_subcommand("run", "simulate a scenario as fast as possible; write trace.csv and metrics.json");
+  run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)")->required();
+  run_cmd->add_option("--out", run.out_dir, "output directory (created if missing)");
+  run_cmd->add_option("--dt", run.dt, "integration step [s], overrides the scenario");
+  run_cmd->add_option("--duration", run.duration, "simulated time [s], overrides the scenario");
+  run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
+  run_cmd->add_option("--controller", run.controller, "run this controller on the scenario instead: adaptive, fixed_gain, pid")
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+  bool quiet = false;
+  run_cmd->add_flag("--quiet", quiet, "no progress bar");
+
+  ServeOptions serve;
+  CLI::App* serve_cmd = app.add_subcommand("serve", "serve the dashboard, REST and WebSocket API on one port");
+  serve_cmd->add_option("--bind", serve.bind, "address to listen on");
+  serve_cmd->add_option("--port", serve.port, "TCP port (0 = any free port)")->check(CLI::Range(0, 65535));
+  serve_cmd->add_option("--scenario", serve.scenario, "scenario file or preset name loaded at start");
+  serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws");
+  serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files");
+  serve_cmd->add_option("--allow-origin", serve.allow_origins, "extra Origin allowed to open /ws (repeatable)");
+  serve_cmd->add_option("--allow-host", serve.allow_hosts, "extra Host header value accepted (repeatable)");
+  serve_cmd->add_option("--threads", serve.threads, "I/O threads")->check(CLI::Range(1, 64));
+
+  SnapshotOptions snap;
+  CLI::App* snap_cmd = app.add_subcommand("snapshot", "run a scenario headless and render the track plot to PNG (OSMesa)");
+  snap_cmd->add_option("--scenario", snap.scenario, "scenario file or preset name")->required();
+  snap_cmd->add_option("--out", snap.out, "PNG file to write")->required();
+  snap_cmd->add_option("--width", snap.width, "image width in pixels")->check(CLI::Range(64, 4096));
+  snap_cmd->add_option("--height", snap.height, "image height in pixels")->check(CLI::Range(64, 4096));
+  snap_cmd->add_option("--theme", snap.theme, "light or print")->check(CLI::IsMember({"light", "print"}));
+  snap_cmd->add_option("--panels", snap.panels, "comma-separated panels: distance,error,speed_error,force,healthy");
+  snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
+  snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
+
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::CallForHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::ParseError& e) {
+    std::fprintf(stderr, "hstsim: %s (see hstsim --help)\n", e.what());
+    return 2;
+  }
+  run.progress = !quiet;
+  if (*run_cmd) return run_command(run);
+  if (*serve_cmd) return serve_command(serve);
+  if (*snap_cmd) return snapshot_command(snap);
+  return 2;
+}

@@ -1,0 +1,65 @@
+#pragma once
+// Strict reading of JSON objects: every field is typed, range errors and unknown fields are
+// reported with the field's path ("controller.gains.rho"), and nothing is read twice.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <set>
+#include <stdexcept>
+#include <string>
+
+namespace hstsim::codec {
+
+/// A bad input: `path` names the field, `what()` says what is wrong with it.
+class CodecError : public std::runtime_error {
+ public:
+  CodecError(std::string path, const std::string& message) : std::runtime_error(message), path_(std::move(path)) {}
+  const std::string& path() const { return path_; }
+
+ private:
+  std::string path_;
+};
+
+std::string join_path(const std::string& base, const std::string& key);
+std::string index_path(const std::string& base, std::size_t i);
+
+/// What a JSON value is, for messages ("expected a number, got a string").
+const char* type_name(const nlohmann::json& j);
+
+/// A double from a JSON number; throws for other types. Integers are accepted.
+double as_number(const nlohmann::json& j, const std::string& path);
+
+class ObjectReader {
+ public:
+  ObjectReader(const nlohmann::json& j, std::string path);
+
+  bool has(const char* key) const;
+  /// The value, or null if absent; marks the key as read.
+  const nlohmann::json* get(const char* key);
+
+  double number(const char* key, double fallback);
+  double required_number(const char* key);
+  /// null or absent -> nullopt.
+  std::optional<double> optional_number(const char* key);
+  /// A number where null means +infinity (open interval ends, "no limit").
+  double number_or_inf(const char* key, double fallback);
+  int integer(const char* key, int fallback);
+  int required_integer(const char* key);
+  bool boolean(const char* key, bool fallback);
+  std::string string(const char* key, const std::string& fallback);
+  std::string required_string(const char* key);
+
+  std::string path(const char* key) const { return join_path(path_, key); }
+  const std::string& path() const { return path_; }
+
+  /// Throws for the first key that was never read.
+  void finish() const;
+
+ private:
+  const nlohmann::json& j_;
+  std::string path_;
+  std::set<std::string> read_;
+};
+
+}  // namespace hstsim::codec

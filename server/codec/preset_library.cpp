@@ -1,0 +1,36 @@
+#include "server/codec/preset_library.hpp"
+
+#include <fstream>
+#include <sstream>
+
+#include "server/codec/scenario_codec.hpp"
+
+namespace hstsim::codec {
+
+std::vector<std::string> preset_names() {
+  std::vector<std::string> names;
+  for (const auto& [name, text] : detail::embedded_presets()) names.emplace_back(name);
+  return names;
+}
+
+std::string_view preset_text(std::string_view name) {
+  for (const auto& [n, text] : detail::embedded_presets())
+    if (n == name) return text;
+  return {};
+}
+
+Scenario load_scenario(const std::string& file_or_preset) {
+  if (std::string_view text = preset_text(file_or_preset); !text.empty()) return scenario_from_text(std::string(text));
+  std::ifstream in(file_or_preset, std::ios::binary);
+  if (!in) {
+    std::string names;
+    for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+    throw CodecError("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + names + ")");
+  }
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (buf.str().size() > 16 * 1024 * 1024) throw CodecError("scenario", "file larger than 16 MiB");
+  return scenario_from_text(buf.str());
+}
+
+}  // namespace hstsim::codec

@@ -1,0 +1,25 @@
+#pragma once
+// The scenario presets shipped under assets/scenarios/, embedded in the binary at build time.
+
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+#include "engine/core/scenario.hpp"
+
+namespace hstsim::codec {
+
+namespace detail {
+const std::vector<std::pair<std::string_view, std::string_view>>& embedded_presets();
+}
+
+std::vector<std::string> preset_names();
+/// The preset's JSON text, or empty if there is no such preset.
+std::string_view preset_text(std::string_view name);
+
+/// A preset by name, else a scenario file by path. Throws CodecError ("scenario" for a name that
+/// is neither, the field's path for a bad file).
+Scenario load_scenario(const std::string& file_or_preset);
+
+}  // namespace hstsim::codec

@@ -1,0 +1,35 @@
+#pragma once
+// The scenario file format of INTERFACES.md <-> hstsim::Scenario. Reading is strict (types,
+// unknown fields) and ends with the engine's semantic validate(); every error names its field.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "engine/core/scenario.hpp"
+#include "server/codec/json_reader.hpp"
+
+namespace hstsim::codec {
+
+/// Parses and validates; throws CodecError naming the first offending field.
+Scenario scenario_from_json(const nlohmann::json& j);
+/// Parses text (JSON syntax errors are reported with path "" and the parser's position).
+Scenario scenario_from_text(const std::string& text);
+
+/// The complete scenario (every field explicit), readable back by scenario_from_json.
+nlohmann::json scenario_to_json(const Scenario& sc);
+
+Signal signal_from_json(const nlohmann::json& j, const std::string& path);
+nlohmann::json signal_to_json(const Signal& s);
+
+/// Commands with the REST/WebSocket bodies (the "op" already known). `now` is the simulated time
+/// a fault without "at" starts at. Throws CodecError.
+Command fault_command_from_json(ObjectReader& r, double now);
+Command repair_command_from_json(ObjectReader& r);
+GainUpdate gain_update_from_json(ObjectReader& r);
+
+/// The body of a command, as the schedule and the session export write it.
+nlohmann::json command_to_json(const Command& c);
+nlohmann::json fault_to_json(const FaultSpec& f);
+
+}  // namespace hstsim::codec

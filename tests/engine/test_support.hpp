@@ -1,0 +1,48 @@
+#pragma once
+// Helpers shared by the engine tests: run a scenario and collect what a test needs.
+
+#include <functional>
+#include <vector>
+
+#include "engine/core/run_metrics.hpp"
+#include "engine/core/simulation.hpp"
+
+namespace hstsim::fixtures {
+
+struct RunResult {
+  std::vector<Sample> samples;  // at every output time
+  RunMetrics metrics;
+  SimStatus status;
+};
+
+/// Runs to the end; `on_step` (optional) sees the simulation after every step.
+inline RunResult run(const Scenario& sc, const std::function<void(const Simulation&)>& on_step = {}) {
+  RunResult r;
+  Simulation sim(sc);
+  MetricsAccumulator acc;
+  acc.add(sim.point(), 0.0);
+  if (sim.at_output()) r.samples.push_back(sim.sample());
+  while (!sim.done()) {
+    sim.step();
+    acc.add(sim.point(), sim.last_step());
+    if (on_step) on_step(sim);
+    if (sim.at_output()) r.samples.push_back(sim.sample());
+  }
+  r.metrics = acc.result();
+  r.status = sim.status();
+  return r;
+}
+
+/// The known switching instants of the paper scenarios (modes, ramp end, failure pieces).
+inline const std::vector<double>& paper_switches() {
+  static const std::vector<double> s = {400, 600, 800, 804, 1000, 1200, 1400};
+  return s;
+}
+
+inline bool spans_switch(double t0, double t1, const std::vector<double>& switches) {
+  for (double s : switches)
+    if (t0 < s + 1e-9 && t1 > s - 1e-9) return true;
+  return false;
+}
+
+}  // namespace hstsim::fixtures
