@@ -11,5 +11,9 @@ add_library(hstsim_engine STATIC
 )
 target_include_directories(hstsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hstsim_engine PUBLIC Eigen3::Eigen PRIVATE hstsim_warnings)
+# The engine's loops stay scalar: the right-hand side reads the state one double at a time, and
+# a double loaded from half of a 16-byte vector store (what the auto-vectorised RK4 loops write)
+# misses store-to-load forwarding on common x86 cores: -7 % steps/s on paper-case2.
+target_compile_options(hstsim_engine PRIVATE -fno-tree-vectorize)
 # Eigen's default assertions cost a factor in the inner loop; keep them in Debug only.
 target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)

@@ -1,1 +1,4 @@
 add_subdirectory(engine)
+if(HSTSIM_BUILD_BENCHMARKS)
+  add_subdirectory(bench)
+endif()

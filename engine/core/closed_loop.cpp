@@ -4,13 +4,20 @@
 #include <cassert>
 #include <cmath>
 
+#include "engine/core/signal.hpp"
+
 #include "engine/core/train_dynamics.hpp"
 
 namespace hstsim {
 
 namespace {
 
-inline double sgn(double v) { return (v > 0.0) - (v < 0.0); }
+/// sgn with sgn(0) = 0, kept in floating point: the integer round trip of (v > 0) - (v < 0)
+/// costs ~10 cycles on the chain every stage; v == 0 is rare and predicted.
+inline double sgn(double v) {
+  const double s = std::copysign(1.0, v);
+  return v == 0.0 ? 0.0 : s;
+}
 
 }  // namespace
 
@@ -18,11 +25,48 @@ ClosedLoop::ClosedLoop(const Scenario& scenario, const DesignBounds& bounds) : s
   invalidate_cache();
 }
 
-void ClosedLoop::set_segment(const Segment* segment, const StateLayout& layout, const StateVector& initial) {
+void SignalTable::add(int q, const Signal& s, double from, double scale, SineBank& bank) {
+  for (const SignalTerm& term : s.terms) {
+    switch (term.kind) {
+      case SignalTerm::Kind::constant: constant_[q] += scale * term.amp; break;
+      case SignalTerm::Kind::sine: sines_.push_back({q, bank.add(term.omega, term.phase), scale * term.amp}); break;
+      case SignalTerm::Kind::exp_rise: rises_.push_back({q, scale * term.amp, term.rate, from}); break;
+    }
+  }
+}
+
+void ClosedLoop::set_segment(const Segment* segment, const StateLayout& layout, const StateVector& initial, double t) {
   seg_ = segment;
   layout_ = layout;
   theta0_ = initial;
+  compile_signals(t);
+  compute_constants();
   invalidate_cache();
+}
+
+void ClosedLoop::compile_signals(double t) {
+  const Segment& s = *seg_;
+  any_ramp_ = false;
+  for (double r : s.ramp) any_ramp_ |= r > 0.0;
+  bank_.begin(t);
+  signals_.clear();
+  for (const ActiveDisturbance& piece : s.disturbance) signals_.add(SignalTable::kDbar, *piece.signal, piece.from, s.m, bank_);
+  for (const ActiveFaultForce& ff : s.fault_forces) {
+    if (ff.force) signals_.add(SignalTable::kFaultForce, *ff.force, ff.from, 1.0, bank_);
+    if (ff.unparam) signals_.add(SignalTable::kFaultForce, *ff.unparam, ff.from, 1.0, bank_);
+  }
+  for (int k = 1; k < layout_.n_xi; ++k)
+    signals_.add(SignalTable::kBasis + k - 1, sc_.controller.basis[k - 1], 0.0, 1.0, bank_);
+  signals_.add(SignalTable::kDeltaB, sc_.uncertainty.delta_b, 0.0, 1.0, bank_);
+  signals_.add(SignalTable::kDeltaC, sc_.uncertainty.delta_c, 0.0, 1.0, bank_);
+  reference_sine_ = -1;
+  if (s.reference.duration > 0.0) {
+    // sin(2 pi (t - t0) / T) as sin(omega t + phase).
+    const double omega = 2.0 * M_PI / s.reference.duration;
+    reference_sine_ = bank_.add(omega, -omega * s.reference.t_start);
+  }
+  const std::size_t n = bank_.size();
+  for (auto* v : {&scratch_s_, &scratch_c_, &half_s_, &half_c_, &end_s_, &end_c_}) v->assign(n, 0.0);
 }
 
 double ClosedLoop::clamp_command(double nu0) const {
@@ -30,102 +74,172 @@ double ClosedLoop::clamp_command(double nu0) const {
   return std::clamp(nu0, -lim, lim);
 }
 
-const Exogenous& ClosedLoop::exogenous(double t) {
-  if (cache_[0].t == t) return cache_[0];
-  if (cache_[1].t == t) return cache_[1];
-  // Stages run at t, t + h/2, t + h/2, t + h: overwriting alternately keeps the two live times.
-  Exogenous& slot = cache_[cache_next_];
-  cache_next_ ^= 1;
-  compute_exogenous(t, slot);
-  return slot;
+void ClosedLoop::prepare_step(double t, double t_end, bool resync) {
+  assert(bank_.base_time() == t);
+  bank_.advance(t_end, resync, half_s_.data(), half_c_.data(), end_s_.data(), end_c_.data());
+  const double t_half = t + 0.5 * (t_end - t);  // exactly what rk4_step computes
+  compute_exogenous(t_half, half_s_.data(), half_c_.data(), cache_[0]);
+  compute_exogenous(t_end, end_s_.data(), end_c_.data(), cache_[1]);
 }
 
-void ClosedLoop::compute_exogenous(double t, Exogenous& ex) const {
+const Exogenous& ClosedLoop::exogenous(double t) {
+  if (cache_[1].t == t) return cache_[1];
+  if (cache_[0].t == t) return cache_[0];
+  if (cache_[2].t == t) return cache_[2];
+  if (t == bank_.base_time()) {
+    // After a rebuild: the state the last step ended with, so that an extra rebuild (a live
+    // command) changes nothing.
+    compute_exogenous(t, bank_.base_sin(), bank_.base_cos(), cache_[2]);
+  } else {
+    bank_.exact_at(t, scratch_s_.data(), scratch_c_.data());
+    compute_exogenous(t, scratch_s_.data(), scratch_c_.data(), cache_[2]);
+  }
+  return cache_[2];
+}
+
+void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs, Exogenous& ex) const {
   const Segment& s = *seg_;
   ex.t = t;
-  ex.ref = ReferenceProfile::eval(s.reference, t);
+  if (reference_sine_ >= 0) {
+    ex.ref = ReferenceProfile::eval_transition(s.reference, t, sn[reference_sine_], cs[reference_sine_]);
+  } else {
+    ex.ref = ReferenceProfile::eval(s.reference, t);
+  }
   // Indicators (6): 1 in the active mode, or the known ramp Psi while the parameter enters.
-  for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.ramp[k] > 0.0 ? (t - s.mode_from) / s.ramp[k] : 1.0;
-  double d = 0.0;
-  for (const ActiveDisturbance& piece : s.disturbance) d += (*piece.signal)(t, piece.from);
-  ex.dbar = d * s.m;
-  double f = 0.0;
-  for (const ActiveFaultForce& ff : s.fault_forces) {
-    if (ff.force) f += (*ff.force)(t, ff.from);
-    if (ff.unparam) f += (*ff.unparam)(t, ff.from);
+  if (any_ramp_) {
+    for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.ramp[k] > 0.0 ? (t - s.mode_from) / s.ramp[k] : 1.0;
+  } else {
+    ex.chi.fill(1.0);
   }
-  ex.fault_force = f;
-  if (layout_.n_xi > 0) {
-    ex.varpi[0] = 1.0;
-    for (int k = 1; k < layout_.n_xi; ++k) ex.varpi[k] = sc_.controller.basis[k - 1](t, 0.0);
-  }
-  ex.delta_b = sc_.uncertainty.delta_b.empty() ? 0.0 : sc_.uncertainty.delta_b(t, 0.0);
-  ex.delta_c = sc_.uncertainty.delta_c.empty() ? 0.0 : sc_.uncertainty.delta_c(t, 0.0);
+  double q[SignalTable::kQuantities];
+  signals_.eval(t, sn, q);
+  ex.dbar = q[SignalTable::kDbar];
+  ex.fault_force = q[SignalTable::kFaultForce];
+  ex.varpi[0] = 1.0;
+  for (int k = 1; k < layout_.n_xi; ++k) ex.varpi[k] = q[SignalTable::kBasis + k - 1];
+  ex.delta_b = q[SignalTable::kDeltaB];
+  ex.delta_c = q[SignalTable::kDeltaC];
+  ex.z2_ref = ex.ref.v + k_.r1 * ex.ref.x;
+  ex.w_ref = k_.c1 * ex.ref.x + k_.c2 * ex.ref.v + ex.ref.a;
+  ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
+              kGravity * s.vartheta * ex.chi[3], 0.004 * s.D * ex.chi[4]};
 }
 
 double ClosedLoop::command(double t, const StateVector& y) {
-  StateVector dy(y.size());
+  StateVector dy = StateVector::Zero();
   StageOutputs out;
   eval(t, y, dy, out);
   return out.nu0;
 }
 
-void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0) {
-  const Segment& s = *seg_;
+void ClosedLoop::compute_constants() {
   const ControllerSpec& c = sc_.controller;
+  Constants& k = k_;
+  k.pid = c.kind == ControllerKind::pid;
+  k.adaptive = c.kind == ControllerKind::adaptive;
+  k.sat = c.switching == SwitchingKind::sat;
+  k.unknown_bounds = c.unknown_disturbance_bounds;
+  k.failure_comp = c.failure_compensation;
+  k.damping = c.nonlinear_damping;
+  k.sigma = c.sigma > 0.0;
+  k.projection = c.projection.has_value();
+  k.r1 = c.r1;
+  k.r2 = c.r2;
+  k.c1 = 1.0 + c.r1 * c.r2;
+  k.c2 = c.r1 + c.r2;
+  k.inv_eps = 1.0 / c.eps;
+  k.inv_rho0 = 1.0 / bounds_.rho0;
+  k.nu_s = c.failure_compensation && bounds_.delta0 > 0.0 ? bounds_.delta0 / bounds_.rho0_knu : 0.0;
+  k.k1 = c.k1;
+  k.k2 = c.k2;
+  k.inv_motors = 1.0 / sc_.train.motors;
+  k.out_scale = c.failure_compensation && !k.pid ? 1.0 : k.inv_motors;  // total force -> per motor
+  k.lit = c.paper_signs ? -1.0 : 1.0;
+  k.sigma_gain = c.sigma;
+  k.limit = sc_.train.max_motor_force;
+  k.clamp = std::isfinite(k.limit);
+  k.kp = c.kp;
+  k.ki = c.ki;
+  k.kd = c.kd;
+  k.G = c.gains;
+  fast_ = k.adaptive && !k.sat && !k.sigma && !k.projection && !k.clamp && !c.paper_signs &&
+          c.sampling == SamplingKind::continuous;
+}
+
+void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0) {
+  eval_impl<false>(t, y, dy, out, held_nu0);
+}
+
+// Inlined into step(). Fast = the paper's configurations (the adaptive law with sgn, the printed
+// signs off, no sigma-modification, projection, actuator limit or zoh): those branches fold away.
+template <bool Fast>
+[[gnu::always_inline]] inline void ClosedLoop::eval_impl(double t, const StateVector& y, StateVector& dy,
+                                                          StageOutputs& out, const double* held_nu0) {
+  const Segment& s = *seg_;
+  const Constants& K = k_;
+  const bool pid = Fast ? false : K.pid;
+  const bool adaptive = Fast ? true : K.adaptive;
+  const bool sat = Fast ? false : K.sat;
+  const bool sigma = Fast ? false : K.sigma;
+  const bool projection = Fast ? false : K.projection;
+  const bool clamp = Fast ? false : K.clamp;
+  const double lit = Fast ? 1.0 : K.lit;
+  if constexpr (Fast) held_nu0 = nullptr;
   const Exogenous& ex = exogenous(t);
   const StateLayout& L = layout_;
-  dy.resize(y.size());
+  const double* Y = y.data();
+  double* d = dy.data();
 
-  const double x1 = y[L.x1];
-  const double x2 = y[L.x2];
-  // Backstepping errors (18), (19), (21), (32).
+  // Expressions are grouped so that the chain from (x1, x2) to x2' is short: RK4's stages are
+  // sequential, so the step costs the latency of four such chains more than their flops.
+  const double x1 = Y[L.x1];
+  const double x2 = Y[L.x2];
+  const double ev = x2 - ex.ref.v;
+  // Backstepping errors (18), (19), (21), (32), with the reference's part folded per instant:
+  //   z2 = x2 + r1 x1 - (xm' + r1 xm),   eta + r2 z2 = c1 x1 + c2 x2 - (c1 xm + c2 xm' + xm''),
+  // c1 = 1 + r1 r2, c2 = r1 + r2.
   const double z1 = x1 - ex.ref.x;
-  const double z2 = x2 + c.r1 * z1 - ex.ref.v;
-  const double eta = z1 + c.r1 * (x2 - ex.ref.v) - ex.ref.a;
+  const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
+  const double eta_r2z2 = (K.c1 * x1 + K.c2 * x2) - ex.w_ref;
 
-  double nu0 = 0.0;
-  if (c.kind == ControllerKind::pid) {
+  double u;  // the law's output: total force (Theorem 1, PID) or per-motor command
+  // u = u_w w - u_rest for the backstepping laws, so that x2' can be formed as
+  // (g u_w) w - (g u_rest + drag), one multiply shorter than g u - drag.
+  double u_w = 0.0, u_rest = 0.0, w = 0.0;
+  if (pid) {
     // Baseline: PID on e = xm - x, total force spread over the n motors.
-    const double e = -z1;
-    const double e_dot = ex.ref.v - x2;
-    const double u = c.kp * e + c.ki * y[L.pid_integral] + c.kd * e_dot;
-    nu0 = held_nu0 ? *held_nu0 : u / sc_.train.motors;
-    dy[L.pid_integral] = e;
+    u = -(K.kp * z1 + K.kd * ev) + K.ki * Y[L.pid_integral];
+    u_rest = -u;
+    d[L.pid_integral] = -z1;
   } else {
-    const double* est = y.data() + L.est;
+    const double* est = Y + L.est;
     const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
     const double x2sq = x2 * x2;
     // (33)
-    const double zeta = ah * ex.chi[0] + bh * ex.chi[1] * x2 + ch * ex.chi[2] * x2sq +
-                        kGravity * vh * ex.chi[3] + 0.004 * Dh * ex.chi[4];
-    const double sw = c.switching == SwitchingKind::sign ? sgn(z2) : std::clamp(z2 / c.eps, -1.0, 1.0);
+    const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + 0.004 * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
+                        ch * ex.chi[2] * x2sq;
+    const double sw = sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
     // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
     double lambda = s.lambda_known;
-    if (c.unknown_disturbance_bounds) {
+    if (K.unknown_bounds) {
       lambda = 0.0;
-      for (int j = 0; j < L.n_lambda; ++j) lambda += y[L.lambda + j];
+      for (int j = 0; j < L.n_lambda; ++j) lambda += Y[L.lambda + j];
     }
-    const double nu_d = -lambda / bounds_.rho0 * sw;
     // (62) nonlinear damping, Theorem 5.
-    const double nu_delta = c.nonlinear_damping ? -(c.k1 * x2sq + c.k2 * x2sq * x2sq) * z2 : 0.0;
-    const double w = nu_delta + zeta - eta - c.r2 * z2;
+    const double nu_delta = K.damping ? -(K.k1 * x2sq + K.k2 * x2sq * x2sq) * z2 : 0.0;
+    w = (nu_delta + zeta) - eta_r2z2;
     double xi_varpi = 0.0;
-    for (int k = 0; k < L.n_xi; ++k) xi_varpi += y[L.xi + k] * ex.varpi[k];
-    double u = rho_h * w + nu_d;
-    if (c.failure_compensation) {
-      // (42)/(48)/(55)/(60): cancel the estimated failed force and, (49), the bounded remainder.
-      const double rho_knu_h = y[StateLayout::rho_knu];
-      u += -rho_knu_h * xi_varpi;
-      if (bounds_.delta0 > 0.0) u += -bounds_.delta0 / bounds_.rho0_knu * sw;
-    }
-    // Theorem 1's law outputs the total force; Theorems 2-5 output the per-motor command.
-    nu0 = held_nu0 ? *held_nu0 : (c.failure_compensation ? u : u / sc_.train.motors);
+    for (int k = 0; k < L.n_xi; ++k) xi_varpi += Y[L.xi + k] * ex.varpi[k];
+    // (35)/(43): the law; (42)/(48)/(55)/(60) add the failure terms: cancel the estimated failed
+    // force and, (49), the bounded remainder.
+    double robust = (lambda * K.inv_rho0 + K.nu_s) * sw;
+    if (K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
+    u = rho_h * w - robust;
+    u_w = rho_h;
+    u_rest = robust;
 
-    double* d = dy.data();
-    if (c.kind == ControllerKind::adaptive) {
-      const AdaptationGains& G = c.gains;
-      const double lit = c.paper_signs ? -1.0 : 1.0;
+    if (adaptive) {
+      const AdaptationGains& G = K.G;
       // (27)-(31)
       d[L.est + 0] = -G.a * z2 * ex.chi[0];
       d[L.est + 1] = -G.b * z2 * ex.chi[1] * x2;
@@ -133,21 +247,20 @@ void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutp
       d[L.est + 3] = -G.theta * z2 * ex.chi[3] * kGravity;
       d[L.est + 4] = -0.004 * G.D * z2 * ex.chi[4];
       // (37)/(61); the printed (61) has -nu_Delta in the bracket.
-      const double w_law = c.paper_signs ? w - 2.0 * nu_delta : w;
-      d[L.est + 5] = -G.rho * z2 * w_law;
-      // (41), and (44) printed with a minus.
+      d[L.est + 5] = -G.rho * z2 * (lit > 0 ? w : w - 2.0 * nu_delta);
+      // (41), and (44), printed with a minus.
       d[StateLayout::rho_knu] = lit * G.rho_knu * z2 * xi_varpi;
       for (int k = 0; k < L.n_xi; ++k) d[L.xi + k] = G.xi * z2 * ex.varpi[k];
-      // (54), printed as -Gamma z2 sgn(z2) which drives the estimate negative.
+      // (54), printed as -Gamma z2 sgn(z2), which drives the estimate negative.
       for (int j = 0; j < L.n_lambda; ++j) d[L.lambda + j] = lit * G.lambda * z2 * sw;
-      if (c.sigma > 0.0)
-        for (int k = L.est; k < L.size; ++k) d[k] -= c.sigma * (y[k] - theta0_[k]);
-      if (c.projection) {
+      if (sigma)
+        for (int k = L.est; k < L.size; ++k) d[k] -= K.sigma_gain * (Y[k] - theta0_[k]);
+      if (projection) {
         // Keep rho estimates in their intervals: stop the update that would leave them.
-        const ProjectionSpec& p = *c.projection;
-        const double r = y[L.est + 5];
+        const ProjectionSpec& p = *sc_.controller.projection;
+        const double r = Y[L.est + 5];
         if ((r <= p.rho_min && d[L.est + 5] < 0) || (r >= p.rho_max && d[L.est + 5] > 0)) d[L.est + 5] = 0.0;
-        const double rk = y[StateLayout::rho_knu];
+        const double rk = Y[StateLayout::rho_knu];
         if ((rk <= p.rho_knu_min && d[StateLayout::rho_knu] < 0) || (rk >= p.rho_knu_max && d[StateLayout::rho_knu] > 0))
           d[StateLayout::rho_knu] = 0.0;
       }
@@ -155,18 +268,47 @@ void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutp
       for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
     }
   }
+  const double nu0 = held_nu0 ? *held_nu0 : u * K.out_scale;
 
-  // Actuators (13)/(17): the motors that follow the command, the locked ones, the failed forces.
-  const double F = s.k_cmd * clamp_command(nu0) + s.locked_force + ex.fault_force;
-  PlantCoefficients p{s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
-                      kGravity * s.vartheta * ex.chi[3], 0.004 * s.D * ex.chi[4]};
-  dy[L.x1] = x2;
-  dy[L.x2] = train_acceleration(p, x2, F, ex.dbar);
+  // Actuators (13)/(17): the motors that follow the command, the locked ones, the failed forces;
+  // then the plant (8)/(59), its resistance terms evaluated off the chain through nu0.
+  const PlantCoefficients& p = ex.plant;
+  const double other = s.locked_force + ex.fault_force;
+  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
+  double F;
+  if (clamp || held_nu0) {
+    F = s.k_cmd * (clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
+    d[L.x2] = p.m * F - drag;
+  } else {
+    F = s.k_cmd * nu0 + other;
+    const double g = p.m * s.k_cmd * K.out_scale;  // x2' per unit of u
+    d[L.x2] = (g * u_w) * w - (g * u_rest + (drag - p.m * other));
+  }
+  d[L.x1] = x2;
 
   out.z1 = z1;
   out.z2 = z2;
   out.nu0 = nu0;
   out.F = F;
+}
+
+void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, StateVector& k1, StageOutputs& out,
+                      Rk4Scratch<StateVector>& scratch) {
+  prepare_step(t, t_end, resync);
+  StageOutputs stage;
+  if (fast_) {
+    auto f = [&](double ts, const StateVector& ys, StateVector& dy) __attribute__((always_inline)) {
+      eval_impl<true>(ts, ys, dy, stage, nullptr);
+    };
+    rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
+    eval_impl<true>(t_end, y, k1, out, nullptr);
+    return;
+  }
+  const bool zoh = sc_.controller.sampling == SamplingKind::zoh;
+  const double held = out.nu0;  // zoh: the command computed at the start of the step
+  auto f = [&](double ts, const StateVector& ys, StateVector& dy) { eval_impl<false>(ts, ys, dy, stage, zoh ? &held : nullptr); };
+  rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
+  eval_impl<false>(t_end, y, k1, out, nullptr);
 }
 
 }  // namespace hstsim

@@ -14,11 +14,20 @@
 
 #include <array>
 
+#include <Eigen/Core>
+
 #include "engine/core/rk4.hpp"
 #include "engine/core/scenario.hpp"
 #include "engine/core/segment.hpp"
+#include "engine/core/sine_bank.hpp"
+#include "engine/core/train_dynamics.hpp"
 
 namespace hstsim {
+
+/// The integrator's state: a fixed-size vector on the stack, so that RK4's vector operations
+/// unroll and nothing allocates while stepping. Entries past StateLayout::size stay zero.
+inline constexpr int kStateCapacity = 24;
+using StateVector = Eigen::Matrix<double, kStateCapacity, 1>;
 
 /// Positions of the quantities inside the integrator's state vector. Only what can change within
 /// a segment is integrated: x1, x2, the active mode's estimates, the failure estimates and the
@@ -46,6 +55,47 @@ struct Exogenous {
   double fault_force = 0.0;  // N, failed motors' forces that do not follow the command
   std::array<double, 9> varpi{};  // [1, f_1(t), ...]
   double delta_b = 0.0, delta_c = 0.0;  // 1/s, 1/m
+  PlantCoefficients plant{};  // the true coefficients with indicators and Delta b, Delta c applied
+  double z2_ref = 0.0;  // m/s, xm' + r1 xm
+  double w_ref = 0.0;   // m/s^2, (1 + r1 r2) xm + (r1 + r2) xm' + xm''
+};
+
+/// Every time signal of a segment flattened into one table for the right-hand side: constants
+/// folded per output quantity, sines as indices into the segment's SineBank, exp_rise terms with
+/// their origin. One pass over the table fills all quantities of an instant.
+class SignalTable {
+ public:
+  // Output quantities.
+  static constexpr int kDbar = 0, kFaultForce = 1, kDeltaB = 2, kDeltaC = 3, kBasis = 4;
+  static constexpr int kQuantities = kBasis + 8;
+
+  void clear() {
+    constant_.fill(0.0);
+    sines_.clear();
+    rises_.clear();
+  }
+  /// Adds scale * s(t, from) to quantity q.
+  void add(int q, const Signal& s, double from, double scale, SineBank& bank);
+  /// Fills out[0 .. kQuantities) at time t from the bank's sin values at t.
+  void eval(double t, const double* sin_values, double* out) const {
+    for (int q = 0; q < kQuantities; ++q) out[q] = constant_[q];
+    for (const Sine& s : sines_) out[s.q] += s.amp * sin_values[s.index];
+    for (const Rise& r : rises_) out[r.q] += r.amp * (1.0 - exp_decay(r.rate * (t - r.from)));
+  }
+
+ private:
+  struct Sine {
+    int q;
+    int index;
+    double amp;
+  };
+  struct Rise {
+    int q;
+    double amp, rate, from;
+  };
+  std::array<double, kQuantities> constant_{};
+  std::vector<Sine> sines_;
+  std::vector<Rise> rises_;
 };
 
 /// What one evaluation reports besides the derivative.
@@ -60,35 +110,68 @@ class ClosedLoop {
  public:
   ClosedLoop(const Scenario& scenario, const DesignBounds& bounds);
 
-  /// Rebinds to a new segment; `initial` holds theta(0) in this segment's layout (sigma-mod).
-  void set_segment(const Segment* segment, const StateLayout& layout, const StateVector& initial);
-  void set_bounds(const DesignBounds& bounds) { bounds_ = bounds; }
+  /// Rebinds to a new segment starting at t; `initial` holds theta(0) in this segment's layout
+  /// (sigma-modification).
+  void set_segment(const Segment* segment, const StateLayout& layout, const StateVector& initial, double t);
+  /// Evaluates the time signals at t + h/2 and t_end once, before the RK4 stages that use them;
+  /// `resync`: t_end is a grid point where the sinusoids are recomputed exactly.
+  void prepare_step(double t, double t_end, bool resync);
+  void set_bounds(const DesignBounds& bounds) {
+    bounds_ = bounds;
+    compute_constants();
+  }
   const StateLayout& layout() const { return layout_; }
 
-  /// dy = f(t, y). With `held_nu0` set, the control uses it instead of evaluating the law (zoh).
+  /// dy = f(t, y), dy already of y's size. With `held_nu0` set, the control uses it instead of
+  /// evaluating the law (zoh).
   void eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out,
             const double* held_nu0 = nullptr);
+
+  /// One RK4 step from t to t_end over the segment: y advances, k1 (= f(t, y) on entry) becomes
+  /// f(t_end, y(t_end)) with its outputs in `out`. In this file so that eval inlines into it.
+  void step(double t, double t_end, bool resync, StateVector& y, StateVector& k1, StageOutputs& out,
+            Rk4Scratch<StateVector>& scratch);
 
   /// The per-motor command the law asks for at (t, y), before the actuators.
   double command(double t, const StateVector& y);
 
   const Exogenous& exogenous(double t);
-  void invalidate_cache() { cache_[0].t = cache_[1].t = kNaNTime; }
+  void invalidate_cache() { cache_[0].t = cache_[1].t = cache_[2].t = kNaNTime; }
 
   /// Actuator saturation of one motor's command (beyond the paper; identity by default).
   double clamp_command(double nu0) const;
 
  private:
   static constexpr double kNaNTime = -1.0e300;
-  void compute_exogenous(double t, Exogenous& ex) const;
+  void compile_signals(double t);
+  void compute_constants();
+  template <bool Fast>
+  void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  void compute_exogenous(double t, const double* sin_values, const double* cos_values, Exogenous& ex) const;
 
   const Scenario& sc_;
   DesignBounds bounds_;
   const Segment* seg_ = nullptr;
   StateLayout layout_;
   StateVector theta0_;
-  std::array<Exogenous, 2> cache_;
-  int cache_next_ = 0;
+  /// The law's constants for this segment, resolved once (no division or lookup per stage).
+  struct Constants {
+    bool pid = false, adaptive = false, sat = false, unknown_bounds = false, failure_comp = false;
+    bool damping = false, sigma = false, projection = false, clamp = false;
+    double r1 = 0, r2 = 0, c1 = 0, c2 = 0, inv_eps = 0, inv_rho0 = 0, nu_s = 0, k1 = 0, k2 = 0, out_scale = 1;
+    double lit = 1, sigma_gain = 0, limit = kInf;
+    double kp = 0, ki = 0, kd = 0, inv_motors = 1;
+    AdaptationGains G;
+  } k_;
+  // The segment's signals, compiled.
+  SineBank bank_;
+  SignalTable signals_;
+  int reference_sine_ = -1;  // bank index of sin(2 pi tau) in a transition
+  bool any_ramp_ = false;
+  bool fast_ = false;  // the configuration step() has a specialised right-hand side for
+  // Slots 0, 1: t + h/2 and t_end of the current step; slot 2: any other time.
+  std::array<Exogenous, 3> cache_;
+  std::vector<double> scratch_s_, scratch_c_, half_s_, half_c_, end_s_, end_c_;
 };
 
 }  // namespace hstsim

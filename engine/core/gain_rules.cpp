@@ -62,7 +62,7 @@ std::vector<CommandError> check_controller(const ControllerSpec& c, int motors) 
   std::vector<CommandError> errors;
   for (const GainField& f : kFields)
     if (auto e = range_error(f, field_value(c, f))) errors.push_back({f.path, *e});
-  if (c.basis.size() > 8) errors.push_back({"basis", "at most 8 basis signals"});
+  if (c.basis.size() > 6) errors.push_back({"basis", "at most 6 basis signals"});
   if (!(std::isfinite(c.mass_max) && c.mass_max >= 0)) errors.push_back({"mass_max", "must be > 0"});
   if (c.max_failed_motors < -1 || c.max_failed_motors > motors - 1)
     errors.push_back({"max_failed_motors", "must be within 0..motors-1 (assumption A1)"});

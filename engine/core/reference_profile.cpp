@@ -46,11 +46,13 @@ ReferencePoint ReferenceProfile::eval(const Piece& p, double t) {
     const double t_ref = std::isinf(p.t_start) ? 0.0 : p.t_start;
     return {p.x_start + p.v0 * (t - t_ref), p.v0, 0.0};
   }
+  const double phase = kTwoPi * (t - p.t_start) / p.duration;
+  return eval_transition(p, t, std::sin(phase), std::cos(phase));
+}
+
+ReferencePoint ReferenceProfile::eval_transition(const Piece& p, double t, double sn, double cs) {
   const double s = t - p.t_start;
   const double tau = s / p.duration;
-  const double phase = kTwoPi * tau;
-  const double sn = std::sin(phase);
-  const double cs = std::cos(phase);
   ReferencePoint r;
   r.v = p.v0 + p.dv * (tau - sn / kTwoPi);
   r.a = p.dv / p.duration * (1.0 - cs);

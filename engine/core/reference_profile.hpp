@@ -48,6 +48,8 @@ class ReferenceProfile {
   ReferencePoint at(double t) const { return eval(piece_at(t), t); }
   const Piece& piece_at(double t) const;
   static ReferencePoint eval(const Piece& piece, double t);
+  /// A transition piece with sin(2 pi tau) and cos(2 pi tau) given (by a SineBank).
+  static ReferencePoint eval_transition(const Piece& piece, double t, double sin2pitau, double cos2pitau);
 
   /// Times where x_m''' jumps: every transition's t0 and t1.
   std::vector<double> breakpoints() const;

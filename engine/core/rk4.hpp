@@ -3,34 +3,37 @@
 // given f and the first stage k1 = f(t, y), which the caller keeps from the previous step's
 // end (it is also what the caller reports as the outputs at t).
 
-#include <Eigen/Core>
-
 namespace hstsim {
 
-/// The integrator's state type: a small vector on the stack (no allocation while stepping).
-inline constexpr int kMaxStateSize = 40;
-using StateVector = Eigen::Matrix<double, Eigen::Dynamic, 1, Eigen::ColMajor, kMaxStateSize, 1>;
-
 /// Scratch space for one step, kept by the caller so that stepping never allocates.
+template <class Vec>
 struct Rk4Scratch {
-  StateVector k2, k3, k4, tmp;
+  Vec k2, k3, k4, tmp;
 };
 
-/// y(t_end) = y + h/6 (k1 + 2 k2 + 2 k3 + k4), h = t_end - t; f(t, y, dy) writes dy = f(t, y).
+/// y(t_end) = y + h/6 (k1 + 2 k2 + 2 k3 + k4), h = t_end - t, on the first n entries of the
+/// vectors (contiguous, with data()); f(t, y, dy) writes dy = f(t, y) on those entries.
 /// Stages 2 and 3 share the time t + h/2 and stage 4 is evaluated at exactly t_end (not t + h,
 /// which may differ by an ulp), so that f can evaluate time signals once per distinct time.
-template <class F>
-void rk4_step(F&& f, double t, double t_end, StateVector& y, const StateVector& k1, Rk4Scratch& s) {
+template <class Vec, class F>
+void rk4_step(F&& f, double t, double t_end, Vec& y, const Vec& k1, Rk4Scratch<Vec>& s, int n) {
   const double h = t_end - t;
   const double half = 0.5 * h;
   const double t_half = t + half;
-  s.tmp.noalias() = y + half * k1;
+  double* yy = y.data();
+  double* tmp = s.tmp.data();
+  const double* a = k1.data();
+  const double* b = s.k2.data();
+  const double* c = s.k3.data();
+  const double* d = s.k4.data();
+  for (int i = 0; i < n; ++i) tmp[i] = yy[i] + half * a[i];
   f(t_half, s.tmp, s.k2);
-  s.tmp.noalias() = y + half * s.k2;
+  for (int i = 0; i < n; ++i) tmp[i] = yy[i] + half * b[i];
   f(t_half, s.tmp, s.k3);
-  s.tmp.noalias() = y + h * s.k3;
+  for (int i = 0; i < n; ++i) tmp[i] = yy[i] + h * c[i];
   f(t_end, s.tmp, s.k4);
-  y += (h / 6.0) * (k1 + 2.0 * (s.k2 + s.k3) + s.k4);
+  const double sixth = h / 6.0;
+  for (int i = 0; i < n; ++i) yy[i] += sixth * (a[i] + 2.0 * (b[i] + c[i]) + d[i]);
 }
 
 }  // namespace hstsim

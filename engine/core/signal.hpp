@@ -7,6 +7,9 @@
 
 namespace hstsim {
 
+/// exp(-x) for x >= 0, without libm's slow underflow path (and errno) once it is 0 anyway.
+inline double exp_decay(double x) { return x > 745.0 ? 0.0 : std::exp(-x); }
+
 /// One summand of a Signal. Units are those of the signal it belongs to (N for forces,
 /// 1/s for Delta b, ...).
 struct SignalTerm {
@@ -37,7 +40,7 @@ struct Signal {
       switch (term.kind) {
         case SignalTerm::Kind::constant: s += term.amp; break;
         case SignalTerm::Kind::sine: s += term.amp * std::sin(term.omega * t + term.phase); break;
-        case SignalTerm::Kind::exp_rise: s += term.amp * (1.0 - std::exp(-term.rate * (t - from))); break;
+        case SignalTerm::Kind::exp_rise: s += term.amp * (1.0 - exp_decay(term.rate * (t - from))); break;
       }
     }
     return s;

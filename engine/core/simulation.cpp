@@ -64,7 +64,7 @@ Simulation::Simulation(Scenario scenario)
   for (const ScheduledCommand& s : sc_.schedule) add_breakpoint(s.at);
   add_breakpoint(sc_.duration);
 
-  y_.resize(2);
+  y_.setZero();
   y_[StateLayout::x1] = sc_.initial.x;
   y_[StateLayout::x2] = sc_.initial.v;
 
@@ -250,8 +250,7 @@ double Simulation::motor_force(const Segment& seg, int motor0, double t, double 
 }
 
 StateVector Simulation::initial_compact(const StateLayout& L) const {
-  StateVector v(L.size);
-  v.setZero();
+  StateVector v = StateVector::Zero();
   const ControllerSpec& c = sc_.controller;
   if (c.kind == ControllerKind::pid) return v;
   const ModeEstimates& m = est0_.mode[seg_.mode];
@@ -267,17 +266,16 @@ void Simulation::pack() {
   const double x2 = y_[StateLayout::x2];
   const ControllerSpec& c = sc_.controller;
   StateLayout L;
+  y_.setZero();
   if (c.kind == ControllerKind::pid) {
     L.size = 3;
-    y_.resize(L.size);
     y_[StateLayout::pid_integral] = est_.pid_integral;
   } else {
     L.n_xi = c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0;
     L.lambda = StateLayout::xi + L.n_xi;
     L.n_lambda = c.unknown_disturbance_bounds ? static_cast<int>(seg_.lambda_index.size()) : 0;
     L.size = L.lambda + L.n_lambda;
-    assert(L.size <= kMaxStateSize);
-    y_.resize(L.size);
+    assert(L.size <= kStateCapacity);
     const ModeEstimates& m = est_.mode[seg_.mode];
     y_.segment(L.est, 6) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
     y_[StateLayout::rho_knu] = est_.rho_knu;
@@ -286,19 +284,20 @@ void Simulation::pack() {
   }
   y_[StateLayout::x1] = x1;
   y_[StateLayout::x2] = x2;
-  k1_.resize(L.size);
-  scratch_.k2.resize(L.size);
-  scratch_.k3.resize(L.size);
-  scratch_.k4.resize(L.size);
-  scratch_.tmp.resize(L.size);
+  // Entries past the layout's size must stay zero in every vector RK4 combines.
+  k1_.setZero();
+  scratch_.k2.setZero();
+  scratch_.k3.setZero();
+  scratch_.k4.setZero();
+  scratch_.tmp.setZero();
   // theta(0) in the new layout, for sigma-modification.
-  loop_.set_segment(&seg_, L, initial_compact(L));
+  loop_.set_segment(&seg_, L, initial_compact(L), t_);
 }
 
 void Simulation::unpack_into(Estimates& e) const {
   const StateLayout& L = loop_.layout();
   const ControllerSpec& c = sc_.controller;
-  if (y_.size() < L.size) return;  // nothing packed yet
+  if (L.size <= 2 && c.kind != ControllerKind::pid) return;  // nothing packed yet
   if (c.kind == ControllerKind::pid) {
     e.pid_integral = y_[StateLayout::pid_integral];
     return;
@@ -323,6 +322,10 @@ Estimates Simulation::estimates() const {
 
 void Simulation::evaluate_k1() {
   loop_.eval(t_, y_, k1_, out_);
+  update_point();
+}
+
+void Simulation::update_point() {
   const Exogenous& ex = loop_.exogenous(t_);
   point_.t = t_;
   point_.x = y_[StateLayout::x1];
@@ -348,8 +351,10 @@ void Simulation::process_boundary(bool switching) {
     unpack_into(est_);
     rebuild_segment();
     pack();
+    evaluate_k1();
+  } else {
+    update_point();  // k1 and its outputs came with the step
   }
-  evaluate_k1();
   if (switching) {
     while (sched_cursor_ < sc_.schedule.size() && sc_.schedule[sched_cursor_].at <= t_ + tol_) {
       if (auto err = apply_now(sc_.schedule[sched_cursor_].command))
@@ -368,7 +373,9 @@ void Simulation::process_boundary(bool switching) {
 void Simulation::check_divergence() {
   if (status_.state != RunState::running) return;
   std::string reason;
-  if (!std::isfinite(y_.sum()) || !std::isfinite(out_.F) || !std::isfinite(out_.nu0)) {
+  // Every state entry feeds x2' and F within one evaluation, so a NaN or inf anywhere shows here.
+  if (!std::isfinite(out_.F + y_[StateLayout::x1] + y_[StateLayout::x2] + k1_[StateLayout::x2]) ||
+      !std::isfinite(out_.nu0)) {
     reason = "non-finite state or control";
   } else if (std::abs(point_.e) > sc_.limits.max_abs_e) {
     reason = "|e| = " + fmt_time(std::abs(point_.e)) + " m exceeds limits.max_abs_e";
@@ -392,11 +399,7 @@ void Simulation::step() {
   const double t_next = hit_bp ? t_bp : (hit_grid ? t_grid : t_out);
   if (hit_grid) ++k_;
 
-  const bool zoh = sc_.controller.sampling == SamplingKind::zoh;
-  const double held = out_.nu0;
-  StageOutputs stage;
-  auto f = [&](double t, const StateVector& y, StateVector& dy) { loop_.eval(t, y, dy, stage, zoh ? &held : nullptr); };
-  rk4_step(f, t_, t_next, y_, k1_, scratch_);
+  loop_.step(t_, t_next, hit_grid && k_ % SineBank::kResyncSteps == 0, y_, k1_, out_, scratch_);
   last_h_ = t_next - t_;
   t_ = t_next;
   ++steps_;

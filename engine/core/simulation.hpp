@@ -125,6 +125,7 @@ class Simulation {
   void unpack_into(Estimates& e) const;
   void process_boundary(bool switching);
   void evaluate_k1();
+  void update_point();
   void check_divergence();
   void add_breakpoint(double t);
   double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
@@ -156,7 +157,7 @@ class Simulation {
   Segment prev_seg_;
   StateVector y_, k1_;
   StageOutputs out_;
-  Rk4Scratch scratch_;
+  Rk4Scratch<StateVector> scratch_;
   StepPoint point_;
   std::vector<double> locked_value_;    // per fault, the lock-in-place force captured
   std::vector<char> locked_captured_;   // per fault

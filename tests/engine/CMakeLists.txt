@@ -3,9 +3,11 @@ add_executable(engine_tests
   failure_model_test.cpp
   integrator_test.cpp
   lyapunov_test.cpp
+  naive_agreement_test.cpp
   paper_claims_test.cpp
   reference_profile_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)
+target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench)
 include(GoogleTest)
 gtest_discover_tests(engine_tests DISCOVERY_TIMEOUT 60)

@@ -17,19 +17,15 @@ namespace {
 
 TEST(Rk4, FourthOrderOnALinearOscillator) {
   // y'' = -y: the exact solution is cos t.
-  auto f = [](double, const StateVector& y, StateVector& dy) {
-    dy.resize(2);
-    dy << y[1], -y[0];
-  };
+  auto f = [](double, const Eigen::Vector2d& y, Eigen::Vector2d& dy) { dy << y[1], -y[0]; };
   auto error = [&](double h) {
-    StateVector y(2), k1(2);
-    y << 1.0, 0.0;
-    Rk4Scratch s;
+    Eigen::Vector2d y(1.0, 0.0), k1;
+    Rk4Scratch<Eigen::Vector2d> s;
     double t = 0.0;
     const int n = static_cast<int>(std::lround(10.0 / h));
     for (int i = 0; i < n; ++i) {
       f(t, y, k1);
-      rk4_step(f, t, (i + 1) * h, y, k1, s);
+      rk4_step(f, t, (i + 1) * h, y, k1, s, 2);
       t = (i + 1) * h;
     }
     return std::abs(y[0] - std::cos(10.0));
@@ -47,11 +43,11 @@ Scenario smooth(double dt) {
   return sc;
 }
 
-StateVector final_state(const Scenario& sc) {
+Eigen::Matrix<double, 5, 1> final_state(const Scenario& sc) {
   Simulation sim(sc);
   while (!sim.done()) sim.step();
   const Sample s = sim.sample();
-  StateVector v(5);
+  Eigen::Matrix<double, 5, 1> v;
   v << s.p.x, s.p.v, s.est.rho, s.est.a * 1e3, s.xi.empty() ? 0.0 : s.xi[0] * 1e-5;
   return v;
 }
@@ -59,7 +55,7 @@ StateVector final_state(const Scenario& sc) {
 TEST(Rk4, FourthOrderConvergenceOnTheClosedLoop) {
   // The fast initial transient (0.55 m error, Gamma_xi = 8e6) needs dt well below 1/64 s to be
   // in RK4's asymptotic range.
-  const StateVector ref = final_state(smooth(1.0 / 8192));
+  const auto ref = final_state(smooth(1.0 / 8192));
   const double e1 = (final_state(smooth(1.0 / 256)) - ref).norm();
   const double e2 = (final_state(smooth(1.0 / 512)) - ref).norm();
   const double e3 = (final_state(smooth(1.0 / 1024)) - ref).norm();

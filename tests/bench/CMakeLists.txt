@@ -1,0 +1,4 @@
+find_package(benchmark REQUIRED)
+add_executable(engine_bench engine_bench.cpp)
+target_link_libraries(engine_bench PRIVATE hstsim_codec benchmark::benchmark hstsim_warnings)
+target_include_directories(engine_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
