@@ -26,6 +26,7 @@ add_executable(hstsim
   cli/run_command.cpp
   cli/trace_writer.cpp
   cli/not_yet.cpp
+  cli/snapshot_command.cpp
 )
 find_package(CLI11 REQUIRED)
 target_link_libraries(hstsim PRIVATE hstsim_codec CLI11::CLI11 hstsim_warnings)

@@ -8,8 +8,4 @@ int serve_command(const ServeOptions&) {
   std::fprintf(stderr, "hstsim serve: not part of this build yet\n");
   return 1;
 }
-int snapshot_command(const SnapshotOptions&) {
-  std::fprintf(stderr, "hstsim snapshot: not part of this build yet\n");
-  return 1;
-}
 }  // namespace hstsim::cli
