@@ -22,8 +22,11 @@ endif()
 add_library(hstsim_warnings INTERFACE)
 target_compile_options(hstsim_warnings INTERFACE -Wall -Wextra -Wshadow -Wnon-virtual-dtor)
 
+# Every dependency is a Debian package (.ci/apt-packages); found once here for all directories.
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
+find_package(nlohmann_json 3.10 REQUIRED)
+find_package(CLI11 REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(server)

@@ -1,5 +1,4 @@
 # server/codec: JSON <-> engine types (nlohmann-json); the presets embedded in the binary.
-find_package(nlohmann_json 3.10 REQUIRED)
 
 file(GLOB HSTSIM_PRESETS CONFIGURE_DEPENDS ${PROJECT_SOURCE_DIR}/assets/scenarios/*.json)
 set(HSTSIM_PRESETS_CPP ${CMAKE_CURRENT_BINARY_DIR}/presets_data.cpp)
@@ -28,5 +27,4 @@ add_executable(hstsim
   cli/not_yet.cpp
   cli/snapshot_command.cpp
 )
-find_package(CLI11 REQUIRED)
 target_link_libraries(hstsim PRIVATE hstsim_codec CLI11::CLI11 hstsim_warnings)

@@ -1,4 +1,7 @@
+include(GoogleTest)
 add_subdirectory(engine)
+add_subdirectory(codec)
+add_subdirectory(cli)
 if(HSTSIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()

@@ -3,6 +3,7 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <string>
 
 #include "server/cli/cli_options.hpp"
 
@@ -45,6 +46,13 @@ int main(int argc, char** argv) {
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
 
+  if (argc > 1 && argv[1][0] != '-') {
+    const std::string cmd = argv[1];
+    if (cmd != "run" && cmd != "serve" && cmd != "snapshot") {
+      std::fprintf(stderr, "hstsim: unknown command \"%s\" (run, serve, snapshot; see hstsim --help)\n", cmd.c_str());
+      return 2;
+    }
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::CallForHelp& e) {

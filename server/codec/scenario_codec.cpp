@@ -376,7 +376,7 @@ Scenario scenario_from_text(const std::string& text) {
   json j;
   try {
     j = json::parse(text);
-  } catch (const json::parse_error& e) {
+  } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw CodecError("", std::string("malformed JSON: ") + e.what());
   }
   return scenario_from_json(j);

@@ -1,0 +1,14 @@
+#!/usr/bin/env bash
+# Every benchmark of the README, in order (./dev.sh bench builds first). Timings are measured
+# here, never asserted in tests.
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${BUILD:-build/release}
+echo "== engine: steps per second (Google Benchmark)"
+"$build/tests/bench/engine_bench" --benchmark_counters_tabular=true
+for extra in tests/bench/render_compare.sh tests/bench/server_load.sh; do
+  if [ -x "$extra" ]; then
+    echo "== $extra"
+    BUILD=$build "$extra"
+  fi
+done

@@ -1,0 +1,5 @@
+add_executable(cli_tests run_command_test.cpp)
+target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
+target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
+add_dependencies(cli_tests hstsim)
+gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

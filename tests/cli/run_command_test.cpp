@@ -1,0 +1,135 @@
+// `hstsim run` as a user calls it: the files it writes, its exit status and its one-line errors.
+
+#include <gtest/gtest.h>
+#include <sys/wait.h>
+
+#include <cstdio>
+#include <filesystem>
+#include <fstream>
+#include <nlohmann/json.hpp>
+#include <sstream>
+#include <string>
+
+namespace {
+
+namespace fs = std::filesystem;
+
+struct Result {
+  int status = -1;
+  std::string err;  // stderr
+};
+
+/// Runs the hstsim binary with `args`, capturing stderr.
+Result hstsim(const std::string& args) {
+  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + " 2>&1 >/dev/null";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) r.err += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+std::string slurp(const fs::path& p) {
+  std::ifstream in(p);
+  std::ostringstream s;
+  s << in.rdbuf();
+  return s.str();
+}
+
+class RunCommand : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    dir_ = fs::temp_directory_path() / ("hstsim_run_test_" + std::to_string(::getpid()) + "_" +
+                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    fs::remove_all(dir_);
+  }
+  void TearDown() override { fs::remove_all(dir_); }
+  fs::path dir_;
+};
+
+TEST_F(RunCommand, WritesTraceAndMetrics) {
+  const Result r = hstsim("run --scenario paper-case2 --duration 20 --quiet --out " + dir_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  std::istringstream trace(slurp(dir_ / "trace.csv"));
+  std::string header;
+  std::getline(trace, header);
+  EXPECT_EQ(header.rfind("t,x,v,xm,vm,e,ev,F,nu0", 0), 0u) << header;
+  std::string line, last;
+  int rows = 0;
+  while (std::getline(trace, line)) {
+    if (rows == 3) {
+      EXPECT_EQ(line.substr(0, line.find(',')), "0.3");  // the 0.1 s grid, printed short
+    }
+    last = line;
+    ++rows;
+  }
+  EXPECT_EQ(rows, 201);
+  EXPECT_EQ(last.substr(0, last.find(',')), "20");
+
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "metrics.json"));
+  for (const char* key : {"max_abs_e", "rms_e", "max_abs_e_after_100s", "final_abs_e", "max_abs_ev", "max_abs_F", "steps",
+                          "wall_s", "chattering_hz"})
+    EXPECT_TRUE(m.contains(key)) << key;
+  EXPECT_EQ(m["steps"], 20000);
+  EXPECT_EQ(m["status"], "finished");
+  EXPECT_NEAR(m["max_abs_e"].get<double>(), 0.55, 1e-9);  // the initial offset
+}
+
+TEST_F(RunCommand, SameRunTwiceGivesTheSameTrace) {
+  ASSERT_EQ(hstsim("run --scenario paper-case3 --duration 30 --quiet --out " + (dir_ / "a").string()).status, 0);
+  ASSERT_EQ(hstsim("run --scenario paper-case3 --duration 30 --quiet --out " + (dir_ / "b").string()).status, 0);
+  EXPECT_EQ(slurp(dir_ / "a" / "trace.csv"), slurp(dir_ / "b" / "trace.csv"));
+}
+
+TEST_F(RunCommand, BaselineControllerOnTheSameScenario) {
+  const Result r = hstsim("run --scenario paper-case2 --duration 5 --controller fixed_gain --quiet --out " + dir_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "metrics.json"))["controller"], "fixed_gain");
+}
+
+/// Bad input: exit status 2, one line naming what is wrong, nothing written.
+void expect_refused(const Result& r, const std::string& words, const fs::path& dir) {
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(std::count(r.err.begin(), r.err.end(), '\n'), 1) << r.err;
+  EXPECT_NE(r.err.find(words), std::string::npos) << "expected \"" << words << "\" in: " << r.err;
+  EXPECT_FALSE(fs::exists(dir / "trace.csv"));
+  EXPECT_FALSE(fs::exists(dir / "metrics.json"));
+}
+
+TEST_F(RunCommand, RefusesBadArguments) {
+  const std::string out = " --quiet --out " + dir_.string();
+  expect_refused(hstsim("run" + out), "--scenario", dir_);
+  expect_refused(hstsim("run --scenario paper-case9" + out), "neither a readable file nor a preset", dir_);
+  expect_refused(hstsim("run --scenario paper-case2 --dt -1" + out), "--dt: must be > 0", dir_);
+  expect_refused(hstsim("run --scenario paper-case2 --duration 0" + out), "--duration", dir_);
+  expect_refused(hstsim("run --scenario paper-case2 --dt abc" + out), "--dt", dir_);
+  expect_refused(hstsim("run --scenario paper-case2 --controller lqr" + out), "--controller", dir_);
+  expect_refused(hstsim("run --scenario paper-case2 --frobnicate" + out), "frobnicate", dir_);
+  expect_refused(hstsim("fly"), "fly", dir_);
+}
+
+TEST_F(RunCommand, RefusesBadScenarioFilesNamingTheField) {
+  fs::create_directories(dir_);
+  const fs::path bad = dir_ / "bad.json";
+  std::ofstream(bad) << R"({"train": {"motors": 4}, "faults": [{"motor": 7, "from": 10}]})";
+  expect_refused(hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string()), "faults[0].motor", dir_ / "o");
+  std::ofstream(bad) << R"({"duration": 10,)";
+  expect_refused(hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string()), "malformed JSON", dir_ / "o");
+}
+
+TEST_F(RunCommand, DivergenceIsReportedWithStatus1) {
+  fs::create_directories(dir_);
+  const fs::path sc = dir_ / "literal.json";
+  std::ofstream(sc) << R"({"duration": 400, "initial": {"x": 0.55},
+    "controller": {"gains": {"a": 2, "b": 2, "c": 2, "theta": 2, "D": 2}}})";
+  const Result r = hstsim("run --quiet --scenario " + sc.string() + " --out " + dir_.string());
+  EXPECT_EQ(r.status, 1) << r.err;
+  EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "metrics.json"));
+  EXPECT_EQ(m["status"], "diverged");
+  EXPECT_TRUE(m.contains("diverged_at"));
+}
+
+}  // namespace
