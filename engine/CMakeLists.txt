@@ -17,3 +17,11 @@ target_link_libraries(hstsim_engine PUBLIC Eigen3::Eigen PRIVATE hstsim_warnings
 target_compile_options(hstsim_engine PRIVATE -fno-tree-vectorize)
 # Eigen's default assertions cost a factor in the inner loop; keep them in Debug only.
 target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
+
+# engine/runtime: the live runner (a thread, a clock, a command queue, the history). No Beast, no
+# JSON: the server adapts it.
+add_library(hstsim_runtime STATIC
+  runtime/history_store.cpp
+  runtime/sim_runner.cpp
+)
+target_link_libraries(hstsim_runtime PUBLIC hstsim_engine Threads::Threads PRIVATE hstsim_warnings)

@@ -516,4 +516,43 @@ Sample Simulation::sample() const {
   return s;
 }
 
+void Simulation::light_sample(LightSample& out) const {
+  using L = LightSample;
+  auto& c = out.c;
+  const ControllerSpec& ctl = sc_.controller;
+  c[L::t] = point_.t;
+  c[L::x] = point_.x;
+  c[L::v] = point_.v;
+  c[L::xm] = point_.xm;
+  c[L::vm] = point_.vm;
+  c[L::e] = point_.e;
+  c[L::ev] = point_.ev;
+  c[L::z2] = point_.z2;
+  c[L::F] = point_.F;
+  c[L::nu0] = point_.nu0;
+  c[L::healthy] = seg_.k_cmd;
+  c[L::mode] = seg_.mode + 1;
+  scratch_est_ = est_;  // reuses the vectors' storage
+  unpack_into(scratch_est_);
+  const Estimates& e = scratch_est_;
+  const bool law = ctl.kind != ControllerKind::pid;
+  c[L::healthy_est] = law && ctl.failure_compensation ? 1.0 / e.rho_knu : std::nan("");
+  c[L::rho_h] = law ? e.mode[seg_.mode].rho : std::nan("");
+  c[L::xi0] = e.xi.size() > 0 ? e.xi[0] : std::nan("");
+  c[L::xi1] = e.xi.size() > 1 ? e.xi[1] : std::nan("");
+  double lambda = seg_.lambda_known;
+  if (ctl.unknown_disturbance_bounds) {
+    lambda = 0.0;
+    for (int j : seg_.lambda_index) lambda += e.lambda[j];
+  }
+  c[L::lambda] = lambda;
+  c[L::v2] = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2});
+}
+
+const char* LightSample::name(int channel) {
+  static const char* names[kChannels] = {"t",  "x",           "v",     "xm",  "vm",  "e",      "ev", "z2",  "F",
+                                         "nu0", "healthy", "healthy_est", "rho_h", "xi0", "xi1", "lambda", "V2", "mode"};
+  return channel >= 0 && channel < kChannels ? names[channel] : "?";
+}
+
 }  // namespace hstsim

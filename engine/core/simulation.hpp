@@ -5,6 +5,7 @@
 // transitions, scheduled commands) and on every output time. Deterministic: the same scenario and
 // the same commands at the same step boundaries give a bit-identical trajectory.
 
+#include <array>
 #include <cstdint>
 #include <optional>
 #include <string>
@@ -63,6 +64,15 @@ struct Sample {
   std::vector<double> motor_force;  // N, per motor
 };
 
+/// The per-sample channels a live history keeps: fixed size, filled without allocating.
+struct LightSample {
+  enum Channel {
+    t, x, v, xm, vm, e, ev, z2, F, nu0, healthy, healthy_est, rho_h, xi0, xi1, lambda, v2, mode, kChannels
+  };
+  std::array<double, kChannels> c{};  // SI units as in Sample; mode 1-based; NaN where undefined
+  static const char* name(int channel);
+};
+
 enum class RunState { running, finished, diverged };
 
 struct SimStatus {
@@ -103,6 +113,8 @@ class Simulation {
   /// True right after a step (or construction) landed on the output grid j * output_every.
   bool at_output() const { return at_output_; }
   Sample sample() const;
+  /// The LightSample channels at the current point (no allocation after the first call).
+  void light_sample(LightSample& out) const;
   Estimates estimates() const;
 
   /// Applies a command at the current step boundary. Invalid commands change nothing.
@@ -155,6 +167,7 @@ class Simulation {
   Estimates est0_;         // theta(0) for sigma-modification
   Segment seg_;
   Segment prev_seg_;
+  mutable Estimates scratch_est_;  // light_sample's copy of the estimates
   StateVector y_, k1_;
   StageOutputs out_;
   Rk4Scratch<StateVector> scratch_;

@@ -1,0 +1,52 @@
+#pragma once
+// What a live session can be asked to do: the engine's commands plus control of the run itself.
+// Parsed from REST and WebSocket bodies by server/codec, applied by SimRunner at a step boundary.
+
+#include <cstdint>
+#include <functional>
+#include <limits>
+#include <optional>
+#include <string>
+#include <variant>
+
+#include "engine/core/command.hpp"
+#include "engine/core/scenario.hpp"
+
+namespace hstsim::runtime {
+
+struct Control {
+  enum class Action { start, pause, step, reset };
+  Action action = Action::start;
+  std::uint64_t steps = 1;  // for step: how many integrator steps
+};
+
+/// Simulated seconds per wall second (1..1000), or as fast as possible.
+struct Speed {
+  double factor = 1.0;
+  bool max = false;
+};
+
+/// Replace the session's scenario (and reset it, paused).
+struct LoadScenario {
+  Scenario scenario;
+};
+
+using RunnerCommand = std::variant<Control, Speed, LoadScenario, Command>;
+
+/// The answer to one command, given on the simulation thread.
+struct CommandResult {
+  bool ok = true;
+  CommandError error;    // when !ok
+  double t = 0.0;        // s, the simulated time the command was applied at
+  int fault_id = 0;      // for InjectFault: the id it got
+  std::uint64_t seq = 0; // the command's number in this runner's life
+};
+
+/// Called on the simulation thread once the command was applied or refused: must not block.
+using Completion = std::function<void(const CommandResult&)>;
+
+/// A fault whose `from` is this value starts when the simulation thread applies the command
+/// (the handler's idea of "now" is already stale by then).
+inline constexpr double kNow = std::numeric_limits<double>::quiet_NaN();
+
+}  // namespace hstsim::runtime

@@ -1,0 +1,411 @@
+#include "engine/runtime/sim_runner.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+
+namespace hstsim::runtime {
+
+namespace {
+
+using Clock = std::chrono::steady_clock;
+
+template <class... F>
+struct Overloaded : F... {
+  using F::operator()...;
+};
+template <class... F>
+Overloaded(F...) -> Overloaded<F...>;
+
+const char* event_kind(SimEvent::Kind k) {
+  switch (k) {
+    case SimEvent::Kind::mode: return "mode";
+    case SimEvent::Kind::fault_start: return "fault_start";
+    case SimEvent::Kind::fault_end: return "fault_end";
+    case SimEvent::Kind::gains: return "gains";
+    case SimEvent::Kind::fault_injected: return "fault_injected";
+    case SimEvent::Kind::fault_repaired: return "fault_repaired";
+    case SimEvent::Kind::command_error: return "command_error";
+    case SimEvent::Kind::diverged: return "diverged";
+    case SimEvent::Kind::finished: return "finished";
+  }
+  return "event";
+}
+
+std::string fmt(double v) {
+  char b[32];
+  std::snprintf(b, sizeof b, "%.6g", v);
+  return b;
+}
+
+constexpr std::size_t kLagSamples = 20000;
+constexpr std::size_t kStreamCap = 200000;  // samples kept for dashboards if nobody takes them
+
+}  // namespace
+
+SimRunner::SimRunner(Scenario scenario, RunnerOptions options) : opt_(options), history_(options.history) {
+  base_ = std::move(scenario);
+  lag_samples_.reserve(kLagSamples);
+  reset_simulation();
+  publish();
+  thread_ = std::thread([this] { loop(); });
+}
+
+SimRunner::~SimRunner() { stop(); }
+
+void SimRunner::stop() {
+  {
+    std::lock_guard lk(mu_);
+    stop_ = true;
+  }
+  wake_.notify_all();
+  if (thread_.joinable()) thread_.join();
+}
+
+bool SimRunner::submit(RunnerCommand command, Completion done) {
+  {
+    std::lock_guard lk(mu_);
+    if (stop_ || queue_.size() >= opt_.queue_capacity) {
+      ++stats_.queue_full;
+      return false;
+    }
+    queue_.push_back({std::move(command), std::move(done)});
+  }
+  wake_.notify_one();
+  return true;
+}
+
+std::shared_ptr<const Snapshot> SimRunner::latest() const {
+  std::lock_guard lk(mu_);
+  return snapshot_;
+}
+
+HistoryColumns SimRunner::history(double t0, double t1, std::size_t max_points) const {
+  std::lock_guard lk(mu_);
+  return history_.query(t0, t1, max_points);
+}
+
+StreamBatch SimRunner::take_stream() {
+  StreamBatch b;
+  {
+    std::lock_guard lk(mu_);
+    b.samples.swap(stream_);
+    b.seq = ++stream_seq_;
+  }
+  const std::size_t cap = std::max<std::size_t>(opt_.stream_max_samples, 2);
+  if (b.samples.size() <= cap) return b;
+  // Thin to the samples where e peaks in each group, so a dashboard still sees every spike.
+  std::vector<LightSample> kept;
+  kept.reserve(cap);
+  const std::size_t n = b.samples.size(), groups = cap / 2;
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
+    std::size_t lo = a, hi = a;
+    for (std::size_t i = a; i < z; ++i) {
+      if (b.samples[i].c[LightSample::e] < b.samples[lo].c[LightSample::e]) lo = i;
+      if (b.samples[i].c[LightSample::e] > b.samples[hi].c[LightSample::e]) hi = i;
+    }
+    kept.push_back(b.samples[std::min(lo, hi)]);
+    if (lo != hi) kept.push_back(b.samples[std::max(lo, hi)]);
+  }
+  b.skipped = n - kept.size();
+  b.samples.swap(kept);
+  return b;
+}
+
+std::vector<RunnerEvent> SimRunner::events_since(std::uint64_t seq) const {
+  std::lock_guard lk(mu_);
+  std::vector<RunnerEvent> out;
+  for (const RunnerEvent& e : events_)
+    if (e.seq > seq) out.push_back(e);
+  return out;
+}
+
+std::uint64_t SimRunner::last_event_seq() const {
+  std::lock_guard lk(mu_);
+  return event_seq_;
+}
+
+Scenario SimRunner::export_session() const {
+  std::lock_guard lk(mu_);
+  Scenario s = base_;
+  // The file's own schedule comes first at equal times, as the live run applied it first.
+  s.schedule.insert(s.schedule.end(), log_.begin(), log_.end());
+  std::stable_sort(s.schedule.begin(), s.schedule.end(), [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at < b.at; });
+  if (!log_.empty()) s.description = (s.description.empty() ? "" : s.description + " ") + "(live session export)";
+  return s;
+}
+
+RunnerStats SimRunner::stats() const {
+  std::lock_guard lk(mu_);
+  RunnerStats s = stats_;
+  s.history_bytes = history_.memory_bytes();
+  return s;
+}
+
+void SimRunner::add_event(std::string kind, std::string text, int id) {
+  // Caller holds no lock.
+  std::lock_guard lk(mu_);
+  events_.push_back({++event_seq_, sim_ ? sim_->time() : 0.0, std::move(kind), std::move(text), id});
+  while (events_.size() > opt_.event_capacity) events_.pop_front();
+}
+
+void SimRunner::drain_engine_events() {
+  for (SimEvent& e : sim_->take_events()) {
+    std::lock_guard lk(mu_);
+    events_.push_back({++event_seq_, e.t, event_kind(e.kind), std::move(e.text), e.id});
+    while (events_.size() > opt_.event_capacity) events_.pop_front();
+  }
+}
+
+void SimRunner::reset_simulation() {
+  Scenario sc;
+  {
+    std::lock_guard lk(mu_);
+    sc = base_;
+    history_.clear();
+    stream_.clear();
+    log_.clear();
+  }
+  sim_ = std::make_unique<Simulation>(std::move(sc));
+  running_ = false;
+  pending_records_.clear();
+  next_record_t_ = 0.0;
+  record();
+  flush_records();
+  drain_engine_events();
+}
+
+void SimRunner::record() {
+  const double t = sim_->time();
+  const double dt = opt_.history.interval;
+  if (t < next_record_t_ - 1e-9 * dt) return;
+  sim_->light_sample(light_);
+  pending_records_.push_back(light_);
+  next_record_t_ = (std::floor(t / dt + 1e-6) + 1.0) * dt;
+}
+
+void SimRunner::flush_records() {
+  if (pending_records_.empty()) return;
+  std::lock_guard lk(mu_);
+  for (const LightSample& s : pending_records_) history_.append(s);
+  if (stream_.size() + pending_records_.size() > kStreamCap) stream_.clear();  // nobody is taking them
+  stream_.insert(stream_.end(), pending_records_.begin(), pending_records_.end());
+  pending_records_.clear();
+}
+
+void SimRunner::run_burst(Clock::time_point deadline, double target) {
+  std::uint64_t n = 0;
+  while (!sim_->done() && sim_->time() < target) {
+    sim_->step();
+    record();
+    if ((++n & 63) == 0 && Clock::now() >= deadline) break;
+  }
+  std::lock_guard lk(mu_);
+  stats_.steps += n;
+}
+
+void SimRunner::publish() {
+  auto s = std::make_shared<Snapshot>();
+  const Simulation& sim = *sim_;
+  const Scenario& sc = sim.scenario();
+  s->t = sim.time();
+  s->running = running_;
+  s->speed = pacer_.max() ? 0.0 : pacer_.factor();
+  s->max_speed = pacer_.max();
+  s->scenario = sc.name;
+  s->status = sim.status();
+  s->sample = sim.sample();
+  for (const FaultSpec& f : sc.faults) {
+    if (f.to <= f.from) continue;  // cancelled before it started
+    s->faults.push_back({f, f.active_at(s->t), f.from > s->t});
+  }
+  s->controller = sc.controller;
+  s->bounds = sim.bounds();
+  s->motors = sc.train.motors;
+  s->steps = sim.steps();
+  s->output_every = sc.output_every;
+  s->duration = sc.duration;
+
+  // Real-time factor over the last second of wall time.
+  const auto now = Clock::now();
+  rtf_window_.emplace_back(now, s->t);
+  while (rtf_window_.size() > 2 && now - rtf_window_.front().first > std::chrono::seconds(1)) rtf_window_.pop_front();
+  const double wall = std::chrono::duration<double>(now - rtf_window_.front().first).count();
+  s->realtime_factor = running_ && wall > 0.05 ? (s->t - rtf_window_.front().second) / wall : 0.0;
+
+  std::lock_guard lk(mu_);
+  s->version = ++snapshot_version_;
+  stats_.realtime_factor = s->realtime_factor;
+  snapshot_ = std::move(s);
+}
+
+CommandResult SimRunner::apply(Queued& q) {
+  CommandResult r;
+  r.seq = ++command_seq_;
+  r.t = sim_->time();
+  auto refuse = [&](std::string field, std::string message) {
+    r.ok = false;
+    r.error = {std::move(field), std::move(message)};
+  };
+  const auto now = Clock::now();
+  std::visit(Overloaded{
+                 [&](Control& c) {
+                   switch (c.action) {
+                     case Control::Action::start:
+                       if (sim_->done()) {
+                         refuse("action", std::string("the run has ") +
+                                              (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
+                                              "; reset it first");
+                         return;
+                       }
+                       running_ = true;
+                       pacer_.anchor(sim_->time(), now);
+                       rtf_window_.clear();
+                       add_event("control", "started");
+                       break;
+                     case Control::Action::pause:
+                       running_ = false;
+                       add_event("control", "paused");
+                       break;
+                     case Control::Action::step: {
+                       running_ = false;
+                       if (sim_->done()) {
+                         refuse("action", "the run has ended; reset it first");
+                         return;
+                       }
+                       std::uint64_t n = 0;
+                       for (; n < c.steps && !sim_->done(); ++n) {
+                         sim_->step();
+                         record();
+                       }
+                       {
+                         std::lock_guard lk(mu_);
+                         stats_.steps += n;
+                       }
+                       add_event("control", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
+                       break;
+                     }
+                     case Control::Action::reset:
+                       reset_simulation();
+                       add_event("control", "reset");
+                       break;
+                   }
+                 },
+                 [&](Speed& s) {
+                   pacer_.set_speed(s.factor, s.max);
+                   pacer_.anchor(sim_->time(), now);
+                   rtf_window_.clear();
+                   add_event("speed", s.max ? "speed max" : "speed " + fmt(s.factor) + "x");
+                 },
+                 [&](LoadScenario& l) {
+                   const std::string name = l.scenario.name;
+                   {
+                     std::lock_guard lk(mu_);
+                     base_ = std::move(l.scenario);
+                   }
+                   reset_simulation();
+                   add_event("scenario", "loaded " + name);
+                 },
+                 [&](Command& c) {
+                   if (auto* inj = std::get_if<InjectFault>(&c); inj && std::isnan(inj->fault.from))
+                     inj->fault.from = sim_->time();
+                   if (auto err = sim_->apply(c)) {
+                     refuse(err->field, err->message);
+                     return;
+                   }
+                   double at = sim_->time();
+                   if (auto* inj = std::get_if<InjectFault>(&c)) {
+                     r.fault_id = sim_->scenario().faults.back().id;
+                     inj->fault.id = r.fault_id;
+                     at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
+                   }
+                   std::lock_guard lk(mu_);
+                   log_.push_back({at, c});
+                 },
+             },
+             q.command);
+  {
+    std::lock_guard lk(mu_);
+    ++stats_.commands;
+    if (!r.ok) ++stats_.commands_refused;
+  }
+  flush_records();
+  drain_engine_events();
+  return r;
+}
+
+void SimRunner::loop() {
+  auto last_publish = Clock::now();
+  bool was_running = false;
+  for (;;) {
+    std::deque<Queued> batch;
+    {
+      std::lock_guard lk(mu_);
+      if (stop_) return;
+      batch.swap(queue_);
+    }
+    if (!batch.empty()) {
+      std::vector<CommandResult> results;
+      results.reserve(batch.size());
+      for (Queued& q : batch) results.push_back(apply(q));
+      // Answer after publishing, so that a client reading the state after its answer sees it.
+      publish();
+      last_publish = Clock::now();
+      for (std::size_t i = 0; i < batch.size(); ++i)
+        if (batch[i].done) batch[i].done(results[i]);
+    }
+
+    const auto now = Clock::now();
+    if (running_ && !sim_->done()) {
+      double target = kInf;
+      if (!pacer_.max()) {
+        if (pacer_.resync_if_behind(sim_->time(), now)) {
+          std::lock_guard lk(mu_);
+          ++stats_.pacing_resyncs;
+        }
+        target = pacer_.target(now);
+      }
+      run_burst(now + opt_.burst, target);
+      if (!pacer_.max()) {
+        // Pacing error in wall milliseconds: how far the run is from where the clock says.
+        const double lag_ms = std::abs(pacer_.target(Clock::now()) - sim_->time()) / pacer_.factor() * 1e3;
+        if (lag_samples_.size() < kLagSamples) {
+          lag_samples_.push_back(lag_ms);
+        } else {
+          lag_samples_[lag_next_] = lag_ms;
+          lag_next_ = (lag_next_ + 1) % kLagSamples;
+        }
+      }
+      flush_records();
+      drain_engine_events();
+      if (sim_->done()) running_ = false;
+    }
+    // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
+    if ((running_ && Clock::now() - last_publish >= std::chrono::milliseconds(20)) || (was_running && !running_)) {
+      publish();
+      last_publish = Clock::now();
+      if (!lag_samples_.empty()) {
+        std::vector<double> lags = lag_samples_;
+        const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));
+        std::nth_element(lags.begin(), lags.begin() + k, lags.end());
+        std::lock_guard lk(mu_);
+        stats_.pacing_p99_ms = lags[k];
+      }
+    }
+
+    was_running = running_;
+    std::unique_lock lk(mu_);
+    if (stop_) return;
+    if (!queue_.empty()) continue;
+    if (!running_ || sim_->done()) {
+      wake_.wait_for(lk, std::chrono::milliseconds(50));
+    } else if (!pacer_.max()) {
+      // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
+      const auto due = pacer_.due(sim_->time() + sim_->scenario().dt);
+      wake_.wait_until(lk, std::min(due, Clock::now() + std::chrono::milliseconds(2)));
+    }
+  }
+}
+
+}  // namespace hstsim::runtime

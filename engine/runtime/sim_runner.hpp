@@ -1,0 +1,164 @@
+#pragma once
+// SimRunner: the one facade between the server and the simulation. It owns the Simulation on a
+// thread of its own, steps it paced against a steady clock at 1x..1000x or as fast as it goes,
+// applies commands from a bounded queue only at step boundaries, and publishes what readers need
+// (latest snapshot, history, the stream of samples for dashboards, events) without ever making a
+// reader wait on a step. No Beast, no JSON: the server adapts.
+//
+// Threads: the simulation thread runs loop(); everything public is callable from any thread.
+// Shared members say which threads touch them.
+
+#include <chrono>
+#include <condition_variable>
+#include <cstdint>
+#include <deque>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <thread>
+#include <vector>
+
+#include "engine/core/simulation.hpp"
+#include "engine/runtime/history_store.hpp"
+#include "engine/runtime/pacer.hpp"
+#include "engine/runtime/runner_command.hpp"
+
+namespace hstsim::runtime {
+
+struct FaultView {
+  FaultSpec spec;
+  bool active = false;   // acting now
+  bool pending = false;  // starts later
+};
+
+/// An immutable picture of the run at one step boundary, for REST handlers and late joiners.
+struct Snapshot {
+  std::uint64_t version = 0;  // increases with every publication
+  double t = 0.0;             // s simulated
+  bool running = false;
+  double speed = 1.0;         // factor; 0 when max
+  bool max_speed = false;
+  std::string scenario;
+  SimStatus status;
+  Sample sample;
+  std::vector<FaultView> faults;
+  ControllerSpec controller;
+  DesignBounds bounds;
+  int motors = 0;
+  double realtime_factor = 0.0;  // simulated / wall seconds over the last second
+  std::uint64_t steps = 0;
+  double output_every = 0.1;     // s
+  double duration = 0.0;         // s
+};
+
+/// Something that happened, for event logs: the engine's events plus the runner's own.
+struct RunnerEvent {
+  std::uint64_t seq = 0;
+  double t = 0.0;      // s simulated
+  std::string kind;    // mode, fault_start, fault_end, fault_injected, fault_repaired, gains,
+                       // command_error, diverged, finished, control, speed, scenario
+  std::string text;
+  int id = 0;
+};
+
+/// New samples for live dashboards since the previous take.
+struct StreamBatch {
+  std::uint64_t seq = 0;                 // batch number
+  std::vector<LightSample> samples;
+  std::size_t skipped = 0;               // samples thinned out to keep the batch small
+};
+
+struct RunnerStats {
+  std::uint64_t steps = 0;               // integrator steps since the process started
+  std::uint64_t commands = 0, commands_refused = 0, queue_full = 0;
+  std::uint64_t pacing_resyncs = 0;      // times the pacer fell too far behind and re-anchored
+  double realtime_factor = 0.0;
+  double pacing_p99_ms = 0.0;            // 99th percentile of |target - simulated| in wall ms
+  std::size_t history_bytes = 0;
+};
+
+struct RunnerOptions {
+  HistoryStore::Options history;
+  std::size_t queue_capacity = 256;
+  std::size_t stream_max_samples = 64;   // per batch taken
+  std::size_t event_capacity = 2000;
+  std::chrono::milliseconds burst{4};    // wall time per burst of steps before commands are read
+};
+
+class SimRunner {
+ public:
+  /// Starts the simulation thread with `scenario` loaded and paused (validate it first).
+  explicit SimRunner(Scenario scenario, RunnerOptions options = {});
+  ~SimRunner();
+  SimRunner(const SimRunner&) = delete;
+  SimRunner& operator=(const SimRunner&) = delete;
+
+  /// Queues a command; `done` is called on the simulation thread once it was applied or refused
+  /// and the snapshot showing its effect is published.
+  /// Returns false (and does not call `done`) when the queue is full.
+  bool submit(RunnerCommand command, Completion done = {});
+
+  std::shared_ptr<const Snapshot> latest() const;
+  HistoryColumns history(double t0, double t1, std::size_t max_points) const;
+  /// The samples since the last call, thinned to at most stream_max_samples.
+  StreamBatch take_stream();
+  std::vector<RunnerEvent> events_since(std::uint64_t seq) const;
+  std::uint64_t last_event_seq() const;
+  /// The live session as a scenario: the scenario as loaded, with every command applied since
+  /// (reset or load) in its schedule at the simulated time it took effect. `hstsim run` replays
+  /// it bit for bit.
+  Scenario export_session() const;
+  RunnerStats stats() const;
+
+  /// Stops the thread (also done by the destructor).
+  void stop();
+
+ private:
+  struct Queued {
+    RunnerCommand command;
+    Completion done;
+  };
+  void loop();
+  CommandResult apply(Queued& q);
+  void reset_simulation();
+  void run_burst(std::chrono::steady_clock::time_point deadline, double target);
+  void record();           // after each step: history and stream at the history rate
+  void flush_records();    // hands the thread-local records to the shared stores
+  void drain_engine_events();
+  void publish();
+  void add_event(std::string kind, std::string text, int id = 0);
+
+  const RunnerOptions opt_;
+
+  // Simulation thread only.
+  std::unique_ptr<Simulation> sim_;
+  Pacer pacer_;
+  bool running_ = false;
+  double next_record_t_ = 0.0;
+  std::vector<LightSample> pending_records_;
+  std::vector<double> lag_samples_;  // wall ms, ring for the p99
+  std::size_t lag_next_ = 0;
+  std::deque<std::pair<std::chrono::steady_clock::time_point, double>> rtf_window_;
+  std::uint64_t command_seq_ = 0;
+  LightSample light_;
+
+  // Guarded by mu_ (simulation thread writes, any thread reads).
+  mutable std::mutex mu_;
+  std::condition_variable wake_;
+  std::deque<Queued> queue_;
+  bool stop_ = false;
+  Scenario base_;                       // as loaded (reset returns here)
+  std::vector<ScheduledCommand> log_;   // commands applied since the load or reset
+  HistoryStore history_;
+  std::vector<LightSample> stream_;
+  std::uint64_t stream_seq_ = 0;
+  std::deque<RunnerEvent> events_;
+  std::uint64_t event_seq_ = 0;
+  std::shared_ptr<const Snapshot> snapshot_;
+  RunnerStats stats_;
+  std::uint64_t snapshot_version_ = 0;
+
+  std::thread thread_;  // last: starts after everything above is constructed
+};
+
+}  // namespace hstsim::runtime

@@ -1,0 +1,197 @@
+// The live runner: commands at step boundaries with answers, pacing against the wall clock,
+// bounded queues, and a session export that `hstsim run` replays bit for bit.
+
+#include "engine/runtime/sim_runner.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <future>
+#include <thread>
+
+#include "paper_cases.hpp"
+
+namespace hstsim::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+
+/// Submits and waits for the answer (tests only: handlers never wait).
+CommandResult call(SimRunner& r, RunnerCommand c) {
+  std::promise<CommandResult> p;
+  auto f = p.get_future();
+  EXPECT_TRUE(r.submit(std::move(c), [&](const CommandResult& res) { p.set_value(res); }));
+  EXPECT_EQ(f.wait_for(5s), std::future_status::ready);
+  return f.get();
+}
+
+template <class Pred>
+bool wait_for(Pred&& pred, std::chrono::milliseconds limit = 10s) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(2ms);
+  }
+  return pred();
+}
+
+TEST(SimRunner, StartsPausedAndSteps) {
+  SimRunner r(fixtures::paper_case(2));
+  EXPECT_FALSE(r.latest()->running);
+  EXPECT_EQ(r.latest()->t, 0.0);
+  const CommandResult res = call(r, Control{Control::Action::step, 250});
+  EXPECT_TRUE(res.ok);
+  EXPECT_NEAR(r.latest()->t, 0.25, 1e-12);
+  EXPECT_EQ(r.latest()->steps, 250u);
+}
+
+TEST(SimRunner, RunsAtMaxSpeedAndPauses) {
+  SimRunner r(fixtures::paper_case(2));
+  call(r, Speed{1, true});
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(wait_for([&] { return r.latest()->t > 50.0; }));
+  call(r, Control{Control::Action::pause});
+  const double t = r.latest()->t;
+  std::this_thread::sleep_for(50ms);
+  EXPECT_EQ(r.latest()->t, t);
+  EXPECT_FALSE(r.latest()->running);
+  EXPECT_GT(r.stats().steps, 50000u);
+}
+
+TEST(SimRunner, PacesAtOneTimesRealTime) {
+  SimRunner r(fixtures::paper_case(1));
+  call(r, Control{Control::Action::start});
+  const auto w0 = std::chrono::steady_clock::now();
+  const double s0 = r.latest()->t;
+  std::this_thread::sleep_for(2s);
+  const double s1 = r.latest()->t;
+  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
+  // Snapshots are published every 20 ms: the clock comparison carries that much slack.
+  EXPECT_NEAR((s1 - s0) / wall, 1.0, 0.03);
+  EXPECT_GT(r.stats().pacing_p99_ms, 0.0);
+}
+
+TEST(SimRunner, CommandsAreAnsweredWithTheirErrors) {
+  SimRunner r(fixtures::paper_case(2));
+  FaultSpec f;
+  f.motor = 99;
+  f.from = kNow;
+  CommandResult bad = call(r, Command{InjectFault{f}});
+  EXPECT_FALSE(bad.ok);
+  EXPECT_EQ(bad.error.field, "motor");
+  f.motor = 4;
+  f.force = constant_signal(1e5);
+  CommandResult ok = call(r, Command{InjectFault{f}});
+  ASSERT_TRUE(ok.ok) << ok.error.message;
+  EXPECT_EQ(ok.fault_id, 4);  // the preset's three faults are 1..3
+  EXPECT_EQ(r.latest()->sample.healthy_true, 15);
+  CommandResult again = call(r, Command{InjectFault{f}});
+  EXPECT_FALSE(again.ok);
+  EXPECT_NE(again.error.message.find("already has fault 4"), std::string::npos);
+  EXPECT_TRUE(call(r, Command{RepairFault{4}}).ok);
+  EXPECT_EQ(r.latest()->sample.healthy_true, 16);
+  EXPECT_FALSE(call(r, Command{RepairFault{77}}).ok);
+}
+
+TEST(SimRunner, QueueIsBounded) {
+  RunnerOptions o;
+  o.queue_capacity = 4;
+  SimRunner r(fixtures::paper_case(1), o);
+  // Keep the thread busy with a long step so the queue fills.
+  std::atomic<int> answered{0};
+  r.submit(Control{Control::Action::step, 2000000}, [&](const CommandResult&) { ++answered; });
+  int accepted = 0;
+  for (int i = 0; i < 50; ++i) accepted += r.submit(Control{Control::Action::pause}, [&](const CommandResult&) { ++answered; });
+  EXPECT_LE(accepted, 4);
+  EXPECT_GT(r.stats().queue_full, 0u);
+  ASSERT_TRUE(wait_for([&] { return answered == accepted + 1; }, 20s));
+}
+
+TEST(SimRunner, EventsCarryModesFaultsAndCommands) {
+  Scenario sc = fixtures::paper_case(2);
+  SimRunner r(sc);
+  call(r, Control{Control::Action::step, 620000});
+  bool mode = false, fault = false, control = false;
+  for (const RunnerEvent& e : r.events_since(0)) {
+    mode |= e.kind == "mode" && e.id == 1;
+    fault |= e.kind == "fault_start" && std::abs(e.t - 600.0) < 1e-9;
+    control |= e.kind == "control";
+  }
+  EXPECT_TRUE(mode);
+  EXPECT_TRUE(fault);
+  EXPECT_TRUE(control);
+}
+
+TEST(SimRunner, ResetReturnsToTheLoadedScenario) {
+  SimRunner r(fixtures::paper_case(2));
+  call(r, Control{Control::Action::step, 1000});
+  GainUpdate g;
+  g.r2 = 3.0;
+  call(r, Command{g});
+  call(r, Control{Control::Action::reset});
+  EXPECT_EQ(r.latest()->t, 0.0);
+  EXPECT_EQ(r.latest()->controller.r2, 2.0);
+  EXPECT_TRUE(r.export_session().schedule.empty());
+}
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+// A live session with commands at arbitrary step boundaries, exported and replayed headless:
+// every history sample is the same to the bit.
+TEST(SimRunner, ExportReplaysBitIdentical) {
+  Scenario sc = fixtures::paper_case(2);
+  sc.duration = 700;
+  SimRunner r(sc);
+  call(r, Control{Control::Action::step, 100123});
+  FaultSpec stuck;
+  stuck.motor = 6;
+  stuck.from = kNow;
+  stuck.force = constant_signal(1.2e5);
+  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  call(r, Control{Control::Action::step, 55555});
+  GainUpdate g;
+  g.r2 = 2.5;
+  g.gamma_rho = 3e4;
+  ASSERT_TRUE(call(r, Command{g}).ok);
+  FaultSpec later;
+  later.motor = 9;
+  later.from = 640.0;
+  later.kind = FaultSpec::Kind::lock_in_place;
+  ASSERT_TRUE(call(r, Command{InjectFault{later}}).ok);
+  call(r, Speed{1, true});
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(wait_for([&] { return r.latest()->t > 400.0; }, 30s));
+  call(r, Control{Control::Action::pause});
+  ASSERT_TRUE(call(r, Command{RepairFault{4}}).ok);
+  call(r, Control{Control::Action::step, 250000});
+  const double t_end = r.latest()->t;
+  ASSERT_GT(t_end, 650.0);
+
+  const Scenario exported = r.export_session();
+  ASSERT_TRUE(validate(exported).empty());
+  ASSERT_EQ(exported.schedule.size(), 4u);
+  // Replay headless, collecting the samples at the history's instants.
+  const HistoryColumns live = r.history(599.0, t_end, 1u << 30);
+  ASSERT_GT(live.size(), 1000u);
+  Simulation replay(exported);
+  LightSample s;
+  std::size_t i = 0, compared = 0;
+  while (!replay.done() && i < live.size()) {
+    const double t = live.c[LightSample::t][i];
+    while (replay.time() < t - 1e-9) replay.step();
+    ASSERT_TRUE(same_bits(replay.time(), t)) << replay.time() << " vs " << t;
+    replay.light_sample(s);
+    for (int k : {LightSample::x, LightSample::v, LightSample::e, LightSample::F, LightSample::nu0, LightSample::rho_h,
+                  LightSample::xi0, LightSample::healthy})
+      ASSERT_TRUE(same_bits(s.c[k], live.c[k][i])) << LightSample::name(k) << " at t = " << t;
+    ++i;
+    ++compared;
+  }
+  EXPECT_EQ(compared, live.size());
+}
+
+}  // namespace
+}  // namespace hstsim::runtime
