@@ -12,19 +12,59 @@ add_custom_command(
   VERBATIM)
 
 add_library(hstsim_codec STATIC
+  codec/api_codec.cpp
   codec/json_reader.cpp
   codec/preset_library.cpp
   codec/scenario_codec.cpp
   ${HSTSIM_PRESETS_CPP}
 )
-target_link_libraries(hstsim_codec PUBLIC hstsim_engine nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
+
+
+# server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
+# Tests and fuzzers of the API link only this.
+find_package(prometheus-cpp CONFIG REQUIRED)
+set(HSTSIM_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
+add_custom_command(
+  OUTPUT ${HSTSIM_OPENAPI_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json -DOUTPUT=${HSTSIM_OPENAPI_CPP}
+          -DNAMESPACE=hstsim::http -DFUNCTION=openapi_document -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  COMMENT "Embedding the OpenAPI document"
+  VERBATIM)
+add_library(hstsim_api STATIC
+  http/api.cpp
+  http/http_types.cpp
+  http/request_guard.cpp
+  http/server_metrics.cpp
+  http/server_state.cpp
+  http/static_files.cpp
+  ${HSTSIM_OPENAPI_CPP}
+)
+target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_warnings)
+
+# server/http, Beast half: the listener, the sessions and the server. Asio and Beast are compiled
+# once, in beast_impl.cpp.
+find_package(Boost 1.81 REQUIRED CONFIG)
+add_library(hstsim_http STATIC
+  http/beast_impl.cpp
+  http/http_server.cpp
+  http/http_session.cpp
+  http/listener.cpp
+  http/websocket_session.cpp
+)
+target_compile_definitions(hstsim_http PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
+                                              BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(hstsim_http PUBLIC hstsim_api Boost::headers Threads::Threads PRIVATE hstsim_warnings)
 
 # The one binary: hstsim run | serve | snapshot.
 add_executable(hstsim
   cli/main.cpp
   cli/run_command.cpp
-  cli/trace_writer.cpp
-  cli/not_yet.cpp
+  cli/serve_command.cpp
   cli/snapshot_command.cpp
+  cli/snapshot_service.cpp
+  cli/trace_writer.cpp
 )
-target_link_libraries(hstsim PRIVATE hstsim_codec CLI11::CLI11 hstsim_warnings)
+target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_warnings)
+target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")

@@ -113,7 +113,8 @@ HistoryColumns HistoryStore::query(double t0, double t1, std::size_t max_points)
   if (recent_size_ == 0 || !(t1 >= t0)) return out;
   max_points = std::max<std::size_t>(max_points, 2);
   const double recent_first = recent_at(0).c[LightSample::t];
-  if (t0 >= recent_first) {
+  // Raw samples when the recent window covers t0, or still holds the run from its start.
+  if (t0 >= recent_first || recent_first <= run_first_) {
     // Raw samples of the recent window within [t0, t1].
     auto time_at = [&](std::size_t i) { return recent_at(i).c[LightSample::t]; };
     std::size_t lo = 0, hi = recent_size_;

@@ -60,6 +60,12 @@ void SimRunner::stop() {
   }
   wake_.notify_all();
   if (thread_.joinable()) thread_.join();
+  // Unanswered commands are dropped now, while whatever their completions hold is still alive.
+  std::deque<Queued> dropped;
+  {
+    std::lock_guard lk(mu_);
+    dropped.swap(queue_);
+  }
 }
 
 bool SimRunner::submit(RunnerCommand command, Completion done) {

@@ -110,7 +110,8 @@ class SimRunner {
   Scenario export_session() const;
   RunnerStats stats() const;
 
-  /// Stops the thread (also done by the destructor).
+  /// Stops the thread and drops unanswered commands (their completions are destroyed, not
+  /// called); also done by the destructor. Call it before destroying what completions refer to.
   void stop();
 
  private:

@@ -1,0 +1,65 @@
+// hstsim serve: the dashboard, the REST API and /ws on one port, around one SimRunner.
+
+#include <cstdio>
+#include <filesystem>
+#include <memory>
+#include <stdexcept>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/cli/cli_options.hpp"
+#include "server/cli/snapshot_service.hpp"
+#include "server/codec/json_reader.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/http/http_server.hpp"
+
+#ifndef HSTSIM_WEB_ROOT
+#define HSTSIM_WEB_ROOT ""
+#endif
+
+namespace hstsim::cli {
+
+int serve_command(const ServeOptions& o) {
+  Scenario scenario;
+  try {
+    scenario = codec::load_scenario(o.scenario);
+  } catch (const codec::CodecError& e) {
+    std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
+                 e.path() == "scenario" ? "" : ": ", e.what());
+    return 2;
+  }
+  std::string web_root = o.web_root.empty() ? std::string(HSTSIM_WEB_ROOT) : o.web_root;
+  if (!web_root.empty() && !std::filesystem::is_directory(web_root)) {
+    if (!o.web_root.empty()) {
+      std::fprintf(stderr, "hstsim serve: --web-root: %s is not a directory\n", o.web_root.c_str());
+      return 2;
+    }
+    std::fprintf(stderr, "hstsim serve: no dashboard files at %s (build the web target); serving the API only\n", web_root.c_str());
+    web_root.clear();
+  }
+
+  runtime::SimRunner runner(std::move(scenario));
+  std::unique_ptr<http::SnapshotService> snapshots = make_snapshot_service(runner);
+  http::ServerOptions so;
+  so.bind = o.bind;
+  so.port = o.port;
+  so.token = o.token;
+  so.web_root = web_root;
+  so.allow_origins = o.allow_origins;
+  so.allow_hosts = o.allow_hosts;
+  so.threads = o.threads;
+  try {
+    http::HttpServer server(runner, snapshots.get(), so);
+    const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
+    std::printf("hstsim: serving %s on http://%s:%d/ (dashboard, REST /api, WebSocket /ws)%s\n", o.scenario.c_str(),
+                host.c_str(), server.port(), o.token.empty() ? "" : "; token required");
+    std::fflush(stdout);
+    server.run(true);
+    runner.stop();  // before the server goes: unanswered commands hold its sessions
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hstsim serve: %s\n", e.what());
+    return 2;
+  }
+  return 0;
+}
+
+}  // namespace hstsim::cli

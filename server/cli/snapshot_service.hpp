@@ -1,0 +1,14 @@
+#pragma once
+// The live server's snapshot renderer: the render thread that owns the GL context.
+
+#include <memory>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/api.hpp"
+
+namespace hstsim::cli {
+
+/// The render service for `hstsim serve`, or null when no GL back end works here.
+std::unique_ptr<http::SnapshotService> make_snapshot_service(runtime::SimRunner& runner);
+
+}  // namespace hstsim::cli

@@ -1,0 +1,325 @@
+#include "server/codec/api_codec.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <cstdio>
+
+#include "engine/core/gain_rules.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
+
+namespace hstsim::codec {
+
+using nlohmann::json;
+using runtime::Control;
+using runtime::RunnerCommand;
+
+namespace {
+
+json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+
+const char* state_name(const runtime::Snapshot& s) {
+  switch (s.status.state) {
+    case RunState::running: return "ok";
+    case RunState::finished: return "finished";
+    case RunState::diverged: return "diverged";
+  }
+  return "ok";
+}
+
+const char* fault_kind(FaultSpec::Kind k) {
+  switch (k) {
+    case FaultSpec::Kind::force: return "force";
+    case FaultSpec::Kind::effectiveness: return "effectiveness";
+    case FaultSpec::Kind::lock_in_place: return "lock_in_place";
+  }
+  return "force";
+}
+
+void append_number(std::string& out, double v, int significant) {
+  if (!std::isfinite(v)) {
+    out += "null";
+    return;
+  }
+  char buf[40];
+  std::to_chars_result r = significant > 0 ? std::to_chars(buf, buf + sizeof buf, v, std::chars_format::general, significant)
+                                           : std::to_chars(buf, buf + sizeof buf, v);
+  out.append(buf, r.ptr);
+}
+
+void append_columns(std::string& out, const runtime::HistoryColumns& h, int significant) {
+  for (int k = 0; k < LightSample::kChannels; ++k) {
+    out += ",\"";
+    out += LightSample::name(k);
+    out += "\":[";
+    // Time keeps full precision: it is the axis every other column is plotted against.
+    const int digits = k == LightSample::t ? 0 : significant;
+    const std::vector<double>& col = h.c[k];
+    for (std::size_t i = 0; i < col.size(); ++i) {
+      if (i) out += ',';
+      append_number(out, col[i], digits);
+    }
+    out += ']';
+  }
+}
+
+}  // namespace
+
+json parse_json(const std::string& text) {
+  try {
+    return json::parse(text);
+  } catch (const json::exception& e) {
+    throw CodecError("", std::string("malformed JSON: ") + e.what());
+  }
+}
+
+RunnerCommand control_from_json(const json& body) {
+  ObjectReader r(body, "");
+  const std::string action = r.required_string("action");
+  Control c;
+  if (action == "start") c.action = Control::Action::start;
+  else if (action == "pause") c.action = Control::Action::pause;
+  else if (action == "step") c.action = Control::Action::step;
+  else if (action == "reset") c.action = Control::Action::reset;
+  else throw CodecError("action", "must be start, pause, step or reset (got \"" + action + "\")");
+  if (r.has("steps")) {
+    if (c.action != Control::Action::step) throw CodecError("steps", "only with action step");
+    const int steps = r.integer("steps", 1);
+    if (steps < 1 || steps > 10000000) throw CodecError("steps", "must be within 1..10000000");
+    c.steps = static_cast<std::uint64_t>(steps);
+  }
+  r.finish();
+  return c;
+}
+
+RunnerCommand speed_from_json(const json& body) {
+  ObjectReader r(body, "");
+  const json* f = r.get("factor");
+  if (!f) throw CodecError("factor", "is required (1..1000 or \"max\")");
+  runtime::Speed s;
+  if (f->is_string()) {
+    if (f->get<std::string>() != "max") throw CodecError("factor", "must be a number 1..1000 or \"max\"");
+    s.max = true;
+  } else {
+    s.factor = as_number(*f, "factor");
+    if (!(s.factor >= 1.0 && s.factor <= 1000.0)) throw CodecError("factor", "must be within 1..1000 (or \"max\")");
+  }
+  r.finish();
+  return s;
+}
+
+RunnerCommand scenario_from_body(const json& body) {
+  if (!body.is_object()) throw CodecError("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
+  if (body.contains("preset")) {
+    ObjectReader r(body, "");
+    const std::string name = r.required_string("preset");
+    r.finish();
+    const std::string_view text = preset_text(name);
+    if (text.empty()) {
+      std::string names;
+      for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
+      throw CodecError("preset", "unknown preset \"" + name + "\" (" + names + ")");
+    }
+    return runtime::LoadScenario{scenario_from_text(std::string(text))};
+  }
+  return runtime::LoadScenario{scenario_from_json(body)};
+}
+
+RunnerCommand fault_from_body(const json& body) {
+  ObjectReader r(body, "");
+  Command c = fault_command_from_json(r, runtime::kNow);
+  r.finish();
+  return c;
+}
+
+RunnerCommand gains_from_body(const json& body, const ControllerSpec& current) {
+  ObjectReader r(body, "");
+  if (body.empty()) throw CodecError("", "no gain given (any of r1, r2, gamma_a, ..., k1, k2, eps, switching)");
+  GainUpdate g = gain_update_from_json(r);
+  r.finish();
+  ControllerSpec check = current;
+  if (auto err = apply_gains(check, g)) throw CodecError(err->field, err->message);
+  return Command{g};
+}
+
+WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current) {
+  if (!message.is_object()) throw CodecError("", std::string("expected a JSON object, got ") + type_name(message));
+  if (auto it = message.find("id"); it != message.end()) {
+    if (!it->is_string() && !it->is_number_integer()) throw CodecError("id", "must be a string or an integer");
+    id = *it;
+  }
+  auto type = message.find("type");
+  if (type == message.end() || !type->is_string() || *type != "command")
+    throw CodecError("type", "the server accepts {\"type\": \"command\", ...} messages");
+  auto op = message.find("op");
+  if (op == message.end() || !op->is_string())
+    throw CodecError("op", "is required: control, speed, fault, repair, gains or scenario");
+  WsCommand out;
+  out.id = id;
+  out.op = op->get<std::string>();
+  // The REST body is the message without its envelope.
+  json body = message;
+  body.erase("type");
+  body.erase("id");
+  body.erase("op");
+  if (out.op == "control") {
+    out.command = control_from_json(body);
+  } else if (out.op == "speed") {
+    out.command = speed_from_json(body);
+  } else if (out.op == "fault") {
+    out.command = fault_from_body(body);
+  } else if (out.op == "repair") {
+    ObjectReader r(body, "");
+    out.command = Command{repair_command_from_json(r)};
+    r.finish();
+  } else if (out.op == "gains") {
+    out.command = gains_from_body(body, current);
+  } else if (out.op == "scenario") {
+    out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body);
+  } else {
+    throw CodecError("op", "unknown op \"" + out.op + "\" (control, speed, fault, repair, gains, scenario)");
+  }
+  return out;
+}
+
+json error_json(const std::string& field, const std::string& message) {
+  return {{"error", {{"message", message}, {"field", field}}}};
+}
+
+json gains_to_json(const ControllerSpec& c, const DesignBounds& b) {
+  json j = json::object();
+  for (const char* name : gain_names()) {
+    if (std::string(name) == "delta0") continue;
+    j[name] = *gain_value(c, name);
+  }
+  j["delta0"] = b.delta0;  // the resolved bound, also when the scenario left it to its default
+  j["switching"] = c.switching == SwitchingKind::sign ? "sign" : "sat";
+  return j;
+}
+
+json faults_to_json(const std::vector<runtime::FaultView>& faults) {
+  json a = json::array();
+  for (const runtime::FaultView& f : faults) {
+    json j = fault_to_json(f.spec);
+    j["kind"] = fault_kind(f.spec.kind);
+    j["active"] = f.active;
+    j["pending"] = f.pending;
+    a.push_back(j);
+  }
+  return a;
+}
+
+json event_to_json(const runtime::RunnerEvent& e) {
+  return {{"type", "event"}, {"seq", e.seq}, {"t", e.t}, {"kind", e.kind}, {"text", e.text}, {"id", e.id}};
+}
+
+json brief_state_json(const runtime::Snapshot& s) {
+  return {{"t", s.t},
+          {"running", s.running},
+          {"speed", s.max_speed ? json("max") : json(s.speed)},
+          {"realtime_factor", s.realtime_factor},
+          {"status", state_name(s)},
+          {"mode", s.sample.mode + 1},
+          {"healthy", s.sample.healthy_true},
+          {"healthy_est", finite_or_null(s.sample.healthy_est)},
+          {"steps", s.steps}};
+}
+
+json state_to_json(const runtime::Snapshot& s) {
+  const Sample& p = s.sample;
+  json sample = {{"t", p.p.t},     {"x", p.p.x},         {"v", p.p.v},   {"xm", p.p.xm},      {"vm", p.p.vm},
+                 {"am", p.am},     {"e", p.p.e},         {"ev", p.p.ev}, {"z2", p.p.z2},      {"F", p.p.F},
+                 {"nu0", p.p.nu0}, {"mode", p.mode + 1}, {"healthy", p.healthy_true},          {"dbar", p.dbar},
+                 {"V2", finite_or_null(p.v2)}};
+  json forces = json::array();
+  for (double f : p.motor_force) forces.push_back(f);
+  sample["motor_force"] = forces;
+  json xi = json::array(), xi_true = json::array();
+  for (double v : p.xi) xi.push_back(v);
+  for (double v : p.xi_true) xi_true.push_back(v);
+  json estimates = {{"a", p.est.a},
+                    {"b", p.est.b},
+                    {"c", p.est.c},
+                    {"vartheta", p.est.vartheta},
+                    {"D", p.est.D},
+                    {"rho", p.est.rho},
+                    {"rho_true", finite_or_null(p.rho_true)},
+                    {"healthy_est", finite_or_null(p.healthy_est)},
+                    {"lambda", p.lambda},
+                    {"xi", xi},
+                    {"xi_true", xi_true}};
+  json j = {{"t", s.t},
+            {"running", s.running},
+            {"speed", s.max_speed ? json("max") : json(s.speed)},
+            {"scenario", s.scenario},
+            {"status", state_name(s)},
+            {"sample", sample},
+            {"estimates", estimates},
+            {"faults", faults_to_json(s.faults)},
+            {"gains", gains_to_json(s.controller, s.bounds)},
+            {"realtime_factor", s.realtime_factor},
+            {"steps", s.steps},
+            {"duration", s.duration},
+            {"motors", s.motors},
+            {"output_every", s.output_every}};
+  if (s.status.state == RunState::diverged) {
+    j["reason"] = s.status.reason;
+    j["diverged_at"] = s.status.t;
+  }
+  return j;
+}
+
+std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
+  std::string out = "{\"envelope\":";
+  out += h.envelope ? "true" : "false";
+  out += ",\"resolution\":";
+  append_number(out, h.resolution, 0);
+  out += ",\"points\":" + std::to_string(h.size());
+  append_columns(out, h, significant);
+  out += '}';
+  return out;
+}
+
+std::string history_to_csv(const runtime::HistoryColumns& h) {
+  std::string out;
+  for (int k = 0; k < LightSample::kChannels; ++k) {
+    if (k) out += ',';
+    out += LightSample::name(k);
+  }
+  out += '\n';
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    for (int k = 0; k < LightSample::kChannels; ++k) {
+      if (k) out += ',';
+      const double v = h.c[k][i];
+      if (std::isnan(v)) out += "nan";
+      else append_number(out, v, 0);
+    }
+    out += '\n';
+  }
+  return out;
+}
+
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, std::uint64_t dropped) {
+  runtime::HistoryColumns cols;
+  for (int k = 0; k < LightSample::kChannels; ++k) {
+    cols.c[k].reserve(b.samples.size());
+    for (const LightSample& x : b.samples) cols.c[k].push_back(x.c[k]);
+  }
+  std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
+                    ",\"dropped\":" + std::to_string(dropped) + ",\"state\":" + brief_state_json(s).dump();
+  append_columns(out, cols, 7);
+  out += '}';
+  return out;
+}
+
+std::string history_message(const runtime::HistoryColumns& h) {
+  std::string out = "{\"type\":\"history\",\"envelope\":";
+  out += h.envelope ? "true" : "false";
+  out += ",\"resolution\":";
+  append_number(out, h.resolution, 0);
+  append_columns(out, h, 7);
+  out += '}';
+  return out;
+}
+
+}  // namespace hstsim::codec

@@ -1,0 +1,56 @@
+#pragma once
+// The REST and WebSocket bodies of INTERFACES.md <-> runtime types. Parsing is strict (types,
+// ranges that need no simulation state, unknown fields) and throws CodecError naming the field;
+// what depends on the run's state (a motor already failed, an unknown fault id) is the
+// simulation's to refuse, and comes back through the command's answer.
+
+#include <nlohmann/json.hpp>
+
+#include <string>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/codec/json_reader.hpp"
+
+namespace hstsim::codec {
+
+/// Parses text into JSON; throws CodecError("", "malformed JSON: ...").
+nlohmann::json parse_json(const std::string& text);
+
+// REST bodies, one per endpoint.
+runtime::RunnerCommand control_from_json(const nlohmann::json& body);   // POST /api/control
+runtime::RunnerCommand speed_from_json(const nlohmann::json& body);     // POST /api/speed
+runtime::RunnerCommand scenario_from_body(const nlohmann::json& body);  // POST /api/scenario
+runtime::RunnerCommand fault_from_body(const nlohmann::json& body);     // POST /api/faults
+/// POST /api/gains: checked against the current settings (ranges, at least one gain).
+runtime::RunnerCommand gains_from_body(const nlohmann::json& body, const ControllerSpec& current);
+
+/// A WebSocket command {"type": "command", "id", "op", ...the REST body's fields}.
+struct WsCommand {
+  nlohmann::json id;  // echoed in the answer (string or number; null if absent)
+  std::string op;
+  runtime::RunnerCommand command;
+};
+/// Throws CodecError; `id` is filled in first so that the error can be answered with it.
+WsCommand ws_command_from_json(const nlohmann::json& message, nlohmann::json& id,
+                               const ControllerSpec& current);
+
+// Answers and views.
+nlohmann::json error_json(const std::string& field, const std::string& message);
+nlohmann::json state_to_json(const runtime::Snapshot& s);
+nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
+nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
+nlohmann::json event_to_json(const runtime::RunnerEvent& e);
+/// The few fields a dashboard's status line needs with every batch.
+nlohmann::json brief_state_json(const runtime::Snapshot& s);
+
+/// History columns as JSON {"t": [...], ...}. `significant` digits per number (0 = shortest
+/// round trip); non-finite values are null. Built by hand: these arrays hold up to 10^5 numbers.
+std::string history_to_json(const runtime::HistoryColumns& h, int significant);
+/// The same as CSV: a header row of the channel names, then one row per point, full precision.
+std::string history_to_csv(const runtime::HistoryColumns& h);
+/// {"type": "samples", "seq", "skipped", "dropped", "state": {...}, "t": [...], ...} for /ws.
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, std::uint64_t dropped);
+/// {"type": "history", ...columns} sent to a dashboard that joins late.
+std::string history_message(const runtime::HistoryColumns& h);
+
+}  // namespace hstsim::codec

@@ -1,0 +1,65 @@
+#pragma once
+// The REST API of INTERFACES.md over the runner: routing, validation and answers, without Beast.
+// Handlers never wait on the simulation thread: a command is queued with a completion that sends
+// the answer once the simulation applied it (or refused it, and then nothing changed).
+
+#include <cstdint>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/http_types.hpp"
+#include "server/http/request_guard.hpp"
+#include "server/http/server_metrics.hpp"
+#include "server/http/static_files.hpp"
+
+namespace hstsim::http {
+
+/// Renders the live run's track plot (implemented over the render thread).
+class SnapshotService {
+ public:
+  struct Request {
+    int width = 1280, height = 720;  // px
+    double from = 0.0, to = 0.0;     // s; to <= from means the whole history
+    std::vector<std::string> panels;
+    std::string theme = "light";
+  };
+  using Done = std::function<void(std::vector<std::uint8_t> png, std::string error)>;
+  virtual ~SnapshotService() = default;
+  /// Queues a render; false when busy. `done` is called from the render thread.
+  virtual bool render(const Request& request, Done done) = 0;
+  virtual std::string backend() const = 0;
+};
+
+/// The panel names /api/snapshot.png and `hstsim snapshot --panels` accept.
+const std::vector<std::string>& snapshot_panels();
+
+class Api {
+ public:
+  static constexpr std::size_t kMaxBody = 1 << 20;  // bytes; the session enforces it too
+
+  Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
+      SnapshotService* snapshots);
+
+  /// Answers one request whose Host header was already checked. `respond` is called exactly
+  /// once, possibly later and from another thread.
+  void handle(const HttpRequest& req, Respond respond);
+
+  /// The route pattern a request maps to, for metrics ("/api/faults/{id}", "static", ...).
+  static std::string route_of(const std::string& method, const std::string& path);
+
+ private:
+  void command(runtime::RunnerCommand cmd, int ok_status, Respond respond, bool with_gains);
+
+  runtime::SimRunner& runner_;
+  const RequestGuard& guard_;
+  ServerMetrics& metrics_;
+  const StaticFiles* files_;
+  SnapshotService* snapshots_;
+};
+
+/// The OpenAPI document served at /api/openapi.json.
+const std::string& openapi_document();
+
+}  // namespace hstsim::http

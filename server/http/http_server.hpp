@@ -1,0 +1,49 @@
+#pragma once
+// The server as the command line sees it: one port for the dashboard's files, the REST API and
+// /ws. Beast stays behind this header.
+
+#include <memory>
+#include <string>
+#include <vector>
+
+namespace hstsim::runtime {
+class SimRunner;
+}
+
+namespace hstsim::http {
+
+class SnapshotService;
+
+struct ServerOptions {
+  std::string bind = "127.0.0.1";
+  int port = 8080;  // 0: any free port (see HttpServer::port)
+  std::string token;
+  std::string web_root;  // empty: no static files
+  std::vector<std::string> allow_origins, allow_hosts;
+  int threads = 1;       // I/O threads
+  std::size_t max_connections = 1024;
+  double broadcast_hz = 30.0;
+  int ws_write_timeout_s = 10;
+  int read_timeout_s = 15;
+};
+
+class HttpServer {
+ public:
+  /// Binds at once; throws std::runtime_error with the address when it cannot.
+  HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions options);
+  ~HttpServer();
+
+  int port() const;
+  /// Serves on the I/O threads until stop() or SIGINT/SIGTERM (when `handle_signals`).
+  void run(bool handle_signals);
+  /// Starts the I/O threads and returns (tests).
+  void start();
+  /// Stops accepting, closes the WebSocket sessions, joins the threads. Idempotent.
+  void stop();
+
+ private:
+  struct Impl;
+  std::unique_ptr<Impl> impl_;
+};
+
+}  // namespace hstsim::http

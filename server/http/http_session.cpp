@@ -1,0 +1,127 @@
+#include "server/http/http_session.hpp"
+
+#include <algorithm>
+#include <cctype>
+
+#include "server/codec/api_codec.hpp"
+#include "server/http/websocket_session.hpp"
+
+namespace hstsim::http {
+
+namespace {
+
+std::string lower(std::string s) {
+  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
+  return s;
+}
+
+}  // namespace
+
+HttpSession::HttpSession(tcp::socket&& socket, std::shared_ptr<ServerState> state)
+    : stream_(std::move(socket)), state_(std::move(state)) {
+  ++state_->connections;
+}
+
+HttpSession::~HttpSession() { --state_->connections; }
+
+void HttpSession::run() {
+  net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+}
+
+void HttpSession::do_read() {
+  parser_.emplace();
+  parser_->body_limit(state_->limits.max_body);
+  parser_->header_limit(16 * 1024);
+  // The whole request (headers and body) must arrive in time: a slow or half-open client is cut.
+  stream_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s));
+  bhttp::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+}
+
+void HttpSession::reject(bhttp::status status, const std::string& field, const std::string& message) {
+  HttpResponse r{static_cast<int>(status), "application/json", codec::error_json(field, message).dump(), {}};
+  r.headers.emplace_back("Connection", "close");
+  route_ = "rejected";
+  send(std::move(r));
+}
+
+void HttpSession::on_read(beast::error_code ec, std::size_t) {
+  if (ec == bhttp::error::end_of_stream || ec == beast::error::timeout || ec == net::error::operation_aborted) {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    return;
+  }
+  started_ = std::chrono::steady_clock::now();
+  if (ec == bhttp::error::body_limit) return reject(bhttp::status::payload_too_large, "", "body larger than 1 MiB");
+  if (ec == bhttp::error::header_limit) return reject(bhttp::status::request_header_fields_too_large, "", "headers too large");
+  if (ec) return reject(bhttp::status::bad_request, "", "malformed HTTP request");
+  req_ = parser_->release();
+  handle();
+}
+
+void HttpSession::handle() {
+  const std::string host(req_[bhttp::field::host]);
+  if (!state_->guard.host_allowed(host)) return reject(bhttp::status::forbidden, "Host", "this server does not answer to that host name");
+
+  HttpRequest r;
+  r.method = std::string(req_.method_string());
+  r.target = std::string(req_.target());
+  if (!parse_target(r.target, r.path, r.query)) return reject(bhttp::status::bad_request, "", "malformed request target");
+  for (const auto& f : req_) r.headers[lower(std::string(f.name_string()))] = std::string(f.value());
+
+  if (r.path == "/ws") {
+    route_ = "GET /ws";
+    if (!websocket::is_upgrade(req_)) return reject(bhttp::status::bad_request, "Upgrade", "/ws speaks WebSocket only");
+    if (!state_->guard.origin_allowed(r.header("origin"), host))
+      return reject(bhttp::status::forbidden, "Origin", "WebSocket connections from other origins are not allowed");
+    if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
+    state_->metrics.request(route_, 101, 0.0);
+    std::make_shared<WebSocketSession>(stream_.release_socket(), state_)->run(std::move(req_));
+    return;
+  }
+
+  route_ = Api::route_of(r.method, r.path);
+  r.body = std::move(req_.body());
+  auto self = shared_from_this();
+  state_->api.handle(r, [self](HttpResponse response) {
+    // The answer may come from the simulation or render thread: back onto this session's strand.
+    net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
+  });
+}
+
+void HttpSession::send(HttpResponse response) {
+  auto res = std::make_shared<bhttp::response<bhttp::string_body>>(static_cast<bhttp::status>(response.status), req_.version());
+  res->set(bhttp::field::server, "hstsim");
+  res->set(bhttp::field::content_type, response.content_type);
+  res->set("X-Content-Type-Options", "nosniff");
+  res->set("Referrer-Policy", "no-referrer");
+  res->set("X-Frame-Options", "DENY");
+  res->set("Content-Security-Policy",
+           "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'");
+  bool close = !req_.keep_alive() || state_->stopping.load();
+  for (auto& [name, value] : response.headers) {
+    if (name == "Connection" && value == "close") close = true;
+    else res->set(name, value);
+  }
+  res->keep_alive(!close);
+  if (req_.method() != bhttp::verb::head) res->body() = std::move(response.body);
+  res->prepare_payload();
+  if (req_.method() == bhttp::verb::head) res->content_length(response.body.size());
+  state_->metrics.request(route_.empty() ? "unknown" : route_, response.status,
+                          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
+  res_ = res;
+  stream_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s));
+  bhttp::async_write(stream_, *res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+}
+
+void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
+  res_.reset();
+  if (ec) return;
+  if (close) {
+    beast::error_code ignored;
+    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    return;
+  }
+  do_read();
+}
+
+}  // namespace hstsim::http

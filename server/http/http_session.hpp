@@ -1,0 +1,40 @@
+#pragma once
+// One TCP connection speaking HTTP/1.1: reads a request (size and time limited), checks the Host
+// header, hands WebSocket upgrades of /ws to a WebSocketSession and everything else to the Api,
+// and writes the answer. One request at a time; the session lives as long as an operation holds
+// its shared_from_this(), and other threads reach it only through its strand.
+
+#include <chrono>
+#include <memory>
+#include <optional>
+
+#include "server/http/beast.hpp"
+#include "server/http/server_state.hpp"
+
+namespace hstsim::http {
+
+class HttpSession : public std::enable_shared_from_this<HttpSession> {
+ public:
+  HttpSession(tcp::socket&& socket, std::shared_ptr<ServerState> state);
+  ~HttpSession();
+  void run();
+
+ private:
+  void do_read();
+  void on_read(beast::error_code ec, std::size_t bytes);
+  void handle();
+  void send(HttpResponse response);
+  void on_write(bool close, beast::error_code ec, std::size_t bytes);
+  void reject(bhttp::status status, const std::string& field, const std::string& message);
+
+  beast::tcp_stream stream_;
+  beast::flat_buffer buffer_;
+  std::shared_ptr<ServerState> state_;
+  std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
+  bhttp::request<bhttp::string_body> req_;
+  std::shared_ptr<bhttp::response<bhttp::string_body>> res_;
+  std::string route_;
+  std::chrono::steady_clock::time_point started_;
+};
+
+}  // namespace hstsim::http

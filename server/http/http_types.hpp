@@ -1,0 +1,45 @@
+#pragma once
+// Requests and responses as the API sees them: plain data, so that routing, validation and the
+// handlers compile (and are tested and fuzzed) without Beast. The sessions convert.
+
+#include <functional>
+#include <map>
+#include <string>
+#include <string_view>
+#include <utility>
+#include <vector>
+
+namespace hstsim::http {
+
+struct HttpRequest {
+  std::string method;  // "GET", "POST", ...
+  std::string target;  // as received: path and query, percent-encoded
+  std::string path;    // percent-decoded path, no query
+  std::map<std::string, std::string> query;    // decoded; a repeated key keeps its last value
+  std::map<std::string, std::string> headers;  // names in lower case
+  std::string body;
+
+  std::string header(const std::string& lower_name) const {
+    auto it = headers.find(lower_name);
+    return it == headers.end() ? std::string() : it->second;
+  }
+};
+
+struct HttpResponse {
+  int status = 200;
+  std::string content_type = "application/json";
+  std::string body;
+  std::vector<std::pair<std::string, std::string>> headers;  // extra headers
+};
+
+/// Delivers the response; may be called from any thread (the session re-posts to its strand).
+using Respond = std::function<void(HttpResponse)>;
+
+/// Splits a request target into the decoded path and query. Returns false for a malformed
+/// target: bad percent-encoding, a NUL byte, or no leading '/'.
+bool parse_target(std::string_view target, std::string& path, std::map<std::string, std::string>& query);
+
+/// Percent-decoding ('+' as space only when `plus_is_space`); false on a malformed escape.
+bool percent_decode(std::string_view in, std::string& out, bool plus_is_space);
+
+}  // namespace hstsim::http

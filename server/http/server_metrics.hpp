@@ -1,0 +1,65 @@
+#pragma once
+// The server's Prometheus metrics (prometheus-cpp's registry and text format): requests and
+// latencies per route, WebSocket clients and batches, and the runner's figures read at scrape.
+
+#include <atomic>
+#include <memory>
+#include <string>
+
+namespace prometheus {
+class Registry;
+class Counter;
+class Gauge;
+template <typename T>
+class Family;
+class Histogram;
+}  // namespace prometheus
+
+namespace hstsim::runtime {
+struct RunnerStats;
+}
+
+namespace hstsim::http {
+
+class ServerMetrics {
+ public:
+  ServerMetrics();
+  ~ServerMetrics();
+
+  /// One request on `route` (a route pattern, never a raw path) answered with `status`.
+  void request(const std::string& route, int status, double seconds);
+  void ws_opened();
+  void ws_closed();
+  void ws_batch_sent(std::size_t clients);
+  void ws_batch_dropped();
+  void render(bool ok, double seconds);
+
+  /// The text exposition, with the runner's figures sampled now.
+  std::string scrape(const runtime::RunnerStats& runner);
+
+  std::int64_t ws_clients() const { return clients_.load(); }
+  std::uint64_t dropped_batches() const { return dropped_.load(); }
+
+ private:
+  std::shared_ptr<prometheus::Registry> registry_;
+  prometheus::Family<prometheus::Counter>* requests_;
+  prometheus::Family<prometheus::Histogram>* latency_;
+  prometheus::Gauge* clients_gauge_;
+  prometheus::Counter* batches_sent_;
+  prometheus::Counter* batches_dropped_;
+  prometheus::Counter* renders_ok_;
+  prometheus::Counter* renders_failed_;
+  prometheus::Histogram* render_seconds_;
+  prometheus::Gauge* steps_;
+  prometheus::Gauge* rtf_;
+  prometheus::Gauge* commands_;
+  prometheus::Gauge* commands_refused_;
+  prometheus::Gauge* queue_full_;
+  prometheus::Gauge* resyncs_;
+  prometheus::Gauge* pacing_p99_;
+  prometheus::Gauge* history_bytes_;
+  std::atomic<std::int64_t> clients_{0};
+  std::atomic<std::uint64_t> dropped_{0};
+};
+
+}  // namespace hstsim::http

@@ -1,0 +1,56 @@
+#pragma once
+// What every session shares: the runner, the API, the guard, the metrics, and the set of open
+// WebSocket sessions the broadcaster fans out to. Sessions register on open and leave on close;
+// the broadcaster copies weak pointers under the mutex and sends after releasing it.
+
+#include <atomic>
+#include <memory>
+#include <mutex>
+#include <string>
+#include <vector>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/api.hpp"
+#include "server/http/request_guard.hpp"
+#include "server/http/server_metrics.hpp"
+
+namespace hstsim::http {
+
+class WebSocketSession;
+
+struct SessionLimits {
+  std::size_t max_connections = 1024;
+  std::size_t max_body = Api::kMaxBody;      // bytes
+  std::size_t max_ws_message = 1 << 20;      // bytes; larger messages close with 1009
+  std::size_t max_control_queue = 512;       // acks/events queued for one client before it is cut
+  int read_timeout_s = 15;                   // a request must arrive within this (slowloris)
+  int ws_idle_timeout_s = 30;                // no frame from the client: ping, then close
+  int ws_write_timeout_s = 10;               // a write that does not finish: the client is cut
+};
+
+class ServerState {
+ public:
+  ServerState(runtime::SimRunner& runner_in, Api& api_in, RequestGuard& guard_in, ServerMetrics& metrics_in,
+              SessionLimits limits_in)
+      : runner(runner_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in) {}
+
+  runtime::SimRunner& runner;
+  Api& api;
+  RequestGuard& guard;
+  ServerMetrics& metrics;
+  const SessionLimits limits;
+
+  // Any thread.
+  void join(const std::shared_ptr<WebSocketSession>& s);
+  void leave(WebSocketSession* s);
+  std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
+
+  std::atomic<std::size_t> connections{0};  // TCP connections open (HTTP and WebSocket)
+  std::atomic<bool> stopping{false};
+
+ private:
+  mutable std::mutex mu_;
+  std::vector<std::pair<WebSocketSession*, std::weak_ptr<WebSocketSession>>> sessions_;
+};
+
+}  // namespace hstsim::http
