@@ -27,6 +27,8 @@ find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 find_package(Threads REQUIRED)
 find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
+find_package(Boost 1.81 REQUIRED CONFIG)  # Beast and Asio, header-only; libboost1.81-dev
+find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(server)

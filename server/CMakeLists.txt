@@ -20,10 +20,8 @@ add_library(hstsim_codec STATIC
 )
 target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
 
-
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
 # Tests and fuzzers of the API link only this.
-find_package(prometheus-cpp CONFIG REQUIRED)
 set(HSTSIM_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
 add_custom_command(
   OUTPUT ${HSTSIM_OPENAPI_CPP}
@@ -45,17 +43,19 @@ target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVAT
 
 # server/http, Beast half: the listener, the sessions and the server. Asio and Beast are compiled
 # once, in beast_impl.cpp.
-find_package(Boost 1.81 REQUIRED CONFIG)
+# Everything that includes Asio or Beast links hstsim_beast: the same configuration macros on
+# every such file (a mismatch changes class layouts) and the one compiled implementation.
+add_library(hstsim_beast STATIC http/beast_impl.cpp)
+target_compile_definitions(hstsim_beast PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
+                                               BOOST_ASIO_NO_DEPRECATED)
+target_link_libraries(hstsim_beast PUBLIC Boost::headers Threads::Threads)
 add_library(hstsim_http STATIC
-  http/beast_impl.cpp
   http/http_server.cpp
   http/http_session.cpp
   http/listener.cpp
   http/websocket_session.cpp
 )
-target_compile_definitions(hstsim_http PUBLIC BOOST_ASIO_SEPARATE_COMPILATION BOOST_BEAST_SEPARATE_COMPILATION
-                                              BOOST_ASIO_NO_DEPRECATED)
-target_link_libraries(hstsim_http PUBLIC hstsim_api Boost::headers Threads::Threads PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_http PUBLIC hstsim_api hstsim_beast PRIVATE hstsim_warnings)
 
 # The one binary: hstsim run | serve | snapshot.
 add_executable(hstsim

@@ -49,6 +49,7 @@ void ClosedLoop::compile_signals(double t) {
   any_ramp_ = false;
   for (double r : s.ramp) any_ramp_ |= r > 0.0;
   bank_.begin(t);
+  bank_.set_nominal_step(sc_.dt);
   signals_.clear();
   for (const ActiveDisturbance& piece : s.disturbance) signals_.add(SignalTable::kDbar, *piece.signal, piece.from, s.m, bank_);
   for (const ActiveFaultForce& ff : s.fault_forces) {
@@ -167,6 +168,8 @@ void ClosedLoop::compute_constants() {
 }
 
 void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0) {
+  // The same code path as step()'s, so that a k1 recomputed after a rebuild equals the step's.
+  if (fast_ && !held_nu0) return eval_impl<true>(t, y, dy, out, nullptr);
   eval_impl<false>(t, y, dy, out, held_nu0);
 }
 

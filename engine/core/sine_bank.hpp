@@ -19,6 +19,12 @@ class SineBank {
  public:
   static constexpr int kResyncSteps = 64;
 
+  /// `dt`: the nominal step (s) that full steps are rotated by.
+  void set_nominal_step(double dt) {
+    dt_ = dt;
+    h_rot_ = -1.0;
+  }
+
   /// Starts a new entry list at time t; entries re-added by add() keep their state.
   void begin(double t) {
     old_omega_.swap(omega_);
@@ -73,20 +79,22 @@ class SineBank {
       t_base_ = t_end;
       return;
     }
-    // t = k dt makes h vary in its last bits from step to step; rotating by the h of the first
-    // such step instead costs a phase error of omega * 1e-16 h, far below the re-sync cadence.
-    if (std::abs(h - h_rot_) > 1e-9 * h) {
+    // t = k dt makes h vary in its last bits from step to step: such steps rotate by the nominal
+    // dt (a phase error of omega * 1e-16 h, far below the re-sync cadence), other steps by their
+    // own h. Either way the constants are a function of h alone, whatever the history.
+    const double h_use = std::abs(h - dt_) <= 1e-9 * dt_ ? dt_ : h;
+    if (h_use != h_rot_) {
       rot_s_half_.resize(n);
       rot_c_half_.resize(n);
       rot_s_.resize(n);
       rot_c_.resize(n);
       for (std::size_t i = 0; i < n; ++i) {
-        rot_s_half_[i] = std::sin(0.5 * omega_[i] * h);
-        rot_c_half_[i] = std::cos(0.5 * omega_[i] * h);
-        rot_s_[i] = std::sin(omega_[i] * h);
-        rot_c_[i] = std::cos(omega_[i] * h);
+        rot_s_half_[i] = std::sin(0.5 * omega_[i] * h_use);
+        rot_c_half_[i] = std::cos(0.5 * omega_[i] * h_use);
+        rot_s_[i] = std::sin(omega_[i] * h_use);
+        rot_c_[i] = std::cos(omega_[i] * h_use);
       }
-      h_rot_ = h;
+      h_rot_ = h_use;
     }
     for (std::size_t i = 0; i < n; ++i) {
       const double s = s_[i], c = c_[i];
@@ -120,6 +128,7 @@ class SineBank {
   bool old_valid_ = false;
   std::vector<double> rot_s_half_, rot_c_half_, rot_s_, rot_c_;
   double t_base_ = 0.0;
+  double dt_ = 0.0;
   double h_rot_ = -1.0;
 };
 

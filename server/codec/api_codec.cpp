@@ -169,8 +169,11 @@ WsCommand ws_command_from_json(const json& message, json& id, const ControllerSp
   } else if (out.op == "fault") {
     out.command = fault_from_body(body);
   } else if (out.op == "repair") {
+    // "id" is the envelope's (the answer echoes it): the fault is named by "fault_id".
     ObjectReader r(body, "");
-    out.command = Command{repair_command_from_json(r)};
+    const int fault = r.required_integer("fault_id");
+    if (fault < 1) throw CodecError("fault_id", "must be a positive integer");
+    out.command = Command{RepairFault{fault}};
     r.finish();
   } else if (out.op == "gains") {
     out.command = gains_from_body(body, current);

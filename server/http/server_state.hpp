@@ -26,6 +26,7 @@ struct SessionLimits {
   int read_timeout_s = 15;                   // a request must arrive within this (slowloris)
   int ws_idle_timeout_s = 30;                // no frame from the client: ping, then close
   int ws_write_timeout_s = 10;               // a write that does not finish: the client is cut
+  int ws_send_buffer = 128 * 1024;           // bytes, SO_SNDBUF of a WebSocket connection
 };
 
 class ServerState {

@@ -20,6 +20,10 @@ WebSocketSession::~WebSocketSession() {
 }
 
 void WebSocketSession::run(bhttp::request<bhttp::string_body> upgrade) {
+  // A modest send buffer: a frozen reader shows up as a blocked write within a few batches,
+  // instead of hiding behind megabytes of kernel buffer.
+  beast::error_code ignored;
+  beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(state_->limits.ws_send_buffer), ignored);
   // A Beast WebSocket has no timeouts unless set: handshake, idle with keep-alive pings.
   websocket::stream_base::timeout t{};
   t.handshake_timeout = std::chrono::seconds(10);

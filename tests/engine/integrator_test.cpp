@@ -108,6 +108,25 @@ TEST(Simulation, SameScenarioTwiceIsBitIdentical) {
     ASSERT_TRUE(bit_identical(a.samples[i], b.samples[i])) << "t = " << a.samples[i].p.t;
 }
 
+// What a live session does besides stepping must not change the trajectory: reading samples,
+// and commands that change nothing (each one rebuilds the segment), at arbitrary steps.
+TEST(Simulation, ReadsAndNoOpCommandsChangeNothing) {
+  Scenario sc = fixtures::paper_case(2);
+  sc.duration = 700;
+  Simulation plain(sc), busy(sc);
+  LightSample ls;
+  std::uint64_t n = 0;
+  while (!plain.done()) {
+    plain.step();
+    busy.step();
+    ++n;
+    if (n % 97 == 0) busy.sample();
+    if (n % 13 == 0) busy.light_sample(ls);
+    if (n % 777 == 0) ASSERT_FALSE(busy.apply(GainUpdate{}));
+    ASSERT_TRUE(std::memcmp(&plain.point(), &busy.point(), sizeof(StepPoint)) == 0) << "t = " << plain.time();
+  }
+}
+
 // A session's commands, applied live at step boundaries, and the same commands written as a
 // schedule at the times they were applied, give the same trajectory bit for bit.
 TEST(Simulation, LiveCommandsReplayFromASchedule) {

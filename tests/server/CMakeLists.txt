@@ -1,0 +1,13 @@
+# Integration tests over real sockets: a Beast client (test_client), and Python's websockets
+# library as an independent client.
+add_library(hstsim_test_client STATIC test_client.cpp)
+target_link_libraries(hstsim_test_client PUBLIC hstsim_beast PRIVATE hstsim_warnings)
+
+add_executable(server_tests export_replay_test.cpp rest_api_test.cpp websocket_test.cpp)
+target_link_libraries(server_tests PRIVATE hstsim_http hstsim_test_client GTest::gtest_main hstsim_warnings)
+target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
+add_dependencies(server_tests hstsim)
+gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
+
+add_test(NAME python_websockets_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py $<TARGET_FILE:hstsim>)
+set_tests_properties(python_websockets_client PROPERTIES LABELS server TIMEOUT 60)

@@ -1,0 +1,368 @@
+// The REST API over real sockets: every endpoint, a catalogue of bad inputs each answered 4xx
+// naming the field with the state unchanged afterwards, static files, the guards, the OpenAPI
+// document walked against what the server does.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <thread>
+
+#include "server_fixture.hpp"
+
+namespace hstsim::testing_client {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+class RestApi : public ServerFixture {
+ protected:
+  void SetUp() override {
+    ServerFixture::SetUp();
+    start();
+    // A state worth protecting: past t = 0, gains at their preset values.
+    ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 1000}}).status, 200);
+  }
+
+  /// What must not change when a request is refused.
+  json fingerprint() {
+    json s = get_json("/api/state");
+    json f = {{"t", s["t"]},           {"running", s["running"]}, {"speed", s["speed"]},
+              {"scenario", s["scenario"]}, {"gains", s["gains"]},     {"faults", s["faults"]},
+              {"status", s["status"]},  {"steps", s["steps"]}};
+    f["schedule"] = get_json("/api/session/scenario")["schedule"];
+    f["base"] = get_json("/api/scenario");
+    return f;
+  }
+};
+
+TEST_F(RestApi, HealthAndState) {
+  const json h = get_json("/api/health");
+  EXPECT_EQ(h["status"], "ok");
+  EXPECT_TRUE(h.contains("version"));
+  const json s = get_json("/api/state");
+  for (const char* k : {"t", "running", "speed", "scenario", "sample", "estimates", "faults", "gains", "status"})
+    EXPECT_TRUE(s.contains(k)) << k;
+  EXPECT_NEAR(s["t"].get<double>(), 1.0, 1e-9);
+  EXPECT_EQ(s["scenario"], "paper-case2");
+  EXPECT_EQ(s["status"], "ok");
+  EXPECT_EQ(s["sample"]["motor_force"].size(), 16u);
+  for (const char* k : {"t", "x", "v", "xm", "vm", "e", "ev", "F", "nu0"}) EXPECT_TRUE(s["sample"].contains(k)) << k;
+}
+
+TEST_F(RestApi, ControlAndSpeed) {
+  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  EXPECT_EQ(get_json("/api/state")["speed"], "max");
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  std::this_thread::sleep_for(200ms);
+  const json running = get_json("/api/state");
+  EXPECT_TRUE(running["running"].get<bool>());
+  EXPECT_GT(running["t"].get<double>(), 5.0);
+  ASSERT_EQ(post("/api/control", {{"action", "pause"}}).status, 200);
+  const double t = get_json("/api/state")["t"];
+  std::this_thread::sleep_for(100ms);
+  EXPECT_EQ(get_json("/api/state")["t"].get<double>(), t);
+  const Reply step = post("/api/control", {{"action", "step"}, {"steps", 10}});
+  ASSERT_EQ(step.status, 200);
+  EXPECT_NEAR(json::parse(step.body)["state"]["t"].get<double>(), t + 0.01, 1e-9);
+  ASSERT_EQ(post("/api/speed", {{"factor", 250}}).status, 200);
+  EXPECT_EQ(get_json("/api/state")["speed"], 250.0);
+  ASSERT_EQ(post("/api/control", {{"action", "reset"}}).status, 200);
+  EXPECT_EQ(get_json("/api/state")["t"], 0.0);
+}
+
+TEST_F(RestApi, ScenariosAndLoading) {
+  const json list = get_json("/api/scenarios");
+  ASSERT_GE(list["presets"].size(), 5u);
+  EXPECT_EQ(list["current"], "paper-case2");
+  const Reply load = post("/api/scenario", {{"preset", "paper-case4"}});
+  ASSERT_EQ(load.status, 200) << load.body;
+  EXPECT_EQ(get_json("/api/state")["scenario"], "paper-case4");
+  EXPECT_EQ(get_json("/api/state")["t"], 0.0);
+  json custom = get_json("/api/scenario");
+  custom["name"] = "mine";
+  custom["train"]["motors"] = 8;
+  custom["faults"] = json::array();
+  ASSERT_EQ(post("/api/scenario", custom).status, 200);
+  const json s = get_json("/api/state");
+  EXPECT_EQ(s["scenario"], "mine");
+  EXPECT_EQ(s["motors"], 8);
+}
+
+TEST_F(RestApi, FaultsInjectListRepair) {
+  const Reply inj = post("/api/faults", {{"motor", 3}, {"force", json::array({{{"const", 2e5}}})}});
+  ASSERT_EQ(inj.status, 201) << inj.body;
+  const int id = json::parse(inj.body)["id"];
+  EXPECT_EQ(id, 4);
+  json faults = get_json("/api/faults");
+  ASSERT_EQ(faults.size(), 4u);
+  EXPECT_EQ(faults[3]["motor"], 3);
+  EXPECT_TRUE(faults[3]["active"].get<bool>());
+  EXPECT_EQ(get_json("/api/state")["sample"]["healthy"], 15.0);
+  const Reply later = post("/api/faults", {{"motor", 5}, {"effectiveness", 0.5}, {"at", 50}, {"until", 60}});
+  ASSERT_EQ(later.status, 201) << later.body;
+  EXPECT_TRUE(get_json("/api/faults")[4]["pending"].get<bool>());
+  ASSERT_EQ(request(port_, "DELETE", "/api/faults/" + std::to_string(id)).status, 200);
+  EXPECT_EQ(get_json("/api/state")["sample"]["healthy"], 16.0);
+  const Reply lock = post("/api/faults", {{"motor", 7}, {"lock_in_place", true}});
+  ASSERT_EQ(lock.status, 201) << lock.body;
+}
+
+TEST_F(RestApi, GainsReadAndPartialUpdate) {
+  const json g = get_json("/api/gains");
+  for (const char* k : {"r1", "r2", "gamma_a", "gamma_rho", "gamma_xi", "gamma_rho_knu", "gamma_lambda", "k1", "k2", "eps",
+                        "switching", "delta0"})
+    EXPECT_TRUE(g.contains(k)) << k;
+  EXPECT_EQ(g["r2"], 2.0);
+  const Reply r = post("/api/gains", {{"r2", 2.5}, {"switching", "sat"}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(json::parse(r.body)["gains"]["r2"], 2.5);
+  const json after = get_json("/api/gains");
+  EXPECT_EQ(after["r2"], 2.5);
+  EXPECT_EQ(after["switching"], "sat");
+  EXPECT_EQ(after["r1"], g["r1"]);
+}
+
+TEST_F(RestApi, TraceAsJsonAndCsv) {
+  const json t = get_json("/api/trace?from=0.5&to=1.0");
+  ASSERT_EQ(t["t"].size(), 51u);  // 100 Hz history
+  EXPECT_FALSE(t["envelope"].get<bool>());
+  EXPECT_NEAR(t["t"][0].get<double>(), 0.5, 1e-12);
+  const json few = get_json("/api/trace?max_points=10");
+  EXPECT_LE(few["t"].size(), 10u);
+  Reply csv = request(port_, "GET", "/api/trace?format=csv&from=0&to=0.05");
+  ASSERT_EQ(csv.status, 200);
+  EXPECT_EQ(csv.headers["content-type"].rfind("text/csv", 0), 0u);
+  EXPECT_EQ(csv.body.rfind("t,x,v,xm,vm,e,ev", 0), 0u);
+  EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 7);  // header + 6 rows
+}
+
+TEST_F(RestApi, SessionExportAndEvents) {
+  ASSERT_EQ(post("/api/gains", {{"r2", 3.0}}).status, 200);
+  Reply exp = request(port_, "GET", "/api/session/scenario");
+  ASSERT_EQ(exp.status, 200);
+  EXPECT_NE(exp.headers["content-disposition"].find("attachment"), std::string::npos);
+  const json sc = json::parse(exp.body);
+  ASSERT_EQ(sc["schedule"].size(), 1u);
+  EXPECT_EQ(sc["schedule"][0]["op"], "gains");
+  EXPECT_NEAR(sc["schedule"][0]["at"].get<double>(), 1.0, 1e-12);
+  const json ev = get_json("/api/events?since=0");
+  bool gains = false;
+  for (const json& e : ev["events"]) gains |= e["kind"] == "gains";
+  EXPECT_TRUE(gains);
+  EXPECT_GT(ev["last"].get<int>(), 0);
+}
+
+TEST_F(RestApi, PrometheusMetrics) {
+  get_json("/api/state");
+  Reply m = request(port_, "GET", "/metrics");
+  ASSERT_EQ(m.status, 200);
+  EXPECT_EQ(m.headers["content-type"].rfind("text/plain", 0), 0u);
+  for (const char* name : {"hstsim_http_requests_total{", "hstsim_http_request_duration_seconds_bucket", "hstsim_ws_clients",
+                           "hstsim_sim_steps_total", "hstsim_realtime_factor", "hstsim_ws_batches_dropped_total"})
+    EXPECT_NE(m.body.find(name), std::string::npos) << name;
+  EXPECT_NE(m.body.find("route=\"GET /api/state\""), std::string::npos);
+}
+
+TEST_F(RestApi, SnapshotWithoutRendererIs503) {
+  const Reply r = request(port_, "GET", "/api/snapshot.png");
+  EXPECT_EQ(r.status, 503);
+}
+
+/// One bad request and what the answer must be.
+struct Bad {
+  const char* method;
+  const char* target;
+  const char* body;  // sent as application/json unless content_type says otherwise
+  int status;
+  const char* field;
+  const char* content_type = "application/json";
+};
+
+const Bad kBad[] = {
+    {"POST", "/api/control", "{}", 400, "action"},
+    {"POST", "/api/control", R"({"action":"fly"})", 400, "action"},
+    {"POST", "/api/control", R"({"action":5})", 400, "action"},
+    {"POST", "/api/control", R"({"action":"step","steps":0})", 400, "steps"},
+    {"POST", "/api/control", R"({"action":"step","steps":1.5})", 400, "steps"},
+    {"POST", "/api/control", R"({"action":"start","steps":3})", 400, "steps"},
+    {"POST", "/api/control", R"({"action":"pause","extra":1})", 400, "extra"},
+    {"POST", "/api/control", "not json", 400, ""},
+    {"POST", "/api/control", "[1,2]", 400, ""},
+    {"POST", "/api/control", R"({"action":"start"})", 415, "Content-Type", "text/plain"},
+    {"POST", "/api/speed", R"({"factor":0})", 400, "factor"},
+    {"POST", "/api/speed", R"({"factor":1001})", 400, "factor"},
+    {"POST", "/api/speed", R"({"factor":"fast"})", 400, "factor"},
+    {"POST", "/api/speed", R"({})", 400, "factor"},
+    {"POST", "/api/speed", R"({"factor":-5})", 400, "factor"},
+    {"POST", "/api/scenario", R"({"preset":"paper-case9"})", 400, "preset"},
+    {"POST", "/api/scenario", R"({"preset":3})", 400, "preset"},
+    {"POST", "/api/scenario", R"({"duration":-1})", 400, "duration"},
+    {"POST", "/api/scenario", R"({"train":{"motors":0}})", 400, "train.motors"},
+    {"POST", "/api/scenario", R"({"faults":[{"motor":99,"from":1}]})", 400, "faults[0].motor"},
+    {"POST", "/api/scenario", R"({"modes":[{"from":0},{"from":0}]})", 400, "modes[1].from"},
+    {"POST", "/api/faults", "{}", 400, "motor"},
+    {"POST", "/api/faults", R"({"motor":17})", 409, "motor"},
+    {"POST", "/api/faults", R"({"motor":0})", 409, "motor"},
+    {"POST", "/api/faults", R"({"motor":"three"})", 400, "motor"},
+    {"POST", "/api/faults", R"({"motor":3,"effectiveness":2})", 409, "effectiveness"},
+    {"POST", "/api/faults", R"({"motor":3,"at":-5})", 409, "at"},
+    {"POST", "/api/faults", R"({"motor":3,"until":0.5})", 409, "until"},
+    {"POST", "/api/faults", R"({"motor":3,"force":"big"})", 400, "force"},
+    {"POST", "/api/faults", R"({"motor":3,"force":1,"lock_in_place":true})", 400, "force"},
+    {"POST", "/api/faults", R"({"motor":3,"wobble":1})", 400, "wobble"},
+    {"POST", "/api/faults", R"({"motor":1,"at":700})", 409, "motor"},
+    {"POST", "/api/faults", R"({"motor":3,"unparam_bound":-1})", 409, "unparam_bound"},
+    {"DELETE", "/api/faults/99", "", 404, "id"},
+    {"DELETE", "/api/faults/abc", "", 400, "id"},
+    {"DELETE", "/api/faults/0", "", 400, "id"},
+    {"POST", "/api/gains", "{}", 400, ""},
+    {"POST", "/api/gains", R"({"r2":-1})", 400, "r2"},
+    {"POST", "/api/gains", R"({"r1":0})", 400, "r1"},
+    {"POST", "/api/gains", R"({"gamma_rho":"x"})", 400, "gamma_rho"},
+    {"POST", "/api/gains", R"({"switching":"tanh"})", 400, "switching"},
+    {"POST", "/api/gains", R"({"eps":0})", 400, "eps"},
+    {"POST", "/api/gains", R"({"bogus":1})", 400, "bogus"},
+    {"POST", "/api/gains", R"({"k1":-0.1})", 400, "k1"},
+    {"POST", "/api/gains", R"({"r2":2.5,"k2":-1})", 400, "k2"},
+    {"GET", "/api/trace?from=abc", "", 400, "from"},
+    {"GET", "/api/trace?max_points=1", "", 400, "max_points"},
+    {"GET", "/api/trace?format=xml", "", 400, "format"},
+    {"GET", "/api/trace?from=10&to=5", "", 400, "to"},
+    {"GET", "/api/snapshot.png?width=10", "", 400, "width"},
+    {"GET", "/api/snapshot.png?height=99999", "", 400, "height"},
+    {"GET", "/api/snapshot.png?panels=pie", "", 400, "panels"},
+    {"GET", "/api/snapshot.png?theme=dark", "", 400, "theme"},
+    {"GET", "/api/nope", "", 404, ""},
+    {"PUT", "/api/state", "", 405, ""},
+    {"GET", "/api/control", "", 405, ""},
+    {"DELETE", "/api/gains", "", 405, ""},
+    {"POST", "/api/state", "{}", 405, ""},
+    {"POST", "/api/events", "{}", 405, ""},
+    {"GET", "/api/faults/3", "", 405, ""},
+};
+
+TEST_F(RestApi, BadInputsAreRefusedNamingTheFieldAndChangeNothing) {
+  const json before = fingerprint();
+  int n = 0;
+  for (const Bad& b : kBad) {
+    SCOPED_TRACE(std::string(b.method) + " " + b.target + " " + b.body);
+    std::map<std::string, std::string> headers;
+    if (*b.body) headers["Content-Type"] = b.content_type;
+    const Reply r = request(port_, b.method, b.target, b.body, headers);
+    EXPECT_EQ(r.status, b.status) << r.body;
+    const json e = json::parse(r.body, nullptr, false);
+    ASSERT_TRUE(e.contains("error")) << r.body;
+    EXPECT_EQ(e["error"]["field"], b.field) << r.body;
+    EXPECT_FALSE(e["error"]["message"].get<std::string>().empty());
+    ++n;
+  }
+  EXPECT_EQ(fingerprint(), before);
+  RecordProperty("bad_inputs", n);
+}
+
+TEST_F(RestApi, OversizeBodyIs413AndChangesNothing) {
+  const json before = fingerprint();
+  const std::string big = "{\"name\":\"" + std::string(2 << 20, 'x') + "\"}";
+  const Reply r = request(port_, "POST", "/api/scenario", big);
+  EXPECT_EQ(r.status, 413);
+  EXPECT_EQ(fingerprint(), before);
+}
+
+TEST_F(RestApi, StaticFilesStayInsideTheWebRoot) {
+  Reply index = request(port_, "GET", "/");
+  ASSERT_EQ(index.status, 200);
+  EXPECT_EQ(index.headers["content-type"], "text/html; charset=utf-8");
+  Reply js = request(port_, "GET", "/js/app.js?v=3#x");
+  ASSERT_EQ(js.status, 200);
+  EXPECT_EQ(js.headers["content-type"], "text/javascript; charset=utf-8");
+  EXPECT_EQ(request(port_, "HEAD", "/js/app.js").status, 200);
+  for (const char* target : {"/escape.txt", "/up/secret.txt", "/%2e%2e/secret.txt", "/js/%2E%2E/%2e%2e/secret.txt",
+                             "/js/..%2f..%2fsecret.txt", "/nothing-here.css", "/js/", "/..%5csecret.txt"}) {
+    const Reply r = request(port_, "GET", target);
+    EXPECT_EQ(r.status, 404) << target;
+    EXPECT_EQ(r.body.find("secret"), std::string::npos) << target;
+    EXPECT_EQ(r.body.find("outside"), std::string::npos) << target;
+  }
+  // Raw targets that a client library would normalise.
+  const std::string raw = raw_exchange(port_, "GET /../../../etc/passwd HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) +
+                                                  "\r\nConnection: close\r\n\r\n");
+  EXPECT_NE(raw.find("404"), std::string::npos);
+  EXPECT_EQ(raw.find("root:"), std::string::npos);
+  EXPECT_EQ(raw.find("passwd"), std::string::npos) << "a 404 must not echo the target";
+  for (const char* target : {"/%00", "/a%zz", "/%"}) EXPECT_EQ(request(port_, "GET", target).status, 400) << target;
+  EXPECT_EQ(request(port_, "POST", "/index.html", "{}").status, 405);
+}
+
+TEST_F(RestApi, HostAndOriginAreChecked) {
+  EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "evil.example:" + std::to_string(port_)}}).status, 403);
+  EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "127.0.0.1:1"}}).status, 403);
+  EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "localhost:" + std::to_string(port_)}}).status, 200);
+  const json before = fingerprint();
+  EXPECT_EQ(post("/api/control", {{"action", "start"}}, {{"Origin", "http://evil.example"}}).status, 403);
+  EXPECT_EQ(fingerprint(), before);
+  EXPECT_EQ(post("/api/control", {{"action", "pause"}}, {{"Origin", "http://127.0.0.1:" + std::to_string(port_)}}).status, 200);
+}
+
+TEST_F(RestApi, MalformedHttpIsAnswered400) {
+  const std::string r = raw_exchange(port_, "BLAH\r\n\r\n");
+  EXPECT_NE(r.find("400"), std::string::npos);
+  const std::string huge_header =
+      raw_exchange(port_, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(40000, 'a') + "\r\n\r\n");
+  EXPECT_NE(huge_header.find("431"), std::string::npos);
+}
+
+// The OpenAPI document matches the server: every documented path and method answers with one of
+// its documented status codes, using the documented example bodies.
+TEST_F(RestApi, OpenApiDocumentMatchesTheServer) {
+  const json doc = get_json("/api/openapi.json");
+  ASSERT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
+  int walked = 0;
+  for (const auto& [path, item] : doc["paths"].items()) {
+    for (const auto& [method, op] : item.items()) {
+      std::string target = path;
+      if (const auto brace = target.find("{id}"); brace != std::string::npos) target.replace(brace, 4, "1");
+      std::string body;
+      if (op.contains("requestBody")) {
+        const json& content = op["requestBody"]["content"]["application/json"];
+        ASSERT_TRUE(content.contains("example")) << method << " " << path << " needs an example";
+        body = content["example"].dump();
+      }
+      std::string m = method;
+      std::transform(m.begin(), m.end(), m.begin(), ::toupper);
+      const Reply r = request(port_, m, target, body);
+      const std::string code = std::to_string(r.status);
+      EXPECT_TRUE(op["responses"].contains(code)) << m << " " << target << " answered " << code << ": " << r.body;
+      ++walked;
+    }
+  }
+  EXPECT_GE(walked, 18);
+}
+
+class TokenApi : public ServerFixture {
+ protected:
+  void SetUp() override {
+    ServerFixture::SetUp();
+    http::ServerOptions o = options();
+    o.token = "s3cret";
+    start(o);
+  }
+};
+
+TEST_F(TokenApi, StateChangingCallsNeedTheToken) {
+  EXPECT_EQ(request(port_, "GET", "/api/state").status, 200);  // reads stay open
+  EXPECT_EQ(post("/api/control", {{"action", "start"}}).status, 401);
+  EXPECT_EQ(post("/api/control", {{"action", "start"}}, {{"Authorization", "Bearer wrong"}}).status, 401);
+  EXPECT_EQ(post("/api/control", {{"action", "start"}}, {{"Authorization", "s3cret"}}).status, 401);
+  EXPECT_EQ(request(port_, "DELETE", "/api/faults/1").status, 401);
+  EXPECT_FALSE(get_json("/api/state")["running"].get<bool>());
+  EXPECT_EQ(post("/api/control", {{"action", "start"}}, {{"Authorization", "Bearer s3cret"}}).status, 200);
+  WsClient no(port_);
+  EXPECT_FALSE(no.connected());
+  EXPECT_EQ(no.refusal_status(), 401);
+  WsClient yes(port_, "/ws?token=s3cret");
+  EXPECT_TRUE(yes.connected());
+}
+
+}  // namespace
+}  // namespace hstsim::testing_client

@@ -1,0 +1,72 @@
+#pragma once
+// A real server on 127.0.0.1 (any free port) around a real runner, for the integration tests.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <nlohmann/json.hpp>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/http/http_server.hpp"
+#include "test_client.hpp"
+
+namespace hstsim::testing_client {
+
+class ServerFixture : public ::testing::Test {
+ protected:
+  /// Options for SetUp; tests may change them before calling start().
+  http::ServerOptions options() const {
+    http::ServerOptions o;
+    o.bind = "127.0.0.1";
+    o.port = 0;
+    o.web_root = web_root_.string();
+    return o;
+  }
+
+  void SetUp() override {
+    namespace fs = std::filesystem;
+    base_ = fs::temp_directory_path() / ("hstsim_server_test_" + std::to_string(::getpid()));
+    fs::remove_all(base_);
+    web_root_ = base_ / "web";
+    fs::create_directories(web_root_ / "js");
+    std::ofstream(web_root_ / "index.html") << "<!doctype html><title>hstsim</title>";
+    std::ofstream(web_root_ / "js" / "app.js") << "console.log('hi');";
+    std::ofstream(base_ / "secret.txt") << "outside the web root";
+    fs::create_symlink(base_ / "secret.txt", web_root_ / "escape.txt");
+    fs::create_directory_symlink(base_, web_root_ / "up");
+  }
+
+  void start(http::ServerOptions o, http::SnapshotService* snapshots = nullptr, std::string preset = "paper-case2") {
+    runner_ = std::make_unique<runtime::SimRunner>(codec::load_scenario(preset));
+    server_ = std::make_unique<http::HttpServer>(*runner_, snapshots, std::move(o));
+    server_->start();
+    port_ = server_->port();
+  }
+  void start() { start(options()); }
+
+  void TearDown() override {
+    if (runner_) runner_->stop();
+    server_.reset();
+    runner_.reset();
+    std::filesystem::remove_all(base_);
+  }
+
+  nlohmann::json get_json(const std::string& target) {
+    const Reply r = request(port_, "GET", target);
+    EXPECT_EQ(r.status, 200) << target << ": " << r.body;
+    return nlohmann::json::parse(r.body, nullptr, false);
+  }
+  Reply post(const std::string& target, const nlohmann::json& body, std::map<std::string, std::string> headers = {}) {
+    return request(port_, "POST", target, body.dump(), headers);
+  }
+
+  std::filesystem::path base_, web_root_;
+  std::unique_ptr<runtime::SimRunner> runner_;
+  std::unique_ptr<http::HttpServer> server_;
+  int port_ = 0;
+};
+
+}  // namespace hstsim::testing_client
