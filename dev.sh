@@ -11,8 +11,16 @@ cd "$(dirname "$0")"
 root=$(pwd)
 export CCACHE_DIR=${CCACHE_DIR:-$root/build/.ccache}
 
+# The dashboard's npm packages (web/package-lock.json), installed once; no-op without a lockfile.
+web_packages() {
+  if [ -f web/package-lock.json ] && [ ! -f web/node_modules/.package-lock.json ]; then
+    (cd web && npm ci --no-audit --no-fund --loglevel=error)
+  fi
+}
+
 build() {
   local preset=${1:-release}
+  web_packages
   cmake --preset "$preset" >/dev/null
   cmake --build --preset "$preset"
 }

@@ -40,8 +40,9 @@ double lyapunov_v2(const LyapunovInputs& in) {
     const ModeSpec& m = sc.modes[i];
     const ModeEstimates& h = e.mode[i];
     const double mi = 1.0 / (m.mass > 0 ? m.mass : sc.train.mass);
-    v += term(m.a - h.a, G.a) + term(m.b - h.b, G.b) + term(m.c - h.c, G.c) +
-         term(std::sin(m.theta_deg * std::numbers::pi / 180.0) - h.vartheta, G.theta) + term(m.D - h.D, G.D);
+    const double vartheta = in.vartheta ? in.vartheta[i] : std::sin(m.theta_deg * std::numbers::pi / 180.0);
+    v += term(m.a - h.a, G.a) + term(m.b - h.b, G.b) + term(m.c - h.c, G.c) + term(vartheta - h.vartheta, G.theta) +
+         term(m.D - h.D, G.D);
     v += term(1.0 / (mi * g) - h.rho, G.rho, mi * g);
   }
   if (c.failure_compensation) {

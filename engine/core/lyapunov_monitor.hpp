@@ -25,6 +25,7 @@ struct LyapunovInputs {
   const Estimates& estimates;
   double z1;  // m
   double z2;  // m/s
+  const double* vartheta = nullptr;  // sin(theta_i) per mode, precomputed (null: computed here)
 };
 
 /// V2, or NaN where it is undefined: baselines, a zero adaptation gain with a nonzero error,

@@ -42,6 +42,7 @@ Simulation::Simulation(Scenario scenario)
   for (FaultSpec& f : sc_.faults)
     if (f.id == 0) f.id = next_fault_id_++;
     else next_fault_id_ = std::max(next_fault_id_, f.id + 1);
+  for (const ModeSpec& m : sc_.modes) mode_vartheta_.push_back(std::sin(deg_to_rad(m.theta_deg)));
   locked_value_.assign(sc_.faults.size(), 0.0);
   locked_captured_.assign(sc_.faults.size(), 0);
   fault_was_active_.assign(sc_.faults.size(), 0);
@@ -546,7 +547,7 @@ void Simulation::light_sample(LightSample& out) const {
     for (int j : seg_.lambda_index) lambda += e.lambda[j];
   }
   c[L::lambda] = lambda;
-  c[L::v2] = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2});
+  c[L::v2] = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2, mode_vartheta_.data()});
 }
 
 const char* LightSample::name(int channel) {

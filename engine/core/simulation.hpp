@@ -172,6 +172,7 @@ class Simulation {
   StageOutputs out_;
   Rk4Scratch<StateVector> scratch_;
   StepPoint point_;
+  std::vector<double> mode_vartheta_;   // sin(theta) per mode
   std::vector<double> locked_value_;    // per fault, the lock-in-place force captured
   std::vector<char> locked_captured_;   // per fault
   std::vector<char> fault_was_active_;  // per fault, in the previous segment

@@ -93,29 +93,31 @@ HistoryColumns SimRunner::history(double t0, double t1, std::size_t max_points) 
 
 StreamBatch SimRunner::take_stream() {
   StreamBatch b;
-  {
-    std::lock_guard lk(mu_);
-    b.samples.swap(stream_);
-    b.seq = ++stream_seq_;
-  }
   const std::size_t cap = std::max<std::size_t>(opt_.stream_max_samples, 2);
-  if (b.samples.size() <= cap) return b;
-  // Thin to the samples where e peaks in each group, so a dashboard still sees every spike.
-  std::vector<LightSample> kept;
-  kept.reserve(cap);
-  const std::size_t n = b.samples.size(), groups = cap / 2;
-  for (std::size_t g = 0; g < groups; ++g) {
-    const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
-    std::size_t lo = a, hi = a;
-    for (std::size_t i = a; i < z; ++i) {
-      if (b.samples[i].c[LightSample::e] < b.samples[lo].c[LightSample::e]) lo = i;
-      if (b.samples[i].c[LightSample::e] > b.samples[hi].c[LightSample::e]) hi = i;
+  std::lock_guard lk(mu_);
+  b.seq = ++stream_seq_;
+  const std::size_t n = stream_.size();
+  if (n <= cap) {
+    b.samples.assign(stream_.begin(), stream_.end());
+  } else {
+    // Thin to the samples where e peaks in each group, so a dashboard still sees every spike.
+    // Done here, under the lock, so that stream_ keeps its capacity: handing the buffer out
+    // would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
+    b.samples.reserve(cap);
+    const std::size_t groups = cap / 2;
+    for (std::size_t g = 0; g < groups; ++g) {
+      const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
+      std::size_t lo = a, hi = a;
+      for (std::size_t i = a; i < z; ++i) {
+        if (stream_[i].c[LightSample::e] < stream_[lo].c[LightSample::e]) lo = i;
+        if (stream_[i].c[LightSample::e] > stream_[hi].c[LightSample::e]) hi = i;
+      }
+      b.samples.push_back(stream_[std::min(lo, hi)]);
+      if (lo != hi) b.samples.push_back(stream_[std::max(lo, hi)]);
     }
-    kept.push_back(b.samples[std::min(lo, hi)]);
-    if (lo != hi) kept.push_back(b.samples[std::max(lo, hi)]);
+    b.skipped = n - b.samples.size();
   }
-  b.skipped = n - kept.size();
-  b.samples.swap(kept);
+  stream_.clear();
   return b;
 }
 

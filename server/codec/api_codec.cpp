@@ -302,14 +302,16 @@ std::string history_to_csv(const runtime::HistoryColumns& h) {
   return out;
 }
 
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, std::uint64_t dropped) {
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
   runtime::HistoryColumns cols;
   for (int k = 0; k < LightSample::kChannels; ++k) {
     cols.c[k].reserve(b.samples.size());
     for (const LightSample& x : b.samples) cols.c[k].push_back(x.c[k]);
   }
   std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
-                    ",\"dropped\":" + std::to_string(dropped) + ",\"state\":" + brief_state_json(s).dump();
+                    ",\"wall\":";
+  append_number(out, wall_ms, 0);
+  out += ",\"state\":" + brief_state_json(s).dump();
   append_columns(out, cols, 7);
   out += '}';
   return out;

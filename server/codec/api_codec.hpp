@@ -48,8 +48,9 @@ nlohmann::json brief_state_json(const runtime::Snapshot& s);
 std::string history_to_json(const runtime::HistoryColumns& h, int significant);
 /// The same as CSV: a header row of the channel names, then one row per point, full precision.
 std::string history_to_csv(const runtime::HistoryColumns& h);
-/// {"type": "samples", "seq", "skipped", "dropped", "state": {...}, "t": [...], ...} for /ws.
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, std::uint64_t dropped);
+/// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`
+/// is when the batch left the server (Unix ms), so clients can measure delivery latency.
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
 /// {"type": "history", ...columns} sent to a dashboard that joins late.
 std::string history_message(const runtime::HistoryColumns& h);
 

@@ -50,7 +50,9 @@ struct HttpServer::Impl {
     const auto sessions = state->sessions();
     if (!sessions.empty() && (!batch.samples.empty() || snap->version != last_version)) {
       // Built once, shared by every session.
-      auto msg = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, 0));
+      const double wall_ms =
+          std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
+      auto msg = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
       std::size_t n = 0;
       for (const auto& w : sessions)
         if (auto s = w.lock()) {

@@ -34,6 +34,10 @@ void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
       beast::error_code ignored;
       socket.close(ignored);
     } else {
+      // Small answers and stream batches go out at once: Nagle's algorithm against the peer's
+      // delayed ACK would hold a batch's last segment for up to 40 ms.
+      beast::error_code ignored;
+      socket.set_option(tcp::no_delay(true), ignored);
       std::make_shared<HttpSession>(std::move(socket), state_)->run();
     }
   }

@@ -2,3 +2,7 @@ find_package(benchmark REQUIRED)
 add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE hstsim_codec benchmark::benchmark hstsim_warnings)
 target_include_directories(engine_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
+
+# WebSocket fan-out load generator (tests/bench/server_load.sh).
+add_executable(ws_load ws_load.cpp)
+target_link_libraries(ws_load PRIVATE hstsim_beast hstsim_warnings)

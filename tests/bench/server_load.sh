@@ -1,0 +1,59 @@
+#!/usr/bin/env bash
+# Server benchmarks, loopback only and bounded in time (~2 min): pacing at 1x, speed at max
+# against the headless engine, REST throughput with wrk, WebSocket fan-out with ws_load.
+#   BUILD=build/release tests/bench/server_load.sh [clients=200] [seconds=20]
+set -euo pipefail
+cd "$(dirname "$0")/../.."
+build=${BUILD:-build/release}
+bin=$build/server/hstsim
+clients=${1:-200}
+seconds=${2:-20}
+log=$(mktemp)
+"$bin" serve --port 0 >"$log" 2>&1 &
+pid=$!
+trap 'kill $pid 2>/dev/null || true; rm -f "$log"' EXIT
+for _ in $(seq 50); do grep -q "serving" "$log" && break; sleep 0.1; done
+port=$(sed -n 's|.*http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$log" | head -1)
+u=http://127.0.0.1:$port
+H='Content-Type: application/json'
+post() { curl -sf -H "$H" -d "$2" "$u$1" >/dev/null; }
+metric() { curl -s "$u/metrics" | awk -v m="$1" '$1 == m {print $2}'; }
+state_t() { curl -s "$u/api/state" | /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["t"])'; }
+cpu_ticks() { awk '{print $14 + $15}' /proc/$pid/stat; }
+rss_mb() { awk '/VmRSS/ {printf "%.1f", $2 / 1024}' /proc/$pid/status; }
+# A long scenario, so that no phase runs out of simulated time.
+long=$(curl -s "$u/api/scenario" | /usr/bin/python3 -c 'import json,sys; s=json.load(sys.stdin); s["duration"]=1e6; print(json.dumps(s))')
+post /api/scenario "$long"
+echo "server pid $pid on port $port, RSS $(rss_mb) MB"
+
+echo "== pacing at 1x over 30 s"
+post /api/control '{"action":"start"}'
+sleep 1
+s0=$(state_t); w0=$(date +%s.%N)
+sleep 30
+s1=$(state_t); w1=$(date +%s.%N)
+/usr/bin/python3 -c "s=($s1-$s0); w=($w1-$w0); print(f'simulated {s:.3f} s in {w:.3f} s of wall time: ratio {s/w:.5f} (error {abs(s/w-1)*100:.3f} %)')"
+echo "pacing error p99: $(metric hstsim_pacing_error_p99_milliseconds) ms (|target - simulated| in wall ms, sampled every burst)"
+
+echo "== max speed over 5 s against the headless engine"
+post /api/speed '{"factor":"max"}'
+sleep 1
+st0=$(metric hstsim_sim_steps_total); w0=$(date +%s.%N)
+sleep 5
+st1=$(metric hstsim_sim_steps_total); w1=$(date +%s.%N)
+engine=$("$build/tests/bench/engine_bench" --benchmark_filter='paper_case2' --benchmark_min_time=1 --benchmark_format=json 2>/dev/null |
+  /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmarks"][0]["steps_per_s"])')
+/usr/bin/python3 -c "r=($st1-$st0)/($w1-$w0); e=$engine; print(f'server {r/1e6:.2f} M steps/s, headless engine {e/1e6:.2f} M steps/s: {100*r/e:.0f} %')"
+post /api/control '{"action":"pause"}'
+
+echo "== REST GET /api/state with wrk (2 threads, 32 connections, 10 s)"
+wrk -t2 -c32 -d10s --latency "$u/api/state" | grep -E "Requests/sec|Latency|99%|50%" | sed 's/^/  /'
+
+echo "== WebSocket fan-out: $clients clients for $seconds s, simulation at 100x"
+post /api/speed '{"factor":100}'
+post /api/control '{"action":"start"}'
+c0=$(cpu_ticks); w0=$(date +%s.%N)
+"$build/tests/bench/ws_load" "$port" "$clients" "$seconds"
+c1=$(cpu_ticks); w1=$(date +%s.%N)
+hz=$(getconf CLK_TCK)
+/usr/bin/python3 -c "print(f'server CPU {100*($c1-$c0)/$hz/($w1-$w0):.0f} % of one core (2 cores = 200 %), RSS {$(rss_mb)} MB, realtime factor {float(\"$(metric hstsim_realtime_factor)\"):.1f}, dropped batches $(metric hstsim_ws_batches_dropped_total)')"
