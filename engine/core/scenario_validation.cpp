@@ -88,9 +88,10 @@ std::vector<ValidationError> validate(const Scenario& sc) {
   for (std::size_t i = 0; i < sc.reference.transitions.size(); ++i) {
     const ReferenceTransition& tr = sc.reference.transitions[i];
     const std::string p = idx("reference.transitions", i);
-    bool ok = ck.finite(p + ".t0", tr.t0) & ck.finite(p + ".t1", tr.t1) & ck.finite(p + ".v0", tr.v0) &
-              ck.finite(p + ".v1", tr.v1);
-    if (!ok) continue;
+    // Every field checked (each reports its own error), then the relations between them.
+    const bool f0 = ck.finite(p + ".t0", tr.t0), f1 = ck.finite(p + ".t1", tr.t1);
+    const bool f2 = ck.finite(p + ".v0", tr.v0), f3 = ck.finite(p + ".v1", tr.v1);
+    if (!(f0 && f1 && f2 && f3)) continue;
     if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
     if (i > 0) {
       const ReferenceTransition& prev = sc.reference.transitions[i - 1];

@@ -191,6 +191,9 @@ void SimRunner::record() {
   sim_->light_sample(light_);
   pending_records_.push_back(light_);
   next_record_t_ = (std::floor(t / dt + 1e-6) + 1.0) * dt;
+  // Hand over in small pieces: a long step command must not hold megabytes here and then the
+  // readers' lock while it copies them.
+  if (pending_records_.size() >= 4096) flush_records();
 }
 
 void SimRunner::flush_records() {
@@ -224,10 +227,7 @@ void SimRunner::publish() {
   s->scenario = sc.name;
   s->status = sim.status();
   s->sample = sim.sample();
-  for (const FaultSpec& f : sc.faults) {
-    if (f.to <= f.from) continue;  // cancelled before it started
-    s->faults.push_back({f, f.active_at(s->t), f.from > s->t});
-  }
+  for (const FaultSpec& f : sc.faults) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
   s->controller = sc.controller;
   s->bounds = sim.bounds();
   s->motors = sc.train.motors;
@@ -283,9 +283,17 @@ CommandResult SimRunner::apply(Queued& q) {
                          return;
                        }
                        std::uint64_t n = 0;
+                       auto last = Clock::now();
                        for (; n < c.steps && !sim_->done(); ++n) {
                          sim_->step();
                          record();
+                         // A long step command is one command (nothing else applies before it
+                         // ends), but readers still see it progress.
+                         if ((n & 4095) == 4095 && Clock::now() - last > std::chrono::milliseconds(20)) {
+                           flush_records();
+                           publish();
+                           last = Clock::now();
+                         }
                        }
                        {
                          std::lock_guard lk(mu_);

@@ -28,7 +28,8 @@ namespace hstsim::runtime {
 struct FaultView {
   FaultSpec spec;
   bool active = false;   // acting now
-  bool pending = false;  // starts later
+  bool pending = false;    // starts later
+  bool cancelled = false;  // repaired before it started
 };
 
 /// An immutable picture of the run at one step boundary, for REST handlers and late joiners.

@@ -26,6 +26,7 @@ struct ServeOptions {
   std::vector<std::string> allow_origins;
   std::vector<std::string> allow_hosts;
   int threads = 1;
+  std::size_t ws_max_message = 1 << 20;  // bytes
 };
 
 struct SnapshotOptions {

@@ -34,6 +34,8 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--allow-origin", serve.allow_origins, "extra Origin allowed to open /ws (repeatable)");
   serve_cmd->add_option("--allow-host", serve.allow_hosts, "extra Host header value accepted (repeatable)");
   serve_cmd->add_option("--threads", serve.threads, "I/O threads")->check(CLI::Range(1, 64));
+  serve_cmd->add_option("--ws-max-message", serve.ws_max_message, "largest WebSocket message accepted, bytes (1009 beyond)")
+      ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
 
   SnapshotOptions snap;
   CLI::App* snap_cmd = app.add_subcommand("snapshot", "run a scenario headless and render the track plot to PNG (OSMesa)");

@@ -47,6 +47,7 @@ int serve_command(const ServeOptions& o) {
   so.allow_origins = o.allow_origins;
   so.allow_hosts = o.allow_hosts;
   so.threads = o.threads;
+  so.ws_max_message = o.ws_max_message;
   try {
     http::HttpServer server(runner, snapshots.get(), so);
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;

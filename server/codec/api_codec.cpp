@@ -207,6 +207,7 @@ json faults_to_json(const std::vector<runtime::FaultView>& faults) {
     j["kind"] = fault_kind(f.spec.kind);
     j["active"] = f.active;
     j["pending"] = f.pending;
+    j["cancelled"] = f.cancelled;
     a.push_back(j);
   }
   return a;
@@ -217,7 +218,7 @@ json event_to_json(const runtime::RunnerEvent& e) {
 }
 
 json brief_state_json(const runtime::Snapshot& s) {
-  return {{"t", s.t},
+  json j = {{"t", s.t},
           {"running", s.running},
           {"speed", s.max_speed ? json("max") : json(s.speed)},
           {"realtime_factor", s.realtime_factor},
@@ -226,6 +227,11 @@ json brief_state_json(const runtime::Snapshot& s) {
           {"healthy", s.sample.healthy_true},
           {"healthy_est", finite_or_null(s.sample.healthy_est)},
           {"steps", s.steps}};
+  if (s.status.state == RunState::diverged) {
+    j["reason"] = s.status.reason;
+    j["diverged_at"] = s.status.t;
+  }
+  return j;
 }
 
 json state_to_json(const runtime::Snapshot& s) {

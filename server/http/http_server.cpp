@@ -30,6 +30,7 @@ struct HttpServer::Impl {
     limits.max_connections = opt.max_connections;
     limits.ws_write_timeout_s = opt.ws_write_timeout_s;
     limits.read_timeout_s = opt.read_timeout_s;
+    limits.max_ws_message = opt.ws_max_message;
     state = std::make_shared<ServerState>(runner, api, guard, metrics, limits);
     beast::error_code ec;
     const auto address = net::ip::make_address(opt.bind, ec);
@@ -49,6 +50,7 @@ struct HttpServer::Impl {
     const auto snap = runner.latest();
     const auto sessions = state->sessions();
     if (!sessions.empty() && (!batch.samples.empty() || snap->version != last_version)) {
+      batch.seq = ++sent_batches;  // numbered as sent: a gap at a client is a batch it lost
       // Built once, shared by every session.
       const double wall_ms =
           std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
@@ -90,7 +92,7 @@ struct HttpServer::Impl {
     for (const auto& w : state->sessions())
       if (auto s = w.lock()) s->close();
     // Give close frames and in-flight answers a moment, then end the I/O threads.
-    stop_timer.expires_after(std::chrono::milliseconds(300));
+    stop_timer.expires_after(std::chrono::milliseconds(opt.shutdown_grace_ms));
     stop_timer.async_wait([this](beast::error_code) { ioc.stop(); });
   }
 
@@ -108,6 +110,7 @@ struct HttpServer::Impl {
   std::shared_ptr<Listener> listener;
   std::vector<std::thread> threads;
   std::uint64_t last_version = 0;
+  std::uint64_t sent_batches = 0;
   std::uint64_t last_event = 0;
   std::atomic<bool> started{false};
 };

@@ -25,6 +25,8 @@ struct ServerOptions {
   double broadcast_hz = 30.0;
   int ws_write_timeout_s = 10;
   int read_timeout_s = 15;
+  std::size_t ws_max_message = 1 << 20;  // bytes; larger WebSocket messages close with 1009
+  int shutdown_grace_ms = 300;           // close frames and answers in flight get this long
 };
 
 class HttpServer {

@@ -22,7 +22,7 @@ struct SessionLimits {
   std::size_t max_connections = 1024;
   std::size_t max_body = Api::kMaxBody;      // bytes
   std::size_t max_ws_message = 1 << 20;      // bytes; larger messages close with 1009
-  std::size_t max_control_queue = 512;       // acks/events queued for one client before it is cut
+  std::size_t max_control_bytes = 4 << 20;   // answers/events queued for one client before it is cut
   int read_timeout_s = 15;                   // a request must arrive within this (slowloris)
   int ws_idle_timeout_s = 30;                // no frame from the client: ping, then close
   int ws_write_timeout_s = 10;               // a write that does not finish: the client is cut

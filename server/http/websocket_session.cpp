@@ -134,11 +134,12 @@ void WebSocketSession::close() {
 
 void WebSocketSession::queue_control(std::shared_ptr<const std::string> message) {
   if (closed_) return;
-  if (control_.size() >= state_->limits.max_control_queue) {
+  if (control_bytes_ + message->size() > state_->limits.max_control_bytes) {
     // It reads nothing: answers and events would pile up without bound.
     fail();
     return;
   }
+  control_bytes_ += message->size();
   control_.push_back(std::move(message));
   do_write();
 }
@@ -155,6 +156,7 @@ void WebSocketSession::do_write() {
   if (!control_.empty()) {
     writing_ = std::move(control_.front());
     control_.pop_front();
+    control_bytes_ -= writing_->size();
   } else if (batch_) {
     writing_ = std::move(batch_);
     batch_.reset();
@@ -191,6 +193,7 @@ void WebSocketSession::fail() {
   }
   state_->leave(this);
   control_.clear();
+  control_bytes_ = 0;
   batch_.reset();
 }
 

@@ -4,7 +4,7 @@
 // control messages (answers, events) in a bounded queue, and sample batches in a single slot
 // where a newer batch replaces an unsent one, so a slow client loses old batches but never
 // stalls the simulation or the others. One write in flight; a write that does not finish within
-// the write timeout, or a control queue that overflows, cuts the client.
+// the write timeout, or more than 4 MiB of unsent answers and events, cuts the client.
 
 #include <deque>
 #include <memory>
@@ -44,6 +44,7 @@ class WebSocketSession : public std::enable_shared_from_this<WebSocketSession> {
   net::steady_timer write_deadline_;
   // Strand only.
   std::deque<std::shared_ptr<const std::string>> control_;
+  std::size_t control_bytes_ = 0;
   std::shared_ptr<const std::string> batch_;
   std::shared_ptr<const std::string> writing_;
   bool open_ = false;

@@ -3,7 +3,7 @@
 add_library(hstsim_test_client STATIC test_client.cpp)
 target_link_libraries(hstsim_test_client PUBLIC hstsim_beast PRIVATE hstsim_warnings)
 
-add_executable(server_tests export_replay_test.cpp rest_api_test.cpp websocket_test.cpp)
+add_executable(server_tests export_replay_test.cpp resilience_test.cpp rest_api_test.cpp websocket_test.cpp)
 target_link_libraries(server_tests PRIVATE hstsim_http hstsim_test_client GTest::gtest_main hstsim_warnings)
 target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
 add_dependencies(server_tests hstsim)
@@ -11,3 +11,16 @@ gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
 
 add_test(NAME python_websockets_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py $<TARGET_FILE:hstsim>)
 set_tests_properties(python_websockets_client PROPERTIES LABELS server TIMEOUT 60)
+
+# Autobahn-style WebSocket conformance from raw frames; and the same run against a server
+# started with an over-large message limit, which must fail (the suite can tell).
+add_executable(ws_conformance ws_conformance.cpp)
+target_link_libraries(ws_conformance PRIVATE hstsim_warnings)
+add_test(NAME ws_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh $<TARGET_FILE:hstsim> $<TARGET_FILE:ws_conformance>)
+add_test(NAME ws_conformance_detects_a_broken_limit
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh $<TARGET_FILE:hstsim> $<TARGET_FILE:ws_conformance> --ws-max-message 16777216)
+set_tests_properties(ws_conformance ws_conformance_detects_a_broken_limit PROPERTIES LABELS server TIMEOUT 120)
+set_tests_properties(ws_conformance_detects_a_broken_limit PROPERTIES WILL_FAIL TRUE)
+
+add_test(NAME scripted_control_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_script_test.sh $<TARGET_FILE:hstsim>)
+set_tests_properties(scripted_control_example PROPERTIES LABELS server TIMEOUT 60)

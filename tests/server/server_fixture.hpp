@@ -23,6 +23,7 @@ class ServerFixture : public ::testing::Test {
     o.bind = "127.0.0.1";
     o.port = 0;
     o.web_root = web_root_.string();
+    o.shutdown_grace_ms = 20;
     return o;
   }
 

@@ -1,0 +1,229 @@
+// Faults the server must survive: the engine diverging, clients vanishing mid-frame, a flood of
+// commands, slow and half-open connections, a stuck reader that must be cut, a failing
+// renderer. Each ends with the server still answering everyone else.
+
+#include <arpa/inet.h>
+#include <gtest/gtest.h>
+#include <netinet/in.h>
+#include <sys/socket.h>
+#include <unistd.h>
+
+#include <chrono>
+#include <thread>
+
+#include "server/http/api.hpp"
+#include "server_fixture.hpp"
+
+namespace hstsim::testing_client {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+using Clock = std::chrono::steady_clock;
+
+/// A raw TCP connection that sends what it is told and nothing else.
+class RawSocket {
+ public:
+  explicit RawSocket(int port) {
+    fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    sockaddr_in a{};
+    a.sin_family = AF_INET;
+    a.sin_port = htons(static_cast<uint16_t>(port));
+    a.sin_addr.s_addr = htonl(INADDR_LOOPBACK);
+    ok_ = ::connect(fd_, reinterpret_cast<sockaddr*>(&a), sizeof a) == 0;
+  }
+  ~RawSocket() { close(); }
+  void send(const std::string& s) { ::send(fd_, s.data(), s.size(), MSG_NOSIGNAL); }
+  void close() {
+    if (fd_ >= 0) ::close(fd_);
+    fd_ = -1;
+  }
+  /// True once the server has closed its side (a read returns 0 or an error).
+  bool closed_by_peer() {
+    char c;
+    timeval tv{0, 100000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    const ssize_t n = ::recv(fd_, &c, 1, 0);
+    return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
+  }
+  bool ok() const { return ok_; }
+
+ private:
+  int fd_ = -1;
+  bool ok_ = false;
+};
+
+class Resilience : public ServerFixture {
+ protected:
+  double state_latency_ms() {
+    const auto t0 = Clock::now();
+    EXPECT_EQ(request(port_, "GET", "/api/state").status, 200);
+    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
+  }
+};
+
+TEST_F(Resilience, DivergingEngineStopsTheRunNotTheServer) {
+  start();
+  json sc = get_json("/api/scenario");
+  for (const char* g : {"a", "b", "c", "theta", "D"}) sc["controller"]["gains"][g] = 2.0;  // the paper's literal gains
+  sc["name"] = "literal-gains";
+  ASSERT_EQ(post("/api/scenario", sc).status, 200);
+  WsClient ws(port_);
+  ASSERT_TRUE(ws.connected());
+  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  bool diverged_event = false;
+  const auto end = Clock::now() + 10s;
+  while (!diverged_event && Clock::now() < end) {
+    auto m = ws.recv(2s);
+    ASSERT_TRUE(m);
+    const json j = json::parse(*m);
+    diverged_event = j["type"] == "event" && j["kind"] == "diverged";
+  }
+  EXPECT_TRUE(diverged_event);
+  const json s = get_json("/api/state");
+  EXPECT_EQ(s["status"], "diverged");
+  EXPECT_FALSE(s["running"].get<bool>());
+  EXPECT_GT(s["diverged_at"].get<double>(), 100.0);
+  EXPECT_FALSE(s["reason"].get<std::string>().empty());
+  // Commands that need a live run are refused with a reason; reset brings it back.
+  const Reply again = post("/api/control", {{"action", "start"}});
+  EXPECT_EQ(again.status, 409);
+  EXPECT_NE(again.body.find("reset"), std::string::npos);
+  ASSERT_EQ(post("/api/control", {{"action", "reset"}}).status, 200);
+  EXPECT_EQ(get_json("/api/state")["status"], "ok");
+}
+
+TEST_F(Resilience, ClientsVanishingMidFrameOrMidRequest) {
+  start();
+  for (int i = 0; i < 20; ++i) {
+    RawSocket http(port_);
+    http.send("POST /api/control HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) +
+              "\r\nContent-Type: application/json\r\nContent-Length: 100\r\n\r\n{\"act");
+    http.close();  // half a body
+    RawSocket ws(port_);
+    ws.send("GET /ws HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) +
+            "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+            "Sec-WebSocket-Version: 13\r\n\r\n");
+    std::this_thread::sleep_for(5ms);
+    ws.send(std::string("\x81\xfe\x10\x00\x01\x02", 6));  // a masked text frame header for 4096 bytes, then nothing
+    ws.close();
+  }
+  WsClient fine(port_);
+  EXPECT_TRUE(fine.connected());
+  EXPECT_EQ(get_json("/api/state")["running"], false);
+  EXPECT_LT(state_latency_ms(), 200.0);
+}
+
+TEST_F(Resilience, CommandFloodIsBoundedAndAnswered) {
+  start();
+  json long_run = get_json("/api/scenario");
+  long_run["duration"] = 1e6;
+  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  // Keep the simulation thread busy with one long command, then fill the queue behind it (once
+  // the thread has taken the command: what it works on no longer counts against the queue).
+  ASSERT_TRUE(runner_->submit(runtime::Control{runtime::Control::Action::step, 20000000}));
+  std::this_thread::sleep_for(300ms);
+  int refused = 0;
+  for (int i = 0; i < 400; ++i) refused += !runner_->submit(runtime::Speed{1.0 + i % 5, false});
+  EXPECT_GE(refused, 400 - 256) << "the queue holds 256 commands";
+  const json before = get_json("/api/gains");
+  const Reply r = post("/api/gains", {{"r2", 2.7}});
+  EXPECT_EQ(r.status, 429) << r.body;
+  // A WebSocket flood: every command gets an answer, applied or refused as queue-full.
+  WsClient ws(port_);
+  ASSERT_TRUE(ws.connected());
+  for (int i = 0; i < 600; ++i) ws.send(R"({"type":"command","id":)" + std::to_string(i) + R"(,"op":"gains","r2":2.2})");
+  int acks = 0, full = 0;
+  const auto end = Clock::now() + 60s;
+  while (acks + full < 600 && Clock::now() < end) {
+    auto m = ws.recv(20s);
+    if (!m) break;
+    const json j = json::parse(*m);
+    if (j["type"] == "ack") ++acks;
+    if (j["type"] == "error" && j["error"]["message"].get<std::string>().find("queue is full") != std::string::npos) ++full;
+  }
+  EXPECT_EQ(acks + full, 600) << "every command is answered, applied or refused";
+  EXPECT_GT(full, 0);
+  EXPECT_LT(state_latency_ms(), 500.0) << "reads are never held up by the queue";
+  // The accepted commands were applied, the refused ones were not.
+  EXPECT_EQ(get_json("/api/gains")["r2"], acks > 0 ? 2.2 : before["r2"].get<double>());
+}
+
+TEST_F(Resilience, SlowAndHalfOpenConnectionsDoNotBlockOthers) {
+  http::ServerOptions o = options();
+  o.read_timeout_s = 2;
+  start(o);
+  std::vector<std::unique_ptr<RawSocket>> slow;
+  for (int i = 0; i < 100; ++i) {
+    slow.push_back(std::make_unique<RawSocket>(port_));
+    ASSERT_TRUE(slow.back()->ok());
+    slow.back()->send("GET /api/state HTTP/1.1\r\nHost: 127.0.0.1");  // and never the rest
+  }
+  std::vector<std::unique_ptr<RawSocket>> idle;  // connected, silent
+  for (int i = 0; i < 50; ++i) idle.push_back(std::make_unique<RawSocket>(port_));
+  for (int i = 0; i < 20; ++i) EXPECT_LT(state_latency_ms(), 200.0) << "others are served at once";
+  WsClient ws(port_);
+  EXPECT_TRUE(ws.connected());
+  std::this_thread::sleep_for(3s);
+  int cut = 0;
+  for (auto& s : slow) cut += s->closed_by_peer();
+  for (auto& s : idle) cut += s->closed_by_peer();
+  EXPECT_EQ(cut, 150) << "the read timeout closes slow and silent connections";
+  EXPECT_LT(state_latency_ms(), 200.0);
+}
+
+TEST_F(Resilience, StuckReaderIsCutAndOthersKeepTheirRate) {
+  http::ServerOptions o = options();
+  o.ws_write_timeout_s = 2;
+  start(o);
+  json long_run = get_json("/api/scenario");
+  long_run["duration"] = 1e6;
+  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  // Large batches fill a 4 KiB receive window and the server's send buffer within a second.
+  WsClient stuck(port_, "/ws", {}, 4096);
+  ASSERT_TRUE(stuck.connected());
+  WsClient reader(port_);
+  ASSERT_TRUE(reader.connected());
+  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  auto clients = [&] {
+    const Reply m = request(port_, "GET", "/metrics");
+    const auto pos = m.body.find("\nhstsim_ws_clients ");
+    return pos == std::string::npos ? -1.0 : std::stod(m.body.substr(pos + 19));
+  };
+  EXPECT_EQ(clients(), 2.0);
+  int batches = 0;
+  const auto t0 = Clock::now();
+  while (Clock::now() - t0 < 6s) {
+    auto m = reader.recv(1s);
+    ASSERT_TRUE(m) << "the reader stopped receiving";
+    if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
+  }
+  // 30 batches/s nominal; a stall would give none. Two thirds leaves room for a loaded CI machine.
+  EXPECT_GE(batches, 120);
+  EXPECT_EQ(clients(), 1.0) << "the stuck client was cut by the write timeout";
+}
+
+/// A renderer that always fails.
+class FailingSnapshots : public http::SnapshotService {
+ public:
+  bool render(const Request&, Done done) override {
+    std::thread([done] { done({}, "GL context lost"); }).detach();
+    return true;
+  }
+  std::string backend() const override { return "failing"; }
+};
+
+TEST_F(Resilience, RendererFailureIs500) {
+  FailingSnapshots snapshots;
+  start(options(), &snapshots);
+  const Reply r = request(port_, "GET", "/api/snapshot.png?width=320&height=200");
+  EXPECT_EQ(r.status, 500);
+  EXPECT_NE(r.body.find("GL context lost"), std::string::npos);
+  EXPECT_EQ(get_json("/api/health")["renderer"], "failing");
+  EXPECT_EQ(request(port_, "GET", "/api/state").status, 200);
+}
+
+}  // namespace
+}  // namespace hstsim::testing_client
