@@ -20,6 +20,9 @@ add_library(hstsim_codec STATIC
 )
 target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
 
+# server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
+add_subdirectory(render)
+
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
 # Tests and fuzzers of the API link only this.
 set(HSTSIM_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
@@ -68,3 +71,4 @@ add_executable(hstsim
 )
 target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")
+target_link_libraries(hstsim PRIVATE hstsim_render)

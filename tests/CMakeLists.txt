@@ -1,5 +1,6 @@
 include(GoogleTest)
 add_subdirectory(engine)
+add_subdirectory(render)
 add_subdirectory(codec)
 add_subdirectory(cli)
 add_subdirectory(runtime)

@@ -1,7 +1,153 @@
 #include "server/cli/snapshot_service.hpp"
 
+#include <algorithm>
+#include <cmath>
+#include <condition_variable>
+#include <cstdio>
+#include <deque>
+#include <mutex>
+#include <thread>
+
+#include "server/render/renderer.hpp"
+#include "server/render/track_figure.hpp"
+
 namespace hstsim::cli {
 
-std::unique_ptr<http::SnapshotService> make_snapshot_service(runtime::SimRunner&) { return nullptr; }
+namespace {
+
+/// The render thread: it creates the GL context, owns it for the server's life (contexts are
+/// bound to their thread, and Mesa leaks per context created) and works through a short queue.
+class RenderThreadService : public http::SnapshotService {
+ public:
+  static constexpr std::size_t kQueue = 4;
+
+  /// Starts the render thread, which creates the context without holding up the server's start.
+  explicit RenderThreadService(runtime::SimRunner& runner) : runner_(runner) {
+    thread_ = std::thread([this] {
+      std::string backend, failure;
+      try {
+        renderer_ = render::make_renderer();
+        backend = renderer_->backend();
+      } catch (const std::exception& e) {
+        failure = e.what();
+        std::fprintf(stderr, "hstsim serve: no snapshot renderer (%s); /api/snapshot.png answers 500\n", e.what());
+      }
+      {
+        std::lock_guard lk(mu_);
+        backend_ = backend.empty() ? "none" : backend;
+        failure_ = failure;
+      }
+      loop();
+    });
+  }
+
+  ~RenderThreadService() override {
+    {
+      std::lock_guard lk(mu_);
+      stop_ = true;
+    }
+    cv_.notify_all();
+    thread_.join();
+  }
+
+  std::string backend() const override {
+    std::lock_guard lk(mu_);
+    return backend_;
+  }
+
+  bool render(const Request& request, Done done) override {
+    {
+      std::lock_guard lk(mu_);
+      if (stop_ || queue_.size() >= kQueue) return false;
+      queue_.push_back({request, std::move(done)});
+    }
+    cv_.notify_one();
+    return true;
+  }
+
+ private:
+  struct Job {
+    Request request;
+    Done done;
+  };
+
+  void loop() {
+    for (;;) {
+      Job job;
+      {
+        std::unique_lock lk(mu_);
+        cv_.wait(lk, [&] { return stop_ || !queue_.empty(); });
+        if (stop_) return;
+        job = std::move(queue_.front());
+        queue_.pop_front();
+      }
+      if (!renderer_) {
+        job.done({}, "no OpenGL back end works here: " + failure_);
+        continue;
+      }
+      try {
+        job.done(draw(job.request), "");
+      } catch (const std::exception& e) {  // RenderError, or a figure the renderer refused
+        job.done({}, e.what());
+      }
+    }
+  }
+
+  std::vector<std::uint8_t> draw(const Request& r) {
+    const auto snap = runner_.latest();
+    const double now = snap->t;
+    double from = r.from, to = r.to;
+    if (!(to > from)) {
+      from = 0.0;
+      to = now;
+    }
+    to = std::max(to, from + 1e-3);  // a run that has not moved yet still gets axes
+    // Two points per pixel column are all the renderer keeps; the history's envelope pairs
+    // preserve the peaks.
+    const runtime::HistoryColumns h = runner_.history(from, to, static_cast<std::size_t>(r.width) * 4);
+    render::TrackColumns cols;
+    using L = LightSample;
+    cols.t = h.c[L::t];
+    cols.x = h.c[L::x];
+    cols.xm = h.c[L::xm];
+    cols.e = h.c[L::e];
+    cols.ev = h.c[L::ev];
+    cols.F = h.c[L::F];
+    cols.nu0 = h.c[L::nu0];
+    cols.healthy_true = h.c[L::healthy];
+    cols.healthy_est = h.c[L::healthy_est];
+    // The modes of the scenario as loaded, and every fault the live run has (injected ones too).
+    Scenario sc = runner_.export_session();
+    sc.faults.clear();
+    for (const runtime::FaultView& f : snap->faults)
+      if (!f.cancelled) sc.faults.push_back(f.spec);
+    cols.intervals = render::scenario_intervals(sc, std::max(to, now));
+    cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
+    std::string panels;
+    for (const std::string& p : r.panels) panels += (panels.empty() ? "" : ",") + p;
+    const render::Figure fig = render::build_track_figure(cols, render::parse_track_panels(panels), from, to);
+    render::RenderOptions opt;
+    opt.width = r.width;
+    opt.height = r.height;
+    opt.theme = r.theme == "print" ? render::Theme::print : render::Theme::light;
+    return renderer_->render_png(fig, opt);
+  }
+
+  runtime::SimRunner& runner_;
+  std::unique_ptr<render::Renderer> renderer_;  // render thread only
+  mutable std::mutex mu_;
+  std::string backend_ = "starting";  // guarded by mu_
+  std::string failure_;               // guarded by mu_; read by the render thread after set
+  std::condition_variable cv_;
+  std::deque<Job> queue_;
+  bool stop_ = false;
+  std::thread thread_;
+};
+
+}  // namespace
+
+std::unique_ptr<http::SnapshotService> make_snapshot_service(runtime::SimRunner& runner) {
+  return std::make_unique<RenderThreadService>(runner);
+}
 
 }  // namespace hstsim::cli

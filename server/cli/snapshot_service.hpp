@@ -8,7 +8,8 @@
 
 namespace hstsim::cli {
 
-/// The render service for `hstsim serve`, or null when no GL back end works here.
+/// The render service for `hstsim serve`. Its thread creates the GL context in the background;
+/// if no back end works, renders fail with the reason (500) and /api/health says "none".
 std::unique_ptr<http::SnapshotService> make_snapshot_service(runtime::SimRunner& runner);
 
 }  // namespace hstsim::cli

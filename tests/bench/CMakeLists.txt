@@ -3,6 +3,10 @@ add_executable(engine_bench engine_bench.cpp)
 target_link_libraries(engine_bench PRIVATE hstsim_codec benchmark::benchmark hstsim_warnings)
 target_include_directories(engine_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
+# Snapshot rendering (tests/bench/render_compare.sh compares it with matplotlib).
+add_executable(render_bench render_bench.cpp)
+target_link_libraries(render_bench PRIVATE hstsim_render hstsim_codec benchmark::benchmark hstsim_warnings)
+
 # WebSocket fan-out load generator (tests/bench/server_load.sh).
 add_executable(ws_load ws_load.cpp)
 target_link_libraries(ws_load PRIVATE hstsim_beast hstsim_warnings)

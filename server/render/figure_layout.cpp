@@ -1,0 +1,213 @@
+#include "server/render/figure_layout.hpp"
+
+#include <algorithm>
+#include <cmath>
+
+#include "server/render/column_decimation.hpp"
+#include "server/render/font_atlas.hpp"
+#include "server/render/renderer.hpp"
+
+namespace hstsim::render {
+
+double FigureLayout::x_of(double t) const {
+  const PixelRect& p = panels.front().plot;
+  return p.x0 + (t - t0) / (t1 - t0) * p.width();
+}
+
+double FigureLayout::y_of(int panel, double v) const {
+  const PanelLayout& pl = panels[static_cast<std::size_t>(panel)];
+  return pl.plot.y1 - (v - pl.y_min) / (pl.y_max - pl.y_min) * pl.plot.height();
+}
+
+namespace {
+
+void validate(const Figure& f, const RenderOptions& o) {
+  auto fail = [](const std::string& m) { throw RenderError("cannot render the figure: " + m); };
+  if (o.width < 64 || o.width > 4096) fail("width " + std::to_string(o.width) + " px is outside 64..4096");
+  if (o.height < 64 || o.height > 4096) fail("height " + std::to_string(o.height) + " px is outside 64..4096");
+  if (f.panels.empty()) fail("no panel");
+  if (f.panels.size() > 16) fail(std::to_string(f.panels.size()) + " panels (at most 16)");
+  if (!std::isfinite(f.t0) || !std::isfinite(f.t1) || !(f.t1 > f.t0))
+    fail("the time window [" + std::to_string(f.t0) + ", " + std::to_string(f.t1) + "] is empty or not finite");
+  for (std::size_t p = 0; p < f.panels.size(); ++p) {
+    const Panel& panel = f.panels[p];
+    if (!std::isfinite(panel.y_min) || !std::isfinite(panel.y_max))
+      fail("panel " + std::to_string(p) + " (" + panel.title + "): its fixed y range is not finite");
+    for (const Series& s : panel.series)
+      if (s.t.size() != s.v.size())
+        fail("series \"" + s.label + "\" of panel " + std::to_string(p) + " has " + std::to_string(s.t.size()) +
+             " times but " + std::to_string(s.v.size()) + " values");
+  }
+}
+
+/// Greedy interval colouring: each fault goes to the first lane free at its start.
+int assign_lanes(const Figure& f, std::vector<int>& lane) {
+  lane.assign(f.intervals.size(), -1);
+  std::vector<std::size_t> order;
+  for (std::size_t i = 0; i < f.intervals.size(); ++i)
+    if (f.intervals[i].kind != Interval::Kind::mode) order.push_back(i);
+  std::stable_sort(order.begin(), order.end(),
+                   [&](std::size_t a, std::size_t b) { return f.intervals[a].t0 < f.intervals[b].t0; });
+  std::vector<double> lane_end;  // s, where each lane becomes free
+  for (std::size_t i : order) {
+    const Interval& iv = f.intervals[i];
+    if (iv.t1 < f.t0 || iv.t0 > f.t1) continue;
+    int l = 0;
+    while (l < static_cast<int>(lane_end.size()) && lane_end[static_cast<std::size_t>(l)] > iv.t0) ++l;
+    if (l >= kMaxFaultLanes) l = kMaxFaultLanes - 1;  // the last lane takes the overflow
+    if (l == static_cast<int>(lane_end.size())) lane_end.push_back(iv.t1);
+    lane_end[static_cast<std::size_t>(l)] = std::max(lane_end[static_cast<std::size_t>(l)], iv.t1);
+    lane[i] = l;
+  }
+  return static_cast<int>(lane_end.size());
+}
+
+bool has_modes(const Figure& f) {
+  return std::any_of(f.intervals.begin(), f.intervals.end(), [&](const Interval& iv) {
+    return iv.kind == Interval::Kind::mode && iv.t1 > f.t0 && iv.t0 < f.t1;
+  });
+}
+
+int widest(FontAtlas& fonts, int px, const std::vector<std::string>& labels) {
+  int w = 0;
+  for (const std::string& s : labels) w = std::max(w, fonts.text_width(FontFace::regular, px, s));
+  return w;
+}
+
+/// The y range and ticks of one panel, once its height is known.
+void scale_panel(const Panel& panel, PanelLayout& pl, double t0, double t1, double target) {
+  ValueRange range;
+  for (const Series& s : panel.series) {
+    const ValueRange r = finite_range(s.t, s.v, t0, t1);
+    range.lo = std::min(range.lo, r.lo);
+    range.hi = std::max(range.hi, r.hi);
+  }
+  pl.has_data = !range.empty();
+  if (panel.y_min < panel.y_max) {
+    pl.y_min = panel.y_min;
+    pl.y_max = panel.y_max;
+  } else {
+    pl.y_min = range.empty() ? 0.0 : range.lo;
+    pl.y_max = range.empty() ? 1.0 : range.hi;
+    round_limits(pl.y_min, pl.y_max, target);
+  }
+  pl.y_ticks = make_ticks(pl.y_min, pl.y_max, nice_step(pl.y_min, pl.y_max, target));
+}
+
+}  // namespace
+
+FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& fonts) {
+  validate(f, o);
+  FigureLayout L;
+  L.width = o.width;
+  L.height = o.height;
+  L.t0 = f.t0;
+  L.t1 = f.t1;
+  const int n = static_cast<int>(f.panels.size());
+  L.panels.resize(static_cast<std::size_t>(n));
+  L.fault_lanes = assign_lanes(f, L.lane);
+  const bool modes = has_modes(f);
+
+  // Text scales with the square root of the size: a 4K image gets larger text, not four times.
+  const double s = std::clamp(std::sqrt(std::min(o.width / 1280.0, o.height / 720.0)), 0.75, 2.0);
+  L.scale = s;
+  auto px = [&](double base) { return static_cast<int>(std::lround(base * s)); };
+  L.tick_px = px(12);
+  L.label_px = px(13);
+  L.title_px = px(15);
+  L.small_px = px(11);
+  L.pad = px(10);
+  L.gap = px(4);
+  L.tick_len = px(5);
+  L.line_width = static_cast<float>(1.5 * s);
+
+  const FontMetrics tick_m = fonts.metrics(FontFace::regular, L.tick_px);
+  const FontMetrics label_m = fonts.metrics(FontFace::regular, L.label_px);
+  const FontMetrics title_m = fonts.metrics(FontFace::bold, L.title_px);
+  const FontMetrics small_m = fonts.metrics(FontFace::regular, L.small_px);
+
+  // Vertical: title, strips, then the panels (header row + plot each), then the time axis.
+  auto vertical = [&](bool compact) {
+    L.compact = compact;
+    const int pad = compact ? 2 : L.pad;
+    int y = pad;
+    L.title = {};
+    if (!compact && !f.title.empty()) {
+      L.title = {0, y, o.width, y + title_m.line_height};
+      y = L.title.y1 + L.gap;
+    }
+    const int strip_row = compact ? 3 : small_m.line_height + 2;
+    L.mode_strip = {};
+    L.fault_strip = {};
+    if (modes) {
+      L.mode_strip = {0, y, 0, y + strip_row};
+      y = L.mode_strip.y1 + (compact ? 1 : 2);
+    }
+    if (L.fault_lanes > 0) {
+      L.fault_strip = {0, y, 0, y + L.fault_lanes * strip_row};
+      y = L.fault_strip.y1 + (compact ? 1 : 2);
+    }
+    if (modes || L.fault_lanes > 0) y += compact ? 1 : L.gap;
+    const int header = compact ? 0 : label_m.line_height + L.gap;
+    const int panel_gap = compact ? 2 : px(12);
+    const int bottom = compact ? pad : L.tick_len + L.gap + tick_m.line_height + L.gap + label_m.line_height + pad;
+    const int avail = o.height - y - bottom - n * header - (n - 1) * panel_gap;
+    const int each = avail / n;
+    int extra = avail - each * n;
+    for (int p = 0; p < n; ++p) {
+      PanelLayout& pl = L.panels[static_cast<std::size_t>(p)];
+      pl.header = compact ? PixelRect{0, y, 0, y} : PixelRect{0, y, 0, y + header};
+      y += header;
+      const int h = each + (extra-- > 0 ? 1 : 0);
+      pl.plot = {0, y, 0, y + h};
+      y += h + panel_gap;
+    }
+    L.x_labels_baseline = L.panels.back().plot.y1 + 1 + L.tick_len + L.gap + tick_m.ascent;
+    L.x_title_baseline = L.x_labels_baseline + tick_m.descent + L.gap + label_m.ascent;
+    return each;
+  };
+  int plot_h = vertical(false);
+  if (o.width < 320 || plot_h < std::max(24, 2 * tick_m.line_height)) plot_h = vertical(true);
+  if (plot_h < 2)
+    throw RenderError("cannot render the figure: " + std::to_string(o.height) + " px is too short for " +
+                      std::to_string(n) + " panels");
+
+  // The y ranges, whose tick labels decide the left margin.
+  int label_w = 0;
+  for (int p = 0; p < n; ++p) {
+    PanelLayout& pl = L.panels[static_cast<std::size_t>(p)];
+    const double target = std::max(2.0, pl.plot.height() / (38.0 * s));
+    scale_panel(f.panels[static_cast<std::size_t>(p)], pl, f.t0, f.t1, target);
+    if (!L.compact) label_w = std::max(label_w, widest(fonts, L.tick_px, pl.y_ticks.labels));
+  }
+  int x0 = 2, x1 = o.width - 2;
+  if (!L.compact) {
+    if (modes) label_w = std::max(label_w, fonts.text_width(FontFace::regular, L.small_px, "mode"));
+    if (L.fault_lanes > 0) label_w = std::max(label_w, fonts.text_width(FontFace::regular, L.small_px, "fault"));
+    L.y_title_x = L.pad;
+    x0 = L.pad + label_m.line_height + L.gap + label_w + L.gap + L.tick_len + 1;
+    x1 = o.width - px(22);
+  }
+  if (x1 - x0 < 16)
+    throw RenderError("cannot render the figure: " + std::to_string(o.width) + " px is too narrow for the axis labels");
+  for (PanelLayout& pl : L.panels) {
+    pl.plot.x0 = pl.header.x0 = x0;
+    pl.plot.x1 = pl.header.x1 = x1;
+  }
+  L.mode_strip.x0 = L.fault_strip.x0 = x0;
+  L.mode_strip.x1 = L.fault_strip.x1 = x1;
+  if (L.mode_strip.height() == 0) L.mode_strip = {};
+  if (L.fault_strip.height() == 0) L.fault_strip = {};
+
+  // Time ticks: as many as fit with their labels apart by at least two gaps.
+  const double plot_w = x1 - x0;
+  for (double target = std::max(2.0, plot_w / (100.0 * s)); target >= 1.0; target -= 1.0) {
+    L.x_ticks = make_ticks(f.t0, f.t1, nice_step(f.t0, f.t1, target));
+    if (L.compact) break;
+    const double spacing = L.x_ticks.step / (f.t1 - f.t0) * plot_w;
+    if (widest(fonts, L.tick_px, L.x_ticks.labels) + 3 * L.gap <= spacing) break;
+  }
+  return L;
+}
+
+}  // namespace hstsim::render

@@ -1,0 +1,71 @@
+#pragma once
+// Where everything of a Figure goes on the image, decided before anything is drawn: the plot
+// rectangles, the axis ranges and ticks, the font sizes. Exposed so that tests (and the server's
+// hover readouts, later) can map data to pixels exactly as the renderer did.
+//
+// Pixel coordinates are image coordinates: origin at the top-left corner, y down, pixel (i, j)
+// covering [i, i+1) x [j, j+1), so its centre is (i + 0.5, j + 0.5). PNG rows are stored in the
+// same order.
+
+#include <string>
+#include <vector>
+
+#include "server/render/axis_ticks.hpp"
+#include "server/render/figure.hpp"
+
+namespace hstsim::render {
+
+class FontAtlas;
+
+/// A rectangle of whole pixels, [x0, x1) x [y0, y1), in image coordinates.
+struct PixelRect {
+  int x0 = 0, y0 = 0, x1 = 0, y1 = 0;  // px
+  int width() const { return x1 - x0; }
+  int height() const { return y1 - y0; }
+  bool empty() const { return x1 <= x0 || y1 <= y0; }
+  bool contains(int x, int y) const { return x >= x0 && x < x1 && y >= y0 && y < y1; }
+};
+
+struct PanelLayout {
+  PixelRect plot;    // the data area: time runs from plot.x0 to plot.x1, values from plot.y1 up to plot.y0
+  PixelRect header;  // the row above it: panel title (left) and legend (right); empty when compact
+  double y_min = 0.0, y_max = 1.0;  // panel units at the bottom and top edges of `plot`
+  AxisTicks y_ticks;
+  bool has_data = false;  // some series has a finite sample in the window
+};
+
+/// Fault intervals (and instants) are stacked in lanes so that overlapping ones stay readable.
+inline constexpr int kMaxFaultLanes = 4;
+
+struct FigureLayout {
+  int width = 0, height = 0;  // px
+  double t0 = 0.0, t1 = 1.0;  // s, at the left and right edges of every plot
+  /// Too small for text: no titles, labels, legends or strip captions; curves and frames only.
+  bool compact = false;
+  double scale = 1.0;  // -, sizes below are the 1280x720 ones times this
+  int tick_px = 12, label_px = 13, title_px = 15, small_px = 11;  // font sizes, px
+  int pad = 10, gap = 4, tick_len = 5;                           // px
+  float line_width = 1.5f;                                       // px, the curves
+  PixelRect title;        // the figure title's row (empty when there is no title)
+  PixelRect mode_strip;   // the row of mode blocks above the panels (empty without modes)
+  PixelRect fault_strip;  // the fault lanes under it (empty without faults)
+  int fault_lanes = 0;
+  std::vector<int> lane;  // per Figure::intervals entry: its fault lane, -1 for modes
+  std::vector<PanelLayout> panels;  // as Figure::panels
+  AxisTicks x_ticks;
+  int x_labels_baseline = 0;  // px, of the tick labels under the bottom panel
+  int x_title_baseline = 0;   // px
+  int y_title_x = 0;          // px, left edge of the rotated y-axis titles
+
+  /// The horizontal pixel coordinate of time t (s): plot.x0 at t0, plot.x1 at t1, linear.
+  double x_of(double t) const;
+  /// The vertical pixel coordinate of value v in panel p: plot.y1 at y_min, plot.y0 at y_max.
+  double y_of(int panel, double v) const;
+};
+
+/// Lays the figure out on an image of options.width x options.height. Throws RenderError for a
+/// figure that cannot be drawn (size out of 64..4096, no panel, t1 <= t0, a series whose t and v
+/// differ in length, a non-finite fixed y range), naming what is wrong.
+FigureLayout layout_figure(const Figure& figure, const RenderOptions& options, FontAtlas& fonts);
+
+}  // namespace hstsim::render

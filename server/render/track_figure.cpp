@@ -1,0 +1,223 @@
+#include "server/render/track_figure.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <cstdio>
+#include <iterator>
+#include <stdexcept>
+
+namespace hstsim::render {
+
+namespace {
+
+constexpr TrackPanel kAllPanels[] = {TrackPanel::distance, TrackPanel::error, TrackPanel::speed_error,
+                                     TrackPanel::force, TrackPanel::healthy};
+
+std::string trim(const std::string& s) {
+  const auto a = s.find_first_not_of(" \t");
+  if (a == std::string::npos) return "";
+  const auto b = s.find_last_not_of(" \t");
+  return s.substr(a, b - a + 1);
+}
+
+/// The window's index range [first, last) of t, widened by one sample on each side.
+std::pair<std::size_t, std::size_t> window(const std::vector<double>& t, double from, double to) {
+  std::size_t a = static_cast<std::size_t>(std::lower_bound(t.begin(), t.end(), from) - t.begin());
+  std::size_t b = static_cast<std::size_t>(std::upper_bound(t.begin(), t.end(), to) - t.begin());
+  if (a > 0) --a;
+  if (b < t.size()) ++b;
+  return {a, b};
+}
+
+Series make_series(std::string label, const std::vector<double>& t, const std::vector<double>& v,
+                   std::pair<std::size_t, std::size_t> w, double scale, int color, bool dashed) {
+  Series s;
+  s.label = std::move(label);
+  s.color = color;
+  s.dashed = dashed;
+  if (v.size() != t.size()) return s;  // not recorded
+  const auto a = static_cast<std::ptrdiff_t>(w.first), b = static_cast<std::ptrdiff_t>(w.second);
+  s.t.assign(t.begin() + a, t.begin() + b);
+  s.v.reserve(s.t.size());
+  std::transform(v.begin() + a, v.begin() + b, std::back_inserter(s.v), [scale](double y) { return y * scale; });
+  return s;
+}
+
+std::string format_force(double newton) {
+  char buf[48];
+  if (std::abs(newton) >= 1e3)
+    std::snprintf(buf, sizeof buf, "%g kN", newton / 1e3);
+  else
+    std::snprintf(buf, sizeof buf, "%g N", newton);
+  return buf;
+}
+
+std::string fault_label(const FaultSpec& f) {
+  const std::string motor = "motor " + std::to_string(f.motor) + ": ";
+  switch (f.kind) {
+    case FaultSpec::Kind::effectiveness: {
+      char buf[32];
+      std::snprintf(buf, sizeof buf, "%g %% effective", f.effectiveness * 100.0);
+      return motor + buf;
+    }
+    case FaultSpec::Kind::lock_in_place: return motor + "locked in place";
+    case FaultSpec::Kind::force: break;
+  }
+  const bool constant = std::all_of(f.force.terms.begin(), f.force.terms.end(),
+                                    [](const SignalTerm& t) { return t.kind == SignalTerm::Kind::constant; });
+  if (!constant) return motor + "time-varying force";
+  const double v = f.force(0.0, 0.0);
+  return v == 0.0 ? motor + "dead (0 N)" : motor + "stuck at " + format_force(v);
+}
+
+std::string mode_label(const std::vector<ModeSpec>& modes, std::size_t i, double base_mass) {
+  const ModeSpec& base = modes.front();
+  const ModeSpec& m = modes[i];
+  // Appended rather than "M" + to_string(): GCC 12 warns falsely (-Wrestrict) on the latter.
+  std::string label(1, 'M');
+  label += std::to_string(i + 1);
+  if (i == 0) return label;
+  std::vector<std::string> what;
+  if (m.c > base.c * 1.01 + 1e-15) what.emplace_back("tunnel");
+  if (m.theta_deg != 0.0) what.emplace_back("slope");
+  if (m.D != 0.0) what.emplace_back("curve");
+  const double mass = m.mass > 0 ? m.mass : base_mass;
+  const double mass0 = base.mass > 0 ? base.mass : base_mass;
+  if (mass != mass0) what.emplace_back("load");
+  for (std::size_t k = 0; k < what.size(); ++k) label += (k == 0 ? ": " : "+") + what[k];
+  return label;
+}
+
+}  // namespace
+
+const char* track_panel_name(TrackPanel p) {
+  switch (p) {
+    case TrackPanel::distance: return "distance";
+    case TrackPanel::error: return "error";
+    case TrackPanel::speed_error: return "speed_error";
+    case TrackPanel::force: return "force";
+    case TrackPanel::healthy: return "healthy";
+  }
+  return "?";
+}
+
+std::vector<TrackPanel> parse_track_panels(const std::string& list) {
+  std::vector<TrackPanel> out;
+  if (trim(list).empty()) return {TrackPanel::distance, TrackPanel::error};
+  std::size_t start = 0;
+  while (start <= list.size()) {
+    const std::size_t comma = std::min(list.find(',', start), list.size());
+    const std::string name = trim(list.substr(start, comma - start));
+    const auto* it = std::find_if(std::begin(kAllPanels), std::end(kAllPanels),
+                                  [&](TrackPanel p) { return name == track_panel_name(p); });
+    if (it == std::end(kAllPanels))
+      throw std::invalid_argument("unknown panel \"" + name +
+                                  "\" (expected a comma-separated list of distance, error, speed_error, force, healthy)");
+    if (std::find(out.begin(), out.end(), *it) != out.end())
+      throw std::invalid_argument("panel \"" + name + "\" is listed twice");
+    out.push_back(*it);
+    start = comma + 1;
+  }
+  return out;
+}
+
+TrackColumnSet track_panel_columns(const std::vector<TrackPanel>& panels) {
+  TrackColumnSet c;
+  for (TrackPanel p : panels) {
+    switch (p) {
+      case TrackPanel::distance: c.x = c.xm = true; break;
+      case TrackPanel::error: c.e = true; break;
+      case TrackPanel::speed_error: c.ev = true; break;
+      case TrackPanel::force: c.F = c.nu0 = true; break;
+      case TrackPanel::healthy: c.health = true; break;
+    }
+  }
+  return c;
+}
+
+void TrackColumns::reserve(std::size_t n, const TrackColumnSet& w) {
+  t.reserve(n);
+  const std::pair<bool, std::vector<double>*> cols[] = {{w.x, &x},   {w.xm, &xm},   {w.e, &e},
+                                                        {w.ev, &ev}, {w.F, &F},     {w.nu0, &nu0},
+                                                        {w.health, &healthy_true}, {w.health, &healthy_est}};
+  for (const auto& [on, col] : cols)
+    if (on) col->reserve(n);
+}
+
+void TrackColumns::append(const StepPoint& p, const TrackColumnSet& w, double healthy_true_motors,
+                          double healthy_est_motors) {
+  t.push_back(p.t);
+  if (w.x) x.push_back(p.x);
+  if (w.xm) xm.push_back(p.xm);
+  if (w.e) e.push_back(p.e);
+  if (w.ev) ev.push_back(p.ev);
+  if (w.F) F.push_back(p.F);
+  if (w.nu0) nu0.push_back(p.nu0);
+  if (w.health) {
+    healthy_true.push_back(healthy_true_motors);
+    healthy_est.push_back(healthy_est_motors);
+  }
+}
+
+Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& panels, double from, double to) {
+  if (!(to > from) || !std::isfinite(from) || !std::isfinite(to))
+    throw std::invalid_argument("the time window [" + std::to_string(from) + ", " + std::to_string(to) + "] is empty");
+  Figure f;
+  f.title = c.title;
+  f.t0 = from;
+  f.t1 = to;
+  f.intervals = c.intervals;
+  const auto w = window(c.t, from, to);
+  for (TrackPanel p : panels) {
+    Panel panel;
+    switch (p) {
+      case TrackPanel::distance:
+        panel.title = "position";
+        panel.y_label = "x [km]";
+        panel.series.push_back(make_series("x (train)", c.t, c.x, w, 1e-3, 0, false));
+        panel.series.push_back(make_series("xₘ (reference)", c.t, c.xm, w, 1e-3, 1, true));
+        break;
+      case TrackPanel::error:
+        panel.title = "position tracking error";
+        panel.y_label = "e [m]";
+        panel.series.push_back(make_series("e = x − xₘ", c.t, c.e, w, 1.0, 0, false));
+        break;
+      case TrackPanel::speed_error:
+        panel.title = "speed tracking error";
+        panel.y_label = "eᵥ [m/s]";
+        panel.series.push_back(make_series("eᵥ = v − vₘ", c.t, c.ev, w, 1.0, 0, false));
+        break;
+      case TrackPanel::force:
+        panel.title = "traction force";
+        panel.y_label = "F [kN]";
+        panel.series.push_back(make_series("F (all motors, delivered)", c.t, c.F, w, 1e-3, 0, false));
+        panel.series.push_back(make_series("ν₀ (command per motor)", c.t, c.nu0, w, 1e-3, 1, false));
+        break;
+      case TrackPanel::healthy:
+        panel.title = "healthy motors";
+        panel.y_label = "kν [motors]";
+        panel.series.push_back(make_series("kν (true)", c.t, c.healthy_true, w, 1.0, 2, false));
+        panel.series.push_back(make_series("k̂ν = 1/ρ̂ (estimate)", c.t, c.healthy_est, w, 1.0, 3, true));
+        break;
+    }
+    f.panels.push_back(std::move(panel));
+  }
+  return f;
+}
+
+std::vector<Interval> scenario_intervals(const Scenario& sc, double end) {
+  std::vector<Interval> out;
+  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+    const double t0 = sc.modes[i].from;
+    const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
+    if (t0 >= end) break;
+    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc.modes, i, sc.train.mass)});
+  }
+  for (const FaultSpec& f : sc.faults) {
+    if (f.from >= end || f.to <= f.from) continue;
+    out.push_back({Interval::Kind::fault, f.from, std::min(f.to, end), fault_label(f)});
+  }
+  return out;
+}
+
+}  // namespace hstsim::render

@@ -1,0 +1,67 @@
+#pragma once
+// The track plot of a run, in the spirit of the paper's Fig. 1 and Fig. 2: stacked panels over
+// one time axis (position, tracking error, speed error, traction force, healthy motors), with
+// the scenario's modes and faults marked. The only part of the renderer that reads engine types.
+
+#include <cstddef>
+#include <string>
+#include <vector>
+
+#include "engine/core/scenario.hpp"
+#include "engine/core/simulation.hpp"
+#include "server/render/figure.hpp"
+
+namespace hstsim::render {
+
+enum class TrackPanel { distance, error, speed_error, force, healthy };
+
+/// "distance", "error", "speed_error", "force", "healthy".
+const char* track_panel_name(TrackPanel panel);
+/// A comma-separated list ("distance,error"; blanks around names ignored). An empty list is the
+/// default, distance then error. Throws std::invalid_argument naming the unknown or repeated entry.
+std::vector<TrackPanel> parse_track_panels(const std::string& list);
+
+/// Which columns the panels read (t always), to record no more than that.
+struct TrackColumnSet {
+  bool x = false, xm = false, e = false, ev = false, F = false, nu0 = false, health = false;
+};
+TrackColumnSet track_panel_columns(const std::vector<TrackPanel>& panels);
+
+/// Columns of one run sharing the time column `t`: every step (hstsim snapshot) or decimated
+/// (the server's history store). A column has t's length, or is empty when it was not recorded
+/// (a producer may record only what its panels read, see track_panel_columns); a series of an
+/// empty column is drawn as "no data".
+struct TrackColumns {
+  std::vector<double> t;             // s, non-decreasing
+  std::vector<double> x;             // m, train position x1
+  std::vector<double> xm;            // m, reference position
+  std::vector<double> e;             // m, x - xm
+  std::vector<double> ev;            // m/s, v - vm
+  std::vector<double> F;             // N, total traction delivered by all motors
+  std::vector<double> nu0;           // N, the control law's per-motor command
+  std::vector<double> healthy_true;  // motors, k_nu: motors following the command
+  std::vector<double> healthy_est;   // motors, 1 / rho_knu estimate; NaN without failure compensation
+  std::vector<Interval> intervals;   // modes, faults and instants, s
+  std::string title;
+
+  void reserve(std::size_t n, const TrackColumnSet& which);
+  /// One row of the columns in `which` (the health values only when which.health).
+  void append(const StepPoint& p, const TrackColumnSet& which, double healthy_true_motors = 0.0,
+              double healthy_est_motors = 0.0);
+  std::size_t size() const { return t.size(); }
+};
+
+/// The figure of the panels over [from, to] (s, to > from; throws std::invalid_argument
+/// otherwise). Only the samples in the window (and one on each side) are copied. Units on the
+/// plot: km for positions, kN for forces, the columns' units otherwise.
+Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPanel>& panels, double from, double to);
+
+/// The scenario's modes over [0, end) and its faults (clipped to `end`, s), as intervals.
+/// A mode is named by what differs from the first mode: "tunnel" (larger quadratic resistance
+/// c: the paper's tunnel section), "slope" (theta != 0), "curve" (D != 0), "load" (another
+/// mass), e.g. "M3: slope+curve"; the first mode is plain "M1". A fault is named by its motor
+/// and kind, e.g. "motor 1: stuck at 200 kN", "motor 3: 50 % effective".
+/// Pass Simulation::scenario() after a run to include the faults injected while it ran.
+std::vector<Interval> scenario_intervals(const Scenario& scenario, double end);
+
+}  // namespace hstsim::render
