@@ -32,6 +32,7 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 
 add_subdirectory(engine)
 add_subdirectory(server)
+add_subdirectory(web ${PROJECT_BINARY_DIR}/web-cmake)  # not build/web: that folder is the served dashboard
 
 if(HSTSIM_BUILD_TESTS)
   enable_testing()

@@ -11,9 +11,11 @@ cd "$(dirname "$0")"
 root=$(pwd)
 export CCACHE_DIR=${CCACHE_DIR:-$root/build/.ccache}
 
-# The dashboard's npm packages (web/package-lock.json), installed once; no-op without a lockfile.
+# The dashboard's npm packages (web/package-lock.json), installed when missing or older than the
+# lockfile; a no-op without a lockfile.
 web_packages() {
-  if [ -f web/package-lock.json ] && [ ! -f web/node_modules/.package-lock.json ]; then
+  if [ -f web/package-lock.json ] && { [ ! -f web/node_modules/.package-lock.json ] ||
+       [ web/package-lock.json -nt web/node_modules/.package-lock.json ]; }; then
     (cd web && npm ci --no-audit --no-fund --loglevel=error)
   fi
 }

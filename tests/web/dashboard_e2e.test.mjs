@@ -1,0 +1,601 @@
+#!/usr/bin/env node
+// The dashboard end to end: the real `hstsim serve --port 0` on 127.0.0.1 and the page in headless
+// Chromium (Debian's /usr/bin/chromium driven by playwright-core from web/node_modules), one story
+// in order: load, start, inject a fault, change gains, refuse a bad gain, snapshot, downloads,
+// scenario upload, baseline controllers, smoothness at 100x with 10 minutes of history,
+// screenshots at 1280x720 and 400 px, the Space key, and a reconnect after the server restarts.
+//
+//   node tests/web/dashboard_e2e.test.mjs path/to/hstsim path/to/build/web OUT_DIR
+//
+// ctest runs it as dashboard_e2e (tests/web/CMakeLists.txt). It writes OUT_DIR/dashboard.png,
+// OUT_DIR/dashboard-narrow.png and OUT_DIR/dashboard_fps.json; with HSTSIM_UPDATE_SCREENSHOT=1 it
+// also refreshes assets/screenshots/dashboard.png.
+
+import assert from 'node:assert/strict';
+import { spawn } from 'node:child_process';
+import fs from 'node:fs';
+import { createRequire } from 'node:module';
+import os from 'node:os';
+import path from 'node:path';
+import { after, before, test } from 'node:test';
+import { fileURLToPath } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const repo = path.resolve(here, '../..');
+const [binary, webRoot, outDirArg] = process.argv.slice(2);
+if (!binary || !webRoot) {
+  console.error('usage: dashboard_e2e.test.mjs HSTSIM_BINARY WEB_ROOT [OUT_DIR]');
+  process.exit(2);
+}
+const outDir = outDirArg || fs.mkdtempSync(path.join(os.tmpdir(), 'hstsim-e2e-out-'));
+fs.mkdirSync(outDir, { recursive: true });
+const webDir = process.env.HSTSIM_WEB_DIR || path.join(repo, 'web');
+const chromiumPath = process.env.HSTSIM_CHROMIUM || '/usr/bin/chromium';
+
+let chromium;
+try {
+  ({ chromium } = createRequire(path.join(webDir, 'package.json'))('playwright-core'));
+} catch (e) {
+  console.error(`playwright-core is not installed in ${webDir}/node_modules: run (cd web && npm ci) or ./dev.sh build\n${e.message}`);
+  process.exit(1);
+}
+if (!fs.existsSync(chromiumPath)) {
+  console.error(`no Chromium at ${chromiumPath}: apt-get install -y --no-install-recommends chromium (.ci/apt-packages, group test)`);
+  process.exit(1);
+}
+
+// ------------------------------------------------------------------------------------------------
+// The server.
+
+class Server {
+  constructor() { this.proc = null; this.port = 0; this.stderr = ''; }
+
+  async start({ port = 0, scenario = 'paper-case2' } = {}) {
+    const proc = spawn(binary, ['serve', '--port', String(port), '--scenario', scenario, '--web-root', webRoot],
+      { stdio: ['ignore', 'pipe', 'pipe'] });
+    this.proc = proc;
+    this.stderr = '';
+    proc.stderr.on('data', (d) => { this.stderr += d; });
+    const line = await new Promise((resolve, reject) => {
+      let out = '';
+      const timer = setTimeout(() => reject(new Error(`hstsim serve printed no address in 10 s: ${out} ${this.stderr}`)), 10000);
+      proc.stdout.on('data', (d) => {
+        out += d;
+        const nl = out.indexOf('\n');
+        if (nl >= 0) { clearTimeout(timer); resolve(out.slice(0, nl)); }
+      });
+      proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`hstsim serve exited with ${code}: ${this.stderr}`)); });
+    });
+    const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(line);
+    assert.ok(m, `no address in the first line: ${line}`);
+    this.port = Number(m[1]);
+    this.base = `http://127.0.0.1:${this.port}`;
+    return this;
+  }
+
+  async stop() {
+    const p = this.proc;
+    if (!p || p.exitCode !== null) return;
+    const exited = new Promise((resolve) => p.once('exit', resolve));
+    p.kill('SIGTERM');
+    const t = setTimeout(() => p.kill('SIGKILL'), 5000);
+    await exited;
+    clearTimeout(t);
+    this.proc = null;
+  }
+
+  async get(p) {
+    const r = await fetch(this.base + p);
+    const body = await r.json();
+    return { status: r.status, body };
+  }
+
+  async post(p, body) {
+    const r = await fetch(this.base + p, { method: 'POST', headers: { 'Content-Type': 'application/json' }, body: JSON.stringify(body) });
+    return { status: r.status, body: await r.json() };
+  }
+
+  async state() { return (await this.get('/api/state')).body; }
+}
+
+// ------------------------------------------------------------------------------------------------
+// The browser, and everything the page says that it should not.
+
+const server = new Server();
+let browser; // a persistent context on a fresh, empty profile
+let page;
+let profileDir;
+const problems = [];      // console errors, page errors, failed requests, HTTP errors
+const external = [];      // requests that left 127.0.0.1
+let tolerateWsFailures = false; // while the server is down on purpose
+
+/** Polls fn until it returns something truthy; on timeout fails with what the page shows. */
+async function waitFor(what, fn, timeout = 15000, every = 100) {
+  const t0 = Date.now();
+  let last;
+  for (;;) {
+    try {
+      last = await fn();
+      if (last) return last;
+    } catch (e) {
+      last = e;
+    }
+    if (Date.now() - t0 > timeout) {
+      let shown = '';
+      try {
+        shown = await page.evaluate(() => [...document.querySelectorAll('.error')].filter((e) => e.textContent.trim())
+          .map((e) => `${e.id || e.dataset.errorFor}: ${e.textContent.trim()}`).join('; '));
+      } catch { /* no page */ }
+      assert.fail(`timed out after ${timeout} ms waiting for ${what} (last: ${last instanceof Error ? last.message : JSON.stringify(last)})` +
+        (shown ? `; the page shows errors: ${shown}` : ''));
+    }
+    await new Promise((r) => setTimeout(r, every));
+  }
+}
+
+const js = (fn, arg) => page.evaluate(fn, arg);
+
+/** Starts or pauses with the page's run/pause button (a precondition of several tests). */
+async function setRunning(on) {
+  if ((await server.state()).running !== on) await page.click('#btn-run');
+  await waitFor(on ? 'running' : 'paused', async () => (await server.state()).running === on);
+  await waitFor('the button to follow', async () => (await text('#btn-run')) === (on ? 'Pause' : 'Start'));
+}
+const text = async (sel) => (await page.locator(sel).textContent()).trim();
+
+before(async () => {
+  await server.start();
+  profileDir = fs.mkdtempSync(path.join(os.tmpdir(), 'hstsim-chromium-'));
+  browser = await chromium.launchPersistentContext(profileDir, {
+    executablePath: chromiumPath,
+    headless: true,
+    viewport: { width: 1280, height: 720 },
+    acceptDownloads: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
+      '--no-first-run', '--disable-component-update', '--disable-sync'],
+  });
+  page = browser.pages()[0] || await browser.newPage();
+  page.on('console', (m) => {
+    if (m.type() !== 'error' && m.type() !== 'warning') return;
+    const t = m.text();
+    if (tolerateWsFailures && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(t)) return;
+    problems.push(`console ${m.type()}: ${t}`);
+  });
+  page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
+  page.on('requestfailed', (r) => {
+    if (tolerateWsFailures) return;
+    // A download the page hands to the browser is "aborted" for the page; it is not a failure.
+    if (/\/api\/(trace\?.*format=csv|session\/scenario)/.test(r.url())) return;
+    problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
+  });
+  page.on('request', (r) => {
+    const u = r.url();
+    if (!u.startsWith('http://127.0.0.1:') && !u.startsWith('ws://127.0.0.1:') && !u.startsWith('data:') && !u.startsWith('blob:')) external.push(u);
+  });
+  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} ${r.url()}`); });
+});
+
+after(async () => {
+  try { if (browser) await browser.close(); } catch { /* already gone */ }
+  await server.stop();
+  if (profileDir) fs.rmSync(profileDir, { recursive: true, force: true });
+});
+
+// ------------------------------------------------------------------------------------------------
+
+test('the page loads from the server alone, connects and shows no console errors', { timeout: 30000 }, async () => {
+  await page.goto(`${server.base}/`);
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
+  assert.equal(await text('#scenario-name'), 'paper-case2');
+  assert.equal(await page.locator('.plot-card').count(), 7, 'seven charts');
+  assert.ok(await page.locator('.plot-card canvas').count() >= 7, 'every chart has its canvas');
+  await waitFor('the preset list', async () => (await page.locator('#preset option').count()) >= 5);
+  await waitFor('the current gains in the gain panel', async () => (await page.inputValue('#gain-r2')) === '2');
+  assert.equal(await text('#healthy-true'), '16');
+  assert.equal(await text('#healthy-est'), '20', 'case 2 starts at 80 % of the truth: 1/rho_knu = 20');
+  assert.equal(await js(() => typeof globalThis.uPlot), 'function', 'uPlot was served by hstsim');
+  await page.waitForTimeout(500);
+  assert.deepEqual(problems, []);
+  assert.deepEqual(external, [], 'nothing is fetched from outside 127.0.0.1');
+});
+
+test('starting the simulation makes the error plot grow', { timeout: 30000 }, async () => {
+  const before0 = await js(() => ({ ...hstsim.board.info('e'), len: hstsim.store.length }));
+  const pixels0 = await js(() => document.querySelector('#plot-e canvas').toDataURL());
+  await page.selectOption('#speed', '100');
+  await waitFor('speed 100 on the server', async () => (await server.state()).speed === 100);
+  await page.click('#btn-run');
+  await waitFor('running on the server', async () => (await server.state()).running === true);
+  await waitFor('the run/pause button to say Pause', async () => (await text('#btn-run')) === 'Pause');
+  const grown = await waitFor('e(t) to cover 40 s', async () => {
+    const i = await js(() => ({ ...hstsim.board.info('e'), len: hstsim.store.length }));
+    return i.lastT > 40 && i.points > before0.points + 50 && i.len > before0.len + 200 ? i : null;
+  });
+  assert.ok(grown.xmax > before0.xmax);
+  assert.notEqual(await js(() => document.querySelector('#plot-e canvas').toDataURL()), pixels0, 'the canvas changed');
+  // What is plotted is the server's e(t): one stored sample against /api/trace at the same time.
+  const s = await js(() => { const i = hstsim.store.length >> 1; return { t: hstsim.store.at('t', i), e: hstsim.store.at('e', i) }; });
+  const tr = (await server.get(`/api/trace?from=${s.t}&to=${s.t}`)).body;
+  assert.equal(tr.t.length, 1, `one trace row at t = ${s.t}`);
+  assert.ok(Math.abs(tr.e[0] - s.e) <= 1e-6 * Math.abs(tr.e[0]) + 1e-12, `e(${s.t}) plotted ${s.e}, served ${tr.e[0]}`);
+});
+
+test('a stuck-motor fault injected from the panel reaches the server, the log and the estimate', { timeout: 40000 }, async () => {
+  await page.fill('#fault-motor', '5');
+  await page.selectOption('#fault-kind', 'stuck');
+  await page.fill('#fault-force', '2e5');
+  await page.selectOption('#fault-when', 'now');
+  await page.click('#btn-fault');
+  const st = await waitFor('the fault in /api/state', async () => {
+    const s = await server.state();
+    const f = s.faults.find((x) => x.motor === 5 && x.active);
+    return f && s.sample.healthy === 15 ? { s, f } : null;
+  });
+  assert.deepEqual(st.f.force, [{ const: 200000 }]);
+  assert.equal(st.f.kind, 'force');
+  const tInj = st.f.from;
+  assert.ok(tInj < 500, `injected before the scenario's own fault at 600 s (t = ${tInj})`);
+  await waitFor('the event log entry', async () => {
+    const t = await page.locator('#event-log li[data-kind="fault_injected"]').allTextContents();
+    return t.some((x) => /motor 5/.test(x));
+  });
+  await waitFor('the fault in the panel list', async () => (await page.locator(`#fault-list tr[data-fault-id="${st.f.id}"]`).count()) === 1);
+  await waitFor('the truth in the status line', async () => (await text('#healthy-true')) === '15');
+  assert.ok(await js((t) => hstsim.board.faults.some((m) => Math.abs(m.t - t) < 1e-6 && !m.end), tInj), 'a fault marker at the injection time');
+
+  // The adaptation's view: 1/rho_knu sits at its initial 20 until the fault, then moves toward
+  // the new truth, 15 (not monotonically: the speed transitions stir it, hence the margin).
+  await waitFor('150 s of simulated time after the fault', async () => (await js(() => hstsim.state.t)) > tInj + 150, 20000);
+  await setRunning(false);
+  const seen = await js((t) => {
+    const s = hstsim.store;
+    const at = (tt) => { const i = Math.min(s.length - 1, s.lowerBound(tt)); return { t: s.at('t', i), est: s.at('healthy_est', i), truth: s.at('healthy', i) }; };
+    return { before: at(t - 1), after: at(t + 150), now: at(Infinity), shown: hstsim.state.healthy_est };
+  }, tInj);
+  assert.equal(seen.before.truth, 16);
+  assert.equal(seen.after.truth, 15);
+  assert.ok(Math.abs(seen.before.est - 20) < 0.01, `estimate at its start value before the fault: ${JSON.stringify(seen.before)}`);
+  const gap0 = Math.abs(seen.before.est - 15);
+  assert.ok(Math.abs(seen.after.est - 15) < gap0 - 0.2, `150 s after the fault the estimate is nearer 15: ${JSON.stringify(seen)}`);
+  assert.ok(Math.abs(seen.now.est - 15) < gap0 - 0.2, `and now: ${JSON.stringify(seen)}`);
+  assert.equal(Number(await text('#healthy-est')).toFixed(2), seen.shown.toFixed(2), 'the status line shows it');
+  assert.equal(await text('#healthy-true'), '15');
+});
+
+test('scheduled and time-varying faults, loss of effectiveness, lock-in-place, a refusal at its field, and repair', { timeout: 30000 }, async () => {
+  await setRunning(false);
+  const t = (await server.state()).t;
+  const inject = async (setup) => {
+    const before = new Set((await server.get('/api/faults')).body.map((f) => f.id));
+    await setup();
+    await page.click('#btn-fault');
+    return waitFor('the new fault', async () => (await server.get('/api/faults')).body.find((f) => !before.has(f.id)));
+  };
+  // The paper's time-varying failure on its basis, at a simulated time ahead.
+  const tv = await inject(async () => {
+    await page.fill('#fault-motor', '7');
+    await page.selectOption('#fault-kind', 'timevarying');
+    await page.fill('#fault-A', '2e5');
+    await page.selectOption('#fault-when', 'at');
+    await page.fill('#fault-at', String(Math.round(t + 50)));
+  });
+  assert.equal(tv.motor, 7);
+  assert.equal(tv.pending, true);
+  assert.equal(tv.from, Math.round(t + 50));
+  assert.deepEqual(tv.force, [{ const: 200000 }, { sine: { amp: 200000, omega: 0.05, phase: -30 } }]);
+  await waitFor('the scheduled time marked on the plots', async () => js((t1) => hstsim.board.faults.some((m) => m.t === t1 && !m.end), tv.from));
+  await waitFor('the pending fault in the list', async () => (await page.locator(`#fault-list tr.pending[data-fault-id="${tv.id}"]`).count()) === 1);
+  // Loss of effectiveness with an unparameterizable term, now.
+  await page.selectOption('#fault-when', 'now');
+  const eff = await inject(async () => {
+    await page.fill('#fault-motor', '8');
+    await page.selectOption('#fault-kind', 'effectiveness');
+    await page.fill('#fault-eff', '0.5');
+    await page.check('#fault-unparam');
+    await page.fill('#fault-unparam-amp', '500');
+    await page.fill('#fault-unparam-omega', '0.09');
+    await page.fill('#fault-unparam-bound', '500');
+  });
+  assert.equal(eff.kind, 'effectiveness');
+  assert.equal(eff.effectiveness, 0.5);
+  assert.deepEqual(eff.unparam, [{ sine: { amp: 500, omega: 0.09, phase: 0 } }]);
+  assert.equal(eff.unparam_bound, 500);
+  await page.uncheck('#fault-unparam');
+  const lock = await inject(async () => {
+    await page.fill('#fault-motor', '9');
+    await page.selectOption('#fault-kind', 'lock');
+  });
+  assert.equal(lock.kind, 'lock_in_place');
+  // A motor that does not exist: the server's message next to the motor field.
+  const count = (await server.get('/api/faults')).body.length;
+  await page.fill('#fault-motor', '99');
+  await page.click('#btn-fault');
+  await waitFor('the refusal next to motor', async () => /out of range/.test(await text('[data-error-for="motor"]')));
+  assert.equal((await server.get('/api/faults')).body.length, count, 'nothing injected');
+  await page.fill('#fault-motor', '5');
+  // Repair the three from the list.
+  for (const f of [tv, eff, lock]) {
+    await page.click(`#fault-list tr[data-fault-id="${f.id}"] button[data-repair]`);
+    // Repaired: no longer active nor pending (a pending one is listed as cancelled).
+    await waitFor(`fault ${f.id} repaired`, async () =>
+      (await server.get('/api/faults')).body.some((x) => x.id === f.id && !x.active && !x.pending));
+    await waitFor(`fault ${f.id} without its Repair button`, async () =>
+      (await page.locator(`#fault-list tr[data-fault-id="${f.id}"] button[data-repair]`).count()) === 0);
+  }
+  await waitFor('the repairs in the event log', async () => (await page.locator('#event-log li[data-kind="fault_repaired"]').count()) >= 3);
+  await page.click('#btn-step'); // the truth follows at the next step: motor 5 is still failed
+  await waitFor('15 healthy motors again', async () => (await server.state()).sample.healthy === 15);
+});
+
+test('paused, the plots show the whole run; drag zooms, the wheel zooms, Shift+drag pans, Reset zoom restores', { timeout: 30000 }, async () => {
+  await setRunning(false);
+  const tNow = (await server.state()).t;
+  const whole = await waitFor('the whole run from /api/trace', async () => {
+    const b = await js(() => ({ t0: hstsim.board.t0, t1: hstsim.board.t1, label: document.getElementById('view-label').textContent }));
+    return b.t0 === 0 && Math.abs(b.t1 - tNow) < 0.2 ? b : null;
+  });
+  assert.match(whole.label, /whole run/);
+  const box = await page.locator('#plot-e .u-over').boundingBox();
+  const y = box.y + box.height / 2;
+  // Drag-select the second quarter of the time axis.
+  await page.mouse.move(box.x + box.width * 0.25, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.5, y, { steps: 6 });
+  await page.mouse.up();
+  const zoomed = await js(() => ({ ...hstsim.view }));
+  assert.equal(zoomed.mode, 'range');
+  const q = tNow / 4;
+  assert.ok(Math.abs(zoomed.t0 - q) < 0.05 * tNow && Math.abs(zoomed.t1 - 2 * q) < 0.05 * tNow, `zoomed to ${zoomed.t0}..${zoomed.t1} of ${tNow}`);
+  await waitFor('the zoomed range fetched at full resolution', async () => js(() => {
+    const e = hstsim.board.charts[0].u.data[0];
+    return e.length > 100 && e[0] <= hstsim.board.t0 + 1 && e[e.length - 1] >= hstsim.board.t1 - 1;
+  }));
+  // Every chart shares the time axis.
+  assert.ok(await js(() => hstsim.board.charts.every((c) => c.u.scales.x.min === hstsim.board.t0 && c.u.scales.x.max === hstsim.board.t1)));
+  // Wheel: zoom in around the cursor.
+  await page.mouse.move(box.x + box.width / 2, y);
+  await page.mouse.wheel(0, -300);
+  const wheeled = await waitFor('a narrower range', async () => {
+    const v = await js(() => [hstsim.view.t0, hstsim.view.t1]);
+    return v[1] - v[0] < 0.8 * (zoomed.t1 - zoomed.t0) ? v : null;
+  });
+  // Shift+drag: pan left by about a quarter of the range.
+  await page.keyboard.down('Shift');
+  await page.mouse.move(box.x + box.width * 0.4, y);
+  await page.mouse.down();
+  await page.mouse.move(box.x + box.width * 0.65, y, { steps: 5 });
+  await page.mouse.up();
+  await page.keyboard.up('Shift');
+  const panned = await js(() => [hstsim.view.t0, hstsim.view.t1]);
+  const span = wheeled[1] - wheeled[0];
+  assert.ok(Math.abs((panned[1] - panned[0]) - span) < 1e-6 * span + 1e-9, 'panning keeps the span');
+  assert.ok(Math.abs((wheeled[0] - panned[0]) - 0.25 * span) < 0.05 * span, `panned by a quarter: ${wheeled} -> ${panned}`);
+  await page.click('#btn-zoom-reset');
+  await waitFor('the whole run again', async () => js((t) => hstsim.board.t0 === 0 && Math.abs(hstsim.board.t1 - t) < 0.2, tNow));
+});
+
+test('changing r2 in the gain panel changes /api/gains', { timeout: 20000 }, async () => {
+  await setRunning(false);
+  await page.fill('#gain-r2', '2.5');
+  await page.click('#btn-gains');
+  await waitFor('r2 = 2.5 on the server', async () => (await server.get('/api/gains')).body.r2 === 2.5);
+  await waitFor('the panel showing it', async () => (await text('#gain-current-r2')) === '= 2.5');
+  await waitFor('a gains event in the log', async () => (await page.locator('#event-log li[data-kind="gains"]').count()) >= 1);
+  assert.equal(await text('#gain-error-r2'), '');
+});
+
+test('a negative gain shows the server error next to its field and changes nothing', { timeout: 20000 }, async () => {
+  const gains0 = (await server.get('/api/gains')).body;
+  const refusal = await server.post('/api/gains', { r2: -1 }); // what the server says, for comparison
+  assert.equal(refusal.status, 400);
+  assert.equal(refusal.body.error.field, 'r2');
+  await page.fill('#gain-r2', '-1');
+  await page.click('#btn-gains');
+  await waitFor('the error next to r2', async () => (await text('#gain-error-r2')) === refusal.body.error.message);
+  assert.ok(await page.locator('#gain-error-r2').isVisible());
+  assert.equal(await page.locator('#gains-error').isVisible(), false, 'shown at the field, not under the panel');
+  assert.deepEqual((await server.get('/api/gains')).body, gains0, 'nothing changed');
+
+  // Another field: the message moves to it.
+  await page.click('#btn-gains-revert');
+  await page.fill('#gain-gamma_xi', '-3');
+  await page.click('#btn-gains');
+  await waitFor('the error next to gamma_xi', async () => /must be >= 0/.test(await text('#gain-error-gamma_xi')));
+  assert.equal(await text('#gain-error-r2'), '');
+  assert.deepEqual((await server.get('/api/gains')).body, gains0, 'nothing changed');
+  await page.click('#btn-gains-revert');
+});
+
+test('the snapshot button shows the server\'s PNG', { timeout: 30000 }, async () => {
+  await page.click('#btn-snapshot');
+  const outcome = await waitFor('a decoded snapshot image or a refusal', async () => {
+    if (await page.locator('#snapshot-error').isVisible()) return 'refused';
+    return (await js(() => {
+      const img = document.getElementById('snapshot-img');
+      return !img.hidden && img.complete && img.naturalWidth > 0 ? img.decode().then(() => img.naturalWidth) : 0;
+    })) > 0 ? 'image' : null;
+  }, 25000);
+  assert.equal(outcome, 'image', `the page shows: ${await text('#snapshot-error')}`);
+  const size = await js(() => { const i = document.getElementById('snapshot-img'); return [i.naturalWidth, i.naturalHeight]; });
+  assert.deepEqual(size, [1280, 720]);
+});
+
+test('CSV download and session export', { timeout: 20000 }, async () => {
+  const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#lnk-csv')]);
+  const rows = fs.readFileSync(await csv.path(), 'utf8').trim().split('\n');
+  assert.match(rows[0], /^t,x,v,xm,vm,e,ev,/);
+  assert.ok(rows.length > 1000, `rows: ${rows.length}`);
+  const [session] = await Promise.all([page.waitForEvent('download'), page.click('#lnk-session')]);
+  assert.match(session.suggestedFilename(), /paper-case2-session\.json$/);
+  const sc = JSON.parse(fs.readFileSync(await session.path(), 'utf8'));
+  assert.ok(sc.schedule.some((c) => c.op === 'fault' && c.motor === 5), 'the injected fault is in the session');
+  assert.ok(sc.schedule.some((c) => c.op === 'gains' && c.r2 === 2.5), 'the gain change is in the session');
+});
+
+test('a scenario file is validated by the server; a good one loads', { timeout: 30000 }, async () => {
+  await setRunning(false);
+  const base = (await server.get('/api/scenario')).body;
+  const bad = structuredClone(base);
+  bad.train.motors = 0;
+  const refusal = await server.post('/api/scenario', bad);
+  assert.equal(refusal.status, 400);
+  const t0 = (await server.state()).t;
+  await page.setInputFiles('#scenario-file', { name: 'bad.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(bad)) });
+  await waitFor('the refusal next to the file control', async () => {
+    const t = await text('#scenario-error');
+    return t.includes(refusal.body.error.message) && t.includes(refusal.body.error.field);
+  });
+  const s1 = await server.state();
+  assert.equal(s1.scenario, 'paper-case2');
+  assert.equal(s1.t, t0, 'nothing changed');
+
+  const good = structuredClone(base);
+  good.name = 'paper-case2-4000s';
+  good.duration = 4000;
+  await page.setInputFiles('#scenario-file', { name: 'good.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(good)) });
+  await waitFor('the uploaded scenario on the server', async () => {
+    const s = await server.state();
+    return s.scenario === 'paper-case2-4000s' && s.duration === 4000 && s.t === 0;
+  });
+  await waitFor('its name on the page', async () => (await text('#scenario-name')) === 'paper-case2-4000s');
+  assert.equal(await page.locator('#scenario-error').isVisible(), false);
+});
+
+test('the controller picker reloads the scenario with a baseline and back', { timeout: 30000 }, async () => {
+  for (const kind of ['pid', 'fixed_gain', 'adaptive']) {
+    await page.selectOption('#controller-kind', kind);
+    await page.click('#btn-controller');
+    await waitFor(`controller.kind = ${kind}`, async () => (await server.get('/api/scenario')).body.controller.kind === kind);
+    assert.equal(await page.locator('#controller-error').isVisible(), false);
+  }
+  assert.equal((await server.state()).scenario, 'paper-case2-4000s');
+});
+
+test('Reset returns the run to t = 0 and the plots start over', { timeout: 20000 }, async () => {
+  await page.selectOption('#speed', '100');
+  await setRunning(true);
+  await waitFor('some history', async () => (await js(() => hstsim.store.lastT)) > 50);
+  await page.click('#btn-reset');
+  await waitFor('t = 0 on the server', async () => (await server.state()).t < 1e-9);
+  await waitFor('paused, as a reset leaves it', async () => (await text('#btn-run')) === 'Start');
+  await waitFor('a reset in the event log', async () => (await page.locator('#event-log li[data-kind="control"]').allTextContents()).some((x) => /reset/.test(x)));
+  await waitFor('the page to drop the old run', async () => js(() => !(hstsim.store.lastT > 1) && hstsim.store.length <= 2));
+});
+
+test('smooth at 100x: at least 30 plot redraws per second holding 10 minutes of history', { timeout: 60000 }, async () => {
+  await page.selectOption('#window', '600'); // the hardest case: all ten minutes on screen
+  await page.selectOption('#speed', '100');
+  await waitFor('speed 100', async () => (await server.state()).speed === 100);
+  await page.click('#btn-zoom-reset');
+  await setRunning(true);
+  await waitFor('600 s of history in the page', async () => (await js(() => hstsim.store.lastT - hstsim.store.firstT)) >= 600, 20000);
+  const m = await js(async () => {
+    const s = hstsim.stats;
+    const b = hstsim.board;
+    const start = { frames: s.frames, redraws: s.redraws, draws: b.draws, batches: s.batches, missed: hstsim.conn.missed };
+    const times = [];
+    let worstGap = 0;
+    let prev = performance.now();
+    const t0 = prev;
+    await new Promise((resolve) => {
+      const tick = (now) => {
+        worstGap = Math.max(worstGap, now - prev);
+        prev = now;
+        times.push(s.renderMs);
+        if (now - t0 < 5000) requestAnimationFrame(tick);
+        else resolve();
+      };
+      requestAnimationFrame(tick);
+    });
+    const secs = (performance.now() - t0) / 1000;
+    times.sort((x, y) => x - y);
+    return {
+      seconds: secs,
+      redraws_per_s: (s.redraws - start.redraws) / secs,
+      draws_per_s: (b.draws - start.draws) / secs,
+      frames_per_s: (s.frames - start.frames) / secs,
+      batches_per_s: (s.batches - start.batches) / secs,
+      missed_batches: hstsim.conn.missed - start.missed,
+      redraw_ms_median: times[times.length >> 1],
+      redraw_ms_p95: times[Math.floor(times.length * 0.95)],
+      worst_frame_gap_ms: worstGap,
+      history_s: hstsim.store.lastT - hstsim.store.firstT,
+      samples_held: hstsim.store.length,
+      window_s: hstsim.view.span,
+      points_drawn_per_series: hstsim.board.info('e').points,
+    };
+  });
+  m.realtime_factor = (await server.state()).realtime_factor;
+  m.viewport = '1280x720';
+  fs.writeFileSync(path.join(outDir, 'dashboard_fps.json'), `${JSON.stringify(m, null, 2)}\n`);
+  console.log(`# smoothness at 100x, 10 min window: ${m.redraws_per_s.toFixed(1)} redraws/s (uPlot draws ${m.draws_per_s.toFixed(1)}/s), ` +
+    `redraw median ${m.redraw_ms_median.toFixed(1)} ms, p95 ${m.redraw_ms_p95.toFixed(1)} ms, ${m.samples_held} samples over ${m.history_s.toFixed(0)} s held`);
+  assert.ok(m.history_s >= 600, `history held: ${m.history_s} s`);
+  assert.ok(m.redraws_per_s >= 30, `redraws per second: ${m.redraws_per_s}`);
+  assert.ok(m.draws_per_s >= 30, `uPlot draws per second: ${m.draws_per_s}`);
+  assert.ok(m.missed_batches <= 0.05 * m.batches_per_s * m.seconds, `the page keeps up with the stream: ${m.missed_batches} batches missed`);
+});
+
+test('screenshots of the running dashboard at 1280x720 and 400 px wide', { timeout: 30000 }, async () => {
+  assert.equal((await server.state()).running, true);
+  if (await page.locator('#btn-snapshot-close').isVisible()) await page.click('#btn-snapshot-close');
+  await page.waitForTimeout(300);
+  const wide = path.join(outDir, 'dashboard.png');
+  await page.screenshot({ path: wide });
+  assert.ok(fs.statSync(wide).size > 20000);
+  if (process.env.HSTSIM_UPDATE_SCREENSHOT === '1') {
+    fs.mkdirSync(path.join(repo, 'assets/screenshots'), { recursive: true });
+    fs.copyFileSync(wide, path.join(repo, 'assets/screenshots/dashboard.png'));
+  }
+
+  await page.setViewportSize({ width: 400, height: 860 });
+  await waitFor('the charts to fit 400 px', async () => js(() => [...document.querySelectorAll('.plot-card canvas')]
+    .every((c) => c.getBoundingClientRect().width <= 400 && c.getBoundingClientRect().width > 250)));
+  const layout = await js(() => ({
+    scrollWidth: document.documentElement.scrollWidth,
+    runVisible: document.getElementById('btn-run').getBoundingClientRect().right <= 400,
+    plotsLeft: document.getElementById('plot-e').getBoundingClientRect().left,
+  }));
+  assert.ok(layout.scrollWidth <= 400, `no horizontal scrolling at 400 px (scrollWidth ${layout.scrollWidth})`);
+  assert.ok(layout.runVisible, 'the run button fits');
+  await page.waitForTimeout(300);
+  await page.screenshot({ path: path.join(outDir, 'dashboard-narrow.png'), fullPage: true });
+  await page.setViewportSize({ width: 1280, height: 720 });
+});
+
+test('Space toggles run/pause, but not while typing in a field', { timeout: 20000 }, async () => {
+  const running0 = (await server.state()).running;
+  await page.click('h1');
+  await page.keyboard.press('Space');
+  await waitFor('the run state to flip', async () => (await server.state()).running === !running0);
+  await page.focus('#fault-until');
+  await page.keyboard.press('Space');
+  await page.waitForTimeout(400);
+  assert.equal((await server.state()).running, !running0, 'typing a space in a field does not toggle');
+  assert.equal(await page.inputValue('#fault-until'), ' ');
+  await page.fill('#fault-until', '');
+  await page.click('h1');
+  await page.keyboard.press('Space');
+  await waitFor('back', async () => (await server.state()).running === running0);
+});
+
+test('after the server restarts, the page reconnects and re-fetches the history', { timeout: 40000 }, async () => {
+  const port = server.port;
+  tolerateWsFailures = true;
+  await server.stop();
+  await waitFor('the link to show the outage', async () => ['waiting', 'reconnecting'].includes(
+    await page.getAttribute('#conn-status', 'data-state')), 10000);
+  await page.waitForTimeout(1000);
+  await server.start({ port, scenario: 'paper-case1' });
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  tolerateWsFailures = false;
+  await waitFor('the new session on the page', async () => (await text('#scenario-name')) === 'paper-case1');
+  await page.click('#btn-step');
+  await waitFor('the new history in the store', async () => js(() => hstsim.store.length > 0 && hstsim.store.lastT < 1));
+  await waitFor('the new scenario\'s faults (none) in the panel', async () => (await page.locator('#fault-list tr').count()) === 0);
+});
+
+test('no console errors, page errors or failed requests over the whole session', () => {
+  assert.deepEqual(problems, []);
+  assert.deepEqual(external, []);
+});

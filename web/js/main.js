@@ -1,0 +1,477 @@
+// The hstsim dashboard: wires the /ws stream, the column store, the plots and the panels.
+//
+// Views: while running, a rolling window that ends at the newest sample and scrolls smoothly (it
+// is redrawn on every animation frame); while paused, the whole run from the server's history
+// (/api/trace); a zoom (drag, wheel) or pan freezes a range, fetched from /api/trace at full
+// resolution, until "Reset zoom".
+
+import { ApiError, Commander, getJson } from './api.js';
+import { Connection } from './connection.js';
+import { num, seconds } from './format.js';
+import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, setupSnapshot, showMessage } from './panels.js';
+import { PlotBoard } from './plots.js';
+import { ColumnStore } from './store.js';
+
+const $ = (id) => document.getElementById(id);
+
+const conn = new Connection('ws');
+const store = new ColumnStore();
+const stats = {
+  frames: 0,     // animation frames seen
+  redraws: 0,    // frames in which the charts were redrawn
+  renderMs: 0,   // time spent in the last redraw
+  maxRenderMs: 0,
+  batches: 0,
+  samples: 0,
+};
+
+const app = {
+  conn,
+  cmd: new Commander(conn),
+  store,
+  stats,
+  state: { t: 0, running: false, speed: 1, status: 'ok', mode: 1, healthy: NaN, healthy_est: NaN, realtime_factor: 0 },
+  meta: { scenario: '', duration: 0, motors: 0 },
+  scenario: null, // GET /api/scenario
+  faults: [],
+  events: [],
+  view: { mode: 'live', t0: 0, t1: 0, span: 120 },
+  visibleRange: () => [board.t0, board.t1],
+  refreshFaults: () => debounce('faults', 100, refreshFaults),
+  refreshGains: () => debounce('gains', 100, refreshGains),
+};
+globalThis.hstsim = app; // for the console and the end-to-end tests
+
+const timers = {};
+function debounce(key, ms, fn) {
+  clearTimeout(timers[key]);
+  timers[key] = setTimeout(fn, ms);
+}
+
+// ------------------------------------------------------------------------------------------------
+// Plots and the view.
+
+const board = new PlotBoard($('plots'), {
+  onSelect: (t0, t1) => setRange(t0, t1),
+  onZoom: (factor, at) => {
+    const [a, b] = [board.t0, board.t1];
+    const span = Math.max(0.05, (b - a) * factor);
+    const f = (at - a) / (b - a || 1);
+    setRange(at - f * span, at + (1 - f) * span);
+  },
+  onPan: (dt) => setRange(board.t0 + dt, board.t1 + dt),
+  onReset: () => resetZoom(),
+});
+app.board = board;
+
+function setRange(t0, t1) {
+  if (!(t1 > t0)) return;
+  app.view.mode = 'range';
+  app.view.t0 = t0;
+  app.view.t1 = t1;
+  updateViewLabel();
+}
+
+function resetZoom() {
+  app.view.mode = 'live';
+  updateViewLabel();
+}
+
+// Smooth scrolling: the window's right edge glides from where it is to the newest time over 1.5
+// batch intervals (so it is still moving when the next batch comes), and the plots move on every
+// frame rather than in 30 Hz jumps; the price is ~50 ms of display lag.
+const glide = { from: 0, to: 0, at: 0, interval: 33 };
+function glideTime(now) {
+  const f = Math.min(1, Math.max(0, (now - glide.at) / (1.5 * glide.interval)));
+  return glide.from + (glide.to - glide.from) * f;
+}
+function newestArrived(t, now, rewound) {
+  const shown = rewound ? t : glideTime(now);
+  if (glide.at) glide.interval = Math.min(200, Math.max(16, 0.8 * glide.interval + 0.2 * (now - glide.at)));
+  glide.from = Math.min(shown, t);
+  glide.to = t;
+  glide.at = now;
+}
+
+// History from the server for frozen views: whole run when paused, or the zoomed range.
+const trace = { store: null, key: '', wanted: '', busy: false, failedAt: -Infinity };
+function wantTrace(key, t0, t1) {
+  if (trace.key === key || trace.wanted === key) return;
+  // Offline the live store stands in (the reconnect brings the history); after a failure, wait.
+  if (!conn.isOpen() || performance.now() - trace.failedAt < 2000) return;
+  trace.wanted = key;
+  debounce('trace', 120, async () => {
+    if (trace.busy) { trace.wanted = ''; return; } // the next frame asks again
+    trace.busy = true;
+    const q = new URLSearchParams({ max_points: String(Math.min(20000, 4 * board.buckets())) });
+    if (t0 !== null) {
+      q.set('from', String(Math.max(0, t0)));
+      q.set('to', String(Math.max(t1, t0 + 1e-3)));
+    }
+    try {
+      const msg = await getJson(`api/trace?${q}`);
+      if (trace.wanted === key) {
+        const s = new ColumnStore(Math.max(2, msg.t.length + 1));
+        s.load(msg);
+        trace.store = s;
+        trace.key = key;
+      }
+    } catch {
+      // The live store stands in; a later frame asks again.
+      trace.failedAt = performance.now();
+      if (trace.wanted === key) trace.wanted = '';
+    } finally {
+      trace.busy = false;
+    }
+  });
+}
+
+/** The range to show now and the store to draw it from. */
+function currentView(now) {
+  const v = app.view;
+  if (v.mode === 'range') {
+    const key = `r:${v.t0}:${v.t1}:${historyGen}`;
+    wantTrace(key, v.t0, v.t1);
+    return [v.t0, v.t1, trace.key === key ? trace.store : store];
+  }
+  if (app.state.running) {
+    const tR = Math.max(glideTime(now), 1e-3);
+    return [Math.max(0, tR - v.span), tR, store];
+  }
+  // Paused: the whole run, as far as the server keeps it.
+  const key = `w:${store.lastT}:${historyGen}`;
+  wantTrace(key, null, null);
+  const src = trace.key === key ? trace.store : store;
+  const t0 = Number.isFinite(src.firstT) ? Math.min(src.firstT, 0) : 0;
+  const t1 = Number.isFinite(src.lastT) ? src.lastT : 0;
+  return [t0, Math.max(t1, t0 + 1), src];
+}
+
+let historyGen = 0; // bumps when the stored history is replaced (reconnect, reset, new scenario)
+let lastKey = '';
+let markersGen = 0;
+function frame(now) {
+  requestAnimationFrame(frame);
+  stats.frames++;
+  const [t0, t1, src] = currentView(now);
+  const key = `${t0}|${t1}|${src === store ? 's' : 't'}${src.version}|${markersGen}|${board.charts[0].u.width}`;
+  if (key === lastKey) return;
+  lastKey = key;
+  const a = performance.now();
+  board.render(t0, t1, src);
+  stats.renderMs = performance.now() - a;
+  stats.maxRenderMs = Math.max(stats.maxRenderMs, stats.renderMs);
+  stats.redraws++;
+}
+requestAnimationFrame(frame);
+
+function updateViewLabel() {
+  const v = app.view;
+  let text;
+  if (v.mode === 'range') text = `zoomed: ${num(v.t0, 5)}–${num(v.t1, 5)} s`;
+  else if (app.state.running) text = `live: last ${num(v.span)} s`;
+  else text = 'paused: whole run';
+  $('view-label').textContent = text;
+}
+
+$('window').addEventListener('change', (e) => {
+  app.view.span = Number(e.target.value);
+  updateViewLabel();
+});
+$('btn-zoom-reset').addEventListener('click', resetZoom);
+
+// ------------------------------------------------------------------------------------------------
+// Markers: mode intervals from the scenario, fault times from the fault list and the events.
+
+function modeLabel(m, base, i) {
+  const parts = [];
+  if (base) {
+    if (m.c > 1.5 * base.c) parts.push('tunnel');
+    if (m.theta_deg) parts.push(`slope ${num(m.theta_deg)}°`);
+    if (m.D) parts.push('curve');
+    if (m.mass && base.mass && m.mass !== base.mass) parts.push('mass');
+    if (!parts.length && (m.a !== base.a || m.b !== base.b || m.c !== base.c)) parts.push('resistance');
+  }
+  return `mode ${i + 1}${parts.length ? `: ${parts.join(' + ')}` : ''}`;
+}
+
+function modeIntervals() {
+  const modes = app.scenario?.modes || [];
+  const end = app.meta.duration || app.scenario?.duration || 0;
+  return modes.map((m, i) => ({
+    t0: m.from,
+    t1: i + 1 < modes.length ? modes[i + 1].from : end,
+    index: i,
+    label: modeLabel(m, modes[0], i),
+  }));
+}
+
+function updateMarkers() {
+  const marks = [];
+  const seen = new Set();
+  const add = (t, label, end) => {
+    if (!Number.isFinite(t)) return;
+    const k = `${t.toFixed(3)}|${end}`;
+    if (seen.has(k)) return;
+    seen.add(k);
+    marks.push({ t, label, end });
+  };
+  const motorOf = new Map(app.faults.map((f) => [f.id, f.motor]));
+  // Past fault times from this run's events (a repaired fault leaves the fault list), ...
+  let first = 0;
+  app.events.forEach((e, i) => {
+    if (e.kind === 'scenario' || (e.kind === 'control' && e.text === 'reset')) first = i + 1;
+  });
+  for (const e of app.events.slice(first)) {
+    if (e.kind === 'fault_start') {
+      const m = motorOf.get(e.id) ?? (/on motor (\d+)/.exec(e.text) || [])[1];
+      add(e.t, `motor ${m ?? '?'} fails (#${e.id})`, false);
+    } else if (e.kind === 'fault_end') {
+      add(e.t, `#${e.id} ends`, true);
+    } else if (e.kind === 'fault_repaired') {
+      add(e.t, `#${e.id} repaired`, true);
+    }
+  }
+  // ... and the scheduled ones from the fault list.
+  for (const f of app.faults) {
+    add(f.from, `motor ${f.motor} fails (#${f.id})`, false);
+    if (f.to !== null && f.to !== undefined) add(f.to, `#${f.id} ends`, true);
+  }
+  marks.sort((a, b) => a.t - b.t);
+  board.setMarkers(modeIntervals(), marks);
+  markersGen++;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Status line.
+
+function setText(id, text) {
+  const el = $(id);
+  if (el.textContent !== text) el.textContent = text;
+}
+
+function currentModeLabel(mode) {
+  const m = modeIntervals()[mode - 1];
+  return m ? m.label : `mode ${mode}`;
+}
+
+function applyState(s) {
+  const wasRunning = app.state.running;
+  Object.assign(app.state, s);
+  setText('sim-time', app.meta.duration ? `${seconds(s.t)} / ${num(app.meta.duration)} s` : seconds(s.t));
+  setText('rtf', s.running ? `${num(s.realtime_factor, 3)}x` : `paused (${s.speed === 'max' ? 'max' : `${num(s.speed)}x`})`);
+  setText('mode', currentModeLabel(s.mode));
+  setText('healthy-true', num(s.healthy, 4));
+  setText('healthy-est', num(s.healthy_est, 4));
+  setText('run-status', s.status === 'diverged' && s.reason ? `diverged: ${s.reason}` : s.status);
+  $('run-status').dataset.status = s.status;
+  const run = $('btn-run');
+  const label = s.running ? 'Pause' : 'Start';
+  if (run.textContent !== label) run.textContent = label;
+  run.dataset.running = String(!!s.running);
+  $('btn-step').disabled = !!s.running;
+  const speed = $('speed');
+  const sv = s.speed === 'max' ? 'max' : String(s.speed);
+  if (document.activeElement !== speed && speed.value !== sv && [...speed.options].some((o) => o.value === sv)) speed.value = sv;
+  if (wasRunning !== !!s.running) updateViewLabel();
+  setText('missed', String(conn.missed));
+  document.querySelector('.missed-wrap').hidden = conn.missed === 0;
+}
+
+function connectionBadge(detail) {
+  const el = $('conn-status');
+  const { state } = detail;
+  const text = {
+    connecting: 'connecting…',
+    open: 'live',
+    reconnecting: 'reconnecting…',
+    waiting: `reconnecting in ${((detail.delay || 0) / 1000).toFixed(1)} s`,
+    closed: 'disconnected',
+  }[state] || state;
+  el.textContent = text;
+  el.dataset.state = state;
+}
+
+// ------------------------------------------------------------------------------------------------
+// Panels.
+
+const scenarioPanel = setupScenarioPanel(app);
+const faultPanel = setupFaultPanel(app);
+const gainPanel = setupGainPanel(app);
+const eventLog = setupEventLog();
+setupSnapshot(app);
+
+async function refreshFaults() {
+  try {
+    app.faults = await getJson('api/faults');
+    faultPanel.render(app.faults, app.meta.motors);
+    updateMarkers();
+  } catch { /* shown on the next successful refresh */ }
+}
+
+async function refreshGains() {
+  try {
+    gainPanel.show(await getJson('api/gains'));
+  } catch { /* idem */ }
+}
+
+/** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
+function applyFullState(s) {
+  app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
+  setText('scenario-name', s.scenario);
+  document.title = `hstsim: ${s.scenario}`;
+  app.faults = s.faults || [];
+  faultPanel.render(app.faults, s.motors);
+  gainPanel.show(s.gains || {}, { keepEdits: false });
+  applyState({
+    t: s.t, running: s.running, speed: s.speed, status: s.status, mode: s.sample?.mode ?? 1,
+    healthy: s.sample?.healthy, healthy_est: s.estimates?.healthy_est, realtime_factor: s.realtime_factor,
+    reason: s.reason,
+  });
+  refreshScenario();
+  scenarioPanel.refresh();
+}
+
+async function refreshAll() {
+  try {
+    applyFullState(await getJson('api/state'));
+  } catch { /* the next hello or event refreshes */ }
+}
+
+async function refreshScenario() {
+  try {
+    app.scenario = await getJson('api/scenario');
+    scenarioPanel.setController(app.scenario?.controller?.kind);
+    updateMarkers();
+    applyState(app.state);
+  } catch { /* idem */ }
+}
+
+async function refreshEvents() {
+  try {
+    const r = await getJson('api/events?since=0');
+    app.events = r.events || [];
+    eventLog.clear();
+    eventLog.add(app.events);
+    updateMarkers();
+  } catch { /* idem */ }
+}
+
+function onEvent(e) {
+  app.events.push(e);
+  if (app.events.length > 2000) app.events.splice(0, app.events.length - 2000);
+  eventLog.add([e]);
+  if (e.kind.startsWith('fault_') || e.kind === 'control' || e.kind === 'scenario') updateMarkers();
+  switch (e.kind) {
+    case 'fault_injected': case 'fault_repaired': case 'fault_start': case 'fault_end':
+      app.refreshFaults();
+      break;
+    case 'gains':
+      app.refreshGains();
+      break;
+    case 'scenario':
+      debounce('all', 50, refreshAll);
+      break;
+    case 'control':
+      if (/reset/i.test(e.text)) app.refreshFaults();
+      break;
+    default:
+      break;
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
+// The stream.
+
+conn.addEventListener('state', (ev) => connectionBadge(ev.detail));
+conn.addEventListener('message', (ev) => {
+  const msg = ev.detail;
+  const now = performance.now();
+  switch (msg.type) {
+    case 'hello':
+      applyFullState(msg.state);
+      refreshEvents();
+      break;
+    case 'history':
+      store.load(msg);
+      historyGen++;
+      newestArrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
+      break;
+    case 'samples': {
+      stats.batches++;
+      const { added, rewound } = store.appendColumns(msg);
+      stats.samples += added;
+      if (rewound) historyGen++;
+      if (added) newestArrived(store.lastT, now, rewound);
+      if (msg.state) {
+        if (msg.state.t < app.state.t - 1e-9 || rewound) historyGen++;
+        applyState(msg.state);
+      }
+      break;
+    }
+    case 'event':
+      onEvent(msg);
+      break;
+    default:
+      break;
+  }
+});
+
+// ------------------------------------------------------------------------------------------------
+// Toolbar.
+
+const toolbarError = $('toolbar-error');
+async function control(body) {
+  showMessage(toolbarError, null);
+  try {
+    await app.cmd.command('control', body);
+  } catch (e) {
+    showMessage(toolbarError, e);
+  }
+}
+
+function toggleRun() {
+  control({ action: app.state.running ? 'pause' : 'start' });
+}
+
+$('btn-run').addEventListener('click', toggleRun);
+$('btn-step').addEventListener('click', () => {
+  const n = Number($('step-count').value);
+  if (!Number.isInteger(n) || n < 1) {
+    showMessage(toolbarError, new ApiError('a positive whole number of steps', 'steps'));
+    return;
+  }
+  control({ action: 'step', steps: n });
+});
+$('btn-reset').addEventListener('click', () => control({ action: 'reset' }));
+$('speed').addEventListener('change', async (e) => {
+  showMessage(toolbarError, null);
+  const v = e.target.value;
+  try {
+    await app.cmd.command('speed', { factor: v === 'max' ? 'max' : Number(v) });
+  } catch (err) {
+    showMessage(toolbarError, err);
+  }
+});
+$('lnk-csv').addEventListener('click', (e) => {
+  // The visible range when zoomed, else the whole run.
+  const q = new URLSearchParams({ format: 'csv', max_points: '1000000' });
+  if (app.view.mode === 'range') {
+    q.set('from', String(Math.max(0, app.view.t0)));
+    q.set('to', String(app.view.t1));
+  }
+  e.currentTarget.href = `api/trace?${q}`;
+});
+
+// Space toggles run/pause, except while typing in a field or on a focused control.
+document.addEventListener('keydown', (e) => {
+  if (e.code !== 'Space' && e.key !== ' ') return;
+  if (e.repeat || e.ctrlKey || e.metaKey || e.altKey) return;
+  const t = e.target;
+  if (t instanceof HTMLElement && (t.isContentEditable || t.closest('input, textarea, select, button, a, [contenteditable]'))) return;
+  e.preventDefault();
+  toggleRun();
+});
+
+updateViewLabel();
+conn.start();

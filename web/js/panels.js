@@ -1,0 +1,502 @@
+// The side panels: scenario and controller, fault injection and repair, gains, the event log and
+// the snapshot. Every command is validated by the server; a refusal is shown next to the field it
+// names (or under the panel when no such field is on screen), and nothing is changed client-side.
+
+import { ApiError, getBlob, getJson } from './api.js';
+import { faultText, num, parseNumber } from './format.js';
+
+const $ = (id) => document.getElementById(id);
+
+/** Shows `err` (ApiError or string) in a message element, or hides it when err is null. */
+export function showMessage(el, err) {
+  if (!err) {
+    el.textContent = '';
+    el.hidden = true;
+    return;
+  }
+  const text = typeof err === 'string' ? err : (err.field ? `${err.field}: ${err.message}` : err.message);
+  el.textContent = text;
+  el.hidden = false;
+}
+
+/** Puts a server error next to the input it names, else into `fallback`. */
+function showFieldError(form, fallback, err) {
+  for (const slot of form.querySelectorAll('[data-error-for]')) {
+    slot.textContent = '';
+    slot.closest('.row, .gain-row')?.classList.remove('invalid');
+  }
+  showMessage(fallback, null);
+  if (!err) return;
+  const field = err.field || '';
+  const top = field.split(/[.[]/)[0];
+  const slot = [...form.querySelectorAll('[data-error-for]')].find((s) => s.dataset.errorFor === field)
+    || [...form.querySelectorAll('[data-error-for]')].find((s) => s.dataset.errorFor === top);
+  // An empty slot is display:none; whether its row is on screen is what counts.
+  const row = slot && (slot.closest('.row, .gain-row') || slot);
+  const visible = row && row.offsetParent !== null;
+  if (visible) {
+    slot.textContent = err.message;
+    slot.title = field;
+    row.classList.add('invalid');
+  } else {
+    showMessage(fallback, err);
+  }
+}
+
+/** Editing a field clears the refusal shown next to it. */
+function clearErrorsOnEdit(form) {
+  const clear = (e) => {
+    const row = e.target.closest('.row, .gain-row');
+    if (!row) return;
+    row.classList.remove('invalid');
+    for (const slot of row.querySelectorAll('[data-error-for]')) slot.textContent = '';
+  };
+  form.addEventListener('input', clear);
+  form.addEventListener('change', clear);
+}
+
+function flash(el, text) {
+  el.textContent = text;
+  clearTimeout(el._t);
+  el._t = setTimeout(() => { el.textContent = ''; }, 4000);
+}
+
+// ----------------------------------------------------------------------------------------------
+// Scenario: presets, file upload, controller (baselines by reloading with controller.kind).
+
+export function setupScenarioPanel(app) {
+  const preset = $('preset');
+  const desc = $('preset-desc');
+  const err = $('scenario-error');
+  const file = $('scenario-file');
+  const kind = $('controller-kind');
+  const kindErr = $('controller-error');
+  let presets = [];
+
+  // The user's pick stands until it is applied; till then the server's value does not overwrite it.
+  let kindPicked = false;
+  kind.addEventListener('change', () => { kindPicked = true; });
+  const describe = () => {
+    const p = presets.find((x) => x.name === preset.value);
+    desc.textContent = p ? p.description : '';
+  };
+  preset.addEventListener('change', describe);
+
+  $('btn-load-preset').addEventListener('click', async () => {
+    showMessage(err, null);
+    try {
+      await app.cmd.command('scenario', { preset: preset.value });
+    } catch (e) {
+      showMessage(err, e);
+    }
+  });
+
+  file.addEventListener('change', async () => {
+    showMessage(err, null);
+    const f = file.files && file.files[0];
+    if (!f) return;
+    let body;
+    try {
+      body = JSON.parse(await f.text());
+    } catch (e) {
+      showMessage(err, `${f.name} is not JSON: ${e.message}`);
+      file.value = '';
+      return;
+    }
+    try {
+      await app.cmd.command('scenario', { scenario: body });
+      flash(desc, `loaded ${f.name}`);
+    } catch (e) {
+      showMessage(err, `${f.name}: ${e.field ? `${e.field}: ` : ''}${e.message}`);
+    }
+    file.value = '';
+  });
+
+  $('btn-controller').addEventListener('click', async () => {
+    showMessage(kindErr, null);
+    try {
+      const sc = await getJson('api/scenario');
+      sc.controller = { ...(sc.controller || {}), kind: kind.value };
+      await app.cmd.command('scenario', { scenario: sc });
+      kindPicked = false;
+    } catch (e) {
+      showMessage(kindErr, e);
+    }
+  });
+
+  return {
+    async refresh() {
+      try {
+        const list = await getJson('api/scenarios');
+        presets = list.presets || [];
+        const picked = preset.value;
+        preset.replaceChildren(...presets.map((p) => new Option(p.name, p.name)));
+        // The running preset, else what was picked before (an uploaded scenario is no preset).
+        preset.value = presets.some((p) => p.name === list.current) ? list.current : (picked || presets[0]?.name || '');
+        describe();
+      } catch (e) {
+        showMessage(err, e);
+      }
+    },
+    setController(k) {
+      if (k && !kindPicked) kind.value = k;
+    },
+  };
+}
+
+// ----------------------------------------------------------------------------------------------
+// Faults.
+
+export function setupFaultPanel(app) {
+  const form = $('fault-form');
+  const kind = $('fault-kind');
+  const when = $('fault-when');
+  const at = $('fault-at');
+  const unparam = $('fault-unparam');
+  const err = $('fault-error');
+  const ok = $('fault-ok');
+  const list = $('fault-list');
+  clearErrorsOnEdit(form);
+
+  const sync = () => {
+    for (const row of form.querySelectorAll('.kind-field')) row.hidden = !row.dataset.kinds.split(' ').includes(kind.value);
+    for (const row of form.querySelectorAll('.unparam-field')) row.hidden = !unparam.checked;
+    at.disabled = when.value !== 'at';
+  };
+  kind.addEventListener('change', sync);
+  unparam.addEventListener('change', sync);
+  when.addEventListener('change', () => {
+    sync();
+    if (when.value === 'at' && at.value === '') at.value = Math.ceil(app.state.t + 10).toString();
+  });
+  sync();
+
+  /** The request body from the form, or throws ApiError for input that is not a number. */
+  function body() {
+    const number = (id, field) => {
+      const v = parseNumber($(id).value);
+      if (Number.isNaN(v)) throw new ApiError('not a number', field);
+      return v;
+    };
+    const b = { motor: number('fault-motor', 'motor') };
+    switch (kind.value) {
+      case 'total': b.force = [{ const: 0 }]; break;
+      case 'stuck': b.force = [{ const: number('fault-force', 'force') }]; break;
+      case 'periodic':
+        b.force = [{ sine: { amp: number('fault-amp', 'force'), omega: number('fault-omega', 'force'), phase: number('fault-phase', 'force') } }];
+        break;
+      case 'timevarying': {
+        // The paper's basis (67): A (1 + sin(0.05 t - 30)).
+        const A = number('fault-A', 'force');
+        b.force = [{ const: A }, { sine: { amp: A, omega: 0.05, phase: -30 } }];
+        break;
+      }
+      case 'effectiveness': b.effectiveness = number('fault-eff', 'effectiveness'); break;
+      case 'lock': b.lock_in_place = true; break;
+      default: break;
+    }
+    if (unparam.checked) {
+      b.unparam = [{ sine: { amp: number('fault-unparam-amp', 'unparam'), omega: number('fault-unparam-omega', 'unparam'), phase: 0 } }];
+      b.unparam_bound = number('fault-unparam-bound', 'unparam');
+    }
+    if (when.value === 'at') b.at = number('fault-at', 'at');
+    if ($('fault-until').value.trim() !== '') b.until = number('fault-until', 'until');
+    return b;
+  }
+
+  form.addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    showFieldError(form, err, null);
+    try {
+      const r = await app.cmd.command('fault', body());
+      flash(ok, `fault ${r.fault_id ?? ''} injected`);
+      app.refreshFaults();
+    } catch (e) {
+      showFieldError(form, err, e);
+    }
+  });
+
+  list.addEventListener('click', async (ev) => {
+    const btn = ev.target.closest('button[data-repair]');
+    if (!btn) return;
+    showMessage(err, null);
+    btn.disabled = true;
+    try {
+      await app.cmd.command('repair', { fault_id: Number(btn.dataset.repair) });
+      app.refreshFaults();
+    } catch (e) {
+      showMessage(err, e);
+      btn.disabled = false;
+    }
+  });
+
+  return {
+    render(faults, motors) {
+      if (motors) $('fault-motor').max = String(motors);
+      const rows = faults.map((f) => {
+        const tr = document.createElement('tr');
+        tr.dataset.faultId = f.id;
+        const state = f.active ? 'active' : f.pending ? 'pending' : f.cancelled ? 'cancelled' : 'over';
+        tr.className = state;
+        const cells = [f.id, f.motor, faultText(f), `${num(f.from)}–${f.to === null ? 'end' : num(f.to)}`];
+        for (const c of cells) {
+          const td = document.createElement('td');
+          td.textContent = String(c);
+          tr.append(td);
+        }
+        tr.children[2].title = state;
+        const td = document.createElement('td');
+        if (f.active || f.pending) {
+          const b = document.createElement('button');
+          b.type = 'button';
+          b.className = 'small';
+          b.dataset.repair = f.id;
+          b.textContent = 'Repair';
+          b.title = `repair fault ${f.id} (${state})`;
+          td.append(b);
+        } else {
+          td.textContent = state;
+          td.className = 'muted small';
+        }
+        tr.append(td);
+        return tr;
+      });
+      list.replaceChildren(...rows);
+    },
+  };
+}
+
+// ----------------------------------------------------------------------------------------------
+// Gains.
+
+const GAINS = [
+  ['r1', 'r₁', 'backstepping gain on z₁'],
+  ['r2', 'r₂', 'backstepping gain on z₂'],
+  ['gamma_a', 'Γₐ', 'adaptation gain of â'],
+  ['gamma_b', 'Γ_b', 'adaptation gain of b̂'],
+  ['gamma_c', 'Γ_c', 'adaptation gain of ĉ'],
+  ['gamma_theta', 'Γ_θ', 'adaptation gain of the slope estimate'],
+  ['gamma_D', 'Γ_D', 'adaptation gain of the curvature estimate'],
+  ['gamma_rho', 'Γ_ρ', 'adaptation gain of ρ̂ (1/mass)'],
+  ['gamma_xi', 'Γ_ξ', 'adaptation gain of ξ̂ (failed force)'],
+  ['gamma_rho_knu', 'Γ_ρkν', 'adaptation gain of ρ̂ₖᵥ (1/healthy motors)'],
+  ['gamma_lambda', 'Γ_λ', 'adaptation gain of the disturbance bound λ̂'],
+  ['k1', 'k₁', 'nonlinear damping, z₂ x₂²'],
+  ['k2', 'k₂', 'nonlinear damping, z₂ x₂⁴'],
+  ['eps', 'ε', 'boundary layer of sat(z₂/ε)'],
+  ['sigma', 'σ', 'σ-modification leakage'],
+  ['delta0', 'δ₀', 'bound of the unparameterizable terms'],
+  ['kp', 'k_p', 'PID baseline'],
+  ['ki', 'k_i', 'PID baseline'],
+  ['kd', 'k_d', 'PID baseline'],
+];
+
+export function setupGainPanel(app) {
+  const form = $('gain-form');
+  const host = $('gain-fields');
+  const err = $('gains-error');
+  const ok = $('gains-ok');
+  let current = {};
+  clearErrorsOnEdit(form);
+
+  const rows = [];
+  for (const [name, label, help] of GAINS) {
+    const row = document.createElement('div');
+    row.className = 'gain-row';
+    const l = document.createElement('label');
+    l.htmlFor = `gain-${name}`;
+    l.textContent = label;
+    l.title = `${name}: ${help}`;
+    const input = document.createElement('input');
+    input.id = `gain-${name}`;
+    input.name = name;
+    input.type = 'text';
+    input.inputMode = 'decimal';
+    input.autocomplete = 'off';
+    input.spellcheck = false;
+    input.title = `${name}: ${help}`;
+    const cur = document.createElement('span');
+    cur.className = 'current muted small';
+    cur.id = `gain-current-${name}`;
+    const e = document.createElement('span');
+    e.className = 'error field-error';
+    e.id = `gain-error-${name}`;
+    e.dataset.errorFor = name;
+    row.append(l, input, cur, e);
+    host.append(row);
+    rows.push({ name, input, cur });
+    input.addEventListener('input', () => {
+      input.classList.toggle('edited', input.value.trim() !== format(current[name]));
+    });
+  }
+  // Switching: sgn or sat.
+  {
+    const row = document.createElement('div');
+    row.className = 'gain-row';
+    const l = document.createElement('label');
+    l.htmlFor = 'gain-switching';
+    l.textContent = 'switching';
+    const sel = document.createElement('select');
+    sel.id = 'gain-switching';
+    sel.name = 'switching';
+    sel.append(new Option('sgn(z₂)', 'sign'), new Option('sat(z₂/ε)', 'sat'));
+    const cur = document.createElement('span');
+    cur.className = 'current muted small';
+    cur.id = 'gain-current-switching';
+    const e = document.createElement('span');
+    e.className = 'error field-error';
+    e.dataset.errorFor = 'switching';
+    row.append(l, sel, cur, e);
+    host.append(row);
+    sel.addEventListener('change', () => sel.classList.toggle('edited', sel.value !== current.switching));
+  }
+
+  function format(v) { return v === undefined || v === null ? '' : String(v); }
+
+  function show(gains, { keepEdits = true } = {}) {
+    current = { ...gains };
+    for (const { name, input, cur } of rows) {
+      const v = gains[name];
+      cur.textContent = v === undefined ? '' : `= ${num(v)}`;
+      if (!(keepEdits && input.classList.contains('edited'))) {
+        input.value = format(v);
+        input.classList.remove('edited');
+      }
+    }
+    const sel = $('gain-switching');
+    $('gain-current-switching').textContent = gains.switching ? `= ${gains.switching}` : '';
+    if (!(keepEdits && sel.classList.contains('edited')) && gains.switching) {
+      sel.value = gains.switching;
+      sel.classList.remove('edited');
+    }
+  }
+
+  form.addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    showFieldError(form, err, null);
+    const body = {};
+    try {
+      for (const { name, input } of rows) {
+        if (!input.classList.contains('edited')) continue;
+        const v = parseNumber(input.value);
+        if (Number.isNaN(v)) throw new ApiError('not a number', name);
+        body[name] = v;
+      }
+    } catch (e) {
+      showFieldError(form, err, e);
+      return;
+    }
+    const sel = $('gain-switching');
+    if (sel.classList.contains('edited')) body.switching = sel.value;
+    if (!Object.keys(body).length) {
+      flash(ok, 'nothing changed');
+      return;
+    }
+    try {
+      const r = await app.cmd.command('gains', body);
+      for (const { input } of rows) input.classList.remove('edited');
+      sel.classList.remove('edited');
+      if (r.gains) show(r.gains, { keepEdits: false });
+      else app.refreshGains();
+      flash(ok, `applied ${Object.keys(body).join(', ')}`);
+    } catch (e) {
+      showFieldError(form, err, e);
+    }
+  });
+
+  $('btn-gains-revert').addEventListener('click', () => {
+    showFieldError(form, err, null);
+    for (const { input } of rows) input.classList.remove('edited');
+    $('gain-switching').classList.remove('edited');
+    show(current, { keepEdits: false });
+  });
+
+  return { show };
+}
+
+// ----------------------------------------------------------------------------------------------
+// Event log.
+
+const EVENT_LABEL = {
+  mode: 'mode', fault_start: 'fault', fault_end: 'fault end', fault_injected: 'injected', fault_repaired: 'repaired',
+  gains: 'gains', command_error: 'refused', diverged: 'diverged', finished: 'finished', control: 'control',
+  speed: 'speed', scenario: 'scenario',
+};
+
+export function setupEventLog() {
+  const list = $('event-log');
+  const seen = new Set();
+  const MAX = 400;
+  return {
+    clear() {
+      seen.clear();
+      list.replaceChildren();
+    },
+    /** Adds events (from /api/events or the stream), each once, newest on top. */
+    add(events) {
+      const sorted = [...events].sort((a, b) => a.seq - b.seq);
+      for (const e of sorted) {
+        if (seen.has(e.seq)) continue;
+        seen.add(e.seq);
+        const li = document.createElement('li');
+        li.dataset.kind = e.kind;
+        li.dataset.seq = e.seq;
+        const t = document.createElement('span');
+        t.className = 'ev-t';
+        t.textContent = `${Number(e.t).toFixed(1)} s`;
+        const k = document.createElement('span');
+        k.className = `ev-kind ev-${e.kind}`;
+        k.textContent = EVENT_LABEL[e.kind] || e.kind;
+        const x = document.createElement('span');
+        x.className = 'ev-text';
+        x.textContent = e.text;
+        li.append(t, k, x);
+        list.prepend(li);
+      }
+      while (list.children.length > MAX) list.lastElementChild.remove();
+    },
+  };
+}
+
+// ----------------------------------------------------------------------------------------------
+// Snapshot: the server's OSMesa render of the current view.
+
+export function setupSnapshot(app) {
+  const panel = $('panel-snapshot');
+  const img = $('snapshot-img');
+  const err = $('snapshot-error');
+  const btn = $('btn-snapshot');
+  let url = '';
+  img.addEventListener('load', () => { img.dataset.loaded = String(img.naturalWidth); });
+  img.addEventListener('error', () => showMessage(err, 'the snapshot is not a readable PNG'));
+  $('btn-snapshot-close').addEventListener('click', () => { panel.hidden = true; });
+  btn.addEventListener('click', async () => {
+    panel.hidden = false;
+    showMessage(err, null);
+    btn.disabled = true;
+    const [t0, t1] = app.visibleRange();
+    const q = new URLSearchParams({ width: '1280', height: '720', theme: 'light', panels: 'distance,error,speed_error,force,healthy' });
+    if (t1 > t0 + 1e-6) {
+      q.set('from', String(t0));
+      q.set('to', String(t1));
+    }
+    try {
+      const blob = await getBlob(`api/snapshot.png?${q}`);
+      if (url) URL.revokeObjectURL(url);
+      url = URL.createObjectURL(blob);
+      delete img.dataset.loaded;
+      img.src = url;
+      img.hidden = false;
+      $('snapshot-link').href = url;
+      $('snapshot-save').href = url;
+      $('snapshot-save').hidden = false;
+      panel.scrollIntoView({ block: 'nearest' });
+    } catch (e) {
+      img.hidden = true;
+      $('snapshot-save').hidden = true;
+      showMessage(err, e instanceof ApiError && e.status === 503 ? `no snapshot: ${e.message}` : e);
+    } finally {
+      btn.disabled = false;
+    }
+  });
+}

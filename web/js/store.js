@@ -1,0 +1,181 @@
+// Column store for the streamed samples: one Float64Array ring per channel, sized so that ten
+// minutes of simulated time fit at every speed (the server streams at most 100 samples per
+// simulated second; at 100x it thins to ~64 per 33 ms batch), and a per-pixel min/max
+// decimator, so a redraw costs O(points in view) in plain array work and O(plot width) in
+// canvas work however much history is held.
+
+/** The channels of a history row, in the server's order (engine LightSample). */
+export const COLUMNS = ['t', 'x', 'v', 'xm', 'vm', 'e', 'ev', 'z2', 'F', 'nu0', 'healthy', 'healthy_est',
+  'rho_h', 'xi0', 'xi1', 'lambda', 'V2', 'mode'];
+
+export class ColumnStore {
+  /** @param {number} capacity samples kept; the oldest are dropped beyond it */
+  constructor(capacity = 1 << 17) {
+    this.capacity = capacity;
+    this.cols = {};
+    for (const c of COLUMNS) this.cols[c] = new Float64Array(capacity);
+    this.head = 0; // index of the oldest
+    this.length = 0;
+    this.version = 0; // bumps on every change, for redraw decisions
+    this.envelope = false; // true when the data are (min, max) pairs per bucket (server overview)
+  }
+
+  clear() {
+    this.head = 0;
+    this.length = 0;
+    this.envelope = false;
+    this.version++;
+  }
+
+  get firstT() { return this.length ? this.cols.t[this.head] : NaN; }
+  get lastT() { return this.length ? this.cols.t[(this.head + this.length - 1) % this.capacity] : NaN; }
+
+  /** Value of channel `c` at logical index i (0 = oldest). */
+  at(c, i) { return this.cols[c][(this.head + i) % this.capacity]; }
+
+  /**
+   * Appends the rows of a message with column arrays (samples, history or /api/trace).
+   * Rows at or before the last time are dropped (a batch may repeat the history's last samples);
+   * a time going backwards (reset, new scenario) clears the store first.
+   * @returns {{added:number, rewound:boolean}}
+   */
+  appendColumns(msg, { allowEqual = false } = {}) {
+    const t = msg.t;
+    if (!Array.isArray(t) || t.length === 0) return { added: 0, rewound: false };
+    const src = COLUMNS.map((c) => (Array.isArray(msg[c]) ? msg[c] : null));
+    let added = 0;
+    let rewound = false;
+    for (let i = 0; i < t.length; i++) {
+      const ti = t[i];
+      if (ti === null || ti === undefined) continue;
+      if (this.length) {
+        const last = this.lastT;
+        if (ti < last - 1e-9) {
+          // Time went back: the run was reset or another scenario loaded.
+          this.clear();
+          rewound = true;
+        } else if (ti < last + 1e-12 && !allowEqual) {
+          continue;
+        }
+      }
+      let slot;
+      if (this.length < this.capacity) {
+        slot = (this.head + this.length) % this.capacity;
+        this.length++;
+      } else {
+        slot = this.head;
+        this.head = (this.head + 1) % this.capacity;
+      }
+      for (let k = 0; k < COLUMNS.length; k++) {
+        const col = src[k];
+        const v = col ? col[i] : null;
+        this.cols[COLUMNS[k]][slot] = v === null || v === undefined ? NaN : v;
+      }
+      added++;
+    }
+    if (added || rewound) this.version++;
+    return { added, rewound };
+  }
+
+  /** Replaces the content with a message's columns (history after connecting, /api/trace). */
+  load(msg) {
+    this.clear();
+    this.appendColumns(msg, { allowEqual: true });
+    this.envelope = !!msg.envelope;
+  }
+
+  /** First logical index with t >= value (binary search; t is non-decreasing). */
+  lowerBound(value) {
+    let lo = 0;
+    let hi = this.length;
+    const t = this.cols.t;
+    const cap = this.capacity;
+    const h = this.head;
+    while (lo < hi) {
+      const mid = (lo + hi) >> 1;
+      if (t[(h + mid) % cap] < value) lo = mid + 1;
+      else hi = mid;
+    }
+    return lo;
+  }
+
+  /** The latest value of a channel (NaN when empty). */
+  last(c) { return this.length ? this.at(c, this.length - 1) : NaN; }
+
+  /**
+   * The rows with t0 <= t <= t1 (plus one on each side, so lines reach the plot's edges),
+   * decimated to at most about 2 * buckets rows: within each bucket of time, every channel keeps
+   * its minimum and its maximum, in the order they occur, at the bucket's first and last time.
+   * Peaks survive at any zoom. NaN becomes null (a gap for uPlot).
+   * @param {string[]} names channels wanted besides t
+   * @returns {{t:number[], [name:string]: (number|null)[], points:number}}
+   */
+  view(t0, t1, buckets, names) {
+    const out = { t: [], points: 0 };
+    for (const n of names) out[n] = [];
+    if (!this.length || !(t1 > t0)) return out;
+    let a = Math.max(0, this.lowerBound(t0) - 1);
+    let b = Math.min(this.length, this.lowerBound(t1) + 1); // exclusive, one past t1
+    if (b <= a) return out;
+    out.points = b - a;
+    const cap = this.capacity;
+    const h = this.head;
+    const T = this.cols.t;
+    const cols = names.map((n) => this.cols[n]);
+    const outs = names.map((n) => out[n]);
+    const nn = names.length;
+    const push = (slot) => {
+      out.t.push(T[slot]);
+      for (let k = 0; k < nn; k++) {
+        const v = cols[k][slot];
+        outs[k].push(Number.isNaN(v) ? null : v);
+      }
+    };
+    if (b - a <= 2 * buckets + 2) {
+      for (let i = a; i < b; i++) push((h + i) % cap);
+      return out;
+    }
+    // Keep the edge rows exact, decimate the inside.
+    push((h + a) % cap);
+    const width = (t1 - t0) / buckets;
+    const lo = new Float64Array(nn);
+    const hi = new Float64Array(nn);
+    const loAt = new Int32Array(nn);
+    const hiAt = new Int32Array(nn);
+    let i = a + 1;
+    const end = b - 1;
+    while (i < end) {
+      const first = i;
+      const bucket = Math.floor((T[(h + i) % cap] - t0) / width);
+      const limit = t0 + (bucket + 1) * width;
+      for (let k = 0; k < nn; k++) { lo[k] = Infinity; hi[k] = -Infinity; loAt[k] = -1; hiAt[k] = -1; }
+      let last = i;
+      // At least one row per bucket, whatever the rounding of `limit`.
+      while (i < end && (i === first || T[(h + i) % cap] < limit)) {
+        const slot = (h + i) % cap;
+        for (let k = 0; k < nn; k++) {
+          const v = cols[k][slot];
+          if (v < lo[k]) { lo[k] = v; loAt[k] = i; }
+          if (v > hi[k]) { hi[k] = v; hiAt[k] = i; }
+        }
+        last = i;
+        i++;
+      }
+      if (last === first) {
+        push((h + first) % cap);
+        continue;
+      }
+      const tFirst = T[(h + first) % cap];
+      const tLast = T[(h + last) % cap];
+      out.t.push(tFirst, tLast);
+      for (let k = 0; k < nn; k++) {
+        const o = outs[k];
+        if (loAt[k] < 0) { o.push(null, null); continue; } // all NaN in this bucket
+        if (loAt[k] <= hiAt[k]) o.push(lo[k], hi[k]);
+        else o.push(hi[k], lo[k]);
+      }
+    }
+    push((h + b - 1) % cap);
+    return out;
+  }
+}
