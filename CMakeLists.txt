@@ -4,6 +4,7 @@ project(hstsim VERSION 0.1.0 LANGUAGES CXX)
 # Options: the engine always builds; the rest can be switched off for a lean build.
 option(HSTSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HSTSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
+option(HSTSIM_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -33,6 +34,10 @@ find_package(prometheus-cpp CONFIG REQUIRED)
 add_subdirectory(engine)
 add_subdirectory(server)
 add_subdirectory(web ${PROJECT_BINARY_DIR}/web-cmake)  # not build/web: that folder is the served dashboard
+
+if(HSTSIM_BUILD_FUZZERS)
+  add_subdirectory(tests/fuzz)
+endif()
 
 if(HSTSIM_BUILD_TESTS)
   enable_testing()

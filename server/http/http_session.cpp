@@ -1,6 +1,7 @@
 #include "server/http/http_session.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 
 #include "server/codec/api_codec.hpp"
@@ -119,9 +120,21 @@ void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
   if (close) {
     beast::error_code ignored;
     stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    // A lingering close: closing with unread input (the rest of an over-long body) would make
+    // the kernel send a reset that can destroy the answer before the client reads it. Read and
+    // discard until the client closes or 2 s pass.
+    stream_.expires_after(std::chrono::seconds(2));
+    drain();
     return;
   }
   do_read();
+}
+
+void HttpSession::drain() {
+  auto scratch = std::make_shared<std::array<char, 4096>>();
+  stream_.async_read_some(net::buffer(*scratch), [self = shared_from_this(), scratch](beast::error_code ec, std::size_t) {
+    if (!ec) self->drain();
+  });
 }
 
 }  // namespace hstsim::http

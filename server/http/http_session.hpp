@@ -25,6 +25,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void handle();
   void send(HttpResponse response);
   void on_write(bool close, beast::error_code ec, std::size_t bytes);
+  void drain();
   void reject(bhttp::status status, const std::string& field, const std::string& message);
 
   beast::tcp_stream stream_;

@@ -12,7 +12,7 @@ log=$(mktemp)
 "$bin" serve --port 0 >"$log" 2>&1 &
 pid=$!
 trap 'kill $pid 2>/dev/null || true; rm -f "$log"' EXIT
-for _ in $(seq 50); do grep -q "serving" "$log" && break; sleep 0.1; done
+for _ in $(seq 300); do grep -q "http://127.0.0.1:" "$log" && break; sleep 0.1; done
 port=$(sed -n 's|.*http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$log" | head -1)
 u=http://127.0.0.1:$port
 H='Content-Type: application/json'

@@ -103,6 +103,8 @@ TEST(SimRunner, QueueIsBounded) {
   // Keep the thread busy with a long step so the queue fills.
   std::atomic<int> answered{0};
   r.submit(Control{Control::Action::step, 2000000}, [&](const CommandResult&) { ++answered; });
+  // Once the thread works on the step, the queue behind it holds at most its capacity.
+  ASSERT_TRUE(wait_for([&] { return r.latest()->steps > 0; }));
   int accepted = 0;
   for (int i = 0; i < 50; ++i) accepted += r.submit(Control{Control::Action::pause}, [&](const CommandResult&) { ++answered; });
   EXPECT_LE(accepted, 4);

@@ -9,7 +9,7 @@ shift 2
 log=$(mktemp)
 "$bin" serve --port 0 "$@" >"$log" 2>&1 &
 pid=$!
-for _ in $(seq 100); do grep -q serving "$log" && break; sleep 0.05; done
+for _ in $(seq 600); do grep -q "http://127.0.0.1:" "$log" && break; sleep 0.05; done  # sanitizer builds start slowly
 port=$(sed -n 's|.*http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$log" | head -1)
 "$conf" "$port"
 status=$?

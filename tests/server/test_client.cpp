@@ -33,7 +33,7 @@ Reply request(int port, const std::string& method, const std::string& target, co
   try {
     net::io_context ioc;
     beast::tcp_stream stream(ioc);
-    stream.expires_after(std::chrono::seconds(10));
+    stream.expires_after(std::chrono::seconds(60));  // sanitizer builds answer long step commands slowly
     stream.connect(tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)));
     bhttp::request<bhttp::string_body> req{bhttp::string_to_verb(method), target, 11};
     req.set(bhttp::field::host, "127.0.0.1:" + std::to_string(port));
@@ -46,7 +46,7 @@ Reply request(int port, const std::string& method, const std::string& target, co
     bhttp::async_write(stream, req, [&](beast::error_code e, std::size_t) { ec = e; });
     ioc.run();
     ioc.restart();
-    if (ec) return reply;
+    // A server may answer and close before taking the whole body (413): read the answer anyway.
     beast::flat_buffer buf;
     bhttp::response_parser<bhttp::string_body> parser;
     parser.body_limit(64 * 1024 * 1024);

@@ -159,28 +159,36 @@ TEST_F(WebSocket, ForeignOriginIsRefused) {
 // A client that stops reading (with a small receive buffer, so the server's writes really
 // block) must not slow the runner or the other clients; it loses batches and is cut.
 TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
-  WsClient stuck(port_, "/ws", {}, 4096);
-  ASSERT_TRUE(stuck.connected());
-  WsClient reader(port_);
-  ASSERT_TRUE(reader.connected());
   // Long enough not to finish at max speed during the test.
   json long_run = get_json("/api/scenario");
-  long_run["duration"] = 1e6;
+  long_run["duration"] = 1e7;
   ASSERT_EQ(post("/api/scenario", long_run).status, 200);
   ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  WsClient reader(port_);
+  ASSERT_TRUE(reader.connected());
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  int batches = 0;
-  const auto t0 = Clock::now();
-  while (Clock::now() - t0 < 3s) {
-    auto m = reader.recv(1s);
-    ASSERT_TRUE(m) << "the reading client stopped receiving after "
-                   << std::chrono::duration<double>(Clock::now() - t0).count() << " s, " << batches << " batches; state "
-                   << get_json("/api/state")["t"];
-    if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
-  }
-  EXPECT_GE(batches, 70) << "about 30 batches per second for the client that reads";
-  const json s = get_json("/api/state");
-  EXPECT_GT(s["realtime_factor"].get<double>(), 1000.0) << "the runner keeps its speed";
+  // The runner's rate and the reader's batches over `span`, reading all the while.
+  auto measure = [&](std::chrono::milliseconds span) {
+    const double s0 = get_json("/api/state")["steps"];
+    int batches = 0;
+    const auto t0 = Clock::now();
+    while (Clock::now() - t0 < span) {
+      auto m = reader.recv(1s);
+      EXPECT_TRUE(m) << "the reading client stopped receiving";
+      if (!m) break;
+      if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
+    }
+    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
+    return std::pair<double, double>{(get_json("/api/state")["steps"].get<double>() - s0) / wall, batches / wall};
+  };
+  const auto [rate_alone, batches_alone] = measure(1500ms);
+  WsClient stuck(port_, "/ws", {}, 4096);
+  ASSERT_TRUE(stuck.connected());
+  const auto [rate_stuck, batches_stuck] = measure(3000ms);
+  RecordProperty("steps_per_s", std::to_string(rate_alone) + " -> " + std::to_string(rate_stuck));
+  EXPECT_GT(rate_stuck, 0.7 * rate_alone) << "the runner keeps its speed";
+  EXPECT_GT(batches_stuck, 0.7 * batches_alone) << "the reader keeps its rate";
+  EXPECT_GT(batches_stuck, 20.0) << "about 30 batches per second for the client that reads";
   const Reply m = request(port_, "GET", "/metrics");
   const auto pos = m.body.find("\nhstsim_ws_batches_dropped_total ");
   ASSERT_NE(pos, std::string::npos);

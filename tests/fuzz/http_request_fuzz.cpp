@@ -1,0 +1,70 @@
+// libFuzzer target: HTTP request handling without the sockets: the target's decoding, routing,
+// query strings, static file resolution, guards and every handler, against one live runner.
+// Input: "METHOD TARGET\n" then header lines "name: value" until an empty line, then the body.
+
+#include <cstddef>
+#include <cstdint>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <memory>
+#include <string>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/http/api.hpp"
+
+namespace {
+
+using namespace hstsim;
+
+struct World {
+  World()
+      : root(std::filesystem::temp_directory_path() / "hstsim_fuzz_web"),
+        runner(codec::load_scenario("paper-case1")),
+        guard(http::GuardOptions{"127.0.0.1", 8080, "tok", {}, {}}) {
+    std::filesystem::create_directories(root / "js");
+    std::ofstream(root / "index.html") << "<!doctype html>";
+    std::ofstream(root / "js" / "app.js") << "1";
+    files = std::make_unique<http::StaticFiles>(root);
+    api = std::make_unique<http::Api>(runner, guard, metrics, files.get(), nullptr);
+  }
+  std::filesystem::path root;
+  runtime::SimRunner runner;
+  http::RequestGuard guard;
+  http::ServerMetrics metrics;
+  std::unique_ptr<http::StaticFiles> files;
+  std::unique_ptr<http::Api> api;
+};
+
+}  // namespace
+
+extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size) {
+  static World* world = new World();  // lives for the process: its runner thread too
+  const std::string in(reinterpret_cast<const char*>(data), size);
+  http::HttpRequest req;
+  const std::size_t line_end = in.find('\n');
+  const std::string first = in.substr(0, line_end);
+  const std::size_t sp = first.find(' ');
+  req.method = first.substr(0, sp);
+  req.target = sp == std::string::npos ? "/" : first.substr(sp + 1);
+  std::size_t pos = line_end == std::string::npos ? in.size() : line_end + 1;
+  while (pos < in.size()) {
+    const std::size_t end = in.find('\n', pos);
+    const std::string line = in.substr(pos, end == std::string::npos ? std::string::npos : end - pos);
+    pos = end == std::string::npos ? in.size() : end + 1;
+    if (line.empty()) break;
+    const std::size_t colon = line.find(':');
+    if (colon != std::string::npos) req.headers[line.substr(0, colon)] = line.substr(colon + 1);
+  }
+  req.body = in.substr(std::min(pos, in.size()));
+  // The guards as the session applies them, then the API.
+  world->guard.host_allowed(req.header("host"));
+  world->guard.origin_allowed(req.header("origin"), req.header("host"));
+  if (!http::parse_target(req.target, req.path, req.query)) return 0;
+  // Commands answer later, from the runner's thread: the callback captures nothing of this frame.
+  world->api->handle(req, [](http::HttpResponse r) {
+    if (r.status < 100 || r.status > 599) std::abort();
+  });
+  return 0;
+}
