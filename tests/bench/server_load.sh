@@ -8,13 +8,12 @@ build=${BUILD:-build/release}
 bin=$build/server/hstsim
 clients=${1:-200}
 seconds=${2:-20}
-log=$(mktemp)
-"$bin" serve --port 0 >"$log" 2>&1 &
-pid=$!
-trap 'kill $pid 2>/dev/null || true; rm -f "$log"' EXIT
-for _ in $(seq 300); do grep -q "http://127.0.0.1:" "$log" && break; sleep 0.1; done
-port=$(sed -n 's|.*http://127.0.0.1:\([0-9]*\)/.*|\1|p' "$log" | head -1)
-u=http://127.0.0.1:$port
+. tests/server/serve_helper.sh
+start_hstsim "$bin"
+trap 'stop_hstsim' EXIT
+pid=$HSTSIM_PID
+port=$HSTSIM_PORT
+u=$HSTSIM_URL
 H='Content-Type: application/json'
 post() { curl -sf -H "$H" -d "$2" "$u$1" >/dev/null; }
 metric() { curl -s "$u/metrics" | awk -v m="$1" '$1 == m {print $2}'; }
