@@ -56,3 +56,19 @@ c0=$(cpu_ticks); w0=$(date +%s.%N)
 c1=$(cpu_ticks); w1=$(date +%s.%N)
 hz=$(getconf CLK_TCK)
 /usr/bin/python3 -c "print(f'server CPU {100*($c1-$c0)/$hz/($w1-$w0):.0f} % of one core (2 cores = 200 %), RSS {$(rss_mb)} MB, realtime factor {float(\"$(metric hstsim_realtime_factor)\"):.1f}, dropped batches $(metric hstsim_ws_batches_dropped_total)')"
+
+echo "== slowloris: slowhttptest, 400 connections trickling headers for 20 s, while normal requests go on"
+post /api/control '{"action":"pause"}'
+slowlog=$(mktemp)
+slowhttptest -c 400 -H -i 5 -r 100 -t GET -u "$u/api/state" -x 24 -p 3 -l 20 2>&1 | sed 's/\x1b\[[0-9;]*m//g' >"$slowlog" &
+slow=$!
+worst=0
+for _ in $(seq 10); do
+  sleep 2
+  t=$(curl -s -o /dev/null -w '%{time_total}' "$u/api/state")
+  worst=$(/usr/bin/python3 -c "print(max($worst, $t))")
+done
+wait $slow || true
+echo "  slowhttptest: $(grep -m1 'service available' "$slowlog" | tr -s ' ') / $(grep -m1 'Exit status' "$slowlog" | tr -s ' ')"
+echo "  normal GET /api/state meanwhile: slowest of 10 took $(/usr/bin/python3 -c "print(f'{1000*$worst:.1f}')") ms"
+rm -f "$slowlog"

@@ -82,11 +82,30 @@ def main(binary):
         status, faults = get("/api/faults")
         assert any(f["id"] == 4 and f["motor"] == 3 and f["active"] for f in faults), faults
 
-        # SIGTERM under a running simulation: a clean exit.
-        proc.send_signal(signal.SIGTERM)
+        # SIGTERM under load: max speed, ten clients reading; a clean exit, and each client
+        # gets a close frame (1001, going away) rather than a dropped connection.
+        assert post("/api/speed", {"factor": "max"})[0] == 200
+
+        async def under_load():
+            socks = [await websockets.connect(f"ws://127.0.0.1:{port}/ws", max_size=None) for _ in range(10)]
+
+            async def read_until_closed(ws):
+                try:
+                    while True:
+                        await asyncio.wait_for(ws.recv(), 10)
+                except websockets.ConnectionClosed as closed:
+                    return closed.rcvd.code if closed.rcvd else None
+
+            readers = [asyncio.ensure_future(read_until_closed(ws)) for ws in socks]
+            await asyncio.sleep(1.0)
+            proc.send_signal(signal.SIGTERM)
+            return await asyncio.gather(*readers)
+
+        codes = asyncio.run(under_load())
         code = proc.wait(timeout=5)
         assert code == 0, f"exit status {code}: {proc.stderr.read()}"
-        print("python client: REST, WebSocket and SIGTERM ok")
+        assert codes == [1001] * 10, f"close codes seen by the clients: {codes}"
+        print("python client: REST, WebSocket, and SIGTERM under load ok")
     finally:
         if proc.poll() is None:
             proc.kill()
