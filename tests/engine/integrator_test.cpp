@@ -122,7 +122,9 @@ TEST(Simulation, ReadsAndNoOpCommandsChangeNothing) {
     ++n;
     if (n % 97 == 0) busy.sample();
     if (n % 13 == 0) busy.light_sample(ls);
-    if (n % 777 == 0) ASSERT_FALSE(busy.apply(GainUpdate{}));
+    if (n % 777 == 0) {
+      ASSERT_FALSE(busy.apply(GainUpdate{}));
+    }
     ASSERT_TRUE(std::memcmp(&plain.point(), &busy.point(), sizeof(StepPoint)) == 0) << "t = " << plain.time();
   }
 }

@@ -321,7 +321,9 @@ TEST_F(RestApi, OpenApiDocumentMatchesTheServer) {
   for (const auto& [path, item] : doc["paths"].items()) {
     for (const auto& [method, op] : item.items()) {
       std::string target = path;
-      if (const auto brace = target.find("{id}"); brace != std::string::npos) target.replace(brace, 4, "1");
+      // (Built by concatenation: GCC 12 warns falsely, -Wrestrict, on std::string::replace here.)
+      if (const auto brace = target.find("{id}"); brace != std::string::npos)
+        target = target.substr(0, brace) + "1" + target.substr(brace + 4);
       std::string body;
       if (op.contains("requestBody")) {
         const json& content = op["requestBody"]["content"]["application/json"];
