@@ -34,15 +34,23 @@ s1=$(state_t); w1=$(date +%s.%N)
 /usr/bin/python3 -c "s=($s1-$s0); w=($w1-$w0); print(f'simulated {s:.3f} s in {w:.3f} s of wall time: ratio {s/w:.5f} (error {abs(s/w-1)*100:.3f} %)')"
 echo "pacing error p99: $(metric hstsim_pacing_error_p99_milliseconds) ms (|target - simulated| in wall ms, sampled every burst)"
 
-echo "== max speed over 5 s against the headless engine"
+echo "== max speed against the headless engine, three alternating pairs (this VM's speed drifts)"
 post /api/speed '{"factor":"max"}'
 sleep 1
-st0=$(metric hstsim_sim_steps_total); w0=$(date +%s.%N)
-sleep 5
-st1=$(metric hstsim_sim_steps_total); w1=$(date +%s.%N)
-engine=$("$build/tests/bench/engine_bench" --benchmark_filter='paper_case2' --benchmark_min_time=1 --benchmark_format=json 2>/dev/null |
-  /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmarks"][0]["steps_per_s"])')
-/usr/bin/python3 -c "r=($st1-$st0)/($w1-$w0); e=$engine; print(f'server {r/1e6:.2f} M steps/s, headless engine {e/1e6:.2f} M steps/s: {100*r/e:.0f} %')"
+ratios=()
+for _ in 1 2 3; do
+  st0=$(metric hstsim_sim_steps_total); w0=$(date +%s.%N)
+  sleep 3
+  st1=$(metric hstsim_sim_steps_total); w1=$(date +%s.%N)
+  post /api/control '{"action":"pause"}'
+  engine=$("$build/tests/bench/engine_bench" --benchmark_filter='paper_case2' --benchmark_min_time=1 --benchmark_format=json 2>/dev/null |
+    /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmarks"][0]["steps_per_s"])')
+  post /api/control '{"action":"start"}'
+  r=$(/usr/bin/python3 -c "print(($st1-$st0)/($w1-$w0))")
+  ratios+=("$(/usr/bin/python3 -c "print(f'{100*$r/$engine:.0f}')")")
+  /usr/bin/python3 -c "print(f'  server {$r/1e6:.2f} M steps/s, headless engine {$engine/1e6:.2f} M steps/s: {100*$r/$engine:.0f} %')"
+done
+echo "  median: $(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 2p) % of the engine"
 post /api/control '{"action":"pause"}'
 
 echo "== REST GET /api/state with wrk (2 threads, 32 connections, 10 s)"
