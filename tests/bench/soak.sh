@@ -18,7 +18,7 @@ u=$HSTSIM_URL
 log=$(mktemp)
 H='Content-Type: application/json'
 rss_mb() { awk '/VmRSS/ {printf "%.1f", $2 / 1024}' /proc/$pid/status; }
-long=$(curl -s "$u/api/scenario" | /usr/bin/python3 -c 'import json,sys; s=json.load(sys.stdin); s["duration"]=1e9; print(json.dumps(s))')
+long=$(curl -s "$u/api/scenario" | /usr/bin/python3 -c 'import json,sys; s=json.load(sys.stdin); s["duration"]=9e6; print(json.dumps(s))')
 curl -sf -H "$H" -d "$long" "$u/api/scenario" >/dev/null
 curl -sf -H "$H" -d '{"factor":"max"}' "$u/api/speed" >/dev/null
 curl -sf -H "$H" -d '{"action":"start"}' "$u/api/control" >/dev/null
@@ -45,12 +45,12 @@ while [ "$(date +%s)" -lt "$end" ]; do
     code=$(curl -s -o "$log.body" -w '%{http_code}' -X DELETE "$u/api/faults/$id"); sent=$((sent + 1))
     [ "$code" = 200 ] || { bad=$((bad + 1)); echo "repair answered $code: $(cat "$log.body")"; }
   fi
-  motor=$(( motor % 16 + 2 )); [ $motor -gt 16 ] && motor=2
+  motor=$(( motor % 15 + 2 ))
   sleep 0.5
   if [ "$(date +%s)" -ge "$next_rss" ]; then rss+=("$(rss_mb)"); next_rss=$(( $(date +%s) + 30 )); fi
 done
 wait $ws || true
-t=$(curl -s "$u/api/state" | /usr/bin/python3 -c 'import json,sys; s=json.load(sys.stdin); print(f"{s[\"t\"]:.0f} s simulated, status {s[\"status\"]}")')
+t=$(curl -s "$u/api/state" | /usr/bin/python3 -c "import json,sys; s=json.load(sys.stdin); print(f\"{s['t']:.0f} s simulated, status {s['status']}\")")
 echo "REST: $sent commands sent, $bad answered other than 2xx"
 echo "WebSocket: $(cat "$log.ws")"
 echo "simulation: $t"
