@@ -100,11 +100,12 @@ render::TrackColumns record(const Request& r, SimStatus& status) {
   Simulation sim(r.scenario);
   render::TrackColumns c;
   c.reserve(static_cast<std::size_t>((r.to - r.from) / r.scenario.dt) + 16, which);
+  LightSample light;  // reused: light_sample() does not allocate, unlike sample()
   auto keep = [&] {
-    // Sample() builds the estimates and per-motor forces (allocating): only for the healthy panel.
+    // The healthy panel needs the estimates, which cost a pass over the adaptive state per step.
     if (which.health) {
-      const Sample s = sim.sample();
-      c.append(sim.point(), which, s.healthy_true, s.healthy_est);
+      sim.light_sample(light);
+      c.append(sim.point(), which, light.c[LightSample::healthy], light.c[LightSample::healthy_est]);
     } else {
       c.append(sim.point(), which);
     }
