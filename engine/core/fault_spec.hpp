@@ -1,6 +1,8 @@
 #pragma once
 // The actuator failure model (11)-(17) of one motor, plus two kinds beyond the paper.
 
+#include <algorithm>
+
 #include "engine/core/constants.hpp"
 #include "engine/core/signal.hpp"
 
@@ -24,5 +26,14 @@ struct FaultSpec {
 
   bool active_at(double t) const { return from <= t && t < to; }
 };
+
+/// How a run numbers its faults, in the order they are defined or injected: an explicit id is
+/// kept (a replayed session keeps the ids the live one gave out), 0 takes the next after the
+/// largest so far. One rule for the simulation and for the scenario's validation.
+inline int take_fault_id(int requested, int& next) {
+  if (requested == 0) return next++;
+  next = std::max(next, requested + 1);
+  return requested;
+}
 
 }  // namespace hstsim

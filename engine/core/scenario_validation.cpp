@@ -142,9 +142,20 @@ std::vector<ValidationError> validate(const Scenario& sc) {
 
   // Faults.
   const int n = sc.train.motors;
+  // The ids the run will give out (take_fault_id), to refuse duplicates and repairs of faults that
+  // cannot exist.
+  int next_id = 1;
+  std::map<int, std::size_t> fault_of_id;
   for (std::size_t i = 0; i < sc.faults.size(); ++i) {
     const FaultSpec& f = sc.faults[i];
     const std::string p = idx("faults", i);
+    if (f.id < 0) {
+      ck.fail(p + ".id", "must be >= 1");
+    } else {
+      const int id = take_fault_id(f.id, next_id);
+      if (auto [it, fresh] = fault_of_id.emplace(id, i); !fresh)
+        ck.fail(p + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
+    }
     if (f.motor < 1 || f.motor > n)
       ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
     ck.interval(p, f.from, f.to);
@@ -172,8 +183,11 @@ std::vector<ValidationError> validate(const Scenario& sc) {
   for (const CommandError& e : check_controller(c, n)) ck.fail("controller." + e.field, e.message);
   for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(idx("controller.basis", i), c.basis[i]);
 
-  // Schedule: static checks; what depends on the run's state (overlaps, ids) is checked when
-  // the command is applied and reported as an event.
+  // Schedule: static checks. What depends on the run's state (overlaps, repairing a fault that
+  // has ended) is checked when the command is applied and reported as an event. An injection that
+  // fails then takes no id, so the ids counted here as if all succeed bound from above those that
+  // can exist: a repair beyond them can never succeed.
+  ControllerSpec gains_so_far = c;
   for (std::size_t i = 0; i < sc.schedule.size(); ++i) {
     const ScheduledCommand& s = sc.schedule[i];
     const std::string p = idx("schedule", i);
@@ -190,9 +204,22 @@ std::vector<ValidationError> validate(const Scenario& sc) {
       ck.signal(p + ".force", f.force);
       ck.signal(p + ".unparam", f.unparam);
       ck.non_negative(p + ".unparam_bound", f.unparam_bound);
+      if (f.id < 0) {
+        ck.fail(p + ".id", "must be >= 1");
+      } else {
+        if (auto it = fault_of_id.find(f.id); f.id > 0 && it != fault_of_id.end())
+          ck.fail(p + ".id", "fault id " + std::to_string(f.id) + " is already faults[" + std::to_string(it->second) + "]'s");
+        take_fault_id(f.id, next_id);
+      }
+    } else if (const auto* rep = std::get_if<RepairFault>(&s.command)) {
+      if (rep->id < 1 || rep->id >= next_id)
+        ck.fail(p + ".id", "no fault with id " + std::to_string(rep->id) + " can exist by then (" +
+                               (next_id == 1 ? std::string("no fault is defined or injected before it")
+                                             : "the faults and the earlier injections have ids 1.." + std::to_string(next_id - 1)) +
+                               ")");
     } else if (const auto* g = std::get_if<GainUpdate>(&s.command)) {
-      ControllerSpec after = c;
-      if (auto err = apply_gains(after, *g); err) ck.fail(p + "." + err->field, err->message);
+      // Against the gains as the earlier entries leave them, as the run applies them.
+      if (auto err = apply_gains(gains_so_far, *g); err) ck.fail(p + "." + err->field, err->message);
     }
   }
 

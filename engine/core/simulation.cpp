@@ -39,9 +39,7 @@ Simulation::Simulation(Scenario scenario)
   // Two instants closer than this are one: far below dt, far above the rounding of t.
   tol_ = std::max(1e-9 * sc_.dt, 16.0 * sc_.duration * std::numeric_limits<double>::epsilon());
 
-  for (FaultSpec& f : sc_.faults)
-    if (f.id == 0) f.id = next_fault_id_++;
-    else next_fault_id_ = std::max(next_fault_id_, f.id + 1);
+  for (FaultSpec& f : sc_.faults) f.id = take_fault_id(f.id, next_fault_id_);
   for (const ModeSpec& m : sc_.modes) mode_vartheta_.push_back(std::sin(deg_to_rad(m.theta_deg)));
   locked_value_.assign(sc_.faults.size(), 0.0);
   locked_captured_.assign(sc_.faults.size(), 0);
@@ -447,14 +445,9 @@ std::optional<CommandError> Simulation::apply_now(const Command& command) {
         return CommandError{"motor", "motor " + std::to_string(f.motor) + " already has fault " + std::to_string(g.id) +
                                          " on [" + fmt_time(g.from) + ", " + (std::isinf(g.to) ? "end" : fmt_time(g.to)) +
                                          "); repair it first"};
-    if (f.id > 0) {
-      // A replayed session keeps the ids the live session gave out.
-      for (const FaultSpec& g : sc_.faults)
-        if (g.id == f.id) return CommandError{"id", "fault id " + std::to_string(f.id) + " is already in use"};
-      next_fault_id_ = std::max(next_fault_id_, f.id + 1);
-    } else {
-      f.id = next_fault_id_++;
-    }
+    for (const FaultSpec& g : sc_.faults)
+      if (f.id > 0 && g.id == f.id) return CommandError{"id", "fault id " + std::to_string(f.id) + " is already in use"};
+    f.id = take_fault_id(f.id, next_fault_id_);
     unpack_into(est_);
     sc_.faults.push_back(f);
     locked_value_.push_back(0.0);

@@ -103,6 +103,13 @@ int run_command(const RunOptions& o) {
   Simulation sim(sc);
   MetricsAccumulator metrics;
   ProgressBar bar(o.progress);
+  // Scheduled commands the run refused when their time came (validation cannot see the run's
+  // state: a repair of a fault that has already ended, an injection on a motor already failed).
+  std::vector<SimEvent> refused;
+  auto collect_refused = [&] {
+    for (SimEvent& e : sim.take_events())
+      if (e.kind == SimEvent::Kind::command_error) refused.push_back(std::move(e));
+  };
   try {
     TraceWriter trace((dir / "trace.csv").string(), sc.train.motors, n_xi);
     metrics.add(sim.point(), 0.0);
@@ -113,14 +120,18 @@ int run_command(const RunOptions& o) {
       if (sim.at_output()) {
         trace.write(sim.sample());
         bar.update(sim.time(), sc.duration);
+        collect_refused();
       }
     }
+    collect_refused();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
     return 2;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   bar.done(sim.time(), sc.duration);
+  for (const SimEvent& e : refused)
+    std::fprintf(stderr, "hstsim run: warning: at t = %.6g s, %s\n", e.t, e.text.c_str());
 
   const RunMetrics m = metrics.result();
   nlohmann::json j = {
@@ -141,6 +152,8 @@ int run_command(const RunOptions& o) {
       {"wall_s", wall},
       {"steps_per_second", wall > 0 ? m.steps / wall : 0.0},
   };
+  j["refused_commands"] = nlohmann::json::array();
+  for (const SimEvent& e : refused) j["refused_commands"].push_back({{"t", e.t}, {"message", e.text}});
   if (sim.status().state == RunState::diverged) {
     j["diverged_at"] = sim.status().t;
     j["reason"] = sim.status().reason;

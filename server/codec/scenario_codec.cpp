@@ -524,8 +524,10 @@ Command fault_command_from_json(ObjectReader& r, double now) {
 }
 
 Command repair_command_from_json(ObjectReader& r) {
+  // "id", or "fault_id" as a WebSocket command names it (there "id" is the envelope's).
+  if (r.has("id") && r.has("fault_id")) throw CodecError(r.path("fault_id"), "name the fault with id or fault_id, not both");
   RepairFault rep;
-  rep.id = r.required_integer("id");
+  rep.id = r.has("fault_id") ? r.required_integer("fault_id") : r.required_integer("id");
   return rep;
 }
 

@@ -74,6 +74,7 @@ TEST_F(RunCommand, WritesTraceAndMetrics) {
     EXPECT_TRUE(m.contains(key)) << key;
   EXPECT_EQ(m["steps"], 20000);
   EXPECT_EQ(m["status"], "finished");
+  EXPECT_TRUE(m["refused_commands"].empty()) << m.dump();
   EXPECT_NEAR(m["max_abs_e"].get<double>(), 0.55, 1e-9);  // the initial offset
 }
 
@@ -117,6 +118,22 @@ TEST_F(RunCommand, RefusesBadScenarioFilesNamingTheField) {
   expect_refused(hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string()), "faults[0].motor", dir_ / "o");
   std::ofstream(bad) << R"({"duration": 10,)";
   expect_refused(hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string()), "malformed JSON", dir_ / "o");
+}
+
+TEST_F(RunCommand, AScheduledCommandTheRunRefusesIsAWarningAndInTheMetrics) {
+  // Valid as a file, refused when its time comes: fault 1 has already ended at t = 3 s.
+  fs::create_directories(dir_);
+  const fs::path sc = dir_ / "late_repair.json";
+  std::ofstream(sc) << R"({"duration": 10, "faults": [{"motor": 1, "from": 1, "to": 2, "force": 0}],
+    "schedule": [{"at": 3, "op": "repair", "id": 1}, {"at": 4, "op": "gains", "r2": 2.5}]})";
+  const Result r = hstsim("run --quiet --scenario " + sc.string() + " --out " + dir_.string());
+  EXPECT_EQ(r.status, 0) << r.err;
+  EXPECT_NE(r.err.find("warning: at t = 3 s, schedule[0].id: fault 1 already ended"), std::string::npos) << r.err;
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "metrics.json"));
+  ASSERT_EQ(m["refused_commands"].size(), 1u) << m.dump();
+  EXPECT_DOUBLE_EQ(m["refused_commands"][0]["t"].get<double>(), 3.0);
+  EXPECT_NE(m["refused_commands"][0]["message"].get<std::string>().find("schedule[0]"), std::string::npos);
+  EXPECT_EQ(m["status"], "finished");
 }
 
 TEST_F(RunCommand, DivergenceIsReportedWithStatus1) {

@@ -208,6 +208,15 @@ const BadCase kBadScenarios[] = {
     {R"({"schedule": [{"at": 5, "op": "fault", "motor": 99}]})", "schedule[0].motor", "out of range"},
     {R"({"schedule": [{"at": 9, "op": "repair", "id": 1}, {"at": 5, "op": "repair", "id": 2}]})", "schedule[1].at", "sorted"},
     {R"({"schedule": [{"at": 5, "op": "gains", "bogus": 2}]})", "schedule[0].bogus", "unknown field"},
+    // paper-case2 defines three faults, ids 1..3.
+    {R"({"schedule": [{"at": 5, "op": "repair", "id": 4}]})", "schedule[0].id", "ids 1..3"},
+    {R"({"schedule": [{"at": 5, "op": "repair", "fault_id": 0}]})", "schedule[0].id", "no fault with id 0"},
+    {R"({"schedule": [{"at": 5, "op": "fault", "motor": 2, "force": 0}, {"at": 6, "op": "repair", "id": 5}]})",
+     "schedule[1].id", "ids 1..4"},
+    {R"({"schedule": [{"at": 5, "op": "repair", "id": 1, "fault_id": 1}]})", "schedule[0].fault_id", "not both"},
+    {R"({"schedule": [{"at": 5, "op": "fault", "motor": 2, "force": 0, "id": 2}]})", "schedule[0].id", "already faults[1]'s"},
+    {R"({"faults": [{"motor": 1, "from": 600, "force": 0}, {"motor": 2, "from": 600, "force": 0, "id": 1}]})", "faults[1].id",
+     "already faults[0]'s"},
     {R"({"limits": {"max_abs_e": 0}})", "limits.max_abs_e", "> 0"},
 };
 
@@ -218,6 +227,17 @@ std::string case_name(const ::testing::TestParamInfo<BadCase>& info) {
 }
 
 INSTANTIATE_TEST_SUITE_P(Catalogue, RejectsBadScenario, ::testing::ValuesIn(kBadScenarios), case_name);
+
+TEST(ScenarioCodec, AScheduledRepairNamesItsFaultWithIdOrFaultId) {
+  json j = json::parse(std::string(preset_text("paper-case2")));
+  j["schedule"] = json::parse(R"([{"at": 5, "op": "repair", "id": 2}, {"at": 6, "op": "repair", "fault_id": 3}])");
+  const Scenario sc = scenario_from_json(j);
+  ASSERT_EQ(sc.schedule.size(), 2u);
+  ASSERT_TRUE(std::holds_alternative<RepairFault>(sc.schedule[0].command));
+  ASSERT_TRUE(std::holds_alternative<RepairFault>(sc.schedule[1].command));
+  EXPECT_EQ(std::get<RepairFault>(sc.schedule[0].command).id, 2);
+  EXPECT_EQ(std::get<RepairFault>(sc.schedule[1].command).id, 3);
+}
 
 TEST(ScenarioCodec, MalformedJsonIsReported) {
   try {
