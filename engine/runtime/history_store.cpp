@@ -64,6 +64,15 @@ void HistoryStore::append(const LightSample& s) {
   add_to_overview(s);
 }
 
+void HistoryStore::replace_last(const LightSample& s) {
+  if (recent_size_ == 0) {
+    append(s);
+    return;
+  }
+  recent_[(recent_head_ + recent_size_ - 1) % recent_.size()] = s;
+  add_to_overview(s);  // same instant: lands in the newest bucket
+}
+
 void HistoryStore::add_to_overview(const LightSample& s) {
   const double t = s.c[LightSample::t];
   if (!overview_.empty() && t < overview_.back().t_first + bucket_width_) {

@@ -35,6 +35,9 @@ class HistoryStore {
   void clear();
   /// Appends a sample; times must not decrease.
   void append(const LightSample& s);
+  /// Replaces the newest sample with one of the same instant (a command applied there changed
+  /// its outputs). The overview keeps both values, the one before the command and the one after.
+  void replace_last(const LightSample& s);
 
   /// Samples with t0 <= t <= t1: raw from the recent window when it covers t0, else the
   /// overview's envelope; either way decimated to at most max_points by per-bucket min/max.

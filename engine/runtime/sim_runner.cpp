@@ -190,10 +190,25 @@ void SimRunner::record() {
   if (t < next_record_t_ - 1e-9 * dt) return;
   sim_->light_sample(light_);
   pending_records_.push_back(light_);
+  last_record_t_ = t;
   next_record_t_ = (std::floor(t / dt + 1e-6) + 1.0) * dt;
   // Hand over in small pieces: a long step command must not hold megabytes here and then the
   // readers' lock while it copies them.
   if (pending_records_.size() >= 4096) flush_records();
+}
+
+void SimRunner::rerecord() {
+  // A replay applies a scheduled command in the boundary before it samples, so the sample at a
+  // command's instant is the state after it; the history must say the same.
+  if (sim_->time() != last_record_t_) return;
+  sim_->light_sample(light_);
+  if (!pending_records_.empty()) {
+    pending_records_.back() = light_;
+    return;
+  }
+  std::lock_guard lk(mu_);
+  history_.replace_last(light_);
+  if (!stream_.empty() && stream_.back().c[LightSample::t] == last_record_t_) stream_.back() = light_;
 }
 
 void SimRunner::flush_records() {
@@ -336,6 +351,7 @@ CommandResult SimRunner::apply(Queued& q) {
                      inj->fault.id = r.fault_id;
                      at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
                    }
+                   rerecord();
                    std::lock_guard lk(mu_);
                    log_.push_back({at, c});
                  },

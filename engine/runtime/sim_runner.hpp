@@ -12,6 +12,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <limits>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -125,6 +126,7 @@ class SimRunner {
   void reset_simulation();
   void run_burst(std::chrono::steady_clock::time_point deadline, double target);
   void record();           // after each step: history and stream at the history rate
+  void rerecord();         // after a command: the sample at this instant shows its effect
   void flush_records();    // hands the thread-local records to the shared stores
   void drain_engine_events();
   void publish();
@@ -137,6 +139,7 @@ class SimRunner {
   Pacer pacer_;
   bool running_ = false;
   double next_record_t_ = 0.0;
+  double last_record_t_ = std::numeric_limits<double>::quiet_NaN();
   std::vector<LightSample> pending_records_;
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;

@@ -5,6 +5,7 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 namespace hstsim::runtime {
@@ -51,6 +52,24 @@ TEST(HistoryStore, MemoryIsBoundedAndTheOverviewKeepsPeaks) {
   EXPECT_EQ(*std::min_element(all.c[LightSample::e].begin(), all.c[LightSample::e].end()), -7.0);
   EXPECT_NEAR(all.c[LightSample::t].front(), 0.0, 1e-12);
   EXPECT_NEAR(all.c[LightSample::t].back(), 36000.0 - 0.01, 1e-6);
+}
+
+TEST(HistoryStore, ReplacingTheNewestSampleKeepsBothValuesInTheOverview) {
+  // Raw window of 10 samples, so that the older part of a query is the overview's envelope.
+  HistoryStore h({10, 64, 0.01});
+  for (int i = 0; i < 30; ++i) h.append(at(i * 0.01, i == 29 ? -2.0 : 1.0));
+  h.replace_last(at(0.29, 3.0));
+  const HistoryColumns raw = h.query(0.25, 0.29, 1000);
+  EXPECT_FALSE(raw.envelope);
+  ASSERT_EQ(raw.size(), 5u);
+  EXPECT_EQ(raw.c[LightSample::e].back(), 3.0);
+  EXPECT_EQ(raw.c[LightSample::e][3], 1.0);
+  EXPECT_EQ(h.size(), 10u);
+  for (int i = 30; i < 60; ++i) h.append(at(i * 0.01, 1.0));  // 0.29 leaves the raw window
+  const HistoryColumns env = h.query(0.0, 0.59, 1000);
+  EXPECT_TRUE(env.envelope);
+  EXPECT_EQ(*std::max_element(env.c[LightSample::e].begin(), env.c[LightSample::e].end()), 3.0);
+  EXPECT_EQ(*std::min_element(env.c[LightSample::e].begin(), env.c[LightSample::e].end()), -2.0);
 }
 
 TEST(HistoryStore, ClearStartsOver) {

@@ -143,6 +143,57 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 // A live session with commands at arbitrary step boundaries, exported and replayed headless:
 // every history sample is the same to the bit.
+// Commands that arrive exactly at a recorded instant: the live history holds the sample taken
+// before them, and so must the replay, which applies them as scheduled commands.
+TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
+  Scenario sc = fixtures::paper_case(2);
+  sc.duration = 300;
+  // Steps to reach t on the output grid (switching instants add steps between grid points).
+  auto steps_to = [&](double from, double to) {
+    Simulation probe(sc);
+    std::uint64_t n = 0, base = 0;
+    while (probe.time() < to - 1e-9) {
+      if (probe.time() < from - 1e-9) ++base;
+      probe.step();
+      ++n;
+    }
+    return n - base;
+  };
+  SimRunner r(sc);
+  call(r, Control{Control::Action::step, steps_to(0, 100)});
+  ASSERT_EQ(r.latest()->t, 100.0);
+  GainUpdate g;
+  g.r2 = 2.5;
+  ASSERT_TRUE(call(r, Command{g}).ok);
+  call(r, Control{Control::Action::step, steps_to(100, 150)});
+  ASSERT_EQ(r.latest()->t, 150.0);
+  FaultSpec stuck;
+  stuck.motor = 6;
+  stuck.from = kNow;
+  stuck.force = constant_signal(1.2e5);
+  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  call(r, Control{Control::Action::step, steps_to(150, 200)});
+  ASSERT_TRUE(call(r, Command{RepairFault{4}}).ok);
+  call(r, Control{Control::Action::step, 10000});
+
+  const Scenario exported = r.export_session();
+  ASSERT_EQ(exported.schedule.size(), 3u);
+  const HistoryColumns live = r.history(0.0, r.latest()->t, 1u << 30);
+  Simulation replay(exported);
+  LightSample s;
+  std::size_t checked_instants = 0;
+  for (std::size_t i = 0; i < live.size(); ++i) {
+    const double t = live.c[LightSample::t][i];
+    while (replay.time() < t - 1e-9) replay.step();
+    ASSERT_TRUE(same_bits(replay.time(), t)) << replay.time() << " vs " << t;
+    replay.light_sample(s);
+    for (int k : {LightSample::x, LightSample::v, LightSample::e, LightSample::F, LightSample::nu0, LightSample::healthy})
+      ASSERT_TRUE(same_bits(s.c[k], live.c[k][i])) << LightSample::name(k) << " at t = " << t;
+    if (t == 100.0 || t == 150.0 || t == 200.0) ++checked_instants;
+  }
+  EXPECT_EQ(checked_instants, 3u);
+}
+
 TEST(SimRunner, ExportReplaysBitIdentical) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 700;
