@@ -32,42 +32,34 @@ async function errorOf(res) {
   return new ApiError(message, field, res.status);
 }
 
-/** GET a JSON resource. */
-export async function getJson(path) {
+/** fetch() whose transport failures and non-2xx answers both reject with an ApiError. */
+async function request(path, init) {
   let res;
   try {
-    res = await fetch(apiUrl(path), { cache: 'no-store' });
+    res = await fetch(apiUrl(path), init);
   } catch (e) {
     throw new ApiError(`cannot reach the server (${e.message})`);
   }
   if (!res.ok) throw await errorOf(res);
-  return res.json();
+  return res;
+}
+
+/** GET a JSON resource. */
+export async function getJson(path) {
+  return (await request(path, { cache: 'no-store' })).json();
 }
 
 /** POST or DELETE with a JSON body; resolves with the JSON answer, rejects with ApiError. */
 export async function send(method, path, body) {
   const headers = { 'Content-Type': 'application/json' };
   if (token) headers.Authorization = `Bearer ${token}`;
-  let res;
-  try {
-    res = await fetch(apiUrl(path), { method, headers, body: body === undefined ? undefined : JSON.stringify(body) });
-  } catch (e) {
-    throw new ApiError(`cannot reach the server (${e.message})`);
-  }
-  if (!res.ok) throw await errorOf(res);
-  return res.json();
+  const init = { method, headers, body: body === undefined ? undefined : JSON.stringify(body) };
+  return (await request(path, init)).json();
 }
 
 /** GET a binary resource as a Blob (the snapshot PNG). */
 export async function getBlob(path) {
-  let res;
-  try {
-    res = await fetch(apiUrl(path), { cache: 'no-store' });
-  } catch (e) {
-    throw new ApiError(`cannot reach the server (${e.message})`);
-  }
-  if (!res.ok) throw await errorOf(res);
-  return res.blob();
+  return (await request(path, { cache: 'no-store' })).blob();
 }
 
 /** The REST equivalent of each WebSocket command. */

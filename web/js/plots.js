@@ -92,6 +92,15 @@ export function axisValues(_u, vals, _axis, _space, incr) {
   return vals.map((v) => (v === null ? '' : v.toFixed(decimals)));
 }
 
+/** Saves the canvas state and clips drawing to the chart's plotting area (restore when done). */
+function clipToPlot(u) {
+  const { left, top, width, height } = u.bbox;
+  u.ctx.save();
+  u.ctx.beginPath();
+  u.ctx.rect(left, top, width, height);
+  u.ctx.clip();
+}
+
 export class PlotBoard {
   /**
    * @param {HTMLElement} container
@@ -234,10 +243,7 @@ export class PlotBoard {
     if (!this.modes.length) return;
     const { ctx } = u;
     const { left, top, width, height } = u.bbox;
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(left, top, width, height);
-    ctx.clip();
+    clipToPlot(u);
     for (const m of this.modes) {
       if (m.t1 < this.t0 || m.t0 > this.t1 || m.index === 0) continue;
       const x0 = Math.max(left, u.valToPos(m.t0, 'x', true));
@@ -254,10 +260,7 @@ export class PlotBoard {
     const { ctx } = u;
     const { left, top, width, height } = u.bbox;
     const dpr = devicePixelRatio;
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(left, top, width, height);
-    ctx.clip();
+    clipToPlot(u);
     ctx.font = `${Math.round(11 * dpr)}px system-ui, sans-serif`;
     ctx.textBaseline = 'top';
     ctx.textAlign = 'left'; // uPlot leaves its axes' alignment on the context
@@ -280,10 +283,7 @@ export class PlotBoard {
     const { ctx } = u;
     const { left, top, width, height } = u.bbox;
     const dpr = devicePixelRatio;
-    ctx.save();
-    ctx.beginPath();
-    ctx.rect(left, top, width, height);
-    ctx.clip();
+    clipToPlot(u);
     ctx.lineWidth = 1.5 * dpr;
     ctx.setLineDash([5 * dpr, 3 * dpr]);
     let labelRow = 0;
