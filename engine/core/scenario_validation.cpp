@@ -146,24 +146,33 @@ std::vector<ValidationError> validate(const Scenario& sc) {
   // cannot exist.
   int next_id = 1;
   std::map<int, std::size_t> fault_of_id;
-  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
-    const FaultSpec& f = sc.faults[i];
-    const std::string p = idx("faults", i);
-    if (f.id < 0) {
-      ck.fail(p + ".id", "must be >= 1");
-    } else {
-      const int id = take_fault_id(f.id, next_id);
-      if (auto [it, fresh] = fault_of_id.emplace(id, i); !fresh)
-        ck.fail(p + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
-    }
+  auto already = [&](const std::string& p, int id) {
+    auto it = fault_of_id.find(id);
+    if (it == fault_of_id.end()) return false;
+    ck.fail(p + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
+    return true;
+  };
+  // What a scenario fault and a scheduled injection share; false if the id is unusable.
+  auto fault_body = [&](const std::string& p, const FaultSpec& f) {
     if (f.motor < 1 || f.motor > n)
       ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
-    ck.interval(p, f.from, f.to);
     if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
       ck.fail(p + ".effectiveness", "must be within [0, 1]");
     ck.signal(p + ".force", f.force);
     ck.signal(p + ".unparam", f.unparam);
     ck.non_negative(p + ".unparam_bound", f.unparam_bound);
+    if (f.id >= 0) return true;
+    ck.fail(p + ".id", "must be >= 1");
+    return false;
+  };
+  for (std::size_t i = 0; i < sc.faults.size(); ++i) {
+    const FaultSpec& f = sc.faults[i];
+    const std::string p = idx("faults", i);
+    ck.interval(p, f.from, f.to);
+    if (fault_body(p, f)) {
+      const int id = take_fault_id(f.id, next_id);
+      if (!already(p, id)) fault_of_id.emplace(id, i);
+    }
     for (std::size_t j = 0; j < i; ++j) {
       const FaultSpec& g = sc.faults[j];
       if (g.motor == f.motor && g.from < f.to && f.from < g.to)
@@ -195,20 +204,11 @@ std::vector<ValidationError> validate(const Scenario& sc) {
     if (i > 0 && s.at < sc.schedule[i - 1].at) ck.fail(p + ".at", "schedule must be sorted by time");
     if (const auto* inj = std::get_if<InjectFault>(&s.command)) {
       const FaultSpec& f = inj->fault;
-      if (f.motor < 1 || f.motor > n)
-        ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
       if (f.from < s.at) ck.fail(p + ".from", "a fault cannot start before the command is applied");
       if (!(f.to > f.from)) ck.fail(p + ".until", "must be greater than the start time");
-      if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
-        ck.fail(p + ".effectiveness", "must be within [0, 1]");
-      ck.signal(p + ".force", f.force);
-      ck.signal(p + ".unparam", f.unparam);
-      ck.non_negative(p + ".unparam_bound", f.unparam_bound);
-      if (f.id < 0) {
-        ck.fail(p + ".id", "must be >= 1");
-      } else {
-        if (auto it = fault_of_id.find(f.id); f.id > 0 && it != fault_of_id.end())
-          ck.fail(p + ".id", "fault id " + std::to_string(f.id) + " is already faults[" + std::to_string(it->second) + "]'s");
+      // Only the scenario's faults are sure to exist; an earlier injection may yet be refused.
+      if (fault_body(p, f)) {
+        if (f.id > 0) already(p, f.id);
         take_fault_id(f.id, next_id);
       }
     } else if (const auto* rep = std::get_if<RepairFault>(&s.command)) {
