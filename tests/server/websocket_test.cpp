@@ -158,18 +158,35 @@ TEST_F(WebSocket, ForeignOriginIsRefused) {
 
 // A client that stops reading (with a small receive buffer, so the server's writes really
 // block) must not slow the runner or the other clients; it loses batches and is cut.
+//
+// The runner is paced (not at max speed) so that "keeps its speed" has a meaning that does not
+// depend on how much CPU the machine has to spare: at max speed the step rate moves with every
+// other process on the machine (in CI, a parallel test under TSan), and comparing two such rates
+// measured seconds apart tested the machine, not the server. A stall shows here as the runner
+// falling behind its clock: the pacer then re-anchors and counts a resync, and the simulated
+// time falls short of speed x wall time.
 TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
-  // Long enough not to finish at max speed during the test.
+  constexpr double kSpeed = 50;  // 50k steps/s: a few times below what even a TSan build manages
   json long_run = get_json("/api/scenario");
   long_run["duration"] = 1e7;
   ASSERT_EQ(post("/api/scenario", long_run).status, 200);
-  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  ASSERT_EQ(post("/api/speed", {{"factor", kSpeed}}).status, 200);
   WsClient reader(port_);
   ASSERT_TRUE(reader.connected());
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  // The runner's rate and the reader's batches over `span`, reading all the while.
+  auto metric = [&](const std::string& name) {
+    const Reply m = request(port_, "GET", "/metrics");
+    const auto pos = m.body.find("\n" + name + " ");
+    EXPECT_NE(pos, std::string::npos) << name;
+    return pos == std::string::npos ? -1.0 : std::stod(m.body.substr(pos + name.size() + 2));
+  };
+  struct Phase {
+    double sim_seconds, wall_seconds, batches_per_s, resyncs;
+  };
+  // The runner's progress and the reader's batches over `span`, reading all the while.
   auto measure = [&](std::chrono::milliseconds span) {
-    const double s0 = get_json("/api/state")["steps"];
+    const double t0_sim = get_json("/api/state")["t"];
+    const double resyncs0 = metric("hstsim_pacing_resyncs_total");
     int batches = 0;
     const auto t0 = Clock::now();
     while (Clock::now() - t0 < span) {
@@ -179,20 +196,24 @@ TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
       if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
     }
     const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    return std::pair<double, double>{(get_json("/api/state")["steps"].get<double>() - s0) / wall, batches / wall};
+    const double sim = get_json("/api/state")["t"].get<double>() - t0_sim;
+    return Phase{sim, wall, batches / wall, metric("hstsim_pacing_resyncs_total") - resyncs0};
   };
-  const auto [rate_alone, batches_alone] = measure(1500ms);
+  const Phase alone = measure(1500ms);
   WsClient stuck(port_, "/ws", {}, 4096);
   ASSERT_TRUE(stuck.connected());
-  const auto [rate_stuck, batches_stuck] = measure(3000ms);
-  RecordProperty("steps_per_s", std::to_string(rate_alone) + " -> " + std::to_string(rate_stuck));
-  EXPECT_GT(rate_stuck, 0.7 * rate_alone) << "the runner keeps its speed";
-  EXPECT_GT(batches_stuck, 0.7 * batches_alone) << "the reader keeps its rate";
-  EXPECT_GT(batches_stuck, 20.0) << "about 30 batches per second for the client that reads";
-  const Reply m = request(port_, "GET", "/metrics");
-  const auto pos = m.body.find("\nhstsim_ws_batches_dropped_total ");
-  ASSERT_NE(pos, std::string::npos);
-  EXPECT_GT(std::stod(m.body.substr(pos + 33)), 10.0) << "the stuck client's batches are replaced, not queued";
+  const double dropped0 = metric("hstsim_ws_batches_dropped_total");
+  const Phase with_stuck = measure(3000ms);
+  RecordProperty("sim_s_per_wall_s", std::to_string(alone.sim_seconds / alone.wall_seconds) + " -> " +
+                                         std::to_string(with_stuck.sim_seconds / with_stuck.wall_seconds));
+  EXPECT_EQ(with_stuck.resyncs, 0) << "the runner never fell 250 ms behind its clock";
+  // Without a resync the lag stays under 250 ms of wall time at both ends of the phase.
+  EXPECT_GT(with_stuck.sim_seconds, kSpeed * (with_stuck.wall_seconds - 0.3)) << "the runner keeps its speed";
+  EXPECT_LT(with_stuck.sim_seconds, kSpeed * (with_stuck.wall_seconds + 0.3)) << "and does not run ahead of it";
+  EXPECT_GT(with_stuck.batches_per_s, 0.7 * alone.batches_per_s) << "the reader keeps its rate";
+  EXPECT_GT(with_stuck.batches_per_s, 20.0) << "about 30 batches per second for the client that reads";
+  EXPECT_GT(metric("hstsim_ws_batches_dropped_total") - dropped0, 10.0)
+      << "the stuck client's batches are replaced, not queued";
 }
 
 TEST_F(WebSocket, ManyClientsAllReceive) {
