@@ -141,10 +141,9 @@ TEST(SimRunner, ResetReturnsToTheLoadedScenario) {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
-// A live session with commands at arbitrary step boundaries, exported and replayed headless:
-// every history sample is the same to the bit.
-// Commands that arrive exactly at a recorded instant: the live history holds the sample taken
-// before them, and so must the replay, which applies them as scheduled commands.
+// Commands that arrive exactly at a recorded instant: the replay applies them as scheduled
+// commands before it samples, so its sample there shows their effect, and the live history's
+// must too.
 TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 300;
@@ -194,6 +193,8 @@ TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
   EXPECT_EQ(checked_instants, 3u);
 }
 
+// A live session with commands at arbitrary step boundaries, exported and replayed headless:
+// every history sample is the same to the bit.
 TEST(SimRunner, ExportReplaysBitIdentical) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 700;

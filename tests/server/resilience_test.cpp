@@ -187,12 +187,7 @@ TEST_F(Resilience, StuckReaderIsCutAndOthersKeepTheirRate) {
   ASSERT_TRUE(reader.connected());
   ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  auto clients = [&] {
-    const Reply m = request(port_, "GET", "/metrics");
-    const auto pos = m.body.find("\nhstsim_ws_clients ");
-    return pos == std::string::npos ? -1.0 : std::stod(m.body.substr(pos + 19));
-  };
-  EXPECT_EQ(clients(), 2.0);
+  EXPECT_EQ(metric("hstsim_ws_clients"), 2.0);
   int batches = 0;
   const auto t0 = Clock::now();
   while (Clock::now() - t0 < 6s) {
@@ -202,7 +197,7 @@ TEST_F(Resilience, StuckReaderIsCutAndOthersKeepTheirRate) {
   }
   // 30 batches/s nominal; a stall would give none. Two thirds leaves room for a loaded CI machine.
   EXPECT_GE(batches, 120);
-  EXPECT_EQ(clients(), 1.0) << "the stuck client was cut by the write timeout";
+  EXPECT_EQ(metric("hstsim_ws_clients"), 1.0) << "the stuck client was cut by the write timeout";
 }
 
 /// A renderer that always fails.

@@ -63,6 +63,13 @@ class ServerFixture : public ::testing::Test {
   Reply post(const std::string& target, const nlohmann::json& body, std::map<std::string, std::string> headers = {}) {
     return request(port_, "POST", target, body.dump(), headers);
   }
+  /// The value of an unlabelled series in /metrics (-1, and a test failure, if it is missing).
+  double metric(const std::string& name) {
+    const Reply m = request(port_, "GET", "/metrics");
+    const auto pos = m.body.find("\n" + name + " ");
+    EXPECT_NE(pos, std::string::npos) << name;
+    return pos == std::string::npos ? -1.0 : std::stod(m.body.substr(pos + name.size() + 2));
+  }
 
   std::filesystem::path base_, web_root_;
   std::unique_ptr<runtime::SimRunner> runner_;

@@ -174,12 +174,6 @@ TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
   WsClient reader(port_);
   ASSERT_TRUE(reader.connected());
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  auto metric = [&](const std::string& name) {
-    const Reply m = request(port_, "GET", "/metrics");
-    const auto pos = m.body.find("\n" + name + " ");
-    EXPECT_NE(pos, std::string::npos) << name;
-    return pos == std::string::npos ? -1.0 : std::stod(m.body.substr(pos + name.size() + 2));
-  };
   struct Phase {
     double sim_seconds, wall_seconds, batches_per_s, resyncs;
   };
