@@ -20,11 +20,38 @@ web_packages() {
   fi
 }
 
+# build PRESET [TARGET...]: configure and build; only the named targets when given.
 build() {
   local preset=${1:-release}
+  shift || true
   web_packages
   cmake --preset "$preset" >/dev/null
-  cmake --build --preset "$preset"
+  if [ $# -gt 0 ]; then
+    cmake --build --preset "$preset" --target "$@"
+  else
+    cmake --build --preset "$preset"
+  fi
+}
+
+# Where `serve` will listen, from its own --bind/--port arguments (the server prints it again).
+serve_address() {
+  local bind=127.0.0.1 port=8080
+  while [ $# -gt 0 ]; do
+    case "$1" in
+      --bind) bind=${2:-$bind}; shift ;;
+      --bind=*) bind=${1#--bind=} ;;
+      --port) port=${2:-$port}; shift ;;
+      --port=*) port=${1#--port=} ;;
+    esac
+    shift
+  done
+  echo "http://$bind:$port/"
+}
+
+# The browser test's runtime and browser, printed before and after it runs: drift shows at once.
+browser_versions() {
+  echo "browser test: Node.js $(node --version 2>/dev/null || echo missing)," \
+       "$( /usr/bin/chromium --version 2>/dev/null || echo 'no Chromium at /usr/bin/chromium')"
 }
 
 verb=${1:-help}
@@ -39,13 +66,19 @@ case "$verb" in
     build release >/dev/null
     exec build/release/server/hstsim run "$@" ;;
   serve)
+    # Only what serving needs: the binary and the dashboard's files, not the tests or benchmarks.
+    echo "dev.sh serve: the dashboard will be on $(serve_address "$@") once hstsim is built"
     .ci/deps
-    build release
+    build release hstsim hstsim_web
     exec build/release/server/hstsim serve "$@" ;;
   test)
     .ci/deps test
     build release
-    ctest --preset release -j "$(nproc)" ;;
+    browser_versions
+    rc=0
+    ctest --preset release -j "$(nproc)" || rc=$?
+    [ -f build/release/tests/web/versions.txt ] && echo "browser test used: $(cat build/release/tests/web/versions.txt)"
+    exit $rc ;;
   bench)
     .ci/deps test bench
     build release

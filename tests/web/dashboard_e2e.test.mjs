@@ -155,6 +155,15 @@ before(async () => {
       '--no-first-run', '--disable-component-update', '--disable-sync'],
   });
   page = browser.pages()[0] || await browser.newPage();
+  // Which runtime and browser this run used, so that drift (a newer Node.js, a Chromium update)
+  // shows in the log at once; the same line goes to a file that ./dev.sh test prints.
+  const pw = createRequire(path.join(webDir, 'package.json'))('playwright-core/package.json').version;
+  const cdp = await browser.newCDPSession(page);
+  const { product } = await cdp.send('Browser.getVersion');
+  await cdp.detach();
+  const versions = `Node.js ${process.version}, playwright-core ${pw}, ${product} (${chromiumPath})`;
+  console.log(`dashboard_e2e: ${versions}`);
+  fs.writeFileSync(path.join(outDir, 'versions.txt'), versions + '\n');
   page.on('console', (m) => {
     if (m.type() !== 'error' && m.type() !== 'warning') return;
     const t = m.text();
