@@ -13,14 +13,16 @@ add_test(NAME python_websockets_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_
 set_tests_properties(python_websockets_client PROPERTIES LABELS server TIMEOUT 60)
 
 # Autobahn-style WebSocket conformance from raw frames; and the same run against a server
-# started with an over-large message limit, which must fail (the suite can tell).
+# started with an over-large message limit, which must fail exactly its two oversize cases (9.1,
+# 9.2) and pass every other one: a server that never started, or that fails anything else, fails
+# this test too.
 add_executable(ws_conformance ws_conformance.cpp)
 target_link_libraries(ws_conformance PRIVATE hstsim_warnings)
 add_test(NAME ws_conformance COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh $<TARGET_FILE:hstsim> $<TARGET_FILE:ws_conformance>)
 add_test(NAME ws_conformance_detects_a_broken_limit
-         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh $<TARGET_FILE:hstsim> $<TARGET_FILE:ws_conformance> --ws-max-message 16777216)
+         COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/run_conformance.sh $<TARGET_FILE:hstsim> $<TARGET_FILE:ws_conformance>
+                 --expect-fail 9.1,9.2 --ws-max-message 16777216)
 set_tests_properties(ws_conformance ws_conformance_detects_a_broken_limit PROPERTIES LABELS server TIMEOUT 120)
-set_tests_properties(ws_conformance_detects_a_broken_limit PROPERTIES WILL_FAIL TRUE)
 
 add_test(NAME scripted_control_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_script_test.sh $<TARGET_FILE:hstsim>)
 set_tests_properties(scripted_control_example PROPERTIES LABELS server TIMEOUT 60)

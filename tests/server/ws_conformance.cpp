@@ -1,8 +1,11 @@
 // An Autobahn-style WebSocket conformance run against /ws, from RFC 6455, with raw frames on a
 // plain POSIX socket so that no client library can mend a bad frame. Not the Autobahn test suite
 // (it needs Python 2.7 and Docker, neither of which this project has): a case set in its spirit.
-//   ws_conformance PORT [--expect-ws-max BYTES]
-// Prints one line per case and "Autobahn-style N/N passed"; exits 1 if any case fails.
+//   ws_conformance PORT [--expect-fail ID,ID,...]
+// Prints one line per case and "Autobahn-style N/M passed". Exits 0 when exactly the cases named
+// by --expect-fail fail (none by default) and every other case passes, 1 otherwise, 2 on bad
+// arguments: a run against a server started with a broken limit must fail those cases and no
+// others, so a server that never started, or fails for another reason, is not mistaken for it.
 
 #include <arpa/inet.h>
 #include <netinet/in.h>
@@ -17,6 +20,8 @@
 #include <deque>
 #include <functional>
 #include <optional>
+#include <set>
+#include <sstream>
 #include <string>
 #include <vector>
 
@@ -446,18 +451,46 @@ std::vector<Case> cases() {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 2) {
-    std::fprintf(stderr, "usage: ws_conformance PORT\n");
+  const bool expect_arg = argc == 4 && std::strcmp(argv[2], "--expect-fail") == 0;
+  if (argc != 2 && !expect_arg) {
+    std::fprintf(stderr, "usage: ws_conformance PORT [--expect-fail ID,ID,...]\n");
     return 2;
   }
   g_port = std::atoi(argv[1]);
+  const std::vector<Case> all = cases();
+  std::set<std::string> expected;
+  if (expect_arg) {
+    std::stringstream list(argv[3]);
+    for (std::string item; std::getline(list, item, ',');) {
+      bool known = false;
+      for (const Case& c : all) known |= item == c.id;
+      if (!known) {
+        std::fprintf(stderr, "ws_conformance: --expect-fail: no case %s\n", item.c_str());
+        return 2;
+      }
+      expected.insert(item);
+    }
+  }
   int passed = 0, total = 0;
-  for (const Case& c : cases()) {
+  std::set<std::string> failed;
+  for (const Case& c : all) {
     const bool ok = c.run();
     ++total;
     passed += ok;
-    std::printf("%-5s %s  %s\n", c.id, ok ? "pass" : "FAIL", c.what);
+    if (!ok) failed.insert(c.id);
+    const char* verdict = ok ? (expected.count(c.id) ? "pass (expected to fail)" : "pass")
+                             : (expected.count(c.id) ? "FAIL (expected)" : "FAIL");
+    std::printf("%-5s %s  %s\n", c.id, verdict, c.what);
   }
   std::printf("Autobahn-style %d/%d passed\n", passed, total);
-  return passed == total ? 0 : 1;
+  if (failed == expected) {
+    if (!expected.empty()) std::printf("exactly the %zu expected cases failed\n", expected.size());
+    return 0;
+  }
+  std::printf("expected to fail:");
+  for (const std::string& e : expected) std::printf(" %s", e.c_str());
+  std::printf("%s; failed:", expected.empty() ? " none" : "");
+  for (const std::string& f : failed) std::printf(" %s", f.c_str());
+  std::printf("%s\n", failed.empty() ? " none" : "");
+  return 1;
 }
