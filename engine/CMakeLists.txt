@@ -18,9 +18,10 @@ target_compile_options(hstsim_engine PRIVATE -fno-tree-vectorize)
 # Eigen's default assertions cost a factor in the inner loop; keep them in Debug only.
 target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
 
-# engine/runtime: the live runner (a thread, a clock, a command queue, the history). No Beast, no
-# JSON: the server adapts it.
+# engine/runtime: the live runner (a thread, a clock, a command queue, the history) and the headless
+# run of `hstsim run`. No Beast, no JSON, no files: the server and the codec adapt them.
 add_library(hstsim_runtime STATIC
+  runtime/headless_run.cpp
   runtime/history_store.cpp
   runtime/sim_runner.cpp
 )

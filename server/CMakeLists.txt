@@ -15,7 +15,9 @@ add_library(hstsim_codec STATIC
   codec/api_codec.cpp
   codec/json_reader.cpp
   codec/preset_library.cpp
+  codec/run_report.cpp
   codec/scenario_codec.cpp
+  codec/trace_csv.cpp
   ${HSTSIM_PRESETS_CPP}
 )
 target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
@@ -67,7 +69,6 @@ add_executable(hstsim
   cli/serve_command.cpp
   cli/snapshot_command.cpp
   cli/snapshot_service.cpp
-  cli/trace_writer.cpp
 )
 target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")

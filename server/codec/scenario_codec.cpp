@@ -150,6 +150,8 @@ InitialSpec initial_from_json(const json& j, const std::string& path) {
   return i;
 }
 
+}  // namespace
+
 ControllerKind controller_kind(const std::string& s, const std::string& path) {
   if (s == "adaptive") return ControllerKind::adaptive;
   if (s == "fixed_gain") return ControllerKind::fixed_gain;
@@ -165,6 +167,8 @@ const char* controller_kind_name(ControllerKind k) {
   }
   return "adaptive";
 }
+
+namespace {
 
 ControllerSpec controller_from_json(const json& j, const std::string& path, const TrainSpec& train) {
   ObjectReader r(j, path);

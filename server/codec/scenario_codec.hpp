@@ -19,6 +19,10 @@ Scenario scenario_from_text(const std::string& text);
 /// The complete scenario (every field explicit), readable back by scenario_from_json.
 nlohmann::json scenario_to_json(const Scenario& sc);
 
+/// "adaptive", "fixed_gain", "pid" (throws CodecError at `path` for anything else), and back.
+ControllerKind controller_kind(const std::string& name, const std::string& path);
+const char* controller_kind_name(ControllerKind kind);
+
 Signal signal_from_json(const nlohmann::json& j, const std::string& path);
 nlohmann::json signal_to_json(const Signal& s);
 

@@ -1,0 +1,47 @@
+#include "server/codec/run_report.hpp"
+
+#include "server/codec/scenario_codec.hpp"
+
+namespace hstsim::codec {
+
+namespace {
+
+const char* state_name(RunState s) {
+  switch (s) {
+    case RunState::running: return "running";
+    case RunState::finished: return "finished";
+    case RunState::diverged: return "diverged";
+  }
+  return "?";
+}
+
+}  // namespace
+
+nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::HeadlessRun& run, double wall_s) {
+  const RunMetrics& m = run.metrics;
+  nlohmann::json j = {
+      {"scenario", scenario.name},
+      {"controller", controller_kind_name(scenario.controller.kind)},
+      {"status", state_name(run.status.state)},
+      {"max_abs_e", m.max_abs_e},
+      {"rms_e", m.rms_e},
+      {"max_abs_e_after_100s", m.max_abs_e_after_100s},
+      {"final_abs_e", m.final_abs_e},
+      {"max_abs_ev", m.max_abs_ev},
+      {"max_abs_F", m.max_abs_F},
+      {"chattering_hz", m.chattering_hz},
+      {"steps", m.steps},
+      {"sim_time", m.sim_time},
+      {"wall_s", wall_s},
+      {"steps_per_second", wall_s > 0 ? m.steps / wall_s : 0.0},
+  };
+  j["refused_commands"] = nlohmann::json::array();
+  for (const SimEvent& e : run.refused) j["refused_commands"].push_back({{"t", e.t}, {"message", e.text}});
+  if (run.status.state == RunState::diverged) {
+    j["diverged_at"] = run.status.t;
+    j["reason"] = run.status.reason;
+  }
+  return j;
+}
+
+}  // namespace hstsim::codec

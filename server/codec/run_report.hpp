@@ -1,0 +1,15 @@
+#pragma once
+// metrics.json of `hstsim run`: the run's figures of merit, its status and the scheduled commands
+// it refused.
+
+#include <nlohmann/json.hpp>
+
+#include "engine/core/scenario.hpp"
+#include "engine/runtime/headless_run.hpp"
+
+namespace hstsim::codec {
+
+/// The report of `run` of `scenario`, which took `wall_s` seconds of wall time.
+nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::HeadlessRun& run, double wall_s);
+
+}  // namespace hstsim::codec
