@@ -7,6 +7,7 @@
 #include <string>
 #include <variant>
 
+#include "engine/core/error.hpp"
 #include "engine/core/fault_spec.hpp"
 
 namespace hstsim {
@@ -42,12 +43,6 @@ struct ScheduledCommand {
   double at = 0.0;
   Command command;
   bool operator==(const ScheduledCommand&) const = default;
-};
-
-/// Why a command or a scenario was refused: the field (JSON-style path) and what is wrong.
-struct CommandError {
-  std::string field;
-  std::string message;
 };
 
 }  // namespace hstsim

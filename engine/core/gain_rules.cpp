@@ -58,21 +58,21 @@ std::optional<std::string> range_error(const GainField& f, double v) {
 
 }  // namespace
 
-std::vector<CommandError> check_controller(const ControllerSpec& c, int motors) {
-  std::vector<CommandError> errors;
+std::vector<Error> check_controller(const ControllerSpec& c, int motors) {
+  std::vector<Error> errors;
   for (const GainField& f : kFields)
-    if (auto e = range_error(f, field_value(c, f))) errors.push_back({f.path, *e});
-  if (c.basis.size() > 6) errors.push_back({"basis", "at most 6 basis signals"});
-  if (!(std::isfinite(c.mass_max) && c.mass_max >= 0)) errors.push_back({"mass_max", "must be > 0"});
+    if (auto e = range_error(f, field_value(c, f))) errors.push_back({ErrorKind::invalid, f.path, *e});
+  if (c.basis.size() > 6) errors.push_back({ErrorKind::invalid, "basis", "at most 6 basis signals"});
+  if (!(std::isfinite(c.mass_max) && c.mass_max >= 0)) errors.push_back({ErrorKind::invalid, "mass_max", "must be > 0"});
   if (c.max_failed_motors < -1 || c.max_failed_motors > motors - 1)
-    errors.push_back({"max_failed_motors", "must be within 0..motors-1 (assumption A1)"});
+    errors.push_back({ErrorKind::invalid, "max_failed_motors", "must be within 0..motors-1 (assumption A1)"});
   if (!(std::isfinite(c.delta0) && (c.delta0 >= 0 || c.delta0 == -1.0)))
-    errors.push_back({"delta0", "must be >= 0"});
+    errors.push_back({ErrorKind::invalid, "delta0", "must be >= 0"});
   if (c.projection) {
     const ProjectionSpec& p = *c.projection;
-    if (!(p.rho_min >= 0 && p.rho_max > p.rho_min)) errors.push_back({"projection.rho_max", "need 0 <= rho_min < rho_max"});
+    if (!(p.rho_min >= 0 && p.rho_max > p.rho_min)) errors.push_back({ErrorKind::invalid, "projection.rho_max", "need 0 <= rho_min < rho_max"});
     if (!(p.rho_knu_min >= 0 && p.rho_knu_max > p.rho_knu_min))
-      errors.push_back({"projection.rho_knu_max", "need 0 <= rho_knu_min < rho_knu_max"});
+      errors.push_back({ErrorKind::invalid, "projection.rho_knu_max", "need 0 <= rho_knu_min < rho_knu_max"});
   }
   if (c.unknown_disturbance_bounds && !c.failure_compensation && c.kind != ControllerKind::pid) {
     // Allowed: Theorem 4's bound estimation also works with the healthy law.
@@ -80,16 +80,16 @@ std::vector<CommandError> check_controller(const ControllerSpec& c, int motors) 
   return errors;
 }
 
-std::optional<CommandError> apply_gains(ControllerSpec& c, const GainUpdate& u) {
+std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
   ControllerSpec next = c;
   for (const GainField& f : kFields) {
     const std::optional<double>& v = u.*(f.update_member);
     if (!v) continue;
-    if (auto e = range_error(f, *v)) return CommandError{f.name, *e};
+    if (auto e = range_error(f, *v)) return Error{ErrorKind::invalid, f.name, *e};
     field_ref(next, f) = *v;
   }
   if (u.delta0) {
-    if (!(std::isfinite(*u.delta0) && *u.delta0 >= 0)) return CommandError{"delta0", "must be >= 0"};
+    if (!(std::isfinite(*u.delta0) && *u.delta0 >= 0)) return Error{ErrorKind::invalid, "delta0", "must be >= 0"};
     next.delta0 = *u.delta0;
   }
   if (u.switching) {
@@ -98,7 +98,7 @@ std::optional<CommandError> apply_gains(ControllerSpec& c, const GainUpdate& u) 
     } else if (*u.switching == "sat") {
       next.switching = SwitchingKind::sat;
     } else {
-      return CommandError{"switching", "must be \"sign\" or \"sat\""};
+      return Error{ErrorKind::invalid, "switching", "must be \"sign\" or \"sat\""};
     }
   }
   c = next;

@@ -12,11 +12,12 @@ namespace hstsim {
 struct ControllerSpec;
 
 /// Range errors of a controller spec; fields are relative to "controller" ("gains.rho").
-std::vector<CommandError> check_controller(const ControllerSpec& c, int motors);
+std::vector<Error> check_controller(const ControllerSpec& c, int motors);
 
-/// Applies a partial update atomically: on error (field = the update's name, "gamma_rho"),
+/// Applies a partial update atomically: on error (kind invalid, path = the update's name,
+/// "gamma_rho"),
 /// `c` is left unchanged.
-std::optional<CommandError> apply_gains(ControllerSpec& c, const GainUpdate& update);
+std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
 
 /// The flat gain names of GET/POST /api/gains, in display order.
 const std::vector<const char*>& gain_names();

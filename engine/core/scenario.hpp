@@ -10,6 +10,7 @@
 
 #include "engine/core/command.hpp"
 #include "engine/core/constants.hpp"
+#include "engine/core/error.hpp"
 #include "engine/core/fault_spec.hpp"
 #include "engine/core/reference_profile.hpp"
 #include "engine/core/signal.hpp"
@@ -145,14 +146,9 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
-/// A rule the scenario breaks, with the JSON-style path of the offending field ("faults[2].motor").
-struct ValidationError {
-  std::string path;
-  std::string message;
-};
-
-/// All semantic checks of INTERFACES.md that do not depend on the file syntax; empty = valid.
-std::vector<ValidationError> validate(const Scenario& scenario);
+/// All semantic checks of INTERFACES.md that do not depend on the file syntax, every rule the
+/// scenario breaks (kind invalid, path of the offending field, "faults[2].motor"); empty = valid.
+std::vector<Error> validate(const Scenario& scenario);
 
 /// The resolved designer bounds of ControllerSpec (its 0 / -1 defaults filled in).
 struct DesignBounds {

@@ -16,9 +16,9 @@ std::string idx(const std::string& base, std::size_t i) { return base + "[" + st
 
 class Checker {
  public:
-  std::vector<ValidationError> errors;
+  std::vector<Error> errors;
 
-  void fail(const std::string& path, const std::string& message) { errors.push_back({path, message}); }
+  void fail(const std::string& path, const std::string& message) { errors.push_back({ErrorKind::invalid, path, message}); }
 
   bool finite(const std::string& path, double v) {
     if (std::isfinite(v)) return true;
@@ -62,7 +62,7 @@ class Checker {
 
 }  // namespace
 
-std::vector<ValidationError> validate(const Scenario& sc) {
+std::vector<Error> validate(const Scenario& sc) {
   Checker ck;
 
   // Run length and grid.
@@ -189,7 +189,7 @@ std::vector<ValidationError> validate(const Scenario& sc) {
 
   // Controller.
   const ControllerSpec& c = sc.controller;
-  for (const CommandError& e : check_controller(c, n)) ck.fail("controller." + e.field, e.message);
+  for (Error& e : check_controller(c, n)) ck.errors.push_back(under("controller", std::move(e)));
   for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(idx("controller.basis", i), c.basis[i]);
 
   // Schedule: static checks. What depends on the run's state (overlaps, repairing a fault that
@@ -219,7 +219,7 @@ std::vector<ValidationError> validate(const Scenario& sc) {
                                ")");
     } else if (const auto* g = std::get_if<GainUpdate>(&s.command)) {
       // Against the gains as the earlier entries leave them, as the run applies them.
-      if (auto err = apply_gains(gains_so_far, *g); err) ck.fail(p + "." + err->field, err->message);
+      if (auto err = apply_gains(gains_so_far, *g)) ck.errors.push_back(under(p, std::move(*err)));
     }
   }
 

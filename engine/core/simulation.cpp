@@ -357,8 +357,7 @@ void Simulation::process_boundary(bool switching) {
   if (switching) {
     while (sched_cursor_ < sc_.schedule.size() && sc_.schedule[sched_cursor_].at <= t_ + tol_) {
       if (auto err = apply_now(sc_.schedule[sched_cursor_].command))
-        emit(SimEvent::Kind::command_error, 0,
-             "schedule[" + std::to_string(sched_cursor_) + "]." + err->field + ": " + err->message);
+        emit(SimEvent::Kind::command_error, 0, to_string(under(index_path("schedule", sched_cursor_), std::move(*err))));
       ++sched_cursor_;
     }
   }
@@ -420,33 +419,33 @@ std::uint64_t Simulation::advance(std::uint64_t max_steps) {
   return n;
 }
 
-std::optional<CommandError> Simulation::apply(const Command& command) {
-  if (done()) return CommandError{"", "the run has ended (" + std::string(status_.state == RunState::diverged ? "diverged" : "finished") + "); reset it first"};
+std::optional<Error> Simulation::apply(const Command& command) {
+  if (done()) return Error{ErrorKind::conflict, "", "the run has ended (" + std::string(status_.state == RunState::diverged ? "diverged" : "finished") + "); reset it first"};
   auto err = apply_now(command);
   if (!err) check_divergence();
   return err;
 }
 
-std::optional<CommandError> Simulation::apply_now(const Command& command) {
+std::optional<Error> Simulation::apply_now(const Command& command) {
   const int n = sc_.train.motors;
   if (const auto* inj = std::get_if<InjectFault>(&command)) {
     FaultSpec f = inj->fault;
     if (f.motor < 1 || f.motor > n)
-      return CommandError{"motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n)};
-    if (!std::isfinite(f.from)) return CommandError{"at", "must be a finite time"};
-    if (f.from < t_ - tol_) return CommandError{"at", "t = " + fmt_time(f.from) + " s is in the past (now " + fmt_time(t_) + " s)"};
+      return Error{ErrorKind::invalid, "motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n)};
+    if (!std::isfinite(f.from)) return Error{ErrorKind::invalid, "at", "must be a finite time"};
+    if (f.from < t_ - tol_) return Error{ErrorKind::conflict, "at", "t = " + fmt_time(f.from) + " s is in the past (now " + fmt_time(t_) + " s)"};
     if (f.from < t_) f.from = t_;
-    if (!(f.to > f.from)) return CommandError{"until", "must be later than the start"};
+    if (!(f.to > f.from)) return Error{ErrorKind::invalid, "until", "must be later than the start"};
     if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
-      return CommandError{"effectiveness", "must be within [0, 1]"};
-    if (!(f.unparam_bound >= 0.0 && std::isfinite(f.unparam_bound))) return CommandError{"unparam_bound", "must be >= 0"};
+      return Error{ErrorKind::invalid, "effectiveness", "must be within [0, 1]"};
+    if (!(f.unparam_bound >= 0.0 && std::isfinite(f.unparam_bound))) return Error{ErrorKind::invalid, "unparam_bound", "must be >= 0"};
     for (const FaultSpec& g : sc_.faults)
       if (g.motor == f.motor && g.from < f.to && f.from < g.to)
-        return CommandError{"motor", "motor " + std::to_string(f.motor) + " already has fault " + std::to_string(g.id) +
+        return Error{ErrorKind::conflict, "motor", "motor " + std::to_string(f.motor) + " already has fault " + std::to_string(g.id) +
                                          " on [" + fmt_time(g.from) + ", " + (std::isinf(g.to) ? "end" : fmt_time(g.to)) +
                                          "); repair it first"};
     for (const FaultSpec& g : sc_.faults)
-      if (f.id > 0 && g.id == f.id) return CommandError{"id", "fault id " + std::to_string(f.id) + " is already in use"};
+      if (f.id > 0 && g.id == f.id) return Error{ErrorKind::conflict, "id", "fault id " + std::to_string(f.id) + " is already in use"};
     f.id = take_fault_id(f.id, next_fault_id_);
     unpack_into(est_);
     sc_.faults.push_back(f);
@@ -460,9 +459,9 @@ std::optional<CommandError> Simulation::apply_now(const Command& command) {
              " injected for t >= " + fmt_time(f.from) + " s");
   } else if (const auto* rep = std::get_if<RepairFault>(&command)) {
     auto it = std::find_if(sc_.faults.begin(), sc_.faults.end(), [&](const FaultSpec& f) { return f.id == rep->id; });
-    if (it == sc_.faults.end()) return CommandError{"id", "no fault with id " + std::to_string(rep->id)};
+    if (it == sc_.faults.end()) return Error{ErrorKind::not_found, "id", "no fault with id " + std::to_string(rep->id)};
     if (it->to <= t_ + tol_ || it->to <= it->from)
-      return CommandError{"id", "fault " + std::to_string(rep->id) + " already ended or was cancelled"};
+      return Error{ErrorKind::conflict, "id", "fault " + std::to_string(rep->id) + " already ended or was cancelled"};
     unpack_into(est_);
     // Active: it ends now; pending: it never starts.
     it->to = std::max(it->from, t_);

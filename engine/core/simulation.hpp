@@ -117,14 +117,21 @@ class Simulation {
   void light_sample(LightSample& out) const;
   Estimates estimates() const;
 
-  /// Applies a command at the current step boundary. Invalid commands change nothing.
-  /// InjectFault with from < now is refused; from == now takes effect at once.
-  std::optional<CommandError> apply(const Command& command);
+  /// Applies a command at the current step boundary. A refused command changes nothing; its
+  /// Error says why: invalid (a bad value), not_found (no fault with that id), conflict (the
+  /// run's state forbids it: the run has ended, the fault already ended, the motor has a fault,
+  /// the start is in the past). InjectFault with from == now takes effect at once.
+  std::optional<Error> apply(const Command& command);
   /// The id the next injected fault will get.
   int next_fault_id() const { return next_fault_id_; }
 
   /// The live scenario: injected faults appended (repairs shorten `to`), gains as updated.
   const Scenario& scenario() const { return sc_; }
+  /// Every fault of the run, in id order of definition and injection: the scenario's, then the
+  /// injected ones; a repair shortens `to` (a pending fault repaired has to == from).
+  const std::vector<FaultSpec>& faults() const { return sc_.faults; }
+  /// The controller settings in effect now (gain commands applied).
+  const ControllerSpec& controller() const { return sc_.controller; }
   const DesignBounds& bounds() const { return bounds_; }
 
   /// Events since the last call.
@@ -142,7 +149,7 @@ class Simulation {
   void add_breakpoint(double t);
   double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
   void emit(SimEvent::Kind kind, int id, std::string text);
-  std::optional<CommandError> apply_now(const Command& command);
+  std::optional<Error> apply_now(const Command& command);
   StateVector initial_compact(const StateLayout& layout) const;
 
   Scenario sc_;

@@ -36,7 +36,7 @@ using RunnerCommand = std::variant<Control, Speed, LoadScenario, Command>;
 /// The answer to one command, given on the simulation thread.
 struct CommandResult {
   bool ok = true;
-  CommandError error;    // when !ok
+  Error error;           // when !ok
   double t = 0.0;        // s, the simulated time the command was applied at
   int fault_id = 0;      // for InjectFault: the id it got
   std::uint64_t seq = 0; // the command's number in this runner's life

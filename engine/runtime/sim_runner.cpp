@@ -242,8 +242,8 @@ void SimRunner::publish() {
   s->scenario = sc.name;
   s->status = sim.status();
   s->sample = sim.sample();
-  for (const FaultSpec& f : sc.faults) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
-  s->controller = sc.controller;
+  for (const FaultSpec& f : sim.faults()) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
+  s->controller = sim.controller();
   s->bounds = sim.bounds();
   s->motors = sc.train.motors;
   s->steps = sim.steps();
@@ -267,9 +267,9 @@ CommandResult SimRunner::apply(Queued& q) {
   CommandResult r;
   r.seq = ++command_seq_;
   r.t = sim_->time();
-  auto refuse = [&](std::string field, std::string message) {
+  auto refuse = [&](Error e) {
     r.ok = false;
-    r.error = {std::move(field), std::move(message)};
+    r.error = std::move(e);
   };
   const auto now = Clock::now();
   std::visit(Overloaded{
@@ -277,9 +277,10 @@ CommandResult SimRunner::apply(Queued& q) {
                    switch (c.action) {
                      case Control::Action::start:
                        if (sim_->done()) {
-                         refuse("action", std::string("the run has ") +
-                                              (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
-                                              "; reset it first");
+                         refuse({ErrorKind::conflict, "action",
+                                 std::string("the run has ") +
+                                     (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
+                                     "; reset it first"});
                          return;
                        }
                        running_ = true;
@@ -294,7 +295,7 @@ CommandResult SimRunner::apply(Queued& q) {
                      case Control::Action::step: {
                        running_ = false;
                        if (sim_->done()) {
-                         refuse("action", "the run has ended; reset it first");
+                         refuse({ErrorKind::conflict, "action", "the run has ended; reset it first"});
                          return;
                        }
                        std::uint64_t n = 0;
@@ -342,12 +343,12 @@ CommandResult SimRunner::apply(Queued& q) {
                    if (auto* inj = std::get_if<InjectFault>(&c); inj && std::isnan(inj->fault.from))
                      inj->fault.from = sim_->time();
                    if (auto err = sim_->apply(c)) {
-                     refuse(err->field, err->message);
+                     refuse(std::move(*err));
                      return;
                    }
                    double at = sim_->time();
                    if (auto* inj = std::get_if<InjectFault>(&c)) {
-                     r.fault_id = sim_->scenario().faults.back().id;
+                     r.fault_id = sim_->faults().back().id;
                      inj->fault.id = r.fault_id;
                      at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
                    }

@@ -28,13 +28,14 @@ Scenario prepare(const RunOptions& o) {
   if (o.duration) sc.duration = *o.duration;
   if (o.output_every) sc.output_every = *o.output_every;
   if (o.controller) sc.controller.kind = codec::controller_kind(*o.controller, "--controller");
-  const auto errors = validate(sc);
+  std::vector<Error> errors = validate(sc);
   if (!errors.empty()) {
-    std::string field = errors.front().path;
-    if (field == "dt" && o.dt) field = "--dt";
-    if (field == "duration" && o.duration) field = "--duration";
-    if (field == "output_every" && o.output_every) field = "--output-every";
-    throw codec::CodecError(field, errors.front().message);
+    for (Error& e : errors) {
+      if (e.path == "dt" && o.dt) e.path = "--dt";
+      if (e.path == "duration" && o.duration) e.path = "--duration";
+      if (e.path == "output_every" && o.output_every) e.path = "--output-every";
+    }
+    throw codec::CodecError(std::move(errors));
   }
   return sc;
 }
@@ -75,7 +76,8 @@ int run_command(const RunOptions& o) {
   try {
     sc = prepare(o);
   } catch (const codec::CodecError& e) {
-    std::fprintf(stderr, "hstsim run: %s%s%s\n", e.path().c_str(), e.path().empty() ? "" : ": ", e.what());
+    // Every mistake, one line each, naming its field.
+    for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim run: %s\n", to_string(err).c_str());
     return 2;
   }
   std::error_code ec;

@@ -138,7 +138,7 @@ RunnerCommand gains_from_body(const json& body, const ControllerSpec& current) {
   GainUpdate g = gain_update_from_json(r);
   r.finish();
   ControllerSpec check = current;
-  if (auto err = apply_gains(check, g)) throw CodecError(err->field, err->message);
+  if (auto err = apply_gains(check, g)) throw CodecError({std::move(*err)});
   return Command{g};
 }
 

@@ -6,8 +6,11 @@ namespace hstsim::codec {
 
 using nlohmann::json;
 
-std::string join_path(const std::string& base, const std::string& key) { return base.empty() ? key : base + "." + key; }
-std::string index_path(const std::string& base, std::size_t i) { return base + "[" + std::to_string(i) + "]"; }
+CodecError::CodecError(std::string path, const std::string& message)
+    : std::runtime_error(message), errors_{{ErrorKind::invalid, std::move(path), message}} {}
+
+CodecError::CodecError(std::vector<Error> errors)
+    : std::runtime_error(errors.at(0).message), errors_(std::move(errors)) {}
 
 const char* type_name(const json& j) {
   switch (j.type()) {

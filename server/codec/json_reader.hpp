@@ -8,21 +8,27 @@
 #include <set>
 #include <stdexcept>
 #include <string>
+#include <vector>
+
+#include "engine/core/error.hpp"
 
 namespace hstsim::codec {
 
-/// A bad input: `path` names the field, `what()` says what is wrong with it.
+/// A bad input: one or more Errors (every mistake found, in reading order). `path()` and `what()`
+/// are the first one's, for callers that report a single line.
 class CodecError : public std::runtime_error {
  public:
-  CodecError(std::string path, const std::string& message) : std::runtime_error(message), path_(std::move(path)) {}
-  const std::string& path() const { return path_; }
+  /// One error of kind invalid.
+  CodecError(std::string path, const std::string& message);
+  /// Precondition: `errors` is not empty.
+  explicit CodecError(std::vector<Error> errors);
+  const std::string& path() const { return errors_.front().path; }
+  const Error& error() const { return errors_.front(); }
+  const std::vector<Error>& errors() const { return errors_; }
 
  private:
-  std::string path_;
+  std::vector<Error> errors_;
 };
-
-std::string join_path(const std::string& base, const std::string& key);
-std::string index_path(const std::string& base, std::size_t i);
 
 /// What a JSON value is, for messages ("expected a number, got a string").
 const char* type_name(const nlohmann::json& j);

@@ -371,8 +371,8 @@ Scenario scenario_from_json(const json& j) {
   if (const json* l = r.get("limits")) sc.limits = limits_from_json(*l, "limits");
   r.finish();
 
-  const std::vector<ValidationError> errors = validate(sc);
-  if (!errors.empty()) throw CodecError(errors.front().path, errors.front().message);
+  std::vector<Error> errors = validate(sc);
+  if (!errors.empty()) throw CodecError(std::move(errors));
   return sc;
 }
 

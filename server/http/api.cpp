@@ -86,8 +86,7 @@ void Api::command(runtime::RunnerCommand cmd, int ok_status, Respond respond, bo
   runtime::SimRunner* runner = &runner_;
   const bool queued = runner_.submit(std::move(cmd), [respond, ok_status, with_gains, runner](const runtime::CommandResult& r) {
     if (!r.ok) {
-      const bool unknown_id = r.error.field == "id" && r.error.message.rfind("no fault", 0) == 0;
-      respond(error(unknown_id ? 404 : 409, r.error.field, r.error.message));
+      respond(error(r.error.kind == ErrorKind::not_found ? 404 : 409, r.error.path, r.error.message));
       return;
     }
     json body = {{"ok", true}, {"t", r.t}, {"seq", r.seq}};

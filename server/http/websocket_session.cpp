@@ -102,7 +102,7 @@ void WebSocketSession::handle_message(const std::string& text) {
         if (op == "gains")
           if (auto s = runner->latest()) a["gains"] = codec::gains_to_json(s->controller, s->bounds);
       } else {
-        a = {{"type", "error"}, {"id", cid}, {"op", op}, {"error", {{"message", r.error.message}, {"field", r.error.field}}}};
+        a = {{"type", "error"}, {"id", cid}, {"op", op}, {"error", {{"message", r.error.message}, {"field", r.error.path}}}};
       }
       self->send_control(std::make_shared<const std::string>(a.dump()));
     });

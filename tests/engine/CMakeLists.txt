@@ -1,4 +1,5 @@
 add_executable(engine_tests
+  command_test.cpp
   divergence_test.cpp
   failure_model_test.cpp
   integrator_test.cpp

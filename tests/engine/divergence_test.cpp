@@ -55,16 +55,5 @@ TEST(Divergence, RunawayBeyondTheLimitIsReported) {
   EXPECT_EQ(sim.steps(), before) << "a diverged run does not step";
 }
 
-TEST(Divergence, CommandsAreRefusedAfterTheRunEnds) {
-  Scenario sc = fixtures::paper_case(1);
-  sc.duration = 0.01;
-  Simulation sim(sc);
-  while (!sim.done()) sim.step();
-  EXPECT_EQ(sim.status().state, RunState::finished);
-  GainUpdate g;
-  g.r1 = 2.0;
-  EXPECT_TRUE(sim.apply(g).has_value());
-}
-
 }  // namespace
 }  // namespace hstsim

@@ -81,7 +81,7 @@ TEST(SimRunner, CommandsAreAnsweredWithTheirErrors) {
   f.from = kNow;
   CommandResult bad = call(r, Command{InjectFault{f}});
   EXPECT_FALSE(bad.ok);
-  EXPECT_EQ(bad.error.field, "motor");
+  EXPECT_EQ(bad.error.path, "motor");
   f.motor = 4;
   f.force = constant_signal(1e5);
   CommandResult ok = call(r, Command{InjectFault{f}});
