@@ -119,7 +119,7 @@ void Simulation::init_estimates() {
       if (m.from <= d.from) mass = m.mass > 0 ? m.mass : sc_.train.mass;
     est_.lambda.push_back(ratio * d.signal.bound() / mass);
   }
-  const int n_xi = c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0;
+  const int n_xi = xi_size(c);
   est_.xi.assign(n_xi, 0.0);
   if (seg_.xi_representable)
     for (int k = 0; k < n_xi && k < static_cast<int>(seg_.xi_true.size()); ++k) est_.xi[k] = ratio * seg_.xi_true[k];
@@ -210,8 +210,7 @@ void Simulation::rebuild_segment() {
   s.k_cmd = k_cmd;
 
   // The failed force on the controller's basis, for the Lyapunov monitor.
-  const int n_xi = sc_.controller.failure_compensation ? static_cast<int>(sc_.controller.basis.size()) + 1 : 0;
-  project_failed_force(sc_, s, t_, n_xi);
+  project_failed_force(sc_, s, t_, xi_size(sc_.controller));
 
   if (first) {
     prev_mode_ = s.mode;
@@ -270,7 +269,7 @@ void Simulation::pack() {
     L.size = 3;
     y_[StateLayout::pid_integral] = est_.pid_integral;
   } else {
-    L.n_xi = c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0;
+    L.n_xi = xi_size(c);
     L.lambda = StateLayout::xi + L.n_xi;
     L.n_lambda = c.unknown_disturbance_bounds ? static_cast<int>(seg_.lambda_index.size()) : 0;
     L.size = L.lambda + L.n_lambda;
@@ -520,19 +519,21 @@ void Simulation::light_sample(LightSample& out) const {
   c[L::vm] = point_.vm;
   c[L::e] = point_.e;
   c[L::ev] = point_.ev;
-  c[L::z2] = point_.z2;
   c[L::F] = point_.F;
   c[L::nu0] = point_.nu0;
-  c[L::healthy] = seg_.k_cmd;
+  c[L::z2] = point_.z2;
+  const Exogenous& ex = loop_.exogenous(t_);  // cached by the step that led here
+  c[L::am] = ex.ref.a;
   c[L::mode] = seg_.mode + 1;
+  c[L::healthy] = seg_.k_cmd;
   scratch_est_ = est_;  // reuses the vectors' storage
   unpack_into(scratch_est_);
   const Estimates& e = scratch_est_;
   const bool law = ctl.kind != ControllerKind::pid;
   c[L::healthy_est] = law && ctl.failure_compensation ? 1.0 / e.rho_knu : std::nan("");
   c[L::rho_h] = law ? e.mode[seg_.mode].rho : std::nan("");
-  c[L::xi0] = e.xi.size() > 0 ? e.xi[0] : std::nan("");
-  c[L::xi1] = e.xi.size() > 1 ? e.xi[1] : std::nan("");
+  const double g_u = ctl.failure_compensation ? seg_.k_cmd : seg_.k_cmd / sc_.train.motors;
+  c[L::rho_true] = 1.0 / (seg_.m * g_u);
   double lambda = seg_.lambda_known;
   if (ctl.unknown_disturbance_bounds) {
     lambda = 0.0;
@@ -540,11 +541,16 @@ void Simulation::light_sample(LightSample& out) const {
   }
   c[L::lambda] = lambda;
   c[L::v2] = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2, mode_vartheta_.data()});
+  c[L::dbar] = ex.dbar;
+  for (int k = 0; k < L::kMaxXi; ++k) c[L::xi0 + k] = k < static_cast<int>(e.xi.size()) ? e.xi[k] : std::nan("");
 }
 
 const char* LightSample::name(int channel) {
-  static const char* names[kChannels] = {"t",  "x",           "v",     "xm",  "vm",  "e",      "ev", "z2",  "F",
-                                         "nu0", "healthy", "healthy_est", "rho_h", "xi0", "xi1", "lambda", "V2", "mode"};
+  static const char* names[kChannels] = {"t",   "x",     "v",           "xm",    "vm",       "e",      "ev",
+                                         "F",   "nu0",   "z2",          "am",    "mode",     "healthy", "healthy_est",
+                                         "rho_h", "rho_true", "lambda", "V2", "dbar",     "xi0",    "xi1",
+                                         "xi2", "xi3",   "xi4",         "xi5",   "xi6"};
+  static_assert(kChannels == 26, "one name per channel");
   return channel >= 0 && channel < kChannels ? names[channel] : "?";
 }
 

@@ -38,6 +38,10 @@ struct ModeEstimates {
   double rho = 0;                                  // kg, estimate of 1/(m_i k_nu) (or of M, Theorem 1)
 };
 
+/// The number of failure-compensation coefficients xi of (41) a controller estimates: one for
+/// the constant and one per basis signal f_k, none without failure compensation.
+inline int xi_size(const ControllerSpec& c) { return c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0; }
+
 /// Every adaptive estimate of the run.
 struct Estimates {
   std::vector<ModeEstimates> mode;  // per mode
@@ -64,13 +68,21 @@ struct Sample {
   std::vector<double> motor_force;  // N, per motor
 };
 
-/// The per-sample channels a live history keeps: fixed size, filled without allocating.
+/// The per-sample channels of a trace: what `hstsim run` writes to trace.csv and what a live
+/// history keeps. Fixed size, filled without allocating. The xi channels come last, so that a run
+/// with n = xi_size(controller) coefficients fills exactly the channels [0, xi0 + n).
 struct LightSample {
+  /// At most 6 basis signals (check_controller) and the constant.
+  static constexpr int kMaxXi = 7;
   enum Channel {
-    t, x, v, xm, vm, e, ev, z2, F, nu0, healthy, healthy_est, rho_h, xi0, xi1, lambda, v2, mode, kChannels
+    t, x, v, xm, vm, e, ev, F, nu0, z2, am, mode, healthy, healthy_est, rho_h, rho_true, lambda, v2, dbar,
+    xi0, kChannels = xi0 + kMaxXi
   };
   std::array<double, kChannels> c{};  // SI units as in Sample; mode 1-based; NaN where undefined
+  /// "t", "x", ..., "V2", "dbar", "xi0", "xi1", ...
   static const char* name(int channel);
+  /// How many channels a run with `xi` coefficients fills (the first ones).
+  static constexpr int channels(int xi) { return xi0 + xi; }
 };
 
 enum class RunState { running, finished, diverged };

@@ -16,6 +16,7 @@ namespace hstsim::runtime {
 /// Columns of LightSample channels, all of the same length.
 struct HistoryColumns {
   std::array<std::vector<double>, LightSample::kChannels> c;
+  int xi = 0;               // xi channels the run fills: c[0 .. LightSample::channels(xi)) hold data
   bool envelope = false;    // true: pairs of (min, max) points per bucket, not raw samples
   double resolution = 0.0;  // s of simulated time per raw sample or per bucket
   std::size_t size() const { return c[0].size(); }

@@ -88,7 +88,9 @@ std::shared_ptr<const Snapshot> SimRunner::latest() const {
 
 HistoryColumns SimRunner::history(double t0, double t1, std::size_t max_points) const {
   std::lock_guard lk(mu_);
-  return history_.query(t0, t1, max_points);
+  HistoryColumns h = history_.query(t0, t1, max_points);
+  h.xi = xi_size(base_.controller);
+  return h;
 }
 
 StreamBatch SimRunner::take_stream() {
@@ -96,6 +98,7 @@ StreamBatch SimRunner::take_stream() {
   const std::size_t cap = std::max<std::size_t>(opt_.stream_max_samples, 2);
   std::lock_guard lk(mu_);
   b.seq = ++stream_seq_;
+  b.xi = xi_size(base_.controller);
   const std::size_t n = stream_.size();
   if (n <= cap) {
     b.samples.assign(stream_.begin(), stream_.end());

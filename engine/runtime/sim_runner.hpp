@@ -68,6 +68,7 @@ struct StreamBatch {
   std::uint64_t seq = 0;                 // batch number
   std::vector<LightSample> samples;
   std::size_t skipped = 0;               // samples thinned out to keep the batch small
+  int xi = 0;                            // xi channels the run fills (see HistoryColumns)
 };
 
 struct RunnerStats {

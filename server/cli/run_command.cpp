@@ -92,9 +92,11 @@ int run_command(const RunOptions& o) {
   ProgressBar bar(o.progress);
   runtime::HeadlessRun run;
   try {
-    codec::TraceCsvFile trace((dir / "trace.csv").string(), codec::trace_xi_columns(sc.controller));
+    codec::TraceCsvFile trace((dir / "trace.csv").string(), xi_size(sc.controller));
+    LightSample row;  // reused: light_sample() does not allocate
     run = runtime::run_headless(sc, [&](const Simulation& sim) {
-      trace.write(sim.sample());
+      sim.light_sample(row);
+      trace.write(row);
       bar.update(sim.time(), sc.duration);
     });
     trace.close();

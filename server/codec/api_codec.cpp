@@ -47,8 +47,9 @@ void append_number(std::string& out, double v, int significant) {
   out.append(buf, r.ptr);
 }
 
+/// The channels the run fills, as the trace CSV has them (trace_csv.hpp).
 void append_columns(std::string& out, const runtime::HistoryColumns& h, int significant) {
-  for (int k = 0; k < LightSample::kChannels; ++k) {
+  for (int k = 0; k < LightSample::channels(h.xi); ++k) {
     out += ",\"";
     out += LightSample::name(k);
     out += "\":[";
@@ -289,28 +290,10 @@ std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
   return out;
 }
 
-std::string history_to_csv(const runtime::HistoryColumns& h) {
-  std::string out;
-  for (int k = 0; k < LightSample::kChannels; ++k) {
-    if (k) out += ',';
-    out += LightSample::name(k);
-  }
-  out += '\n';
-  for (std::size_t i = 0; i < h.size(); ++i) {
-    for (int k = 0; k < LightSample::kChannels; ++k) {
-      if (k) out += ',';
-      const double v = h.c[k][i];
-      if (std::isnan(v)) out += "nan";
-      else append_number(out, v, 0);
-    }
-    out += '\n';
-  }
-  return out;
-}
-
 std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
   runtime::HistoryColumns cols;
-  for (int k = 0; k < LightSample::kChannels; ++k) {
+  cols.xi = b.xi;
+  for (int k = 0; k < LightSample::channels(b.xi); ++k) {
     cols.c[k].reserve(b.samples.size());
     for (const LightSample& x : b.samples) cols.c[k].push_back(x.c[k]);
   }

@@ -43,11 +43,10 @@ nlohmann::json event_to_json(const runtime::RunnerEvent& e);
 /// The few fields a dashboard's status line needs with every batch.
 nlohmann::json brief_state_json(const runtime::Snapshot& s);
 
-/// History columns as JSON {"t": [...], ...}. `significant` digits per number (0 = shortest
+/// History columns as JSON {"t": [...], ...}: the channels the run fills, named as in the trace
+/// CSV (trace_csv.hpp, history_to_csv). `significant` digits per number (0 = shortest
 /// round trip); non-finite values are null. Built by hand: these arrays hold up to 10^5 numbers.
 std::string history_to_json(const runtime::HistoryColumns& h, int significant);
-/// The same as CSV: a header row of the channel names, then one row per point, full precision.
-std::string history_to_csv(const runtime::HistoryColumns& h);
 /// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`
 /// is when the batch left the server (Unix ms), so clients can measure delivery latency.
 std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);

@@ -1,33 +1,35 @@
 #pragma once
-// trace.csv: a header row, then one row per output sample. Numbers are written in the shortest
-// form that reads back to the same double, so two traces are equal as text exactly when the runs
-// were bit-identical.
+// The one trace CSV: `hstsim run`'s trace.csv and GET /api/trace?format=csv. A header row of the
+// LightSample channel names a run fills (t,x,v,xm,vm,e,ev,F,nu0 first, its xi coefficients last),
+// then one row per sample. Numbers are written in the shortest form that reads back to the same
+// double (time with 12 significant digits: 0.3 rather than 0.30000000000000004), so two traces
+// are equal as text exactly when the runs were bit-identical.
 
 #include <cstdio>
 #include <string>
 
 #include "engine/core/simulation.hpp"
+#include "engine/runtime/history_store.hpp"
 
 namespace hstsim::codec {
 
-/// How many xi columns a trace of a run with this controller has: one per coefficient of the
-/// failure compensation (the constant and each basis signal), none without it.
-int trace_xi_columns(const ControllerSpec& controller);
-/// The header line (without newline) of a trace with `n_xi` xi columns.
-std::string trace_csv_header(int n_xi);
+/// The header line (without newline) of a trace of a run with `xi` coefficients (xi_size()).
+std::string trace_csv_header(int xi);
 /// Appends one row (with its newline).
-void append_trace_csv_row(std::string& out, const Sample& s, int n_xi);
+void append_trace_csv_row(std::string& out, const LightSample& s, int xi);
+/// The header, then a row per point of `h` (raw samples or min/max envelope pairs).
+std::string history_to_csv(const runtime::HistoryColumns& h);
 
 /// A trace written to a file as the run goes.
 class TraceCsvFile {
  public:
   /// Creates `path` and writes the header; throws std::runtime_error naming the file on failure.
-  TraceCsvFile(const std::string& path, int n_xi);
+  TraceCsvFile(const std::string& path, int xi);
   ~TraceCsvFile();
   TraceCsvFile(const TraceCsvFile&) = delete;
   TraceCsvFile& operator=(const TraceCsvFile&) = delete;
 
-  void write(const Sample& s);
+  void write(const LightSample& s);
   /// Flushes and closes; throws std::runtime_error if any write failed (a full disk, say).
   void close();
 
@@ -37,7 +39,7 @@ class TraceCsvFile {
   std::string path_;
   std::FILE* f_ = nullptr;
   int error_ = 0;  // errno of the first failed write
-  int n_xi_;
+  int xi_;
   std::string line_;
 };
 

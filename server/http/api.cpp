@@ -10,6 +10,7 @@
 #include "server/codec/api_codec.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
+#include "server/codec/trace_csv.hpp"
 
 namespace hstsim::http {
 

@@ -1,5 +1,6 @@
-// trace.csv as the codec writes it, called directly: the header, the number forms, a row per
-// sample, and write errors reported instead of a silently short file.
+// The one trace CSV, called directly: the header, the number forms, a row per sample, the live
+// history written by the same code with the same header, and write errors reported instead of a
+// silently short file.
 
 #include "server/codec/trace_csv.hpp"
 
@@ -27,79 +28,95 @@ std::string slurp(const fs::path& p) {
   return s.str();
 }
 
-TEST(TraceCsv, HeaderStartsWithTheColumnsScriptsRelyOnAndEndsWithXi) {
-  const std::string h = trace_csv_header(2);
-  EXPECT_EQ(h.rfind("t,x,v,xm,vm,e,ev,F,nu0,", 0), 0u) << h;
-  EXPECT_EQ(h.substr(h.size() - 8), ",xi0,xi1");
-  EXPECT_EQ(trace_csv_header(0).find("xi"), std::string::npos);
+std::vector<std::string> split(const std::string& line) {
+  std::vector<std::string> cells;
+  std::stringstream ss(line);
+  for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
+  return cells;
+}
+
+TEST(TraceCsv, HeaderStartsWithTheColumnsScriptsRelyOnAndEndsWithTheRunsXi) {
+  EXPECT_EQ(trace_csv_header(2),
+            "t,x,v,xm,vm,e,ev,F,nu0,z2,am,mode,healthy,healthy_est,rho_h,rho_true,lambda,V2,dbar,xi0,xi1");
+  EXPECT_EQ(trace_csv_header(0), "t,x,v,xm,vm,e,ev,F,nu0,z2,am,mode,healthy,healthy_est,rho_h,rho_true,lambda,V2,dbar");
+  const std::string all = trace_csv_header(LightSample::kMaxXi);
+  EXPECT_EQ(all.substr(all.size() - 4), ",xi6");
 }
 
 TEST(TraceCsv, XiColumnsFollowTheFailureCompensation) {
   ControllerSpec c;
   c.failure_compensation = true;
   c.basis = {constant_signal(1.0), constant_signal(2.0)};
-  EXPECT_EQ(trace_xi_columns(c), 3);
+  EXPECT_EQ(xi_size(c), 3);
   c.failure_compensation = false;
-  EXPECT_EQ(trace_xi_columns(c), 0);
+  EXPECT_EQ(xi_size(c), 0);
 }
 
 TEST(TraceCsv, RowsPrintTimeShortAndValuesAsRoundTripDoubles) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 0.5;
-  const int n_xi = trace_xi_columns(sc.controller);
-  std::vector<Sample> samples;
+  const int xi = xi_size(sc.controller);
+  std::vector<LightSample> samples;
   std::string csv;
   runtime::run_headless(sc, [&](const Simulation& sim) {
-    samples.push_back(sim.sample());
-    append_trace_csv_row(csv, samples.back(), n_xi);
+    samples.emplace_back();
+    sim.light_sample(samples.back());
+    append_trace_csv_row(csv, samples.back(), xi);
   });
   std::istringstream in(csv);
   std::string line;
   std::size_t row = 0;
-  const std::string header = trace_csv_header(n_xi);
-  const std::size_t columns = std::count(header.begin(), header.end(), ',') + 1;
+  const std::size_t columns = split(trace_csv_header(xi)).size();
   while (std::getline(in, line)) {
     ASSERT_LT(row, samples.size());
-    EXPECT_EQ(static_cast<std::size_t>(std::count(line.begin(), line.end(), ',')) + 1, columns) << line;
-    std::vector<std::string> cells;
-    std::stringstream ss(line);
-    for (std::string cell; std::getline(ss, cell, ',');) cells.push_back(cell);
-    const Sample& s = samples[row];
+    const std::vector<std::string> cells = split(line);
+    ASSERT_EQ(cells.size(), columns) << line;
     if (row == 3) {
       EXPECT_EQ(cells[0], "0.3");  // not 0.30000000000000004
     }
-    // Every value reads back to the same double.
-    EXPECT_EQ(std::stod(cells[1]), s.p.x);
-    EXPECT_EQ(std::stod(cells[5]), s.p.e);
-    EXPECT_EQ(std::stod(cells[7]), s.p.F);
-    EXPECT_EQ(cells[11], std::to_string(s.mode + 1));
+    // Every value reads back to the same double (NaN as nan).
+    for (std::size_t k = 1; k < columns; ++k) {
+      const double v = samples[row].c[k];
+      if (std::isnan(v)) {
+        EXPECT_EQ(cells[k], "nan") << LightSample::name(static_cast<int>(k));
+      } else {
+        EXPECT_EQ(std::stod(cells[k]), v) << LightSample::name(static_cast<int>(k)) << " row " << row;
+      }
+    }
     ++row;
   }
-  EXPECT_EQ(row, samples.size());
   EXPECT_EQ(row, 6u);
 }
 
-TEST(TraceCsv, NaNIsWrittenAsNan) {
-  Sample s;
-  s.healthy_est = std::nan("");
-  std::string row;
-  append_trace_csv_row(row, s, 0);
-  EXPECT_NE(row.find(",nan,"), std::string::npos) << row;
+TEST(TraceCsv, TheHistoryIsWrittenByTheSameRowsUnderTheSameHeader) {
+  runtime::HistoryColumns h;
+  h.xi = 2;
+  LightSample a, b;
+  for (int k = 0; k < LightSample::kChannels; ++k) {
+    a.c[k] = 0.1 * k;
+    b.c[k] = -1.0 / (k + 1);
+  }
+  a.c[LightSample::healthy_est] = std::nan("");
+  for (const LightSample* s : {&a, &b})
+    for (int k = 0; k < LightSample::kChannels; ++k) h.c[k].push_back(s->c[k]);
+  std::string expected = trace_csv_header(2) + "\n";
+  append_trace_csv_row(expected, a, 2);
+  append_trace_csv_row(expected, b, 2);
+  EXPECT_EQ(history_to_csv(h), expected);
 }
 
 TEST(TraceCsv, FileHasTheHeaderThenTheRows) {
   const fs::path path = fs::temp_directory_path() / ("hstsim_trace_csv_" + std::to_string(::getpid()) + ".csv");
+  LightSample s;
+  s.c[LightSample::t] = 0.25;
+  s.c[LightSample::xi0] = 7.0;
   {
     TraceCsvFile f(path.string(), 1);
-    Sample s;
-    s.xi = {7.0};
     f.write(s);
     f.write(s);
     f.close();
   }
   std::string expected = trace_csv_header(1) + "\n";
-  Sample s;
-  s.xi = {7.0};
   append_trace_csv_row(expected, s, 1);
   append_trace_csv_row(expected, s, 1);
   EXPECT_EQ(slurp(path), expected);
@@ -118,7 +135,7 @@ TEST(TraceCsv, AFileThatCannotBeCreatedIsNamed) {
 TEST(TraceCsv, AFailedWriteIsAnErrorNotAShortFile) {
   if (!fs::exists("/dev/full")) GTEST_SKIP() << "no /dev/full";
   TraceCsvFile f("/dev/full", 2);
-  Sample s;
+  LightSample s;
   for (int i = 0; i < 10000; ++i) f.write(s);  // more than the stdio buffer
   try {
     f.close();

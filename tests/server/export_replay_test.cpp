@@ -1,11 +1,14 @@
 // A live session, driven over REST with faults and gain changes at arbitrary step boundaries,
 // exported with GET /api/session/scenario and replayed headless by `hstsim run`: the replay's
-// trace equals the live history, to the last printed digit (shortest round-trip doubles).
+// trace.csv and the live /api/trace?format=csv have the same header, and every row they share is
+// the same text, every column to the last printed digit (shortest round-trip doubles).
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cmath>
 #include <cstdio>
 #include <filesystem>
 #include <sstream>
@@ -28,19 +31,12 @@ std::vector<std::string> split(const std::string& line) {
 }
 
 /// CSV rows keyed by their t cell.
-std::map<std::string, std::vector<std::string>> rows_by_time(const std::string& csv, std::vector<std::string>& header) {
-  std::map<std::string, std::vector<std::string>> rows;
+std::map<std::string, std::string> rows_by_time(const std::string& csv, std::string& header) {
+  std::map<std::string, std::string> rows;
   std::stringstream ss(csv);
   std::string line;
-  std::getline(ss, line);
-  header = split(line);
-  while (std::getline(ss, line)) {
-    auto cells = split(line);
-    // Keyed by time to the microsecond: the two files print t differently (12 digits, shortest).
-    char key[32];
-    std::snprintf(key, sizeof key, "%.6f", std::stod(cells[0]));
-    rows[key] = cells;
-  }
+  std::getline(ss, header);
+  while (std::getline(ss, line)) rows[line.substr(0, line.find(','))] = line;
   return rows;
 }
 
@@ -76,7 +72,7 @@ TEST_F(ExportReplay, ReplaysBitForBit) {
   std::ifstream tf(out / "trace.csv");
   std::stringstream trace;
   trace << tf.rdbuf();
-  std::vector<std::string> trace_header, live_header;
+  std::string trace_header, live_header;
   auto replay = rows_by_time(trace.str(), trace_header);
   // The raw part of the history: its last 10 minutes (older parts are min/max envelopes).
   const std::string window = "from=" + std::to_string(t_end - 590) + "&to=" + std::to_string(t_end) + "&max_points=1000000";
@@ -84,16 +80,31 @@ TEST_F(ExportReplay, ReplaysBitForBit) {
   const Reply live_csv = request(port_, "GET", "/api/trace?format=csv&" + window);
   ASSERT_EQ(live_csv.status, 200);
   auto live = rows_by_time(live_csv.body, live_header);
+  // One column set, one writer: the same header, xi0 and xi1 last.
+  EXPECT_EQ(live_header, trace_header);
+  EXPECT_EQ(live_header.rfind("t,x,v,xm,vm,e,ev,F,nu0,", 0), 0u) << live_header;
+  EXPECT_EQ(split(live_header).size(), 21u) << live_header;
 
-  auto column = [](const std::vector<std::string>& header, const std::string& name) {
-    return std::find(header.begin(), header.end(), name) - header.begin();
-  };
+  // V2 alone may differ in its last digits: the Lyapunov monitor fits the failed force on the
+  // basis at each segment rebuild, over instants that start at the rebuild, and the live
+  // injection of a pending fault rebuilds at its command's time while the replay applies it at
+  // its start. Every other column is the same text.
+  const std::vector<std::string> names = split(live_header);
+  const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
+  ASSERT_LT(v2, names.size());
   std::size_t compared = 0;
   for (const auto& [t, row] : live) {
     auto it = replay.find(t);
     if (it == replay.end()) continue;  // the live history is at 100 Hz, the trace at 10 Hz
-    for (const char* name : {"x", "v", "e", "ev", "F", "nu0", "healthy", "xi0"}) {
-      ASSERT_EQ(row[column(live_header, name)], it->second[column(trace_header, name)]) << name << " at t = " << t;
+    const std::vector<std::string> a = split(row), b = split(it->second);
+    ASSERT_EQ(a.size(), names.size()) << row;
+    ASSERT_EQ(b.size(), names.size()) << it->second;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (k == v2 && a[k] != b[k]) {
+        EXPECT_NEAR(std::stod(a[k]), std::stod(b[k]), 1e-12 * std::abs(std::stod(b[k]))) << "V2 at t = " << t;
+        continue;
+      }
+      ASSERT_EQ(a[k], b[k]) << names[k] << " at t = " << t;
     }
     ++compared;
   }

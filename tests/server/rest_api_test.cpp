@@ -133,8 +133,15 @@ TEST_F(RestApi, TraceAsJsonAndCsv) {
   Reply csv = request(port_, "GET", "/api/trace?format=csv&from=0&to=0.05");
   ASSERT_EQ(csv.status, 200);
   EXPECT_EQ(csv.headers["content-type"].rfind("text/csv", 0), 0u);
-  EXPECT_EQ(csv.body.rfind("t,x,v,xm,vm,e,ev", 0), 0u);
+  // The trace CSV's columns (paper-case2: xi0, xi1), named as the JSON names them.
+  const std::string header = csv.body.substr(0, csv.body.find('\n'));
+  EXPECT_EQ(header, "t,x,v,xm,vm,e,ev,F,nu0,z2,am,mode,healthy,healthy_est,rho_h,rho_true,lambda,V2,dbar,xi0,xi1");
   EXPECT_EQ(std::count(csv.body.begin(), csv.body.end(), '\n'), 7);  // header + 6 rows
+  std::size_t columns = 0;
+  for (auto it = t.begin(); it != t.end(); ++it) columns += it.value().is_array();
+  EXPECT_EQ(columns, 21u) << "the JSON has the CSV's columns";
+  for (const char* k : {"am", "rho_true", "dbar", "xi1"}) EXPECT_TRUE(t.contains(k)) << k;
+  EXPECT_FALSE(t.contains("xi2"));
 }
 
 TEST_F(RestApi, SessionExportAndEvents) {

@@ -4,7 +4,7 @@
 // decimator, so a redraw costs O(points in view) in plain array work and O(plot width) in
 // canvas work however much history is held.
 
-/** The channels of a history row, in the server's order (engine LightSample). */
+/** The channels the dashboard keeps, by the names the server streams (the trace CSV's columns). */
 export const COLUMNS = ['t', 'x', 'v', 'xm', 'vm', 'e', 'ev', 'z2', 'F', 'nu0', 'healthy', 'healthy_est',
   'rho_h', 'xi0', 'xi1', 'lambda', 'V2', 'mode'];
 
