@@ -37,6 +37,15 @@ add_custom_command(
   VERBATIM)
 add_library(hstsim_api STATIC
   http/api.cpp
+  http/api_context.cpp
+  http/fault_handlers.cpp
+  http/gain_handlers.cpp
+  http/history_handlers.cpp
+  http/meta_handlers.cpp
+  http/route_table.cpp
+  http/run_handlers.cpp
+  http/scenario_handlers.cpp
+  http/snapshot_handler.cpp
   http/http_types.cpp
   http/request_guard.cpp
   http/server_metrics.cpp

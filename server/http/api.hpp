@@ -1,5 +1,6 @@
 #pragma once
-// The REST API of INTERFACES.md over the runner: routing, validation and answers, without Beast.
+// The REST API of server/INTERFACES.md over the runner, without Beast: static files, the guards of
+// state-changing calls, then the route table (route_table.cpp) and its handlers (*_handlers.cpp).
 // Handlers never wait on the simulation thread: a command is queued with a completion that sends
 // the answer once the simulation applied it (or refused it, and then nothing changed).
 
@@ -9,6 +10,7 @@
 #include <vector>
 
 #include "engine/runtime/sim_runner.hpp"
+#include "server/http/api_context.hpp"
 #include "server/http/http_types.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
@@ -50,13 +52,7 @@ class Api {
   static std::string route_of(const std::string& method, const std::string& path);
 
  private:
-  void command(runtime::RunnerCommand cmd, int ok_status, Respond respond, bool with_gains);
-
-  runtime::SimRunner& runner_;
-  const RequestGuard& guard_;
-  ServerMetrics& metrics_;
-  const StaticFiles* files_;
-  SnapshotService* snapshots_;
+  ApiContext ctx_;
 };
 
 /// The OpenAPI document served at /api/openapi.json.

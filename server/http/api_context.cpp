@@ -1,0 +1,48 @@
+#include "server/http/api_context.hpp"
+
+#include <charconv>
+#include <cmath>
+
+#include "server/codec/api_codec.hpp"
+
+namespace hstsim::http {
+
+using nlohmann::json;
+
+HttpResponse json_response(int status, const json& body) { return {status, "application/json", body.dump(), {}}; }
+
+HttpResponse error_response(int status, const std::string& field, const std::string& message) {
+  return json_response(status, codec::error_json(field, message));
+}
+
+std::optional<double> query_number(const HttpRequest& req, const char* name) {
+  auto it = req.query.find(name);
+  if (it == req.query.end() || it->second.empty()) return std::nullopt;
+  double v = 0.0;
+  const char* b = it->second.data();
+  const char* e = b + it->second.size();
+  auto r = std::from_chars(b, e, v);
+  if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) throw codec::CodecError(name, "must be a number");
+  return v;
+}
+
+void submit_command(const ApiContext& ctx, runtime::RunnerCommand cmd, int ok_status, const Respond& respond,
+                    bool with_gains) {
+  runtime::SimRunner* runner = &ctx.runner;
+  const bool queued = ctx.runner.submit(std::move(cmd), [respond, ok_status, with_gains, runner](const runtime::CommandResult& r) {
+    if (!r.ok) {
+      respond(error_response(r.error.kind == ErrorKind::not_found ? 404 : 409, r.error.path, r.error.message));
+      return;
+    }
+    json body = {{"ok", true}, {"t", r.t}, {"seq", r.seq}};
+    if (r.fault_id) body["id"] = r.fault_id;
+    if (auto s = runner->latest()) {
+      body["state"] = codec::brief_state_json(*s);
+      if (with_gains) body["gains"] = codec::gains_to_json(s->controller, s->bounds);
+    }
+    respond(json_response(ok_status, body));
+  });
+  if (!queued) respond(error_response(429, "", "the command queue is full; retry shortly"));
+}
+
+}  // namespace hstsim::http

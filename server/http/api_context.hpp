@@ -1,0 +1,53 @@
+#pragma once
+// What every REST handler gets: the server's parts (ApiContext), the request as routed (ApiCall)
+// and the answer's sink; and the few helpers they share (JSON answers, error answers, query
+// numbers, queuing a command whose answer comes once the simulation applied it).
+
+#include <nlohmann/json.hpp>
+
+#include <memory>
+#include <optional>
+#include <string>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/http_types.hpp"
+
+namespace hstsim::http {
+
+class RequestGuard;
+class ServerMetrics;
+class StaticFiles;
+class SnapshotService;
+
+struct ApiContext {
+  runtime::SimRunner& runner;
+  const RequestGuard& guard;
+  ServerMetrics& metrics;
+  const StaticFiles* files;     // null: no dashboard files
+  SnapshotService* snapshots;   // null: no renderer
+};
+
+/// One routed request.
+struct ApiCall {
+  const HttpRequest& req;
+  const nlohmann::json& body;                       // parsed for routes with a JSON body, else null
+  const std::string& param;                         // the route pattern's "{name}" part
+  std::shared_ptr<const runtime::Snapshot> snap;    // the run as of this request
+};
+
+using ApiHandler = void (*)(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+HttpResponse json_response(int status, const nlohmann::json& body);
+/// An error answer, {"error": {"message", "field"}} (codec::error_json).
+HttpResponse error_response(int status, const std::string& field, const std::string& message);
+
+/// A query parameter as a finite number; nullopt when absent or empty; throws CodecError naming
+/// the parameter otherwise.
+std::optional<double> query_number(const HttpRequest& req, const char* name);
+
+/// Queues a command; answers `ok_status` {"ok", "t", "seq", "id"?, "state", "gains"?} once the
+/// simulation applied it, an error once it refused it, 429 when the queue is full.
+void submit_command(const ApiContext& ctx, runtime::RunnerCommand cmd, int ok_status, const Respond& respond,
+                    bool with_gains);
+
+}  // namespace hstsim::http

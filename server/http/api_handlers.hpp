@@ -1,0 +1,36 @@
+#pragma once
+// The REST handlers, one function per route (the table in route_table.cpp says which answers
+// what). Each file holds one group: run_handlers (health, state, control, speed),
+// scenario_handlers, fault_handlers, gain_handlers, history_handlers (trace, events),
+// snapshot_handler, meta_handlers (OpenAPI document, Prometheus metrics).
+
+#include "server/http/api_context.hpp"
+
+namespace hstsim::http {
+
+void get_health(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_state(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void post_speed(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_scenarios(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_session_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_faults(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void post_fault(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void delete_fault(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void post_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_events(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_snapshot(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+void get_openapi(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_metrics(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+}  // namespace hstsim::http

@@ -1,0 +1,17 @@
+// GET /api/openapi.json and GET /metrics (Prometheus text).
+
+#include "server/http/api.hpp"
+#include "server/http/api_handlers.hpp"
+#include "server/http/server_metrics.hpp"
+
+namespace hstsim::http {
+
+void get_openapi(const ApiContext&, const ApiCall&, const Respond& respond) {
+  respond({200, "application/json", openapi_document(), {}});
+}
+
+void get_metrics(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+  respond({200, "text/plain; version=0.0.4; charset=utf-8", ctx.metrics.scrape(ctx.runner.stats()), {}});
+}
+
+}  // namespace hstsim::http

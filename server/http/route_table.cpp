@@ -1,0 +1,59 @@
+#include "server/http/route_table.hpp"
+
+#include "server/http/api_handlers.hpp"
+
+namespace hstsim::http {
+
+bool pattern_matches(std::string_view pattern, std::string_view path, std::string& param) {
+  const std::size_t brace = pattern.find('{');
+  if (brace == std::string_view::npos) return pattern == path;
+  const std::string_view prefix = pattern.substr(0, brace);
+  if (path.substr(0, prefix.size()) != prefix) return false;
+  param.assign(path.substr(prefix.size()));
+  return true;
+}
+
+RouteMatch RouteTable::match(std::string_view method, std::string_view path) const {
+  RouteMatch m;
+  for (const Route& r : routes_) {
+    if (m.pattern.empty()) {
+      std::string param;
+      if (!pattern_matches(r.pattern, path, param)) continue;
+      m.pattern = r.pattern;
+      m.param = std::move(param);
+    } else if (m.pattern != r.pattern) {
+      continue;
+    }
+    if (!m.allowed.empty()) m.allowed += ", ";
+    m.allowed += r.method;
+    if (method == r.method) m.route = &r;
+  }
+  return m;
+}
+
+const RouteTable& api_routes() {
+  // Parameterised patterns after the literal ones they could shadow (none do today).
+  static const RouteTable table({
+      {"GET", "/api/health", get_health},
+      {"GET", "/api/state", get_state},
+      {"POST", "/api/control", post_control, true},
+      {"POST", "/api/speed", post_speed, true},
+      {"GET", "/api/scenarios", get_scenarios},
+      {"GET", "/api/scenario", get_scenario},
+      {"POST", "/api/scenario", post_scenario, true},
+      {"GET", "/api/faults", get_faults},
+      {"POST", "/api/faults", post_fault, true},
+      {"DELETE", "/api/faults/{id}", delete_fault},
+      {"GET", "/api/gains", get_gains},
+      {"POST", "/api/gains", post_gains, true},
+      {"GET", "/api/trace", get_trace},
+      {"GET", "/api/snapshot.png", get_snapshot},
+      {"GET", "/api/session/scenario", get_session_scenario},
+      {"GET", "/api/events", get_events},
+      {"GET", "/api/openapi.json", get_openapi},
+      {"GET", "/metrics", get_metrics},
+  });
+  return table;
+}
+
+}  // namespace hstsim::http

@@ -1,0 +1,47 @@
+#pragma once
+// The API's routes as data: method + path pattern -> handler. A pattern is a literal path, or a
+// literal prefix ending in one "{name}" parameter that takes the rest of the path
+// ("/api/faults/{id}"). Matching tells a missing route (404) from a route that exists with other
+// methods (405, with its Allow list), and gives the pattern that metrics count requests under.
+
+#include <string>
+#include <string_view>
+#include <vector>
+
+#include "server/http/api_context.hpp"
+
+namespace hstsim::http {
+
+struct Route {
+  const char* method;   // "GET", "POST", "DELETE"
+  const char* pattern;  // "/api/state", "/api/faults/{id}"
+  ApiHandler handler;
+  bool json_body = false;  // the body must be application/json; parsed before the handler runs
+};
+
+/// Where a request lands in the table.
+struct RouteMatch {
+  const Route* route = nullptr;  // null: the path has no route for this method
+  std::string pattern;           // the matched pattern; empty when no route has the path
+  std::string allowed;           // every method of that pattern, "GET, POST"
+  std::string param;             // the "{name}" part of the path, when the pattern has one
+};
+
+/// Whether `path` fits `pattern`; the parameter's text (possibly empty) goes to `param`.
+bool pattern_matches(std::string_view pattern, std::string_view path, std::string& param);
+
+class RouteTable {
+ public:
+  explicit RouteTable(std::vector<Route> routes) : routes_(std::move(routes)) {}
+
+  RouteMatch match(std::string_view method, std::string_view path) const;
+  const std::vector<Route>& routes() const { return routes_; }
+
+ private:
+  std::vector<Route> routes_;
+};
+
+/// The API's table: every endpoint of server/INTERFACES.md and the handler that answers it.
+const RouteTable& api_routes();
+
+}  // namespace hstsim::http

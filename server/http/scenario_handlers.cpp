@@ -1,0 +1,39 @@
+// GET /api/scenarios (the presets), GET and POST /api/scenario, GET /api/session/scenario.
+
+#include "server/codec/api_codec.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
+#include "server/http/api_handlers.hpp"
+
+namespace hstsim::http {
+
+using nlohmann::json;
+
+void get_scenarios(const ApiContext&, const ApiCall& call, const Respond& respond) {
+  json list = json::array();
+  for (const std::string& n : codec::preset_names()) {
+    const json preset = json::parse(codec::preset_text(n));
+    list.push_back({{"name", n}, {"description", preset.value("description", "")}});
+  }
+  respond(json_response(200, {{"presets", list}, {"current", call.snap->scenario}}));
+}
+
+void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+  // The scenario as loaded: the session without the commands applied since.
+  Scenario base = ctx.runner.export_session();
+  base.schedule.clear();
+  respond(json_response(200, codec::scenario_to_json(base)));
+}
+
+void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
+  submit_command(ctx, codec::scenario_from_body(call.body), 200, respond, false);
+}
+
+void get_session_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+  const Scenario s = ctx.runner.export_session();
+  HttpResponse r{200, "application/json", codec::scenario_to_json(s).dump(2), {}};
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + s.name + "-session.json\"");
+  respond(r);
+}
+
+}  // namespace hstsim::http
