@@ -2,8 +2,10 @@
 
 #include <atomic>
 #include <chrono>
+#include <condition_variable>
 #include <cstdio>
 #include <filesystem>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 
@@ -16,6 +18,11 @@ namespace hstsim::http {
 
 /// Everything the server owns. Threads: the I/O threads run ioc; the broadcaster's timer and the
 /// signal set live on their own strand of it.
+///
+/// Shutdown has one owner: begin_stop() only signals (any thread, also the I/O threads, where the
+/// signal handler runs), and the I/O threads are joined exactly once, by the first thread that
+/// waits for them (run(), or stop() from outside the I/O threads); any other waiter blocks until
+/// that join is done. So run() and stop() on two threads never join the same thread twice.
 struct HttpServer::Impl {
   Impl(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions o)
       : opt(std::move(o)),
@@ -108,11 +115,48 @@ struct HttpServer::Impl {
   net::steady_timer stop_timer;
   std::shared_ptr<ServerState> state;
   std::shared_ptr<Listener> listener;
-  std::vector<std::thread> threads;
   std::uint64_t last_version = 0;
   std::uint64_t sent_batches = 0;
   std::uint64_t last_event = 0;
-  std::atomic<bool> started{false};
+
+  /// Starts the I/O threads once; false if they were started before.
+  bool start_threads() {
+    std::lock_guard lk(threads_mu);
+    if (started) return false;
+    started = true;
+    listener->run();
+    schedule_broadcast();
+    const int n = std::max(1, opt.threads);
+    for (int i = 0; i < n; ++i) threads.emplace_back([this] { ioc.run(); });
+    return true;
+  }
+
+  /// Blocks until the I/O threads have ended: joins them if no other thread does, else waits
+  /// for the one that does. Never called on an I/O thread (it would wait for itself).
+  void join_threads() {
+    std::unique_lock lk(threads_mu);
+    if (joining) {
+      joined_cv.wait(lk, [this] { return joined; });
+      return;
+    }
+    joining = true;
+    std::vector<std::thread> mine = std::move(threads);
+    lk.unlock();
+    for (std::thread& t : mine) t.join();
+    lk.lock();
+    joined = true;
+    joined_cv.notify_all();
+  }
+
+  bool on_io_thread() { return ioc.get_executor().running_in_this_thread(); }
+
+  // Guarded by threads_mu.
+  std::mutex threads_mu;
+  std::condition_variable joined_cv;
+  std::vector<std::thread> threads;
+  bool started = false;
+  bool joining = false;  // a thread owns the join
+  bool joined = false;   // and has finished it
 };
 
 HttpServer::HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions options)
@@ -122,34 +166,33 @@ HttpServer::~HttpServer() { stop(); }
 
 int HttpServer::port() const { return impl_->listener->port(); }
 
-void HttpServer::start() {
-  if (impl_->started.exchange(true)) return;
-  impl_->listener->run();
-  impl_->schedule_broadcast();
-  const int n = std::max(1, impl_->opt.threads);
-  for (int i = 0; i < n; ++i) impl_->threads.emplace_back([this] { impl_->ioc.run(); });
-}
+void HttpServer::start() { impl_->start_threads(); }
 
 void HttpServer::run(bool handle_signals) {
   if (handle_signals) {
-    impl_->signals.async_wait([this](beast::error_code ec, int sig) {
-      if (ec) return;
-      std::fprintf(stderr, "hstsim serve: %s, shutting down\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
-      impl_->begin_stop();
+    // On the strand, as begin_stop's cancel of the signal set is.
+    net::post(impl_->strand, [impl = impl_.get()] {
+      impl->signals.async_wait([impl](beast::error_code ec, int sig) {
+        if (ec) return;
+        std::fprintf(stderr, "hstsim serve: %s, shutting down\n", sig == SIGINT ? "SIGINT" : "SIGTERM");
+        impl->begin_stop();
+      });
     });
   }
-  start();
-  for (std::thread& t : impl_->threads) t.join();
-  impl_->threads.clear();
+  impl_->start_threads();
+  impl_->join_threads();
 }
 
 void HttpServer::stop() {
-  if (!impl_ || !impl_->started) return;
-  // The I/O threads may also be in run(); begin_stop is idempotent.
-  impl_->begin_stop();
-  for (std::thread& t : impl_->threads)
-    if (t.joinable()) t.join();
-  impl_->threads.clear();
+  if (!impl_) return;
+  {
+    std::lock_guard lk(impl_->threads_mu);
+    if (!impl_->started) return;
+  }
+  impl_->begin_stop();  // idempotent
+  // On an I/O thread (a handler, the signal handler) stopping only signals: run()'s caller or a
+  // later stop() from outside joins.
+  if (!impl_->on_io_thread()) impl_->join_threads();
 }
 
 }  // namespace hstsim::http
