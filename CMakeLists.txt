@@ -14,6 +14,12 @@ if(NOT CMAKE_BUILD_TYPE AND NOT CMAKE_CONFIGURATION_TYPES)
   set(CMAKE_BUILD_TYPE RelWithDebInfo CACHE STRING "Build type" FORCE)
 endif()
 
+# The version is written once, in project() above; the code reads it from a generated header
+# (/api/health, `hstsim --version`, the WebSocket hello, the OpenAPI document's info.version).
+configure_file(cmake/version.hpp.in ${PROJECT_BINARY_DIR}/generated/hstsim_version.hpp @ONLY)
+add_library(hstsim_version INTERFACE)
+target_include_directories(hstsim_version INTERFACE ${PROJECT_BINARY_DIR}/generated)
+
 find_program(CCACHE_PROGRAM ccache)
 if(CCACHE_PROGRAM)
   set(CMAKE_CXX_COMPILER_LAUNCHER "${CCACHE_PROGRAM}")

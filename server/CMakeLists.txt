@@ -27,12 +27,23 @@ add_subdirectory(render)
 
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
 # Tests and fuzzers of the API link only this.
+# The OpenAPI document: the hand-written http/openapi.json completed by openapi_generator with
+# what C++ holds the one copy of (the version), then embedded.
+add_executable(openapi_generator http/openapi_generator.cpp)
+target_link_libraries(openapi_generator PRIVATE hstsim_version nlohmann_json::nlohmann_json hstsim_warnings)
+set(HSTSIM_OPENAPI_JSON ${CMAKE_CURRENT_BINARY_DIR}/openapi.json)
+add_custom_command(
+  OUTPUT ${HSTSIM_OPENAPI_JSON}
+  COMMAND openapi_generator ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json ${HSTSIM_OPENAPI_JSON}
+  DEPENDS openapi_generator ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json
+  COMMENT "Generating the OpenAPI document"
+  VERBATIM)
 set(HSTSIM_OPENAPI_CPP ${CMAKE_CURRENT_BINARY_DIR}/openapi_data.cpp)
 add_custom_command(
   OUTPUT ${HSTSIM_OPENAPI_CPP}
-  COMMAND ${CMAKE_COMMAND} -DINPUT=${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json -DOUTPUT=${HSTSIM_OPENAPI_CPP}
+  COMMAND ${CMAKE_COMMAND} -DINPUT=${HSTSIM_OPENAPI_JSON} -DOUTPUT=${HSTSIM_OPENAPI_CPP}
           -DNAMESPACE=hstsim::http -DFUNCTION=openapi_document -P ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
-  DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/http/openapi.json ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
+  DEPENDS ${HSTSIM_OPENAPI_JSON} ${PROJECT_SOURCE_DIR}/cmake/embed_file.cmake
   COMMENT "Embedding the OpenAPI document"
   VERBATIM)
 add_library(hstsim_api STATIC
@@ -53,7 +64,7 @@ add_library(hstsim_api STATIC
   http/static_files.cpp
   ${HSTSIM_OPENAPI_CPP}
 )
-target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_version hstsim_warnings)
 
 # server/http, Beast half: the listener, the sessions and the server. Asio and Beast are compiled
 # once, in beast_impl.cpp.
@@ -69,7 +80,7 @@ add_library(hstsim_http STATIC
   http/listener.cpp
   http/websocket_session.cpp
 )
-target_link_libraries(hstsim_http PUBLIC hstsim_api hstsim_beast PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_http PUBLIC hstsim_api hstsim_beast PRIVATE hstsim_version hstsim_warnings)
 
 # The one binary: hstsim run | serve | snapshot.
 add_executable(hstsim
@@ -79,6 +90,6 @@ add_executable(hstsim
   cli/snapshot_command.cpp
   cli/snapshot_service.cpp
 )
-target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_warnings)
+target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")
 target_link_libraries(hstsim PRIVATE hstsim_render)

@@ -5,11 +5,13 @@
 #include <cstdio>
 #include <string>
 
+#include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
 
 int main(int argc, char** argv) {
   using namespace hstsim::cli;
   CLI::App app{"hstsim: adaptive fault-tolerant position tracking of a high-speed train (Mao et al., IEEE TVT 2018)"};
+  app.set_version_flag("--version", std::string("hstsim ") + hstsim::kVersion);
   app.require_subcommand(1);
 
   RunOptions run;
@@ -60,6 +62,8 @@ int main(int argc, char** argv) {
   } catch (const CLI::CallForHelp& e) {
     return app.exit(e);
   } catch (const CLI::CallForAllHelp& e) {
+    return app.exit(e);
+  } catch (const CLI::CallForVersion& e) {
     return app.exit(e);
   } catch (const CLI::ParseError& e) {
     std::fprintf(stderr, "hstsim: %s (see hstsim --help)\n", e.what());

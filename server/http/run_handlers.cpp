@@ -1,14 +1,11 @@
 // GET /api/health, GET /api/state, POST /api/control, POST /api/speed.
 
+#include "hstsim_version.hpp"
 #include "server/codec/api_codec.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
 
 namespace hstsim::http {
-
-namespace {
-constexpr const char* kVersion = "0.1.0";
-}
 
 void get_health(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
   respond(json_response(200, {{"status", "ok"},

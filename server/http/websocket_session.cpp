@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include "hstsim_version.hpp"
 #include "server/codec/api_codec.hpp"
 
 namespace hstsim::http {
@@ -46,7 +47,7 @@ void WebSocketSession::on_accept(beast::error_code ec) {
   state_->join(shared_from_this());
   // A late joiner gets the state and the recent history first, then the live batches.
   if (auto snap = state_->runner.latest()) {
-    json hello = {{"type", "hello"}, {"version", "0.1.0"}, {"state", codec::state_to_json(*snap)},
+    json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
                   {"last_event", state_->runner.last_event_seq()}};
     queue_control(std::make_shared<const std::string>(hello.dump()));
     const double t1 = snap->t;

@@ -5,8 +5,10 @@
 #include <gtest/gtest.h>
 
 #include <chrono>
+#include <cstdio>
 #include <thread>
 
+#include "hstsim_version.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -48,6 +50,27 @@ TEST_F(RestApi, HealthAndState) {
   EXPECT_EQ(s["status"], "ok");
   EXPECT_EQ(s["sample"]["motor_force"].size(), 16u);
   for (const char* k : {"t", "x", "v", "xm", "vm", "e", "ev", "F", "nu0"}) EXPECT_TRUE(s["sample"].contains(k)) << k;
+}
+
+// The version is written once (CMake's project version): the health answer, the WebSocket hello,
+// the OpenAPI document and `hstsim --version` all say it.
+TEST_F(RestApi, OneVersionEverywhere) {
+  const std::string v = kVersion;
+  ASSERT_FALSE(v.empty());
+  EXPECT_EQ(get_json("/api/health")["version"], v);
+  EXPECT_EQ(get_json("/api/openapi.json")["info"]["version"], v);
+  WsClient ws(port_);
+  ASSERT_TRUE(ws.connected());
+  const auto hello = ws.recv();
+  ASSERT_TRUE(hello);
+  EXPECT_EQ(json::parse(*hello)["version"], v);
+  std::string out;
+  FILE* p = popen((std::string(HSTSIM_BIN) + " --version").c_str(), "r");
+  ASSERT_NE(p, nullptr);
+  char buf[256];
+  while (std::fgets(buf, sizeof buf, p)) out += buf;
+  EXPECT_EQ(pclose(p), 0);
+  EXPECT_EQ(out, "hstsim " + v + "\n");
 }
 
 TEST_F(RestApi, ControlAndSpeed) {
