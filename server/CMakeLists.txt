@@ -66,6 +66,15 @@ add_library(hstsim_api STATIC
 )
 target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_version hstsim_warnings)
 
+# server/snapshot: runs turned into track plots: the render thread of `hstsim serve` (over the
+# runner's history), the headless recording of `hstsim snapshot`, atomic PNG files.
+add_library(hstsim_snapshot STATIC
+  snapshot/atomic_file.cpp
+  snapshot/render_service.cpp
+  snapshot/track_recording.cpp
+)
+target_link_libraries(hstsim_snapshot PUBLIC hstsim_api hstsim_render PRIVATE hstsim_warnings)
+
 # server/http, Beast half: the listener, the sessions and the server. Asio and Beast are compiled
 # once, in beast_impl.cpp.
 # Everything that includes Asio or Beast links hstsim_beast: the same configuration macros on
@@ -88,8 +97,6 @@ add_executable(hstsim
   cli/run_command.cpp
   cli/serve_command.cpp
   cli/snapshot_command.cpp
-  cli/snapshot_service.cpp
 )
-target_link_libraries(hstsim PRIVATE hstsim_http CLI11::CLI11 hstsim_version hstsim_warnings)
+target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")
-target_link_libraries(hstsim PRIVATE hstsim_render)

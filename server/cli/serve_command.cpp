@@ -7,10 +7,10 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/cli/cli_options.hpp"
-#include "server/cli/snapshot_service.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/http/http_server.hpp"
+#include "server/snapshot/render_service.hpp"
 
 #ifndef HSTSIM_WEB_ROOT
 #define HSTSIM_WEB_ROOT ""
@@ -38,7 +38,7 @@ int serve_command(const ServeOptions& o) {
   }
 
   runtime::SimRunner runner(std::move(scenario));
-  std::unique_ptr<http::SnapshotService> snapshots = make_snapshot_service(runner);
+  std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service(runner);
   http::ServerOptions so;
   so.bind = o.bind;
   so.port = o.port;

@@ -1,5 +1,5 @@
-// hstsim snapshot: run a scenario headless, recording every step (2,000,001 samples for a
-// 2000 s preset at dt = 1 ms), and render the track plot to PNG off-screen.
+// hstsim snapshot: run a scenario headless, recording every step (snapshot::record_track), and
+// render the track plot to PNG off-screen. This file checks the arguments and wires the pieces.
 //
 // Exit status: 2 for bad arguments or a bad scenario (one line naming the field, nothing
 // written); 1 when no renderer can be created or drawing fails (nothing written), or when the
@@ -9,30 +9,23 @@
 
 #include <unistd.h>
 
-#include <cerrno>
 #include <cmath>
 #include <cstdio>
-#include <cstring>
-#include <algorithm>
 #include <filesystem>
 #include <stdexcept>
 #include <string>
 
-#include "engine/core/simulation.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/render/renderer.hpp"
 #include "server/render/track_figure.hpp"
+#include "server/snapshot/atomic_file.hpp"
+#include "server/snapshot/track_recording.hpp"
 
 namespace hstsim::cli {
 
 namespace {
-
-/// Recording costs 8 bytes per step and column (24 for distance,error; 80 for all five panels);
-/// beyond this many steps in the window the command asks for a narrower one rather than
-/// exhausting memory.
-constexpr double kMaxRecordedSteps = 50e6;
 
 class BadArgument : public std::runtime_error {
  public:
@@ -87,62 +80,10 @@ Request prepare(const SnapshotOptions& o) {
   if (r.from >= duration) throw BadArgument("--from", seconds(r.from) + " is not before the end of the run (" + seconds(duration) + ")");
   if (!std::isfinite(r.to) || r.to <= r.from) throw BadArgument("--to", "must be later than --from (" + seconds(r.from) + ")");
   if (r.to > duration) throw BadArgument("--to", seconds(r.to) + " is beyond the end of the run (" + seconds(duration) + ")");
-  if ((r.to - r.from) / r.scenario.dt > kMaxRecordedSteps)
+  if ((r.to - r.from) / r.scenario.dt > snapshot::kMaxRecordedSteps)
     throw BadArgument(o.to ? "--to" : "--from", "the window holds " + std::to_string(static_cast<long long>((r.to - r.from) / r.scenario.dt)) +
                                                    " steps, more than the 50 million a snapshot records; narrow it");
   return r;
-}
-
-/// Runs to the end of the window, recording every step from the last one before it starts, and
-/// only the columns the panels read.
-render::TrackColumns record(const Request& r, SimStatus& status) {
-  const render::TrackColumnSet which = render::track_panel_columns(r.panels);
-  Simulation sim(r.scenario);
-  render::TrackColumns c;
-  c.reserve(static_cast<std::size_t>((r.to - r.from) / r.scenario.dt) + 16, which);
-  LightSample light;  // reused: light_sample() does not allocate, unlike sample()
-  auto keep = [&] {
-    // The healthy panel needs the estimates, which cost a pass over the adaptive state per step.
-    if (which.health) {
-      sim.light_sample(light);
-      c.append(sim.point(), which, light.c[LightSample::healthy], light.c[LightSample::healthy_est]);
-    } else {
-      c.append(sim.point(), which);
-    }
-  };
-  // Steps are at most dt apart, so this keeps the last step before the window as well: the curve
-  // reaches the left edge. The loop stops after the first step at or past the window's end.
-  const double keep_from = r.from - r.scenario.dt * (1.0 + 1e-9);
-  if (sim.time() >= keep_from) keep();
-  while (!sim.done() && sim.time() < r.to) {
-    sim.step();
-    if (sim.time() >= keep_from) keep();
-  }
-  status = sim.status();
-  c.intervals = render::scenario_intervals(sim.scenario(), r.scenario.duration);
-  if (status.state == RunState::diverged) c.intervals.push_back({render::Interval::Kind::fault, status.t, status.t, "diverged"});
-  c.title = r.scenario.name;
-  if (!r.scenario.description.empty()) c.title += " — " + r.scenario.description;
-  return c;
-}
-
-/// Writes next to `out` and renames over it, so that a reader never sees half a PNG.
-void write_atomically(const std::string& out, const std::vector<std::uint8_t>& bytes) {
-  const std::string tmp = out + ".tmp-" + std::to_string(getpid());
-  std::FILE* f = std::fopen(tmp.c_str(), "wb");
-  if (!f) throw std::runtime_error("cannot create " + tmp + ": " + std::strerror(errno));
-  const bool ok = std::fwrite(bytes.data(), 1, bytes.size(), f) == bytes.size() && std::fflush(f) == 0 &&
-                  fsync(fileno(f)) == 0;
-  const int err = errno;
-  if (std::fclose(f) != 0 || !ok) {
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot write " + tmp + ": " + std::strerror(ok ? errno : err));
-  }
-  if (std::rename(tmp.c_str(), out.c_str()) != 0) {
-    const int e = errno;
-    std::remove(tmp.c_str());
-    throw std::runtime_error("cannot rename " + tmp + " to " + out + ": " + std::strerror(e));
-  }
 }
 
 }  // namespace
@@ -171,8 +112,9 @@ int snapshot_command(const SnapshotOptions& o) {
   SimStatus status;
   std::vector<std::uint8_t> png;
   try {
-    const render::TrackColumns columns = record(r, status);
-    const render::Figure figure = render::build_track_figure(columns, r.panels, r.from, r.to);
+    const snapshot::TrackRecording rec = snapshot::record_track(r.scenario, r.panels, r.from, r.to);
+    status = rec.status;
+    const render::Figure figure = render::build_track_figure(rec.columns, r.panels, r.from, r.to);
     png = renderer->render_png(figure, r.render);
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "hstsim snapshot: render failed: %s\n", e.what());
@@ -182,7 +124,7 @@ int snapshot_command(const SnapshotOptions& o) {
     return 1;
   }
   try {
-    write_atomically(o.out, png);
+    snapshot::write_file_atomically(o.out, png);
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hstsim snapshot: --out: %s\n", e.what());
     return 1;

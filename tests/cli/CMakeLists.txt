@@ -1,5 +1,9 @@
-add_executable(cli_tests run_command_test.cpp)
-target_link_libraries(cli_tests PRIVATE GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
+# The binary as a user calls it: `hstsim run` and `hstsim snapshot` (exit status, one-line
+# errors, the files written). What they run is tested directly in tests/runtime, tests/codec and
+# tests/snapshot; these check the wiring.
+add_executable(cli_tests run_command_test.cpp snapshot_command_test.cpp)
+target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
+target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
 add_dependencies(cli_tests hstsim)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

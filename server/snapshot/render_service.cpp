@@ -1,7 +1,6 @@
-#include "server/cli/snapshot_service.hpp"
+#include "server/snapshot/render_service.hpp"
 
 #include <algorithm>
-#include <cmath>
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
@@ -9,9 +8,40 @@
 #include <thread>
 
 #include "server/render/renderer.hpp"
-#include "server/render/track_figure.hpp"
 
-namespace hstsim::cli {
+namespace hstsim::snapshot {
+
+render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px) {
+  const auto snap = runner.latest();
+  const double now = snap->t;
+  if (!(to > from)) {
+    from = 0.0;
+    to = now;
+  }
+  to = std::max(to, from + 1e-3);  // a run that has not moved yet still gets axes
+  // Two points per pixel column are all the renderer keeps; the history's envelope pairs
+  // preserve the peaks.
+  const runtime::HistoryColumns h = runner.history(from, to, static_cast<std::size_t>(width_px) * 4);
+  render::TrackColumns cols;
+  using L = LightSample;
+  cols.t = h.c[L::t];
+  cols.x = h.c[L::x];
+  cols.xm = h.c[L::xm];
+  cols.e = h.c[L::e];
+  cols.ev = h.c[L::ev];
+  cols.F = h.c[L::F];
+  cols.nu0 = h.c[L::nu0];
+  cols.healthy_true = h.c[L::healthy];
+  cols.healthy_est = h.c[L::healthy_est];
+  // The modes of the scenario as loaded, and every fault the live run has (injected ones too).
+  Scenario sc = runner.export_session();
+  sc.faults.clear();
+  for (const runtime::FaultView& f : snap->faults)
+    if (!f.cancelled) sc.faults.push_back(f.spec);
+  cols.intervals = render::scenario_intervals(sc, std::max(to, now));
+  cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
+  return cols;
+}
 
 namespace {
 
@@ -94,35 +124,8 @@ class RenderThreadService : public http::SnapshotService {
   }
 
   std::vector<std::uint8_t> draw(const Request& r) {
-    const auto snap = runner_.latest();
-    const double now = snap->t;
     double from = r.from, to = r.to;
-    if (!(to > from)) {
-      from = 0.0;
-      to = now;
-    }
-    to = std::max(to, from + 1e-3);  // a run that has not moved yet still gets axes
-    // Two points per pixel column are all the renderer keeps; the history's envelope pairs
-    // preserve the peaks.
-    const runtime::HistoryColumns h = runner_.history(from, to, static_cast<std::size_t>(r.width) * 4);
-    render::TrackColumns cols;
-    using L = LightSample;
-    cols.t = h.c[L::t];
-    cols.x = h.c[L::x];
-    cols.xm = h.c[L::xm];
-    cols.e = h.c[L::e];
-    cols.ev = h.c[L::ev];
-    cols.F = h.c[L::F];
-    cols.nu0 = h.c[L::nu0];
-    cols.healthy_true = h.c[L::healthy];
-    cols.healthy_est = h.c[L::healthy_est];
-    // The modes of the scenario as loaded, and every fault the live run has (injected ones too).
-    Scenario sc = runner_.export_session();
-    sc.faults.clear();
-    for (const runtime::FaultView& f : snap->faults)
-      if (!f.cancelled) sc.faults.push_back(f.spec);
-    cols.intervals = render::scenario_intervals(sc, std::max(to, now));
-    cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
+    const render::TrackColumns cols = history_track_columns(runner_, from, to, r.width);
     std::string panels;
     for (const std::string& p : r.panels) panels += (panels.empty() ? "" : ",") + p;
     const render::Figure fig = render::build_track_figure(cols, render::parse_track_panels(panels), from, to);
@@ -146,8 +149,8 @@ class RenderThreadService : public http::SnapshotService {
 
 }  // namespace
 
-std::unique_ptr<http::SnapshotService> make_snapshot_service(runtime::SimRunner& runner) {
+std::unique_ptr<http::SnapshotService> make_render_service(runtime::SimRunner& runner) {
   return std::make_unique<RenderThreadService>(runner);
 }
 
-}  // namespace hstsim::cli
+}  // namespace hstsim::snapshot

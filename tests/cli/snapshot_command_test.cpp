@@ -11,8 +11,8 @@
 
 #include "png_image.hpp"
 
-#ifndef HSTSIM_BINARY
-#error "HSTSIM_BINARY must name the hstsim executable"
+#ifndef HSTSIM_BIN
+#error "HSTSIM_BIN must name the hstsim executable"
 #endif
 
 namespace hstsim::render::test {
@@ -27,7 +27,7 @@ struct Outcome {
 
 Outcome run(const std::string& args, const std::string& env = "") {
   const fs::path err_file = fs::temp_directory_path() / ("hstsim_snapshot_err_" + std::to_string(::getpid()));
-  const std::string cmd = env + " " + std::string(HSTSIM_BINARY) + " snapshot " + args + " 2>" + err_file.string() + " >/dev/null";
+  const std::string cmd = env + " " + std::string(HSTSIM_BIN) + " snapshot " + args + " 2>" + err_file.string() + " >/dev/null";
   const int raw = std::system(cmd.c_str());
   Outcome o;
   o.status = WIFEXITED(raw) ? WEXITSTATUS(raw) : -1;

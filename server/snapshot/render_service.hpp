@@ -1,0 +1,23 @@
+#pragma once
+// The live server's snapshots (GET /api/snapshot.png): the render thread that owns the GL
+// context, and the track plot's columns read from the runner's history.
+
+#include <memory>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/api.hpp"
+#include "server/render/track_figure.hpp"
+
+namespace hstsim::snapshot {
+
+/// The live run over [from, to] (s; to <= from: the whole run so far) as track columns: the
+/// history decimated to about `width_px` columns (its min/max envelopes keep the peaks), the modes
+/// of the scenario as loaded and every fault the run has (injected ones too, not repaired-before-
+/// start ones), the title marked when the run diverged. Sets from/to to the window it used.
+render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px);
+
+/// The render service for `hstsim serve`. Its thread creates the GL context in the background;
+/// if no back end works, renders fail with the reason (500) and /api/health says "none".
+std::unique_ptr<http::SnapshotService> make_render_service(runtime::SimRunner& runner);
+
+}  // namespace hstsim::snapshot

@@ -1,0 +1,38 @@
+#include "server/snapshot/track_recording.hpp"
+
+namespace hstsim::snapshot {
+
+TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to) {
+  const render::TrackColumnSet which = render::track_panel_columns(panels);
+  Simulation sim(scenario);
+  TrackRecording r;
+  render::TrackColumns& c = r.columns;
+  c.reserve(static_cast<std::size_t>((to - from) / scenario.dt) + 16, which);
+  LightSample light;  // reused: light_sample() does not allocate, unlike sample()
+  auto keep = [&] {
+    // The healthy panel needs the estimates, which cost a pass over the adaptive state per step.
+    if (which.health) {
+      sim.light_sample(light);
+      c.append(sim.point(), which, light.c[LightSample::healthy], light.c[LightSample::healthy_est]);
+    } else {
+      c.append(sim.point(), which);
+    }
+  };
+  // Steps are at most dt apart, so this keeps the last step before the window as well: the curve
+  // reaches the left edge. The loop stops after the first step at or past the window's end.
+  const double keep_from = from - scenario.dt * (1.0 + 1e-9);
+  if (sim.time() >= keep_from) keep();
+  while (!sim.done() && sim.time() < to) {
+    sim.step();
+    if (sim.time() >= keep_from) keep();
+  }
+  r.status = sim.status();
+  c.intervals = render::scenario_intervals(sim.scenario(), scenario.duration);
+  if (r.status.state == RunState::diverged)
+    c.intervals.push_back({render::Interval::Kind::fault, r.status.t, r.status.t, "diverged"});
+  c.title = scenario.name;
+  if (!scenario.description.empty()) c.title += " — " + scenario.description;
+  return r;
+}
+
+}  // namespace hstsim::snapshot

@@ -1,0 +1,139 @@
+// The live server's snapshots, called directly on a runner: the columns come from its history
+// with the faults the session injected, the render thread answers with a PNG of the requested
+// size, its queue is bounded, and without a back end every render fails with the reason.
+
+#include "server/snapshot/render_service.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <atomic>
+#include <chrono>
+#include <cstdlib>
+#include <future>
+
+#include "paper_cases.hpp"
+#include "png_image.hpp"
+
+namespace hstsim::snapshot {
+namespace {
+
+using namespace std::chrono_literals;
+
+runtime::CommandResult call(runtime::SimRunner& r, runtime::RunnerCommand c) {
+  std::promise<runtime::CommandResult> p;
+  auto f = p.get_future();
+  EXPECT_TRUE(r.submit(std::move(c), [&](const runtime::CommandResult& res) { p.set_value(res); }));
+  EXPECT_EQ(f.wait_for(10s), std::future_status::ready);
+  return f.get();
+}
+
+struct Rendered {
+  std::vector<std::uint8_t> png;
+  std::string error;
+};
+
+Rendered render_and_wait(http::SnapshotService& s, const http::SnapshotService::Request& req) {
+  std::promise<Rendered> p;
+  auto f = p.get_future();
+  EXPECT_TRUE(s.render(req, [&](std::vector<std::uint8_t> png, std::string error) { p.set_value({std::move(png), std::move(error)}); }));
+  EXPECT_EQ(f.wait_for(60s), std::future_status::ready);
+  return f.get();
+}
+
+TEST(HistoryTrackColumns, AreTheLiveHistoryWithTheInjectedFaults) {
+  runtime::SimRunner runner(fixtures::paper_case(1));
+  call(runner, runtime::Control{runtime::Control::Action::step, 2000});
+  FaultSpec f;
+  f.motor = 5;
+  f.from = runtime::kNow;
+  f.force = constant_signal(1e5);
+  ASSERT_TRUE(call(runner, Command{InjectFault{f}}).ok);
+  call(runner, runtime::Control{runtime::Control::Action::step, 1000});
+  double from = 0.0, to = 0.0;  // the whole run
+  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  EXPECT_EQ(from, 0.0);
+  EXPECT_DOUBLE_EQ(to, 3.0);
+  const runtime::HistoryColumns h = runner.history(0.0, 3.0, 1u << 20);
+  EXPECT_EQ(c.t, h.c[LightSample::t]);
+  EXPECT_EQ(c.e, h.c[LightSample::e]);
+  EXPECT_EQ(c.healthy_true, h.c[LightSample::healthy]);
+  EXPECT_EQ(c.healthy_true.back(), 15.0);
+  const bool injected = std::any_of(c.intervals.begin(), c.intervals.end(), [](const render::Interval& i) {
+    return i.kind == render::Interval::Kind::fault && i.t0 == 2.0 && i.label.find("motor 5") != std::string::npos;
+  });
+  EXPECT_TRUE(injected);
+  EXPECT_EQ(c.title, "paper-case1");
+}
+
+TEST(HistoryTrackColumns, ARunThatHasNotMovedStillGetsAWindow) {
+  runtime::SimRunner runner(fixtures::paper_case(1));
+  double from = 0.0, to = 0.0;
+  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  EXPECT_GT(to, from);
+  EXPECT_EQ(c.t.size(), 1u);
+}
+
+TEST(RenderService, RendersTheLiveRunToAPngOfTheRequestedSize) {
+  runtime::SimRunner runner(fixtures::paper_case(2));
+  call(runner, runtime::Control{runtime::Control::Action::step, 5000});
+  const auto service = make_render_service(runner);
+  http::SnapshotService::Request req;
+  req.width = 400;
+  req.height = 260;
+  req.panels = {"error", "healthy"};
+  req.theme = "print";
+  const Rendered r = render_and_wait(*service, req);
+  ASSERT_EQ(r.error, "");
+  const render::test::Image img = render::test::decode_png(r.png);
+  EXPECT_EQ(img.width, 400);
+  EXPECT_EQ(img.height, 260);
+  EXPECT_NE(service->backend(), "none");
+}
+
+TEST(RenderService, AnUnknownPanelIsAnErrorAnswerNotACrash) {
+  runtime::SimRunner runner(fixtures::paper_case(2));
+  const auto service = make_render_service(runner);
+  http::SnapshotService::Request req;
+  req.panels = {"torque"};
+  const Rendered r = render_and_wait(*service, req);
+  EXPECT_TRUE(r.png.empty());
+  EXPECT_NE(r.error.find("torque"), std::string::npos) << r.error;
+}
+
+TEST(RenderService, TheQueueIsBoundedAndEveryAcceptedRenderIsAnswered) {
+  runtime::SimRunner runner(fixtures::paper_case(2));
+  call(runner, runtime::Control{runtime::Control::Action::step, 20000});
+  const auto service = make_render_service(runner);
+  std::atomic<int> answered{0};
+  int accepted = 0, refused = 0;
+  http::SnapshotService::Request req;
+  req.width = 1280;
+  req.height = 720;
+  // Fifty requests in a burst: the render thread draws one in milliseconds, the burst takes
+  // microseconds, so all but the few it can hold are refused.
+  for (int i = 0; i < 50; ++i) {
+    if (service->render(req, [&](std::vector<std::uint8_t>, std::string) { ++answered; }))
+      ++accepted;
+    else
+      ++refused;
+  }
+  EXPECT_GT(refused, 0);
+  EXPECT_LE(accepted, 5) << "four queued and at most one being drawn";
+  const auto end = std::chrono::steady_clock::now() + 60s;
+  while (answered < accepted && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(5ms);
+  EXPECT_EQ(answered, accepted);
+}
+
+TEST(RenderService, WithoutABackEndEveryRenderFailsWithTheReason) {
+  ::setenv("HSTSIM_FONT_DIR", "/nonexistent", 1);  // no font: no renderer (this test's own process)
+  runtime::SimRunner runner(fixtures::paper_case(1));
+  const auto service = make_render_service(runner);
+  const Rendered r = render_and_wait(*service, {});
+  EXPECT_TRUE(r.png.empty());
+  EXPECT_NE(r.error.find("DejaVuSans.ttf"), std::string::npos) << r.error;
+  EXPECT_EQ(service->backend(), "none");
+}
+
+}  // namespace
+}  // namespace hstsim::snapshot

@@ -1,0 +1,81 @@
+// The recording behind `hstsim snapshot`, called directly: the window with the step before it,
+// only the columns the panels read, the faults scheduled and injected, a divergence marked.
+
+#include "server/snapshot/track_recording.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+
+#include "paper_cases.hpp"
+
+namespace hstsim::snapshot {
+namespace {
+
+using render::TrackPanel;
+
+Scenario case1(double duration) {
+  Scenario sc = fixtures::paper_case(1);
+  sc.duration = duration;
+  return sc;
+}
+
+TEST(TrackRecording, KeepsEveryStepOfTheWindowFromTheOneBeforeIt) {
+  const TrackRecording r = record_track(case1(30.0), {TrackPanel::error}, 10.0, 12.0);
+  const std::vector<double>& t = r.columns.t;
+  ASSERT_FALSE(t.empty());
+  EXPECT_LT(t.front(), 10.0) << "the curve reaches the left edge";
+  EXPECT_GE(t.front(), 10.0 - 1e-3 - 1e-9);
+  EXPECT_GE(t.back(), 12.0);
+  EXPECT_LT(t.back(), 12.0 + 1e-3 + 1e-9) << "stops after the first step at or past the end";
+  EXPECT_EQ(t.size(), 2002u);  // 9.999, 10.000, ..., 12.000 at dt = 1 ms
+  for (std::size_t i = 1; i < t.size(); ++i) ASSERT_LE(t[i] - t[i - 1], 1e-3 + 1e-12) << i;
+  EXPECT_EQ(r.status.state, RunState::running) << "the run goes no further than the window";
+}
+
+TEST(TrackRecording, RecordsOnlyTheColumnsThePanelsRead) {
+  const TrackRecording err = record_track(case1(5.0), {TrackPanel::error}, 0.0, 5.0);
+  EXPECT_EQ(err.columns.e.size(), err.columns.t.size());
+  EXPECT_TRUE(err.columns.x.empty());
+  EXPECT_TRUE(err.columns.F.empty());
+  EXPECT_TRUE(err.columns.healthy_true.empty());
+  const TrackRecording health = record_track(case1(5.0), {TrackPanel::healthy}, 0.0, 5.0);
+  EXPECT_EQ(health.columns.healthy_true.size(), health.columns.t.size());
+  EXPECT_EQ(health.columns.healthy_est.size(), health.columns.t.size());
+  EXPECT_EQ(health.columns.healthy_true.front(), 16.0);
+  EXPECT_TRUE(health.columns.e.empty());
+  EXPECT_EQ(health.status.state, RunState::finished);
+}
+
+TEST(TrackRecording, IntervalsHoldTheModesAndTheScheduledFaults) {
+  Scenario sc = case1(50.0);
+  FaultSpec f;
+  f.motor = 3;
+  f.from = 20.0;
+  f.force = constant_signal(1e5);
+  sc.schedule = {{20.0, Command{InjectFault{f}}}};
+  ASSERT_TRUE(validate(sc).empty());
+  const TrackRecording r = record_track(sc, {TrackPanel::healthy}, 0.0, 50.0);
+  const auto& iv = r.columns.intervals;
+  const bool injected = std::any_of(iv.begin(), iv.end(), [](const render::Interval& i) {
+    return i.kind == render::Interval::Kind::fault && i.t0 == 20.0 && i.label.find("motor 3") != std::string::npos;
+  });
+  EXPECT_TRUE(injected) << "a fault the schedule injected is drawn";
+  EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [](const render::Interval& i) { return i.kind == render::Interval::Kind::mode; }));
+  EXPECT_EQ(r.columns.title, "paper-case1");
+  EXPECT_EQ(r.columns.healthy_true.back(), 15.0);
+}
+
+TEST(TrackRecording, ADivergedRunIsRecordedUpToThereAndMarked) {
+  Scenario sc = case1(100.0);
+  sc.limits.max_abs_e = 0.1;  // exceeded at once: the initial offset is 0.55 m
+  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 100.0);
+  EXPECT_EQ(r.status.state, RunState::diverged);
+  ASSERT_FALSE(r.columns.t.empty());
+  EXPECT_LE(r.columns.t.back(), r.status.t);
+  const auto& iv = r.columns.intervals;
+  EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [&](const render::Interval& i) { return i.label == "diverged" && i.t0 == r.status.t; }));
+}
+
+}  // namespace
+}  // namespace hstsim::snapshot
