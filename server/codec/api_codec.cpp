@@ -190,6 +190,32 @@ json error_json(const std::string& field, const std::string& message) {
   return {{"error", {{"message", message}, {"field", field}}}};
 }
 
+namespace {
+json error_entry(const Error& e) {
+  return {{"message", e.message}, {"field", e.path}, {"kind", error_kind_name(e.kind)}};
+}
+}  // namespace
+
+json error_json(const Error& error) { return {{"error", error_entry(error)}}; }
+
+json ws_error_message(const json& id, const std::string& op, json body) {
+  body["type"] = "error";
+  body["id"] = id;
+  if (!op.empty()) body["op"] = op;
+  return body;
+}
+
+json error_json(const std::vector<Error>& errors) {
+  if (errors.empty()) return error_json("", "refused");
+  json j = error_json(errors.front());
+  if (errors.size() > 1) {
+    json all = json::array();
+    for (const Error& e : errors) all.push_back(error_entry(e));
+    j["errors"] = all;
+  }
+  return j;
+}
+
 json gains_to_json(const ControllerSpec& c, const DesignBounds& b) {
   json j = json::object();
   for (const char* name : gain_names()) {

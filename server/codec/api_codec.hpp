@@ -35,7 +35,17 @@ WsCommand ws_command_from_json(const nlohmann::json& message, nlohmann::json& id
                                const ControllerSpec& current);
 
 // Answers and views.
+/// The one error body of REST answers and WebSocket error messages:
+///   {"error": {"message", "field", "kind"}}  with "kind" one of invalid | not_found | conflict,
+/// and, when the input had several mistakes (a scenario file), "errors": [the same, for each one,
+/// in reading order], "error" being the first.
+nlohmann::json error_json(const std::vector<Error>& errors);
+nlohmann::json error_json(const Error& error);
+/// A refusal of the protocol rather than of the input's content or the run's state (401, 403,
+/// 405, 413, 415, 429, 500, 503): the same body without "kind".
 nlohmann::json error_json(const std::string& field, const std::string& message);
+/// A WebSocket error message: {"type": "error", "id", "op" (when known)} beside an error body.
+nlohmann::json ws_error_message(const nlohmann::json& id, const std::string& op, nlohmann::json body);
 nlohmann::json state_to_json(const runtime::Snapshot& s);
 nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);

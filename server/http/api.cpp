@@ -68,7 +68,7 @@ void Api::handle(const HttpRequest& req, Respond respond) {
     const ApiCall call{req, body, match.param, ctx_.runner.latest()};
     match.route->handler(ctx_, call, respond);
   } catch (const codec::CodecError& e) {
-    respond(error_response(400, e.path(), e.what()));
+    respond(error_response(e.errors()));
   }
 }
 

@@ -11,6 +11,20 @@ using nlohmann::json;
 
 HttpResponse json_response(int status, const json& body) { return {status, "application/json", body.dump(), {}}; }
 
+int http_status(ErrorKind kind) {
+  switch (kind) {
+    case ErrorKind::invalid: return 400;
+    case ErrorKind::not_found: return 404;
+    case ErrorKind::conflict: return 409;
+  }
+  return 400;
+}
+
+HttpResponse error_response(const std::vector<Error>& errors) {
+  const int status = errors.empty() ? 400 : http_status(errors.front().kind);
+  return json_response(status, codec::error_json(errors));
+}
+
 HttpResponse error_response(int status, const std::string& field, const std::string& message) {
   return json_response(status, codec::error_json(field, message));
 }
@@ -31,7 +45,7 @@ void submit_command(const ApiContext& ctx, runtime::RunnerCommand cmd, int ok_st
   runtime::SimRunner* runner = &ctx.runner;
   const bool queued = ctx.runner.submit(std::move(cmd), [respond, ok_status, with_gains, runner](const runtime::CommandResult& r) {
     if (!r.ok) {
-      respond(error_response(r.error.kind == ErrorKind::not_found ? 404 : 409, r.error.path, r.error.message));
+      respond(error_response({r.error}));
       return;
     }
     json body = {{"ok", true}, {"t", r.t}, {"seq", r.seq}};

@@ -38,7 +38,12 @@ struct ApiCall {
 using ApiHandler = void (*)(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
 HttpResponse json_response(int status, const nlohmann::json& body);
-/// An error answer, {"error": {"message", "field"}} (codec::error_json).
+/// The HTTP status of a refusal of this kind: invalid 400, not_found 404, conflict 409.
+int http_status(ErrorKind kind);
+/// A refusal of the request's content or of the run's state: the status from the first error's
+/// kind, the body codec::error_json(errors).
+HttpResponse error_response(const std::vector<Error>& errors);
+/// A refusal of the protocol (codec::error_json(field, message): no kind).
 HttpResponse error_response(int status, const std::string& field, const std::string& message);
 
 /// A query parameter as a finite number; nullopt when absent or empty; throws CodecError naming

@@ -14,13 +14,13 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   const HttpRequest& req = call.req;
   const double from = query_number(req, "from").value_or(-kInf);
   const double to = query_number(req, "to").value_or(kInf);
-  if (to < from) return respond(error_response(400, "to", "must not be before from"));
+  if (to < from) throw codec::CodecError("to", "must not be before from");
   const double mp = query_number(req, "max_points").value_or(5000);
   if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
-    return respond(error_response(400, "max_points", "must be an integer within 2..1000000"));
+    throw codec::CodecError("max_points", "must be an integer within 2..1000000");
   std::string format = "json";
   if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
-  if (format != "json" && format != "csv") return respond(error_response(400, "format", "must be json or csv"));
+  if (format != "json" && format != "csv") throw codec::CodecError("format", "must be json or csv");
   const runtime::HistoryColumns h = ctx.runner.history(from, to, static_cast<std::size_t>(mp));
   if (format == "csv") {
     HttpResponse r{200, "text/csv; charset=utf-8", codec::history_to_csv(h), {}};

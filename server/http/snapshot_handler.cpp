@@ -4,6 +4,7 @@
 #include <chrono>
 #include <cmath>
 
+#include "server/codec/json_reader.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/server_metrics.hpp"
@@ -14,18 +15,19 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The render request from the query; an error answer when a parameter is wrong.
-std::optional<HttpResponse> read_request(const HttpRequest& req, SnapshotService::Request& sr) {
+/// The render request from the query; throws CodecError naming a wrong parameter.
+SnapshotService::Request read_request(const HttpRequest& req) {
+  SnapshotService::Request sr;
   const double w = query_number(req, "width").value_or(1280), h = query_number(req, "height").value_or(720);
-  if (!(w >= 64 && w <= 4096) || std::floor(w) != w) return error_response(400, "width", "must be an integer within 64..4096");
-  if (!(h >= 64 && h <= 4096) || std::floor(h) != h) return error_response(400, "height", "must be an integer within 64..4096");
+  if (!(w >= 64 && w <= 4096) || std::floor(w) != w) throw codec::CodecError("width", "must be an integer within 64..4096");
+  if (!(h >= 64 && h <= 4096) || std::floor(h) != h) throw codec::CodecError("height", "must be an integer within 64..4096");
   sr.width = static_cast<int>(w);
   sr.height = static_cast<int>(h);
   sr.from = query_number(req, "from").value_or(0.0);
   sr.to = query_number(req, "to").value_or(0.0);
-  if (req.query.count("to") && sr.to <= sr.from) return error_response(400, "to", "must be after from");
+  if (req.query.count("to") && sr.to <= sr.from) throw codec::CodecError("to", "must be after from");
   if (auto it = req.query.find("theme"); it != req.query.end()) sr.theme = it->second;
-  if (sr.theme != "light" && sr.theme != "print") return error_response(400, "theme", "must be light or print");
+  if (sr.theme != "light" && sr.theme != "print") throw codec::CodecError("theme", "must be light or print");
   std::string panels = "distance,error";
   if (auto it = req.query.find("panels"); it != req.query.end() && !it->second.empty()) panels = it->second;
   const auto& known = snapshot_panels();
@@ -33,12 +35,12 @@ std::optional<HttpResponse> read_request(const HttpRequest& req, SnapshotService
     const std::size_t comma = panels.find(',', start);
     const std::string name = panels.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     if (std::find(known.begin(), known.end(), name) == known.end())
-      return error_response(400, "panels", "unknown panel (distance, error, speed_error, force, healthy)");
+      throw codec::CodecError("panels", "unknown panel (distance, error, speed_error, force, healthy)");
     sr.panels.push_back(name);
     if (comma == std::string::npos) break;
     start = comma + 1;
   }
-  return std::nullopt;
+  return sr;
 }
 
 }  // namespace
@@ -49,8 +51,7 @@ const std::vector<std::string>& snapshot_panels() {
 }
 
 void get_snapshot(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  SnapshotService::Request sr;
-  if (auto refusal = read_request(call.req, sr)) return respond(*refusal);
+  const SnapshotService::Request sr = read_request(call.req);
   if (!ctx.snapshots) return respond(error_response(503, "", "no renderer is available in this server"));
   ServerMetrics* metrics = &ctx.metrics;
   const auto t0 = Clock::now();

@@ -3,15 +3,15 @@
 #include <fstream>
 #include <sstream>
 
+#include "server/http/api_context.hpp"
+
 namespace hstsim::http {
 
 namespace fs = std::filesystem;
 
 namespace {
 
-HttpResponse not_found() {
-  return {404, "application/json", R"({"error":{"message":"not found","field":""}})", {}};
-}
+HttpResponse not_found() { return error_response(404, "", "not found"); }
 
 }  // namespace
 

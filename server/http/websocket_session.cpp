@@ -70,7 +70,7 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
   if (!ws_.got_text()) {
     buffer_.consume(buffer_.size());
     queue_control(std::make_shared<const std::string>(
-        json{{"type", "error"}, {"id", nullptr}, {"error", {{"message", "send JSON text frames"}, {"field", ""}}}}.dump()));
+        codec::ws_error_message(nullptr, "", codec::error_json("", "send JSON text frames")).dump()));
     return do_read();
   }
   const std::string text = beast::buffers_to_string(buffer_.data());
@@ -81,9 +81,8 @@ void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
 
 void WebSocketSession::handle_message(const std::string& text) {
   json id = nullptr;
-  auto answer_error = [&](const std::string& field, const std::string& message) {
-    queue_control(std::make_shared<const std::string>(
-        json{{"type", "error"}, {"id", id}, {"error", {{"message", message}, {"field", field}}}}.dump()));
+  auto answer_error = [&](json body) {
+    queue_control(std::make_shared<const std::string>(codec::ws_error_message(id, "", std::move(body)).dump()));
   };
   try {
     const json msg = codec::parse_json(text);
@@ -103,13 +102,13 @@ void WebSocketSession::handle_message(const std::string& text) {
         if (op == "gains")
           if (auto s = runner->latest()) a["gains"] = codec::gains_to_json(s->controller, s->bounds);
       } else {
-        a = {{"type", "error"}, {"id", cid}, {"op", op}, {"error", {{"message", r.error.message}, {"field", r.error.path}}}};
+        a = codec::ws_error_message(cid, op, codec::error_json(r.error));
       }
       self->send_control(std::make_shared<const std::string>(a.dump()));
     });
-    if (!queued) answer_error("", "the command queue is full; retry shortly");
+    if (!queued) answer_error(codec::error_json("", "the command queue is full; retry shortly"));
   } catch (const codec::CodecError& e) {
-    answer_error(e.path(), e.what());
+    answer_error(codec::error_json(e.errors()));
   }
 }
 

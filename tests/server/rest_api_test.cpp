@@ -232,17 +232,17 @@ const Bad kBad[] = {
     {"POST", "/api/scenario", R"({"faults":[{"motor":99,"from":1}]})", 400, "faults[0].motor"},
     {"POST", "/api/scenario", R"({"modes":[{"from":0},{"from":0}]})", 400, "modes[1].from"},
     {"POST", "/api/faults", "{}", 400, "motor"},
-    {"POST", "/api/faults", R"({"motor":17})", 409, "motor"},
-    {"POST", "/api/faults", R"({"motor":0})", 409, "motor"},
+    {"POST", "/api/faults", R"({"motor":17})", 400, "motor"},
+    {"POST", "/api/faults", R"({"motor":0})", 400, "motor"},
     {"POST", "/api/faults", R"({"motor":"three"})", 400, "motor"},
-    {"POST", "/api/faults", R"({"motor":3,"effectiveness":2})", 409, "effectiveness"},
+    {"POST", "/api/faults", R"({"motor":3,"effectiveness":2})", 400, "effectiveness"},
     {"POST", "/api/faults", R"({"motor":3,"at":-5})", 409, "at"},
-    {"POST", "/api/faults", R"({"motor":3,"until":0.5})", 409, "until"},
+    {"POST", "/api/faults", R"({"motor":3,"until":0.5})", 400, "until"},
     {"POST", "/api/faults", R"({"motor":3,"force":"big"})", 400, "force"},
     {"POST", "/api/faults", R"({"motor":3,"force":1,"lock_in_place":true})", 400, "force"},
     {"POST", "/api/faults", R"({"motor":3,"wobble":1})", 400, "wobble"},
     {"POST", "/api/faults", R"({"motor":1,"at":700})", 409, "motor"},
-    {"POST", "/api/faults", R"({"motor":3,"unparam_bound":-1})", 409, "unparam_bound"},
+    {"POST", "/api/faults", R"({"motor":3,"unparam_bound":-1})", 400, "unparam_bound"},
     {"DELETE", "/api/faults/99", "", 404, "id"},
     {"DELETE", "/api/faults/abc", "", 400, "id"},
     {"DELETE", "/api/faults/0", "", 400, "id"},
@@ -285,6 +285,10 @@ TEST_F(RestApi, BadInputsAreRefusedNamingTheFieldAndChangeNothing) {
     ASSERT_TRUE(e.contains("error")) << r.body;
     EXPECT_EQ(e["error"]["field"], b.field) << r.body;
     EXPECT_FALSE(e["error"]["message"].get<std::string>().empty());
+    // The status follows the error's kind; refusals of the protocol itself carry none.
+    const char* kind = b.status == 400 ? "invalid" : b.status == 409 ? "conflict" : b.status == 404 && *b.field ? "not_found" : "";
+    if (*kind) EXPECT_EQ(e["error"].value("kind", ""), kind) << r.body;
+    else EXPECT_FALSE(e["error"].contains("kind")) << r.body;
     ++n;
   }
   EXPECT_EQ(fingerprint(), before);

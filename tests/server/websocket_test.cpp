@@ -108,6 +108,7 @@ TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
   struct Case {
     const char* message;
     const char* field;
+    const char* kind = "invalid";
   };
   const Case cases[] = {
       {"{not json", ""},
@@ -121,7 +122,7 @@ TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
       {R"({"type":"command","id":"f","op":"control","action":"jump"})", "action"},
       {R"({"type":"command","id":"g","op":"fault","motor":40})", "motor"},
       {R"({"type":"command","id":"h","op":"repair","id2":1})", "fault_id"},
-      {R"({"type":"command","id":"i","op":"repair","fault_id":99})", "id"},
+      {R"({"type":"command","id":"i","op":"repair","fault_id":99})", "id", "not_found"},
       {R"({"type":"command","id":{"x":1},"op":"control","action":"start"})", "id"},
   };
   for (const Case& k : cases) {
@@ -129,6 +130,7 @@ TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
     const json e = until(c, [](const json& j) { return j["type"] == "error"; });
     ASSERT_FALSE(e.is_null()) << k.message;
     EXPECT_EQ(e["error"]["field"], k.field) << k.message << " -> " << e.dump();
+    EXPECT_EQ(e["error"]["kind"], k.kind) << k.message << " -> " << e.dump();
   }
   c.send_binary("\x01\x02");
   EXPECT_FALSE(until(c, [](const json& j) { return j["type"] == "error"; }).is_null());
