@@ -6,6 +6,7 @@
 
 #include "engine/core/gain_rules.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/run_status.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {
@@ -17,15 +18,6 @@ using runtime::RunnerCommand;
 namespace {
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
-
-const char* state_name(const runtime::Snapshot& s) {
-  switch (s.status.state) {
-    case RunState::running: return "ok";
-    case RunState::finished: return "finished";
-    case RunState::diverged: return "diverged";
-  }
-  return "ok";
-}
 
 const char* fault_kind(FaultSpec::Kind k) {
   switch (k) {
@@ -249,7 +241,7 @@ json brief_state_json(const runtime::Snapshot& s) {
           {"running", s.running},
           {"speed", s.max_speed ? json("max") : json(s.speed)},
           {"realtime_factor", s.realtime_factor},
-          {"status", state_name(s)},
+          {"status", run_status_name(s.status.state)},
           {"mode", s.sample.mode + 1},
           {"healthy", s.sample.healthy_true},
           {"healthy_est", finite_or_null(s.sample.healthy_est)},
@@ -288,7 +280,7 @@ json state_to_json(const runtime::Snapshot& s) {
             {"running", s.running},
             {"speed", s.max_speed ? json("max") : json(s.speed)},
             {"scenario", s.scenario},
-            {"status", state_name(s)},
+            {"status", run_status_name(s.status.state)},
             {"sample", sample},
             {"estimates", estimates},
             {"faults", faults_to_json(s.faults)},

@@ -1,28 +1,16 @@
 #include "server/codec/run_report.hpp"
 
+#include "server/codec/run_status.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {
-
-namespace {
-
-const char* state_name(RunState s) {
-  switch (s) {
-    case RunState::running: return "running";
-    case RunState::finished: return "finished";
-    case RunState::diverged: return "diverged";
-  }
-  return "?";
-}
-
-}  // namespace
 
 nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::HeadlessRun& run, double wall_s) {
   const RunMetrics& m = run.metrics;
   nlohmann::json j = {
       {"scenario", scenario.name},
       {"controller", controller_kind_name(scenario.controller.kind)},
-      {"status", state_name(run.status.state)},
+      {"status", run_status_name(run.status.state)},
       {"max_abs_e", m.max_abs_e},
       {"rms_e", m.rms_e},
       {"max_abs_e_after_100s", m.max_abs_e_after_100s},
