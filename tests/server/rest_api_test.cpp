@@ -25,17 +25,6 @@ class RestApi : public ServerFixture {
     // A state worth protecting: past t = 0, gains at their preset values.
     ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 1000}}).status, 200);
   }
-
-  /// What must not change when a request is refused.
-  json fingerprint() {
-    json s = get_json("/api/state");
-    json f = {{"t", s["t"]},           {"running", s["running"]}, {"speed", s["speed"]},
-              {"scenario", s["scenario"]}, {"gains", s["gains"]},     {"faults", s["faults"]},
-              {"status", s["status"]},  {"steps", s["steps"]}};
-    f["schedule"] = get_json("/api/session/scenario")["schedule"];
-    f["base"] = get_json("/api/scenario");
-    return f;
-  }
 };
 
 TEST_F(RestApi, HealthAndState) {
@@ -129,6 +118,12 @@ TEST_F(RestApi, FaultsInjectListRepair) {
   EXPECT_EQ(get_json("/api/state")["sample"]["healthy"], 16.0);
   const Reply lock = post("/api/faults", {{"motor", 7}, {"lock_in_place", true}});
   ASSERT_EQ(lock.status, 201) << lock.body;
+  // The kinds as the scenario file spells them.
+  faults = get_json("/api/faults");
+  EXPECT_EQ(faults[3]["kind"], "force");
+  EXPECT_EQ(faults[4]["kind"], "effectiveness");
+  EXPECT_EQ(faults[5]["kind"], "lock_in_place");
+  EXPECT_EQ(faults[5]["lock_in_place"], true);
 }
 
 TEST_F(RestApi, GainsReadAndPartialUpdate) {
@@ -338,12 +333,13 @@ TEST_F(RestApi, HostAndOriginAreChecked) {
   EXPECT_EQ(post("/api/control", {{"action", "pause"}}, {{"Origin", "http://127.0.0.1:" + std::to_string(port_)}}).status, 200);
 }
 
-TEST_F(RestApi, MalformedHttpIsAnswered400) {
+TEST_F(RestApi, MalformedHttpIs400AndHugeHeadersAre431) {
   const std::string r = raw_exchange(port_, "BLAH\r\n\r\n");
-  EXPECT_NE(r.find("400"), std::string::npos);
+  EXPECT_EQ(r.rfind("HTTP/1.1 400 ", 0), 0u) << r.substr(0, 80);
   const std::string huge_header =
       raw_exchange(port_, "GET / HTTP/1.1\r\nHost: 127.0.0.1\r\nX-Big: " + std::string(40000, 'a') + "\r\n\r\n");
-  EXPECT_NE(huge_header.find("431"), std::string::npos);
+  EXPECT_EQ(huge_header.rfind("HTTP/1.1 431 ", 0), 0u) << huge_header.substr(0, 80);
+  EXPECT_EQ(request(port_, "GET", "/api/health").status, 200) << "and the server goes on";
 }
 
 // The OpenAPI document matches the server: every documented path and method answers with one of

@@ -63,6 +63,17 @@ class ServerFixture : public ::testing::Test {
   Reply post(const std::string& target, const nlohmann::json& body, std::map<std::string, std::string> headers = {}) {
     return request(port_, "POST", target, body.dump(), headers);
   }
+  /// What a refused request or message must leave unchanged: the run's time, steps, speed,
+  /// scenario, gains, faults and status, the session's commands and the scenario as loaded.
+  nlohmann::json fingerprint() {
+    nlohmann::json s = get_json("/api/state");
+    nlohmann::json f = {{"t", s["t"]},           {"running", s["running"]}, {"speed", s["speed"]},
+                        {"scenario", s["scenario"]}, {"gains", s["gains"]},     {"faults", s["faults"]},
+                        {"status", s["status"]},  {"steps", s["steps"]}};
+    f["schedule"] = get_json("/api/session/scenario")["schedule"];
+    f["base"] = get_json("/api/scenario");
+    return f;
+  }
   /// The value of an unlabelled series in /metrics (-1, and a test failure, if it is missing).
   double metric(const std::string& name) {
     const Reply m = request(port_, "GET", "/metrics");

@@ -81,6 +81,7 @@ TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
   ASSERT_TRUE(c.connected());
   ASSERT_EQ(post("/api/speed", {{"factor", 20}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  const double est0 = get_json("/api/state")["estimates"]["healthy_est"];
   c.send(R"({"type":"command","id":"c8","op":"fault","motor":3,"force":[{"const":2e5}]})");
   const json ack = until(c, [](const json& j) { return j["type"] == "ack" || j["type"] == "error"; });
   ASSERT_EQ(ack["type"], "ack") << ack.dump();
@@ -91,8 +92,17 @@ TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
   EXPECT_EQ(started["id"], 4);
   const json effect = until(c, [](const json& j) { return j["type"] == "samples" && !j["healthy"].empty() && j["healthy"].back() == 15.0; });
   ASSERT_FALSE(effect.is_null()) << "the stream should show 15 healthy motors";
-  // The adaptation sees it: 1/rho_knu_h moves from its initial 20 toward 15 over the next seconds.
   EXPECT_EQ(get_json("/api/state")["sample"]["healthy"], 15.0);
+  // The adaptation sees it: 1/rho_knu_h sits at its initial 20 (case 2 starts at 80 % of the
+  // truth) until the failure, then leaves it toward the new truth, 15 (slowly, and not
+  // monotonically: 0.2 to 0.8 closer 150 s later, depending on when the fault landed).
+  EXPECT_EQ(est0, 20.0);
+  ASSERT_EQ(post("/api/control", {{"action", "pause"}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 150000}}).status, 200);
+  const double est1 = get_json("/api/state")["estimates"]["healthy_est"];
+  EXPECT_LT(est1, est0 - 0.1) << est0 << " -> " << est1;
+  EXPECT_GT(est1, 15.0);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
 
   c.send(R"({"type":"command","id":7,"op":"gains","r2":2.5})");
   const json gack = until(c, [](const json& j) { return j["type"] == "ack" && j["id"] == 7; });
@@ -104,7 +114,7 @@ TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
 TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
   WsClient c(port_);
   ASSERT_TRUE(c.connected());
-  const json before = get_json("/api/gains");
+  const json before = fingerprint();
   struct Case {
     const char* message;
     const char* field;
@@ -134,8 +144,7 @@ TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
   }
   c.send_binary("\x01\x02");
   EXPECT_FALSE(until(c, [](const json& j) { return j["type"] == "error"; }).is_null());
-  EXPECT_EQ(get_json("/api/gains"), before);
-  EXPECT_FALSE(get_json("/api/state")["running"].get<bool>());
+  EXPECT_EQ(fingerprint(), before);
 }
 
 TEST_F(WebSocket, OversizeMessageClosesWith1009) {
@@ -147,7 +156,7 @@ TEST_F(WebSocket, OversizeMessageClosesWith1009) {
   EXPECT_EQ(c.close_code(), 1009);
 }
 
-TEST_F(WebSocket, ForeignOriginIsRefused) {
+TEST_F(WebSocket, ForeignOriginOrHostIsRefused) {
   WsClient evil(port_, "/ws", {{"Origin", "http://evil.example"}});
   EXPECT_FALSE(evil.connected());
   EXPECT_EQ(evil.refusal_status(), 403);
