@@ -9,6 +9,11 @@ target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim
 add_dependencies(server_tests hstsim)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
 
+# The OpenAPI document against the server: every answer validated against its schema (Debian's
+# python3-jsonschema), strictly, so that the document cannot fall behind.
+add_test(NAME openapi_conformance COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/openapi_conformance_test.py $<TARGET_FILE:hstsim>)
+set_tests_properties(openapi_conformance PROPERTIES LABELS server TIMEOUT 60)
+
 add_test(NAME python_websockets_client COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/python_client_test.py $<TARGET_FILE:hstsim>)
 set_tests_properties(python_websockets_client PROPERTIES LABELS server TIMEOUT 60)
 

@@ -342,9 +342,11 @@ TEST_F(RestApi, MalformedHttpIs400AndHugeHeadersAre431) {
   EXPECT_EQ(request(port_, "GET", "/api/health").status, 200) << "and the server goes on";
 }
 
-// The OpenAPI document matches the server: every documented path and method answers with one of
-// its documented status codes, using the documented example bodies.
-TEST_F(RestApi, OpenApiDocumentMatchesTheServer) {
+// Every documented path and method answers with one of its documented status codes, using the
+// documented example bodies. (That the answers' bodies match the document's schemas is the
+// openapi_conformance test; that the route table and the document list the same routes is
+// RouteTable.TableAndOpenApiDocumentListTheSameRoutes.)
+TEST_F(RestApi, EveryDocumentedCallAnswersADocumentedStatus) {
   const json doc = get_json("/api/openapi.json");
   ASSERT_EQ(doc["openapi"].get<std::string>().substr(0, 2), "3.");
   int walked = 0;
