@@ -1,6 +1,7 @@
 # engine/core: the train, the actuators, the controllers, the integrator. Links Eigen only.
 add_library(hstsim_engine STATIC
   core/closed_loop.cpp
+  core/derived_settings.cpp
   core/failure_projection.cpp
   core/gain_rules.cpp
   core/lyapunov_monitor.cpp

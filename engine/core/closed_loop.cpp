@@ -21,7 +21,8 @@ inline double sgn(double v) {
 
 }  // namespace
 
-ClosedLoop::ClosedLoop(const Scenario& scenario, const DesignBounds& bounds) : sc_(scenario), bounds_(bounds) {
+ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds)
+    : sc_(model), ctl_(controller), bounds_(bounds) {
   invalidate_cache();
 }
 
@@ -57,7 +58,7 @@ void ClosedLoop::compile_signals(double t) {
     if (ff.unparam) signals_.add(SignalTable::kFaultForce, *ff.unparam, ff.from, 1.0, bank_);
   }
   for (int k = 1; k < layout_.n_xi; ++k)
-    signals_.add(SignalTable::kBasis + k - 1, sc_.controller.basis[k - 1], 0.0, 1.0, bank_);
+    signals_.add(SignalTable::kBasis + k - 1, ctl_.basis[k - 1], 0.0, 1.0, bank_);
   signals_.add(SignalTable::kDeltaB, sc_.uncertainty.delta_b, 0.0, 1.0, bank_);
   signals_.add(SignalTable::kDeltaC, sc_.uncertainty.delta_c, 0.0, 1.0, bank_);
   reference_sine_ = -1;
@@ -123,7 +124,7 @@ void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs,
   ex.z2_ref = ex.ref.v + k_.r1 * ex.ref.x;
   ex.w_ref = k_.c1 * ex.ref.x + k_.c2 * ex.ref.v + ex.ref.a;
   ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
-              kGravity * s.vartheta * ex.chi[3], 0.004 * s.D * ex.chi[4]};
+              kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
 }
 
 double ClosedLoop::command(double t, const StateVector& y) {
@@ -134,7 +135,7 @@ double ClosedLoop::command(double t, const StateVector& y) {
 }
 
 void ClosedLoop::compute_constants() {
-  const ControllerSpec& c = sc_.controller;
+  const ControllerSpec& c = ctl_;
   Constants& k = k_;
   k.pid = c.kind == ControllerKind::pid;
   k.adaptive = c.kind == ControllerKind::adaptive;
@@ -162,7 +163,9 @@ void ClosedLoop::compute_constants() {
   k.kp = c.kp;
   k.ki = c.ki;
   k.kd = c.kd;
-  k.G = c.gains;
+  const AdaptationGains& g = c.gains;
+  assert(g.rho && g.xi && g.rho_knu);  // an effective_controller()
+  k.G = {g.a, g.b, g.c, g.theta, g.D, g.rho.value_or(0.0), g.xi.value_or(0.0), g.rho_knu.value_or(0.0), g.lambda};
   fast_ = k.adaptive && !k.sat && !k.sigma && !k.projection && !k.clamp && !c.paper_signs &&
           c.sampling == SamplingKind::continuous;
 }
@@ -173,6 +176,13 @@ void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutp
   eval_impl<false>(t, y, dy, out, held_nu0);
 }
 
+template <bool Fast>
+[[gnu::always_inline]] inline ClosedLoop::Switches ClosedLoop::switches() const {
+  if constexpr (Fast) return {false, true, false, false, false, false, 1.0};
+  const Constants& K = k_;
+  return {K.pid, K.adaptive, K.sat, K.sigma, K.projection, K.clamp, K.lit};
+}
+
 // Inlined into step(). Fast = the paper's configurations (the adaptive law with sgn, the printed
 // signs off, no sigma-modification, projection, actuator limit or zoh): those branches fold away.
 template <bool Fast>
@@ -180,13 +190,7 @@ template <bool Fast>
                                                           StageOutputs& out, const double* held_nu0) {
   const Segment& s = *seg_;
   const Constants& K = k_;
-  const bool pid = Fast ? false : K.pid;
-  const bool adaptive = Fast ? true : K.adaptive;
-  const bool sat = Fast ? false : K.sat;
-  const bool sigma = Fast ? false : K.sigma;
-  const bool projection = Fast ? false : K.projection;
-  const bool clamp = Fast ? false : K.clamp;
-  const double lit = Fast ? 1.0 : K.lit;
+  const Switches on = switches<Fast>();
   if constexpr (Fast) held_nu0 = nullptr;
   const Exogenous& ex = exogenous(t);
   const StateLayout& L = layout_;
@@ -209,7 +213,7 @@ template <bool Fast>
   // u = u_w w - u_rest for the backstepping laws, so that x2' can be formed as
   // (g u_w) w - (g u_rest + drag), one multiply shorter than g u - drag.
   double u_w = 0.0, u_rest = 0.0, w = 0.0;
-  if (pid) {
+  if (on.pid) {
     // Baseline: PID on e = xm - x, total force spread over the n motors.
     u = -(K.kp * z1 + K.kd * ev) + K.ki * Y[L.pid_integral];
     u_rest = -u;
@@ -219,9 +223,9 @@ template <bool Fast>
     const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
     const double x2sq = x2 * x2;
     // (33)
-    const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + 0.004 * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
+    const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + kCurvature * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
                         ch * ex.chi[2] * x2sq;
-    const double sw = sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
+    const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
     // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
     double lambda = s.lambda_known;
     if (K.unknown_bounds) {
@@ -240,33 +244,8 @@ template <bool Fast>
     u = rho_h * w - robust;
     u_w = rho_h;
     u_rest = robust;
-
-    if (adaptive) {
-      const AdaptationGains& G = K.G;
-      // (27)-(31)
-      d[L.est + 0] = -G.a * z2 * ex.chi[0];
-      d[L.est + 1] = -G.b * z2 * ex.chi[1] * x2;
-      d[L.est + 2] = -G.c * z2 * ex.chi[2] * x2sq;
-      d[L.est + 3] = -G.theta * z2 * ex.chi[3] * kGravity;
-      d[L.est + 4] = -0.004 * G.D * z2 * ex.chi[4];
-      // (37)/(61); the printed (61) has -nu_Delta in the bracket.
-      d[L.est + 5] = -G.rho * z2 * (lit > 0 ? w : w - 2.0 * nu_delta);
-      // (41), and (44), printed with a minus.
-      d[StateLayout::rho_knu] = lit * G.rho_knu * z2 * xi_varpi;
-      for (int k = 0; k < L.n_xi; ++k) d[L.xi + k] = G.xi * z2 * ex.varpi[k];
-      // (54), printed as -Gamma z2 sgn(z2), which drives the estimate negative.
-      for (int j = 0; j < L.n_lambda; ++j) d[L.lambda + j] = lit * G.lambda * z2 * sw;
-      if (sigma)
-        for (int k = L.est; k < L.size; ++k) d[k] -= K.sigma_gain * (Y[k] - theta0_[k]);
-      if (projection) {
-        // Keep rho estimates in their intervals: stop the update that would leave them.
-        const ProjectionSpec& p = *sc_.controller.projection;
-        const double r = Y[L.est + 5];
-        if ((r <= p.rho_min && d[L.est + 5] < 0) || (r >= p.rho_max && d[L.est + 5] > 0)) d[L.est + 5] = 0.0;
-        const double rk = Y[StateLayout::rho_knu];
-        if ((rk <= p.rho_knu_min && d[StateLayout::rho_knu] < 0) || (rk >= p.rho_knu_max && d[StateLayout::rho_knu] > 0))
-          d[StateLayout::rho_knu] = 0.0;
-      }
+    if (on.adaptive) {
+      adaptive_laws<Fast>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
     } else {
       for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
     }
@@ -279,8 +258,8 @@ template <bool Fast>
   const double other = s.locked_force + ex.fault_force;
   const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
   double F;
-  if (clamp || held_nu0) {
-    F = s.k_cmd * (clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
+  if (on.clamp || held_nu0) {
+    F = s.k_cmd * (on.clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
     d[L.x2] = p.m * F - drag;
   } else {
     F = s.k_cmd * nu0 + other;
@@ -295,6 +274,39 @@ template <bool Fast>
   out.F = F;
 }
 
+template <bool Fast>
+[[gnu::always_inline]] inline void ClosedLoop::adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y,
+                                                              double z2, double x2, double x2sq, double w,
+                                                              double nu_delta, double xi_varpi, double sw,
+                                                              double* d) const {
+  const StateLayout& L = layout_;
+  const Constants::Gains& G = k_.G;
+  // (27)-(31)
+  d[L.est + 0] = -G.a * z2 * ex.chi[0];
+  d[L.est + 1] = -G.b * z2 * ex.chi[1] * x2;
+  d[L.est + 2] = -G.c * z2 * ex.chi[2] * x2sq;
+  d[L.est + 3] = -G.theta * z2 * ex.chi[3] * kGravity;
+  d[L.est + 4] = -kCurvature * G.D * z2 * ex.chi[4];
+  // (37)/(61); the printed (61) has -nu_Delta in the bracket.
+  d[L.est + 5] = -G.rho * z2 * (on.lit > 0 ? w : w - 2.0 * nu_delta);
+  // (41), and (44), printed with a minus.
+  d[StateLayout::rho_knu] = on.lit * G.rho_knu * z2 * xi_varpi;
+  for (int k = 0; k < L.n_xi; ++k) d[L.xi + k] = G.xi * z2 * ex.varpi[k];
+  // (54), printed as -Gamma z2 sgn(z2), which drives the estimate negative.
+  for (int j = 0; j < L.n_lambda; ++j) d[L.lambda + j] = on.lit * G.lambda * z2 * sw;
+  if (on.sigma)
+    for (int k = L.est; k < L.size; ++k) d[k] -= k_.sigma_gain * (Y[k] - theta0_[k]);
+  if (on.projection) {
+    // Keep rho estimates in their intervals: stop the update that would leave them.
+    const ProjectionSpec& p = *ctl_.projection;
+    const double r = Y[L.est + 5];
+    if ((r <= p.rho_min && d[L.est + 5] < 0) || (r >= p.rho_max && d[L.est + 5] > 0)) d[L.est + 5] = 0.0;
+    const double rk = Y[StateLayout::rho_knu];
+    if ((rk <= p.rho_knu_min && d[StateLayout::rho_knu] < 0) || (rk >= p.rho_knu_max && d[StateLayout::rho_knu] > 0))
+      d[StateLayout::rho_knu] = 0.0;
+  }
+}
+
 void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, StateVector& k1, StageOutputs& out,
                       Rk4Scratch<StateVector>& scratch) {
   prepare_step(t, t_end, resync);
@@ -307,7 +319,7 @@ void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, State
     eval_impl<true>(t_end, y, k1, out, nullptr);
     return;
   }
-  const bool zoh = sc_.controller.sampling == SamplingKind::zoh;
+  const bool zoh = ctl_.sampling == SamplingKind::zoh;
   const double held = out.nu0;  // zoh: the command computed at the start of the step
   auto f = [&](double ts, const StateVector& ys, StateVector& dy) { eval_impl<false>(ts, ys, dy, stage, zoh ? &held : nullptr); };
   rk4_step(f, t, t_end, y, k1, scratch, layout_.size);

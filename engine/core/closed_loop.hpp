@@ -24,11 +24,6 @@
 
 namespace hstsim {
 
-/// The integrator's state: a fixed-size vector on the stack, so that RK4's vector operations
-/// unroll and nothing allocates while stepping. Entries past StateLayout::size stay zero.
-inline constexpr int kStateCapacity = 24;
-using StateVector = Eigen::Matrix<double, kStateCapacity, 1>;
-
 /// Positions of the quantities inside the integrator's state vector. Only what can change within
 /// a segment is integrated: x1, x2, the active mode's estimates, the failure estimates and the
 /// bound estimates of the active disturbance pieces (inactive estimates have zero derivative).
@@ -36,15 +31,26 @@ struct StateLayout {
   static constexpr int x1 = 0, x2 = 1;
   // adaptive / fixed gain: a, b, c, vartheta, D, rho of the active mode
   static constexpr int est = 2;
-  static constexpr int rho_knu = 8;
-  static constexpr int xi = 9;
+  static constexpr int kModeEstimates = 6;
+  static constexpr int rho_knu = est + kModeEstimates;
+  static constexpr int xi = rho_knu + 1;
   // pid
   static constexpr int pid_integral = 2;
+  /// The largest layout: every xi coefficient and a bound estimate per active disturbance piece.
+  static constexpr int kMaxSize = xi + kMaxXi + kMaxActiveDisturbances;
   int n_xi = 0;      // size of varpi (0 without failure compensation)
   int lambda = 0;    // first active lambda estimate
   int n_lambda = 0;  // number of active lambda estimates
   int size = 2;
 };
+
+/// The integrator's state: a fixed-size vector on the stack, so that RK4's vector operations
+/// unroll and nothing allocates while stepping. Entries past StateLayout::size stay zero. Its
+/// size follows from the limits validate() enforces (kMaxXi, kMaxActiveDisturbances), so a valid
+/// scenario always fits.
+inline constexpr int kStateCapacity = StateLayout::kMaxSize;
+static_assert(kStateCapacity == 24, "x1, x2, 6 mode estimates, rho_knu, 7 xi, 8 lambda");
+using StateVector = Eigen::Matrix<double, kStateCapacity, 1>;
 
 /// Time signals at one instant, shared by every stage that runs at that instant.
 struct Exogenous {
@@ -53,7 +59,7 @@ struct Exogenous {
   std::array<double, kRampedParams> chi{};  // indicators of a, b, c, vartheta, D in the active mode
   double dbar = 0.0;         // m/s^2, true disturbance per unit mass
   double fault_force = 0.0;  // N, failed motors' forces that do not follow the command
-  std::array<double, 9> varpi{};  // [1, f_1(t), ...]
+  std::array<double, kMaxXi> varpi{};  // [1, f_1(t), ...]
   double delta_b = 0.0, delta_c = 0.0;  // 1/s, 1/m
   PlantCoefficients plant{};  // the true coefficients with indicators and Delta b, Delta c applied
   double z2_ref = 0.0;  // m/s, xm' + r1 xm
@@ -67,7 +73,7 @@ class SignalTable {
  public:
   // Output quantities.
   static constexpr int kDbar = 0, kFaultForce = 1, kDeltaB = 2, kDeltaC = 3, kBasis = 4;
-  static constexpr int kQuantities = kBasis + 8;
+  static constexpr int kQuantities = kBasis + kMaxBasisSignals;
 
   void clear() {
     constant_.fill(0.0);
@@ -108,7 +114,10 @@ struct StageOutputs {
 
 class ClosedLoop {
  public:
-  ClosedLoop(const Scenario& scenario, const DesignBounds& bounds);
+  /// `model` and `controller` (the settings in effect, every gain resolved: see
+  /// effective_controller()) must outlive the loop; after `controller` changes, call
+  /// settings_changed().
+  ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds);
 
   /// Rebinds to a new segment starting at t; `initial` holds theta(0) in this segment's layout
   /// (sigma-modification).
@@ -116,7 +125,8 @@ class ClosedLoop {
   /// Evaluates the time signals at t + h/2 and t_end once, before the RK4 stages that use them;
   /// `resync`: t_end is a grid point where the sinusoids are recomputed exactly.
   void prepare_step(double t, double t_end, bool resync);
-  void set_bounds(const DesignBounds& bounds) {
+  /// The controller settings or the designer bounds changed (a gain command).
+  void settings_changed(const DesignBounds& bounds) {
     bounds_ = bounds;
     compute_constants();
   }
@@ -135,6 +145,7 @@ class ClosedLoop {
   /// The per-motor command the law asks for at (t, y), before the actuators.
   double command(double t, const StateVector& y);
 
+  /// The time signals at t, cached for the instants of the current step.
   const Exogenous& exogenous(double t);
   void invalidate_cache() { cache_[0].t = cache_[1].t = cache_[2].t = kNaNTime; }
 
@@ -145,11 +156,24 @@ class ClosedLoop {
   static constexpr double kNaNTime = -1.0e300;
   void compile_signals(double t);
   void compute_constants();
+  /// The configuration flags eval_impl branches on; Fast = the paper's configuration, where
+  /// they are constants and their branches fold away.
+  struct Switches {
+    bool pid, adaptive, sat, sigma, projection, clamp;
+    double lit;  // +1, or -1 with the printed signs
+  };
+  template <bool Fast>
+  Switches switches() const;
   template <bool Fast>
   void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  /// dtheta/dt of the adaptive laws (27)-(31), (37)/(61), (41), (44), (54) into d.
+  template <bool Fast>
+  void adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y, double z2, double x2, double x2sq,
+                     double w, double nu_delta, double xi_varpi, double sw, double* d) const;
   void compute_exogenous(double t, const double* sin_values, const double* cos_values, Exogenous& ex) const;
 
   const Scenario& sc_;
+  const ControllerSpec& ctl_;
   DesignBounds bounds_;
   const Segment* seg_ = nullptr;
   StateLayout layout_;
@@ -161,7 +185,10 @@ class ClosedLoop {
     double r1 = 0, r2 = 0, c1 = 0, c2 = 0, inv_eps = 0, inv_rho0 = 0, nu_s = 0, k1 = 0, k2 = 0, out_scale = 1;
     double lit = 1, sigma_gain = 0, limit = kInf;
     double kp = 0, ki = 0, kd = 0, inv_motors = 1;
-    AdaptationGains G;
+    /// The adaptation gains Gamma, resolved.
+    struct Gains {
+      double a = 0, b = 0, c = 0, theta = 0, D = 0, rho = 0, xi = 0, rho_knu = 0, lambda = 0;
+    } G;
   } k_;
   // The segment's signals, compiled.
   SineBank bank_;

@@ -4,17 +4,16 @@
 
 namespace hstsim {
 
-void project_failed_force(const Scenario& sc, Segment& s, double t, int n_xi) {
+FailedForceFit fit_failed_force(const ControllerSpec& c, const Segment& s, double t) {
+  const int n_xi = xi_size(c);
+  FailedForceFit fit;
+  fit.xi.assign(n_xi, 0.0);
   bool any_force = s.locked_force != 0.0;
   for (const ActiveFaultForce& ff : s.fault_forces) any_force |= ff.force != nullptr;
-  s.xi_true.assign(n_xi, 0.0);
-  if (!any_force) {
-    s.xi_representable = true;
-    return;
-  }
+  if (!any_force) return fit;
   if (n_xi == 0) {
-    s.xi_representable = false;
-    return;
+    fit.representable = false;
+    return fit;
   }
   // Least squares over 64 instants spanning 1000 s: long against the basis periods of interest,
   // and an exact fit (to rounding) exactly when the force lies in the span.
@@ -25,7 +24,7 @@ void project_failed_force(const Scenario& sc, Segment& s, double t, int n_xi) {
   for (int k = 0; k < kSamples; ++k) {
     const double tk = t + kSpan * k / (kSamples - 1);
     A(k, 0) = 1.0;
-    for (int j = 1; j < n_xi; ++j) A(k, j) = sc.controller.basis[j - 1](tk, 0.0);
+    for (int j = 1; j < n_xi; ++j) A(k, j) = c.basis[j - 1](tk, 0.0);
     double f = s.locked_force;
     for (const ActiveFaultForce& ff : s.fault_forces)
       if (ff.force) f += (*ff.force)(tk, ff.from);
@@ -34,9 +33,10 @@ void project_failed_force(const Scenario& sc, Segment& s, double t, int n_xi) {
   const Eigen::VectorXd x = A.colPivHouseholderQr().solve(b);
   const double residual = (A * x - b).cwiseAbs().maxCoeff();
   const double scale = 1.0 + b.cwiseAbs().maxCoeff();
-  s.xi_representable = residual <= 1e-7 * scale;
-  if (s.xi_representable)
-    for (int j = 0; j < n_xi; ++j) s.xi_true[j] = x[j];
+  fit.representable = residual <= 1e-7 * scale;
+  if (fit.representable)
+    for (int j = 0; j < n_xi; ++j) fit.xi[j] = x[j];
+  return fit;
 }
 
 }  // namespace hstsim

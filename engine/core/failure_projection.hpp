@@ -1,15 +1,23 @@
 #pragma once
 // The true xi of (13)-(14): the failed motors' parametric force written on the controller's
-// basis varpi = [1, f_1(t), ...]. Only the Lyapunov monitor needs it; the controller never does.
+// basis varpi = [1, f_1(t), ...]. The controller never needs it; the Lyapunov monitor does, and
+// the initial estimates are a fraction of it.
+
+#include <vector>
 
 #include "engine/core/scenario.hpp"
 #include "engine/core/segment.hpp"
 
 namespace hstsim {
 
-/// Sets segment.xi_true (n_xi coefficients, N) and segment.xi_representable: false when the failed
-/// force is not in the span of the basis (then (13) does not hold and V2 is undefined). With
-/// n_xi = 0 (Theorem 1) the force is representable only if there is none.
-void project_failed_force(const Scenario& scenario, Segment& segment, double t, int n_xi);
+struct FailedForceFit {
+  std::vector<double> xi;    // N, n_xi coefficients (zeros when not representable)
+  bool representable = true; // false: the failed force is outside the basis span, (13) fails
+};
+
+/// The failed force of `segment` (its faults' forces and its locked forces) on the basis of
+/// `controller`, fitted over 64 instants from t (s). With n_xi = xi_size(controller) = 0
+/// (Theorem 1) it is representable only if there is none.
+FailedForceFit fit_failed_force(const ControllerSpec& controller, const Segment& segment, double t);
 
 }  // namespace hstsim

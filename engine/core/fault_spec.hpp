@@ -2,6 +2,7 @@
 // The actuator failure model (11)-(17) of one motor, plus two kinds beyond the paper.
 
 #include <algorithm>
+#include <optional>
 
 #include "engine/core/constants.hpp"
 #include "engine/core/signal.hpp"
@@ -18,13 +19,15 @@ struct FaultSpec {
   double from = 0.0; // s
   double to = kInf;  // s
   Kind kind = Kind::force;
-  Signal force;               // N, Fbar_j0 + sum Fbar_jk f_k(t) (kind force)
-  double effectiveness = 1.0; // -, fraction of the command delivered (kind effectiveness)
-  Signal unparam;             // N, deltabar_j(t) of (16)
-  double unparam_bound = 0.0; // N, |deltabar_j| <= unparam_bound
+  Signal force = constant_signal(0.0);  // N, Fbar_j0 + sum Fbar_jk f_k(t) (kind force; 0 = total failure)
+  double effectiveness = 1.0;           // -, fraction of the command delivered (kind effectiveness)
+  Signal unparam;                       // N, deltabar_j(t) of (16)
+  std::optional<double> unparam_bound;  // N, |deltabar_j| <= it; unset: unparam.bound()
   bool operator==(const FaultSpec&) const = default;
 
   bool active_at(double t) const { return from <= t && t < to; }
+  /// The bound on |deltabar_j| the designer is told (N).
+  double unparam_limit() const { return unparam_bound.value_or(unparam.bound()); }
 };
 
 /// How a run numbers its faults, in the order they are defined or injected: an explicit id is

@@ -22,7 +22,8 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
 /// The flat gain names of GET/POST /api/gains, in display order.
 const std::vector<const char*>& gain_names();
 
-/// Reads a gain by its flat name (switching excluded); nullopt for an unknown name.
+/// Reads a gain by its flat name (switching excluded); nullopt for an unknown name or a setting
+/// left unset (read an effective_controller() for the values a run uses).
 std::optional<double> gain_value(const ControllerSpec& c, const char* name);
 
 }  // namespace hstsim

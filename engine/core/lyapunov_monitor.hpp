@@ -10,26 +10,48 @@
 //
 // with g = k_nu for the per-motor laws (Theorems 2-5) and g = k_nu / n for Theorem 1's total
 // force law, m the active mode's 1/M, and x~ = x - x^ (truth minus estimate). The weights
-// m k_nu / Gamma on the rho terms are what the derivation of (45) needs (MODEL.md).
-// Between switching instants the corrected laws give V2' <= -r1 z1^2 - r2 z2^2 (Theorems 1-4).
+// m k_nu / Gamma on the rho terms are what the derivation of (45) needs (engine/MODEL.md,
+// "The sign corrections"). Between switching instants the corrected laws give
+// V2' <= -r1 z1^2 - r2 z2^2 (Theorems 1-4).
+//
+// An observer of a Simulation: the simulation never computes V2 (nor the true xi it needs);
+// whoever wants it (the trace, the live history, the tests) keeps a monitor beside the run and
+// asks. The dependency points one way: this header includes the simulation's, never back.
 
-#include "engine/core/scenario.hpp"
-#include "engine/core/segment.hpp"
+#include <cstdint>
+#include <vector>
+
+#include "engine/core/failure_projection.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace hstsim {
 
-struct LyapunovInputs {
-  const Scenario& scenario;
-  const Segment& segment;
-  const Estimates& estimates;
-  double z1;  // m
-  double z2;  // m/s
-  const double* vartheta = nullptr;  // sin(theta_i) per mode, precomputed (null: computed here)
-};
+class LyapunovMonitor {
+ public:
+  /// Watches `sim`, which must outlive the monitor.
+  explicit LyapunovMonitor(const Simulation& sim);
 
-/// V2, or NaN where it is undefined: baselines, a zero adaptation gain with a nonzero error,
-/// or a failed force outside the basis span.
-double lyapunov_v2(const LyapunovInputs& in);
+  /// V2 at the simulation's current point, or NaN where it is undefined: baselines, a zero
+  /// adaptation gain with a nonzero error, or a failed force outside the basis span.
+  double v2();
+  /// The failed force on the basis in the current segment, the "true xi" of (13); empty when the
+  /// force is outside the basis span.
+  const std::vector<double>& xi_true();
+
+  /// Fills the observer's fields of a sample taken at the current point: v2 and xi_true.
+  void annotate(Sample& sample);
+  /// Fills the V2 channel of a light sample taken at the current point.
+  void annotate(LightSample& sample);
+
+ private:
+  /// The fit of the failed force, once per segment (a 64-row least-squares fit).
+  const FailedForceFit& fit();
+
+  const Simulation& sim_;
+  std::vector<double> vartheta_;  // sin(theta_i) per mode
+  std::uint64_t fit_serial_ = 0;  // segment the fit belongs to (0: none yet)
+  FailedForceFit fit_;
+  std::vector<double> xi_true_;
+};
 
 }  // namespace hstsim

@@ -23,6 +23,12 @@ struct ReferenceSpec {
   bool operator==(const ReferenceSpec&) const = default;
 };
 
+/// The paper's speed profile of Section VIII (Fig. 1), the default reference: 0 -> 50 m/s on
+/// [0, 300] s, 50 -> 80 on [500, 700], 80 -> 50 on [1300, 1500], 50 -> 0 on [1700, 2000].
+inline ReferenceSpec paper_reference() {
+  return {0.0, {{0, 300, 0, 50}, {500, 700, 50, 80}, {1300, 1500, 80, 50}, {1700, 2000, 50, 0}}};
+}
+
 /// x_m [m], x_m' [m/s], x_m'' [m/s^2] at one time.
 struct ReferencePoint {
   double x = 0.0;

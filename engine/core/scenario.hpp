@@ -1,9 +1,16 @@
 #pragma once
-// The scenario: everything that defines one simulation run, as plain data in SI units.
-// The JSON codec (server/codec) maps the file format of INTERFACES.md onto these types; the
-// engine never sees JSON. Defaults here are the documented defaults of the file format.
+// The scenario: everything that defines one simulation run, as plain data in SI units. It is the
+// model: a Simulation never changes it (what evolves is the run's data, see simulation.hpp).
+// The JSON codec (server/codec) maps the file format of server/INTERFACES.md onto these types;
+// the engine never sees JSON. The defaults are here and only here: a default-constructed
+// Scenario is the JSON object {}, and every field the file leaves out keeps the value below.
+// Settings that scale with other fields (gains with the train, the designer's bounds with the
+// modes and faults) are std::optional: unset means "derived", resolved when a run starts
+// (effective_controller(), design_bounds()).
 
 #include <array>
+#include <cmath>
+#include <numbers>
 #include <optional>
 #include <string>
 #include <vector>
@@ -31,12 +38,12 @@ inline constexpr int kRampedParams = 5;
 /// One piecewise-constant operating mode (9)-(10), active from `from` to the next mode's `from`.
 struct ModeSpec {
   double from = 0.0;       // s
-  double mass = 0.0;       // kg, 0 = TrainSpec::mass
+  double mass = 0.0;       // kg, 0 = TrainSpec::mass (mode_mass())
   double a = 0.0;          // m/s^2, rolling resistance per unit mass
   double b = 0.0;          // 1/s, linear resistance per unit mass
   double c = 0.0;          // 1/m, quadratic resistance per unit mass
   double theta_deg = 0.0;  // deg, slope angle; vartheta = sin(theta)
-  double D = 0.0;          // -, degree of curvature; force 0.004 D per unit mass (3)
+  double D = 0.0;          // -, degree of curvature; force kCurvature D per unit mass (3)
   /// s, per parameter: length of the ramp chi = (t - from) / ramp in (0, 1] (0 = a 0-1 step).
   std::array<double, kRampedParams> ramp{};
   bool operator==(const ModeSpec&) const = default;
@@ -50,6 +57,16 @@ struct DisturbanceSpec {
   Signal signal;               // N
   bool operator==(const DisturbanceSpec&) const = default;
 };
+
+/// The mass [kg] of a mode: its own, or the train's when it leaves it at 0.
+inline double mode_mass(const ModeSpec& mode, const TrainSpec& train) { return mode.mass > 0 ? mode.mass : train.mass; }
+
+/// vartheta = sin(theta) of (2), the grade per unit g of a mode.
+inline double mode_vartheta(const ModeSpec& mode) { return std::sin(mode.theta_deg * std::numbers::pi / 180.0); }
+
+/// The default single mode: the paper's resistance coefficients of Section VIII (a, b, c of (2)
+/// per unit mass, 400 t train), level and straight track.
+inline ModeSpec paper_mode() { return ModeSpec{0.0, 0.0, 8.63e-3, 7.295e-6, 1.12e-6, 0.0, 0.0, {}}; }
 
 /// The unparameterizable system variations Delta b(t), Delta c(t) of (59).
 struct UncertaintySpec {
@@ -70,17 +87,19 @@ enum class SwitchingKind { sign, sat };
 /// How the control law meets the integrator (see ClosedLoop's class comment).
 enum class SamplingKind { continuous, zoh };
 
-/// Adaptation gains Gamma of (27)-(31), (37)/(61), (41), (44), (54).
+/// Adaptation gains Gamma of (27)-(31), (37)/(61), (41), (44), (54). Each loop is normalised by
+/// the size of its regressor (speed scale 80 m/s; engine/MODEL.md, "Preset settings"); the three
+/// that scale with the train are unset by default and resolved by effective_controller().
 struct AdaptationGains {
   double a = 1.0;        // Gamma_a
   double b = 1.5625e-4;  // Gamma_b = 1/80^2
   double c = 2.441e-8;   // Gamma_c = 1/80^4
   double theta = 1.039e-2;  // Gamma_vartheta = 1/g^2
-  double D = 62500.0;    // Gamma_D = 1/0.004^2
-  double rho = 2.041e4;  // Gamma_m (rho_i law)
-  double xi = 8.0e6;     // Gamma_xi
-  double rho_knu = 3.125e-7;  // Gamma_knu
-  double lambda = 2.0e-3;     // Gamma_d0 of (54)
+  double D = 62500.0;    // Gamma_D = 1/kCurvature^2
+  std::optional<double> rho;      // Gamma_m (rho_i law); unset: 0.1 M_u / 0.35^2 (scaled_gains)
+  std::optional<double> xi;       // Gamma_xi; unset: 20 M
+  std::optional<double> rho_knu;  // Gamma_knu; unset: 0.5 M / (n (2e5 N)^2)
+  double lambda = 2.0e-3;         // Gamma_d0 of (54)
   bool operator==(const AdaptationGains&) const = default;
 };
 
@@ -106,11 +125,12 @@ struct ControllerSpec {
   double eps = 1.0e-3;  // m/s, boundary layer of sat(z2 / eps)
   bool paper_signs = false;  // the printed signs of (44), (54), (61), for study only
   SamplingKind sampling = SamplingKind::continuous;
-  // What the designer knows (MODEL.md): an upper bound on the mass, how many motors may fail,
-  // and the bound delta0 on the unparameterizable failure terms (49).
-  double mass_max = 0.0;      // kg, 0 = 1.1 x the largest mode mass
-  int max_failed_motors = -1; // -1 = 1 with failure compensation, else 0
-  double delta0 = -1.0;       // N, -1 = sum of the faults' unparam_bound
+  // What the designer knows (engine/MODEL.md, "Designer bounds"): an upper bound on the mass, how
+  // many motors may fail, and the bound delta0 on the unparameterizable failure terms (49).
+  // Unset: resolved by design_bounds().
+  std::optional<double> mass_max;       // kg; unset: 1.1 x the largest mode mass
+  std::optional<int> max_failed_motors; // unset: 1 with failure compensation, else 0
+  std::optional<double> delta0;         // N; unset: per motor the largest unparam bound, summed
   std::optional<ProjectionSpec> projection;
   double sigma = 0.0;  // 1/s, sigma-modification theta' = law - sigma (theta - theta(0))
   // PID baseline on e = x_m - x: total force kp e + ki int e + kd e'.
@@ -119,6 +139,18 @@ struct ControllerSpec {
   double kd = 8.0e5;  // N s/m
   bool operator==(const ControllerSpec&) const = default;
 };
+
+/// At most this many basis signals f_k(t) of (15) (check_controller).
+inline constexpr int kMaxBasisSignals = 6;
+/// At most this many coefficients xi of (41): the constant and one per basis signal.
+inline constexpr int kMaxXi = kMaxBasisSignals + 1;
+/// At most this many disturbance pieces may be active at one time (validate()): each carries a
+/// bound estimate in the integrator's state under Theorem 4.
+inline constexpr int kMaxActiveDisturbances = 8;
+
+/// The number of failure-compensation coefficients xi of (41) a controller estimates: one for
+/// the constant and one per basis signal f_k, none without failure compensation.
+inline int xi_size(const ControllerSpec& c) { return c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0; }
 
 /// Divergence limits: beyond them, or on NaN/inf, the run stops in the diverged state.
 struct LimitsSpec {
@@ -134,8 +166,8 @@ struct Scenario {
   double dt = 1.0e-3;         // s
   double output_every = 0.1;  // s between trace rows
   TrainSpec train;
-  ReferenceSpec reference;
-  std::vector<ModeSpec> modes;
+  ReferenceSpec reference = paper_reference();
+  std::vector<ModeSpec> modes = {paper_mode()};
   std::vector<DisturbanceSpec> disturbance;
   std::vector<FaultSpec> faults;
   UncertaintySpec uncertainty;
@@ -146,11 +178,34 @@ struct Scenario {
   bool operator==(const Scenario&) const = default;
 };
 
+/// The keys a fault's start and end have where it is written: "from"/"to" in a scenario's
+/// faults, "at"/"until" in a command.
+struct FaultKeys {
+  const char* from;
+  const char* to;
+};
+
+/// The rules one fault meets by itself, whether the scenario defines it, the schedule or a live
+/// command injects it: a motor in 1..motors, a start that is a time >= 0, an end after it,
+/// effectiveness within [0, 1], finite signals, a bound >= 0, an id >= 1 or 0 (assigned). Paths
+/// are relative to the fault; all of kind invalid. What depends on the run (a start in the past,
+/// another fault on the motor, an id in use) is checked where the run is known.
+std::vector<Error> check_fault(const FaultSpec& fault, int motors, FaultKeys keys);
+
 /// All semantic checks of INTERFACES.md that do not depend on the file syntax, every rule the
 /// scenario breaks (kind invalid, path of the offending field, "faults[2].motor"); empty = valid.
 std::vector<Error> validate(const Scenario& scenario);
 
-/// The resolved designer bounds of ControllerSpec (its 0 / -1 defaults filled in).
+/// The gains that scale with the train, for `controller` on `train`: Gamma_m = 0.1 M_u / 0.35^2
+/// with M_u the mass per unit of command (M / n for the per-motor laws of Theorems 2-5, M for
+/// Theorem 1's total force), Gamma_xi = 20 M, Gamma_knu = 0.5 M / (n (2e5 N)^2).
+AdaptationGains scaled_gains(const ControllerSpec& controller, const TrainSpec& train);
+
+/// The controller as a run uses it: `scenario.controller` with every unset gain resolved
+/// (scaled_gains()); the designer's bounds stay for design_bounds().
+ControllerSpec effective_controller(const Scenario& scenario);
+
+/// The resolved designer bounds of ControllerSpec (its unset fields filled in).
 struct DesignBounds {
   double mass_max;       // kg
   int max_failed;        // -
@@ -158,11 +213,11 @@ struct DesignBounds {
   double rho0;           // 1/kg, lower bound on m k_nu (Theorems 2-5) or on m (Theorem 1)
   double rho0_knu;       // -, lower bound on k_nu
 };
-DesignBounds design_bounds(const Scenario& scenario);
-
-}  // namespace hstsim
-
-namespace hstsim {
+/// For `controller` (the scenario's, or as gain commands left it) on the scenario's train,
+/// modes and faults: the designer knows the faults the scenario defines, not those injected
+/// later.
+DesignBounds design_bounds(const Scenario& scenario, const ControllerSpec& controller);
+inline DesignBounds design_bounds(const Scenario& scenario) { return design_bounds(scenario, scenario.controller); }
 
 /// The mass [kg] of the mode active at time t.
 double mode_mass_at(const Scenario& scenario, double t);

@@ -1,4 +1,4 @@
-// Semantic validation of a Scenario (INTERFACES.md): every rule names the field's path.
+// Semantic validation of a Scenario (server/INTERFACES.md): every rule names the field's path.
 
 #include <algorithm>
 #include <cmath>
@@ -11,8 +11,6 @@
 namespace hstsim {
 
 namespace {
-
-std::string idx(const std::string& base, std::size_t i) { return base + "[" + std::to_string(i) + "]"; }
 
 class Checker {
  public:
@@ -31,19 +29,20 @@ class Checker {
   void non_negative(const std::string& path, double v) {
     if (finite(path, v) && v < 0.0) fail(path, "must be >= 0");
   }
-  // A time interval [from, to) with to possibly +inf.
-  void interval(const std::string& path, double from, double to) {
-    non_negative(path + ".from", from);
+  // A time interval [from, to) with to possibly +inf, its ends named by the keys.
+  void interval(const std::string& path, double from, double to, const char* from_key = "from",
+                const char* to_key = "to") {
+    non_negative(join_path(path, from_key), from);
     if (std::isnan(to) || to == -kInf) {
-      fail(path + ".to", "must be a number or null");
+      fail(join_path(path, to_key), "must be a number or null");
     } else if (!(to > from)) {
-      fail(path + ".to", "must be greater than from");
+      fail(join_path(path, to_key), std::string("must be greater than ") + from_key);
     }
   }
   void signal(const std::string& path, const Signal& s) {
     for (std::size_t i = 0; i < s.terms.size(); ++i) {
       const SignalTerm& term = s.terms[i];
-      const std::string p = idx(path, i);
+      const std::string p = index_path(path, i);
       switch (term.kind) {
         case SignalTerm::Kind::constant: finite(p + ".const", term.amp); break;
         case SignalTerm::Kind::sine:
@@ -61,6 +60,20 @@ class Checker {
 };
 
 }  // namespace
+
+std::vector<Error> check_fault(const FaultSpec& f, int motors, FaultKeys keys) {
+  Checker ck;
+  ck.interval("", f.from, f.to, keys.from, keys.to);
+  if (f.motor < 1 || f.motor > motors)
+    ck.fail("motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(motors));
+  if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
+    ck.fail("effectiveness", "must be within [0, 1]");
+  ck.signal("force", f.force);
+  ck.signal("unparam", f.unparam);
+  if (f.unparam_bound) ck.non_negative("unparam_bound", *f.unparam_bound);
+  if (f.id < 0) ck.fail("id", "must be >= 1");
+  return ck.errors;
+}
 
 std::vector<Error> validate(const Scenario& sc) {
   Checker ck;
@@ -87,7 +100,7 @@ std::vector<Error> validate(const Scenario& sc) {
   ck.finite("reference.x0", sc.reference.x0);
   for (std::size_t i = 0; i < sc.reference.transitions.size(); ++i) {
     const ReferenceTransition& tr = sc.reference.transitions[i];
-    const std::string p = idx("reference.transitions", i);
+    const std::string p = index_path("reference.transitions", i);
     // Every field checked (each reports its own error), then the relations between them.
     const bool f0 = ck.finite(p + ".t0", tr.t0), f1 = ck.finite(p + ".t1", tr.t1);
     const bool f2 = ck.finite(p + ".v0", tr.v0), f3 = ck.finite(p + ".v1", tr.v1);
@@ -105,7 +118,7 @@ std::vector<Error> validate(const Scenario& sc) {
   if (sc.modes.empty()) ck.fail("modes", "must hold at least one mode");
   for (std::size_t i = 0; i < sc.modes.size(); ++i) {
     const ModeSpec& m = sc.modes[i];
-    const std::string p = idx("modes", i);
+    const std::string p = index_path("modes", i);
     ck.non_negative(p + ".from", m.from);
     if (i == 0 && m.from != 0.0) ck.fail(p + ".from", "the first mode must start at 0");
     if (i > 0 && !(m.from > sc.modes[i - 1].from)) ck.fail(p + ".from", "overlaps the previous mode (from must increase)");
@@ -129,7 +142,7 @@ std::vector<Error> validate(const Scenario& sc) {
   std::size_t active_overlap = 0;
   for (std::size_t i = 0; i < sc.disturbance.size(); ++i) {
     const DisturbanceSpec& d = sc.disturbance[i];
-    const std::string p = idx("disturbance", i);
+    const std::string p = index_path("disturbance", i);
     ck.interval(p, d.from, d.to);
     if (d.bound && !(std::isfinite(*d.bound) && *d.bound >= 0.0)) ck.fail(p + ".bound", "must be >= 0 or null");
     ck.signal(p + ".signal", d.signal);
@@ -138,7 +151,8 @@ std::vector<Error> validate(const Scenario& sc) {
       if (other.from < d.to && d.from < other.to) ++overlapping;
     active_overlap = std::max(active_overlap, overlapping);
   }
-  if (active_overlap > 8) ck.fail("disturbance", "at most 8 entries may overlap in time");
+  if (active_overlap > static_cast<std::size_t>(kMaxActiveDisturbances))
+    ck.fail("disturbance", "at most " + std::to_string(kMaxActiveDisturbances) + " entries may overlap in time");
 
   // Faults.
   const int n = sc.train.motors;
@@ -152,24 +166,15 @@ std::vector<Error> validate(const Scenario& sc) {
     ck.fail(p + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
     return true;
   };
-  // What a scenario fault and a scheduled injection share; false if the id is unusable.
-  auto fault_body = [&](const std::string& p, const FaultSpec& f) {
-    if (f.motor < 1 || f.motor > n)
-      ck.fail(p + ".motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n));
-    if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
-      ck.fail(p + ".effectiveness", "must be within [0, 1]");
-    ck.signal(p + ".force", f.force);
-    ck.signal(p + ".unparam", f.unparam);
-    ck.non_negative(p + ".unparam_bound", f.unparam_bound);
-    if (f.id >= 0) return true;
-    ck.fail(p + ".id", "must be >= 1");
-    return false;
+  // The fault by itself (the rule live injections meet too); false if its id is unusable.
+  auto fault_body = [&](const std::string& p, const FaultSpec& f, FaultKeys keys) {
+    for (Error& e : check_fault(f, n, keys)) ck.errors.push_back(under(p, std::move(e)));
+    return f.id >= 0;
   };
   for (std::size_t i = 0; i < sc.faults.size(); ++i) {
     const FaultSpec& f = sc.faults[i];
-    const std::string p = idx("faults", i);
-    ck.interval(p, f.from, f.to);
-    if (fault_body(p, f)) {
+    const std::string p = index_path("faults", i);
+    if (fault_body(p, f, {"from", "to"})) {
       const int id = take_fault_id(f.id, next_id);
       if (!already(p, id)) fault_of_id.emplace(id, i);
     }
@@ -190,7 +195,7 @@ std::vector<Error> validate(const Scenario& sc) {
   // Controller.
   const ControllerSpec& c = sc.controller;
   for (Error& e : check_controller(c, n)) ck.errors.push_back(under("controller", std::move(e)));
-  for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(idx("controller.basis", i), c.basis[i]);
+  for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(index_path("controller.basis", i), c.basis[i]);
 
   // Schedule: static checks. What depends on the run's state (overlaps, repairing a fault that
   // has ended) is checked when the command is applied and reported as an event. An injection that
@@ -199,15 +204,14 @@ std::vector<Error> validate(const Scenario& sc) {
   ControllerSpec gains_so_far = c;
   for (std::size_t i = 0; i < sc.schedule.size(); ++i) {
     const ScheduledCommand& s = sc.schedule[i];
-    const std::string p = idx("schedule", i);
+    const std::string p = index_path("schedule", i);
     ck.non_negative(p + ".at", s.at);
     if (i > 0 && s.at < sc.schedule[i - 1].at) ck.fail(p + ".at", "schedule must be sorted by time");
     if (const auto* inj = std::get_if<InjectFault>(&s.command)) {
       const FaultSpec& f = inj->fault;
-      if (f.from < s.at) ck.fail(p + ".from", "a fault cannot start before the command is applied");
-      if (!(f.to > f.from)) ck.fail(p + ".until", "must be greater than the start time");
+      if (f.from < s.at) ck.fail(p + ".at", "a fault cannot start before the command is applied");
       // Only the scenario's faults are sure to exist; an earlier injection may yet be refused.
-      if (fault_body(p, f)) {
+      if (fault_body(p, f, {"at", "until"})) {
         if (f.id > 0) already(p, f.id);
         take_fault_id(f.id, next_id);
       }
@@ -226,30 +230,6 @@ std::vector<Error> validate(const Scenario& sc) {
   ck.positive("limits.max_abs_e", sc.limits.max_abs_e);
   ck.positive("limits.max_abs_v", sc.limits.max_abs_v);
   return ck.errors;
-}
-
-DesignBounds design_bounds(const Scenario& sc) {
-  const ControllerSpec& c = sc.controller;
-  DesignBounds b{};
-  double m_largest = 0.0;
-  for (const ModeSpec& m : sc.modes) m_largest = std::max(m_largest, m.mass > 0 ? m.mass : sc.train.mass);
-  if (sc.modes.empty()) m_largest = sc.train.mass;
-  b.mass_max = c.mass_max > 0 ? c.mass_max : 1.1 * m_largest;
-  b.max_failed = c.max_failed_motors >= 0 ? c.max_failed_motors : (c.failure_compensation ? 1 : 0);
-  if (c.delta0 >= 0) {
-    b.delta0 = c.delta0;
-  } else {
-    // One term per motor that may carry an unparameterizable failure: the largest bound seen
-    // on each motor, summed.
-    std::map<int, double> per_motor;
-    for (const FaultSpec& f : sc.faults) per_motor[f.motor] = std::max(per_motor[f.motor], f.unparam_bound);
-    b.delta0 = 0.0;
-    for (const auto& [motor, bound] : per_motor) b.delta0 += bound;
-  }
-  const int healthy_min = std::max(1, sc.train.motors - b.max_failed);
-  b.rho0_knu = healthy_min;
-  b.rho0 = c.failure_compensation ? healthy_min / b.mass_max : 1.0 / b.mass_max;
-  return b;
 }
 
 }  // namespace hstsim

@@ -45,12 +45,13 @@ struct Segment {
   double k_cmd = 0.0;         // -, motors receiving the command, weighted by effectiveness
   double locked_force = 0.0;  // N
   std::vector<ActiveFaultForce> fault_forces;
-  std::vector<int> motor_fault;  // per motor (0-based): index into scenario faults, or -1
+  std::vector<int> motor_fault;  // per motor (0-based): index into the run's faults, or -1
 
-  // The failed force expressed on the controller's basis [1, f_1, ...], when it lies in its span
-  // (the "true xi" of (13)); used by the Lyapunov monitor only.
-  std::vector<double> xi_true;
-  bool xi_representable = true;
+  /// The command's effective gain g: k_nu for the per-motor laws (Theorems 2-5), k_nu / n for
+  /// Theorem 1's total force (spread over the n motors) and the baselines.
+  double command_gain(const ControllerSpec& c, int motors) const {
+    return c.failure_compensation ? k_cmd : k_cmd / motors;
+  }
 };
 
 }  // namespace hstsim

@@ -4,17 +4,13 @@
 #include <cassert>
 #include <cmath>
 #include <cstdio>
-#include <numbers>
 
 #include "engine/core/failure_projection.hpp"
 #include "engine/core/gain_rules.hpp"
-#include "engine/core/lyapunov_monitor.hpp"
 
 namespace hstsim {
 
 namespace {
-
-double deg_to_rad(double deg) { return deg * std::numbers::pi / 180.0; }
 
 std::string fmt_time(double t) {
   char buf[64];
@@ -31,37 +27,31 @@ const char* fault_kind_name(FaultSpec::Kind k) {
   return "?";
 }
 
+std::vector<double> varthetas(const std::vector<ModeSpec>& modes) {
+  std::vector<double> v;
+  for (const ModeSpec& m : modes) v.push_back(mode_vartheta(m));
+  return v;
+}
+
 }  // namespace
 
 Simulation::Simulation(Scenario scenario)
-    : sc_(std::move(scenario)), reference_(sc_.reference), bounds_(design_bounds(sc_)), loop_(sc_, bounds_) {
+    : sc_(std::move(scenario)),
+      reference_(sc_.reference),
+      mode_vartheta_(varthetas(sc_.modes)),
+      controller_(effective_controller(sc_)),
+      faults_(sc_.faults),
+      bounds_(design_bounds(sc_, controller_)),
+      loop_(sc_, controller_, bounds_) {
   assert(validate(sc_).empty());
   // Two instants closer than this are one: far below dt, far above the rounding of t.
   tol_ = std::max(1e-9 * sc_.dt, 16.0 * sc_.duration * std::numeric_limits<double>::epsilon());
 
-  for (FaultSpec& f : sc_.faults) f.id = take_fault_id(f.id, next_fault_id_);
-  for (const ModeSpec& m : sc_.modes) mode_vartheta_.push_back(std::sin(deg_to_rad(m.theta_deg)));
-  locked_value_.assign(sc_.faults.size(), 0.0);
-  locked_captured_.assign(sc_.faults.size(), 0);
-  fault_was_active_.assign(sc_.faults.size(), 0);
-
-  // Every known switching instant.
-  for (const ModeSpec& m : sc_.modes) {
-    add_breakpoint(m.from);
-    for (double r : m.ramp)
-      if (r > 0) add_breakpoint(m.from + r);
-  }
-  for (const DisturbanceSpec& d : sc_.disturbance) {
-    add_breakpoint(d.from);
-    add_breakpoint(d.to);
-  }
-  for (const FaultSpec& f : sc_.faults) {
-    add_breakpoint(f.from);
-    add_breakpoint(f.to);
-  }
-  for (double t : reference_.breakpoints()) add_breakpoint(t);
-  for (const ScheduledCommand& s : sc_.schedule) add_breakpoint(s.at);
-  add_breakpoint(sc_.duration);
+  for (FaultSpec& f : faults_) f.id = take_fault_id(f.id, next_fault_id_);
+  locked_value_.assign(faults_.size(), 0.0);
+  locked_captured_.assign(faults_.size(), 0);
+  fault_was_active_.assign(faults_.size(), 0);
+  add_switching_instants();
 
   y_.setZero();
   y_[StateLayout::x1] = sc_.initial.x;
@@ -74,6 +64,25 @@ Simulation::Simulation(Scenario scenario)
   pack();
   evaluate_k1();
   process_boundary(true);
+}
+
+void Simulation::add_switching_instants() {
+  for (const ModeSpec& m : sc_.modes) {
+    add_breakpoint(m.from);
+    for (double r : m.ramp)
+      if (r > 0) add_breakpoint(m.from + r);
+  }
+  for (const DisturbanceSpec& d : sc_.disturbance) {
+    add_breakpoint(d.from);
+    add_breakpoint(d.to);
+  }
+  for (const FaultSpec& f : faults_) {
+    add_breakpoint(f.from);
+    add_breakpoint(f.to);
+  }
+  for (double t : reference_.breakpoints()) add_breakpoint(t);
+  for (const ScheduledCommand& s : sc_.schedule) add_breakpoint(s.at);
+  add_breakpoint(sc_.duration);
 }
 
 void Simulation::add_breakpoint(double t) {
@@ -95,68 +104,75 @@ std::vector<SimEvent> Simulation::take_events() {
 
 void Simulation::init_estimates() {
   const double ratio = sc_.initial.estimate_ratio;
-  const ControllerSpec& c = sc_.controller;
-  const int n = sc_.train.motors;
+  const ControllerSpec& c = controller_;
   // The command's effective gain at t = 0 (k_nu, or k_nu / n for the total-force law).
-  const double g_u = c.failure_compensation ? seg_.k_cmd : seg_.k_cmd / n;
+  const double g_u = seg_.command_gain(c, sc_.train.motors);
   est_.mode.clear();
-  for (const ModeSpec& m : sc_.modes) {
-    const double mass = m.mass > 0 ? m.mass : sc_.train.mass;
+  for (std::size_t i = 0; i < sc_.modes.size(); ++i) {
+    const ModeSpec& m = sc_.modes[i];
     ModeEstimates e;
     e.a = ratio * m.a;
     e.b = ratio * m.b;
     e.c = ratio * m.c;
-    e.vartheta = ratio * std::sin(deg_to_rad(m.theta_deg));
+    e.vartheta = ratio * mode_vartheta_[i];
     e.D = ratio * m.D;
-    e.rho = ratio * mass / std::max(g_u, 1e-12);
+    e.rho = ratio * mode_mass(m, sc_.train) / std::max(g_u, 1e-12);
     est_.mode.push_back(e);
   }
   est_.lambda.clear();
-  for (const DisturbanceSpec& d : sc_.disturbance) {
-    // The mass of the mode in which the piece starts.
-    double mass = sc_.train.mass;
-    for (const ModeSpec& m : sc_.modes)
-      if (m.from <= d.from) mass = m.mass > 0 ? m.mass : sc_.train.mass;
-    est_.lambda.push_back(ratio * d.signal.bound() / mass);
-  }
+  for (const DisturbanceSpec& d : sc_.disturbance)
+    est_.lambda.push_back(ratio * d.signal.bound() / mode_mass_at(sc_, d.from));  // the mode the piece starts in
+  // A fraction of the failed force of t = 0 on the basis (zero when there is none).
   const int n_xi = xi_size(c);
   est_.xi.assign(n_xi, 0.0);
-  if (seg_.xi_representable)
-    for (int k = 0; k < n_xi && k < static_cast<int>(seg_.xi_true.size()); ++k) est_.xi[k] = ratio * seg_.xi_true[k];
+  if (const FailedForceFit fit = fit_failed_force(c, seg_, t_); fit.representable)
+    for (int k = 0; k < n_xi; ++k) est_.xi[k] = ratio * fit.xi[k];
   est_.rho_knu = c.failure_compensation ? ratio / std::max(seg_.k_cmd, 1e-12) : 0.0;
   est_.pid_integral = 0.0;
   est0_ = est_;
 }
 
+// The configuration for the interval that starts at t_: mode, disturbance pieces, actuators.
 void Simulation::rebuild_segment() {
-  const double te = t_ + tol_;  // the configuration for the interval that starts at t_
+  const double te = t_ + tol_;
   const bool first = prev_mode_ < 0;
   // A lock-in-place fault freezes what its motor delivered just before: the previous segment's
   // output at t_ (the healthy command for the very first segment).
-  bool capture = false;
-  for (std::size_t i = 0; i < sc_.faults.size(); ++i) {
-    const FaultSpec& f = sc_.faults[i];
-    if (f.kind == FaultSpec::Kind::lock_in_place && !locked_captured_[i] && f.from <= te && te < f.to) capture = true;
-  }
-  double nu0_prev = 0.0;
-  if (capture && !first) nu0_prev = loop_.command(t_, y_);
+  const double nu0_before = !first && lock_captures_at(te) ? loop_.command(t_, y_) : 0.0;
   const bool segment_exists = seg_.motor_fault.size() == static_cast<std::size_t>(sc_.train.motors);
   if (segment_exists) prev_seg_ = seg_;
+  seg_.t_begin = t_;
+  ++segment_serial_;
+  resolve_mode(te);
+  resolve_disturbance(te);
+  resolve_actuators(te, first, segment_exists ? &prev_seg_ : nullptr, nu0_before);
+  if (first) {
+    prev_mode_ = seg_.mode;
+    return;
+  }
+  emit_switch_events();
+}
 
+bool Simulation::lock_captures_at(double te) const {
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const FaultSpec& f = faults_[i];
+    if (f.kind == FaultSpec::Kind::lock_in_place && !locked_captured_[i] && f.from <= te && te < f.to) return true;
+  }
+  return false;
+}
+
+void Simulation::resolve_mode(double te) {
   Segment& s = seg_;
-  s.t_begin = t_;
-
-  // Mode.
   std::size_t mi = 0;
   for (std::size_t i = 0; i < sc_.modes.size(); ++i)
     if (sc_.modes[i].from <= te) mi = i;
   const ModeSpec& mode = sc_.modes[mi];
   s.mode = static_cast<int>(mi);
-  s.m = 1.0 / (mode.mass > 0 ? mode.mass : sc_.train.mass);
+  s.m = 1.0 / mode_mass(mode, sc_.train);
   s.a = mode.a;
   s.b = mode.b;
   s.c = mode.c;
-  s.vartheta = std::sin(deg_to_rad(mode.theta_deg));
+  s.vartheta = mode_vartheta_[mi];
   s.D = mode.D;
   s.mode_from = mode.from;
   for (int k = 0; k < kRampedParams; ++k) {
@@ -164,8 +180,10 @@ void Simulation::rebuild_segment() {
     s.ramp[k] = (r > 0 && te < mode.from + r) ? r : 0.0;
   }
   s.reference = reference_.piece_at(te);
+}
 
-  // Disturbance pieces.
+void Simulation::resolve_disturbance(double te) {
+  Segment& s = seg_;
   s.disturbance.clear();
   s.lambda_index.clear();
   s.lambda_known = 0.0;
@@ -176,19 +194,22 @@ void Simulation::rebuild_segment() {
     s.lambda_index.push_back(static_cast<int>(j));
     if (d.bound) s.lambda_known += *d.bound * s.m;
   }
+}
 
-  // Actuators.
+// `before`: the previous segment (null for the first), whose output at t_ a lock captures.
+void Simulation::resolve_actuators(double te, bool first, const Segment* before, double nu0_before) {
+  Segment& s = seg_;
   const int n = sc_.train.motors;
   s.motor_fault.assign(n, -1);
   s.fault_forces.clear();
   s.locked_force = 0.0;
   double k_cmd = 0.0;
-  for (std::size_t i = 0; i < sc_.faults.size(); ++i) {
-    const FaultSpec& f = sc_.faults[i];
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const FaultSpec& f = faults_[i];
     if (!(f.from <= te && te < f.to)) continue;
     if (f.kind == FaultSpec::Kind::lock_in_place && !locked_captured_[i]) {
       if (first) continue;  // healthy until the first real segment captures it
-      locked_value_[i] = segment_exists ? motor_force(prev_seg_, f.motor - 1, t_, nu0_prev) : 0.0;
+      locked_value_[i] = before ? motor_force(*before, f.motor - 1, t_, nu0_before) : 0.0;
       locked_captured_[i] = 1;
     }
     s.motor_fault[f.motor - 1] = static_cast<int>(i);
@@ -208,22 +229,18 @@ void Simulation::rebuild_segment() {
   for (int j = 0; j < n; ++j)
     if (s.motor_fault[j] < 0) k_cmd += 1.0;
   s.k_cmd = k_cmd;
+}
 
-  // The failed force on the controller's basis, for the Lyapunov monitor.
-  project_failed_force(sc_, s, t_, xi_size(sc_.controller));
-
-  if (first) {
-    prev_mode_ = s.mode;
-    return;
-  }
-  // Events.
+void Simulation::emit_switch_events() {
+  const Segment& s = seg_;
   if (s.mode != prev_mode_) {
-    emit(SimEvent::Kind::mode, s.mode, "mode " + std::to_string(s.mode + 1) + " from t = " + fmt_time(mode.from) + " s");
+    emit(SimEvent::Kind::mode, s.mode,
+         "mode " + std::to_string(s.mode + 1) + " from t = " + fmt_time(sc_.modes[s.mode].from) + " s");
     prev_mode_ = s.mode;
   }
-  fault_was_active_.resize(sc_.faults.size(), 0);
-  for (std::size_t i = 0; i < sc_.faults.size(); ++i) {
-    const FaultSpec& f = sc_.faults[i];
+  fault_was_active_.resize(faults_.size(), 0);
+  for (std::size_t i = 0; i < faults_.size(); ++i) {
+    const FaultSpec& f = faults_[i];
     const bool active = s.motor_fault[f.motor - 1] == static_cast<int>(i);
     if (active && !fault_was_active_[i])
       emit(SimEvent::Kind::fault_start, f.id,
@@ -237,7 +254,7 @@ void Simulation::rebuild_segment() {
 double Simulation::motor_force(const Segment& seg, int motor0, double t, double nu0) const {
   const int i = seg.motor_fault[motor0];
   if (i < 0) return loop_.clamp_command(nu0);
-  const FaultSpec& f = sc_.faults[i];
+  const FaultSpec& f = faults_[i];
   const double u = f.unparam.empty() ? 0.0 : f.unparam(t, f.from);
   switch (f.kind) {
     case FaultSpec::Kind::force: return f.force(t, f.from) + u;
@@ -249,20 +266,22 @@ double Simulation::motor_force(const Segment& seg, int motor0, double t, double 
 
 StateVector Simulation::initial_compact(const StateLayout& L) const {
   StateVector v = StateVector::Zero();
-  const ControllerSpec& c = sc_.controller;
-  if (c.kind == ControllerKind::pid) return v;
+  if (controller_.kind == ControllerKind::pid) return v;
   const ModeEstimates& m = est0_.mode[seg_.mode];
-  v.segment(L.est, 6) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
+  v.segment(L.est, StateLayout::kModeEstimates) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
   v[StateLayout::rho_knu] = est0_.rho_knu;
   for (int k = 0; k < L.n_xi; ++k) v[L.xi + k] = est0_.xi[k];
   for (int j = 0; j < L.n_lambda; ++j) v[L.lambda + j] = est0_.lambda[seg_.lambda_index[j]];
   return v;
 }
 
+// The active estimates into the integrator's state, in the segment's layout. Its size is at most
+// kStateCapacity by construction: validate() bounds the basis (kMaxXi) and the overlapping
+// disturbance pieces (kMaxActiveDisturbances).
 void Simulation::pack() {
   const double x1 = y_[StateLayout::x1];
   const double x2 = y_[StateLayout::x2];
-  const ControllerSpec& c = sc_.controller;
+  const ControllerSpec& c = controller_;
   StateLayout L;
   y_.setZero();
   if (c.kind == ControllerKind::pid) {
@@ -273,9 +292,8 @@ void Simulation::pack() {
     L.lambda = StateLayout::xi + L.n_xi;
     L.n_lambda = c.unknown_disturbance_bounds ? static_cast<int>(seg_.lambda_index.size()) : 0;
     L.size = L.lambda + L.n_lambda;
-    assert(L.size <= kStateCapacity);
     const ModeEstimates& m = est_.mode[seg_.mode];
-    y_.segment(L.est, 6) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
+    y_.segment(L.est, StateLayout::kModeEstimates) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
     y_[StateLayout::rho_knu] = est_.rho_knu;
     for (int k = 0; k < L.n_xi; ++k) y_[L.xi + k] = est_.xi[k];
     for (int j = 0; j < L.n_lambda; ++j) y_[L.lambda + j] = est_.lambda[seg_.lambda_index[j]];
@@ -292,21 +310,18 @@ void Simulation::pack() {
   loop_.set_segment(&seg_, L, initial_compact(L), t_);
 }
 
+bool Simulation::packed() const {
+  return controller_.kind == ControllerKind::pid || loop_.layout().size > 2;
+}
+
 void Simulation::unpack_into(Estimates& e) const {
   const StateLayout& L = loop_.layout();
-  const ControllerSpec& c = sc_.controller;
-  if (L.size <= 2 && c.kind != ControllerKind::pid) return;  // nothing packed yet
-  if (c.kind == ControllerKind::pid) {
+  if (!packed()) return;
+  if (controller_.kind == ControllerKind::pid) {
     e.pid_integral = y_[StateLayout::pid_integral];
     return;
   }
-  ModeEstimates& m = e.mode[seg_.mode];
-  m.a = y_[L.est + 0];
-  m.b = y_[L.est + 1];
-  m.c = y_[L.est + 2];
-  m.vartheta = y_[L.est + 3];
-  m.D = y_[L.est + 4];
-  m.rho = y_[L.est + 5];
+  e.mode[seg_.mode] = mode_estimates(seg_.mode);
   e.rho_knu = y_[StateLayout::rho_knu];
   for (int k = 0; k < L.n_xi; ++k) e.xi[k] = y_[L.xi + k];
   for (int j = 0; j < L.n_lambda; ++j) e.lambda[seg_.lambda_index[j]] = y_[L.lambda + j];
@@ -316,6 +331,28 @@ Estimates Simulation::estimates() const {
   Estimates e = est_;
   unpack_into(e);
   return e;
+}
+
+ModeEstimates Simulation::mode_estimates(int i) const {
+  if (i != seg_.mode || controller_.kind == ControllerKind::pid || !packed()) return est_.mode[i];
+  const double* y = y_.data() + StateLayout::est;
+  return {y[0], y[1], y[2], y[3], y[4], y[5]};
+}
+
+double Simulation::xi_estimate(int k) const {
+  const StateLayout& L = loop_.layout();
+  return k < L.n_xi ? y_[L.xi + k] : est_.xi[k];
+}
+
+double Simulation::rho_knu_estimate() const {
+  return controller_.kind == ControllerKind::pid || !packed() ? est_.rho_knu : y_[StateLayout::rho_knu];
+}
+
+double Simulation::lambda_estimate(int j) const {
+  const StateLayout& L = loop_.layout();
+  for (int slot = 0; slot < L.n_lambda; ++slot)
+    if (seg_.lambda_index[slot] == j) return y_[L.lambda + slot];
+  return est_.lambda[j];
 }
 
 void Simulation::evaluate_k1() {
@@ -335,6 +372,8 @@ void Simulation::update_point() {
   point_.z2 = out_.z2;
   point_.F = out_.F;
   point_.nu0 = out_.nu0;
+  am_ = ex.ref.a;
+  dbar_ = ex.dbar;
 }
 
 void Simulation::process_boundary(bool switching) {
@@ -350,20 +389,24 @@ void Simulation::process_boundary(bool switching) {
     rebuild_segment();
     pack();
     evaluate_k1();
+    apply_schedule();
   } else {
     update_point();  // k1 and its outputs came with the step
-  }
-  if (switching) {
-    while (sched_cursor_ < sc_.schedule.size() && sc_.schedule[sched_cursor_].at <= t_ + tol_) {
-      if (auto err = apply_now(sc_.schedule[sched_cursor_].command))
-        emit(SimEvent::Kind::command_error, 0, to_string(under(index_path("schedule", sched_cursor_), std::move(*err))));
-      ++sched_cursor_;
-    }
   }
   check_divergence();
   if (status_.state == RunState::running && t_ >= sc_.duration - tol_) {
     status_ = {RunState::finished, t_, ""};
     emit(SimEvent::Kind::finished, 0, "finished at t = " + fmt_time(t_) + " s");
+  }
+}
+
+// The scenario's commands due now; one that the run's state refuses is an event, and the run
+// goes on.
+void Simulation::apply_schedule() {
+  while (sched_cursor_ < sc_.schedule.size() && sc_.schedule[sched_cursor_].at <= t_ + tol_) {
+    if (auto err = apply_now(sc_.schedule[sched_cursor_].command))
+      emit(SimEvent::Kind::command_error, 0, to_string(under(index_path("schedule", sched_cursor_), std::move(*err))));
+    ++sched_cursor_;
   }
 }
 
@@ -401,7 +444,7 @@ void Simulation::step() {
   t_ = t_next;
   ++steps_;
 
-  if (const auto& p = sc_.controller.projection; p && sc_.controller.kind == ControllerKind::adaptive) {
+  if (const auto& p = controller_.projection; p && controller_.kind == ControllerKind::adaptive) {
     const StateLayout& L = loop_.layout();
     y_[L.est + 5] = std::clamp(y_[L.est + 5], p->rho_min, p->rho_max);
     y_[StateLayout::rho_knu] = std::clamp(y_[StateLayout::rho_knu], p->rho_knu_min, p->rho_knu_max);
@@ -419,90 +462,101 @@ std::uint64_t Simulation::advance(std::uint64_t max_steps) {
 }
 
 std::optional<Error> Simulation::apply(const Command& command) {
-  if (done()) return Error{ErrorKind::conflict, "", "the run has ended (" + std::string(status_.state == RunState::diverged ? "diverged" : "finished") + "); reset it first"};
+  if (done())
+    return Error{ErrorKind::conflict, "",
+                 "the run has ended (" + std::string(status_.state == RunState::diverged ? "diverged" : "finished") +
+                     "); reset it first"};
   auto err = apply_now(command);
   if (!err) check_divergence();
   return err;
 }
 
 std::optional<Error> Simulation::apply_now(const Command& command) {
-  const int n = sc_.train.motors;
-  if (const auto* inj = std::get_if<InjectFault>(&command)) {
-    FaultSpec f = inj->fault;
-    if (f.motor < 1 || f.motor > n)
-      return Error{ErrorKind::invalid, "motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(n)};
-    if (!std::isfinite(f.from)) return Error{ErrorKind::invalid, "at", "must be a finite time"};
-    if (f.from < t_ - tol_) return Error{ErrorKind::conflict, "at", "t = " + fmt_time(f.from) + " s is in the past (now " + fmt_time(t_) + " s)"};
-    if (f.from < t_) f.from = t_;
-    if (!(f.to > f.from)) return Error{ErrorKind::invalid, "until", "must be later than the start"};
-    if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
-      return Error{ErrorKind::invalid, "effectiveness", "must be within [0, 1]"};
-    if (!(f.unparam_bound >= 0.0 && std::isfinite(f.unparam_bound))) return Error{ErrorKind::invalid, "unparam_bound", "must be >= 0"};
-    for (const FaultSpec& g : sc_.faults)
-      if (g.motor == f.motor && g.from < f.to && f.from < g.to)
-        return Error{ErrorKind::conflict, "motor", "motor " + std::to_string(f.motor) + " already has fault " + std::to_string(g.id) +
-                                         " on [" + fmt_time(g.from) + ", " + (std::isinf(g.to) ? "end" : fmt_time(g.to)) +
-                                         "); repair it first"};
-    for (const FaultSpec& g : sc_.faults)
-      if (f.id > 0 && g.id == f.id) return Error{ErrorKind::conflict, "id", "fault id " + std::to_string(f.id) + " is already in use"};
-    f.id = take_fault_id(f.id, next_fault_id_);
-    unpack_into(est_);
-    sc_.faults.push_back(f);
-    locked_value_.push_back(0.0);
-    locked_captured_.push_back(0);
-    fault_was_active_.push_back(0);
-    add_breakpoint(f.from);
-    add_breakpoint(f.to);
-    emit(SimEvent::Kind::fault_injected, f.id,
-         "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) +
-             " injected for t >= " + fmt_time(f.from) + " s");
-  } else if (const auto* rep = std::get_if<RepairFault>(&command)) {
-    auto it = std::find_if(sc_.faults.begin(), sc_.faults.end(), [&](const FaultSpec& f) { return f.id == rep->id; });
-    if (it == sc_.faults.end()) return Error{ErrorKind::not_found, "id", "no fault with id " + std::to_string(rep->id)};
-    if (it->to <= t_ + tol_ || it->to <= it->from)
-      return Error{ErrorKind::conflict, "id", "fault " + std::to_string(rep->id) + " already ended or was cancelled"};
-    unpack_into(est_);
-    // Active: it ends now; pending: it never starts.
-    it->to = std::max(it->from, t_);
-    if (it->from > t_) it->to = it->from;
-    emit(SimEvent::Kind::fault_repaired, it->id, "fault " + std::to_string(it->id) + " repaired");
-  } else if (const auto* g = std::get_if<GainUpdate>(&command)) {
-    ControllerSpec next = sc_.controller;
-    if (auto err = apply_gains(next, *g)) return err;
-    unpack_into(est_);
-    sc_.controller = next;
-    bounds_ = design_bounds(sc_);
-    loop_.set_bounds(bounds_);
-    emit(SimEvent::Kind::gains, 0, "gains changed");
-  }
+  std::optional<Error> err;
+  if (const auto* inj = std::get_if<InjectFault>(&command)) err = inject(inj->fault);
+  else if (const auto* rep = std::get_if<RepairFault>(&command)) err = repair(rep->id);
+  else if (const auto* g = std::get_if<GainUpdate>(&command)) err = change_gains(*g);
+  if (err) return err;
   rebuild_segment();
   pack();
   evaluate_k1();
   return std::nullopt;
 }
 
+// Each of the three checks its command, then changes the run's settings; apply_now() rebuilds.
+std::optional<Error> Simulation::inject(FaultSpec f) {
+  if (std::isfinite(f.from) && f.from < t_ && f.from >= t_ - tol_) f.from = t_;  // within tol of now: now
+  // The fault by itself (the rule a scheduled one meets too), then against the run's state.
+  if (std::vector<Error> errors = check_fault(f, sc_.train.motors, {"at", "until"}); !errors.empty())
+    return errors.front();
+  if (f.from < t_)
+    return Error{ErrorKind::conflict, "at", "t = " + fmt_time(f.from) + " s is in the past (now " + fmt_time(t_) + " s)"};
+  for (const FaultSpec& g : faults_)
+    if (g.motor == f.motor && g.from < f.to && f.from < g.to)
+      return Error{ErrorKind::conflict, "motor",
+                   "motor " + std::to_string(f.motor) + " already has fault " + std::to_string(g.id) + " on [" +
+                       fmt_time(g.from) + ", " + (std::isinf(g.to) ? "end" : fmt_time(g.to)) + "); repair it first"};
+  for (const FaultSpec& g : faults_)
+    if (f.id > 0 && g.id == f.id)
+      return Error{ErrorKind::conflict, "id", "fault id " + std::to_string(f.id) + " is already in use"};
+  f.id = take_fault_id(f.id, next_fault_id_);
+  unpack_into(est_);
+  faults_.push_back(f);
+  locked_value_.push_back(0.0);
+  locked_captured_.push_back(0);
+  fault_was_active_.push_back(0);
+  add_breakpoint(f.from);
+  add_breakpoint(f.to);
+  emit(SimEvent::Kind::fault_injected, f.id,
+       "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) +
+           " injected for t >= " + fmt_time(f.from) + " s");
+  return std::nullopt;
+}
+
+std::optional<Error> Simulation::repair(int id) {
+  auto it = std::find_if(faults_.begin(), faults_.end(), [&](const FaultSpec& f) { return f.id == id; });
+  if (it == faults_.end()) return Error{ErrorKind::not_found, "id", "no fault with id " + std::to_string(id)};
+  if (it->to <= t_ + tol_ || it->to <= it->from)
+    return Error{ErrorKind::conflict, "id", "fault " + std::to_string(id) + " already ended or was cancelled"};
+  unpack_into(est_);
+  // Active: it ends now; pending: it never starts.
+  it->to = std::max(it->from, t_);
+  if (it->from > t_) it->to = it->from;
+  emit(SimEvent::Kind::fault_repaired, it->id, "fault " + std::to_string(it->id) + " repaired");
+  return std::nullopt;
+}
+
+std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
+  ControllerSpec next = controller_;
+  if (auto err = apply_gains(next, update)) return err;
+  unpack_into(est_);
+  controller_ = next;
+  bounds_ = design_bounds(sc_, controller_);
+  loop_.settings_changed(bounds_);
+  emit(SimEvent::Kind::gains, 0, "gains changed");
+  return std::nullopt;
+}
+
+double Simulation::rho_true() const { return 1.0 / (seg_.m * seg_.command_gain(controller_, sc_.train.motors)); }
+
 Sample Simulation::sample() const {
   Sample s;
   s.p = point_;
-  const Exogenous& ex = loop_.exogenous(t_);
-  s.am = ex.ref.a;
+  s.am = am_;
   s.mode = seg_.mode;
   s.healthy_true = seg_.k_cmd;
   const Estimates e = estimates();
-  const ControllerSpec& c = sc_.controller;
-  s.healthy_est = c.failure_compensation && c.kind != ControllerKind::pid ? 1.0 / e.rho_knu : std::nan("");
+  const ControllerSpec& c = controller_;
+  s.healthy_est = c.failure_compensation && c.kind != ControllerKind::pid ? 1.0 / e.rho_knu : kNaN;
   if (c.kind != ControllerKind::pid) s.est = e.mode[seg_.mode];
-  const double g_u = c.failure_compensation ? seg_.k_cmd : seg_.k_cmd / sc_.train.motors;
-  s.rho_true = 1.0 / (seg_.m * g_u);
+  s.rho_true = rho_true();
   if (c.unknown_disturbance_bounds) {
     for (int j : seg_.lambda_index) s.lambda += e.lambda[j];
   } else {
     s.lambda = seg_.lambda_known;
   }
   s.xi = e.xi;
-  if (seg_.xi_representable) s.xi_true = seg_.xi_true;
-  s.v2 = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2});
-  s.dbar = ex.dbar;
+  s.dbar = dbar_;
   s.motor_force.resize(sc_.train.motors);
   for (int j = 0; j < sc_.train.motors; ++j) s.motor_force[j] = motor_force(seg_, j, t_, point_.nu0);
   return s;
@@ -511,7 +565,7 @@ Sample Simulation::sample() const {
 void Simulation::light_sample(LightSample& out) const {
   using L = LightSample;
   auto& c = out.c;
-  const ControllerSpec& ctl = sc_.controller;
+  const ControllerSpec& ctl = controller_;
   c[L::t] = point_.t;
   c[L::x] = point_.x;
   c[L::v] = point_.v;
@@ -522,27 +576,23 @@ void Simulation::light_sample(LightSample& out) const {
   c[L::F] = point_.F;
   c[L::nu0] = point_.nu0;
   c[L::z2] = point_.z2;
-  const Exogenous& ex = loop_.exogenous(t_);  // cached by the step that led here
-  c[L::am] = ex.ref.a;
+  c[L::am] = am_;
   c[L::mode] = seg_.mode + 1;
   c[L::healthy] = seg_.k_cmd;
-  scratch_est_ = est_;  // reuses the vectors' storage
-  unpack_into(scratch_est_);
-  const Estimates& e = scratch_est_;
   const bool law = ctl.kind != ControllerKind::pid;
-  c[L::healthy_est] = law && ctl.failure_compensation ? 1.0 / e.rho_knu : std::nan("");
-  c[L::rho_h] = law ? e.mode[seg_.mode].rho : std::nan("");
-  const double g_u = ctl.failure_compensation ? seg_.k_cmd : seg_.k_cmd / sc_.train.motors;
-  c[L::rho_true] = 1.0 / (seg_.m * g_u);
+  c[L::healthy_est] = law && ctl.failure_compensation ? 1.0 / rho_knu_estimate() : kNaN;
+  c[L::rho_h] = law ? mode_estimates(seg_.mode).rho : kNaN;
+  c[L::rho_true] = rho_true();
   double lambda = seg_.lambda_known;
   if (ctl.unknown_disturbance_bounds) {
     lambda = 0.0;
-    for (int j : seg_.lambda_index) lambda += e.lambda[j];
+    for (int j : seg_.lambda_index) lambda += lambda_estimate(j);
   }
   c[L::lambda] = lambda;
-  c[L::v2] = lyapunov_v2(LyapunovInputs{sc_, seg_, e, point_.e, point_.z2, mode_vartheta_.data()});
-  c[L::dbar] = ex.dbar;
-  for (int k = 0; k < L::kMaxXi; ++k) c[L::xi0 + k] = k < static_cast<int>(e.xi.size()) ? e.xi[k] : std::nan("");
+  c[L::v2] = kNaN;  // an observer's: LyapunovMonitor::annotate()
+  c[L::dbar] = dbar_;
+  const int n_xi = xi_size(ctl);
+  for (int k = 0; k < L::kMaxXi; ++k) c[L::xi0 + k] = k < n_xi ? xi_estimate(k) : kNaN;
 }
 
 const char* LightSample::name(int channel) {

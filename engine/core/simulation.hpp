@@ -1,9 +1,14 @@
 #pragma once
-// One simulation run: the constant scenario (model) and the state that evolves (data), stepped by
-// fixed-step RK4 on a global grid t_k = k dt that also lands exactly on every known switching
-// instant (mode starts, ramp ends, disturbance pieces, fault starts and ends, reference
-// transitions, scheduled commands) and on every output time. Deterministic: the same scenario and
-// the same commands at the same step boundaries give a bit-identical trajectory.
+// One simulation run, MuJoCo-style: the model (the Scenario, immutable once the run starts) and
+// the run's data (time, state, estimates, every fault with its id, the controller settings as
+// commands left them). It steps by fixed-step RK4 on a global grid t_k = k dt that also lands
+// exactly on every known switching instant (mode starts, ramp ends, disturbance pieces, fault
+// starts and ends, reference transitions, scheduled commands) and on every output time.
+// Deterministic: the same scenario and the same commands at the same step boundaries give a
+// bit-identical trajectory. engine/DESIGN.md walks through the step loop.
+//
+// What only an observer needs (the Lyapunov function V2, the true xi) is not computed here: see
+// LyapunovMonitor (lyapunov_monitor.hpp), which reads a Simulation.
 
 #include <array>
 #include <cstdint>
@@ -38,10 +43,6 @@ struct ModeEstimates {
   double rho = 0;                                  // kg, estimate of 1/(m_i k_nu) (or of M, Theorem 1)
 };
 
-/// The number of failure-compensation coefficients xi of (41) a controller estimates: one for
-/// the constant and one per basis signal f_k, none without failure compensation.
-inline int xi_size(const ControllerSpec& c) { return c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0; }
-
 /// Every adaptive estimate of the run.
 struct Estimates {
   std::vector<ModeEstimates> mode;  // per mode
@@ -51,7 +52,9 @@ struct Estimates {
   double pid_integral = 0.0;        // m s, PID baseline
 };
 
-/// A rich sample: what the trace, the dashboard and the monitor show.
+/// A rich sample: what the trace, the dashboard and the REST state show. `v2` and `xi_true` are an
+/// observer's: Simulation::sample() leaves them NaN and empty, LyapunovMonitor::annotate() fills
+/// them.
 struct Sample {
   StepPoint p;
   double am = 0.0;                // m/s^2, xm''
@@ -63,7 +66,7 @@ struct Sample {
   double lambda = 0.0;            // m/s^2, the disturbance bound the law uses now
   std::vector<double> xi;         // N
   std::vector<double> xi_true;    // N (empty when the failure is outside the basis span)
-  double v2 = 0.0;                // Lyapunov function (40)/(53) with true parameters; NaN if undefined
+  double v2 = kNaN;               // Lyapunov function (40)/(53) with true parameters; NaN if undefined
   double dbar = 0.0;              // m/s^2, true disturbance per unit mass
   std::vector<double> motor_force;  // N, per motor
 };
@@ -72,13 +75,13 @@ struct Sample {
 /// history keeps. Fixed size, filled without allocating. The xi channels come last, so that a run
 /// with n = xi_size(controller) coefficients fills exactly the channels [0, xi0 + n).
 struct LightSample {
-  /// At most 6 basis signals (check_controller) and the constant.
-  static constexpr int kMaxXi = 7;
+  static constexpr int kMaxXi = hstsim::kMaxXi;
   enum Channel {
     t, x, v, xm, vm, e, ev, F, nu0, z2, am, mode, healthy, healthy_est, rho_h, rho_true, lambda, v2, dbar,
     xi0, kChannels = xi0 + kMaxXi
   };
   std::array<double, kChannels> c{};  // SI units as in Sample; mode 1-based; NaN where undefined
+                                      // (V2: NaN until LyapunovMonitor::annotate() fills it)
   /// "t", "x", ..., "V2", "dbar", "xi0", "xi1", ...
   static const char* name(int channel);
   /// How many channels a run with `xi` coefficients fills (the first ones).
@@ -125,9 +128,18 @@ class Simulation {
   /// True right after a step (or construction) landed on the output grid j * output_every.
   bool at_output() const { return at_output_; }
   Sample sample() const;
-  /// The LightSample channels at the current point (no allocation after the first call).
+  /// The LightSample channels at the current point (no allocation).
   void light_sample(LightSample& out) const;
+
+  /// Every estimate (a copy).
   Estimates estimates() const;
+  /// The estimates of mode i (0-based) as they stand now, without copying the others.
+  ModeEstimates mode_estimates(int i) const;
+  /// xi estimate k (k < xi_size(controller())), rho_knu, and the bound estimate of disturbance
+  /// piece j (Theorem 4), as they stand now.
+  double xi_estimate(int k) const;
+  double rho_knu_estimate() const;
+  double lambda_estimate(int j) const;
 
   /// Applies a command at the current step boundary. A refused command changes nothing; its
   /// Error says why: invalid (a bad value), not_found (no fault with that id), conflict (the
@@ -137,37 +149,62 @@ class Simulation {
   /// The id the next injected fault will get.
   int next_fault_id() const { return next_fault_id_; }
 
-  /// The live scenario: injected faults appended (repairs shorten `to`), gains as updated.
+  /// The model: the scenario exactly as given to the constructor, never changed by the run.
   const Scenario& scenario() const { return sc_; }
-  /// Every fault of the run, in id order of definition and injection: the scenario's, then the
-  /// injected ones; a repair shortens `to` (a pending fault repaired has to == from).
-  const std::vector<FaultSpec>& faults() const { return sc_.faults; }
-  /// The controller settings in effect now (gain commands applied).
-  const ControllerSpec& controller() const { return sc_.controller; }
+  /// Every fault of the run, in the order of definition and injection: the scenario's (with the
+  /// ids the run gave them), then the injected ones; a repair shortens `to` (a pending fault
+  /// repaired has to == from).
+  const std::vector<FaultSpec>& faults() const { return faults_; }
+  /// The controller settings in effect now: the scenario's with every gain resolved
+  /// (effective_controller()), then as gain commands changed them.
+  const ControllerSpec& controller() const { return controller_; }
   const DesignBounds& bounds() const { return bounds_; }
+
+  /// What holds between the last switching instant and the next one; it changes only at a
+  /// rebuild, and segment_serial() then increases (observers cache what they derive from it).
+  const Segment& segment() const { return seg_; }
+  std::uint64_t segment_serial() const { return segment_serial_; }
 
   /// Events since the last call.
   std::vector<SimEvent> take_events();
 
  private:
+  void add_switching_instants();
   void init_estimates();
   void rebuild_segment();
+  bool lock_captures_at(double te) const;
+  void resolve_mode(double te);
+  void resolve_disturbance(double te);
+  void resolve_actuators(double te, bool first, const Segment* before, double nu0_before);
+  void emit_switch_events();
   void pack();
   void unpack_into(Estimates& e) const;
+  bool packed() const;
   void process_boundary(bool switching);
+  void apply_schedule();
   void evaluate_k1();
   void update_point();
   void check_divergence();
   void add_breakpoint(double t);
   double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
+  double rho_true() const;
   void emit(SimEvent::Kind kind, int id, std::string text);
   std::optional<Error> apply_now(const Command& command);
+  std::optional<Error> inject(FaultSpec f);
+  std::optional<Error> repair(int id);
+  std::optional<Error> change_gains(const GainUpdate& update);
   StateVector initial_compact(const StateLayout& layout) const;
 
-  Scenario sc_;
-  ReferenceProfile reference_;
+  // The model.
+  const Scenario sc_;
+  const ReferenceProfile reference_;
+  std::vector<double> mode_vartheta_;  // sin(theta) per mode
+
+  // The run's settings: what commands change.
+  ControllerSpec controller_;
+  std::vector<FaultSpec> faults_;
   DesignBounds bounds_;
-  mutable ClosedLoop loop_;  // mutable: its time-signal cache is not observable state
+  ClosedLoop loop_;  // reads sc_, controller_ and seg_
 
   // Time and the switching instants ahead.
   double t_ = 0.0;
@@ -186,12 +223,13 @@ class Simulation {
   Estimates est0_;         // theta(0) for sigma-modification
   Segment seg_;
   Segment prev_seg_;
-  mutable Estimates scratch_est_;  // light_sample's copy of the estimates
+  std::uint64_t segment_serial_ = 0;
   StateVector y_, k1_;
   StageOutputs out_;
   Rk4Scratch<StateVector> scratch_;
   StepPoint point_;
-  std::vector<double> mode_vartheta_;   // sin(theta) per mode
+  double am_ = 0.0;    // m/s^2, xm'' at the point
+  double dbar_ = 0.0;  // m/s^2, the true disturbance per unit mass at the point
   std::vector<double> locked_value_;    // per fault, the lock-in-place force captured
   std::vector<char> locked_captured_;   // per fault
   std::vector<char> fault_was_active_;  // per fault, in the previous segment

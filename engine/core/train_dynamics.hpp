@@ -1,7 +1,8 @@
 #pragma once
 // Longitudinal train dynamics per unit mass, (7)-(8) with the unparameterizable parts of (59):
 //     x1' = x2
-//     x2' = m F - a - (b + Delta b) x2 - (c + Delta c) x2^2 - g vartheta - 0.004 D + dbar
+//     x2' = m F - a - (b + Delta b) x2 - (c + Delta c) x2^2 - g vartheta - kCurvature D + dbar
+// (kCurvature = 0.004, constants.hpp; engine/MODEL.md, "The plant").
 
 namespace hstsim {
 
@@ -12,7 +13,7 @@ struct PlantCoefficients {
   double b;           // 1/s, linear resistance incl. Delta b
   double c;           // 1/m, quadratic resistance incl. Delta c
   double g_vartheta;  // m/s^2, g sin(theta), grade (2)
-  double curve;       // m/s^2, 0.004 D, curvature (3)
+  double curve;       // m/s^2, kCurvature D, curvature (3)
 };
 
 /// x2' of (8)/(59) [m/s^2] for speed x2 [m/s], traction F [N] and disturbance dbar = d/M [m/s^2].

@@ -178,7 +178,9 @@ void SimRunner::reset_simulation() {
     stream_.clear();
     log_.clear();
   }
+  monitor_.reset();
   sim_ = std::make_unique<Simulation>(std::move(sc));
+  monitor_ = std::make_unique<LyapunovMonitor>(*sim_);
   running_ = false;
   pending_records_.clear();
   next_record_t_ = 0.0;
@@ -192,6 +194,7 @@ void SimRunner::record() {
   const double dt = opt_.history.interval;
   if (t < next_record_t_ - 1e-9 * dt) return;
   sim_->light_sample(light_);
+  monitor_->annotate(light_);
   pending_records_.push_back(light_);
   last_record_t_ = t;
   next_record_t_ = (std::floor(t / dt + 1e-6) + 1.0) * dt;
@@ -205,6 +208,7 @@ void SimRunner::rerecord() {
   // command's instant is the state after it; the history must say the same.
   if (sim_->time() != last_record_t_) return;
   sim_->light_sample(light_);
+  monitor_->annotate(light_);
   if (!pending_records_.empty()) {
     pending_records_.back() = light_;
     return;
@@ -245,6 +249,7 @@ void SimRunner::publish() {
   s->scenario = sc.name;
   s->status = sim.status();
   s->sample = sim.sample();
+  monitor_->annotate(s->sample);
   for (const FaultSpec& f : sim.faults()) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
   s->controller = sim.controller();
   s->bounds = sim.bounds();

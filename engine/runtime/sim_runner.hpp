@@ -19,6 +19,7 @@
 #include <thread>
 #include <vector>
 
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/runtime/history_store.hpp"
 #include "engine/runtime/pacer.hpp"
@@ -137,6 +138,7 @@ class SimRunner {
 
   // Simulation thread only.
   std::unique_ptr<Simulation> sim_;
+  std::unique_ptr<LyapunovMonitor> monitor_;  // of sim_: the V2 of the history and the snapshot
   Pacer pacer_;
   bool running_ = false;
   double next_record_t_ = 0.0;

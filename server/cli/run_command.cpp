@@ -9,7 +9,9 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/codec/preset_library.hpp"
@@ -94,8 +96,11 @@ int run_command(const RunOptions& o) {
   try {
     codec::TraceCsvFile trace((dir / "trace.csv").string(), xi_size(sc.controller));
     LightSample row;  // reused: light_sample() does not allocate
+    std::optional<LyapunovMonitor> monitor;  // the V2 column
     run = runtime::run_headless(sc, [&](const Simulation& sim) {
+      if (!monitor) monitor.emplace(sim);
       sim.light_sample(row);
+      monitor->annotate(row);
       trace.write(row);
       bar.update(sim.time(), sc.duration);
     });

@@ -12,6 +12,11 @@ CodecError::CodecError(std::string path, const std::string& message)
 CodecError::CodecError(std::vector<Error> errors)
     : std::runtime_error(errors.at(0).message), errors_(std::move(errors)) {}
 
+void report(ErrorList* errors, std::string path, std::string message) {
+  if (!errors) throw CodecError(std::move(path), message);
+  errors->push_back({ErrorKind::invalid, std::move(path), std::move(message)});
+}
+
 const char* type_name(const json& j) {
   switch (j.type()) {
     case json::value_t::null: return "null";
@@ -31,9 +36,16 @@ double as_number(const json& j, const std::string& path) {
   return j.get<double>();
 }
 
-ObjectReader::ObjectReader(const json& j, std::string path) : j_(j), path_(std::move(path)) {
-  if (!j_.is_object())
-    throw CodecError(path_.empty() ? "" : path_, std::string("expected an object, got ") + type_name(j_));
+namespace {
+const json& empty_object() {
+  static const json empty = json::object();
+  return empty;
+}
+}  // namespace
+
+ObjectReader::ObjectReader(const json& j, std::string path, ErrorList* errors)
+    : j_(j.is_object() ? j : empty_object()), path_(std::move(path)), errors_(errors) {
+  if (!j.is_object()) report(errors_, path_, std::string("expected an object, got ") + type_name(j));
 }
 
 bool ObjectReader::has(const char* key) const { return j_.contains(key); }
@@ -45,43 +57,61 @@ const json* ObjectReader::get(const char* key) {
   return &*it;
 }
 
+std::optional<double> ObjectReader::typed_number(const json& v, const char* key) {
+  if (v.is_number()) return v.get<double>();
+  fail(key, std::string("expected a number, got ") + type_name(v));
+  return std::nullopt;
+}
+
 double ObjectReader::number(const char* key, double fallback) {
   const json* v = get(key);
   if (!v) return fallback;
-  return as_number(*v, path(key));
+  return typed_number(*v, key).value_or(fallback);
 }
 
 double ObjectReader::required_number(const char* key) {
   const json* v = get(key);
-  if (!v) throw CodecError(path(key), "is required");
-  return as_number(*v, path(key));
+  if (!v) {
+    fail(key, "is required");
+    return 0.0;
+  }
+  return typed_number(*v, key).value_or(0.0);
 }
 
 std::optional<double> ObjectReader::optional_number(const char* key) {
   const json* v = get(key);
   if (!v || v->is_null()) return std::nullopt;
-  return as_number(*v, path(key));
+  return typed_number(*v, key);
 }
 
 double ObjectReader::number_or_inf(const char* key, double fallback) {
   const json* v = get(key);
   if (!v) return fallback;
   if (v->is_null()) return INFINITY;
-  return as_number(*v, path(key));
+  return typed_number(*v, key).value_or(fallback);
 }
 
 int ObjectReader::integer(const char* key, int fallback) {
+  return optional_integer(key).value_or(fallback);
+}
+
+std::optional<int> ObjectReader::optional_integer(const char* key) {
   const json* v = get(key);
-  if (!v) return fallback;
-  const double d = as_number(*v, path(key));
-  if (!(std::floor(d) == d) || std::abs(d) > 1e9) throw CodecError(path(key), "expected an integer");
-  return static_cast<int>(d);
+  if (!v || v->is_null()) return std::nullopt;
+  const std::optional<double> d = typed_number(*v, key);
+  if (!d) return std::nullopt;
+  if (!(std::floor(*d) == *d) || std::abs(*d) > 1e9) {
+    fail(key, "expected an integer");
+    return std::nullopt;
+  }
+  return static_cast<int>(*d);
 }
 
 int ObjectReader::required_integer(const char* key) {
   if (!has(key)) {
     get(key);
-    throw CodecError(path(key), "is required");
+    fail(key, "is required");
+    return 0;
   }
   return integer(key, 0);
 }
@@ -89,28 +119,40 @@ int ObjectReader::required_integer(const char* key) {
 bool ObjectReader::boolean(const char* key, bool fallback) {
   const json* v = get(key);
   if (!v) return fallback;
-  if (!v->is_boolean()) throw CodecError(path(key), std::string("expected true or false, got ") + type_name(*v));
+  if (!v->is_boolean()) {
+    fail(key, std::string("expected true or false, got ") + type_name(*v));
+    return fallback;
+  }
   return v->get<bool>();
 }
 
 std::string ObjectReader::string(const char* key, const std::string& fallback) {
   const json* v = get(key);
   if (!v) return fallback;
-  if (!v->is_string()) throw CodecError(path(key), std::string("expected a string, got ") + type_name(*v));
+  if (!v->is_string()) {
+    fail(key, std::string("expected a string, got ") + type_name(*v));
+    return fallback;
+  }
   return v->get<std::string>();
 }
 
 std::string ObjectReader::required_string(const char* key) {
   if (!has(key)) {
     get(key);
-    throw CodecError(path(key), "is required");
+    fail(key, "is required");
+    return "";
   }
   return string(key, "");
 }
 
+ObjectReader ObjectReader::object(const char* key) {
+  const json* v = get(key);
+  return ObjectReader(v ? *v : empty_object(), path(key), errors_);
+}
+
 void ObjectReader::finish() const {
   for (auto it = j_.begin(); it != j_.end(); ++it)
-    if (!read_.count(it.key())) throw CodecError(join_path(path_, it.key()), "unknown field");
+    if (!read_.count(it.key())) report(errors_, join_path(path_, it.key()), "unknown field");
 }
 
 }  // namespace hstsim::codec

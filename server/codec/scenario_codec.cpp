@@ -1,6 +1,8 @@
 #include "server/codec/scenario_codec.hpp"
 
 #include <cmath>
+#include <map>
+#include <set>
 
 namespace hstsim::codec {
 
@@ -11,20 +13,28 @@ namespace {
 constexpr const char* kRampNames[kRampedParams] = {"a", "b", "c", "theta", "D"};
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
+json optional_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
-SignalTerm term_from_json(const json& j, const std::string& path) {
+// Readers. Each takes the value at `path` and an ErrorList (null: throw at the first mistake);
+// a field that cannot be read is reported and keeps its default. Defaults are the engine's
+// (scenario.hpp): a field the file leaves out keeps what a default-constructed struct holds.
+
+SignalTerm term_from_json(const json& j, const std::string& path, ErrorList* errors) {
   if (j.is_number()) return SignalTerm::constant(j.get<double>());
-  ObjectReader r(j, path);
-  if (j.size() != 1) throw CodecError(path, "a signal term has exactly one of const, sine, exp_rise");
+  ObjectReader r(j, path, errors);
+  if (j.is_object() && j.size() != 1) {
+    report(errors, path, "a signal term has exactly one of const, sine, exp_rise");
+    return {};
+  }
   SignalTerm t;
   if (r.has("const")) {
-    t = SignalTerm::constant(as_number(*r.get("const"), r.path("const")));
+    t = SignalTerm::constant(r.number("const", 0.0));
   } else if (r.has("sine")) {
-    ObjectReader s(*r.get("sine"), r.path("sine"));
+    ObjectReader s = r.object("sine");
     t = SignalTerm::sine(s.required_number("amp"), s.required_number("omega"), s.number("phase", 0.0));
     s.finish();
   } else if (r.has("exp_rise")) {
-    ObjectReader s(*r.get("exp_rise"), r.path("exp_rise"));
+    ObjectReader s = r.object("exp_rise");
     t = SignalTerm::exp_rise(s.required_number("amp"), s.required_number("rate"));
     s.finish();
   }
@@ -32,295 +42,308 @@ SignalTerm term_from_json(const json& j, const std::string& path) {
   return t;
 }
 
-TrainSpec train_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
-  TrainSpec t;
+Signal signal_at(const json& j, const std::string& path, ErrorList* errors) {
+  Signal s;
+  if (j.is_array()) {
+    for (std::size_t i = 0; i < j.size(); ++i) s.terms.push_back(term_from_json(j[i], index_path(path, i), errors));
+  } else if (j.is_object() || j.is_number()) {
+    s.terms.push_back(term_from_json(j, path, errors));
+  } else {
+    report(errors, path, std::string("expected a signal (a list of terms), got ") + type_name(j));
+  }
+  return s;
+}
+
+/// The signal at `key`, if present.
+void read_signal(ObjectReader& r, const char* key, Signal& out) {
+  if (const json* v = r.get(key)) out = signal_at(*v, r.path(key), r.errors());
+}
+
+/// The array at `key`, each element read by read(value, path, index); absent: `out` unchanged.
+template <class T, class F>
+void read_array(ObjectReader& r, const char* key, std::vector<T>& out, F&& read) {
+  const json* a = r.get(key);
+  if (!a) return;
+  if (!a->is_array()) {
+    r.fail(key, std::string("expected an array, got ") + type_name(*a));
+    return;
+  }
+  out.clear();
+  const std::string p = r.path(key);
+  for (std::size_t i = 0; i < a->size(); ++i) out.push_back(read((*a)[i], index_path(p, i), i));
+}
+
+void read_train(ObjectReader r, TrainSpec& t) {
   t.mass = r.number("mass", t.mass);
   t.motors = r.integer("motors", t.motors);
-  t.max_motor_force = r.number_or_inf("max_motor_force", kInf);
+  t.max_motor_force = r.number_or_inf("max_motor_force", t.max_motor_force);
   r.finish();
-  return t;
 }
 
-ReferenceSpec reference_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
-  ReferenceSpec ref;
-  ref.x0 = r.number("x0", 0.0);
-  if (const json* tr = r.get("transitions")) {
-    const std::string p = r.path("transitions");
-    if (!tr->is_array()) throw CodecError(p, std::string("expected an array, got ") + type_name(*tr));
-    for (std::size_t i = 0; i < tr->size(); ++i) {
-      ObjectReader t((*tr)[i], index_path(p, i));
-      ref.transitions.push_back({t.required_number("t0"), t.required_number("t1"), t.required_number("v0"),
-                                 t.required_number("v1")});
-      t.finish();
-    }
-  }
+void read_reference(ObjectReader r, ReferenceSpec& ref) {
+  ref = ReferenceSpec{};  // given: only what it says (no transitions = a constant x0)
+  ref.x0 = r.number("x0", ref.x0);
+  read_array(r, "transitions", ref.transitions, [&](const json& v, const std::string& p, std::size_t) {
+    ObjectReader t(v, p, r.errors());
+    const ReferenceTransition tr{t.required_number("t0"), t.required_number("t1"), t.required_number("v0"),
+                                 t.required_number("v1")};
+    t.finish();
+    return tr;
+  });
   r.finish();
-  return ref;
 }
 
-/// MODEL.md's speed profile, the default reference.
-ReferenceSpec paper_reference() {
-  return {0.0, {{0, 300, 0, 50}, {500, 700, 50, 80}, {1300, 1500, 80, 50}, {1700, 2000, 50, 0}}};
-}
-
-ModeSpec mode_from_json(const json& j, const std::string& path, bool first) {
-  ObjectReader r(j, path);
+ModeSpec mode_from_json(const json& j, const std::string& path, bool first, ErrorList* errors) {
+  ObjectReader r(j, path, errors);
   ModeSpec m;
-  m.from = first ? r.number("from", 0.0) : r.required_number("from");
-  m.mass = r.number("mass", 0.0);
-  m.a = r.number("a", 0.0);
-  m.b = r.number("b", 0.0);
-  m.c = r.number("c", 0.0);
-  m.theta_deg = r.number("theta_deg", 0.0);
-  m.D = r.number("D", 0.0);
-  if (const json* ramp = r.get("ramp")) {
-    ObjectReader rr(*ramp, r.path("ramp"));
-    for (int k = 0; k < kRampedParams; ++k) m.ramp[k] = rr.number(kRampNames[k], 0.0);
+  m.from = first ? r.number("from", m.from) : r.required_number("from");
+  m.mass = r.number("mass", m.mass);
+  m.a = r.number("a", m.a);
+  m.b = r.number("b", m.b);
+  m.c = r.number("c", m.c);
+  m.theta_deg = r.number("theta_deg", m.theta_deg);
+  m.D = r.number("D", m.D);
+  if (r.has("ramp")) {
+    ObjectReader rr = r.object("ramp");
+    for (int k = 0; k < kRampedParams; ++k) m.ramp[k] = rr.number(kRampNames[k], m.ramp[k]);
     rr.finish();
   }
   r.finish();
   return m;
 }
 
-DisturbanceSpec disturbance_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
+DisturbanceSpec disturbance_from_json(const json& j, const std::string& path, ErrorList* errors) {
+  ObjectReader r(j, path, errors);
   DisturbanceSpec d;
   d.from = r.required_number("from");
-  d.to = r.number_or_inf("to", kInf);
+  d.to = r.number_or_inf("to", d.to);
   d.bound = r.optional_number("bound");
-  const json* s = r.get("signal");
-  if (!s) throw CodecError(r.path("signal"), "is required");
-  d.signal = signal_from_json(*s, r.path("signal"));
+  if (!r.has("signal")) r.fail("signal", "is required");
+  read_signal(r, "signal", d.signal);
   r.finish();
   return d;
 }
 
-/// The body shared by scenario faults ("from"/"to") and fault commands ("at"/"until").
-FaultSpec fault_body_from_json(ObjectReader& r, const char* from_key, const char* to_key, double from_default) {
+/// The body shared by scenario faults ("from"/"to") and fault commands ("at"/"until"): the kind is
+/// the one field of force, effectiveness, lock_in_place that is given (none: force, the default
+/// total failure).
+FaultSpec fault_body_from_json(ObjectReader& r, FaultKeys keys, double from_default) {
   FaultSpec f;
-  f.id = r.integer("id", 0);
-  if (f.id < 0) throw CodecError(r.path("id"), "must be >= 1");
+  f.id = r.integer("id", f.id);
+  if (f.id < 0) r.fail("id", "must be >= 1");
   f.motor = r.required_integer("motor");
-  f.from = from_default;
-  if (r.has(from_key)) {
-    const std::optional<double> from = r.optional_number(from_key);
-    if (from) f.from = *from;
-  } else {
-    r.get(from_key);
-  }
-  f.to = r.number_or_inf(to_key, kInf);
+  f.from = r.optional_number(keys.from).value_or(from_default);
+  f.to = r.number_or_inf(keys.to, f.to);
   const int kinds = r.has("force") + r.has("effectiveness") + r.has("lock_in_place");
-  if (kinds > 1) throw CodecError(r.path("force"), "give only one of force, effectiveness, lock_in_place");
-  if (const json* force = r.get("force")) {
+  if (kinds > 1) {
+    r.fail("force", "give only one of force, effectiveness, lock_in_place");
+    for (const char* key : {"effectiveness", "lock_in_place"}) r.get(key);  // reported once, above
+  }
+  if (r.has("force")) {
     f.kind = FaultSpec::Kind::force;
-    f.force = signal_from_json(*force, r.path("force"));
+    read_signal(r, "force", f.force);
   } else if (r.has("effectiveness")) {
     f.kind = FaultSpec::Kind::effectiveness;
     f.effectiveness = r.required_number("effectiveness");
   } else if (r.has("lock_in_place")) {
-    if (!r.boolean("lock_in_place", false)) throw CodecError(r.path("lock_in_place"), "must be true when given");
+    if (!r.boolean("lock_in_place", true)) r.fail("lock_in_place", "must be true when given");
     f.kind = FaultSpec::Kind::lock_in_place;
-  } else {
-    f.kind = FaultSpec::Kind::force;  // documented default: total failure
-    f.force = constant_signal(0.0);
   }
-  if (const json* u = r.get("unparam")) f.unparam = signal_from_json(*u, r.path("unparam"));
-  f.unparam_bound = r.number("unparam_bound", f.unparam.bound());
+  read_signal(r, "unparam", f.unparam);
+  f.unparam_bound = r.optional_number("unparam_bound");
   return f;
 }
 
-UncertaintySpec uncertainty_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
-  UncertaintySpec u;
-  if (const json* b = r.get("delta_b")) u.delta_b = signal_from_json(*b, r.path("delta_b"));
-  if (const json* c = r.get("delta_c")) u.delta_c = signal_from_json(*c, r.path("delta_c"));
+void read_uncertainty(ObjectReader r, UncertaintySpec& u) {
+  read_signal(r, "delta_b", u.delta_b);
+  read_signal(r, "delta_c", u.delta_c);
   r.finish();
-  return u;
 }
 
-InitialSpec initial_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
-  InitialSpec i;
-  i.x = r.number("x", 0.0);
-  i.v = r.number("v", 0.0);
-  i.estimate_ratio = r.number("estimate_ratio", 0.9);
+void read_initial(ObjectReader r, InitialSpec& i) {
+  i.x = r.number("x", i.x);
+  i.v = r.number("v", i.v);
+  i.estimate_ratio = r.number("estimate_ratio", i.estimate_ratio);
   r.finish();
-  return i;
 }
 
-}  // namespace
-
-ControllerKind controller_kind(const std::string& s, const std::string& path) {
-  if (s == "adaptive") return ControllerKind::adaptive;
-  if (s == "fixed_gain") return ControllerKind::fixed_gain;
-  if (s == "pid") return ControllerKind::pid;
-  throw CodecError(path, "unknown controller kind \"" + s + "\" (adaptive, fixed_gain, pid)");
-}
-
-const char* controller_kind_name(ControllerKind k) {
-  switch (k) {
-    case ControllerKind::adaptive: return "adaptive";
-    case ControllerKind::fixed_gain: return "fixed_gain";
-    case ControllerKind::pid: return "pid";
+/// The names of an enum's values, in one table for reading and writing.
+template <class T, std::size_t N>
+struct Choices {
+  const char* what;  // for messages: "controller kind"
+  const char* names[N];
+  T values[N];
+  const char* name_of(T v) const {
+    for (std::size_t i = 0; i < N; ++i)
+      if (values[i] == v) return names[i];
+    return names[0];
   }
-  return "adaptive";
+  std::optional<T> value_of(const std::string& s) const {
+    for (std::size_t i = 0; i < N; ++i)
+      if (s == names[i]) return values[i];
+    return std::nullopt;
+  }
+  /// unknown controller kind "x": must be "adaptive", "fixed_gain" or "pid"
+  std::string unknown(const std::string& s) const {
+    std::string out = std::string("unknown ") + what + " \"" + s + "\": must be ";
+    for (std::size_t i = 0; i < N; ++i) out += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string("\"") + names[i] + "\"";
+    return out;
+  }
+};
+
+constexpr Choices<ControllerKind, 3> kControllerKinds{"controller kind",
+                                                      {"adaptive", "fixed_gain", "pid"},
+                                                      {ControllerKind::adaptive, ControllerKind::fixed_gain, ControllerKind::pid}};
+constexpr Choices<SwitchingKind, 2> kSwitchingKinds{"switching kind", {"sign", "sat"}, {SwitchingKind::sign, SwitchingKind::sat}};
+constexpr Choices<SamplingKind, 2> kSamplingKinds{"sampling", {"continuous", "zoh"}, {SamplingKind::continuous, SamplingKind::zoh}};
+
+/// A name among `choices` at `key`, if present; another one is reported.
+template <class T, std::size_t N>
+void read_choice(ObjectReader& r, const char* key, const Choices<T, N>& choices, T& out) {
+  if (!r.has(key)) return;
+  const std::string s = r.string(key, choices.name_of(out));
+  if (const std::optional<T> v = choices.value_of(s)) {
+    out = *v;
+  } else {
+    r.fail(key, choices.unknown(s));
+  }
 }
 
-namespace {
-
-ControllerSpec controller_from_json(const json& j, const std::string& path, const TrainSpec& train) {
-  ObjectReader r(j, path);
-  ControllerSpec c;
-  c.kind = controller_kind(r.string("kind", "adaptive"), r.path("kind"));
+void read_controller(ObjectReader r, ControllerSpec& c) {
+  read_choice(r, "kind", kControllerKinds, c.kind);
   c.r1 = r.number("r1", c.r1);
   c.r2 = r.number("r2", c.r2);
-  c.failure_compensation = r.boolean("failure_compensation", false);
-  c.unknown_disturbance_bounds = r.boolean("unknown_disturbance_bounds", false);
-  c.paper_signs = r.boolean("paper_signs", false);
-  c.sigma = r.number("sigma", 0.0);
-
-  // Defaults that scale with the train (MODEL.md: each loop normalised by its regressor size).
-  const double M = train.mass;
-  const int n = std::max(1, train.motors);
-  c.gains.rho = 0.1 * (c.failure_compensation ? M / n : M) / (0.35 * 0.35);
-  c.gains.xi = 20.0 * M;
-  c.gains.rho_knu = 0.5 * M / (n * 2e5 * 2e5);
-  if (const json* g = r.get("gains")) {
-    ObjectReader gr(*g, r.path("gains"));
+  c.failure_compensation = r.boolean("failure_compensation", c.failure_compensation);
+  c.unknown_disturbance_bounds = r.boolean("unknown_disturbance_bounds", c.unknown_disturbance_bounds);
+  c.paper_signs = r.boolean("paper_signs", c.paper_signs);
+  c.sigma = r.number("sigma", c.sigma);
+  if (r.has("gains")) {
+    ObjectReader gr = r.object("gains");
     AdaptationGains& G = c.gains;
     G.a = gr.number("a", G.a);
     G.b = gr.number("b", G.b);
     G.c = gr.number("c", G.c);
     G.theta = gr.number("theta", G.theta);
     G.D = gr.number("D", G.D);
-    G.rho = gr.number("rho", G.rho);
-    G.xi = gr.number("xi", G.xi);
-    G.rho_knu = gr.number("rho_knu", G.rho_knu);
+    G.rho = gr.optional_number("rho");  // null or absent: scaled with the train
+    G.xi = gr.optional_number("xi");
+    G.rho_knu = gr.optional_number("rho_knu");
     G.lambda = gr.number("lambda", G.lambda);
     gr.finish();
   }
-  if (const json* b = r.get("basis")) {
-    const std::string p = r.path("basis");
-    if (!b->is_array()) throw CodecError(p, std::string("expected an array of signals, got ") + type_name(*b));
-    for (std::size_t i = 0; i < b->size(); ++i) c.basis.push_back(signal_from_json((*b)[i], index_path(p, i)));
-  }
+  read_array(r, "basis", c.basis, [&](const json& v, const std::string& p, std::size_t) { return signal_at(v, p, r.errors()); });
   if (const json* nd = r.get("nonlinear_damping")) {
-    const std::string p = r.path("nonlinear_damping");
     if (nd->is_boolean()) {
       c.nonlinear_damping = nd->get<bool>();
     } else if (nd->is_null()) {
       c.nonlinear_damping = false;
     } else {
-      ObjectReader nr(*nd, p);
+      ObjectReader nr = r.object("nonlinear_damping");
       c.nonlinear_damping = nr.boolean("enabled", true);
       c.k1 = nr.number("k1", c.k1);
       c.k2 = nr.number("k2", c.k2);
       nr.finish();
     }
   }
-  if (const json* sw = r.get("switching")) {
-    ObjectReader sr(*sw, r.path("switching"));
-    const std::string kind = sr.string("kind", "sign");
-    if (kind == "sign") c.switching = SwitchingKind::sign;
-    else if (kind == "sat") c.switching = SwitchingKind::sat;
-    else throw CodecError(sr.path("kind"), "must be \"sign\" or \"sat\"");
+  if (r.has("switching")) {
+    ObjectReader sr = r.object("switching");
+    read_choice(sr, "kind", kSwitchingKinds, c.switching);
     c.eps = sr.number("eps", c.eps);
     sr.finish();
   }
-  {
-    const std::string s = r.string("sampling", "continuous");
-    if (s == "continuous") c.sampling = SamplingKind::continuous;
-    else if (s == "zoh") c.sampling = SamplingKind::zoh;
-    else throw CodecError(r.path("sampling"), "must be \"continuous\" or \"zoh\"");
-  }
-  if (const json* b = r.get("bounds")) {
-    ObjectReader br(*b, r.path("bounds"));
-    c.mass_max = br.number("mass_max", 0.0);
-    c.max_failed_motors = br.integer("max_failed_motors", -1);
-    if (br.has("delta0")) {
-      c.delta0 = br.number("delta0", -1.0);
-      if (c.delta0 < 0) throw CodecError(br.path("delta0"), "must be >= 0");
-    }
-    if (c.mass_max < 0 || (br.has("mass_max") && c.mass_max == 0))
-      throw CodecError(br.path("mass_max"), "must be > 0");
-    if (br.has("max_failed_motors") && c.max_failed_motors < 0)
-      throw CodecError(br.path("max_failed_motors"), "must be >= 0");
+  read_choice(r, "sampling", kSamplingKinds, c.sampling);
+  if (r.has("bounds")) {
+    ObjectReader br = r.object("bounds");
+    c.mass_max = br.optional_number("mass_max");
+    c.max_failed_motors = br.optional_integer("max_failed_motors");
+    c.delta0 = br.optional_number("delta0");
     br.finish();
   }
   if (const json* p = r.get("projection"); p && !p->is_null()) {
-    ObjectReader pr(*p, r.path("projection"));
+    ObjectReader pr = r.object("projection");
     ProjectionSpec s;
-    s.rho_min = pr.number("rho_min", 0.0);
-    s.rho_max = pr.number_or_inf("rho_max", kInf);
-    s.rho_knu_min = pr.number("rho_knu_min", 0.0);
-    s.rho_knu_max = pr.number_or_inf("rho_knu_max", kInf);
+    s.rho_min = pr.number("rho_min", s.rho_min);
+    s.rho_max = pr.number_or_inf("rho_max", s.rho_max);
+    s.rho_knu_min = pr.number("rho_knu_min", s.rho_knu_min);
+    s.rho_knu_max = pr.number_or_inf("rho_knu_max", s.rho_knu_max);
     pr.finish();
     c.projection = s;
   }
-  if (const json* pid = r.get("pid")) {
-    ObjectReader pr(*pid, r.path("pid"));
+  if (r.has("pid")) {
+    ObjectReader pr = r.object("pid");
     c.kp = pr.number("kp", c.kp);
     c.ki = pr.number("ki", c.ki);
     c.kd = pr.number("kd", c.kd);
     pr.finish();
   }
   r.finish();
-  return c;
 }
 
-LimitsSpec limits_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
-  LimitsSpec l;
+void read_limits(ObjectReader r, LimitsSpec& l) {
   l.max_abs_e = r.number("max_abs_e", l.max_abs_e);
   l.max_abs_v = r.number("max_abs_v", l.max_abs_v);
   r.finish();
-  return l;
 }
 
-ScheduledCommand schedule_entry_from_json(const json& j, const std::string& path) {
-  ObjectReader r(j, path);
+ScheduledCommand schedule_entry_from_json(const json& j, const std::string& path, ErrorList* errors) {
+  ObjectReader r(j, path, errors);
   ScheduledCommand s;
   s.at = r.required_number("at");
-  const std::string op = r.required_string("op");
+  if (!r.has("op")) {
+    r.fail("op", "is required");
+    return s;
+  }
+  const std::string op = r.string("op", "");
   if (op == "fault") {
-    s.command = InjectFault{fault_body_from_json(r, "at", "until", s.at)};
+    s.command = InjectFault{fault_body_from_json(r, {"at", "until"}, s.at)};
   } else if (op == "repair") {
     s.command = repair_command_from_json(r);
   } else if (op == "gains") {
     s.command = gain_update_from_json(r);
   } else {
-    throw CodecError(r.path("op"), "a schedule entry's op is fault, repair or gains (got \"" + op + "\")");
+    r.fail("op", "a schedule entry's op is fault, repair or gains (got \"" + op + "\")");
+    return s;
   }
   r.finish();
   return s;
 }
 
-template <class T, class F>
-std::vector<T> array_of(ObjectReader& r, const char* key, F&& read) {
-  std::vector<T> out;
-  const json* a = r.get(key);
-  if (!a) return out;
-  const std::string p = r.path(key);
-  if (!a->is_array()) throw CodecError(p, std::string("expected an array, got ") + type_name(*a));
-  for (std::size_t i = 0; i < a->size(); ++i) out.push_back(read((*a)[i], index_path(p, i), i));
-  return out;
+/// The section of the scenario a path belongs to ("faults[2].motor" -> "faults"); the run's
+/// length and grid are one section.
+std::string section_of(const std::string& path) {
+  const std::string head = path.substr(0, path.find_first_of(".["));
+  if (head == "duration" || head == "dt" || head == "output_every") return "grid";
+  return head;
+}
+
+/// Validation judges the values read. Where a field could not be read it holds its default, so
+/// the rules of its section, and of the sections that depend on it, would judge values nobody
+/// wrote: those are left out until the file reads cleanly. Every rule of the other sections is
+/// reported alongside the reading errors.
+bool judged_unread_values(const std::string& section, const std::set<std::string>& unread) {
+  static const std::map<std::string, std::vector<std::string>> depends_on = {
+      {"faults", {"train"}},  // motors
+      {"controller", {"train"}},
+      {"schedule", {"train", "faults", "controller"}},  // motors, fault ids, gains
+  };
+  if (unread.count(section) || unread.count("")) return true;
+  auto it = depends_on.find(section);
+  if (it == depends_on.end()) return false;
+  for (const std::string& other : it->second)
+    if (unread.count(other)) return true;
+  return false;
 }
 
 }  // namespace
 
-Signal signal_from_json(const json& j, const std::string& path) {
-  Signal s;
-  if (j.is_array()) {
-    for (std::size_t i = 0; i < j.size(); ++i) s.terms.push_back(term_from_json(j[i], index_path(path, i)));
-  } else if (j.is_object() || j.is_number()) {
-    s.terms.push_back(term_from_json(j, path));
-  } else {
-    throw CodecError(path, std::string("expected a signal (a list of terms), got ") + type_name(j));
-  }
-  return s;
+ControllerKind controller_kind(const std::string& s, const std::string& path) {
+  if (const std::optional<ControllerKind> k = kControllerKinds.value_of(s)) return *k;
+  throw CodecError(path, kControllerKinds.unknown(s));
 }
+
+const char* controller_kind_name(ControllerKind k) { return kControllerKinds.name_of(k); }
+
+Signal signal_from_json(const json& j, const std::string& path) { return signal_at(j, path, nullptr); }
 
 json signal_to_json(const Signal& s) {
   json a = json::array();
@@ -337,41 +360,40 @@ json signal_to_json(const Signal& s) {
 }
 
 Scenario scenario_from_json(const json& j) {
-  ObjectReader r(j, "");
-  Scenario sc;
+  ErrorList errors;
+  ObjectReader r(j, "", &errors);
+  Scenario sc;  // the engine's defaults: {} is Scenario{}
   sc.name = r.string("name", sc.name);
-  sc.description = r.string("description", "");
+  sc.description = r.string("description", sc.description);
   sc.duration = r.number("duration", sc.duration);
   sc.dt = r.number("dt", sc.dt);
   sc.output_every = r.number("output_every", sc.output_every);
-  if (const json* t = r.get("train")) sc.train = train_from_json(*t, "train");
-  sc.reference = r.has("reference") ? reference_from_json(*r.get("reference"), "reference") : paper_reference();
-  sc.modes = array_of<ModeSpec>(r, "modes", [](const json& v, const std::string& p, std::size_t i) {
-    return mode_from_json(v, p, i == 0);
+  if (r.has("train")) read_train(r.object("train"), sc.train);
+  if (r.has("reference")) read_reference(r.object("reference"), sc.reference);
+  read_array(r, "modes", sc.modes, [&](const json& v, const std::string& p, std::size_t i) {
+    return mode_from_json(v, p, i == 0, &errors);
   });
-  if (!r.has("modes")) sc.modes = {ModeSpec{0, 0, 8.63e-3, 7.295e-6, 1.12e-6, 0, 0, {}}};
-  sc.disturbance = array_of<DisturbanceSpec>(
-      r, "disturbance", [](const json& v, const std::string& p, std::size_t) { return disturbance_from_json(v, p); });
-  sc.faults = array_of<FaultSpec>(r, "faults", [](const json& v, const std::string& p, std::size_t) {
-    ObjectReader fr(v, p);
-    FaultSpec f = fault_body_from_json(fr, "from", "to", 0.0);
-    if (!fr.has("from")) throw CodecError(fr.path("from"), "is required");
+  read_array(r, "disturbance", sc.disturbance,
+             [&](const json& v, const std::string& p, std::size_t) { return disturbance_from_json(v, p, &errors); });
+  read_array(r, "faults", sc.faults, [&](const json& v, const std::string& p, std::size_t) {
+    ObjectReader fr(v, p, &errors);
+    if (!fr.has("from")) fr.fail("from", "is required");
+    FaultSpec f = fault_body_from_json(fr, {"from", "to"}, 0.0);
     fr.finish();
     return f;
   });
-  if (const json* u = r.get("uncertainty")) sc.uncertainty = uncertainty_from_json(*u, "uncertainty");
-  if (const json* i = r.get("initial")) sc.initial = initial_from_json(*i, "initial");
-  {
-    static const json empty = json::object();
-    const json* c = r.get("controller");
-    sc.controller = controller_from_json(c ? *c : empty, "controller", sc.train);
-  }
-  sc.schedule = array_of<ScheduledCommand>(
-      r, "schedule", [](const json& v, const std::string& p, std::size_t) { return schedule_entry_from_json(v, p); });
-  if (const json* l = r.get("limits")) sc.limits = limits_from_json(*l, "limits");
+  if (r.has("uncertainty")) read_uncertainty(r.object("uncertainty"), sc.uncertainty);
+  if (r.has("initial")) read_initial(r.object("initial"), sc.initial);
+  if (r.has("controller")) read_controller(r.object("controller"), sc.controller);
+  read_array(r, "schedule", sc.schedule,
+             [&](const json& v, const std::string& p, std::size_t) { return schedule_entry_from_json(v, p, &errors); });
+  if (r.has("limits")) read_limits(r.object("limits"), sc.limits);
   r.finish();
 
-  std::vector<Error> errors = validate(sc);
+  std::set<std::string> unread;
+  for (const Error& e : errors) unread.insert(section_of(e.path));
+  for (Error& e : validate(sc))
+    if (!judged_unread_values(section_of(e.path), unread)) errors.push_back(std::move(e));
   if (!errors.empty()) throw CodecError(std::move(errors));
   return sc;
 }
@@ -398,7 +420,7 @@ json fault_to_json(const FaultSpec& f) {
     case FaultSpec::Kind::lock_in_place: j["lock_in_place"] = true; break;
   }
   if (!f.unparam.empty()) j["unparam"] = signal_to_json(f.unparam);
-  j["unparam_bound"] = f.unparam_bound;
+  j["unparam_bound"] = optional_or_null(f.unparam_bound);  // null: the bound of unparam
   return j;
 }
 
@@ -484,21 +506,22 @@ json scenario_to_json(const Scenario& sc) {
   cj["r1"] = c.r1;
   cj["r2"] = c.r2;
   const AdaptationGains& G = c.gains;
-  cj["gains"] = {{"a", G.a}, {"b", G.b}, {"c", G.c}, {"theta", G.theta}, {"D", G.D}, {"rho", G.rho},
-                 {"xi", G.xi}, {"rho_knu", G.rho_knu}, {"lambda", G.lambda}};
+  // null: scaled with the train (scaled_gains()).
+  cj["gains"] = {{"a", G.a},   {"b", G.b},   {"c", G.c}, {"theta", G.theta}, {"D", G.D}, {"rho", optional_or_null(G.rho)},
+                 {"xi", optional_or_null(G.xi)}, {"rho_knu", optional_or_null(G.rho_knu)}, {"lambda", G.lambda}};
   json basis = json::array();
   for (const Signal& s : c.basis) basis.push_back(signal_to_json(s));
   cj["basis"] = basis;
   cj["failure_compensation"] = c.failure_compensation;
   cj["unknown_disturbance_bounds"] = c.unknown_disturbance_bounds;
   cj["nonlinear_damping"] = {{"enabled", c.nonlinear_damping}, {"k1", c.k1}, {"k2", c.k2}};
-  cj["switching"] = {{"kind", c.switching == SwitchingKind::sign ? "sign" : "sat"}, {"eps", c.eps}};
+  cj["switching"] = {{"kind", kSwitchingKinds.name_of(c.switching)}, {"eps", c.eps}};
   cj["paper_signs"] = c.paper_signs;
-  cj["sampling"] = c.sampling == SamplingKind::continuous ? "continuous" : "zoh";
+  cj["sampling"] = kSamplingKinds.name_of(c.sampling);
   json bounds = json::object();
-  if (c.mass_max > 0) bounds["mass_max"] = c.mass_max;
-  if (c.max_failed_motors >= 0) bounds["max_failed_motors"] = c.max_failed_motors;
-  if (c.delta0 >= 0) bounds["delta0"] = c.delta0;
+  if (c.mass_max) bounds["mass_max"] = *c.mass_max;
+  if (c.max_failed_motors) bounds["max_failed_motors"] = *c.max_failed_motors;
+  if (c.delta0) bounds["delta0"] = *c.delta0;
   cj["bounds"] = bounds;
   if (c.projection) {
     const ProjectionSpec& p = *c.projection;
@@ -523,13 +546,13 @@ json scenario_to_json(const Scenario& sc) {
 }
 
 Command fault_command_from_json(ObjectReader& r, double now) {
-  FaultSpec f = fault_body_from_json(r, "at", "until", now);
+  FaultSpec f = fault_body_from_json(r, {"at", "until"}, now);
   return InjectFault{f};
 }
 
 Command repair_command_from_json(ObjectReader& r) {
   // "id", or "fault_id" as a WebSocket command names it (there "id" is the envelope's).
-  if (r.has("id") && r.has("fault_id")) throw CodecError(r.path("fault_id"), "name the fault with id or fault_id, not both");
+  if (r.has("id") && r.has("fault_id")) r.fail("fault_id", "name the fault with id or fault_id, not both");
   RepairFault rep;
   rep.id = r.has("fault_id") ? r.required_integer("fault_id") : r.required_integer("id");
   return rep;

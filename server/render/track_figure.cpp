@@ -70,7 +70,7 @@ std::string fault_label(const FaultSpec& f) {
   return v == 0.0 ? motor + "dead (0 N)" : motor + "stuck at " + format_force(v);
 }
 
-std::string mode_label(const std::vector<ModeSpec>& modes, std::size_t i, double base_mass) {
+std::string mode_label(const std::vector<ModeSpec>& modes, std::size_t i, const TrainSpec& train) {
   const ModeSpec& base = modes.front();
   const ModeSpec& m = modes[i];
   // Appended rather than "M" + to_string(): GCC 12 warns falsely (-Wrestrict) on the latter.
@@ -81,9 +81,7 @@ std::string mode_label(const std::vector<ModeSpec>& modes, std::size_t i, double
   if (m.c > base.c * 1.01 + 1e-15) what.emplace_back("tunnel");
   if (m.theta_deg != 0.0) what.emplace_back("slope");
   if (m.D != 0.0) what.emplace_back("curve");
-  const double mass = m.mass > 0 ? m.mass : base_mass;
-  const double mass0 = base.mass > 0 ? base.mass : base_mass;
-  if (mass != mass0) what.emplace_back("load");
+  if (mode_mass(m, train) != mode_mass(base, train)) what.emplace_back("load");
   for (std::size_t k = 0; k < what.size(); ++k) label += (k == 0 ? ": " : "+") + what[k];
   return label;
 }
@@ -205,15 +203,15 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
   return f;
 }
 
-std::vector<Interval> scenario_intervals(const Scenario& sc, double end) {
+std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<FaultSpec>& faults, double end) {
   std::vector<Interval> out;
   for (std::size_t i = 0; i < sc.modes.size(); ++i) {
     const double t0 = sc.modes[i].from;
     const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
     if (t0 >= end) break;
-    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc.modes, i, sc.train.mass)});
+    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc.modes, i, sc.train)});
   }
-  for (const FaultSpec& f : sc.faults) {
+  for (const FaultSpec& f : faults) {
     if (f.from >= end || f.to <= f.from) continue;
     out.push_back({Interval::Kind::fault, f.from, std::min(f.to, end), fault_label(f)});
   }

@@ -61,7 +61,11 @@ Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPa
 /// c: the paper's tunnel section), "slope" (theta != 0), "curve" (D != 0), "load" (another
 /// mass), e.g. "M3: slope+curve"; the first mode is plain "M1". A fault is named by its motor
 /// and kind, e.g. "motor 1: stuck at 200 kN", "motor 3: 50 % effective".
-/// Pass Simulation::scenario() after a run to include the faults injected while it ran.
-std::vector<Interval> scenario_intervals(const Scenario& scenario, double end);
+/// `faults`: the scenario's, or Simulation::faults() after a run to include those injected while
+/// it ran.
+std::vector<Interval> scenario_intervals(const Scenario& scenario, const std::vector<FaultSpec>& faults, double end);
+inline std::vector<Interval> scenario_intervals(const Scenario& scenario, double end) {
+  return scenario_intervals(scenario, scenario.faults, end);
+}
 
 }  // namespace hstsim::render

@@ -27,7 +27,7 @@ TrackRecording record_track(const Scenario& scenario, const std::vector<render::
     if (sim.time() >= keep_from) keep();
   }
   r.status = sim.status();
-  c.intervals = render::scenario_intervals(sim.scenario(), scenario.duration);
+  c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), scenario.duration);
   if (r.status.state == RunState::diverged)
     c.intervals.push_back({render::Interval::Kind::fault, r.status.t, r.status.t, "diverged"});
   c.title = scenario.name;

@@ -1,9 +1,11 @@
 #pragma once
-// A naive, independent transcription of MODEL.md's closed loop: every estimate of every mode in
-// one std::vector state, the configuration looked up by searching the scenario's lists in every
-// stage, every signal evaluated with libm, a fresh vector per RK4 stage. It shares only the
-// scenario types with the engine. Two uses: the speed reference the README's ratio is measured
-// against, and a cross-check that the engine computes the same trajectory.
+// A naive, independent transcription of the closed loop of engine/MODEL.md: every estimate of
+// every mode in one std::vector state, the configuration looked up by searching the scenario's
+// lists in every stage, every signal evaluated with libm, a fresh vector per RK4 stage. It shares
+// with the engine only the scenario types and the rules that fill in a scenario's unset settings
+// (effective_controller, design_bounds); its equations, constants (g, 0.004) and fallbacks are
+// its own, on purpose. Two uses: the speed reference the README's ratio is measured against, and
+// a cross-check that the engine computes the same trajectory.
 //
 // Supports what the paper presets use: modes with ramps, disturbance pieces with known or
 // unknown bounds, force faults with unparameterizable terms, Theorems 1-5.
@@ -28,7 +30,7 @@ struct NaiveResult {
 };
 
 inline NaiveResult naive_run(const Scenario& sc) {
-  const ControllerSpec& c = sc.controller;
+  const ControllerSpec c = effective_controller(sc);
   const int n_modes = static_cast<int>(sc.modes.size());
   const int n_xi = c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0;
   const int n_dist = static_cast<int>(sc.disturbance.size());
@@ -38,7 +40,7 @@ inline NaiveResult naive_run(const Scenario& sc) {
   const double g = 9.81;
   const ReferenceProfile ref(sc.reference);
 
-  const DesignBounds b = design_bounds(sc);
+  const DesignBounds b = design_bounds(sc, c);
   auto mass_of = [&](int i) { return sc.modes[i].mass > 0 ? sc.modes[i].mass : sc.train.mass; };
   auto mode_at = [&](double t) {
     int i = 0;
@@ -125,10 +127,10 @@ inline NaiveResult naive_run(const Scenario& sc) {
         de[2] = -G.c * z2 * chi[2] * x2 * x2;
         de[3] = -G.theta * z2 * chi[3] * g;
         de[4] = -0.004 * G.D * z2 * chi[4];
-        de[5] = -G.rho * z2 * w;
+        de[5] = -*G.rho * z2 * w;
         if (c.failure_compensation) {
-          d[i_rho_knu] = G.rho_knu * z2 * xv;
-          for (int k = 0; k < n_xi; ++k) d[i_xi + k] = G.xi * z2 * varpi[k];
+          d[i_rho_knu] = *G.rho_knu * z2 * xv;
+          for (int k = 0; k < n_xi; ++k) d[i_xi + k] = *G.xi * z2 * varpi[k];
         }
         if (c.unknown_disturbance_bounds)
           for (int j = 0; j < n_dist; ++j)

@@ -40,7 +40,7 @@ const render::TrackColumns& full_run() {
       sim.step();
       keep();
     }
-    c.intervals = render::scenario_intervals(sim.scenario(), sc.duration);
+    c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), sc.duration);
     c.title = sc.name;
     return c;
   }();

@@ -120,6 +120,21 @@ TEST_F(RunCommand, RefusesBadScenarioFilesNamingTheField) {
   expect_refused(hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string()), "malformed JSON", dir_ / "o");
 }
 
+TEST_F(RunCommand, AFileWithSeveralMistakesHasThemAllReportedOneLineEach) {
+  fs::create_directories(dir_);
+  const fs::path bad = dir_ / "bad.json";
+  std::ofstream(bad) << R"({"dt": 0, "train": {"motors": 4}, "faults": [{"motor": 7, "from": 10}],
+                            "initial": {"estimate_ratio": -1}, "controller": {"r2": "fast"}})";
+  const Result r = hstsim("run --quiet --scenario " + bad.string() + " --out " + (dir_ / "o").string());
+  EXPECT_EQ(r.status, 2) << r.err;
+  EXPECT_EQ(r.err,
+            "hstsim run: controller.r2: expected a number, got a string\n"
+            "hstsim run: dt: must be > 0\n"
+            "hstsim run: faults[0].motor: motor 7 out of range 1..4\n"
+            "hstsim run: initial.estimate_ratio: must be > 0\n");
+  EXPECT_FALSE(fs::exists(dir_ / "o" / "trace.csv"));
+}
+
 TEST_F(RunCommand, AScheduledCommandTheRunRefusesIsAWarningAndInTheMetrics) {
   // Valid as a file, refused when its time comes: fault 1 has already ended at t = 3 s.
   fs::create_directories(dir_);

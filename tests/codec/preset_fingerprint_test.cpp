@@ -15,6 +15,7 @@
 #include <map>
 #include <string>
 
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
 #include "server/codec/preset_library.hpp"
 
@@ -59,12 +60,18 @@ std::uint64_t fingerprint(const std::string& preset, ControllerKind kind) {
   Scenario sc = codec::load_scenario(preset);
   sc.controller.kind = kind;
   Simulation sim(sc);
+  LyapunovMonitor monitor(sim);  // V2 and the true xi are the monitor's
+  auto sample = [&] {
+    Sample s = sim.sample();
+    monitor.annotate(s);
+    return s;
+  };
   Fnv1a h;
-  add_sample(h, sim.sample());
+  add_sample(h, sample());
   while (!sim.done()) {
     sim.step();
     add_point(h, sim.point());
-    if (sim.at_output()) add_sample(h, sim.sample());
+    if (sim.at_output()) add_sample(h, sample());
   }
   h.add(double(sim.steps()));
   h.add(double(static_cast<int>(sim.status().state)));

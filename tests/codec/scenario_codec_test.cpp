@@ -7,6 +7,9 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstring>
+
+#include "engine/core/simulation.hpp"
 
 #include "paper_cases.hpp"
 #include "server/codec/preset_library.hpp"
@@ -90,24 +93,108 @@ TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   EXPECT_EQ(scenario_from_json(scenario_to_json(sc)), sc);
 }
 
-TEST(ScenarioCodec, EmptyObjectTakesTheDocumentedDefaults) {
+// The defaults live in the engine: the JSON {} is a default-constructed Scenario, field by field
+// and run by run.
+TEST(ScenarioDefaults, EmptyObjectIsTheDefaultScenario) {
   const Scenario sc = scenario_from_text("{}");
+  EXPECT_EQ(sc, Scenario{});
   EXPECT_EQ(sc.duration, 2000.0);
   EXPECT_EQ(sc.dt, 1e-3);
   EXPECT_EQ(sc.output_every, 0.1);
   EXPECT_EQ(sc.train.motors, 16);
-  EXPECT_EQ(sc.reference.transitions.size(), 4u);
-  ASSERT_EQ(sc.modes.size(), 1u);
+  EXPECT_EQ(sc.reference, paper_reference());
+  EXPECT_EQ(sc.modes, std::vector<ModeSpec>{paper_mode()});
   EXPECT_EQ(sc.controller.kind, ControllerKind::adaptive);
-  EXPECT_NEAR(sc.controller.gains.rho, 3.265e5, 1e2);  // Theorem 1 default for M = 400 t
+  EXPECT_NEAR(*effective_controller(sc).gains.rho, 3.265e5, 1e2);  // Theorem 1 for M = 400 t
   EXPECT_TRUE(validate(sc).empty());
 }
 
-TEST(ScenarioCodec, GainDefaultsScaleWithTheTrain) {
-  const Scenario sc = scenario_from_text(R"({"train": {"mass": 2e5, "motors": 8},
-                                             "controller": {"failure_compensation": true}})");
-  EXPECT_NEAR(sc.controller.gains.rho, 0.1 * 2e5 / 8 / (0.35 * 0.35), 1e-9);
-  EXPECT_NEAR(sc.controller.gains.xi, 20 * 2e5, 1e-9);
+TEST(ScenarioDefaults, EmptyObjectRunsBitForBitAsTheDefaultScenario) {
+  Scenario cpp;
+  cpp.duration = 300;
+  Scenario file = scenario_from_text(R"({"duration": 300})");
+  Simulation a(cpp), b(file);
+  while (!a.done()) {
+    a.step();
+    b.step();
+    ASSERT_EQ(std::memcmp(&a.point(), &b.point(), sizeof(StepPoint)), 0) << "t = " << a.time();
+  }
+  EXPECT_TRUE(b.done());
+  EXPECT_EQ(a.steps(), 300000u);
+  EXPECT_EQ(a.status().state, RunState::finished);
+}
+
+// Gains that scale with the train do so whether the scenario comes from C++ or from a file.
+TEST(ScenarioDefaults, GainsScaleWithTheTrainInCppAndInFiles) {
+  const Scenario file = scenario_from_text(R"({"train": {"mass": 2e5, "motors": 8},
+                                               "controller": {"failure_compensation": true}})");
+  Scenario cpp;
+  cpp.train.mass = 2e5;
+  cpp.train.motors = 8;
+  cpp.controller.failure_compensation = true;
+  EXPECT_EQ(file, cpp);
+  const ControllerSpec c = effective_controller(cpp);
+  EXPECT_NEAR(*c.gains.rho, 0.1 * 2e5 / 8 / (0.35 * 0.35), 1e-9);
+  EXPECT_NEAR(*c.gains.xi, 20 * 2e5, 1e-9);
+  EXPECT_NEAR(*c.gains.rho_knu, 0.5 * 2e5 / (8 * 2e5 * 2e5), 1e-18);
+  // A gain given keeps its value; null asks for the scaled one again.
+  const Scenario given = scenario_from_text(R"({"controller": {"gains": {"rho": 5, "xi": null}}})");
+  EXPECT_EQ(*effective_controller(given).gains.rho, 5.0);
+  EXPECT_EQ(*effective_controller(given).gains.xi, 20 * 4e5);
+  EXPECT_EQ(scenario_from_json(scenario_to_json(given)), given);
+}
+
+// Every mistake of a file is reported, each naming its field, in reading order; rules about
+// fields that could not be read are left out (they would judge defaults nobody wrote).
+TEST(ScenarioCodec, EveryMistakeIsReported) {
+  json j = json::parse(std::string(preset_text("paper-case2")));
+  j.merge_patch(json::parse(R"({"dt": "small", "train": {"wheels": 8}, "initial": {"x": "far", "estimate_ratio": 0},
+                                "controller": {"r1": -1, "gains": {"rho": -5, "gamma": 1}},
+                                "limits": {"max_abs_e": 0}})"));
+  j["modes"][1]["theta_deg"] = 95;
+  j["faults"][0]["effectiveness"] = 0.5;  // besides its force
+  try {
+    scenario_from_json(j);
+    FAIL() << "accepted";
+  } catch (const CodecError& e) {
+    std::vector<std::string> paths;
+    for (const Error& err : e.errors()) {
+      paths.push_back(err.path);
+      EXPECT_EQ(err.kind, ErrorKind::invalid);
+      EXPECT_FALSE(err.message.empty());
+    }
+    // Reading errors first, in the file's order, then the rules of the sections that read
+    // cleanly (modes, limits); the initial state and the controller wait for their own reading
+    // errors to be fixed.
+    const std::vector<std::string> expected = {"dt",        "train.wheels",           "faults[0].force",
+                                               "initial.x", "controller.gains.gamma", "modes[1].theta_deg",
+                                               "limits.max_abs_e"};
+    EXPECT_EQ(paths, expected);
+    EXPECT_EQ(e.path(), "dt");
+  }
+  // Once the controller reads cleanly, its rules are reported too.
+  j["controller"]["gains"].erase("gamma");
+  try {
+    scenario_from_json(j);
+    FAIL();
+  } catch (const CodecError& e) {
+    std::vector<std::string> paths;
+    for (const Error& err : e.errors()) paths.push_back(err.path);
+    const std::vector<std::string> expected = {"dt",        "train.wheels",       "faults[0].force",
+                                               "initial.x", "modes[1].theta_deg", "limits.max_abs_e"};
+    EXPECT_EQ(paths, expected) << "the train did not read: the controller's rules (A1) depend on it";
+  }
+  j["train"].erase("wheels");
+  try {
+    scenario_from_json(j);
+    FAIL();
+  } catch (const CodecError& e) {
+    std::vector<std::string> paths;
+    for (const Error& err : e.errors()) paths.push_back(err.path);
+    const std::vector<std::string> expected = {"dt",          "faults[0].force",      "initial.x", "modes[1].theta_deg",
+                                               "controller.r1", "controller.gains.rho", "limits.max_abs_e"};
+    EXPECT_EQ(paths, expected);
+  }
 }
 
 TEST(ScenarioCodec, SignalShorthands) {
@@ -197,7 +284,7 @@ const BadCase kBadScenarios[] = {
     {R"({"controller": {"switching": {"eps": 0}}})", "controller.switching.eps", "> 0"},
     {R"({"controller": {"nonlinear_damping": {"k1": -1}}})", "controller.nonlinear_damping.k1", ">= 0"},
     {R"({"controller": {"failure_compensation": "yes"}})", "controller.failure_compensation", "true or false"},
-    {R"({"controller": {"bounds": {"max_failed_motors": 16}}})", "controller.max_failed_motors", "A1"},
+    {R"({"controller": {"bounds": {"max_failed_motors": 16}}})", "controller.bounds.max_failed_motors", "A1"},
     {R"({"controller": {"bounds": {"delta0": -1}}})", "controller.bounds.delta0", ">= 0"},
     {R"({"controller": {"basis": [1, 2, 3, 4, 5, 6, 7]}})", "controller.basis", "at most 6"},
     {R"({"controller": {"projection": {"rho_min": 5, "rho_max": 1}}})", "controller.projection.rho_max", "rho_min"},

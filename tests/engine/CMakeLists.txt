@@ -6,6 +6,7 @@ add_executable(engine_tests
   lyapunov_test.cpp
   naive_agreement_test.cpp
   paper_claims_test.cpp
+  sample_test.cpp
   reference_profile_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)

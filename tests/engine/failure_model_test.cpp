@@ -4,6 +4,7 @@
 
 #include <cmath>
 
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
 #include "paper_cases.hpp"
 
@@ -51,14 +52,16 @@ TEST(FailureModel, TrueXiIsTheFailureOnTheBasis) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 1300;
   Simulation sim(sc);
+  LyapunovMonitor monitor(sim);
   run_to(sim, 700);
-  EXPECT_NEAR(sim.sample().xi_true[0], 2e5, 1e-3);
-  EXPECT_NEAR(sim.sample().xi_true[1], 0.0, 1e-3);
+  ASSERT_EQ(monitor.xi_true().size(), 2u);
+  EXPECT_NEAR(monitor.xi_true()[0], 2e5, 1e-3);
+  EXPECT_NEAR(monitor.xi_true()[1], 0.0, 1e-3);
   run_to(sim, 1100);
-  EXPECT_NEAR(sim.sample().xi_true[0], 2e5, 1e-3);
-  EXPECT_NEAR(sim.sample().xi_true[1], 2e5, 1e-3);
+  EXPECT_NEAR(monitor.xi_true()[0], 2e5, 1e-3);
+  EXPECT_NEAR(monitor.xi_true()[1], 2e5, 1e-3);
   run_to(sim, 1250);
-  EXPECT_NEAR(sim.sample().xi_true[0], 0.0, 1e-6);
+  EXPECT_NEAR(monitor.xi_true()[0], 0.0, 1e-6);
 }
 
 TEST(FailureModel, UnparameterizableTermAddsToTheFailedForce) {

@@ -148,7 +148,8 @@ TEST(Simulation, LiveCommandsReplayFromASchedule) {
   // Live: commands at arbitrary step counts, one fault scheduled ahead of time.
   std::vector<ScheduledCommand> log;
   Simulation live(base);
-  std::vector<Sample> live_samples{live.sample()};
+  LyapunovMonitor monitor(live);
+  std::vector<Sample> live_samples{fixtures::observed(live, monitor)};
   std::uint64_t n = 0;
   while (!live.done()) {
     live.step();
@@ -171,7 +172,7 @@ TEST(Simulation, LiveCommandsReplayFromASchedule) {
       ASSERT_FALSE(live.apply(RepairFault{1}));
       log.push_back({live.time(), RepairFault{1}});
     }
-    if (live.at_output()) live_samples.push_back(live.sample());
+    if (live.at_output()) live_samples.push_back(fixtures::observed(live, monitor));
   }
   Scenario replay = base;
   std::stable_sort(log.begin(), log.end(), [](const auto& a, const auto& b) { return a.at < b.at; });

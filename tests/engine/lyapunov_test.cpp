@@ -170,13 +170,15 @@ TEST(Lyapunov, UndefinedForBaselines) {
   sc.duration = 1;
   sc.controller.kind = ControllerKind::fixed_gain;
   Simulation sim(sc);
-  EXPECT_TRUE(std::isnan(sim.sample().v2));
+  LyapunovMonitor monitor(sim);
+  EXPECT_TRUE(std::isnan(monitor.v2()));
 }
 
 TEST(Lyapunov, StartsAtTheReferenceValue) {
   // MODEL.md's reference run starts case 2 at V2 = 0.41 (errors of 20 % in every estimate).
   Simulation sim(fixtures::paper_case(2));
-  EXPECT_NEAR(sim.sample().v2, 0.4106, 5e-4);
+  LyapunovMonitor monitor(sim);
+  EXPECT_NEAR(monitor.v2(), 0.4106, 5e-4);
 }
 
 }  // namespace

@@ -1,6 +1,7 @@
 #pragma once
-// MODEL.md's Section VIII scenarios transcribed in C++, independently of the JSON presets under
-// assets/scenarios (a test checks that the two agree field by field).
+// The paper's Section VIII scenarios with the settings of engine/MODEL.md ("The presets"),
+// transcribed in C++ independently of the JSON presets under assets/scenarios (a test checks
+// that the two agree field by field).
 
 #include <string>
 
@@ -71,6 +72,8 @@ inline Scenario paper_case(int k) {
   } else {
     ctl.gains.rho = 3.265e5;
   }
+  ctl.gains.xi = 8.0e6;
+  ctl.gains.rho_knu = 3.125e-7;
   if (k == 4) ctl.unknown_disturbance_bounds = true;
   if (k == 5) {
     sc.uncertainty.delta_b = Signal{{SignalTerm::sine(1e-3, 0.02)}};

@@ -4,13 +4,21 @@
 #include <functional>
 #include <vector>
 
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/run_metrics.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace hstsim::fixtures {
 
+/// The sample at the simulation's point with the monitor's fields (V2, the true xi) filled in.
+inline Sample observed(const Simulation& sim, LyapunovMonitor& monitor) {
+  Sample s = sim.sample();
+  monitor.annotate(s);
+  return s;
+}
+
 struct RunResult {
-  std::vector<Sample> samples;  // at every output time
+  std::vector<Sample> samples;  // at every output time, with V2 and the true xi
   RunMetrics metrics;
   SimStatus status;
 };
@@ -19,14 +27,15 @@ struct RunResult {
 inline RunResult run(const Scenario& sc, const std::function<void(const Simulation&)>& on_step = {}) {
   RunResult r;
   Simulation sim(sc);
+  LyapunovMonitor monitor(sim);
   MetricsAccumulator acc;
   acc.add(sim.point(), 0.0);
-  if (sim.at_output()) r.samples.push_back(sim.sample());
+  if (sim.at_output()) r.samples.push_back(observed(sim, monitor));
   while (!sim.done()) {
     sim.step();
     acc.add(sim.point(), sim.last_step());
     if (on_step) on_step(sim);
-    if (sim.at_output()) r.samples.push_back(sim.sample());
+    if (sim.at_output()) r.samples.push_back(observed(sim, monitor));
   }
   r.metrics = acc.result();
   r.status = sim.status();

@@ -70,7 +70,7 @@ TEST(HeadlessRun, CollectsTheScheduledCommandsTheRunRefuses) {
   sc.schedule = {{3.0, Command{RepairFault{1}}}, {4.0, Command{g}}};
   ASSERT_TRUE(validate(sc).empty());
   double r2_at_end = 0.0;
-  const HeadlessRun run = run_headless(sc, [&](const Simulation& sim) { r2_at_end = sim.scenario().controller.r2; });
+  const HeadlessRun run = run_headless(sc, [&](const Simulation& sim) { r2_at_end = sim.controller().r2; });
   ASSERT_EQ(run.refused.size(), 1u);
   EXPECT_EQ(run.refused[0].kind, SimEvent::Kind::command_error);
   EXPECT_DOUBLE_EQ(run.refused[0].t, 3.0);
