@@ -231,7 +231,7 @@ const Bad kBad[] = {
     {"POST", "/api/faults", R"({"motor":0})", 400, "motor"},
     {"POST", "/api/faults", R"({"motor":"three"})", 400, "motor"},
     {"POST", "/api/faults", R"({"motor":3,"effectiveness":2})", 400, "effectiveness"},
-    {"POST", "/api/faults", R"({"motor":3,"at":-5})", 409, "at"},
+    {"POST", "/api/faults", R"({"motor":3,"at":-5})", 400, "at"},  // a time is >= 0 (the engine's check_fault)
     {"POST", "/api/faults", R"({"motor":3,"until":0.5})", 400, "until"},
     {"POST", "/api/faults", R"({"motor":3,"force":"big"})", 400, "force"},
     {"POST", "/api/faults", R"({"motor":3,"force":1,"lock_in_place":true})", 400, "force"},
