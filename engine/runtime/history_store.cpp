@@ -84,28 +84,29 @@ void HistoryStore::add_to_overview(const LightSample& s) {
     }
     return;
   }
-  if (overview_.size() == opt_.overview_capacity) {
-    // Full: merge neighbours, halving the resolution of the whole overview.
-    std::size_t j = 0;
-    for (std::size_t i = 0; i < overview_.size(); i += 2, ++j) {
-      Bucket merged = overview_[i];
-      if (i + 1 < overview_.size()) {
-        const Bucket& n = overview_[i + 1];
-        merged.t_last = n.t_last;
-        for (int k = 0; k < K; ++k) {
-          merged.lo[k] = std::min(merged.lo[k], n.lo[k]);
-          merged.hi[k] = std::max(merged.hi[k], n.hi[k]);
-        }
-      }
-      overview_[j] = merged;
-    }
-    overview_.resize(j);
-    bucket_width_ *= 2.0;
-  }
+  if (overview_.size() == opt_.overview_capacity) halve_overview();
   Bucket b;
   b.t_first = b.t_last = t;
   b.lo = b.hi = s.c;
   overview_.push_back(b);
+}
+
+void HistoryStore::halve_overview() {
+  std::size_t j = 0;
+  for (std::size_t i = 0; i < overview_.size(); i += 2, ++j) {
+    Bucket merged = overview_[i];
+    if (i + 1 < overview_.size()) {
+      const Bucket& n = overview_[i + 1];
+      merged.t_last = n.t_last;
+      for (int k = 0; k < K; ++k) {
+        merged.lo[k] = std::min(merged.lo[k], n.lo[k]);
+        merged.hi[k] = std::max(merged.hi[k], n.hi[k]);
+      }
+    }
+    overview_[j] = merged;
+  }
+  overview_.resize(j);
+  bucket_width_ *= 2.0;
 }
 
 double HistoryStore::first_time() const { return empty_ ? std::nan("") : run_first_; }
@@ -118,40 +119,46 @@ std::size_t HistoryStore::memory_bytes() const {
 }
 
 HistoryColumns HistoryStore::query(double t0, double t1, std::size_t max_points) const {
-  HistoryColumns out;
-  if (recent_size_ == 0 || !(t1 >= t0)) return out;
+  if (recent_size_ == 0 || !(t1 >= t0)) return {};
   max_points = std::max<std::size_t>(max_points, 2);
   const double recent_first = recent_at(0).c[LightSample::t];
   // Raw samples when the recent window covers t0, or still holds the run from its start.
-  if (t0 >= recent_first || recent_first <= run_first_) {
-    // Raw samples of the recent window within [t0, t1].
-    auto time_at = [&](std::size_t i) { return recent_at(i).c[LightSample::t]; };
-    std::size_t lo = 0, hi = recent_size_;
-    while (lo < hi) {  // first index with t >= t0
-      const std::size_t mid = (lo + hi) / 2;
-      if (time_at(mid) < t0) lo = mid + 1;
-      else hi = mid;
-    }
-    std::size_t end = lo;
-    while (end < recent_size_ && time_at(end) <= t1) ++end;
-    const std::size_t n = end - lo;
-    out.resolution = opt_.interval;
-    if (n <= max_points) {
-      for (int k = 0; k < K; ++k) out.c[k].reserve(n);
-      for (std::size_t i = lo; i < end; ++i)
-        for (int k = 0; k < K; ++k) out.c[k].push_back(recent_at(i).c[k]);
-      return out;
-    }
-    out.envelope = true;
-    const std::size_t buckets = max_points / 2;
-    for (std::size_t b = 0; b < buckets; ++b) {
-      const std::size_t first = lo + n * b / buckets, last = lo + n * (b + 1) / buckets;
-      if (first < last) push_envelope(out, first, last, [&](std::size_t i) -> const auto& { return recent_at(i).c; });
-    }
-    out.resolution = (time_at(end - 1) - time_at(lo)) / buckets;
+  if (t0 >= recent_first || recent_first <= run_first_) return query_recent(t0, t1, max_points);
+  return query_overview(t0, t1, max_points);
+}
+
+HistoryColumns HistoryStore::query_recent(double t0, double t1, std::size_t max_points) const {
+  HistoryColumns out;
+  auto time_at = [&](std::size_t i) { return recent_at(i).c[LightSample::t]; };
+  std::size_t lo = 0, hi = recent_size_;
+  while (lo < hi) {  // first index with t >= t0
+    const std::size_t mid = (lo + hi) / 2;
+    if (time_at(mid) < t0) lo = mid + 1;
+    else hi = mid;
+  }
+  std::size_t end = lo;
+  while (end < recent_size_ && time_at(end) <= t1) ++end;
+  const std::size_t n = end - lo;
+  out.resolution = opt_.interval;
+  if (n <= max_points) {
+    for (int k = 0; k < K; ++k) out.c[k].reserve(n);
+    for (std::size_t i = lo; i < end; ++i)
+      for (int k = 0; k < K; ++k) out.c[k].push_back(recent_at(i).c[k]);
     return out;
   }
-  // The overview: buckets overlapping [t0, t1], merged further if there are too many.
+  out.envelope = true;
+  const std::size_t buckets = max_points / 2;
+  for (std::size_t b = 0; b < buckets; ++b) {
+    const std::size_t first = lo + n * b / buckets, last = lo + n * (b + 1) / buckets;
+    if (first < last) push_envelope(out, first, last, [&](std::size_t i) -> const auto& { return recent_at(i).c; });
+  }
+  out.resolution = (time_at(end - 1) - time_at(lo)) / buckets;
+  return out;
+}
+
+HistoryColumns HistoryStore::query_overview(double t0, double t1, std::size_t max_points) const {
+  HistoryColumns out;
+  // The buckets overlapping [t0, t1], merged further if there are too many.
   std::size_t first = 0;
   while (first < overview_.size() && overview_[first].t_last < t0) ++first;
   std::size_t end = first;

@@ -58,6 +58,10 @@ class HistoryStore {
   };
   const LightSample& recent_at(std::size_t i) const;  // i = 0 oldest
   void add_to_overview(const LightSample& s);
+  /// Full: merges neighbours, halving the resolution of the whole overview.
+  void halve_overview();
+  HistoryColumns query_recent(double t0, double t1, std::size_t max_points) const;
+  HistoryColumns query_overview(double t0, double t1, std::size_t max_points) const;
 
   Options opt_;
   std::vector<LightSample> recent_;  // ring

@@ -38,6 +38,28 @@ std::string fmt(double v) {
   return b;
 }
 
+/// At most `cap` of `in` into `out`: all of them if they fit, else per group the samples where e
+/// is lowest and highest (in time order), so a dashboard still sees every spike.
+void thin_to_peaks(const std::vector<LightSample>& in, std::size_t cap, std::vector<LightSample>& out) {
+  const std::size_t n = in.size();
+  if (n <= cap) {
+    out.assign(in.begin(), in.end());
+    return;
+  }
+  out.reserve(cap);
+  const std::size_t groups = cap / 2;
+  for (std::size_t g = 0; g < groups; ++g) {
+    const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
+    std::size_t lo = a, hi = a;
+    for (std::size_t i = a; i < z; ++i) {
+      if (in[i].c[LightSample::e] < in[lo].c[LightSample::e]) lo = i;
+      if (in[i].c[LightSample::e] > in[hi].c[LightSample::e]) hi = i;
+    }
+    out.push_back(in[std::min(lo, hi)]);
+    if (lo != hi) out.push_back(in[std::max(lo, hi)]);
+  }
+}
+
 constexpr std::size_t kLagSamples = 20000;
 constexpr std::size_t kStreamCap = 200000;  // samples kept for dashboards if nobody takes them
 
@@ -99,27 +121,10 @@ StreamBatch SimRunner::take_stream() {
   std::lock_guard lk(mu_);
   b.seq = ++stream_seq_;
   b.xi = xi_size(base_.controller);
-  const std::size_t n = stream_.size();
-  if (n <= cap) {
-    b.samples.assign(stream_.begin(), stream_.end());
-  } else {
-    // Thin to the samples where e peaks in each group, so a dashboard still sees every spike.
-    // Done here, under the lock, so that stream_ keeps its capacity: handing the buffer out
-    // would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
-    b.samples.reserve(cap);
-    const std::size_t groups = cap / 2;
-    for (std::size_t g = 0; g < groups; ++g) {
-      const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
-      std::size_t lo = a, hi = a;
-      for (std::size_t i = a; i < z; ++i) {
-        if (stream_[i].c[LightSample::e] < stream_[lo].c[LightSample::e]) lo = i;
-        if (stream_[i].c[LightSample::e] > stream_[hi].c[LightSample::e]) hi = i;
-      }
-      b.samples.push_back(stream_[std::min(lo, hi)]);
-      if (lo != hi) b.samples.push_back(stream_[std::max(lo, hi)]);
-    }
-    b.skipped = n - b.samples.size();
-  }
+  // Thinned here, under the lock, so that stream_ keeps its capacity: handing the buffer out
+  // would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
+  thin_to_peaks(stream_, cap, b.samples);
+  b.skipped = stream_.size() - b.samples.size();
   stream_.clear();
   return b;
 }
@@ -227,15 +232,25 @@ void SimRunner::flush_records() {
   pending_records_.clear();
 }
 
-void SimRunner::run_burst(Clock::time_point deadline, double target) {
+std::uint64_t SimRunner::run_burst(std::uint64_t max_steps, double target, Clock::time_point deadline) {
   std::uint64_t n = 0;
-  while (!sim_->done() && sim_->time() < target) {
+  while (n < max_steps && !sim_->done() && sim_->time() < target) {
     sim_->step();
     record();
     if ((++n & 63) == 0 && Clock::now() >= deadline) break;
   }
   std::lock_guard lk(mu_);
   stats_.steps += n;
+  return n;
+}
+
+double SimRunner::realtime_factor(double sim_t) {
+  // Over the last second of wall time.
+  const auto now = Clock::now();
+  rtf_window_.emplace_back(now, sim_t);
+  while (rtf_window_.size() > 2 && now - rtf_window_.front().first > std::chrono::seconds(1)) rtf_window_.pop_front();
+  const double wall = std::chrono::duration<double>(now - rtf_window_.front().first).count();
+  return running_ && wall > 0.05 ? (sim_t - rtf_window_.front().second) / wall : 0.0;
 }
 
 void SimRunner::publish() {
@@ -258,12 +273,7 @@ void SimRunner::publish() {
   s->output_every = sc.output_every;
   s->duration = sc.duration;
 
-  // Real-time factor over the last second of wall time.
-  const auto now = Clock::now();
-  rtf_window_.emplace_back(now, s->t);
-  while (rtf_window_.size() > 2 && now - rtf_window_.front().first > std::chrono::seconds(1)) rtf_window_.pop_front();
-  const double wall = std::chrono::duration<double>(now - rtf_window_.front().first).count();
-  s->realtime_factor = running_ && wall > 0.05 ? (s->t - rtf_window_.front().second) / wall : 0.0;
+  s->realtime_factor = realtime_factor(s->t);
 
   std::lock_guard lk(mu_);
   s->version = ++snapshot_version_;
@@ -275,97 +285,17 @@ CommandResult SimRunner::apply(Queued& q) {
   CommandResult r;
   r.seq = ++command_seq_;
   r.t = sim_->time();
-  auto refuse = [&](Error e) {
+  std::optional<Error> refused = std::visit(Overloaded{
+                                                [&](Control& c) { return control(c); },
+                                                [&](Speed& s) { return set_speed(s); },
+                                                [&](LoadScenario& l) { return load(std::move(l.scenario)); },
+                                                [&](Command& c) { return engine_command(c, r.fault_id); },
+                                            },
+                                            q.command);
+  if (refused) {
     r.ok = false;
-    r.error = std::move(e);
-  };
-  const auto now = Clock::now();
-  std::visit(Overloaded{
-                 [&](Control& c) {
-                   switch (c.action) {
-                     case Control::Action::start:
-                       if (sim_->done()) {
-                         refuse({ErrorKind::conflict, "action",
-                                 std::string("the run has ") +
-                                     (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
-                                     "; reset it first"});
-                         return;
-                       }
-                       running_ = true;
-                       pacer_.anchor(sim_->time(), now);
-                       rtf_window_.clear();
-                       add_event("control", "started");
-                       break;
-                     case Control::Action::pause:
-                       running_ = false;
-                       add_event("control", "paused");
-                       break;
-                     case Control::Action::step: {
-                       running_ = false;
-                       if (sim_->done()) {
-                         refuse({ErrorKind::conflict, "action", "the run has ended; reset it first"});
-                         return;
-                       }
-                       std::uint64_t n = 0;
-                       auto last = Clock::now();
-                       for (; n < c.steps && !sim_->done(); ++n) {
-                         sim_->step();
-                         record();
-                         // A long step command is one command (nothing else applies before it
-                         // ends), but readers still see it progress.
-                         if ((n & 4095) == 4095 && Clock::now() - last > std::chrono::milliseconds(20)) {
-                           flush_records();
-                           publish();
-                           last = Clock::now();
-                         }
-                       }
-                       {
-                         std::lock_guard lk(mu_);
-                         stats_.steps += n;
-                       }
-                       add_event("control", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
-                       break;
-                     }
-                     case Control::Action::reset:
-                       reset_simulation();
-                       add_event("control", "reset");
-                       break;
-                   }
-                 },
-                 [&](Speed& s) {
-                   pacer_.set_speed(s.factor, s.max);
-                   pacer_.anchor(sim_->time(), now);
-                   rtf_window_.clear();
-                   add_event("speed", s.max ? "speed max" : "speed " + fmt(s.factor) + "x");
-                 },
-                 [&](LoadScenario& l) {
-                   const std::string name = l.scenario.name;
-                   {
-                     std::lock_guard lk(mu_);
-                     base_ = std::move(l.scenario);
-                   }
-                   reset_simulation();
-                   add_event("scenario", "loaded " + name);
-                 },
-                 [&](Command& c) {
-                   if (auto* inj = std::get_if<InjectFault>(&c); inj && std::isnan(inj->fault.from))
-                     inj->fault.from = sim_->time();
-                   if (auto err = sim_->apply(c)) {
-                     refuse(std::move(*err));
-                     return;
-                   }
-                   double at = sim_->time();
-                   if (auto* inj = std::get_if<InjectFault>(&c)) {
-                     r.fault_id = sim_->faults().back().id;
-                     inj->fault.id = r.fault_id;
-                     at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
-                   }
-                   rerecord();
-                   std::lock_guard lk(mu_);
-                   log_.push_back({at, c});
-                 },
-             },
-             q.command);
+    r.error = std::move(*refused);
+  }
   {
     std::lock_guard lk(mu_);
     ++stats_.commands;
@@ -376,77 +306,165 @@ CommandResult SimRunner::apply(Queued& q) {
   return r;
 }
 
-void SimRunner::loop() {
-  auto last_publish = Clock::now();
-  bool was_running = false;
-  for (;;) {
-    std::deque<Queued> batch;
-    {
-      std::lock_guard lk(mu_);
-      if (stop_) return;
-      batch.swap(queue_);
-    }
-    if (!batch.empty()) {
-      std::vector<CommandResult> results;
-      results.reserve(batch.size());
-      for (Queued& q : batch) results.push_back(apply(q));
-      // Answer after publishing, so that a client reading the state after its answer sees it.
-      publish();
-      last_publish = Clock::now();
-      for (std::size_t i = 0; i < batch.size(); ++i)
-        if (batch[i].done) batch[i].done(results[i]);
-    }
-
-    const auto now = Clock::now();
-    if (running_ && !sim_->done()) {
-      double target = kInf;
-      if (!pacer_.max()) {
-        if (pacer_.resync_if_behind(sim_->time(), now)) {
-          std::lock_guard lk(mu_);
-          ++stats_.pacing_resyncs;
-        }
-        target = pacer_.target(now);
-      }
-      run_burst(now + opt_.burst, target);
-      if (!pacer_.max()) {
-        // Pacing error in wall milliseconds: how far the run is from where the clock says.
-        const double lag_ms = std::abs(pacer_.target(Clock::now()) - sim_->time()) / pacer_.factor() * 1e3;
-        if (lag_samples_.size() < kLagSamples) {
-          lag_samples_.push_back(lag_ms);
-        } else {
-          lag_samples_[lag_next_] = lag_ms;
-          lag_next_ = (lag_next_ + 1) % kLagSamples;
-        }
-      }
-      flush_records();
-      drain_engine_events();
-      if (sim_->done()) running_ = false;
-    }
-    // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
-    if ((running_ && Clock::now() - last_publish >= std::chrono::milliseconds(20)) || (was_running && !running_)) {
-      publish();
-      last_publish = Clock::now();
-      if (!lag_samples_.empty()) {
-        std::vector<double> lags = lag_samples_;
-        const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));
-        std::nth_element(lags.begin(), lags.begin() + k, lags.end());
-        std::lock_guard lk(mu_);
-        stats_.pacing_p99_ms = lags[k];
-      }
-    }
-
-    was_running = running_;
-    std::unique_lock lk(mu_);
-    if (stop_) return;
-    if (!queue_.empty()) continue;
-    if (!running_ || sim_->done()) {
-      wake_.wait_for(lk, std::chrono::milliseconds(50));
-    } else if (!pacer_.max()) {
-      // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
-      const auto due = pacer_.due(sim_->time() + sim_->scenario().dt);
-      wake_.wait_until(lk, std::min(due, Clock::now() + std::chrono::milliseconds(2)));
-    }
+std::optional<Error> SimRunner::control(const Control& c) {
+  switch (c.action) {
+    case Control::Action::start:
+      if (sim_->done())
+        return Error{ErrorKind::conflict, "action",
+                     std::string("the run has ") + (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
+                         "; reset it first"};
+      running_ = true;
+      pacer_.anchor(sim_->time(), Clock::now());
+      rtf_window_.clear();
+      add_event("control", "started");
+      return std::nullopt;
+    case Control::Action::pause:
+      running_ = false;
+      add_event("control", "paused");
+      return std::nullopt;
+    case Control::Action::step:
+      return step_now(c.steps);
+    case Control::Action::reset:
+      reset_simulation();
+      add_event("control", "reset");
+      return std::nullopt;
   }
+  return std::nullopt;
+}
+
+std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
+  running_ = false;
+  if (sim_->done()) return Error{ErrorKind::conflict, "action", "the run has ended; reset it first"};
+  // A long step command is one command (nothing else applies before it ends), but readers
+  // still see it progress: bursts of 20 ms, each followed by a publication.
+  std::uint64_t n = 0;
+  for (;;) {
+    n += run_burst(steps - n, kInf, Clock::now() + std::chrono::milliseconds(20));
+    if (n == steps || sim_->done()) break;
+    flush_records();
+    publish();
+  }
+  add_event("control", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
+  return std::nullopt;
+}
+
+std::optional<Error> SimRunner::set_speed(const Speed& s) {
+  pacer_.set_speed(s.factor, s.max);
+  pacer_.anchor(sim_->time(), Clock::now());
+  rtf_window_.clear();
+  add_event("speed", s.max ? "speed max" : "speed " + fmt(s.factor) + "x");
+  return std::nullopt;
+}
+
+std::optional<Error> SimRunner::load(Scenario scenario) {
+  const std::string name = scenario.name;
+  {
+    std::lock_guard lk(mu_);
+    base_ = std::move(scenario);
+  }
+  reset_simulation();
+  add_event("scenario", "loaded " + name);
+  return std::nullopt;
+}
+
+std::optional<Error> SimRunner::engine_command(Command& c, int& fault_id) {
+  auto* inj = std::get_if<InjectFault>(&c);
+  if (inj && std::isnan(inj->fault.from)) inj->fault.from = sim_->time();
+  if (auto err = sim_->apply(c)) return err;
+  double at = sim_->time();
+  if (inj) {
+    fault_id = sim_->faults().back().id;
+    inj->fault.id = fault_id;
+    at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
+  }
+  rerecord();
+  std::lock_guard lk(mu_);
+  log_.push_back({at, c});
+  return std::nullopt;
+}
+
+void SimRunner::loop() {
+  last_publish_ = Clock::now();
+  for (;;) {
+    if (!apply_queued()) return;
+    if (running_ && !sim_->done()) advance_paced();
+    publish_if_due();
+    was_running_ = running_;
+    if (!wait_for_work()) return;
+  }
+}
+
+bool SimRunner::apply_queued() {
+  std::deque<Queued> batch;
+  {
+    std::lock_guard lk(mu_);
+    if (stop_) return false;
+    batch.swap(queue_);
+  }
+  if (batch.empty()) return true;
+  std::vector<CommandResult> results;
+  results.reserve(batch.size());
+  for (Queued& q : batch) results.push_back(apply(q));
+  // Answer after publishing, so that a client reading the state after its answer sees it.
+  publish();
+  last_publish_ = Clock::now();
+  for (std::size_t i = 0; i < batch.size(); ++i)
+    if (batch[i].done) batch[i].done(results[i]);
+  return true;
+}
+
+void SimRunner::advance_paced() {
+  const auto now = Clock::now();
+  double target = kInf;
+  if (!pacer_.max()) {
+    if (pacer_.resync_if_behind(sim_->time(), now)) {
+      std::lock_guard lk(mu_);
+      ++stats_.pacing_resyncs;
+    }
+    target = pacer_.target(now);
+  }
+  run_burst(std::numeric_limits<std::uint64_t>::max(), target, now + opt_.burst);
+  if (!pacer_.max()) record_lag(std::abs(pacer_.target(Clock::now()) - sim_->time()) / pacer_.factor() * 1e3);
+  flush_records();
+  drain_engine_events();
+  if (sim_->done()) running_ = false;
+}
+
+void SimRunner::record_lag(double lag_ms) {
+  if (lag_samples_.size() < kLagSamples) {
+    lag_samples_.push_back(lag_ms);
+  } else {
+    lag_samples_[lag_next_] = lag_ms;
+    lag_next_ = (lag_next_ + 1) % kLagSamples;
+  }
+}
+
+void SimRunner::publish_if_due() {
+  // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
+  if (!(running_ && Clock::now() - last_publish_ >= std::chrono::milliseconds(20)) && !(was_running_ && !running_)) return;
+  if (!lag_samples_.empty()) {
+    std::vector<double> lags = lag_samples_;
+    const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));
+    std::nth_element(lags.begin(), lags.begin() + k, lags.end());
+    std::lock_guard lk(mu_);
+    stats_.pacing_p99_ms = lags[k];
+  }
+  publish();
+  last_publish_ = Clock::now();
+}
+
+bool SimRunner::wait_for_work() {
+  std::unique_lock lk(mu_);
+  if (stop_) return false;
+  if (!queue_.empty()) return true;
+  if (!running_ || sim_->done()) {
+    wake_.wait_for(lk, std::chrono::milliseconds(50));
+  } else if (!pacer_.max()) {
+    // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
+    const auto due = pacer_.due(sim_->time() + sim_->scenario().dt);
+    wake_.wait_until(lk, std::min(due, Clock::now() + std::chrono::milliseconds(2)));
+  }
+  return true;
 }
 
 }  // namespace hstsim::runtime

@@ -15,6 +15,7 @@
 #include <limits>
 #include <memory>
 #include <mutex>
+#include <optional>
 #include <string>
 #include <thread>
 #include <vector>
@@ -123,15 +124,34 @@ class SimRunner {
     RunnerCommand command;
     Completion done;
   };
+  // The simulation thread's loop, one pass: apply what is queued, step to where the pacer says,
+  // publish at 50 Hz, sleep until there is work. apply_queued and wait_for_work return false on stop().
   void loop();
+  bool apply_queued();
+  void advance_paced();
+  void publish_if_due();
+  bool wait_for_work();
+
+  // Commands; each returns the refusal, if any.
   CommandResult apply(Queued& q);
+  std::optional<Error> control(const Control& c);
+  std::optional<Error> step_now(std::uint64_t steps);
+  std::optional<Error> set_speed(const Speed& s);
+  std::optional<Error> load(Scenario scenario);
+  std::optional<Error> engine_command(Command& c, int& fault_id);
+
   void reset_simulation();
-  void run_burst(std::chrono::steady_clock::time_point deadline, double target);
+  /// Steps until max_steps were taken, the run reaches `target` (s simulated) or ends, or the wall
+  /// clock passes `deadline` (checked every 64 steps); returns the steps taken.
+  std::uint64_t run_burst(std::uint64_t max_steps, double target, std::chrono::steady_clock::time_point deadline);
+  void record_lag(double lag_ms);
   void record();           // after each step: history and stream at the history rate
   void rerecord();         // after a command: the sample at this instant shows its effect
   void flush_records();    // hands the thread-local records to the shared stores
   void drain_engine_events();
   void publish();
+  /// Simulated over wall seconds over the last second, `sim_t` being now (0 when not running).
+  double realtime_factor(double sim_t);
   void add_event(std::string kind, std::string text, int id = 0);
 
   const RunnerOptions opt_;
@@ -147,6 +167,8 @@ class SimRunner {
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
   std::deque<std::pair<std::chrono::steady_clock::time_point, double>> rtf_window_;
+  std::chrono::steady_clock::time_point last_publish_{};
+  bool was_running_ = false;
   std::uint64_t command_seq_ = 0;
   LightSample light_;
 
