@@ -50,7 +50,7 @@ void Api::handle(const HttpRequest& req, Respond respond) {
       r.headers.emplace_back("WWW-Authenticate", "Bearer");
       return respond(r);
     }
-    if (!ctx_.guard.origin_allowed(req.header("origin"), req.header("host")))
+    if (!ctx_.guard.origin_allowed(req))
       return respond(error_response(403, "Origin", "cross-origin requests are not allowed"));
   }
 

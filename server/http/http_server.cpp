@@ -26,7 +26,7 @@ namespace hstsim::http {
 struct HttpServer::Impl {
   Impl(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions o)
       : opt(std::move(o)),
-        guard(GuardOptions{opt.bind, opt.port, opt.token, opt.allow_hosts, opt.allow_origins}),
+        guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
         api(runner, guard, metrics, files.get(), snapshots),
         strand(net::make_strand(ioc)),
@@ -47,7 +47,6 @@ struct HttpServer::Impl {
     } catch (const boost::system::system_error& e) {
       throw std::runtime_error("cannot listen on " + opt.bind + ":" + std::to_string(opt.port) + ": " + e.code().message());
     }
-    guard.set_port(listener->port());
     last_event = runner.last_event_seq();
   }
 

@@ -72,7 +72,7 @@ void HttpSession::handle() {
   if (r.path == "/ws") {
     route_ = "GET /ws";
     if (!websocket::is_upgrade(req_)) return reject(bhttp::status::bad_request, "Upgrade", "/ws speaks WebSocket only");
-    if (!state_->guard.origin_allowed(r.header("origin"), host))
+    if (!state_->guard.origin_allowed(r))
       return reject(bhttp::status::forbidden, "Origin", "WebSocket connections from other origins are not allowed");
     if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
     state_->metrics.request(route_, 101, 0.0);

@@ -22,7 +22,7 @@ struct World {
   World()
       : root(std::filesystem::temp_directory_path() / "hstsim_fuzz_web"),
         runner(codec::load_scenario("paper-case1")),
-        guard(http::GuardOptions{"127.0.0.1", 8080, "tok", {}, {}}) {
+        guard(http::GuardOptions{"127.0.0.1", "tok", {"lab.example", "proxy.example:8443"}, {}}) {
     std::filesystem::create_directories(root / "js");
     std::ofstream(root / "index.html") << "<!doctype html>";
     std::ofstream(root / "js" / "app.js") << "1";
@@ -60,7 +60,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   req.body = in.substr(std::min(pos, in.size()));
   // The guards as the session applies them, then the API.
   world->guard.host_allowed(req.header("host"));
-  world->guard.origin_allowed(req.header("origin"), req.header("host"));
+  world->guard.origin_allowed(req);
   if (!http::parse_target(req.target, req.path, req.query)) return 0;
   // Commands answer later, from the runner's thread: the callback captures nothing of this frame.
   world->api->handle(req, [](http::HttpResponse r) {

@@ -325,7 +325,7 @@ TEST_F(RestApi, StaticFilesStayInsideTheWebRoot) {
 
 TEST_F(RestApi, HostAndOriginAreChecked) {
   EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "evil.example:" + std::to_string(port_)}}).status, 403);
-  EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "127.0.0.1:1"}}).status, 403);
+  EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "evil.example"}}).status, 403);  // any port: ProxyHeaders
   EXPECT_EQ(request(port_, "GET", "/api/state", "", {{"Host", "localhost:" + std::to_string(port_)}}).status, 200);
   const json before = fingerprint();
   EXPECT_EQ(post("/api/control", {{"action", "start"}}, {{"Origin", "http://evil.example"}}).status, 403);
