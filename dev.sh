@@ -33,19 +33,22 @@ build() {
   fi
 }
 
-# Where `serve` will listen, from its own --bind/--port arguments (the server prints it again).
+# Where `serve` will listen, from its own --bind/--port/--base-path arguments (the server prints
+# it again).
 serve_address() {
-  local bind=127.0.0.1 port=8080
+  local bind=127.0.0.1 port=8080 base=/
   while [ $# -gt 0 ]; do
     case "$1" in
       --bind) bind=${2:-$bind}; shift ;;
       --bind=*) bind=${1#--bind=} ;;
       --port) port=${2:-$port}; shift ;;
       --port=*) port=${1#--port=} ;;
+      --base-path) base=${2:-$base}; shift ;;
+      --base-path=*) base=${1#--base-path=} ;;
     esac
     shift
   done
-  echo "http://$bind:$port/"
+  echo "http://$bind:$port/${base#/}"
 }
 
 # The browser test's runtime and browser, printed before and after it runs: drift shows at once.

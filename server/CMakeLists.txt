@@ -49,6 +49,7 @@ add_custom_command(
 add_library(hstsim_api STATIC
   http/api.cpp
   http/api_context.cpp
+  http/base_path.cpp
   http/fault_handlers.cpp
   http/gain_handlers.cpp
   http/history_handlers.cpp

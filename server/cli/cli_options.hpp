@@ -23,6 +23,7 @@ struct ServeOptions {
   std::string scenario = "paper-case2";
   std::string token;
   std::string web_root;                 // empty: the build's web output
+  std::string base_path;                // a reverse proxy's mount point, e.g. /hstsim/; empty: the root
   std::vector<std::string> allow_origins;
   std::vector<std::string> allow_hosts;
   int threads = 1;

@@ -26,15 +26,22 @@ int main(int argc, char** argv) {
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "no progress bar");
 
+  // The main serve options may also come from HSTSIM_* variables (the container image sets them, so
+  // that its health check and a `serve --token T` override agree); the command line wins.
   ServeOptions serve;
   CLI::App* serve_cmd = app.add_subcommand("serve", "serve the dashboard, REST and WebSocket API on one port");
-  serve_cmd->add_option("--bind", serve.bind, "address to listen on");
-  serve_cmd->add_option("--port", serve.port, "TCP port (0 = any free port)")->check(CLI::Range(0, 65535));
+  serve_cmd->add_option("--bind", serve.bind, "address to listen on")->envname("HSTSIM_BIND");
+  serve_cmd->add_option("--port", serve.port, "TCP port (0 = any free port)")->check(CLI::Range(0, 65535))->envname("HSTSIM_PORT");
   serve_cmd->add_option("--scenario", serve.scenario, "scenario file or preset name loaded at start");
-  serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws");
-  serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files");
+  serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws")
+      ->envname("HSTSIM_TOKEN");
+  serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files")->envname("HSTSIM_WEB_ROOT");
+  serve_cmd->add_option("--base-path", serve.base_path,
+                         "serve everything under this path, where a reverse proxy mounts it (e.g. /hstsim/)")
+      ->envname("HSTSIM_BASE_PATH");
   serve_cmd->add_option("--allow-origin", serve.allow_origins, "extra Origin allowed to open /ws (repeatable)");
-  serve_cmd->add_option("--allow-host", serve.allow_hosts, "extra Host header value accepted (repeatable)");
+  serve_cmd->add_option("--allow-host", serve.allow_hosts,
+                         "extra host name accepted in the Host header, on any port, or as name:port (repeatable)");
   serve_cmd->add_option("--threads", serve.threads, "I/O threads")->check(CLI::Range(1, 64));
   serve_cmd->add_option("--ws-max-message", serve.ws_max_message, "largest WebSocket message accepted, bytes (1009 beyond)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));

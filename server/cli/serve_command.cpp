@@ -44,6 +44,7 @@ int serve_command(const ServeOptions& o) {
   so.port = o.port;
   so.token = o.token;
   so.web_root = web_root;
+  so.base_path = o.base_path;
   so.allow_origins = o.allow_origins;
   so.allow_hosts = o.allow_hosts;
   so.threads = o.threads;
@@ -51,8 +52,9 @@ int serve_command(const ServeOptions& o) {
   try {
     http::HttpServer server(runner, snapshots.get(), so);
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
-    std::printf("hstsim: serving %s on http://%s:%d/ (dashboard, REST /api, WebSocket /ws)%s\n", o.scenario.c_str(),
-                host.c_str(), server.port(), o.token.empty() ? "" : "; token required");
+    const char* base = server.base_path().c_str();
+    std::printf("hstsim: serving %s on http://%s:%d%s (dashboard, REST %sapi, WebSocket %sws)%s\n", o.scenario.c_str(),
+                host.c_str(), server.port(), base, base, base, o.token.empty() ? "" : "; token required");
     std::fflush(stdout);
     server.run(true);
     runner.stop();  // before the server goes: unanswered commands hold its sessions

@@ -38,7 +38,7 @@ struct HttpServer::Impl {
     limits.ws_write_timeout_s = opt.ws_write_timeout_s;
     limits.read_timeout_s = opt.read_timeout_s;
     limits.max_ws_message = opt.ws_max_message;
-    state = std::make_shared<ServerState>(runner, api, guard, metrics, limits);
+    state = std::make_shared<ServerState>(runner, api, guard, metrics, limits, BasePath(opt.base_path));
     beast::error_code ec;
     const auto address = net::ip::make_address(opt.bind, ec);
     if (ec) throw std::runtime_error("--bind: \"" + opt.bind + "\" is not an IP address");
@@ -164,6 +164,8 @@ HttpServer::HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, S
 HttpServer::~HttpServer() { stop(); }
 
 int HttpServer::port() const { return impl_->listener->port(); }
+
+const std::string& HttpServer::base_path() const { return impl_->state->base_path.prefix(); }
 
 void HttpServer::start() { impl_->start_threads(); }
 

@@ -19,6 +19,7 @@ struct ServerOptions {
   int port = 8080;  // 0: any free port (see HttpServer::port)
   std::string token;
   std::string web_root;  // empty: no static files
+  std::string base_path;  // a proxy's mount point, e.g. "/hstsim/"; empty: the root
   std::vector<std::string> allow_origins, allow_hosts;
   int threads = 1;       // I/O threads
   std::size_t max_connections = 1024;
@@ -31,11 +32,14 @@ struct ServerOptions {
 
 class HttpServer {
  public:
-  /// Binds at once; throws std::runtime_error with the address when it cannot.
+  /// Binds at once; throws std::runtime_error with the address when it cannot, and
+  /// std::invalid_argument naming the option for a bad allowed host or base path.
   HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions options);
   ~HttpServer();
 
   int port() const;
+  /// "/" or the mount point given as base_path, normalised ("/hstsim/").
+  const std::string& base_path() const;
   /// Serves on the I/O threads until stop() or SIGINT/SIGTERM (when `handle_signals`).
   void run(bool handle_signals);
   /// Starts the I/O threads and returns (tests).

@@ -68,6 +68,10 @@ void HttpSession::handle() {
   r.target = std::string(req_.target());
   if (!parse_target(r.target, r.path, r.query)) return reject(bhttp::status::bad_request, "", "malformed request target");
   for (const auto& f : req_) r.headers[lower(std::string(f.name_string()))] = std::string(f.value());
+  if (std::optional<HttpResponse> outside = state_->base_path.enter(r)) {
+    route_ = "outside base path";
+    return send(std::move(*outside));
+  }
 
   if (r.path == "/ws") {
     route_ = "GET /ws";

@@ -11,6 +11,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/http/api.hpp"
+#include "server/http/base_path.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
 
@@ -32,14 +33,16 @@ struct SessionLimits {
 class ServerState {
  public:
   ServerState(runtime::SimRunner& runner_in, Api& api_in, RequestGuard& guard_in, ServerMetrics& metrics_in,
-              SessionLimits limits_in)
-      : runner(runner_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in) {}
+              SessionLimits limits_in, BasePath base_path_in = BasePath())
+      : runner(runner_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in),
+        base_path(std::move(base_path_in)) {}
 
   runtime::SimRunner& runner;
   Api& api;
   RequestGuard& guard;
   ServerMetrics& metrics;
   const SessionLimits limits;
+  const BasePath base_path;  // where a proxy mounts the server; "/" without one
 
   // Any thread.
   void join(const std::shared_ptr<WebSocketSession>& s);

@@ -13,6 +13,7 @@
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/http/api.hpp"
+#include "server/http/base_path.hpp"
 
 namespace {
 
@@ -62,6 +63,9 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   world->guard.host_allowed(req.header("host"));
   world->guard.origin_allowed(req);
   if (!http::parse_target(req.target, req.path, req.query)) return 0;
+  // Targets under /hstsim go through a proxy's mount point first, the rest straight to the API.
+  static const http::BasePath mount("/hstsim/");
+  if (req.path.rfind("/hstsim", 0) == 0 && mount.enter(req)) return 0;
   // Commands answer later, from the runner's thread: the callback captures nothing of this frame.
   world->api->handle(req, [](http::HttpResponse r) {
     if (r.status < 100 || r.status > 599) std::abort();
