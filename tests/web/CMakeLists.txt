@@ -16,3 +16,14 @@ set_tests_properties(dashboard_e2e PROPERTIES
   # Alone on the machine: it measures the page's frame rate.
   RUN_SERIAL TRUE
   ENVIRONMENT "HSTSIM_WEB_DIR=${PROJECT_SOURCE_DIR}/web;HSTSIM_CHROMIUM=${HSTSIM_CHROMIUM}")
+
+# The same story through Debian's nginx with the example config (docker/nginx/hstsim.conf), TLS,
+# and hstsim under --base-path /hstsim/ (tests/proxy/nginx_proxy.py starts and stops nginx).
+add_test(NAME dashboard_e2e_nginx
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/dashboard_e2e.test.mjs
+          $<TARGET_FILE:hstsim> ${PROJECT_BINARY_DIR}/web ${CMAKE_CURRENT_BINARY_DIR}/nginx --through-nginx)
+set_tests_properties(dashboard_e2e_nginx PROPERTIES
+  TIMEOUT 240
+  LABELS "web;proxy"
+  RUN_SERIAL TRUE
+  ENVIRONMENT "HSTSIM_WEB_DIR=${PROJECT_SOURCE_DIR}/web;HSTSIM_CHROMIUM=${HSTSIM_CHROMIUM}")

@@ -5,11 +5,17 @@
 // scenario upload, baseline controllers, smoothness at 100x with 10 minutes of history,
 // screenshots at 1280x720 and 400 px, the Space key, and a reconnect after the server restarts.
 //
-//   node tests/web/dashboard_e2e.test.mjs path/to/hstsim path/to/build/web OUT_DIR
+//   node tests/web/dashboard_e2e.test.mjs path/to/hstsim path/to/build/web OUT_DIR [--through-nginx]
 //
 // ctest runs it as dashboard_e2e (tests/web/CMakeLists.txt). It writes OUT_DIR/dashboard.png,
 // OUT_DIR/dashboard-narrow.png and OUT_DIR/dashboard_fps.json; with HSTSIM_UPDATE_SCREENSHOT=1 it
 // also refreshes assets/screenshots/dashboard.png.
+//
+// --through-nginx (ctest: dashboard_e2e_nginx): the same story with the page loaded from
+// https://hstsim.example.org:PORT/hstsim/, Debian's nginx with the project's example config
+// (tests/proxy/nginx_proxy.py) in front of `hstsim serve --base-path /hstsim/`, TLS with a
+// certificate made for the run (Chromium trusts exactly that certificate's key), the name mapped to
+// 127.0.0.1 inside Chromium. The test's own checks still ask hstsim directly.
 
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -22,11 +28,14 @@ import { fileURLToPath } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
-const [binary, webRoot, outDirArg] = process.argv.slice(2);
+const args = process.argv.slice(2);
+const throughNginx = args.includes('--through-nginx');
+const [binary, webRoot, outDirArg] = args.filter((a) => a !== '--through-nginx');
 if (!binary || !webRoot) {
-  console.error('usage: dashboard_e2e.test.mjs HSTSIM_BINARY WEB_ROOT [OUT_DIR]');
+  console.error('usage: dashboard_e2e.test.mjs HSTSIM_BINARY WEB_ROOT [OUT_DIR] [--through-nginx]');
   process.exit(2);
 }
+const basePath = throughNginx ? '/hstsim/' : '/';
 const outDir = outDirArg || fs.mkdtempSync(path.join(os.tmpdir(), 'hstsim-e2e-out-'));
 fs.mkdirSync(outDir, { recursive: true });
 const webDir = process.env.HSTSIM_WEB_DIR || path.join(repo, 'web');
@@ -51,7 +60,8 @@ class Server {
   constructor() { this.proc = null; this.port = 0; this.stderr = ''; }
 
   async start({ port = 0, scenario = 'paper-case2' } = {}) {
-    const proc = spawn(binary, ['serve', '--port', String(port), '--scenario', scenario, '--web-root', webRoot],
+    const mount = throughNginx ? ['--base-path', basePath, '--allow-host', 'hstsim.example.org'] : [];
+    const proc = spawn(binary, ['serve', '--port', String(port), '--scenario', scenario, '--web-root', webRoot, ...mount],
       { stdio: ['ignore', 'pipe', 'pipe'] });
     this.proc = proc;
     this.stderr = '';
@@ -66,10 +76,11 @@ class Server {
       });
       proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`hstsim serve exited with ${code}: ${this.stderr}`)); });
     });
-    const m = /http:\/\/127\.0\.0\.1:(\d+)\//.exec(line);
+    const m = /http:\/\/127\.0\.0\.1:(\d+)(\/\S*)/.exec(line);
     assert.ok(m, `no address in the first line: ${line}`);
+    assert.equal(m[2], basePath, 'served under the base path');
     this.port = Number(m[1]);
-    this.base = `http://127.0.0.1:${this.port}`;
+    this.base = `http://127.0.0.1:${this.port}${basePath.replace(/\/$/, '')}`; // + '/api/...'
     return this;
   }
 
@@ -99,14 +110,53 @@ class Server {
 }
 
 // ------------------------------------------------------------------------------------------------
+// nginx in front (--through-nginx): tests/proxy/nginx_proxy.py runs it until its stdin closes.
+
+class Proxy {
+  async start(upstream) {
+    const script = path.join(repo, 'tests/proxy/nginx_proxy.py');
+    const proc = spawn('/usr/bin/python3', [script, '--upstream', String(upstream)], { stdio: ['pipe', 'pipe', 'pipe'] });
+    this.proc = proc;
+    let err = '';
+    proc.stderr.on('data', (d) => { err += d; });
+    const info = await new Promise((resolve, reject) => {
+      let out = '';
+      const timer = setTimeout(() => reject(new Error(`nginx_proxy.py printed nothing in 20 s: ${err}`)), 20000);
+      proc.stdout.on('data', (d) => {
+        out += d;
+        const nl = out.indexOf('\n');
+        if (nl >= 0) { clearTimeout(timer); resolve(JSON.parse(out.slice(0, nl))); }
+      });
+      proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`nginx_proxy.py exited with ${code}: ${err}`)); });
+    });
+    this.origin = `https://${info.name}:${info.https_port}`;
+    this.chromiumArgs = [`--host-resolver-rules=MAP ${info.name} 127.0.0.1`, `--ignore-certificate-errors-spki-list=${info.spki}`];
+    return this;
+  }
+
+  async stop() {
+    const p = this.proc;
+    if (!p || p.exitCode !== null) return;
+    const exited = new Promise((resolve) => p.once('exit', resolve));
+    p.stdin.end(); // it stops nginx and removes its folder
+    const t = setTimeout(() => p.kill('SIGTERM'), 10000);
+    await exited;
+    clearTimeout(t);
+  }
+}
+
+// ------------------------------------------------------------------------------------------------
 // The browser, and everything the page says that it should not.
 
 const server = new Server();
+const proxy = throughNginx ? new Proxy() : null;
+let pageUrl = ''; // where the browser loads the dashboard
+let pageOrigin = ''; // the only origin the page may talk to
 let browser; // a persistent context on a fresh, empty profile
 let page;
 let profileDir;
 const problems = [];      // console errors, page errors, failed requests, HTTP errors
-const external = [];      // requests that left 127.0.0.1
+const external = [];      // requests that left the page's own origin
 let tolerateWsFailures = false; // while the server is down on purpose
 
 /** Polls fn until it returns something truthy; on timeout fails with what the page shows. */
@@ -145,6 +195,14 @@ const text = async (sel) => (await page.locator(sel).textContent()).trim();
 
 before(async () => {
   await server.start();
+  if (proxy) {
+    await proxy.start(server.port);
+    pageUrl = `${proxy.origin}${basePath}`;
+    pageOrigin = proxy.origin;
+  } else {
+    pageUrl = `${server.base}/`;
+    pageOrigin = `http://127.0.0.1:${server.port}`;
+  }
   profileDir = fs.mkdtempSync(path.join(os.tmpdir(), 'hstsim-chromium-'));
   browser = await chromium.launchPersistentContext(profileDir, {
     executablePath: chromiumPath,
@@ -152,7 +210,7 @@ before(async () => {
     viewport: { width: 1280, height: 720 },
     acceptDownloads: true,
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
-      '--no-first-run', '--disable-component-update', '--disable-sync'],
+      '--no-first-run', '--disable-component-update', '--disable-sync', ...(proxy ? proxy.chromiumArgs : [])],
   });
   page = browser.pages()[0] || await browser.newPage();
   // Which runtime and browser this run used, so that drift (a newer Node.js, a Chromium update)
@@ -179,21 +237,26 @@ before(async () => {
   });
   page.on('request', (r) => {
     const u = r.url();
-    if (!u.startsWith('http://127.0.0.1:') && !u.startsWith('ws://127.0.0.1:') && !u.startsWith('data:') && !u.startsWith('blob:')) external.push(u);
+    const wsOrigin = pageOrigin.replace(/^http/, 'ws');
+    if (!u.startsWith(`${pageOrigin}/`) && !u.startsWith(`${wsOrigin}/`) && !u.startsWith('data:') && !u.startsWith('blob:')) external.push(u);
   });
-  page.on('response', (r) => { if (r.status() >= 400) problems.push(`HTTP ${r.status()} ${r.url()}`); });
+  page.on('response', (r) => {
+    // nginx answers 502 while hstsim is down on purpose.
+    if (r.status() >= 400 && !(tolerateWsFailures && proxy && r.status() === 502)) problems.push(`HTTP ${r.status()} ${r.url()}`);
+  });
 });
 
 after(async () => {
   try { if (browser) await browser.close(); } catch { /* already gone */ }
   await server.stop();
+  if (proxy) await proxy.stop();
   if (profileDir) fs.rmSync(profileDir, { recursive: true, force: true });
 });
 
 // ------------------------------------------------------------------------------------------------
 
 test('the page loads from the server alone, connects and shows no console errors', { timeout: 30000 }, async () => {
-  await page.goto(`${server.base}/`);
+  await page.goto(pageUrl);
   await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
   assert.equal(await text('#scenario-name'), 'paper-case2');
   assert.equal(await page.locator('.plot-card').count(), 7, 'seven charts');
@@ -205,7 +268,11 @@ test('the page loads from the server alone, connects and shows no console errors
   assert.equal(await js(() => typeof globalThis.uPlot), 'function', 'uPlot was served by hstsim');
   await page.waitForTimeout(500);
   assert.deepEqual(problems, []);
-  assert.deepEqual(external, [], 'nothing is fetched from outside 127.0.0.1');
+  assert.deepEqual(external, [], `nothing is fetched from outside ${pageOrigin}`);
+  if (proxy) {
+    assert.equal(await js(() => location.href), pageUrl, 'loaded through nginx, under the mount');
+    assert.equal(await js(() => hstsim.conn.url), `${proxy.origin.replace(/^https/, 'wss')}${basePath}ws`);
+  }
 });
 
 test('starting the simulation makes the error plot grow', { timeout: 30000 }, async () => {
@@ -552,7 +619,7 @@ test('screenshots of the running dashboard at 1280x720 and 400 px wide', { timeo
   const wide = path.join(outDir, 'dashboard.png');
   await page.screenshot({ path: wide });
   assert.ok(fs.statSync(wide).size > 20000);
-  if (process.env.HSTSIM_UPDATE_SCREENSHOT === '1') {
+  if (process.env.HSTSIM_UPDATE_SCREENSHOT === '1' && !proxy) {
     fs.mkdirSync(path.join(repo, 'assets/screenshots'), { recursive: true });
     fs.copyFileSync(wide, path.join(repo, 'assets/screenshots/dashboard.png'));
   }
