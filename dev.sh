@@ -5,6 +5,7 @@
 #   ./dev.sh run [hstsim run options]       a headless run
 #   ./dev.sh bench                          engine, snapshot and server benchmarks
 #   ./dev.sh metrics-table                  the README's table: every preset, adaptive and baselines
+#   ./dev.sh container [--cold]             build the container image with podman and check it
 #   ./dev.sh build [preset]                 release (default), debug, asan, tsan
 set -euo pipefail
 cd "$(dirname "$0")"
@@ -90,6 +91,11 @@ case "$verb" in
     .ci/deps
     build release >/dev/null
     tests/bench/metrics_table.sh ;;
+  container)
+    # The host's binary is what the image's runs and snapshots are compared with.
+    .ci/deps container
+    build release hstsim hstsim_web
+    exec docker/build_and_check.sh --hstsim build/release/server/hstsim "$@" ;;
   *)
     sed -n '2,9p' "$0" | sed 's/^# \{0,1\}//'
     [ "$verb" = help ] || exit 2 ;;
