@@ -24,8 +24,16 @@ HttpResponse with_allow(HttpResponse r, const std::string& allowed) {
 }  // namespace
 
 Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-         SnapshotService* snapshots)
-    : ctx_{runner, guard, metrics, files, snapshots} {}
+         SnapshotService* snapshots, const BasePath& mount)
+    : openapi_(openapi_document(mount)), ctx_{runner, guard, metrics, files, snapshots, openapi_} {}
+
+std::string openapi_document(const BasePath& mount) {
+  if (mount.is_root()) return openapi_document();
+  nlohmann::json doc = nlohmann::json::parse(openapi_document());
+  const std::string& p = mount.prefix();
+  doc["servers"] = {{{"url", p.substr(0, p.size() - 1)}, {"description", "this server, under its --base-path"}}};
+  return doc.dump(1);
+}
 
 std::string Api::route_of(const std::string& method, const std::string& path) {
   const RouteMatch m = api_routes().match(method, path);

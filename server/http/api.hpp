@@ -11,6 +11,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/http/api_context.hpp"
+#include "server/http/base_path.hpp"
 #include "server/http/http_types.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
@@ -41,8 +42,10 @@ class Api {
  public:
   static constexpr std::size_t kMaxBody = 1 << 20;  // bytes; the session enforces it too
 
+  /// `mount`: where a reverse proxy mounts the server (--base-path); the OpenAPI document then
+  /// names it as its server. Requests reach handle() with the prefix already taken off.
   Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-      SnapshotService* snapshots);
+      SnapshotService* snapshots, const BasePath& mount = BasePath());
 
   /// Answers one request whose Host header was already checked. `respond` is called exactly
   /// once, possibly later and from another thread.
@@ -52,10 +55,14 @@ class Api {
   static std::string route_of(const std::string& method, const std::string& path);
 
  private:
+  std::string openapi_;  // before ctx_, which refers to it
   ApiContext ctx_;
 };
 
 /// The OpenAPI document served at /api/openapi.json.
 const std::string& openapi_document();
+/// The same document for a server mounted at `mount`: "servers": [{"url": "/hstsim"}] when it is
+/// not the root (paths then resolve under the mount), unchanged otherwise.
+std::string openapi_document(const BasePath& mount);
 
 }  // namespace hstsim::http

@@ -25,6 +25,7 @@ struct ApiContext {
   ServerMetrics& metrics;
   const StaticFiles* files;     // null: no dashboard files
   SnapshotService* snapshots;   // null: no renderer
+  const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
 };
 
 /// One routed request.

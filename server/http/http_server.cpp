@@ -26,9 +26,10 @@ namespace hstsim::http {
 struct HttpServer::Impl {
   Impl(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions o)
       : opt(std::move(o)),
+        mount(opt.base_path),
         guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
-        api(runner, guard, metrics, files.get(), snapshots),
+        api(runner, guard, metrics, files.get(), snapshots, mount),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),
         signals(strand, SIGINT, SIGTERM),
@@ -38,7 +39,7 @@ struct HttpServer::Impl {
     limits.ws_write_timeout_s = opt.ws_write_timeout_s;
     limits.read_timeout_s = opt.read_timeout_s;
     limits.max_ws_message = opt.ws_max_message;
-    state = std::make_shared<ServerState>(runner, api, guard, metrics, limits, BasePath(opt.base_path));
+    state = std::make_shared<ServerState>(runner, api, guard, metrics, limits, mount);
     beast::error_code ec;
     const auto address = net::ip::make_address(opt.bind, ec);
     if (ec) throw std::runtime_error("--bind: \"" + opt.bind + "\" is not an IP address");
@@ -103,6 +104,7 @@ struct HttpServer::Impl {
   }
 
   ServerOptions opt;
+  BasePath mount;  // where a reverse proxy mounts the server
   ServerMetrics metrics;
   RequestGuard guard;
   std::unique_ptr<StaticFiles> files;
@@ -165,7 +167,7 @@ HttpServer::~HttpServer() { stop(); }
 
 int HttpServer::port() const { return impl_->listener->port(); }
 
-const std::string& HttpServer::base_path() const { return impl_->state->base_path.prefix(); }
+const std::string& HttpServer::base_path() const { return impl_->mount.prefix(); }
 
 void HttpServer::start() { impl_->start_threads(); }
 

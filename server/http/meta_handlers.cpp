@@ -6,8 +6,8 @@
 
 namespace hstsim::http {
 
-void get_openapi(const ApiContext&, const ApiCall&, const Respond& respond) {
-  respond({200, "application/json", openapi_document(), {}});
+void get_openapi(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+  respond({200, "application/json", ctx.openapi, {}});
 }
 
 void get_metrics(const ApiContext& ctx, const ApiCall&, const Respond& respond) {

@@ -106,6 +106,10 @@ def check_rest(proxy, port):
                            {"Origin": origin, "Content-Type": "application/json"})
     assert status == 413 and "1 MiB" in json.loads(body)["error"]["message"], (status, body[:200])
 
+    # The OpenAPI document names the mount as its server.
+    status, _, body = call(proxy, "GET", BASE + "api/openapi.json")
+    assert status == 200 and json.loads(body)["servers"][0]["url"] == "/hstsim", json.loads(body).get("servers")
+
     # The same bytes as hstsim answers directly: a trace, and a snapshot of the same state.
     status, _, body = call(proxy, "POST", BASE + "api/control", {"action": "step", "steps": 60000}, {"Origin": origin})
     assert status == 200, (status, body)

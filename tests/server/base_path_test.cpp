@@ -5,6 +5,7 @@
 #include <stdexcept>
 #include <string>
 
+#include "server/http/api.hpp"
 #include "server/http/base_path.hpp"
 #include "server_fixture.hpp"
 
@@ -77,6 +78,11 @@ TEST_F(BasePathServer, ServesEverythingUnderThePrefix) {
   const Reply repair = request(port_, "DELETE", "/hstsim/api/faults/99");
   EXPECT_EQ(repair.status, 404) << repair.body;
   EXPECT_NE(repair.body.find("\"field\":\"id\""), std::string::npos) << repair.body;
+  // The OpenAPI document names the mount as its server; its paths are the same.
+  const json doc = get_json("/hstsim/api/openapi.json");
+  EXPECT_EQ(doc["servers"], json::parse(R"([{"url": "/hstsim", "description": "this server, under its --base-path"}])"));
+  EXPECT_EQ(doc["paths"], json::parse(http::openapi_document())["paths"]);
+  EXPECT_FALSE(json::parse(http::openapi_document()).contains("servers")) << "at the root, the default server";
   // Metrics are labelled by the route inside the mount.
   const Reply metrics = request(port_, "GET", "/hstsim/metrics");
   EXPECT_EQ(metrics.status, 200);
