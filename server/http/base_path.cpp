@@ -4,7 +4,7 @@
 #include <cctype>
 #include <stdexcept>
 
-#include "server/codec/api_codec.hpp"
+#include "server/http/api_context.hpp"
 
 namespace hstsim::http {
 
@@ -58,12 +58,11 @@ std::optional<HttpResponse> BasePath::enter(HttpRequest& req) const {
   }
   if (const std::string to = redirect_for(req.path); !to.empty()) {
     const std::size_t q = req.target.find('?');
-    HttpResponse r{307, "application/json", codec::error_json("", "this server is at " + to).dump(), {}};
+    HttpResponse r = error_response(307, "", "this server is at " + to);
     r.headers.emplace_back("Location", to + (q == std::string::npos ? "" : req.target.substr(q)));
     return r;
   }
-  return HttpResponse{404, "application/json",
-                      codec::error_json("", "not found: this server is mounted at " + prefix_).dump(), {}};
+  return error_response(404, "", "not found: this server is mounted at " + prefix_);
 }
 
 }  // namespace hstsim::http
