@@ -47,7 +47,10 @@ Simulation::Simulation(Scenario scenario)
   // Two instants closer than this are one: far below dt, far above the rounding of t.
   tol_ = std::max(1e-9 * sc_.dt, 16.0 * sc_.duration * std::numeric_limits<double>::epsilon());
 
-  for (FaultSpec& f : faults_) f.id = take_fault_id(f.id, next_fault_id_);
+  for (FaultSpec& f : faults_) {
+    f.id = take_fault_id(f.id, next_fault_id_);
+    f.unparam_bound = f.unparam_limit();  // the run's faults hold every value resolved
+  }
   locked_value_.assign(faults_.size(), 0.0);
   locked_captured_.assign(faults_.size(), 0);
   fault_was_active_.assign(faults_.size(), 0);
@@ -500,6 +503,7 @@ std::optional<Error> Simulation::inject(FaultSpec f) {
     if (f.id > 0 && g.id == f.id)
       return Error{ErrorKind::conflict, "id", "fault id " + std::to_string(f.id) + " is already in use"};
   f.id = take_fault_id(f.id, next_fault_id_);
+  f.unparam_bound = f.unparam_limit();
   unpack_into(est_);
   faults_.push_back(f);
   locked_value_.push_back(0.0);

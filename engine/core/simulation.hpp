@@ -152,8 +152,8 @@ class Simulation {
   /// The model: the scenario exactly as given to the constructor, never changed by the run.
   const Scenario& scenario() const { return sc_; }
   /// Every fault of the run, in the order of definition and injection: the scenario's (with the
-  /// ids the run gave them), then the injected ones; a repair shortens `to` (a pending fault
-  /// repaired has to == from).
+  /// ids the run gave them and their unparam bounds resolved), then the injected ones; a repair
+  /// shortens `to` (a pending fault repaired has to == from).
   const std::vector<FaultSpec>& faults() const { return faults_; }
   /// The controller settings in effect now: the scenario's with every gain resolved
   /// (effective_controller()), then as gain commands changed them.

@@ -107,3 +107,59 @@ TEST(RunEnded, EveryCommandIsAConflict) {
 
 }  // namespace
 }  // namespace hstsim
+
+namespace hstsim {
+namespace {
+
+// The model is immutable: commands change the run's data (faults(), controller(), bounds()),
+// never the scenario the run was given.
+TEST(ModelAndData, CommandsChangeTheRunsDataNotItsScenario) {
+  Scenario sc = fixtures::paper_case(3);
+  sc.duration = 50;
+  Simulation sim(sc);
+  EXPECT_EQ(sim.scenario(), sc);
+  ASSERT_EQ(sim.faults().size(), 3u);
+  EXPECT_EQ(sim.faults()[0].id, 1);  // ids given by the run
+  EXPECT_EQ(sc.faults[0].id, 0);
+  EXPECT_EQ(*sim.controller().gains.rho, *sc.controller.gains.rho);
+
+  while (sim.time() < 5.0 - 1e-9) sim.step();
+  FaultSpec loe;
+  loe.motor = 4;
+  loe.from = 5.0;
+  loe.kind = FaultSpec::Kind::effectiveness;
+  loe.effectiveness = 0.5;
+  loe.unparam = Signal{{SignalTerm::sine(700, 0.1)}};
+  ASSERT_FALSE(sim.apply(InjectFault{loe}));
+  ASSERT_FALSE(sim.apply(RepairFault{2}));
+  GainUpdate g;
+  g.r2 = 3.0;
+  g.gamma_rho = 1e4;
+  ASSERT_FALSE(sim.apply(g));
+  while (!sim.done()) sim.step();
+
+  EXPECT_EQ(sim.scenario(), sc) << "the scenario is the model: never changed by the run";
+  ASSERT_EQ(sim.faults().size(), 4u);
+  EXPECT_EQ(sim.faults()[3].id, 4);
+  EXPECT_EQ(sim.faults()[3].unparam_bound, 700.0) << "resolved in the run's data";
+  EXPECT_EQ(sim.faults()[1].to, sim.faults()[1].from) << "fault 2 was pending: cancelled";
+  EXPECT_EQ(sim.controller().r2, 3.0);
+  EXPECT_EQ(*sim.controller().gains.rho, 1e4);
+  EXPECT_EQ(sc.controller.r2, 2.0);
+}
+
+// A scenario that leaves the train-scaled gains unset runs with the resolved ones, and a run
+// reports them (the REST gains come from controller()).
+TEST(ModelAndData, TheRunsControllerHasEveryGainResolved) {
+  Scenario sc;
+  sc.duration = 1;
+  sc.train.mass = 3e5;
+  ASSERT_FALSE(sc.controller.gains.rho.has_value());
+  Simulation sim(sc);
+  ASSERT_TRUE(sim.controller().gains.rho && sim.controller().gains.xi && sim.controller().gains.rho_knu);
+  EXPECT_EQ(sim.controller(), effective_controller(sc));
+  EXPECT_DOUBLE_EQ(*sim.controller().gains.rho, 0.1 * 3e5 / (0.35 * 0.35));
+}
+
+}  // namespace
+}  // namespace hstsim
