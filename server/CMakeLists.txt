@@ -28,9 +28,9 @@ add_subdirectory(render)
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
 # Tests and fuzzers of the API link only this.
 # The OpenAPI document: the hand-written http/openapi.json completed by openapi_generator with
-# what C++ holds the one copy of (the version), then embedded.
+# what C++ holds the one copy of (the version, the gain table), then embedded.
 add_executable(openapi_generator http/openapi_generator.cpp)
-target_link_libraries(openapi_generator PRIVATE hstsim_version nlohmann_json::nlohmann_json hstsim_warnings)
+target_link_libraries(openapi_generator PRIVATE hstsim_engine hstsim_version nlohmann_json::nlohmann_json hstsim_warnings)
 set(HSTSIM_OPENAPI_JSON ${CMAKE_CURRENT_BINARY_DIR}/openapi.json)
 add_custom_command(
   OUTPUT ${HSTSIM_OPENAPI_JSON}

@@ -2,6 +2,7 @@
 
 #include <cmath>
 #include <cstring>
+#include <iterator>
 #include <string>
 
 #include "engine/core/scenario.hpp"
@@ -10,59 +11,70 @@ namespace hstsim {
 
 namespace {
 
-/// One scalar setting: its flat REST name, its path inside the scenario's controller object,
-/// where it lives in ControllerSpec (exactly one of the three members is set) and GainUpdate,
-/// and its lower limit.
+/// One scalar setting: what the world sees of it (GainInfo), and where it lives in
+/// ControllerSpec (exactly one of the four members is set).
 struct GainField {
-  const char* name;
-  const char* path;
-  double ControllerSpec::*spec_member;    // direct member
-  double AdaptationGains::*gains_member;  // member of ControllerSpec::gains
+  GainInfo info;
+  double ControllerSpec::*spec_member;                    // a direct member
+  double AdaptationGains::*gains_member;                  // a member of ControllerSpec::gains
   std::optional<double> AdaptationGains::*scaled_member;  // a gain that may scale with the train
-  std::optional<double> GainUpdate::*update_member;
-  bool strictly_positive;
+  std::optional<double> ControllerSpec::*bound_member;    // a designer bound that may be derived
 };
 
 using C = ControllerSpec;
 using G = AdaptationGains;
 using U = GainUpdate;
+// Units follow from each law with z2 in m/s (engine/MODEL.md): e.g. a_h' = -Gamma_a z2 chi_a
+// makes Gamma_a 1/s^2, rho_h' = -Gamma_m z2 w (w in m/s^2, rho_h in kg) makes it kg s^2/m^2.
 const GainField kFields[] = {
-    {"r1", "r1", &C::r1, nullptr, nullptr, &U::r1, true},
-    {"r2", "r2", &C::r2, nullptr, nullptr, &U::r2, true},
-    {"gamma_a", "gains.a", nullptr, &G::a, nullptr, &U::gamma_a, false},
-    {"gamma_b", "gains.b", nullptr, &G::b, nullptr, &U::gamma_b, false},
-    {"gamma_c", "gains.c", nullptr, &G::c, nullptr, &U::gamma_c, false},
-    {"gamma_theta", "gains.theta", nullptr, &G::theta, nullptr, &U::gamma_theta, false},
-    {"gamma_D", "gains.D", nullptr, &G::D, nullptr, &U::gamma_D, false},
-    {"gamma_rho", "gains.rho", nullptr, nullptr, &G::rho, &U::gamma_rho, false},
-    {"gamma_xi", "gains.xi", nullptr, nullptr, &G::xi, &U::gamma_xi, false},
-    {"gamma_rho_knu", "gains.rho_knu", nullptr, nullptr, &G::rho_knu, &U::gamma_rho_knu, false},
-    {"gamma_lambda", "gains.lambda", nullptr, &G::lambda, nullptr, &U::gamma_lambda, false},
-    {"k1", "nonlinear_damping.k1", &C::k1, nullptr, nullptr, &U::k1, false},
-    {"k2", "nonlinear_damping.k2", &C::k2, nullptr, nullptr, &U::k2, false},
-    {"eps", "switching.eps", &C::eps, nullptr, nullptr, &U::eps, true},
-    {"sigma", "sigma", &C::sigma, nullptr, nullptr, &U::sigma, false},
-    {"kp", "pid.kp", &C::kp, nullptr, nullptr, &U::kp, false},
-    {"ki", "pid.ki", &C::ki, nullptr, nullptr, &U::ki, false},
-    {"kd", "pid.kd", &C::kd, nullptr, nullptr, &U::kd, false},
+    {{"r1", "r1", "r₁", "1/s", "backstepping gain on z₁", true, &U::r1}, &C::r1, nullptr, nullptr, nullptr},
+    {{"r2", "r2", "r₂", "1/s", "backstepping gain on z₂", true, &U::r2}, &C::r2, nullptr, nullptr, nullptr},
+    {{"gamma_a", "gains.a", "Γₐ", "1/s^2", "adaptation gain of â", false, &U::gamma_a}, nullptr, &G::a, nullptr, nullptr},
+    {{"gamma_b", "gains.b", "Γ_b", "1/m^2", "adaptation gain of b̂", false, &U::gamma_b}, nullptr, &G::b, nullptr, nullptr},
+    {{"gamma_c", "gains.c", "Γ_c", "s^2/m^4", "adaptation gain of ĉ", false, &U::gamma_c}, nullptr, &G::c, nullptr, nullptr},
+    {{"gamma_theta", "gains.theta", "Γ_θ", "s^2/m^2", "adaptation gain of the slope estimate", false, &U::gamma_theta},
+     nullptr, &G::theta, nullptr, nullptr},
+    {{"gamma_D", "gains.D", "Γ_D", "s^2/m^2", "adaptation gain of the curvature estimate", false, &U::gamma_D},
+     nullptr, &G::D, nullptr, nullptr},
+    {{"gamma_rho", "gains.rho", "Γ_ρ", "kg s^2/m^2", "adaptation gain of ρ̂ (1/mass)", false, &U::gamma_rho},
+     nullptr, nullptr, &G::rho, nullptr},
+    {{"gamma_xi", "gains.xi", "Γ_ξ", "N/m", "adaptation gain of ξ̂ (failed force)", false, &U::gamma_xi},
+     nullptr, nullptr, &G::xi, nullptr},
+    {{"gamma_rho_knu", "gains.rho_knu", "Γ_ρkν", "1/J", "adaptation gain of ρ̂ₖᵥ (1/healthy motors)", false, &U::gamma_rho_knu},
+     nullptr, nullptr, &G::rho_knu, nullptr},
+    {{"gamma_lambda", "gains.lambda", "Γ_λ", "1/s^2", "adaptation gain of the disturbance bound λ̂", false, &U::gamma_lambda},
+     nullptr, &G::lambda, nullptr, nullptr},
+    {{"k1", "nonlinear_damping.k1", "k₁", "s/m^2", "nonlinear damping, z₂ x₂²", false, &U::k1}, &C::k1, nullptr, nullptr, nullptr},
+    {{"k2", "nonlinear_damping.k2", "k₂", "s^3/m^4", "nonlinear damping, z₂ x₂⁴", false, &U::k2}, &C::k2, nullptr, nullptr, nullptr},
+    {{"eps", "switching.eps", "ε", "m/s", "boundary layer of sat(z₂/ε)", true, &U::eps}, &C::eps, nullptr, nullptr, nullptr},
+    {{"sigma", "sigma", "σ", "1/s", "σ-modification leakage", false, &U::sigma}, &C::sigma, nullptr, nullptr, nullptr},
+    {{"delta0", "bounds.delta0", "δ₀", "N", "bound of the unparameterizable terms", false, &U::delta0},
+     nullptr, nullptr, nullptr, &C::delta0},
+    {{"kp", "pid.kp", "k_p", "N/m", "PID baseline, proportional", false, &U::kp}, &C::kp, nullptr, nullptr, nullptr},
+    {{"ki", "pid.ki", "k_i", "N/(m s)", "PID baseline, integral", false, &U::ki}, &C::ki, nullptr, nullptr, nullptr},
+    {{"kd", "pid.kd", "k_d", "N s/m", "PID baseline, derivative", false, &U::kd}, &C::kd, nullptr, nullptr, nullptr},
 };
 
 void set_field(ControllerSpec& c, const GainField& f, double v) {
   if (f.spec_member) c.*(f.spec_member) = v;
   else if (f.gains_member) c.gains.*(f.gains_member) = v;
-  else c.gains.*(f.scaled_member) = v;
+  else if (f.scaled_member) c.gains.*(f.scaled_member) = v;
+  else c.*(f.bound_member) = v;
 }
-/// nullopt: a gain left to scale with the train.
+/// nullopt: a gain left to scale with the train, or a bound left to be derived.
 std::optional<double> field_value(const ControllerSpec& c, const GainField& f) {
   if (f.spec_member) return c.*(f.spec_member);
   if (f.gains_member) return c.gains.*(f.gains_member);
-  return c.gains.*(f.scaled_member);
+  if (f.scaled_member) return c.gains.*(f.scaled_member);
+  return c.*(f.bound_member);
 }
+
+constexpr const char* kSwitchingNames[] = {"sign", "sat"};
 
 std::optional<std::string> range_error(const GainField& f, double v) {
   if (!std::isfinite(v)) return "must be a finite number";
-  if (f.strictly_positive && !(v > 0)) return "must be > 0";
-  if (!f.strictly_positive && v < 0) return "must be >= 0";
+  if (f.info.strictly_positive && !(v > 0)) return "must be > 0";
+  if (!f.info.strictly_positive && v < 0) return "must be >= 0";
   return std::nullopt;
 }
 
@@ -72,15 +84,13 @@ std::vector<Error> check_controller(const ControllerSpec& c, int motors) {
   std::vector<Error> errors;
   for (const GainField& f : kFields)
     if (const std::optional<double> v = field_value(c, f))
-      if (auto e = range_error(f, *v)) errors.push_back({ErrorKind::invalid, f.path, *e});
+      if (auto e = range_error(f, *v)) errors.push_back({ErrorKind::invalid, f.info.path, *e});
   if (c.basis.size() > static_cast<std::size_t>(kMaxBasisSignals))
     errors.push_back({ErrorKind::invalid, "basis", "at most " + std::to_string(kMaxBasisSignals) + " basis signals"});
   if (c.mass_max && !(std::isfinite(*c.mass_max) && *c.mass_max > 0))
     errors.push_back({ErrorKind::invalid, "bounds.mass_max", "must be > 0"});
   if (c.max_failed_motors && (*c.max_failed_motors < 0 || *c.max_failed_motors > motors - 1))
     errors.push_back({ErrorKind::invalid, "bounds.max_failed_motors", "must be within 0..motors-1 (assumption A1)"});
-  if (c.delta0 && !(std::isfinite(*c.delta0) && *c.delta0 >= 0))
-    errors.push_back({ErrorKind::invalid, "bounds.delta0", "must be >= 0"});
   if (c.projection) {
     const ProjectionSpec& p = *c.projection;
     if (!(p.rho_min >= 0 && p.rho_max > p.rho_min)) errors.push_back({ErrorKind::invalid, "projection.rho_max", "need 0 <= rho_min < rho_max"});
@@ -93,19 +103,16 @@ std::vector<Error> check_controller(const ControllerSpec& c, int motors) {
 std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
   ControllerSpec next = c;
   for (const GainField& f : kFields) {
-    const std::optional<double>& v = u.*(f.update_member);
+    const std::optional<double>& v = u.*(f.info.update);
     if (!v) continue;
-    if (auto e = range_error(f, *v)) return Error{ErrorKind::invalid, f.name, *e};
+    if (auto e = range_error(f, *v)) return Error{ErrorKind::invalid, f.info.name, *e};
     set_field(next, f, *v);
   }
-  if (u.delta0) {
-    if (!(std::isfinite(*u.delta0) && *u.delta0 >= 0)) return Error{ErrorKind::invalid, "delta0", "must be >= 0"};
-    next.delta0 = *u.delta0;
-  }
   if (u.switching) {
-    if (*u.switching == "sign") {
+    // kSwitchingNames in SwitchingKind's order.
+    if (*u.switching == kSwitchingNames[0]) {
       next.switching = SwitchingKind::sign;
-    } else if (*u.switching == "sat") {
+    } else if (*u.switching == kSwitchingNames[1]) {
       next.switching = SwitchingKind::sat;
     } else {
       return Error{ErrorKind::invalid, "switching", "must be \"sign\" or \"sat\""};
@@ -115,20 +122,32 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
   return std::nullopt;
 }
 
+const std::vector<GainInfo>& gain_table() {
+  static const std::vector<GainInfo> table = [] {
+    std::vector<GainInfo> v;
+    for (const GainField& f : kFields) v.push_back(f.info);
+    return v;
+  }();
+  return table;
+}
+
 const std::vector<const char*>& gain_names() {
   static const std::vector<const char*> names = [] {
     std::vector<const char*> v;
-    for (const GainField& f : kFields) v.push_back(f.name);
-    v.push_back("delta0");
+    for (const GainField& f : kFields) v.push_back(f.info.name);
     return v;
   }();
   return names;
 }
 
+const std::vector<const char*>& switching_names() {
+  static const std::vector<const char*> names(std::begin(kSwitchingNames), std::end(kSwitchingNames));
+  return names;
+}
+
 std::optional<double> gain_value(const ControllerSpec& c, const char* name) {
   for (const GainField& f : kFields)
-    if (std::strcmp(f.name, name) == 0) return field_value(c, f);
-  if (std::strcmp(name, "delta0") == 0) return c.delta0;  // unset: see design_bounds()
+    if (std::strcmp(f.info.name, name) == 0) return field_value(c, f);  // delta0 unset: see design_bounds()
   return std::nullopt;
 }
 

@@ -19,8 +19,29 @@ std::vector<Error> check_controller(const ControllerSpec& c, int motors);
 /// `c` is left unchanged.
 std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
 
-/// The flat gain names of GET/POST /api/gains, in display order.
+/// One controller setting that a live gain update may change, and what a display, a schema
+/// or a document needs to know of it.
+struct GainInfo {
+  const char* name;         // flat name in REST, WebSocket and schedule bodies: "gamma_rho"
+  const char* path;         // where a scenario file holds it, under "controller": "gains.rho"
+  const char* symbol;       // as the paper writes it (UTF-8), for displays: "Γ_ρ"
+  const char* unit;         // SI; "" for a pure number
+  const char* description;  // one line, for tooltips and documents
+  bool strictly_positive;   // its range: > 0, else >= 0
+  std::optional<double> GainUpdate::*update;  // its field in a GainUpdate
+};
+
+/// The one table of the gains, in display order. Scenario validation, live updates, the codec's
+/// gain bodies (REST, WebSocket, schedule), GET /api/gains and /api/gains/schema, the OpenAPI
+/// document (generated from it at build time) and the dashboard's gain panel (which reads it
+/// from the server) all go through it.
+const std::vector<GainInfo>& gain_table();
+
+/// The table's names, in its order.
 const std::vector<const char*>& gain_names();
+
+/// The switching kinds a gain update may name: "sign", "sat".
+const std::vector<const char*>& switching_names();
 
 /// Reads a gain by its flat name (switching excluded); nullopt for an unknown name or a setting
 /// left unset (read an effective_controller() for the values a run uses).

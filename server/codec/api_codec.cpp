@@ -210,13 +210,27 @@ json error_json(const std::vector<Error>& errors) {
 
 json gains_to_json(const ControllerSpec& c, const DesignBounds& b) {
   json j = json::object();
-  for (const char* name : gain_names()) {
-    if (std::string(name) == "delta0") continue;
-    j[name] = *gain_value(c, name);
-  }
-  j["delta0"] = b.delta0;  // the resolved bound, also when the scenario left it to its default
-  j["switching"] = c.switching == SwitchingKind::sign ? "sign" : "sat";
+  // A run's controller has every gain resolved, and its bounds say what delta0 is in use, also
+  // when the scenario left it to be derived.
+  for (const GainInfo& g : gain_table()) j[g.name] = gain_value(c, g.name).value_or(0.0);
+  j["delta0"] = b.delta0;
+  j["switching"] = switching_names()[c.switching == SwitchingKind::sign ? 0 : 1];
   return j;
+}
+
+json gain_schema_json() {
+  json gains = json::array();
+  for (const GainInfo& g : gain_table())
+    gains.push_back({{"name", g.name},
+                     {"symbol", g.symbol},
+                     {"unit", g.unit},
+                     {"description", g.description},
+                     {"scenario_field", std::string("controller.") + g.path},
+                     {"minimum", 0},
+                     {"exclusive_minimum", g.strictly_positive}});
+  json switching = json::array();
+  for (const char* s : switching_names()) switching.push_back(s);
+  return {{"gains", gains}, {"switching", switching}};
 }
 
 json faults_to_json(const std::vector<runtime::FaultView>& faults) {

@@ -47,7 +47,11 @@ nlohmann::json error_json(const std::string& field, const std::string& message);
 /// A WebSocket error message: {"type": "error", "id", "op" (when known)} beside an error body.
 nlohmann::json ws_error_message(const nlohmann::json& id, const std::string& op, nlohmann::json body);
 nlohmann::json state_to_json(const runtime::Snapshot& s);
+/// GET /api/gains: every gain of the table by its flat name, and "switching".
 nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
+/// GET /api/gains/schema: the gain table, {"gains": [{name, symbol, unit, description,
+/// scenario_field, minimum, exclusive_minimum}], "switching": [names]}.
+nlohmann::json gain_schema_json();
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);
 /// The few fields a dashboard's status line needs with every batch.

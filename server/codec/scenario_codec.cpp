@@ -4,6 +4,8 @@
 #include <map>
 #include <set>
 
+#include "engine/core/gain_rules.hpp"
+
 namespace hstsim::codec {
 
 using nlohmann::json;
@@ -439,28 +441,8 @@ json command_to_json(const Command& c) {
     j["id"] = rep->id;
   } else if (const auto* g = std::get_if<GainUpdate>(&c)) {
     j["op"] = "gains";
-    auto put = [&](const char* name, const std::optional<double>& v) {
-      if (v) j[name] = *v;
-    };
-    put("r1", g->r1);
-    put("r2", g->r2);
-    put("gamma_a", g->gamma_a);
-    put("gamma_b", g->gamma_b);
-    put("gamma_c", g->gamma_c);
-    put("gamma_theta", g->gamma_theta);
-    put("gamma_D", g->gamma_D);
-    put("gamma_rho", g->gamma_rho);
-    put("gamma_xi", g->gamma_xi);
-    put("gamma_rho_knu", g->gamma_rho_knu);
-    put("gamma_lambda", g->gamma_lambda);
-    put("k1", g->k1);
-    put("k2", g->k2);
-    put("eps", g->eps);
-    put("sigma", g->sigma);
-    put("delta0", g->delta0);
-    put("kp", g->kp);
-    put("ki", g->ki);
-    put("kd", g->kd);
+    for (const GainInfo& gain : gain_table())
+      if (const std::optional<double>& v = (*g).*(gain.update)) j[gain.name] = *v;
     if (g->switching) j["switching"] = *g->switching;
   }
   return j;
@@ -560,28 +542,8 @@ Command repair_command_from_json(ObjectReader& r) {
 
 GainUpdate gain_update_from_json(ObjectReader& r) {
   GainUpdate g;
-  auto num = [&](const char* name, std::optional<double>& dst) {
-    if (r.has(name)) dst = r.number(name, 0.0);
-  };
-  num("r1", g.r1);
-  num("r2", g.r2);
-  num("gamma_a", g.gamma_a);
-  num("gamma_b", g.gamma_b);
-  num("gamma_c", g.gamma_c);
-  num("gamma_theta", g.gamma_theta);
-  num("gamma_D", g.gamma_D);
-  num("gamma_rho", g.gamma_rho);
-  num("gamma_xi", g.gamma_xi);
-  num("gamma_rho_knu", g.gamma_rho_knu);
-  num("gamma_lambda", g.gamma_lambda);
-  num("k1", g.k1);
-  num("k2", g.k2);
-  num("eps", g.eps);
-  num("sigma", g.sigma);
-  num("delta0", g.delta0);
-  num("kp", g.kp);
-  num("ki", g.ki);
-  num("kd", g.kd);
+  for (const GainInfo& gain : gain_table())
+    if (r.has(gain.name)) g.*(gain.update) = r.number(gain.name, 0.0);
   if (r.has("switching")) g.switching = r.string("switching", "sign");
   return g;
 }

@@ -24,6 +24,7 @@ void delete_fault(const ApiContext& ctx, const ApiCall& call, const Respond& res
 
 void get_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_gain_schema(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_events(const ApiContext& ctx, const ApiCall& call, const Respond& respond);

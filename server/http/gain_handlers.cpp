@@ -1,4 +1,4 @@
-// GET and POST /api/gains: the flat controller settings.
+// GET and POST /api/gains: the flat controller settings; GET /api/gains/schema: what they are.
 
 #include "server/codec/api_codec.hpp"
 #include "server/http/api_handlers.hpp"
@@ -7,6 +7,10 @@ namespace hstsim::http {
 
 void get_gains(const ApiContext&, const ApiCall& call, const Respond& respond) {
   respond(json_response(200, codec::gains_to_json(call.snap->controller, call.snap->bounds)));
+}
+
+void get_gain_schema(const ApiContext&, const ApiCall&, const Respond& respond) {
+  respond(json_response(200, codec::gain_schema_json()));
 }
 
 void post_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

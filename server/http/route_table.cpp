@@ -46,6 +46,7 @@ const RouteTable& api_routes() {
       {"DELETE", "/api/faults/{id}", delete_fault},
       {"GET", "/api/gains", get_gains},
       {"POST", "/api/gains", post_gains, true},
+      {"GET", "/api/gains/schema", get_gain_schema},
       {"GET", "/api/trace", get_trace},
       {"GET", "/api/snapshot.png", get_snapshot},
       {"GET", "/api/session/scenario", get_session_scenario},

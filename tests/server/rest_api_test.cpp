@@ -6,8 +6,10 @@
 
 #include <chrono>
 #include <cstdio>
+#include <set>
 #include <thread>
 
+#include "engine/core/gain_rules.hpp"
 #include "hstsim_version.hpp"
 #include "server_fixture.hpp"
 
@@ -139,6 +141,41 @@ TEST_F(RestApi, GainsReadAndPartialUpdate) {
   EXPECT_EQ(after["r2"], 2.5);
   EXPECT_EQ(after["switching"], "sat");
   EXPECT_EQ(after["r1"], g["r1"]);
+}
+
+// One table of gains (engine/core/gain_rules.cpp): the schema endpoint, GET /api/gains, the
+// generated OpenAPI document and what POST /api/gains and the session export accept all follow
+// it. (The dashboard's panel is checked against the schema in tests/web.)
+TEST_F(RestApi, GainsComeFromOneTable) {
+  std::vector<std::string> table;
+  for (const GainInfo& g : gain_table()) table.push_back(g.name);
+  const json schema = get_json("/api/gains/schema");
+  std::vector<std::string> listed;
+  for (const json& g : schema["gains"]) {
+    listed.push_back(g["name"]);
+    for (const char* k : {"symbol", "unit", "description", "scenario_field", "minimum", "exclusive_minimum"})
+      EXPECT_TRUE(g.contains(k)) << g["name"] << " " << k;
+  }
+  EXPECT_EQ(listed, table);
+  EXPECT_EQ(schema["switching"], json({"sign", "sat"}));
+  std::set<std::string> with_switching(table.begin(), table.end());
+  with_switching.insert("switching");
+  std::set<std::string> answered, documented;
+  const json gains = get_json("/api/gains"), doc = get_json("/api/openapi.json");
+  for (const auto& [k, v] : gains.items()) answered.insert(k);
+  for (const auto& [k, v] : doc["components"]["schemas"]["Gains"]["properties"].items()) documented.insert(k);
+  EXPECT_EQ(answered, with_switching);
+  EXPECT_EQ(documented, with_switching);
+  // Each name is accepted by an update (with its current value: nothing changes) and recorded in
+  // the session under the same name.
+  const json current = get_json("/api/gains");
+  json all = json::object();
+  for (const std::string& name : table) all[name] = current[name];
+  const Reply r = post("/api/gains", all);
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(json::parse(r.body)["gains"], current);
+  const json entry = get_json("/api/session/scenario")["schedule"].back();
+  for (const std::string& name : table) EXPECT_EQ(entry[name], current[name]) << name;
 }
 
 TEST_F(RestApi, TraceAsJsonAndCsv) {

@@ -263,6 +263,14 @@ test('the page loads from the server alone, connects and shows no console errors
   assert.ok(await page.locator('.plot-card canvas').count() >= 7, 'every chart has its canvas');
   await waitFor('the preset list', async () => (await page.locator('#preset option').count()) >= 5);
   await waitFor('the current gains in the gain panel', async () => (await page.inputValue('#gain-r2')) === '2');
+  // The panel lists exactly the gains the server's table has, in its order, and GET /api/gains
+  // answers with the same names.
+  const schema = (await server.get('/api/gains/schema')).body;
+  const names = schema.gains.map((g) => g.name);
+  assert.deepEqual(await js(() => [...document.querySelectorAll('#gain-fields input')].map((i) => i.name)), names);
+  assert.deepEqual(await js(() => [...document.querySelectorAll('#gain-switching option')].map((o) => o.value)), schema.switching);
+  assert.deepEqual(Object.keys((await server.get('/api/gains')).body).sort(), [...names, 'switching'].sort());
+  assert.equal(await page.getAttribute('label[for="gain-gamma_rho"]', 'title'), `gamma_rho: ${schema.gains.find((g) => g.name === 'gamma_rho').description} [kg s^2/m^2]`);
   assert.equal(await text('#healthy-true'), '16');
   assert.equal(await text('#healthy-est'), '20', 'case 2 starts at 80 % of the truth: 1/rho_knu = 20');
   assert.equal(await js(() => typeof globalThis.uPlot), 'function', 'uPlot was served by hstsim');

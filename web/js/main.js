@@ -315,6 +315,13 @@ async function refreshGains() {
   } catch { /* idem */ }
 }
 
+/** The gain panel's rows, from the server it is connected to (its table may differ from the last one's). */
+async function refreshGainSchema() {
+  try {
+    gainPanel.build(await getJson('api/gains/schema'));
+  } catch { /* retried with the next hello */ }
+}
+
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
 function applyFullState(s) {
   app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
@@ -389,6 +396,7 @@ conn.addEventListener('message', (ev) => {
   const now = performance.now();
   switch (msg.type) {
     case 'hello':
+      refreshGainSchema();
       applyFullState(msg.state);
       refreshEvents();
       break;

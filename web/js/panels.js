@@ -269,27 +269,8 @@ export function setupFaultPanel(app) {
 // ----------------------------------------------------------------------------------------------
 // Gains.
 
-const GAINS = [
-  ['r1', 'r₁', 'backstepping gain on z₁'],
-  ['r2', 'r₂', 'backstepping gain on z₂'],
-  ['gamma_a', 'Γₐ', 'adaptation gain of â'],
-  ['gamma_b', 'Γ_b', 'adaptation gain of b̂'],
-  ['gamma_c', 'Γ_c', 'adaptation gain of ĉ'],
-  ['gamma_theta', 'Γ_θ', 'adaptation gain of the slope estimate'],
-  ['gamma_D', 'Γ_D', 'adaptation gain of the curvature estimate'],
-  ['gamma_rho', 'Γ_ρ', 'adaptation gain of ρ̂ (1/mass)'],
-  ['gamma_xi', 'Γ_ξ', 'adaptation gain of ξ̂ (failed force)'],
-  ['gamma_rho_knu', 'Γ_ρkν', 'adaptation gain of ρ̂ₖᵥ (1/healthy motors)'],
-  ['gamma_lambda', 'Γ_λ', 'adaptation gain of the disturbance bound λ̂'],
-  ['k1', 'k₁', 'nonlinear damping, z₂ x₂²'],
-  ['k2', 'k₂', 'nonlinear damping, z₂ x₂⁴'],
-  ['eps', 'ε', 'boundary layer of sat(z₂/ε)'],
-  ['sigma', 'σ', 'σ-modification leakage'],
-  ['delta0', 'δ₀', 'bound of the unparameterizable terms'],
-  ['kp', 'k_p', 'PID baseline'],
-  ['ki', 'k_i', 'PID baseline'],
-  ['kd', 'k_d', 'PID baseline'],
-];
+// The gains and their labels come from the server (GET /api/gains/schema: the one table in the
+// engine), so that the panel lists exactly what the server accepts.
 
 export function setupGainPanel(app) {
   const form = $('gain-form');
@@ -297,16 +278,18 @@ export function setupGainPanel(app) {
   const err = $('gains-error');
   const ok = $('gains-ok');
   let current = {};
+  let built = null; // the schema the rows were built from
   clearErrorsOnEdit(form);
 
   const rows = [];
-  for (const [name, label, help] of GAINS) {
+  function gainRow({ name, symbol, unit, description }) {
+    const help = `${name}: ${description}${unit ? ` [${unit}]` : ''}`;
     const row = document.createElement('div');
     row.className = 'gain-row';
     const l = document.createElement('label');
     l.htmlFor = `gain-${name}`;
-    l.textContent = label;
-    l.title = `${name}: ${help}`;
+    l.textContent = symbol;
+    l.title = help;
     const input = document.createElement('input');
     input.id = `gain-${name}`;
     input.name = name;
@@ -314,7 +297,7 @@ export function setupGainPanel(app) {
     input.inputMode = 'decimal';
     input.autocomplete = 'off';
     input.spellcheck = false;
-    input.title = `${name}: ${help}`;
+    input.title = help;
     const cur = document.createElement('span');
     cur.className = 'current muted small';
     cur.id = `gain-current-${name}`;
@@ -323,14 +306,14 @@ export function setupGainPanel(app) {
     e.id = `gain-error-${name}`;
     e.dataset.errorFor = name;
     row.append(l, input, cur, e);
-    host.append(row);
     rows.push({ name, input, cur });
     input.addEventListener('input', () => {
       input.classList.toggle('edited', input.value.trim() !== format(current[name]));
     });
+    return row;
   }
   // Switching: sgn or sat.
-  {
+  function switchingRow(kinds) {
     const row = document.createElement('div');
     row.className = 'gain-row';
     const l = document.createElement('label');
@@ -339,7 +322,8 @@ export function setupGainPanel(app) {
     const sel = document.createElement('select');
     sel.id = 'gain-switching';
     sel.name = 'switching';
-    sel.append(new Option('sgn(z₂)', 'sign'), new Option('sat(z₂/ε)', 'sat'));
+    const label = { sign: 'sgn(z₂)', sat: 'sat(z₂/ε)' };
+    for (const k of kinds) sel.append(new Option(label[k] || k, k));
     const cur = document.createElement('span');
     cur.className = 'current muted small';
     cur.id = 'gain-current-switching';
@@ -347,14 +331,25 @@ export function setupGainPanel(app) {
     e.className = 'error field-error';
     e.dataset.errorFor = 'switching';
     row.append(l, sel, cur, e);
-    host.append(row);
     sel.addEventListener('change', () => sel.classList.toggle('edited', sel.value !== current.switching));
+    return row;
+  }
+
+  /** (Re)builds the rows from the server's schema; a no-op when it has not changed. */
+  function build(schema) {
+    const key = JSON.stringify(schema);
+    if (built === key) return;
+    built = key;
+    rows.length = 0;
+    host.replaceChildren(...schema.gains.map(gainRow), switchingRow(schema.switching || []));
+    show(current, { keepEdits: false });
   }
 
   function format(v) { return v === undefined || v === null ? '' : String(v); }
 
   function show(gains, { keepEdits = true } = {}) {
     current = { ...gains };
+    if (!built) return; // shown once the rows exist
     for (const { name, input, cur } of rows) {
       const v = gains[name];
       cur.textContent = v === undefined ? '' : `= ${num(v)}`;
@@ -387,7 +382,7 @@ export function setupGainPanel(app) {
       return;
     }
     const sel = $('gain-switching');
-    if (sel.classList.contains('edited')) body.switching = sel.value;
+    if (sel?.classList.contains('edited')) body.switching = sel.value;
     if (!Object.keys(body).length) {
       flash(ok, 'nothing changed');
       return;
@@ -395,7 +390,7 @@ export function setupGainPanel(app) {
     try {
       const r = await app.cmd.command('gains', body);
       for (const { input } of rows) input.classList.remove('edited');
-      sel.classList.remove('edited');
+      sel?.classList.remove('edited');
       if (r.gains) show(r.gains, { keepEdits: false });
       else app.refreshGains();
       flash(ok, `applied ${Object.keys(body).join(', ')}`);
@@ -407,11 +402,11 @@ export function setupGainPanel(app) {
   $('btn-gains-revert').addEventListener('click', () => {
     showFieldError(form, err, null);
     for (const { input } of rows) input.classList.remove('edited');
-    $('gain-switching').classList.remove('edited');
+    $('gain-switching')?.classList.remove('edited');
     show(current, { keepEdits: false });
   });
 
-  return { show };
+  return { show, build };
 }
 
 // ----------------------------------------------------------------------------------------------
