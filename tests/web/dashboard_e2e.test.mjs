@@ -346,7 +346,7 @@ test('a stuck-motor fault injected from the panel reaches the server, the log an
   assert.equal(await text('#healthy-true'), '15');
 });
 
-test('scheduled and time-varying faults, loss of effectiveness, lock-in-place, a refusal at its field, and repair', { timeout: 30000 }, async () => {
+test('scheduled and time-varying faults, loss of effectiveness, lock_in_place, a refusal at its field, and repair', { timeout: 30000 }, async () => {
   await setRunning(false);
   const t = (await server.state()).t;
   const inject = async (setup) => {
@@ -387,7 +387,7 @@ test('scheduled and time-varying faults, loss of effectiveness, lock-in-place, a
   await page.uncheck('#fault-unparam');
   const lock = await inject(async () => {
     await page.fill('#fault-motor', '9');
-    await page.selectOption('#fault-kind', 'lock');
+    await page.selectOption('#fault-kind', 'lock_in_place');
   });
   assert.equal(lock.kind, 'lock_in_place');
   // A motor that does not exist: the server's message next to the motor field.
@@ -685,6 +685,27 @@ test('after the server restarts, the page reconnects and re-fetches the history'
   await page.click('#btn-step');
   await waitFor('the new history in the store', async () => js(() => hstsim.store.length > 0 && hstsim.store.lastT < 1));
   await waitFor('the new scenario\'s faults (none) in the panel', async () => (await page.locator('#fault-list tr').count()) === 0);
+
+  // A link that drops while the run goes on: what happened meanwhile comes back with the history
+  // the server sends on reconnecting (the stream alone would leave a gap).
+  await setRunning(false);
+  const t1 = (await server.state()).t;
+  tolerateWsFailures = true;
+  await js(() => hstsim.conn.ws.close());
+  await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
+  assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  tolerateWsFailures = false;
+  const gap = await waitFor('the 2 s missed while away in the store', async () => {
+    const r = await js((t) => {
+      const s = hstsim.store;
+      let n = 0;
+      for (let i = s.lowerBound(t + 0.005); i < s.length && s.at('t', i) <= t + 2 + 1e-9; ++i) ++n;
+      return { n, lastT: s.lastT };
+    }, t1);
+    return r.n === 200 ? r : null;
+  });
+  assert.ok(Math.abs(gap.lastT - (t1 + 2)) < 1e-6, `the store ends where the server is: ${gap.lastT} vs ${t1 + 2}`);
 });
 
 test('no console errors, page errors or failed requests over the whole session', () => {

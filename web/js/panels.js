@@ -192,7 +192,7 @@ export function setupFaultPanel(app) {
         break;
       }
       case 'effectiveness': b.effectiveness = number('fault-eff', 'effectiveness'); break;
-      case 'lock': b.lock_in_place = true; break;
+      case 'lock_in_place': b.lock_in_place = true; break;
       default: break;
     }
     if (unparam.checked) {
