@@ -5,6 +5,7 @@ add_library(hstsim_engine STATIC
   core/failure_projection.cpp
   core/gain_rules.cpp
   core/lyapunov_monitor.cpp
+  core/mode_label.cpp
   core/reference_profile.cpp
   core/run_metrics.cpp
   core/scenario_validation.cpp

@@ -30,6 +30,17 @@ struct FaultSpec {
   double unparam_limit() const { return unparam_bound.value_or(unparam.bound()); }
 };
 
+/// The one spelling of a fault's kind in every output (REST, events, the file format's key):
+/// "force", "effectiveness", "lock_in_place".
+constexpr const char* fault_kind_name(FaultSpec::Kind k) {
+  switch (k) {
+    case FaultSpec::Kind::force: return "force";
+    case FaultSpec::Kind::effectiveness: return "effectiveness";
+    case FaultSpec::Kind::lock_in_place: return "lock_in_place";
+  }
+  return "force";
+}
+
 /// How a run numbers its faults, in the order they are defined or injected: an explicit id is
 /// kept (a replayed session keeps the ids the live one gave out), 0 takes the next after the
 /// largest so far. One rule for the simulation and for the scenario's validation.

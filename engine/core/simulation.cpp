@@ -18,15 +18,6 @@ std::string fmt_time(double t) {
   return buf;
 }
 
-const char* fault_kind_name(FaultSpec::Kind k) {
-  switch (k) {
-    case FaultSpec::Kind::force: return "force";
-    case FaultSpec::Kind::effectiveness: return "effectiveness";
-    case FaultSpec::Kind::lock_in_place: return "lock-in-place";
-  }
-  return "?";
-}
-
 std::vector<double> varthetas(const std::vector<ModeSpec>& modes) {
   std::vector<double> v;
   for (const ModeSpec& m : modes) v.push_back(mode_vartheta(m));
@@ -95,8 +86,21 @@ void Simulation::add_breakpoint(double t) {
   breakpoints_.insert(it, t);
 }
 
-void Simulation::emit(SimEvent::Kind kind, int id, std::string text) {
-  events_.push_back({kind, t_, id, std::move(text)});
+SimEvent& Simulation::emit(SimEvent::Kind kind, int id, std::string text) {
+  SimEvent& e = events_.emplace_back();
+  e.kind = kind;
+  e.t = t_;
+  e.id = id;
+  e.text = std::move(text);
+  return e;
+}
+
+void Simulation::emit_fault(SimEvent::Kind kind, const FaultSpec& f, std::string text) {
+  SimEvent& e = emit(kind, f.id, std::move(text));
+  e.motor = f.motor;
+  e.fault_kind = f.kind;
+  e.from = f.from;
+  e.to = f.to;
 }
 
 std::vector<SimEvent> Simulation::take_events() {
@@ -246,10 +250,10 @@ void Simulation::emit_switch_events() {
     const FaultSpec& f = faults_[i];
     const bool active = s.motor_fault[f.motor - 1] == static_cast<int>(i);
     if (active && !fault_was_active_[i])
-      emit(SimEvent::Kind::fault_start, f.id,
-           "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) + " starts");
+      emit_fault(SimEvent::Kind::fault_start, f,
+                 "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) + " starts");
     if (!active && fault_was_active_[i])
-      emit(SimEvent::Kind::fault_end, f.id, "fault " + std::to_string(f.id) + " on motor " + std::to_string(f.motor) + " ends");
+      emit_fault(SimEvent::Kind::fault_end, f, "fault " + std::to_string(f.id) + " on motor " + std::to_string(f.motor) + " ends");
     fault_was_active_[i] = active;
   }
 }
@@ -407,8 +411,10 @@ void Simulation::process_boundary(bool switching) {
 // goes on.
 void Simulation::apply_schedule() {
   while (sched_cursor_ < sc_.schedule.size() && sc_.schedule[sched_cursor_].at <= t_ + tol_) {
-    if (auto err = apply_now(sc_.schedule[sched_cursor_].command))
-      emit(SimEvent::Kind::command_error, 0, to_string(under(index_path("schedule", sched_cursor_), std::move(*err))));
+    if (auto err = apply_now(sc_.schedule[sched_cursor_].command)) {
+      Error e = under(index_path("schedule", sched_cursor_), std::move(*err));
+      emit(SimEvent::Kind::command_error, 0, to_string(e)).error = std::move(e);
+    }
     ++sched_cursor_;
   }
 }
@@ -511,9 +517,9 @@ std::optional<Error> Simulation::inject(FaultSpec f) {
   fault_was_active_.push_back(0);
   add_breakpoint(f.from);
   add_breakpoint(f.to);
-  emit(SimEvent::Kind::fault_injected, f.id,
-       "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) +
-           " injected for t >= " + fmt_time(f.from) + " s");
+  emit_fault(SimEvent::Kind::fault_injected, f,
+             "fault " + std::to_string(f.id) + " (" + fault_kind_name(f.kind) + ") on motor " + std::to_string(f.motor) +
+                 " injected for t >= " + fmt_time(f.from) + " s");
   return std::nullopt;
 }
 
@@ -526,7 +532,7 @@ std::optional<Error> Simulation::repair(int id) {
   // Active: it ends now; pending: it never starts.
   it->to = std::max(it->from, t_);
   if (it->from > t_) it->to = it->from;
-  emit(SimEvent::Kind::fault_repaired, it->id, "fault " + std::to_string(it->id) + " repaired");
+  emit_fault(SimEvent::Kind::fault_repaired, *it, "fault " + std::to_string(it->id) + " repaired");
   return std::nullopt;
 }
 
@@ -537,7 +543,7 @@ std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
   controller_ = next;
   bounds_ = design_bounds(sc_, controller_);
   loop_.settings_changed(bounds_);
-  emit(SimEvent::Kind::gains, 0, "gains changed");
+  emit(SimEvent::Kind::gains, 0, "gains changed").gains = update;
   return std::nullopt;
 }
 

@@ -96,13 +96,19 @@ struct SimStatus {
   std::string reason;  // why it diverged
 };
 
-/// Something that happened at a step boundary, for event logs.
+/// Something that happened at a step boundary, for event logs: a sentence, and the fields of its
+/// kind for programs (the others keep their defaults).
 struct SimEvent {
   enum class Kind { mode, fault_start, fault_end, gains, fault_injected, fault_repaired, command_error, diverged, finished };
-  Kind kind;
-  double t;          // s
+  Kind kind = Kind::mode;
+  double t = 0.0;    // s
   int id = 0;        // fault id or mode index
   std::string text;  // human-readable
+  int motor = 0;                                         // fault events: the motor, 1..n
+  FaultSpec::Kind fault_kind = FaultSpec::Kind::force;   // fault events
+  double from = 0.0, to = kInf;                          // fault events: the fault's interval [s]
+  GainUpdate gains;                                      // gains: the update applied
+  std::optional<Error> error;                            // command_error: why, under schedule[i]
 };
 
 class Simulation {
@@ -188,7 +194,8 @@ class Simulation {
   void add_breakpoint(double t);
   double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
   double rho_true() const;
-  void emit(SimEvent::Kind kind, int id, std::string text);
+  SimEvent& emit(SimEvent::Kind kind, int id, std::string text);
+  void emit_fault(SimEvent::Kind kind, const FaultSpec& fault, std::string text);
   std::optional<Error> apply_now(const Command& command);
   std::optional<Error> inject(FaultSpec f);
   std::optional<Error> repair(int id);

@@ -4,6 +4,8 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/mode_label.hpp"
+
 namespace hstsim::runtime {
 
 namespace {
@@ -30,6 +32,14 @@ const char* event_kind(SimEvent::Kind k) {
     case SimEvent::Kind::finished: return "finished";
   }
   return "event";
+}
+
+RunnerEvent control_event(const char* action, std::string text) {
+  RunnerEvent e;
+  e.kind = "control";
+  e.action = action;
+  e.text = std::move(text);
+  return e;
 }
 
 std::string fmt(double v) {
@@ -159,20 +169,48 @@ RunnerStats SimRunner::stats() const {
   return s;
 }
 
-void SimRunner::add_event(std::string kind, std::string text, int id) {
+void SimRunner::add_event(RunnerEvent e) {
   // Caller holds no lock.
+  e.t = sim_ ? sim_->time() : 0.0;
   std::lock_guard lk(mu_);
-  events_.push_back({++event_seq_, sim_ ? sim_->time() : 0.0, std::move(kind), std::move(text), id});
+  e.seq = ++event_seq_;
+  events_.push_back(std::move(e));
   while (events_.size() > opt_.event_capacity) events_.pop_front();
 }
 
 void SimRunner::drain_engine_events() {
   for (SimEvent& e : sim_->take_events()) {
+    RunnerEvent r;
+    r.t = e.t;
+    r.kind = event_kind(e.kind);
+    r.text = std::move(e.text);
+    r.id = e.id;
+    switch (e.kind) {
+      case SimEvent::Kind::mode:
+        r.mode = e.id + 1;
+        r.label = mode_label(sim_->scenario(), static_cast<std::size_t>(e.id));
+        break;
+      case SimEvent::Kind::fault_start:
+      case SimEvent::Kind::fault_end:
+      case SimEvent::Kind::fault_injected:
+      case SimEvent::Kind::fault_repaired:
+        r.motor = e.motor;
+        r.fault_kind = e.fault_kind;
+        r.from = e.from;
+        r.to = e.to;
+        break;
+      case SimEvent::Kind::gains: r.gains = std::move(e.gains); break;
+      case SimEvent::Kind::command_error: r.error = std::move(e.error); break;
+      case SimEvent::Kind::diverged: r.reason = sim_->status().reason; break;
+      case SimEvent::Kind::finished: break;
+    }
     std::lock_guard lk(mu_);
-    events_.push_back({++event_seq_, e.t, event_kind(e.kind), std::move(e.text), e.id});
+    r.seq = ++event_seq_;
+    events_.push_back(std::move(r));
     while (events_.size() > opt_.event_capacity) events_.pop_front();
   }
 }
+
 
 void SimRunner::reset_simulation() {
   Scenario sc;
@@ -186,6 +224,10 @@ void SimRunner::reset_simulation() {
   monitor_.reset();
   sim_ = std::make_unique<Simulation>(std::move(sc));
   monitor_ = std::make_unique<LyapunovMonitor>(*sim_);
+  auto modes = std::make_shared<std::vector<ModeView>>();
+  for (std::size_t i = 0; i < sim_->scenario().modes.size(); ++i)
+    modes->push_back({sim_->scenario().modes[i].from, mode_label(sim_->scenario(), i)});
+  modes_ = std::move(modes);
   running_ = false;
   pending_records_.clear();
   next_record_t_ = 0.0;
@@ -272,6 +314,7 @@ void SimRunner::publish() {
   s->steps = sim.steps();
   s->output_every = sc.output_every;
   s->duration = sc.duration;
+  s->modes = modes_;
 
   s->realtime_factor = realtime_factor(s->t);
 
@@ -316,17 +359,17 @@ std::optional<Error> SimRunner::control(const Control& c) {
       running_ = true;
       pacer_.anchor(sim_->time(), Clock::now());
       rtf_window_.clear();
-      add_event("control", "started");
+      add_event(control_event("start", "started"));
       return std::nullopt;
     case Control::Action::pause:
       running_ = false;
-      add_event("control", "paused");
+      add_event(control_event("pause", "paused"));
       return std::nullopt;
     case Control::Action::step:
       return step_now(c.steps);
     case Control::Action::reset:
       reset_simulation();
-      add_event("control", "reset");
+      add_event(control_event("reset", "reset"));
       return std::nullopt;
   }
   return std::nullopt;
@@ -344,7 +387,9 @@ std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
     flush_records();
     publish();
   }
-  add_event("control", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
+  RunnerEvent stepped = control_event("step", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
+  stepped.steps = n;
+  add_event(std::move(stepped));
   return std::nullopt;
 }
 
@@ -352,7 +397,11 @@ std::optional<Error> SimRunner::set_speed(const Speed& s) {
   pacer_.set_speed(s.factor, s.max);
   pacer_.anchor(sim_->time(), Clock::now());
   rtf_window_.clear();
-  add_event("speed", s.max ? "speed max" : "speed " + fmt(s.factor) + "x");
+  RunnerEvent e;
+  e.kind = "speed";
+  e.text = s.max ? "speed max" : "speed " + fmt(s.factor) + "x";
+  if (!s.max) e.speed = s.factor;
+  add_event(std::move(e));
   return std::nullopt;
 }
 
@@ -363,7 +412,11 @@ std::optional<Error> SimRunner::load(Scenario scenario) {
     base_ = std::move(scenario);
   }
   reset_simulation();
-  add_event("scenario", "loaded " + name);
+  RunnerEvent e;
+  e.kind = "scenario";
+  e.text = "loaded " + name;
+  e.scenario = name;
+  add_event(std::move(e));
   return std::nullopt;
 }
 

@@ -35,6 +35,12 @@ struct FaultView {
   bool cancelled = false;  // repaired before it started
 };
 
+/// A mode of the loaded scenario, as outputs name it.
+struct ModeView {
+  double from = 0.0;  // s
+  std::string label;  // mode_label()
+};
+
 /// An immutable picture of the run at one step boundary, for REST handlers and late joiners.
 struct Snapshot {
   std::uint64_t version = 0;  // increases with every publication
@@ -53,16 +59,31 @@ struct Snapshot {
   std::uint64_t steps = 0;
   double output_every = 0.1;     // s
   double duration = 0.0;         // s
+  std::shared_ptr<const std::vector<ModeView>> modes;  // of the scenario loaded (shared: fixed per load)
 };
 
 /// Something that happened, for event logs: the engine's events plus the runner's own.
+/// Besides its sentence, each carries the fields of its kind (server/INTERFACES.md, "Events");
+/// the others keep their defaults.
 struct RunnerEvent {
   std::uint64_t seq = 0;
   double t = 0.0;      // s simulated
   std::string kind;    // mode, fault_start, fault_end, fault_injected, fault_repaired, gains,
                        // command_error, diverged, finished, control, speed, scenario
-  std::string text;
-  int id = 0;
+  std::string text;    // a sentence for a log
+  int id = 0;          // fault events: the fault id; mode: the mode's index from 0
+  int mode = 0;                               // mode: the mode, from 1
+  std::string label;                          // mode: its mode_label()
+  int motor = 0;                              // fault events: 1..n
+  std::optional<FaultSpec::Kind> fault_kind;  // fault events
+  double from = 0.0, to = kInf;               // fault events: the fault's interval [s]
+  std::optional<GainUpdate> gains;            // gains: the update applied
+  std::optional<Error> error;                 // command_error: why
+  std::string reason;                         // diverged: why
+  std::string action;                         // control: start, pause, step, reset
+  std::uint64_t steps = 0;                    // control step: the steps taken
+  std::optional<double> speed;                // speed: the factor; unset: as fast as it goes
+  std::string scenario;                       // scenario: the name of the one loaded
 };
 
 /// New samples for live dashboards since the previous take.
@@ -152,13 +173,15 @@ class SimRunner {
   void publish();
   /// Simulated over wall seconds over the last second, `sim_t` being now (0 when not running).
   double realtime_factor(double sim_t);
-  void add_event(std::string kind, std::string text, int id = 0);
+  /// Adds a runner event of `kind` (seq and t filled in here).
+  void add_event(RunnerEvent e);
 
   const RunnerOptions opt_;
 
   // Simulation thread only.
   std::unique_ptr<Simulation> sim_;
   std::unique_ptr<LyapunovMonitor> monitor_;  // of sim_: the V2 of the history and the snapshot
+  std::shared_ptr<const std::vector<ModeView>> modes_;  // of sim_'s scenario
   Pacer pacer_;
   bool running_ = false;
   double next_record_t_ = 0.0;

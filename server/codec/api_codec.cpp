@@ -19,14 +19,19 @@ namespace {
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-const char* fault_kind(FaultSpec::Kind k) {
-  switch (k) {
-    case FaultSpec::Kind::force: return "force";
-    case FaultSpec::Kind::effectiveness: return "effectiveness";
-    case FaultSpec::Kind::lock_in_place: return "lock_in_place";
-  }
-  return "force";
+json error_entry(const Error& e) {
+  return {{"message", e.message}, {"field", e.path}, {"kind", error_kind_name(e.kind)}};
 }
+
+/// [{"mode": 1, "from", "label"}, ...] of the loaded scenario.
+json modes_json(const runtime::Snapshot& s) {
+  json a = json::array();
+  if (s.modes)
+    for (std::size_t i = 0; i < s.modes->size(); ++i)
+      a.push_back({{"mode", i + 1}, {"from", (*s.modes)[i].from}, {"label", (*s.modes)[i].label}});
+  return a;
+}
+
 
 void append_number(std::string& out, double v, int significant) {
   if (!std::isfinite(v)) {
@@ -182,12 +187,6 @@ json error_json(const std::string& field, const std::string& message) {
   return {{"error", {{"message", message}, {"field", field}}}};
 }
 
-namespace {
-json error_entry(const Error& e) {
-  return {{"message", e.message}, {"field", e.path}, {"kind", error_kind_name(e.kind)}};
-}
-}  // namespace
-
 json error_json(const Error& error) { return {{"error", error_entry(error)}}; }
 
 json ws_error_message(const json& id, const std::string& op, json body) {
@@ -237,7 +236,7 @@ json faults_to_json(const std::vector<runtime::FaultView>& faults) {
   json a = json::array();
   for (const runtime::FaultView& f : faults) {
     json j = fault_to_json(f.spec);
-    j["kind"] = fault_kind(f.spec.kind);
+    j["kind"] = fault_kind_name(f.spec.kind);
     j["active"] = f.active;
     j["pending"] = f.pending;
     j["cancelled"] = f.cancelled;
@@ -247,7 +246,32 @@ json faults_to_json(const std::vector<runtime::FaultView>& faults) {
 }
 
 json event_to_json(const runtime::RunnerEvent& e) {
-  return {{"type", "event"}, {"seq", e.seq}, {"t", e.t}, {"kind", e.kind}, {"text", e.text}, {"id", e.id}};
+  json j = {{"type", "event"}, {"seq", e.seq}, {"t", e.t}, {"kind", e.kind}, {"text", e.text}, {"id", e.id}};
+  // The fields of its kind (server/INTERFACES.md, "Events").
+  if (e.kind == "mode") {
+    j["mode"] = e.mode;
+    j["label"] = e.label;
+  } else if (e.fault_kind) {
+    j["fault_id"] = e.id;
+    j["motor"] = e.motor;
+    j["fault_kind"] = fault_kind_name(*e.fault_kind);
+    j["from"] = e.from;
+    j["to"] = finite_or_null(e.to);
+  } else if (e.gains) {
+    j["gains"] = gain_update_to_json(*e.gains);
+  } else if (e.error) {
+    j["error"] = error_entry(*e.error);
+  } else if (e.kind == "diverged") {
+    j["reason"] = e.reason;
+  } else if (e.kind == "control") {
+    j["action"] = e.action;
+    if (e.action == "step") j["steps"] = e.steps;
+  } else if (e.kind == "speed") {
+    j["speed"] = e.speed ? json(*e.speed) : json("max");
+  } else if (e.kind == "scenario") {
+    j["scenario"] = e.scenario;
+  }
+  return j;
 }
 
 json brief_state_json(const runtime::Snapshot& s) {
@@ -303,7 +327,8 @@ json state_to_json(const runtime::Snapshot& s) {
             {"steps", s.steps},
             {"duration", s.duration},
             {"motors", s.motors},
-            {"output_every", s.output_every}};
+            {"output_every", s.output_every},
+            {"modes", modes_json(s)}};
   if (s.status.state == RunState::diverged) {
     j["reason"] = s.status.reason;
     j["diverged_at"] = s.status.t;

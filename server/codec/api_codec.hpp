@@ -53,6 +53,7 @@ nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
 /// scenario_field, minimum, exclusive_minimum}], "switching": [names]}.
 nlohmann::json gain_schema_json();
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
+/// {"type": "event", "seq", "t", "kind", "text", "id", ...the fields of its kind}.
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);
 /// The few fields a dashboard's status line needs with every batch.
 nlohmann::json brief_state_json(const runtime::Snapshot& s);

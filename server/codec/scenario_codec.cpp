@@ -440,11 +440,17 @@ json command_to_json(const Command& c) {
     j["op"] = "repair";
     j["id"] = rep->id;
   } else if (const auto* g = std::get_if<GainUpdate>(&c)) {
+    j = gain_update_to_json(*g);
     j["op"] = "gains";
-    for (const GainInfo& gain : gain_table())
-      if (const std::optional<double>& v = (*g).*(gain.update)) j[gain.name] = *v;
-    if (g->switching) j["switching"] = *g->switching;
   }
+  return j;
+}
+
+json gain_update_to_json(const GainUpdate& u) {
+  json j = json::object();
+  for (const GainInfo& g : gain_table())
+    if (const std::optional<double>& v = u.*(g.update)) j[g.name] = *v;
+  if (u.switching) j["switching"] = *u.switching;
   return j;
 }
 

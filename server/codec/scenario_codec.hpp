@@ -31,6 +31,8 @@ nlohmann::json signal_to_json(const Signal& s);
 Command fault_command_from_json(ObjectReader& r, double now);
 Command repair_command_from_json(ObjectReader& r);
 GainUpdate gain_update_from_json(ObjectReader& r);
+/// The names and values a gain update sets, {"r2": 2.5, "switching": "sat"}.
+nlohmann::json gain_update_to_json(const GainUpdate& u);
 
 /// The body of a command, as the schedule and the session export write it.
 nlohmann::json command_to_json(const Command& c);

@@ -6,6 +6,8 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "engine/core/mode_label.hpp"
+
 namespace hstsim::render {
 
 namespace {
@@ -68,22 +70,6 @@ std::string fault_label(const FaultSpec& f) {
   if (!constant) return motor + "time-varying force";
   const double v = f.force(0.0, 0.0);
   return v == 0.0 ? motor + "dead (0 N)" : motor + "stuck at " + format_force(v);
-}
-
-std::string mode_label(const std::vector<ModeSpec>& modes, std::size_t i, const TrainSpec& train) {
-  const ModeSpec& base = modes.front();
-  const ModeSpec& m = modes[i];
-  // Appended rather than "M" + to_string(): GCC 12 warns falsely (-Wrestrict) on the latter.
-  std::string label(1, 'M');
-  label += std::to_string(i + 1);
-  if (i == 0) return label;
-  std::vector<std::string> what;
-  if (m.c > base.c * 1.01 + 1e-15) what.emplace_back("tunnel");
-  if (m.theta_deg != 0.0) what.emplace_back("slope");
-  if (m.D != 0.0) what.emplace_back("curve");
-  if (mode_mass(m, train) != mode_mass(base, train)) what.emplace_back("load");
-  for (std::size_t k = 0; k < what.size(); ++k) label += (k == 0 ? ": " : "+") + what[k];
-  return label;
 }
 
 }  // namespace
@@ -209,7 +195,7 @@ std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<F
     const double t0 = sc.modes[i].from;
     const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
     if (t0 >= end) break;
-    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc.modes, i, sc.train)});
+    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc, i)});
   }
   for (const FaultSpec& f : faults) {
     if (f.from >= end || f.to <= f.from) continue;

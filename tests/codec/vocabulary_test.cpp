@@ -6,6 +6,7 @@
 #include "server/codec/api_codec.hpp"
 #include "server/codec/run_report.hpp"
 #include "server/codec/run_status.hpp"
+#include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {
 namespace {
@@ -22,6 +23,22 @@ TEST(Vocabulary, RunStatusIsSpelledOnceForRestAndMetricsJson) {
     EXPECT_EQ(rest, run_status_name(st));
   }
   EXPECT_STREQ(run_status_name(RunState::running), "ok");  // the REST contract's word
+}
+
+// A fault's kind is spelled as the file format's key in REST's fault list and in events.
+TEST(Vocabulary, FaultKindsAreTheFileFormatsKeys) {
+  EXPECT_STREQ(fault_kind_name(FaultSpec::Kind::force), "force");
+  EXPECT_STREQ(fault_kind_name(FaultSpec::Kind::effectiveness), "effectiveness");
+  EXPECT_STREQ(fault_kind_name(FaultSpec::Kind::lock_in_place), "lock_in_place");
+  FaultSpec lock;
+  lock.kind = FaultSpec::Kind::lock_in_place;
+  EXPECT_TRUE(fault_to_json(lock).contains(fault_kind_name(lock.kind)));
+  runtime::FaultView view{lock};
+  EXPECT_EQ(faults_to_json({view})[0]["kind"], "lock_in_place");
+  runtime::RunnerEvent e;
+  e.kind = "fault_start";
+  e.fault_kind = lock.kind;
+  EXPECT_EQ(event_to_json(e)["fault_kind"], "lock_in_place");
 }
 
 }  // namespace

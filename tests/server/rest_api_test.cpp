@@ -6,10 +6,12 @@
 
 #include <chrono>
 #include <cstdio>
+#include <map>
 #include <set>
 #include <thread>
 
 #include "engine/core/gain_rules.hpp"
+#include "engine/core/mode_label.hpp"
 #include "hstsim_version.hpp"
 #include "server_fixture.hpp"
 
@@ -213,6 +215,65 @@ TEST_F(RestApi, SessionExportAndEvents) {
   for (const json& e : ev["events"]) gains |= e["kind"] == "gains";
   EXPECT_TRUE(gains);
   EXPECT_GT(ev["last"].get<int>(), 0);
+}
+
+// Events carry their kind's fields, so that a client reads them instead of parsing the text; the
+// state names the scenario's modes with the labels the snapshot draws (one rule).
+TEST_F(RestApi, EventsCarryTheirFieldsAndModesTheirLabels) {
+  const std::uint64_t since = get_json("/api/events")["last"];
+  ASSERT_EQ(post("/api/speed", {{"factor", 250}}).status, 200);
+  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  const Reply lock = post("/api/faults", {{"motor", 9}, {"lock_in_place", true}, {"at", 2}, {"until", 3}});
+  ASSERT_EQ(lock.status, 201) << lock.body;
+  ASSERT_EQ(post("/api/gains", {{"r2", 2.5}, {"switching", "sat"}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 400000}}).status, 200);  // past t = 400 s: mode 2
+  const json events = get_json("/api/events?since=" + std::to_string(since))["events"];
+  std::map<std::string, json> first;
+  for (const json& e : events) first.emplace(e["kind"].get<std::string>() + (e["kind"] == "speed" ? " " + e["text"].get<std::string>() : ""), e);
+  const json& inj = first["fault_injected"];
+  EXPECT_EQ(inj["fault_id"], 4);
+  EXPECT_EQ(inj["motor"], 9);
+  EXPECT_EQ(inj["fault_kind"], "lock_in_place");
+  EXPECT_EQ(inj["from"], 2.0);
+  EXPECT_EQ(inj["to"], 3.0);
+  EXPECT_NE(inj["text"].get<std::string>().find("lock_in_place"), std::string::npos) << "the text says it the same way";
+  EXPECT_EQ(first["fault_start"]["motor"], 9);
+  EXPECT_EQ(first["fault_start"]["fault_id"], 4);
+  EXPECT_EQ(first["fault_end"]["fault_kind"], "lock_in_place");
+  EXPECT_EQ(first["gains"]["gains"], json({{"r2", 2.5}, {"switching", "sat"}}));
+  EXPECT_EQ(first["speed speed 250x"]["speed"], 250.0);
+  EXPECT_EQ(first["speed speed max"]["speed"], "max");
+  EXPECT_EQ(first["control"]["action"], "step");
+  EXPECT_EQ(first["control"]["steps"], 400000);
+  const json& mode = first["mode"];
+  EXPECT_EQ(mode["mode"], 2);
+  EXPECT_EQ(mode["id"], 1);
+  // The modes in the state, labelled as the renderer labels them.
+  const Scenario sc = codec::load_scenario("paper-case2");
+  const json modes = get_json("/api/state")["modes"];
+  ASSERT_EQ(modes.size(), sc.modes.size());
+  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+    EXPECT_EQ(modes[i]["mode"], i + 1);
+    EXPECT_EQ(modes[i]["from"], sc.modes[i].from);
+    EXPECT_EQ(modes[i]["label"], mode_label(sc, i));
+  }
+  EXPECT_EQ(mode["label"], modes[1]["label"]);
+  EXPECT_EQ(modes[1]["label"], "M2: tunnel");
+  // A scheduled command refused when its time comes: the error as an error body's entry.
+  json sched = get_json("/api/scenario");
+  sched["schedule"] = json::array({{{"at", 1}, {"op", "repair"}, {"id", 1}}, {{"at", 2}, {"op", "repair"}, {"id", 1}}});
+  ASSERT_EQ(post("/api/scenario", sched).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 3000}}).status, 200);
+  json refused, loaded;
+  const json after = get_json("/api/events");
+  for (const json& e : after["events"]) {
+    if (e["kind"] == "command_error") refused = e;
+    if (e["kind"] == "scenario") loaded = e;
+  }
+  ASSERT_FALSE(refused.is_null());
+  EXPECT_EQ(refused["error"]["field"], "schedule[1].id");
+  EXPECT_EQ(refused["error"]["kind"], "conflict");
+  EXPECT_EQ(loaded["scenario"], sched["name"]);
 }
 
 TEST_F(RestApi, PrometheusMetrics) {

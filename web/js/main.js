@@ -33,6 +33,7 @@ const app = {
   state: { t: 0, running: false, speed: 1, status: 'ok', mode: 1, healthy: NaN, healthy_est: NaN, realtime_factor: 0 },
   meta: { scenario: '', duration: 0, motors: 0 },
   scenario: null, // GET /api/scenario
+  modes: [],      // GET /api/state's modes: [{mode, from, label}]
   faults: [],
   events: [],
   view: { mode: 'live', t0: 0, t1: 0, span: 120 },
@@ -183,26 +184,15 @@ $('btn-zoom-reset').addEventListener('click', resetZoom);
 // ------------------------------------------------------------------------------------------------
 // Markers: mode intervals from the scenario, fault times from the fault list and the events.
 
-function modeLabel(m, base, i) {
-  const parts = [];
-  if (base) {
-    if (m.c > 1.5 * base.c) parts.push('tunnel');
-    if (m.theta_deg) parts.push(`slope ${num(m.theta_deg)}°`);
-    if (m.D) parts.push('curve');
-    if (m.mass && base.mass && m.mass !== base.mass) parts.push('mass');
-    if (!parts.length && (m.a !== base.a || m.b !== base.b || m.c !== base.c)) parts.push('resistance');
-  }
-  return `mode ${i + 1}${parts.length ? `: ${parts.join(' + ')}` : ''}`;
-}
-
+// The labels come from the server (GET /api/state "modes"): the same the snapshot draws.
 function modeIntervals() {
-  const modes = app.scenario?.modes || [];
+  const modes = app.modes || [];
   const end = app.meta.duration || app.scenario?.duration || 0;
   return modes.map((m, i) => ({
     t0: m.from,
     t1: i + 1 < modes.length ? modes[i + 1].from : end,
     index: i,
-    label: modeLabel(m, modes[0], i),
+    label: m.label,
   }));
 }
 
@@ -216,20 +206,18 @@ function updateMarkers() {
     seen.add(k);
     marks.push({ t, label, end });
   };
-  const motorOf = new Map(app.faults.map((f) => [f.id, f.motor]));
   // Past fault times from this run's events (a repaired fault leaves the fault list), ...
   let first = 0;
   app.events.forEach((e, i) => {
-    if (e.kind === 'scenario' || (e.kind === 'control' && e.text === 'reset')) first = i + 1;
+    if (e.kind === 'scenario' || (e.kind === 'control' && e.action === 'reset')) first = i + 1;
   });
   for (const e of app.events.slice(first)) {
     if (e.kind === 'fault_start') {
-      const m = motorOf.get(e.id) ?? (/on motor (\d+)/.exec(e.text) || [])[1];
-      add(e.t, `motor ${m ?? '?'} fails (#${e.id})`, false);
+      add(e.t, `motor ${e.motor} fails (#${e.fault_id})`, false);
     } else if (e.kind === 'fault_end') {
-      add(e.t, `#${e.id} ends`, true);
+      add(e.t, `#${e.fault_id} ends`, true);
     } else if (e.kind === 'fault_repaired') {
-      add(e.t, `#${e.id} repaired`, true);
+      add(e.t, `#${e.fault_id} repaired`, true);
     }
   }
   // ... and the scheduled ones from the fault list.
@@ -325,6 +313,7 @@ async function refreshGainSchema() {
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
 function applyFullState(s) {
   app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
+  app.modes = s.modes || [];
   setText('scenario-name', s.scenario);
   document.title = `hstsim: ${s.scenario}`;
   app.faults = s.faults || [];
@@ -380,7 +369,7 @@ function onEvent(e) {
       debounce('all', 50, refreshAll);
       break;
     case 'control':
-      if (/reset/i.test(e.text)) app.refreshFaults();
+      if (e.action === 'reset') app.refreshFaults();
       break;
     default:
       break;
