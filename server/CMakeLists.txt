@@ -65,7 +65,7 @@ add_library(hstsim_api STATIC
   http/static_files.cpp
   ${HSTSIM_OPENAPI_CPP}
 )
-target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_version hstsim_warnings)
+target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_track_panels hstsim_version hstsim_warnings)
 
 # server/snapshot: runs turned into track plots: the render thread of `hstsim serve` (over the
 # runner's history), the headless recording of `hstsim snapshot`, atomic PNG files.

@@ -35,9 +35,6 @@ class SnapshotService {
   virtual std::string backend() const = 0;
 };
 
-/// The panel names /api/snapshot.png and `hstsim snapshot --panels` accept.
-const std::vector<std::string>& snapshot_panels();
-
 class Api {
  public:
   static constexpr std::size_t kMaxBody = 1 << 20;  // bytes; the session enforces it too

@@ -1,13 +1,14 @@
 // GET /api/snapshot.png: the live run's track plot, rendered by the render thread.
 
-#include <algorithm>
 #include <chrono>
 #include <cmath>
+#include <stdexcept>
 
 #include "server/codec/json_reader.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/server_metrics.hpp"
+#include "server/render/track_panels.hpp"
 
 namespace hstsim::http {
 
@@ -28,27 +29,17 @@ SnapshotService::Request read_request(const HttpRequest& req) {
   if (req.query.count("to") && sr.to <= sr.from) throw codec::CodecError("to", "must be after from");
   if (auto it = req.query.find("theme"); it != req.query.end()) sr.theme = it->second;
   if (sr.theme != "light" && sr.theme != "print") throw codec::CodecError("theme", "must be light or print");
-  std::string panels = "distance,error";
-  if (auto it = req.query.find("panels"); it != req.query.end() && !it->second.empty()) panels = it->second;
-  const auto& known = snapshot_panels();
-  for (std::size_t start = 0; start <= panels.size();) {
-    const std::size_t comma = panels.find(',', start);
-    const std::string name = panels.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
-    if (std::find(known.begin(), known.end(), name) == known.end())
-      throw codec::CodecError("panels", "unknown panel (distance, error, speed_error, force, healthy)");
-    sr.panels.push_back(name);
-    if (comma == std::string::npos) break;
-    start = comma + 1;
+  try {
+    const auto it = req.query.find("panels");
+    for (render::TrackPanel p : render::parse_track_panels(it == req.query.end() ? "" : it->second))
+      sr.panels.emplace_back(render::track_panel_name(p));
+  } catch (const std::invalid_argument& e) {
+    throw codec::CodecError("panels", e.what());
   }
   return sr;
 }
 
 }  // namespace
-
-const std::vector<std::string>& snapshot_panels() {
-  static const std::vector<std::string> p = {"distance", "error", "speed_error", "force", "healthy"};
-  return p;
-}
 
 void get_snapshot(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
   const SnapshotService::Request sr = read_request(call.req);

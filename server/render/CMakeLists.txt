@@ -9,6 +9,11 @@ find_package(Freetype REQUIRED)
 find_package(ZLIB REQUIRED)
 find_path(HSTSIM_GLCOREARB_DIR GL/glcorearb.h REQUIRED DOC "GL/glcorearb.h (Debian package libgl-dev)")
 
+# The panel names alone, without OpenGL: the API library checks ?panels= with them.
+add_library(hstsim_track_panels STATIC track_panels.cpp)
+target_include_directories(hstsim_track_panels PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hstsim_track_panels PRIVATE hstsim_warnings)
+
 add_library(hstsim_render STATIC
   axis_ticks.cpp
   column_decimation.cpp
@@ -26,7 +31,7 @@ add_library(hstsim_render STATIC
 )
 target_include_directories(hstsim_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HSTSIM_GLCOREARB_DIR})
 target_link_libraries(hstsim_render
-  PUBLIC hstsim_engine
+  PUBLIC hstsim_engine hstsim_track_panels
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype ZLIB::ZLIB hstsim_warnings)
 if(EGL_FOUND)
   target_link_libraries(hstsim_render PRIVATE PkgConfig::EGL)

@@ -10,16 +10,9 @@
 #include "engine/core/scenario.hpp"
 #include "engine/core/simulation.hpp"
 #include "server/render/figure.hpp"
+#include "server/render/track_panels.hpp"
 
 namespace hstsim::render {
-
-enum class TrackPanel { distance, error, speed_error, force, healthy };
-
-/// "distance", "error", "speed_error", "force", "healthy".
-const char* track_panel_name(TrackPanel panel);
-/// A comma-separated list ("distance,error"; blanks around names ignored). An empty list is the
-/// default, distance then error. Throws std::invalid_argument naming the unknown or repeated entry.
-std::vector<TrackPanel> parse_track_panels(const std::string& list);
 
 /// Which columns the panels read (t always), to record no more than that.
 struct TrackColumnSet {

@@ -355,6 +355,7 @@ const Bad kBad[] = {
     {"GET", "/api/snapshot.png?width=10", "", 400, "width"},
     {"GET", "/api/snapshot.png?height=99999", "", 400, "height"},
     {"GET", "/api/snapshot.png?panels=pie", "", 400, "panels"},
+    {"GET", "/api/snapshot.png?panels=error,error", "", 400, "panels"},  // was accepted, then a 500 from the render thread
     {"GET", "/api/snapshot.png?theme=dark", "", 400, "theme"},
     {"GET", "/api/nope", "", 404, ""},
     {"PUT", "/api/state", "", 405, ""},
