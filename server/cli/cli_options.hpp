@@ -1,5 +1,5 @@
 #pragma once
-// Parsed command lines of `hstsim run | serve | snapshot` (INTERFACES.md).
+// Parsed command lines of `hstsim run | serve | snapshot` (server/INTERFACES.md).
 
 #include <optional>
 #include <string>

@@ -1,4 +1,4 @@
-// hstsim: one binary, three uses (INTERFACES.md). This file only parses the command line.
+// hstsim: one binary, three uses (server/INTERFACES.md). This file only parses the command line.
 
 #include <CLI/CLI.hpp>
 

@@ -1,5 +1,5 @@
 #pragma once
-// The REST and WebSocket bodies of INTERFACES.md <-> runtime types. Parsing is strict (types,
+// The REST and WebSocket bodies of server/INTERFACES.md <-> runtime types. Parsing is strict (types,
 // ranges that need no simulation state, unknown fields) and throws CodecError naming the field;
 // what depends on the run's state (a motor already failed, an unknown fault id) is the
 // simulation's to refuse, and comes back through the command's answer.
