@@ -14,6 +14,8 @@
 ARG BASE_IMAGE=debian:bookworm-slim
 
 FROM ${BASE_IMAGE} AS builder
+# So that docker/build_and_check.sh can tell its superseded builder images from anyone else's.
+LABEL hstsim.stage=builder
 WORKDIR /src
 COPY .ci/deps .ci/apt-packages .ci/
 RUN .ci/deps && rm -rf /var/lib/apt/lists/*

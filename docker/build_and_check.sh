@@ -137,6 +137,7 @@ if [ -n "${NODE_EXTRA_CA_CERTS:-}" ] && [ -f "$NODE_EXTRA_CA_CERTS" ]; then
   secret=(--secret "id=npm_ca,src=$NODE_EXTRA_CA_CERTS")
 fi
 old=$("${podman[@]}" image inspect -f '{{.Id}}' "$image" 2>/dev/null || true)
+started=$(date +%s)
 t0=$(now)
 # --format docker: the OCI format has no HEALTHCHECK.
 "${podman[@]}" build --format docker --pull=never "${limits[@]}" "${no_cache[@]}" "${secret[@]}" \
@@ -146,6 +147,12 @@ build_s=$(since "$t0")
 # The image this build replaced (its layers stay as long as they are the cache of this one).
 new=$("${podman[@]}" image inspect -f '{{.Id}}' "$image")
 [ -z "$old" ] || [ "$old" = "$new" ] || "${podman[@]}" rmi "$old" >/dev/null 2>&1 || true
+# And the builder stages of earlier builds (untagged, labelled by the Dockerfile): this build's
+# stays, as the next one's cache.
+for id in $("${podman[@]}" images -q --filter dangling=true --filter label=hstsim.stage=builder); do
+  created=$("${podman[@]}" image inspect -f '{{.Created.Unix}}' "$id" 2>/dev/null || echo "$started")
+  [ "$created" -ge "$started" ] || "${podman[@]}" rmi "$id" >/dev/null 2>&1 || true
+done
 cached_steps=$(grep -c -- '--> Using cache' "$work/build.log" || true)
 if [ ${#no_cache[@]} -gt 0 ]; then mode="cold: no layer cache, no ccache"; else mode="$cached_steps steps from the layer cache"; fi
 echo "  built in $build_s s ($mode)"
@@ -166,7 +173,7 @@ uid=$(once --entrypoint id "$image" -u)
 check "runs as the non-root user hstsim (image user '$user', uid $uid)" test "$user" = hstsim -a "$uid" != 0
 health_cmd=$("${podman[@]}" image inspect -f '{{.Config.Healthcheck.Test}}' "$image" 2>/dev/null || true)
 check "a HEALTHCHECK on /api/health ($health_cmd)" grep -q 'api/health' <<<"$health_cmd"
-version=$(once "$image" --help | head -1)
+version=$(once "$image" --version)
 check "hstsim starts: $version" grep -q hstsim <<<"$version"
 
 # ---------------------------------------------------------------------------------------------
@@ -197,10 +204,12 @@ check "a Host without the port (docker run -p 80:8080) is answered" \
   test "$(curl -s -o /dev/null -w '%{http_code}' -H 'Host: localhost' "$url/api/health")" = 200
 check "a foreign Host is refused (DNS rebinding)" \
   test "$(curl -s -o /dev/null -w '%{http_code}' -H 'Host: rebind.example' "$url/api/health")" = 403
-check "the dashboard's page" grep -q '<title>hstsim dashboard</title>' <(curl -fsS "$url/")
+curl -fsS -o "$work/index.html" "$url/"
+check "the dashboard's page" grep -q '<title>hstsim dashboard</title>' "$work/index.html"
 check "the dashboard's uPlot and modules" \
   test "$(curl -fsS "$url/vendor/uPlot.iife.min.js" | wc -c)" -gt 10000 -a "$(curl -fsS "$url/js/main.js" | wc -c)" -gt 1000
-check "the presets" grep -q '"paper-case5"' <(curl -fsS "$url/api/scenarios")
+curl -fsS -o "$work/scenarios.json" "$url/api/scenarios"
+check "the presets" grep -q '"paper-case5"' "$work/scenarios.json"
 "${podman[@]}" healthcheck run "$serve_id" >"$work/hc.txt" 2>"$work/hc.err" && hc=0 || hc=$?
 check "podman healthcheck run: exit $hc $(tr '\n' ' ' <"$work/hc.txt")" test "$hc" = 0
 

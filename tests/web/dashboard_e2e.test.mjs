@@ -305,11 +305,16 @@ test('starting the simulation makes the error plot grow', { timeout: 30000 }, as
 });
 
 test('a stuck-motor fault injected from the panel reaches the server, the log and the estimate', { timeout: 40000 }, async () => {
+  // Paused while the form is filled: at 100x a loaded machine would otherwise let the run reach
+  // the scenario's own fault at 600 s before this one has had its 150 s.
+  await setRunning(false);
   await page.fill('#fault-motor', '5');
   await page.selectOption('#fault-kind', 'stuck');
   await page.fill('#fault-force', '2e5');
   await page.selectOption('#fault-when', 'now');
   await page.click('#btn-fault');
+  await waitFor('the fault on the server', async () => (await server.get('/api/faults')).body.some((x) => x.motor === 5));
+  await setRunning(true);
   const st = await waitFor('the fault in /api/state', async () => {
     const s = await server.state();
     const f = s.faults.find((x) => x.motor === 5 && x.active);
