@@ -1,15 +1,18 @@
 #pragma once
 // Real-time pacing as a setting of the runner, not of the physics: maps wall time to the
 // simulated time the run should have reached, at a speed factor, and re-anchors when the run
-// falls too far behind (instead of sprinting to catch up) or when the speed changes.
+// falls too far behind (instead of sprinting to catch up) or when the speed changes. It reads no
+// clock itself: every wall time is the caller's, so tests give it synthetic ones.
 
 #include <chrono>
+
+#include "engine/runtime/wall_clock.hpp"
 
 namespace hstsim::runtime {
 
 class Pacer {
  public:
-  using Clock = std::chrono::steady_clock;
+  using Clock = WallClock;
 
   /// Simulated seconds per wall second; max = no pacing.
   void set_speed(double factor, bool max) {

@@ -10,7 +10,7 @@ namespace hstsim::runtime {
 
 namespace {
 
-using Clock = std::chrono::steady_clock;
+using Clock = WallClock;
 
 template <class... F>
 struct Overloaded : F... {
@@ -75,11 +75,12 @@ constexpr std::size_t kStreamCap = 200000;  // samples kept for dashboards if no
 
 }  // namespace
 
-SimRunner::SimRunner(Scenario scenario, RunnerOptions options) : opt_(options), history_(options.history) {
+SimRunner::SimRunner(Scenario scenario, RunnerOptions options)
+    : opt_(options), clock_(options.clock ? *options.clock : WallClock::steady()), history_(options.history) {
   base_ = std::move(scenario);
   lag_samples_.reserve(kLagSamples);
   reset_simulation();
-  publish();
+  publish(clock_.now());
   thread_ = std::thread([this] { loop(); });
 }
 
@@ -279,23 +280,22 @@ std::uint64_t SimRunner::run_burst(std::uint64_t max_steps, double target, Clock
   while (n < max_steps && !sim_->done() && sim_->time() < target) {
     sim_->step();
     record();
-    if ((++n & 63) == 0 && Clock::now() >= deadline) break;
+    if ((++n & 63) == 0 && clock_.now() >= deadline) break;
   }
   std::lock_guard lk(mu_);
   stats_.steps += n;
   return n;
 }
 
-double SimRunner::realtime_factor(double sim_t) {
+double SimRunner::realtime_factor(double sim_t, WallClock::time_point now) {
   // Over the last second of wall time.
-  const auto now = Clock::now();
   rtf_window_.emplace_back(now, sim_t);
   while (rtf_window_.size() > 2 && now - rtf_window_.front().first > std::chrono::seconds(1)) rtf_window_.pop_front();
   const double wall = std::chrono::duration<double>(now - rtf_window_.front().first).count();
   return running_ && wall > 0.05 ? (sim_t - rtf_window_.front().second) / wall : 0.0;
 }
 
-void SimRunner::publish() {
+void SimRunner::publish(WallClock::time_point now) {
   auto s = std::make_shared<Snapshot>();
   const Simulation& sim = *sim_;
   const Scenario& sc = sim.scenario();
@@ -316,7 +316,7 @@ void SimRunner::publish() {
   s->duration = sc.duration;
   s->modes = modes_;
 
-  s->realtime_factor = realtime_factor(s->t);
+  s->realtime_factor = realtime_factor(s->t, now);
 
   std::lock_guard lk(mu_);
   s->version = ++snapshot_version_;
@@ -357,7 +357,7 @@ std::optional<Error> SimRunner::control(const Control& c) {
                      std::string("the run has ") + (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
                          "; reset it first"};
       running_ = true;
-      pacer_.anchor(sim_->time(), Clock::now());
+      pacer_.anchor(sim_->time(), clock_.now());
       rtf_window_.clear();
       add_event(control_event("start", "started"));
       return std::nullopt;
@@ -382,10 +382,10 @@ std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
   // still see it progress: bursts of 20 ms, each followed by a publication.
   std::uint64_t n = 0;
   for (;;) {
-    n += run_burst(steps - n, kInf, Clock::now() + std::chrono::milliseconds(20));
+    n += run_burst(steps - n, kInf, clock_.now() + std::chrono::milliseconds(20));
     if (n == steps || sim_->done()) break;
     flush_records();
-    publish();
+    publish(clock_.now());
   }
   RunnerEvent stepped = control_event("step", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
   stepped.steps = n;
@@ -395,7 +395,7 @@ std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
 
 std::optional<Error> SimRunner::set_speed(const Speed& s) {
   pacer_.set_speed(s.factor, s.max);
-  pacer_.anchor(sim_->time(), Clock::now());
+  pacer_.anchor(sim_->time(), clock_.now());
   rtf_window_.clear();
   RunnerEvent e;
   e.kind = "speed";
@@ -437,11 +437,14 @@ std::optional<Error> SimRunner::engine_command(Command& c, int& fault_id) {
 }
 
 void SimRunner::loop() {
-  last_publish_ = Clock::now();
+  last_publish_ = clock_.now();
   for (;;) {
     if (!apply_queued()) return;
-    if (running_ && !sim_->done()) advance_paced();
-    publish_if_due();
+    // One reading of the clock for the pass: the burst's target and the snapshot that shows it
+    // agree on what "now" is, even when the clock moves in between.
+    const auto now = clock_.now();
+    if (running_ && !sim_->done()) advance_paced(now);
+    publish_if_due(now);
     was_running_ = running_;
     if (!wait_for_work()) return;
   }
@@ -459,15 +462,14 @@ bool SimRunner::apply_queued() {
   results.reserve(batch.size());
   for (Queued& q : batch) results.push_back(apply(q));
   // Answer after publishing, so that a client reading the state after its answer sees it.
-  publish();
-  last_publish_ = Clock::now();
+  last_publish_ = clock_.now();
+  publish(last_publish_);
   for (std::size_t i = 0; i < batch.size(); ++i)
     if (batch[i].done) batch[i].done(results[i]);
   return true;
 }
 
-void SimRunner::advance_paced() {
-  const auto now = Clock::now();
+void SimRunner::advance_paced(WallClock::time_point now) {
   double target = kInf;
   if (!pacer_.max()) {
     if (pacer_.resync_if_behind(sim_->time(), now)) {
@@ -476,8 +478,10 @@ void SimRunner::advance_paced() {
     }
     target = pacer_.target(now);
   }
-  run_burst(std::numeric_limits<std::uint64_t>::max(), target, now + opt_.burst);
-  if (!pacer_.max()) record_lag(std::abs(pacer_.target(Clock::now()) - sim_->time()) / pacer_.factor() * 1e3);
+  const std::uint64_t steps = run_burst(std::numeric_limits<std::uint64_t>::max(), target, now + opt_.burst);
+  // Pacing error in wall milliseconds, after each burst that stepped: how far the run is from
+  // where the clock now says it should be.
+  if (!pacer_.max() && steps > 0) record_lag(std::abs(pacer_.target(clock_.now()) - sim_->time()) / pacer_.factor() * 1e3);
   flush_records();
   drain_engine_events();
   if (sim_->done()) running_ = false;
@@ -492,9 +496,9 @@ void SimRunner::record_lag(double lag_ms) {
   }
 }
 
-void SimRunner::publish_if_due() {
+void SimRunner::publish_if_due(WallClock::time_point now) {
   // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
-  if (!(running_ && Clock::now() - last_publish_ >= std::chrono::milliseconds(20)) && !(was_running_ && !running_)) return;
+  if (!(running_ && now - last_publish_ >= std::chrono::milliseconds(20)) && !(was_running_ && !running_)) return;
   if (!lag_samples_.empty()) {
     std::vector<double> lags = lag_samples_;
     const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));
@@ -502,8 +506,8 @@ void SimRunner::publish_if_due() {
     std::lock_guard lk(mu_);
     stats_.pacing_p99_ms = lags[k];
   }
-  publish();
-  last_publish_ = Clock::now();
+  last_publish_ = now;
+  publish(now);
 }
 
 bool SimRunner::wait_for_work() {
@@ -511,11 +515,11 @@ bool SimRunner::wait_for_work() {
   if (stop_) return false;
   if (!queue_.empty()) return true;
   if (!running_ || sim_->done()) {
-    wake_.wait_for(lk, std::chrono::milliseconds(50));
+    clock_.wait_until(lk, wake_, clock_.now() + std::chrono::milliseconds(50));
   } else if (!pacer_.max()) {
     // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
     const auto due = pacer_.due(sim_->time() + sim_->scenario().dt);
-    wake_.wait_until(lk, std::min(due, Clock::now() + std::chrono::milliseconds(2)));
+    clock_.wait_until(lk, wake_, std::min(due, clock_.now() + std::chrono::milliseconds(2)));
   }
   return true;
 }

@@ -1,9 +1,10 @@
 #pragma once
 // SimRunner: the one facade between the server and the simulation. It owns the Simulation on a
-// thread of its own, steps it paced against a steady clock at 1x..1000x or as fast as it goes,
-// applies commands from a bounded queue only at step boundaries, and publishes what readers need
-// (latest snapshot, history, the stream of samples for dashboards, events) without ever making a
-// reader wait on a step. No Beast, no JSON: the server adapts.
+// thread of its own, steps it paced against a wall clock (the steady clock, unless the options
+// give a synthetic one) at 1x..1000x or as fast as it goes, applies commands from a bounded
+// queue only at step boundaries, and publishes what readers need (latest snapshot, history, the
+// stream of samples for dashboards, events) without ever making a reader wait on a step. No
+// Beast, no JSON: the server adapts.
 //
 // Threads: the simulation thread runs loop(); everything public is callable from any thread.
 // Shared members say which threads touch them.
@@ -25,6 +26,7 @@
 #include "engine/runtime/history_store.hpp"
 #include "engine/runtime/pacer.hpp"
 #include "engine/runtime/runner_command.hpp"
+#include "engine/runtime/wall_clock.hpp"
 
 namespace hstsim::runtime {
 
@@ -109,6 +111,9 @@ struct RunnerOptions {
   std::size_t stream_max_samples = 64;   // per batch taken
   std::size_t event_capacity = 2000;
   std::chrono::milliseconds burst{4};    // wall time per burst of steps before commands are read
+  /// What pacing, the 50 Hz snapshots and the real-time factor measure wall time with; null: the
+  /// steady clock. Must outlive the runner.
+  const WallClock* clock = nullptr;
 };
 
 class SimRunner {
@@ -149,8 +154,8 @@ class SimRunner {
   // publish at 50 Hz, sleep until there is work. apply_queued and wait_for_work return false on stop().
   void loop();
   bool apply_queued();
-  void advance_paced();
-  void publish_if_due();
+  void advance_paced(WallClock::time_point now);
+  void publish_if_due(WallClock::time_point now);
   bool wait_for_work();
 
   // Commands; each returns the refusal, if any.
@@ -164,19 +169,22 @@ class SimRunner {
   void reset_simulation();
   /// Steps until max_steps were taken, the run reaches `target` (s simulated) or ends, or the wall
   /// clock passes `deadline` (checked every 64 steps); returns the steps taken.
-  std::uint64_t run_burst(std::uint64_t max_steps, double target, std::chrono::steady_clock::time_point deadline);
+  std::uint64_t run_burst(std::uint64_t max_steps, double target, WallClock::time_point deadline);
   void record_lag(double lag_ms);
   void record();           // after each step: history and stream at the history rate
   void rerecord();         // after a command: the sample at this instant shows its effect
   void flush_records();    // hands the thread-local records to the shared stores
   void drain_engine_events();
-  void publish();
-  /// Simulated over wall seconds over the last second, `sim_t` being now (0 when not running).
-  double realtime_factor(double sim_t);
+  /// A new snapshot of the run as it stands at wall time `now`.
+  void publish(WallClock::time_point now);
+  /// Simulated over wall seconds over the last second, the run being at `sim_t` at `now` (0 when
+  /// not running).
+  double realtime_factor(double sim_t, WallClock::time_point now);
   /// Adds a runner event of `kind` (seq and t filled in here).
   void add_event(RunnerEvent e);
 
   const RunnerOptions opt_;
+  const WallClock& clock_;
 
   // Simulation thread only.
   std::unique_ptr<Simulation> sim_;
@@ -189,8 +197,8 @@ class SimRunner {
   std::vector<LightSample> pending_records_;
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
-  std::deque<std::pair<std::chrono::steady_clock::time_point, double>> rtf_window_;
-  std::chrono::steady_clock::time_point last_publish_{};
+  std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
+  WallClock::time_point last_publish_{};
   bool was_running_ = false;
   std::uint64_t command_seq_ = 0;
   LightSample light_;

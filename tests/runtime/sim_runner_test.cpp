@@ -12,6 +12,7 @@
 #include <future>
 #include <thread>
 
+#include "manual_clock.hpp"
 #include "paper_cases.hpp"
 
 namespace hstsim::runtime {
@@ -61,17 +62,115 @@ TEST(SimRunner, RunsAtMaxSpeedAndPauses) {
   EXPECT_GT(r.stats().steps, 50000u);
 }
 
-TEST(SimRunner, PacesAtOneTimesRealTime) {
-  SimRunner r(fixtures::paper_case(1));
+/// A runner whose wall clock is synthetic: it moves only when the test says, so pacing is
+/// checked exactly; the real time a test takes (the machine's load) only bounds its patience.
+class PacedRunner {
+ public:
+  explicit PacedRunner(Scenario sc) {
+    RunnerOptions o;
+    o.clock = &clock_;
+    runner_ = std::make_unique<SimRunner>(std::move(sc), o);
+  }
+  SimRunner& runner() { return *runner_; }
+  testing::ManualClock& clock() { return clock_; }
+  /// Moves the clock by `d`, then waits until a snapshot shows the run at `target` (s).
+  bool advance_to(WallClock::duration d, double target) {
+    clock_.advance(d);
+    return wait_for([&] { return runner_->latest()->t >= target - 1e-9; }, 20s);
+  }
+
+ private:
+  testing::ManualClock clock_;
+  std::unique_ptr<SimRunner> runner_;
+};
+
+TEST(SimRunnerPacing, FollowsTheClockAtItsSpeedNeverAhead) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Speed{10, false});
   call(r, Control{Control::Action::start});
-  const auto w0 = std::chrono::steady_clock::now();
-  const double s0 = r.latest()->t;
-  std::this_thread::sleep_for(2s);
-  const double s1 = r.latest()->t;
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - w0).count();
-  // Snapshots are published every 20 ms: the clock comparison carries that much slack.
-  EXPECT_NEAR((s1 - s0) / wall, 1.0, 0.03);
-  EXPECT_GT(r.stats().pacing_p99_ms, 0.0);
+  const double dt = 1e-3;
+  // 3 s of the clock in 20 ms ticks: 0.2 s of simulated time per tick at 10x.
+  for (int i = 1; i <= 150; ++i) {
+    const double target = 0.2 * i;
+    ASSERT_TRUE(p.advance_to(20ms, target)) << "tick " << i << ": the run stays at " << r.latest()->t;
+    ASSERT_LT(r.latest()->t, target + dt + 1e-9) << "tick " << i << ": ahead of the clock";
+  }
+  EXPECT_EQ(r.stats().pacing_resyncs, 0u);
+  // Simulated over wall seconds over the last second of the clock: 10, to a step per second.
+  EXPECT_NEAR(r.latest()->realtime_factor, 10.0, 10.0 * dt);
+  EXPECT_NEAR(r.stats().realtime_factor, 10.0, 10.0 * dt);
+}
+
+TEST(SimRunnerPacing, OneTimesRealTimeIsOneSimulatedSecondPerSecond) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Control{Control::Action::start});  // 1x is the default
+  for (int i = 1; i <= 100; ++i) {
+    ASSERT_TRUE(p.advance_to(25ms, 0.025 * i)) << i;
+    ASSERT_LT(r.latest()->t, 0.025 * i + 1e-3 + 1e-9) << i;
+  }
+  EXPECT_NEAR(r.latest()->realtime_factor, 1.0, 1e-3);
+}
+
+TEST(SimRunnerPacing, ASpeedChangeTakesEffectFromWhereTheRunIs) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Speed{100, false});
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(p.advance_to(20ms, 2.0));
+  const double t = r.latest()->t;
+  call(r, Speed{2, false});
+  for (int i = 1; i <= 25; ++i) {
+    ASSERT_TRUE(p.advance_to(20ms, t + 0.04 * i)) << i;
+    ASSERT_LT(r.latest()->t, t + 0.04 * i + 1e-3 + 1e-9) << i << ": 2x from the change on, not 100x";
+  }
+}
+
+TEST(SimRunnerPacing, ALagOfMoreThanAQuarterSecondReanchorsInsteadOfSprinting) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(p.advance_to(20ms, 0.02));
+  const double t = r.latest()->t;
+  // The clock jumps a second (the machine stalled the runner): the run resumes from where it is.
+  p.clock().advance(1s);
+  ASSERT_TRUE(wait_for([&] { return r.stats().pacing_resyncs == 1; }, 20s));
+  ASSERT_TRUE(p.advance_to(20ms, t + 0.02));
+  EXPECT_LT(r.latest()->t, t + 0.02 + 1e-3 + 1e-9) << "it did not sprint to catch up the second";
+  EXPECT_EQ(r.stats().pacing_resyncs, 1u);
+  // Up to a quarter second behind, it catches up instead.
+  const double t2 = r.latest()->t;
+  ASSERT_TRUE(p.advance_to(200ms, t2 + 0.2));
+  EXPECT_EQ(r.stats().pacing_resyncs, 1u);
+}
+
+TEST(SimRunnerPacing, ThePacingErrorIsMeasuredInWallMilliseconds) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Speed{10, false});
+  call(r, Control{Control::Action::start});
+  // Ticks of 20.05 ms: the target falls between steps, so the run ends each burst up to one
+  // step (1 ms simulated, 0.1 ms of wall time at 10x) past it, never more.
+  for (int i = 1; i <= 40; ++i) ASSERT_TRUE(p.advance_to(std::chrono::microseconds(20050), 0.2005 * i)) << i;
+  const double p99 = r.stats().pacing_p99_ms;
+  EXPECT_GT(p99, 0.0);
+  EXPECT_LE(p99, 0.1 + 1e-9);
+}
+
+TEST(SimRunnerPacing, PausedTheRunStaysWhateverTheClockDoes) {
+  PacedRunner p(fixtures::paper_case(1));
+  SimRunner& r = p.runner();
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(p.advance_to(100ms, 0.1));
+  call(r, Control{Control::Action::pause});
+  const double t = r.latest()->t;
+  const std::uint64_t steps = r.stats().steps;
+  p.clock().advance(10s);
+  call(r, Control{Control::Action::step, 1});  // a command through the loop: it has seen the clock move
+  EXPECT_EQ(r.stats().steps, steps + 1);
+  EXPECT_NEAR(r.latest()->t, t + 1e-3, 1e-12);
+  EXPECT_EQ(r.latest()->realtime_factor, 0.0);
 }
 
 TEST(SimRunner, CommandsAreAnsweredWithTheirErrors) {
