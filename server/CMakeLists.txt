@@ -63,6 +63,7 @@ add_library(hstsim_api STATIC
   http/server_metrics.cpp
   http/server_state.cpp
   http/static_files.cpp
+  http/stream_broadcaster.cpp
   ${HSTSIM_OPENAPI_CPP}
 )
 target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_track_panels hstsim_version hstsim_warnings)

@@ -9,9 +9,9 @@
 #include <stdexcept>
 #include <thread>
 
-#include "server/codec/api_codec.hpp"
 #include "server/http/beast.hpp"
 #include "server/http/listener.hpp"
+#include "server/http/stream_broadcaster.hpp"
 #include "server/http/websocket_session.hpp"
 
 namespace hstsim::http {
@@ -30,6 +30,7 @@ struct HttpServer::Impl {
         guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
         api(runner, guard, metrics, files.get(), snapshots, mount),
+        broadcaster(runner, runtime::WallClock::steady(), opt.broadcast_hz),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),
         signals(strand, SIGINT, SIGTERM),
@@ -48,39 +49,30 @@ struct HttpServer::Impl {
     } catch (const boost::system::system_error& e) {
       throw std::runtime_error("cannot listen on " + opt.bind + ":" + std::to_string(opt.port) + ": " + e.code().message());
     }
-    last_event = runner.last_event_seq();
   }
 
+  /// One tick of the stream (stream_broadcaster.hpp), fanned out to the sessions.
   void broadcast() {
-    runtime::SimRunner& runner = state->runner;
-    runtime::StreamBatch batch = runner.take_stream();
-    const auto snap = runner.latest();
     const auto sessions = state->sessions();
-    if (!sessions.empty() && (!batch.samples.empty() || snap->version != last_version)) {
-      batch.seq = ++sent_batches;  // numbered as sent: a gap at a client is a batch it lost
-      // Built once, shared by every session.
-      const double wall_ms =
-          std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-      auto msg = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
+    const double wall_ms =
+        std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
+    const Broadcast b = broadcaster.tick(sessions.size(), wall_ms);
+    if (b.batch) {
       std::size_t n = 0;
       for (const auto& w : sessions)
         if (auto s = w.lock()) {
-          s->send_batch(msg);
+          s->send_batch(b.batch);
           ++n;
         }
       metrics.ws_batch_sent(n);
     }
-    last_version = snap->version;
-    for (const runtime::RunnerEvent& e : runner.events_since(last_event)) {
-      last_event = e.seq;
-      auto msg = std::make_shared<const std::string>(codec::event_to_json(e).dump());
+    for (const auto& msg : b.events)
       for (const auto& w : sessions)
         if (auto s = w.lock()) s->send_control(msg);
-    }
   }
 
   void schedule_broadcast() {
-    broadcast_timer.expires_after(std::chrono::microseconds(static_cast<long>(1e6 / opt.broadcast_hz)));
+    broadcast_timer.expires_at(broadcaster.next_tick());
     broadcast_timer.async_wait([this](beast::error_code ec) {
       if (ec || state->stopping) return;
       broadcast();
@@ -109,6 +101,7 @@ struct HttpServer::Impl {
   RequestGuard guard;
   std::unique_ptr<StaticFiles> files;
   Api api;
+  StreamBroadcaster broadcaster;
   net::io_context ioc;
   net::strand<net::io_context::executor_type> strand;
   net::steady_timer broadcast_timer;
@@ -116,9 +109,6 @@ struct HttpServer::Impl {
   net::steady_timer stop_timer;
   std::shared_ptr<ServerState> state;
   std::shared_ptr<Listener> listener;
-  std::uint64_t last_version = 0;
-  std::uint64_t sent_batches = 0;
-  std::uint64_t last_event = 0;
 
   /// Starts the I/O threads once; false if they were started before.
   bool start_threads() {

@@ -38,12 +38,10 @@ class RawSocket {
     if (fd_ >= 0) ::close(fd_);
     fd_ = -1;
   }
-  /// True once the server has closed its side (a read returns 0 or an error).
+  /// True once the server has closed its side (a read returns 0 or an error); does not wait.
   bool closed_by_peer() {
     char c;
-    timeval tv{0, 100000};
-    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
-    const ssize_t n = ::recv(fd_, &c, 1, 0);
+    const ssize_t n = ::recv(fd_, &c, 1, MSG_DONTWAIT);
     return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
   }
   bool ok() const { return ok_; }
@@ -53,13 +51,12 @@ class RawSocket {
   bool ok_ = false;
 };
 
+// No test here bounds a latency or a rate by the wall clock: "served at once" is checked as an
+// order of events (answered while the slow connections are still held, while the simulation
+// thread is still busy, before the stuck client is cut), which a loaded machine cannot break.
 class Resilience : public ServerFixture {
  protected:
-  double state_latency_ms() {
-    const auto t0 = Clock::now();
-    EXPECT_EQ(request(port_, "GET", "/api/state").status, 200);
-    return std::chrono::duration<double, std::milli>(Clock::now() - t0).count();
-  }
+  bool state_answered() { return request(port_, "GET", "/api/state").status == 200; }
 };
 
 TEST_F(Resilience, DivergingEngineStopsTheRunNotTheServer) {
@@ -112,7 +109,7 @@ TEST_F(Resilience, ClientsVanishingMidFrameOrMidRequest) {
   WsClient fine(port_);
   EXPECT_TRUE(fine.connected());
   EXPECT_EQ(get_json("/api/state")["running"], false);
-  EXPECT_LT(state_latency_ms(), 200.0);
+  EXPECT_TRUE(state_answered());
 }
 
 TEST_F(Resilience, CommandFloodIsBoundedAndAnswered) {
@@ -123,13 +120,19 @@ TEST_F(Resilience, CommandFloodIsBoundedAndAnswered) {
   // Keep the simulation thread busy with one long command, then fill the queue behind it (once
   // the thread has taken the command: what it works on no longer counts against the queue).
   ASSERT_TRUE(runner_->submit(runtime::Control{runtime::Control::Action::step, 20000000}));
-  std::this_thread::sleep_for(300ms);
+  const auto taken = Clock::now() + 20s;  // the long step publishes its progress: then it is being worked on
+  while (runner_->latest()->steps == 0 && Clock::now() < taken) std::this_thread::sleep_for(1ms);
+  ASSERT_GT(runner_->latest()->steps, 0u);
   int refused = 0;
   for (int i = 0; i < 400; ++i) refused += !runner_->submit(runtime::Speed{1.0 + i % 5, false});
   EXPECT_GE(refused, 400 - 256) << "the queue holds 256 commands";
   const json before = get_json("/api/gains");
   const Reply r = post("/api/gains", {{"r2", 2.7}});
   EXPECT_EQ(r.status, 429) << r.body;
+  // Reads are never held up by the queue: answered while the simulation thread still works on
+  // the step command (20 M steps, 20000 s of simulated time; seconds at any speed).
+  const json busy = get_json("/api/state");
+  EXPECT_LT(busy["t"].get<double>(), 20000.0) << "the read waited for the simulation thread";
   // A WebSocket flood: every command gets an answer, applied or refused as queue-full.
   WsClient ws(port_);
   ASSERT_TRUE(ws.connected());
@@ -145,14 +148,14 @@ TEST_F(Resilience, CommandFloodIsBoundedAndAnswered) {
   }
   EXPECT_EQ(acks + full, 600) << "every command is answered, applied or refused";
   EXPECT_GT(full, 0);
-  EXPECT_LT(state_latency_ms(), 500.0) << "reads are never held up by the queue";
+  EXPECT_TRUE(state_answered());
   // The accepted commands were applied, the refused ones were not.
   EXPECT_EQ(get_json("/api/gains")["r2"], acks > 0 ? 2.2 : before["r2"].get<double>());
 }
 
 TEST_F(Resilience, SlowAndHalfOpenConnectionsDoNotBlockOthers) {
   http::ServerOptions o = options();
-  o.read_timeout_s = 2;
+  o.read_timeout_s = 3;
   start(o);
   std::vector<std::unique_ptr<RawSocket>> slow;
   for (int i = 0; i < 100; ++i) {
@@ -162,18 +165,29 @@ TEST_F(Resilience, SlowAndHalfOpenConnectionsDoNotBlockOthers) {
   }
   std::vector<std::unique_ptr<RawSocket>> idle;  // connected, silent
   for (int i = 0; i < 50; ++i) idle.push_back(std::make_unique<RawSocket>(port_));
-  for (int i = 0; i < 20; ++i) EXPECT_LT(state_latency_ms(), 200.0) << "others are served at once";
+  for (int i = 0; i < 20; ++i) EXPECT_TRUE(state_answered());
   WsClient ws(port_);
   EXPECT_TRUE(ws.connected());
-  std::this_thread::sleep_for(3s);
+  // Others were served while the slow and silent connections were still held: none cut yet
+  // (a server that waited on them would have answered only once the read timeout cut them).
+  int open = 0;
+  for (auto& s : slow) open += !s->closed_by_peer();
+  for (auto& s : idle) open += !s->closed_by_peer();
+  EXPECT_EQ(open, 150) << "answered only after the read timeout";
+  // Then the read timeout closes every one of them.
   int cut = 0;
-  for (auto& s : slow) cut += s->closed_by_peer();
-  for (auto& s : idle) cut += s->closed_by_peer();
+  const auto end = Clock::now() + 30s;
+  do {
+    std::this_thread::sleep_for(50ms);
+    cut = 0;
+    for (auto& s : slow) cut += s->closed_by_peer();
+    for (auto& s : idle) cut += s->closed_by_peer();
+  } while (cut < 150 && Clock::now() < end);
   EXPECT_EQ(cut, 150) << "the read timeout closes slow and silent connections";
-  EXPECT_LT(state_latency_ms(), 200.0);
+  EXPECT_TRUE(state_answered());
 }
 
-TEST_F(Resilience, StuckReaderIsCutAndOthersKeepTheirRate) {
+TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) {
   http::ServerOptions o = options();
   o.ws_write_timeout_s = 2;
   start(o);
@@ -188,16 +202,21 @@ TEST_F(Resilience, StuckReaderIsCutAndOthersKeepTheirRate) {
   ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
   EXPECT_EQ(metric("hstsim_ws_clients"), 2.0);
-  int batches = 0;
-  const auto t0 = Clock::now();
-  while (Clock::now() - t0 < 6s) {
-    auto m = reader.recv(1s);
-    ASSERT_TRUE(m) << "the reader stopped receiving";
-    if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
-  }
-  // 30 batches/s nominal; a stall would give none. Two thirds leaves room for a loaded CI machine.
-  EXPECT_GE(batches, 120);
+  const double dropped0 = metric("hstsim_ws_batches_dropped_total");
+  auto read_one = [&] {
+    auto m = reader.recv(10s);  // patience, not a rate
+    EXPECT_TRUE(m) << "the reader stopped receiving";
+    return m && m->find("\"type\":\"samples\"") != std::string::npos;
+  };
+  // Until the stuck client's write blocks: its batches then replace each other.
+  const auto end = Clock::now() + 60s;
+  while (metric("hstsim_ws_batches_dropped_total") == dropped0 && Clock::now() < end) read_one();
+  ASSERT_GT(metric("hstsim_ws_batches_dropped_total"), dropped0) << "the stuck client never blocked";
+  // From then until the write timeout cuts it (2 s at least), the reader keeps getting batches.
+  int while_stuck = 0;
+  while (metric("hstsim_ws_clients") == 2.0 && Clock::now() < end) while_stuck += read_one();
   EXPECT_EQ(metric("hstsim_ws_clients"), 1.0) << "the stuck client was cut by the write timeout";
+  EXPECT_GE(while_stuck, 5) << "the reader was starved while the other client was stuck";
 }
 
 /// A renderer that always fails.

@@ -70,8 +70,12 @@ TEST_F(RestApi, ControlAndSpeed) {
   ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
   EXPECT_EQ(get_json("/api/state")["speed"], "max");
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  std::this_thread::sleep_for(200ms);
-  const json running = get_json("/api/state");
+  // Running as fast as it goes: 5 s of simulated time comes (patience, not a rate).
+  json running = get_json("/api/state");
+  for (int i = 0; i < 2000 && running["t"].get<double>() <= 5.0; ++i) {
+    std::this_thread::sleep_for(10ms);
+    running = get_json("/api/state");
+  }
   EXPECT_TRUE(running["running"].get<bool>());
   EXPECT_GT(running["t"].get<double>(), 5.0);
   ASSERT_EQ(post("/api/control", {{"action", "pause"}}).status, 200);

@@ -40,8 +40,9 @@ class ServerFixture : public ::testing::Test {
     fs::create_directory_symlink(base_, web_root_ / "up");
   }
 
-  void start(http::ServerOptions o, http::SnapshotService* snapshots = nullptr, std::string preset = "paper-case2") {
-    runner_ = std::make_unique<runtime::SimRunner>(codec::load_scenario(preset));
+  void start(http::ServerOptions o, http::SnapshotService* snapshots = nullptr, std::string preset = "paper-case2",
+             runtime::RunnerOptions runner_options = {}) {
+    runner_ = std::make_unique<runtime::SimRunner>(codec::load_scenario(preset), runner_options);
     server_ = std::make_unique<http::HttpServer>(*runner_, snapshots, std::move(o));
     server_->start();
     port_ = server_->port();

@@ -8,6 +8,7 @@
 #include <chrono>
 #include <thread>
 
+#include "manual_clock.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -38,7 +39,9 @@ class WebSocket : public ServerFixture {
   }
 };
 
-TEST_F(WebSocket, HelloHistoryThenBatchesAtAbout30Hz) {
+// The stream's rate and contents are checked exactly against a synthetic clock in
+// stream_broadcaster_test.cpp; over a real socket, what a client gets and in what order.
+TEST_F(WebSocket, HelloHistoryThenTheStream) {
   ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 5000}}).status, 200);
   WsClient c(port_);
   ASSERT_TRUE(c.connected());
@@ -53,27 +56,25 @@ TEST_F(WebSocket, HelloHistoryThenBatchesAtAbout30Hz) {
   ASSERT_EQ(post("/api/speed", {{"factor", 10}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
   int batches = 0;
-  std::size_t samples = 0;
-  double last_t = 0;
-  const auto t0 = Clock::now();
-  while (Clock::now() - t0 < 2s) {
-    auto m = c.recv(1s);
-    ASSERT_TRUE(m);
+  std::uint64_t last_seq = 0;
+  double last_t = 0.0;  // the first batch may repeat samples the history already had
+  while (batches < 20) {
+    auto m = c.recv(10s);  // patience, not a rate
+    ASSERT_TRUE(m) << "after " << batches << " batches";
     const json j = json::parse(*m);
     if (j["type"] != "samples") continue;
     ++batches;
-    samples += j["t"].size();
-    for (const char* k : {"t", "e", "ev", "x", "xm", "v", "vm", "F", "nu0", "healthy", "healthy_est"}) ASSERT_TRUE(j.contains(k)) << k;
+    for (const char* k : {"t", "e", "ev", "x", "xm", "v", "vm", "F", "nu0", "healthy", "healthy_est", "skipped", "wall"})
+      ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_GT(j["seq"].get<std::uint64_t>(), last_seq);
+    last_seq = j["seq"];
     if (!j["t"].empty()) {
       EXPECT_GE(j["t"][0].get<double>(), last_t);
       last_t = j["t"].back();
     }
     EXPECT_TRUE(j["state"]["running"].get<bool>() || batches < 3);
   }
-  // About 30 Hz whatever the speed; 10x at 100 Hz history is ~1000 samples per second.
-  EXPECT_GE(batches, 45);
-  EXPECT_LE(batches, 75);
-  EXPECT_GT(samples, 1500u);
+  EXPECT_GT(last_t, 5.0) << "the batches carry the run forward";
 }
 
 TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
@@ -170,14 +171,24 @@ TEST_F(WebSocket, ForeignOriginOrHostIsRefused) {
 // A client that stops reading (with a small receive buffer, so the server's writes really
 // block) must not slow the runner or the other clients; it loses batches and is cut.
 //
-// The runner is paced (not at max speed) so that "keeps its speed" has a meaning that does not
-// depend on how much CPU the machine has to spare: at max speed the step rate moves with every
-// other process on the machine (in CI, a parallel test under TSan), and comparing two such rates
-// measured seconds apart tested the machine, not the server. A stall shows here as the runner
-// falling behind its clock: the pacer then re-anchors and counts a resync, and the simulated
-// time falls short of speed x wall time.
-TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
-  constexpr double kSpeed = 50;  // 50k steps/s: a few times below what even a TSan build manages
+// The runner runs on a synthetic clock that the test moves in 20 ms steps at 50x: after each
+// step it must stand exactly where the clock says (a stalled runner never gets there; one that
+// ran ahead is caught too), however loaded the machine is; the machine's load only stretches how
+// long the test takes. The reader's own rate while the stuck client is held is checked in
+// Resilience.StuckReaderIsCutWhileOthersKeepReceiving.
+class WebSocketOnAClock : public WebSocket {
+ protected:
+  void SetUp() override {
+    ServerFixture::SetUp();
+    runtime::RunnerOptions ro;
+    ro.clock = &clock_;
+    start(options(), nullptr, "paper-case2", ro);
+  }
+  runtime::testing::ManualClock clock_;
+};
+
+TEST_F(WebSocketOnAClock, StuckClientDoesNotStallOthersOrTheRunner) {
+  constexpr double kSpeed = 50;
   json long_run = get_json("/api/scenario");
   long_run["duration"] = 1e7;
   ASSERT_EQ(post("/api/scenario", long_run).status, 200);
@@ -185,40 +196,52 @@ TEST_F(WebSocket, StuckClientDoesNotStallOthersOrTheRunner) {
   WsClient reader(port_);
   ASSERT_TRUE(reader.connected());
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  struct Phase {
-    double sim_seconds, wall_seconds, batches_per_s, resyncs;
-  };
-  // The runner's progress and the reader's batches over `span`, reading all the while.
-  auto measure = [&](std::chrono::milliseconds span) {
-    const double t0_sim = get_json("/api/state")["t"];
-    const double resyncs0 = metric("hstsim_pacing_resyncs_total");
-    int batches = 0;
-    const auto t0 = Clock::now();
-    while (Clock::now() - t0 < span) {
-      auto m = reader.recv(1s);
-      EXPECT_TRUE(m) << "the reading client stopped receiving";
-      if (!m) break;
-      if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
-    }
-    const double wall = std::chrono::duration<double>(Clock::now() - t0).count();
-    const double sim = get_json("/api/state")["t"].get<double>() - t0_sim;
-    return Phase{sim, wall, batches / wall, metric("hstsim_pacing_resyncs_total") - resyncs0};
-  };
-  const Phase alone = measure(1500ms);
   WsClient stuck(port_, "/ws", {}, 4096);
   ASSERT_TRUE(stuck.connected());
   const double dropped0 = metric("hstsim_ws_batches_dropped_total");
-  const Phase with_stuck = measure(3000ms);
-  RecordProperty("sim_s_per_wall_s", std::to_string(alone.sim_seconds / alone.wall_seconds) + " -> " +
-                                         std::to_string(with_stuck.sim_seconds / with_stuck.wall_seconds));
-  EXPECT_EQ(with_stuck.resyncs, 0) << "the runner never fell 250 ms behind its clock";
-  // Without a resync the lag stays under 250 ms of wall time at both ends of the phase.
-  EXPECT_GT(with_stuck.sim_seconds, kSpeed * (with_stuck.wall_seconds - 0.3)) << "the runner keeps its speed";
-  EXPECT_LT(with_stuck.sim_seconds, kSpeed * (with_stuck.wall_seconds + 0.3)) << "and does not run ahead of it";
-  EXPECT_GT(with_stuck.batches_per_s, 0.7 * alone.batches_per_s) << "the reader keeps its rate";
-  EXPECT_GT(with_stuck.batches_per_s, 20.0) << "about 30 batches per second for the client that reads";
-  EXPECT_GT(metric("hstsim_ws_batches_dropped_total") - dropped0, 10.0)
-      << "the stuck client's batches are replaced, not queued";
+  // The reader reads on a thread of its own, all the time.
+  std::atomic<int> batches{0};
+  std::atomic<bool> reading{true}, finished{false};
+  std::thread reading_thread([&] {
+    while (reading) {
+      auto m = reader.recv(20s);  // patience, not a rate
+      if (!m) break;
+      if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
+    }
+    finished = true;
+  });
+  const double t0 = runner_->latest()->t;
+  bool dropped = false;
+  // 3 s of the runner's clock, and on until the stuck client's writes block (its batches then
+  // replace each other).
+  for (int i = 1; i <= 150 || (!dropped && i <= 3000); ++i) {
+    if (i % 50 == 0) dropped = metric("hstsim_ws_batches_dropped_total") > dropped0;
+    clock_.advance(20ms);
+    const double target = t0 + kSpeed * 0.02 * i;
+    const auto end = Clock::now() + 20s;
+    while (runner_->latest()->t < target - 1e-9 && Clock::now() < end) std::this_thread::sleep_for(1ms);
+    ASSERT_GE(runner_->latest()->t, target - 1e-9) << "step " << i << ": the runner stalled";
+    ASSERT_LT(runner_->latest()->t, target + 1e-3 + 1e-9) << "step " << i << ": the runner ran ahead of its clock";
+  }
+  EXPECT_EQ(runner_->stats().pacing_resyncs, 0u);
+  EXPECT_TRUE(dropped) << "the stuck client's batches are replaced, not queued";
+  // The reader kept reading: with the run moving on, its batches keep coming (patience, not a
+  // rate), while the stuck client is still connected.
+  const int so_far = batches;
+  const auto end = Clock::now() + 20s;
+  while (batches < so_far + 3 && Clock::now() < end) {
+    clock_.advance(20ms);
+    std::this_thread::sleep_for(5ms);
+  }
+  EXPECT_GE(batches, so_far + 3) << "the reader got no more batches after " << so_far;
+  EXPECT_GT(so_far, 0);
+  EXPECT_EQ(metric("hstsim_ws_clients"), 2.0) << "the stuck client is held, not yet cut";
+  reading = false;
+  while (!finished) {  // the next message wakes the reading thread; the run moving on sends one
+    clock_.advance(20ms);
+    std::this_thread::sleep_for(5ms);
+  }
+  reading_thread.join();
 }
 
 TEST_F(WebSocket, ManyClientsAllReceive) {

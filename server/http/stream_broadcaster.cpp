@@ -1,0 +1,37 @@
+#include "server/http/stream_broadcaster.hpp"
+
+#include "server/codec/api_codec.hpp"
+
+namespace hstsim::http {
+
+StreamBroadcaster::StreamBroadcaster(runtime::SimRunner& runner, const runtime::WallClock& clock, double hz)
+    : runner_(runner),
+      clock_(clock),
+      period_(std::chrono::duration_cast<runtime::WallClock::duration>(std::chrono::duration<double>(1.0 / hz))),
+      due_(clock.now()),
+      last_event_(runner.last_event_seq()) {}
+
+runtime::WallClock::time_point StreamBroadcaster::next_tick() {
+  const auto now = clock_.now();
+  due_ += period_;
+  if (due_ + period_ < now) due_ = now;
+  return due_;
+}
+
+Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
+  Broadcast out;
+  runtime::StreamBatch batch = runner_.take_stream();
+  const auto snap = runner_.latest();
+  if (listeners > 0 && (!batch.samples.empty() || snap->version != last_version_)) {
+    batch.seq = ++sent_batches_;
+    out.batch = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
+  }
+  last_version_ = snap->version;
+  for (const runtime::RunnerEvent& e : runner_.events_since(last_event_)) {
+    last_event_ = e.seq;
+    out.events.push_back(std::make_shared<const std::string>(codec::event_to_json(e).dump()));
+  }
+  return out;
+}
+
+}  // namespace hstsim::http

@@ -1,0 +1,48 @@
+#pragma once
+// The live stream to dashboards, without Beast: at a fixed rate (30 Hz) on a wall clock, one batch
+// of the samples the runner recorded since the previous tick (thinned to at most 64, keeping the
+// peaks of e), built once for every session, and the events since the previous tick. The server's
+// timer calls tick() when next_tick() says; tests drive it with a synthetic clock.
+
+#include <cstdint>
+#include <memory>
+#include <string>
+#include <vector>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "engine/runtime/wall_clock.hpp"
+
+namespace hstsim::http {
+
+/// What one tick sends.
+struct Broadcast {
+  std::shared_ptr<const std::string> batch;                // null: nothing new, or nobody listening
+  std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
+};
+
+class StreamBroadcaster {
+ public:
+  StreamBroadcaster(runtime::SimRunner& runner, const runtime::WallClock& clock, double hz);
+
+  /// When the next tick is due: one period after the previous one was due, so that the rate
+  /// holds whatever a tick costs; if the server fell more than a period behind, now (late ticks
+  /// are dropped, not sent in a burst).
+  runtime::WallClock::time_point next_tick();
+  /// One tick for `listeners` sessions, at Unix time `wall_ms` (the batch's "wall"). The runner's
+  /// stream is taken even when nobody listens, so that a dashboard joining later gets the recent
+  /// history (in its hello), not a backlog. A batch goes out when there are new samples or a new
+  /// snapshot (a command applied while paused); batches are numbered as sent, so that a gap at a
+  /// client is a batch it lost.
+  Broadcast tick(std::size_t listeners, double wall_ms);
+
+ private:
+  runtime::SimRunner& runner_;
+  const runtime::WallClock& clock_;
+  const runtime::WallClock::duration period_;
+  runtime::WallClock::time_point due_{};
+  std::uint64_t last_version_ = 0;
+  std::uint64_t sent_batches_ = 0;
+  std::uint64_t last_event_ = 0;
+};
+
+}  // namespace hstsim::http

@@ -1,0 +1,169 @@
+// The 30 Hz stream against a synthetic clock, with a runner on the same clock: ticks one period
+// apart whatever they cost, one batch per tick whatever the speed, every sample delivered at low
+// speeds, thinned keeping the peaks at high ones, nothing sent when nothing changed, events once.
+// Exact counts, whatever the machine's load (its real-time behaviour is in tests/bench/ws_load).
+
+#include "server/http/stream_broadcaster.hpp"
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <future>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "manual_clock.hpp"
+#include "server/codec/preset_library.hpp"
+
+namespace hstsim::http {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+using runtime::Control;
+using runtime::Speed;
+
+class StreamBroadcasterTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    runtime::RunnerOptions o;
+    o.clock = &clock_;
+    runner_ = std::make_unique<runtime::SimRunner>(codec::load_scenario("paper-case2"), o);
+  }
+
+  void call(runtime::RunnerCommand c) {
+    std::promise<void> p;
+    auto f = p.get_future();
+    ASSERT_TRUE(runner_->submit(std::move(c), [&](const runtime::CommandResult&) { p.set_value(); }));
+    ASSERT_EQ(f.wait_for(20s), std::future_status::ready);
+  }
+
+  /// Moves the clock to the next tick, waits (real time, patience only) until the runner shows
+  /// `target` (s simulated), and ticks for one listener.
+  Broadcast tick_at_next(StreamBroadcaster& b, double target) {
+    clock_.set(b.next_tick());
+    const auto end = std::chrono::steady_clock::now() + 20s;
+    while (runner_->latest()->t < target - 1e-9 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(1ms);
+    EXPECT_GE(runner_->latest()->t, target - 1e-9) << "the runner did not follow its clock";
+    return b.tick(1, 0.0);
+  }
+
+  runtime::testing::ManualClock clock_;
+  std::unique_ptr<runtime::SimRunner> runner_;
+};
+
+const runtime::WallClock::duration kPeriod = std::chrono::duration_cast<runtime::WallClock::duration>(std::chrono::duration<double>(1.0 / 30));
+
+TEST_F(StreamBroadcasterTest, TicksAreOnePeriodApartWhateverATickCosts) {
+  const auto t0 = clock_.now();
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  runtime::WallClock::time_point due{};
+  for (int k = 1; k <= 60; ++k) {
+    due = b.next_tick();
+    ASSERT_EQ(due, t0 + k * kPeriod) << k;
+    clock_.set(due + 10ms);  // each tick takes 10 ms: the rate holds
+  }
+  EXPECT_NEAR(std::chrono::duration<double>(due - t0).count(), 2.0, 1e-6) << "60 ticks in 2 s: 30 Hz";
+  // More than a period late (the server was starved): the next tick is now, not a burst of
+  // the missed ones.
+  clock_.advance(1s);
+  EXPECT_EQ(b.next_tick(), clock_.now());
+  EXPECT_EQ(b.next_tick(), clock_.now() + kPeriod);
+}
+
+TEST_F(StreamBroadcasterTest, AtTenTimesEveryTickSendsOneBatchWithEverySample) {
+  call(Speed{10, false});
+  call(Control{Control::Action::start});
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  std::uint64_t seq = 0;
+  double last_t = -0.01;
+  std::size_t samples = 0;
+  for (int k = 1; k <= 60; ++k) {
+    const Broadcast out = tick_at_next(b, 10.0 * std::chrono::duration<double>(k * kPeriod).count());
+    ASSERT_TRUE(out.batch) << "tick " << k;
+    const json j = json::parse(*out.batch);
+    EXPECT_EQ(j["type"], "samples");
+    EXPECT_EQ(j["seq"].get<std::uint64_t>(), ++seq) << "numbered as sent";
+    EXPECT_EQ(j["skipped"], 0) << "at 10x a third of a second of samples fits a batch";
+    EXPECT_TRUE(j["state"]["running"].get<bool>());
+    const auto& t = j["t"];
+    ASSERT_FALSE(t.empty()) << "tick " << k;
+    EXPECT_LE(t.size(), 64u);
+    // Contiguous at the history's 100 Hz: nothing lost, nothing sent twice.
+    for (const auto& v : t) {
+      ASSERT_NEAR(v.get<double>(), last_t + 0.01, 1e-9) << "tick " << k;
+      last_t = v.get<double>();
+    }
+    samples += t.size();
+  }
+  EXPECT_NEAR(last_t, runner_->latest()->t, 0.01);
+  EXPECT_EQ(samples, runner_->history(0.0, 1e9, 1u << 20).size()) << "every sample recorded was sent";
+  EXPECT_EQ(samples, 2001u) << "20 s at 100 Hz and the initial sample";
+}
+
+TEST_F(StreamBroadcasterTest, AtFiveHundredTimesStillOneBatchPerTickThinnedKeepingThePeaks) {
+  call(Speed{500, false});
+  call(Control{Control::Action::start});
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  double prev_t = -1.0;
+  for (int k = 1; k <= 30; ++k) {  // 500 s: inside the history's raw 10 minutes
+    const Broadcast out = tick_at_next(b, 500.0 * std::chrono::duration<double>(k * kPeriod).count());
+    ASSERT_TRUE(out.batch) << "tick " << k;
+    const json j = json::parse(*out.batch);
+    const double now = runner_->latest()->t;
+    const runtime::HistoryColumns h = runner_->history(std::nextafter(prev_t, 1e9), now, 1u << 20);
+    ASSERT_FALSE(h.envelope);
+    EXPECT_EQ(j["t"].size(), 64u) << "tick " << k;
+    EXPECT_EQ(j["t"].size() + j["skipped"].get<std::size_t>(), h.size()) << "what is not sent is counted as skipped";
+    const auto& e = h.c[LightSample::e];
+    std::vector<double> sent;
+    for (const auto& v : j["e"]) sent.push_back(v.get<double>());
+    // Sent with 7 significant digits: the peaks to that precision.
+    const double lo = *std::min_element(e.begin(), e.end()), hi = *std::max_element(e.begin(), e.end());
+    EXPECT_NEAR(*std::min_element(sent.begin(), sent.end()), lo, 1e-6 * std::abs(lo)) << "tick " << k;
+    EXPECT_NEAR(*std::max_element(sent.begin(), sent.end()), hi, 1e-6 * std::abs(hi)) << "tick " << k;
+    prev_t = now;
+  }
+}
+
+TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  const Broadcast first = tick_at_next(b, 0.0);
+  ASSERT_TRUE(first.batch) << "the run as loaded";
+  EXPECT_FALSE(tick_at_next(b, 0.0).batch) << "paused, nothing changed";
+  EXPECT_FALSE(tick_at_next(b, 0.0).batch);
+  FaultSpec f;
+  f.motor = 4;
+  f.from = runtime::kNow;
+  f.force = constant_signal(1e5);
+  call(Command{InjectFault{f}});
+  const Broadcast after = tick_at_next(b, 0.0);
+  ASSERT_TRUE(after.batch) << "a command changes the snapshot: the state goes out";
+  EXPECT_EQ(json::parse(*after.batch)["state"]["healthy"], 15.0);
+  std::vector<std::string> kinds;
+  for (const auto& e : after.events) kinds.push_back(json::parse(*e)["kind"]);
+  EXPECT_NE(std::find(kinds.begin(), kinds.end(), "fault_injected"), kinds.end());
+  const Broadcast again = tick_at_next(b, 0.0);
+  EXPECT_FALSE(again.batch);
+  EXPECT_TRUE(again.events.empty()) << "each event once";
+}
+
+TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {
+  call(Speed{10, false});
+  call(Control{Control::Action::start});
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  clock_.set(b.next_tick());
+  const double target = 10.0 * std::chrono::duration<double>(kPeriod).count();
+  const auto end = std::chrono::steady_clock::now() + 20s;
+  while (runner_->latest()->t < target - 1e-9 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(1ms);
+  const double t1 = runner_->latest()->t;
+  EXPECT_FALSE(b.tick(0, 0.0).batch) << "nobody to send to: nothing built";
+  const Broadcast next = tick_at_next(b, 2 * target);
+  ASSERT_TRUE(next.batch);
+  const json j = json::parse(*next.batch);
+  EXPECT_GT(j["t"][0].get<double>(), t1) << "only what came after: the earlier samples were taken";
+  EXPECT_EQ(j["seq"], 1) << "numbered as sent";
+}
+
+}  // namespace
+}  // namespace hstsim::http
