@@ -443,9 +443,9 @@ void SimRunner::loop() {
     // One reading of the clock for the pass: the burst's target and the snapshot that shows it
     // agree on what "now" is, even when the clock moves in between.
     const auto now = clock_.now();
+    const bool was_running = running_;
     if (running_ && !sim_->done()) advance_paced(now);
-    publish_if_due(now);
-    was_running_ = running_;
+    publish_if_due(now, was_running && !running_);
     if (!wait_for_work()) return;
   }
 }
@@ -496,9 +496,9 @@ void SimRunner::record_lag(double lag_ms) {
   }
 }
 
-void SimRunner::publish_if_due(WallClock::time_point now) {
+void SimRunner::publish_if_due(WallClock::time_point now, bool stopped) {
   // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
-  if (!(running_ && now - last_publish_ >= std::chrono::milliseconds(20)) && !(was_running_ && !running_)) return;
+  if (!(running_ && now - last_publish_ >= std::chrono::milliseconds(20)) && !stopped) return;
   if (!lag_samples_.empty()) {
     std::vector<double> lags = lag_samples_;
     const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));

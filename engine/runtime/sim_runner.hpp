@@ -155,7 +155,8 @@ class SimRunner {
   void loop();
   bool apply_queued();
   void advance_paced(WallClock::time_point now);
-  void publish_if_due(WallClock::time_point now);
+  /// `stopped`: the run ended by itself in this pass (finished or diverged).
+  void publish_if_due(WallClock::time_point now, bool stopped);
   bool wait_for_work();
 
   // Commands; each returns the refusal, if any.
@@ -199,7 +200,6 @@ class SimRunner {
   std::size_t lag_next_ = 0;
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
   WallClock::time_point last_publish_{};
-  bool was_running_ = false;
   std::uint64_t command_seq_ = 0;
   LightSample light_;
 

@@ -85,9 +85,27 @@ TEST_F(RunCommand, SameRunTwiceGivesTheSameTrace) {
 }
 
 TEST_F(RunCommand, BaselineControllerOnTheSameScenario) {
-  const Result r = hstsim("run --scenario paper-case2 --duration 5 --controller fixed_gain --quiet --out " + dir_.string());
+  const std::string common = "run --scenario paper-case2 --duration 5 --quiet --out ";
+  ASSERT_EQ(hstsim(common + (dir_ / "adaptive").string()).status, 0);
+  const Result r = hstsim(common + (dir_ / "pid").string() + " --controller pid");
   ASSERT_EQ(r.status, 0) << r.err;
-  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "metrics.json"))["controller"], "fixed_gain");
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "pid" / "metrics.json"));
+  EXPECT_EQ(m["controller"], "pid");
+  EXPECT_EQ(m["scenario"], "paper-case2");
+  EXPECT_EQ(nlohmann::json::parse(slurp(dir_ / "adaptive" / "metrics.json"))["controller"], "adaptive");
+  // The same train, reference and initial state; another force from the first step on.
+  std::istringstream a(slurp(dir_ / "adaptive" / "trace.csv")), p(slurp(dir_ / "pid" / "trace.csv"));
+  std::string ha, hp, a0, p0, a1, p1;
+  std::getline(a, ha), std::getline(p, hp), std::getline(a, a0), std::getline(p, p0), std::getline(a, a1), std::getline(p, p1);
+  EXPECT_EQ(ha, hp);
+  auto first_cells = [](const std::string& row, int n) {
+    std::size_t end = 0;
+    for (int i = 0; i < n; ++i) end = row.find(',', end) + 1;
+    return row.substr(0, end);
+  };
+  EXPECT_EQ(first_cells(a0, 5), first_cells(p0, 5)) << "t, x, v, xm, vm at t = 0";
+  EXPECT_NE(first_cells(a1, 3), first_cells(p1, 3)) << "another motion by t = 0.1 s";
+  EXPECT_NE(m["max_abs_F"], nlohmann::json::parse(slurp(dir_ / "adaptive" / "metrics.json"))["max_abs_F"]);
 }
 
 /// Bad input: exit status 2, one line naming what is wrong, nothing written.
@@ -161,7 +179,14 @@ TEST_F(RunCommand, DivergenceIsReportedWithStatus1) {
   EXPECT_NE(r.err.find("diverged"), std::string::npos) << r.err;
   const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "metrics.json"));
   EXPECT_EQ(m["status"], "diverged");
-  EXPECT_TRUE(m.contains("diverged_at"));
+  ASSERT_TRUE(m.contains("diverged_at"));
+  // The trace is written up to the divergence.
+  std::istringstream trace(slurp(dir_ / "trace.csv"));
+  std::string line, last;
+  while (std::getline(trace, line)) last = line;
+  const double t_last = std::stod(last.substr(0, last.find(',')));
+  EXPECT_LE(t_last, m["diverged_at"].get<double>());
+  EXPECT_GT(t_last, m["diverged_at"].get<double>() - 0.1 - 1e-9) << "the last output time before it";
 }
 
 }  // namespace

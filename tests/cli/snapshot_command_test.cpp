@@ -90,8 +90,9 @@ TEST_F(SnapshotCommand, ARenderFailureExitsOneWithTheReasonAndWritesNothing) {
   EXPECT_TRUE(dir_is_empty());
 }
 
-TEST_F(SnapshotCommand, ADivergedRunIsPlottedUpToThereAndExitsOne) {
-  // Like `hstsim run`: the output is written, the status says the run failed.
+TEST_F(SnapshotCommand, ADivergedRunStillWritesItsPlotAndExitsOne) {
+  // Like `hstsim run`: the output is written, the status says the run failed (that the recording
+  // stops at the divergence and marks it: TrackRecording.ADivergedRunIsRecordedUpToThereAndMarked).
   const fs::path file = dir_ / "diverge.json";
   std::ofstream(file) << R"({"name": "diverge", "duration": 100, "initial": {"x": -0.5},
                             "limits": {"max_abs_e": 0.1}})";

@@ -50,7 +50,17 @@ TEST(Renderer, WritesAn8BitRgbPngOfTheRequestedSize) {
 TEST(Renderer, TinyImagesDropTheTextButKeepTheCurves) {
   const RenderResult r = shared_renderer().render(sine_step_spike(), RenderOptions{64, 64, Theme::light});
   EXPECT_TRUE(r.layout.compact);
-  for (const PanelLayout& p : r.layout.panels) EXPECT_GE(p.plot.height(), 2);
+  // No room is given to titles and legends, and every panel's curve is drawn in its plot.
+  const Image img = decode_png(r.png);
+  const ThemeStyle& style = theme_style(Theme::light);
+  for (const PanelLayout& p : r.layout.panels) {
+    EXPECT_GE(p.plot.height(), 2);
+    EXPECT_TRUE(p.header.empty());
+    int ink = 0;
+    for (int y = p.plot.y0; y < p.plot.y1; ++y)
+      for (int x = p.plot.x0; x < p.plot.x1; ++x) ink += blend_alpha(img.at(x, y), style.palette[0], style.plot_background) >= 0.5;
+    EXPECT_GT(ink, 0) << "no curve in the panel at y = " << p.plot.y0;
+  }
   const RenderResult big = shared_renderer().render(sine_step_spike(), RenderOptions{});
   EXPECT_FALSE(big.layout.compact);
 }

@@ -173,6 +173,19 @@ TEST(SimRunnerPacing, PausedTheRunStaysWhateverTheClockDoes) {
   EXPECT_EQ(r.latest()->realtime_factor, 0.0);
 }
 
+TEST(SimRunnerPacing, AtMaxSpeedTheClockDoesNotHoldTheRunBack) {
+  Scenario sc = fixtures::paper_case(1);
+  sc.duration = 30.0;
+  PacedRunner p(sc);  // a clock that never moves
+  SimRunner& r = p.runner();
+  call(r, Speed{1, true});
+  call(r, Control{Control::Action::start});
+  ASSERT_TRUE(wait_for([&] { return r.latest()->status.state == RunState::finished; }, 20s));
+  EXPECT_EQ(r.latest()->t, 30.0);
+  EXPECT_FALSE(r.latest()->running);
+  EXPECT_EQ(r.stats().steps, 30000u);
+}
+
 TEST(SimRunner, CommandsAreAnsweredWithTheirErrors) {
   SimRunner r(fixtures::paper_case(2));
   FaultSpec f;
@@ -240,6 +253,17 @@ TEST(SimRunner, ResetReturnsToTheLoadedScenario) {
 
 bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+/// Every channel the run fills, to the bit, but V2: the Lyapunov monitor's, which the live
+/// history adds and a bare Simulation leaves NaN (the server's export test compares it).
+void expect_same_channels(const LightSample& replayed, const HistoryColumns& live, std::size_t i) {
+  ASSERT_EQ(live.xi, 2);
+  for (int k = 0; k < LightSample::channels(live.xi); ++k) {
+    if (k == LightSample::v2) continue;
+    ASSERT_TRUE(same_bits(replayed.c[k], live.c[k][i]))
+        << LightSample::name(k) << " at t = " << live.c[LightSample::t][i] << ": " << replayed.c[k] << " vs " << live.c[k][i];
+  }
+}
+
 // Commands that arrive exactly at a recorded instant: the replay applies them as scheduled
 // commands before it samples, so its sample there shows their effect, and the live history's
 // must too.
@@ -285,8 +309,7 @@ TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
     while (replay.time() < t - 1e-9) replay.step();
     ASSERT_TRUE(same_bits(replay.time(), t)) << replay.time() << " vs " << t;
     replay.light_sample(s);
-    for (int k : {LightSample::x, LightSample::v, LightSample::e, LightSample::F, LightSample::nu0, LightSample::healthy})
-      ASSERT_TRUE(same_bits(s.c[k], live.c[k][i])) << LightSample::name(k) << " at t = " << t;
+    expect_same_channels(s, live, i);
     if (t == 100.0 || t == 150.0 || t == 200.0) ++checked_instants;
   }
   EXPECT_EQ(checked_instants, 3u);
@@ -337,9 +360,7 @@ TEST(SimRunner, ExportReplaysBitIdentical) {
     while (replay.time() < t - 1e-9) replay.step();
     ASSERT_TRUE(same_bits(replay.time(), t)) << replay.time() << " vs " << t;
     replay.light_sample(s);
-    for (int k : {LightSample::x, LightSample::v, LightSample::e, LightSample::F, LightSample::nu0, LightSample::rho_h,
-                  LightSample::xi0, LightSample::healthy})
-      ASSERT_TRUE(same_bits(s.c[k], live.c[k][i])) << LightSample::name(k) << " at t = " << t;
+    expect_same_channels(s, live, i);
     ++i;
     ++compared;
   }
