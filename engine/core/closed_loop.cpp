@@ -188,7 +188,6 @@ template <bool Fast>
 template <bool Fast>
 [[gnu::always_inline]] inline void ClosedLoop::eval_impl(double t, const StateVector& y, StateVector& dy,
                                                           StageOutputs& out, const double* held_nu0) {
-  const Segment& s = *seg_;
   const Constants& K = k_;
   const Switches on = switches<Fast>();
   if constexpr (Fast) held_nu0 = nullptr;
@@ -201,77 +200,89 @@ template <bool Fast>
   // sequential, so the step costs the latency of four such chains more than their flops.
   const double x1 = Y[L.x1];
   const double x2 = Y[L.x2];
-  const double ev = x2 - ex.ref.v;
   // Backstepping errors (18), (19), (21), (32), with the reference's part folded per instant:
   //   z2 = x2 + r1 x1 - (xm' + r1 xm),   eta + r2 z2 = c1 x1 + c2 x2 - (c1 xm + c2 xm' + xm''),
   // c1 = 1 + r1 r2, c2 = r1 + r2.
   const double z1 = x1 - ex.ref.x;
   const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
-  const double eta_r2z2 = (K.c1 * x1 + K.c2 * x2) - ex.w_ref;
-
-  double u;  // the law's output: total force (Theorem 1, PID) or per-motor command
-  // u = u_w w - u_rest for the backstepping laws, so that x2' can be formed as
-  // (g u_w) w - (g u_rest + drag), one multiply shorter than g u - drag.
-  double u_w = 0.0, u_rest = 0.0, w = 0.0;
-  if (on.pid) {
-    // Baseline: PID on e = xm - x, total force spread over the n motors.
-    u = -(K.kp * z1 + K.kd * ev) + K.ki * Y[L.pid_integral];
-    u_rest = -u;
-    d[L.pid_integral] = -z1;
-  } else {
-    const double* est = Y + L.est;
-    const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
-    const double x2sq = x2 * x2;
-    // (33)
-    const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + kCurvature * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
-                        ch * ex.chi[2] * x2sq;
-    const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
-    // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
-    double lambda = s.lambda_known;
-    if (K.unknown_bounds) {
-      lambda = 0.0;
-      for (int j = 0; j < L.n_lambda; ++j) lambda += Y[L.lambda + j];
-    }
-    // (62) nonlinear damping, Theorem 5.
-    const double nu_delta = K.damping ? -(K.k1 * x2sq + K.k2 * x2sq * x2sq) * z2 : 0.0;
-    w = (nu_delta + zeta) - eta_r2z2;
-    double xi_varpi = 0.0;
-    for (int k = 0; k < L.n_xi; ++k) xi_varpi += Y[L.xi + k] * ex.varpi[k];
-    // (35)/(43): the law; (42)/(48)/(55)/(60) add the failure terms: cancel the estimated failed
-    // force and, (49), the bounded remainder.
-    double robust = (lambda * K.inv_rho0 + K.nu_s) * sw;
-    if (K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
-    u = rho_h * w - robust;
-    u_w = rho_h;
-    u_rest = robust;
-    if (on.adaptive) {
-      adaptive_laws<Fast>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
-    } else {
-      for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
-    }
-  }
-  const double nu0 = held_nu0 ? *held_nu0 : u * K.out_scale;
-
-  // Actuators (13)/(17): the motors that follow the command, the locked ones, the failed forces;
-  // then the plant (8)/(59), its resistance terms evaluated off the chain through nu0.
-  const PlantCoefficients& p = ex.plant;
-  const double other = s.locked_force + ex.fault_force;
-  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
-  double F;
-  if (on.clamp || held_nu0) {
-    F = s.k_cmd * (on.clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
-    d[L.x2] = p.m * F - drag;
-  } else {
-    F = s.k_cmd * nu0 + other;
-    const double g = p.m * s.k_cmd * K.out_scale;  // x2' per unit of u
-    d[L.x2] = (g * u_w) * w - (g * u_rest + (drag - p.m * other));
-  }
+  const LawTerms law = on.pid ? pid_law(Y, z1, x2 - ex.ref.v, d)
+                              : backstepping_law<Fast>(on, ex, Y, x1, x2, z2, d);
+  const double nu0 = held_nu0 ? *held_nu0 : law.u * K.out_scale;
+  out.F = plant(on, ex, x2, nu0, law, held_nu0 != nullptr, d);
   d[L.x1] = x2;
-
   out.z1 = z1;
   out.z2 = z2;
   out.nu0 = nu0;
-  out.F = F;
+}
+
+// Baseline: PID on e = xm - x, total force spread over the n motors.
+[[gnu::always_inline]] inline ClosedLoop::LawTerms ClosedLoop::pid_law(const double* Y, double z1, double ev,
+                                                                         double* d) const {
+  const Constants& K = k_;
+  const double u = -(K.kp * z1 + K.kd * ev) + K.ki * Y[layout_.pid_integral];
+  d[layout_.pid_integral] = -z1;
+  return {u, 0.0, -u, 0.0};
+}
+
+// The law of Theorems 1-5 and, with `on.adaptive`, its adaptive laws.
+template <bool Fast>
+[[gnu::always_inline]] inline ClosedLoop::LawTerms ClosedLoop::backstepping_law(const Switches& on, const Exogenous& ex,
+                                                                                  const double* Y, double x1, double x2,
+                                                                                  double z2, double* d) const {
+  const Segment& s = *seg_;
+  const Constants& K = k_;
+  const StateLayout& L = layout_;
+  const double eta_r2z2 = (K.c1 * x1 + K.c2 * x2) - ex.w_ref;
+  const double* est = Y + L.est;
+  const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
+  const double x2sq = x2 * x2;
+  // (33)
+  const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + kCurvature * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
+                      ch * ex.chi[2] * x2sq;
+  const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
+  // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
+  double lambda = s.lambda_known;
+  if (K.unknown_bounds) {
+    lambda = 0.0;
+    for (int j = 0; j < L.n_lambda; ++j) lambda += Y[L.lambda + j];
+  }
+  // (62) nonlinear damping, Theorem 5.
+  const double nu_delta = K.damping ? -(K.k1 * x2sq + K.k2 * x2sq * x2sq) * z2 : 0.0;
+  const double w = (nu_delta + zeta) - eta_r2z2;
+  double xi_varpi = 0.0;
+  for (int k = 0; k < L.n_xi; ++k) xi_varpi += Y[L.xi + k] * ex.varpi[k];
+  // (35)/(43): the law; (42)/(48)/(55)/(60) add the failure terms: cancel the estimated failed
+  // force and, (49), the bounded remainder.
+  double robust = (lambda * K.inv_rho0 + K.nu_s) * sw;
+  if (K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
+  if (on.adaptive) {
+    adaptive_laws<Fast>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
+  } else {
+    for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
+  }
+  // u = u_w w - u_rest, so that x2' can be formed as (g u_w) w - (g u_rest + drag), one multiply
+  // shorter than g u - drag.
+  return {rho_h * w - robust, rho_h, robust, w};
+}
+
+// Actuators (13)/(17): the motors that follow the command, the locked ones, the failed forces;
+// then the plant (8)/(59) into d[x2], its resistance terms evaluated off the chain through nu0.
+// Returns the total force F.
+[[gnu::always_inline]] inline double ClosedLoop::plant(const Switches& on, const Exogenous& ex, double x2, double nu0,
+                                                        const LawTerms& law, bool held, double* d) const {
+  const Segment& s = *seg_;
+  const Constants& K = k_;
+  const PlantCoefficients& p = ex.plant;
+  const double other = s.locked_force + ex.fault_force;
+  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
+  if (on.clamp || held) {
+    const double F = s.k_cmd * (on.clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
+    d[layout_.x2] = p.m * F - drag;
+    return F;
+  }
+  const double g = p.m * s.k_cmd * K.out_scale;  // x2' per unit of u
+  d[layout_.x2] = (g * law.u_w) * law.w - (g * law.u_rest + (drag - p.m * other));
+  return s.k_cmd * nu0 + other;
 }
 
 template <bool Fast>

@@ -2,9 +2,9 @@
 // The closed loop's right-hand side: plant (7)-(8)/(59), actuator bank (13)/(17) and the
 // controller family of Theorems 1-5 with its adaptive laws, as one f(t, y) for RK4.
 //
-// Time model. The adaptive estimates are part of the RK4 state and the control law is evaluated
-// in every stage, as in the paper's continuous-time theorems (SamplingKind::continuous, the
-// default and how the reference figures of MODEL.md were made). sgn(z2) is evaluated per stage
+// Time model (engine/MODEL.md, "Time model"). The adaptive estimates are part of the RK4 state
+// and the control law is evaluated in every stage, as in the paper's continuous-time theorems
+// (SamplingKind::continuous, the default). sgn(z2) is evaluated per stage
 // as well, with sgn(0) = 0; within a step it may flip, which is RK4's reading of the Filippov
 // solution the paper refers to. With SamplingKind::zoh the control nu0 is computed once at the
 // start of the step and held over the stages, as an onboard computer with period dt would do;
@@ -166,6 +166,17 @@ class ClosedLoop {
   Switches switches() const;
   template <bool Fast>
   void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  /// The law's output u (total force for Theorem 1 and PID, else per-motor command) as
+  /// u = u_w w - u_rest (w: the bracket of (42)/(60); zero for PID).
+  struct LawTerms {
+    double u, u_w, u_rest, w;
+  };
+  LawTerms pid_law(const double* Y, double z1, double ev, double* d) const;
+  template <bool Fast>
+  LawTerms backstepping_law(const Switches& on, const Exogenous& ex, const double* Y, double x1, double x2, double z2,
+                            double* d) const;
+  double plant(const Switches& on, const Exogenous& ex, double x2, double nu0, const LawTerms& law, bool held,
+               double* d) const;
   /// dtheta/dt of the adaptive laws (27)-(31), (37)/(61), (41), (44), (54) into d.
   template <bool Fast>
   void adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y, double z2, double x2, double x2sq,

@@ -12,7 +12,8 @@ namespace {
 
 /// The failed-motor force scale the paper's failures are of (67), N.
 constexpr double kFailureForceScale = 2.0e5;
-/// The relative error of the rho estimates the preset gains are tuned for (engine/MODEL.md).
+/// The relative error of the rho estimates the preset gains are tuned for (engine/MODEL.md,
+/// "Preset settings").
 constexpr double kRhoErrorScale = 0.35;
 
 }  // namespace

@@ -11,7 +11,7 @@
 // with g = k_nu for the per-motor laws (Theorems 2-5) and g = k_nu / n for Theorem 1's total
 // force law, m the active mode's 1/M, and x~ = x - x^ (truth minus estimate). The weights
 // m k_nu / Gamma on the rho terms are what the derivation of (45) needs (engine/MODEL.md,
-// "The sign corrections"). Between switching instants the corrected laws give
+// "Sign corrections", "The weights"). Between switching instants the corrected laws give
 // V2' <= -r1 z1^2 - r2 z2^2 (Theorems 1-4).
 //
 // An observer of a Simulation: the simulation never computes V2 (nor the true xi it needs);

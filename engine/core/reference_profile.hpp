@@ -1,5 +1,6 @@
 #pragma once
-// The distance-to-go curve x_m(t) the train tracks (the paper's Fig. 1, MODEL.md): cruise at
+// The distance-to-go curve x_m(t) the train tracks (the paper's Fig. 1; engine/MODEL.md,
+// "Presets"): cruise at
 // constant speed between transitions; in a transition [t0, t1] the speed moves from v0 to v1
 // with a raised-cosine acceleration
 //     v = v0 + (v1 - v0) (tau - sin(2 pi tau) / (2 pi)),   tau = (t - t0) / (t1 - t0),

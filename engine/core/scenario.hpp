@@ -125,7 +125,7 @@ struct ControllerSpec {
   double eps = 1.0e-3;  // m/s, boundary layer of sat(z2 / eps)
   bool paper_signs = false;  // the printed signs of (44), (54), (61), for study only
   SamplingKind sampling = SamplingKind::continuous;
-  // What the designer knows (engine/MODEL.md, "Designer bounds"): an upper bound on the mass, how
+  // What the designer knows (engine/MODEL.md, "Preset settings"): an upper bound on the mass, how
   // many motors may fail, and the bound delta0 on the unparameterizable failure terms (49).
   // Unset: resolved by design_bounds().
   std::optional<double> mass_max;       // kg; unset: 1.1 x the largest mode mass
@@ -192,7 +192,7 @@ struct FaultKeys {
 /// another fault on the motor, an id in use) is checked where the run is known.
 std::vector<Error> check_fault(const FaultSpec& fault, int motors, FaultKeys keys);
 
-/// All semantic checks of INTERFACES.md that do not depend on the file syntax, every rule the
+/// All semantic checks of server/INTERFACES.md that do not depend on the file syntax, every rule the
 /// scenario breaks (kind invalid, path of the offending field, "faults[2].motor"); empty = valid.
 std::vector<Error> validate(const Scenario& scenario);
 

@@ -75,10 +75,9 @@ std::vector<Error> check_fault(const FaultSpec& f, int motors, FaultKeys keys) {
   return ck.errors;
 }
 
-std::vector<Error> validate(const Scenario& sc) {
-  Checker ck;
+namespace {
 
-  // Run length and grid.
+void check_grid(Checker& ck, const Scenario& sc) {
   ck.positive("duration", sc.duration);
   ck.positive("dt", sc.dt);
   ck.positive("output_every", sc.output_every);
@@ -89,17 +88,19 @@ std::vector<Error> validate(const Scenario& sc) {
   if (sc.output_every > 0 && sc.dt > 0 && sc.output_every < sc.dt) ck.fail("output_every", "must be >= dt");
   if (sc.output_every > 0 && sc.duration > 0 && sc.duration / sc.output_every > 1.0e8)
     ck.fail("output_every", "too small for this duration (more than 1e8 rows)");
+}
 
-  // Train.
-  ck.positive("train.mass", sc.train.mass);
-  if (sc.train.motors < 1) ck.fail("train.motors", "must be >= 1");
-  if (sc.train.motors > 1024) ck.fail("train.motors", "must be <= 1024");
-  if (!(sc.train.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
+void check_train(Checker& ck, const TrainSpec& t) {
+  ck.positive("train.mass", t.mass);
+  if (t.motors < 1) ck.fail("train.motors", "must be >= 1");
+  if (t.motors > 1024) ck.fail("train.motors", "must be <= 1024");
+  if (!(t.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
+}
 
-  // Reference.
-  ck.finite("reference.x0", sc.reference.x0);
-  for (std::size_t i = 0; i < sc.reference.transitions.size(); ++i) {
-    const ReferenceTransition& tr = sc.reference.transitions[i];
+void check_reference(Checker& ck, const ReferenceSpec& ref) {
+  ck.finite("reference.x0", ref.x0);
+  for (std::size_t i = 0; i < ref.transitions.size(); ++i) {
+    const ReferenceTransition& tr = ref.transitions[i];
     const std::string p = index_path("reference.transitions", i);
     // Every field checked (each reports its own error), then the relations between them.
     const bool f0 = ck.finite(p + ".t0", tr.t0), f1 = ck.finite(p + ".t1", tr.t1);
@@ -107,21 +108,22 @@ std::vector<Error> validate(const Scenario& sc) {
     if (!(f0 && f1 && f2 && f3)) continue;
     if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
     if (i > 0) {
-      const ReferenceTransition& prev = sc.reference.transitions[i - 1];
+      const ReferenceTransition& prev = ref.transitions[i - 1];
       if (tr.t0 < prev.t1) ck.fail(p + ".t0", "overlaps the previous transition (t0 < previous t1)");
       if (std::abs(tr.v0 - prev.v1) > 1e-9 * std::max(1.0, std::abs(prev.v1)))
         ck.fail(p + ".v0", "must equal the previous transition's v1 (the cruise speed in between)");
     }
   }
+}
 
-  // Modes.
-  if (sc.modes.empty()) ck.fail("modes", "must hold at least one mode");
-  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
-    const ModeSpec& m = sc.modes[i];
+void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
+  if (modes.empty()) ck.fail("modes", "must hold at least one mode");
+  for (std::size_t i = 0; i < modes.size(); ++i) {
+    const ModeSpec& m = modes[i];
     const std::string p = index_path("modes", i);
     ck.non_negative(p + ".from", m.from);
     if (i == 0 && m.from != 0.0) ck.fail(p + ".from", "the first mode must start at 0");
-    if (i > 0 && !(m.from > sc.modes[i - 1].from)) ck.fail(p + ".from", "overlaps the previous mode (from must increase)");
+    if (i > 0 && !(m.from > modes[i - 1].from)) ck.fail(p + ".from", "overlaps the previous mode (from must increase)");
     ck.non_negative(p + ".mass", m.mass);
     ck.finite(p + ".a", m.a);
     ck.finite(p + ".b", m.b);
@@ -133,75 +135,100 @@ std::vector<Error> validate(const Scenario& sc) {
     for (int k = 0; k < kRampedParams; ++k) {
       const std::string rp = p + ".ramp." + names[k];
       ck.non_negative(rp, m.ramp[k]);
-      if (i + 1 < sc.modes.size() && m.ramp[k] > sc.modes[i + 1].from - m.from)
+      if (i + 1 < modes.size() && m.ramp[k] > modes[i + 1].from - m.from)
         ck.fail(rp, "ramp must end before the next mode starts");
     }
   }
+}
 
-  // Disturbance.
+void check_disturbance(Checker& ck, const std::vector<DisturbanceSpec>& pieces) {
   std::size_t active_overlap = 0;
-  for (std::size_t i = 0; i < sc.disturbance.size(); ++i) {
-    const DisturbanceSpec& d = sc.disturbance[i];
+  for (std::size_t i = 0; i < pieces.size(); ++i) {
+    const DisturbanceSpec& d = pieces[i];
     const std::string p = index_path("disturbance", i);
     ck.interval(p, d.from, d.to);
     if (d.bound && !(std::isfinite(*d.bound) && *d.bound >= 0.0)) ck.fail(p + ".bound", "must be >= 0 or null");
     ck.signal(p + ".signal", d.signal);
     std::size_t overlapping = 0;
-    for (const DisturbanceSpec& other : sc.disturbance)
+    for (const DisturbanceSpec& other : pieces)
       if (other.from < d.to && d.from < other.to) ++overlapping;
     active_overlap = std::max(active_overlap, overlapping);
   }
   if (active_overlap > static_cast<std::size_t>(kMaxActiveDisturbances))
     ck.fail("disturbance", "at most " + std::to_string(kMaxActiveDisturbances) + " entries may overlap in time");
+}
 
-  // Faults.
-  const int n = sc.train.motors;
-  // The ids the run will give out (take_fault_id), to refuse duplicates and repairs of faults that
-  // cannot exist.
-  int next_id = 1;
-  std::map<int, std::size_t> fault_of_id;
-  auto already = [&](const std::string& p, int id) {
-    auto it = fault_of_id.find(id);
-    if (it == fault_of_id.end()) return false;
-    ck.fail(p + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
-    return true;
-  };
-  // The fault by itself (the rule live injections meet too); false if its id is unusable.
-  auto fault_body = [&](const std::string& p, const FaultSpec& f, FaultKeys keys) {
-    for (Error& e : check_fault(f, n, keys)) ck.errors.push_back(under(p, std::move(e)));
-    return f.id >= 0;
-  };
+/// The fault ids a run will give out (take_fault_id), in the order it gives them: the scenario's
+/// faults, then the scheduled injections, to refuse duplicates and repairs of faults that cannot
+/// exist.
+class FaultIds {
+ public:
+  explicit FaultIds(Checker& ck) : ck_(ck) {}
+  /// Reports `id` at `path` if an earlier scenario fault has it; false then.
+  bool free(const std::string& path, int id) {
+    auto it = owner_.find(id);
+    if (it == owner_.end()) return true;
+    ck_.fail(path + ".id", "fault id " + std::to_string(id) + " is already faults[" + std::to_string(it->second) + "]'s");
+    return false;
+  }
+  /// A scenario fault takes its id: sure to exist.
+  void define(const std::string& path, int requested, std::size_t index) {
+    const int id = take_fault_id(requested, next_);
+    if (free(path, id)) owner_.emplace(id, index);
+  }
+  /// A scheduled injection takes its id, if it succeeds when its time comes.
+  void inject(const std::string& path, int requested) {
+    if (requested > 0) free(path, requested);
+    take_fault_id(requested, next_);
+  }
+  /// The ids that can exist so far are 1..next() - 1.
+  int next() const { return next_; }
+
+ private:
+  Checker& ck_;
+  int next_ = 1;
+  std::map<int, std::size_t> owner_;
+};
+
+/// A fault by itself (check_fault, the rule live injections meet too); false if its id is unusable.
+bool check_fault_at(Checker& ck, const std::string& path, const FaultSpec& f, int motors, FaultKeys keys) {
+  for (Error& e : check_fault(f, motors, keys)) ck.errors.push_back(under(path, std::move(e)));
+  return f.id >= 0;
+}
+
+void check_faults(Checker& ck, const Scenario& sc, FaultIds& ids) {
   for (std::size_t i = 0; i < sc.faults.size(); ++i) {
     const FaultSpec& f = sc.faults[i];
     const std::string p = index_path("faults", i);
-    if (fault_body(p, f, {"from", "to"})) {
-      const int id = take_fault_id(f.id, next_id);
-      if (!already(p, id)) fault_of_id.emplace(id, i);
-    }
+    if (check_fault_at(ck, p, f, sc.train.motors, {"from", "to"})) ids.define(p, f.id, i);
     for (std::size_t j = 0; j < i; ++j) {
       const FaultSpec& g = sc.faults[j];
       if (g.motor == f.motor && g.from < f.to && f.from < g.to)
         ck.fail(p + ".from", "overlaps faults[" + std::to_string(j) + "] on the same motor");
     }
   }
+}
 
-  // Uncertainty and initial state.
+void check_signals_and_initial(Checker& ck, const Scenario& sc) {
   ck.signal("uncertainty.delta_b", sc.uncertainty.delta_b);
   ck.signal("uncertainty.delta_c", sc.uncertainty.delta_c);
   ck.finite("initial.x", sc.initial.x);
   ck.finite("initial.v", sc.initial.v);
   ck.positive("initial.estimate_ratio", sc.initial.estimate_ratio);
+}
 
-  // Controller.
+void check_controller_section(Checker& ck, const Scenario& sc) {
   const ControllerSpec& c = sc.controller;
-  for (Error& e : check_controller(c, n)) ck.errors.push_back(under("controller", std::move(e)));
+  for (Error& e : check_controller(c, sc.train.motors)) ck.errors.push_back(under("controller", std::move(e)));
   for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(index_path("controller.basis", i), c.basis[i]);
+}
 
-  // Schedule: static checks. What depends on the run's state (overlaps, repairing a fault that
-  // has ended) is checked when the command is applied and reported as an event. An injection that
-  // fails then takes no id, so the ids counted here as if all succeed bound from above those that
-  // can exist: a repair beyond them can never succeed.
-  ControllerSpec gains_so_far = c;
+// Static checks only. What depends on the run's state (overlaps, repairing a fault that has
+// ended) is checked when the command is applied and reported as an event. An injection that
+// fails then takes no id, so the ids counted here as if all succeed bound from above those that
+// can exist: a repair beyond them can never succeed.
+void check_schedule(Checker& ck, const Scenario& sc, FaultIds& ids) {
+  ControllerSpec gains_so_far = sc.controller;
   for (std::size_t i = 0; i < sc.schedule.size(); ++i) {
     const ScheduledCommand& s = sc.schedule[i];
     const std::string p = index_path("schedule", i);
@@ -210,25 +237,41 @@ std::vector<Error> validate(const Scenario& sc) {
     if (const auto* inj = std::get_if<InjectFault>(&s.command)) {
       const FaultSpec& f = inj->fault;
       if (f.from < s.at) ck.fail(p + ".at", "a fault cannot start before the command is applied");
-      // Only the scenario's faults are sure to exist; an earlier injection may yet be refused.
-      if (fault_body(p, f, {"at", "until"})) {
-        if (f.id > 0) already(p, f.id);
-        take_fault_id(f.id, next_id);
-      }
+      if (check_fault_at(ck, p, f, sc.train.motors, {"at", "until"})) ids.inject(p, f.id);
     } else if (const auto* rep = std::get_if<RepairFault>(&s.command)) {
-      if (rep->id < 1 || rep->id >= next_id)
+      const int next = ids.next();
+      if (rep->id < 1 || rep->id >= next)
         ck.fail(p + ".id", "no fault with id " + std::to_string(rep->id) + " can exist by then (" +
-                               (next_id == 1 ? std::string("no fault is defined or injected before it")
-                                             : "the faults and the earlier injections have ids 1.." + std::to_string(next_id - 1)) +
+                               (next == 1 ? std::string("no fault is defined or injected before it")
+                                          : "the faults and the earlier injections have ids 1.." + std::to_string(next - 1)) +
                                ")");
     } else if (const auto* g = std::get_if<GainUpdate>(&s.command)) {
       // Against the gains as the earlier entries leave them, as the run applies them.
       if (auto err = apply_gains(gains_so_far, *g)) ck.errors.push_back(under(p, std::move(*err)));
     }
   }
+}
 
-  ck.positive("limits.max_abs_e", sc.limits.max_abs_e);
-  ck.positive("limits.max_abs_v", sc.limits.max_abs_v);
+void check_limits(Checker& ck, const LimitsSpec& l) {
+  ck.positive("limits.max_abs_e", l.max_abs_e);
+  ck.positive("limits.max_abs_v", l.max_abs_v);
+}
+
+}  // namespace
+
+std::vector<Error> validate(const Scenario& sc) {
+  Checker ck;
+  FaultIds ids(ck);
+  check_grid(ck, sc);
+  check_train(ck, sc.train);
+  check_reference(ck, sc.reference);
+  check_modes(ck, sc.modes);
+  check_disturbance(ck, sc.disturbance);
+  check_faults(ck, sc, ids);
+  check_signals_and_initial(ck, sc);
+  check_controller_section(ck, sc);
+  check_schedule(ck, sc, ids);
+  check_limits(ck, sc.limits);
   return ck.errors;
 }
 

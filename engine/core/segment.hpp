@@ -49,8 +49,8 @@ struct Segment {
 
   /// The command's effective gain g: k_nu for the per-motor laws (Theorems 2-5), k_nu / n for
   /// Theorem 1's total force (spread over the n motors) and the baselines.
-  double command_gain(const ControllerSpec& c, int motors) const {
-    return c.failure_compensation ? k_cmd : k_cmd / motors;
+  double command_gain(const ControllerSpec& controller, int motors) const {
+    return controller.failure_compensation ? k_cmd : k_cmd / motors;
   }
 };
 

@@ -2,7 +2,7 @@
 // Longitudinal train dynamics per unit mass, (7)-(8) with the unparameterizable parts of (59):
 //     x1' = x2
 //     x2' = m F - a - (b + Delta b) x2 - (c + Delta c) x2^2 - g vartheta - kCurvature D + dbar
-// (kCurvature = 0.004, constants.hpp; engine/MODEL.md, "The plant").
+// (kCurvature = 0.004, constants.hpp; engine/MODEL.md, "The plant" and "Units").
 
 namespace hstsim {
 

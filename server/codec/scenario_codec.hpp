@@ -1,5 +1,5 @@
 #pragma once
-// The scenario file format of INTERFACES.md <-> hstsim::Scenario. Reading is strict (types,
+// The scenario file format of server/INTERFACES.md <-> hstsim::Scenario. Reading is strict (types,
 // unknown fields) and ends with the engine's semantic validate(); every error names its field.
 
 #include <nlohmann/json.hpp>

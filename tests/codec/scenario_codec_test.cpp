@@ -1,4 +1,4 @@
-// The scenario file format: the presets are MODEL.md's Section VIII, every validation rule names
+// The scenario file format: the presets are Section VIII (engine/MODEL.md, "Presets"), every validation rule names
 // its field, a scenario survives writing and reading back unchanged.
 
 #include "server/codec/scenario_codec.hpp"
@@ -27,7 +27,7 @@ TEST(Presets, AllFiveAndTheScaledVariantShip) {
 
 class PresetFile : public ::testing::TestWithParam<int> {};
 
-// The JSON presets against the C++ transcription of MODEL.md in tests/engine/paper_cases.hpp.
+// The JSON presets against their C++ transcription in tests/engine/paper_cases.hpp.
 TEST_P(PresetFile, IsTheModelsSectionVIIIScenario) {
   const int k = GetParam();
   Scenario file = load_scenario("paper-case" + std::to_string(k));
@@ -89,8 +89,25 @@ TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   sc.schedule = {{40, g}, {50, InjectFault{stuck}}, {55, RepairFault{4}}};
   sc.modes[1].mass = 4.2e5;
   sc.modes[2].ramp[static_cast<int>(RampedParam::D)] = 2.0;
+  // The rest of the controller's options, the uncertainty, an unknown bound, settings left to
+  // their derived values.
+  sc.controller.paper_signs = true;
+  sc.controller.nonlinear_damping = true;
+  sc.controller.k1 = 2e-3;
+  sc.controller.k2 = 3e-6;
+  sc.controller.unknown_disturbance_bounds = true;
+  sc.controller.gains.xi.reset();
+  sc.controller.delta0.reset();
+  sc.uncertainty.delta_b = Signal{{SignalTerm::sine(1e-6, 0.02)}};
+  sc.uncertainty.delta_c = Signal{{SignalTerm::exp_rise(1e-7, 0.5)}};
+  sc.disturbance[0].bound.reset();
+  sc.faults[0].unparam_bound.reset();
+  sc.reference.x0 = 3.0;
+  sc.limits = {20.0, 150.0};
+  sc.description = "every feature";
   ASSERT_TRUE(validate(sc).empty());
   EXPECT_EQ(scenario_from_json(scenario_to_json(sc)), sc);
+  EXPECT_EQ(scenario_from_text(scenario_to_json(sc).dump()), sc);
 }
 
 // The defaults live in the engine: the JSON {} is a default-constructed Scenario, field by field

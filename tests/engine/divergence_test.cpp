@@ -10,7 +10,7 @@
 namespace hstsim {
 namespace {
 
-// MODEL.md: the paper's literal "gains = 2" for (27)-(31) make the c-loop ring near
+// engine/MODEL.md, "Preset settings": the paper's literal "gains = 2" for (27)-(31) make the c-loop ring near
 // sqrt(2) x2^2 rad/s, past RK4's stability limit at dt = 1 ms; the run diverges near 220 s.
 TEST(Divergence, LiteralGainsOfTwoDivergeNear220s) {
   Scenario sc = fixtures::paper_case(1);

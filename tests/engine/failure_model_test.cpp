@@ -117,6 +117,8 @@ TEST(FailureModel, LockInPlaceHoldsWhatTheMotorDeliveredWhenItFailed) {
   EXPECT_EQ(s.healthy_true, 15);
 }
 
+// The law asks for more than a motor can give at the start of case 1 (0.55 m behind): every
+// healthy motor then delivers exactly the limit, and F is their sum.
 TEST(FailureModel, ActuatorLimitClampsHealthyMotors) {
   Scenario sc = fixtures::paper_case(1);
   sc.duration = 5;
@@ -124,8 +126,9 @@ TEST(FailureModel, ActuatorLimitClampsHealthyMotors) {
   Simulation sim(sc);
   run_to(sim, 0.1);
   const Sample s = sim.sample();
-  for (double f : s.motor_force) EXPECT_LE(std::abs(f), 1e4);
-  EXPECT_LE(std::abs(s.p.F), 16 * 1e4 + 1e-6);
+  ASSERT_GT(std::abs(s.p.nu0), 1e4) << "the command must exceed the limit for this test to mean anything";
+  for (double f : s.motor_force) EXPECT_EQ(std::abs(f), 1e4);
+  EXPECT_NEAR(s.p.F, 16 * std::copysign(1e4, s.p.nu0), 1e-6);
 }
 
 }  // namespace

@@ -166,19 +166,38 @@ TEST(BoundEstimate, PrintedLaw54RunsNegative) {
 }
 
 TEST(Lyapunov, UndefinedForBaselines) {
-  Scenario sc = fixtures::paper_case(2);
-  sc.duration = 1;
-  sc.controller.kind = ControllerKind::fixed_gain;
-  Simulation sim(sc);
-  LyapunovMonitor monitor(sim);
-  EXPECT_TRUE(std::isnan(monitor.v2()));
+  for (ControllerKind kind : {ControllerKind::fixed_gain, ControllerKind::pid}) {
+    Scenario sc = fixtures::paper_case(2);
+    sc.duration = 1;
+    sc.controller.kind = kind;
+    Simulation sim(sc);
+    LyapunovMonitor monitor(sim);
+    EXPECT_TRUE(std::isnan(monitor.v2()));
+    sim.step();
+    EXPECT_TRUE(std::isnan(monitor.v2()));
+  }
 }
 
-TEST(Lyapunov, StartsAtTheReferenceValue) {
-  // MODEL.md's reference run starts case 2 at V2 = 0.41 (errors of 20 % in every estimate).
-  Simulation sim(fixtures::paper_case(2));
+// V2(0) of case 2 written out by hand from (40) with the weights of engine/MODEL.md: every
+// estimate starts at 80 % of its truth, the train is healthy (g = k_nu = 16, true xi = 0), and
+// z1 = z2 = x1(0) = -0.55 m (the reference starts at rest).
+TEST(Lyapunov, StartsAtTheValueOfItsInitialErrors) {
+  const Scenario sc = fixtures::paper_case(2);
+  Simulation sim(sc);
   LyapunovMonitor monitor(sim);
-  EXPECT_NEAR(monitor.v2(), 0.4106, 5e-4);
+  const ControllerSpec c = effective_controller(sc);
+  const AdaptationGains& G = c.gains;
+  const double M = sc.train.mass, g = 16.0, m = 1.0 / M, err = 0.2;
+  double v = 0.5 * 0.55 * 0.55 + 0.5 * 0.55 * 0.55;
+  for (const ModeSpec& mode : sc.modes) {
+    const double vartheta = std::sin(mode.theta_deg * M_PI / 180.0);
+    v += 0.5 * (std::pow(err * mode.a, 2) / G.a + std::pow(err * mode.b, 2) / G.b + std::pow(err * mode.c, 2) / G.c +
+                std::pow(err * vartheta, 2) / G.theta + std::pow(err * mode.D, 2) / G.D);
+    v += m * g / (2 * *G.rho) * std::pow(err / (m * g), 2);  // rho_i = 1 / (m g)
+  }
+  v += m * g / (2 * *G.rho_knu) * std::pow(err / g, 2);  // rho_knu = 1 / g
+  EXPECT_NEAR(monitor.v2(), v, 1e-12 * v);
+  EXPECT_NEAR(v, 0.4106, 5e-4);  // dominated by the z terms (0.3025) and the rho_knu term
 }
 
 }  // namespace

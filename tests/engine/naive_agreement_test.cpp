@@ -1,4 +1,4 @@
-// The engine against an independent naive transcription of MODEL.md (tests/bench): the same
+// The engine against an independent naive transcription of engine/MODEL.md (tests/bench): the same
 // trajectory up to rounding, on the failure cases where most of the machinery is at work.
 
 #include <gtest/gtest.h>

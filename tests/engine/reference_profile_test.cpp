@@ -63,7 +63,7 @@ TEST(ReferenceProfile, ContinuousAcrossTransitions) {
   }
 }
 
-TEST(ReferenceProfile, CruiseSpeedsOfTheMODELProfile) {
+TEST(ReferenceProfile, CruiseSpeedsOfThePaperProfile) {
   const ReferenceProfile& p = paper_profile();
   EXPECT_DOUBLE_EQ(p.at(400).v, 50.0);
   EXPECT_DOUBLE_EQ(p.at(1000).v, 80.0);
