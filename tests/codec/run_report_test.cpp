@@ -44,7 +44,11 @@ TEST(RunReport, ADivergedRunSaysWhenAndWhy) {
 TEST(RunReport, RefusedCommandsCarryTheirTimeAndMessage) {
   runtime::HeadlessRun run;
   run.status.state = RunState::finished;
-  run.refused.push_back({SimEvent::Kind::command_error, 3.0, 0, "schedule[0].id: fault 1 already ended"});
+  SimEvent refused;
+  refused.kind = SimEvent::Kind::command_error;
+  refused.t = 3.0;
+  refused.text = "schedule[0].id: fault 1 already ended";
+  run.refused.push_back(refused);
   const nlohmann::json j = run_report_to_json(fixtures::paper_case(1), run, 1.0);
   ASSERT_EQ(j["refused_commands"].size(), 1u);
   EXPECT_EQ(j["refused_commands"][0]["t"].get<double>(), 3.0);
