@@ -15,6 +15,7 @@ add_library(hstsim_codec STATIC
   codec/api_codec.cpp
   codec/json_reader.cpp
   codec/preset_library.cpp
+  codec/run_overrides.cpp
   codec/run_report.cpp
   codec/scenario_codec.cpp
   codec/trace_csv.cpp
@@ -24,6 +25,11 @@ target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann
 
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)
+
+# server/study: campaigns (hstsim batch, batch-merge): sampling, the worker pool, the results
+# table, summaries and plots. Needs the codec (fields are varied by their path in the scenario's
+# JSON form) and the renderer (the plots); no Beast.
+add_subdirectory(study)
 
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.
 # Tests and fuzzers of the API link only this.
@@ -93,8 +99,9 @@ add_library(hstsim_http STATIC
 )
 target_link_libraries(hstsim_http PUBLIC hstsim_api hstsim_beast PRIVATE hstsim_version hstsim_warnings)
 
-# The one binary: hstsim run | serve | snapshot.
+# The one binary: hstsim run | serve | snapshot | batch | batch-merge.
 add_executable(hstsim
+  cli/batch_command.cpp
   cli/main.cpp
   cli/run_command.cpp
   cli/serve_command.cpp
@@ -102,3 +109,4 @@ add_executable(hstsim
 )
 target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")
+target_link_libraries(hstsim PRIVATE hstsim_study)

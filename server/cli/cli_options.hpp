@@ -1,6 +1,7 @@
 #pragma once
-// Parsed command lines of `hstsim run | serve | snapshot` (server/INTERFACES.md).
+// Parsed command lines of `hstsim run | serve | snapshot | batch | batch-merge` (server/INTERFACES.md).
 
+#include <cstdint>
 #include <optional>
 #include <string>
 #include <vector>
@@ -40,8 +41,33 @@ struct SnapshotOptions {
   std::optional<double> from, to;       // s
 };
 
-/// Each returns the process exit status (0 ok, 1 run failed, 2 bad input).
+struct BatchOptions {
+  std::string scenario;                 // file or preset name (or --spec)
+  std::string spec;                     // campaign file
+  std::string resume;                   // a campaign directory to finish
+  std::string out;
+  std::vector<std::string> vary;        // PATH[,PATH...]=DIST
+  std::optional<std::uint64_t> samples;
+  std::optional<std::uint64_t> seed;
+  std::optional<double> dt;             // s
+  std::optional<double> duration;       // s
+  std::optional<std::string> controller;
+  std::optional<int> worst;
+  std::optional<std::string> rank_by;
+  std::string shard;                    // "i/N", empty = the whole campaign
+  int jobs = 0;                         // 0 = every core this process may use
+  bool progress = true;
+};
+
+struct BatchMergeOptions {
+  std::vector<std::string> shard_dirs;
+  std::string out;
+};
+
+/// Each returns the process exit status (0 ok, 1 run failed, 2 bad input; batch: 130 interrupted).
 int run_command(const RunOptions& opts);
+int batch_command(const BatchOptions& opts);
+int batch_merge_command(const BatchMergeOptions& opts);
 int serve_command(const ServeOptions& opts);
 int snapshot_command(const SnapshotOptions& opts);
 

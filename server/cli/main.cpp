@@ -1,4 +1,5 @@
-// hstsim: one binary, three uses (server/INTERFACES.md). This file only parses the command line.
+// hstsim: one binary: run, serve, snapshot, batch, batch-merge (server/INTERFACES.md). This file
+// only parses the command line.
 
 #include <CLI/CLI.hpp>
 
@@ -57,10 +58,39 @@ int main(int argc, char** argv) {
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
 
+  BatchOptions batch;
+  CLI::App* batch_cmd = app.add_subcommand(
+      "batch", "a campaign: many runs of a scenario with fields drawn from distributions; results.csv, summary.json, worst/, plots/");
+  batch_cmd->add_option("--scenario", batch.scenario, "base scenario: file or preset name");
+  batch_cmd->add_option("--spec", batch.spec, "campaign file (JSON) instead of --scenario and --vary");
+  batch_cmd->add_option("--vary", batch.vary,
+                        "PATH[,PATH...]=DIST, e.g. 'faults[0].from=uniform(100,900)'; DIST: uniform(a,b), loguniform(a,b), "
+                        "normal(mu,sigma), int(a,b), choice(x,...), grid(a,b,n) (repeatable)");
+  batch_cmd->add_option("--samples", batch.samples, "random draws (per grid point when grids are given)");
+  batch_cmd->add_option("--seed", batch.seed, "seed of the draws (default 1)");
+  batch_cmd->add_option("--dt", batch.dt, "integration step [s], overrides the scenario");
+  batch_cmd->add_option("--duration", batch.duration, "simulated time [s], overrides the scenario");
+  batch_cmd->add_option("--controller", batch.controller, "run this controller: adaptive, fixed_gain, pid")
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+  batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
+  batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
+  batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));
+  batch_cmd->add_option("--shard", batch.shard, "run only shard i of N (i/N, from 0): the samples with number mod N = i");
+  batch_cmd->add_option("--out", batch.out, "output directory (must not hold a campaign)");
+  batch_cmd->add_option("--resume", batch.resume, "finish the interrupted campaign in this directory");
+  bool batch_quiet = false;
+  batch_cmd->add_flag("--quiet", batch_quiet, "no progress bar");
+
+  BatchMergeOptions merge;
+  CLI::App* merge_cmd = app.add_subcommand("batch-merge", "combine the shard directories of a campaign into the files of the whole campaign");
+  merge_cmd->add_option("dirs", merge.shard_dirs, "shard directories (hstsim batch --shard i/N --out DIR)")->required();
+  merge_cmd->add_option("--out", merge.out, "output directory (must not hold a campaign)")->required();
+
   if (argc > 1 && argv[1][0] != '-') {
     const std::string cmd = argv[1];
-    if (cmd != "run" && cmd != "serve" && cmd != "snapshot") {
-      std::fprintf(stderr, "hstsim: unknown command \"%s\" (run, serve, snapshot; see hstsim --help)\n", cmd.c_str());
+    if (cmd != "run" && cmd != "serve" && cmd != "snapshot" && cmd != "batch" && cmd != "batch-merge") {
+      std::fprintf(stderr, "hstsim: unknown command \"%s\" (run, serve, snapshot, batch, batch-merge; see hstsim --help)\n",
+                   cmd.c_str());
       return 2;
     }
   }
@@ -77,8 +107,11 @@ int main(int argc, char** argv) {
     return 2;
   }
   run.progress = !quiet;
+  batch.progress = !batch_quiet;
   if (*run_cmd) return run_command(run);
   if (*serve_cmd) return serve_command(serve);
   if (*snap_cmd) return snapshot_command(snap);
+  if (*batch_cmd) return batch_command(batch);
+  if (*merge_cmd) return batch_merge_command(merge);
   return 2;
 }

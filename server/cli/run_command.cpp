@@ -2,8 +2,6 @@
 // runtime::run_headless, the files' formats are the codec's; this file wires them to the command
 // line, the output directory and the terminal.
 
-#include <unistd.h>
-
 #include <algorithm>
 #include <chrono>
 #include <cstdio>
@@ -14,7 +12,9 @@
 #include "engine/core/lyapunov_monitor.hpp"
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
+#include "server/cli/progress_bar.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/run_overrides.hpp"
 #include "server/codec/run_report.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/codec/trace_csv.hpp"
@@ -23,53 +23,18 @@ namespace hstsim::cli {
 
 namespace {
 
-/// Applies the command-line overrides and re-validates, so that a bad --dt is named as such.
+/// The scenario with the command-line overrides, re-validated so that a bad --dt is named as such.
 Scenario prepare(const RunOptions& o) {
   Scenario sc = codec::load_scenario(o.scenario);
-  if (o.dt) sc.dt = *o.dt;
-  if (o.duration) sc.duration = *o.duration;
-  if (o.output_every) sc.output_every = *o.output_every;
-  if (o.controller) sc.controller.kind = codec::controller_kind(*o.controller, "--controller");
-  std::vector<Error> errors = validate(sc);
-  if (!errors.empty()) {
-    for (Error& e : errors) {
-      if (e.path == "dt" && o.dt) e.path = "--dt";
-      if (e.path == "duration" && o.duration) e.path = "--duration";
-      if (e.path == "output_every" && o.output_every) e.path = "--output-every";
-    }
-    throw codec::CodecError(std::move(errors));
-  }
+  codec::apply_run_overrides(sc, {o.dt, o.duration, o.output_every, o.controller});
   return sc;
 }
 
-class ProgressBar {
- public:
-  explicit ProgressBar(bool enabled) : enabled_(enabled && isatty(STDERR_FILENO)) {}
-  void update(double t, double total) {
-    if (!enabled_) return;
-    const auto now = std::chrono::steady_clock::now();
-    if (now - last_ < std::chrono::milliseconds(100)) return;
-    last_ = now;
-    draw(t, total);
-  }
-  void done(double t, double total) {
-    if (!enabled_) return;
-    draw(t, total);
-    std::fputc('\n', stderr);
-  }
-
- private:
-  void draw(double t, double total) {
-    const int width = 40;
-    const double frac = total > 0 ? std::min(1.0, t / total) : 1.0;
-    const int fill = static_cast<int>(frac * width);
-    std::fprintf(stderr, "\r[%.*s%*s] %3.0f%%  t = %.1f s", fill, "########################################",
-                 width - fill, "", frac * 100.0, t);
-    std::fflush(stderr);
-  }
-  bool enabled_;
-  std::chrono::steady_clock::time_point last_{};
-};
+std::string time_text(double t) {
+  char buf[48];
+  std::snprintf(buf, sizeof buf, "t = %.1f s", t);
+  return buf;
+}
 
 }  // namespace
 
@@ -102,7 +67,7 @@ int run_command(const RunOptions& o) {
       sim.light_sample(row);
       monitor->annotate(row);
       trace.write(row);
-      bar.update(sim.time(), sc.duration);
+      if (bar.due()) bar.update(sim.time() / sc.duration, time_text(sim.time()));
     });
     trace.close();
   } catch (const std::exception& e) {
@@ -110,7 +75,7 @@ int run_command(const RunOptions& o) {
     return 2;
   }
   const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.done(run.end_time, sc.duration);
+  bar.done(run.end_time / sc.duration, time_text(run.end_time));
   for (const SimEvent& e : run.refused)
     std::fprintf(stderr, "hstsim run: warning: at t = %.6g s, %s\n", e.t, e.text.c_str());
 

@@ -8,14 +8,19 @@
 
 namespace hstsim::render {
 
-/// One curve. `t` and `v` have the same length and `t` is non-decreasing; there may be millions
-/// of points (a 2000 s run at 1 kHz): the renderer decimates per pixel column keeping min and max.
+/// One curve, or one set of points. `t` and `v` have the same length and `t` is non-decreasing;
+/// there may be millions of points (a 2000 s run at 1 kHz): the renderer decimates per pixel
+/// column keeping min and max. `t` is the horizontal coordinate: time in the track plot, any
+/// quantity in other figures (the x axis is labelled by Figure::x_label).
 struct Series {
   std::string label;       // legend text, e.g. "x_m (reference)"
-  std::vector<double> t;   // s
+  std::vector<double> t;   // s, or the x axis' unit
   std::vector<double> v;   // in the panel's unit
   int color = -1;          // index into the theme's palette, -1 = next free
   bool dashed = false;
+  /// A scatter: a dot at every point, not joined (one per pixel at most, so a million points
+  /// cost no more than the plot's area).
+  bool markers = false;
 };
 
 struct Panel {

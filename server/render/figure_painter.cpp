@@ -98,6 +98,10 @@ class Painter {
     const double ay = pl.plot.height() / (pl.y_max - pl.y_min);
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
+      if (s.markers) {
+        dots(pl, s, color(panel, k));
+        continue;
+      }
       decimate_min_max(s.t, s.v, L_.t0, L_.t1, columns, kept_);
       points_.clear();
       for (std::size_t i : kept_) {
@@ -114,6 +118,30 @@ class Painter {
       out_.polyline(points_, L_.line_width, color(panel, k), dashed(panel, k) ? static_cast<float>(6.0 * L_.scale) : 0.0f);
     }
   }
+
+  /// A dot at the first point that falls in each pixel of the plot.
+  void dots(const PanelLayout& pl, const Series& s, Rgba c) {
+    const PixelRect& r = pl.plot;
+    lit_.assign(static_cast<std::size_t>(r.width()) * static_cast<std::size_t>(r.height()), false);
+    const double ax = r.width() / (L_.t1 - L_.t0);
+    const double ay = r.height() / (pl.y_max - pl.y_min);
+    const float diameter = marker_diameter();
+    for (std::size_t i = 0; i < s.t.size(); ++i) {
+      if (!std::isfinite(s.t[i]) || !std::isfinite(s.v[i]) || s.t[i] < L_.t0 || s.t[i] > L_.t1) continue;
+      const double x = r.x0 + (s.t[i] - L_.t0) * ax;
+      const double y = r.y1 - (s.v[i] - pl.y_min) * ay;
+      const int ix = std::clamp(static_cast<int>(std::floor(x)), r.x0, r.x1 - 1);
+      const int iy = static_cast<int>(std::floor(y));
+      if (iy < r.y0 - 1 || iy > r.y1) continue;  // off a fixed range (the edge rows keep their dots)
+      const std::size_t cell = static_cast<std::size_t>(std::clamp(iy, r.y0, r.y1 - 1) - r.y0) * r.width() + (ix - r.x0);
+      if (lit_[cell]) continue;
+      lit_[cell] = true;
+      const PointF p{static_cast<float>(x), static_cast<float>(y)};
+      out_.segment(p, p, diameter, c);
+    }
+  }
+
+  float marker_diameter() const { return static_cast<float>(5.0 * L_.scale); }
 
   void events(const PixelRect& r) {
     for (const Interval& iv : f_.intervals) {
@@ -246,8 +274,12 @@ class Painter {
     for (std::size_t k = 0; k < panel.series.size(); ++k) {
       const Series& s = panel.series[k];
       if (s.label.empty()) continue;
-      out_.segment({x, mid}, {x + swatch, mid}, L_.line_width * 1.3f, color(panel, k),
-                   dashed(panel, k) ? static_cast<float>(6.0 * L_.scale) : 0.0f);
+      if (s.markers) {
+        out_.segment({x + swatch * 0.5f, mid}, {x + swatch * 0.5f, mid}, marker_diameter() * 1.3f, color(panel, k));
+      } else {
+        out_.segment({x, mid}, {x + swatch, mid}, L_.line_width * 1.3f, color(panel, k),
+                     dashed(panel, k) ? static_cast<float>(6.0 * L_.scale) : 0.0f);
+      }
       x += swatch + L_.gap;
       x += text(FontFace::regular, L_.tick_px, s.label, x, base, st_.text, Align::left) + sep;
     }
@@ -376,6 +408,7 @@ class Painter {
   DrawList& out_;
   std::vector<std::size_t> kept_;
   std::vector<PointF> points_;
+  std::vector<bool> lit_;  // dots(): the plot's pixels that have one
 };
 
 }  // namespace

@@ -1,0 +1,179 @@
+// hstsim batch and hstsim batch-merge: campaigns. Everything a campaign is and does lives in
+// server/study; this file turns the command line into a spec, wires SIGINT/SIGTERM to a clean
+// stop, draws the progress bar and says how it ended.
+
+#include <sched.h>
+
+#include <atomic>
+#include <csignal>
+#include <cstdio>
+#include <memory>
+#include <thread>
+
+#include "server/cli/cli_options.hpp"
+#include "server/cli/progress_bar.hpp"
+#include "server/codec/json_reader.hpp"
+#include "server/render/renderer.hpp"
+#include "server/study/campaign_directory.hpp"
+
+namespace hstsim::cli {
+
+namespace {
+
+std::atomic<bool> g_stop{false};
+
+extern "C" void on_stop_signal(int) { g_stop.store(true); }
+
+/// SIGINT and SIGTERM (Ctrl-C; a cluster's time limit) stop the campaign cleanly; a second one
+/// kills the process as usual (SA_RESETHAND).
+void catch_stop_signals() {
+  struct sigaction sa {};
+  sa.sa_handler = on_stop_signal;
+  sigemptyset(&sa.sa_mask);
+  sa.sa_flags = SA_RESETHAND;
+  sigaction(SIGINT, &sa, nullptr);
+  sigaction(SIGTERM, &sa, nullptr);
+}
+
+/// The cores this process may run on (a Slurm or container cpuset counts, the machine's size not).
+int usable_cores() {
+  cpu_set_t set;
+  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
+  return std::max(1u, std::thread::hardware_concurrency());
+}
+
+void print_errors(const char* cmd, const codec::CodecError& e) {
+  for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim %s: %s\n", cmd, to_string(err).c_str());
+}
+
+std::string duration_text(double s) {
+  char buf[32];
+  const long t = static_cast<long>(s + 0.5);
+  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
+  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
+  return buf;
+}
+
+std::string progress_text(const study::Progress& p) {
+  char buf[160];
+  const double rate = p.elapsed_s > 0 ? static_cast<double>(p.ran) / p.elapsed_s : 0.0;
+  const double eta = rate > 0 ? static_cast<double>(p.total - p.done) / rate : 0.0;
+  std::snprintf(buf, sizeof buf, "%llu/%llu samples, %llu failed, %.1f/s, ETA %s", static_cast<unsigned long long>(p.done),
+                static_cast<unsigned long long>(p.total), static_cast<unsigned long long>(p.failed), rate,
+                rate > 0 ? duration_text(eta).c_str() : "?");
+  return buf;
+}
+
+/// One renderer, made when the first plot is due; null (and said why) when none works here.
+std::function<render::Renderer*()> lazy_renderer(const char* cmd) {
+  auto holder = std::make_shared<std::unique_ptr<render::Renderer>>();
+  auto tried = std::make_shared<bool>(false);
+  return [holder, tried, cmd]() -> render::Renderer* {
+    if (!*tried) {
+      *tried = true;
+      try {
+        *holder = render::make_renderer();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "hstsim %s: %s\n", cmd, e.what());
+      }
+    }
+    return holder->get();
+  };
+}
+
+/// The spec of the command line: --scenario and --vary, or --spec with the options overriding it.
+study::CampaignSpec spec_of(const BatchOptions& o) {
+  study::CampaignSpec s;
+  if (!o.spec.empty()) {
+    if (!o.scenario.empty()) throw codec::CodecError("--spec", "give --scenario or --spec, not both");
+    if (!o.vary.empty()) throw codec::CodecError("--vary", "the campaign file has the varied fields: edit it, or use --scenario");
+    s = study::load_campaign_spec(o.spec);
+  } else {
+    if (o.scenario.empty()) throw codec::CodecError("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
+    s.scenario = study::base_scenario_json(o.scenario);
+    s.scenario_source = o.scenario;
+    for (const std::string& v : o.vary) s.vary.push_back(study::parse_vary_argument(v));
+  }
+  if (o.samples) s.samples = *o.samples;
+  if (o.seed) s.seed = *o.seed;
+  if (o.dt) s.dt = o.dt;
+  if (o.duration) s.duration = o.duration;
+  if (o.controller) s.controller = o.controller;
+  if (o.worst) s.worst = *o.worst;
+  if (o.rank_by) s.rank_by = *o.rank_by;
+  s.hstsim_version.clear();
+  return s;
+}
+
+int report(const char* cmd, const std::string& dir, const study::BatchResult& r, bool shard, ProgressBar& bar) {
+  bar.done(r.progress.total ? static_cast<double>(r.progress.done) / r.progress.total : 1.0, progress_text(r.progress));
+  for (const std::string& w : r.warnings) std::fprintf(stderr, "hstsim %s: %s\n", cmd, w.c_str());
+  if (!r.error.empty()) {
+    std::fprintf(stderr, "hstsim %s: %s; the rows written so far are kept: hstsim batch --resume %s\n", cmd, r.error.c_str(), dir.c_str());
+    return 1;
+  }
+  const auto& p = r.progress;
+  if (!r.complete) {
+    std::fprintf(stderr, "hstsim %s: stopped with %llu of %llu samples in %s/results.csv; finish with: hstsim batch --resume %s\n",
+                 cmd, static_cast<unsigned long long>(p.done), static_cast<unsigned long long>(p.total), dir.c_str(), dir.c_str());
+    return 130;
+  }
+  if (shard)
+    std::fprintf(stderr, "hstsim %s: shard complete, %llu samples (%llu failed) in %s/results.csv; combine the shards with hstsim batch-merge\n",
+                 cmd, static_cast<unsigned long long>(p.total), static_cast<unsigned long long>(p.failed), dir.c_str());
+  else
+    std::fprintf(stderr, "hstsim %s: %llu samples, %llu runs not finished (diverged, invalid or failed); %s/summary.json\n", cmd,
+                 static_cast<unsigned long long>(p.total), static_cast<unsigned long long>(r.runs_not_finished), dir.c_str());
+  return r.warnings.empty() ? 0 : 1;
+}
+
+}  // namespace
+
+int batch_command(const BatchOptions& o) {
+  study::BatchOptions run;
+  run.jobs = o.jobs > 0 ? o.jobs : usable_cores();
+  run.stop = &g_stop;
+  ProgressBar bar(o.progress);
+  run.on_progress = [&bar](const study::Progress& p) {
+    if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));
+  };
+  run.renderer = lazy_renderer("batch");
+  try {
+    if (!o.resume.empty()) {
+      if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
+          o.controller || o.worst || o.rank_by || !o.shard.empty() || !o.out.empty())
+        throw codec::CodecError("--resume", "takes the campaign from " + o.resume + "/campaign.json: only --jobs and --quiet go with it");
+      catch_stop_signals();
+      const study::BatchResult r = study::resume_campaign(o.resume, run);
+      return report("batch", o.resume, r, study::read_campaign_record(o.resume).shard.count > 1, bar);
+    }
+    if (o.out.empty()) throw codec::CodecError("--out", "is required: the directory the campaign writes");
+    const study::Shard shard = o.shard.empty() ? study::Shard{} : study::parse_shard(o.shard);
+    const study::CampaignSpec spec = spec_of(o);
+    catch_stop_signals();
+    const study::BatchResult r = study::start_campaign(spec, shard, o.out, run);
+    return report("batch", o.out, r, shard.count > 1, bar);
+  } catch (const codec::CodecError& e) {
+    print_errors("batch", e);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hstsim batch: %s\n", e.what());
+    return 1;
+  }
+}
+
+int batch_merge_command(const BatchMergeOptions& o) {
+  try {
+    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, lazy_renderer("batch-merge"));
+    ProgressBar quiet(false);
+    return report("batch-merge", o.out, r, false, quiet);
+  } catch (const codec::CodecError& e) {
+    print_errors("batch-merge", e);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hstsim batch-merge: %s\n", e.what());
+    return 1;
+  }
+}
+
+}  // namespace hstsim::cli

@@ -1,0 +1,82 @@
+#pragma once
+// A campaign checked and ready to run: every path resolved against the base scenario, every
+// distribution parsed and matched to its field's type, the sample design fixed. Immutable and
+// safe to share between worker threads.
+//
+// The design. Grids make a full factorial; random distributions are drawn on top of it:
+//   G = the product of the grid sizes (1 without grids), N = spec.samples (random draws per grid
+//   point; 1 when only grids are given), total = G x N samples, numbered i = 0 .. total-1.
+//   Sample i is grid point c = i / N (mixed radix over the grids in the order given, the first
+//   grid the slowest) and random replicate r = i mod N. Its random draws come from the streams
+//   (seed, r, k) of counter_rng.hpp, k the index of the vary entry: every grid point sees the
+//   same N random draws (common random numbers, so that differences between grid points are the
+//   grid's effect, not the luck of the draw), and sample i depends on nothing but the seed and i.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+#include "server/study/campaign_spec.hpp"
+#include "server/study/distribution.hpp"
+#include "server/study/scenario_path.hpp"
+
+namespace hstsim::study {
+
+/// Which share of a campaign a process runs: the samples i with i mod count == index.
+struct Shard {
+  std::uint64_t index = 0;  // 0 .. count-1
+  std::uint64_t count = 1;
+  bool operator==(const Shard&) const = default;
+  bool owns(std::uint64_t sample) const { return sample % count == index; }
+  /// How many of `total` samples it owns.
+  std::uint64_t size(std::uint64_t total) const { return total / count + (index < total % count ? 1 : 0); }
+  /// Its k-th sample.
+  std::uint64_t sample(std::uint64_t k) const { return index + k * count; }
+};
+
+/// "i/N", 0 <= i < N. Throws codec::CodecError at "--shard".
+Shard parse_shard(const std::string& text);
+
+/// The kind of scenario field a path names, from its value in the complete form.
+enum class FieldKind { real, integer, text, boolean };
+
+class Campaign {
+ public:
+  /// Checks the spec: the overrides (as `hstsim run` does), every path (it must name a number,
+  /// an enumerated string or a boolean of the base scenario), every distribution (syntax, range,
+  /// and that it fits the field: integers for integer fields, words for enumerations), the
+  /// design's size. Throws codec::CodecError listing every mistake, each naming its argument.
+  explicit Campaign(CampaignSpec spec);
+
+  const CampaignSpec& spec() const { return spec_; }
+  /// The base scenario with the overrides applied, complete form.
+  const nlohmann::json& base() const { return base_; }
+  std::uint64_t total() const { return total_; }
+  std::uint64_t grid_points() const { return grid_points_; }
+  std::uint64_t samples_per_point() const { return per_point_; }
+  /// The results columns of the drawn values, in vary order.
+  std::vector<std::string> columns() const;
+  FieldKind field_kind(std::size_t vary) const { return targets_[vary].kind; }
+  const Distribution& distribution(std::size_t vary) const { return targets_[vary].dist; }
+
+  /// The values of sample i (i < total()), one per vary entry, as written into the scenario.
+  std::vector<nlohmann::json> draws(std::uint64_t sample) const;
+  /// The base scenario with `values` (from draws()) written at every path.
+  nlohmann::json scenario_json(const std::vector<nlohmann::json>& values) const;
+
+ private:
+  struct Target {
+    std::vector<std::vector<PathStep>> paths;
+    Distribution dist;
+    FieldKind kind = FieldKind::real;
+    std::uint64_t radix = 1;  // grids: the number of grid points of the grids after this one
+  };
+  CampaignSpec spec_;
+  nlohmann::json base_;
+  std::vector<Target> targets_;
+  std::uint64_t grid_points_ = 1, per_point_ = 1, total_ = 1;
+};
+
+}  // namespace hstsim::study

@@ -1,0 +1,62 @@
+#pragma once
+// A campaign's output directory and its life: started, interrupted, resumed, finished, merged.
+//
+//   campaign.json   the spec with the scenario embedded, the seed, the hstsim version (and, in a
+//                   shard's directory, which shard): written first, so that --resume and
+//                   batch-merge need nothing else
+//   results.csv     the rows, sorted by sample, streamed as samples finish (results_table.hpp);
+//                   after an interruption it is sorted with gaps
+//   results.resume.csv  while a resumed run goes on: its new rows, merged into results.csv at the end
+//   summary.json, worst/, plots/   written once every sample is in results.csv, from it alone
+//                   (a shard writes none of them: batch-merge does, for the whole campaign)
+
+#include <atomic>
+#include <functional>
+#include <string>
+#include <vector>
+
+#include "server/render/renderer.hpp"
+#include "server/study/campaign.hpp"
+#include "server/study/sample_scheduler.hpp"
+
+namespace hstsim::study {
+
+struct BatchOptions {
+  int jobs = 1;
+  const std::atomic<bool>* stop = nullptr;              // SIGINT/SIGTERM: stop cleanly
+  std::function<void(const Progress&)> on_progress;     // from worker threads, serialised
+  /// Draws the plots when the campaign is complete; null = none (say so in `warnings`).
+  std::function<render::Renderer*()> renderer;
+};
+
+struct BatchResult {
+  bool complete = false;     // every sample of the shard is in results.csv
+  bool finished = false;     // summary.json, worst/ and plots/ written (complete and not a shard)
+  Progress progress;
+  std::uint64_t runs_not_finished = 0;  // when finished: rows diverged, invalid or failed
+  std::string error;         // a failure to write (the rows written so far are kept)
+  std::vector<std::string> warnings;
+};
+
+/// Starts `spec` (its shard) in `dir`, which must not hold a campaign. Throws codec::CodecError
+/// for a bad spec or directory, before anything runs.
+BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const std::string& dir, const BatchOptions& options);
+
+/// Runs the samples of the campaign in `dir` that are not in its results.csv yet, then finishes
+/// it. Throws codec::CodecError when `dir` holds no campaign this hstsim can resume.
+BatchResult resume_campaign(const std::string& dir, const BatchOptions& options);
+
+/// Combines the shard directories of one campaign into `out` (which must not hold a campaign):
+/// exactly the files the unsharded campaign writes. Throws codec::CodecError naming the
+/// directory for shards of different campaigns, missing or repeated shards, unfinished shards.
+BatchResult merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out,
+                            const std::function<render::Renderer*()>& renderer);
+
+/// campaign.json of a directory: the spec and the shard. Throws codec::CodecError.
+struct CampaignRecord {
+  CampaignSpec spec;
+  Shard shard;
+};
+CampaignRecord read_campaign_record(const std::string& dir);
+
+}  // namespace hstsim::study

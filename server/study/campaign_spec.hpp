@@ -1,0 +1,61 @@
+#pragma once
+// What a campaign is, as given on the command line (`hstsim batch --scenario X --vary ...`) or in a
+// campaign file (`--spec`), and as recorded in the output's campaign.json: the base scenario, the
+// fields varied and their distributions, the number of samples, the seed, the overrides of
+// `hstsim run`. Nothing about how it is run (jobs, shards) belongs here: that never changes a result.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <optional>
+#include <string>
+#include <vector>
+
+namespace hstsim::study {
+
+/// One varied field (or several that take the same draw, e.g. the motor of three fault entries).
+struct VarySpec {
+  std::vector<std::string> paths;  // scenario field paths, each written with the draw
+  std::string dist;                // the distribution as written, e.g. "uniform(100, 900)"
+  std::string name;                // the results column; empty = the first path
+  std::string origin;              // where it was given, for messages: "--vary ..." or "vary[2]"
+
+  const std::string& column() const { return name.empty() ? paths.front() : name; }
+  bool operator==(const VarySpec& o) const { return paths == o.paths && dist == o.dist && name == o.name; }
+};
+
+struct CampaignSpec {
+  nlohmann::json scenario;           // the base scenario in its complete form (every field explicit)
+  std::string scenario_source;       // the preset or file it was read from, for people
+  std::optional<double> dt;          // s, overrides as `hstsim run` takes them
+  std::optional<double> duration;    // s
+  std::optional<std::string> controller;  // adaptive | fixed_gain | pid
+  std::uint64_t samples = 0;         // random draws per grid point; 0 = not given
+  std::uint64_t seed = 1;
+  std::vector<VarySpec> vary;
+  int worst = 10;                    // worst samples kept as scenario files, per controller
+  std::string rank_by = "max_abs_e_after_100s";  // the metric that ranks them and that the plots show
+  std::string hstsim_version;        // of the hstsim that wrote the file; empty when given by hand
+  bool operator==(const CampaignSpec& o) const = default;
+};
+
+/// `PATH[,PATH...]=DIST`, as --vary takes it. Throws codec::CodecError at "--vary".
+VarySpec parse_vary_argument(const std::string& arg);
+
+/// The base scenario of a preset name or a scenario file, in its complete form. Throws
+/// codec::CodecError (path "scenario" when it is neither, the field's path for a bad file).
+nlohmann::json base_scenario_json(const std::string& file_or_preset);
+
+/// A campaign file: "scenario" (a preset, a file relative to `base_dir`, or a scenario object),
+/// "samples", "seed", "vary": [{"path": P | [P...], "dist": D, "name"?}], "dt", "duration",
+/// "controller", "worst", "rank_by"; also "hstsim_version" and "total_samples" as campaign.json
+/// writes them. Strict: unknown fields are refused. Throws codec::CodecError.
+CampaignSpec campaign_spec_from_json(const nlohmann::json& j, const std::string& base_dir);
+/// Reads and parses a campaign file (JSON). Throws codec::CodecError.
+CampaignSpec load_campaign_spec(const std::string& file);
+
+/// The spec as campaign.json holds it (the scenario embedded), readable back by
+/// campaign_spec_from_json. `total_samples` is written for people and ignored on reading.
+nlohmann::json campaign_spec_to_json(const CampaignSpec& spec, std::uint64_t total_samples);
+
+}  // namespace hstsim::study

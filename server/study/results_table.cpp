@@ -1,0 +1,151 @@
+#include "server/study/results_table.hpp"
+
+#include <charconv>
+#include <cmath>
+#include <stdexcept>
+
+namespace hstsim::study {
+
+using nlohmann::json;
+
+const std::vector<std::string>& result_fixed_columns() {
+  static const std::vector<std::string> c = {"sample", "controller", "status", "message"};
+  return c;
+}
+
+const std::vector<std::string>& result_metric_columns() {
+  static const std::vector<std::string> c = {"max_abs_e",   "rms_e",     "max_abs_e_after_100s", "final_abs_e",
+                                             "max_abs_ev",  "max_abs_F", "chattering_hz",        "steps",
+                                             "sim_time",    "diverged_at", "refused_commands"};
+  return c;
+}
+
+const std::vector<std::string>& result_excluded_report_keys() {
+  static const std::vector<std::string> c = {"wall_s", "steps_per_second", "scenario", "controller", "status", "reason"};
+  return c;
+}
+
+std::string format_number(double v) {
+  if (std::isnan(v)) return "nan";
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+std::string csv_field(const std::string& text) {
+  std::string s = text;
+  for (char& c : s)
+    if (c == '\n' || c == '\r') c = ' ';
+  const bool quote = s.find_first_of(",\"") != std::string::npos ||
+                     (!s.empty() && (s.front() == ' ' || s.back() == ' '));
+  if (!quote) return s;
+  std::string q = "\"";
+  for (char c : s) {
+    if (c == '"') q += '"';
+    q += c;
+  }
+  return q + "\"";
+}
+
+std::vector<std::string> split_csv_line(const std::string& line) {
+  std::vector<std::string> out;
+  std::string cur;
+  std::size_t i = 0;
+  bool field_quoted = false;
+  while (i <= line.size()) {
+    if (i == line.size()) {
+      out.push_back(cur);
+      break;
+    }
+    const char c = line[i];
+    if (c == '"' && cur.empty() && !field_quoted) {
+      field_quoted = true;
+      ++i;
+      for (;;) {
+        if (i >= line.size()) throw std::runtime_error("a quoted field is not closed");
+        if (line[i] == '"') {
+          if (i + 1 < line.size() && line[i + 1] == '"') {
+            cur += '"';
+            i += 2;
+            continue;
+          }
+          ++i;
+          break;
+        }
+        cur += line[i++];
+      }
+      continue;
+    }
+    if (c == ',') {
+      out.push_back(cur);
+      cur.clear();
+      field_quoted = false;
+    } else {
+      cur += c;
+    }
+    ++i;
+  }
+  return out;
+}
+
+bool row_sample(const std::string& line, std::uint64_t& sample) {
+  const auto comma = line.find(',');
+  const std::size_t end = comma == std::string::npos ? line.size() : comma;
+  const auto r = std::from_chars(line.data(), line.data() + end, sample);
+  return r.ec == std::errc() && r.ptr == line.data() + end && end > 0;
+}
+
+std::string results_header(const std::vector<std::string>& vary_columns) {
+  std::string h = "sample";
+  for (const std::string& c : vary_columns) {
+    h += ',';
+    h += csv_field(c);
+  }
+  h += ",controller,status";
+  for (const std::string& m : result_metric_columns()) {
+    h += ',';
+    h += m;
+  }
+  h += ",message";
+  return h;
+}
+
+namespace {
+
+std::string value_text(const json& v) {
+  if (v.is_number_integer() || v.is_number_unsigned()) return v.dump();
+  if (v.is_number()) return format_number(v.get<double>());
+  if (v.is_string()) return csv_field(v.get<std::string>());
+  if (v.is_boolean()) return v.get<bool>() ? "true" : "false";
+  if (v.is_null()) return "";
+  return csv_field(v.dump());
+}
+
+}  // namespace
+
+void append_result_row(std::string& out, std::uint64_t sample, const std::vector<json>& values,
+                       const std::string& controller, const std::string& status, const json& report,
+                       const std::string& message) {
+  out += std::to_string(sample);
+  for (const json& v : values) {
+    out += ',';
+    out += value_text(v);
+  }
+  out += ',';
+  out += csv_field(controller);
+  out += ',';
+  out += status;
+  for (const std::string& m : result_metric_columns()) {
+    out += ',';
+    if (!report.is_object()) continue;
+    auto it = report.find(m);
+    if (it == report.end()) continue;
+    if (m == "refused_commands") out += std::to_string(it->size());
+    else out += value_text(*it);
+  }
+  out += ',';
+  out += csv_field(message);
+  out += '\n';
+}
+
+}  // namespace hstsim::study

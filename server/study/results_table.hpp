@@ -1,0 +1,53 @@
+#pragma once
+// results.csv: one row per sample and controller, in sample order, then controller order.
+//
+//   sample, <one column per vary entry>, controller, status, <metrics>, message
+//
+// status is finished, diverged, invalid (the drawn scenario failed validation: the metrics are
+// empty and message holds every validation error) or error (an unexpected failure of the run
+// itself, with its message). The metrics are those of `hstsim run`'s metrics.json, with the same
+// names: every figure of merit, steps, sim_time, diverged_at (empty unless diverged) and
+// refused_commands (how many scheduled commands the run refused; their text goes to message,
+// as does a divergence's reason). metrics.json's wall_s and steps_per_second are left out: they
+// measure the machine, not the run, and would make two identical campaigns differ.
+//
+// Numbers are written in the shortest form that reads back to the same double (as trace.csv),
+// text fields quoted as RFC 4180 says when they hold a comma or a quote. A row is one line.
+
+#include <nlohmann/json.hpp>
+
+#include <cstdint>
+#include <string>
+#include <vector>
+
+namespace hstsim::study {
+
+/// sample, controller, status, message: the columns that are not drawn values or metrics.
+const std::vector<std::string>& result_fixed_columns();
+/// The metrics, in column order.
+const std::vector<std::string>& result_metric_columns();
+/// metrics.json keys deliberately not in the table (wall_s, steps_per_second) or in other
+/// columns (scenario, controller, status, reason).
+const std::vector<std::string>& result_excluded_report_keys();
+
+/// The header line (without newline).
+std::string results_header(const std::vector<std::string>& vary_columns);
+
+/// One row (with its newline). `report` is run_report_to_json's object, or null for an invalid
+/// sample; `message` may be empty.
+void append_result_row(std::string& out, std::uint64_t sample, const std::vector<nlohmann::json>& values,
+                       const std::string& controller, const std::string& status, const nlohmann::json& report,
+                       const std::string& message);
+
+/// A field as CSV writes it: quoted (quotes doubled) when it holds a comma, a quote or blanks at
+/// either end; line breaks become spaces.
+std::string csv_field(const std::string& text);
+/// The fields of one line, unquoted. Throws std::runtime_error for an unclosed quote.
+std::vector<std::string> split_csv_line(const std::string& line);
+/// The sample id at the start of a row; false when the line does not start with one.
+bool row_sample(const std::string& line, std::uint64_t& sample);
+
+/// A number as the table writes it: shortest round trip, integers without a point.
+std::string format_number(double v);
+
+}  // namespace hstsim::study
