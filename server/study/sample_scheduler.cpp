@@ -35,7 +35,7 @@ class Scheduler {
     ScheduleOutcome out;
     out.progress = progress_;
     out.progress.elapsed_s = elapsed();
-    out.interrupted = progress_.done < size_;
+    out.interrupted = progress_.done < size_ || !error_.empty();
     out.error = error_;
     return out;
   }

@@ -1,0 +1,126 @@
+// summary.json's numbers: the percentile definition, the counts, the ranking of the worst
+// samples, and worst/ files that reproduce their rows.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <filesystem>
+
+#include "engine/runtime/headless_run.hpp"
+#include "server/codec/run_report.hpp"
+#include "server/codec/scenario_codec.hpp"
+#include "server/study/campaign_directory.hpp"
+#include "server/study/campaign_summary.hpp"
+#include "server/study/campaign_table.hpp"
+#include "server/study/results_table.hpp"
+#include "study_fixture.hpp"
+
+namespace hstsim::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+TEST(Percentile, LinearBetweenOrderStatisticsAsNumpysDefault) {
+  // numpy.percentile([1, 2, 3, 4], [5, 50, 95]) = 1.15, 2.5, 3.85.
+  const std::vector<double> v = {1, 2, 3, 4};
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.05), 1.15);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.50), 2.5);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(v, 0.95), 3.85);
+  EXPECT_EQ(percentile_of_sorted(v, 1.0), 4.0);
+  EXPECT_EQ(percentile_of_sorted(v, 0.0), 1.0);
+  EXPECT_EQ(percentile_of_sorted({7.0}, 0.95), 7.0);
+  // 21 values 0..20: p5 is exactly the second.
+  std::vector<double> w(21);
+  for (int i = 0; i <= 20; ++i) w[static_cast<std::size_t>(i)] = i;
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(w, 0.05), 1.0);
+  EXPECT_DOUBLE_EQ(percentile_of_sorted(w, 0.95), 19.0);
+}
+
+class CampaignSummary : public test::TempDirTest {};
+
+TEST_F(CampaignSummary, CountsPercentilesAndTheWorstAreThoseOfTheTable) {
+  CampaignSpec s = test::small_spec(40);
+  s.vary.push_back(parse_vary_argument("limits.max_abs_e=choice(10000, 10000, 10000, 0.3)"));  // about 1 in 4 diverges at once
+  s.worst = 20;
+  const Campaign c(s);
+  BatchOptions o;
+  o.jobs = 2;
+  ASSERT_TRUE(start_campaign(s, {}, dir("c"), o).finished);
+  const std::vector<ControllerRows> table = read_campaign_table(c, dir("c") + "/results.csv");
+  ASSERT_EQ(table.size(), 1u);
+  const ControllerRows& a = table[0];
+  EXPECT_EQ(a.name, "adaptive");
+  EXPECT_EQ(a.count, 40u);
+  EXPECT_GT(a.diverged, 0u);
+  EXPECT_GT(a.invalid, 0u);
+  EXPECT_EQ(a.finished + a.diverged + a.invalid + a.error, 40u);
+
+  const json summary = json::parse(test::slurp(fs::path(dir("c")) / "summary.json"));
+  const json& js = summary["controllers"]["adaptive"];
+  EXPECT_EQ(js["count"], 40);
+  EXPECT_EQ(js["diverged"], a.diverged);
+  EXPECT_EQ(js["invalid"], a.invalid);
+  for (std::size_t m = 0; m < summary_metrics().size(); ++m) {
+    std::vector<double> v = a.metric[m];
+    ASSERT_EQ(v.size(), a.finished);
+    std::sort(v.begin(), v.end());
+    const json& p = js[summary_metrics()[m]];
+    EXPECT_EQ(p["p50"].get<double>(), percentile_of_sorted(v, 0.5)) << summary_metrics()[m];
+    EXPECT_EQ(p["max"].get<double>(), v.back());
+    EXPECT_LE(p["p5"].get<double>(), p["p50"].get<double>());
+    EXPECT_LE(p["p50"].get<double>(), p["p95"].get<double>());
+  }
+
+  // The worst: the diverged ones first (earliest first), then the largest max |e| after 100 s.
+  const json& worst = js["worst"];
+  ASSERT_EQ(worst.size(), 20u);
+  ASSERT_LT(a.diverged, 20u);  // so that finished samples are ranked too
+  bool in_finished = false;
+  double previous = 1e300;
+  for (const json& w : worst) {
+    if (w["status"] == "finished") {
+      in_finished = true;
+      EXPECT_LE(w["max_abs_e_after_100s"].get<double>(), previous);
+      previous = w["max_abs_e_after_100s"].get<double>();
+    } else {
+      EXPECT_FALSE(in_finished) << "a diverged sample ranked after a finished one";
+    }
+    EXPECT_TRUE(fs::exists(fs::path(dir("c")) / w["file"].get<std::string>())) << w.dump();
+  }
+  // No finished sample outside the list is worse than the best one in it.
+  for (std::size_t i = 0; i < a.rank.size(); ++i) {
+    const bool listed = std::any_of(worst.begin(), worst.end(), [&](const json& w) {
+      return w["status"] == "finished" && w["max_abs_e_after_100s"] == a.rank[i];
+    });
+    if (!listed) {
+      EXPECT_LE(a.rank[i], previous);
+    }
+  }
+}
+
+TEST_F(CampaignSummary, AWorstFileRunsToItsRowsMetrics) {
+  const CampaignSpec s = test::small_spec(12);
+  const Campaign c(s);
+  BatchOptions o;
+  o.jobs = 2;
+  ASSERT_TRUE(start_campaign(s, {}, dir("c"), o).finished);
+  const json summary = json::parse(test::slurp(fs::path(dir("c")) / "summary.json"));
+  const std::string rows = test::slurp(fs::path(dir("c")) / "results.csv");
+  const std::vector<std::string> header = split_csv_line(rows.substr(0, rows.find('\n')));
+  for (const json& w : summary["controllers"]["adaptive"]["worst"]) {
+    const Scenario sc = codec::scenario_from_text(test::slurp(fs::path(dir("c")) / w["file"].get<std::string>()));
+    EXPECT_NE(sc.name.find("sample " + std::to_string(w["sample"].get<int>())), std::string::npos);
+    const json report = codec::run_report_to_json(sc, runtime::run_headless(sc, [](const Simulation&) {}), 0.0);
+    const std::string key = "\n" + std::to_string(w["sample"].get<int>()) + ",";
+    const std::size_t at = rows.find(key) + 1;
+    const std::vector<std::string> f = split_csv_line(rows.substr(at, rows.find('\n', at) - at));
+    for (std::size_t k = 0; k < header.size(); ++k)
+      if (report.contains(header[k]) && report[header[k]].is_number()) {
+        EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << header[k];
+      }
+  }
+}
+
+}  // namespace
+}  // namespace hstsim::study
