@@ -14,6 +14,7 @@
 #include "server/cli/progress_bar.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/render/renderer.hpp"
+#include "server/study/campaign.hpp"
 #include "server/study/campaign_directory.hpp"
 
 namespace hstsim::cli {
@@ -92,7 +93,16 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
     if (o.scenario.empty()) throw codec::CodecError("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
     s.scenario = study::base_scenario_json(o.scenario);
     s.scenario_source = o.scenario;
-    for (const std::string& v : o.vary) s.vary.push_back(study::parse_vary_argument(v));
+  }
+  // Every mistake at once: the --vary arguments that do not parse, and what the campaign's own
+  // check finds in the others.
+  std::vector<Error> errors;
+  for (const std::string& v : o.vary) {
+    try {
+      s.vary.push_back(study::parse_vary_argument(v));
+    } catch (const codec::CodecError& e) {
+      errors.insert(errors.end(), e.errors().begin(), e.errors().end());
+    }
   }
   if (o.samples) s.samples = *o.samples;
   if (o.seed) s.seed = *o.seed;
@@ -102,6 +112,14 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   if (o.worst) s.worst = *o.worst;
   if (o.rank_by) s.rank_by = *o.rank_by;
   s.hstsim_version.clear();
+  if (!errors.empty()) {
+    try {
+      const study::Campaign check(s);
+    } catch (const codec::CodecError& e) {
+      errors.insert(errors.end(), e.errors().begin(), e.errors().end());
+    }
+    throw codec::CodecError(std::move(errors));
+  }
   return s;
 }
 

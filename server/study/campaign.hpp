@@ -61,6 +61,11 @@ class Campaign {
   FieldKind field_kind(std::size_t vary) const { return targets_[vary].kind; }
   const Distribution& distribution(std::size_t vary) const { return targets_[vary].dist; }
 
+  /// Rows per sample in results.csv: one per controller run on it. One today (the scenario's
+  /// controller, or the --controller override); a compare of several controllers will give one
+  /// row each, and everything downstream (resume, merge, summary per controller) counts by this.
+  std::uint64_t rows_per_sample() const { return 1; }
+
   /// The values of sample i (i < total()), one per vary entry, as written into the scenario.
   std::vector<nlohmann::json> draws(std::uint64_t sample) const;
   /// The base scenario with `values` (from draws()) written at every path.

@@ -29,9 +29,6 @@ constexpr const char* kResumeFile = "results.resume.csv";
 
 std::string in_dir(const std::string& dir, const char* file) { return (fs::path(dir) / file).string(); }
 
-/// Rows per sample: one per controller run.
-constexpr std::uint64_t kRowsPerSample = 1;
-
 void write_text(const std::string& path, const std::string& text) {
   const std::string tmp = path + ".tmp";
   {
@@ -84,7 +81,7 @@ TableScan scan_table(const std::string& path, const std::string& header, const C
   bool failed = false;
   auto close_group = [&] {
     if (!have) return;
-    if (rows == kRowsPerSample) {
+    if (rows == c.rows_per_sample()) {
       scan.done[static_cast<std::size_t>((current - shard.index) / shard.count)] = true;
       scan.failed += failed ? 1 : 0;
     } else {
@@ -300,7 +297,7 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
     };
     merge_results(tables, in_dir(out, kResultsFile), header, [&](std::uint64_t s, std::uint64_t rows) {
       if (s != expected) throw missing(expected);
-      if (rows != kRowsPerSample) throw missing(s);
+      if (rows != c.rows_per_sample()) throw missing(s);
       ++expected;
     });
     if (expected != c.total()) throw missing(expected);

@@ -121,6 +121,11 @@ Figure scatter_figure(const Campaign& campaign, const std::vector<ControllerRows
   Figure f;
   f.title = headline(campaign);
   f.x_label = column;
+  const VarySpec& v = campaign.spec().vary[vary];
+  if (!v.name.empty()) {
+    f.x_label += ":";
+    for (const std::string& p : v.paths) f.x_label += " " + p;
+  }
   if (d.kind == DistKind::choice && !d.numeric()) {
     std::string legend_text;
     for (std::size_t i = 0; i < d.choices.size(); ++i)

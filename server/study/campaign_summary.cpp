@@ -37,15 +37,8 @@ std::vector<WorstSample> select_worst(const Campaign& campaign, const std::vecto
   const int k = campaign.spec().worst;
   const int width = static_cast<int>(std::to_string(std::max(1, k)).size());
   for (const ControllerRows& c : table) {
-    std::vector<ControllerRows::Ran> ran = c.ran;
-    auto worse = [](const ControllerRows::Ran& a, const ControllerRows::Ran& b) {
-      if (a.diverged != b.diverged) return a.diverged;
-      if (a.diverged && a.diverged_at != b.diverged_at) return a.diverged_at < b.diverged_at;
-      if (!a.diverged && a.rank != b.rank) return a.rank > b.rank;
-      return a.sample < b.sample;
-    };
+    const std::vector<ControllerRows::Ran>& ran = c.worst;  // already the worst, in order
     const std::size_t n = std::min(ran.size(), static_cast<std::size_t>(k));
-    std::partial_sort(ran.begin(), ran.begin() + static_cast<std::ptrdiff_t>(n), ran.end(), worse);
     for (std::size_t i = 0; i < n; ++i) {
       WorstSample w;
       w.controller = c.name;

@@ -15,6 +15,13 @@ const std::vector<std::string>& summary_metrics() {
   return m;
 }
 
+bool worse_than(const ControllerRows::Ran& a, const ControllerRows::Ran& b) {
+  if (a.diverged != b.diverged) return a.diverged;
+  if (a.diverged && a.diverged_at != b.diverged_at) return a.diverged_at < b.diverged_at;
+  if (!a.diverged && a.rank != b.rank) return a.rank > b.rank;
+  return a.sample < b.sample;
+}
+
 double percentile_of_sorted(const std::vector<double>& v, double p) {
   const double h = static_cast<double>(v.size() - 1) * p;
   const auto lo = static_cast<std::size_t>(std::floor(h));
@@ -37,6 +44,14 @@ std::size_t column(const std::vector<std::string>& header, const std::string& na
   return static_cast<std::size_t>(it - header.begin());
 }
 
+/// Keeps the `k` worst entries of `worst`, in order, with `r` considered.
+void keep_worst(std::vector<ControllerRows::Ran>& worst, const ControllerRows::Ran& r, std::size_t k) {
+  if (k == 0) return;
+  if (worst.size() == k && !worse_than(r, worst.back())) return;
+  worst.insert(std::upper_bound(worst.begin(), worst.end(), r, worse_than), r);
+  if (worst.size() > k) worst.pop_back();
+}
+
 }  // namespace
 
 std::vector<ControllerRows> read_campaign_table(const Campaign& campaign, const std::string& path) {
@@ -49,6 +64,7 @@ std::vector<ControllerRows> read_campaign_table(const Campaign& campaign, const 
   std::vector<std::size_t> c_metric;
   for (const std::string& m : summary_metrics()) c_metric.push_back(column(header, m));
 
+  const std::size_t worst_count = static_cast<std::size_t>(std::max(0, campaign.spec().worst));
   std::vector<ControllerRows> out;
   std::string line;
   while (in.next(line)) {
@@ -63,6 +79,10 @@ std::vector<ControllerRows> read_campaign_table(const Campaign& campaign, const 
       it->name = f[c_controller];
       it->metric.resize(c_metric.size());
       it->drawn.resize(columns.size());
+      // At most one row per sample: no doubling beyond what the table holds.
+      for (auto& m : it->metric) m.reserve(campaign.total());
+      for (auto& d : it->drawn) d.reserve(campaign.total());
+      it->rank.reserve(campaign.total());
     }
     ControllerRows& c = *it;
     ++c.count;
@@ -71,7 +91,7 @@ std::vector<ControllerRows> read_campaign_table(const Campaign& campaign, const 
     if (status == "finished" || status == "diverged") {
       const double rank = number(f[c_rank], where);
       const bool diverged = status == "diverged";
-      c.ran.push_back({sample, diverged, diverged ? number(f[c_div], where) : 0.0, rank});
+      keep_worst(c.worst, {sample, diverged, diverged ? number(f[c_div], where) : 0.0, rank}, worst_count);
       if (diverged) {
         ++c.diverged;
         continue;

@@ -1,7 +1,7 @@
 #pragma once
-// results.csv read back into the few numbers the summary, the worst samples and the plots need,
-// per controller: 8 bytes per row and column (the summarised metrics, the ranking metric, the
-// varied values), nothing else. Everything after the runs is computed from results.csv alone,
+// results.csv read back into the few numbers the summary and the plots need, per controller:
+// 8 bytes per finished row for each summarised metric, the ranking metric and each varied value
+// (64 bytes with three varied fields), and the K worst rows; nothing else. Everything after the runs is computed from results.csv alone,
 // so that a merged campaign and an unsharded one give the same files by construction.
 
 #include <cstdint>
@@ -24,15 +24,20 @@ struct ControllerRows {
   /// index of the choice for words and booleans).
   std::vector<double> rank;
   std::vector<std::vector<double>> drawn;
-  /// Rows that ran (finished or diverged): what ranks the worst samples.
+  /// The worst rows that ran (finished or diverged), at most spec().worst of them, worst first:
+  /// diverged before finished, the earliest divergence first, then the largest ranking metric;
+  /// ties by sample number.
   struct Ran {
     std::uint64_t sample;
     bool diverged;
     double diverged_at;  // s
     double rank;
   };
-  std::vector<Ran> ran;
+  std::vector<Ran> worst;
 };
+
+/// The order of ControllerRows::worst: true when `a` is worse than `b`.
+bool worse_than(const ControllerRows::Ran& a, const ControllerRows::Ran& b);
 
 /// The controllers in the order they first appear in the table.
 std::vector<ControllerRows> read_campaign_table(const Campaign& campaign, const std::string& results_csv);

@@ -1,9 +1,11 @@
-# The binary as a user calls it: `hstsim run` and `hstsim snapshot` (exit status, one-line
-# errors, the files written). What they run is tested directly in tests/runtime, tests/codec and
-# tests/snapshot; these check the wiring.
-add_executable(cli_tests run_command_test.cpp snapshot_command_test.cpp)
+# The binary as a user calls it: `hstsim run`, `hstsim snapshot`, `hstsim batch` and
+# `batch-merge` (exit status, one-line errors, the files written, signals, a terminal). What they
+# run is tested directly in tests/runtime, tests/codec, tests/snapshot and tests/study; these
+# check the wiring.
+add_executable(cli_tests batch_command_test.cpp run_command_test.cpp snapshot_command_test.cpp)
 target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
-target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
+target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
+target_link_libraries(cli_tests PRIVATE util)  # forkpty: the progress bar on a terminal
 add_dependencies(cli_tests hstsim)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

@@ -3,7 +3,7 @@
 # creates one GL context, as the server does.
 find_package(PNG REQUIRED)
 # The PNG reader of the pixel tests (libpng, independent of the renderer's encoder), shared with
-# tests/snapshot.
+# tests/snapshot and tests/study.
 add_library(hstsim_test_png STATIC png_image.cpp)
 target_link_libraries(hstsim_test_png PUBLIC hstsim_render PNG::PNG PRIVATE hstsim_warnings)
 add_executable(render_tests

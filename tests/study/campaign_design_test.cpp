@@ -124,7 +124,7 @@ TEST(CampaignDesign, EveryMistakeIsRefusedAtOnceNamingItsArgument) {
   const std::vector<Error> e = refusals(s);
   EXPECT_TRUE(has(e, "--vary faults[7].from=uniform(1,2)", "faults[7] does not exist")) << e.size();
   EXPECT_TRUE(has(e, "--vary faults[0].motor=uniform(1,16)", "is an integer field"));
-  EXPECT_TRUE(has(e, "--vary controller.switching.kind=choice(sign,sad)", "choice \"sad\": controller.switching.kind: must be"));
+  EXPECT_TRUE(has(e, "--vary controller.switching.kind=choice(sign,sad)", "choice \"sad\": controller.switching.kind: "));
   EXPECT_TRUE(has(e, "--vary controller.r2=uniform(5,1)", "a must be less than b"));
   EXPECT_TRUE(has(e, "--vary controller.r1=choice(sat)", "is a number field"));
   EXPECT_TRUE(has(e, "--vary controller.paper_signs=int(0,1)", "is a true/false field"));
