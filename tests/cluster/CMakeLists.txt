@@ -1,0 +1,6 @@
+# Campaigns on real cluster software, started and stopped by the test itself: a single-node
+# Slurm (Debian's slurm-wlm and munge). Labelled `cluster`: the sanitizer runs leave it out (it
+# tests the scripts and the daemons, not our memory).
+add_test(NAME slurm_campaign
+         COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign_test.sh $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(slurm_campaign PROPERTIES LABELS cluster TIMEOUT 300)
