@@ -10,3 +10,7 @@ target_link_libraries(render_bench PRIVATE hstsim_render hstsim_codec benchmark:
 # WebSocket fan-out load generator (tests/bench/server_load.sh).
 add_executable(ws_load ws_load.cpp)
 target_link_libraries(ws_load PRIVATE hstsim_beast hstsim_warnings)
+
+# Campaign throughput: the speed-up over --jobs 1 and the overhead over the single runs.
+add_executable(campaign_bench campaign_bench.cpp)
+target_link_libraries(campaign_bench PRIVATE hstsim_study benchmark::benchmark hstsim_warnings)
