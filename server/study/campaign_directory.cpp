@@ -4,7 +4,6 @@
 #include <filesystem>
 #include <fstream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include "hstsim_version.hpp"
@@ -178,16 +177,7 @@ std::size_t status_column(const Campaign& c) { return 1 + c.columns().size() + 1
 
 CampaignRecord read_campaign_record(const std::string& dir) {
   const std::string file = in_dir(dir, kCampaignFile);
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw CodecError(dir, "holds no campaign (no readable " + file + ")");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  json j;
-  try {
-    j = json::parse(buf.str());
-  } catch (const json::exception& e) {
-    throw CodecError(file, std::string("malformed JSON: ") + e.what());
-  }
+  json j = read_json_file(file, dir, "holds no campaign (no readable " + file + ")");
   CampaignRecord rec;
   if (j.is_object() && j.contains("shard")) {
     try {

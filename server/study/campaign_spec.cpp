@@ -123,17 +123,20 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
   return s;
 }
 
-CampaignSpec load_campaign_spec(const std::string& file) {
+json read_json_file(const std::string& file, const std::string& path, const std::string& unreadable) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CodecError("--spec", "cannot read " + file);
+  if (!in) throw CodecError(path, unreadable);
   std::ostringstream buf;
   buf << in.rdbuf();
-  json j;
   try {
-    j = json::parse(buf.str());
+    return json::parse(buf.str());
   } catch (const json::exception& e) {
-    throw CodecError("--spec", file + ": malformed JSON: " + e.what());
+    throw CodecError(path, file + ": malformed JSON: " + e.what());
   }
+}
+
+CampaignSpec load_campaign_spec(const std::string& file) {
+  const json j = read_json_file(file, "--spec", "cannot read " + file);
   return campaign_spec_from_json(j, std::filesystem::path(file).parent_path().string());
 }
 

@@ -54,6 +54,10 @@ CampaignSpec campaign_spec_from_json(const nlohmann::json& j, const std::string&
 /// Reads and parses a campaign file (JSON). Throws codec::CodecError.
 CampaignSpec load_campaign_spec(const std::string& file);
 
+/// The JSON of a file; throws codec::CodecError at `path` with `unreadable` when it cannot be
+/// read, or naming the parser's position when it is not JSON.
+nlohmann::json read_json_file(const std::string& file, const std::string& path, const std::string& unreadable);
+
 /// The spec as campaign.json holds it (the scenario embedded), readable back by
 /// campaign_spec_from_json. `total_samples` is written for people and ignored on reading.
 nlohmann::json campaign_spec_to_json(const CampaignSpec& spec, std::uint64_t total_samples);
