@@ -20,6 +20,11 @@ spec:
         app.kubernetes.io/component: campaign-merge
     spec:
       restartPolicy: Never
+      # The image runs as its user hstsim (uid and gid 10001); fsGroup makes the volume writable to it.
+      securityContext:
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
       containers:
         - name: merge
           image: hstsim:latest

@@ -25,6 +25,11 @@ spec:
         app.kubernetes.io/component: campaign-shard
     spec:
       restartPolicy: Never
+      # The image runs as its user hstsim (uid and gid 10001); fsGroup makes the volume writable to it.
+      securityContext:
+        runAsUser: 10001
+        runAsGroup: 10001
+        fsGroup: 10001
       # Time for hstsim to write its last rows after SIGTERM.
       terminationGracePeriodSeconds: 60
       containers:

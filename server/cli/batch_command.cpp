@@ -123,6 +123,20 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   return s;
 }
 
+/// Runs `f`, turning a refusal into its lines and exit status 2, any other failure into 1.
+template <class F>
+int guarded(const char* cmd, F&& f) {
+  try {
+    return f();
+  } catch (const codec::CodecError& e) {
+    print_errors(cmd, e);
+    return 2;
+  } catch (const std::exception& e) {
+    std::fprintf(stderr, "hstsim %s: %s\n", cmd, e.what());
+    return 1;
+  }
+}
+
 int report(const char* cmd, const std::string& dir, const study::BatchResult& r, bool shard, ProgressBar& bar) {
   bar.done(r.progress.total ? static_cast<double>(r.progress.done) / r.progress.total : 1.0, progress_text(r.progress));
   for (const std::string& w : r.warnings) std::fprintf(stderr, "hstsim %s: %s\n", cmd, w.c_str());
@@ -156,7 +170,7 @@ int batch_command(const BatchOptions& o) {
     if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));
   };
   run.renderer = lazy_renderer("batch");
-  try {
+  return guarded("batch", [&] {
     if (!o.resume.empty()) {
       if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
           o.controller || o.worst || o.rank_by || !o.shard.empty() || !o.out.empty())
@@ -171,27 +185,15 @@ int batch_command(const BatchOptions& o) {
     catch_stop_signals();
     const study::BatchResult r = study::start_campaign(spec, shard, o.out, run);
     return report("batch", o.out, r, shard.count > 1, bar);
-  } catch (const codec::CodecError& e) {
-    print_errors("batch", e);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hstsim batch: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 int batch_merge_command(const BatchMergeOptions& o) {
-  try {
+  return guarded("batch-merge", [&] {
     const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, lazy_renderer("batch-merge"));
     ProgressBar quiet(false);
     return report("batch-merge", o.out, r, false, quiet);
-  } catch (const codec::CodecError& e) {
-    print_errors("batch-merge", e);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hstsim batch-merge: %s\n", e.what());
-    return 1;
-  }
+  });
 }
 
 }  // namespace hstsim::cli
