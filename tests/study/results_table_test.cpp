@@ -31,7 +31,11 @@ TEST(ResultsTable, EveryKeyOfMetricsJsonIsAColumnOrLeftOutOnPurpose) {
   sc.duration = 5.0;
   sc.limits.max_abs_e = 0.1;
   runtime::HeadlessRun run = runtime::run_headless(sc, [](const Simulation&) {});
-  run.refused.push_back({SimEvent::Kind::command_error, 0.5, 0, "schedule[0].id: fault 1 already ended"});
+  SimEvent refused;
+  refused.kind = SimEvent::Kind::command_error;
+  refused.t = 0.5;
+  refused.text = "schedule[0].id: fault 1 already ended";
+  run.refused.push_back(refused);
   const json report = codec::run_report_to_json(sc, run, 0.1);
   ASSERT_TRUE(report.contains("diverged_at"));
   for (auto& [key, value] : report.items()) EXPECT_TRUE(listed(key)) << "metrics.json's " << key << " has no column";
