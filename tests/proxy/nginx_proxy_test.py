@@ -179,14 +179,23 @@ def main(binary):
                       f"(proxy_set_header Host {host_header})")
             # The next run starts from a paused server at a known speed.
             direct(port, BASE + "api/control", {"action": "reset"})
-    finally:
-        server.terminate()
-        try:
-            code = server.wait(15)
-        except subprocess.TimeoutExpired:
-            server.kill()
-            code = server.wait()
+    except BaseException:
+        # Whatever failed, the server's own account (a sanitizer report, a crash) says why.
+        stop_server(server)
+        print(f"hstsim serve exited {server.returncode}; its stderr:\n{server.stderr.read()[-6000:]}", file=sys.stderr)
+        raise
+    code = stop_server(server)
     assert code == 0, f"hstsim serve exited {code}: {server.stderr.read()}"
+
+
+def stop_server(server):
+    if server.poll() is None:
+        server.terminate()
+    try:
+        return server.wait(15)
+    except subprocess.TimeoutExpired:
+        server.kill()
+        return server.wait()
 
 
 if __name__ == "__main__":

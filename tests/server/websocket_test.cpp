@@ -152,8 +152,12 @@ TEST_F(WebSocket, OversizeMessageClosesWith1009) {
   WsClient c(port_);
   ASSERT_TRUE(c.connected());
   c.send(std::string(2 << 20, ' '));
-  for (int i = 0; i < 10 && c.recv(2s); ++i) {
+  // The run streams at 30 Hz while the 2 MiB go out (slowly under a sanitizer on a loaded
+  // machine): read every batch sent before the close frame, however many, until the link ends.
+  const auto end = Clock::now() + 20s;
+  while (Clock::now() < end && c.recv(5s)) {
   }
+  EXPECT_FALSE(c.connected());
   EXPECT_EQ(c.close_code(), 1009);
 }
 
