@@ -4,10 +4,24 @@
 #include <CLI/CLI.hpp>
 
 #include <cstdio>
+#include <optional>
 #include <string>
 
 #include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
+
+namespace {
+
+/// The overrides `run` and `batch` both take, with one wording and one list of controllers.
+void add_scenario_overrides(CLI::App* cmd, std::optional<double>& dt, std::optional<double>& duration,
+                            std::optional<std::string>& controller) {
+  cmd->add_option("--dt", dt, "integration step [s], overrides the scenario");
+  cmd->add_option("--duration", duration, "simulated time [s], overrides the scenario");
+  cmd->add_option("--controller", controller, "run this controller on the scenario instead: adaptive, fixed_gain, pid")
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+}
+
+}  // namespace
 
 int main(int argc, char** argv) {
   using namespace hstsim::cli;
@@ -19,11 +33,8 @@ int main(int argc, char** argv) {
   CLI::App* run_cmd = app.add_subcommand("run", "simulate a scenario as fast as possible; write trace.csv and metrics.json");
   run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)")->required();
   run_cmd->add_option("--out", run.out_dir, "output directory (created if missing)");
-  run_cmd->add_option("--dt", run.dt, "integration step [s], overrides the scenario");
-  run_cmd->add_option("--duration", run.duration, "simulated time [s], overrides the scenario");
+  add_scenario_overrides(run_cmd, run.dt, run.duration, run.controller);
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
-  run_cmd->add_option("--controller", run.controller, "run this controller on the scenario instead: adaptive, fixed_gain, pid")
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "no progress bar");
 
@@ -68,10 +79,7 @@ int main(int argc, char** argv) {
                         "normal(mu,sigma), int(a,b), choice(x,...), grid(a,b,n) (repeatable)");
   batch_cmd->add_option("--samples", batch.samples, "random draws (per grid point when grids are given)");
   batch_cmd->add_option("--seed", batch.seed, "seed of the draws (default 1)");
-  batch_cmd->add_option("--dt", batch.dt, "integration step [s], overrides the scenario");
-  batch_cmd->add_option("--duration", batch.duration, "simulated time [s], overrides the scenario");
-  batch_cmd->add_option("--controller", batch.controller, "run this controller: adaptive, fixed_gain, pid")
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+  add_scenario_overrides(batch_cmd, batch.dt, batch.duration, batch.controller);
   batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
   batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));
