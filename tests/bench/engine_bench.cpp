@@ -3,7 +3,11 @@
 
 #include <benchmark/benchmark.h>
 
+#include <cmath>
+
+#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/runtime/history_store.hpp"
 #include "naive_reference.hpp"
 #include "server/codec/preset_library.hpp"
 
@@ -39,6 +43,36 @@ void BM_EngineStep(benchmark::State& state) {
   state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
 }
 BENCHMARK(BM_EngineStep);
+
+// What `hstsim serve` adds to the engine at max speed: every 10 ms of simulated time a light
+// sample, V2 from the Lyapunov monitor (computed only now, not in every step) and the append to
+// the live history, as SimRunner::record does. Its steps/s over BM_EnginePreset/paper_case2's is
+// the share of the engine's speed that the history leaves (the README quotes the cost); v2:0 is
+// the same without V2, to show what the monitor's share of that cost is.
+void BM_EngineWithHistory(benchmark::State& state) {
+  const Scenario sc = codec::load_scenario("paper-case2");
+  std::uint64_t steps = 0;
+  for (auto _ : state) {
+    Simulation sim(sc);
+    LyapunovMonitor monitor(sim);
+    runtime::HistoryStore history;
+    LightSample sample;
+    double next = 0.0;
+    while (!sim.done()) {
+      sim.step();
+      if (sim.time() >= next - 1e-11) {
+        sim.light_sample(sample);
+        if (state.range(0) != 0) monitor.annotate(sample);
+        history.append(sample);
+        next = (std::floor(sim.time() / 0.01 + 1e-6) + 1.0) * 0.01;
+      }
+    }
+    steps += sim.steps();
+    benchmark::DoNotOptimize(history.size());
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EngineWithHistory)->ArgName("v2")->Arg(1)->Arg(0)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 void BM_NaiveReference(benchmark::State& state) {
   const Scenario sc = codec::load_scenario("paper-case2");
