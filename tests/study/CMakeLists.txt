@@ -17,4 +17,8 @@ gtest_discover_tests(study_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS study)
 # The worker pool on its own, labelled `runtime` too so that the ThreadSanitizer run covers it.
 add_executable(study_scheduler_tests sample_scheduler_test.cpp)
 target_link_libraries(study_scheduler_tests PRIVATE hstsim_study GTest::gtest_main hstsim_warnings)
-gtest_discover_tests(study_scheduler_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS "study;runtime")
+# One ctest entry for the whole binary: gtest_discover_tests flattens a list-valued property into
+# "LABELS study runtime", which labelled these tests study only, and the TSan run (-L runtime)
+# skipped them.
+add_test(NAME study_scheduler_tests COMMAND study_scheduler_tests)
+set_tests_properties(study_scheduler_tests PROPERTIES LABELS "study;runtime" TIMEOUT 300)
