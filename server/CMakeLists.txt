@@ -18,6 +18,7 @@ add_library(hstsim_codec STATIC
   codec/run_overrides.cpp
   codec/run_report.cpp
   codec/scenario_codec.cpp
+  codec/comparison.cpp
   codec/trace_csv.cpp
   ${HSTSIM_PRESETS_CPP}
 )

@@ -15,6 +15,7 @@ struct RunOptions {
   std::optional<double> duration;       // s
   std::optional<double> output_every;   // s
   std::optional<std::string> controller;  // adaptive | fixed_gain | pid: run a baseline on the scenario
+  std::vector<std::string> compare;     // controller kinds side by side (replaces the file's compare)
   bool progress = true;                 // progress bar when stderr is a terminal
 };
 

@@ -34,6 +34,10 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)")->required();
   run_cmd->add_option("--out", run.out_dir, "output directory (created if missing)");
   add_scenario_overrides(run_cmd, run.dt, run.duration, run.controller);
+  run_cmd->add_option("--compare", run.compare,
+                      "controllers side by side, e.g. adaptive,fixed_gain,pid: trace-NAME.csv each, metrics.json keyed by name")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "no progress bar");

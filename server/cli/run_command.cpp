@@ -1,8 +1,8 @@
-// hstsim run: the scenario as fast as it goes, a trace and the metrics. The run is
-// runtime::run_headless, the files' formats are the codec's; this file wires them to the command
-// line, the output directory and the terminal.
+// hstsim run: the scenario as fast as it goes, a trace and the metrics; with a comparison
+// ("compare" in the file, or --compare), one run per controller, each written under its name.
+// The run is runtime::run_headless, the files' formats are the codec's; this file wires them to
+// the command line, the output directory and the terminal.
 
-#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
@@ -13,9 +13,11 @@
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
+#include "server/codec/comparison.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_overrides.hpp"
 #include "server/codec/run_report.hpp"
+#include "server/codec/run_status.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/codec/trace_csv.hpp"
 
@@ -23,11 +25,29 @@ namespace hstsim::cli {
 
 namespace {
 
-/// The scenario with the command-line overrides, re-validated so that a bad --dt is named as such.
-Scenario prepare(const RunOptions& o) {
-  Scenario sc = codec::load_scenario(o.scenario);
-  codec::apply_run_overrides(sc, {o.dt, o.duration, o.output_every, o.controller});
-  return sc;
+namespace fs = std::filesystem;
+
+/// What to run: one unnamed scenario, or the named runs of a comparison; with the command-line
+/// overrides, re-validated so that a bad --dt is named as such.
+std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
+  auto runs = codec::load_compared_runs(o.scenario, o.compare);
+  comparison = runs.has_value();
+  if (comparison && o.controller)
+    throw codec::CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+  if (!runs) runs = std::vector<codec::ComparedRun>{{"", codec::load_scenario(o.scenario)}};
+  std::vector<Error> errors;
+  for (codec::ComparedRun& r : *runs) {
+    try {
+      codec::apply_run_overrides(r.scenario, {o.dt, o.duration, o.output_every, o.controller});
+    } catch (const codec::CodecError& e) {
+      for (Error err : e.errors()) {
+        if (!r.name.empty()) err.message += " (run " + r.name + ")";
+        errors.push_back(std::move(err));
+      }
+    }
+  }
+  if (!errors.empty()) throw codec::CodecError(std::move(errors));
+  return std::move(*runs);
 }
 
 std::string time_text(double t) {
@@ -36,61 +56,102 @@ std::string time_text(double t) {
   return buf;
 }
 
+/// The file of a run: trace.csv alone, trace-<name>.csv in a comparison.
+fs::path named(const fs::path& dir, const std::string& stem, const std::string& name, const char* ext) {
+  return dir / (name.empty() ? stem + ext : stem + "-" + name + ext);
+}
+
+/// One run into its trace file; throws on a write failure.
+runtime::HeadlessRun run_one(const Scenario& sc, const fs::path& trace_path, ProgressBar& bar, std::size_t index,
+                             std::size_t count) {
+  codec::TraceCsvFile trace(trace_path.string(), xi_size(sc.controller));
+  LightSample row;  // reused: light_sample() does not allocate
+  std::optional<LyapunovMonitor> monitor;  // the V2 column
+  runtime::HeadlessRun run = runtime::run_headless(sc, [&](const Simulation& sim) {
+    if (!monitor) monitor.emplace(sim);
+    sim.light_sample(row);
+    monitor->annotate(row);
+    trace.write(row);
+    if (bar.due())
+      bar.update((static_cast<double>(index) + sim.time() / sc.duration) / static_cast<double>(count), time_text(sim.time()));
+  });
+  trace.close();
+  return run;
+}
+
+/// The comparison's table on the terminal, in the order of the list.
+void print_table(const std::vector<codec::ComparedRun>& runs, const std::vector<runtime::HeadlessRun>& results) {
+  std::printf("%-20s %-9s %12s %12s %10s %10s %10s\n", "controller", "status", "max|e|>100s", "final |e|", "RMS e",
+              "max |F|", "chatter");
+  std::printf("%-20s %-9s %12s %12s %10s %10s %10s\n", "", "", "[mm]", "[mm]", "[mm]", "[kN]", "[Hz]");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunMetrics& m = results[i].metrics;
+    std::printf("%-20s %-9s %12.3f %12.4f %10.3f %10.1f %10.2f\n", runs[i].name.c_str(),
+                codec::run_status_name(results[i].status.state), 1e3 * m.max_abs_e_after_100s, 1e3 * m.final_abs_e,
+                1e3 * m.rms_e, 1e-3 * m.max_abs_F, m.chattering_hz);
+  }
+}
+
 }  // namespace
 
 int run_command(const RunOptions& o) {
-  Scenario sc;
+  std::vector<codec::ComparedRun> runs;
+  bool comparison = false;
   try {
-    sc = prepare(o);
+    runs = prepare(o, comparison);
   } catch (const codec::CodecError& e) {
     // Every mistake, one line each, naming its field.
     for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim run: %s\n", to_string(err).c_str());
     return 2;
   }
   std::error_code ec;
-  std::filesystem::create_directories(o.out_dir, ec);
+  fs::create_directories(o.out_dir, ec);
   if (ec) {
     std::fprintf(stderr, "hstsim run: --out: cannot create %s: %s\n", o.out_dir.c_str(), ec.message().c_str());
     return 2;
   }
-  const std::filesystem::path dir(o.out_dir);
+  const fs::path dir(o.out_dir);
 
-  const auto t0 = std::chrono::steady_clock::now();
   ProgressBar bar(o.progress);
-  runtime::HeadlessRun run;
-  try {
-    codec::TraceCsvFile trace((dir / "trace.csv").string(), xi_size(sc.controller));
-    LightSample row;  // reused: light_sample() does not allocate
-    std::optional<LyapunovMonitor> monitor;  // the V2 column
-    run = runtime::run_headless(sc, [&](const Simulation& sim) {
-      if (!monitor) monitor.emplace(sim);
-      sim.light_sample(row);
-      monitor->annotate(row);
-      trace.write(row);
-      if (bar.due()) bar.update(sim.time() / sc.duration, time_text(sim.time()));
-    });
-    trace.close();
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
-    return 2;
+  std::vector<runtime::HeadlessRun> results;
+  nlohmann::json metrics = nlohmann::json::object();
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const Scenario& sc = runs[i].scenario;
+    const auto t0 = std::chrono::steady_clock::now();
+    try {
+      results.push_back(run_one(sc, named(dir, "trace", runs[i].name, ".csv"), bar, i, runs.size()));
+    } catch (const std::exception& e) {
+      std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
+      return 2;
+    }
+    const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+    const runtime::HeadlessRun& run = results.back();
+    for (const SimEvent& e : run.refused)
+      std::fprintf(stderr, "hstsim run: warning: %s%sat t = %.6g s, %s\n", runs[i].name.c_str(),
+                   runs[i].name.empty() ? "" : ": ", e.t, e.text.c_str());
+    nlohmann::json report = codec::run_report_to_json(sc, run, wall);
+    if (comparison) metrics[runs[i].name] = std::move(report);
+    else metrics = std::move(report);
   }
-  const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
-  bar.done(run.end_time / sc.duration, time_text(run.end_time));
-  for (const SimEvent& e : run.refused)
-    std::fprintf(stderr, "hstsim run: warning: at t = %.6g s, %s\n", e.t, e.text.c_str());
+  const runtime::HeadlessRun& last = results.back();
+  bar.done((static_cast<double>(runs.size() - 1) + last.end_time / runs.back().scenario.duration) / static_cast<double>(runs.size()),
+           time_text(last.end_time));
 
   std::ofstream out(dir / "metrics.json");
-  out << codec::run_report_to_json(sc, run, wall).dump(2) << "\n";
+  out << metrics.dump(2) << "\n";
   if (!out) {
     std::fprintf(stderr, "hstsim run: --out: cannot write metrics.json\n");
     return 2;
   }
-  if (run.status.state == RunState::diverged) {
-    std::fprintf(stderr, "hstsim run: %s diverged at t = %.6g s: %s\n", sc.name.c_str(), run.status.t,
-                 run.status.reason.c_str());
-    return 1;
+  if (comparison) print_table(runs, results);
+  int status = 0;
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    if (results[i].status.state != RunState::diverged) continue;
+    std::fprintf(stderr, "hstsim run: %s%s%s diverged at t = %.6g s: %s\n", runs[i].scenario.name.c_str(),
+                 runs[i].name.empty() ? "" : ", ", runs[i].name.c_str(), results[i].status.t, results[i].status.reason.c_str());
+    status = 1;
   }
-  return 0;
+  return status;
 }
 
 }  // namespace hstsim::cli

@@ -19,8 +19,8 @@ std::string_view preset_text(std::string_view name) {
   return {};
 }
 
-Scenario load_scenario(const std::string& file_or_preset) {
-  if (std::string_view text = preset_text(file_or_preset); !text.empty()) return scenario_from_text(std::string(text));
+std::string scenario_source_text(const std::string& file_or_preset) {
+  if (std::string_view text = preset_text(file_or_preset); !text.empty()) return std::string(text);
   std::ifstream in(file_or_preset, std::ios::binary);
   if (!in) {
     std::string names;
@@ -30,7 +30,9 @@ Scenario load_scenario(const std::string& file_or_preset) {
   std::ostringstream buf;
   buf << in.rdbuf();
   if (buf.str().size() > 16 * 1024 * 1024) throw CodecError("scenario", "file larger than 16 MiB");
-  return scenario_from_text(buf.str());
+  return buf.str();
 }
+
+Scenario load_scenario(const std::string& file_or_preset) { return scenario_from_text(scenario_source_text(file_or_preset)); }
 
 }  // namespace hstsim::codec

@@ -21,5 +21,8 @@ std::string_view preset_text(std::string_view name);
 /// A preset by name, else a scenario file by path. Throws CodecError ("scenario" for a name that
 /// is neither, the field's path for a bad file).
 Scenario load_scenario(const std::string& file_or_preset);
+/// The text load_scenario reads: the preset's, else the file's (at most 16 MiB). Throws CodecError
+/// at "scenario".
+std::string scenario_source_text(const std::string& file_or_preset);
 
 }  // namespace hstsim::codec

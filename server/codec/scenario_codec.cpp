@@ -365,6 +365,9 @@ Scenario scenario_from_json(const json& j) {
   ErrorList errors;
   ObjectReader r(j, "", &errors);
   Scenario sc;  // the engine's defaults: {} is Scenario{}
+  if (r.get("compare"))  // read, so that it is named once, with the reason
+    r.fail("compare", "controllers side by side run headless, with hstsim run (or hstsim run --compare); here a "
+                      "scenario has one controller: remove compare");
   sc.name = r.string("name", sc.name);
   sc.description = r.string("description", sc.description);
   sc.duration = r.number("duration", sc.duration);
@@ -400,15 +403,15 @@ Scenario scenario_from_json(const json& j) {
   return sc;
 }
 
-Scenario scenario_from_text(const std::string& text) {
-  json j;
+json scenario_json_from_text(const std::string& text) {
   try {
-    j = json::parse(text);
+    return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
     throw CodecError("", std::string("malformed JSON: ") + e.what());
   }
-  return scenario_from_json(j);
 }
+
+Scenario scenario_from_text(const std::string& text) { return scenario_from_json(scenario_json_from_text(text)); }
 
 json fault_to_json(const FaultSpec& f) {
   json j;

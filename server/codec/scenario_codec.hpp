@@ -15,6 +15,8 @@ namespace hstsim::codec {
 Scenario scenario_from_json(const nlohmann::json& j);
 /// Parses text (JSON syntax errors are reported with path "" and the parser's position).
 Scenario scenario_from_text(const std::string& text);
+/// The JSON of a scenario file's text; a syntax error is a CodecError as scenario_from_text's.
+nlohmann::json scenario_json_from_text(const std::string& text);
 
 /// The complete scenario (every field explicit), readable back by scenario_from_json.
 nlohmann::json scenario_to_json(const Scenario& sc);

@@ -190,3 +190,94 @@ TEST_F(RunCommand, DivergenceIsReportedWithStatus1) {
 }
 
 }  // namespace
+
+namespace {
+
+/// Runs the hstsim binary with `args`, capturing stdout (the comparison's table).
+Result hstsim_stdout(const std::string& args) {
+  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + " 2>/dev/null";
+  Result r;
+  FILE* p = popen(cmd.c_str(), "r");
+  char buf[4096];
+  while (p && std::fgets(buf, sizeof buf, p)) r.err += buf;
+  const int st = pclose(p);
+  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return r;
+}
+
+/// paper-case2 with a compare list, shortened to `duration` seconds, written to `path`.
+void write_comparison(const fs::path& path, const nlohmann::json& compare, double duration) {
+  nlohmann::json j = nlohmann::json::parse(slurp(HSTSIM_SOURCE_DIR "/assets/scenarios/paper-case2.json"));
+  j["duration"] = duration;
+  j["compare"] = compare;
+  std::ofstream(path) << j.dump(2);
+}
+
+TEST_F(RunCommand, EachComparedControllerRunsExactlyAsItDoesAlone) {
+  fs::create_directories(dir_);
+  const nlohmann::json sat = {{"name", "adaptive-sat"}, {"switching", {{"kind", "sat"}, {"eps", 1e-3}}}};
+  write_comparison(dir_ / "cmp.json", nlohmann::json::array({"adaptive", "fixed_gain", "pid", sat}), 150.0);
+  const Result table = hstsim_stdout("run --quiet --scenario " + (dir_ / "cmp.json").string() + " --out " + (dir_ / "cmp").string());
+  ASSERT_EQ(table.status, 0);
+
+  // Each alone: the base scenario with that controller, as a user would run it.
+  const std::string base = "run --quiet --scenario paper-case2 --duration 150 --out ";
+  for (const char* kind : {"fixed_gain", "pid"})
+    ASSERT_EQ(hstsim(base + (dir_ / kind).string() + " --controller " + kind).status, 0);
+  ASSERT_EQ(hstsim(base + (dir_ / "adaptive").string()).status, 0);
+  nlohmann::json alone_sat = nlohmann::json::parse(slurp(HSTSIM_SOURCE_DIR "/assets/scenarios/paper-case2.json"));
+  alone_sat["controller"]["switching"] = sat["switching"];
+  std::ofstream(dir_ / "sat.json") << alone_sat.dump();
+  ASSERT_EQ(hstsim("run --quiet --duration 150 --scenario " + (dir_ / "sat.json").string() + " --out " + (dir_ / "adaptive-sat").string()).status, 0);
+
+  const nlohmann::json metrics = nlohmann::json::parse(slurp(dir_ / "cmp" / "metrics.json"));
+  ASSERT_EQ(metrics.size(), 4u) << metrics.dump();
+  for (const char* name : {"adaptive", "fixed_gain", "pid", "adaptive-sat"}) {
+    const std::string traced = slurp(dir_ / "cmp" / (std::string("trace-") + name + ".csv"));
+    ASSERT_GT(traced.size(), 1000u) << name;
+    EXPECT_TRUE(traced == slurp(dir_ / name / "trace.csv")) << name << ": the trace differs from the run alone";
+    nlohmann::json alone = nlohmann::json::parse(slurp(dir_ / name / "metrics.json"));
+    nlohmann::json compared = metrics[name];
+    for (nlohmann::json* m : {&alone, &compared}) {
+      m->erase("wall_s");  // the machine's, not the run's
+      m->erase("steps_per_second");
+    }
+    EXPECT_EQ(compared, alone) << name;
+    EXPECT_NE(table.err.find(name), std::string::npos) << table.err;
+  }
+  EXPECT_FALSE(fs::exists(dir_ / "cmp" / "trace.csv"));
+  // The table's rows in the order of the list, the adaptive law's error smallest.
+  EXPECT_LT(table.err.find("\nadaptive "), table.err.find("\nfixed_gain "));
+  EXPECT_LT(table.err.find("\npid "), table.err.find("\nadaptive-sat "));
+  EXPECT_LT(metrics["adaptive"]["max_abs_e_after_100s"].get<double>(), metrics["fixed_gain"]["max_abs_e_after_100s"].get<double>());
+}
+
+TEST_F(RunCommand, CompareOnTheCommandLineNamesTheKinds) {
+  const Result r = hstsim("run --quiet --scenario paper-case1 --duration 5 --compare pid,adaptive --out " + dir_.string());
+  ASSERT_EQ(r.status, 0) << r.err;
+  EXPECT_TRUE(fs::exists(dir_ / "trace-pid.csv"));
+  EXPECT_TRUE(fs::exists(dir_ / "trace-adaptive.csv"));
+  const nlohmann::json m = nlohmann::json::parse(slurp(dir_ / "metrics.json"));
+  EXPECT_EQ(m["pid"]["controller"], "pid");
+  EXPECT_EQ(m["adaptive"]["controller"], "adaptive");
+}
+
+TEST_F(RunCommand, ABadComparisonIsRefusedWithEveryMistakeAndWritesNothing) {
+  fs::create_directories(dir_);
+  write_comparison(dir_ / "bad.json", nlohmann::json::array({"adaptive", "pdi", "adaptive"}), 10.0);
+  const Result r = hstsim("run --scenario " + (dir_ / "bad.json").string() + " --out " + (dir_ / "out").string());
+  EXPECT_EQ(r.status, 2);
+  EXPECT_NE(r.err.find("hstsim run: compare[1]: unknown controller kind \"pdi\""), std::string::npos) << r.err;
+  EXPECT_NE(r.err.find("hstsim run: compare[2]: \"adaptive\" names two runs"), std::string::npos) << r.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+
+  const Result both = hstsim("run --scenario paper-case2 --compare pid --controller pid --out " + (dir_ / "out").string());
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("hstsim run: --controller: a comparison runs the controllers it lists"), std::string::npos) << both.err;
+  const Result unknown = hstsim("run --scenario paper-case2 --compare pid,pdi --out " + (dir_ / "out").string());
+  EXPECT_EQ(unknown.status, 2);
+  EXPECT_NE(unknown.err.find("pdi"), std::string::npos) << unknown.err;
+  EXPECT_FALSE(fs::exists(dir_ / "out"));
+}
+
+}  // namespace

@@ -1,0 +1,110 @@
+#include "server/codec/comparison.hpp"
+
+#include <set>
+
+#include "server/codec/json_reader.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
+
+namespace hstsim::codec {
+
+namespace {
+
+using nlohmann::json;
+
+bool valid_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char ch : name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
+      return false;
+  return true;
+}
+
+/// An entry's errors under its own name: "controller.switching.kind" -> "compare[1].switching.kind";
+/// a mistake elsewhere that this controller causes keeps its field in the message.
+void collect_entry_errors(const CodecError& e, const std::string& at, bool bare_kind, ErrorList& out) {
+  for (Error err : e.errors()) {
+    if (err.path.rfind("controller", 0) == 0) {
+      err.path = bare_kind ? at : at + err.path.substr(std::string("controller").size());
+    } else {
+      err.message = (err.path.empty() ? "" : err.path + ": ") + err.message;
+      err.path = at;
+    }
+    out.push_back(std::move(err));
+  }
+}
+
+}  // namespace
+
+std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, const std::vector<std::string>& compare) {
+  if (!j.is_object() || (compare.empty() && !j.contains("compare"))) return std::nullopt;
+  const std::string list_path = compare.empty() ? "compare" : "--compare";
+  json entries = compare.empty() ? j["compare"] : json(compare);
+  json base = j;
+  base.erase("compare");
+  // The scenario without the list must be valid on its own: its mistakes under their own names.
+  const Scenario base_scenario = scenario_from_json(base);
+  if (!entries.is_array() || entries.empty())
+    throw CodecError(list_path, "must list at least one controller: a kind (adaptive, fixed_gain, pid) or an object of "
+                                "controller fields");
+  const json base_controller = base.contains("controller") ? base["controller"] : json::object();
+
+  ErrorList errors;
+  std::vector<ComparedRun> runs;
+  std::set<std::string> names;
+  for (std::size_t i = 0; i < entries.size(); ++i) {
+    const std::string at = index_path(list_path, i);
+    const json& entry = entries[i];
+    json patch;
+    std::string name;
+    if (entry.is_string()) {
+      name = entry.get<std::string>();
+      patch = {{"kind", entry}};
+    } else if (entry.is_object()) {
+      patch = entry;
+      if (patch.contains("name")) {
+        if (!patch["name"].is_string()) {
+          errors.push_back({ErrorKind::invalid, at + ".name", std::string("expected a string, got ") + type_name(patch["name"])});
+          continue;
+        }
+        name = patch["name"].get<std::string>();
+        patch.erase("name");
+      } else {
+        name = patch.contains("kind") && patch["kind"].is_string() ? patch["kind"].get<std::string>()
+                                                                    : controller_kind_name(base_scenario.controller.kind);
+      }
+    } else {
+      errors.push_back({ErrorKind::invalid, at,
+                        std::string("expected a controller kind or an object of controller fields, got ") + type_name(entry)});
+      continue;
+    }
+    const std::string name_path = entry.is_object() && entry.contains("name") ? at + ".name" : at;
+    if (!valid_name(name)) {
+      errors.push_back({ErrorKind::invalid, name_path,
+                        "\"" + name + "\" cannot name a run: 1 to 64 letters, digits, '_' or '-' (it names the run's files)"});
+      continue;
+    }
+    if (!names.insert(name).second) {
+      errors.push_back({ErrorKind::invalid, name_path, "\"" + name + "\" names two runs: give each entry its own \"name\""});
+      continue;
+    }
+    json scenario = base;
+    json controller = base_controller;
+    controller.merge_patch(patch);
+    scenario["controller"] = controller;
+    try {
+      runs.push_back({name, scenario_from_json(scenario)});
+    } catch (const CodecError& e) {
+      collect_entry_errors(e, at, entry.is_string(), errors);
+    }
+  }
+  if (!errors.empty()) throw CodecError(std::move(errors));
+  return runs;
+}
+
+std::optional<std::vector<ComparedRun>> load_compared_runs(const std::string& file_or_preset,
+                                                           const std::vector<std::string>& compare) {
+  return compared_runs_from_json(scenario_json_from_text(scenario_source_text(file_or_preset)), compare);
+}
+
+}  // namespace hstsim::codec
