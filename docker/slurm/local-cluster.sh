@@ -3,7 +3,8 @@
 # (tests/cluster): Debian's slurm-wlm and munge, run as root without systemd, everything (key,
 # configuration, state, logs, pid files) inside DIR, on free private ports, bound to 127.0.0.1.
 #   docker/slurm/local-cluster.sh start DIR   writes DIR/slurm.conf, starts munged, slurmctld, slurmd,
-#                                             waits until the node takes jobs
+#                                             waits until the node takes jobs; exit 3 when
+#                                             slurmd cannot run here (no cgroup file system)
 #   docker/slurm/local-cluster.sh stop DIR    stops the three daemons by the pids in their pid files
 # Clients then need SLURM_CONF=DIR/slurm.conf. See docker/slurm/README.md for why each setting.
 set -euo pipefail
@@ -87,7 +88,21 @@ CONF
 export SLURM_CONF=$d/slurm.conf
 # -i: ignore state from an earlier start (there is none: a fresh StateSaveLocation).
 slurmctld -i -f "$d/slurm.conf"
-slurmd -f "$d/slurm.conf"
+if ! slurmd -f "$d/slurm.conf"; then
+  # Slurm 22.05's slurmd initialises its cgroup plugin even with proctrack/linuxproc and task/none
+  # (cgroup.conf cannot disable it before 23.02): without a cgroup file system it cannot start.
+  if grep -q "Unable to initialize cgroup plugin" "$d/log/slurmd.log" 2>/dev/null; then
+    echo "local-cluster.sh: slurmd cannot start: Slurm 22.05 needs a cgroup file system at /sys/fs/cgroup" \
+         "and this machine has none mounted (a chroot or a container without it?)" >&2
+    tail -n 3 "$d/log/slurmd.log" >&2
+    stop
+    exit 3
+  fi
+  echo "local-cluster.sh: slurmd did not start; logs in $d/log" >&2
+  tail -n 20 "$d/log/slurmd.log" >&2 || true
+  stop
+  exit 1
+fi
 for _ in $(seq 300); do
   if sinfo -h -o '%t' 2>/dev/null | grep -qx 'idle'; then
     echo "local-cluster.sh: node $host idle; SLURM_CONF=$d/slurm.conf"

@@ -5,6 +5,9 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
+
+#include <cerrno>
+#include <cstring>
 #include <pty.h>
 #include <signal.h>
 #include <sys/resource.h>
@@ -230,7 +233,11 @@ TEST_F(BatchCommand, HstsimRunReproducesEveryWorstSample) {
 TEST_F(BatchCommand, TheProgressBarShowsDoneFailedRateAndEtaOnATerminalOnly) {
   int master = -1;
   const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
-  ASSERT_GE(pid, 0);
+  // A machine without pseudo-terminals (a chroot without /dev/pts) cannot show a terminal at all:
+  // that is the machine's limit, not a result; everywhere else the test runs.
+  if (pid < 0 && (errno == ENOENT || errno == ENODEV || errno == ENXIO))
+    GTEST_SKIP() << "no pseudo-terminal can be opened here (forkpty: " << std::strerror(errno) << ")";
+  ASSERT_GE(pid, 0) << std::strerror(errno);
   if (pid == 0) {
     std::vector<std::string> a = words("batch --scenario paper-case2 --duration 100 --samples 40 --jobs 1"
                                        " --vary faults[0].motor=int(1,17) --out " + out("tty"));

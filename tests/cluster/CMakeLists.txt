@@ -3,4 +3,5 @@
 # tests the scripts and the daemons, not our memory).
 add_test(NAME slurm_campaign
          COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/slurm_campaign_test.sh $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
-set_tests_properties(slurm_campaign PROPERTIES LABELS cluster TIMEOUT 300)
+# Exit 77: this machine cannot run slurmd (no cgroup file system, as in a bare chroot): skipped.
+set_tests_properties(slurm_campaign PROPERTIES LABELS cluster TIMEOUT 300 SKIP_RETURN_CODE 77)
