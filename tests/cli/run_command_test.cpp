@@ -19,9 +19,9 @@ struct Result {
   std::string err;  // stderr
 };
 
-/// Runs the hstsim binary with `args`, capturing stderr.
-Result hstsim(const std::string& args) {
-  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + " 2>&1 >/dev/null";
+/// Runs the hstsim binary with `args`, capturing what `redirect` leaves on the pipe.
+Result run_hstsim(const std::string& args, const char* redirect) {
+  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + redirect;
   Result r;
   FILE* p = popen(cmd.c_str(), "r");
   char buf[4096];
@@ -30,6 +30,9 @@ Result hstsim(const std::string& args) {
   r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
   return r;
 }
+
+/// Runs the hstsim binary with `args`, capturing stderr.
+Result hstsim(const std::string& args) { return run_hstsim(args, " 2>&1 >/dev/null"); }
 
 std::string slurp(const fs::path& p) {
   std::ifstream in(p);
@@ -193,17 +196,8 @@ TEST_F(RunCommand, DivergenceIsReportedWithStatus1) {
 
 namespace {
 
-/// Runs the hstsim binary with `args`, capturing stdout (the comparison's table).
-Result hstsim_stdout(const std::string& args) {
-  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + " 2>/dev/null";
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && std::fgets(buf, sizeof buf, p)) r.err += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
+/// Runs the hstsim binary with `args`, capturing stdout (the comparison's table) in `err`.
+Result hstsim_stdout(const std::string& args) { return run_hstsim(args, " 2>/dev/null"); }
 
 /// paper-case2 with a compare list, shortened to `duration` seconds, written to `path`.
 void write_comparison(const fs::path& path, const nlohmann::json& compare, double duration) {
