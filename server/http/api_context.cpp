@@ -9,7 +9,11 @@ namespace hstsim::http {
 
 using nlohmann::json;
 
-HttpResponse json_response(int status, const json& body) { return {status, "application/json", body.dump(), {}}; }
+// A message may quote the client's bytes (a query value, a path), which need not be UTF-8:
+// replace what is not (U+FFFD) instead of letting the serializer throw out of the handler.
+HttpResponse json_response(int status, const json& body) {
+  return {status, "application/json", body.dump(-1, ' ', false, json::error_handler_t::replace), {}};
+}
 
 int http_status(ErrorKind kind) {
   switch (kind) {
