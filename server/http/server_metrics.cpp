@@ -3,8 +3,11 @@
 #include <prometheus/counter.h>
 #include <prometheus/gauge.h>
 #include <prometheus/histogram.h>
+#include <prometheus/metric_family.h>
 #include <prometheus/registry.h>
 #include <prometheus/text_serializer.h>
+
+#include <vector>
 
 #include "engine/runtime/sim_runner.hpp"
 
@@ -16,6 +19,36 @@ namespace {
 Gauge* gauge(Registry& r, const char* name, const char* help) { return &BuildGauge().Name(name).Help(help).Register(r).Add({}); }
 Counter* counter(Registry& r, const char* name, const char* help, Labels labels = {}) {
   return &BuildCounter().Name(name).Help(help).Register(r).Add(labels);
+}
+
+/// One unlabelled series of a figure the runner keeps itself (it counts on the simulation thread,
+/// so these are read at scrape rather than mirrored into the registry).
+MetricFamily sampled(const char* name, const char* help, MetricType type, double value) {
+  ClientMetric m;
+  if (type == MetricType::Counter) m.counter.value = value;
+  else m.gauge.value = value;
+  return {name, help, type, {m}};
+}
+
+/// The runner's figures. The counters only grow for the life of the process (a reset of the run
+/// does not reset them), so rate() over them is meaningful.
+std::vector<MetricFamily> runner_families(const runtime::RunnerStats& s) {
+  auto count = [](std::uint64_t n) { return static_cast<double>(n); };
+  return {
+      sampled("hstsim_sim_steps_total", "Integrator steps since the server started", MetricType::Counter, count(s.steps)),
+      sampled("hstsim_commands_total", "Commands applied or refused by the simulation thread", MetricType::Counter,
+              count(s.commands)),
+      sampled("hstsim_commands_refused_total", "Commands the simulation refused", MetricType::Counter, count(s.commands_refused)),
+      sampled("hstsim_command_queue_full_total", "Commands refused because the queue was full", MetricType::Counter,
+              count(s.queue_full)),
+      sampled("hstsim_pacing_resyncs_total", "Times pacing fell behind and re-anchored", MetricType::Counter,
+              count(s.pacing_resyncs)),
+      sampled("hstsim_realtime_factor", "Simulated seconds per wall second over the last second", MetricType::Gauge,
+              s.realtime_factor),
+      sampled("hstsim_pacing_error_p99_seconds", "99th percentile of the pacing error |target - simulated| in wall seconds",
+              MetricType::Gauge, s.pacing_p99_ms / 1000.0),
+      sampled("hstsim_history_bytes", "Memory held by the history store", MetricType::Gauge, count(s.history_bytes)),
+  };
 }
 }  // namespace
 
@@ -31,14 +64,6 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<Registry>()) {
   renders_failed_ = &renders.Add({{"result", "error"}});
   render_seconds_ = &BuildHistogram().Name("hstsim_render_duration_seconds").Help("Snapshot render and encode time").Register(r).Add(
       {}, Histogram::BucketBoundaries{0.005, 0.01, 0.02, 0.05, 0.1, 0.2, 0.5, 1.0});
-  steps_ = gauge(r, "hstsim_sim_steps_total", "Integrator steps since the server started");
-  rtf_ = gauge(r, "hstsim_realtime_factor", "Simulated seconds per wall second over the last second");
-  commands_ = gauge(r, "hstsim_commands_total", "Commands applied or refused by the simulation thread");
-  commands_refused_ = gauge(r, "hstsim_commands_refused_total", "Commands the simulation refused");
-  queue_full_ = gauge(r, "hstsim_command_queue_full_total", "Commands refused because the queue was full");
-  resyncs_ = gauge(r, "hstsim_pacing_resyncs_total", "Times pacing fell behind and re-anchored");
-  pacing_p99_ = gauge(r, "hstsim_pacing_error_p99_milliseconds", "99th percentile of the pacing error");
-  history_bytes_ = gauge(r, "hstsim_history_bytes", "Memory held by the history store");
 }
 
 ServerMetrics::~ServerMetrics() = default;
@@ -62,15 +87,9 @@ void ServerMetrics::render(bool ok, double seconds) {
 }
 
 std::string ServerMetrics::scrape(const runtime::RunnerStats& s) {
-  steps_->Set(static_cast<double>(s.steps));
-  rtf_->Set(s.realtime_factor);
-  commands_->Set(static_cast<double>(s.commands));
-  commands_refused_->Set(static_cast<double>(s.commands_refused));
-  queue_full_->Set(static_cast<double>(s.queue_full));
-  resyncs_->Set(static_cast<double>(s.pacing_resyncs));
-  pacing_p99_->Set(s.pacing_p99_ms);
-  history_bytes_->Set(static_cast<double>(s.history_bytes));
-  return TextSerializer().Serialize(registry_->Collect());
+  std::vector<MetricFamily> families = registry_->Collect();
+  for (MetricFamily& f : runner_families(s)) families.push_back(std::move(f));
+  return TextSerializer().Serialize(families);
 }
 
 }  // namespace hstsim::http

@@ -1,6 +1,8 @@
 #pragma once
 // The server's Prometheus metrics (prometheus-cpp's registry and text format): requests and
 // latencies per route, WebSocket clients and batches, and the runner's figures read at scrape.
+// Names follow Prometheus' conventions (promtool check metrics): a `_total` series is a counter,
+// durations are in seconds; the names are part of the interface (server/INTERFACES.md).
 
 #include <atomic>
 #include <memory>
@@ -50,14 +52,6 @@ class ServerMetrics {
   prometheus::Counter* renders_ok_;
   prometheus::Counter* renders_failed_;
   prometheus::Histogram* render_seconds_;
-  prometheus::Gauge* steps_;
-  prometheus::Gauge* rtf_;
-  prometheus::Gauge* commands_;
-  prometheus::Gauge* commands_refused_;
-  prometheus::Gauge* queue_full_;
-  prometheus::Gauge* resyncs_;
-  prometheus::Gauge* pacing_p99_;
-  prometheus::Gauge* history_bytes_;
   std::atomic<std::int64_t> clients_{0};
   std::atomic<std::uint64_t> dropped_{0};
 };

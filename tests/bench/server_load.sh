@@ -32,7 +32,7 @@ s0=$(state_t); w0=$(date +%s.%N)
 sleep 30
 s1=$(state_t); w1=$(date +%s.%N)
 /usr/bin/python3 -c "s=($s1-$s0); w=($w1-$w0); print(f'simulated {s:.3f} s in {w:.3f} s of wall time: ratio {s/w:.5f} (error {abs(s/w-1)*100:.3f} %)')"
-echo "pacing error p99: $(metric hstsim_pacing_error_p99_milliseconds) ms (|target - simulated| in wall ms, sampled every burst)"
+echo "pacing error p99: $(/usr/bin/python3 -c "print(f'{1000 * $(metric hstsim_pacing_error_p99_seconds):.3f}')") ms (|target - simulated| in wall ms, sampled every burst)"
 
 echo "== max speed against the headless engine, three alternating pairs (this VM's speed drifts)"
 post /api/speed '{"factor":"max"}'
