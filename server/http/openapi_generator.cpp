@@ -20,8 +20,9 @@ using json = nlohmann::ordered_json;  // keeps the hand-written order of the doc
 json gain_properties() {
   json props = json::object();
   for (const hstsim::GainInfo& g : hstsim::gain_table()) {
-    json p = {{"type", "number"}, {"minimum", 0}};
-    if (g.strictly_positive) p["exclusiveMinimum"] = true;  // OpenAPI 3.0's form
+    // OpenAPI 3.1 is JSON Schema 2020-12: the exclusive bound is a number, not 3.0's boolean flag.
+    json p = {{"type", "number"}};
+    p[g.strictly_positive ? "exclusiveMinimum" : "minimum"] = 0;
     std::string unit = *g.unit ? std::string(" [") + g.unit + "]" : "";
     p["description"] = std::string(g.symbol) + unit + ": " + g.description + "; controller." + g.path + " in a scenario";
     props[g.name] = p;

@@ -15,29 +15,22 @@ import urllib.request
 import jsonschema
 
 
-def strict_draft4(schema):
-    """OpenAPI 3.0 schema objects as JSON Schema draft 4 (which has their boolean
-    exclusiveMinimum): nullable becomes a "null" type, OpenAPI-only keywords go, and objects
-    that list their properties allow no others."""
+def strict(schema):
+    """OpenAPI 3.1 schema objects are JSON Schema 2020-12; this drops the keywords that only
+    describe (example, description, format) and makes objects that list their properties allow
+    no others."""
     if isinstance(schema, list):
-        return [strict_draft4(s) for s in schema]
+        return [strict(s) for s in schema]
     if not isinstance(schema, dict):
         return schema
     out = {}
     for key, value in schema.items():
-        if key in ("example", "nullable", "description", "format"):
+        if key in ("example", "description", "format"):
             continue
         if key == "properties":
-            out[key] = {name: strict_draft4(s) for name, s in value.items()}
+            out[key] = {name: strict(s) for name, s in value.items()}
         else:
-            out[key] = strict_draft4(value)
-    if schema.get("nullable"):
-        if "type" in out:
-            out["type"] = [out["type"], "null"] if isinstance(out["type"], str) else out["type"] + ["null"]
-        if "enum" in out:
-            out["enum"] = out["enum"] + [None]
-        if "$ref" in out:
-            out = {"anyOf": [{"$ref": out.pop("$ref")}, {"type": "null"}], **out}
+            out[key] = strict(value)
     if "properties" in out and "additionalProperties" not in out:
         out["additionalProperties"] = False
     return out
@@ -65,13 +58,13 @@ def main(binary):
         assert status == 200
         doc = json.loads(raw)
         # References resolve inside the converted document.
-        root = strict_draft4(copy.deepcopy(doc))
+        root = strict(copy.deepcopy(doc))
         resolver = jsonschema.RefResolver.from_schema(root)
 
         problems = []
 
         def validate(schema, value, what):
-            v = jsonschema.Draft4Validator(strict_draft4(schema), resolver=resolver)
+            v = jsonschema.Draft202012Validator(strict(schema), resolver=resolver)
             for e in v.iter_errors(value):
                 path = "/".join(str(p) for p in e.absolute_path)
                 problems.append(f"{what}: at '{path}': {e.message}")

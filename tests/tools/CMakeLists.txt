@@ -2,3 +2,7 @@
 # and server (Debian prometheus) on /metrics and the shipped scrape configuration.
 add_test(NAME metrics_promtool COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/metrics_promtool_test.sh $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(metrics_promtool PROPERTIES LABELS "server;tools" TIMEOUT 120)
+
+# The OpenAPI document under Redocly CLI's recommended rules (npm @redocly/cli, web/node_modules).
+add_test(NAME openapi_redocly_lint COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/openapi_lint_test.sh $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
+set_tests_properties(openapi_redocly_lint PROPERTIES LABELS "server;tools" TIMEOUT 120)
