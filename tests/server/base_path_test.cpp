@@ -82,7 +82,7 @@ TEST_F(BasePathServer, ServesEverythingUnderThePrefix) {
   const json doc = get_json("/hstsim/api/openapi.json");
   EXPECT_EQ(doc["servers"], json::parse(R"([{"url": "/hstsim", "description": "this server, under its --base-path"}])"));
   EXPECT_EQ(doc["paths"], json::parse(http::openapi_document())["paths"]);
-  EXPECT_FALSE(json::parse(http::openapi_document()).contains("servers")) << "at the root, the default server";
+  EXPECT_EQ(json::parse(http::openapi_document())["servers"][0]["url"], "/") << "at the root, the root";
   // Metrics are labelled by the route inside the mount.
   const Reply metrics = request(port_, "GET", "/hstsim/metrics");
   EXPECT_EQ(metrics.status, 200);
