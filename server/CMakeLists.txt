@@ -19,10 +19,11 @@ add_library(hstsim_codec STATIC
   codec/run_report.cpp
   codec/scenario_codec.cpp
   codec/comparison.cpp
+  codec/foxglove_codec.cpp
   codec/trace_csv.cpp
   ${HSTSIM_PRESETS_CPP}
 )
-target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_version hstsim_warnings)
 
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)
@@ -71,6 +72,8 @@ add_library(hstsim_api STATIC
   http/server_state.cpp
   http/static_files.cpp
   http/stream_broadcaster.cpp
+  http/dashboard_protocol.cpp
+  http/foxglove_protocol.cpp
   ${HSTSIM_OPENAPI_CPP}
 )
 target_link_libraries(hstsim_api PUBLIC hstsim_codec prometheus-cpp::core PRIVATE hstsim_track_panels hstsim_version hstsim_warnings)

@@ -53,8 +53,8 @@ int serve_command(const ServeOptions& o) {
     http::HttpServer server(runner, snapshots.get(), so);
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
     const char* base = server.base_path().c_str();
-    std::printf("hstsim: serving %s on http://%s:%d%s (dashboard, REST %sapi, WebSocket %sws)%s\n", o.scenario.c_str(),
-                host.c_str(), server.port(), base, base, base, o.token.empty() ? "" : "; token required");
+    std::printf("hstsim: serving %s on http://%s:%d%s (dashboard, REST %sapi, WebSocket %sws, Foxglove %sfoxglove)%s\n",
+                o.scenario.c_str(), host.c_str(), server.port(), base, base, base, base, o.token.empty() ? "" : "; token required");
     std::fflush(stdout);
     server.run(true);
     runner.stop();  // before the server goes: unanswered commands hold its sessions

@@ -56,19 +56,15 @@ struct HttpServer::Impl {
     const auto sessions = state->sessions();
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-    const Broadcast b = broadcaster.tick(sessions.size(), wall_ms);
-    if (b.batch) {
-      std::size_t n = 0;
-      for (const auto& w : sessions)
-        if (auto s = w.lock()) {
-          s->send_batch(b.batch);
-          ++n;
-        }
-      metrics.ws_batch_sent(n);
-    }
-    for (const auto& msg : b.events)
-      for (const auto& w : sessions)
-        if (auto s = w.lock()) s->send_control(msg);
+    auto b = std::make_shared<const Broadcast>(broadcaster.tick(sessions.size(), wall_ms));
+    if (!b->batch && b->events.empty() && !b->gains_changed) return;
+    std::size_t n = 0;
+    for (const auto& w : sessions)
+      if (auto s = w.lock()) {
+        s->deliver(b);  // each session takes what its protocol sends
+        ++n;
+      }
+    if (b->batch) metrics.ws_batch_sent(n);
   }
 
   void schedule_broadcast() {

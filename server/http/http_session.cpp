@@ -5,6 +5,9 @@
 #include <cctype>
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/foxglove_codec.hpp"
+#include "server/http/dashboard_protocol.hpp"
+#include "server/http/foxglove_protocol.hpp"
 #include "server/http/websocket_session.hpp"
 
 namespace hstsim::http {
@@ -73,14 +76,24 @@ void HttpSession::handle() {
     return send(std::move(*outside));
   }
 
-  if (r.path == "/ws") {
-    route_ = "GET /ws";
-    if (!websocket::is_upgrade(req_)) return reject(bhttp::status::bad_request, "Upgrade", "/ws speaks WebSocket only");
+  if (r.path == "/ws" || r.path == "/foxglove") {
+    // The same rules for both: Host above, then Origin and token. A client offering a Foxglove
+    // subprotocol gets Foxglove's protocol on either path; /foxglove requires one.
+    const std::string subprotocol = codec::foxglove::pick_subprotocol(req_[bhttp::field::sec_websocket_protocol]);
+    const bool foxglove = !subprotocol.empty();
+    route_ = foxglove ? "GET /foxglove" : "GET /ws";
+    if (!websocket::is_upgrade(req_)) return reject(bhttp::status::bad_request, "Upgrade", r.path + " speaks WebSocket only");
+    if (r.path == "/foxglove" && !foxglove)
+      return reject(bhttp::status::bad_request, "Sec-WebSocket-Protocol",
+                    "/foxglove speaks the Foxglove WebSocket protocol: offer foxglove.sdk.v1 or foxglove.websocket.v1");
     if (!state_->guard.origin_allowed(r))
       return reject(bhttp::status::forbidden, "Origin", "WebSocket connections from other origins are not allowed");
     if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
     state_->metrics.request(route_, 101, 0.0);
-    std::make_shared<WebSocketSession>(stream_.release_socket(), state_)->run(std::move(req_));
+    std::unique_ptr<WsProtocol> protocol;
+    if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
+    else protocol = std::make_unique<DashboardProtocol>(state_->runner);
+    std::make_shared<WebSocketSession>(stream_.release_socket(), state_, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }
 

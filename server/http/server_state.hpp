@@ -4,6 +4,7 @@
 // the broadcaster copies weak pointers under the mutex and sends after releasing it.
 
 #include <atomic>
+#include <chrono>
 #include <memory>
 #include <mutex>
 #include <string>
@@ -35,7 +36,9 @@ class ServerState {
   ServerState(runtime::SimRunner& runner_in, Api& api_in, RequestGuard& guard_in, ServerMetrics& metrics_in,
               SessionLimits limits_in, BasePath base_path_in = BasePath())
       : runner(runner_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in),
-        base_path(std::move(base_path_in)) {}
+        base_path(std::move(base_path_in)),
+        session_id(std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
+            std::chrono::system_clock::now().time_since_epoch()).count())) {}
 
   runtime::SimRunner& runner;
   Api& api;
@@ -43,6 +46,7 @@ class ServerState {
   ServerMetrics& metrics;
   const SessionLimits limits;
   const BasePath base_path;  // where a proxy mounts the server; "/" without one
+  const std::string session_id;  // this process (Unix ms at start): Foxglove's serverInfo.sessionId
 
   // Any thread.
   void join(const std::shared_ptr<WebSocketSession>& s);

@@ -1,6 +1,7 @@
 #include "server/http/stream_broadcaster.hpp"
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/foxglove_codec.hpp"
 
 namespace hstsim::http {
 
@@ -25,11 +26,23 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
   if (listeners > 0 && (!batch.samples.empty() || snap->version != last_version_)) {
     batch.seq = ++sent_batches_;
     out.batch = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
+    out.samples.reserve(batch.samples.size());
+    for (const LightSample& s : batch.samples)
+      out.samples.push_back({codec::foxglove::time_ns(s.c[LightSample::t]), codec::foxglove::sample_payload(s, batch.xi)});
+  }
+  if (snap->version != last_version_) {
+    // Any path may change the gains (REST, /ws, Foxglove, a schedule, a scenario load).
+    std::string gains = codec::gains_to_json(snap->controller, snap->bounds).dump();
+    if (gains != last_gains_) {
+      if (!last_gains_.empty()) out.gains_changed = snap;
+      last_gains_ = std::move(gains);
+    }
   }
   last_version_ = snap->version;
   for (const runtime::RunnerEvent& e : runner_.events_since(last_event_)) {
     last_event_ = e.seq;
     out.events.push_back(std::make_shared<const std::string>(codec::event_to_json(e).dump()));
+    out.event_payloads.push_back({codec::foxglove::time_ns(e.t), *out.events.back()});  // the same object
   }
   return out;
 }

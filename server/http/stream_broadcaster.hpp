@@ -14,10 +14,21 @@
 
 namespace hstsim::http {
 
-/// What one tick sends.
+/// A message of the Foxglove channels: its log time and its JSON payload.
+struct StampedPayload {
+  std::uint64_t log_time_ns = 0;  // ns, simulated time
+  std::string json;
+};
+
+/// What one tick sends, built once for every session: /ws sessions take `batch` and `events`,
+/// Foxglove sessions the per-message payloads and the gains.
 struct Broadcast {
   std::shared_ptr<const std::string> batch;                // null: nothing new, or nobody listening
   std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
+  std::vector<StampedPayload> samples;                     // the batch's samples, one message each
+  std::vector<StampedPayload> event_payloads;              // the events, one message each
+  std::shared_ptr<const runtime::Snapshot> gains_changed;  // the snapshot, when its gains differ
+                                                           // from the previous tick's; else null
 };
 
 class StreamBroadcaster {
@@ -43,6 +54,7 @@ class StreamBroadcaster {
   std::uint64_t last_version_ = 0;
   std::uint64_t sent_batches_ = 0;
   std::uint64_t last_event_ = 0;
+  std::string last_gains_;  // GET /api/gains's object as text, at the previous tick
 };
 
 }  // namespace hstsim::http

@@ -8,11 +8,13 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <future>
 #include <nlohmann/json.hpp>
 #include <thread>
 
 #include "manual_clock.hpp"
+#include "server/codec/api_codec.hpp"
 #include "server/codec/preset_library.hpp"
 
 namespace hstsim::http {
@@ -95,6 +97,12 @@ TEST_F(StreamBroadcasterTest, AtTenTimesEveryTickSendsOneBatchWithEverySample) {
       last_t = v.get<double>();
     }
     samples += t.size();
+    // The same samples for Foxglove, one message each, stamped with their simulated time.
+    ASSERT_EQ(out.samples.size(), t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      EXPECT_EQ(json::parse(out.samples[i].json)["t"], t[i]);
+      EXPECT_EQ(out.samples[i].log_time_ns, static_cast<std::uint64_t>(std::llround(t[i].get<double>() * 1e9)));
+    }
   }
   EXPECT_NEAR(last_t, runner_->latest()->t, 0.01);
   EXPECT_EQ(samples, runner_->history(0.0, 1e9, 1u << 20).size()) << "every sample recorded was sent";
@@ -143,9 +151,21 @@ TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
   std::vector<std::string> kinds;
   for (const auto& e : after.events) kinds.push_back(json::parse(*e)["kind"]);
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "fault_injected"), kinds.end());
+  ASSERT_EQ(after.event_payloads.size(), after.events.size());
+  EXPECT_EQ(after.event_payloads.back().json, *after.events.back()) << "Foxglove gets the same event object";
+  EXPECT_FALSE(after.gains_changed) << "a fault changes no gain";
   const Broadcast again = tick_at_next(b, 0.0);
   EXPECT_FALSE(again.batch);
   EXPECT_TRUE(again.events.empty()) << "each event once";
+  EXPECT_TRUE(again.event_payloads.empty());
+
+  GainUpdate g;
+  g.r2 = 3.0;
+  call(Command{g});
+  const Broadcast gained = tick_at_next(b, 0.0);
+  ASSERT_TRUE(gained.gains_changed) << "parameter subscribers hear of it";
+  EXPECT_EQ(codec::gains_to_json(gained.gains_changed->controller, gained.gains_changed->bounds)["r2"], 3.0);
+  EXPECT_FALSE(tick_at_next(b, 0.0).gains_changed) << "once";
 }
 
 TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {

@@ -26,6 +26,8 @@ import path from 'node:path';
 import { after, before, test } from 'node:test';
 import { fileURLToPath } from 'node:url';
 
+import { startServe, stopProcess } from '../lib/serve_process.mjs';
+
 const here = path.dirname(fileURLToPath(import.meta.url));
 const repo = path.resolve(here, '../..');
 const args = process.argv.slice(2);
@@ -57,25 +59,12 @@ if (!fs.existsSync(chromiumPath)) {
 // The server.
 
 class Server {
-  constructor() { this.proc = null; this.port = 0; this.stderr = ''; }
+  constructor() { this.proc = null; this.port = 0; }
 
   async start({ port = 0, scenario = 'paper-case2' } = {}) {
     const mount = throughNginx ? ['--base-path', basePath, '--allow-host', 'hstsim.example.org'] : [];
-    const proc = spawn(binary, ['serve', '--port', String(port), '--scenario', scenario, '--web-root', webRoot, ...mount],
-      { stdio: ['ignore', 'pipe', 'pipe'] });
+    const { proc, line } = await startServe(binary, ['--port', String(port), '--scenario', scenario, '--web-root', webRoot, ...mount]);
     this.proc = proc;
-    this.stderr = '';
-    proc.stderr.on('data', (d) => { this.stderr += d; });
-    const line = await new Promise((resolve, reject) => {
-      let out = '';
-      const timer = setTimeout(() => reject(new Error(`hstsim serve printed no address in 10 s: ${out} ${this.stderr}`)), 10000);
-      proc.stdout.on('data', (d) => {
-        out += d;
-        const nl = out.indexOf('\n');
-        if (nl >= 0) { clearTimeout(timer); resolve(out.slice(0, nl)); }
-      });
-      proc.on('exit', (code) => { clearTimeout(timer); reject(new Error(`hstsim serve exited with ${code}: ${this.stderr}`)); });
-    });
     const m = /http:\/\/127\.0\.0\.1:(\d+)(\/\S*)/.exec(line);
     assert.ok(m, `no address in the first line: ${line}`);
     assert.equal(m[2], basePath, 'served under the base path');
@@ -85,13 +74,7 @@ class Server {
   }
 
   async stop() {
-    const p = this.proc;
-    if (!p || p.exitCode !== null) return;
-    const exited = new Promise((resolve) => p.once('exit', resolve));
-    p.kill('SIGTERM');
-    const t = setTimeout(() => p.kill('SIGKILL'), 5000);
-    await exited;
-    clearTimeout(t);
+    await stopProcess(this.proc);
     this.proc = null;
   }
 

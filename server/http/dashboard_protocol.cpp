@@ -1,0 +1,61 @@
+#include "server/http/dashboard_protocol.hpp"
+
+#include <nlohmann/json.hpp>
+
+#include "hstsim_version.hpp"
+#include "server/codec/api_codec.hpp"
+
+namespace hstsim::http {
+
+using nlohmann::json;
+
+void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
+  peer_ = std::move(peer);
+  // A late joiner gets the state and the recent history first, then the live batches.
+  if (auto snap = runner_.latest()) {
+    json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
+                  {"last_event", runner_.last_event_seq()}};
+    out.control.push_back(WsFrame::text(hello.dump()));
+    const double t1 = snap->t;
+    const runtime::HistoryColumns h = runner_.history(t1 - 600.0, t1, 6000);
+    out.control.push_back(WsFrame::text(codec::history_message(h)));
+  }
+}
+
+void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& out) {
+  json id = nullptr;
+  auto answer_error = [&](json body) { out.control.push_back(WsFrame::text(codec::ws_error_message(id, "", std::move(body)).dump())); };
+  if (binary) return answer_error(codec::error_json("", "send JSON text frames"));
+  try {
+    const json msg = codec::parse_json(std::string(data));
+    auto snap = runner_.latest();
+    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller);
+    runtime::SimRunner* runner = &runner_;
+    const std::string op = cmd.op;
+    const json cid = cmd.id;
+    const bool queued = runner_.submit(std::move(cmd.command), [peer = peer_, runner, op, cid](const runtime::CommandResult& r) {
+      auto self = peer.lock();
+      if (!self) return;
+      json a;
+      if (r.ok) {
+        a = {{"type", "ack"}, {"id", cid}, {"op", op}, {"t", r.t}, {"seq", r.seq}};
+        if (r.fault_id) a["fault_id"] = r.fault_id;
+        if (op == "gains")
+          if (auto s = runner->latest()) a["gains"] = codec::gains_to_json(s->controller, s->bounds);
+      } else {
+        a = codec::ws_error_message(cid, op, codec::error_json(r.error));
+      }
+      self->send_control(WsFrame::text(a.dump()));
+    });
+    if (!queued) answer_error(codec::error_json("", "the command queue is full; retry shortly"));
+  } catch (const codec::CodecError& e) {
+    answer_error(codec::error_json(e.errors()));
+  }
+}
+
+void DashboardProtocol::broadcast(const Broadcast& b, WsOutput& out) {
+  if (b.batch) out.stream.push_back({b.batch, false});
+  for (const auto& e : b.events) out.control.push_back({e, false});
+}
+
+}  // namespace hstsim::http

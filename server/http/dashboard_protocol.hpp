@@ -1,0 +1,23 @@
+#pragma once
+// The dashboard's protocol on /ws (server/INTERFACES.md, "WebSocket /ws"): a hello with the state
+// and the recent history, then the sample batches and events; commands answered with ack or error.
+
+#include "engine/runtime/sim_runner.hpp"
+#include "server/http/ws_protocol.hpp"
+
+namespace hstsim::http {
+
+class DashboardProtocol : public WsProtocol {
+ public:
+  explicit DashboardProtocol(runtime::SimRunner& runner) : runner_(runner) {}
+
+  void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
+  void message(std::string_view data, bool binary, WsOutput& out) override;
+  void broadcast(const Broadcast& b, WsOutput& out) override;
+
+ private:
+  runtime::SimRunner& runner_;
+  std::weak_ptr<WsPeer> peer_;
+};
+
+}  // namespace hstsim::http
