@@ -1,4 +1,9 @@
 include(GoogleTest)
+# Node.js for the tests written against npm packages (web/node_modules): web, k8s, tools.
+find_program(HSTSIM_NODE node)
+if(NOT HSTSIM_NODE)
+  set(HSTSIM_NODE node)  # the test then fails saying node is missing, rather than vanishing
+endif()
 add_subdirectory(engine)
 add_subdirectory(k8s)
 add_subdirectory(render)

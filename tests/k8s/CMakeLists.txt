@@ -1,9 +1,5 @@
 # The Kubernetes manifests (docker/k8s): schema validation with npm kubernetes-models (from
 # web/node_modules) and their containers' commands run here with the real binary.
-find_program(HSTSIM_K8S_NODE node)
-if(NOT HSTSIM_K8S_NODE)
-  set(HSTSIM_K8S_NODE node)  # the test then fails saying node is missing, rather than vanishing
-endif()
 add_test(NAME k8s_manifests
-         COMMAND ${HSTSIM_K8S_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests.test.mjs $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
+         COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/k8s_manifests.test.mjs $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(k8s_manifests PROPERTIES LABELS cluster TIMEOUT 120)

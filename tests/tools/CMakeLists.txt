@@ -9,10 +9,6 @@ set_tests_properties(openapi_redocly_lint PROPERTIES LABELS "server;tools" TIMEO
 
 # A client generated from the document (npm openapi-typescript + openapi-fetch, type-checked with
 # tsc) drives a real server with the token.
-find_program(HSTSIM_TOOLS_NODE node)
-if(NOT HSTSIM_TOOLS_NODE)
-  set(HSTSIM_TOOLS_NODE node)  # the test then fails saying node is missing, rather than vanishing
-endif()
 add_test(NAME openapi_generated_client
-         COMMAND ${HSTSIM_TOOLS_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/openapi_client.test.mjs $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
+         COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/openapi_client.test.mjs $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR})
 set_tests_properties(openapi_generated_client PROPERTIES LABELS "server;tools" TIMEOUT 240)

@@ -1,10 +1,6 @@
 # The dashboard end to end: the real `hstsim serve` on 127.0.0.1, the page in headless Chromium
 # (Debian's /usr/bin/chromium, driven by playwright-core from web/node_modules). Writes screenshots
 # and the measured frame rate into this build folder.
-find_program(HSTSIM_NODE node)
-if(NOT HSTSIM_NODE)
-  set(HSTSIM_NODE node)  # the test then fails saying node is missing, rather than vanishing
-endif()
 set(HSTSIM_CHROMIUM /usr/bin/chromium CACHE FILEPATH "Chromium for the dashboard e2e test")
 
 add_test(NAME dashboard_e2e
