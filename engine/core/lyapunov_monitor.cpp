@@ -27,6 +27,7 @@ const FailedForceFit& LyapunovMonitor::fit() {
     fit_ = fit_failed_force(sim_.controller(), s, s.t_begin);
     xi_true_ = fit_.representable ? fit_.xi : std::vector<double>{};
     fit_serial_ = sim_.segment_serial();
+    rebuild_terms();
   }
   return fit_;
 }
@@ -36,41 +37,62 @@ const std::vector<double>& LyapunovMonitor::xi_true() {
   return xi_true_;
 }
 
-double LyapunovMonitor::v2() {
+// The same expressions as v2() had inline, in the same order, so V2 is the same to the bit.
+void LyapunovMonitor::rebuild_terms() {
   const Scenario& sc = sim_.scenario();
   const ControllerSpec& c = sim_.controller();
   const Segment& s = sim_.segment();
-  if (c.kind != ControllerKind::adaptive) return kNaN;
-  const FailedForceFit& xi = fit();
-  if (!xi.representable) return kNaN;
-  const AdaptationGains& G = c.gains;
+  SegmentTerms& T = terms_;
+  T.modes.clear();
+  T.lambda.clear();
   const double g = s.command_gain(c, sc.train.motors);
-  if (!(g > 0.0)) return kNaN;
-
-  const StepPoint& p = sim_.point();
-  const double ia = half_inverse(G.a), ib = half_inverse(G.b), ic = half_inverse(G.c), iv = half_inverse(G.theta),
-               iD = half_inverse(G.D), irho = half_inverse(*G.rho);
-  double v = 0.5 * p.e * p.e + 0.5 * p.z2 * p.z2;
+  T.defined = c.kind == ControllerKind::adaptive && fit_.representable && g > 0.0;
+  if (!T.defined) return;
+  const AdaptationGains& G = c.gains;
+  T.ia = half_inverse(G.a);
+  T.ib = half_inverse(G.b);
+  T.ic = half_inverse(G.c);
+  T.iv = half_inverse(G.theta);
+  T.iD = half_inverse(G.D);
+  T.irho = half_inverse(*G.rho);
   for (std::size_t i = 0; i < sc.modes.size(); ++i) {
     const ModeSpec& m = sc.modes[i];
-    const ModeEstimates h = sim_.mode_estimates(static_cast<int>(i));
     const double mi = 1.0 / mode_mass(m, sc.train);
-    v += term(m.a - h.a, ia) + term(m.b - h.b, ib) + term(m.c - h.c, ic) + term(vartheta_[i] - h.vartheta, iv) +
-         term(m.D - h.D, iD);
-    v += term(1.0 / (mi * g) - h.rho, irho, mi * g);
+    T.modes.push_back({m.a, m.b, m.c, vartheta_[i], m.D, 1.0 / (mi * g), mi * g});
   }
   if (c.failure_compensation) {
-    v += term(1.0 / g - sim_.rho_knu_estimate(), half_inverse(*G.rho_knu), s.m * g);
-    const double ixi = half_inverse(*G.xi);
-    for (std::size_t k = 0; k < xi.xi.size(); ++k) v += term(xi.xi[k] - sim_.xi_estimate(static_cast<int>(k)), ixi, s.m);
+    T.rho_knu = 1.0 / g;
+    T.i_rho_knu = half_inverse(*G.rho_knu);
+    T.w_knu = s.m * g;
+    T.ixi = half_inverse(*G.xi);
+    T.w_xi = s.m;
   }
   if (c.unknown_disturbance_bounds) {
-    for (std::size_t j = 0; j < sc.disturbance.size(); ++j) {
-      const DisturbanceSpec& d = sc.disturbance[j];
-      const double lambda = d.signal.bound() / mode_mass_at(sc, d.from);
-      v += term(lambda - sim_.lambda_estimate(static_cast<int>(j)), half_inverse(G.lambda));
-    }
+    for (const DisturbanceSpec& d : sc.disturbance) T.lambda.push_back(d.signal.bound() / mode_mass_at(sc, d.from));
+    T.ilambda = half_inverse(G.lambda);
   }
+}
+
+double LyapunovMonitor::v2() {
+  const FailedForceFit& xi = fit();
+  const SegmentTerms& T = terms_;
+  if (!T.defined) return kNaN;
+  const StepPoint& p = sim_.point();
+  double v = 0.5 * p.e * p.e + 0.5 * p.z2 * p.z2;
+  for (std::size_t i = 0; i < T.modes.size(); ++i) {
+    const SegmentTerms::Mode& m = T.modes[i];
+    const ModeEstimates h = sim_.mode_estimates(static_cast<int>(i));
+    v += term(m.a - h.a, T.ia) + term(m.b - h.b, T.ib) + term(m.c - h.c, T.ic) + term(m.vartheta - h.vartheta, T.iv) +
+         term(m.D - h.D, T.iD);
+    v += term(m.rho - h.rho, T.irho, m.w_rho);
+  }
+  if (sim_.controller().failure_compensation) {
+    v += term(T.rho_knu - sim_.rho_knu_estimate(), T.i_rho_knu, T.w_knu);
+    for (std::size_t k = 0; k < xi.xi.size(); ++k)
+      v += term(xi.xi[k] - sim_.xi_estimate(static_cast<int>(k)), T.ixi, T.w_xi);
+  }
+  for (std::size_t j = 0; j < T.lambda.size(); ++j)
+    v += term(T.lambda[j] - sim_.lambda_estimate(static_cast<int>(j)), T.ilambda);
   return v;
 }
 

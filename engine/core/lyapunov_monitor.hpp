@@ -44,14 +44,32 @@ class LyapunovMonitor {
   void annotate(LightSample& sample);
 
  private:
-  /// The fit of the failed force, once per segment (a 64-row least-squares fit).
+  /// What V2 needs that only changes with the segment (every command rebuilds it, so gains
+  /// changed live are seen): the true values and the 1/(2 Gamma) weights. The history asks for V2
+  /// at 100 Hz of simulated time; recomputing these each time was most of V2's cost.
+  struct SegmentTerms {
+    bool defined = false;  // false: V2 is NaN in this segment (baseline, xi outside the span, g <= 0)
+    double ia = 0, ib = 0, ic = 0, iv = 0, iD = 0, irho = 0;
+    struct Mode {
+      double a, b, c, vartheta, D, rho, w_rho;  // true values; rho = 1/(m_i g), weight m_i g
+    };
+    std::vector<Mode> modes;
+    double rho_knu = 0, i_rho_knu = 0, w_knu = 0, ixi = 0, w_xi = 0;
+    std::vector<double> lambda;  // true bound / M per disturbance (Theorem 4)
+    double ilambda = 0;
+  };
+
+  /// The fit of the failed force and the segment's terms, once per segment (a 64-row
+  /// least-squares fit).
   const FailedForceFit& fit();
+  void rebuild_terms();
 
   const Simulation& sim_;
   std::vector<double> vartheta_;  // sin(theta_i) per mode
   std::uint64_t fit_serial_ = 0;  // segment the fit belongs to (0: none yet)
   FailedForceFit fit_;
   std::vector<double> xi_true_;
+  SegmentTerms terms_;
 };
 
 }  // namespace hstsim

@@ -52,10 +52,13 @@ BENCHMARK(BM_EngineStep);
 void BM_EngineWithHistory(benchmark::State& state) {
   const Scenario sc = codec::load_scenario("paper-case2");
   std::uint64_t steps = 0;
+  // One store for all iterations, cleared per run as SimRunner's is on each load: its 10-minute
+  // ring is allocated (and its pages touched) once per server, not once per run.
+  runtime::HistoryStore history;
   for (auto _ : state) {
     Simulation sim(sc);
     LyapunovMonitor monitor(sim);
-    runtime::HistoryStore history;
+    history.clear();
     LightSample sample;
     double next = 0.0;
     while (!sim.done()) {
