@@ -26,6 +26,7 @@ add_library(hstsim_runtime STATIC
   runtime/headless_run.cpp
   runtime/history_store.cpp
   runtime/sim_runner.cpp
+  runtime/thread_name.cpp
   runtime/wall_clock.cpp
 )
 target_link_libraries(hstsim_runtime PUBLIC hstsim_engine Threads::Threads PRIVATE hstsim_warnings)

@@ -5,6 +5,7 @@
 #include <cstdio>
 
 #include "engine/core/mode_label.hpp"
+#include "engine/runtime/thread_name.hpp"
 
 namespace hstsim::runtime {
 
@@ -81,7 +82,10 @@ SimRunner::SimRunner(Scenario scenario, RunnerOptions options)
   lag_samples_.reserve(kLagSamples);
   reset_simulation();
   publish(clock_.now());
-  thread_ = std::thread([this] { loop(); });
+  thread_ = std::thread([this] {
+    name_this_thread("hstsim-sim");
+    loop();
+  });
 }
 
 SimRunner::~SimRunner() { stop(); }

@@ -10,6 +10,7 @@
 #include <thread>
 
 #include "server/http/beast.hpp"
+#include "engine/runtime/thread_name.hpp"
 #include "server/http/listener.hpp"
 #include "server/http/stream_broadcaster.hpp"
 #include "server/http/websocket_session.hpp"
@@ -114,7 +115,10 @@ struct HttpServer::Impl {
     listener->run();
     schedule_broadcast();
     const int n = std::max(1, opt.threads);
-    for (int i = 0; i < n; ++i) threads.emplace_back([this] { ioc.run(); });
+    for (int i = 0; i < n; ++i) threads.emplace_back([this] {
+      runtime::name_this_thread("hstsim-io");
+      ioc.run();
+    });
     return true;
   }
 

@@ -7,6 +7,7 @@
 #include <mutex>
 #include <thread>
 
+#include "engine/runtime/thread_name.hpp"
 #include "server/render/renderer.hpp"
 
 namespace hstsim::snapshot {
@@ -54,6 +55,7 @@ class RenderThreadService : public http::SnapshotService {
   /// Starts the render thread, which creates the context without holding up the server's start.
   explicit RenderThreadService(runtime::SimRunner& runner) : runner_(runner) {
     thread_ = std::thread([this] {
+      runtime::name_this_thread("hstsim-render");
       std::string backend, failure;
       try {
         renderer_ = render::make_renderer();

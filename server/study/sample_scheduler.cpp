@@ -7,6 +7,7 @@
 #include <stdexcept>
 #include <thread>
 
+#include "engine/runtime/thread_name.hpp"
 #include "server/study/sample_runner.hpp"
 
 namespace hstsim::study {
@@ -27,7 +28,10 @@ class Scheduler {
   ScheduleOutcome run() {
     std::vector<std::thread> workers;
     const int jobs = std::max(1, r_.jobs);
-    for (int j = 0; j < jobs; ++j) workers.emplace_back([this] { work(); });
+    for (int j = 0; j < jobs; ++j) workers.emplace_back([this] {
+      runtime::name_this_thread("hstsim-worker");
+      work();
+    });
     for (std::thread& t : workers) t.join();
     // Whatever finished after a gap left by an abandoned sample, still in order.
     for (auto& [k, rows] : pending_) write(k, rows);

@@ -35,22 +35,32 @@ s1=$(state_t); w1=$(date +%s.%N)
 echo "pacing error p99: $(/usr/bin/python3 -c "print(f'{1000 * $(metric hstsim_pacing_error_p99_seconds):.3f}')") ms (|target - simulated| in wall ms, sampled every burst)"
 
 echo "== max speed against the headless engine, three alternating pairs (this VM's speed drifts)"
+# Two ratios. Per wall second: what a user sees, but on a loaded machine it measures how much of
+# a core the simulation thread gets. Per CPU second of the simulation thread (hstsim-sim), set
+# against the engine benchmark's steps per CPU second: what the history, the monitor and the
+# runner cost, whatever else runs on the machine.
+sim_tid=$(grep -lx hstsim-sim /proc/"$pid"/task/*/comm | head -1 | cut -d/ -f5)
+sim_ticks() { awk '{print $14 + $15}' "/proc/$pid/task/$sim_tid/stat"; }
+hz=$(getconf CLK_TCK)
 post /api/speed '{"factor":"max"}'
 sleep 1
 ratios=()
+cpu_ratios=()
 for _ in 1 2 3; do
-  st0=$(metric hstsim_sim_steps_total); w0=$(date +%s.%N)
+  st0=$(metric hstsim_sim_steps_total); w0=$(date +%s.%N); c0=$(sim_ticks)
   sleep 3
-  st1=$(metric hstsim_sim_steps_total); w1=$(date +%s.%N)
+  st1=$(metric hstsim_sim_steps_total); w1=$(date +%s.%N); c1=$(sim_ticks)
   post /api/control '{"action":"pause"}'
   engine=$("$build/tests/bench/engine_bench" --benchmark_filter='paper_case2' --benchmark_min_time=1 --benchmark_format=json 2>/dev/null |
     /usr/bin/python3 -c 'import json,sys; print(json.load(sys.stdin)["benchmarks"][0]["steps_per_s"])')
   post /api/control '{"action":"start"}'
   r=$(/usr/bin/python3 -c "print(($st1-$st0)/($w1-$w0))")
+  rc=$(/usr/bin/python3 -c "print(($st1-$st0)/(($c1-$c0)/$hz))")
   ratios+=("$(/usr/bin/python3 -c "print(f'{100*$r/$engine:.0f}')")")
-  /usr/bin/python3 -c "print(f'  server {$r/1e6:.2f} M steps/s, headless engine {$engine/1e6:.2f} M steps/s: {100*$r/$engine:.0f} %')"
+  cpu_ratios+=("$(/usr/bin/python3 -c "print(f'{100*$rc/$engine:.0f}')")")
+  /usr/bin/python3 -c "print(f'  server {$r/1e6:.2f} M steps per wall s, {$rc/1e6:.2f} M per CPU s of hstsim-sim; headless engine {$engine/1e6:.2f} M steps per CPU s: {100*$r/$engine:.0f} % / {100*$rc/$engine:.0f} %')"
 done
-echo "  median: $(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 2p) % of the engine"
+echo "  median: $(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 2p) % of the engine per wall second, $(printf '%s\n' "${cpu_ratios[@]}" | sort -n | sed -n 2p) % per CPU second"
 post /api/control '{"action":"pause"}'
 
 echo "== REST GET /api/state with wrk (2 threads, 32 connections, 10 s)"

@@ -9,6 +9,8 @@
 #include <chrono>
 #include <cmath>
 #include <cstring>
+#include <filesystem>
+#include <fstream>
 #include <future>
 #include <thread>
 
@@ -48,6 +50,27 @@ TEST(SimRunner, StartsPausedAndSteps) {
   EXPECT_NEAR(r.latest()->t, 0.25, 1e-12);
   EXPECT_EQ(r.latest()->steps, 250u);
 }
+
+#if defined(__linux__)
+// The simulation thread carries its name, so that top -H, perf and the server benchmark (which
+// reads its CPU time) can find it.
+TEST(SimRunner, ItsThreadIsNamedHstsimSim) {
+  const auto count_named = [] {
+    int named = 0;
+    for (const auto& task : std::filesystem::directory_iterator("/proc/self/task")) {
+      std::ifstream comm(task.path() / "comm");
+      std::string name;
+      std::getline(comm, name);
+      if (name == "hstsim-sim") ++named;
+    }
+    return named;
+  };
+  EXPECT_EQ(count_named(), 0);
+  SimRunner r(fixtures::paper_case(2));
+  // The thread names itself as it starts.
+  EXPECT_TRUE(wait_for([&] { return count_named() == 1; }));
+}
+#endif
 
 TEST(SimRunner, RunsAtMaxSpeedAndPauses) {
   SimRunner r(fixtures::paper_case(2));
