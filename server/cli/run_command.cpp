@@ -28,13 +28,14 @@ namespace {
 namespace fs = std::filesystem;
 
 /// What to run: one unnamed scenario, or the named runs of a comparison; with the command-line
-/// overrides, re-validated so that a bad --dt is named as such.
+/// overrides, re-validated so that a bad --dt is named as such. The file is read and parsed once.
 std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
-  auto runs = codec::load_compared_runs(o.scenario, o.compare);
+  const nlohmann::json file = codec::scenario_json_from_text(codec::scenario_source_text(o.scenario));
+  auto runs = codec::compared_runs_from_json(file, o.compare);
   comparison = runs.has_value();
   if (comparison && o.controller)
     throw codec::CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
-  if (!runs) runs = std::vector<codec::ComparedRun>{{"", codec::load_scenario(o.scenario)}};
+  if (!runs) runs = std::vector<codec::ComparedRun>{{"", codec::scenario_from_json(file)}};
   std::vector<Error> errors;
   for (codec::ComparedRun& r : *runs) {
     try {

@@ -3,7 +3,6 @@
 #include <set>
 
 #include "server/codec/json_reader.hpp"
-#include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {
@@ -100,11 +99,6 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
   }
   if (!errors.empty()) throw CodecError(std::move(errors));
   return runs;
-}
-
-std::optional<std::vector<ComparedRun>> load_compared_runs(const std::string& file_or_preset,
-                                                           const std::vector<std::string>& compare) {
-  return compared_runs_from_json(scenario_json_from_text(scenario_source_text(file_or_preset)), compare);
 }
 
 }  // namespace hstsim::codec

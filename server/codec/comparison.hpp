@@ -28,8 +28,4 @@ struct ComparedRun {
 std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::json& j,
                                                                 const std::vector<std::string>& compare = {});
 
-/// The same from a preset name or a file.
-std::optional<std::vector<ComparedRun>> load_compared_runs(const std::string& file_or_preset,
-                                                           const std::vector<std::string>& compare = {});
-
 }  // namespace hstsim::codec
