@@ -9,6 +9,7 @@
 #include <unistd.h>
 
 #include <chrono>
+#include <map>
 #include <thread>
 
 #include "server/http/api.hpp"
@@ -57,6 +58,42 @@ class RawSocket {
 class Resilience : public ServerFixture {
  protected:
   bool state_answered() { return request(port_, "GET", "/api/state").status == 200; }
+
+  /// A client that stops reading on `target` (after sending `first`, if any) is cut by the write
+  /// timeout while a /ws reader keeps getting batches: the same policy for every protocol.
+  void stuck_reader_is_cut(const std::string& target, const std::map<std::string, std::string>& headers,
+                           const std::string& first) {
+    http::ServerOptions o = options();
+    o.ws_write_timeout_s = 2;
+    start(o);
+    json long_run = get_json("/api/scenario");
+    long_run["duration"] = 1e6;
+    ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+    // Large batches fill a 4 KiB receive window and the server's send buffer within a second.
+    WsClient stuck(port_, target, headers, 4096);
+    ASSERT_TRUE(stuck.connected());
+    if (!first.empty()) stuck.send(first);
+    WsClient reader(port_);
+    ASSERT_TRUE(reader.connected());
+    ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+    ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+    EXPECT_EQ(metric("hstsim_ws_clients"), 2.0);
+    const double dropped0 = metric("hstsim_ws_batches_dropped_total");
+    auto read_one = [&] {
+      auto m = reader.recv(10s);  // patience, not a rate
+      EXPECT_TRUE(m) << "the reader stopped receiving";
+      return m && m->find("\"type\":\"samples\"") != std::string::npos;
+    };
+    // Until the stuck client's write blocks: its batches then replace each other.
+    const auto end = Clock::now() + 60s;
+    while (metric("hstsim_ws_batches_dropped_total") == dropped0 && Clock::now() < end) read_one();
+    ASSERT_GT(metric("hstsim_ws_batches_dropped_total"), dropped0) << "the stuck client never blocked";
+    // From then until the write timeout cuts it (2 s at least), the reader keeps getting batches.
+    int while_stuck = 0;
+    while (metric("hstsim_ws_clients") == 2.0 && Clock::now() < end) while_stuck += read_one();
+    EXPECT_EQ(metric("hstsim_ws_clients"), 1.0) << "the stuck client was cut by the write timeout";
+    EXPECT_GE(while_stuck, 5) << "the reader was starved while the other client was stuck";
+  }
 };
 
 TEST_F(Resilience, DivergingEngineStopsTheRunNotTheServer) {
@@ -187,36 +224,11 @@ TEST_F(Resilience, SlowAndHalfOpenConnectionsDoNotBlockOthers) {
   EXPECT_TRUE(state_answered());
 }
 
-TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) {
-  http::ServerOptions o = options();
-  o.ws_write_timeout_s = 2;
-  start(o);
-  json long_run = get_json("/api/scenario");
-  long_run["duration"] = 1e6;
-  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
-  // Large batches fill a 4 KiB receive window and the server's send buffer within a second.
-  WsClient stuck(port_, "/ws", {}, 4096);
-  ASSERT_TRUE(stuck.connected());
-  WsClient reader(port_);
-  ASSERT_TRUE(reader.connected());
-  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
-  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
-  EXPECT_EQ(metric("hstsim_ws_clients"), 2.0);
-  const double dropped0 = metric("hstsim_ws_batches_dropped_total");
-  auto read_one = [&] {
-    auto m = reader.recv(10s);  // patience, not a rate
-    EXPECT_TRUE(m) << "the reader stopped receiving";
-    return m && m->find("\"type\":\"samples\"") != std::string::npos;
-  };
-  // Until the stuck client's write blocks: its batches then replace each other.
-  const auto end = Clock::now() + 60s;
-  while (metric("hstsim_ws_batches_dropped_total") == dropped0 && Clock::now() < end) read_one();
-  ASSERT_GT(metric("hstsim_ws_batches_dropped_total"), dropped0) << "the stuck client never blocked";
-  // From then until the write timeout cuts it (2 s at least), the reader keeps getting batches.
-  int while_stuck = 0;
-  while (metric("hstsim_ws_clients") == 2.0 && Clock::now() < end) while_stuck += read_one();
-  EXPECT_EQ(metric("hstsim_ws_clients"), 1.0) << "the stuck client was cut by the write timeout";
-  EXPECT_GE(while_stuck, 5) << "the reader was starved while the other client was stuck";
+TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) { stuck_reader_is_cut("/ws", {}, ""); }
+
+TEST_F(Resilience, StuckFoxgloveReaderIsCutWhileOthersKeepReceiving) {
+  stuck_reader_is_cut("/foxglove", {{"Sec-WebSocket-Protocol", "foxglove.websocket.v1"}},
+                      R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
 }
 
 /// A renderer that always fails.
