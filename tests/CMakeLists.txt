@@ -1,5 +1,5 @@
 include(GoogleTest)
-# Node.js for the tests written against npm packages (web/node_modules): web, k8s, tools.
+# Node.js for the tests written against npm packages (web/node_modules): web, k8s, tools, foxglove.
 find_program(HSTSIM_NODE node)
 if(NOT HSTSIM_NODE)
   set(HSTSIM_NODE node)  # the test then fails saying node is missing, rather than vanishing
