@@ -64,6 +64,7 @@ add_library(hstsim_api STATIC
   http/meta_handlers.cpp
   http/route_table.cpp
   http/run_handlers.cpp
+  http/state_cache.cpp
   http/scenario_handlers.cpp
   http/snapshot_handler.cpp
   http/http_types.cpp

@@ -15,6 +15,7 @@
 #include "server/http/http_types.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
+#include "server/http/state_cache.hpp"
 #include "server/http/static_files.hpp"
 
 namespace hstsim::http {
@@ -53,6 +54,7 @@ class Api {
 
  private:
   std::string openapi_;  // before ctx_, which refers to it
+  StateCache state_;     // likewise
   ApiContext ctx_;
 };
 

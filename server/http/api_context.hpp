@@ -18,6 +18,7 @@ class RequestGuard;
 class ServerMetrics;
 class StaticFiles;
 class SnapshotService;
+class StateCache;
 
 struct ApiContext {
   runtime::SimRunner& runner;
@@ -26,6 +27,7 @@ struct ApiContext {
   const StaticFiles* files;     // null: no dashboard files
   SnapshotService* snapshots;   // null: no renderer
   const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
+  const StateCache& state;      // GET /api/state's body per published snapshot
 };
 
 /// One routed request.

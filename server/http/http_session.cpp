@@ -101,38 +101,44 @@ void HttpSession::handle() {
   r.body = std::move(req_.body());
   auto self = shared_from_this();
   state_->api.handle(r, [self](HttpResponse response) {
-    // The answer may come from the simulation or render thread: back onto this session's strand.
-    net::post(self->stream_.get_executor(), [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
+    // The answer may come from the simulation or render thread: back onto this session's strand
+    // (a handler answering at once is on it already, and sends without a detour).
+    net::dispatch(self->stream_.get_executor(),
+                  [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
   });
 }
 
 void HttpSession::send(HttpResponse response) {
-  auto res = std::make_shared<bhttp::response<bhttp::string_body>>(static_cast<bhttp::status>(response.status), req_.version());
-  res->set(bhttp::field::server, "hstsim");
-  res->set(bhttp::field::content_type, response.content_type);
-  res->set("X-Content-Type-Options", "nosniff");
-  res->set("Referrer-Policy", "no-referrer");
-  res->set("X-Frame-Options", "DENY");
-  res->set("Content-Security-Policy",
+  answer_ = std::move(response);
+  res_ = {};
+  res_.result(static_cast<bhttp::status>(answer_.status));
+  res_.version(req_.version());
+  res_.set(bhttp::field::server, "hstsim");
+  res_.set(bhttp::field::content_type, answer_.content_type);
+  res_.set("X-Content-Type-Options", "nosniff");
+  res_.set("Referrer-Policy", "no-referrer");
+  res_.set("X-Frame-Options", "DENY");
+  res_.set("Content-Security-Policy",
            "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'");
   bool close = !req_.keep_alive() || state_->stopping.load();
-  for (auto& [name, value] : response.headers) {
+  for (auto& [name, value] : answer_.headers) {
     if (name == "Connection" && value == "close") close = true;
-    else res->set(name, value);
+    else res_.set(name, value);
   }
-  res->keep_alive(!close);
-  if (req_.method() != bhttp::verb::head) res->body() = std::move(response.body);
-  res->prepare_payload();
-  if (req_.method() == bhttp::verb::head) res->content_length(response.body.size());
-  state_->metrics.request(route_.empty() ? "unknown" : route_, response.status,
+  res_.keep_alive(!close);
+  const std::string_view body = answer_.body_view();
+  if (req_.method() != bhttp::verb::head) res_.body() = {body.data(), body.size()};
+  res_.prepare_payload();
+  if (req_.method() == bhttp::verb::head) res_.content_length(body.size());
+  state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
-  res_ = res;
   stream_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s));
-  bhttp::async_write(stream_, *res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+  bhttp::async_write(stream_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
 }
 
 void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
-  res_.reset();
+  res_ = {};
+  answer_ = {};
   if (ec) return;
   if (close) {
     beast::error_code ignored;

@@ -8,6 +8,8 @@
 #include <memory>
 #include <optional>
 
+#include <boost/beast/http/span_body.hpp>
+
 #include "server/http/beast.hpp"
 #include "server/http/server_state.hpp"
 
@@ -33,7 +35,10 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::shared_ptr<ServerState> state_;
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
   bhttp::request<bhttp::string_body> req_;
-  std::shared_ptr<bhttp::response<bhttp::string_body>> res_;
+  // The answer being written: res_'s body is a view of answer_'s (its own string or the shared
+  // one), so neither is copied; both live until the write completes.
+  HttpResponse answer_;
+  bhttp::response<bhttp::span_body<const char>> res_;
   std::string route_;
   std::chrono::steady_clock::time_point started_;
 };

@@ -4,6 +4,7 @@
 
 #include <functional>
 #include <map>
+#include <memory>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -30,6 +31,11 @@ struct HttpResponse {
   std::string content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;  // extra headers
+  /// When set, the body instead of `body`: one immutable serialization shared by every request
+  /// that answers it (GET /api/state between two publications), written without a copy.
+  std::shared_ptr<const std::string> shared_body = nullptr;
+
+  std::string_view body_view() const { return shared_body ? std::string_view(*shared_body) : std::string_view(body); }
 };
 
 /// Delivers the response; may be called from any thread (the session re-posts to its strand).

@@ -4,6 +4,7 @@
 #include "server/codec/api_codec.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/state_cache.hpp"
 
 namespace hstsim::http {
 
@@ -13,8 +14,10 @@ void get_health(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
                               {"renderer", ctx.snapshots ? ctx.snapshots->backend() : "none"}}));
 }
 
-void get_state(const ApiContext&, const ApiCall& call, const Respond& respond) {
-  respond(json_response(200, codec::state_to_json(*call.snap)));
+void get_state(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
+  HttpResponse r;
+  r.shared_body = ctx.state.body(call.snap);
+  respond(std::move(r));
 }
 
 void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

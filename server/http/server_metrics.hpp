@@ -5,7 +5,9 @@
 // durations are in seconds; the names are part of the interface (server/INTERFACES.md).
 
 #include <atomic>
+#include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 
 namespace prometheus {
@@ -52,6 +54,14 @@ class ServerMetrics {
   prometheus::Counter* renders_ok_;
   prometheus::Counter* renders_failed_;
   prometheus::Histogram* render_seconds_;
+  // The request series already made, by (route, status): prometheus-cpp's Family::Add builds a
+  // label map, hashes it and constructs a histogram on every call, a cost per request.
+  struct RouteSeries {
+    prometheus::Counter* requests;
+    prometheus::Histogram* latency;
+  };
+  std::mutex series_mu_;
+  std::map<std::string, std::map<int, RouteSeries>, std::less<>> series_;  // guarded by series_mu_
   std::atomic<std::int64_t> clients_{0};
   std::atomic<std::uint64_t> dropped_{0};
 };

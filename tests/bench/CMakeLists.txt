@@ -14,3 +14,8 @@ target_link_libraries(ws_load PRIVATE hstsim_beast hstsim_warnings)
 # Campaign throughput: the speed-up over --jobs 1 and the overhead over the single runs.
 add_executable(campaign_bench campaign_bench.cpp)
 target_link_libraries(campaign_bench PRIVATE hstsim_study benchmark::benchmark hstsim_warnings)
+
+# The yardstick for REST throughput (tests/bench/rest_compare.sh): a minimal Beast server on the
+# same Beast build, answering 1 KiB from memory.
+add_executable(minimal_http_server minimal_http_server.cpp)
+target_link_libraries(minimal_http_server PRIVATE hstsim_beast hstsim_warnings)

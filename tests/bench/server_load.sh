@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Server benchmarks, loopback only and bounded in time (~2 min): pacing at 1x, speed at max
-# against the headless engine, REST throughput with wrk, WebSocket fan-out with ws_load.
+# against the headless engine, WebSocket fan-out with ws_load (REST throughput: rest_compare.sh).
 #   BUILD=build/release tests/bench/server_load.sh [clients=200] [seconds=20]
 set -euo pipefail
 cd "$(dirname "$0")/../.."
@@ -62,9 +62,6 @@ for _ in 1 2 3; do
 done
 echo "  median: $(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 2p) % of the engine per wall second, $(printf '%s\n' "${cpu_ratios[@]}" | sort -n | sed -n 2p) % per CPU second"
 post /api/control '{"action":"pause"}'
-
-echo "== REST GET /api/state with wrk (2 threads, 32 connections, 10 s)"
-wrk -t2 -c32 -d10s --latency "$u/api/state" | grep -E "Requests/sec|Latency|99%|50%" | sed 's/^/  /'
 
 echo "== WebSocket fan-out: $clients clients for $seconds s, simulation at 100x"
 post /api/speed '{"factor":100}'
