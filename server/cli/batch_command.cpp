@@ -91,7 +91,7 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
     s = study::load_campaign_spec(o.spec);
   } else {
     if (o.scenario.empty()) throw codec::CodecError("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
-    s.scenario = study::base_scenario_json(o.scenario);
+    s.scenario = study::base_scenario_json(o.scenario, &s.compare);
     s.scenario_source = o.scenario;
   }
   // Every mistake at once: the --vary arguments that do not parse, and what the campaign's own
@@ -109,6 +109,7 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   if (o.dt) s.dt = o.dt;
   if (o.duration) s.duration = o.duration;
   if (o.controller) s.controller = o.controller;
+  if (!o.compare.empty()) s.compare = o.compare;  // kind names, replacing the file's list
   if (o.worst) s.worst = *o.worst;
   if (o.rank_by) s.rank_by = *o.rank_by;
   s.hstsim_version.clear();

@@ -53,6 +53,7 @@ struct BatchOptions {
   std::optional<double> dt;             // s
   std::optional<double> duration;       // s
   std::optional<std::string> controller;
+  std::vector<std::string> compare;     // controller kinds side by side on every sample
   std::optional<int> worst;
   std::optional<std::string> rank_by;
   std::string shard;                    // "i/N", empty = the whole campaign

@@ -84,6 +84,10 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--samples", batch.samples, "random draws (per grid point when grids are given)");
   batch_cmd->add_option("--seed", batch.seed, "seed of the draws (default 1)");
   add_scenario_overrides(batch_cmd, batch.dt, batch.duration, batch.controller);
+  batch_cmd->add_option("--compare", batch.compare,
+                        "controllers side by side on every sample, e.g. adaptive,fixed_gain,pid: one results row each")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
   batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
   batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));

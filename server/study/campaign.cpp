@@ -79,6 +79,14 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     codec::apply_run_overrides(sc, {spec_.dt, spec_.duration, std::nullopt, spec_.controller});
     base_ = codec::scenario_to_json(sc);
   }
+  // A comparison: every entry checked on the base now (names, fields), so that a typo is refused
+  // before anything runs; thrown at once like the base's errors.
+  if (!spec_.compare.is_array()) throw CodecError("compare", "expected a list of controllers (kind names or controller objects)");
+  if (!spec_.compare.empty()) {
+    if (spec_.controller)
+      throw CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+    for (const codec::ComparedRun& r : runs(base_)) compare_names_.push_back(r.name);
+  }
 
   std::set<std::string> seen_paths, seen_columns(result_fixed_columns().begin(), result_fixed_columns().end());
   for (const VarySpec& v : spec_.vary) {
@@ -178,6 +186,16 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     errors.push_back({ErrorKind::invalid, "--samples", "the campaign would have more than 1e9 samples"});
   total_ = grid_points_ * per_point_;
   if (!errors.empty()) throw CodecError(std::move(errors));
+}
+
+std::vector<codec::ComparedRun> Campaign::runs(const json& scenario) const {
+  if (spec_.compare.empty()) {
+    const json& kind = scenario["controller"]["kind"];
+    return {{kind.is_string() ? kind.get<std::string>() : "", codec::scenario_from_json(scenario)}};
+  }
+  json with_list = scenario;
+  with_list["compare"] = spec_.compare;
+  return *codec::compared_runs_from_json(with_list);
 }
 
 std::vector<std::string> Campaign::columns() const {

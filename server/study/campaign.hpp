@@ -18,6 +18,7 @@
 #include <string>
 #include <vector>
 
+#include "server/codec/comparison.hpp"
 #include "server/study/campaign_spec.hpp"
 #include "server/study/distribution.hpp"
 #include "server/study/scenario_path.hpp"
@@ -61,10 +62,16 @@ class Campaign {
   FieldKind field_kind(std::size_t vary) const { return targets_[vary].kind; }
   const Distribution& distribution(std::size_t vary) const { return targets_[vary].dist; }
 
-  /// Rows per sample in results.csv: one per controller run on it. One today (the scenario's
-  /// controller, or the --controller override); a compare of several controllers will give one
-  /// row each, and everything downstream (resume, merge, summary per controller) counts by this.
-  std::uint64_t rows_per_sample() const { return 1; }
+  /// Rows per sample in results.csv: one per controller run on it, the scenario's own (or the
+  /// --controller override) or each of the compare list's; everything downstream (resume, merge,
+  /// summary per controller) counts by this.
+  std::uint64_t rows_per_sample() const { return compare_names_.empty() ? 1 : compare_names_.size(); }
+  /// The names of the compared runs, in the list's order (empty without a compare list).
+  const std::vector<std::string>& compare_names() const { return compare_names_; }
+  /// The runs of a sample's scenario (from scenario_json()): each compared controller on its own
+  /// copy, named as in the list; or the scenario alone, named for its controller kind. Throws
+  /// codec::CodecError when the drawn scenario is invalid.
+  std::vector<codec::ComparedRun> runs(const nlohmann::json& scenario) const;
 
   /// The values of sample i (i < total()), one per vary entry, as written into the scenario.
   std::vector<nlohmann::json> draws(std::uint64_t sample) const;
@@ -82,6 +89,7 @@ class Campaign {
   nlohmann::json base_;
   std::vector<Target> targets_;
   std::uint64_t grid_points_ = 1, per_point_ = 1, total_ = 1;
+  std::vector<std::string> compare_names_;
 };
 
 }  // namespace hstsim::study

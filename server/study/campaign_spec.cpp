@@ -35,8 +35,21 @@ VarySpec parse_vary_argument(const std::string& arg) {
   return v;
 }
 
-json base_scenario_json(const std::string& file_or_preset) {
-  return codec::scenario_to_json(codec::load_scenario(file_or_preset));
+namespace {
+
+/// The complete form of a scenario object; its "compare" list, if any, moved to `*compare`.
+json complete_form(json scenario, json* compare) {
+  if (compare && scenario.is_object() && scenario.contains("compare")) {
+    *compare = scenario["compare"];
+    scenario.erase("compare");
+  }
+  return codec::scenario_to_json(codec::scenario_from_json(scenario));
+}
+
+}  // namespace
+
+json base_scenario_json(const std::string& file_or_preset, json* compare) {
+  return complete_form(codec::scenario_json_from_text(codec::scenario_source_text(file_or_preset)), compare);
 }
 
 namespace {
@@ -84,7 +97,7 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
     if (codec::preset_text(file).empty() && !base_dir.empty() && std::filesystem::path(file).is_relative())
       file = (std::filesystem::path(base_dir) / file).string();
     try {
-      s.scenario = base_scenario_json(file);
+      s.scenario = base_scenario_json(file, &s.compare);
     } catch (const CodecError& e) {
       std::vector<Error> errs = e.errors();
       for (Error& err : errs) err.path = err.path == "scenario" ? "scenario" : join_path("scenario", err.path);
@@ -92,7 +105,7 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
     }
   } else if (sc->is_object()) {
     try {
-      s.scenario = codec::scenario_to_json(codec::scenario_from_json(*sc));
+      s.scenario = complete_form(*sc, &s.compare);
     } catch (const CodecError& e) {
       std::vector<Error> errs = e.errors();
       for (Error& err : errs) err = under("scenario", err);
@@ -114,6 +127,10 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
   if (const json* c = r.get("controller"); c && !c->is_null()) {
     if (!c->is_string()) throw CodecError("controller", "expected adaptive, fixed_gain or pid");
     s.controller = c->get<std::string>();
+  }
+  if (const json* c = r.get("compare")) {
+    if (!c->is_array()) throw CodecError("compare", "expected a list of controllers (kind names or controller objects)");
+    s.compare = *c;
   }
   s.worst = static_cast<int>(read_count(r, "worst", static_cast<std::uint64_t>(s.worst)));
   s.rank_by = r.string("rank_by", s.rank_by);
@@ -157,6 +174,7 @@ json campaign_spec_to_json(const CampaignSpec& s, std::uint64_t total_samples) {
   j["dt"] = s.dt ? json(*s.dt) : json(nullptr);
   j["duration"] = s.duration ? json(*s.duration) : json(nullptr);
   j["controller"] = s.controller ? json(*s.controller) : json(nullptr);
+  j["compare"] = s.compare;
   j["worst"] = s.worst;
   j["rank_by"] = s.rank_by;
   j["scenario"] = s.scenario;

@@ -30,6 +30,10 @@ struct CampaignSpec {
   std::optional<double> dt;          // s, overrides as `hstsim run` takes them
   std::optional<double> duration;    // s
   std::optional<std::string> controller;  // adaptive | fixed_gain | pid
+  /// Controllers side by side on every sample, as a scenario's "compare" list: kind names or
+  /// controller objects (server/INTERFACES.md, "Comparing controllers"); one results row each.
+  /// Empty: the scenario's controller alone.
+  nlohmann::json compare = nlohmann::json::array();
   std::uint64_t samples = 0;         // random draws per grid point; 0 = not given
   std::uint64_t seed = 1;
   std::vector<VarySpec> vary;
@@ -42,13 +46,14 @@ struct CampaignSpec {
 /// `PATH[,PATH...]=DIST`, as --vary takes it. Throws codec::CodecError at "--vary".
 VarySpec parse_vary_argument(const std::string& arg);
 
-/// The base scenario of a preset name or a scenario file, in its complete form. Throws
+/// The base scenario of a preset name or a scenario file, in its complete form; a "compare" list
+/// in it goes to `*compare` (the complete form has none; without `compare` it is refused). Throws
 /// codec::CodecError (path "scenario" when it is neither, the field's path for a bad file).
-nlohmann::json base_scenario_json(const std::string& file_or_preset);
+nlohmann::json base_scenario_json(const std::string& file_or_preset, nlohmann::json* compare = nullptr);
 
 /// A campaign file: "scenario" (a preset, a file relative to `base_dir`, or a scenario object),
 /// "samples", "seed", "vary": [{"path": P | [P...], "dist": D, "name"?}], "dt", "duration",
-/// "controller", "worst", "rank_by"; also "hstsim_version" and "total_samples" as campaign.json
+/// "controller", "compare" (replaces the scenario's list), "worst", "rank_by"; also "hstsim_version" and "total_samples" as campaign.json
 /// writes them. Strict: unknown fields are refused. Throws codec::CodecError.
 CampaignSpec campaign_spec_from_json(const nlohmann::json& j, const std::string& base_dir);
 /// Reads and parses a campaign file (JSON). Throws codec::CodecError.

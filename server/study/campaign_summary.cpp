@@ -63,7 +63,7 @@ void write_worst_files(const Campaign& campaign, const std::string& dir, const s
     fs::create_directories(file.parent_path(), ec);
     if (ec) throw std::runtime_error("cannot create " + file.parent_path().string() + ": " + ec.message());
     std::ofstream out(file, std::ios::binary);
-    out << sample_scenario_file(campaign, w.sample).dump(2) << "\n";
+    out << sample_scenario_file(campaign, w.sample, w.controller).dump(2) << "\n";
     if (!out) throw std::runtime_error("cannot write " + file.string());
   }
 }

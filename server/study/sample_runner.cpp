@@ -28,9 +28,11 @@ std::string run_message(const runtime::HeadlessRun& run) {
   return s;
 }
 
-std::string controller_of(const json& scenario) {
+/// The rows' controller names when the drawn scenario is invalid and no run could be built.
+std::vector<std::string> names_of(const Campaign& campaign, const json& scenario) {
+  if (!campaign.compare_names().empty()) return campaign.compare_names();
   const json& c = scenario["controller"]["kind"];
-  return c.is_string() ? c.get<std::string>() : "";
+  return {c.is_string() ? c.get<std::string>() : ""};
 }
 
 }  // namespace
@@ -38,42 +40,51 @@ std::string controller_of(const json& scenario) {
 SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const std::function<bool()>& interrupted) {
   const std::vector<json> values = campaign.draws(sample);
   const json scenario_json = campaign.scenario_json(values);
-  const std::string controller = controller_of(scenario_json);
   SampleResult out;
-  Scenario sc;
+  std::vector<codec::ComparedRun> runs;
   try {
-    sc = codec::scenario_from_json(scenario_json);
+    runs = campaign.runs(scenario_json);
   } catch (const codec::CodecError& e) {
-    append_result_row(out.rows, sample, values, controller, "invalid", nullptr, joined(e.errors()));
-    out.failed = 1;
+    for (const std::string& name : names_of(campaign, scenario_json)) {
+      append_result_row(out.rows, sample, values, name, "invalid", nullptr, joined(e.errors()));
+      ++out.failed;
+    }
     return out;
   }
-  try {
-    const runtime::HeadlessRun run = runtime::run_headless(sc, [&](const Simulation&) {
-      if (interrupted()) throw SampleInterrupted{};
-    });
-    const json report = codec::run_report_to_json(sc, run, 0.0);
-    const std::string status = report["status"].get<std::string>();
-    append_result_row(out.rows, sample, values, controller, status, report, run_message(run));
-    out.failed = status == "finished" ? 0 : 1;
-  } catch (const SampleInterrupted&) {
-    throw;
-  } catch (const std::exception& e) {
-    append_result_row(out.rows, sample, values, controller, "error", nullptr, e.what());
-    out.failed = 1;
+  // The compared controllers one after another, in the list's order, each on its own copy.
+  for (const codec::ComparedRun& r : runs) {
+    try {
+      const runtime::HeadlessRun run = runtime::run_headless(r.scenario, [&](const Simulation&) {
+        if (interrupted()) throw SampleInterrupted{};
+      });
+      const json report = codec::run_report_to_json(r.scenario, run, 0.0);
+      const std::string status = report["status"].get<std::string>();
+      append_result_row(out.rows, sample, values, r.name, status, report, run_message(run));
+      out.failed += status == "finished" ? 0 : 1;
+    } catch (const SampleInterrupted&) {
+      throw;
+    } catch (const std::exception& e) {
+      append_result_row(out.rows, sample, values, r.name, "error", nullptr, e.what());
+      ++out.failed;
+    }
   }
   return out;
 }
 
-json sample_scenario_file(const Campaign& campaign, std::uint64_t sample) {
+json sample_scenario_file(const Campaign& campaign, std::uint64_t sample, const std::string& controller) {
   const std::vector<json> values = campaign.draws(sample);
-  Scenario sc = codec::scenario_from_json(campaign.scenario_json(values));
+  const std::vector<codec::ComparedRun> runs = campaign.runs(campaign.scenario_json(values));
+  const codec::ComparedRun* run = &runs.front();
+  for (const codec::ComparedRun& r : runs)
+    if (r.name == controller) run = &r;
+  Scenario sc = run->scenario;
   const std::vector<std::string> columns = campaign.columns();
   std::string drawn;
   for (std::size_t k = 0; k < values.size(); ++k)
     drawn += (k ? ", " : "") + columns[k] + " = " + (values[k].is_string() ? values[k].get<std::string>() : values[k].dump());
+  const std::string compared = campaign.compare_names().empty() ? "" : ", controller " + run->name;
   sc.description = "sample " + std::to_string(sample) + " of a campaign on " + sc.name + " (seed " +
-                   std::to_string(campaign.spec().seed) + ")" + (drawn.empty() ? "" : ": " + drawn);
+                   std::to_string(campaign.spec().seed) + compared + ")" + (drawn.empty() ? "" : ": " + drawn);
   sc.name = sc.name + " sample " + std::to_string(sample);
   return codec::scenario_to_json(sc);
 }

@@ -28,9 +28,10 @@ struct SampleInterrupted {};
 /// the runs (every 0.1 s of simulated time in the presets).
 SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const std::function<bool()>& interrupted);
 
-/// The scenario of a sample as a file `hstsim run` reproduces it from: the complete form, named
+/// The scenario of a sample as a file `hstsim run` reproduces its row from: the complete form
+/// with that row's controller (in a comparison, the run named `controller`), named
 /// "<base> sample <i>", its description listing the drawn values. Throws codec::CodecError when
 /// the drawn scenario is invalid.
-nlohmann::json sample_scenario_file(const Campaign& campaign, std::uint64_t sample);
+nlohmann::json sample_scenario_file(const Campaign& campaign, std::uint64_t sample, const std::string& controller = "");
 
 }  // namespace hstsim::study

@@ -230,6 +230,49 @@ TEST_F(BatchCommand, HstsimRunReproducesEveryWorstSample) {
   }
 }
 
+// --compare: one row per controller and sample, in the list's order, the summary per controller;
+// with a file's own compare list (controller objects) the same; mistakes named.
+TEST_F(BatchCommand, CompareRunsEveryControllerOnEverySample) {
+  ASSERT_EQ(batch(kCampaign + " --samples 3 --compare adaptive,fixed_gain,pid --out " + out("c")).status, 0);
+  const std::string table = slurp(dir_ / "c" / "results.csv");
+  std::vector<std::string> lines;
+  {
+    std::istringstream in(table);
+    for (std::string l; std::getline(in, l);) lines.push_back(l);
+  }
+  ASSERT_EQ(lines.size(), 1u + 3u * 3u) << table;
+  const char* order[] = {"adaptive", "fixed_gain", "pid"};
+  for (std::size_t i = 1; i < lines.size(); ++i) {
+    std::istringstream row(lines[i]);
+    std::vector<std::string> f;
+    for (std::string x; std::getline(row, x, ',');) f.push_back(x);
+    ASSERT_GE(f.size(), 5u);
+    EXPECT_EQ(f[0], std::to_string((i - 1) / 3)) << lines[i];
+    EXPECT_EQ(f[4], order[(i - 1) % 3]) << lines[i];  // sample, three drawn values, controller
+  }
+  const json summary = json::parse(slurp(dir_ / "c" / "summary.json"));
+  for (const char* kind : order) EXPECT_EQ(summary["controllers"][kind]["count"], 3) << kind;
+  EXPECT_EQ(json::parse(slurp(dir_ / "c" / "campaign.json"))["compare"], json::array({"adaptive", "fixed_gain", "pid"}));
+
+  // The scenario file's own list, objects with names.
+  json sc = json::parse(slurp(fs::path(HSTSIM_SOURCE_DIR) / "assets" / "scenarios" / "paper-case2.json"));
+  sc["compare"] = json::array({json{{"name", "sgn"}}, json{{"name", "sat"}, {"switching", {{"kind", "sat"}}}}});
+  std::ofstream(dir_ / "cmp.json") << sc.dump();
+  ASSERT_EQ(batch("batch --quiet --scenario " + out("cmp.json") + " --duration 60 --samples 2 --vary faults[0].from=uniform(10,50) --out " +
+                  out("d"))
+                .status,
+            0)
+      << slurp(dir_ / "stderr.txt");
+  const json s2 = json::parse(slurp(dir_ / "d" / "summary.json"));
+  EXPECT_EQ(s2["controllers"]["sgn"]["count"], 2);
+  EXPECT_EQ(s2["controllers"]["sat"]["count"], 2);
+
+  const Exit both = batch(kCampaign + " --samples 3 --compare adaptive,pid --controller pid --out " + out("e"));
+  EXPECT_EQ(both.status, 2);
+  EXPECT_NE(both.err.find("--controller"), std::string::npos) << both.err;
+  EXPECT_FALSE(fs::exists(dir_ / "e" / "results.csv"));
+}
+
 TEST_F(BatchCommand, TheProgressBarShowsDoneFailedRateAndEtaOnATerminalOnly) {
   int master = -1;
   const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);

@@ -1,6 +1,7 @@
 # Campaigns (server/study): the draws, the design, the directory's life, the summary and the
 # plots (PNGs decoded with the renderer tests' libpng reader).
 add_executable(study_tests
+  campaign_compare_test.cpp
   campaign_design_test.cpp
   campaign_directory_test.cpp
   campaign_plots_test.cpp

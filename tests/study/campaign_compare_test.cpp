@@ -1,0 +1,147 @@
+// Controllers side by side in a campaign: every sample runs each compared controller on its own
+// copy of the drawn scenario, one results row each, and each row is the row that controller gets
+// when the same campaign runs it alone (--controller). The summary and worst/ go per controller.
+
+#include <gtest/gtest.h>
+
+#include <filesystem>
+#include <map>
+
+#include "engine/runtime/headless_run.hpp"
+#include "server/codec/run_report.hpp"
+#include "server/codec/scenario_codec.hpp"
+#include "server/study/campaign_directory.hpp"
+#include "server/study/results_table.hpp"
+#include "server/study/sample_runner.hpp"
+#include "study_fixture.hpp"
+
+namespace hstsim::study {
+namespace {
+
+namespace fs = std::filesystem;
+using nlohmann::json;
+
+CampaignSpec compare_spec(std::uint64_t samples = 6) {
+  CampaignSpec s = test::small_spec(samples);
+  s.compare = json::array({"adaptive", "fixed_gain", "pid"});
+  return s;
+}
+
+/// Where the controller column is: after the sample number and the drawn values.
+std::size_t controller_column(const Campaign& c) { return 1 + c.columns().size(); }
+
+/// The rows of a sample, without its controller column, keyed by controller.
+std::map<std::string, std::vector<std::string>> rows_by_controller(const std::string& rows, std::size_t controller) {
+  std::map<std::string, std::vector<std::string>> out;
+  std::size_t at = 0;
+  while (at < rows.size()) {
+    const std::size_t end = rows.find('\n', at);
+    std::vector<std::string> f = split_csv_line(rows.substr(at, end - at));
+    const std::string name = f.at(controller);
+    f.erase(f.begin() + static_cast<long>(controller));
+    out[name] = f;
+    at = end + 1;
+  }
+  return out;
+}
+
+TEST(CampaignCompare, EachSampleRunsEveryControllerAsItRunsAlone) {
+  const Campaign c(compare_spec());
+  ASSERT_EQ(c.rows_per_sample(), 3u);
+  EXPECT_EQ(c.compare_names(), (std::vector<std::string>{"adaptive", "fixed_gain", "pid"}));
+  int invalid = 0;
+  for (std::uint64_t i = 0; i < c.total(); ++i) {
+    const SampleResult together = run_sample(c, i, [] { return false; });
+    const auto rows = rows_by_controller(together.rows, controller_column(c));
+    ASSERT_EQ(rows.size(), 3u) << together.rows;
+    int failed = 0;
+    for (const char* kind : {"adaptive", "fixed_gain", "pid"}) {
+      CampaignSpec alone = test::small_spec(6);
+      alone.controller = kind;
+      const Campaign by_itself(alone);
+      const SampleResult one = run_sample(by_itself, i, [] { return false; });
+      const auto row = rows_by_controller(one.rows, controller_column(by_itself));
+      ASSERT_EQ(row.count(kind), 1u);
+      EXPECT_EQ(rows.at(kind), row.at(kind)) << "sample " << i << ", " << kind;
+      failed += one.failed;
+      if (row.at(kind).at(controller_column(c)) == "invalid") ++invalid;  // status follows controller
+    }
+    EXPECT_EQ(together.failed, failed) << "sample " << i;
+  }
+  // The fixture draws motor 17 of 16 now and then: an invalid sample is invalid for each controller.
+  EXPECT_EQ(invalid % 3, 0);
+}
+
+TEST(CampaignCompare, ControllerObjectsWithNamesAreRunsOfTheirOwn) {
+  CampaignSpec s = compare_spec();
+  s.compare = json::array({json{{"name", "sgn"}, {"switching", {{"kind", "sign"}}}}, json{{"name", "sat"}, {"switching", {{"kind", "sat"}}}}});
+  const Campaign c(s);
+  EXPECT_EQ(c.compare_names(), (std::vector<std::string>{"sgn", "sat"}));
+  const auto runs = c.runs(c.scenario_json(c.draws(0)));
+  ASSERT_EQ(runs.size(), 2u);
+  EXPECT_NE(codec::scenario_to_json(runs[0].scenario)["controller"], codec::scenario_to_json(runs[1].scenario)["controller"]);
+}
+
+TEST(CampaignCompare, MistakesAreNamedAndRefusedBeforeAnythingRuns) {
+  CampaignSpec s = compare_spec();
+  s.controller = "pid";
+  try {
+    (void)Campaign(s);
+    FAIL() << "--controller with a comparison was accepted";
+  } catch (const codec::CodecError& e) {
+    EXPECT_EQ(e.errors().front().path, "--controller");
+  }
+  s = compare_spec();
+  s.compare = json::array({"adaptive", json{{"name", "x"}, {"no_such_field", 1}}});
+  try {
+    (void)Campaign(s);
+    FAIL() << "an unknown controller field was accepted";
+  } catch (const codec::CodecError& e) {
+    EXPECT_NE(e.errors().front().path.find("compare[1]"), std::string::npos) << to_string(e.errors().front());
+  }
+}
+
+TEST(CampaignCompare, TheListTravelsThroughCampaignJson) {
+  const CampaignSpec s = compare_spec();
+  const CampaignSpec back = campaign_spec_from_json(campaign_spec_to_json(s, 6), "");
+  EXPECT_EQ(back, s);
+}
+
+class CampaignCompareDirectory : public test::TempDirTest {};
+
+TEST_F(CampaignCompareDirectory, SummaryAndWorstFilesPerControllerReproduceTheirRows) {
+  const CampaignSpec s = compare_spec(8);
+  const std::size_t controller = controller_column(Campaign(s));
+  BatchOptions o;
+  o.jobs = 2;
+  ASSERT_TRUE(start_campaign(s, {}, dir("c"), o).finished);
+  const json summary = json::parse(test::slurp(fs::path(dir("c")) / "summary.json"));
+  const std::string rows = test::slurp(fs::path(dir("c")) / "results.csv");
+  const std::vector<std::string> header = split_csv_line(rows.substr(0, rows.find('\n')));
+  for (const char* kind : {"adaptive", "fixed_gain", "pid"}) {
+    ASSERT_TRUE(summary["controllers"].contains(kind)) << summary.dump();
+    EXPECT_EQ(summary["controllers"][kind]["count"], 8) << kind;
+    ASSERT_FALSE(summary["controllers"][kind]["worst"].empty()) << kind;
+    for (const json& w : summary["controllers"][kind]["worst"]) {
+      const std::string file = w["file"].get<std::string>();
+      EXPECT_NE(file.find(std::string("worst/") + kind + "/"), std::string::npos) << file;
+      const Scenario sc = codec::scenario_from_text(test::slurp(fs::path(dir("c")) / file));
+      EXPECT_EQ(codec::scenario_to_json(sc)["controller"]["kind"], kind) << file;
+      const json report = codec::run_report_to_json(sc, runtime::run_headless(sc, [](const Simulation&) {}), 0.0);
+      // The row of this sample and controller.
+      std::vector<std::string> f;
+      for (std::size_t at = rows.find('\n') + 1; at < rows.size(); at = rows.find('\n', at) + 1) {
+        std::vector<std::string> line = split_csv_line(rows.substr(at, rows.find('\n', at) - at));
+        if (line.at(0) == std::to_string(w["sample"].get<int>()) && line.at(controller) == kind) f = line;
+      }
+      ASSERT_EQ(f.size(), header.size()) << "no row for sample " << w["sample"] << " and " << kind;
+      for (std::size_t k = 0; k < header.size(); ++k)
+        if (report.contains(header[k]) && report[header[k]].is_number()) {
+          EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << file << " " << header[k];
+        }
+    }
+  }
+}
+
+}  // namespace
+}  // namespace hstsim::study
