@@ -1,16 +1,14 @@
 // Controllers side by side in a campaign: every sample runs each compared controller on its own
 // copy of the drawn scenario, one results row each, and each row is the row that controller gets
-// when the same campaign runs it alone (--controller). The summary and worst/ go per controller.
+// when the same campaign runs it alone (--controller). The summary and worst/ per controller:
+// campaign_summary_test.cpp.
 
 #include <gtest/gtest.h>
 
 #include <filesystem>
 #include <map>
 
-#include "engine/runtime/headless_run.hpp"
-#include "server/codec/run_report.hpp"
 #include "server/codec/scenario_codec.hpp"
-#include "server/study/campaign_directory.hpp"
 #include "server/study/results_table.hpp"
 #include "server/study/sample_runner.hpp"
 #include "study_fixture.hpp"
@@ -105,42 +103,6 @@ TEST(CampaignCompare, TheListTravelsThroughCampaignJson) {
   const CampaignSpec s = compare_spec();
   const CampaignSpec back = campaign_spec_from_json(campaign_spec_to_json(s, 6), "");
   EXPECT_EQ(back, s);
-}
-
-class CampaignCompareDirectory : public test::TempDirTest {};
-
-TEST_F(CampaignCompareDirectory, SummaryAndWorstFilesPerControllerReproduceTheirRows) {
-  const CampaignSpec s = compare_spec(8);
-  const std::size_t controller = controller_column(Campaign(s));
-  BatchOptions o;
-  o.jobs = 2;
-  ASSERT_TRUE(start_campaign(s, {}, dir("c"), o).finished);
-  const json summary = json::parse(test::slurp(fs::path(dir("c")) / "summary.json"));
-  const std::string rows = test::slurp(fs::path(dir("c")) / "results.csv");
-  const std::vector<std::string> header = split_csv_line(rows.substr(0, rows.find('\n')));
-  for (const char* kind : {"adaptive", "fixed_gain", "pid"}) {
-    ASSERT_TRUE(summary["controllers"].contains(kind)) << summary.dump();
-    EXPECT_EQ(summary["controllers"][kind]["count"], 8) << kind;
-    ASSERT_FALSE(summary["controllers"][kind]["worst"].empty()) << kind;
-    for (const json& w : summary["controllers"][kind]["worst"]) {
-      const std::string file = w["file"].get<std::string>();
-      EXPECT_NE(file.find(std::string("worst/") + kind + "/"), std::string::npos) << file;
-      const Scenario sc = codec::scenario_from_text(test::slurp(fs::path(dir("c")) / file));
-      EXPECT_EQ(codec::scenario_to_json(sc)["controller"]["kind"], kind) << file;
-      const json report = codec::run_report_to_json(sc, runtime::run_headless(sc, [](const Simulation&) {}), 0.0);
-      // The row of this sample and controller.
-      std::vector<std::string> f;
-      for (std::size_t at = rows.find('\n') + 1; at < rows.size(); at = rows.find('\n', at) + 1) {
-        std::vector<std::string> line = split_csv_line(rows.substr(at, rows.find('\n', at) - at));
-        if (line.at(0) == std::to_string(w["sample"].get<int>()) && line.at(controller) == kind) f = line;
-      }
-      ASSERT_EQ(f.size(), header.size()) << "no row for sample " << w["sample"] << " and " << kind;
-      for (std::size_t k = 0; k < header.size(); ++k)
-        if (report.contains(header[k]) && report[header[k]].is_number()) {
-          EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << file << " " << header[k];
-        }
-    }
-  }
 }
 
 }  // namespace

@@ -99,26 +99,58 @@ TEST_F(CampaignSummary, CountsPercentilesAndTheWorstAreThoseOfTheTable) {
   }
 }
 
-TEST_F(CampaignSummary, AWorstFileRunsToItsRowsMetrics) {
-  const CampaignSpec s = test::small_spec(12);
+/// Runs the campaign of `s` and checks every worst file of every controller: it lies under
+/// worst/<controller>/, names its sample, and `hstsim run` on it gives that row's metrics.
+/// Returns the summary.
+json expect_worst_files_reproduce_their_rows(const CampaignSpec& s, const std::string& dir) {
   const Campaign c(s);
+  const std::size_t controller = 1 + c.columns().size();  // after the sample and the drawn values
   BatchOptions o;
   o.jobs = 2;
-  ASSERT_TRUE(start_campaign(s, {}, dir("c"), o).finished);
-  const json summary = json::parse(test::slurp(fs::path(dir("c")) / "summary.json"));
-  const std::string rows = test::slurp(fs::path(dir("c")) / "results.csv");
+  EXPECT_TRUE(start_campaign(s, {}, dir, o).finished);
+  const json summary = json::parse(test::slurp(fs::path(dir) / "summary.json"));
+  const std::string rows = test::slurp(fs::path(dir) / "results.csv");
   const std::vector<std::string> header = split_csv_line(rows.substr(0, rows.find('\n')));
-  for (const json& w : summary["controllers"]["adaptive"]["worst"]) {
-    const Scenario sc = codec::scenario_from_text(test::slurp(fs::path(dir("c")) / w["file"].get<std::string>()));
-    EXPECT_NE(sc.name.find("sample " + std::to_string(w["sample"].get<int>())), std::string::npos);
-    const json report = codec::run_report_to_json(sc, runtime::run_headless(sc, [](const Simulation&) {}), 0.0);
-    const std::string key = "\n" + std::to_string(w["sample"].get<int>()) + ",";
-    const std::size_t at = rows.find(key) + 1;
-    const std::vector<std::string> f = split_csv_line(rows.substr(at, rows.find('\n', at) - at));
-    for (std::size_t k = 0; k < header.size(); ++k)
-      if (report.contains(header[k]) && report[header[k]].is_number()) {
-        EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << header[k];
+  for (const auto& [name, per] : summary["controllers"].items()) {
+    EXPECT_FALSE(per["worst"].empty()) << name;
+    for (const json& w : per["worst"]) {
+      const std::string file = w["file"].get<std::string>();
+      EXPECT_EQ(file.rfind("worst/" + name + "/", 0), 0u) << file;
+      const Scenario sc = codec::scenario_from_text(test::slurp(fs::path(dir) / file));
+      EXPECT_NE(sc.name.find("sample " + std::to_string(w["sample"].get<int>())), std::string::npos);
+      const json report = codec::run_report_to_json(sc, runtime::run_headless(sc, [](const Simulation&) {}), 0.0);
+      std::vector<std::string> f;  // the row of this sample and controller
+      for (std::size_t at = rows.find('\n') + 1; at < rows.size(); at = rows.find('\n', at) + 1) {
+        std::vector<std::string> line = split_csv_line(rows.substr(at, rows.find('\n', at) - at));
+        if (line.at(0) == std::to_string(w["sample"].get<int>()) && line.at(controller) == name) f = line;
       }
+      EXPECT_EQ(f.size(), header.size()) << "no row for sample " << w["sample"] << " and " << name;
+      if (f.size() != header.size()) continue;
+      for (std::size_t k = 0; k < header.size(); ++k)
+        if (report.contains(header[k]) && report[header[k]].is_number()) {
+          EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << file << " " << header[k];
+        }
+    }
+  }
+  return summary;
+}
+
+TEST_F(CampaignSummary, AWorstFileRunsToItsRowsMetrics) {
+  const json summary = expect_worst_files_reproduce_their_rows(test::small_spec(12), dir("c"));
+  EXPECT_EQ(summary["controllers"].size(), 1u);
+  EXPECT_EQ(summary["controllers"]["adaptive"]["count"], 12);
+}
+
+// In a comparison each controller has its own worst samples, each file the drawn scenario with
+// that row's controller.
+TEST_F(CampaignSummary, AComparisonsWorstFilesRunToTheirControllersRows) {
+  CampaignSpec s = test::small_spec(8);
+  s.compare = json::array({"adaptive", "fixed_gain", "pid"});
+  const json summary = expect_worst_files_reproduce_their_rows(s, dir("c"));
+  for (const char* kind : {"adaptive", "fixed_gain", "pid"}) {
+    EXPECT_EQ(summary["controllers"][kind]["count"], 8) << kind;
+    for (const json& w : summary["controllers"][kind]["worst"])
+      EXPECT_EQ(json::parse(test::slurp(fs::path(dir("c")) / w["file"].get<std::string>()))["controller"]["kind"], kind);
   }
 }
 
