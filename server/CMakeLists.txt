@@ -21,6 +21,7 @@ add_library(hstsim_codec STATIC
   codec/comparison.cpp
   codec/foxglove_codec.cpp
   codec/trace_csv.cpp
+  codec/trace_export.cpp
   ${HSTSIM_PRESETS_CPP}
 )
 target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_version hstsim_warnings)
@@ -58,6 +59,7 @@ add_library(hstsim_api STATIC
   http/api.cpp
   http/api_context.cpp
   http/base_path.cpp
+  http/export_pool.cpp
   http/fault_handlers.cpp
   http/gain_handlers.cpp
   http/history_handlers.cpp

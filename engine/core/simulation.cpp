@@ -447,6 +447,7 @@ void Simulation::step() {
   const bool hit_grid = t_grid <= t_min + tol_;
   const double t_next = hit_bp ? t_bp : (hit_grid ? t_grid : t_out);
   if (hit_grid) ++k_;
+  at_grid_ = hit_grid;
 
   loop_.step(t_, t_next, hit_grid && k_ % SineBank::kResyncSteps == 0, y_, k1_, out_, scratch_);
   last_h_ = t_next - t_;

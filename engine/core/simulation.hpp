@@ -133,6 +133,10 @@ class Simulation {
   const StepPoint& point() const { return point_; }
   /// True right after a step (or construction) landed on the output grid j * output_every.
   bool at_output() const { return at_output_; }
+  /// True right after a step (or construction) landed on the step grid k * dt (a switching
+  /// instant between two grid points is not on it); grid_index() is that k.
+  bool at_grid() const { return at_grid_; }
+  std::int64_t grid_index() const { return k_; }
   Sample sample() const;
   /// The LightSample channels at the current point (no allocation).
   void light_sample(LightSample& out) const;
@@ -221,6 +225,7 @@ class Simulation {
   std::int64_t out_j_ = 0;  // next output index
   std::size_t sched_cursor_ = 0;
   bool at_output_ = false;
+  bool at_grid_ = true;  // the start, t = 0, is grid point 0
   double tol_ = 0.0;  // s, two instants closer than this are one
   std::uint64_t steps_ = 0;
   double last_h_ = 0.0;

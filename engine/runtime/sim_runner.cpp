@@ -157,14 +157,17 @@ std::uint64_t SimRunner::last_event_seq() const {
   return event_seq_;
 }
 
-Scenario SimRunner::export_session() const {
+Scenario SimRunner::export_session() const { return export_recorded_session().scenario; }
+
+SimRunner::RecordedSession SimRunner::export_recorded_session() const {
   std::lock_guard lk(mu_);
+  const double t = history_.last_time();
   Scenario s = base_;
   // The file's own schedule comes first at equal times, as the live run applied it first.
   s.schedule.insert(s.schedule.end(), log_.begin(), log_.end());
   std::stable_sort(s.schedule.begin(), s.schedule.end(), [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at < b.at; });
   if (!log_.empty()) s.description = (s.description.empty() ? "" : s.description + " ") + "(live session export)";
-  return s;
+  return {std::move(s), std::isnan(t) ? 0.0 : t};
 }
 
 RunnerStats SimRunner::stats() const {

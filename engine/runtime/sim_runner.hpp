@@ -139,6 +139,13 @@ class SimRunner {
   /// (reset or load) in its schedule at the simulated time it took effect. `hstsim run` replays
   /// it bit for bit.
   Scenario export_session() const;
+  /// The same export, with the time up to which the history holds the run, read together: a
+  /// replay of `scenario` to `t` is the run so far.
+  struct RecordedSession {
+    Scenario scenario;
+    double t = 0.0;  // s
+  };
+  RecordedSession export_recorded_session() const;
   RunnerStats stats() const;
 
   /// Stops the thread and drops unanswered commands (their completions are destroyed, not

@@ -39,6 +39,10 @@ int main(int argc, char** argv) {
       ->delimiter(',')
       ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
+  run_cmd->add_option("--every-steps", run.every_steps,
+                      "a trace row every N steps of dt (1: every step) instead of --output-every; the trajectory is unchanged")
+      ->check(CLI::PositiveNumber)
+      ->excludes("--output-every");
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "no progress bar");
 

@@ -7,9 +7,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
-#include <optional>
 
-#include "engine/core/lyapunov_monitor.hpp"
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
@@ -63,19 +61,18 @@ fs::path named(const fs::path& dir, const std::string& stem, const std::string& 
 }
 
 /// One run into its trace file; throws on a write failure.
-runtime::HeadlessRun run_one(const Scenario& sc, const fs::path& trace_path, ProgressBar& bar, std::size_t index,
-                             std::size_t count) {
+runtime::HeadlessRun run_one(const Scenario& sc, const runtime::HeadlessOptions& ho, const fs::path& trace_path,
+                             ProgressBar& bar, std::size_t index, std::size_t count) {
   codec::TraceCsvFile trace(trace_path.string(), xi_size(sc.controller));
-  LightSample row;  // reused: light_sample() does not allocate
-  std::optional<LyapunovMonitor> monitor;  // the V2 column
-  runtime::HeadlessRun run = runtime::run_headless(sc, [&](const Simulation& sim) {
-    if (!monitor) monitor.emplace(sim);
-    sim.light_sample(row);
-    monitor->annotate(row);
-    trace.write(row);
-    if (bar.due())
-      bar.update((static_cast<double>(index) + sim.time() / sc.duration) / static_cast<double>(count), time_text(sim.time()));
-  });
+  runtime::HeadlessRun run = runtime::run_headless_rows(
+      sc,
+      [&](const LightSample& row, const Simulation& sim) {
+        trace.write(row);
+        if (bar.due())
+          bar.update((static_cast<double>(index) + sim.time() / sc.duration) / static_cast<double>(count),
+                     time_text(sim.time()));
+      },
+      ho);
   trace.close();
   return run;
 }
@@ -120,7 +117,7 @@ int run_command(const RunOptions& o) {
     const Scenario& sc = runs[i].scenario;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      results.push_back(run_one(sc, named(dir, "trace", runs[i].name, ".csv"), bar, i, runs.size()));
+      results.push_back(run_one(sc, {o.every_steps}, named(dir, "trace", runs[i].name, ".csv"), bar, i, runs.size()));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
       return 2;

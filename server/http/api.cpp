@@ -25,7 +25,7 @@ HttpResponse with_allow(HttpResponse r, const std::string& allowed) {
 
 Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
          SnapshotService* snapshots, const BasePath& mount)
-    : openapi_(openapi_document(mount)), ctx_{runner, guard, metrics, files, snapshots, openapi_, state_} {}
+    : openapi_(openapi_document(mount)), ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_} {}
 
 std::string openapi_document(const BasePath& mount) {
   if (mount.is_root()) return openapi_document();

@@ -12,6 +12,7 @@
 #include "engine/runtime/sim_runner.hpp"
 #include "server/http/api_context.hpp"
 #include "server/http/base_path.hpp"
+#include "server/http/export_pool.hpp"
 #include "server/http/http_types.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
@@ -55,6 +56,9 @@ class Api {
  private:
   std::string openapi_;  // before ctx_, which refers to it
   StateCache state_;     // likewise
+  /// Two replays at a time (the machine's other cores belong to the run and the I/O), two more
+  /// waiting. A job holds what it answers with (its scenario, its respond), nothing of ctx_.
+  ExportPool exports_{2, 2};
   ApiContext ctx_;
 };
 

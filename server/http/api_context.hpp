@@ -19,6 +19,7 @@ class ServerMetrics;
 class StaticFiles;
 class SnapshotService;
 class StateCache;
+class ExportPool;
 
 struct ApiContext {
   runtime::SimRunner& runner;
@@ -26,6 +27,7 @@ struct ApiContext {
   ServerMetrics& metrics;
   const StaticFiles* files;     // null: no dashboard files
   SnapshotService* snapshots;   // null: no renderer
+  ExportPool& exports;          // the replays of exact trace exports
   const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
   const StateCache& state;      // GET /api/state's body per published snapshot
 };

@@ -1,10 +1,14 @@
-// GET /api/trace (the history as JSON columns or CSV) and GET /api/events.
+// GET /api/trace (the history as JSON columns for plots; CSV as an exact replay) and
+// GET /api/events.
 
 #include <cmath>
+#include <stdexcept>
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/trace_csv.hpp"
+#include "server/codec/trace_export.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/export_pool.hpp"
 
 namespace hstsim::http {
 
@@ -15,19 +19,51 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   const double from = query_number(req, "from").value_or(-kInf);
   const double to = query_number(req, "to").value_or(kInf);
   if (to < from) throw codec::CodecError("to", "must not be before from");
-  const double mp = query_number(req, "max_points").value_or(5000);
-  if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
-    throw codec::CodecError("max_points", "must be an integer within 2..1000000");
+  const std::optional<double> mp_given = query_number(req, "max_points");
+  const std::optional<double> every = query_number(req, "every_steps");
   std::string format = "json";
   if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
   if (format != "json" && format != "csv") throw codec::CodecError("format", "must be json or csv");
-  const runtime::HistoryColumns h = ctx.runner.history(from, to, static_cast<std::size_t>(mp));
-  if (format == "csv") {
-    HttpResponse r{200, "text/csv; charset=utf-8", codec::history_to_csv(h), {}};
-    r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.csv\"");
-    return respond(r);
+  const bool file = format != "json";
+  const double mp = mp_given.value_or(file ? 1e6 : 5000);
+  if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
+    throw codec::CodecError("max_points", "must be an integer within 2..1000000");
+  if (every && !file) throw codec::CodecError("every_steps", "applies to format=csv only (JSON is the history, for plots)");
+  if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
+    throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
+  if (!file) {
+    const runtime::HistoryColumns h = ctx.runner.history(from, to, static_cast<std::size_t>(mp));
+    return respond({200, "application/json", codec::history_to_json(h, 0), {}});
   }
-  respond({200, "application/json", codec::history_to_json(h, 0), {}});
+
+  // A file of the run over [from, to]: replayed from the session on the export pool, never read
+  // from the history (whose older part is min/max envelopes), so every row is the state at its
+  // time stamp, as `hstsim run` on the session export writes it.
+  runtime::SimRunner::RecordedSession session = ctx.runner.export_recorded_session();
+  codec::TraceExportRequest er;
+  er.from = std::max(from, 0.0);
+  er.to = std::min(to, session.t);
+  er.every_steps = every ? static_cast<std::uint64_t>(*every) : 0;
+  er.max_rows = static_cast<std::size_t>(mp);
+  if (codec::export_row_bound(session.scenario, er) > static_cast<double>(er.max_rows))
+    codec::replay_trace(session.scenario, er, {});  // throws the refusal naming the parameter
+  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, respond](const std::atomic<bool>& stop) {
+    try {
+      HttpResponse r{200, "text/csv; charset=utf-8", codec::replay_trace_csv(sc, er, &stop), {}};
+      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.csv\"");
+      respond(std::move(r));
+    } catch (const codec::ExportCancelled&) {
+      // The server is shutting down: nobody is left to answer.
+    } catch (const codec::CodecError& e) {
+      respond(error_response(e.errors()));
+    } catch (const std::exception& e) {
+      respond(error_response(500, "", std::string("export failed: ") + e.what()));
+    }
+  });
+  if (!queued)
+    respond(error_response(503, "", "the server is already replaying " +
+                                        std::to_string(ctx.exports.workers() + ctx.exports.capacity()) +
+                                        " exports; retry shortly"));
 }
 
 void get_events(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

@@ -14,6 +14,7 @@
 #include <sstream>
 #include <thread>
 
+#include "server/codec/trace_csv.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -40,7 +41,141 @@ std::map<std::string, std::string> rows_by_time(const std::string& csv, std::str
   return rows;
 }
 
-class ExportReplay : public ServerFixture {};
+class ExportReplay : public ServerFixture {
+ protected:
+  /// `hstsim run` on `session` with `extra` options; its trace.csv.
+  std::string run_trace(const std::string& session, const std::string& extra) {
+    const std::filesystem::path file = base_ / "session.json", out = base_ / "replay";
+    std::ofstream(file) << session;
+    const std::string cmd = std::string(HSTSIM_BIN) + " run --quiet --scenario " + file.string() + " --out " + out.string() + extra;
+    const int st = std::system(cmd.c_str());
+    EXPECT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+    std::ifstream tf(out / "trace.csv");
+    std::stringstream trace;
+    trace << tf.rdbuf();
+    return trace.str();
+  }
+};
+
+/// The first `rows` lines of `text` after its header, with the header.
+std::string head_lines(const std::string& text, std::size_t lines) {
+  std::size_t pos = 0;
+  for (std::size_t i = 0; i < lines && pos != std::string::npos; ++i) {
+    pos = text.find('\n', pos);
+    if (pos != std::string::npos) ++pos;
+  }
+  return pos == std::string::npos ? text : text.substr(0, pos);
+}
+
+std::size_t line_count(const std::string& text) { return static_cast<std::size_t>(std::count(text.begin(), text.end(), '\n')); }
+
+// Issue 15's case: paper-case3 with a loss of effectiveness, a gain change, a lock-in-place and a
+// repair, run live past the 10-minute raw window. A CSV of the whole run is a replay of the
+// session: byte for byte `hstsim run` on the exported session, on the output grid and at every
+// 10th step, and the raw history's rows where it still has them. (The CSV used to be read from the
+// history, whose part older than 10 minutes is min/max envelopes: rows that never happened.)
+TEST_F(ExportReplay, CsvOfTheWholeRunIsTheReplay) {
+  start(options(), nullptr, "paper-case3");
+  auto ok = [&](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
+  ok(post("/api/control", {{"action", "step"}, {"steps", 150003}}));
+  ok(post("/api/faults", {{"motor", 2}, {"effectiveness", 0.4}}));
+  ok(post("/api/control", {{"action", "step"}, {"steps", 69041}}));
+  ok(post("/api/gains", {{"r2", 2.5}}));
+  ok(post("/api/speed", {{"factor", 1000}}));
+  ok(post("/api/control", {{"action", "start"}}));
+  std::this_thread::sleep_for(100ms);  // live, paced steps: the next commands land where they land
+  ok(post("/api/faults", {{"motor", 6}, {"lock_in_place", true}}));
+  std::this_thread::sleep_for(100ms);
+  ok(post("/api/control", {{"action", "pause"}}));
+  const json faults = get_json("/api/faults");
+  ASSERT_FALSE(faults.empty());
+  ok(request(port_, "DELETE", "/api/faults/" + std::to_string(faults.back()["id"].get<int>())));
+  ok(post("/api/control", {{"action", "step"}, {"steps", 809000 - get_json("/api/state")["steps"].get<std::int64_t>()}}));
+  const double t_end = get_json("/api/state")["t"];
+  ASSERT_GT(t_end, 700.0);  // past the raw window: the history's start is envelopes
+  ASSERT_TRUE(get_json("/api/trace?max_points=1000000")["envelope"].get<bool>());
+
+  const Reply exported = request(port_, "GET", "/api/session/scenario");
+  ASSERT_EQ(exported.status, 200);
+  ASSERT_EQ(json::parse(exported.body)["schedule"].size(), 4u) << exported.body;
+
+  // The dashboard's link: the output grid (0.1 s), from t = 0 to where the run stands.
+  const Reply csv = request(port_, "GET", "/api/trace?format=csv&max_points=1000000");
+  ASSERT_EQ(csv.status, 200) << csv.body;
+  const std::size_t rows = line_count(csv.body) - 1;
+  EXPECT_EQ(rows, static_cast<std::size_t>(std::floor(t_end * 10 + 1e-6)) + 1);
+  EXPECT_EQ(csv.body, head_lines(run_trace(exported.body, ""), rows + 1));
+
+  // Every 10th step (100 Hz, the raw history's rate): the same as hstsim run --every-steps 10.
+  const Reply fine = request(port_, "GET", "/api/trace?format=csv&every_steps=10&from=0");
+  ASSERT_EQ(fine.status, 200) << fine.body;
+  const std::size_t fine_rows = line_count(fine.body) - 1;
+  EXPECT_EQ(fine_rows, static_cast<std::size_t>(std::floor(t_end * 100 + 1e-6)) + 1);
+  const std::string fine_run = run_trace(exported.body, " --every-steps 10");
+  EXPECT_EQ(fine.body, head_lines(fine_run, fine_rows + 1));
+
+  // And the raw history where it has rows: each of them is an export row, to the last digit (V2
+  // aside: the live monitor refits the failed force at a live injection's instant, see above).
+  std::string header, raw_header;
+  auto exported_rows = rows_by_time(fine.body, header);
+  const runtime::HistoryColumns raw = runner_->history(t_end - 590, t_end, 1000000);
+  ASSERT_FALSE(raw.envelope);
+  auto raw_rows = rows_by_time(codec::history_to_csv(raw), raw_header);
+  ASSERT_EQ(raw_header, header);
+  const std::vector<std::string> names = split(header);
+  const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
+  std::size_t compared = 0;
+  for (const auto& [t, row] : raw_rows) {
+    auto it = exported_rows.find(t);
+    ASSERT_NE(it, exported_rows.end()) << "no export row at t = " << t;
+    const std::vector<std::string> a = split(row), b = split(it->second);
+    ASSERT_EQ(a.size(), b.size());
+    for (std::size_t k = 0; k < a.size(); ++k) {
+      if (k == v2 && a[k] != b[k]) {
+        EXPECT_NEAR(std::stod(a[k]), std::stod(b[k]), 1e-12 * std::abs(std::stod(b[k]))) << "V2 at t = " << t;
+        continue;
+      }
+      ASSERT_EQ(a[k], b[k]) << names[k] << " at t = " << t;
+    }
+    ++compared;
+  }
+  EXPECT_GT(compared, 50000u);
+
+  // A range: the rows of [from, to] and nothing else.
+  const Reply part = request(port_, "GET", "/api/trace?format=csv&from=219&to=219.1&every_steps=1");
+  ASSERT_EQ(part.status, 200) << part.body;
+  EXPECT_EQ(line_count(part.body), 1u + 101u);
+  std::string part_header;
+  for (const auto& [t, row] : rows_by_time(part.body, part_header)) {
+    EXPECT_GE(std::stod(t), 219.0);
+    EXPECT_LE(std::stod(t), 219.1);
+  }
+}
+
+TEST_F(ExportReplay, RefusesWhatItCannotExportExactly) {
+  start();
+  auto ok = [&](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
+  ok(post("/api/control", {{"action", "step"}, {"steps", 20000}}));
+  const json before = fingerprint();
+  const std::pair<std::string, std::string> cases[] = {
+      {"/api/trace?format=csv&every_steps=0", "every_steps"},
+      {"/api/trace?format=csv&every_steps=1.5", "every_steps"},
+      {"/api/trace?every_steps=10", "every_steps"},  // JSON is the history
+      {"/api/trace?format=csv&every_steps=1&max_points=1000", "every_steps"},  // 20001 rows, never thinned
+      {"/api/trace?format=xlsx", "format"},
+  };
+  for (const auto& [target, field] : cases) {
+    const Reply r = request(port_, "GET", target);
+    EXPECT_EQ(r.status, 400) << target << ": " << r.body;
+    const json body = json::parse(r.body, nullptr, false);
+    EXPECT_EQ(body["error"].value("field", ""), field) << target << ": " << r.body;
+  }
+  EXPECT_EQ(fingerprint(), before);
+  // Within the limit, the rows asked for.
+  const Reply r = request(port_, "GET", "/api/trace?format=csv&every_steps=1&max_points=20001");
+  ASSERT_EQ(r.status, 200) << r.body;
+  EXPECT_EQ(line_count(r.body), 20002u);
+}
 
 TEST_F(ExportReplay, ReplaysBitForBit) {
   start();
