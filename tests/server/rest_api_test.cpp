@@ -191,7 +191,8 @@ TEST_F(RestApi, TraceAsJsonAndCsv) {
   EXPECT_NEAR(t["t"][0].get<double>(), 0.5, 1e-12);
   const json few = get_json("/api/trace?max_points=10");
   EXPECT_LE(few["t"].size(), 10u);
-  Reply csv = request(port_, "GET", "/api/trace?format=csv&from=0&to=0.05");
+  // every_steps=10: the 100 Hz of the history (the default is the output grid, 0.1 s).
+  Reply csv = request(port_, "GET", "/api/trace?format=csv&every_steps=10&from=0&to=0.05");
   ASSERT_EQ(csv.status, 200);
   EXPECT_EQ(csv.headers["content-type"].rfind("text/csv", 0), 0u);
   // The trace CSV's columns (paper-case2: xi0, xi1), named as the JSON names them.
