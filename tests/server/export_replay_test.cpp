@@ -1,7 +1,8 @@
 // A live session, driven over REST with faults and gain changes at arbitrary step boundaries,
 // exported with GET /api/session/scenario and replayed headless by `hstsim run`: the replay's
-// trace.csv and the live /api/trace?format=csv have the same header, and every row they share is
-// the same text, every column to the last printed digit (shortest round-trip doubles).
+// trace.csv and the live history have the same header, and every row they share is the same text,
+// every column to the last printed digit (shortest round-trip doubles); the live CSV export is that
+// replay, byte for byte, at any length.
 
 #include <gtest/gtest.h>
 #include <sys/wait.h>
@@ -39,6 +40,42 @@ std::map<std::string, std::string> rows_by_time(const std::string& csv, std::str
   std::getline(ss, header);
   while (std::getline(ss, line)) rows[line.substr(0, line.find(','))] = line;
   return rows;
+}
+
+/// Compares the rows of `live` with those of `replay` at the same times, column by column as
+/// text; returns how many were compared. `all`: every live row must have its replayed one.
+/// V2 alone may differ in its last digits: the Lyapunov monitor fits the failed force on the
+/// basis at each segment rebuild, over instants that start at the rebuild, and the live
+/// injection of a pending fault rebuilds at its command's time while the replay applies it at
+/// its start. Every other column is the same text.
+std::size_t expect_same_rows(const std::map<std::string, std::string>& live,
+                             const std::map<std::string, std::string>& replay, const std::string& header, bool all) {
+  const std::vector<std::string> names = split(header);
+  const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
+  EXPECT_LT(v2, names.size());
+  std::size_t compared = 0;
+  for (const auto& [t, row] : live) {
+    auto it = replay.find(t);
+    if (it == replay.end()) {
+      EXPECT_FALSE(all) << "no replayed row at t = " << t;
+      if (all) return compared;
+      continue;
+    }
+    const std::vector<std::string> a = split(row), b = split(it->second);
+    EXPECT_EQ(a.size(), names.size()) << row;
+    EXPECT_EQ(b.size(), names.size()) << it->second;
+    if (a.size() != names.size() || b.size() != names.size()) return compared;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      if (k == v2 && a[k] != b[k]) {
+        EXPECT_NEAR(std::stod(a[k]), std::stod(b[k]), 1e-12 * std::abs(std::stod(b[k]))) << "V2 at t = " << t;
+        continue;
+      }
+      EXPECT_EQ(a[k], b[k]) << names[k] << " at t = " << t;
+      if (a[k] != b[k]) return compared;
+    }
+    ++compared;
+  }
+  return compared;
 }
 
 class ExportReplay : public ServerFixture {
@@ -122,23 +159,7 @@ TEST_F(ExportReplay, CsvOfTheWholeRunIsTheReplay) {
   ASSERT_FALSE(raw.envelope);
   auto raw_rows = rows_by_time(codec::history_to_csv(raw), raw_header);
   ASSERT_EQ(raw_header, header);
-  const std::vector<std::string> names = split(header);
-  const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
-  std::size_t compared = 0;
-  for (const auto& [t, row] : raw_rows) {
-    auto it = exported_rows.find(t);
-    ASSERT_NE(it, exported_rows.end()) << "no export row at t = " << t;
-    const std::vector<std::string> a = split(row), b = split(it->second);
-    ASSERT_EQ(a.size(), b.size());
-    for (std::size_t k = 0; k < a.size(); ++k) {
-      if (k == v2 && a[k] != b[k]) {
-        EXPECT_NEAR(std::stod(a[k]), std::stod(b[k]), 1e-12 * std::abs(std::stod(b[k]))) << "V2 at t = " << t;
-        continue;
-      }
-      ASSERT_EQ(a[k], b[k]) << names[k] << " at t = " << t;
-    }
-    ++compared;
-  }
+  const std::size_t compared = expect_same_rows(raw_rows, exported_rows, header, true);
   EXPECT_GT(compared, 50000u);
 
   // A range: the rows of [from, to] and nothing else.
@@ -214,35 +235,18 @@ TEST_F(ExportReplay, ReplaysBitForBit) {
   ASSERT_FALSE(get_json("/api/trace?" + window)["envelope"].get<bool>());
   const Reply live_csv = request(port_, "GET", "/api/trace?format=csv&" + window);
   ASSERT_EQ(live_csv.status, 200);
-  auto live = rows_by_time(live_csv.body, live_header);
+  // The live run as it was recorded (the CSV answer is itself a replay): the raw history.
+  const runtime::HistoryColumns raw = runner_->history(t_end - 590, t_end, 1000000);
+  ASSERT_FALSE(raw.envelope);
+  auto live = rows_by_time(codec::history_to_csv(raw), live_header);
   // One column set, one writer: the same header, xi0 and xi1 last.
+  EXPECT_EQ(live_csv.body.substr(0, live_csv.body.find('\n')), trace_header);
   EXPECT_EQ(live_header, trace_header);
   EXPECT_EQ(live_header.rfind("t,x,v,xm,vm,e,ev,F,nu0,", 0), 0u) << live_header;
   EXPECT_EQ(split(live_header).size(), 21u) << live_header;
 
-  // V2 alone may differ in its last digits: the Lyapunov monitor fits the failed force on the
-  // basis at each segment rebuild, over instants that start at the rebuild, and the live
-  // injection of a pending fault rebuilds at its command's time while the replay applies it at
-  // its start. Every other column is the same text.
-  const std::vector<std::string> names = split(live_header);
-  const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
-  ASSERT_LT(v2, names.size());
-  std::size_t compared = 0;
-  for (const auto& [t, row] : live) {
-    auto it = replay.find(t);
-    if (it == replay.end()) continue;  // the live history is at 100 Hz, the trace at 10 Hz
-    const std::vector<std::string> a = split(row), b = split(it->second);
-    ASSERT_EQ(a.size(), names.size()) << row;
-    ASSERT_EQ(b.size(), names.size()) << it->second;
-    for (std::size_t k = 0; k < names.size(); ++k) {
-      if (k == v2 && a[k] != b[k]) {
-        EXPECT_NEAR(std::stod(a[k]), std::stod(b[k]), 1e-12 * std::abs(std::stod(b[k]))) << "V2 at t = " << t;
-        continue;
-      }
-      ASSERT_EQ(a[k], b[k]) << names[k] << " at t = " << t;
-    }
-    ++compared;
-  }
+  // The live history is at 100 Hz, the trace at 10 Hz: the rows they share.
+  const std::size_t compared = expect_same_rows(live, replay, live_header, false);
   EXPECT_GT(compared, 5000u);
 }
 
