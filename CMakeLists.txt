@@ -36,6 +36,8 @@ find_package(nlohmann_json 3.10 REQUIRED)
 find_package(CLI11 REQUIRED)
 find_package(Boost 1.81 REQUIRED CONFIG)  # Beast and Asio, header-only; libboost1.81-dev
 find_package(prometheus-cpp CONFIG REQUIRED)
+find_package(PkgConfig REQUIRED)
+pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB files; libmatio-dev
 
 add_subdirectory(engine)
 add_subdirectory(server)

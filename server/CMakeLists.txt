@@ -20,11 +20,13 @@ add_library(hstsim_codec STATIC
   codec/scenario_codec.cpp
   codec/comparison.cpp
   codec/foxglove_codec.cpp
+  codec/trace_columns.cpp
   codec/trace_csv.cpp
+  codec/trace_mat.cpp
   codec/trace_export.cpp
   ${HSTSIM_PRESETS_CPP}
 )
-target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_version hstsim_warnings)
+target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO hstsim_version hstsim_warnings)
 
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)

@@ -15,6 +15,8 @@ struct RunOptions {
   std::optional<double> duration;       // s
   std::optional<double> output_every;   // s
   std::uint64_t every_steps = 0;        // >= 1: a trace row every N steps of dt instead of output_every
+  std::vector<std::string> formats = {"csv"};  // trace files: csv (trace.csv), mat (trace.mat)
+  std::string mat_version = "5";        // 5 or 7.3
   std::optional<std::string> controller;  // adaptive | fixed_gain | pid: run a baseline on the scenario
   std::vector<std::string> compare;     // controller kinds side by side (replaces the file's compare)
   bool progress = true;                 // progress bar when stderr is a terminal

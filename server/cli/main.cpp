@@ -43,6 +43,11 @@ int main(int argc, char** argv) {
                       "a trace row every N steps of dt (1: every step) instead of --output-every; the trajectory is unchanged")
       ->check(CLI::PositiveNumber)
       ->excludes("--output-every");
+  run_cmd->add_option("--format", run.formats, "trace files: csv (trace.csv), mat (trace.mat, MATLAB), or csv,mat")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"csv", "mat"}));
+  run_cmd->add_option("--mat-version", run.mat_version, "MAT file version: 5, or 7.3 (HDF5) where matio has it")
+      ->check(CLI::IsMember({"5", "7.3"}));
   bool quiet = false;
   run_cmd->add_flag("--quiet", quiet, "no progress bar");
 

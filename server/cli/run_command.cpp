@@ -3,10 +3,12 @@
 // The run is runtime::run_headless, the files' formats are the codec's; this file wires them to
 // the command line, the output directory and the terminal.
 
+#include <algorithm>
 #include <chrono>
 #include <cstdio>
 #include <filesystem>
 #include <fstream>
+#include <optional>
 
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
@@ -18,6 +20,8 @@
 #include "server/codec/run_status.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/codec/trace_csv.hpp"
+#include "server/codec/trace_mat.hpp"
+#include "hstsim_version.hpp"
 
 namespace hstsim::cli {
 
@@ -60,20 +64,32 @@ fs::path named(const fs::path& dir, const std::string& stem, const std::string& 
   return dir / (name.empty() ? stem + ext : stem + "-" + name + ext);
 }
 
-/// One run into its trace file; throws on a write failure.
-runtime::HeadlessRun run_one(const Scenario& sc, const runtime::HeadlessOptions& ho, const fs::path& trace_path,
+bool wants(const RunOptions& o, const char* format) { return std::find(o.formats.begin(), o.formats.end(), format) != o.formats.end(); }
+
+/// One run into its trace files (trace.csv and/or trace.mat); throws on a write failure.
+runtime::HeadlessRun run_one(const RunOptions& o, const Scenario& sc, const fs::path& dir, const std::string& name,
                              ProgressBar& bar, std::size_t index, std::size_t count) {
-  codec::TraceCsvFile trace(trace_path.string(), xi_size(sc.controller));
+  const int xi = xi_size(sc.controller);
+  std::optional<codec::TraceCsvFile> csv;
+  if (wants(o, "csv")) csv.emplace(named(dir, "trace", name, ".csv").string(), xi);
+  std::optional<codec::TraceTable> table;
+  if (wants(o, "mat")) table.emplace(xi);
   runtime::HeadlessRun run = runtime::run_headless_rows(
       sc,
       [&](const LightSample& row, const Simulation& sim) {
-        trace.write(row);
+        if (csv) csv->write(row);
+        if (table) table->append(row);
         if (bar.due())
           bar.update((static_cast<double>(index) + sim.time() / sc.duration) / static_cast<double>(count),
                      time_text(sim.time()));
       },
-      ho);
-  trace.close();
+      {o.every_steps});
+  if (csv) csv->close();
+  if (table) {
+    const codec::TraceMatInfo info{sc.name, sc.dt, codec::trace_spacing_text(sc, o.every_steps), "hstsim run", kVersion};
+    codec::write_trace_mat(named(dir, "trace", name, ".mat").string(), *table, info,
+                           codec::parse_mat_version(o.mat_version, "--mat-version"));
+  }
   return run;
 }
 
@@ -117,7 +133,7 @@ int run_command(const RunOptions& o) {
     const Scenario& sc = runs[i].scenario;
     const auto t0 = std::chrono::steady_clock::now();
     try {
-      results.push_back(run_one(sc, {o.every_steps}, named(dir, "trace", runs[i].name, ".csv"), bar, i, runs.size()));
+      results.push_back(run_one(o, sc, dir, runs[i].name, bar, i, runs.size()));
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
       return 2;
