@@ -1,5 +1,8 @@
 #include "server/http/websocket_session.hpp"
 
+#include <cstdint>
+#include <limits>
+
 namespace hstsim::http {
 
 WebSocketSession::WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerState> state,
@@ -29,7 +32,12 @@ void WebSocketSession::run(bhttp::request<bhttp::string_body> upgrade) {
   t.idle_timeout = std::chrono::seconds(state_->limits.ws_idle_timeout_s);
   t.keep_alive_pings = true;
   ws_.set_option(t);
-  ws_.read_message_max(state_->limits.max_ws_message);
+  // The message limit is on_read's, not Beast's: Beast would fail the connection itself, sending
+  // 1009 and then resetting the link while the client is still sending (its teardown reads at most
+  // one chunk before closing, and unread data makes the kernel answer RST), so a client that
+  // writes the whole message before reading lost the close frame. Beast keeps only the RFC 6455
+  // rule that a 64-bit length has its top bit clear (such a frame closes with 1009 at once).
+  ws_.read_message_max(static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
   ws_.set_option(websocket::stream_base::decorator([sub = subprotocol_](websocket::response_type& res) {
     res.set(bhttp::field::server, "hstsim");
     if (!sub.empty()) res.set(bhttp::field::sec_websocket_protocol, sub);
@@ -53,15 +61,20 @@ void WebSocketSession::on_accept(beast::error_code ec) {
 }
 
 void WebSocketSession::do_read() {
-  ws_.async_read(buffer_, beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
+  // A piece at a time, never more than one byte past the limit: a message is held whole only
+  // when it is allowed.
+  const std::size_t room = state_->limits.max_ws_message + 1 - buffer_.size();
+  ws_.async_read_some(buffer_, room, beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
 }
 
 void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
-    // Closed, timed out, a protocol error or an oversize message (Beast answers 1009/1002 itself).
+    // Closed, timed out, or a protocol error (Beast answers 1002/1007 itself).
     fail();
     return;
   }
+  if (buffer_.size() > state_->limits.max_ws_message) return close_oversize();
+  if (!ws_.is_message_done()) return do_read();
   const std::string data = beast::buffers_to_string(buffer_.data());
   buffer_.consume(buffer_.size());
   WsOutput out;
@@ -90,6 +103,19 @@ void WebSocketSession::close() {
     if (self->closed_ || !self->open_) return;
     self->closed_ = true;
     self->ws_.async_close(websocket::close_code::going_away, [self](beast::error_code) {});
+  });
+}
+
+void WebSocketSession::close_oversize() {
+  // Beast's close handshake: the close frame goes out after the write in flight, then what the
+  // client still sends is read and dropped until its close frame (or the closing timeout), so
+  // the 1009 reaches a client that is still writing the message.
+  buffer_.clear();
+  closed_ = true;
+  stop_sending();
+  ws_.async_close(websocket::close_code::too_big, [self = shared_from_this()](beast::error_code) {
+    beast::error_code ignored;  // closed by the handshake, or not when it failed or timed out
+    beast::get_lowest_layer(self->ws_).socket().close(ignored);
   });
 }
 
@@ -156,6 +182,10 @@ void WebSocketSession::fail() {
     beast::error_code ignored;
     beast::get_lowest_layer(ws_).socket().close(ignored);
   }
+  stop_sending();
+}
+
+void WebSocketSession::stop_sending() {
   state_->leave(this);
   control_.clear();
   control_bytes_ = 0;

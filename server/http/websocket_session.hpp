@@ -34,11 +34,13 @@ class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebS
   void on_accept(beast::error_code ec);
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
+  void close_oversize();  // 1009, sent so that a client still writing gets it
   void flush(WsOutput& out);
   void queue_control(WsFrame frame);
   void do_write();
   void on_write(beast::error_code ec, std::size_t bytes);
   void fail();
+  void stop_sending();  // out of the broadcast, nothing queued
 
   websocket::stream<beast::tcp_stream> ws_;
   std::shared_ptr<ServerState> state_;

@@ -6,6 +6,8 @@
 
 #include <atomic>
 #include <chrono>
+#include <map>
+#include <string>
 #include <thread>
 
 #include "manual_clock.hpp"
@@ -148,8 +150,12 @@ TEST_F(WebSocket, BadMessagesGetErrorAnswersAndChangeNothing) {
   EXPECT_EQ(fingerprint(), before);
 }
 
-TEST_F(WebSocket, OversizeMessageClosesWith1009) {
-  WsClient c(port_);
+// The client writes the whole 2 MiB before it reads anything, as a simple synchronous client
+// does: the server must let it finish (reading and dropping the rest) so that the 1009 it sent is
+// still there to be read, instead of resetting the link under the client's write.
+void expect_oversize_closes_with_1009(int port, const std::string& target,
+                                      const std::map<std::string, std::string>& headers = {}) {
+  WsClient c(port, target, headers);
   ASSERT_TRUE(c.connected());
   c.send(std::string(2 << 20, ' '));
   // The run streams at 30 Hz while the 2 MiB go out (slowly under a sanitizer on a loaded
@@ -159,6 +165,12 @@ TEST_F(WebSocket, OversizeMessageClosesWith1009) {
   }
   EXPECT_FALSE(c.connected());
   EXPECT_EQ(c.close_code(), 1009);
+}
+
+TEST_F(WebSocket, OversizeMessageClosesWith1009) { expect_oversize_closes_with_1009(port_, "/ws"); }
+
+TEST_F(WebSocket, OversizeMessageClosesWith1009OnFoxglove) {
+  expect_oversize_closes_with_1009(port_, "/foxglove", {{"Sec-WebSocket-Protocol", "foxglove.websocket.v1"}});
 }
 
 TEST_F(WebSocket, ForeignOriginOrHostIsRefused) {
