@@ -11,6 +11,7 @@
 // The rotation error stays below 1e-14.
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 namespace hstsim {
@@ -79,10 +80,11 @@ class SineBank {
       t_base_ = t_end;
       return;
     }
-    // t = k dt makes h vary in its last bits from step to step: such steps rotate by the nominal
-    // dt (a phase error of omega * 1e-16 h, far below the re-sync cadence), other steps by their
-    // own h. Either way the constants are a function of h alone, whatever the history.
-    const double h_use = std::abs(h - dt_) <= 1e-9 * dt_ ? dt_ : h;
+    // t = k dt makes h vary in its last bits from step to step, by up to a few ulp of t, which
+    // outgrows 1e-9 dt beyond t of about 8,000 s at dt = 1 ms: such steps rotate by the nominal
+    // dt (a phase error of omega times that rounding, far below the re-sync cadence), other steps
+    // by their own h. Either way the constants are a function of h alone, whatever the history.
+    const double h_use = std::abs(h - dt_) <= 1e-9 * dt_ + 4.0 * std::numeric_limits<double>::epsilon() * std::abs(t_end) ? dt_ : h;
     if (h_use != h_rot_) {
       rot_s_half_.resize(n);
       rot_c_half_.resize(n);

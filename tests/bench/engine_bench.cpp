@@ -44,6 +44,21 @@ void BM_EngineStep(benchmark::State& state) {
 }
 BENCHMARK(BM_EngineStep);
 
+// One step late in a long run (t >= 30,000 s, where `hstsim serve` at max speed is within a
+// minute): t = k dt then varies h in more of its last bits than 1e-9 dt, and the sine bank
+// recomputed its rotation (four sin/cos per disturbance term) nearly every step, 1.6x the
+// step's cost; it now treats h within rounding of t as the nominal step. Its steps/s should
+// match BM_EngineStep's.
+void BM_EngineStepLateInALongRun(benchmark::State& state) {
+  Scenario sc = codec::load_scenario("paper-case2");
+  sc.duration = 1e9;
+  Simulation sim(sc);
+  while (sim.time() < 30000.0) sim.step();
+  for (auto _ : state) sim.step();
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(state.iterations()), benchmark::Counter::kIsRate);
+}
+BENCHMARK(BM_EngineStepLateInALongRun);
+
 // What `hstsim serve` adds to the engine at max speed: every 10 ms of simulated time a light
 // sample, V2 from the Lyapunov monitor (computed only now, not in every step) and the append to
 // the live history, as SimRunner::record does. Its steps/s over BM_EnginePreset/paper_case2's is
