@@ -35,8 +35,7 @@ std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
   const nlohmann::json file = codec::scenario_json_from_text(codec::scenario_source_text(o.scenario));
   auto runs = codec::compared_runs_from_json(file, o.compare);
   comparison = runs.has_value();
-  if (comparison && o.controller)
-    throw codec::CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+  codec::refuse_controller_override(comparison, o.controller.has_value());
   if (!runs) runs = std::vector<codec::ComparedRun>{{"", codec::scenario_from_json(file)}};
   std::vector<Error> errors;
   for (codec::ComparedRun& r : *runs) {

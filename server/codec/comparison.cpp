@@ -101,4 +101,17 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
   return runs;
 }
 
+void refuse_controller_override(bool comparison, bool controller_given) {
+  if (comparison && controller_given)
+    throw CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+}
+
+std::string single_run_name(const nlohmann::json& scenario) {
+  if (!scenario.is_object()) return "";
+  const auto c = scenario.find("controller");
+  if (c == scenario.end() || !c->is_object()) return "";
+  const auto kind = c->find("kind");
+  return kind != c->end() && kind->is_string() ? kind->get<std::string>() : "";
+}
+
 }  // namespace hstsim::codec

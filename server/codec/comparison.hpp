@@ -28,4 +28,12 @@ struct ComparedRun {
 std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::json& j,
                                                                 const std::vector<std::string>& compare = {});
 
+/// A comparison names its controllers itself, so a --controller override beside it is refused
+/// (hstsim run and hstsim batch alike). Throws CodecError naming --controller.
+void refuse_controller_override(bool comparison, bool controller_given);
+
+/// The name a run that is not a comparison carries in results rows: its controller's kind as
+/// written in the scenario object ("" if it has none, as a scenario that fails to parse may).
+std::string single_run_name(const nlohmann::json& scenario);
+
 }  // namespace hstsim::codec

@@ -83,8 +83,7 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
   // before anything runs; thrown at once like the base's errors.
   if (!spec_.compare.is_array()) throw CodecError("compare", "expected a list of controllers (kind names or controller objects)");
   if (!spec_.compare.empty()) {
-    if (spec_.controller)
-      throw CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+    codec::refuse_controller_override(true, spec_.controller.has_value());
     for (const codec::ComparedRun& r : runs(base_)) compare_names_.push_back(r.name);
   }
 
@@ -189,13 +188,15 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
 }
 
 std::vector<codec::ComparedRun> Campaign::runs(const json& scenario) const {
-  if (spec_.compare.empty()) {
-    const json& kind = scenario["controller"]["kind"];
-    return {{kind.is_string() ? kind.get<std::string>() : "", codec::scenario_from_json(scenario)}};
-  }
+  if (spec_.compare.empty()) return {{codec::single_run_name(scenario), codec::scenario_from_json(scenario)}};
   json with_list = scenario;
   with_list["compare"] = spec_.compare;
   return *codec::compared_runs_from_json(with_list);
+}
+
+std::vector<std::string> Campaign::run_names(const json& scenario) const {
+  if (spec_.compare.empty()) return {codec::single_run_name(scenario)};
+  return compare_names_;
 }
 
 std::vector<std::string> Campaign::columns() const {

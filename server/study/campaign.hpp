@@ -72,6 +72,9 @@ class Campaign {
   /// copy, named as in the list; or the scenario alone, named for its controller kind. Throws
   /// codec::CodecError when the drawn scenario is invalid.
   std::vector<codec::ComparedRun> runs(const nlohmann::json& scenario) const;
+  /// The names runs() gives its runs, without building them: what the rows of a sample whose
+  /// drawn scenario is invalid are named.
+  std::vector<std::string> run_names(const nlohmann::json& scenario) const;
 
   /// The values of sample i (i < total()), one per vary entry, as written into the scenario.
   std::vector<nlohmann::json> draws(std::uint64_t sample) const;

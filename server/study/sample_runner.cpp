@@ -28,13 +28,6 @@ std::string run_message(const runtime::HeadlessRun& run) {
   return s;
 }
 
-/// The rows' controller names when the drawn scenario is invalid and no run could be built.
-std::vector<std::string> names_of(const Campaign& campaign, const json& scenario) {
-  if (!campaign.compare_names().empty()) return campaign.compare_names();
-  const json& c = scenario["controller"]["kind"];
-  return {c.is_string() ? c.get<std::string>() : ""};
-}
-
 }  // namespace
 
 SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const std::function<bool()>& interrupted) {
@@ -45,7 +38,7 @@ SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const st
   try {
     runs = campaign.runs(scenario_json);
   } catch (const codec::CodecError& e) {
-    for (const std::string& name : names_of(campaign, scenario_json)) {
+    for (const std::string& name : campaign.run_names(scenario_json)) {
       append_result_row(out.rows, sample, values, name, "invalid", nullptr, joined(e.errors()));
       ++out.failed;
     }
