@@ -97,6 +97,7 @@ class SineBank {
         rot_c_[i] = std::cos(omega_[i] * h_use);
       }
       h_rot_ = h_use;
+      ++rotations_computed_;
     }
     for (std::size_t i = 0; i < n; ++i) {
       const double s = s_[i], c = c_[i];
@@ -111,6 +112,9 @@ class SineBank {
   }
 
   double base_time() const { return t_base_; }
+  /// How often advance() has computed its rotation constants (four sin/cos per sinusoid): once
+  /// per distinct step length, so a run on the dt grid computes them once (sine_bank_test).
+  long rotations_computed() const { return rotations_computed_; }
   /// The values at base_time(): what the last step ended with (or exact for new entries).
   const double* base_sin() const { return s_.data(); }
   const double* base_cos() const { return c_.data(); }
@@ -132,6 +136,7 @@ class SineBank {
   double t_base_ = 0.0;
   double dt_ = 0.0;
   double h_rot_ = -1.0;
+  long rotations_computed_ = 0;
 };
 
 }  // namespace hstsim

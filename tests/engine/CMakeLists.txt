@@ -7,6 +7,7 @@ add_executable(engine_tests
   naive_agreement_test.cpp
   paper_claims_test.cpp
   sample_test.cpp
+  sine_bank_test.cpp
   reference_profile_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)
