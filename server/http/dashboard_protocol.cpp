@@ -16,9 +16,10 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
     json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
                   {"last_event", runner_.last_event_seq()}};
     out.control.push_back(WsFrame::text(hello.dump()));
-    const double t1 = snap->t;
-    const runtime::HistoryColumns h = runner_.history(t1 - 600.0, t1, 6000);
-    out.control.push_back(WsFrame::text(codec::history_message(h)));
+    out.control.push_back({histories_.get(snap, [this](const runtime::Snapshot& s) {
+                             return codec::history_message(runner_.history(s.t - 600.0, s.t, 6000));
+                           }),
+                           false});
   }
 }
 

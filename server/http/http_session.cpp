@@ -92,7 +92,7 @@ void HttpSession::handle() {
     state_->metrics.request(route_, 101, 0.0);
     std::unique_ptr<WsProtocol> protocol;
     if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
-    else protocol = std::make_unique<DashboardProtocol>(state_->runner);
+    else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories);
     std::make_shared<WebSocketSession>(stream_.release_socket(), state_, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }

@@ -15,6 +15,7 @@
 #include "server/http/base_path.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
+#include "server/http/snapshot_memo.hpp"
 
 namespace hstsim::http {
 
@@ -52,6 +53,8 @@ class ServerState {
   void join(const std::shared_ptr<WebSocketSession>& s);
   void leave(WebSocketSession* s);
   std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
+
+  SnapshotMemo histories;  // the /ws history message per published snapshot (DashboardProtocol)
 
   std::atomic<std::size_t> connections{0};  // TCP connections open (HTTP and WebSocket)
   std::atomic<bool> stopping{false};

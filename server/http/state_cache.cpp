@@ -10,19 +10,7 @@ std::string StateCache::serialize(const runtime::Snapshot& snap) {
 }
 
 std::shared_ptr<const std::string> StateCache::body(const std::shared_ptr<const runtime::Snapshot>& snap) const {
-  {
-    std::lock_guard lk(mu_);
-    if (snap_ == snap) return body_;
-  }
-  // Serialized outside the lock: readers of the current body never wait on it. Two threads
-  // missing at once both serialize; the newer snapshot is kept.
-  auto fresh = std::make_shared<const std::string>(serialize(*snap));
-  std::lock_guard lk(mu_);
-  if (!snap_ || snap->version >= snap_->version) {
-    snap_ = snap;
-    body_ = fresh;
-  }
-  return fresh;
+  return memo_.get(snap, &StateCache::serialize);
 }
 
 }  // namespace hstsim::http

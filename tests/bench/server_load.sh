@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Server benchmarks, loopback only and bounded in time (~2 min): pacing at 1x, speed at max
-# against the headless engine, WebSocket fan-out with ws_load (REST throughput: rest_compare.sh).
+# against the headless engine, WebSocket fan-out with ws_load (REST throughput: rest_compare.sh;
+# the fan-out alone, with 500 clients and the Node cross-check: ws_fanout.sh).
 #   BUILD=build/release tests/bench/server_load.sh [clients=200] [seconds=20]
 set -euo pipefail
 cd "$(dirname "$0")/../.."

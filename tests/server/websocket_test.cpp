@@ -11,6 +11,7 @@
 #include <thread>
 
 #include "manual_clock.hpp"
+#include "server/codec/api_codec.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -77,6 +78,31 @@ TEST_F(WebSocket, HelloHistoryThenTheStream) {
     EXPECT_TRUE(j["state"]["running"].get<bool>() || batches < 3);
   }
   EXPECT_GT(last_t, 5.0) << "the batches carry the run forward";
+}
+
+// Clients that connect between two publications share one serialization of the history (the
+// server's SnapshotMemo); what they get is the history of the snapshot their hello shows, and a
+// client after the next publication gets the newer one, not the shared old text.
+TEST_F(WebSocket, ClientsOfOneSnapshotShareItsHistoryAndLaterOnesGetTheirOwn) {
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 3000}}).status, 200);
+  const auto snap = runner_->latest();
+  const std::string expected = codec::history_message(runner_->history(snap->t - 600.0, snap->t, 6000));
+  std::vector<std::string> histories;
+  for (int i = 0; i < 3; ++i) {
+    WsClient c(port_);
+    ASSERT_TRUE(c.connected());
+    EXPECT_NEAR(json::parse(*c.recv())["state"]["t"].get<double>(), 3.0, 1e-9);
+    histories.push_back(*c.recv());
+  }
+  for (const std::string& h : histories) EXPECT_EQ(h, expected);
+
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 1000}}).status, 200);
+  WsClient late(port_);
+  ASSERT_TRUE(late.connected());
+  EXPECT_NEAR(json::parse(*late.recv())["state"]["t"].get<double>(), 4.0, 1e-9);
+  const json h = json::parse(*late.recv());
+  EXPECT_EQ(h["t"].size(), 401u);  // 100 Hz over the first 4 s
+  EXPECT_EQ(h["t"].back(), 4.0);
 }
 
 TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
