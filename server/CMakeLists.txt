@@ -22,6 +22,8 @@ add_library(hstsim_codec STATIC
   codec/foxglove_codec.cpp
   codec/trace_columns.cpp
   codec/trace_csv.cpp
+  codec/csv_fields.cpp
+  codec/mat_writer.cpp
   codec/trace_mat.cpp
   codec/trace_export.cpp
   ${HSTSIM_PRESETS_CPP}

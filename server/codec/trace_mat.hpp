@@ -10,6 +10,7 @@
 #include <vector>
 
 #include "engine/core/simulation.hpp"
+#include "server/codec/mat_writer.hpp"
 
 namespace hstsim::codec {
 
@@ -33,15 +34,8 @@ struct TraceMatInfo {
   std::string version;        // hstsim's
 };
 
-enum class MatVersion { v5, v73 };
-
 /// How rows of `scenario` with every_steps (0: its output grid) are spaced, for TraceMatInfo.
 std::string trace_spacing_text(const Scenario& scenario, std::uint64_t every_steps);
-
-/// "5" or "7.3"; throws CodecError naming `field` otherwise.
-MatVersion parse_mat_version(const std::string& text, const std::string& field);
-/// Whether this matio writes v7.3 (it needs HDF5), found by trying: matio has no query for it.
-bool mat_v73_available();
 
 /// Writes `table` to `path`; throws std::runtime_error naming the file (and, for v7.3 without
 /// HDF5, saying so).

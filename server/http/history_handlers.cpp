@@ -1,5 +1,5 @@
-// GET /api/trace (the history as JSON columns for plots; CSV as an exact replay) and
-// GET /api/events.
+// GET /api/trace (the history as JSON columns for plots; CSV and MAT files as an exact replay)
+// and GET /api/events.
 
 #include <cmath>
 #include <stdexcept>
@@ -7,6 +7,8 @@
 #include "server/codec/api_codec.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_export.hpp"
+#include "server/codec/trace_mat.hpp"
+#include "hstsim_version.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/export_pool.hpp"
 
@@ -23,12 +25,19 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   const std::optional<double> every = query_number(req, "every_steps");
   std::string format = "json";
   if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
-  if (format != "json" && format != "csv") throw codec::CodecError("format", "must be json or csv");
+  if (format != "json" && format != "csv" && format != "mat") throw codec::CodecError("format", "must be json, csv or mat");
+  codec::MatVersion mat_version = codec::MatVersion::v5;
+  if (auto it = req.query.find("mat_version"); it != req.query.end()) {
+    if (format != "mat") throw codec::CodecError("mat_version", "applies to format=mat only");
+    mat_version = codec::parse_mat_version(it->second, "mat_version");
+    if (mat_version == codec::MatVersion::v73 && !codec::mat_v73_available())
+      throw codec::CodecError("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
+  }
   const bool file = format != "json";
   const double mp = mp_given.value_or(file ? 1e6 : 5000);
   if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
     throw codec::CodecError("max_points", "must be an integer within 2..1000000");
-  if (every && !file) throw codec::CodecError("every_steps", "applies to format=csv only (JSON is the history, for plots)");
+  if (every && !file) throw codec::CodecError("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
   if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
     throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
   if (!file) {
@@ -47,10 +56,21 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   er.max_rows = static_cast<std::size_t>(mp);
   if (codec::export_row_bound(session.scenario, er) > static_cast<double>(er.max_rows))
     codec::replay_trace(session.scenario, er, {});  // throws the refusal naming the parameter
-  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, respond](const std::atomic<bool>& stop) {
+  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, format, mat_version,
+                                          respond](const std::atomic<bool>& stop) {
     try {
-      HttpResponse r{200, "text/csv; charset=utf-8", codec::replay_trace_csv(sc, er, &stop), {}};
-      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.csv\"");
+      if (format == "csv") {
+        HttpResponse r{200, "text/csv; charset=utf-8", codec::replay_trace_csv(sc, er, &stop), {}};
+        r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.csv\"");
+        return respond(std::move(r));
+      }
+      // The same replay, its rows kept in columns for matio (8 bytes per value, as the file).
+      codec::TraceTable table(xi_size(sc.controller));
+      codec::replay_trace(sc, er, [&](const LightSample& row) { table.append(row); }, &stop);
+      const codec::TraceMatInfo info{sc.name, sc.dt, codec::trace_spacing_text(sc, er.every_steps),
+                                     "hstsim serve: replay of the live session", kVersion};
+      HttpResponse r{200, "application/x-matlab-data", codec::trace_mat_bytes(table, info, mat_version), {}};
+      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.mat\"");
       respond(std::move(r));
     } catch (const codec::ExportCancelled&) {
       // The server is shutting down: nobody is left to answer.

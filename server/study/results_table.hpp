@@ -20,6 +20,8 @@
 #include <string>
 #include <vector>
 
+#include "server/codec/csv_fields.hpp"
+
 namespace hstsim::study {
 
 /// sample, controller, status, message: the columns that are not drawn values or metrics.
@@ -39,11 +41,9 @@ void append_result_row(std::string& out, std::uint64_t sample, const std::vector
                        const std::string& controller, const std::string& status, const nlohmann::json& report,
                        const std::string& message);
 
-/// A field as CSV writes it: quoted (quotes doubled) when it holds a comma, a quote or blanks at
-/// either end; line breaks become spaces.
-std::string csv_field(const std::string& text);
-/// The fields of one line, unquoted. Throws std::runtime_error for an unclosed quote.
-std::vector<std::string> split_csv_line(const std::string& line);
+/// The table's fields are quoted and split as every hstsim CSV (server/codec/csv_fields.hpp).
+using codec::csv_field;
+using codec::split_csv_line;
 /// The sample id at the start of a row; false when the line does not start with one.
 bool row_sample(const std::string& line, std::uint64_t& sample);
 

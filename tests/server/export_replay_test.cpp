@@ -15,7 +15,10 @@
 #include <sstream>
 #include <thread>
 
+#include "server/codec/csv_fields.hpp"
 #include "server/codec/trace_csv.hpp"
+#include "server/codec/trace_mat.hpp"
+#include "tests/lib/mat_read.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -24,13 +27,7 @@ namespace {
 using nlohmann::json;
 using namespace std::chrono_literals;
 
-std::vector<std::string> split(const std::string& line) {
-  std::vector<std::string> out;
-  std::stringstream ss(line);
-  std::string cell;
-  while (std::getline(ss, cell, ',')) out.push_back(cell);
-  return out;
-}
+using codec::split_csv_line;
 
 /// CSV rows keyed by their t cell.
 std::map<std::string, std::string> rows_by_time(const std::string& csv, std::string& header) {
@@ -50,7 +47,7 @@ std::map<std::string, std::string> rows_by_time(const std::string& csv, std::str
 /// its start. Every other column is the same text.
 std::size_t expect_same_rows(const std::map<std::string, std::string>& live,
                              const std::map<std::string, std::string>& replay, const std::string& header, bool all) {
-  const std::vector<std::string> names = split(header);
+  const std::vector<std::string> names = split_csv_line(header);
   const std::size_t v2 = std::find(names.begin(), names.end(), "V2") - names.begin();
   EXPECT_LT(v2, names.size());
   std::size_t compared = 0;
@@ -61,7 +58,7 @@ std::size_t expect_same_rows(const std::map<std::string, std::string>& live,
       if (all) return compared;
       continue;
     }
-    const std::vector<std::string> a = split(row), b = split(it->second);
+    const std::vector<std::string> a = split_csv_line(row), b = split_csv_line(it->second);
     EXPECT_EQ(a.size(), names.size()) << row;
     EXPECT_EQ(b.size(), names.size()) << it->second;
     if (a.size() != names.size() || b.size() != names.size()) return compared;
@@ -184,6 +181,11 @@ TEST_F(ExportReplay, RefusesWhatItCannotExportExactly) {
       {"/api/trace?every_steps=10", "every_steps"},  // JSON is the history
       {"/api/trace?format=csv&every_steps=1&max_points=1000", "every_steps"},  // 20001 rows, never thinned
       {"/api/trace?format=xlsx", "format"},
+      {"/api/trace?format=mat&every_steps=1&max_points=1000", "every_steps"},  // the same bound for MAT
+      {"/api/trace?format=mat&mat_version=7", "mat_version"},
+      {"/api/trace?format=mat&mat_version=", "mat_version"},
+      {"/api/trace?format=csv&mat_version=5", "mat_version"},  // MAT only
+      {"/api/trace?mat_version=7.3", "mat_version"},
   };
   for (const auto& [target, field] : cases) {
     const Reply r = request(port_, "GET", target);
@@ -243,11 +245,58 @@ TEST_F(ExportReplay, ReplaysBitForBit) {
   EXPECT_EQ(live_csv.body.substr(0, live_csv.body.find('\n')), trace_header);
   EXPECT_EQ(live_header, trace_header);
   EXPECT_EQ(live_header.rfind("t,x,v,xm,vm,e,ev,F,nu0,", 0), 0u) << live_header;
-  EXPECT_EQ(split(live_header).size(), 21u) << live_header;
+  EXPECT_EQ(split_csv_line(live_header).size(), 21u) << live_header;
 
   // The live history is at 100 Hz, the trace at 10 Hz: the rows they share.
   const std::size_t compared = expect_same_rows(live, replay, live_header, false);
   EXPECT_GT(compared, 5000u);
+}
+
+// GET /api/trace?format=mat is the same replay as format=csv: a session with a fault and a gain
+// change, downloaded as MAT (v5, and v7.3 where this matio has HDF5) and as CSV over the same
+// range, read back with matio's C API: every value of every column is its CSV cell, bit for bit.
+TEST_F(ExportReplay, MatHoldsTheCsvsRows) {
+  start(options(), nullptr, "paper-case3");
+  auto ok = [&](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
+  ok(post("/api/control", {{"action", "step"}, {"steps", 20011}}));
+  ok(post("/api/faults", {{"motor", 3}, {"effectiveness", 0.3}}));
+  ok(post("/api/control", {{"action", "step"}, {"steps", 15007}}));
+  ok(post("/api/gains", {{"r2", 2.5}}));
+  ok(post("/api/control", {{"action", "step"}, {"steps", 10003}}));
+  ASSERT_EQ(json::parse(request(port_, "GET", "/api/session/scenario").body)["schedule"].size(), 2u);
+
+  std::vector<std::string> versions = {"5"};
+  if (codec::mat_v73_available()) versions.push_back("7.3");
+  else EXPECT_EQ(request(port_, "GET", "/api/trace?format=mat&mat_version=7.3").status, 400);
+  for (const char* range : {"", "&every_steps=7&from=12.5&to=40.25"}) {
+    const Reply csv = request(port_, "GET", std::string("/api/trace?format=csv") + range);
+    ASSERT_EQ(csv.status, 200) << csv.body;
+    const std::size_t rows = line_count(csv.body) - 1, columns = split_csv_line(csv.body.substr(0, csv.body.find('\n'))).size();
+    ASSERT_GT(rows, 400u) << range;
+    for (const std::string& version : versions) {
+      const std::string what = std::string(range) + " v" + version;
+      const std::string query = std::string("/api/trace?format=mat&mat_version=") + version + range;
+      Reply mat = request(port_, "GET", version == "5" ? std::string("/api/trace?format=mat") + range : query);
+      ASSERT_EQ(mat.status, 200) << what << ": " << mat.body;
+      EXPECT_EQ(mat.headers["content-type"], "application/x-matlab-data") << what;
+      EXPECT_EQ(mat.headers["content-disposition"], "attachment; filename=\"trace.mat\"") << what;
+      const std::filesystem::path file = base_ / "trace.mat";
+      std::ofstream(file, std::ios::binary) << mat.body;
+      mat_t* m = Mat_Open(file.c_str(), MAT_ACC_RDONLY);
+      ASSERT_NE(m, nullptr) << what;
+      EXPECT_EQ(Mat_GetVersion(m), version == "5" ? MAT_FT_MAT5 : MAT_FT_MAT73) << what;
+      std::size_t compared = 0;
+      EXPECT_TRUE(testing_mat::mat_holds_trace_csv(m, csv.body, compared)) << what;
+      EXPECT_EQ(compared, rows * columns) << what;
+      matvar_t* meta = Mat_VarRead(m, "metadata");
+      ASSERT_NE(meta, nullptr) << what;
+      EXPECT_EQ(testing_mat::mat_text(Mat_VarGetStructFieldByName(meta, "scenario", 0)), "paper-case3");
+      EXPECT_EQ(testing_mat::mat_text(Mat_VarGetStructFieldByName(meta, "spacing", 0)),
+                *range ? "every 7 steps of dt = 0.001 s" : "output_every = 0.10000000000000001 s") << what;
+      Mat_VarFree(meta);
+      Mat_Close(m);
+    }
+  }
 }
 
 }  // namespace

@@ -492,11 +492,17 @@ test('the snapshot button shows the server\'s PNG', { timeout: 30000 }, async ()
   assert.deepEqual(size, [1280, 720]);
 });
 
-test('CSV download and session export', { timeout: 20000 }, async () => {
+test('CSV and MAT downloads and session export', { timeout: 20000 }, async () => {
   const [csv] = await Promise.all([page.waitForEvent('download'), page.click('#lnk-csv')]);
   const rows = fs.readFileSync(await csv.path(), 'utf8').trim().split('\n');
   assert.match(rows[0], /^t,x,v,xm,vm,e,ev,/);
   assert.ok(rows.length > 1000, `rows: ${rows.length}`);
+  // The MAT link: the same replay as a MAT v5 file (its 116-byte text header, then matio's data).
+  const [mat] = await Promise.all([page.waitForEvent('download'), page.click('#lnk-mat')]);
+  assert.equal(mat.suggestedFilename(), 'trace.mat');
+  const bytes = fs.readFileSync(await mat.path());
+  assert.match(bytes.subarray(0, 116).toString('latin1'), /^MATLAB 5\.0 MAT-file, written by hstsim .*paper-case2/);
+  assert.ok(bytes.length > 8 * rows.length, `a MAT file of ${bytes.length} bytes for ${rows.length} CSV lines`);
   const [session] = await Promise.all([page.waitForEvent('download'), page.click('#lnk-session')]);
   assert.match(session.suggestedFilename(), /paper-case2-session\.json$/);
   const sc = JSON.parse(fs.readFileSync(await session.path(), 'utf8'));

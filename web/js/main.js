@@ -450,15 +450,17 @@ $('speed').addEventListener('change', async (e) => {
     showMessage(toolbarError, err);
   }
 });
-$('lnk-csv').addEventListener('click', (e) => {
-  // The visible range when zoomed, else the whole run.
-  const q = new URLSearchParams({ format: 'csv', max_points: '1000000' });
-  if (app.view.mode === 'range') {
-    q.set('from', String(Math.max(0, app.view.t0)));
-    q.set('to', String(app.view.t1));
-  }
-  e.currentTarget.href = `api/trace?${q}`;
-});
+for (const format of ['csv', 'mat']) {
+  $(`lnk-${format}`).addEventListener('click', (e) => {
+    // The visible range when zoomed, else the whole run.
+    const q = new URLSearchParams({ format, max_points: '1000000' });
+    if (app.view.mode === 'range') {
+      q.set('from', String(Math.max(0, app.view.t0)));
+      q.set('to', String(app.view.t1));
+    }
+    e.currentTarget.href = `api/trace?${q}`;
+  });
+}
 
 // Space toggles run/pause, except while typing in a field or on a focused control.
 document.addEventListener('keydown', (e) => {
