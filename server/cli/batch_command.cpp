@@ -112,6 +112,8 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   if (!o.compare.empty()) s.compare = o.compare;  // kind names, replacing the file's list
   if (o.worst) s.worst = *o.worst;
   if (o.rank_by) s.rank_by = *o.rank_by;
+  if (!o.formats.empty()) s.formats = o.formats;
+  if (o.mat_version) s.mat_version = *o.mat_version;
   s.hstsim_version.clear();
   if (!errors.empty()) {
     try {
@@ -174,7 +176,8 @@ int batch_command(const BatchOptions& o) {
   return guarded("batch", [&] {
     if (!o.resume.empty()) {
       if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
-          o.controller || o.worst || o.rank_by || !o.shard.empty() || !o.out.empty())
+          o.controller || o.worst || o.rank_by || !o.formats.empty() || o.mat_version || !o.shard.empty() ||
+          !o.out.empty())
         throw codec::CodecError("--resume", "takes the campaign from " + o.resume + "/campaign.json: only --jobs and --quiet go with it");
       catch_stop_signals();
       const study::BatchResult r = study::resume_campaign(o.resume, run);

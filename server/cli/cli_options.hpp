@@ -59,6 +59,8 @@ struct BatchOptions {
   std::vector<std::string> compare;     // controller kinds side by side on every sample
   std::optional<int> worst;
   std::optional<std::string> rank_by;
+  std::vector<std::string> formats;     // results files: csv (always), mat (results.mat); empty: the spec's
+  std::optional<std::string> mat_version;  // of results.mat: 5 or 7.3
   std::string shard;                    // "i/N", empty = the whole campaign
   int jobs = 0;                         // 0 = every core this process may use
   bool progress = true;

@@ -99,6 +99,12 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
   batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
   batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
+  batch_cmd->add_option("--format", batch.formats,
+                        "results files: csv (results.csv, always written), mat (results.mat too, for MATLAB), or csv,mat")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"csv", "mat"}));
+  batch_cmd->add_option("--mat-version", batch.mat_version, "results.mat version: 5, or 7.3 (HDF5) where matio has it")
+      ->check(CLI::IsMember({"5", "7.3"}));
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));
   batch_cmd->add_option("--shard", batch.shard, "run only shard i of N (i/N, from 0): the samples with number mod N = i");
   batch_cmd->add_option("--out", batch.out, "output directory (must not hold a campaign)");

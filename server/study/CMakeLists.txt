@@ -11,6 +11,7 @@ add_library(hstsim_study STATIC
   counter_rng.cpp
   distribution.cpp
   results_file.cpp
+  results_mat.cpp
   results_table.cpp
   sample_runner.cpp
   sample_scheduler.cpp

@@ -5,6 +5,7 @@
 #include <set>
 
 #include "server/codec/json_reader.hpp"
+#include "server/codec/mat_writer.hpp"
 #include "server/codec/run_overrides.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/study/results_table.hpp"
@@ -154,6 +155,13 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     errors.push_back({ErrorKind::invalid, "rank_by", "\"" + spec_.rank_by + "\" is not a metric (" + names + ")"});
   }
   if (spec_.worst < 0 || spec_.worst > 1000) errors.push_back({ErrorKind::invalid, "worst", "must be 0 .. 1000"});
+  for (const std::string& f : spec_.formats)
+    if (f != "csv" && f != "mat")
+      errors.push_back({ErrorKind::invalid, "formats", "\"" + f + "\" is not a results format (csv, mat)"});
+  if (spec_.mat_version != "5" && spec_.mat_version != "7.3")
+    errors.push_back({ErrorKind::invalid, "mat_version", "must be 5 or 7.3"});
+  else if (spec_.mat_version == "7.3" && wants_mat() && !codec::mat_v73_available())
+    errors.push_back({ErrorKind::invalid, "mat_version", "this build's matio has no HDF5, so no MAT v7.3; use 5"});
 
   // The design.
   bool random = false;

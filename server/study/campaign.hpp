@@ -14,6 +14,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -52,6 +53,8 @@ class Campaign {
   explicit Campaign(CampaignSpec spec);
 
   const CampaignSpec& spec() const { return spec_; }
+  /// The spec asks for results.mat.
+  bool wants_mat() const { return std::find(spec_.formats.begin(), spec_.formats.end(), "mat") != spec_.formats.end(); }
   /// The base scenario with the overrides applied, complete form.
   const nlohmann::json& base() const { return base_; }
   std::uint64_t total() const { return total_; }

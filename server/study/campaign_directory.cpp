@@ -12,6 +12,7 @@
 #include "server/study/campaign_summary.hpp"
 #include "server/study/campaign_table.hpp"
 #include "server/study/results_file.hpp"
+#include "server/study/results_mat.hpp"
 #include "server/study/results_table.hpp"
 
 namespace hstsim::study {
@@ -137,6 +138,9 @@ void finish(const Campaign& c, const std::string& dir, const std::function<rende
   for (const ControllerRows& r : table) result.runs_not_finished += r.count - r.finished;
   write_worst_files(c, dir, worst);
   write_text(in_dir(dir, "summary.json"), summary_to_json(c, table, worst).dump(2) + "\n");
+  if (c.wants_mat())
+    write_results_mat(c, in_dir(dir, kResultsFile), in_dir(dir, "results.mat"),
+                      codec::parse_mat_version(c.spec().mat_version, "mat_version"));
   render::Renderer* r = renderer ? renderer() : nullptr;
   if (!r) {
     result.warnings.push_back("no plots: no off-screen renderer");

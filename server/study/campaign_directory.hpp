@@ -7,8 +7,9 @@
 //   results.csv     the rows, sorted by sample, streamed as samples finish (results_table.hpp);
 //                   after an interruption it is sorted with gaps
 //   results.resume.csv  while a resumed run goes on: its new rows, merged into results.csv at the end
-//   summary.json, worst/, plots/   written once every sample is in results.csv, from it alone
-//                   (a shard writes none of them: batch-merge does, for the whole campaign)
+//   summary.json, worst/, plots/, and results.mat when the spec's formats ask for it: written
+//                   once every sample is in results.csv, from it alone (a shard writes none of
+//                   them: batch-merge does, for the whole campaign)
 
 #include <atomic>
 #include <functional>

@@ -1,5 +1,6 @@
 #include "server/study/campaign_spec.hpp"
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
@@ -134,6 +135,12 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
   }
   s.worst = static_cast<int>(read_count(r, "worst", static_cast<std::uint64_t>(s.worst)));
   s.rank_by = r.string("rank_by", s.rank_by);
+  if (const json* f = r.get("formats")) {
+    if (!f->is_array() || f->empty() || !std::all_of(f->begin(), f->end(), [](const json& x) { return x.is_string(); }))
+      throw CodecError("formats", "expected a list of result formats: [\"csv\"] or [\"csv\", \"mat\"]");
+    s.formats = f->get<std::vector<std::string>>();
+  }
+  s.mat_version = r.string("mat_version", s.mat_version);
   s.hstsim_version = r.string("hstsim_version", "");
   r.get("total_samples");  // derived; written for people
   r.finish();
@@ -177,6 +184,8 @@ json campaign_spec_to_json(const CampaignSpec& s, std::uint64_t total_samples) {
   j["compare"] = s.compare;
   j["worst"] = s.worst;
   j["rank_by"] = s.rank_by;
+  j["formats"] = s.formats;
+  j["mat_version"] = s.mat_version;
   j["scenario"] = s.scenario;
   return j;
 }

@@ -39,6 +39,10 @@ struct CampaignSpec {
   std::vector<VarySpec> vary;
   int worst = 10;                    // worst samples kept as scenario files, per controller
   std::string rank_by = "max_abs_e_after_100s";  // the metric that ranks them and that the plots show
+  /// The results files: "csv" (results.csv, always written: it is the campaign's record, which
+  /// --resume and batch-merge read) and "mat" (results.mat beside it, from results.csv at the end).
+  std::vector<std::string> formats = {"csv"};
+  std::string mat_version = "5";     // of results.mat: 5, or 7.3 (HDF5) where matio has it
   std::string hstsim_version;        // of the hstsim that wrote the file; empty when given by hand
   bool operator==(const CampaignSpec& o) const = default;
 };
@@ -53,7 +57,8 @@ nlohmann::json base_scenario_json(const std::string& file_or_preset, nlohmann::j
 
 /// A campaign file: "scenario" (a preset, a file relative to `base_dir`, or a scenario object),
 /// "samples", "seed", "vary": [{"path": P | [P...], "dist": D, "name"?}], "dt", "duration",
-/// "controller", "compare" (replaces the scenario's list), "worst", "rank_by"; also "hstsim_version" and "total_samples" as campaign.json
+/// "controller", "compare" (replaces the scenario's list), "worst", "rank_by", "formats"
+/// (["csv"] or ["csv", "mat"]), "mat_version" ("5" or "7.3"); also "hstsim_version" and "total_samples" as campaign.json
 /// writes them. Strict: unknown fields are refused. Throws codec::CodecError.
 CampaignSpec campaign_spec_from_json(const nlohmann::json& j, const std::string& base_dir);
 /// Reads and parses a campaign file (JSON). Throws codec::CodecError.

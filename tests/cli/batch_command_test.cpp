@@ -144,6 +144,8 @@ TEST_F(BatchCommand, BadInputIsRefusedBeforeAnythingRunsEveryMistakeNamed) {
            {"batch --quiet --scenario paper-case2 --samples 2 --shard 2/2 --out " + out("never"), "shard 2 of 2 does not exist"},
            {"batch --quiet --resume " + out("never"), "holds no campaign"},
            {"batch --quiet --spec " + out("missing.json") + " --out " + out("never"), "cannot read"},
+           {"batch --quiet --scenario paper-case2 --samples 2 --format xlsx --out " + out("never"), "--format"},
+           {"batch --quiet --scenario paper-case2 --samples 2 --format mat --mat-version 7 --out " + out("never"), "--mat-version"},
        }) {
     const Exit r = batch(args);
     EXPECT_EQ(r.status, 2) << args << "\n" << r.err;
@@ -153,7 +155,8 @@ TEST_F(BatchCommand, BadInputIsRefusedBeforeAnythingRunsEveryMistakeNamed) {
 }
 
 TEST_F(BatchCommand, SigintStopsCleanlyAndResumeFinishesToTheSameBytes) {
-  const std::string campaign = kCampaign + " --samples 120 --jobs 1";
+  // results.mat too: written from results.csv at the end, by the resume as by the whole run.
+  const std::string campaign = kCampaign + " --samples 120 --jobs 1 --format csv,mat";
   ASSERT_EQ(batch(campaign + " --out " + out("whole")).status, 0);
 
   // The same campaign, stopped with a real SIGINT once a few rows are on disk.
@@ -178,13 +181,20 @@ TEST_F(BatchCommand, SigintStopsCleanlyAndResumeFinishesToTheSameBytes) {
   const std::string part = slurp(table);
   EXPECT_EQ(whole.substr(0, part.size()), part);
 
+  EXPECT_FALSE(fs::exists(dir_ / "cut" / "results.mat"));
+  // The formats are the campaign's (campaign.json): not changed on resuming.
+  const Exit refused = batch("batch --quiet --resume " + out("cut") + " --format csv");
+  EXPECT_EQ(refused.status, 2) << refused.err;
+  EXPECT_NE(refused.err.find("only --jobs and --quiet go with it"), std::string::npos) << refused.err;
+
   const Exit r = batch("batch --quiet --resume " + out("cut"));
   ASSERT_EQ(r.status, 0) << r.err;
+  ASSERT_TRUE(fs::exists(dir_ / "whole" / "results.mat"));
   expect_same_files(dir_ / "whole", dir_ / "cut");
 }
 
 TEST_F(BatchCommand, ShardsMergedGiveTheUnshardedCampaignByteForByte) {
-  const std::string campaign = kCampaign + " --samples 30";
+  const std::string campaign = kCampaign + " --samples 30 --format mat";
   ASSERT_EQ(batch(campaign + " --jobs 2 --out " + out("whole")).status, 0);
   for (int k = 0; k < 3; ++k) {
     const Exit e = batch(campaign + " --jobs 1 --shard " + std::to_string(k) + "/3 --out " + out("shard" + std::to_string(k)));
@@ -193,6 +203,8 @@ TEST_F(BatchCommand, ShardsMergedGiveTheUnshardedCampaignByteForByte) {
   }
   const Exit m = batch("batch-merge " + out("shard2") + " " + out("shard0") + " " + out("shard1") + " --out " + out("merged"));
   ASSERT_EQ(m.status, 0) << m.err;
+  ASSERT_TRUE(fs::exists(dir_ / "merged" / "results.mat"));
+  EXPECT_FALSE(fs::exists(dir_ / "shard0" / "results.mat"));  // a shard writes none: the merge does
   expect_same_files(dir_ / "whole", dir_ / "merged");
   const Exit again = batch("batch-merge " + out("shard0") + " " + out("shard1") + " --out " + out("merged2"));
   EXPECT_EQ(again.status, 2);
