@@ -1,16 +1,31 @@
 #include "server/codec/trace_mat.hpp"
 
-#include <cstdio>
+#include <charconv>
+#include <string>
 
 #include "server/codec/trace_columns.hpp"
 
 namespace hstsim::codec {
 
 std::string trace_spacing_text(const Scenario& sc, std::uint64_t every_steps) {
-  char buf[96];
-  if (every_steps) std::snprintf(buf, sizeof buf, "every %llu steps of dt = %.17g s", static_cast<unsigned long long>(every_steps), sc.dt);
-  else std::snprintf(buf, sizeof buf, "output_every = %.17g s", sc.output_every);
-  return buf;
+  // The shortest text that reads back to the same double, as the scenario file has it ("0.1",
+  // not printf's 0.10000000000000001).
+  auto shortest = [](double v) {
+    char buf[32];
+    return std::string(buf, std::to_chars(buf, buf + sizeof buf, v).ptr);
+  };
+  std::string text;
+  if (every_steps) {
+    text = "every ";
+    text += std::to_string(every_steps);
+    text += " steps of dt = ";
+    text += shortest(sc.dt);
+  } else {
+    text = "output_every = ";
+    text += shortest(sc.output_every);
+  }
+  text += " s";
+  return text;
 }
 
 void write_trace_mat(const std::string& path, const TraceTable& table, const TraceMatInfo& info, MatVersion version) {

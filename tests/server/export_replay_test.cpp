@@ -292,7 +292,7 @@ TEST_F(ExportReplay, MatHoldsTheCsvsRows) {
       ASSERT_NE(meta, nullptr) << what;
       EXPECT_EQ(testing_mat::mat_text(Mat_VarGetStructFieldByName(meta, "scenario", 0)), "paper-case3");
       EXPECT_EQ(testing_mat::mat_text(Mat_VarGetStructFieldByName(meta, "spacing", 0)),
-                *range ? "every 7 steps of dt = 0.001 s" : "output_every = 0.10000000000000001 s") << what;
+                *range ? "every 7 steps of dt = 0.001 s" : "output_every = 0.1 s") << what;
       Mat_VarFree(meta);
       Mat_Close(m);
     }
