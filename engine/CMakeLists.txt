@@ -1,18 +1,21 @@
-# engine/core: the train, the actuators, the controllers, the integrator. Links Eigen only.
+# engine/core: the train, the actuators, the controllers, the integrator. Links Eigen, and
+# Boost.Math's header-only root finder (crossing_search.cpp, privately).
 add_library(hstsim_engine STATIC
   core/closed_loop.cpp
+  core/crossing_search.cpp
   core/derived_settings.cpp
   core/failure_projection.cpp
   core/gain_rules.cpp
   core/lyapunov_monitor.cpp
   core/mode_label.cpp
+  core/mode_regions.cpp
   core/reference_profile.cpp
   core/run_metrics.cpp
   core/scenario_validation.cpp
   core/simulation.cpp
 )
 target_include_directories(hstsim_engine PUBLIC ${PROJECT_SOURCE_DIR})
-target_link_libraries(hstsim_engine PUBLIC Eigen3::Eigen PRIVATE hstsim_warnings)
+target_link_libraries(hstsim_engine PUBLIC Eigen3::Eigen PRIVATE Boost::headers hstsim_warnings)
 # The engine's loops stay scalar: the right-hand side reads the state one double at a time, and
 # a double loaded from half of a 16-byte vector store (what the auto-vectorised RK4 loops write)
 # misses store-to-load forwarding on common x86 cores: -7 % steps/s on paper-case2.

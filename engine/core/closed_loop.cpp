@@ -49,6 +49,7 @@ void ClosedLoop::compile_signals(double t) {
   const Segment& s = *seg_;
   any_ramp_ = false;
   for (double r : s.ramp) any_ramp_ |= r > 0.0;
+  position_ramp_ = any_ramp_ && s.ramp_by_position;
   bank_.begin(t);
   bank_.set_nominal_step(sc_.dt);
   signals_.clear();
@@ -99,6 +100,20 @@ const Exogenous& ClosedLoop::exogenous(double t) {
   return cache_[2];
 }
 
+// Inlined into compute_exogenous() (twice per step) and the stages of a position ramp.
+[[gnu::always_inline]] inline void ClosedLoop::set_indicators(Exogenous& ex, double t, double x) const {
+  const Segment& s = *seg_;
+  // Indicators (6): 1 in the active mode, or the known ramp Psi while the parameter enters.
+  if (any_ramp_ && !std::isnan(x)) {
+    // The ramp's own formula also at stage states a rounding beyond its ends: smooth for RK4.
+    for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.indicator(k, t, x);
+  } else {
+    ex.chi.fill(1.0);
+  }
+  ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
+              kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
+}
+
 void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs, Exogenous& ex) const {
   const Segment& s = *seg_;
   ex.t = t;
@@ -106,12 +121,6 @@ void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs,
     ex.ref = ReferenceProfile::eval_transition(s.reference, t, sn[reference_sine_], cs[reference_sine_]);
   } else {
     ex.ref = ReferenceProfile::eval(s.reference, t);
-  }
-  // Indicators (6): 1 in the active mode, or the known ramp Psi while the parameter enters.
-  if (any_ramp_) {
-    for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.ramp[k] > 0.0 ? (t - s.mode_from) / s.ramp[k] : 1.0;
-  } else {
-    ex.chi.fill(1.0);
   }
   double q[SignalTable::kQuantities];
   signals_.eval(t, sn, q);
@@ -123,9 +132,11 @@ void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs,
   ex.delta_c = q[SignalTable::kDeltaC];
   ex.z2_ref = ex.ref.v + k_.r1 * ex.ref.x;
   ex.w_ref = k_.c1 * ex.ref.x + k_.c2 * ex.ref.v + ex.ref.a;
-  ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
-              kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
+  // A ramp by position is a function of x: eval_impl sets it per stage (the cache holds the
+  // entered value there, which no stage uses).
+  set_indicators(ex, t, s.ramp_by_position ? kNaN : 0.0);
 }
+
 
 double ClosedLoop::command(double t, const StateVector& y) {
   StateVector dy = StateVector::Zero();
@@ -167,7 +178,7 @@ void ClosedLoop::compute_constants() {
   assert(g.rho && g.xi && g.rho_knu);  // an effective_controller()
   k.G = {g.a, g.b, g.c, g.theta, g.D, g.rho.value_or(0.0), g.xi.value_or(0.0), g.rho_knu.value_or(0.0), g.lambda};
   fast_ = k.adaptive && !k.sat && !k.sigma && !k.projection && !k.clamp && !c.paper_signs &&
-          c.sampling == SamplingKind::continuous;
+          c.sampling == SamplingKind::continuous && !position_ramp_;
 }
 
 void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0) {
@@ -188,10 +199,24 @@ template <bool Fast>
 template <bool Fast>
 [[gnu::always_inline]] inline void ClosedLoop::eval_impl(double t, const StateVector& y, StateVector& dy,
                                                           StageOutputs& out, const double* held_nu0) {
+  if constexpr (!Fast) {
+    if (position_ramp_) {
+      // A position mode's ramp is a function of x, a state: the indicators at this stage's x,
+      // for the plant and for the law (the controller measures x).
+      Exogenous ex = exogenous(t);
+      set_indicators(ex, t, y[StateLayout::x1]);
+      return eval_at<Fast>(ex, y, dy, out, held_nu0);
+    }
+  }
+  eval_at<Fast>(exogenous(t), y, dy, out, held_nu0);
+}
+
+template <bool Fast>
+[[gnu::always_inline]] inline void ClosedLoop::eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy,
+                                                        StageOutputs& out, const double* held_nu0) {
   const Constants& K = k_;
   const Switches on = switches<Fast>();
   if constexpr (Fast) held_nu0 = nullptr;
-  const Exogenous& ex = exogenous(t);
   const StateLayout& L = layout_;
   const double* Y = y.data();
   double* d = dy.data();

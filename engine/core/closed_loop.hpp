@@ -145,6 +145,14 @@ class ClosedLoop {
   /// The per-motor command the law asks for at (t, y), before the actuators.
   double command(double t, const StateVector& y);
 
+  /// Keeps the state of the time signals at the start of a step, and returns to it, so that the
+  /// step can be repeated with another end time (a position crossing located inside it).
+  void mark_step_start() { bank_.save(bank_mark_); }
+  void rewind_to_mark() {
+    bank_.restore(bank_mark_);
+    invalidate_cache();
+  }
+
   /// The time signals at t, cached for the instants of the current step.
   const Exogenous& exogenous(double t);
   void invalidate_cache() { cache_[0].t = cache_[1].t = cache_[2].t = kNaNTime; }
@@ -166,6 +174,10 @@ class ClosedLoop {
   Switches switches() const;
   template <bool Fast>
   void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  template <bool Fast>
+  void eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  /// The indicators (6) at (t, x) and the true coefficients they scale, into ex.
+  void set_indicators(Exogenous& ex, double t, double x) const;
   /// The law's output u (total force for Theorem 1 and PID, else per-motor command) as
   /// u = u_w w - u_rest (w: the bracket of (42)/(60); zero for PID).
   struct LawTerms {
@@ -206,6 +218,8 @@ class ClosedLoop {
   SignalTable signals_;
   int reference_sine_ = -1;  // bank index of sin(2 pi tau) in a transition
   bool any_ramp_ = false;
+  bool position_ramp_ = false;  // a position mode still entering: chi is a function of the stage's x
+  SineBank::Mark bank_mark_;
   bool fast_ = false;  // the configuration step() has a specialised right-hand side for
   // Slots 0, 1: t + h/2 and t_end of the current step; slot 2: any other time.
   std::array<Exogenous, 3> cache_;

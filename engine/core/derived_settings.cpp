@@ -60,7 +60,7 @@ DesignBounds design_bounds(const Scenario& sc, const ControllerSpec& c) {
 double mode_mass_at(const Scenario& sc, double t) {
   double mass = sc.train.mass;
   for (const ModeSpec& m : sc.modes)
-    if (m.from <= t) mass = mode_mass(m, sc.train);
+    if (!m.at_position && m.from <= t) mass = mode_mass(m, sc.train);
   return mass;
 }
 

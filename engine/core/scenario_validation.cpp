@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 #include <map>
 #include <string>
 
@@ -11,6 +12,12 @@
 namespace hstsim {
 
 namespace {
+
+std::string num(double v) {
+  char buf[32];
+  std::snprintf(buf, sizeof buf, "%.10g", v);
+  return buf;
+}
 
 class Checker {
  public:
@@ -116,14 +123,39 @@ void check_reference(Checker& ck, const ReferenceSpec& ref) {
   }
 }
 
+/// The index of the next mode after i that starts the same way (by time, or by position), or
+/// modes.size().
+std::size_t next_of_kind(const std::vector<ModeSpec>& modes, std::size_t i) {
+  std::size_t j = i + 1;
+  while (j < modes.size() && modes[j].at_position.has_value() != modes[i].at_position.has_value()) ++j;
+  return j;
+}
+
+// Modes start by time (from) or by position (at_position); each kind in increasing order along
+// the list, the first mode by time at 0 (engine/MODEL.md, "Modes").
 void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
   if (modes.empty()) ck.fail("modes", "must hold at least one mode");
+  std::optional<std::size_t> last_time, last_position;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const ModeSpec& m = modes[i];
     const std::string p = index_path("modes", i);
-    ck.non_negative(p + ".from", m.from);
-    if (i == 0 && m.from != 0.0) ck.fail(p + ".from", "the first mode must start at 0");
-    if (i > 0 && !(m.from > modes[i - 1].from)) ck.fail(p + ".from", "overlaps the previous mode (from must increase)");
+    if (m.at_position) {
+      if (i == 0) {
+        ck.fail(p + ".at_position", "the first mode holds from the start of the run: give it from = 0, not a position");
+      } else if (ck.finite(p + ".at_position", *m.at_position) && last_position &&
+                 !(*m.at_position > *modes[*last_position].at_position)) {
+        ck.fail(p + ".at_position", "must be increasing along the list (modes[" + std::to_string(*last_position) +
+                                        "] starts at x = " + num(*modes[*last_position].at_position) + " m)");
+      }
+      if (m.from != 0.0) ck.fail(p + ".from", "a mode starts at a time (from) or at a position (at_position), not both");
+      last_position = i;
+    } else {
+      ck.non_negative(p + ".from", m.from);
+      if (i == 0 && m.from != 0.0) ck.fail(p + ".from", "the first mode must start at 0");
+      if (i > 0 && last_time && !(m.from > modes[*last_time].from))
+        ck.fail(p + ".from", "overlaps modes[" + std::to_string(*last_time) + "] (from must increase along the list)");
+      last_time = i;
+    }
     ck.non_negative(p + ".mass", m.mass);
     ck.finite(p + ".a", m.a);
     ck.finite(p + ".b", m.b);
@@ -135,8 +167,14 @@ void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
     for (int k = 0; k < kRampedParams; ++k) {
       const std::string rp = p + ".ramp." + names[k];
       ck.non_negative(rp, m.ramp[k]);
-      if (i + 1 < modes.size() && m.ramp[k] > modes[i + 1].from - m.from)
-        ck.fail(rp, "ramp must end before the next mode starts");
+      // In the start's unit (s or m), before the next start of the same kind.
+      const std::size_t j = next_of_kind(modes, i);
+      if (j < modes.size()) {
+        const double room = m.at_position ? *modes[j].at_position - *m.at_position : modes[j].from - m.from;
+        if (m.ramp[k] > 0.0 && m.ramp[k] > room)
+          ck.fail(rp, std::string("ramp must end before the next mode starts (modes[") + std::to_string(j) + "], " +
+                          (m.at_position ? "in m" : "in s") + ")");
+      }
     }
   }
 }

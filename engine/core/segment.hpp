@@ -33,7 +33,22 @@ struct Segment {
   double m = 0.0;  // 1/kg, m_i = 1 / M_i
   double a = 0.0, b = 0.0, c = 0.0, vartheta = 0.0, D = 0.0;
   double mode_from = 0.0;                   // s
-  std::array<double, kRampedParams> ramp{}; // s, > 0 while the parameter is still ramping
+  std::array<double, kRampedParams> ramp{}; // s or m, > 0 while the parameter is still ramping
+  // A position mode (ModeSpec::at_position): its ramps are functions of x, and the segment holds
+  // while x stays within [x_lo, x_hi) (ModeRegions::window; infinite without position modes).
+  bool ramp_by_position = false;
+  double mode_at = 0.0;  // m, the position mode's start
+  double x_lo = -kInf, x_hi = kInf;  // m
+
+  /// The indicator chi of parameter k of the active mode (6) at time t and position x: 1 once the
+  /// parameter has entered, its ramp Psi in (0, 1] while it enters, (t - from) / ramp for a time
+  /// mode, (x - at_position) / ramp for a position mode.
+  double indicator(int k, double t, double x) const {
+    if (!(ramp[k] > 0.0)) return 1.0;
+    return ramp_by_position ? (x - mode_at) / ramp[k] : (t - mode_from) / ramp[k];
+  }
+  /// Whether a step must watch the position for the end of this segment.
+  bool watches_position() const { return x_lo > -kInf || x_hi < kInf; }
 
   ReferenceProfile::Piece reference;
 

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/crossing_search.hpp"
 #include "engine/core/failure_projection.hpp"
 #include "engine/core/gain_rules.hpp"
 
@@ -30,6 +31,7 @@ Simulation::Simulation(Scenario scenario)
     : sc_(std::move(scenario)),
       reference_(sc_.reference),
       mode_vartheta_(varthetas(sc_.modes)),
+      regions_(sc_.modes),
       controller_(effective_controller(sc_)),
       faults_(sc_.faults),
       bounds_(design_bounds(sc_, controller_)),
@@ -62,6 +64,7 @@ Simulation::Simulation(Scenario scenario)
 
 void Simulation::add_switching_instants() {
   for (const ModeSpec& m : sc_.modes) {
+    if (m.at_position) continue;  // reached where the run gets there: step() locates it
     add_breakpoint(m.from);
     for (double r : m.ramp)
       if (r > 0) add_breakpoint(m.from + r);
@@ -170,9 +173,9 @@ bool Simulation::lock_captures_at(double te) const {
 
 void Simulation::resolve_mode(double te) {
   Segment& s = seg_;
-  std::size_t mi = 0;
-  for (std::size_t i = 0; i < sc_.modes.size(); ++i)
-    if (sc_.modes[i].from <= te) mi = i;
+  // The position as it stands: after a crossing, step() has landed on the side crossed to.
+  const double x = y_[StateLayout::x1];
+  const std::size_t mi = static_cast<std::size_t>(regions_.active(te, x));
   const ModeSpec& mode = sc_.modes[mi];
   s.mode = static_cast<int>(mi);
   s.m = 1.0 / mode_mass(mode, sc_.train);
@@ -182,10 +185,16 @@ void Simulation::resolve_mode(double te) {
   s.vartheta = mode_vartheta_[mi];
   s.D = mode.D;
   s.mode_from = mode.from;
+  s.ramp_by_position = mode.at_position.has_value();
+  s.mode_at = mode.at_position.value_or(0.0);
   for (int k = 0; k < kRampedParams; ++k) {
     const double r = mode.ramp[k];
-    s.ramp[k] = (r > 0 && te < mode.from + r) ? r : 0.0;
+    const bool entering = s.ramp_by_position ? regions_.ramping(static_cast<int>(mi), k, x) : te < mode.from + r;
+    s.ramp[k] = (r > 0 && entering) ? r : 0.0;
   }
+  const ModeRegions::Window w = regions_.window(te, x);
+  s.x_lo = w.lo;
+  s.x_hi = w.hi;
   s.reference = reference_.piece_at(te);
 }
 
@@ -241,8 +250,13 @@ void Simulation::resolve_actuators(double te, bool first, const Segment* before,
 void Simulation::emit_switch_events() {
   const Segment& s = seg_;
   if (s.mode != prev_mode_) {
+    const ModeSpec& m = sc_.modes[s.mode];
+    // Started by its own time, or reached by position (its start crossed, or a later position
+    // mode's start crossed back).
+    const bool by_time = !m.at_position && std::abs(m.from - t_) <= tol_;
     emit(SimEvent::Kind::mode, s.mode,
-         "mode " + std::to_string(s.mode + 1) + " from t = " + fmt_time(sc_.modes[s.mode].from) + " s");
+         "mode " + std::to_string(s.mode + 1) +
+             (by_time ? " from t = " + fmt_time(m.from) + " s" : " at x = " + fmt_time(y_[StateLayout::x1]) + " m"));
     prev_mode_ = s.mode;
   }
   fault_was_active_.resize(faults_.size(), 0);
@@ -445,11 +459,23 @@ void Simulation::step() {
   // Instants within tol of each other are one; a switching instant keeps its exact value.
   const bool hit_bp = t_bp <= t_min + tol_;
   const bool hit_grid = t_grid <= t_min + tol_;
-  const double t_next = hit_bp ? t_bp : (hit_grid ? t_grid : t_out);
+  double t_next = hit_bp ? t_bp : (hit_grid ? t_grid : t_out);
   if (hit_grid) ++k_;
   at_grid_ = hit_grid;
 
-  loop_.step(t_, t_next, hit_grid && k_ % SineBank::kResyncSteps == 0, y_, k1_, out_, scratch_);
+  const bool resync = hit_grid && k_ % SineBank::kResyncSteps == 0;
+  bool crossed = false;
+  if (seg_.watches_position()) {
+    double t_end = t_next;
+    crossed = step_watching_position(t_end, resync);
+    if (t_end < t_next) {  // landed on a crossing before the grid point: the grid resumes after it
+      if (hit_grid) --k_;
+      at_grid_ = false;
+      t_next = t_end;
+    }
+  } else {
+    loop_.step(t_, t_next, resync, y_, k1_, out_, scratch_);
+  }
   last_h_ = t_next - t_;
   t_ = t_next;
   ++steps_;
@@ -459,7 +485,46 @@ void Simulation::step() {
     y_[L.est + 5] = std::clamp(y_[L.est + 5], p->rho_min, p->rho_max);
     y_[StateLayout::rho_knu] = std::clamp(y_[StateLayout::rho_knu], p->rho_knu_min, p->rho_knu_max);
   }
-  process_boundary(hit_bp);
+  process_boundary(hit_bp || crossed);
+}
+
+// One step to t_end, watching the segment's positions [x_lo, x_hi): if it ends outside them, the
+// instant the position leaves is located by repeating the step from its start with shorter
+// ends (crossing_search.hpp) and the step ends there instead, on the side crossed to, so that
+// no step straddles the switch. Returns whether a boundary was crossed; t_end is where it ended.
+bool Simulation::step_watching_position(double& t_end, bool resync) {
+  const double t_next = t_end;
+  y_mark_ = y_;
+  k1_mark_ = k1_;
+  out_mark_ = out_;
+  loop_.mark_step_start();
+  loop_.step(t_, t_next, resync, y_, k1_, out_, scratch_);
+  const double x_start = y_mark_[StateLayout::x1], x_end = y_[StateLayout::x1];
+  const bool up = x_end >= seg_.x_hi;
+  if (!up && !(x_end < seg_.x_lo)) return false;
+  // past(t) >= 0 once crossed: at or beyond x_hi going up, strictly below x_lo going down.
+  const double b = up ? seg_.x_hi : std::nextafter(seg_.x_lo, -kInf);
+  const auto past_at = [&](double x) { return up ? x - b : b - x; };
+  const auto step_to = [&](double t) {
+    y_ = y_mark_;
+    k1_ = k1_mark_;
+    out_ = out_mark_;
+    loop_.rewind_to_mark();
+    loop_.step(t_, t, t == t_next && resync, y_, k1_, out_, scratch_);
+  };
+  const auto past = [&](double t) {
+    step_to(t);
+    return past_at(y_[StateLayout::x1]);
+  };
+  double t_cross = locate_crossing(past, t_, t_next, past_at(x_start), past_at(x_end), tol_);
+  if (t_cross >= t_next - tol_) t_cross = t_next;  // within tol of the step's end: the same instant
+  step_to(t_cross);
+  if (!(past_at(y_[StateLayout::x1]) >= 0.0)) {
+    t_cross = t_next;  // the bracket did not hold (not monotone within the step): the full step
+    step_to(t_next);
+  }
+  t_end = t_cross;
+  return true;
 }
 
 std::uint64_t Simulation::advance(std::uint64_t max_steps) {

@@ -3,7 +3,8 @@
 // the run's data (time, state, estimates, every fault with its id, the controller settings as
 // commands left them). It steps by fixed-step RK4 on a global grid t_k = k dt that also lands
 // exactly on every known switching instant (mode starts, ramp ends, disturbance pieces, fault
-// starts and ends, reference transitions, scheduled commands) and on every output time.
+// starts and ends, reference transitions, scheduled commands), on every output time, and on the
+// instants, located inside the step, where the position reaches a position mode's start or ramp end.
 // Deterministic: the same scenario and the same commands at the same step boundaries give a
 // bit-identical trajectory. engine/DESIGN.md walks through the step loop.
 //
@@ -17,6 +18,7 @@
 #include <vector>
 
 #include "engine/core/closed_loop.hpp"
+#include "engine/core/mode_regions.hpp"
 #include "engine/core/reference_profile.hpp"
 #include "engine/core/scenario.hpp"
 #include "engine/core/segment.hpp"
@@ -195,6 +197,7 @@ class Simulation {
   void evaluate_k1();
   void update_point();
   void check_divergence();
+  bool step_watching_position(double& t_end, bool resync);
   void add_breakpoint(double t);
   double motor_force(const Segment& seg, int motor0, double t, double nu0) const;
   double rho_true() const;
@@ -210,6 +213,7 @@ class Simulation {
   const Scenario sc_;
   const ReferenceProfile reference_;
   std::vector<double> mode_vartheta_;  // sin(theta) per mode
+  const ModeRegions regions_;          // which mode is active where (time and position starts)
 
   // The run's settings: what commands change.
   ControllerSpec controller_;
@@ -238,6 +242,9 @@ class Simulation {
   std::uint64_t segment_serial_ = 0;
   StateVector y_, k1_;
   StageOutputs out_;
+  // The start of a step that watches the position, to repeat it up to a crossing.
+  StateVector y_mark_, k1_mark_;
+  StageOutputs out_mark_;
   Rk4Scratch<StateVector> scratch_;
   StepPoint point_;
   double am_ = 0.0;    // m/s^2, xm'' at the point

@@ -10,6 +10,7 @@
 // sinusoid is re-synchronised exactly on the global grid points k dt with k % kResyncSteps == 0.
 // The rotation error stays below 1e-14.
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
 #include <vector>
@@ -109,6 +110,23 @@ class SineBank {
       c_[i] = c_end[i];
     }
     t_base_ = t_end;
+  }
+
+  /// The base state, kept so that a step can be repeated with another end time (a position
+  /// crossing located inside the step: Simulation::step_watching_position).
+  struct Mark {
+    std::vector<double> s, c;
+    double t = 0.0;
+  };
+  void save(Mark& m) const {
+    m.s.assign(s_.begin(), s_.end());
+    m.c.assign(c_.begin(), c_.end());
+    m.t = t_base_;
+  }
+  void restore(const Mark& m) {
+    std::copy(m.s.begin(), m.s.end(), s_.begin());
+    std::copy(m.c.begin(), m.c.end(), c_.begin());
+    t_base_ = m.t;
   }
 
   double base_time() const { return t_base_; }

@@ -233,8 +233,10 @@ void SimRunner::reset_simulation() {
   sim_ = std::make_unique<Simulation>(std::move(sc));
   monitor_ = std::make_unique<LyapunovMonitor>(*sim_);
   auto modes = std::make_shared<std::vector<ModeView>>();
-  for (std::size_t i = 0; i < sim_->scenario().modes.size(); ++i)
-    modes->push_back({sim_->scenario().modes[i].from, mode_label(sim_->scenario(), i)});
+  for (std::size_t i = 0; i < sim_->scenario().modes.size(); ++i) {
+    const ModeSpec& m = sim_->scenario().modes[i];
+    modes->push_back({m.at_position ? kNaN : m.from, m.at_position, mode_label(sim_->scenario(), i)});
+  }
   modes_ = std::move(modes);
   running_ = false;
   pending_records_.clear();

@@ -39,7 +39,8 @@ struct FaultView {
 
 /// A mode of the loaded scenario, as outputs name it.
 struct ModeView {
-  double from = 0.0;  // s
+  double from = 0.0;  // s; NaN for a mode that starts by position
+  std::optional<double> at_position;  // m, a mode by position (ModeSpec::at_position)
   std::string label;  // mode_label()
 };
 

@@ -23,12 +23,17 @@ json error_entry(const Error& e) {
   return {{"message", e.message}, {"field", e.path}, {"kind", error_kind_name(e.kind)}};
 }
 
-/// [{"mode": 1, "from", "label"}, ...] of the loaded scenario.
+/// [{"mode": 1, "from", "label"}, ...] of the loaded scenario; a mode by position has
+/// "from": null and its "at_position".
 json modes_json(const runtime::Snapshot& s) {
   json a = json::array();
   if (s.modes)
-    for (std::size_t i = 0; i < s.modes->size(); ++i)
-      a.push_back({{"mode", i + 1}, {"from", (*s.modes)[i].from}, {"label", (*s.modes)[i].label}});
+    for (std::size_t i = 0; i < s.modes->size(); ++i) {
+      const runtime::ModeView& m = (*s.modes)[i];
+      json j = {{"mode", i + 1}, {"from", finite_or_null(m.from)}, {"label", m.label}};
+      if (m.at_position) j["at_position"] = *m.at_position;
+      a.push_back(std::move(j));
+    }
   return a;
 }
 

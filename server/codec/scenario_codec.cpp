@@ -98,7 +98,14 @@ void read_reference(ObjectReader r, ReferenceSpec& ref) {
 ModeSpec mode_from_json(const json& j, const std::string& path, bool first, ErrorList* errors) {
   ObjectReader r(j, path, errors);
   ModeSpec m;
-  m.from = first ? r.number("from", m.from) : r.required_number("from");
+  // A start by time (from) or by position (at_position); the first mode's from defaults to 0.
+  m.at_position = r.optional_number("at_position");
+  if (m.at_position && r.get("from")) {
+    r.fail("from", "a mode starts at a time (from) or at a position (at_position), not both");
+  } else if (!m.at_position) {
+    if (first || r.has("from")) m.from = r.number("from", m.from);
+    else r.fail("from", "is required (the start time in s; or at_position, the start position in m)");
+  }
   m.mass = r.number("mass", m.mass);
   m.a = r.number("a", m.a);
   m.b = r.number("b", m.b);
@@ -472,7 +479,9 @@ json scenario_to_json(const Scenario& sc) {
   j["reference"] = {{"x0", sc.reference.x0}, {"transitions", tr}};
   json modes = json::array();
   for (const ModeSpec& m : sc.modes) {
-    json mj = {{"from", m.from}, {"mass", m.mass}, {"a", m.a}, {"b", m.b}, {"c", m.c}, {"theta_deg", m.theta_deg}, {"D", m.D}};
+    json mj = {{"mass", m.mass}, {"a", m.a}, {"b", m.b}, {"c", m.c}, {"theta_deg", m.theta_deg}, {"D", m.D}};
+    if (m.at_position) mj["at_position"] = *m.at_position;
+    else mj["from"] = m.from;
     json ramp = json::object();
     for (int k = 0; k < kRampedParams; ++k)
       if (m.ramp[k] > 0) ramp[kRampNames[k]] = m.ramp[k];

@@ -150,7 +150,10 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
 
 std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<FaultSpec>& faults, double end) {
   std::vector<Interval> out;
-  for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+  // Modes by position start when the train gets there: their time intervals are not the
+  // scenario's to tell, so a scenario with any is drawn without mode bands.
+  const bool by_position = std::any_of(sc.modes.begin(), sc.modes.end(), [](const ModeSpec& m) { return m.at_position.has_value(); });
+  for (std::size_t i = 0; !by_position && i < sc.modes.size(); ++i) {
     const double t0 = sc.modes[i].from;
     const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
     if (t0 >= end) break;

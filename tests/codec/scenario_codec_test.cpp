@@ -103,6 +103,12 @@ TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   sc.disturbance[0].bound.reset();
   sc.faults[0].unparam_bound.reset();
   sc.reference.x0 = 3.0;
+  // A mode by position after the time modes, with a ramp in metres.
+  ModeSpec by_position = sc.modes[2];
+  by_position.from = 0.0;
+  by_position.at_position = 61234.5;
+  by_position.ramp[static_cast<int>(RampedParam::theta)] = 400.0;
+  sc.modes.push_back(by_position);
   sc.limits = {20.0, 150.0};
   sc.description = "every feature";
   ASSERT_TRUE(validate(sc).empty());
@@ -272,6 +278,12 @@ const BadCase kBadScenarios[] = {
     {R"({"modes": [{"from": 0, "ramp": {"theta": -1}}]})", "modes[0].ramp.theta", ">= 0"},
     {R"({"modes": [{"from": 0, "ramp": {"spin": 1}}]})", "modes[0].ramp.spin", "unknown field"},
     {R"({"modes": [{"from": 0, "ramp": {"c": 10}}, {"from": 5}]})", "modes[0].ramp.c", "before the next mode"},
+    {R"({"modes": [{"from": 0}, {"at_position": 500}, {"at_position": 400}]})", "modes[2].at_position", "must be increasing"},
+    {R"({"modes": [{"at_position": 0}]})", "modes[0].at_position", "first mode"},
+    {R"({"modes": [{"from": 0}, {"from": 5, "at_position": 5}]})", "modes[1].from", "not both"},
+    {R"({"modes": [{"from": 0}, {"at_position": "km 5"}]})", "modes[1].at_position", "number"},
+    {R"({"modes": [{"from": 0}, {"at_position": 100, "ramp": {"theta": 500}}, {"at_position": 400}]})", "modes[1].ramp.theta",
+     "before the next mode"},
     {R"({"disturbance": [{"from": 5, "to": 2, "signal": 0}]})", "disturbance[0].to", "greater than from"},
     {R"({"disturbance": [{"from": 0, "bound": -1, "signal": 0}]})", "disturbance[0].bound", ">= 0"},
     {R"({"disturbance": [{"from": 0}]})", "disturbance[0].signal", "required"},

@@ -6,6 +6,7 @@ add_executable(engine_tests
   lyapunov_test.cpp
   naive_agreement_test.cpp
   paper_claims_test.cpp
+  position_mode_test.cpp
   sample_test.cpp
   sine_bank_test.cpp
   reference_profile_test.cpp

@@ -19,11 +19,11 @@ inline Scenario paper_case(int k) {
   sc.reference.x0 = 0.0;
   sc.reference.transitions = {{0, 300, 0, 50}, {500, 700, 50, 80}, {1300, 1500, 80, 50}, {1700, 2000, 50, 0}};
   const double a = 8.63e-3, b = 7.295e-6, c = 1.12e-6;
-  ModeSpec m1{0, 0, a, b, c, 0, 0, {}};
-  ModeSpec m2{400, 0, a, b, 9.12e-6, 0, 0, {}};
-  ModeSpec m3{800, 0, a, b, c, 0.018, 0.34, {}};
+  ModeSpec m1{0, 0, a, b, c, 0, 0, {}, std::nullopt};
+  ModeSpec m2{400, 0, a, b, 9.12e-6, 0, 0, {}, std::nullopt};
+  ModeSpec m3{800, 0, a, b, c, 0.018, 0.34, {}, std::nullopt};
   m3.ramp[static_cast<int>(RampedParam::theta)] = 4.0;
-  ModeSpec m4{1400, 0, a, b, c, 0, 0, {}};
+  ModeSpec m4{1400, 0, a, b, c, 0, 0, {}, std::nullopt};
   sc.modes = {m1, m2, m3, m4};
 
   const Signal sine100{{SignalTerm::sine(100, 0.03)}};

@@ -188,6 +188,9 @@ $('btn-zoom-reset').addEventListener('click', resetZoom);
 function modeIntervals() {
   const modes = app.modes || [];
   const end = app.meta.duration || app.scenario?.duration || 0;
+  // Modes by position ("from": null) start when the train gets there: not shaded on the time
+  // axis (the modes' time intervals are only known from the run).
+  if (modes.some((m) => m.from === null)) return [];
   return modes.map((m, i) => ({
     t0: m.from,
     t1: i + 1 < modes.length ? modes[i + 1].from : end,
