@@ -23,6 +23,7 @@ inline double sgn(double v) {
 
 ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds)
     : sc_(model), ctl_(controller), bounds_(bounds) {
+  envelope_ = MotorEnvelope(model.train.traction, model.train.braking, model.train.max_motor_force);
   invalidate_cache();
 }
 
@@ -70,11 +71,6 @@ void ClosedLoop::compile_signals(double t) {
   }
   const std::size_t n = bank_.size();
   for (auto* v : {&scratch_s_, &scratch_c_, &half_s_, &half_c_, &end_s_, &end_c_}) v->assign(n, 0.0);
-}
-
-double ClosedLoop::clamp_command(double nu0) const {
-  const double lim = sc_.train.max_motor_force;
-  return std::clamp(nu0, -lim, lim);
 }
 
 void ClosedLoop::prepare_step(double t, double t_end, bool resync) {
@@ -169,8 +165,8 @@ void ClosedLoop::compute_constants() {
   k.out_scale = c.failure_compensation && !k.pid ? 1.0 : k.inv_motors;  // total force -> per motor
   k.lit = c.paper_signs ? -1.0 : 1.0;
   k.sigma_gain = c.sigma;
-  k.limit = sc_.train.max_motor_force;
-  k.clamp = std::isfinite(k.limit);
+  k.clamp = envelope_.limited();
+  k.windup = k.clamp && k.adaptive && c.anti_windup == AntiWindupKind::freeze;
   k.kp = c.kp;
   k.ki = c.ki;
   k.kd = c.kd;
@@ -189,9 +185,9 @@ void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutp
 
 template <bool Fast>
 [[gnu::always_inline]] inline ClosedLoop::Switches ClosedLoop::switches() const {
-  if constexpr (Fast) return {false, true, false, false, false, false, 1.0};
+  if constexpr (Fast) return {false, true, false, false, false, false, false, 1.0};
   const Constants& K = k_;
-  return {K.pid, K.adaptive, K.sat, K.sigma, K.projection, K.clamp, K.lit};
+  return {K.pid, K.adaptive, K.sat, K.sigma, K.projection, K.clamp, K.windup, K.lit};
 }
 
 // Inlined into step(). Fast = the paper's configurations (the adaptive law with sgn, the printed
@@ -234,6 +230,10 @@ template <bool Fast>
                               : backstepping_law<Fast>(on, ex, Y, x1, x2, z2, d);
   const double nu0 = held_nu0 ? *held_nu0 : law.u * K.out_scale;
   out.F = plant(on, ex, x2, nu0, law, held_nu0 != nullptr, d);
+  // Out of the fast path's code altogether: GCC then keeps eval_impl<true> inlined into step().
+  if constexpr (!Fast) {
+    if (on.windup) freeze_windup(on, ex, Y, x2, z2, nu0, law, d);
+  }
   d[L.x1] = x2;
   out.z1 = z1;
   out.z2 = z2;
@@ -301,7 +301,8 @@ template <bool Fast>
   const double other = s.locked_force + ex.fault_force;
   const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
   if (on.clamp || held) {
-    const double F = s.k_cmd * (on.clamp ? std::clamp(nu0, -K.limit, K.limit) : nu0) + other;
+    // The effort curves at this stage's speed x2: the limit moves with the state within a step.
+    const double F = s.k_cmd * (on.clamp ? limited_clamp(nu0, x2) : nu0) + other;
     d[layout_.x2] = p.m * F - drag;
     return F;
   }
@@ -341,6 +342,39 @@ template <bool Fast>
     if ((rk <= p.rho_knu_min && d[StateLayout::rho_knu] < 0) || (rk >= p.rho_knu_max && d[StateLayout::rho_knu] > 0))
       d[StateLayout::rho_knu] = 0.0;
   }
+}
+
+int ClosedLoop::limited_saturation(double nu0, double v) const { return envelope_.saturation(nu0, v); }
+double ClosedLoop::limited_clamp(double nu0, double v) const { return envelope_.clamp(nu0, v); }
+
+// While nu0 is beyond a curve (s = +1 above traction, -1 below braking), an estimate theta_k whose
+// update moves nu0 further out (s dnu0/dtheta_k theta_k' > 0) stands still; the others adapt as
+// the law says. nu0 = u out_scale with out_scale > 0, so the sign of dnu0/dtheta is du/dtheta's:
+// u = rho_h w - (lambda / rho0 + nu_s) sw - rho_knu_h xi_h^T varpi, w = nu_Delta + zeta - eta - r2 z2.
+void ClosedLoop::freeze_windup(const Switches& on, const Exogenous& ex, const double* Y, double x2, double z2,
+                               double nu0, const LawTerms& law, double* d) const {
+  const int s = envelope_.saturation(nu0, x2);
+  if (s == 0) return;
+  const StateLayout& L = layout_;
+  const Constants& K = k_;
+  const double rho_h = Y[L.est + 5];
+  std::array<double, kStateCapacity> du{};
+  du[L.est + 0] = rho_h * ex.chi[0];                          // zeta through ah
+  du[L.est + 1] = rho_h * ex.chi[1] * x2;                     // bh
+  du[L.est + 2] = rho_h * ex.chi[2] * x2 * x2;                // ch
+  du[L.est + 3] = rho_h * kGravity * ex.chi[3];               // vh
+  du[L.est + 4] = rho_h * kCurvature * ex.chi[4];             // Dh
+  du[L.est + 5] = law.w;                                      // rho_h
+  double xi_varpi = 0.0;
+  for (int k = 0; k < L.n_xi; ++k) {
+    xi_varpi += Y[L.xi + k] * ex.varpi[k];
+    du[L.xi + k] = -Y[StateLayout::rho_knu] * ex.varpi[k];
+  }
+  du[StateLayout::rho_knu] = K.failure_comp ? -xi_varpi : 0.0;
+  const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
+  for (int j = 0; j < L.n_lambda; ++j) du[L.lambda + j] = -sw * K.inv_rho0;
+  for (int k = L.est; k < L.size; ++k)
+    if (s * du[k] * d[k] > 0.0) d[k] = 0.0;
 }
 
 void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, StateVector& k1, StageOutputs& out,

@@ -16,6 +16,7 @@
 
 #include <Eigen/Core>
 
+#include "engine/core/effort_curve.hpp"
 #include "engine/core/rk4.hpp"
 #include "engine/core/scenario.hpp"
 #include "engine/core/segment.hpp"
@@ -157,8 +158,17 @@ class ClosedLoop {
   const Exogenous& exogenous(double t);
   void invalidate_cache() { cache_[0].t = cache_[1].t = cache_[2].t = kNaNTime; }
 
-  /// Actuator saturation of one motor's command (beyond the paper; identity by default).
-  double clamp_command(double nu0) const;
+  /// One motor's command nu0 (N) as it delivers it at speed v (m/s): clipped to the train's
+  /// effort curves and max_motor_force (beyond the paper; identity by default).
+  double clamp_command(double nu0, double v) const { return k_.clamp ? envelope_.clamp(nu0, v) : nu0; }
+  /// +1 when nu0 is beyond the traction curve at speed v, -1 beyond the braking curve, else 0.
+  /// Inline only the test of the paper's case (no limit): it runs after every step.
+  int saturation(double nu0, double v) const {
+    if (!k_.clamp) [[likely]]
+      return 0;
+    return limited_saturation(nu0, v);
+  }
+  const MotorEnvelope& envelope() const { return envelope_; }
 
  private:
   static constexpr double kNaNTime = -1.0e300;
@@ -167,7 +177,7 @@ class ClosedLoop {
   /// The configuration flags eval_impl branches on; Fast = the paper's configuration, where
   /// they are constants and their branches fold away.
   struct Switches {
-    bool pid, adaptive, sat, sigma, projection, clamp;
+    bool pid, adaptive, sat, sigma, projection, clamp, windup;
     double lit;  // +1, or -1 with the printed signs
   };
   template <bool Fast>
@@ -193,6 +203,14 @@ class ClosedLoop {
   template <bool Fast>
   void adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y, double z2, double x2, double x2sq,
                      double w, double nu_delta, double xi_varpi, double sw, double* d) const;
+  /// Conditional integration against windup: zeroes in d the updates that push nu0 further
+  /// beyond the effort curve at x2.
+  // The curves out of line, so that the right-hand side's code stays small enough for GCC to
+  // keep inlining it into step() (a table lookup inlined there cost the paper's case 5-9 %).
+  [[gnu::noinline]] int limited_saturation(double nu0, double v) const;
+  [[gnu::noinline]] double limited_clamp(double nu0, double v) const;
+  [[gnu::noinline]] void freeze_windup(const Switches& on, const Exogenous& ex, const double* Y, double x2, double z2, double nu0,
+                     const LawTerms& law, double* d) const;
   void compute_exogenous(double t, const double* sin_values, const double* cos_values, Exogenous& ex) const;
 
   const Scenario& sc_;
@@ -204,9 +222,9 @@ class ClosedLoop {
   /// The law's constants for this segment, resolved once (no division or lookup per stage).
   struct Constants {
     bool pid = false, adaptive = false, sat = false, unknown_bounds = false, failure_comp = false;
-    bool damping = false, sigma = false, projection = false, clamp = false;
+    bool damping = false, sigma = false, projection = false, clamp = false, windup = false;
     double r1 = 0, r2 = 0, c1 = 0, c2 = 0, inv_eps = 0, inv_rho0 = 0, nu_s = 0, k1 = 0, k2 = 0, out_scale = 1;
-    double lit = 1, sigma_gain = 0, limit = kInf;
+    double lit = 1, sigma_gain = 0;
     double kp = 0, ki = 0, kd = 0, inv_motors = 1;
     /// The adaptation gains Gamma, resolved.
     struct Gains {
@@ -224,6 +242,7 @@ class ClosedLoop {
   // Slots 0, 1: t + h/2 and t_end of the current step; slot 2: any other time.
   std::array<Exogenous, 3> cache_;
   std::vector<double> scratch_s_, scratch_c_, half_s_, half_c_, end_s_, end_c_;
+  MotorEnvelope envelope_;  // the train's effort curves and max_motor_force (last: off the hot members)
 };
 
 }  // namespace hstsim

@@ -23,9 +23,19 @@ void MetricsAccumulator::add(const StepPoint& p, double h) {
     if (last_sign_ != 0 && sign != last_sign_) ++sign_changes_;
     last_sign_ = sign;
   }
+  if (p.saturated != 0) m_.saturated_s += h;
   if (h > 0) ++m_.steps;
   ++points_;
   m_.sim_time = p.t - t_first_;
+}
+
+void MetricsAccumulator::add(const Simulation& sim, double h) {
+  add(sim.point(), h);
+  const int n = sim.scenario().train.motors;
+  if (m_.saturated_s_per_motor.empty()) m_.saturated_s_per_motor.assign(n, 0.0);
+  if (sim.point().saturated == 0) return;
+  for (int j = 0; j < n; ++j)
+    if (sim.motor_commanded(j)) m_.saturated_s_per_motor[j] += h;
 }
 
 RunMetrics MetricsAccumulator::result() const {

@@ -2,6 +2,7 @@
 // Figures of merit over a run, accumulated at every step point (full rate, not the trace).
 
 #include <cstdint>
+#include <vector>
 
 #include "engine/core/simulation.hpp"
 
@@ -17,12 +18,19 @@ struct RunMetrics {
   double chattering_hz = 0.0;         // sign changes of nu0 per second of simulated time
   std::uint64_t steps = 0;
   double sim_time = 0.0;              // s simulated
+  /// s, time with the commanded motors at an effort curve (StepPoint::saturated), counted by
+  /// the step that ends saturated; per motor: while that motor follows the command (a failed
+  /// motor is not commanded, so it never counts). Empty per-motor list without Simulation.
+  double saturated_s = 0.0;
+  std::vector<double> saturated_s_per_motor;
 };
 
 class MetricsAccumulator {
  public:
   /// Adds the step point reached by a step of length h (h = 0 for the initial point).
   void add(const StepPoint& p, double h);
+  /// add(sim.point(), h), and the per-motor saturation time.
+  void add(const Simulation& sim, double h);
   RunMetrics result() const;
 
  private:

@@ -17,6 +17,7 @@
 
 #include "engine/core/command.hpp"
 #include "engine/core/constants.hpp"
+#include "engine/core/effort_curve.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/fault_spec.hpp"
 #include "engine/core/reference_profile.hpp"
@@ -28,6 +29,10 @@ struct TrainSpec {
   double mass = 4.0e5;  // kg, M of (1); a mode may override it
   int motors = 16;      // n of (12)
   double max_motor_force = kInf;  // N, |F_j| limit of a healthy motor (beyond the paper)
+  /// Per-motor tractive-effort and braking-effort curves (beyond the paper; default: none). A
+  /// motor that follows the command delivers it clipped to them at the current speed.
+  EffortCurve traction;
+  EffortCurve braking;
   bool operator==(const TrainSpec&) const = default;
 };
 
@@ -93,6 +98,11 @@ enum class ControllerKind { adaptive, fixed_gain, pid };
 enum class SwitchingKind { sign, sat };
 /// How the control law meets the integrator (see ClosedLoop's class comment).
 enum class SamplingKind { continuous, zoh };
+/// What the adaptive laws do while the motors are at their effort curves (engine/MODEL.md,
+/// "Traction and braking limits"): `none` integrates them as the theorems state; `freeze` stops
+/// every estimate whose update would push the command further beyond the curve (conditional
+/// integration).
+enum class AntiWindupKind { none, freeze };
 
 /// Adaptation gains Gamma of (27)-(31), (37)/(61), (41), (44), (54). Each loop is normalised by
 /// the size of its regressor (speed scale 80 m/s; engine/MODEL.md, "Preset settings"); the three
@@ -140,6 +150,7 @@ struct ControllerSpec {
   std::optional<double> delta0;         // N; unset: per motor the largest unparam bound, summed
   std::optional<ProjectionSpec> projection;
   double sigma = 0.0;  // 1/s, sigma-modification theta' = law - sigma (theta - theta(0))
+  AntiWindupKind anti_windup = AntiWindupKind::none;
   // PID baseline on e = x_m - x: total force kp e + ki int e + kd e'.
   double kp = 4.0e5;  // N/m
   double ki = 4.0e4;  // N/(m s)

@@ -97,11 +97,40 @@ void check_grid(Checker& ck, const Scenario& sc) {
     ck.fail("output_every", "too small for this duration (more than 1e8 rows)");
 }
 
+/// At most this many points in an effort curve's table.
+constexpr std::size_t kMaxEffortPoints = 256;
+
+// An effort curve: parameters (max_force, and power above the base speed) or a table from v = 0.
+void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve& c) {
+  if (!(c.max_force > 0)) ck.fail(path + ".max_force", "must be > 0 (or null for no limit)");
+  if (!(c.power > 0)) ck.fail(path + ".power", "must be > 0 (or null for no limit)");
+  if (std::isfinite(c.power) && c.max_force == kInf)
+    ck.fail(path + ".max_force", "is required with power (the force below the base speed power / max_force)");
+  if (c.table.empty()) return;
+  if (std::isfinite(c.max_force) || std::isfinite(c.power))
+    ck.fail(path + ".table", "give either max_force and power or a table, not both");
+  if (c.table.size() < 2) ck.fail(path + ".table", "must hold at least 2 points");
+  if (c.table.size() > kMaxEffortPoints)
+    ck.fail(path + ".table", "must hold at most " + std::to_string(kMaxEffortPoints) + " points");
+  for (std::size_t i = 0; i < c.table.size(); ++i) {
+    const std::string p = index_path(path + ".table", i);
+    const EffortPoint& pt = c.table[i];
+    if (ck.finite(p + ".v", pt.v)) {
+      if (i == 0 && pt.v != 0.0) ck.fail(p + ".v", "the first point must be at v = 0");
+      if (i > 0 && std::isfinite(c.table[i - 1].v) && !(pt.v > c.table[i - 1].v))
+        ck.fail(p + ".v", "must be greater than the previous point's v");
+    }
+    ck.non_negative(p + ".force", pt.force);
+  }
+}
+
 void check_train(Checker& ck, const TrainSpec& t) {
   ck.positive("train.mass", t.mass);
   if (t.motors < 1) ck.fail("train.motors", "must be >= 1");
   if (t.motors > 1024) ck.fail("train.motors", "must be <= 1024");
   if (!(t.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
+  check_effort_curve(ck, "train.traction", t.traction);
+  check_effort_curve(ck, "train.braking", t.braking);
 }
 
 void check_reference(Checker& ck, const ReferenceSpec& ref) {

@@ -272,17 +272,24 @@ void Simulation::emit_switch_events() {
   }
 }
 
+// At the current state: the effort curves at the current speed.
 double Simulation::motor_force(const Segment& seg, int motor0, double t, double nu0) const {
   const int i = seg.motor_fault[motor0];
-  if (i < 0) return loop_.clamp_command(nu0);
+  const double v = y_[StateLayout::x2];
+  if (i < 0) return loop_.clamp_command(nu0, v);
   const FaultSpec& f = faults_[i];
   const double u = f.unparam.empty() ? 0.0 : f.unparam(t, f.from);
   switch (f.kind) {
     case FaultSpec::Kind::force: return f.force(t, f.from) + u;
-    case FaultSpec::Kind::effectiveness: return f.effectiveness * loop_.clamp_command(nu0) + u;
+    case FaultSpec::Kind::effectiveness: return f.effectiveness * loop_.clamp_command(nu0, v) + u;
     case FaultSpec::Kind::lock_in_place: return locked_value_[i] + u;
   }
   return 0.0;
+}
+
+bool Simulation::motor_commanded(int j) const {
+  const int i = seg_.motor_fault[j];
+  return i < 0 || (faults_[i].kind == FaultSpec::Kind::effectiveness && faults_[i].effectiveness > 0.0);
 }
 
 StateVector Simulation::initial_compact(const StateLayout& L) const {
@@ -393,6 +400,7 @@ void Simulation::update_point() {
   point_.z2 = out_.z2;
   point_.F = out_.F;
   point_.nu0 = out_.nu0;
+  point_.saturated = loop_.saturation(out_.nu0, point_.v);
   am_ = ex.ref.a;
   dbar_ = ex.dbar;
 }

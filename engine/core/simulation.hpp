@@ -37,6 +37,9 @@ struct StepPoint {
   double z2 = 0.0;   // m/s
   double F = 0.0;    // N
   double nu0 = 0.0;  // N
+  /// The motors that follow the command are at an effort curve: +1 traction, -1 braking, 0 not
+  /// (always 0 without limits). A double like the rest, so that the struct has no padding.
+  double saturated = 0.0;
 };
 
 /// Estimates of one mode (27)-(31), (37).
@@ -160,6 +163,10 @@ class Simulation {
   std::optional<Error> apply(const Command& command);
   /// The id the next injected fault will get.
   int next_fault_id() const { return next_fault_id_; }
+
+  /// True when motor j (0-based) follows the command now (healthy, or a loss of effectiveness
+  /// above 0), and so saturates with it at an effort curve.
+  bool motor_commanded(int j) const;
 
   /// The model: the scenario exactly as given to the constructor, never changed by the run.
   const Scenario& scenario() const { return sc_; }

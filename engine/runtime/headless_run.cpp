@@ -23,11 +23,11 @@ HeadlessRun run_headless(const Scenario& scenario, const OutputVisitor& on_outpu
     for (SimEvent& e : sim.take_events())
       if (e.kind == SimEvent::Kind::command_error) run.refused.push_back(std::move(e));
   };
-  metrics.add(sim.point(), 0.0);
+  metrics.add(sim, 0.0);
   if (at_visit(sim, options)) on_output(sim);
   while (!sim.done() && sim.time() < options.until) {
     sim.step();
-    metrics.add(sim.point(), sim.last_step());
+    metrics.add(sim, sim.last_step());
     if (at_visit(sim, options)) {
       on_output(sim);
       collect_refused();

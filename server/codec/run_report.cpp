@@ -20,6 +20,8 @@ nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::Headl
       {"chattering_hz", m.chattering_hz},
       {"steps", m.steps},
       {"sim_time", m.sim_time},
+      {"saturated_s", m.saturated_s},
+      {"saturated_s_per_motor", m.saturated_s_per_motor},
       {"wall_s", wall_s},
       {"steps_per_second", wall_s > 0 ? m.steps / wall_s : 0.0},
   };

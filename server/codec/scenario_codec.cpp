@@ -75,10 +75,38 @@ void read_array(ObjectReader& r, const char* key, std::vector<T>& out, F&& read)
   for (std::size_t i = 0; i < a->size(); ++i) out.push_back(read((*a)[i], index_path(p, i), i));
 }
 
+/// An effort curve at `key`: null or absent is none; else { max_force, power } or { table }.
+void read_effort_curve(ObjectReader& r, const char* key, EffortCurve& c) {
+  const json* v = r.get(key);
+  if (!v || v->is_null()) return;
+  ObjectReader cr = r.object(key);
+  c.max_force = cr.number_or_inf("max_force", c.max_force);
+  c.power = cr.number_or_inf("power", c.power);
+  read_array(cr, "table", c.table, [&](const json& pj, const std::string& p, std::size_t) {
+    ObjectReader pr(pj, p, r.errors());
+    const EffortPoint pt{pr.required_number("v"), pr.required_number("force")};
+    pr.finish();
+    return pt;
+  });
+  cr.finish();
+}
+
+json effort_curve_to_json(const EffortCurve& c) {
+  if (!c.limited()) return nullptr;
+  if (!c.table.empty()) {
+    json t = json::array();
+    for (const EffortPoint& p : c.table) t.push_back({{"v", p.v}, {"force", p.force}});
+    return {{"table", t}};
+  }
+  return {{"max_force", number_or_null(c.max_force)}, {"power", number_or_null(c.power)}};
+}
+
 void read_train(ObjectReader r, TrainSpec& t) {
   t.mass = r.number("mass", t.mass);
   t.motors = r.integer("motors", t.motors);
   t.max_motor_force = r.number_or_inf("max_motor_force", t.max_motor_force);
+  read_effort_curve(r, "traction", t.traction);
+  read_effort_curve(r, "braking", t.braking);
   r.finish();
 }
 
@@ -204,6 +232,7 @@ constexpr Choices<ControllerKind, 3> kControllerKinds{"controller kind",
                                                       {"adaptive", "fixed_gain", "pid"},
                                                       {ControllerKind::adaptive, ControllerKind::fixed_gain, ControllerKind::pid}};
 constexpr Choices<SwitchingKind, 2> kSwitchingKinds{"switching kind", {"sign", "sat"}, {SwitchingKind::sign, SwitchingKind::sat}};
+constexpr Choices<AntiWindupKind, 2> kAntiWindupKinds{"anti-windup kind", {"none", "freeze"}, {AntiWindupKind::none, AntiWindupKind::freeze}};
 constexpr Choices<SamplingKind, 2> kSamplingKinds{"sampling", {"continuous", "zoh"}, {SamplingKind::continuous, SamplingKind::zoh}};
 
 /// A name among `choices` at `key`, if present; another one is reported.
@@ -261,6 +290,7 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
     sr.finish();
   }
   read_choice(r, "sampling", kSamplingKinds, c.sampling);
+  read_choice(r, "anti_windup", kAntiWindupKinds, c.anti_windup);
   if (r.has("bounds")) {
     ObjectReader br = r.object("bounds");
     c.mass_max = br.optional_number("mass_max");
@@ -471,8 +501,11 @@ json scenario_to_json(const Scenario& sc) {
   j["duration"] = sc.duration;
   j["dt"] = sc.dt;
   j["output_every"] = sc.output_every;
-  j["train"] = {{"mass", sc.train.mass}, {"motors", sc.train.motors},
-                {"max_motor_force", number_or_null(sc.train.max_motor_force)}};
+  j["train"] = {{"mass", sc.train.mass},
+                {"motors", sc.train.motors},
+                {"max_motor_force", number_or_null(sc.train.max_motor_force)},
+                {"traction", effort_curve_to_json(sc.train.traction)},
+                {"braking", effort_curve_to_json(sc.train.braking)}};
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions)
     tr.push_back({{"t0", t.t0}, {"t1", t.t1}, {"v0", t.v0}, {"v1", t.v1}});
@@ -518,6 +551,7 @@ json scenario_to_json(const Scenario& sc) {
   cj["switching"] = {{"kind", kSwitchingKinds.name_of(c.switching)}, {"eps", c.eps}};
   cj["paper_signs"] = c.paper_signs;
   cj["sampling"] = kSamplingKinds.name_of(c.sampling);
+  cj["anti_windup"] = kAntiWindupKinds.name_of(c.anti_windup);
   json bounds = json::object();
   if (c.mass_max) bounds["mass_max"] = *c.mass_max;
   if (c.max_failed_motors) bounds["max_failed_motors"] = *c.max_failed_motors;

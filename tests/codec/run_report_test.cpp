@@ -29,6 +29,43 @@ TEST(RunReport, HoldsTheMetricsTheStatusAndTheRate) {
   EXPECT_FALSE(j.contains("reason"));
 }
 
+// Paper case 1 starts 0.55 m behind: with a 10 kN limit per motor the law is at it for the first
+// seconds. The report gives the time in total and per motor; motor 3 fails (dead) at 1 s, and
+// from then on it no longer counts.
+TEST(RunReport, TimeSpentAtTheEffortCurves) {
+  Scenario sc = fixtures::paper_case(1);
+  sc.duration = 5.0;
+  sc.train.traction.max_force = 1.0e4;
+  sc.train.traction.power = 5.0e5;
+  FaultSpec dead;
+  dead.motor = 3;
+  dead.from = 1.0;
+  sc.faults = {dead};
+  const runtime::HeadlessRun run = runtime::run_headless(sc, [](const Simulation&) {});
+  const nlohmann::json j = run_report_to_json(sc, run, 0.5);
+  // By hand: the steps that end saturated, all of them and those up to the failure.
+  double by_hand = 0, before_failure = 0;
+  Simulation sim(sc);
+  while (!sim.done()) {
+    sim.step();
+    if (sim.point().saturated == 0) continue;
+    by_hand += sim.last_step();
+    if (sim.time() < 1.0 - 1e-9) before_failure += sim.last_step();  // at 1 s the motor has failed
+  }
+  ASSERT_GT(before_failure, 0.0);
+  ASSERT_GT(by_hand, before_failure + 0.1) << "saturated after the failure too, or the test means little";
+  const double total = j["saturated_s"].get<double>();
+  EXPECT_NEAR(total, by_hand, 1e-9);
+  ASSERT_EQ(j["saturated_s_per_motor"].size(), 16u);
+  EXPECT_EQ(j["saturated_s_per_motor"][0].get<double>(), total);
+  EXPECT_NEAR(j["saturated_s_per_motor"][2].get<double>(), before_failure, 1e-9);
+  // Without limits: zero, every motor.
+  const runtime::HeadlessRun free = runtime::run_headless(fixtures::paper_case(1), [](const Simulation&) {}, {.until = 5.0});
+  const nlohmann::json jf = run_report_to_json(sc, free, 0.5);
+  EXPECT_EQ(jf["saturated_s"].get<double>(), 0.0);
+  for (const auto& m : jf["saturated_s_per_motor"]) EXPECT_EQ(m.get<double>(), 0.0);
+}
+
 TEST(RunReport, ADivergedRunSaysWhenAndWhy) {
   Scenario sc = fixtures::paper_case(2);
   sc.duration = 5.0;

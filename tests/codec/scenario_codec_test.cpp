@@ -58,6 +58,10 @@ INSTANTIATE_TEST_SUITE_P(Cases, PresetFile, ::testing::Values(1, 2, 3, 4, 5));
 TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   Scenario sc = load_scenario("paper-case3");
   sc.train.max_motor_force = 4e4;
+  sc.train.traction.max_force = 3e4;
+  sc.train.traction.power = 5e5;
+  sc.train.braking.table = {{0, 2e4}, {30, 2e4}, {90, 7e3}};
+  sc.controller.anti_windup = AntiWindupKind::freeze;
   sc.controller.projection = ProjectionSpec{1e3, 1e5, 0.01, 0.2};
   sc.controller.sigma = 0.01;
   sc.controller.switching = SwitchingKind::sat;
@@ -266,6 +270,24 @@ const BadCase kBadScenarios[] = {
     {R"({"train": {"mass": -4}})", "train.mass", "> 0"},
     {R"({"train": {"max_motor_force": 0}})", "train.max_motor_force", "> 0"},
     {R"({"train": {"wheels": 8}})", "train.wheels", "unknown field"},
+    {R"({"train": {"traction": {"max_force": 3e4, "power": 0}}})", "train.traction.power", "must be > 0"},
+    {R"({"train": {"traction": {"max_force": -1}}})", "train.traction.max_force", "must be > 0"},
+    {R"({"train": {"braking": {"power": 5e5}}})", "train.braking.max_force", "required with power"},
+    {R"({"train": {"traction": {"power": "lots"}}})", "train.traction.power", "number"},
+    {R"({"train": {"traction": {"max_force": 3e4, "table": [{"v": 0, "force": 1}, {"v": 9, "force": 1}]}}})",
+     "train.traction.table", "not both"},
+    {R"({"train": {"traction": {"table": [{"v": 0, "force": 1}]}}})", "train.traction.table", "at least 2"},
+    {R"({"train": {"braking": {"table": [{"v": 1, "force": 1}, {"v": 9, "force": 1}]}}})",
+     "train.braking.table[0].v", "v = 0"},
+    {R"({"train": {"traction": {"table": [{"v": 0, "force": 1}, {"v": 9, "force": 1}, {"v": 9, "force": 0}]}}})",
+     "train.traction.table[2].v", "greater than the previous"},
+    {R"({"train": {"traction": {"table": [{"v": 0, "force": 1}, {"v": 9, "force": -1}]}}})",
+     "train.traction.table[1].force", ">= 0"},
+    {R"({"train": {"traction": {"table": [{"v": 0, "force": 1}, {"v": 9}]}}})", "train.traction.table[1].force", "required"},
+    {R"({"train": {"traction": {"table": [{"v": 0, "force": 1, "slip": 2}, {"v": 9, "force": 1}]}}})",
+     "train.traction.table[0].slip", "unknown field"},
+    {R"({"train": {"traction": {"kind": "diesel"}}})", "train.traction.kind", "unknown field"},
+    {R"({"controller": {"anti_windup": "clamp"}})", "controller.anti_windup", "\"none\" or \"freeze\""},
     {R"({"reference": {"transitions": [{"t0": 10, "t1": 5, "v0": 0, "v1": 1}]}})", "reference.transitions[0].t1", "greater than t0"},
     {R"({"reference": {"transitions": [{"t0": 0, "t1": 5, "v0": 0, "v1": 1}, {"t0": 6, "t1": 9, "v0": 2, "v1": 0}]}})",
      "reference.transitions[1].v0", "previous"},

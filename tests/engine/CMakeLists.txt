@@ -10,6 +10,7 @@ add_executable(engine_tests
   sample_test.cpp
   sine_bank_test.cpp
   reference_profile_test.cpp
+  traction_limits_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)
 target_include_directories(engine_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/bench)

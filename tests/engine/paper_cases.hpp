@@ -15,7 +15,9 @@ inline Scenario paper_case(int k) {
   sc.duration = 2000.0;
   sc.dt = 1e-3;
   sc.output_every = 0.1;
-  sc.train = {4.0e5, 16, kInf};
+  sc.train.mass = 4.0e5;
+  sc.train.motors = 16;
+  sc.train.max_motor_force = kInf;
   sc.reference.x0 = 0.0;
   sc.reference.transitions = {{0, 300, 0, 50}, {500, 700, 50, 80}, {1300, 1500, 80, 50}, {1700, 2000, 50, 0}};
   const double a = 8.63e-3, b = 7.295e-6, c = 1.12e-6;

@@ -29,11 +29,11 @@ inline RunResult run(const Scenario& sc, const std::function<void(const Simulati
   Simulation sim(sc);
   LyapunovMonitor monitor(sim);
   MetricsAccumulator acc;
-  acc.add(sim.point(), 0.0);
+  acc.add(sim, 0.0);
   if (sim.at_output()) r.samples.push_back(observed(sim, monitor));
   while (!sim.done()) {
     sim.step();
-    acc.add(sim.point(), sim.last_step());
+    acc.add(sim, sim.last_step());
     if (on_step) on_step(sim);
     if (sim.at_output()) r.samples.push_back(observed(sim, monitor));
   }
