@@ -21,7 +21,10 @@ const std::vector<std::string>& result_metric_columns() {
 }
 
 const std::vector<std::string>& result_excluded_report_keys() {
-  static const std::vector<std::string> c = {"wall_s", "steps_per_second", "scenario", "controller", "status", "reason"};
+  // saturated_s, saturated_s_per_motor (time at the effort curves): not columns yet; a column
+  // changes every results.csv and results.mat, which is the campaign's own change to make.
+  static const std::vector<std::string> c = {"wall_s", "steps_per_second", "scenario", "controller", "status", "reason",
+                                             "saturated_s", "saturated_s_per_motor"};
   return c;
 }
 

@@ -44,7 +44,7 @@ TEST(ScenarioPath, BadSyntaxIsRefused) {
 
 TEST(ScenarioPath, AMissingFieldOrIndexNamesWhatIsThere) {
   EXPECT_NE(refusal("faults[3].from").find("faults[3] does not exist: faults has 3 entries (0..2)"), std::string::npos);
-  EXPECT_NE(refusal("controller.gain").find("no such field in controller; controller has basis,"), std::string::npos);
+  EXPECT_NE(refusal("controller.gain").find("no such field in controller; controller has anti_windup, basis,"), std::string::npos);
   EXPECT_NE(refusal("trian.mass").find("no such field; the scenario has"), std::string::npos);
   EXPECT_NE(refusal("duration[0]").find("duration is not a list"), std::string::npos);
   EXPECT_NE(refusal("faults.from").find("faults has no fields"), std::string::npos);
