@@ -19,6 +19,12 @@ inline double sgn(double v) {
   return v == 0.0 ? 0.0 : s;
 }
 
+/// The switching function of the robust terms: sgn(z2) as printed, or sat(z2 / eps) with the
+/// boundary layer eps (ControllerSpec::switching).
+inline double switching(bool sat, double z2, double inv_eps) {
+  return sat ? std::clamp(z2 * inv_eps, -1.0, 1.0) : sgn(z2);
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds)
@@ -264,7 +270,7 @@ template <bool Fast>
   // (33)
   const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + kCurvature * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
                       ch * ex.chi[2] * x2sq;
-  const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
+  const double sw = switching(on.sat, z2, K.inv_eps);
   // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
   double lambda = s.lambda_known;
   if (K.unknown_bounds) {
@@ -371,7 +377,7 @@ void ClosedLoop::freeze_windup(const Switches& on, const Exogenous& ex, const do
     du[L.xi + k] = -Y[StateLayout::rho_knu] * ex.varpi[k];
   }
   du[StateLayout::rho_knu] = K.failure_comp ? -xi_varpi : 0.0;
-  const double sw = on.sat ? std::clamp(z2 * K.inv_eps, -1.0, 1.0) : sgn(z2);
+  const double sw = switching(on.sat, z2, K.inv_eps);
   for (int j = 0; j < L.n_lambda; ++j) du[L.lambda + j] = -sw * K.inv_rho0;
   for (int k = L.est; k < L.size; ++k)
     if (s * du[k] * d[k] > 0.0) d[k] = 0.0;

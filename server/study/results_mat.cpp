@@ -52,7 +52,8 @@ std::string unique_name(const std::string& name, const std::vector<std::string>&
   auto free = [&](const std::string& n) { return std::find(taken.begin(), taken.end(), n) == taken.end(); };
   if (free(name)) return name;
   for (int k = 1;; ++k) {
-    const std::string suffix = "_" + std::to_string(k);
+    std::string suffix = "_";
+    suffix += std::to_string(k);
     const std::string n = name.substr(0, 63 - suffix.size()) + suffix;
     if (free(n)) return n;
   }

@@ -290,7 +290,9 @@ TEST(PositionMode, RampStateFollowsThePositionBothWays) {
     sim.step();
     const int mode = sim.segment().mode;
     const bool ramping = mode == 1 && sim.segment().ramp[kTheta] > 0;
-    if (mode == 1) EXPECT_EQ(ramping, sim.point().x < 1050) << "t = " << sim.time();
+    if (mode == 1) {
+      EXPECT_EQ(ramping, sim.point().x < 1050) << "t = " << sim.time();
+    }
     if (mode == 1 && mode_before == 1 && ramping != ramping_before) {
       ++ramp_end_crossings;
       EXPECT_NEAR(sim.point().x, 1050, 1e-6);  // landed on the ramp's end
