@@ -31,6 +31,7 @@ ResultColumnInfo result_metric_info(const std::string& m) {
       {"sim_time", {"s", "simulated time reached"}},
       {"diverged_at", {"s", "when the run diverged (NaN unless it did)"}},
       {"refused_commands", {"", "how many scheduled commands the run refused (their text is in message)"}},
+      {"saturated_s", {"s", "time some commanded motor spent at its traction or braking curve"}},
   };
   for (const Entry& e : table)
     if (m == e.name) return e.info;

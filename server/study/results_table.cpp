@@ -16,15 +16,16 @@ const std::vector<std::string>& result_fixed_columns() {
 const std::vector<std::string>& result_metric_columns() {
   static const std::vector<std::string> c = {"max_abs_e",   "rms_e",     "max_abs_e_after_100s", "final_abs_e",
                                              "max_abs_ev",  "max_abs_F", "chattering_hz",        "steps",
-                                             "sim_time",    "diverged_at", "refused_commands"};
+                                             "sim_time",    "diverged_at", "refused_commands",     "saturated_s"};
   return c;
 }
 
 const std::vector<std::string>& result_excluded_report_keys() {
-  // saturated_s, saturated_s_per_motor (time at the effort curves): not columns yet; a column
-  // changes every results.csv and results.mat, which is the campaign's own change to make.
+  // wall_s and steps_per_second measure the machine (identical campaigns would differ);
+  // saturated_s_per_motor has one entry per motor, and the motors may be drawn: its total
+  // saturated_s is the column.
   static const std::vector<std::string> c = {"wall_s", "steps_per_second", "scenario", "controller", "status", "reason",
-                                             "saturated_s", "saturated_s_per_motor"};
+                                             "saturated_s_per_motor"};
   return c;
 }
 
