@@ -3,6 +3,8 @@
 // paper's Fig. 1 and Fig. 2. Plain data, built by the snapshot command (from a headless run) and
 // by the server (from its history store); the renderer knows nothing of the engine.
 
+#include <limits>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -39,12 +41,35 @@ struct Interval {
   std::string label;
 };
 
+/// One stretch of a line in the profile strip (the line a run follows, beyond the paper).
+struct ProfileSection {
+  double from_km = 0.0, to_km = 0.0;  // km along the line, to_km > from_km
+  double gradient_permille = 0.0;     // per mille, + uphill in the running direction
+  bool tunnel = false;
+  double speed_limit_kmh = 0.0;       // km/h
+};
+
+struct ProfileStation {
+  double at_km = 0.0;  // km
+  std::string name;
+};
+
+/// The line under the train, drawn as a strip at the bottom of the figure with its own
+/// position axis (km): tunnels shaded, the elevation (the gradient integrated along the line),
+/// the speed limit as steps, the stations, and where the train is.
+struct LineProfile {
+  std::vector<ProfileSection> sections;  // sorted and contiguous; at least one
+  std::vector<ProfileStation> stations;
+  double train_km = std::numeric_limits<double>::quiet_NaN();  // the head at the window's end; NaN: not drawn
+};
+
 struct Figure {
   std::string title;              // e.g. the scenario name
   double t0 = 0.0, t1 = 0.0;      // s, the time window shown (t1 > t0)
   std::vector<Panel> panels;      // top to bottom; they share the time axis
   std::vector<Interval> intervals;
   std::string x_label = "t [s]";
+  std::optional<LineProfile> profile;  // the line strip under the time axis, when the run follows a line
 };
 
 enum class Theme { light, print };

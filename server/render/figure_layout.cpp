@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <functional>
 
 #include "server/render/column_decimation.hpp"
 #include "server/render/font_atlas.hpp"
@@ -19,7 +20,35 @@ double FigureLayout::y_of(int panel, double v) const {
   return pl.plot.y1 - (v - pl.y_min) / (pl.y_max - pl.y_min) * pl.plot.height();
 }
 
+double FigureLayout::x_of_km(double km) const { return profile.x0 + (km - km0) / (km1 - km0) * profile.width(); }
+
+double FigureLayout::y_of_elevation(double m) const {
+  return profile.y1 - (m - elevation_min) / (elevation_max - elevation_min) * profile.height();
+}
+
+double FigureLayout::y_of_speed(double kmh) const { return profile.y1 - kmh / speed_max_kmh * profile.height(); }
+
+std::vector<double> profile_elevations(const LineProfile& profile) {
+  std::vector<double> z{0.0};
+  for (const ProfileSection& s : profile.sections)
+    z.push_back(z.back() + s.gradient_permille * 1e-3 * (s.to_km - s.from_km) * 1e3);
+  return z;
+}
+
 namespace {
+
+void validate_profile(const LineProfile& lp, const std::function<void(const std::string&)>& fail) {
+  if (lp.sections.empty()) fail("the line profile has no section");
+  for (std::size_t i = 0; i < lp.sections.size(); ++i) {
+    const ProfileSection& s = lp.sections[i];
+    const std::string name = "line profile section " + std::to_string(i);
+    if (!std::isfinite(s.from_km) || !std::isfinite(s.to_km) || !(s.to_km > s.from_km))
+      fail(name + ": [" + std::to_string(s.from_km) + ", " + std::to_string(s.to_km) + "] km is empty or not finite");
+    if (!std::isfinite(s.gradient_permille) || !std::isfinite(s.speed_limit_kmh) || s.speed_limit_kmh < 0)
+      fail(name + ": its gradient or speed limit is not a finite number (limit >= 0)");
+    if (i > 0 && s.from_km != lp.sections[i - 1].to_km) fail(name + " does not start where the one before ends");
+  }
+}
 
 void validate(const Figure& f, const RenderOptions& o) {
   auto fail = [](const std::string& m) { throw RenderError("cannot render the figure: " + m); };
@@ -38,6 +67,7 @@ void validate(const Figure& f, const RenderOptions& o) {
         fail("series \"" + s.label + "\" of panel " + std::to_string(p) + " has " + std::to_string(s.t.size()) +
              " times but " + std::to_string(s.v.size()) + " values");
   }
+  if (f.profile) validate_profile(*f.profile, fail);
 }
 
 /// Greedy interval colouring: each fault goes to the first lane free at its start.
@@ -92,6 +122,29 @@ void scale_panel(const Panel& panel, PanelLayout& pl, double t0, double t1, doub
     round_limits(pl.y_min, pl.y_max, target);
   }
   pl.y_ticks = make_ticks(pl.y_min, pl.y_max, nice_step(pl.y_min, pl.y_max, target));
+}
+
+/// The profile strip's axes: km from the first section's start to the last one's end, ticks as
+/// many as fit, the elevation with a margin so that the line never runs along the frame.
+void scale_profile(const LineProfile& lp, FigureLayout& L, FontAtlas& fonts, double s) {
+  L.km0 = lp.sections.front().from_km;
+  L.km1 = lp.sections.back().to_km;
+  const std::vector<double> z = profile_elevations(lp);
+  double lo = *std::min_element(z.begin(), z.end()), hi = *std::max_element(z.begin(), z.end());
+  const double margin = std::max(1.0, 0.15 * (hi - lo));
+  L.elevation_min = lo - margin;
+  L.elevation_max = hi + margin;
+  double vmax = 0.0;
+  for (const ProfileSection& sec : lp.sections) vmax = std::max(vmax, sec.speed_limit_kmh);
+  // The highest limit a little under the top edge, at a round number.
+  L.speed_max_kmh = vmax > 0 ? std::ceil(vmax * 1.15 / 50.0) * 50.0 : 1.0;
+  const double w = L.profile.width();
+  for (double target = std::max(2.0, w / (100.0 * s)); target >= 1.0; target -= 1.0) {
+    L.km_ticks = make_ticks(L.km0, L.km1, nice_step(L.km0, L.km1, target));
+    if (L.compact) break;
+    const double spacing = L.km_ticks.step / (L.km1 - L.km0) * w;
+    if (widest(fonts, L.tick_px, L.km_ticks.labels) + 3 * L.gap <= spacing) break;
+  }
 }
 
 }  // namespace
@@ -151,7 +204,15 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
     const int header = compact ? 0 : label_m.line_height + L.gap;
     const int panel_gap = compact ? 2 : px(12);
     const int bottom = compact ? pad : L.tick_len + L.gap + tick_m.line_height + L.gap + label_m.line_height + pad;
-    const int avail = o.height - y - bottom - n * header - (n - 1) * panel_gap;
+    // The profile strip under the time axis: a legend row, the strip, its own km axis.
+    const int strip_h = !f.profile ? 0
+                        : compact  ? std::max(6, o.height / 10)
+                                   : std::clamp(static_cast<int>(std::lround(0.12 * o.height)), px(36), px(120));
+    const int profile_block = !f.profile ? 0
+                              : compact  ? 2 + strip_h
+                                         : 2 * L.gap + header + strip_h + L.tick_len + L.gap + tick_m.line_height + L.gap +
+                                              label_m.line_height;
+    const int avail = o.height - y - bottom - profile_block - n * header - (n - 1) * panel_gap;
     const int each = avail / n;
     int extra = avail - each * n;
     for (int p = 0; p < n; ++p) {
@@ -164,6 +225,17 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
     }
     L.x_labels_baseline = L.panels.back().plot.y1 + 1 + L.tick_len + L.gap + tick_m.ascent;
     L.x_title_baseline = L.x_labels_baseline + tick_m.descent + L.gap + label_m.ascent;
+    L.profile = L.profile_header = {};
+    if (f.profile) {
+      int py = compact ? L.panels.back().plot.y1 + 2 : L.x_title_baseline + label_m.descent + 2 * L.gap;
+      if (!compact) {
+        L.profile_header = {0, py, 0, py + header};
+        py += header;
+      }
+      L.profile = {0, py, 0, py + strip_h};
+      L.km_labels_baseline = L.profile.y1 + 1 + L.tick_len + L.gap + tick_m.ascent;
+      L.km_title_baseline = L.km_labels_baseline + tick_m.descent + L.gap + label_m.ascent;
+    }
     return each;
   };
   int plot_h = vertical(false);
@@ -193,6 +265,12 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
   for (PanelLayout& pl : L.panels) {
     pl.plot.x0 = pl.header.x0 = x0;
     pl.plot.x1 = pl.header.x1 = x1;
+  }
+  if (f.profile) {
+    L.profile.x0 = L.profile_header.x0 = x0;
+    L.profile.x1 = L.profile_header.x1 = x1;
+    if (L.profile_header.height() == 0) L.profile_header = {};
+    scale_profile(*f.profile, L, fonts, s);
   }
   L.mode_strip.x0 = L.fault_strip.x0 = x0;
   L.mode_strip.x1 = L.fault_strip.x1 = x1;

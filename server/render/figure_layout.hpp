@@ -57,11 +57,32 @@ struct FigureLayout {
   int x_title_baseline = 0;   // px
   int y_title_x = 0;          // px, left edge of the rotated y-axis titles
 
+  /// The line profile strip (empty without Figure::profile): its own position axis, km0 at
+  /// profile.x0 to km1 at profile.x1; the elevation (m, relative to the line's start) and the
+  /// speed limit (km/h, 0 at the bottom edge) each scaled to the strip's height.
+  PixelRect profile;
+  PixelRect profile_header;  // its legend row (empty when compact)
+  double km0 = 0.0, km1 = 1.0;
+  double elevation_min = 0.0, elevation_max = 1.0;  // m, at the bottom and top edges
+  double speed_max_kmh = 1.0;                       // km/h at the top edge
+  AxisTicks km_ticks;
+  int km_labels_baseline = 0;  // px
+  int km_title_baseline = 0;   // px
+
   /// The horizontal pixel coordinate of time t (s): plot.x0 at t0, plot.x1 at t1, linear.
   double x_of(double t) const;
   /// The vertical pixel coordinate of value v in panel p: plot.y1 at y_min, plot.y0 at y_max.
   double y_of(int panel, double v) const;
+  /// In the profile strip: the horizontal pixel coordinate of a position (km), and the vertical
+  /// ones of an elevation (m) and of a speed (km/h).
+  double x_of_km(double km) const;
+  double y_of_elevation(double m) const;
+  double y_of_speed(double kmh) const;
 };
+
+/// The elevation (m) at the start of every section and at the end of the last, relative to the
+/// line's start: the gradient integrated along the line (one more entry than sections).
+std::vector<double> profile_elevations(const LineProfile& profile);
 
 /// Lays the figure out on an image of options.width x options.height. Throws RenderError for a
 /// figure that cannot be drawn (size out of 64..4096, no panel, t1 <= t0, a series whose t and v

@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <cstdio>
 
 #include "server/render/column_decimation.hpp"
 
@@ -22,6 +23,7 @@ class Painter {
     for (std::size_t p = 0; p < L_.panels.size(); ++p) panel_body(p);
     strips();
     for (std::size_t p = 0; p < L_.panels.size(); ++p) panel_frame(p);
+    if (f_.profile) profile_strip(*f_.profile);
     if (L_.compact) return;
     if (!L_.title.empty())
       text(FontFace::bold, L_.title_px, fitted_title(), L_.width * 0.5f,
@@ -228,6 +230,94 @@ class Painter {
     if (!L_.x_ticks.multiplier.empty()) title += "  " + L_.x_ticks.multiplier;
     text(FontFace::regular, L_.label_px, title, (r.x0 + r.x1) * 0.5f, static_cast<float>(L_.x_title_baseline),
          st_.text, Align::center);
+  }
+
+  /// The line under the train: tunnels shaded over the strip's height, the elevation and the
+  /// speed limit (dashed in print) over them, stations as thin lines, the train as a bold one
+  /// with a wedge on top; then the km axis and the legend (not when compact).
+  void profile_strip(const LineProfile& lp) {
+    const PixelRect& r = L_.profile;
+    const int w = std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale)));
+    if (!(st_.plot_background == st_.background)) out_.fill_rect(r.x0, r.y0, r.x1, r.y1, st_.plot_background);
+    out_.set_clip(r);
+    auto xk = [&](double km) { return static_cast<float>(L_.x_of_km(km)); };
+    for (const ProfileSection& sec : lp.sections)
+      if (sec.tunnel) out_.fill_rect(std::floor(xk(sec.from_km)), r.y0, std::floor(xk(sec.to_km)), r.y1, st_.tunnel);
+    for (const ProfileStation& st : lp.stations) {
+      const float x = std::floor(xk(st.at_km));
+      out_.fill_rect(x, r.y0, x + w, r.y1, st_.station);
+    }
+    const std::vector<double> z = profile_elevations(lp);
+    points_.clear();
+    for (std::size_t i = 0; i < z.size(); ++i) {
+      const double km = i < lp.sections.size() ? lp.sections[i].from_km : lp.sections.back().to_km;
+      points_.push_back({xk(km), static_cast<float>(L_.y_of_elevation(z[i]))});
+    }
+    out_.polyline(points_, L_.line_width, st_.elevation);
+    points_.clear();
+    for (const ProfileSection& sec : lp.sections) {
+      const float y = static_cast<float>(L_.y_of_speed(sec.speed_limit_kmh));
+      points_.push_back({xk(sec.from_km), y});
+      points_.push_back({xk(sec.to_km), y});
+    }
+    out_.polyline(points_, L_.line_width, st_.speed_limit, st_.dash_odd_series ? static_cast<float>(6.0 * L_.scale) : 0.0f);
+    if (std::isfinite(lp.train_km)) {
+      const float x = xk(std::clamp(lp.train_km, L_.km0, L_.km1));
+      const float half = static_cast<float>(5.0 * L_.scale);
+      out_.segment({x, static_cast<float>(r.y0)}, {x, static_cast<float>(r.y1)}, static_cast<float>(2.5 * L_.scale), st_.train);
+      out_.segment({x - half, static_cast<float>(r.y0) + half * 0.5f}, {x + half, static_cast<float>(r.y0) + half * 0.5f},
+                   half, st_.train);
+    }
+    out_.clear_clip();
+    out_.fill_rect(r.x0 - w, r.y0 - w, r.x1 + w, r.y0, st_.frame);
+    out_.fill_rect(r.x0 - w, r.y1, r.x1 + w, r.y1 + w, st_.frame);
+    out_.fill_rect(r.x0 - w, r.y0, r.x0, r.y1, st_.frame);
+    out_.fill_rect(r.x1, r.y0, r.x1 + w, r.y1, st_.frame);
+    if (L_.compact) return;
+    for (std::size_t i = 0; i < L_.km_ticks.values.size(); ++i) {
+      const int x = static_cast<int>(std::floor(L_.x_of_km(L_.km_ticks.values[i])));
+      out_.fill_rect(x, r.y1 + w, x + w, r.y1 + w + L_.tick_len, st_.frame);
+      const std::string& label = L_.km_ticks.labels[i];
+      const int tw = fonts_.text_width(FontFace::regular, L_.tick_px, label);
+      const float left = std::clamp(static_cast<float>(x) - tw * 0.5f, 1.0f, static_cast<float>(L_.width - tw - 1));
+      text(FontFace::regular, L_.tick_px, label, left, static_cast<float>(L_.km_labels_baseline), st_.text_muted, Align::left);
+    }
+    std::string title = "position along the line [km]";
+    if (!L_.km_ticks.multiplier.empty()) title += "  " + L_.km_ticks.multiplier;
+    text(FontFace::regular, L_.label_px, title, (r.x0 + r.x1) * 0.5f, static_cast<float>(L_.km_title_baseline), st_.text,
+         Align::center);
+    // Legend: what the strip's two scales mean, with the numbers that set them.
+    const FontMetrics hm = fonts_.metrics(FontFace::regular, L_.label_px);
+    const PixelRect& h = L_.profile_header;
+    const float base = static_cast<float>(h.y0 + hm.ascent);
+    text(FontFace::regular, L_.label_px, "line", static_cast<float>(h.x0), base, st_.text, Align::left);
+    const double zlo = *std::min_element(z.begin(), z.end()), zhi = *std::max_element(z.begin(), z.end());
+    char elev[64], limit[64];
+    std::snprintf(elev, sizeof elev, "elevation (%.0f m to %+.0f m)", zlo, zhi);
+    std::snprintf(limit, sizeof limit, "speed limit (0 to %.0f km/h)", L_.speed_max_kmh);
+    struct Item { const char* label; Rgba c; int kind; };  // kind: 0 line, 1 dashed line, 2 block, 3 bar
+    const Item items[] = {{limit, st_.speed_limit, st_.dash_odd_series ? 1 : 0}, {elev, st_.elevation, 0},
+                          {"tunnel", st_.tunnel, 2}, {"station", st_.station, 3}, {"train", st_.train, 3}};
+    const float swatch = static_cast<float>(22.0 * L_.scale);
+    const float sep = static_cast<float>(2 * L_.gap + 4.0 * L_.scale);
+    float total = 0;
+    for (const Item& it : items) total += swatch + L_.gap + fonts_.text_width(FontFace::regular, L_.tick_px, it.label) + sep;
+    float x = std::max(static_cast<float>(h.x0) + 60.0f * static_cast<float>(L_.scale), static_cast<float>(h.x1) - total + sep);
+    const float mid = base - static_cast<float>(std::lround(hm.ascent * 0.35));
+    for (const Item& it : items) {
+      if (it.kind == 2) out_.fill_rect(std::floor(x), std::floor(mid - 5), std::floor(x + swatch), std::floor(mid + 5), it.c);
+      else if (it.kind == 3) out_.fill_rect(std::floor(x + swatch * 0.5f) - 1, std::floor(mid - 6), std::floor(x + swatch * 0.5f) + 2, std::floor(mid + 6), it.c);
+      else out_.segment({x, mid}, {x + swatch, mid}, L_.line_width * 1.3f, it.c, it.kind == 1 ? static_cast<float>(6.0 * L_.scale) : 0.0f);
+      x += swatch + L_.gap;
+      x += text(FontFace::regular, L_.tick_px, it.label, x, base, st_.text, Align::left) + sep;
+    }
+    for (const ProfileStation& st : lp.stations) {
+      const float sx = xk(st.at_km);
+      const FontMetrics m = fonts_.metrics(FontFace::regular, L_.small_px);
+      const int tw = fonts_.text_width(FontFace::regular, L_.small_px, st.name);
+      const float left = std::clamp(sx + L_.gap, static_cast<float>(r.x0 + 2), static_cast<float>(r.x1 - tw - 2));
+      text(FontFace::regular, L_.small_px, st.name, left, static_cast<float>(r.y1 - m.descent - 2), st_.text, Align::left);
+    }
   }
 
   void panel_text(std::size_t p) {

@@ -19,6 +19,11 @@ ThemeStyle make_light() {
   s.fault_strip = {242, 190, 190, 255};
   s.fault_text = {120, 20, 20, 255};
   s.event_line = {148, 0, 211, 255};
+  s.tunnel = {205, 200, 190, 255};
+  s.elevation = {110, 80, 40, 255};
+  s.speed_limit = {31, 119, 180, 255};
+  s.station = {85, 85, 85, 255};
+  s.train = {214, 39, 40, 255};
   // matplotlib's tab10, minus red (faults are red).
   s.palette = {{31, 119, 180, 255}, {255, 127, 14, 255}, {44, 160, 44, 255}, {148, 103, 189, 255},
                {140, 86, 75, 255},  {227, 119, 194, 255}, {127, 127, 127, 255}, {23, 190, 207, 255}};
@@ -42,6 +47,11 @@ ThemeStyle make_print() {
   s.fault_strip = {160, 160, 160, 255};
   s.fault_text = {0, 0, 0, 255};
   s.event_line = {0, 0, 0, 255};
+  s.tunnel = {215, 215, 215, 255};
+  s.elevation = {0, 0, 0, 255};
+  s.speed_limit = {90, 90, 90, 255};
+  s.station = {0, 0, 0, 255};
+  s.train = {0, 0, 0, 255};
   s.palette = {{0, 0, 0, 255}, {90, 90, 90, 255}, {0, 0, 0, 255}, {130, 130, 130, 255}, {60, 60, 60, 255}};
   s.line_width = 1.4f;
   s.frame_width = 1.0f;

@@ -29,6 +29,12 @@ struct ThemeStyle {
   Rgba fault_strip;
   Rgba fault_text;
   Rgba event_line;       // an instant (t1 == t0), e.g. divergence
+  // The line profile strip.
+  Rgba tunnel;        // a tunnel's stretch, full height
+  Rgba elevation;     // the elevation line
+  Rgba speed_limit;   // the speed limit steps
+  Rgba station;       // a station's marker line
+  Rgba train;         // where the train is
   std::vector<Rgba> palette;
   float line_width = 1.5f;   // px at scale 1, the curves
   float frame_width = 1.0f;  // px at scale 1, rounded to whole pixels (crisp)

@@ -12,6 +12,7 @@ add_executable(render_tests
   curve_placement_test.cpp
   golden_image_test.cpp
   marker_series_test.cpp
+  profile_strip_test.cpp
   renderer_test.cpp
   tick_label_test.cpp
   track_figure_test.cpp
