@@ -7,6 +7,7 @@
 #include <stdexcept>
 
 #include "engine/core/mode_label.hpp"
+#include "engine/core/mode_regions.hpp"
 
 namespace hstsim::render {
 
@@ -148,16 +149,37 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
   return f;
 }
 
-std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<FaultSpec>& faults, double end) {
+bool has_position_modes(const Scenario& sc) {
+  return std::any_of(sc.modes.begin(), sc.modes.end(), [](const ModeSpec& m) { return m.at_position.has_value(); });
+}
+
+std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<FaultSpec>& faults, double end,
+                                         const std::vector<double>& t, const std::vector<double>& x) {
   std::vector<Interval> out;
-  // Modes by position start when the train gets there: their time intervals are not the
-  // scenario's to tell, so a scenario with any is drawn without mode bands.
-  const bool by_position = std::any_of(sc.modes.begin(), sc.modes.end(), [](const ModeSpec& m) { return m.at_position.has_value(); });
-  for (std::size_t i = 0; !by_position && i < sc.modes.size(); ++i) {
-    const double t0 = sc.modes[i].from;
-    const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
-    if (t0 >= end) break;
-    out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc, i)});
+  if (!has_position_modes(sc)) {
+    for (std::size_t i = 0; i < sc.modes.size(); ++i) {
+      const double t0 = sc.modes[i].from;
+      const double t1 = i + 1 < sc.modes.size() ? sc.modes[i + 1].from : end;
+      if (t0 >= end) break;
+      out.push_back({Interval::Kind::mode, t0, std::min(t1, end), mode_label(sc, i)});
+    }
+  } else if (x.size() == t.size()) {
+    // The active mode is a function of (t, x) (ModeRegions): follow it along the recorded path.
+    const ModeRegions regions(sc.modes);
+    int current = -1;
+    double start = 0.0, last = 0.0;
+    for (std::size_t k = 0; k < t.size() && t[k] <= end; ++k) {
+      if (!std::isfinite(x[k])) continue;
+      const int m = regions.active(t[k], x[k]);
+      if (m != current) {
+        if (current >= 0) out.push_back({Interval::Kind::mode, start, t[k], mode_label(sc, static_cast<std::size_t>(current))});
+        current = m;
+        start = t[k];
+      }
+      last = t[k];
+    }
+    if (current >= 0 && last > start)
+      out.push_back({Interval::Kind::mode, start, last, mode_label(sc, static_cast<std::size_t>(current))});
   }
   for (const FaultSpec& f : faults) {
     if (f.from >= end || f.to <= f.from) continue;

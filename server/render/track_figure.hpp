@@ -56,9 +56,18 @@ Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPa
 /// and kind, e.g. "motor 1: stuck at 200 kN", "motor 3: 50 % effective".
 /// `faults`: the scenario's, or Simulation::faults() after a run to include those injected while
 /// it ran.
-std::vector<Interval> scenario_intervals(const Scenario& scenario, const std::vector<FaultSpec>& faults, double end);
-inline std::vector<Interval> scenario_intervals(const Scenario& scenario, double end) {
-  return scenario_intervals(scenario, scenario.faults, end);
+/// Modes by position start where the train gets there, so their stretches of time are the run's:
+/// `t` and `x` are its recorded times and positions (x empty when not recorded: then such a
+/// scenario gets no mode bands). A mode's band starts at the first recorded sample in its region
+/// (so it is as exact as the recording's spacing) and the last band ends at the last sample.
+std::vector<Interval> scenario_intervals(const Scenario& scenario, const std::vector<FaultSpec>& faults, double end,
+                                         const std::vector<double>& t = {}, const std::vector<double>& x = {});
+inline std::vector<Interval> scenario_intervals(const Scenario& scenario, double end, const std::vector<double>& t = {},
+                                                const std::vector<double>& x = {}) {
+  return scenario_intervals(scenario, scenario.faults, end, t, x);
 }
+
+/// Whether the scenario has modes by position (whose bands need the recorded x).
+bool has_position_modes(const Scenario& scenario);
 
 }  // namespace hstsim::render

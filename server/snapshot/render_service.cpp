@@ -39,7 +39,7 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   sc.faults.clear();
   for (const runtime::FaultView& f : snap->faults)
     if (!f.cancelled) sc.faults.push_back(f.spec);
-  cols.intervals = render::scenario_intervals(sc, std::max(to, now));
+  cols.intervals = render::scenario_intervals(sc, std::max(to, now), cols.t, cols.x);
   cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
   return cols;
 }

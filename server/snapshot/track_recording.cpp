@@ -3,7 +3,8 @@
 namespace hstsim::snapshot {
 
 TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to) {
-  const render::TrackColumnSet which = render::track_panel_columns(panels);
+  render::TrackColumnSet which = render::track_panel_columns(panels);
+  which.x = which.x || render::has_position_modes(scenario);  // their bands follow the train
   Simulation sim(scenario);
   TrackRecording r;
   render::TrackColumns& c = r.columns;
@@ -27,7 +28,7 @@ TrackRecording record_track(const Scenario& scenario, const std::vector<render::
     if (sim.time() >= keep_from) keep();
   }
   r.status = sim.status();
-  c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), scenario.duration);
+  c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), scenario.duration, c.t, c.x);
   if (r.status.state == RunState::diverged)
     c.intervals.push_back({render::Interval::Kind::fault, r.status.t, r.status.t, "diverged"});
   c.title = scenario.name;

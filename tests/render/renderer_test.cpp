@@ -3,6 +3,9 @@
 
 #include <gtest/gtest.h>
 
+#include <string>
+#include <thread>
+
 #include <png.h>
 
 #include <cmath>
@@ -123,15 +126,24 @@ TEST(Renderer, UnknownBackEndIsRefused) { EXPECT_THROW(make_renderer("vulkan"), 
 
 TEST(Renderer, EglSurfacelessDrawsWhatOsmesaDraws) {
   if (!egl_backend_compiled()) GTEST_SKIP() << "built without EGL";
-  try {
-    make_egl_context();
-  } catch (const RenderError& e) {
-    FAIL() << "EGL surfaceless is unavailable here: " << e.what() << " (packages libegl-dev libgl1-mesa-dri)";
-  }
-  const std::unique_ptr<Renderer> egl = make_renderer("egl");
-  ASSERT_EQ(egl->backend(), "egl");
   const Figure f = golden_figure();
-  const Image a = decode_png(egl->render_png(f, RenderOptions{800, 450, Theme::light}));
+  // On a thread of its own, as the server keeps each renderer: an EGL context made and dropped
+  // on this thread would leave the shared OSMesa renderer of the later tests without its GL
+  // dispatch (they then fail with GL_INVALID_OPERATION when run in one process).
+  Image a;
+  std::string failure;
+  std::thread([&] {
+    try {
+      make_egl_context();
+      const std::unique_ptr<Renderer> egl = make_renderer("egl");
+      if (egl->backend() != "egl") throw RenderError("make_renderer(\"egl\") gave " + egl->backend());
+      a = decode_png(egl->render_png(f, RenderOptions{800, 450, Theme::light}));
+    } catch (const RenderError& e) {
+      failure = e.what();
+    }
+  }).join();
+  ASSERT_TRUE(failure.empty()) << "EGL surfaceless is unavailable here: " << failure
+                               << " (packages libegl-dev libgl1-mesa-dri)";
   const Image b = decode_png(shared_renderer().render_png(f, RenderOptions{800, 450, Theme::light}));
   ASSERT_EQ(a.rgb.size(), b.rgb.size());
   std::size_t differing = 0;

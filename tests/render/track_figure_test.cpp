@@ -35,6 +35,33 @@ TEST(TrackFigure, IntervalsOfPaperCase2NameItsModesAndFaults) {
   EXPECT_DOUBLE_EQ(iv.back().t1, sc.duration);  // an open-ended fault is clipped to the run
 }
 
+TEST(TrackFigure, ModesByPositionAreBandsWhereTheRecordedTrainWasInTheirRegion) {
+  Scenario sc = codec::load_scenario("paper-case1");
+  sc.modes.resize(1);
+  ModeSpec slope = sc.modes[0];
+  slope.theta_deg = 0.5;
+  slope.at_position = 100.0;
+  sc.modes.push_back(slope);
+  ASSERT_TRUE(has_position_modes(sc));
+  // Forward past 100 m at t = 3 s, back below it at t = 6 s, forward again at t = 8 s.
+  const std::vector<double> t = {0, 1, 2, 3, 4, 5, 6, 7, 8, 9};
+  const std::vector<double> x = {0, 40, 90, 100, 130, 110, 99, 95, 120, 150};
+  std::vector<Interval> modes;
+  for (const Interval& i : scenario_intervals(sc, 100.0, t, x))
+    if (i.kind == Interval::Kind::mode) modes.push_back(i);
+  ASSERT_EQ(modes.size(), 4u);
+  const double expect[4][2] = {{0, 3}, {3, 6}, {6, 8}, {8, 9}};
+  for (int k = 0; k < 4; ++k) {
+    EXPECT_EQ(modes[k].t0, expect[k][0]) << k;
+    EXPECT_EQ(modes[k].t1, expect[k][1]) << k;
+    EXPECT_EQ(modes[k].label, k % 2 ? "M2: slope" : "M1") << k;
+  }
+  // Without the recorded positions there is nothing to tell: no bands (and no guess).
+  for (const Interval& i : scenario_intervals(sc, 100.0)) EXPECT_NE(i.kind, Interval::Kind::mode);
+  // Bands end where the recording does, not at the run's planned end.
+  EXPECT_EQ(scenario_intervals(sc, 100.0, {0, 1}, {0, 10}).back().t1, 1.0);
+}
+
 TEST(TrackFigure, PanelsNameTheColumnsTheyRead) {
   const TrackColumnSet d = track_panel_columns(parse_track_panels(""));
   EXPECT_TRUE(d.x && d.xm && d.e);

@@ -47,6 +47,36 @@ TEST(TrackRecording, RecordsOnlyTheColumnsThePanelsRead) {
   EXPECT_EQ(health.status.state, RunState::finished);
 }
 
+TEST(TrackRecording, AModeByPositionIsABandFromTheStepThatCrossedIntoIt) {
+  Scenario sc = case1(120.0);
+  sc.modes.resize(1);  // level track from t = 0, then the slope from 500 m
+  ModeSpec slope = sc.modes[0];
+  slope.theta_deg = 0.3;
+  slope.at_position = 500.0;
+  sc.modes.push_back(slope);
+  ASSERT_TRUE(validate(sc).empty());
+  // Only the error panel: the positions are recorded anyway, for the bands.
+  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 120.0);
+  ASSERT_EQ(r.columns.x.size(), r.columns.t.size());
+  std::vector<render::Interval> modes;
+  for (const render::Interval& i : r.columns.intervals)
+    if (i.kind == render::Interval::Kind::mode) modes.push_back(i);
+  ASSERT_EQ(modes.size(), 2u);
+  // The engine lands a step on the crossing: the band starts at that step, where x = 500 m.
+  Simulation sim(sc);
+  double crossed = -1;
+  while (!sim.done() && crossed < 0) {
+    sim.step();
+    for (const SimEvent& e : sim.take_events())
+      if (e.kind == SimEvent::Kind::mode && e.id == 1) crossed = e.t;
+  }
+  ASSERT_GT(crossed, 0);
+  EXPECT_DOUBLE_EQ(modes[0].t1, crossed);
+  EXPECT_DOUBLE_EQ(modes[1].t0, crossed);
+  EXPECT_EQ(modes[1].label, "M2: slope");
+  EXPECT_DOUBLE_EQ(modes[1].t1, r.columns.t.back());
+}
+
 TEST(TrackRecording, IntervalsHoldTheModesAndTheScheduledFaults) {
   Scenario sc = case1(50.0);
   FaultSpec f;
