@@ -560,6 +560,40 @@ test('Reset returns the run to t = 0 and the plots start over', { timeout: 20000
   await waitFor('the page to drop the old run', async () => js(() => !(hstsim.store.lastT > 1) && hstsim.store.length <= 2));
 });
 
+test('modes by position are shaded from where the run crossed into them', { timeout: 40000 }, async () => {
+  await setRunning(false);
+  const base = (await server.get('/api/scenario')).body;
+  const sc = structuredClone(base);
+  sc.name = 'slope-at-1-km';
+  const slope = structuredClone(base.modes[0]);
+  delete slope.from;
+  slope.at_position = 1000;
+  slope.theta_deg = 0.3;
+  sc.modes = [structuredClone(base.modes[0]), slope];
+  assert.equal((await server.post('/api/scenario', sc)).status, 200);
+  await waitFor('the scenario on the page', async () => (await text('#scenario-name')) === 'slope-at-1-km');
+  await page.selectOption('#speed', '100');
+  await setRunning(true);
+  // The engine's own switch event is the truth the band must start at.
+  const crossed = await waitFor('the switch into the slope', async () => {
+    const ev = (await server.get('/api/events?since=0')).body.events;
+    return ev.filter((e) => e.kind === 'mode' && e.mode === 2).at(-1) || null;
+  });
+  const bands = await waitFor('two bands on the page', async () => {
+    const m = await js(() => hstsim.board.modes.map((b) => ({ ...b })));
+    return m.length === 2 ? m : null;
+  });
+  assert.equal(bands[0].t0, 0);
+  assert.equal(bands[0].t1, crossed.t);
+  assert.equal(bands[1].t0, crossed.t);
+  assert.equal(bands[1].index, 1);
+  assert.equal(bands[1].label, (await server.state()).modes[1].label);
+  await setRunning(false);
+  // Back to the scenario the later tests expect.
+  assert.equal((await server.post('/api/scenario', base)).status, 200);
+  await waitFor('the scenario back', async () => (await text('#scenario-name')) === base.name);
+});
+
 // The frame rate is the page's own, measured in the direct run; through nginx (its TLS on the same
 // two cores) the same run checks that the stream arrives whole and the page keeps up.
 const smoothName = proxy

@@ -188,15 +188,40 @@ $('btn-zoom-reset').addEventListener('click', resetZoom);
 function modeIntervals() {
   const modes = app.modes || [];
   const end = app.meta.duration || app.scenario?.duration || 0;
-  // Modes by position ("from": null) start when the train gets there: not shaded on the time
-  // axis (the modes' time intervals are only known from the run).
-  if (modes.some((m) => m.from === null)) return [];
+  if (modes.some((m) => m.from === null)) return positionModeIntervals(modes, end);
   return modes.map((m, i) => ({
     t0: m.from,
     t1: i + 1 < modes.length ? modes[i + 1].from : end,
     index: i,
     label: m.label,
   }));
+}
+
+/** The events of the run as it stands: those since the last scenario load or reset. */
+function runEvents() {
+  let first = 0;
+  app.events.forEach((e, i) => {
+    if (e.kind === 'scenario' || (e.kind === 'control' && e.action === 'reset')) first = i + 1;
+  });
+  return app.events.slice(first);
+}
+
+// Modes by position ("from": null) start when the train gets there: their stretches of time are
+// the run's, told by its mode events (one at every switch, at the crossing the engine located
+// inside its step). The run starts in the first mode; the current one reaches to the end.
+function positionModeIntervals(modes, end) {
+  const label = (i) => modes[i]?.label ?? `M${i + 1}`;
+  const out = [];
+  let current = 0;
+  let t0 = 0;
+  for (const e of runEvents()) {
+    if (e.kind !== 'mode' || !Number.isInteger(e.mode) || e.mode - 1 === current) continue;
+    if (e.t > t0) out.push({ t0, t1: e.t, index: current, label: label(current) });
+    current = e.mode - 1;
+    t0 = e.t;
+  }
+  out.push({ t0, t1: Math.max(end, t0), index: current, label: label(current) });
+  return out;
 }
 
 function updateMarkers() {
@@ -210,11 +235,7 @@ function updateMarkers() {
     marks.push({ t, label, end });
   };
   // Past fault times from this run's events (a repaired fault leaves the fault list), ...
-  let first = 0;
-  app.events.forEach((e, i) => {
-    if (e.kind === 'scenario' || (e.kind === 'control' && e.action === 'reset')) first = i + 1;
-  });
-  for (const e of app.events.slice(first)) {
+  for (const e of runEvents()) {
     if (e.kind === 'fault_start') {
       add(e.t, `motor ${e.motor} fails (#${e.fault_id})`, false);
     } else if (e.kind === 'fault_end') {
@@ -360,7 +381,7 @@ function onEvent(e) {
   app.events.push(e);
   if (app.events.length > 2000) app.events.splice(0, app.events.length - 2000);
   eventLog.add([e]);
-  if (e.kind.startsWith('fault_') || e.kind === 'control' || e.kind === 'scenario') updateMarkers();
+  if (e.kind.startsWith('fault_') || e.kind === 'control' || e.kind === 'scenario' || e.kind === 'mode') updateMarkers();
   switch (e.kind) {
     case 'fault_injected': case 'fault_repaired': case 'fault_start': case 'fault_end':
       app.refreshFaults();
