@@ -6,6 +6,8 @@ add_library(hstsim_engine STATIC
   core/derived_settings.cpp
   core/failure_projection.cpp
   core/gain_rules.cpp
+  core/line.cpp
+  core/line_reference.cpp
   core/lyapunov_monitor.cpp
   core/mode_label.cpp
   core/mode_regions.cpp

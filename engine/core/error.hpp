@@ -4,6 +4,8 @@
 // chooses its answer (400, 404, 409) from `kind` and never from the wording of `message`.
 
 #include <cstddef>
+#include <utility>
+#include <stdexcept>
 #include <string>
 #include <vector>
 
@@ -52,5 +54,18 @@ inline Error under(const std::string& base, Error e) {
 
 /// "path: message", or the message alone for a whole-input error: one line of a report.
 inline std::string to_string(const Error& e) { return e.path.empty() ? e.message : e.path + ": " + e.message; }
+
+/// Thrown where a function cannot return its errors (expand_line() on a bad line): every Error
+/// found, the first one as what().
+class ScenarioError : public std::runtime_error {
+ public:
+  explicit ScenarioError(std::vector<Error> errors)
+      : std::runtime_error(errors.empty() ? std::string("invalid scenario") : to_string(errors.front())),
+        errors_(std::move(errors)) {}
+  const std::vector<Error>& errors() const { return errors_; }
+
+ private:
+  std::vector<Error> errors_;
+};
 
 }  // namespace hstsim

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "engine/core/gain_rules.hpp"
+#include "engine/core/line.hpp"
 #include "engine/core/scenario.hpp"
 
 namespace hstsim {
@@ -131,6 +132,22 @@ void check_train(Checker& ck, const TrainSpec& t) {
   if (!(t.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
   check_effort_curve(ck, "train.traction", t.traction);
   check_effort_curve(ck, "train.braking", t.braking);
+  ck.positive("train.length", t.length);
+}
+
+// A line's own rules, then that the modes and the reference are what it makes (apply_line()):
+// a scenario built in code that forgot it would run the paper's curve on the line's name.
+void check_line_section(Checker& ck, const Scenario& sc) {
+  if (!sc.line) return;
+  std::vector<Error> line_errors = check_line(*sc.line);
+  if (!line_errors.empty() || !(std::isfinite(sc.train.length) && sc.train.length > 0.0)) {
+    for (Error& e : line_errors) ck.errors.push_back(std::move(e));
+    return;
+  }
+  const LineExpansion e = expand_line(*sc.line, sc.train);
+  if (sc.modes != e.modes) ck.fail("modes", "must be what the line makes of it (apply_line()), not given with a line");
+  if (sc.reference != e.reference)
+    ck.fail("reference", "must be what the line makes of it (apply_line()), not given with a line");
 }
 
 void check_reference(Checker& ck, const ReferenceSpec& ref) {
@@ -339,6 +356,7 @@ std::vector<Error> validate(const Scenario& sc) {
   check_controller_section(ck, sc);
   check_schedule(ck, sc, ids);
   check_limits(ck, sc.limits);
+  check_line_section(ck, sc);
   return ck.errors;
 }
 

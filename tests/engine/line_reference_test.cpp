@@ -1,0 +1,195 @@
+// The reference a line makes (engine/core/line_reference.hpp): checked against the sections
+// themselves at every 0.1 s sample and at both ends of every transition: never above the limit
+// under the train, within the acceleration, deceleration and jerk limits, x_m, x_m', x_m''
+// continuous, at rest at each station for its dwell, at the terminus for good.
+
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+#include <numbers>
+#include <vector>
+
+#include "line_fixtures.hpp"
+
+namespace hstsim {
+namespace {
+
+using fixtures::kKmh;
+using fixtures::section;
+using fixtures::station;
+
+/// Every check of the file's comment, for one line and one train length.
+void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
+  TrainSpec train;
+  train.length = length;
+  const LineExpansion e = expand_line(line, train);
+  const ReferenceProfile p(e.reference);
+  const DrivingSpec& d = line.driving;
+  ASSERT_EQ(e.station_arrivals.size(), line.stations.size());
+  ASSERT_EQ(e.station_departures.size(), line.stations.size());
+
+  // Instants: every output sample, every transition's ends and a hair either side of them.
+  std::vector<double> times;
+  for (double t = 0.0; t <= e.arrival_time + 120.0; t += 0.1) times.push_back(t);
+  for (const ReferenceTransition& tr : e.reference.transitions)
+    for (double t : {tr.t0, tr.t1}) {
+      times.push_back(t);
+      times.push_back(std::nextafter(t, -1.0));
+      times.push_back(std::nextafter(t, 1e300));
+    }
+  int violations = 0;
+  for (double t : times) {
+    const ReferencePoint r = p.at(t);
+    const double lim = fixtures::limit_under_train(line, r.x, length);
+    if (r.v > lim + 1e-9 || r.v < -1e-12 || r.a > d.max_acceleration * (1 + 1e-12) ||
+        -r.a > d.max_deceleration * (1 + 1e-12)) {
+      if (++violations < 5)
+        ADD_FAILURE() << "t = " << t << " s: x = " << r.x << " m, v = " << r.v / kKmh << " km/h (limit "
+                      << lim / kKmh << "), a = " << r.a;
+    }
+  }
+  EXPECT_EQ(violations, 0);
+
+  // Jerk: the closed form's peak 2 pi |dv| / T^2 of each transition, and finite differences of
+  // x_m'' inside it (the third derivative is continuous too: 0 at both ends).
+  for (const ReferenceTransition& tr : e.reference.transitions) {
+    const double T = tr.t1 - tr.t0, dv = std::abs(tr.v1 - tr.v0);
+    EXPECT_LE(2 * std::numbers::pi * dv / (T * T), d.max_jerk * (1 + 1e-12)) << "transition at " << tr.t0;
+    const double h = 1e-3;
+    for (int k = 1; k < 20; ++k) {
+      const double t = tr.t0 + T * k / 20.0;
+      const double jerk = (p.at(t + h).a - p.at(t - h).a) / (2 * h);
+      EXPECT_LE(std::abs(jerk), d.max_jerk * (1 + 1e-5)) << "t = " << t;
+    }
+  }
+
+  // Continuity across every breakpoint: the jump over [t - h, t + h] is what the bounded next
+  // derivative allows, nothing more.
+  for (double t : p.breakpoints()) {
+    const double h = 1e-6;
+    const ReferencePoint a = p.at(t - h), b = p.at(t + h);
+    EXPECT_NEAR(a.x, b.x, 2 * h * 100.0 + 1e-9) << "x_m at " << t;
+    EXPECT_NEAR(a.v, b.v, 2 * h * 1.0 + 1e-12) << "x_m' at " << t;
+    EXPECT_NEAR(a.a, b.a, 2 * h * d.max_jerk + 1e-12) << "x_m'' at " << t;
+  }
+
+  // Stations: at rest at the position (to 1e-6 m) from arrival to departure; the terminus for good.
+  for (std::size_t k = 0; k < line.stations.size(); ++k) {
+    const double arr = e.station_arrivals[k];
+    const double dep = std::isinf(e.station_departures[k]) ? arr + 3600.0 : e.station_departures[k];
+    if (k + 1 < line.stations.size()) {
+      EXPECT_NEAR(dep - arr, line.stations[k].dwell, 1e-9) << "station " << k;
+    }
+    for (double t = arr; t <= dep; t += std::max(0.05, (dep - arr) / 50)) {
+      const ReferencePoint r = p.at(t);
+      EXPECT_NEAR(r.x, line.stations[k].position, 1e-6) << "station " << k << " at t = " << t;
+      EXPECT_EQ(r.v, 0.0) << "station " << k << " at t = " << t;
+      EXPECT_EQ(r.a, 0.0) << "station " << k << " at t = " << t;
+    }
+    // And it moves in between: it left (the next sample after departure is beyond the station).
+    if (k + 1 < line.stations.size()) {
+      EXPECT_GT(p.at(dep + 1.0).x, line.stations[k].position);
+    }
+  }
+  EXPECT_EQ(e.arrival_time, e.station_arrivals.back());
+}
+
+TEST(LineReference, KeepsEveryRuleOnTheSyntheticLine) {
+  expect_reference_keeps_the_rules(fixtures::synthetic_20km(), 400.0);
+}
+
+TEST(LineReference, KeepsEveryRuleWithAMarginAStopInTheMiddleAndALongTrain) {
+  LineSpec l = fixtures::synthetic_20km();
+  l.stations.insert(l.stations.begin() + 1, station("Halt", 8.4, 45));
+  l.driving.speed_margin = 2.0;
+  l.driving.max_jerk = 0.25;
+  l.driving.max_deceleration = 0.7;
+  expect_reference_keeps_the_rules(l, 800.0);
+}
+
+TEST(LineReference, KeepsEveryRuleWhereTheJerkSetsATransitionsLength) {
+  // 300 -> 297 -> 300 km/h: dv = 0.83 m/s, below pi a^2 / (2 j) = 0.98 m/s: the jerk limit sets T.
+  LineSpec l;
+  l.sections = {section(0, 30, 300), section(30, 40, 297), section(40, 70, 300)};
+  l.stations = {station("A", 0, 0), station("B", 70, 0)};
+  expect_reference_keeps_the_rules(l, 400.0);
+  const LineExpansion e = expand_line(l, TrainSpec{});
+  ASSERT_EQ(e.reference.transitions.size(), 4u);
+  const ReferenceTransition& fall = e.reference.transitions[1];
+  EXPECT_NEAR(fall.t1 - fall.t0, std::sqrt(2 * std::numbers::pi * 3 * kKmh / 0.4), 1e-12);
+}
+
+TEST(LineReference, ShortSectionsAndShortRunsGetTheSpeedTheyHaveRoomFor) {
+  LineSpec l;
+  // 300 m of 200 km/h between slow stretches, then two stations 700 m apart.
+  l.sections = {section(0, 2, 100), section(2, 2.3, 200), section(2.3, 4.5, 100), section(4.5, 5.7, 300)};
+  l.stations = {station("A", 0.1, 10), station("B", 5.0, 20), station("C", 5.7, 0)};
+  expect_reference_keeps_the_rules(l, 200.0);
+  TrainSpec train;
+  train.length = 200.0;
+  const LineExpansion e = expand_line(l, train);
+  const ReferenceProfile p(e.reference);
+  // From B to C no cruise is reached: the peak is the one speed whose rise and fall fill 700 m.
+  double peak = 0.0;
+  for (double t = e.station_departures[1]; t < e.station_arrivals[2]; t += 0.01) peak = std::max(peak, p.at(t).v);
+  const double T = transition_duration(peak, 0.5, 0.4);
+  EXPECT_LT(peak, 300 * kKmh);
+  EXPECT_NEAR(peak * T, 700.0, 0.05) << "peak " << peak / kKmh << " km/h";
+}
+
+TEST(LineReference, RaisesOnlyOnceTheTailHasClearedARestriction) {
+  LineSpec l;
+  l.sections = {section(0, 10, 300), section(10, 11, 100), section(11, 30, 300)};
+  l.stations = {station("A", 0, 0), station("B", 30, 0)};
+  for (double length : {0.0 + 1.0, 400.0}) {
+    TrainSpec train;
+    train.length = length;
+    const LineExpansion e = expand_line(l, train);
+    const ReferenceProfile p(e.reference);
+    for (double t = 0; t < e.arrival_time; t += 0.05) {
+      const ReferencePoint r = p.at(t);
+      if (r.x >= 10000 && r.x < 11000 + length) {
+        EXPECT_LE(r.v, 100 * kKmh + 1e-9) << "x = " << r.x;
+      }
+    }
+    // And not later than needed: the rise from 100 km/h starts where the tail leaves.
+    const auto rise = std::find_if(e.reference.transitions.begin(), e.reference.transitions.end(),
+                                   [](const ReferenceTransition& tr) { return tr.v0 == 100 * kKmh && tr.v1 > tr.v0; });
+    ASSERT_NE(rise, e.reference.transitions.end());
+    EXPECT_NEAR(p.at(rise->t0).x, 11000 + length, 1e-6) << "length " << length;
+  }
+}
+
+TEST(LineReference, CruisesAtTheLimitWhereThereIsRoom) {
+  LineSpec l;
+  l.sections = {section(0, 50, 300)};
+  l.stations = {station("A", 0, 0), station("B", 50, 0)};
+  const LineExpansion e = expand_line(l, TrainSpec{});
+  ASSERT_EQ(e.reference.transitions.size(), 2u);
+  EXPECT_DOUBLE_EQ(e.reference.transitions[0].v1, 300 * kKmh);
+  // Rise 0 -> 83.3 m/s at 0.5 m/s^2 (jerk 0.4 needs only 36 s): 333.3 s over 13.9 km, cruise
+  // 22.2 km, fall 333.3 s.
+  const double T = 2 * 300 * kKmh / 0.5;
+  EXPECT_NEAR(e.reference.transitions[0].t1, T, 1e-9);
+  EXPECT_NEAR(e.arrival_time, 2 * T + (50000 - 2 * 0.5 * 300 * kKmh * T) / (300 * kKmh), 1e-9);
+}
+
+TEST(LineReference, IsDeterministic) {
+  const LineSpec l = fixtures::synthetic_20km();
+  EXPECT_EQ(expand_line(l, TrainSpec{}).reference, expand_line(l, TrainSpec{}).reference);
+}
+
+TEST(LineReference, HeadSpeedCapsHoldTheLowestLimitUnderTheTrain) {
+  LineSpec l;
+  l.sections = {section(0, 10, 300), section(10, 11, 100), section(11, 30, 250)};
+  l.driving.speed_margin = 1.0;
+  const std::vector<SpeedCap> caps = head_speed_caps(l, 400.0);
+  ASSERT_EQ(caps.size(), 3u);
+  EXPECT_EQ(caps[0], (SpeedCap{0, 10000, 300 * kKmh - 1}));
+  EXPECT_EQ(caps[1], (SpeedCap{10000, 11400, 100 * kKmh - 1}));
+  EXPECT_EQ(caps[2], (SpeedCap{11400, 30000, 250 * kKmh - 1}));
+}
+
+}  // namespace
+}  // namespace hstsim
