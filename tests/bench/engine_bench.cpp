@@ -5,6 +5,8 @@
 
 #include <cmath>
 
+#include "bench_line.hpp"
+#include "engine/core/line.hpp"
 #include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/runtime/history_store.hpp"
@@ -33,6 +35,31 @@ BENCHMARK_CAPTURE(BM_EnginePreset, paper_case1, "paper-case1")->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case3, "paper-case3")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case4, "paper-case4")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case5, "paper-case5")->Unit(benchmark::kMillisecond);
+
+// A 100 km line (bench_line.hpp): 14 modes by position, each crossing located inside its step,
+// ramps by position evaluated at every RK4 stage, the reference the line makes (about 60
+// transitions), paper-case2's controller and motor failures. About 25 simulated minutes at
+// dt = 1 ms; the issue asks for at least 5,000x real time.
+void BM_Line100km(benchmark::State& state) {
+  Scenario sc = codec::load_scenario("paper-case2");
+  sc.name = "bench-100km";
+  sc.line = bench::line_100km();
+  apply_line(sc, false);
+  std::uint64_t steps = 0;
+  for (auto _ : state) {
+    Simulation sim(sc);
+    while (!sim.done()) sim.step();
+    steps += sim.steps();
+    benchmark::DoNotOptimize(sim.point());
+  }
+  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
+  state.counters["realtime_x"] =
+      benchmark::Counter(static_cast<double>(state.iterations()) * sc.duration, benchmark::Counter::kIsRate);
+  state.counters["sim_s"] = sc.duration;
+  state.counters["modes"] = static_cast<double>(sc.modes.size());
+  state.counters["transitions"] = static_cast<double>(sc.reference.transitions.size());
+}
+BENCHMARK(BM_Line100km)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // One step at a time, to separate the step's own cost from the run's set-up.
 void BM_EngineStep(benchmark::State& state) {

@@ -3,6 +3,7 @@ add_executable(engine_tests
   divergence_test.cpp
   failure_model_test.cpp
   integrator_test.cpp
+  line_closed_loop_test.cpp
   line_modes_test.cpp
   line_reference_test.cpp
   line_validation_test.cpp
