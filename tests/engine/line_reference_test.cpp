@@ -8,6 +8,7 @@
 #include <algorithm>
 #include <cmath>
 #include <numbers>
+#include <random>
 #include <vector>
 
 #include "line_fixtures.hpp"
@@ -72,6 +73,16 @@ void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
     EXPECT_NEAR(a.x, b.x, 2 * h * 100.0 + 1e-9) << "x_m at " << t;
     EXPECT_NEAR(a.v, b.v, 2 * h * 1.0 + 1e-12) << "x_m' at " << t;
     EXPECT_NEAR(a.a, b.a, 2 * h * d.max_jerk + 1e-12) << "x_m'' at " << t;
+  }
+
+  // No speed left unused: a cruise of any length between two transitions is at the cap where it
+  // runs (a block below its cap has no room for a cruise: its transitions fill it).
+  const std::vector<ReferenceTransition>& trs = e.reference.transitions;
+  for (std::size_t k = 0; k + 1 < trs.size(); ++k) {
+    if (trs[k].v1 == 0.0 || trs[k + 1].t0 - trs[k].t1 < 1e-3) continue;
+    const double mid = 0.5 * (trs[k].t1 + trs[k + 1].t0);
+    EXPECT_NEAR(trs[k].v1, fixtures::limit_under_train(line, p.at(mid).x, length), 1e-9)
+        << "cruise from t = " << trs[k].t1 << " to " << trs[k + 1].t0 << " s";
   }
 
   // Stations: at rest at the position (to 1e-6 m) from arrival to departure; the terminus for good.
@@ -173,6 +184,45 @@ TEST(LineReference, CruisesAtTheLimitWhereThereIsRoom) {
   const double T = 2 * 300 * kKmh / 0.5;
   EXPECT_NEAR(e.reference.transitions[0].t1, T, 1e-9);
   EXPECT_NEAR(e.arrival_time, 2 * T + (50000 - 2 * 0.5 * 300 * kKmh * T) / (300 * kKmh), 1e-9);
+}
+
+// Lines drawn at random (fixed seed): short and long sections, limits from station throats to
+// 350 km/h, 2-5 stations anywhere, driving limits and train lengths over their useful range. The
+// planner's corner cases (slivers, blocks with no room, stops inside restrictions, neighbours
+// that lower each other) are met here rather than guessed.
+TEST(LineReference, KeepsEveryRuleOnRandomLines) {
+  std::mt19937 rng(20261215);
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  const double limits_kmh[] = {40, 80, 120, 160, 200, 230, 250, 300, 350};
+  for (int n = 0; n < 150; ++n) {
+    LineSpec l;
+    double x = 0.0;
+    const int sections = 1 + static_cast<int>(uniform(0, 25));
+    for (int i = 0; i < sections; ++i) {
+      const double len = uniform(0, 1) < 0.3 ? uniform(1, 300) : uniform(300, 8000);
+      LineSection s;
+      s.from = x;
+      s.to = x + len;
+      s.speed_limit = limits_kmh[static_cast<int>(uniform(0, 9))] * kKmh;
+      l.sections.push_back(s);
+      x += len;
+    }
+    const int stations = 2 + static_cast<int>(uniform(0, 4));
+    std::vector<double> at;
+    for (int k = 0; k < stations; ++k) at.push_back(uniform(0, x));
+    at.front() = uniform(0, 1) < 0.5 ? 0.0 : at.front();
+    std::sort(at.begin(), at.end());
+    at.erase(std::unique(at.begin(), at.end()), at.end());
+    if (at.size() < 2) continue;
+    for (double p : at) l.stations.push_back({"", p, uniform(0, 60)});
+    l.driving.max_acceleration = uniform(0.2, 1.2);
+    l.driving.max_deceleration = uniform(0.2, 1.2);
+    l.driving.max_jerk = uniform(0.1, 1.0);
+    l.driving.speed_margin = uniform(0, 1) < 0.5 ? 0.0 : uniform(0, 5);
+    SCOPED_TRACE("line " + std::to_string(n));
+    expect_reference_keeps_the_rules(l, uniform(20, 800));
+    if (HasFailure()) break;
+  }
 }
 
 TEST(LineReference, IsDeterministic) {
