@@ -1,8 +1,9 @@
 #include "engine/core/line.hpp"
 
 #include <cmath>
-#include <cstdio>
 #include <string>
+
+#include "engine/core/field_checker.hpp"
 
 namespace hstsim {
 
@@ -11,37 +12,16 @@ namespace {
 /// At most this many sections in a line (a 1000 km line in 10 m pieces).
 constexpr std::size_t kMaxSections = 100000;
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
-class LineChecker {
- public:
-  std::vector<Error> errors;
-  void fail(const std::string& path, const std::string& message) { errors.push_back({ErrorKind::invalid, path, message}); }
-  bool finite(const std::string& path, double v) {
-    if (std::isfinite(v)) return true;
-    fail(path, "must be a finite number");
-    return false;
-  }
-  void positive(const std::string& path, double v) {
-    if (finite(path, v) && !(v > 0.0)) fail(path, "must be > 0");
-  }
-  void non_negative(const std::string& path, double v) {
-    if (finite(path, v) && v < 0.0) fail(path, "must be >= 0");
-  }
-};
-
-void check_driving(LineChecker& ck, const DrivingSpec& d) {
+void check_driving(FieldChecker& ck, const DrivingSpec& d) {
   ck.positive("line.driving.max_acceleration", d.max_acceleration);
   ck.positive("line.driving.max_deceleration", d.max_deceleration);
   ck.positive("line.driving.max_jerk", d.max_jerk);
   ck.non_negative("line.driving.speed_margin", d.speed_margin);
 }
 
-void check_sections(LineChecker& ck, const LineSpec& line) {
+void check_sections(FieldChecker& ck, const LineSpec& line) {
   const std::vector<LineSection>& s = line.sections;
   if (s.empty()) ck.fail("line.sections", "must hold at least one section");
   if (s.size() > kMaxSections) ck.fail("line.sections", "must hold at most " + std::to_string(kMaxSections) + " sections");
@@ -68,7 +48,7 @@ void check_sections(LineChecker& ck, const LineSpec& line) {
   }
 }
 
-void check_stations(LineChecker& ck, const LineSpec& line) {
+void check_stations(FieldChecker& ck, const LineSpec& line) {
   const std::vector<LineStation>& st = line.stations;
   if (st.size() < 2) ck.fail("line.stations", "must hold at least two stations (origin and terminus)");
   const bool ends_known = !line.sections.empty() && std::isfinite(line.sections.front().from) &&
@@ -87,7 +67,7 @@ void check_stations(LineChecker& ck, const LineSpec& line) {
   }
 }
 
-void check_base(LineChecker& ck, const LineSpec& line) {
+void check_base(FieldChecker& ck, const LineSpec& line) {
   ck.positive("line.tunnel_drag_factor", line.tunnel_drag_factor);
   const ModeSpec& m = line.base;
   ck.non_negative("line.base.mass", m.mass);
@@ -116,7 +96,7 @@ bool ramps_in(double before, double after) { return after != 0.0 && std::abs(bef
 }  // namespace
 
 std::vector<Error> check_line(const LineSpec& line) {
-  LineChecker ck;
+  FieldChecker ck;
   check_driving(ck, line.driving);
   check_sections(ck, line);
   check_stations(ck, line);

@@ -6,6 +6,7 @@
 #include <map>
 #include <string>
 
+#include "engine/core/field_checker.hpp"
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/line.hpp"
 #include "engine/core/scenario.hpp"
@@ -14,29 +15,11 @@ namespace hstsim {
 
 namespace {
 
-std::string num(double v) {
-  char buf[32];
-  std::snprintf(buf, sizeof buf, "%.10g", v);
-  return buf;
-}
+std::string num(double v) { return format_number(v); }
 
-class Checker {
+// The shared checks, and those only a scenario has (time intervals, signals).
+class Checker : public FieldChecker {
  public:
-  std::vector<Error> errors;
-
-  void fail(const std::string& path, const std::string& message) { errors.push_back({ErrorKind::invalid, path, message}); }
-
-  bool finite(const std::string& path, double v) {
-    if (std::isfinite(v)) return true;
-    fail(path, "must be a finite number");
-    return false;
-  }
-  void positive(const std::string& path, double v) {
-    if (finite(path, v) && !(v > 0.0)) fail(path, "must be > 0");
-  }
-  void non_negative(const std::string& path, double v) {
-    if (finite(path, v) && v < 0.0) fail(path, "must be >= 0");
-  }
   // A time interval [from, to) with to possibly +inf, its ends named by the keys.
   void interval(const std::string& path, double from, double to, const char* from_key = "from",
                 const char* to_key = "to") {

@@ -17,8 +17,9 @@ namespace {
 
 using namespace hstsim;
 
-void BM_EnginePreset(benchmark::State& state, const char* preset) {
-  const Scenario sc = codec::load_scenario(preset);
+// Whole runs of `sc`, with steps/s and simulated seconds per second (per CPU second, as every
+// rate of Google Benchmark).
+void run_whole(benchmark::State& state, const Scenario& sc) {
   std::uint64_t steps = 0;
   for (auto _ : state) {
     Simulation sim(sc);
@@ -30,6 +31,8 @@ void BM_EnginePreset(benchmark::State& state, const char* preset) {
   state.counters["realtime_x"] =
       benchmark::Counter(static_cast<double>(state.iterations()) * sc.duration, benchmark::Counter::kIsRate);
 }
+
+void BM_EnginePreset(benchmark::State& state, const char* preset) { run_whole(state, codec::load_scenario(preset)); }
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case2, "paper-case2")->Unit(benchmark::kMillisecond)->MinTime(2.0);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case1, "paper-case1")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case3, "paper-case3")->Unit(benchmark::kMillisecond);
@@ -45,16 +48,7 @@ void BM_Line100km(benchmark::State& state) {
   sc.name = "bench-100km";
   sc.line = bench::line_100km();
   apply_line(sc, false);
-  std::uint64_t steps = 0;
-  for (auto _ : state) {
-    Simulation sim(sc);
-    while (!sim.done()) sim.step();
-    steps += sim.steps();
-    benchmark::DoNotOptimize(sim.point());
-  }
-  state.counters["steps_per_s"] = benchmark::Counter(static_cast<double>(steps), benchmark::Counter::kIsRate);
-  state.counters["realtime_x"] =
-      benchmark::Counter(static_cast<double>(state.iterations()) * sc.duration, benchmark::Counter::kIsRate);
+  run_whole(state, sc);
   state.counters["sim_s"] = sc.duration;
   state.counters["modes"] = static_cast<double>(sc.modes.size());
   state.counters["transitions"] = static_cast<double>(sc.reference.transitions.size());
