@@ -13,6 +13,7 @@ add_custom_command(
 
 add_library(hstsim_codec STATIC
   codec/api_codec.cpp
+  codec/columns_frame.cpp
   codec/json_reader.cpp
   codec/preset_library.cpp
   codec/run_overrides.cpp
@@ -20,6 +21,7 @@ add_library(hstsim_codec STATIC
   codec/scenario_codec.cpp
   codec/comparison.cpp
   codec/foxglove_codec.cpp
+  codec/subprotocols.cpp
   codec/trace_columns.cpp
   codec/trace_csv.cpp
   codec/csv_fields.cpp

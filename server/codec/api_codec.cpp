@@ -352,13 +352,18 @@ std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
   return out;
 }
 
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
+runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b) {
   runtime::HistoryColumns cols;
   cols.xi = b.xi;
   for (int k = 0; k < LightSample::channels(b.xi); ++k) {
     cols.c[k].reserve(b.samples.size());
     for (const LightSample& x : b.samples) cols.c[k].push_back(x.c[k]);
   }
+  return cols;
+}
+
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
+  const runtime::HistoryColumns cols = batch_columns(b);
   std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
                     ",\"wall\":";
   append_number(out, wall_ms, 0);

@@ -62,6 +62,8 @@ nlohmann::json brief_state_json(const runtime::Snapshot& s);
 /// CSV (trace_csv.hpp, history_to_csv). `significant` digits per number (0 = shortest
 /// round trip); non-finite values are null. Built by hand: these arrays hold up to 10^5 numbers.
 std::string history_to_json(const runtime::HistoryColumns& h, int significant);
+/// A batch's samples as columns (what both /ws encodings send).
+runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b);
 /// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`
 /// is when the batch left the server (Unix ms), so clients can measure delivery latency.
 std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);

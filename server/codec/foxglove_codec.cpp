@@ -5,18 +5,13 @@
 #include "hstsim_version.hpp"
 #include "server/codec/api_codec.hpp"
 #include "server/codec/json_reader.hpp"
+#include "server/codec/subprotocols.hpp"
 
 namespace hstsim::codec::foxglove {
 
 using nlohmann::json;
 
 namespace {
-
-std::string_view trim(std::string_view s) {
-  while (!s.empty() && (s.front() == ' ' || s.front() == '\t')) s.remove_prefix(1);
-  while (!s.empty() && (s.back() == ' ' || s.back() == '\t')) s.remove_suffix(1);
-  return s;
-}
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -33,19 +28,7 @@ void put_u64(std::string& out, std::uint64_t v) {
 
 }  // namespace
 
-std::string pick_subprotocol(std::string_view offered) {
-  // The client's list may hold other protocols too; answer with a Foxglove one it named.
-  std::vector<std::string_view> names;
-  while (!offered.empty()) {
-    const std::size_t comma = offered.find(',');
-    names.push_back(trim(offered.substr(0, comma)));
-    offered = comma == std::string_view::npos ? std::string_view() : offered.substr(comma + 1);
-  }
-  for (std::string_view ours : kSubprotocols)
-    for (std::string_view theirs : names)
-      if (theirs == ours) return std::string(ours);
-  return {};
-}
+std::string pick_subprotocol(std::string_view offered) { return codec::pick_subprotocol(offered, kSubprotocols); }
 
 json server_info(const std::string& session_id, const std::string& scenario) {
   return {{"op", "serverInfo"},

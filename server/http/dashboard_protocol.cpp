@@ -4,6 +4,7 @@
 
 #include "hstsim_version.hpp"
 #include "server/codec/api_codec.hpp"
+#include "server/codec/columns_frame.hpp"
 
 namespace hstsim::http {
 
@@ -16,10 +17,16 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
     json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
                   {"last_event", runner_.last_event_seq()}};
     out.control.push_back(WsFrame::text(hello.dump()));
-    out.control.push_back({histories_.get(snap, [this](const runtime::Snapshot& s) {
-                             return codec::history_message(runner_.history(s.t - 600.0, s.t, 6000));
-                           }),
-                           false});
+    auto recent = [this](const runtime::Snapshot& s) { return runner_.history(s.t - 600.0, s.t, 6000); };
+    if (encoding_ == StreamEncoding::json) {
+      out.control.push_back({histories_.get(snap, [&](const runtime::Snapshot& s) { return codec::history_message(recent(s)); }), false});
+    } else {
+      // In parts, behind the live batches (WsOutput::bulk): 500 viewers opening the page at once
+      // then see the run move at once, and the past fills in within a second or two.
+      const auto parts = binary_histories_.get(
+          snap, [&](const runtime::Snapshot& s) { return codec::history_parts(recent(s), kHistoryPartPoints); });
+      for (const auto& p : *parts) out.bulk.push_back({p, true});
+    }
   }
 }
 
@@ -55,7 +62,11 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
 }
 
 void DashboardProtocol::broadcast(const Broadcast& b, WsOutput& out) {
-  if (b.batch) out.stream.push_back({b.batch, false});
+  if (encoding_ == StreamEncoding::binary) {
+    if (b.batch_binary) out.stream.push_back({b.batch_binary, true});
+  } else if (b.batch) {
+    out.stream.push_back({b.batch, false});
+  }
   for (const auto& e : b.events) out.control.push_back({e, false});
 }
 

@@ -1,6 +1,9 @@
 #pragma once
 // The dashboard's protocol on /ws (server/INTERFACES.md, "WebSocket /ws"): a hello with the state
 // and the recent history, then the sample batches and events; commands answered with ack or error.
+// Two encodings of the stream: JSON text (the default), or compact binary columns for a client
+// that offers the subprotocol hstsim.binary.v1 (columns_frame.hpp), whose history comes in parts
+// behind the live batches instead of ahead of them.
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/http/snapshot_memo.hpp"
@@ -8,12 +11,20 @@
 
 namespace hstsim::http {
 
+enum class StreamEncoding { json, binary };
+
 class DashboardProtocol : public WsProtocol {
  public:
-  /// `histories`: the history message per snapshot, shared by every session of the server, so
-  /// that clients connecting together (a class opening the page) cost one serialization of the
-  /// history between two publications, not one each.
-  DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo& histories) : runner_(runner), histories_(histories) {}
+  /// Rows per history part in the compact encoding: about 25 KB, a few ms on a slow link, so a
+  /// live batch waits at most that long behind the history.
+  static constexpr std::size_t kHistoryPartPoints = 256;
+
+  /// `histories`, `binary_histories`: the history per snapshot in each encoding, shared by every
+  /// session of the server, so that clients connecting together (a class opening the page) cost
+  /// one serialization of the history between two publications, not one each.
+  DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<>& histories, const SnapshotMemo<FrameList>& binary_histories,
+                    StreamEncoding encoding = StreamEncoding::json)
+      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -21,7 +32,9 @@ class DashboardProtocol : public WsProtocol {
 
  private:
   runtime::SimRunner& runner_;
-  const SnapshotMemo& histories_;
+  const SnapshotMemo<>& histories_;
+  const SnapshotMemo<FrameList>& binary_histories_;
+  const StreamEncoding encoding_;
   std::weak_ptr<WsPeer> peer_;
 };
 

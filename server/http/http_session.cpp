@@ -5,7 +5,9 @@
 #include <cctype>
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/columns_frame.hpp"
 #include "server/codec/foxglove_codec.hpp"
+#include "server/codec/subprotocols.hpp"
 #include "server/http/dashboard_protocol.hpp"
 #include "server/http/foxglove_protocol.hpp"
 #include "server/http/websocket_session.hpp"
@@ -78,9 +80,14 @@ void HttpSession::handle() {
 
   if (r.path == "/ws" || r.path == "/foxglove") {
     // The same rules for both: Host above, then Origin and token. A client offering a Foxglove
-    // subprotocol gets Foxglove's protocol on either path; /foxglove requires one.
-    const std::string subprotocol = codec::foxglove::pick_subprotocol(req_[bhttp::field::sec_websocket_protocol]);
+    // subprotocol gets Foxglove's protocol on either path; /foxglove requires one. On /ws, a
+    // client offering hstsim.binary.v1 gets the dashboard's stream in the compact encoding.
+    const std::string_view offered = req_[bhttp::field::sec_websocket_protocol];
+    std::string subprotocol = codec::foxglove::pick_subprotocol(offered);
     const bool foxglove = !subprotocol.empty();
+    static constexpr std::string_view kDashboard[] = {codec::kBinarySubprotocol};
+    if (!foxglove && r.path == "/ws") subprotocol = codec::pick_subprotocol(offered, kDashboard);
+    const StreamEncoding encoding = subprotocol.empty() ? StreamEncoding::json : StreamEncoding::binary;
     route_ = foxglove ? "GET /foxglove" : "GET /ws";
     if (!websocket::is_upgrade(req_)) return reject(bhttp::status::bad_request, "Upgrade", r.path + " speaks WebSocket only");
     if (r.path == "/foxglove" && !foxglove)
@@ -92,7 +99,7 @@ void HttpSession::handle() {
     state_->metrics.request(route_, 101, 0.0);
     std::unique_ptr<WsProtocol> protocol;
     if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
-    else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories);
+    else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories, state_->binary_histories, encoding);
     std::make_shared<WebSocketSession>(stream_.release_socket(), state_, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }

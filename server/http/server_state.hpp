@@ -30,6 +30,8 @@ struct SessionLimits {
   int ws_idle_timeout_s = 30;                // no frame from the client: ping, then close
   int ws_write_timeout_s = 10;               // a write that does not finish: the client is cut
   int ws_send_buffer = 128 * 1024;           // bytes, SO_SNDBUF of a WebSocket connection
+  std::size_t ws_stream_depth = 4;           // ticks (~33 ms each) of the stream queued for a client
+                                             // that is behind before its oldest is dropped
 };
 
 class ServerState {
@@ -54,7 +56,8 @@ class ServerState {
   void leave(WebSocketSession* s);
   std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
 
-  SnapshotMemo histories;  // the /ws history message per published snapshot (DashboardProtocol)
+  SnapshotMemo<> histories;                 // the /ws history message per published snapshot (DashboardProtocol)
+  SnapshotMemo<FrameList> binary_histories;  // the same history in the compact encoding's parts
 
   std::atomic<std::size_t> connections{0};  // TCP connections open (HTTP and WebSocket)
   std::atomic<bool> stopping{false};

@@ -21,7 +21,7 @@ class StateCache {
   static std::string serialize(const runtime::Snapshot& snap);
 
  private:
-  SnapshotMemo memo_;
+  SnapshotMemo<> memo_;
 };
 
 }  // namespace hstsim::http

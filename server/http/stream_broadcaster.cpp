@@ -1,6 +1,7 @@
 #include "server/http/stream_broadcaster.hpp"
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/columns_frame.hpp"
 #include "server/codec/foxglove_codec.hpp"
 
 namespace hstsim::http {
@@ -26,6 +27,7 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
   if (listeners > 0 && (!batch.samples.empty() || snap->version != last_version_)) {
     batch.seq = ++sent_batches_;
     out.batch = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
+    out.batch_binary = std::make_shared<const std::string>(codec::batch_to_binary(batch, *snap, wall_ms));
     out.samples.reserve(batch.samples.size());
     for (const LightSample& s : batch.samples)
       out.samples.push_back({codec::foxglove::time_ns(s.c[LightSample::t]), codec::foxglove::sample_payload(s, batch.xi)});

@@ -24,6 +24,7 @@ struct StampedPayload {
 /// Foxglove sessions the per-message payloads and the gains.
 struct Broadcast {
   std::shared_ptr<const std::string> batch;                // null: nothing new, or nobody listening
+  std::shared_ptr<const std::string> batch_binary;         // the same batch, compact (columns_frame.hpp)
   std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
   std::vector<StampedPayload> samples;                     // the batch's samples, one message each
   std::vector<StampedPayload> event_payloads;              // the events, one message each

@@ -1,5 +1,6 @@
 #include "server/http/websocket_session.hpp"
 
+#include <algorithm>
 #include <cstdint>
 #include <limits>
 
@@ -121,9 +122,17 @@ void WebSocketSession::close_oversize() {
 
 void WebSocketSession::flush(WsOutput& out) {
   for (WsFrame& f : out.control) queue_control(std::move(f));
+  if (!closed_)
+    for (WsFrame& f : out.bulk) bulk_.push_back(std::move(f));
   if (!out.stream.empty() && !closed_ && open_) {
-    if (!stream_.empty()) state_->metrics.ws_batch_dropped();  // what is unsent is replaced by the newer
-    stream_.assign(std::make_move_iterator(out.stream.begin()), std::make_move_iterator(out.stream.end()));
+    // A client behind by more than the depth loses its oldest unsent tick (what is left of it).
+    if (stream_ticks_.size() >= std::max<std::size_t>(state_->limits.ws_stream_depth, 1)) {
+      state_->metrics.ws_batch_dropped();
+      stream_.erase(stream_.begin(), stream_.begin() + static_cast<std::ptrdiff_t>(stream_ticks_.front()));
+      stream_ticks_.pop_front();
+    }
+    stream_ticks_.push_back(out.stream.size());
+    stream_.insert(stream_.end(), std::make_move_iterator(out.stream.begin()), std::make_move_iterator(out.stream.end()));
   }
   do_write();
 }
@@ -150,6 +159,10 @@ void WebSocketSession::do_write() {
   } else if (!stream_.empty()) {
     next = std::move(stream_.front());
     stream_.pop_front();
+    if (--stream_ticks_.front() == 0) stream_ticks_.pop_front();
+  } else if (!bulk_.empty()) {
+    next = std::move(bulk_.front());
+    bulk_.pop_front();
   } else {
     return;
   }
@@ -190,6 +203,8 @@ void WebSocketSession::stop_sending() {
   control_.clear();
   control_bytes_ = 0;
   stream_.clear();
+  stream_ticks_.clear();
+  bulk_.clear();
 }
 
 }  // namespace hstsim::http

@@ -1,10 +1,12 @@
 #pragma once
 // One WebSocket connection, whatever it speaks (ws_protocol.hpp: the dashboard's on /ws,
-// Foxglove's on /foxglove). Outgoing traffic has two lanes: control messages (answers, events) in
-// a bounded queue, and the stream (one tick's samples) in a single slot where a newer tick
-// replaces what is unsent of the previous one, so a slow client loses old samples but never
-// stalls the simulation or the others. One write in flight; a write that does not finish within
-// the write timeout, or more than 4 MiB of unsent control messages, cuts the client.
+// Foxglove's on /foxglove). Outgoing traffic has three lanes, written in this order of priority:
+// control messages (answers, events) in a bounded queue; the stream (the ticks' samples) in a
+// short queue of at most SessionLimits::ws_stream_depth ticks, beyond which the oldest unsent tick
+// is dropped, so that a client held up for a moment (by its history, a busy machine) gets every
+// batch a little late, and a slow client loses old samples but never stalls the simulation or the
+// others; and bulk frames (a history in parts), sent when neither of the others waits. One write in flight; a write that does not
+// finish within the write timeout, or more than 4 MiB of unsent control messages, cuts the client.
 
 #include <deque>
 #include <memory>
@@ -52,6 +54,8 @@ class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebS
   std::deque<WsFrame> control_;
   std::size_t control_bytes_ = 0;
   std::deque<WsFrame> stream_;
+  std::deque<std::size_t> stream_ticks_;  // frames of stream_ per tick, oldest first (front: unsent ones)
+  std::deque<WsFrame> bulk_;  // shared frames (the memoized history): not counted in control_bytes_
   std::shared_ptr<const std::string> writing_;
   bool open_ = false;
   bool closed_ = false;

@@ -25,10 +25,14 @@ struct WsFrame {
 };
 
 /// What one call of a protocol sends: control frames (answers, events; bounded queue, never
-/// dropped) and stream frames (a tick's samples; replaced by the next tick's when unsent).
+/// dropped), stream frames (a tick's samples; replaced by the next tick's when unsent) and bulk
+/// frames (a history in parts: never dropped, shared by many sessions so not counted against the
+/// control limit, and sent only when no control or stream frame waits, so that a history never
+/// holds back the live batches by more than one part).
 struct WsOutput {
   std::vector<WsFrame> control;
   std::vector<WsFrame> stream;
+  std::vector<WsFrame> bulk;
 };
 
 /// The connection as a protocol sees it, for answers that come later (a command's result from

@@ -90,6 +90,8 @@ struct WsClient::Impl {
   bool connected = false;
   int refusal = 0;
   int close_code = 0;
+  bool binary = false;      // the last message was a binary frame
+  std::string subprotocol;  // the server's Sec-WebSocket-Protocol answer
 };
 
 WsClient::WsClient(int port, const std::string& target, const std::map<std::string, std::string>& headers,
@@ -114,6 +116,7 @@ WsClient::WsClient(int port, const std::string& target, const std::map<std::stri
       return;
     }
     impl_->connected = true;
+    impl_->subprotocol = std::string(res[beast::http::field::sec_websocket_protocol]);
   } catch (const std::exception&) {
   }
 }
@@ -128,6 +131,8 @@ WsClient::~WsClient() {
 bool WsClient::connected() const { return impl_->connected; }
 int WsClient::refusal_status() const { return impl_->refusal; }
 int WsClient::close_code() const { return impl_->close_code; }
+bool WsClient::last_binary() const { return impl_->binary; }
+std::string WsClient::subprotocol() const { return impl_->subprotocol; }
 
 void WsClient::send(const std::string& text) {
   impl_->ws.text(true);
@@ -164,6 +169,7 @@ std::optional<std::string> WsClient::recv(std::chrono::milliseconds timeout) {
     impl_->connected = false;
     return std::nullopt;
   }
+  impl_->binary = impl_->ws.got_binary();
   std::string s = beast::buffers_to_string(impl_->buffer.data());
   impl_->buffer.consume(impl_->buffer.size());
   return s;

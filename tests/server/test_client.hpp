@@ -38,6 +38,10 @@ class WsClient {
   std::optional<std::string> recv(std::chrono::milliseconds timeout = std::chrono::seconds(5));
   /// The close code the server sent (0 if none seen).
   int close_code() const;
+  /// Whether the message recv() returned last came in a binary frame.
+  bool last_binary() const;
+  /// The subprotocol the server answered the upgrade with ("" for none).
+  std::string subprotocol() const;
 
  private:
   struct Impl;

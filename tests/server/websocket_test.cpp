@@ -13,6 +13,7 @@
 #include "manual_clock.hpp"
 #include "server/codec/api_codec.hpp"
 #include "server_fixture.hpp"
+#include "tests/lib/columns_read.hpp"
 
 namespace hstsim::testing_client {
 namespace {
@@ -103,6 +104,158 @@ TEST_F(WebSocket, ClientsOfOneSnapshotShareItsHistoryAndLaterOnesGetTheirOwn) {
   const json h = json::parse(*late.recv());
   EXPECT_EQ(h["t"].size(), 401u);  // 100 Hz over the first 4 s
   EXPECT_EQ(h["t"].back(), 4.0);
+}
+
+// The compact encoding (server/INTERFACES.md, "Compact encoding"): asked for by subprotocol, it
+// carries what the JSON stream carries, the history in parts, the batches under the same seq;
+// t exact, the rest to float32 (the JSON has 7 significant digits: both within 1e-6).
+namespace compact {
+
+const std::map<std::string, std::string> kOffer = {{"Sec-WebSocket-Protocol", "hstsim.binary.v1"}};
+
+void expect_same_columns(const json& js, const testing_columns::Frame& bin, const std::string& what) {
+  for (const auto& [name, col] : bin.cols) {
+    ASSERT_TRUE(js.contains(name)) << what << ": " << name;
+    ASSERT_EQ(js[name].size(), col.size()) << what << ": " << name;
+    for (std::size_t i = 0; i < col.size(); ++i) {
+      if (js[name][i].is_null()) {
+        EXPECT_TRUE(std::isnan(col[i])) << what << ": " << name << "[" << i << "]";
+      } else if (name == "t") {
+        EXPECT_EQ(col[i], js[name][i].get<double>()) << what << ": t[" << i << "]";
+      } else {
+        EXPECT_NEAR(col[i], js[name][i].get<double>(), 1e-6 * std::abs(col[i]) + 1e-300) << what << ": " << name << "[" << i << "]";
+      }
+    }
+  }
+  for (const auto& [key, value] : js.items())
+    if (value.is_array()) EXPECT_TRUE(bin.cols.count(key)) << what << ": column " << key << " missing from the binary frame";
+}
+
+/// The history's parts, read in order from `c` (binary frames only), joined.
+testing_columns::Frame read_history(WsClient& c) {
+  testing_columns::Frame whole;
+  for (std::size_t part = 0;; ++part) {
+    auto m = c.recv(10s);
+    if (!m) throw std::runtime_error("no history part " + std::to_string(part));
+    if (!c.last_binary()) throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
+    auto f = testing_columns::read_frame(*m);
+    if (f.header["type"] != "history" || f.header["part"] != part) throw std::runtime_error("not part " + std::to_string(part));
+    for (auto& [name, col] : f.cols) whole.cols[name].insert(whole.cols[name].end(), col.begin(), col.end());
+    whole.header = f.header;
+    if (part + 1 == f.header["parts"].get<std::size_t>()) return whole;
+  }
+}
+
+}  // namespace compact
+
+TEST_F(WebSocket, CompactEncodingIsNegotiatedAndCarriesWhatTheJsonStreamCarries) {
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 5000}}).status, 200);
+  WsClient js(port_);
+  WsClient bin(port_, "/ws", compact::kOffer);
+  ASSERT_TRUE(js.connected() && bin.connected());
+  EXPECT_EQ(js.subprotocol(), "");
+  EXPECT_EQ(bin.subprotocol(), "hstsim.binary.v1");
+
+  const json hello = json::parse(*bin.recv());
+  EXPECT_FALSE(bin.last_binary()) << "the hello stays JSON text";
+  EXPECT_EQ(hello["type"], "hello");
+  EXPECT_NEAR(hello["state"]["t"].get<double>(), 5.0, 1e-9);
+  const auto history = compact::read_history(bin);
+  EXPECT_EQ(history.header["parts"], 2) << "501 points in parts of 256";
+  ASSERT_EQ(history.cols.at("t").size(), 501u);
+  EXPECT_EQ(history.cols.at("t").back(), 5.0);
+  ASSERT_EQ(json::parse(*js.recv())["type"], "hello");
+  const json js_history = json::parse(*js.recv());
+  ASSERT_EQ(js_history["type"], "history");
+  EXPECT_FALSE(js.last_binary());
+  compact::expect_same_columns(js_history, history, "history");
+
+  ASSERT_EQ(post("/api/speed", {{"factor", 10}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  std::map<std::uint64_t, json> js_batches;
+  std::map<std::uint64_t, testing_columns::Frame> bin_batches;
+  const auto end = Clock::now() + 20s;  // patience, not a rate
+  while ((js_batches.size() < 10 || bin_batches.size() < 10) && Clock::now() < end) {
+    if (js_batches.size() < 10)
+      if (auto m = js.recv(10s)) {
+        EXPECT_FALSE(js.last_binary());
+        json j = json::parse(*m);
+        if (j["type"] == "samples") {
+          const auto seq = j.at("seq").get<std::uint64_t>();
+          js_batches[seq] = std::move(j);
+        }
+      }
+    if (bin_batches.size() < 10)
+      if (auto m = bin.recv(10s)) {
+        if (!bin.last_binary()) {
+          EXPECT_NE(json::parse(*m)["type"], "samples") << "a text batch on the compact stream";
+          continue;
+        }
+        auto f = testing_columns::read_frame(*m);
+        ASSERT_EQ(f.header["type"], "samples");
+        const auto seq = f.header.at("seq").get<std::uint64_t>();
+        bin_batches[seq] = std::move(f);
+      }
+  }
+  int common = 0;
+  for (const auto& [seq, f] : bin_batches) {
+    auto it = js_batches.find(seq);
+    if (it == js_batches.end()) continue;
+    ++common;
+    for (const char* k : {"skipped", "wall", "state"}) EXPECT_EQ(f.header[k], it->second[k]) << "seq " << seq << ": " << k;
+    compact::expect_same_columns(it->second, f, "seq " + std::to_string(seq));
+  }
+  EXPECT_GE(common, 5) << "the two clients saw the same batches";
+}
+
+TEST_F(WebSocket, SubprotocolsChooseTheStreamFoxgloveFirst) {
+  WsClient unknown(port_, "/ws", {{"Sec-WebSocket-Protocol", "chat.v2"}});
+  ASSERT_TRUE(unknown.connected());
+  EXPECT_EQ(unknown.subprotocol(), "");
+  (void)unknown.recv();  // hello
+  (void)unknown.recv();
+  EXPECT_FALSE(unknown.last_binary()) << "an unknown subprotocol gets the JSON stream";
+
+  WsClient both(port_, "/ws", {{"Sec-WebSocket-Protocol", "hstsim.binary.v1, foxglove.sdk.v1"}});
+  ASSERT_TRUE(both.connected());
+  EXPECT_EQ(both.subprotocol(), "foxglove.sdk.v1");
+
+  WsClient wrong_path(port_, "/foxglove", compact::kOffer);
+  EXPECT_FALSE(wrong_path.connected());
+  EXPECT_EQ(wrong_path.refusal_status(), 400);
+}
+
+// A client that is not reading yet when it connects (a page still busy, a congested link): its
+// history waits behind the live batches, which are written first as they come, and the history
+// still arrives whole and in order.
+TEST_F(WebSocket, CompactHistoryGoesBehindTheLiveBatches) {
+  ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 60000}}).status, 200);  // 600 s: 24 parts
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  WsClient c(port_, "/ws", compact::kOffer, 4096);
+  ASSERT_TRUE(c.connected());
+  std::this_thread::sleep_for(500ms);  // batches come meanwhile; the history fills the socket
+  ASSERT_EQ(json::parse(*c.recv())["type"], "hello");
+  std::size_t next_part = 0, parts = 0, points = 0, batches_before_last_part = 0;
+  const auto end = Clock::now() + 30s;
+  while ((parts == 0 || next_part < parts) && Clock::now() < end) {
+    auto m = c.recv(10s);
+    ASSERT_TRUE(m);
+    if (!c.last_binary()) continue;  // events
+    const auto f = testing_columns::read_frame(*m);
+    if (f.header["type"] == "samples") {
+      ++batches_before_last_part;
+      continue;
+    }
+    ASSERT_EQ(f.header["type"], "history");
+    ASSERT_EQ(f.header["part"], next_part) << "parts in order, none lost";
+    parts = f.header["parts"];
+    points += f.cols.at("t").size();
+    ++next_part;
+  }
+  ASSERT_EQ(next_part, parts);
+  EXPECT_EQ(parts, 24u);
+  EXPECT_EQ(points, 6000u);
+  EXPECT_GT(batches_before_last_part, 0u) << "the live batches did not get ahead of the history";
 }
 
 TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {

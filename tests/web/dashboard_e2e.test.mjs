@@ -287,6 +287,47 @@ test('starting the simulation makes the error plot grow', { timeout: 30000 }, as
   assert.ok(Math.abs(tr.e[0] - s.e) <= 1e-6 * Math.abs(tr.e[0]) + 1e-12, `e(${s.t}) plotted ${s.e}, served ${tr.e[0]}`);
 });
 
+test('the page asks for the compact stream and plots the server\'s values to float32', { timeout: 30000 }, async () => {
+  // Negotiated: the server answered the page's subprotocol, and every batch came binary.
+  const got = await waitFor('50 binary frames', async () => {
+    const r = await js(() => ({ protocol: hstsim.conn.ws.protocol, ...hstsim.conn.received }));
+    return r.binary > 50 ? r : null;
+  });
+  assert.equal(got.protocol, 'hstsim.binary.v1', 'the subprotocol the server chose');
+  assert.equal(got.textSamples, 0, 'no JSON batch on the compact stream');
+  // The values: rows of the store (what the plots draw) against /api/trace's full doubles at the
+  // same times. t, x and xm are float64 and exact (the JSON stream's 7 digits would not be);
+  // the rest are each double rounded to float32 (relative error at most 2^-24).
+  await setRunning(false);
+  const rows = await js(() => {
+    const out = [];
+    const n = hstsim.store.length;
+    for (let k = 1; k <= 12; k++) {
+      const i = Math.floor((k * (n - 1)) / 13);
+      const row = {};
+      for (const c of Object.keys(hstsim.store.cols)) row[c] = hstsim.store.at(c, i);
+      out.push(row);
+    }
+    return out;
+  });
+  const exact = new Set(['t', 'x', 'xm']);
+  let compared = 0;
+  for (const row of rows) {
+    const tr = (await server.get(`/api/trace?from=${row.t}&to=${row.t}`)).body;
+    assert.equal(tr.t.length, 1, `one trace row at t = ${row.t}`);
+    for (const [c, v] of Object.entries(row)) {
+      if (!Array.isArray(tr[c])) continue;
+      const want = tr[c][0];
+      if (want === null) { assert.ok(Number.isNaN(v), `${c}(${row.t}) = ${v}, served null`); continue; }
+      if (exact.has(c)) assert.equal(v, want, `${c}(${row.t}) exact`);
+      else assert.ok(Math.abs(v - want) <= 2 ** -24 * Math.abs(want), `${c}(${row.t}) plotted ${v}, served ${want}`);
+      compared++;
+    }
+  }
+  assert.ok(compared >= 12 * 15, `values compared: ${compared}`);
+  await setRunning(true);
+});
+
 test('a stuck-motor fault injected from the panel reaches the server, the log and the estimate', { timeout: 40000 }, async () => {
   // Paused while the form is filled: at 100x a loaded machine would otherwise let the run reach
   // the scenario's own fault at 600 s before this one has had its 150 s.

@@ -2,10 +2,15 @@
 // what it receives. Every (re)connection starts with the server's hello (the full state) and
 // history (the last 10 minutes), so a reconnect re-fetches the history by itself.
 //
+// The page asks for the compact encoding (columns_frame.js): the batches and the history arrive
+// as binary typed columns, the history in parts behind the first live batches; a message is
+// handed on in the same shape as the JSON encoding's, the history once all its parts are in.
+//
 // Events (CustomEvent, detail in brackets): 'state' {state, attempt, delay?}, 'message' {msg},
 // 'close'.
 
 import { token } from './api.js';
+import { BINARY_SUBPROTOCOL, HistoryParts, decodeColumnsFrame } from './columns_frame.js';
 
 export class Connection extends EventTarget {
   constructor(path = 'ws') {
@@ -22,6 +27,8 @@ export class Connection extends EventTarget {
     this.missed = 0;  // batches lost to gaps in seq since the page loaded
     this.lastRunning = false;
     this.stopped = false;
+    this.received = { text: 0, binary: 0, bytes: 0, textSamples: 0 }; // frames and bytes since the page loaded
+    this.historyParts = new HistoryParts();
   }
 
   isOpen() { return this.ws !== null && this.ws.readyState === WebSocket.OPEN && this.state === 'open'; }
@@ -47,7 +54,8 @@ export class Connection extends EventTarget {
     this.setState(this.attempt ? 'reconnecting' : 'connecting');
     let ws;
     try {
-      ws = new WebSocket(this.url);
+      ws = new WebSocket(this.url, [BINARY_SUBPROTOCOL]);
+      ws.binaryType = 'arraybuffer';
     } catch {
       this.retry();
       return;
@@ -57,12 +65,26 @@ export class Connection extends EventTarget {
       this.attempt = 0;
       this.lastSeq = 0; // a new session numbers its batches afresh
       this.lastRunning = false;
+      this.historyParts = new HistoryParts();
       this.setState('open');
     };
     ws.onmessage = (ev) => {
       let msg;
       try {
-        msg = JSON.parse(ev.data);
+        if (typeof ev.data === 'string') {
+          this.received.text++;
+          this.received.bytes += ev.data.length;
+          msg = JSON.parse(ev.data);
+          if (msg.type === 'samples') this.received.textSamples++;
+        } else {
+          this.received.binary++;
+          this.received.bytes += ev.data.byteLength;
+          msg = decodeColumnsFrame(ev.data);
+          if (msg.type === 'history') {
+            msg = this.historyParts.add(msg);
+            if (!msg) return;
+          }
+        }
       } catch {
         return;
       }

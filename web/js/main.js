@@ -404,21 +404,28 @@ function onEvent(e) {
 // The stream.
 
 conn.addEventListener('state', (ev) => connectionBadge(ev.detail));
+let liveBeforeHistory = null; // the batches since the hello while its history is still coming
 conn.addEventListener('message', (ev) => {
   const msg = ev.detail;
   const now = performance.now();
   switch (msg.type) {
     case 'hello':
+      liveBeforeHistory = [];
       refreshGainSchema();
       applyFullState(msg.state);
       refreshEvents();
       break;
     case 'history':
       store.load(msg);
+      // The compact encoding sends the history behind the first live batches: put them back
+      // after it (those the history already holds are skipped by time).
+      for (const m of liveBeforeHistory || []) store.appendColumns(m);
+      liveBeforeHistory = null;
       historyGen++;
       newestArrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
       break;
     case 'samples': {
+      if (liveBeforeHistory) liveBeforeHistory.push(msg);
       stats.batches++;
       const { added, rewound } = store.appendColumns(msg);
       stats.samples += added;

@@ -8,6 +8,9 @@
 export const COLUMNS = ['t', 'x', 'v', 'xm', 'vm', 'e', 'ev', 'z2', 'F', 'nu0', 'healthy', 'healthy_est',
   'rho_h', 'xi0', 'xi1', 'lambda', 'V2', 'mode'];
 
+/** A column as either /ws encoding has it: a JSON array, or a typed array (columns_frame.js). */
+const isColumn = (a) => Array.isArray(a) || ArrayBuffer.isView(a);
+
 export class ColumnStore {
   /** @param {number} capacity samples kept; the oldest are dropped beyond it */
   constructor(capacity = 1 << 17) {
@@ -41,8 +44,8 @@ export class ColumnStore {
    */
   appendColumns(msg, { allowEqual = false } = {}) {
     const t = msg.t;
-    if (!Array.isArray(t) || t.length === 0) return { added: 0, rewound: false };
-    const src = COLUMNS.map((c) => (Array.isArray(msg[c]) ? msg[c] : null));
+    if (!isColumn(t) || t.length === 0) return { added: 0, rewound: false };
+    const src = COLUMNS.map((c) => (isColumn(msg[c]) ? msg[c] : null));
     let added = 0;
     let rewound = false;
     for (let i = 0; i < t.length; i++) {
