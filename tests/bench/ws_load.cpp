@@ -7,7 +7,9 @@
 //                  1 s: batches per second per client, the gaps between a client's consecutive
 //                  batches, delivery latency (now - the batch's "wall" stamp: loopback only, same
 //                  clock) and the batches lost (gaps in the server's "seq").
-// Usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30]
+// ENCODING json (the default stream) or binary (offers hstsim.binary.v1: the compact encoding,
+// its history in parts behind the live batches; the history counts as arrived with its last part).
+// Usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30] [ENCODING=json]
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
@@ -45,12 +47,13 @@ double unix_ms() {
 /// What one client saw; written on its strand, read by main only after the io threads stopped
 /// (phase switches are posted to the strand).
 struct Client : std::enable_shared_from_this<Client> {
-  explicit Client(net::io_context& ioc, Clock::time_point start, int rate)
-      : ws(net::make_strand(ioc)), t0(start), full_rate(rate) {}
+  explicit Client(net::io_context& ioc, Clock::time_point start, int rate, bool compact)
+      : ws(net::make_strand(ioc)), t0(start), full_rate(rate), binary(compact) {}
   websocket::stream<beast::tcp_stream> ws;
   beast::flat_buffer buf;
   const Clock::time_point t0;  // when the storm began
   const int full_rate;
+  const bool binary;  // asks for the compact encoding
   bool failed = false;
   std::string failure;  // where and why: "connect: ...", "handshake: ...", "read: ..."
   void fail(const char* where, const beast::error_code& ec) {
@@ -63,8 +66,8 @@ struct Client : std::enable_shared_from_this<Client> {
   std::deque<double> last_second;  // arrival times of the batches of the last second
   std::atomic<bool> at_full_rate{false};
   // Steady state.
-  bool measuring = false;
-  std::uint64_t batches = 0, bytes = 0, lost = 0;
+  bool measuring = false, measured = false;  // measured: the steady state has begun
+  std::uint64_t batches = 0, bytes = 0, lost = 0, storm_lost = 0;
   std::int64_t last_seq = -1;
   double last_arrival = -1;
   std::vector<float> gaps, latencies;  // ms
@@ -77,6 +80,9 @@ struct Client : std::enable_shared_from_this<Client> {
         tcp::endpoint(net::ip::make_address("127.0.0.1"), static_cast<unsigned short>(port)), [self, port](beast::error_code ec) {
           if (ec) return self->fail("connect", ec);
           self->ws.read_message_max(64 << 20);
+          if (self->binary)
+            self->ws.set_option(websocket::stream_base::decorator(
+                [](websocket::request_type& req) { req.set(beast::http::field::sec_websocket_protocol, "hstsim.binary.v1"); }));
           self->ws.async_handshake("127.0.0.1:" + std::to_string(port), "/ws", [self](beast::error_code e) {
             if (e) return self->fail("handshake", e);
             self->read();
@@ -95,6 +101,7 @@ struct Client : std::enable_shared_from_this<Client> {
     }
     const auto s = head.find("\"seq\":");
     const std::int64_t seq = s == std::string_view::npos ? -1 : std::atoll(head.data() + s + 6);
+    if (!measured && last_seq >= 0 && seq > last_seq + 1) storm_lost += static_cast<std::uint64_t>(seq - last_seq - 1);
     if (measuring) {
       ++batches;
       bytes += n;
@@ -111,12 +118,17 @@ struct Client : std::enable_shared_from_this<Client> {
     ws.async_read(buf, [self = shared_from_this()](beast::error_code ec, std::size_t n) {
       if (ec) return self->fail(self->t_first_batch < 0 ? "read before the first batch" : "read", ec);
       const auto data = self->buf.cdata();
-      const std::string_view head(static_cast<const char*>(data.data()), std::min<std::size_t>(data.size(), 200));
+      // A binary frame's JSON header starts at byte 8 (server/codec/columns_frame.hpp).
+      const std::size_t skip = self->ws.got_binary() && data.size() >= 8 ? 8 : 0;
+      const std::string_view head(static_cast<const char*>(data.data()) + skip, std::min<std::size_t>(data.size() - skip, 200));
       if (head.starts_with("{\"type\":\"samples\"")) {
         self->on_batch(head, n);
-      } else if (head.find("\"type\":\"history\"") != std::string_view::npos && self->t_history < 0) {
-        self->t_history = self->since_t0();
-        self->history_bytes = n;
+      } else if (head.starts_with("{\"type\":\"history\"") && self->t_history < 0) {
+        self->history_bytes += n;
+        const auto part = head.find("\"part\":"), parts = head.find("\"parts\":");
+        const bool last = part == std::string_view::npos || parts == std::string_view::npos ||
+                          std::atoll(head.data() + part + 7) + 1 >= std::atoll(head.data() + parts + 8);
+        if (last) self->t_history = self->since_t0();
       }
       self->buf.consume(self->buf.size());
       self->read();
@@ -147,8 +159,9 @@ std::string spread(const std::vector<float>& v, const char* unit) {
 }  // namespace
 
 int main(int argc, char** argv) {
-  if (argc < 4 || argc > 6) {
-    std::fprintf(stderr, "usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30]\n");
+  const std::string encoding = argc > 6 ? argv[6] : "json";
+  if (argc < 4 || argc > 7 || (encoding != "json" && encoding != "binary")) {
+    std::fprintf(stderr, "usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30] [json|binary]\n");
     return 2;
   }
   const int port = std::atoi(argv[1]), n = std::atoi(argv[2]);
@@ -159,7 +172,7 @@ int main(int argc, char** argv) {
   const Clock::time_point t0 = Clock::now();
   std::vector<std::shared_ptr<Client>> clients;
   for (int i = 0; i < n; ++i) {
-    clients.push_back(std::make_shared<Client>(ioc, t0, full_rate));
+    clients.push_back(std::make_shared<Client>(ioc, t0, full_rate, encoding == "binary"));
     clients.back()->start(port);
   }
   // Two threads: one client thread cannot parse 500 x 30 messages per second and would measure
@@ -174,7 +187,7 @@ int main(int argc, char** argv) {
   const double storm = std::chrono::duration<double>(Clock::now() - t0).count();
   std::this_thread::sleep_for(std::chrono::seconds(1));
 
-  for (auto& c : clients) net::post(c->ws.get_executor(), [c] { c->measuring = true; });
+  for (auto& c : clients) net::post(c->ws.get_executor(), [c] { c->measuring = c->measured = true; });
   const auto m0 = Clock::now();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   for (auto& c : clients) net::post(c->ws.get_executor(), [c] { c->measuring = false; });
@@ -186,7 +199,7 @@ int main(int argc, char** argv) {
 
   std::vector<float> t_history, t_first, t_full, gaps, latencies;
   std::vector<double> rates;
-  std::uint64_t batches = 0, bytes = 0, lost = 0, history_bytes = 0;
+  std::uint64_t batches = 0, bytes = 0, lost = 0, storm_lost = 0, history_bytes = 0;
   int failed = 0;
   for (auto& c : clients) {
     failed += c->failed;
@@ -197,6 +210,7 @@ int main(int argc, char** argv) {
     batches += c->batches;
     bytes += c->bytes;
     lost += c->lost;
+    storm_lost += c->storm_lost;
     rates.push_back(static_cast<double>(c->batches) / wall);
     gaps.insert(gaps.end(), c->gaps.begin(), c->gaps.end());
     latencies.insert(latencies.end(), c->latencies.begin(), c->latencies.end());
@@ -206,15 +220,18 @@ int main(int argc, char** argv) {
   for (auto& c : clients)
     if (c->failed) ++failures[c->failure];
   for (const auto& [why, count] : failures) std::printf("failed: %d clients, %s\n", count, why.c_str());
-  std::printf("connect storm: %d clients at once (failed %d), %s to every client at %d batches/s (limit %.0f s)\n", n, failed,
+  std::printf("connect storm (%s): %d clients at once (failed %d), %s to every client at %d batches/s (limit %.0f s)\n",
+              encoding.c_str(), n, failed,
               std::all_of(t_full.begin(), t_full.end(), [](float x) { return x >= 0; }) ? ("took " + std::to_string(storm).substr(0, 5) + " s").c_str() : "not reached",
               full_rate, storm_limit);
   std::printf("  history (%.0f KB) after %s\n", static_cast<double>(history_bytes) / 1e3, spread(t_history, "s").c_str());
   std::printf("  first live batch after %s\n", spread(t_first, "s").c_str());
   std::printf("  full rate after %s\n", spread(t_full, "s").c_str());
-  std::printf("steady state over %.1f s: per client min %.1f median %.1f batches/s (%.0f/s, %.1f MB/s in all), gaps p50 %.1f p99 %.1f max %.1f ms, "
+  std::printf("  lost before the steady state %llu batches\n", static_cast<unsigned long long>(storm_lost));
+  std::printf("steady state over %.1f s: per client min %.1f median %.1f batches/s (%.0f/s, %.1f MB/s in all, %.0f B per batch), gaps p50 %.1f p99 %.1f max %.1f ms, "
               "latency p50 %.1f p99 %.1f ms, lost %llu batches\n",
               wall, rates.front(), rates[rates.size() / 2], static_cast<double>(batches) / wall, static_cast<double>(bytes) / wall / 1e6,
+              batches ? static_cast<double>(bytes) / static_cast<double>(batches) : 0.0,
               percentile(gaps, 0.5), percentile(gaps, 0.99), gaps.empty() ? 0.0 : *std::max_element(gaps.begin(), gaps.end()),
               percentile(latencies, 0.5), percentile(latencies, 0.99), static_cast<unsigned long long>(lost));
   return failed ? 1 : 0;
