@@ -9,8 +9,10 @@ namespace hstsim {
 
 namespace {
 
-/// At most this many sections in a line (a 1000 km line in 10 m pieces).
-constexpr std::size_t kMaxSections = 100000;
+/// At most this many sections in a line (1000 km in 100 m pieces). Each run of equal track is a
+/// mode, and a run visits every mode's start: ModeRegions scans the list at each, so the cost
+/// grows with the square of the modes (10,000: about 1e8 comparisons per run).
+constexpr std::size_t kMaxSections = 10000;
 
 std::string num(double v) { return format_number(v); }
 
