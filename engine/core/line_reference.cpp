@@ -27,9 +27,10 @@ struct Block {
 /// for the last) inside it at its end; the rest is cruise.
 class RunPlanner {
  public:
-  RunPlanner(std::vector<Block> blocks, const DrivingSpec& d) : b_(std::move(blocks)), d_(d) {
+  RunPlanner(std::vector<Block> blocks, const DrivingSpec& d, int sweeps_before_merging)
+      : b_(std::move(blocks)), d_(d) {
     for (Block& b : b_) b.level = b.cap;
-    solve();
+    solve(sweeps_before_merging);
   }
 
   const std::vector<Block>& blocks() const { return b_; }
@@ -65,8 +66,7 @@ class RunPlanner {
   // sweeps settle. Two short neighbours can trade ever smaller reductions: after a bounded number
   // of sweeps, such a block is merged with its higher neighbour (one level over both), which
   // removes the transition between them; merges are finite, so this ends.
-  void solve() {
-    constexpr int kSweeps = 64;
+  void solve(int max_sweeps) {
     int sweeps = 0;
     for (;;) {
       bool changed = false;
@@ -76,7 +76,7 @@ class RunPlanner {
         changed = true;
       }
       if (!changed) break;
-      if (++sweeps < kSweeps) continue;
+      if (++sweeps < max_sweeps) continue;
       for (std::size_t i = 0; i < b_.size(); ++i) {
         if (fits(i)) continue;
         const bool take_right = i + 1 < b_.size() && (i == 0 || right(i) >= left(i));
@@ -170,7 +170,7 @@ std::vector<SpeedCap> head_speed_caps(const LineSpec& line, double train_length)
 }
 
 PlannedReference plan_reference(const std::vector<SpeedCap>& caps, const std::vector<LineStation>& stations,
-                                const DrivingSpec& driving) {
+                                const DrivingSpec& driving, int sweeps_before_merging) {
   PlannedReference out;
   out.reference.x0 = stations.front().position;
   double t = stations.front().dwell;
@@ -178,7 +178,8 @@ PlannedReference plan_reference(const std::vector<SpeedCap>& caps, const std::ve
   out.departures.push_back(t);
   std::vector<ReferenceTransition>& tr = out.reference.transitions;
   for (std::size_t k = 0; k + 1 < stations.size(); ++k) {
-    const RunPlanner run(run_blocks(caps, stations[k].position, stations[k + 1].position), driving);
+    const RunPlanner run(run_blocks(caps, stations[k].position, stations[k + 1].position), driving,
+                         sweeps_before_merging);
     const std::vector<Block>& b = run.blocks();
     for (std::size_t i = 0; i < b.size(); ++i) {
       const double c = b[i].level, l = run.left(i), r = run.right(i);

@@ -43,8 +43,10 @@ struct PlannedReference {
 
 /// The reference from the first station to the last under `caps`: at rest at x0 = the first
 /// station for its dwell, then run by run, at rest at each station for its dwell, at rest at
-/// the terminus for good. `stations` sorted and inside the caps.
+/// the terminus for good. `stations` sorted and inside the caps. A block that still does not fit
+/// after `sweeps_before_merging` sweeps of the level solve is merged with its higher neighbour
+/// (engine/MODEL.md, "Lines"; tests lower it to exercise the merge, which real lines never reach).
 PlannedReference plan_reference(const std::vector<SpeedCap>& caps, const std::vector<LineStation>& stations,
-                                const DrivingSpec& driving);
+                                const DrivingSpec& driving, int sweeps_before_merging = 64);
 
 }  // namespace hstsim

@@ -21,10 +21,9 @@ using fixtures::section;
 using fixtures::station;
 
 /// Every check of the file's comment, for one line and one train length.
-void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
-  TrainSpec train;
-  train.length = length;
-  const LineExpansion e = expand_line(line, train);
+/// `every_cruise_at_cap`: no cruise below the cap where it runs (what the level solve gives; a
+/// merged block may cruise below its cap).
+void expect_plan_keeps_the_rules(const LineSpec& line, double length, const LineExpansion& e, bool every_cruise_at_cap) {
   const ReferenceProfile p(e.reference);
   const DrivingSpec& d = line.driving;
   ASSERT_EQ(e.station_arrivals.size(), line.stations.size());
@@ -78,7 +77,7 @@ void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
   // No speed left unused: a cruise of any length between two transitions is at the cap where it
   // runs (a block below its cap has no room for a cruise: its transitions fill it).
   const std::vector<ReferenceTransition>& trs = e.reference.transitions;
-  for (std::size_t k = 0; k + 1 < trs.size(); ++k) {
+  for (std::size_t k = 0; every_cruise_at_cap && k + 1 < trs.size(); ++k) {
     if (trs[k].v1 == 0.0 || trs[k + 1].t0 - trs[k].t1 < 1e-3) continue;
     const double mid = 0.5 * (trs[k].t1 + trs[k + 1].t0);
     EXPECT_NEAR(trs[k].v1, fixtures::limit_under_train(line, p.at(mid).x, length), 1e-9)
@@ -104,6 +103,12 @@ void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
     }
   }
   EXPECT_EQ(e.arrival_time, e.station_arrivals.back());
+}
+
+void expect_reference_keeps_the_rules(const LineSpec& line, double length) {
+  TrainSpec train;
+  train.length = length;
+  expect_plan_keeps_the_rules(line, length, expand_line(line, train), true);
 }
 
 TEST(LineReference, KeepsEveryRuleOnTheSyntheticLine) {
@@ -223,6 +228,42 @@ TEST(LineReference, KeepsEveryRuleOnRandomLines) {
     expect_reference_keeps_the_rules(l, uniform(20, 800));
     if (HasFailure()) break;
   }
+}
+
+// The merge that ends a level solve whose short neighbours keep lowering each other: real lines
+// settle long before it (engine/MODEL.md, "Lines"), so it is forced here by merging after one
+// sweep, on runs of short blocks; the rules still hold, and the merge did change some plans.
+TEST(LineReference, MergingBlocksThatDoNotSettleKeepsEveryRule) {
+  std::mt19937 rng(7);
+  auto uniform = [&](double a, double b) { return std::uniform_real_distribution<double>(a, b)(rng); };
+  int changed = 0;
+  for (int n = 0; n < 300; ++n) {
+    LineSpec l;
+    double x = 0.0;
+    const int blocks = 2 + static_cast<int>(uniform(0, 12));
+    for (int i = 0; i < blocks; ++i) {
+      LineSection s;
+      s.from = x;
+      x += uniform(5, 400);
+      s.to = x;
+      s.speed_limit = uniform(5, 90);
+      l.sections.push_back(s);
+    }
+    l.stations = {{"", 0.0, 0.0}, {"", x, 0.0}};
+    const double length = uniform(1, 50);
+    const std::vector<SpeedCap> caps = head_speed_caps(l, length);
+    const PlannedReference merged = plan_reference(caps, l.stations, l.driving, 1);
+    LineExpansion e;
+    e.reference = merged.reference;
+    e.station_arrivals = merged.arrivals;
+    e.station_departures = merged.departures;
+    e.arrival_time = merged.arrivals.back();
+    SCOPED_TRACE("line " + std::to_string(n));
+    expect_plan_keeps_the_rules(l, length, e, false);
+    if (HasFailure()) break;
+    if (!(merged.reference == plan_reference(caps, l.stations, l.driving).reference)) ++changed;
+  }
+  EXPECT_GT(changed, 10);
 }
 
 TEST(LineReference, IsDeterministic) {
