@@ -25,6 +25,8 @@ add_library(hstsim_codec STATIC
   codec/trace_columns.cpp
   codec/trace_csv.cpp
   codec/csv_fields.cpp
+  codec/line_codec.cpp
+  codec/line_csv.cpp
   codec/mat_writer.cpp
   codec/trace_mat.cpp
   codec/trace_export.cpp
@@ -121,5 +123,5 @@ add_executable(hstsim
   cli/snapshot_command.cpp
 )
 target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot CLI11::CLI11 hstsim_version hstsim_warnings)
-target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web")
+target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web" HSTSIM_LINES_DIR="${PROJECT_SOURCE_DIR}/assets/lines")
 target_link_libraries(hstsim PRIVATE hstsim_study)

@@ -111,7 +111,7 @@ RunnerCommand speed_from_json(const json& body) {
   return s;
 }
 
-RunnerCommand scenario_from_body(const json& body) {
+RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
   if (!body.is_object()) throw CodecError("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
   if (body.contains("preset")) {
     ObjectReader r(body, "");
@@ -125,7 +125,7 @@ RunnerCommand scenario_from_body(const json& body) {
     }
     return runtime::LoadScenario{scenario_from_text(std::string(text))};
   }
-  return runtime::LoadScenario{scenario_from_json(body)};
+  return runtime::LoadScenario{scenario_from_json(body, lines)};
 }
 
 RunnerCommand fault_from_body(const json& body) {
@@ -145,7 +145,7 @@ RunnerCommand gains_from_body(const json& body, const ControllerSpec& current) {
   return Command{g};
 }
 
-WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current) {
+WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current, const LineResolver& lines) {
   if (!message.is_object()) throw CodecError("", std::string("expected a JSON object, got ") + type_name(message));
   if (auto it = message.find("id"); it != message.end()) {
     if (!it->is_string() && !it->is_number_integer()) throw CodecError("id", "must be a string or an integer");
@@ -181,7 +181,7 @@ WsCommand ws_command_from_json(const json& message, json& id, const ControllerSp
   } else if (out.op == "gains") {
     out.command = gains_from_body(body, current);
   } else if (out.op == "scenario") {
-    out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body);
+    out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body, lines);
   } else {
     throw CodecError("op", "unknown op \"" + out.op + "\" (control, speed, fault, repair, gains, scenario)");
   }
@@ -296,7 +296,28 @@ json brief_state_json(const runtime::Snapshot& s) {
   return j;
 }
 
-json state_to_json(const runtime::Snapshot& s) {
+json line_profile_json(const LineSpec& line) {
+  json from = json::array(), to = json::array(), grade = json::array(), curvature = json::array(), tunnel = json::array(),
+       limit = json::array(), names = json::array();
+  for (const LineSection& sec : line.sections) {
+    from.push_back(sec.from);
+    to.push_back(sec.to);
+    grade.push_back(sec.gradient_permille);
+    curvature.push_back(sec.curvature);
+    tunnel.push_back(sec.tunnel);
+    limit.push_back(sec.speed_limit);
+    names.push_back(sec.name);
+  }
+  json stations = json::array();
+  for (const LineStation& st : line.stations) stations.push_back({{"name", st.name}, {"position", st.position}, {"dwell", st.dwell}});
+  return {{"name", line.name},
+          {"sections",
+           {{"from", from}, {"to", to}, {"gradient_permille", grade}, {"curvature", curvature}, {"tunnel", tunnel},
+            {"speed_limit", limit}, {"name", names}}},
+          {"stations", stations}};
+}
+
+json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
   const Sample& p = s.sample;
   json sample = {{"t", p.p.t},     {"x", p.p.x},         {"v", p.p.v},   {"xm", p.p.xm},      {"vm", p.p.vm},
                  {"am", p.am},     {"e", p.p.e},         {"ev", p.p.ev}, {"z2", p.p.z2},      {"F", p.p.F},
@@ -333,7 +354,8 @@ json state_to_json(const runtime::Snapshot& s) {
             {"duration", s.duration},
             {"motors", s.motors},
             {"output_every", s.output_every},
-            {"modes", modes_json(s)}};
+            {"modes", modes_json(s)},
+            {"line", line ? line_profile_json(*line) : json(nullptr)}};
   if (s.status.state == RunState::diverged) {
     j["reason"] = s.status.reason;
     j["diverged_at"] = s.status.t;

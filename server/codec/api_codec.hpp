@@ -10,6 +10,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/json_reader.hpp"
+#include "server/codec/line_codec.hpp"
 
 namespace hstsim::codec {
 
@@ -19,7 +20,9 @@ nlohmann::json parse_json(const std::string& text);
 // REST bodies, one per endpoint.
 runtime::RunnerCommand control_from_json(const nlohmann::json& body);   // POST /api/control
 runtime::RunnerCommand speed_from_json(const nlohmann::json& body);     // POST /api/speed
-runtime::RunnerCommand scenario_from_body(const nlohmann::json& body);  // POST /api/scenario
+/// POST /api/scenario: a scenario object or {"preset": NAME}; `"line": "name"` is read by `lines`
+/// (the server's lines directory; none: refused).
+runtime::RunnerCommand scenario_from_body(const nlohmann::json& body, const LineResolver& lines = {});
 runtime::RunnerCommand fault_from_body(const nlohmann::json& body);     // POST /api/faults
 /// POST /api/gains: checked against the current settings (ranges, at least one gain).
 runtime::RunnerCommand gains_from_body(const nlohmann::json& body, const ControllerSpec& current);
@@ -32,7 +35,7 @@ struct WsCommand {
 };
 /// Throws CodecError; `id` is filled in first so that the error can be answered with it.
 WsCommand ws_command_from_json(const nlohmann::json& message, nlohmann::json& id,
-                               const ControllerSpec& current);
+                               const ControllerSpec& current, const LineResolver& lines = {});
 
 // Answers and views.
 /// The one error body of REST answers and WebSocket error messages:
@@ -46,7 +49,14 @@ nlohmann::json error_json(const Error& error);
 nlohmann::json error_json(const std::string& field, const std::string& message);
 /// A WebSocket error message: {"type": "error", "id", "op" (when known)} beside an error body.
 nlohmann::json ws_error_message(const nlohmann::json& id, const std::string& op, nlohmann::json body);
-nlohmann::json state_to_json(const runtime::Snapshot& s);
+/// GET /api/state; `line`: the loaded scenario's line, given as line_profile_json ("line": null
+/// without one).
+nlohmann::json state_to_json(const runtime::Snapshot& s, const LineSpec* line = nullptr);
+/// The profile a dashboard draws under the distance plot, in SI units, column by column:
+/// {"name", "sections": {"from": [m], "to": [m], "gradient_permille": [], "curvature": [1/m],
+/// "tunnel": [bool], "speed_limit": [m/s], "name": []}, "stations": [{"name", "position" m,
+/// "dwell" s}]}.
+nlohmann::json line_profile_json(const LineSpec& line);
 /// GET /api/gains: every gain of the table by its flat name, and "switching".
 nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
 /// GET /api/gains/schema: the gain table, {"gains": [{name, symbol, unit, description,

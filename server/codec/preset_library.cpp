@@ -33,6 +33,12 @@ std::string scenario_source_text(const std::string& file_or_preset) {
   return buf.str();
 }
 
-Scenario load_scenario(const std::string& file_or_preset) { return scenario_from_text(scenario_source_text(file_or_preset)); }
+nlohmann::json scenario_source_json(const std::string& file_or_preset) {
+  nlohmann::json j = scenario_json_from_text(scenario_source_text(file_or_preset));
+  if (preset_text(file_or_preset).empty()) inline_line(j, lines_beside(file_or_preset));  // the presets have no line
+  return j;
+}
+
+Scenario load_scenario(const std::string& file_or_preset) { return scenario_from_json(scenario_source_json(file_or_preset)); }
 
 }  // namespace hstsim::codec

@@ -105,6 +105,7 @@ void read_train(ObjectReader r, TrainSpec& t) {
   t.mass = r.number("mass", t.mass);
   t.motors = r.integer("motors", t.motors);
   t.max_motor_force = r.number_or_inf("max_motor_force", t.max_motor_force);
+  t.length = r.number("length", t.length);
   read_effort_curve(r, "traction", t.traction);
   read_effort_curve(r, "braking", t.braking);
   r.finish();
@@ -398,7 +399,48 @@ json signal_to_json(const Signal& s) {
   return a;
 }
 
-Scenario scenario_from_json(const json& j) {
+/// The scenario's `line`: inline, or by name through `lines`; the one mode the file may give is
+/// the line's base (the train on open, level, straight track), and the reference is the line's.
+void read_line(ObjectReader& r, const json& j, Scenario& sc, const LineResolver& lines, ErrorList& errors) {
+  const json* v = r.get("line");
+  if (!v || v->is_null()) return;
+  const std::size_t before = errors.size();
+  LineSpec line;
+  if (v->is_string()) {
+    if (!lines) {
+      r.fail("line", "a line by name is read by hstsim run (beside the scenario file) or hstsim serve (its lines directory); "
+                     "here give the line inline");
+      return;
+    }
+    json named = {{"line", *v}};
+    try {
+      inline_line(named, lines);
+    } catch (const CodecError& e) {
+      for (const Error& err : e.errors()) errors.push_back(err);
+      return;
+    }
+    line = line_from_json(named["line"], "line", &errors);
+  } else {
+    line = line_from_json(*v, "line", &errors);
+  }
+  if (j.contains("reference"))
+    r.fail("reference", "a line scenario's reference is made from the line's speed limits and stops: remove reference");
+  if (const json* modes = j.contains("modes") ? &j["modes"] : nullptr; modes && modes->is_array()) {
+    if (modes->size() > 1)
+      r.fail("modes", "a line scenario gives at most one mode, the train on open, level, straight track (the line makes the "
+                      "others)");
+    else if (modes->size() == 1 && modes->at(0).is_object())
+      for (const char* key : {"from", "at_position"})
+        if (modes->at(0).contains(key))
+          report(&errors, std::string("modes[0].") + key,
+                 "a line scenario's mode is the train on open track, in force everywhere: remove " + std::string(key));
+  }
+  if (errors.size() != before) return;
+  if (!sc.modes.empty()) line.base = sc.modes.front();
+  sc.line = std::move(line);
+}
+
+Scenario scenario_from_json(const json& j, const LineResolver& lines) {
   ErrorList errors;
   ObjectReader r(j, "", &errors);
   Scenario sc;  // the engine's defaults: {} is Scenario{}
@@ -430,7 +472,15 @@ Scenario scenario_from_json(const json& j) {
   read_array(r, "schedule", sc.schedule,
              [&](const json& v, const std::string& p, std::size_t) { return schedule_entry_from_json(v, p, &errors); });
   if (r.has("limits")) read_limits(r.object("limits"), sc.limits);
+  read_line(r, j, sc, lines, errors);
   r.finish();
+  if (sc.line && errors.empty()) {
+    try {
+      apply_line(sc, j.contains("duration"));
+    } catch (const ScenarioError& e) {  // the engine's rules of a line, by field ("line.sections[3].to")
+      for (const Error& err : e.errors()) errors.push_back(err);
+    }
+  }
 
   std::set<std::string> unread;
   for (const Error& e : errors) unread.insert(section_of(e.path));
@@ -448,7 +498,9 @@ json scenario_json_from_text(const std::string& text) {
   }
 }
 
-Scenario scenario_from_text(const std::string& text) { return scenario_from_json(scenario_json_from_text(text)); }
+Scenario scenario_from_text(const std::string& text, const LineResolver& lines) {
+  return scenario_from_json(scenario_json_from_text(text), lines);
+}
 
 json fault_to_json(const FaultSpec& f) {
   json j;
@@ -504,17 +556,18 @@ json scenario_to_json(const Scenario& sc) {
   j["train"] = {{"mass", sc.train.mass},
                 {"motors", sc.train.motors},
                 {"max_motor_force", number_or_null(sc.train.max_motor_force)},
+                {"length", sc.train.length},
                 {"traction", effort_curve_to_json(sc.train.traction)},
                 {"braking", effort_curve_to_json(sc.train.braking)}};
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions)
     tr.push_back({{"t0", t.t0}, {"t1", t.t1}, {"v0", t.v0}, {"v1", t.v1}});
-  j["reference"] = {{"x0", sc.reference.x0}, {"transitions", tr}};
+  if (!sc.line) j["reference"] = {{"x0", sc.reference.x0}, {"transitions", tr}};
   json modes = json::array();
-  for (const ModeSpec& m : sc.modes) {
+  for (const ModeSpec& m : sc.line ? std::vector<ModeSpec>{sc.line->base} : sc.modes) {
     json mj = {{"mass", m.mass}, {"a", m.a}, {"b", m.b}, {"c", m.c}, {"theta_deg", m.theta_deg}, {"D", m.D}};
     if (m.at_position) mj["at_position"] = *m.at_position;
-    else mj["from"] = m.from;
+    else if (!sc.line) mj["from"] = m.from;
     json ramp = json::object();
     for (int k = 0; k < kRampedParams; ++k)
       if (m.ramp[k] > 0) ramp[kRampNames[k]] = m.ramp[k];
@@ -576,6 +629,7 @@ json scenario_to_json(const Scenario& sc) {
   }
   j["schedule"] = sched;
   j["limits"] = {{"max_abs_e", sc.limits.max_abs_e}, {"max_abs_v", sc.limits.max_abs_v}};
+  if (sc.line) j["line"] = line_to_json(*sc.line);
   return j;
 }
 

@@ -8,17 +8,22 @@
 
 #include "engine/core/scenario.hpp"
 #include "server/codec/json_reader.hpp"
+#include "server/codec/line_codec.hpp"
 
 namespace hstsim::codec {
 
-/// Parses and validates; throws CodecError naming the first offending field.
-Scenario scenario_from_json(const nlohmann::json& j);
+/// Parses and validates; throws CodecError naming the first offending field. A line given by
+/// name (`"line": "x.json"`) is read by `lines` (none: refused, naming the field); a line
+/// scenario's modes and reference are then made from the line (apply_line).
+Scenario scenario_from_json(const nlohmann::json& j, const LineResolver& lines = {});
 /// Parses text (JSON syntax errors are reported with path "" and the parser's position).
-Scenario scenario_from_text(const std::string& text);
+Scenario scenario_from_text(const std::string& text, const LineResolver& lines = {});
 /// The JSON of a scenario file's text; a syntax error is a CodecError as scenario_from_text's.
 nlohmann::json scenario_json_from_text(const std::string& text);
 
-/// The complete scenario (every field explicit), readable back by scenario_from_json.
+/// The complete scenario (every field explicit), readable back by scenario_from_json. A line
+/// scenario is written with its line inline and line.base as its one mode, not the modes and
+/// reference the line made, so that reading it back gives the same Scenario.
 nlohmann::json scenario_to_json(const Scenario& sc);
 
 /// "adaptive", "fixed_gain", "pid" (throws CodecError at `path` for anything else), and back.

@@ -50,7 +50,7 @@ json complete_form(json scenario, json* compare) {
 }  // namespace
 
 json base_scenario_json(const std::string& file_or_preset, json* compare) {
-  return complete_form(codec::scenario_json_from_text(codec::scenario_source_text(file_or_preset)), compare);
+  return complete_form(codec::scenario_source_json(file_or_preset), compare);
 }
 
 namespace {

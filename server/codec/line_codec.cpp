@@ -1,0 +1,330 @@
+#include "server/codec/line_codec.hpp"
+
+#include <algorithm>
+#include <charconv>
+#include <cmath>
+#include <filesystem>
+#include <fstream>
+#include <limits>
+#include <sstream>
+
+#include "server/codec/line_csv.hpp"
+
+namespace hstsim::codec {
+
+using nlohmann::json;
+
+namespace line_units {
+
+double file_value(double engine_value, double guess, double (*to_engine)(double)) {
+  if (to_engine(guess) == engine_value) return guess;
+  double up = guess, down = guess;
+  for (int i = 0; i < 16; ++i) {
+    up = std::nextafter(up, INFINITY);
+    if (to_engine(up) == engine_value) return up;
+    down = std::nextafter(down, -INFINITY);
+    if (to_engine(down) == engine_value) return down;
+  }
+  return guess;
+}
+
+}  // namespace line_units
+
+namespace {
+
+using namespace line_units;
+
+std::string shortest(double v) {
+  char buf[32];
+  const auto r = std::to_chars(buf, buf + sizeof buf, v);
+  return std::string(buf, r.ptr);
+}
+
+void read_driving(ObjectReader r, DrivingSpec& d) {
+  d.max_acceleration = r.number("max_acceleration", d.max_acceleration);
+  d.max_deceleration = r.number("max_deceleration", d.max_deceleration);
+  d.max_jerk = r.number("max_jerk", d.max_jerk);
+  if (const std::optional<double> m = r.optional_number("speed_margin_kmh")) d.speed_margin = kmh_to_ms(*m);
+  r.finish();
+}
+
+std::string km(double m) { return shortest(file_value(m, m / 1000.0, km_to_m)) + " km"; }
+
+/// "row 14" for a CSV row, or the JSON path of the row.
+std::string row_name(const LineRows& rows, const std::string& row) {
+  if (!rows.csv) return row;
+  const std::size_t colon = row.rfind(':');
+  return "row " + row.substr(colon + 1);
+}
+
+LineSection section_from_json(const json& j, const std::string& path, ErrorList* errors) {
+  ObjectReader r(j, path, errors);
+  LineSection s;
+  s.from = km_to_m(r.required_number("from_km"));
+  s.to = km_to_m(r.required_number("to_km"));
+  s.gradient_permille = r.number("gradient_permille", 0.0);
+  const std::optional<double> radius = r.optional_number("radius_m");
+  const std::optional<double> curvature = r.optional_number("curvature_per_m");
+  if (radius && curvature) {
+    r.fail("curvature_per_m", "give radius_m or curvature_per_m, not both");
+  } else if (radius) {
+    if (!(*radius > 0)) r.fail("radius_m", "must be > 0 (leave it out, or null, for straight track)");
+    else s.curvature = radius_to_curvature(*radius);
+  } else if (curvature) {
+    if (!(*curvature >= 0)) r.fail("curvature_per_m", "must be >= 0 (0 is straight track)");
+    else s.curvature = *curvature;
+  }
+  s.tunnel = r.boolean("tunnel", false);
+  s.speed_limit = kmh_to_ms(r.required_number("speed_limit_kmh"));
+  s.name = r.string("name", "");
+  r.finish();
+  return s;
+}
+
+LineStation station_from_json(const json& j, const std::string& path, ErrorList* errors) {
+  ObjectReader r(j, path, errors);
+  LineStation st;
+  st.name = r.required_string("name");
+  st.position = km_to_m(r.required_number("position_km"));
+  st.dwell = r.number("dwell_s", 0.0);
+  r.finish();
+  return st;
+}
+
+/// The elements of the array at `key` (required), each read by `read`; their paths in `where`.
+template <class T, class F>
+void read_rows(ObjectReader& r, const char* key, std::vector<T>& out, std::vector<std::string>& where, F&& read) {
+  const json* a = r.get(key);
+  if (!a) {
+    r.fail(key, "is required");
+    return;
+  }
+  if (!a->is_array()) {
+    r.fail(key, std::string("expected an array, got ") + type_name(*a));
+    return;
+  }
+  for (std::size_t i = 0; i < a->size(); ++i) {
+    where.push_back(index_path(r.path(key), i));
+    out.push_back(read((*a)[i], where.back(), r.errors()));
+  }
+}
+
+}  // namespace
+
+std::string LineRows::at(const std::string& row, const std::string& field) const {
+  return csv ? row + ": " + field : join_path(row, field);
+}
+
+void check_line_rows(const LineSpec& line, const LineRows& rows, ErrorList* errors) {
+  const auto fail = [&](const std::string& row, const char* field, const std::string& message) {
+    report(errors, rows.at(row, field), message);
+  };
+  const std::string& whole = rows.whole;
+  if (line.sections.empty()) report(errors, rows.at(whole, "sections"), "a line needs at least one section");
+  for (std::size_t i = 0; i < line.sections.size(); ++i) {
+    const LineSection& s = line.sections[i];
+    const std::string& row = rows.sections[i];
+    if (!std::isfinite(s.from)) fail(row, "from_km", "must be a finite number");
+    if (!(s.to > s.from)) fail(row, "to_km", "must be greater than from_km (" + km(s.from) + ")");
+    if (!(s.speed_limit > 0) || !std::isfinite(s.speed_limit)) fail(row, "speed_limit_kmh", "must be > 0");
+    if (!(std::abs(s.gradient_permille) <= 100)) fail(row, "gradient_permille", "must be within -100 .. 100 per mille");
+    if (!std::isfinite(s.curvature) || s.curvature < 0) fail(row, "radius_m", "must be > 0");
+    if (i > 0) {
+      const LineSection& prev = line.sections[i - 1];
+      if (s.from > prev.to)
+        fail(row, "from_km", "leaves a gap: the section before (" + row_name(rows, rows.sections[i - 1]) + ") ends at " + km(prev.to) +
+                                 ", this one starts at " + km(s.from));
+      else if (s.from < prev.to)
+        fail(row, "from_km", "overlaps the section before (" + row_name(rows, rows.sections[i - 1]) + "), which ends at " +
+                                 km(prev.to) + ": this one starts at " + km(s.from));
+    }
+  }
+  if (line.stations.size() < 2)
+    report(errors, rows.at(whole, "stations"), "a line needs at least two stations (the origin and the terminus)");
+  const double start = line.sections.empty() ? 0.0 : line.sections.front().from;
+  const double end = line.sections.empty() ? 0.0 : line.sections.back().to;
+  for (std::size_t i = 0; i < line.stations.size(); ++i) {
+    const LineStation& st = line.stations[i];
+    const std::string& row = rows.stations[i];
+    if (st.name.empty()) fail(row, "name", "a station needs a name");
+    if (!line.sections.empty() && !(st.position >= start && st.position <= end))
+      fail(row, "position_km", km(st.position) + " is outside the line (" + km(start) + " .. " + km(end) + ")");
+    else if (i > 0 && !(st.position > line.stations[i - 1].position))
+      fail(row, "position_km", "stations are listed in order along the line: " + km(st.position) + " is not beyond " +
+                                   line.stations[i - 1].name + " (" + row_name(rows, rows.stations[i - 1]) + ", " +
+                                   km(line.stations[i - 1].position) + ")");
+    if (!(st.dwell >= 0) || !std::isfinite(st.dwell)) fail(row, "dwell_s", "must be >= 0");
+  }
+  if (!(line.tunnel_drag_factor > 0) || !std::isfinite(line.tunnel_drag_factor))
+    report(errors, rows.at(whole, "tunnel_drag_factor"), "must be > 0");
+  const DrivingSpec& d = line.driving;
+  const std::pair<const char*, double> limits[] = {
+      {"driving.max_acceleration", d.max_acceleration}, {"driving.max_deceleration", d.max_deceleration}, {"driving.max_jerk", d.max_jerk}};
+  for (const auto& [field, v] : limits)
+    if (!(v > 0) || !std::isfinite(v)) report(errors, rows.at(whole, field), "must be > 0");
+  if (!(d.speed_margin >= 0) || !std::isfinite(d.speed_margin))
+    report(errors, rows.at(whole, "driving.speed_margin_kmh"), "must be >= 0");
+  else
+    for (std::size_t i = 0; i < line.sections.size(); ++i)
+      if (line.sections[i].speed_limit > 0 && d.speed_margin >= line.sections[i].speed_limit) {
+        report(errors, rows.at(whole, "driving.speed_margin_kmh"),
+               "must be below every speed limit (" + row_name(rows, rows.sections[i]) + " allows " +
+                   shortest(file_value(line.sections[i].speed_limit, line.sections[i].speed_limit * 3.6, kmh_to_ms)) + " km/h)");
+        break;
+      }
+}
+
+LineSpec line_from_json(const json& j, const std::string& path, ErrorList* errors) {
+  ErrorList local;
+  ErrorList* errs = errors ? errors : &local;
+  const std::size_t before = errs->size();
+  ObjectReader r(j, path, errs);
+  LineSpec line;
+  LineRows rows;
+  rows.whole = path;
+  line.name = r.string("name", line.name);
+  line.description = r.string("description", line.description);
+  read_rows(r, "sections", line.sections, rows.sections, section_from_json);
+  read_rows(r, "stations", line.stations, rows.stations, station_from_json);
+  line.tunnel_drag_factor = r.number("tunnel_drag_factor", line.tunnel_drag_factor);
+  if (r.has("driving")) read_driving(r.object("driving"), line.driving);
+  r.finish();
+  // The rules judge values as read: a row that could not be read would be judged on defaults.
+  if (errs->size() == before) check_line_rows(line, rows, errs);
+  if (!errors && !local.empty()) throw CodecError(std::move(local));
+  return line;
+}
+
+LineSpec line_from_json_text(const std::string& text, const std::string& file_name) {
+  json j;
+  try {
+    j = json::parse(text);
+  } catch (const json::exception& e) {
+    throw CodecError(file_name, std::string("malformed JSON: ") + e.what());
+  }
+  ErrorList errors;
+  LineSpec line = line_from_json(j, "", &errors);
+  if (errors.empty()) return line;
+  for (Error& e : errors) e.path = e.path.empty() ? file_name : file_name + ": " + e.path;
+  throw CodecError(std::move(errors));
+}
+
+json line_to_json(const LineSpec& line) {
+  json sections = json::array();
+  for (const LineSection& s : line.sections) {
+    json sj = {{"from_km", file_value(s.from, s.from / 1000.0, km_to_m)},
+               {"to_km", file_value(s.to, s.to / 1000.0, km_to_m)},
+               {"gradient_permille", s.gradient_permille}};
+    if (s.curvature == 0) {
+      sj["radius_m"] = nullptr;
+    } else {
+      const double r = file_value(s.curvature, 1.0 / s.curvature, radius_to_curvature);
+      if (radius_to_curvature(r) == s.curvature) sj["radius_m"] = r;
+      else sj["curvature_per_m"] = s.curvature;
+    }
+    sj["tunnel"] = s.tunnel;
+    sj["speed_limit_kmh"] = file_value(s.speed_limit, s.speed_limit * 3.6, kmh_to_ms);
+    sj["name"] = s.name;
+    sections.push_back(std::move(sj));
+  }
+  json stations = json::array();
+  for (const LineStation& st : line.stations)
+    stations.push_back({{"name", st.name}, {"position_km", file_value(st.position, st.position / 1000.0, km_to_m)}, {"dwell_s", st.dwell}});
+  const DrivingSpec& d = line.driving;
+  return {{"name", line.name},
+          {"description", line.description},
+          {"sections", sections},
+          {"stations", stations},
+          {"tunnel_drag_factor", line.tunnel_drag_factor},
+          {"driving",
+           {{"max_acceleration", d.max_acceleration},
+            {"max_deceleration", d.max_deceleration},
+            {"max_jerk", d.max_jerk},
+            {"speed_margin_kmh", file_value(d.speed_margin, d.speed_margin * 3.6, kmh_to_ms)}}}};
+}
+
+namespace {
+
+bool ends_with(const std::string& s, const char* tail) {
+  const std::size_t n = std::char_traits<char>::length(tail);
+  return s.size() >= n && s.compare(s.size() - n, n, tail) == 0;
+}
+
+}  // namespace
+
+LineSpec load_line_file(const std::string& file, const std::string& shown) {
+  const bool is_csv = ends_with(file, ".csv"), is_json = ends_with(file, ".json");
+  if (!is_csv && !is_json) throw CodecError(shown, "a line file is .json or .csv");
+  std::ifstream in(file, std::ios::binary);
+  if (!in) throw CodecError(shown, "cannot read the line file");
+  std::ostringstream buf;
+  buf << in.rdbuf();
+  if (buf.str().size() > 16 * 1024 * 1024) throw CodecError(shown, "line file larger than 16 MiB");
+  return is_csv ? line_from_csv_text(buf.str(), shown) : line_from_json_text(buf.str(), shown);
+}
+
+LineResolver lines_beside(const std::string& scenario_file) {
+  const std::filesystem::path dir = std::filesystem::path(scenario_file).parent_path();
+  return [dir](const std::string& name) {
+    const std::filesystem::path p = std::filesystem::path(name).is_absolute() ? std::filesystem::path(name) : dir / name;
+    return load_line_file(p.string(), p.lexically_normal().string());
+  };
+}
+
+LineResolver lines_in_directory(const std::string& dir) {
+  return [dir](const std::string& name) {
+    if (name.empty() || name.find_first_of("/\\") != std::string::npos || name.front() == '.')
+      throw CodecError("", "\"" + name + "\": a line is named by its file name in the server's lines directory (GET /api/lines), "
+                               "without a directory");
+    const std::vector<std::string> names = line_file_names(dir);
+    if (std::find(names.begin(), names.end(), name) == names.end()) {
+      std::string known;
+      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+      throw CodecError("", "unknown line \"" + name + "\" (" + (known.empty() ? "the server has no lines" : known) + ")");
+    }
+    return load_line_file((std::filesystem::path(dir) / name).string(), name);
+  };
+}
+
+void inline_line(json& scenario, const LineResolver& lines) {
+  if (!scenario.is_object() || !scenario.contains("line") || !scenario["line"].is_string() || !lines) return;
+  try {
+    scenario["line"] = line_to_json(lines(scenario["line"].get<std::string>()));
+  } catch (const CodecError& e) {
+    std::vector<Error> errors;
+    for (const Error& err : e.errors()) errors.push_back({err.kind, "line", to_string(err)});
+    throw CodecError(std::move(errors));
+  }
+}
+
+void replace_line(json& scenario, const LineSpec& line) {
+  if (!scenario.is_object()) return;  // the scenario's reader names it
+  scenario["line"] = line_to_json(line);
+  scenario.erase("reference");
+  scenario.erase("duration");
+  if (scenario.contains("modes") && scenario["modes"].is_array() && !scenario["modes"].empty()) {
+    json base = scenario["modes"][0];
+    if (base.is_object()) {
+      base.erase("from");
+      base.erase("at_position");
+      base.erase("ramp");
+    }
+    scenario["modes"] = json::array({base});
+  }
+}
+
+std::vector<std::string> line_file_names(const std::string& dir) {
+  std::vector<std::string> names;
+  std::error_code ec;
+  for (const auto& entry : std::filesystem::directory_iterator(dir, ec)) {
+    const std::string n = entry.path().filename().string();
+    // Scenarios that drive a line sit beside it as *.scenario.json: they are not lines.
+    if (entry.is_regular_file(ec) && n.front() != '.' && (ends_with(n, ".json") || ends_with(n, ".csv")) &&
+        !ends_with(n, ".scenario.json"))
+      names.push_back(n);
+  }
+  std::sort(names.begin(), names.end());
+  return names;
+}
+
+}  // namespace hstsim::codec

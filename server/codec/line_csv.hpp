@@ -1,0 +1,22 @@
+#pragma once
+// The CSV form of a line file (assets/lines/README.md): one table whose `kind` column says what a
+// row is (a `section` of track or a `station`), preceded by `# key: value` settings (name,
+// description, tunnel_drag_factor, driving.*). Read with the fast-cpp-csv-parser (Debian
+// libfccp-dev: header by name, RFC 4180 quotes, CRLF, comments); the cells are converted and
+// checked here so that every mistake names the file, the line as an editor numbers it, and the
+// column.
+
+#include <string>
+
+#include "engine/core/line.hpp"
+
+namespace hstsim::codec {
+
+/// The line in `text`; throws CodecError with every mistake ("lines/x.csv:14: speed_limit_kmh:
+/// must be > 0"), `file_name` being how the messages name the file.
+LineSpec line_from_csv_text(const std::string& text, const std::string& file_name);
+
+/// The CSV form, readable back by line_from_csv_text to the same LineSpec bit for bit.
+std::string line_to_csv(const LineSpec& line);
+
+}  // namespace hstsim::codec
