@@ -48,13 +48,15 @@ RUN groupadd --system --gid 10001 hstsim \
 COPY --from=builder /src/build/release/server/hstsim /usr/local/bin/hstsim
 COPY --from=builder /src/build/release/web /usr/local/share/hstsim/web
 COPY assets/scenarios /usr/local/share/hstsim/scenarios
+COPY assets/lines /usr/local/share/hstsim/lines
 # serve's options by environment, so that `docker run ... hstsim serve --token T` keeps them and the
 # health check below finds the server (set HSTSIM_PORT and HSTSIM_BASE_PATH here, not as flags).
 # Inside a container the server listens on all of the container's interfaces: publish the port on
 # the host's loopback only (-p 127.0.0.1:8080:8080), or put a proxy with TLS and a token in front.
 ENV HSTSIM_BIND=0.0.0.0 \
     HSTSIM_PORT=8080 \
-    HSTSIM_WEB_ROOT=/usr/local/share/hstsim/web
+    HSTSIM_WEB_ROOT=/usr/local/share/hstsim/web \
+    HSTSIM_LINES_DIR=/usr/local/share/hstsim/lines
 USER hstsim
 WORKDIR /out
 EXPOSE 8080

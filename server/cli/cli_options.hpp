@@ -9,7 +9,8 @@
 namespace hstsim::cli {
 
 struct RunOptions {
-  std::string scenario;                 // file or preset name
+  std::string scenario;                 // file or preset name ("" with --line: the default scenario)
+  std::optional<std::string> line;      // a line file (.json, .csv) that replaces the scenario's modes and reference
   std::string out_dir = ".";            // trace.csv and metrics.json go here
   std::optional<double> dt;             // s, overrides the scenario
   std::optional<double> duration;       // s
@@ -28,6 +29,7 @@ struct ServeOptions {
   std::string scenario = "paper-case2";
   std::string token;
   std::string web_root;                 // empty: the build's web output
+  std::string lines_dir;                // empty: the source tree's assets/lines
   std::string base_path;                // a reverse proxy's mount point, e.g. /hstsim/; empty: the root
   std::vector<std::string> allow_origins;
   std::vector<std::string> allow_hosts;

@@ -31,7 +31,15 @@ int main(int argc, char** argv) {
 
   RunOptions run;
   CLI::App* run_cmd = app.add_subcommand("run", "simulate a scenario as fast as possible; write trace.csv and metrics.json");
-  run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)")->required();
+  CLI::Option* run_scenario =
+      run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)");
+  CLI::Option* run_line = run_cmd->add_option(
+      "--line", run.line,
+      "line file (.json or .csv): drive the scenario over it (the line replaces its modes, reference and duration); alone, "
+      "the default scenario's train and adaptive law");
+  run_cmd->callback([run_scenario, run_line] {
+    if (run_scenario->count() == 0 && run_line->count() == 0) throw CLI::RequiredError("--scenario or --line");
+  });
   run_cmd->add_option("--out", run.out_dir, "output directory (created if missing)");
   add_scenario_overrides(run_cmd, run.dt, run.duration, run.controller);
   run_cmd->add_option("--compare", run.compare,
@@ -61,6 +69,8 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws")
       ->envname("HSTSIM_TOKEN");
   serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files")->envname("HSTSIM_WEB_ROOT");
+  serve_cmd->add_option("--lines", serve.lines_dir, "directory of the line files a scenario may name (GET /api/lines)")
+      ->envname("HSTSIM_LINES_DIR");
   serve_cmd->add_option("--base-path", serve.base_path,
                          "serve everything under this path, where a reverse proxy mounts it (e.g. /hstsim/)")
       ->envname("HSTSIM_BASE_PATH");

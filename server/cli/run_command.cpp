@@ -14,6 +14,7 @@
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
 #include "server/codec/comparison.hpp"
+#include "server/codec/line_codec.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_overrides.hpp"
 #include "server/codec/run_report.hpp"
@@ -32,7 +33,19 @@ namespace fs = std::filesystem;
 /// What to run: one unnamed scenario, or the named runs of a comparison; with the command-line
 /// overrides, re-validated so that a bad --dt is named as such. The file is read and parsed once.
 std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
-  const nlohmann::json file = codec::scenario_json_from_text(codec::scenario_source_text(o.scenario));
+  // --line alone: the line with the default scenario (the paper's train and adaptive law).
+  nlohmann::json file = o.scenario.empty() ? nlohmann::json::object() : codec::scenario_source_json(o.scenario);
+  if (o.line) {
+    LineSpec line;
+    try {
+      line = codec::load_line_file(*o.line, *o.line);
+    } catch (const codec::CodecError& e) {
+      std::vector<Error> errors;
+      for (const Error& err : e.errors()) errors.push_back({err.kind, "--line", to_string(err)});
+      throw codec::CodecError(std::move(errors));
+    }
+    codec::replace_line(file, line);
+  }
   auto runs = codec::compared_runs_from_json(file, o.compare);
   comparison = runs.has_value();
   codec::refuse_controller_override(comparison, o.controller.has_value());

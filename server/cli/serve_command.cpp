@@ -15,6 +15,9 @@
 #ifndef HSTSIM_WEB_ROOT
 #define HSTSIM_WEB_ROOT ""
 #endif
+#ifndef HSTSIM_LINES_DIR
+#define HSTSIM_LINES_DIR ""
+#endif
 
 namespace hstsim::cli {
 
@@ -37,6 +40,15 @@ int serve_command(const ServeOptions& o) {
     web_root.clear();
   }
 
+  std::string lines_dir = o.lines_dir.empty() ? std::string(HSTSIM_LINES_DIR) : o.lines_dir;
+  if (!lines_dir.empty() && !std::filesystem::is_directory(lines_dir)) {
+    if (!o.lines_dir.empty()) {
+      std::fprintf(stderr, "hstsim serve: --lines: %s is not a directory\n", o.lines_dir.c_str());
+      return 2;
+    }
+    lines_dir.clear();  // an installed binary without the source tree: no lines unless --lines
+  }
+
   runtime::SimRunner runner(std::move(scenario));
   std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service(runner);
   http::ServerOptions so;
@@ -44,6 +56,7 @@ int serve_command(const ServeOptions& o) {
   so.port = o.port;
   so.token = o.token;
   so.web_root = web_root;
+  so.lines_dir = lines_dir;
   so.base_path = o.base_path;
   so.allow_origins = o.allow_origins;
   so.allow_hosts = o.allow_hosts;

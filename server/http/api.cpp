@@ -24,8 +24,11 @@ HttpResponse with_allow(HttpResponse r, const std::string& allowed) {
 }  // namespace
 
 Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-         SnapshotService* snapshots, const BasePath& mount)
-    : openapi_(openapi_document(mount)), ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_} {}
+         SnapshotService* snapshots, const BasePath& mount, std::string lines_dir)
+    : openapi_(openapi_document(mount)),
+      lines_dir_(std::move(lines_dir)),
+      state_(&runner),
+      ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_, lines_dir_} {}
 
 std::string openapi_document(const BasePath& mount) {
   if (mount.is_root()) return openapi_document();

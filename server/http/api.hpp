@@ -44,7 +44,7 @@ class Api {
   /// `mount`: where a reverse proxy mounts the server (--base-path); the OpenAPI document then
   /// names it as its server. Requests reach handle() with the prefix already taken off.
   Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-      SnapshotService* snapshots, const BasePath& mount = BasePath());
+      SnapshotService* snapshots, const BasePath& mount = BasePath(), std::string lines_dir = "");
 
   /// Answers one request whose Host header was already checked. `respond` is called exactly
   /// once, possibly later and from another thread.
@@ -55,6 +55,7 @@ class Api {
 
  private:
   std::string openapi_;  // before ctx_, which refers to it
+  std::string lines_dir_;  // likewise
   StateCache state_;     // likewise
   /// Two replays at a time (the machine's other cores belong to the run and the I/O), two more
   /// waiting. A job holds what it answers with (its scenario, its respond), nothing of ctx_.

@@ -30,6 +30,7 @@ struct ApiContext {
   ExportPool& exports;          // the replays of exact trace exports
   const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
   const StateCache& state;      // GET /api/state's body per published snapshot
+  const std::string& lines_dir; // where `"line": "name"` of a posted scenario is read; "" : none
 };
 
 /// One routed request.

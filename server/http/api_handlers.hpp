@@ -14,6 +14,7 @@ void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& res
 void post_speed(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_scenarios(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_lines(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_session_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);

@@ -30,7 +30,7 @@ struct HttpServer::Impl {
         mount(opt.base_path),
         guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
-        api(runner, guard, metrics, files.get(), snapshots, mount),
+        api(runner, guard, metrics, files.get(), snapshots, mount, opt.lines_dir),
         broadcaster(runner, runtime::WallClock::steady(), opt.broadcast_hz),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),

@@ -19,6 +19,7 @@ struct ServerOptions {
   int port = 8080;  // 0: any free port (see HttpServer::port)
   std::string token;
   std::string web_root;  // empty: no static files
+  std::string lines_dir;  // the line files clients may name (GET /api/lines); empty: none
   std::string base_path;  // a proxy's mount point, e.g. "/hstsim/"; empty: the root
   std::vector<std::string> allow_origins, allow_hosts;
   int threads = 1;       // I/O threads

@@ -39,6 +39,7 @@ const RouteTable& api_routes() {
       {"POST", "/api/control", post_control, true},
       {"POST", "/api/speed", post_speed, true},
       {"GET", "/api/scenarios", get_scenarios},
+      {"GET", "/api/lines", get_lines},
       {"GET", "/api/scenario", get_scenario},
       {"POST", "/api/scenario", post_scenario, true},
       {"GET", "/api/faults", get_faults},

@@ -1,4 +1,5 @@
-// GET /api/scenarios (the presets), GET and POST /api/scenario, GET /api/session/scenario.
+// GET /api/scenarios (the presets), GET and POST /api/scenario, GET /api/session/scenario,
+// GET /api/lines (the line files a scenario may name).
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/preset_library.hpp"
@@ -26,7 +27,31 @@ void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond)
 }
 
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  submit_command(ctx, codec::scenario_from_body(call.body), 200, respond, false);
+  const codec::LineResolver lines = ctx.lines_dir.empty() ? codec::LineResolver{} : codec::lines_in_directory(ctx.lines_dir);
+  submit_command(ctx, codec::scenario_from_body(call.body, lines), 200, respond, false);
+}
+
+void get_lines(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+  json list = json::array();
+  if (!ctx.lines_dir.empty()) {
+    const codec::LineResolver lines = codec::lines_in_directory(ctx.lines_dir);
+    for (const std::string& n : codec::line_file_names(ctx.lines_dir)) {
+      json entry = {{"file", n}};
+      try {
+        const LineSpec l = lines(n);
+        entry["name"] = l.name;
+        entry["description"] = l.description;
+        entry["length"] = l.sections.back().to - l.sections.front().from;
+        json stations = json::array();
+        for (const LineStation& st : l.stations) stations.push_back(st.name);
+        entry["stations"] = stations;
+      } catch (const codec::CodecError& e) {  // listed, with why it cannot be loaded
+        entry["error"] = to_string(e.error());
+      }
+      list.push_back(std::move(entry));
+    }
+  }
+  respond(json_response(200, {{"lines", list}}));
 }
 
 void get_session_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
