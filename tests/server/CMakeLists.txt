@@ -7,7 +7,7 @@ add_executable(server_tests base_path_test.cpp export_pool_test.cpp export_repla
                             rest_api_test.cpp foxglove_protocol_test.cpp route_table_test.cpp shutdown_test.cpp state_cache_test.cpp
                             stream_broadcaster_test.cpp websocket_test.cpp)
 target_link_libraries(server_tests PRIVATE hstsim_http hstsim_test_client hstsim_version PkgConfig::MATIO GTest::gtest_main hstsim_warnings)
-target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>")
+target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)  # manual_clock.hpp
 add_dependencies(server_tests hstsim)
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)

@@ -12,10 +12,12 @@
 #include <cmath>
 #include <cstdio>
 #include <filesystem>
+#include <fstream>
 #include <sstream>
 #include <thread>
 
 #include "server/codec/csv_fields.hpp"
+#include "server/codec/scenario_codec.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_mat.hpp"
 #include "tests/lib/mat_read.hpp"
@@ -168,6 +170,52 @@ TEST_F(ExportReplay, CsvOfTheWholeRunIsTheReplay) {
     EXPECT_GE(std::stod(t), 219.0);
     EXPECT_LE(std::stod(t), 219.1);
   }
+}
+
+// A session on a line (issue 13), loaded over REST by the line's file name in the server's lines
+// directory, with a fault injected live: the export carries the line inline and replays it bit
+// for bit, as the CSV export is that replay byte for byte.
+TEST_F(ExportReplay, ALineSessionReplaysBitForBit) {
+  http::ServerOptions o = options();
+  o.lines_dir = std::string(HSTSIM_SOURCE_DIR) + "/assets/lines";
+  start(o);
+  auto ok = [&](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
+  const json lines = get_json("/api/lines")["lines"];
+  std::vector<std::string> files;
+  for (const json& l : lines) files.push_back(l["file"]);
+  EXPECT_EQ(files, (std::vector<std::string>{"neustadt-bergheim.csv", "neustadt-bergheim.json"}));
+  EXPECT_EQ(lines[0]["stations"].size(), 3u);
+
+  std::ifstream in(o.lines_dir + "/neustadt-bergheim-motor-failure-freeze.scenario.json");
+  json scenario = json::parse(in);
+  scenario["line"] = "../lines/neustadt-bergheim.json";  // a path: refused, by field
+  const Reply refused = post("/api/scenario", scenario);
+  EXPECT_EQ(refused.status, 400);
+  EXPECT_EQ(json::parse(refused.body)["error"]["field"], "line") << refused.body;
+  scenario["line"] = "neustadt-bergheim.csv";
+  ok(post("/api/scenario", scenario));
+
+  const json state = get_json("/api/state");
+  ASSERT_TRUE(state["line"].is_object()) << state.dump();
+  EXPECT_EQ(state["line"]["sections"]["from"].size(), 20u);
+  EXPECT_EQ(state["line"]["sections"]["speed_limit"][0], 160 / 3.6);
+  EXPECT_EQ(state["line"]["stations"][1]["position"], 47500.0);
+
+  ok(post("/api/control", {{"action", "step"}, {"steps", 300007}}));
+  ok(post("/api/faults", {{"motor", 5}, {"effectiveness", 0.5}}));
+  ok(post("/api/control", {{"action", "step"}, {"steps", 60011}}));
+  const Reply exported = request(port_, "GET", "/api/session/scenario");
+  ASSERT_EQ(exported.status, 200);
+  const json session = json::parse(exported.body);
+  EXPECT_TRUE(session["line"].is_object());
+  EXPECT_FALSE(session.contains("reference"));
+  EXPECT_EQ(codec::scenario_from_text(exported.body), runner_->export_session());
+
+  const Reply csv = request(port_, "GET", "/api/trace?format=csv&max_points=1000000");
+  ASSERT_EQ(csv.status, 200) << csv.body;
+  const std::size_t rows = line_count(csv.body) - 1;
+  EXPECT_EQ(rows, 3601u);  // 0 .. 360.0 s at 0.1 s
+  EXPECT_EQ(csv.body, head_lines(run_trace(exported.body, ""), rows + 1));
 }
 
 TEST_F(ExportReplay, RefusesWhatItCannotExportExactly) {
