@@ -275,3 +275,41 @@ TEST_F(RunCommand, ABadComparisonIsRefusedWithEveryMistakeAndWritesNothing) {
 }
 
 }  // namespace
+
+namespace {
+
+// hstsim run --line: the line under a scenario is the scenario that names it, and a bad line file
+// is named by file, row and column.
+TEST_F(RunCommand, ALineReplacesTheScenariosModesAndReference) {
+  fs::create_directories(dir_);
+  const std::string lines = std::string(HSTSIM_SOURCE_DIR) + "/assets/lines/";
+  const std::string named = lines + "neustadt-bergheim-motor-failure-freeze.scenario.json";
+  // The same scenario without its line, and with the paper's time modes and reference instead.
+  nlohmann::json bare = nlohmann::json::parse(slurp(named));
+  bare.erase("line");
+  bare["modes"].push_back({{"from", 400}, {"a", 0.00863}, {"b", 7.295e-06}, {"c", 2.24e-06}});
+  bare["reference"] = {{"x0", 0}, {"transitions", {{{"t0", 0}, {"t1", 300}, {"v0", 0}, {"v1", 50}}}}};
+  std::ofstream(dir_ / "bare.json") << bare.dump();
+  const std::string opts = " --quiet --duration 120";
+  ASSERT_EQ(hstsim("run --scenario " + named + opts + " --out " + (dir_ / "a").string()).status, 0);
+  const Result b = hstsim("run --scenario " + (dir_ / "bare.json").string() + " --line " + lines + "neustadt-bergheim.csv" + opts +
+                          " --out " + (dir_ / "b").string());
+  ASSERT_EQ(b.status, 0) << b.err;
+  EXPECT_EQ(slurp(dir_ / "a" / "trace.csv"), slurp(dir_ / "b" / "trace.csv"));
+  EXPECT_GT(slurp(dir_ / "a" / "trace.csv").size(), 1000u);
+
+  // Alone: the default scenario on the line, standing at the first station.
+  const Result alone = hstsim("run --line " + lines + "neustadt-bergheim.json" + opts + " --out " + (dir_ / "c").string());
+  ASSERT_EQ(alone.status, 0) << alone.err;
+  const std::string trace = slurp(dir_ / "c" / "trace.csv");
+  const std::string first = trace.substr(trace.find('\n') + 1);
+  EXPECT_EQ(first.substr(0, first.find(',', first.find(',') + 1)), "0,500");
+
+  std::ofstream(dir_ / "bad.csv") << "kind,from_km,to_km,speed_limit_kmh,position_km,name\nsection,0,10,0,,\nstation,,,,0,A\nstation,,,,10,B\n";
+  const Result bad = hstsim("run --quiet --line " + (dir_ / "bad.csv").string() + " --out " + (dir_ / "d").string());
+  EXPECT_EQ(bad.status, 2);
+  EXPECT_EQ(bad.err, "hstsim run: --line: " + (dir_ / "bad.csv").string() + ":2: speed_limit_kmh: must be > 0\n");
+  EXPECT_FALSE(fs::exists(dir_ / "d" / "trace.csv"));
+}
+
+}  // namespace
