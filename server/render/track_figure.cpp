@@ -112,6 +112,15 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
   f.t1 = to;
   f.intervals = c.intervals;
   const auto w = window(c.t, from, to);
+  if (c.profile) {
+    f.profile = c.profile;
+    const auto end = std::upper_bound(c.t.begin(), c.t.end(), to) - c.t.begin();
+    for (auto k = end; k > 0 && c.x.size() == c.t.size(); --k)
+      if (std::isfinite(c.x[static_cast<std::size_t>(k - 1)])) {
+        f.profile->train_km = c.x[static_cast<std::size_t>(k - 1)] * 1e-3;
+        break;
+      }
+  }
   for (TrackPanel p : panels) {
     Panel panel;
     switch (p) {
@@ -151,6 +160,16 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
 
 bool has_position_modes(const Scenario& sc) {
   return std::any_of(sc.modes.begin(), sc.modes.end(), [](const ModeSpec& m) { return m.at_position.has_value(); });
+}
+
+bool needs_positions(const Scenario& sc) { return has_position_modes(sc) || sc.line.has_value(); }
+
+LineProfile line_profile(const LineSpec& line) {
+  LineProfile p;
+  for (const LineSection& s : line.sections)
+    p.sections.push_back({s.from * 1e-3, s.to * 1e-3, s.gradient_permille, s.tunnel, s.speed_limit * 3.6});
+  for (const LineStation& st : line.stations) p.stations.push_back({st.position * 1e-3, st.name});
+  return p;
 }
 
 std::vector<Interval> scenario_intervals(const Scenario& sc, const std::vector<FaultSpec>& faults, double end,

@@ -4,6 +4,7 @@
 // the scenario's modes and faults marked. The only part of the renderer that reads engine types.
 
 #include <cstddef>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -36,6 +37,9 @@ struct TrackColumns {
   std::vector<double> healthy_est;   // motors, 1 / rho_knu estimate; NaN without failure compensation
   std::vector<Interval> intervals;   // modes, faults and instants, s
   std::string title;
+  /// The line the run follows (Scenario::line); the train's position on it is x at the window's
+  /// end (line_profile()).
+  std::optional<LineProfile> profile;
 
   void reserve(std::size_t n, const TrackColumnSet& which);
   /// One row of the columns in `which` (the health values only when which.health).
@@ -46,7 +50,8 @@ struct TrackColumns {
 
 /// The figure of the panels over [from, to] (s, to > from; throws std::invalid_argument
 /// otherwise). Only the samples in the window (and one on each side) are copied. Units on the
-/// plot: km for positions, kN for forces, the columns' units otherwise.
+/// plot: km for positions, kN for forces, the columns' units otherwise. With a profile, the
+/// train's position on it is the last recorded x at or before `to`.
 Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPanel>& panels, double from, double to);
 
 /// The scenario's modes over [0, end) and its faults (clipped to `end`, s), as intervals.
@@ -69,5 +74,13 @@ inline std::vector<Interval> scenario_intervals(const Scenario& scenario, double
 
 /// Whether the scenario has modes by position (whose bands need the recorded x).
 bool has_position_modes(const Scenario& scenario);
+
+/// Whether a recording of this scenario needs x whatever its panels: for the bands of modes by
+/// position and for the train on the line profile.
+bool needs_positions(const Scenario& scenario);
+
+/// The profile strip of a line: its sections and stations in km and km/h (the train's position
+/// is filled in by build_track_figure).
+LineProfile line_profile(const LineSpec& line);
 
 }  // namespace hstsim::render

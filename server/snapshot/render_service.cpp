@@ -40,6 +40,7 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   for (const runtime::FaultView& f : snap->faults)
     if (!f.cancelled) sc.faults.push_back(f.spec);
   cols.intervals = render::scenario_intervals(sc, std::max(to, now), cols.t, cols.x);
+  if (sc.line) cols.profile = render::line_profile(*sc.line);
   cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
   return cols;
 }

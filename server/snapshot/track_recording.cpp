@@ -4,7 +4,7 @@ namespace hstsim::snapshot {
 
 TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to) {
   render::TrackColumnSet which = render::track_panel_columns(panels);
-  which.x = which.x || render::has_position_modes(scenario);  // their bands follow the train
+  which.x = which.x || render::needs_positions(scenario);  // mode bands and the line follow the train
   Simulation sim(scenario);
   TrackRecording r;
   render::TrackColumns& c = r.columns;
@@ -31,6 +31,7 @@ TrackRecording record_track(const Scenario& scenario, const std::vector<render::
   c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), scenario.duration, c.t, c.x);
   if (r.status.state == RunState::diverged)
     c.intervals.push_back({render::Interval::Kind::fault, r.status.t, r.status.t, "diverged"});
+  if (scenario.line) c.profile = render::line_profile(*scenario.line);
   c.title = scenario.name;
   if (!scenario.description.empty()) c.title += " — " + scenario.description;
   return r;

@@ -11,6 +11,8 @@
 #include <chrono>
 #include <cstdlib>
 #include <future>
+#include <optional>
+#include <string>
 
 #include "paper_cases.hpp"
 #include "png_image.hpp"
@@ -126,13 +128,21 @@ TEST(RenderService, TheQueueIsBoundedAndEveryAcceptedRenderIsAnswered) {
 }
 
 TEST(RenderService, WithoutABackEndEveryRenderFailsWithTheReason) {
-  ::setenv("HSTSIM_FONT_DIR", "/nonexistent", 1);  // no font: no renderer (this test's own process)
-  runtime::SimRunner runner(fixtures::paper_case(1));
-  const auto service = make_render_service(runner);
-  const Rendered r = render_and_wait(*service, {});
-  EXPECT_TRUE(r.png.empty());
-  EXPECT_NE(r.error.find("DejaVuSans.ttf"), std::string::npos) << r.error;
-  EXPECT_EQ(service->backend(), "none");
+  // No font: no renderer. Restored afterwards, for the tests after it when the binary runs as
+  // one process.
+  const char* before = std::getenv("HSTSIM_FONT_DIR");
+  const std::optional<std::string> saved = before ? std::optional<std::string>(before) : std::nullopt;
+  ::setenv("HSTSIM_FONT_DIR", "/nonexistent", 1);
+  {
+    runtime::SimRunner runner(fixtures::paper_case(1));
+    const auto service = make_render_service(runner);
+    const Rendered r = render_and_wait(*service, {});
+    EXPECT_TRUE(r.png.empty());
+    EXPECT_NE(r.error.find("DejaVuSans.ttf"), std::string::npos) << r.error;
+    EXPECT_EQ(service->backend(), "none");
+  }
+  if (saved) ::setenv("HSTSIM_FONT_DIR", saved->c_str(), 1);
+  else ::unsetenv("HSTSIM_FONT_DIR");
 }
 
 }  // namespace

@@ -7,7 +7,10 @@
 
 #include <algorithm>
 
+#include "engine/core/line.hpp"
 #include "paper_cases.hpp"
+#include "server/render/renderer.hpp"
+#include "png_image.hpp"
 
 namespace hstsim::snapshot {
 namespace {
@@ -75,6 +78,51 @@ TEST(TrackRecording, AModeByPositionIsABandFromTheStepThatCrossedIntoIt) {
   EXPECT_DOUBLE_EQ(modes[1].t0, crossed);
   EXPECT_EQ(modes[1].label, "M2: slope");
   EXPECT_DOUBLE_EQ(modes[1].t1, r.columns.t.back());
+}
+
+/// 6 km: 3 km level at 200 km/h, then 3 km of +10 per mille in a tunnel at 160 km/h; stops at
+/// both ends.
+Scenario short_line() {
+  Scenario sc = case1(0.0);
+  LineSpec line;
+  line.name = "test line";
+  line.sections = {{0, 3000, 0, 0, false, 200 / 3.6, ""}, {3000, 6000, 10, 0, true, 160 / 3.6, "tunnel"}};
+  line.stations = {{"A", 0, 0}, {"B", 6000, 30}};
+  line.base = sc.modes[0];
+  sc.line = line;
+  apply_line(sc, false);
+  return sc;
+}
+
+TEST(TrackRecording, ALineRunCarriesItsProfileAndTheTrainIsWhereTheRunLeftIt) {
+  const Scenario sc = short_line();
+  ASSERT_TRUE(validate(sc).empty()) << validate(sc).front().message;
+  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 150.0);
+  ASSERT_TRUE(r.columns.profile.has_value());
+  const render::LineProfile& p = *r.columns.profile;
+  ASSERT_EQ(p.sections.size(), 2u);
+  EXPECT_EQ(p.sections[1].from_km, 3.0);
+  EXPECT_TRUE(p.sections[1].tunnel);
+  EXPECT_NEAR(p.sections[1].speed_limit_kmh, 160.0, 1e-12);
+  ASSERT_EQ(p.stations.size(), 2u);
+  EXPECT_EQ(p.stations[1].name, "B");
+  ASSERT_EQ(r.columns.x.size(), r.columns.t.size()) << "the positions are recorded for the train's marker";
+
+  // The figure of [0, 100] s puts the train where x was at 100 s, and the PNG draws it there.
+  const render::Figure f = render::build_track_figure(r.columns, {TrackPanel::error}, 0.0, 100.0);
+  ASSERT_TRUE(f.profile.has_value());
+  const auto at100 = std::upper_bound(r.columns.t.begin(), r.columns.t.end(), 100.0) - r.columns.t.begin() - 1;
+  const double x100 = r.columns.x[static_cast<std::size_t>(at100)];
+  EXPECT_GT(x100, 500.0) << "the train has moved";
+  EXPECT_DOUBLE_EQ(f.profile->train_km, x100 * 1e-3);
+  const auto renderer = render::make_renderer("osmesa");
+  const render::RenderResult out = renderer->render(f, render::RenderOptions{});
+  const render::test::Image img = render::test::decode_png(out.png);
+  const render::Rgba train = render::theme_style(render::Theme::light).train;
+  int lit = 0;
+  const int col = static_cast<int>(out.layout.x_of_km(f.profile->train_km));
+  for (int y = out.layout.profile.y0; y < out.layout.profile.y1; ++y) lit += img.at(col, y) == train;
+  EXPECT_GT(lit, out.layout.profile.height() / 2);
 }
 
 TEST(TrackRecording, IntervalsHoldTheModesAndTheScheduledFaults) {
