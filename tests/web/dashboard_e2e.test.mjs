@@ -611,13 +611,15 @@ test('modes by position are shaded from where the run crossed into them', { time
   slope.at_position = 1000;
   slope.theta_deg = 0.3;
   sc.modes = [structuredClone(base.modes[0]), slope];
+  // Only this run's events: the paper run before it has a mode 2 of its own (at 400 s).
+  const since = (await server.get('/api/events?since=0')).body.last;
   assert.equal((await server.post('/api/scenario', sc)).status, 200);
   await waitFor('the scenario on the page', async () => (await text('#scenario-name')) === 'slope-at-1-km');
   await page.selectOption('#speed', '100');
   await setRunning(true);
   // The engine's own switch event is the truth the band must start at.
   const crossed = await waitFor('the switch into the slope', async () => {
-    const ev = (await server.get('/api/events?since=0')).body.events;
+    const ev = (await server.get(`/api/events?since=${since}`)).body.events;
     return ev.filter((e) => e.kind === 'mode' && e.mode === 2).at(-1) || null;
   });
   const bands = await waitFor('two bands on the page', async () => {
