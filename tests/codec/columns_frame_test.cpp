@@ -60,7 +60,9 @@ TEST(ColumnsFrame, TimeAndPositionsAreFloat64AndTheRestFloat32InPlaceReadableCol
   for (const auto& [name, type] : f.types)
     if (type == "f64")
       for (const auto& [other, t2] : f.types)
-        if (t2 == "f32") EXPECT_LT(f.offsets.at(name), f.offsets.at(other)) << name << " after " << other;
+        if (t2 == "f32") {
+          EXPECT_LT(f.offsets.at(name), f.offsets.at(other)) << name << " after " << other;
+        }
 }
 
 TEST(ColumnsFrame, ABatchCarriesTheFieldsOfItsJsonTwinInTheSameOrderAndTheSameSamples) {

@@ -128,7 +128,9 @@ void expect_same_columns(const json& js, const testing_columns::Frame& bin, cons
     }
   }
   for (const auto& [key, value] : js.items())
-    if (value.is_array()) EXPECT_TRUE(bin.cols.count(key)) << what << ": column " << key << " missing from the binary frame";
+    if (value.is_array()) {
+      EXPECT_TRUE(bin.cols.count(key)) << what << ": column " << key << " missing from the binary frame";
+    }
 }
 
 /// The history's parts, read in order from `c` (binary frames only), joined.
