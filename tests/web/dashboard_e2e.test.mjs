@@ -637,6 +637,47 @@ test('modes by position are shaded from where the run crossed into them', { time
   await waitFor('the scenario back', async () => (await text('#scenario-name')) === base.name);
 });
 
+test('a line scenario shows its profile under the distance plot, with the train on it', { timeout: 40000 }, async () => {
+  await setRunning(false);
+  const base = (await server.get('/api/scenario')).body;
+  const lines = (await server.get('/api/lines')).body.lines;
+  const file = lines.find((l) => l.file === 'neustadt-bergheim.json');
+  assert.ok(file, `the example line is served: ${JSON.stringify(lines)}`);
+  const sc = { name: 'on-the-line', line: file.file, controller: { kind: 'adaptive' } };
+  const posted = await server.post('/api/scenario', sc);
+  assert.equal(posted.status, 200, JSON.stringify(posted.body));
+  await waitFor('the scenario on the page', async () => (await text('#scenario-name')) === 'on-the-line');
+  const line = (await server.state()).line;
+  assert.ok(line && line.sections.from.length > 10);
+  await waitFor('the strip shown with the server\'s sections', async () => js((n) => !document.getElementById('line-strip').hidden &&
+    hstsim.lineStrip.line?.sections.from.length === n, line.sections.from.length));
+  assert.equal(await page.locator('#line-strip').isVisible(), true);
+  // Pixels: a tunnel's middle is shaded, the train is where the newest sample has it.
+  const tunnel = line.sections.tunnel.indexOf(true);
+  const mid = (line.sections.from[tunnel] + line.sections.to[tunnel]) / 2;
+  await page.selectOption('#speed', '100');
+  await setRunning(true);
+  await waitFor('the train past 2 km', async () => (await server.state()).sample.x > 2000);
+  await setRunning(false);
+  await waitFor('the marker at the newest x', async () =>
+    js(() => hstsim.lineStrip.trainX === hstsim.store.at('x', hstsim.store.length - 1)));
+  // One readback of one row (several would make Chromium warn about readback speed).
+  const seen = await js((m) => {
+    const s = hstsim.lineStrip;
+    const y = Math.round(s.canvas.height / 2);
+    const row = s.canvas.getContext('2d').getImageData(0, y, s.canvas.width, 1).data;
+    const px = (x) => Array.from(row.slice(4 * Math.round(s.pxOf(x)), 4 * Math.round(s.pxOf(x)) + 4));
+    return { x: s.trainX, train: px(s.trainX), tunnel: px(m), open: px(1000) };
+  }, mid);
+  assert.deepEqual(seen.train.slice(0, 3), [0xd6, 0x27, 0x28], `the train's red at ${seen.x} m`);
+  assert.deepEqual(seen.tunnel.slice(0, 3), [0xcd, 0xc8, 0xbe], 'the tunnel shaded');
+  assert.notDeepEqual(seen.open.slice(0, 3), [0xcd, 0xc8, 0xbe], 'open track not shaded');
+  // A scenario without a line hides it again.
+  assert.equal((await server.post('/api/scenario', base)).status, 200);
+  await waitFor('the scenario back', async () => (await text('#scenario-name')) === base.name);
+  await waitFor('the strip hidden', async () => js(() => document.getElementById('line-strip').hidden));
+});
+
 // The frame rate is the page's own, measured in the direct run; through nginx (its TLS on the same
 // two cores) the same run checks that the stream arrives whole and the page keeps up.
 const smoothName = proxy

@@ -11,6 +11,7 @@ import { num, seconds } from './format.js';
 import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, setupSnapshot, showMessage } from './panels.js';
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
+import { LineStrip } from './line_strip.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -64,6 +65,9 @@ const board = new PlotBoard($('plots'), {
   onReset: () => resetZoom(),
 });
 app.board = board;
+// The line under the train, under the distance plot (line scenarios only).
+const lineStrip = new LineStrip($('plot-x'));
+app.lineStrip = lineStrip;
 
 function setRange(t0, t1) {
   if (!(t1 > t0)) return;
@@ -160,6 +164,7 @@ function frame(now) {
   lastKey = key;
   const a = performance.now();
   board.render(t0, t1, src);
+  if (lineStrip.line) lineStrip.setTrain(store.length ? store.at('x', store.length - 1) : NaN);
   stats.renderMs = performance.now() - a;
   stats.maxRenderMs = Math.max(stats.maxRenderMs, stats.renderMs);
   stats.redraws++;
@@ -335,9 +340,12 @@ async function refreshGainSchema() {
 }
 
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
-function applyFullState(s) {
+function applyFullState(s, fromRest = false) {
   app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
   app.modes = s.modes || [];
+  // GET /api/state carries the line's profile; the WebSocket hello's state does not (null), so a
+  // hello asks for it (refreshLine).
+  if (fromRest) lineStrip.setLine(s.line);
   setText('scenario-name', s.scenario);
   document.title = `hstsim: ${s.scenario}`;
   app.faults = s.faults || [];
@@ -352,9 +360,15 @@ function applyFullState(s) {
   scenarioPanel.refresh();
 }
 
+async function refreshLine() {
+  try {
+    lineStrip.setLine((await getJson('api/state')).line);
+  } catch { /* the next hello refreshes */ }
+}
+
 async function refreshAll() {
   try {
-    applyFullState(await getJson('api/state'));
+    applyFullState(await getJson('api/state'), true);
   } catch { /* the next hello or event refreshes */ }
 }
 
@@ -413,6 +427,7 @@ conn.addEventListener('message', (ev) => {
       liveBeforeHistory = [];
       refreshGainSchema();
       applyFullState(msg.state);
+      refreshLine();
       refreshEvents();
       break;
     case 'history':
