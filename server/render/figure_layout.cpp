@@ -104,6 +104,21 @@ int widest(FontAtlas& fonts, int px, const std::vector<std::string>& labels) {
   return w;
 }
 
+/// The ticks of a horizontal axis from lo to hi drawn over plot_width px (the time axis, the
+/// profile strip's km axis): as many as fit with their labels apart by at least three gaps
+/// (one tick per 100 px at scale 1 to start with, fewer until the widest label fits). Compact
+/// figures draw no labels and keep the first choice. Needs L's scale, compact, tick_px and gap.
+AxisTicks fit_ticks(double lo, double hi, double plot_width, const FigureLayout& L, FontAtlas& fonts) {
+  AxisTicks ticks;
+  for (double target = std::max(2.0, plot_width / (100.0 * L.scale)); target >= 1.0; target -= 1.0) {
+    ticks = make_ticks(lo, hi, nice_step(lo, hi, target));
+    if (L.compact) break;
+    const double spacing = ticks.step / (hi - lo) * plot_width;
+    if (widest(fonts, L.tick_px, ticks.labels) + 3 * L.gap <= spacing) break;
+  }
+  return ticks;
+}
+
 /// The y range and ticks of one panel, once its height is known.
 void scale_panel(const Panel& panel, PanelLayout& pl, double t0, double t1, double target) {
   ValueRange range;
@@ -125,8 +140,8 @@ void scale_panel(const Panel& panel, PanelLayout& pl, double t0, double t1, doub
 }
 
 /// The profile strip's axes: km from the first section's start to the last one's end, ticks as
-/// many as fit, the elevation with a margin so that the line never runs along the frame.
-void scale_profile(const LineProfile& lp, FigureLayout& L, FontAtlas& fonts, double s) {
+/// many as fit (as the time axis's), the elevation with a margin so that the line never runs along the frame.
+void scale_profile(const LineProfile& lp, FigureLayout& L, FontAtlas& fonts) {
   L.km0 = lp.sections.front().from_km;
   L.km1 = lp.sections.back().to_km;
   const std::vector<double> z = profile_elevations(lp);
@@ -138,13 +153,7 @@ void scale_profile(const LineProfile& lp, FigureLayout& L, FontAtlas& fonts, dou
   for (const ProfileSection& sec : lp.sections) vmax = std::max(vmax, sec.speed_limit_kmh);
   // The highest limit a little under the top edge, at a round number.
   L.speed_max_kmh = vmax > 0 ? std::ceil(vmax * 1.15 / 50.0) * 50.0 : 1.0;
-  const double w = L.profile.width();
-  for (double target = std::max(2.0, w / (100.0 * s)); target >= 1.0; target -= 1.0) {
-    L.km_ticks = make_ticks(L.km0, L.km1, nice_step(L.km0, L.km1, target));
-    if (L.compact) break;
-    const double spacing = L.km_ticks.step / (L.km1 - L.km0) * w;
-    if (widest(fonts, L.tick_px, L.km_ticks.labels) + 3 * L.gap <= spacing) break;
-  }
+  L.km_ticks = fit_ticks(L.km0, L.km1, L.profile.width(), L, fonts);
 }
 
 }  // namespace
@@ -270,21 +279,14 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
     L.profile.x0 = L.profile_header.x0 = x0;
     L.profile.x1 = L.profile_header.x1 = x1;
     if (L.profile_header.height() == 0) L.profile_header = {};
-    scale_profile(*f.profile, L, fonts, s);
+    scale_profile(*f.profile, L, fonts);
   }
   L.mode_strip.x0 = L.fault_strip.x0 = x0;
   L.mode_strip.x1 = L.fault_strip.x1 = x1;
   if (L.mode_strip.height() == 0) L.mode_strip = {};
   if (L.fault_strip.height() == 0) L.fault_strip = {};
 
-  // Time ticks: as many as fit with their labels apart by at least two gaps.
-  const double plot_w = x1 - x0;
-  for (double target = std::max(2.0, plot_w / (100.0 * s)); target >= 1.0; target -= 1.0) {
-    L.x_ticks = make_ticks(f.t0, f.t1, nice_step(f.t0, f.t1, target));
-    if (L.compact) break;
-    const double spacing = L.x_ticks.step / (f.t1 - f.t0) * plot_w;
-    if (widest(fonts, L.tick_px, L.x_ticks.labels) + 3 * L.gap <= spacing) break;
-  }
+  L.x_ticks = fit_ticks(f.t0, f.t1, x1 - x0, L, fonts);
   return L;
 }
 

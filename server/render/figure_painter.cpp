@@ -200,36 +200,19 @@ class Painter {
   void panel_frame(std::size_t p) {
     const PanelLayout& pl = L_.panels[p];
     const PixelRect& r = pl.plot;
-    const int w = std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale)));
-    // The frame sits just outside the plot so that it never hides a sample on the edge.
-    out_.fill_rect(r.x0 - w, r.y0 - w, r.x1 + w, r.y0, st_.frame);
-    out_.fill_rect(r.x0 - w, r.y1, r.x1 + w, r.y1 + w, st_.frame);
-    out_.fill_rect(r.x0 - w, r.y0, r.x0, r.y1, st_.frame);
-    out_.fill_rect(r.x1, r.y0, r.x1 + w, r.y1, st_.frame);
+    frame(r);
     if (L_.compact) return;
+    const int w = frame_px();
     for (double v : pl.y_ticks.values) {
       const int y = static_cast<int>(std::floor(L_.y_of(static_cast<int>(p), v)));
       out_.fill_rect(r.x0 - w - L_.tick_len, y, r.x0 - w, y + w, st_.frame);
     }
-    for (double t : L_.x_ticks.values) {
-      const int x = static_cast<int>(std::floor(L_.x_of(t)));
-      out_.fill_rect(x, r.y1 + w, x + w, r.y1 + w + L_.tick_len, st_.frame);
-    }
+    ticks_below(r, L_.x_ticks, [&](double t) { return L_.x_of(t); });
   }
 
   void time_axis() {
-    const PixelRect& r = L_.panels.back().plot;
-    for (std::size_t i = 0; i < L_.x_ticks.values.size(); ++i) {
-      const float x = static_cast<float>(L_.x_of(L_.x_ticks.values[i]));
-      const std::string& label = L_.x_ticks.labels[i];
-      const int w = fonts_.text_width(FontFace::regular, L_.tick_px, label);
-      const float left = std::clamp(x - w * 0.5f, 1.0f, static_cast<float>(L_.width - w - 1));
-      text(FontFace::regular, L_.tick_px, label, left, static_cast<float>(L_.x_labels_baseline), st_.text_muted, Align::left);
-    }
-    std::string title = f_.x_label;
-    if (!L_.x_ticks.multiplier.empty()) title += "  " + L_.x_ticks.multiplier;
-    text(FontFace::regular, L_.label_px, title, (r.x0 + r.x1) * 0.5f, static_cast<float>(L_.x_title_baseline),
-         st_.text, Align::center);
+    axis_labels(L_.x_ticks, [&](double t) { return L_.x_of(t); }, L_.x_labels_baseline);
+    axis_title(f_.x_label, L_.x_ticks, L_.panels.back().plot, L_.x_title_baseline);
   }
 
   /// The line under the train: tunnels shaded over the strip's height, the elevation and the
@@ -237,7 +220,7 @@ class Painter {
   /// with a wedge on top; then the km axis and the legend (not when compact).
   void profile_strip(const LineProfile& lp) {
     const PixelRect& r = L_.profile;
-    const int w = std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale)));
+    const int w = frame_px();
     if (!(st_.plot_background == st_.background)) out_.fill_rect(r.x0, r.y0, r.x1, r.y1, st_.plot_background);
     out_.set_clip(r);
     auto xk = [&](double km) { return static_cast<float>(L_.x_of_km(km)); };
@@ -269,23 +252,14 @@ class Painter {
                    half, st_.train);
     }
     out_.clear_clip();
-    out_.fill_rect(r.x0 - w, r.y0 - w, r.x1 + w, r.y0, st_.frame);
-    out_.fill_rect(r.x0 - w, r.y1, r.x1 + w, r.y1 + w, st_.frame);
-    out_.fill_rect(r.x0 - w, r.y0, r.x0, r.y1, st_.frame);
-    out_.fill_rect(r.x1, r.y0, r.x1 + w, r.y1, st_.frame);
+    frame(r);
     if (L_.compact) return;
-    for (std::size_t i = 0; i < L_.km_ticks.values.size(); ++i) {
-      const int x = static_cast<int>(std::floor(L_.x_of_km(L_.km_ticks.values[i])));
-      out_.fill_rect(x, r.y1 + w, x + w, r.y1 + w + L_.tick_len, st_.frame);
-      const std::string& label = L_.km_ticks.labels[i];
-      const int tw = fonts_.text_width(FontFace::regular, L_.tick_px, label);
-      const float left = std::clamp(static_cast<float>(x) - tw * 0.5f, 1.0f, static_cast<float>(L_.width - tw - 1));
-      text(FontFace::regular, L_.tick_px, label, left, static_cast<float>(L_.km_labels_baseline), st_.text_muted, Align::left);
-    }
-    std::string title = "position along the line [km]";
-    if (!L_.km_ticks.multiplier.empty()) title += "  " + L_.km_ticks.multiplier;
-    text(FontFace::regular, L_.label_px, title, (r.x0 + r.x1) * 0.5f, static_cast<float>(L_.km_title_baseline), st_.text,
-         Align::center);
+    const auto x_of_km = [&](double km) { return L_.x_of_km(km); };
+    ticks_below(r, L_.km_ticks, x_of_km);
+    // The km labels centre on the tick's pixel column (floored), the time labels on the exact
+    // position: kept so, as these strips have always been drawn.
+    axis_labels(L_.km_ticks, [&](double km) { return std::floor(x_of_km(km)); }, L_.km_labels_baseline);
+    axis_title("position along the line [km]", L_.km_ticks, r, L_.km_title_baseline);
     // Legend: what the strip's two scales mean, with the numbers that set them.
     const FontMetrics hm = fonts_.metrics(FontFace::regular, L_.label_px);
     const PixelRect& h = L_.profile_header;
@@ -325,7 +299,7 @@ class Painter {
     const PanelLayout& pl = L_.panels[p];
     const PixelRect& r = pl.plot;
     const FontMetrics tm = fonts_.metrics(FontFace::regular, L_.tick_px);
-    const int w = std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale)));
+    const int w = frame_px();
 
     // Tick labels, vertically centred on their ticks and kept inside the image.
     for (std::size_t i = 0; i < pl.y_ticks.values.size(); ++i) {
@@ -380,6 +354,48 @@ class Painter {
   }
 
   // ---- helpers ------------------------------------------------------------------------------
+
+  /// The frame line's width, px.
+  int frame_px() const { return std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale))); }
+
+  /// The frame of a plot area (a panel, the profile strip): just outside `r` so that it never
+  /// hides a sample on the edge.
+  void frame(const PixelRect& r) {
+    const int w = frame_px();
+    out_.fill_rect(r.x0 - w, r.y0 - w, r.x1 + w, r.y0, st_.frame);
+    out_.fill_rect(r.x0 - w, r.y1, r.x1 + w, r.y1 + w, st_.frame);
+    out_.fill_rect(r.x0 - w, r.y0, r.x0, r.y1, st_.frame);
+    out_.fill_rect(r.x1, r.y0, r.x1 + w, r.y1, st_.frame);
+  }
+
+  /// Tick marks under the frame of `r`, one on the pixel column of each tick value.
+  template <class XOf>
+  void ticks_below(const PixelRect& r, const AxisTicks& ticks, XOf x_of) {
+    const int w = frame_px();
+    for (double v : ticks.values) {
+      const int x = static_cast<int>(std::floor(x_of(v)));
+      out_.fill_rect(x, r.y1 + w, x + w, r.y1 + w + L_.tick_len, st_.frame);
+    }
+  }
+
+  /// The tick labels of a horizontal axis, each centred on x_of(value) and kept inside the image.
+  template <class XOf>
+  void axis_labels(const AxisTicks& ticks, XOf x_of, int baseline) {
+    for (std::size_t i = 0; i < ticks.values.size(); ++i) {
+      const float x = static_cast<float>(x_of(ticks.values[i]));
+      const std::string& label = ticks.labels[i];
+      const int w = fonts_.text_width(FontFace::regular, L_.tick_px, label);
+      const float left = std::clamp(x - w * 0.5f, 1.0f, static_cast<float>(L_.width - w - 1));
+      text(FontFace::regular, L_.tick_px, label, left, static_cast<float>(baseline), st_.text_muted, Align::left);
+    }
+  }
+
+  /// A horizontal axis's title (with the ticks' multiplier, if any) centred under `r`.
+  void axis_title(std::string title, const AxisTicks& ticks, const PixelRect& r, int baseline) {
+    if (!ticks.multiplier.empty()) title += "  " + ticks.multiplier;
+    text(FontFace::regular, L_.label_px, title, (r.x0 + r.x1) * 0.5f, static_cast<float>(baseline), st_.text,
+         Align::center);
+  }
 
   /// The title, else its part before " — " (name — description), else cut with an ellipsis.
   std::string fitted_title() {
@@ -446,7 +462,7 @@ class Painter {
   }
 
   void caption(const char* what, const PixelRect& row, const FontMetrics& m) {
-    const int w = std::max(1, static_cast<int>(std::lround(st_.frame_width * L_.scale)));
+    const int w = frame_px();
     const float base = static_cast<float>(row.y0 + std::min(row.height(), (m.line_height + 2)) / 2 + (m.ascent - m.descent) / 2);
     text(FontFace::regular, L_.small_px, what, static_cast<float>(row.x0 - w - L_.tick_len - L_.gap), base,
          st_.text_muted, Align::right);
