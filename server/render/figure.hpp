@@ -63,6 +63,16 @@ struct LineProfile {
   double train_km = std::numeric_limits<double>::quiet_NaN();  // the head at the window's end; NaN: not drawn
 };
 
+/// One entry of the figure-wide legend: the runs of a comparison, each drawn in its own colour in
+/// several panels, named once in a row under the title.
+struct LegendEntry {
+  std::string label;  // e.g. "pid" or "pid (diverged at 812.3 s)"
+  int color = 0;      // index into the theme's palette
+  /// Drawn dashed; the print theme dashes every second entry anyway, as it does every second
+  /// series of a panel (so entry k matches series k of the panels it names).
+  bool dashed = false;
+};
+
 struct Figure {
   std::string title;              // e.g. the scenario name
   double t0 = 0.0, t1 = 0.0;      // s, the time window shown (t1 > t0)
@@ -70,6 +80,8 @@ struct Figure {
   std::vector<Interval> intervals;
   std::string x_label = "t [s]";
   std::optional<LineProfile> profile;  // the line strip under the time axis, when the run follows a line
+  /// The row under the title naming the compared runs (empty: no row, the layout as without it).
+  std::vector<LegendEntry> legend;
 };
 
 enum class Theme { light, print };

@@ -68,6 +68,35 @@ void validate(const Figure& f, const RenderOptions& o) {
              " times but " + std::to_string(s.v.size()) + " values");
   }
   if (f.profile) validate_profile(*f.profile, fail);
+  for (std::size_t i = 0; i < f.legend.size(); ++i)
+    if (f.legend[i].color < 0) fail("legend entry " + std::to_string(i) + " (" + f.legend[i].label + ") has no colour");
+}
+
+/// The legend's entries side by side, centred over the plots (from their left edge when they do
+/// not fit): a swatch, a gap, the label, a separator. The swatch geometry is the panels' legends'.
+void place_legend(const Figure& f, FigureLayout& L, FontAtlas& fonts, int x0, int x1) {
+  const FontMetrics hm = fonts.metrics(FontFace::regular, L.label_px);
+  const int swatch = static_cast<int>(std::lround(22.0 * L.scale));
+  const int sep = static_cast<int>(std::lround(2 * L.gap + 4.0 * L.scale));
+  std::vector<int> label_w;
+  int total = 0;
+  for (const LegendEntry& e : f.legend) {
+    label_w.push_back(fonts.text_width(FontFace::regular, L.tick_px, e.label));
+    total += swatch + L.gap + label_w.back() + sep;
+  }
+  total -= sep;
+  int x = std::max(x0, (x0 + x1 - total) / 2);
+  L.legend.x0 = x0;
+  L.legend.x1 = x1;
+  L.legend_baseline = L.legend.y0 + hm.ascent;
+  const int mid = L.legend_baseline - static_cast<int>(std::lround(hm.ascent * 0.35));
+  const int half = std::max(1, static_cast<int>(std::lround(L.line_width * 1.3f * 0.5f)));
+  for (std::size_t i = 0; i < f.legend.size(); ++i) {
+    L.legend_swatches.push_back({x, mid - half, x + swatch, mid + half});
+    x += swatch + L.gap;
+    L.legend_label_x.push_back(x);
+    x += label_w[i] + sep;
+  }
 }
 
 /// Greedy interval colouring: each fault goes to the first lane free at its start.
@@ -198,6 +227,11 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
       L.title = {0, y, o.width, y + title_m.line_height};
       y = L.title.y1 + L.gap;
     }
+    L.legend = {};
+    if (!compact && !f.legend.empty()) {
+      L.legend = {0, y, 0, y + label_m.line_height};
+      y = L.legend.y1 + L.gap;
+    }
     const int strip_row = compact ? 3 : small_m.line_height + 2;
     L.mode_strip = {};
     L.fault_strip = {};
@@ -281,6 +315,7 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
     if (L.profile_header.height() == 0) L.profile_header = {};
     scale_profile(*f.profile, L, fonts);
   }
+  if (L.legend.height() > 0) place_legend(f, L, fonts, x0, x1);
   L.mode_strip.x0 = L.fault_strip.x0 = x0;
   L.mode_strip.x1 = L.fault_strip.x1 = x1;
   if (L.mode_strip.height() == 0) L.mode_strip = {};

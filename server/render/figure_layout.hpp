@@ -47,6 +47,13 @@ struct FigureLayout {
   int pad = 10, gap = 4, tick_len = 5;                           // px
   float line_width = 1.5f;                                       // px, the curves
   PixelRect title;        // the figure title's row (empty when there is no title)
+  /// The figure-wide legend's row under the title (empty without Figure::legend, or compact),
+  /// and per entry the box of its swatch (a line along the box's middle, rows y0..y1-1) and the x where
+  /// its label starts; the labels' baseline is legend_baseline.
+  PixelRect legend;
+  std::vector<PixelRect> legend_swatches;
+  std::vector<int> legend_label_x;
+  int legend_baseline = 0;  // px
   PixelRect mode_strip;   // the row of mode blocks above the panels (empty without modes)
   PixelRect fault_strip;  // the fault lanes under it (empty without faults)
   int fault_lanes = 0;

@@ -29,6 +29,7 @@ class Painter {
       text(FontFace::bold, L_.title_px, fitted_title(), L_.width * 0.5f,
            static_cast<float>(L_.title.y0 + fonts_.metrics(FontFace::bold, L_.title_px).ascent), st_.text,
            Align::center);
+    if (!L_.legend.empty()) legend();
     time_axis();
     for (std::size_t p = 0; p < L_.panels.size(); ++p) panel_text(p);
   }
@@ -291,6 +292,21 @@ class Painter {
       const int tw = fonts_.text_width(FontFace::regular, L_.small_px, st.name);
       const float left = std::clamp(sx + L_.gap, static_cast<float>(r.x0 + 2), static_cast<float>(r.x1 - tw - 2));
       text(FontFace::regular, L_.small_px, st.name, left, static_cast<float>(r.y1 - m.descent - 2), st_.text, Align::left);
+    }
+  }
+
+  /// The figure-wide legend (the compared runs): the swatches and labels where the layout put them.
+  void legend() {
+    for (std::size_t i = 0; i < f_.legend.size(); ++i) {
+      const LegendEntry& e = f_.legend[i];
+      const PixelRect& sw = L_.legend_swatches[i];
+      const float mid = static_cast<float>(sw.y0 + sw.y1) * 0.5f;
+      const bool dash = e.dashed || (st_.dash_odd_series && i % 2 == 1);
+      out_.segment({static_cast<float>(sw.x0), mid}, {static_cast<float>(sw.x1), mid}, L_.line_width * 1.3f,
+                   st_.palette[static_cast<std::size_t>(e.color) % st_.palette.size()],
+                   dash ? static_cast<float>(6.0 * L_.scale) : 0.0f);
+      text(FontFace::regular, L_.tick_px, e.label, static_cast<float>(L_.legend_label_x[i]),
+           static_cast<float>(L_.legend_baseline), st_.text, Align::left);
     }
   }
 

@@ -121,11 +121,37 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
         break;
       }
   }
+  const bool comparing = !c.compared.empty();
+  // A comparison: the panels that draw every run, one series per run in the run's colour (the
+  // legend names them, so the series carry no label of their own).
+  auto every_run = [&](Panel& panel, const std::vector<double>& primary,
+                       std::vector<double> ComparedTrack::*column, double scale) {
+    panel.series.push_back(make_series("", c.t, primary, w, scale, compared_run_color(0), false));
+    for (std::size_t i = 0; i < c.compared.size(); ++i) {
+      const ComparedTrack& r = c.compared[i];
+      panel.series.push_back(make_series("", r.t, r.*column, window(r.t, from, to), scale, compared_run_color(i + 1), false));
+    }
+  };
+  if (comparing) {
+    auto entry = [](const std::string& name, double diverged_at, std::size_t i) {
+      std::string label = name;
+      if (std::isfinite(diverged_at)) {
+        char buf[64];
+        std::snprintf(buf, sizeof buf, " (diverged at %.1f s)", diverged_at);
+        label += buf;
+      }
+      return LegendEntry{label, compared_run_color(i), false};
+    };
+    f.legend.push_back(entry(c.run_name, c.run_diverged_at, 0));
+    for (std::size_t i = 0; i < c.compared.size(); ++i)
+      f.legend.push_back(entry(c.compared[i].name, c.compared[i].diverged_at, i + 1));
+  }
+  const std::string primary = comparing ? " (" + c.run_name + ")" : "";
   for (TrackPanel p : panels) {
     Panel panel;
     switch (p) {
       case TrackPanel::distance:
-        panel.title = "position";
+        panel.title = "position" + primary;
         panel.y_label = "x [km]";
         panel.series.push_back(make_series("x (train)", c.t, c.x, w, 1e-3, 0, false));
         panel.series.push_back(make_series("xₘ (reference)", c.t, c.xm, w, 1e-3, 1, true));
@@ -133,21 +159,28 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
       case TrackPanel::error:
         panel.title = "position tracking error";
         panel.y_label = "e [m]";
-        panel.series.push_back(make_series("e = x − xₘ", c.t, c.e, w, 1.0, 0, false));
+        if (comparing) every_run(panel, c.e, &ComparedTrack::e, 1.0);
+        else panel.series.push_back(make_series("e = x − xₘ", c.t, c.e, w, 1.0, 0, false));
         break;
       case TrackPanel::speed_error:
         panel.title = "speed tracking error";
         panel.y_label = "eᵥ [m/s]";
-        panel.series.push_back(make_series("eᵥ = v − vₘ", c.t, c.ev, w, 1.0, 0, false));
+        if (comparing) every_run(panel, c.ev, &ComparedTrack::ev, 1.0);
+        else panel.series.push_back(make_series("eᵥ = v − vₘ", c.t, c.ev, w, 1.0, 0, false));
         break;
       case TrackPanel::force:
         panel.title = "traction force";
         panel.y_label = "F [kN]";
+        if (comparing) {
+          panel.title = "traction force F (all motors, delivered)";
+          every_run(panel, c.F, &ComparedTrack::F, 1e-3);
+          break;
+        }
         panel.series.push_back(make_series("F (all motors, delivered)", c.t, c.F, w, 1e-3, 0, false));
         panel.series.push_back(make_series("ν₀ (command per motor)", c.t, c.nu0, w, 1e-3, 1, false));
         break;
       case TrackPanel::healthy:
-        panel.title = "healthy motors";
+        panel.title = "healthy motors" + primary;
         panel.y_label = "kν [motors]";
         panel.series.push_back(make_series("kν (true)", c.t, c.healthy_true, w, 1.0, 2, false));
         panel.series.push_back(make_series("k̂ν = 1/ρ̂ (estimate)", c.t, c.healthy_est, w, 1.0, 3, true));

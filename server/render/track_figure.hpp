@@ -4,6 +4,7 @@
 // the scenario's modes and faults marked. The only part of the renderer that reads engine types.
 
 #include <cstddef>
+#include <limits>
 #include <optional>
 #include <string>
 #include <vector>
@@ -20,6 +21,18 @@ struct TrackColumnSet {
   bool x = false, xm = false, e = false, ev = false, F = false, nu0 = false, health = false;
 };
 TrackColumnSet track_panel_columns(const std::vector<TrackPanel>& panels);
+
+/// A run compared with the primary one (a comparison's second and later runs): the columns of
+/// the panels that draw every run (error, speed_error, force), on its own time column (a run that
+/// diverged ends early). A column has t's length, or is empty when not recorded.
+struct ComparedTrack {
+  std::string name;        // the run's name in the comparison, e.g. "pid"
+  std::vector<double> t;   // s, non-decreasing
+  std::vector<double> e;   // m
+  std::vector<double> ev;  // m/s
+  std::vector<double> F;   // N
+  double diverged_at = std::numeric_limits<double>::quiet_NaN();  // s; NaN: it did not
+};
 
 /// Columns of one run sharing the time column `t`: every step (hstsim snapshot) or decimated
 /// (the server's history store). A column has t's length, or is empty when it was not recorded
@@ -40,6 +53,12 @@ struct TrackColumns {
   /// The line the run follows (Scenario::line); the train's position on it is x at the window's
   /// end (line_profile()).
   std::optional<LineProfile> profile;
+  /// A comparison: the primary run's name and when it diverged (NaN: it did not), and the other
+  /// runs, drawn beside it in the error, speed_error and force panels and named in a legend.
+  /// Empty `compared`: one run, drawn as always.
+  std::string run_name;
+  double run_diverged_at = std::numeric_limits<double>::quiet_NaN();
+  std::vector<ComparedTrack> compared;
 
   void reserve(std::size_t n, const TrackColumnSet& which);
   /// One row of the columns in `which` (the health values only when which.health).
@@ -52,7 +71,15 @@ struct TrackColumns {
 /// otherwise). Only the samples in the window (and one on each side) are copied. Units on the
 /// plot: km for positions, kN for forces, the columns' units otherwise. With a profile, the
 /// train's position on it is the last recorded x at or before `to`.
+/// With compared runs, the error, speed_error and force panels draw one curve per run (the
+/// force panel F only, no ν₀), run i in palette colour compared_run_color(i), and the figure's
+/// legend names the runs (with "diverged at T s" for one that did); the distance and healthy
+/// panels draw the primary run, named in their titles.
 Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPanel>& panels, double from, double to);
+
+/// The palette index of run i of a comparison (0 = the primary): the primary keeps the colour of
+/// a single run's curves (0); the others skip colour 1, the reference's and ν₀'s.
+inline int compared_run_color(std::size_t run) { return run == 0 ? 0 : static_cast<int>(run) + 1; }
 
 /// The scenario's modes over [0, end) and its faults (clipped to `end`, s), as intervals.
 /// A mode is named by what differs from the first mode: "tunnel" (larger quadratic resistance

@@ -9,6 +9,7 @@ target_link_libraries(hstsim_test_png PUBLIC hstsim_render PNG::PNG PRIVATE hsts
 add_executable(render_tests
   axis_ticks_test.cpp
   column_decimation_test.cpp
+  compare_figure_test.cpp
   curve_placement_test.cpp
   golden_image_test.cpp
   marker_series_test.cpp
