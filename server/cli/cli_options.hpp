@@ -45,6 +45,7 @@ struct SnapshotOptions {
   std::string theme = "light";
   std::string panels;                   // comma list, empty = default
   std::optional<double> from, to;       // s
+  std::vector<std::string> compare;     // controller kinds side by side (replaces the file's compare)
 };
 
 struct BatchOptions {

@@ -91,6 +91,10 @@ int main(int argc, char** argv) {
   snap_cmd->add_option("--panels", snap.panels, "comma-separated panels: distance,error,speed_error,force,healthy");
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
+  snap_cmd->add_option("--compare", snap.compare,
+                       "controllers side by side, e.g. adaptive,fixed_gain,pid: every run in the error, speed_error and force panels")
+      ->delimiter(',')
+      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
 
   BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand(

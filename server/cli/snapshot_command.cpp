@@ -1,9 +1,11 @@
 // hstsim snapshot: run a scenario headless, recording every step (snapshot::record_track), and
 // render the track plot to PNG off-screen. This file checks the arguments and wires the pieces.
+// A comparison ("compare" in the file, or --compare) records each run alone, one after the other
+// (snapshot::record_comparison), and draws them all.
 //
 // Exit status: 2 for bad arguments or a bad scenario (one line naming the field, nothing
 // written); 1 when no renderer can be created or drawing fails (nothing written), or when the
-// run diverged (the plot up to the divergence is written, marked "diverged", as `hstsim run`
+// run (in a comparison: any run) diverged (the plot up to the divergence is written, marked "diverged", as `hstsim run`
 // writes its trace); 0 otherwise. The PNG appears atomically: written to a temporary file in the
 // same directory, then renamed over --out.
 
@@ -16,8 +18,10 @@
 #include <string>
 
 #include "server/cli/cli_options.hpp"
+#include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
 #include "server/render/renderer.hpp"
 #include "server/render/track_figure.hpp"
 #include "server/snapshot/atomic_file.hpp"
@@ -37,7 +41,7 @@ class BadArgument : public std::runtime_error {
 };
 
 struct Request {
-  Scenario scenario;
+  std::vector<snapshot::NamedScenario> runs;  // one unnamed run, or a comparison's (the first the primary)
   std::vector<render::TrackPanel> panels;
   render::RenderOptions render;
   double from = 0.0, to = 0.0;  // s
@@ -72,17 +76,28 @@ Request prepare(const SnapshotOptions& o) {
   if (!std::filesystem::is_directory(dir, ec)) throw BadArgument("--out", "the directory " + dir.string() + " does not exist");
   if (access(dir.c_str(), W_OK) != 0) throw BadArgument("--out", "the directory " + dir.string() + " is not writable");
 
-  r.scenario = codec::load_scenario(o.scenario);
-  const double duration = r.scenario.duration;
+  // The file is read once; a comparison's runs differ only in their controllers.
+  const nlohmann::json file = codec::scenario_source_json(o.scenario);
+  if (auto compared = codec::compared_runs_from_json(file, o.compare)) {
+    for (codec::ComparedRun& c : *compared) r.runs.push_back({c.name, std::move(c.scenario)});
+  } else {
+    r.runs.push_back({"", codec::scenario_from_json(file)});
+  }
+  const Scenario& base = r.runs.front().scenario;
+  const double duration = base.duration;
   r.from = o.from.value_or(0.0);
   r.to = o.to.value_or(duration);
   if (!std::isfinite(r.from) || r.from < 0.0) throw BadArgument("--from", "must be a time >= 0 s");
   if (r.from >= duration) throw BadArgument("--from", seconds(r.from) + " is not before the end of the run (" + seconds(duration) + ")");
   if (!std::isfinite(r.to) || r.to <= r.from) throw BadArgument("--to", "must be later than --from (" + seconds(r.from) + ")");
   if (r.to > duration) throw BadArgument("--to", seconds(r.to) + " is beyond the end of the run (" + seconds(duration) + ")");
-  if ((r.to - r.from) / r.scenario.dt > snapshot::kMaxRecordedSteps)
-    throw BadArgument(o.to ? "--to" : "--from", "the window holds " + std::to_string(static_cast<long long>((r.to - r.from) / r.scenario.dt)) +
-                                                   " steps, more than the 50 million a snapshot records; narrow it");
+  const double steps = (r.to - r.from) / base.dt;
+  const double runs = static_cast<double>(r.runs.size());
+  if (steps * runs > snapshot::kMaxRecordedSteps) {
+    const std::string held = std::to_string(static_cast<long long>(steps)) + " steps" +
+                             (r.runs.size() > 1 ? " for each of " + std::to_string(r.runs.size()) + " runs" : "");
+    throw BadArgument(o.to ? "--to" : "--from", "the window holds " + held + ", more than the 50 million a snapshot records; narrow it");
+  }
   return r;
 }
 
@@ -109,18 +124,24 @@ int snapshot_command(const SnapshotOptions& o) {
     return 1;
   }
 
-  SimStatus status;
+  std::vector<SimStatus> status;  // per run recorded
   std::vector<std::uint8_t> png;
   try {
-    const snapshot::TrackRecording rec = snapshot::record_track(r.scenario, r.panels, r.from, r.to);
+    snapshot::ComparisonRecording rec;
+    if (r.runs.size() == 1) {
+      rec.primary = snapshot::record_track(r.runs.front().scenario, r.panels, r.from, r.to);
+      rec.status = {rec.primary.status};
+    } else {
+      rec = snapshot::record_comparison(r.runs, r.panels, r.from, r.to);
+    }
     status = rec.status;
-    const render::Figure figure = render::build_track_figure(rec.columns, r.panels, r.from, r.to);
+    const render::Figure figure = render::build_track_figure(rec.primary.columns, r.panels, r.from, r.to);
     png = renderer->render_png(figure, r.render);
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "hstsim snapshot: render failed: %s\n", e.what());
     return 1;
   } catch (const std::bad_alloc&) {
-    std::fprintf(stderr, "hstsim snapshot: out of memory recording %s (narrow --from/--to)\n", r.scenario.name.c_str());
+    std::fprintf(stderr, "hstsim snapshot: out of memory recording %s (narrow --from/--to)\n", r.runs.front().scenario.name.c_str());
     return 1;
   }
   try {
@@ -129,12 +150,15 @@ int snapshot_command(const SnapshotOptions& o) {
     std::fprintf(stderr, "hstsim snapshot: --out: %s\n", e.what());
     return 1;
   }
-  if (status.state == RunState::diverged) {
-    std::fprintf(stderr, "hstsim snapshot: %s diverged at t = %.6g s: %s (plotted up to there)\n", r.scenario.name.c_str(),
-                 status.t, status.reason.c_str());
-    return 1;
+  bool diverged = false;
+  for (std::size_t i = 0; i < status.size(); ++i) {
+    if (status[i].state != RunState::diverged) continue;
+    diverged = true;
+    const std::string who = r.runs[i].scenario.name + (r.runs[i].name.empty() ? "" : " (run " + r.runs[i].name + ")");
+    std::fprintf(stderr, "hstsim snapshot: %s diverged at t = %.6g s: %s (plotted up to there)\n", who.c_str(), status[i].t,
+                 status[i].reason.c_str());
   }
-  return 0;
+  return diverged ? 1 : 0;
 }
 
 }  // namespace hstsim::cli

@@ -121,7 +121,11 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
         break;
       }
   }
-  const bool comparing = !c.compared.empty();
+  // Only the error, speed_error and force panels draw every run: without one of them the figure
+  // is the primary run's alone (no legend naming runs that are not drawn).
+  const bool comparing = !c.compared.empty() && std::any_of(panels.begin(), panels.end(), [](TrackPanel p) {
+    return p == TrackPanel::error || p == TrackPanel::speed_error || p == TrackPanel::force;
+  });
   // A comparison: the panels that draw every run, one series per run in the run's colour (the
   // legend names them, so the series carry no label of their own).
   auto every_run = [&](Panel& panel, const std::vector<double>& primary,

@@ -74,7 +74,8 @@ struct TrackColumns {
 /// With compared runs, the error, speed_error and force panels draw one curve per run (the
 /// force panel F only, no ν₀), run i in palette colour compared_run_color(i), and the figure's
 /// legend names the runs (with "diverged at T s" for one that did); the distance and healthy
-/// panels draw the primary run, named in their titles.
+/// panels draw the primary run, named in their titles. Without one of the three panels, the
+/// figure is the primary run's alone, as without compared runs.
 Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPanel>& panels, double from, double to);
 
 /// The palette index of run i of a comparison (0 = the primary): the primary keeps the colour of

@@ -1,5 +1,8 @@
 #include "server/snapshot/track_recording.hpp"
 
+#include <algorithm>
+#include <stdexcept>
+
 namespace hstsim::snapshot {
 
 TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to) {
@@ -35,6 +38,35 @@ TrackRecording record_track(const Scenario& scenario, const std::vector<render::
   c.title = scenario.name;
   if (!scenario.description.empty()) c.title += " — " + scenario.description;
   return r;
+}
+
+ComparisonRecording record_comparison(const std::vector<NamedScenario>& runs, const std::vector<render::TrackPanel>& panels,
+                                      double from, double to) {
+  if (runs.empty()) throw std::invalid_argument("a comparison needs at least one run");
+  ComparisonRecording out;
+  out.primary = record_track(runs.front().scenario, panels, from, to);
+  out.status.push_back(out.primary.status);
+  render::TrackColumns& c = out.primary.columns;
+  c.run_name = runs.front().name;
+  if (out.primary.status.state == RunState::diverged) c.run_diverged_at = out.primary.status.t;
+  // The others draw only in these panels: record nothing else of them.
+  std::vector<render::TrackPanel> drawn;
+  for (render::TrackPanel p : panels)
+    if (p == render::TrackPanel::error || p == render::TrackPanel::speed_error || p == render::TrackPanel::force)
+      drawn.push_back(p);
+  for (std::size_t i = 1; i < runs.size() && !drawn.empty(); ++i) {
+    TrackRecording r = record_track(runs[i].scenario, drawn, from, to);
+    render::ComparedTrack track;
+    track.name = runs[i].name;
+    track.t = std::move(r.columns.t);
+    track.e = std::move(r.columns.e);
+    track.ev = std::move(r.columns.ev);
+    track.F = std::move(r.columns.F);
+    if (r.status.state == RunState::diverged) track.diverged_at = r.status.t;
+    c.compared.push_back(std::move(track));
+    out.status.push_back(r.status);
+  }
+  return out;
 }
 
 }  // namespace hstsim::snapshot

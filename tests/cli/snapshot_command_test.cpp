@@ -111,5 +111,65 @@ TEST_F(SnapshotCommand, ABadScenarioFileNamesItsField) {
   EXPECT_FALSE(fs::exists(out()));
 }
 
+/// The pixels of the palette's colours 2 and 3 (the second and third runs of a comparison).
+std::pair<int, int> compared_run_pixels(const Image& img) {
+  const ThemeStyle& st = theme_style(Theme::light);
+  int green = 0, purple = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      green += img.at(x, y) == st.palette[2];
+      purple += img.at(x, y) == st.palette[3];
+    }
+  return {green, purple};
+}
+
+TEST_F(SnapshotCommand, AComparisonDrawsEveryRun) {
+  const std::string common = " --to 30 --width 640 --height 400 --panels error,force --out " + out();
+  Outcome o = run("--scenario paper-case1" + common);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto [green0, purple0] = compared_run_pixels(read_png(out()));
+  EXPECT_EQ(green0 + purple0, 0) << "one run: the colours of compared runs are not used";
+
+  o = run("--scenario paper-case1 --compare adaptive,pid,fixed_gain" + common);
+  ASSERT_EQ(o.status, 0) << o.err;
+  EXPECT_EQ(o.err, "");
+  const auto [green, purple] = compared_run_pixels(read_png(out()));
+  EXPECT_GT(green, 100) << "pid's curves and swatch";
+  EXPECT_GT(purple, 100) << "fixed_gain's curves and swatch";
+
+  // The same from a file's "compare"; --compare replaces the file's list.
+  const fs::path file = dir_ / "cmp.json";
+  std::ofstream(file) << R"({"name": "cmp", "duration": 30, "compare": ["adaptive", {"name": "pid", "kind": "pid"}]})";
+  o = run("--scenario " + file.string() + common);
+  ASSERT_EQ(o.status, 0) << o.err;
+  const auto [green2, purple2] = compared_run_pixels(read_png(out()));
+  EXPECT_GT(green2, 100);
+  EXPECT_EQ(purple2, 0) << "two runs";
+}
+
+TEST_F(SnapshotCommand, AComparisonsMistakesAreNamedAndADivergedRunExitsOne) {
+  const fs::path bad = dir_ / "bad.json";
+  std::ofstream(bad) << R"({"name": "bad", "compare": ["adaptive", "pdi"]})";
+  Outcome o = run("--scenario " + bad.string() + " --out " + out());
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find("compare[1]"), std::string::npos) << o.err;
+  o = run("--scenario paper-case1 --compare adaptive,pdi --out " + out());
+  EXPECT_EQ(o.status, 2) << o.err;
+  EXPECT_NE(o.err.find("--compare"), std::string::npos) << o.err;
+  fs::remove(bad);
+  EXPECT_TRUE(dir_is_empty());
+
+  // Both runs break the base scenario's limit at once (a comparison's entries change only the
+  // controller); the message names each run, and the plot is still written.
+  const fs::path file = dir_ / "diverge.json";
+  std::ofstream(file) << R"({"name": "diverge", "duration": 20, "initial": {"x": -0.5}, "limits": {"max_abs_e": 0.1},
+                            "compare": ["adaptive", "pid"]})";
+  o = run("--scenario " + file.string() + " --width 320 --height 200 --panels error --out " + out());
+  EXPECT_EQ(o.status, 1) << o.err;
+  EXPECT_NE(o.err.find("diverge (run adaptive) diverged at t = 0"), std::string::npos) << o.err;
+  EXPECT_NE(o.err.find("diverge (run pid) diverged at t = 0"), std::string::npos) << o.err;
+  EXPECT_EQ(read_png(out()).width, 320);
+}
+
 }  // namespace
 }  // namespace hstsim::render::test

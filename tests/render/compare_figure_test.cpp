@@ -95,6 +95,13 @@ TEST(CompareFigure, WithoutComparedRunsTheFigureIsTheSingleRunsOne) {
   EXPECT_TRUE(r.layout.legend_swatches.empty());
 }
 
+TEST(CompareFigure, PanelsThatDrawOnlyThePrimaryNameNoRuns) {
+  const Figure f = build_track_figure(three_runs(), {TrackPanel::distance, TrackPanel::healthy}, 0.0, 100.0);
+  EXPECT_TRUE(f.legend.empty()) << "no legend naming runs that are not drawn";
+  EXPECT_EQ(f.panels[0].title, "position");
+  EXPECT_EQ(f.panels[1].title, "healthy motors");
+}
+
 TEST(CompareFigure, EachRunsColourIsWhereItsValuesPutItAndTheLegendSwatchesHaveThem) {
   const TrackColumns c = three_runs();
   const Figure f = build_track_figure(c, kPanels, 0.0, 100.0);

@@ -7,8 +7,13 @@
 
 #include <algorithm>
 
+#include <map>
+
 #include "engine/core/line.hpp"
+#include "engine/runtime/headless_run.hpp"
 #include "paper_cases.hpp"
+#include "server/codec/comparison.hpp"
+#include "server/codec/preset_library.hpp"
 #include "server/render/renderer.hpp"
 #include "png_image.hpp"
 
@@ -153,6 +158,77 @@ TEST(TrackRecording, ADivergedRunIsRecordedUpToThereAndMarked) {
   EXPECT_LE(r.columns.t.back(), r.status.t);
   const auto& iv = r.columns.intervals;
   EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [&](const render::Interval& i) { return i.label == "diverged" && i.t0 == r.status.t; }));
+}
+
+/// paper-case1 for 20 s with adaptive, pid and fixed_gain side by side, as a scenario file has it.
+std::vector<NamedScenario> three_controllers() {
+  nlohmann::json j = codec::scenario_source_json("paper-case1");
+  j["duration"] = 20;
+  j["compare"] = {"adaptive", "pid", "fixed_gain"};
+  std::vector<NamedScenario> runs;
+  auto compared = codec::compared_runs_from_json(j);  // kept: the loop must not range over a temporary's inside
+  for (codec::ComparedRun& r : compared.value()) runs.push_back({r.name, std::move(r.scenario)});
+  return runs;
+}
+
+TEST(TrackRecording, AComparisonRecordsEachRunAsItRunsAlone) {
+  const std::vector<NamedScenario> runs = three_controllers();
+  ASSERT_EQ(runs.size(), 3u);
+  const ComparisonRecording rec = record_comparison(runs, {TrackPanel::distance, TrackPanel::error, TrackPanel::force}, 5.0, 15.0);
+  const render::TrackColumns& c = rec.primary.columns;
+  EXPECT_EQ(c.run_name, "adaptive");
+  ASSERT_EQ(c.compared.size(), 2u);
+  EXPECT_EQ(c.compared[0].name, "pid");
+  EXPECT_EQ(c.compared[1].name, "fixed_gain");
+  ASSERT_EQ(rec.status.size(), 3u);
+  EXPECT_TRUE(c.compared[0].ev.empty()) << "the speed_error panel is not drawn";
+  // Each run's error and force at every recorded step are those of the run by itself, as
+  // `hstsim run --every-steps 1` writes them (run_headless_rows), bit for bit.
+  for (std::size_t k = 0; k < runs.size(); ++k) {
+    std::map<double, std::pair<double, double>> alone;
+    runtime::run_headless_rows(
+        runs[k].scenario,
+        [&](const LightSample& row, const Simulation&) {
+          alone[row.c[LightSample::t]] = {row.c[LightSample::e], row.c[LightSample::F]};
+        },
+        {1, 15.0 + 1e-3});
+    const std::vector<double>& t = k == 0 ? c.t : c.compared[k - 1].t;
+    const std::vector<double>& e = k == 0 ? c.e : c.compared[k - 1].e;
+    const std::vector<double>& F = k == 0 ? c.F : c.compared[k - 1].F;
+    ASSERT_EQ(t.size(), 10002u) << runs[k].name;  // 4.999 .. 15.000 at 1 ms
+    ASSERT_EQ(e.size(), t.size());
+    ASSERT_EQ(F.size(), t.size());
+    for (std::size_t i = 0; i < t.size(); ++i) {
+      const auto it = alone.find(t[i]);
+      ASSERT_NE(it, alone.end()) << runs[k].name << ": t = " << t[i] << " is not a step of the run alone";
+      ASSERT_EQ(e[i], it->second.first) << runs[k].name << " at t = " << t[i];
+      ASSERT_EQ(F[i], it->second.second) << runs[k].name << " at t = " << t[i];
+    }
+  }
+  // The controllers really differ.
+  EXPECT_NE(c.e.back(), c.compared[0].e.back());
+  EXPECT_NE(c.compared[0].e.back(), c.compared[1].e.back());
+}
+
+TEST(TrackRecording, AComparisonWithoutAPanelThatDrawsEveryRunRecordsOnlyThePrimary) {
+  const ComparisonRecording rec = record_comparison(three_controllers(), {TrackPanel::distance}, 0.0, 5.0);
+  EXPECT_TRUE(rec.primary.columns.compared.empty());
+  EXPECT_EQ(rec.status.size(), 1u);
+  EXPECT_THROW(record_comparison({}, {TrackPanel::error}, 0.0, 5.0), std::invalid_argument);
+}
+
+TEST(TrackRecording, ADivergedComparedRunIsNamedWithItsTime) {
+  std::vector<NamedScenario> runs = three_controllers();
+  runs[1].scenario.limits.max_abs_e = 0.1;  // pid: exceeded at once (the initial offset is 0.55 m)
+  const ComparisonRecording rec = record_comparison(runs, {TrackPanel::error}, 0.0, 20.0);
+  EXPECT_EQ(rec.status[1].state, RunState::diverged);
+  const render::ComparedTrack& pid = rec.primary.columns.compared[0];
+  EXPECT_EQ(pid.diverged_at, rec.status[1].t);
+  EXPECT_LE(pid.t.back(), rec.status[1].t);
+  EXPECT_TRUE(std::isnan(rec.primary.columns.run_diverged_at));
+  const render::Figure f = render::build_track_figure(rec.primary.columns, {TrackPanel::error}, 0.0, 20.0);
+  ASSERT_EQ(f.legend.size(), 3u);
+  EXPECT_EQ(f.legend[1].label.rfind("pid (diverged at ", 0), 0u) << f.legend[1].label;
 }
 
 }  // namespace
