@@ -19,7 +19,15 @@ struct GainField {
   double AdaptationGains::*gains_member;                  // a member of ControllerSpec::gains
   std::optional<double> AdaptationGains::*scaled_member;  // a gain that may scale with the train
   std::optional<double> ControllerSpec::*bound_member;    // a designer bound that may be derived
+  unsigned users;  // the controller kinds whose law reads it (bit per ControllerKind)
 };
+
+constexpr unsigned kind_bit(ControllerKind k) { return 1u << static_cast<unsigned>(k); }
+// The adaptive law reads everything but the PID's gains; the fixed-gain law is its backstepping
+// part with every estimate frozen (engine/MODEL.md, "Controller family"); the PID reads only its own three.
+constexpr unsigned kAdaptiveLaw = kind_bit(ControllerKind::adaptive);
+constexpr unsigned kBackstepping = kind_bit(ControllerKind::adaptive) | kind_bit(ControllerKind::fixed_gain);
+constexpr unsigned kPidLaw = kind_bit(ControllerKind::pid);
 
 using C = ControllerSpec;
 using G = AdaptationGains;
@@ -27,32 +35,32 @@ using U = GainUpdate;
 // Units follow from each law with z2 in m/s (engine/MODEL.md): e.g. a_h' = -Gamma_a z2 chi_a
 // makes Gamma_a 1/s^2, rho_h' = -Gamma_m z2 w (w in m/s^2, rho_h in kg) makes it kg s^2/m^2.
 const GainField kFields[] = {
-    {{"r1", "r1", "r₁", "1/s", "backstepping gain on z₁", true, &U::r1}, &C::r1, nullptr, nullptr, nullptr},
-    {{"r2", "r2", "r₂", "1/s", "backstepping gain on z₂", true, &U::r2}, &C::r2, nullptr, nullptr, nullptr},
-    {{"gamma_a", "gains.a", "Γₐ", "1/s^2", "adaptation gain of â", false, &U::gamma_a}, nullptr, &G::a, nullptr, nullptr},
-    {{"gamma_b", "gains.b", "Γ_b", "1/m^2", "adaptation gain of b̂", false, &U::gamma_b}, nullptr, &G::b, nullptr, nullptr},
-    {{"gamma_c", "gains.c", "Γ_c", "s^2/m^4", "adaptation gain of ĉ", false, &U::gamma_c}, nullptr, &G::c, nullptr, nullptr},
+    {{"r1", "r1", "r₁", "1/s", "backstepping gain on z₁", true, &U::r1}, &C::r1, nullptr, nullptr, nullptr, kBackstepping},
+    {{"r2", "r2", "r₂", "1/s", "backstepping gain on z₂", true, &U::r2}, &C::r2, nullptr, nullptr, nullptr, kBackstepping},
+    {{"gamma_a", "gains.a", "Γₐ", "1/s^2", "adaptation gain of â", false, &U::gamma_a}, nullptr, &G::a, nullptr, nullptr, kAdaptiveLaw},
+    {{"gamma_b", "gains.b", "Γ_b", "1/m^2", "adaptation gain of b̂", false, &U::gamma_b}, nullptr, &G::b, nullptr, nullptr, kAdaptiveLaw},
+    {{"gamma_c", "gains.c", "Γ_c", "s^2/m^4", "adaptation gain of ĉ", false, &U::gamma_c}, nullptr, &G::c, nullptr, nullptr, kAdaptiveLaw},
     {{"gamma_theta", "gains.theta", "Γ_θ", "s^2/m^2", "adaptation gain of the slope estimate", false, &U::gamma_theta},
-     nullptr, &G::theta, nullptr, nullptr},
+     nullptr, &G::theta, nullptr, nullptr, kAdaptiveLaw},
     {{"gamma_D", "gains.D", "Γ_D", "s^2/m^2", "adaptation gain of the curvature estimate", false, &U::gamma_D},
-     nullptr, &G::D, nullptr, nullptr},
+     nullptr, &G::D, nullptr, nullptr, kAdaptiveLaw},
     {{"gamma_rho", "gains.rho", "Γ_ρ", "kg s^2/m^2", "adaptation gain of ρ̂ (1/mass)", false, &U::gamma_rho},
-     nullptr, nullptr, &G::rho, nullptr},
+     nullptr, nullptr, &G::rho, nullptr, kAdaptiveLaw},
     {{"gamma_xi", "gains.xi", "Γ_ξ", "N/m", "adaptation gain of ξ̂ (failed force)", false, &U::gamma_xi},
-     nullptr, nullptr, &G::xi, nullptr},
+     nullptr, nullptr, &G::xi, nullptr, kAdaptiveLaw},
     {{"gamma_rho_knu", "gains.rho_knu", "Γ_ρkν", "1/J", "adaptation gain of ρ̂ₖᵥ (1/healthy motors)", false, &U::gamma_rho_knu},
-     nullptr, nullptr, &G::rho_knu, nullptr},
+     nullptr, nullptr, &G::rho_knu, nullptr, kAdaptiveLaw},
     {{"gamma_lambda", "gains.lambda", "Γ_λ", "1/s^2", "adaptation gain of the disturbance bound λ̂", false, &U::gamma_lambda},
-     nullptr, &G::lambda, nullptr, nullptr},
-    {{"k1", "nonlinear_damping.k1", "k₁", "s/m^2", "nonlinear damping, z₂ x₂²", false, &U::k1}, &C::k1, nullptr, nullptr, nullptr},
-    {{"k2", "nonlinear_damping.k2", "k₂", "s^3/m^4", "nonlinear damping, z₂ x₂⁴", false, &U::k2}, &C::k2, nullptr, nullptr, nullptr},
-    {{"eps", "switching.eps", "ε", "m/s", "boundary layer of sat(z₂/ε)", true, &U::eps}, &C::eps, nullptr, nullptr, nullptr},
-    {{"sigma", "sigma", "σ", "1/s", "σ-modification leakage", false, &U::sigma}, &C::sigma, nullptr, nullptr, nullptr},
+     nullptr, &G::lambda, nullptr, nullptr, kAdaptiveLaw},
+    {{"k1", "nonlinear_damping.k1", "k₁", "s/m^2", "nonlinear damping, z₂ x₂²", false, &U::k1}, &C::k1, nullptr, nullptr, nullptr, kBackstepping},
+    {{"k2", "nonlinear_damping.k2", "k₂", "s^3/m^4", "nonlinear damping, z₂ x₂⁴", false, &U::k2}, &C::k2, nullptr, nullptr, nullptr, kBackstepping},
+    {{"eps", "switching.eps", "ε", "m/s", "boundary layer of sat(z₂/ε)", true, &U::eps}, &C::eps, nullptr, nullptr, nullptr, kBackstepping},
+    {{"sigma", "sigma", "σ", "1/s", "σ-modification leakage", false, &U::sigma}, &C::sigma, nullptr, nullptr, nullptr, kAdaptiveLaw},
     {{"delta0", "bounds.delta0", "δ₀", "N", "bound of the unparameterizable terms", false, &U::delta0},
-     nullptr, nullptr, nullptr, &C::delta0},
-    {{"kp", "pid.kp", "k_p", "N/m", "PID baseline, proportional", false, &U::kp}, &C::kp, nullptr, nullptr, nullptr},
-    {{"ki", "pid.ki", "k_i", "N/(m s)", "PID baseline, integral", false, &U::ki}, &C::ki, nullptr, nullptr, nullptr},
-    {{"kd", "pid.kd", "k_d", "N s/m", "PID baseline, derivative", false, &U::kd}, &C::kd, nullptr, nullptr, nullptr},
+     nullptr, nullptr, nullptr, &C::delta0, kBackstepping},
+    {{"kp", "pid.kp", "k_p", "N/m", "PID baseline, proportional", false, &U::kp}, &C::kp, nullptr, nullptr, nullptr, kPidLaw},
+    {{"ki", "pid.ki", "k_i", "N/(m s)", "PID baseline, integral", false, &U::ki}, &C::ki, nullptr, nullptr, nullptr, kPidLaw},
+    {{"kd", "pid.kd", "k_d", "N s/m", "PID baseline, derivative", false, &U::kd}, &C::kd, nullptr, nullptr, nullptr, kPidLaw},
 };
 
 void set_field(ControllerSpec& c, const GainField& f, double v) {
@@ -120,6 +128,25 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
   }
   c = next;
   return std::nullopt;
+}
+
+std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& u) {
+  GainUpdate used;
+  bool any = false;
+  for (const GainField& f : kFields) {
+    const std::optional<double>& v = u.*(f.info.update);
+    if (v && (f.users & kind_bit(kind))) {
+      used.*(f.info.update) = v;
+      any = true;
+    }
+  }
+  // The switching function is the backstepping law's robust term.
+  if (u.switching && (kBackstepping & kind_bit(kind))) {
+    used.switching = u.switching;
+    any = true;
+  }
+  if (!any) return std::nullopt;
+  return used;
 }
 
 const std::vector<GainInfo>& gain_table() {

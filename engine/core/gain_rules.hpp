@@ -10,6 +10,7 @@
 namespace hstsim {
 
 struct ControllerSpec;
+enum class ControllerKind;
 
 /// Range errors of a controller spec; fields are relative to "controller" ("gains.rho").
 std::vector<Error> check_controller(const ControllerSpec& c, int motors);
@@ -18,6 +19,12 @@ std::vector<Error> check_controller(const ControllerSpec& c, int motors);
 /// "gamma_rho"),
 /// `c` is left unchanged.
 std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
+
+/// The part of `update` that a controller of `kind` reads: the PID baseline only kp, ki and kd;
+/// the fixed-gain law the backstepping settings (r1, r2, k1, k2, eps, delta0, switching); the
+/// adaptive law everything but the PID's three. nullopt when it reads none of them. A compared
+/// run in `hstsim serve` takes only its part of a live gain update.
+std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& update);
 
 /// One controller setting that a live gain update may change, and what a display, a schema
 /// or a document needs to know of it.

@@ -8,6 +8,7 @@
 #include <optional>
 #include <string>
 #include <variant>
+#include <vector>
 
 #include "engine/core/command.hpp"
 #include "engine/core/scenario.hpp"
@@ -26,9 +27,21 @@ struct Speed {
   bool max = false;
 };
 
-/// Replace the session's scenario (and reset it, paused).
+/// One controller of a comparison: the scenario with that controller, run on its own copy of
+/// the plant (server/INTERFACES.md, "Comparing controllers").
+struct CompareRun {
+  std::string name;   // [A-Za-z0-9_-]+, unique in its comparison
+  Scenario scenario;  // the loaded scenario with only its controller changed
+  bool operator==(const CompareRun&) const = default;
+};
+
+/// Replace the session's scenario (and reset it, paused). With `compare`, the session steps one
+/// run per entry in lockstep, the first being the primary run every single-run reader sees;
+/// `scenario` is then the scenario they share (its controller is the file's own, before the
+/// entries changed it), kept for the session export.
 struct LoadScenario {
   Scenario scenario;
+  std::vector<CompareRun> compare;
 };
 
 using RunnerCommand = std::variant<Control, Speed, LoadScenario, Command>;

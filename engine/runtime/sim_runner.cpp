@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/gain_rules.hpp"
 #include "engine/core/mode_label.hpp"
 #include "engine/runtime/thread_name.hpp"
 
@@ -49,25 +50,51 @@ std::string fmt(double v) {
   return b;
 }
 
-/// At most `cap` of `in` into `out`: all of them if they fit, else per group the samples where e
-/// is lowest and highest (in time order), so a dashboard still sees every spike.
-void thin_to_peaks(const std::vector<LightSample>& in, std::size_t cap, std::vector<LightSample>& out) {
-  const std::size_t n = in.size();
+/// The rows of `lanes` (each lane row for row at the same times) that a batch keeps: all of them
+/// if they fit in `cap`, else per group the rows where each lane's e is lowest and highest (in
+/// time order), so that a dashboard still sees every run's spikes. One lane keeps at most `cap`.
+void peak_rows(const std::vector<std::vector<LightSample>>& lanes, std::size_t cap, std::vector<std::size_t>& out) {
+  out.clear();
+  const std::size_t n = lanes.front().size();
   if (n <= cap) {
-    out.assign(in.begin(), in.end());
+    for (std::size_t i = 0; i < n; ++i) out.push_back(i);
     return;
   }
-  out.reserve(cap);
   const std::size_t groups = cap / 2;
   for (std::size_t g = 0; g < groups; ++g) {
     const std::size_t a = n * g / groups, z = n * (g + 1) / groups;
-    std::size_t lo = a, hi = a;
-    for (std::size_t i = a; i < z; ++i) {
-      if (in[i].c[LightSample::e] < in[lo].c[LightSample::e]) lo = i;
-      if (in[i].c[LightSample::e] > in[hi].c[LightSample::e]) hi = i;
+    const std::size_t first = out.size();
+    for (const std::vector<LightSample>& in : lanes) {
+      std::size_t lo = a, hi = a;
+      for (std::size_t i = a; i < z; ++i) {
+        if (in[i].c[LightSample::e] < in[lo].c[LightSample::e]) lo = i;
+        if (in[i].c[LightSample::e] > in[hi].c[LightSample::e]) hi = i;
+      }
+      out.push_back(lo);
+      out.push_back(hi);
     }
-    out.push_back(in[std::min(lo, hi)]);
-    if (lo != hi) out.push_back(in[std::max(lo, hi)]);
+    std::sort(out.begin() + static_cast<std::ptrdiff_t>(first), out.end());
+    out.erase(std::unique(out.begin() + static_cast<std::ptrdiff_t>(first), out.end()), out.end());
+  }
+}
+
+LightSample ended_row(double t) {
+  LightSample s;
+  s.c.fill(kNaN);
+  s.c[LightSample::t] = t;
+  return s;
+}
+
+/// Whether an event of one run of a comparison is that run's own (the others share the rest:
+/// the same faults at the same times, the same modes by time).
+bool own_event(const SimEvent& e, const Scenario& sc) {
+  switch (e.kind) {
+    case SimEvent::Kind::diverged:
+    case SimEvent::Kind::finished:
+    case SimEvent::Kind::gains:
+    case SimEvent::Kind::command_error: return true;
+    case SimEvent::Kind::mode: return sc.modes[static_cast<std::size_t>(e.id)].at_position.has_value();
+    default: return false;
   }
 }
 
@@ -77,7 +104,7 @@ constexpr std::size_t kStreamCap = 200000;  // samples kept for dashboards if no
 }  // namespace
 
 SimRunner::SimRunner(Scenario scenario, RunnerOptions options)
-    : opt_(options), clock_(options.clock ? *options.clock : WallClock::steady()), history_(options.history) {
+    : opt_(options), clock_(options.clock ? *options.clock : WallClock::steady()) {
   base_ = std::move(scenario);
   lag_samples_.reserve(kLagSamples);
   reset_simulation();
@@ -123,24 +150,42 @@ std::shared_ptr<const Snapshot> SimRunner::latest() const {
   return snapshot_;
 }
 
-HistoryColumns SimRunner::history(double t0, double t1, std::size_t max_points) const {
+HistoryColumns SimRunner::history(std::size_t run, double t0, double t1, std::size_t max_points) const {
   std::lock_guard lk(mu_);
-  HistoryColumns h = history_.query(t0, t1, max_points);
-  h.xi = xi_size(base_.controller);
+  if (run >= histories_.size()) return {};
+  HistoryColumns h = histories_[run].query(t0, t1, max_points);
+  h.xi = xi_size(compare_.empty() ? base_.controller : compare_[run].scenario.controller);
   return h;
+}
+
+std::vector<std::string> SimRunner::run_names() const {
+  std::lock_guard lk(mu_);
+  std::vector<std::string> names;
+  for (const CompareRun& r : compare_) names.push_back(r.name);
+  return names;
 }
 
 StreamBatch SimRunner::take_stream() {
   StreamBatch b;
   const std::size_t cap = std::max<std::size_t>(opt_.stream_max_samples, 2);
+  std::vector<std::size_t> rows;
   std::lock_guard lk(mu_);
   b.seq = ++stream_seq_;
-  b.xi = xi_size(base_.controller);
-  // Thinned here, under the lock, so that stream_ keeps its capacity: handing the buffer out
-  // would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
-  thin_to_peaks(stream_, cap, b.samples);
-  b.skipped = stream_.size() - b.samples.size();
-  stream_.clear();
+  b.xi = xi_size(compare_.empty() ? base_.controller : compare_.front().scenario.controller);
+  // Thinned here, under the lock, so that the streams keep their capacity: handing the buffers
+  // out would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
+  peak_rows(streams_, cap, rows);
+  auto pick = [&rows](const std::vector<LightSample>& in, std::vector<LightSample>& out) {
+    out.reserve(rows.size());
+    for (std::size_t i : rows) out.push_back(in[i]);
+  };
+  pick(streams_.front(), b.samples);
+  for (std::size_t k = 1; k < streams_.size(); ++k) {
+    b.run_names.push_back(compare_[k].name);
+    pick(streams_[k], b.runs.emplace_back());
+  }
+  b.skipped = streams_.front().size() - b.samples.size();
+  for (std::vector<LightSample>& s : streams_) s.clear();
   return b;
 }
 
@@ -161,25 +206,32 @@ Scenario SimRunner::export_session() const { return export_recorded_session().sc
 
 SimRunner::RecordedSession SimRunner::export_recorded_session() const {
   std::lock_guard lk(mu_);
-  const double t = history_.last_time();
-  Scenario s = base_;
-  // The file's own schedule comes first at equal times, as the live run applied it first.
-  s.schedule.insert(s.schedule.end(), log_.begin(), log_.end());
-  std::stable_sort(s.schedule.begin(), s.schedule.end(), [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at < b.at; });
-  if (!log_.empty()) s.description = (s.description.empty() ? "" : s.description + " ") + "(live session export)";
-  return {std::move(s), std::isnan(t) ? 0.0 : t};
+  double t = 0.0;
+  for (const HistoryStore& h : histories_)
+    if (const double last = h.last_time(); !std::isnan(last)) t = std::max(t, last);
+  auto with_log = [this](Scenario s) {
+    // The file's own schedule comes first at equal times, as the live run applied it first.
+    s.schedule.insert(s.schedule.end(), log_.begin(), log_.end());
+    std::stable_sort(s.schedule.begin(), s.schedule.end(), [](const ScheduledCommand& a, const ScheduledCommand& b) { return a.at < b.at; });
+    if (!log_.empty()) s.description = (s.description.empty() ? "" : s.description + " ") + "(live session export)";
+    return s;
+  };
+  RecordedSession r{with_log(base_), t, {}};
+  for (const CompareRun& c : compare_) r.compare.push_back({c.name, with_log(c.scenario)});
+  return r;
 }
 
 RunnerStats SimRunner::stats() const {
   std::lock_guard lk(mu_);
   RunnerStats s = stats_;
-  s.history_bytes = history_.memory_bytes();
+  s.history_bytes = 0;
+  for (const HistoryStore& h : histories_) s.history_bytes += h.memory_bytes();
   return s;
 }
 
 void SimRunner::add_event(RunnerEvent e) {
   // Caller holds no lock.
-  e.t = sim_ ? sim_->time() : 0.0;
+  e.t = lanes_.empty() ? 0.0 : time();
   std::lock_guard lk(mu_);
   e.seq = ++event_seq_;
   events_.push_back(std::move(e));
@@ -187,8 +239,24 @@ void SimRunner::add_event(RunnerEvent e) {
 }
 
 void SimRunner::drain_engine_events() {
-  for (SimEvent& e : sim_->take_events()) {
+  for (std::size_t i = 0; i < lanes_.size(); ++i) drain_engine_events(i);
+}
+
+bool SimRunner::tells_shared(std::size_t lane, double t) const {
+  for (std::size_t j = 0; j < lane; ++j)
+    if (!lanes_[j].sim->done() || lanes_[j].sim->status().t >= t) return false;
+  return true;
+}
+
+void SimRunner::drain_engine_events(std::size_t index) {
+  Lane& lane = lanes_[index];
+  const Simulation& sim = *lane.sim;
+  for (SimEvent& e : lane.sim->take_events()) {
+    // What all runs share is told once: by the first run that was still going at the time.
+    const bool own = !compare_.empty() && own_event(e, sim.scenario());
+    if (!own && !tells_shared(index, e.t)) continue;
     RunnerEvent r;
+    if (own) r.run = lane.name;
     r.t = e.t;
     r.kind = event_kind(e.kind);
     r.text = std::move(e.text);
@@ -196,7 +264,7 @@ void SimRunner::drain_engine_events() {
     switch (e.kind) {
       case SimEvent::Kind::mode:
         r.mode = e.id + 1;
-        r.label = mode_label(sim_->scenario(), static_cast<std::size_t>(e.id));
+        r.label = mode_label(sim.scenario(), static_cast<std::size_t>(e.id));
         break;
       case SimEvent::Kind::fault_start:
       case SimEvent::Kind::fault_end:
@@ -209,7 +277,7 @@ void SimRunner::drain_engine_events() {
         break;
       case SimEvent::Kind::gains: r.gains = std::move(e.gains); break;
       case SimEvent::Kind::command_error: r.error = std::move(e.error); break;
-      case SimEvent::Kind::diverged: r.reason = sim_->status().reason; break;
+      case SimEvent::Kind::diverged: r.reason = sim.status().reason; break;
       case SimEvent::Kind::finished: break;
     }
     std::lock_guard lk(mu_);
@@ -221,74 +289,148 @@ void SimRunner::drain_engine_events() {
 
 
 void SimRunner::reset_simulation() {
-  Scenario sc;
+  std::vector<std::pair<std::string, Scenario>> runs;
   {
     std::lock_guard lk(mu_);
-    sc = base_;
-    history_.clear();
-    stream_.clear();
+    if (compare_.empty()) runs.emplace_back("", base_);
+    for (const CompareRun& c : compare_) runs.emplace_back(c.name, c.scenario);
+    if (histories_.size() != runs.size()) histories_.assign(runs.size(), HistoryStore(opt_.history));
+    for (HistoryStore& h : histories_) h.clear();
+    streams_.resize(runs.size());
+    for (std::vector<LightSample>& st : streams_) st.clear();
     log_.clear();
   }
-  monitor_.reset();
-  sim_ = std::make_unique<Simulation>(std::move(sc));
-  monitor_ = std::make_unique<LyapunovMonitor>(*sim_);
+  lanes_.clear();  // each lane's monitor goes before its simulation (member order)
+  for (auto& [name, sc] : runs) {
+    Lane& lane = lanes_.emplace_back();
+    lane.name = name;
+    lane.sim = std::make_unique<Simulation>(std::move(sc));
+    lane.monitor = std::make_unique<LyapunovMonitor>(*lane.sim);
+    lane.unmetered = 0.0;
+  }
+  const Scenario& primary = lanes_.front().sim->scenario();
   auto modes = std::make_shared<std::vector<ModeView>>();
-  for (std::size_t i = 0; i < sim_->scenario().modes.size(); ++i) {
-    const ModeSpec& m = sim_->scenario().modes[i];
-    modes->push_back({m.at_position ? kNaN : m.from, m.at_position, mode_label(sim_->scenario(), i)});
+  for (std::size_t i = 0; i < primary.modes.size(); ++i) {
+    const ModeSpec& m = primary.modes[i];
+    modes->push_back({m.at_position ? kNaN : m.from, m.at_position, mode_label(primary, i)});
   }
   modes_ = std::move(modes);
   running_ = false;
-  pending_records_.clear();
-  next_record_t_ = 0.0;
-  record();
+  pending_stream_.assign(lanes_.size(), {});
+  for (Lane& lane : lanes_) record(lane);
+  record_stream_row(time());
   flush_records();
   drain_engine_events();
 }
 
-void SimRunner::record() {
-  const double t = sim_->time();
+SimRunner::Lane& SimRunner::lead() {
+  for (Lane& lane : lanes_)
+    if (!lane.sim->done()) return lane;
+  return lanes_.front();
+}
+
+double SimRunner::time() const {
+  double t = lanes_.front().sim->time();
+  for (const Lane& lane : lanes_) t = std::max(t, lane.sim->time());
+  return t;
+}
+
+bool SimRunner::all_done() const {
+  return std::all_of(lanes_.begin(), lanes_.end(), [](const Lane& l) { return l.sim->done(); });
+}
+
+bool SimRunner::record(Lane& lane) {
+  const double t = lane.sim->time();
   const double dt = opt_.history.interval;
-  if (t < next_record_t_ - 1e-9 * dt) return;
-  sim_->light_sample(light_);
-  monitor_->annotate(light_);
-  pending_records_.push_back(light_);
-  last_record_t_ = t;
-  next_record_t_ = (std::floor(t / dt + 1e-6) + 1.0) * dt;
+  if (t < lane.next_record_t - 1e-9 * dt) return false;
+  lane.sim->light_sample(lane.light);
+  lane.monitor->annotate(lane.light);
+  lane.pending.push_back(lane.light);
+  lane.last_record_t = t;
+  lane.next_record_t = (std::floor(t / dt + 1e-6) + 1.0) * dt;
   // Hand over in small pieces: a long step command must not hold megabytes here and then the
   // readers' lock while it copies them.
-  if (pending_records_.size() >= 4096) flush_records();
+  if (lane.pending.size() >= 4096) flush_records();
+  return true;
+}
+
+void SimRunner::record_stream_row(double t) {
+  for (std::size_t i = 0; i < lanes_.size(); ++i)
+    pending_stream_[i].push_back(lanes_[i].last_record_t == t ? lanes_[i].light : ended_row(t));
+}
+
+void SimRunner::step_round() {
+  const bool metered = !compare_.empty();  // the live metrics of a comparison's runs
+  auto step = [metered](Lane& lane) {
+    if (metered && lane.unmetered) lane.metrics.add(*lane.sim, *lane.unmetered);
+    lane.sim->step();
+    lane.unmetered = lane.sim->last_step();
+  };
+  Lane& first = lead();
+  step(first);
+  const bool recorded = record(first);
+  const double t = first.sim->time();
+  // The others catch up: equal grids put them at the same time, except around a mode by
+  // position, where a run's extra step to its crossing may put it a step ahead for a round.
+  for (Lane& lane : lanes_) {
+    if (&lane == &first) continue;
+    while (!lane.sim->done() && lane.sim->time() < t - 1e-9 * lane.sim->scenario().dt) {
+      step(lane);
+      record(lane);
+    }
+  }
+  if (recorded) record_stream_row(t);
 }
 
 void SimRunner::rerecord() {
   // A replay applies a scheduled command in the boundary before it samples, so the sample at a
   // command's instant is the state after it; the history must say the same.
-  if (sim_->time() != last_record_t_) return;
-  sim_->light_sample(light_);
-  monitor_->annotate(light_);
-  if (!pending_records_.empty()) {
-    pending_records_.back() = light_;
-    return;
+  std::vector<std::size_t> handed_over;  // lanes whose record at this instant the readers have
+  for (std::size_t i = 0; i < lanes_.size(); ++i) {
+    Lane& lane = lanes_[i];
+    if (lane.sim->time() != lane.last_record_t) continue;
+    lane.sim->light_sample(lane.light);
+    lane.monitor->annotate(lane.light);
+    std::vector<LightSample>& rows = pending_stream_[i];
+    if (!rows.empty() && rows.back().c[LightSample::t] == lane.last_record_t) rows.back() = lane.light;
+    if (!lane.pending.empty()) {
+      lane.pending.back() = lane.light;
+    } else {
+      handed_over.push_back(i);
+    }
   }
+  if (handed_over.empty()) return;
   std::lock_guard lk(mu_);
-  history_.replace_last(light_);
-  if (!stream_.empty() && stream_.back().c[LightSample::t] == last_record_t_) stream_.back() = light_;
+  for (std::size_t i : handed_over) {
+    const Lane& lane = lanes_[i];
+    histories_[i].replace_last(lane.light);
+    std::vector<LightSample>& rows = streams_[i];
+    if (!rows.empty() && rows.back().c[LightSample::t] == lane.last_record_t) rows.back() = lane.light;
+  }
 }
 
 void SimRunner::flush_records() {
-  if (pending_records_.empty()) return;
+  const bool any = std::any_of(lanes_.begin(), lanes_.end(), [](const Lane& l) { return !l.pending.empty(); }) ||
+                   !pending_stream_.front().empty();
+  if (!any) return;
   std::lock_guard lk(mu_);
-  for (const LightSample& s : pending_records_) history_.append(s);
-  if (stream_.size() + pending_records_.size() > kStreamCap) stream_.clear();  // nobody is taking them
-  stream_.insert(stream_.end(), pending_records_.begin(), pending_records_.end());
-  pending_records_.clear();
+  for (std::size_t i = 0; i < lanes_.size(); ++i) {
+    for (const LightSample& s : lanes_[i].pending) histories_[i].append(s);
+    lanes_[i].pending.clear();
+  }
+  // The streams stay row for row: they are cleared and filled together.
+  const bool untaken = streams_.front().size() + pending_stream_.front().size() > kStreamCap;  // nobody is taking them
+  for (std::size_t i = 0; i < lanes_.size(); ++i) {
+    if (untaken) streams_[i].clear();
+    streams_[i].insert(streams_[i].end(), pending_stream_[i].begin(), pending_stream_[i].end());
+    pending_stream_[i].clear();
+  }
 }
 
 std::uint64_t SimRunner::run_burst(std::uint64_t max_steps, double target, Clock::time_point deadline) {
   std::uint64_t n = 0;
-  while (n < max_steps && !sim_->done() && sim_->time() < target) {
-    sim_->step();
-    record();
+  while (n < max_steps && !all_done() && time() < target) {
+    step_round();
     if ((++n & 63) == 0 && clock_.now() >= deadline) break;
   }
   std::lock_guard lk(mu_);
@@ -304,19 +446,39 @@ double SimRunner::realtime_factor(double sim_t, WallClock::time_point now) {
   return running_ && wall > 0.05 ? (sim_t - rtf_window_.front().second) / wall : 0.0;
 }
 
+std::vector<RunView> SimRunner::run_views() const {
+  std::vector<RunView> views;
+  if (compare_.empty()) return views;
+  for (const Lane& lane : lanes_) {
+    RunView& v = views.emplace_back();
+    v.name = lane.name;
+    v.controller = lane.sim->controller();
+    v.status = lane.sim->status();
+    v.sample = lane.sim->sample();
+    lane.monitor->annotate(v.sample);
+    MetricsAccumulator so_far = lane.metrics;
+    if (lane.unmetered) so_far.add(*lane.sim, *lane.unmetered);
+    v.metrics = so_far.result();
+    v.steps = lane.sim->steps();
+  }
+  return views;
+}
+
 void SimRunner::publish(WallClock::time_point now) {
   auto s = std::make_shared<Snapshot>();
-  const Simulation& sim = *sim_;
+  const Lane& primary = lanes_.front();
+  const Simulation& sim = *primary.sim;
   const Scenario& sc = sim.scenario();
-  s->t = sim.time();
+  s->t = time();
   s->running = running_;
   s->speed = pacer_.max() ? 0.0 : pacer_.factor();
   s->max_speed = pacer_.max();
   s->scenario = sc.name;
   s->status = sim.status();
   s->sample = sim.sample();
-  monitor_->annotate(s->sample);
-  for (const FaultSpec& f : sim.faults()) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
+  primary.monitor->annotate(s->sample);
+  // The faults of a run that goes on: one that has ended took no commands since.
+  for (const FaultSpec& f : lead().sim->faults()) s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
   s->controller = sim.controller();
   s->bounds = sim.bounds();
   s->motors = sc.train.motors;
@@ -324,6 +486,7 @@ void SimRunner::publish(WallClock::time_point now) {
   s->output_every = sc.output_every;
   s->duration = sc.duration;
   s->modes = modes_;
+  s->runs = run_views();
 
   s->realtime_factor = realtime_factor(s->t, now);
 
@@ -336,11 +499,11 @@ void SimRunner::publish(WallClock::time_point now) {
 CommandResult SimRunner::apply(Queued& q) {
   CommandResult r;
   r.seq = ++command_seq_;
-  r.t = sim_->time();
+  r.t = time();
   std::optional<Error> refused = std::visit(Overloaded{
                                                 [&](Control& c) { return control(c); },
                                                 [&](Speed& s) { return set_speed(s); },
-                                                [&](LoadScenario& l) { return load(std::move(l.scenario)); },
+                                                [&](LoadScenario& l) { return load(std::move(l)); },
                                                 [&](Command& c) { return engine_command(c, r.fault_id); },
                                             },
                                             q.command);
@@ -361,12 +524,14 @@ CommandResult SimRunner::apply(Queued& q) {
 std::optional<Error> SimRunner::control(const Control& c) {
   switch (c.action) {
     case Control::Action::start:
-      if (sim_->done())
+      if (all_done()) {
+        if (lanes_.size() > 1) return Error{ErrorKind::conflict, "action", "every compared run has ended; reset it first"};
         return Error{ErrorKind::conflict, "action",
-                     std::string("the run has ") + (sim_->status().state == RunState::diverged ? "diverged" : "finished") +
+                     std::string("the run has ") + (lanes_.front().sim->status().state == RunState::diverged ? "diverged" : "finished") +
                          "; reset it first"};
+      }
       running_ = true;
-      pacer_.anchor(sim_->time(), clock_.now());
+      pacer_.anchor(time(), clock_.now());
       rtf_window_.clear();
       add_event(control_event("start", "started"));
       return std::nullopt;
@@ -386,13 +551,13 @@ std::optional<Error> SimRunner::control(const Control& c) {
 
 std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
   running_ = false;
-  if (sim_->done()) return Error{ErrorKind::conflict, "action", "the run has ended; reset it first"};
+  if (all_done()) return Error{ErrorKind::conflict, "action", "the run has ended; reset it first"};
   // A long step command is one command (nothing else applies before it ends), but readers
   // still see it progress: bursts of 20 ms, each followed by a publication.
   std::uint64_t n = 0;
   for (;;) {
     n += run_burst(steps - n, kInf, clock_.now() + std::chrono::milliseconds(20));
-    if (n == steps || sim_->done()) break;
+    if (n == steps || all_done()) break;
     flush_records();
     publish(clock_.now());
   }
@@ -404,7 +569,7 @@ std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
 
 std::optional<Error> SimRunner::set_speed(const Speed& s) {
   pacer_.set_speed(s.factor, s.max);
-  pacer_.anchor(sim_->time(), clock_.now());
+  pacer_.anchor(time(), clock_.now());
   rtf_window_.clear();
   RunnerEvent e;
   e.kind = "speed";
@@ -414,11 +579,12 @@ std::optional<Error> SimRunner::set_speed(const Speed& s) {
   return std::nullopt;
 }
 
-std::optional<Error> SimRunner::load(Scenario scenario) {
-  const std::string name = scenario.name;
+std::optional<Error> SimRunner::load(LoadScenario l) {
+  const std::string name = l.scenario.name;
   {
     std::lock_guard lk(mu_);
-    base_ = std::move(scenario);
+    base_ = std::move(l.scenario);
+    compare_ = std::move(l.compare);
   }
   reset_simulation();
   RunnerEvent e;
@@ -430,18 +596,68 @@ std::optional<Error> SimRunner::load(Scenario scenario) {
 }
 
 std::optional<Error> SimRunner::engine_command(Command& c, int& fault_id) {
+  Lane& first = lead();
   auto* inj = std::get_if<InjectFault>(&c);
-  if (inj && std::isnan(inj->fault.from)) inj->fault.from = sim_->time();
-  if (auto err = sim_->apply(c)) return err;
-  double at = sim_->time();
-  if (inj) {
-    fault_id = sim_->faults().back().id;
-    inj->fault.id = fault_id;
-    at = inj->fault.from;  // equivalent, and replayable: nothing changes before it starts
+  if (inj && std::isnan(inj->fault.from)) inj->fault.from = time();
+  if (const auto* update = std::get_if<GainUpdate>(&c); update && !compare_.empty()) {
+    if (auto err = compared_gains(*update)) return err;
+  } else {
+    if (auto err = first.sim->apply(c)) return err;
+    if (inj) {
+      fault_id = first.sim->faults().back().id;
+      inj->fault.id = fault_id;  // the same id in every run
+    }
+    // The runs that go on take it too: they share the faults, so what the first took they take
+    // (a refusal here would be a refusal in the replay of that run as well: told as its event).
+    for (Lane& lane : lanes_) {
+      if (&lane == &first || lane.sim->done()) continue;
+      Command copy = c;
+      if (auto err = lane.sim->apply(copy)) {
+        RunnerEvent e;
+        e.kind = "command_error";
+        e.text = lane.name + ": " + err->message;
+        e.error = std::move(err);
+        e.run = lane.name;
+        add_event(std::move(e));
+      }
+    }
   }
+  // Equivalent, and replayable: nothing changes before a fault starts.
+  const double at = inj ? inj->fault.from : time();
   rerecord();
   std::lock_guard lk(mu_);
   log_.push_back({at, c});
+  return std::nullopt;
+}
+
+std::optional<Error> SimRunner::compared_gains(const GainUpdate& update) {
+  // Checked once against the ranges (the same for every kind), then each run that goes on takes
+  // the part its law reads; the log keeps the whole update: a replayed run applying gains its
+  // law does not read follows the same trajectory.
+  ControllerSpec checked = lead().sim->controller();
+  if (auto err = apply_gains(checked, update)) return err;
+  std::vector<Lane*> takers;
+  std::vector<GainUpdate> parts;
+  for (Lane& lane : lanes_) {
+    if (lane.sim->done()) continue;
+    if (auto part = gains_used_by(lane.sim->controller().kind, update)) {
+      takers.push_back(&lane);
+      parts.push_back(std::move(*part));
+    }
+  }
+  if (takers.empty()) {
+    std::string field = "switching";
+    for (const GainInfo& g : gain_table())
+      if (update.*(g.update)) {
+        field = g.name;
+        break;
+      }
+    return Error{ErrorKind::invalid, field, "none of the compared controllers that are still running uses it"};
+  }
+  for (std::size_t i = 0; i < takers.size(); ++i) {
+    Command part = parts[i];
+    if (auto err = takers[i]->sim->apply(part)) return err;  // cannot happen: checked above
+  }
   return std::nullopt;
 }
 
@@ -453,7 +669,7 @@ void SimRunner::loop() {
     // agree on what "now" is, even when the clock moves in between.
     const auto now = clock_.now();
     const bool was_running = running_;
-    if (running_ && !sim_->done()) advance_paced(now);
+    if (running_ && !all_done()) advance_paced(now);
     publish_if_due(now, was_running && !running_);
     if (!wait_for_work()) return;
   }
@@ -481,7 +697,7 @@ bool SimRunner::apply_queued() {
 void SimRunner::advance_paced(WallClock::time_point now) {
   double target = kInf;
   if (!pacer_.max()) {
-    if (pacer_.resync_if_behind(sim_->time(), now)) {
+    if (pacer_.resync_if_behind(time(), now)) {
       std::lock_guard lk(mu_);
       ++stats_.pacing_resyncs;
     }
@@ -490,10 +706,10 @@ void SimRunner::advance_paced(WallClock::time_point now) {
   const std::uint64_t steps = run_burst(std::numeric_limits<std::uint64_t>::max(), target, now + opt_.burst);
   // Pacing error in wall milliseconds, after each burst that stepped: how far the run is from
   // where the clock now says it should be.
-  if (!pacer_.max() && steps > 0) record_lag(std::abs(pacer_.target(clock_.now()) - sim_->time()) / pacer_.factor() * 1e3);
+  if (!pacer_.max() && steps > 0) record_lag(std::abs(pacer_.target(clock_.now()) - time()) / pacer_.factor() * 1e3);
   flush_records();
   drain_engine_events();
-  if (sim_->done()) running_ = false;
+  if (all_done()) running_ = false;
 }
 
 void SimRunner::record_lag(double lag_ms) {
@@ -523,11 +739,11 @@ bool SimRunner::wait_for_work() {
   std::unique_lock lk(mu_);
   if (stop_) return false;
   if (!queue_.empty()) return true;
-  if (!running_ || sim_->done()) {
+  if (!running_ || all_done()) {
     clock_.wait_until(lk, wake_, clock_.now() + std::chrono::milliseconds(50));
   } else if (!pacer_.max()) {
     // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
-    const auto due = pacer_.due(sim_->time() + sim_->scenario().dt);
+    const auto due = pacer_.due(time() + lead().sim->scenario().dt);
     clock_.wait_until(lk, wake_, std::min(due, clock_.now() + std::chrono::milliseconds(2)));
   }
   return true;

@@ -22,6 +22,7 @@
 #include <vector>
 
 #include "engine/core/lyapunov_monitor.hpp"
+#include "engine/core/run_metrics.hpp"
 #include "engine/core/simulation.hpp"
 #include "engine/runtime/history_store.hpp"
 #include "engine/runtime/pacer.hpp"
@@ -44,6 +45,16 @@ struct ModeView {
   std::string label;  // mode_label()
 };
 
+/// One run of a comparison as it stands (Snapshot::runs).
+struct RunView {
+  std::string name;
+  ControllerSpec controller;
+  SimStatus status;
+  Sample sample;         // V2 annotated
+  RunMetrics metrics;    // so far, as `hstsim run` computes them over the whole run
+  std::uint64_t steps = 0;
+};
+
 /// An immutable picture of the run at one step boundary, for REST handlers and late joiners.
 struct Snapshot {
   std::uint64_t version = 0;  // increases with every publication
@@ -63,6 +74,9 @@ struct Snapshot {
   double output_every = 0.1;     // s
   double duration = 0.0;         // s
   std::shared_ptr<const std::vector<ModeView>> modes;  // of the scenario loaded (shared: fixed per load)
+  /// A comparison's runs, the primary (whose fields are the ones above) first; empty otherwise.
+  /// `t` above is the session's time: the furthest any run has got.
+  std::vector<RunView> runs;
 };
 
 /// Something that happened, for event logs: the engine's events plus the runner's own.
@@ -87,6 +101,9 @@ struct RunnerEvent {
   std::uint64_t steps = 0;                    // control step: the steps taken
   std::optional<double> speed;                // speed: the factor; unset: as fast as it goes
   std::string scenario;                       // scenario: the name of the one loaded
+  /// In a comparison, the run an event of one run is about (diverged, finished, gains,
+  /// command_error, and mode for a mode by position); empty for what all runs share.
+  std::string run;
 };
 
 /// New samples for live dashboards since the previous take.
@@ -95,6 +112,11 @@ struct StreamBatch {
   std::vector<LightSample> samples;
   std::size_t skipped = 0;               // samples thinned out to keep the batch small
   int xi = 0;                            // xi channels the run fills (see HistoryColumns)
+  /// A comparison's other runs (all but the primary, whose rows are `samples`), by name, each
+  /// row for row at the times of `samples`: a run that has ended has NaN rows (t set), as the
+  /// primary has once it ended while the others go on. Empty without a comparison.
+  std::vector<std::string> run_names;
+  std::vector<std::vector<LightSample>> runs;
 };
 
 struct RunnerStats {
@@ -131,7 +153,12 @@ class SimRunner {
   bool submit(RunnerCommand command, Completion done = {});
 
   std::shared_ptr<const Snapshot> latest() const;
-  HistoryColumns history(double t0, double t1, std::size_t max_points) const;
+  /// The primary run's history (run 0).
+  HistoryColumns history(double t0, double t1, std::size_t max_points) const { return history(0, t0, t1, max_points); }
+  /// The history of a comparison's run `run` (0 = the primary; an index past the runs: empty).
+  HistoryColumns history(std::size_t run, double t0, double t1, std::size_t max_points) const;
+  /// The names of a comparison's runs, the primary first; empty without a comparison.
+  std::vector<std::string> run_names() const;
   /// The samples since the last call, thinned to at most stream_max_samples.
   StreamBatch take_stream();
   std::vector<RunnerEvent> events_since(std::uint64_t seq) const;
@@ -144,7 +171,8 @@ class SimRunner {
   /// replay of `scenario` to `t` is the run so far.
   struct RecordedSession {
     Scenario scenario;
-    double t = 0.0;  // s
+    double t = 0.0;  // s: the furthest any run's history reaches
+    std::vector<CompareRun> compare;  // a comparison's runs, each with the session's schedule
   };
   RecordedSession export_recorded_session() const;
   RunnerStats stats() const;
@@ -157,6 +185,21 @@ class SimRunner {
   struct Queued {
     RunnerCommand command;
     Completion done;
+  };
+  /// One simulated run: the only one, or one controller of a comparison.
+  struct Lane {
+    std::string name;  // "" without a comparison
+    std::unique_ptr<Simulation> sim;
+    std::unique_ptr<LyapunovMonitor> monitor;  // of sim: the V2 of the history and the snapshot
+    MetricsAccumulator metrics;
+    /// The length of the step whose end point is not yet in `metrics` (0 for the initial point):
+    /// a point is counted when the next step starts, so that a command applied at its instant is
+    /// in it, as in a replay, where the schedule applies before the point is measured.
+    std::optional<double> unmetered;
+    double next_record_t = 0.0;
+    double last_record_t = std::numeric_limits<double>::quiet_NaN();
+    LightSample light;
+    std::vector<LightSample> pending;  // history records not handed over yet
   };
   // The simulation thread's loop, one pass: apply what is queued, step to where the pacer says,
   // publish at 50 Hz, sleep until there is work. apply_queued and wait_for_work return false on stop().
@@ -172,18 +215,36 @@ class SimRunner {
   std::optional<Error> control(const Control& c);
   std::optional<Error> step_now(std::uint64_t steps);
   std::optional<Error> set_speed(const Speed& s);
-  std::optional<Error> load(Scenario scenario);
+  std::optional<Error> load(LoadScenario l);
   std::optional<Error> engine_command(Command& c, int& fault_id);
+  /// A gain update in a comparison: each run that goes on takes the part its law reads.
+  std::optional<Error> compared_gains(const GainUpdate& update);
 
   void reset_simulation();
+  /// The run whose clock the session follows: the first that has not ended (else the primary).
+  Lane& lead();
+  double time() const;     // the session's simulated time: the furthest any run has got
+  bool all_done() const;   // every run has finished or diverged
+  /// One lockstep round: the lead steps once, every other live run steps until it is as far;
+  /// each records what it reached.
+  void step_round();
   /// Steps until max_steps were taken, the run reaches `target` (s simulated) or ends, or the wall
   /// clock passes `deadline` (checked every 64 steps); returns the steps taken.
   std::uint64_t run_burst(std::uint64_t max_steps, double target, WallClock::time_point deadline);
   void record_lag(double lag_ms);
-  void record();           // after each step: history and stream at the history rate
+  /// After each step: the lane's history at the history rate; true if it recorded.
+  bool record(Lane& lane);
+  /// After a round whose lead recorded at `t`: one stream row per run (NaN rows for runs that
+  /// have no record at t: they have ended).
+  void record_stream_row(double t);
   void rerecord();         // after a command: the sample at this instant shows its effect
   void flush_records();    // hands the thread-local records to the shared stores
   void drain_engine_events();
+  void drain_engine_events(std::size_t lane);
+  /// Whether lane `lane` tells the events all runs share at time t: every lane before it had
+  /// ended by then.
+  bool tells_shared(std::size_t lane, double t) const;
+  std::vector<RunView> run_views() const;
   /// A new snapshot of the run as it stands at wall time `now`.
   void publish(WallClock::time_point now);
   /// Simulated over wall seconds over the last second, the run being at `sim_t` at `now` (0 when
@@ -196,20 +257,16 @@ class SimRunner {
   const WallClock& clock_;
 
   // Simulation thread only.
-  std::unique_ptr<Simulation> sim_;
-  std::unique_ptr<LyapunovMonitor> monitor_;  // of sim_: the V2 of the history and the snapshot
-  std::shared_ptr<const std::vector<ModeView>> modes_;  // of sim_'s scenario
+  std::vector<Lane> lanes_;  // the primary first; never empty after construction
+  std::shared_ptr<const std::vector<ModeView>> modes_;  // of the primary's scenario
   Pacer pacer_;
   bool running_ = false;
-  double next_record_t_ = 0.0;
-  double last_record_t_ = std::numeric_limits<double>::quiet_NaN();
-  std::vector<LightSample> pending_records_;
+  std::vector<std::vector<LightSample>> pending_stream_;  // one per lane: rows not handed over yet
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
   WallClock::time_point last_publish_{};
   std::uint64_t command_seq_ = 0;
-  LightSample light_;
 
   // Guarded by mu_ (simulation thread writes, any thread reads).
   mutable std::mutex mu_;
@@ -217,9 +274,10 @@ class SimRunner {
   std::deque<Queued> queue_;
   bool stop_ = false;
   Scenario base_;                       // as loaded (reset returns here)
+  std::vector<CompareRun> compare_;     // as loaded: a comparison's runs (empty: base_ alone)
   std::vector<ScheduledCommand> log_;   // commands applied since the load or reset
-  HistoryStore history_;
-  std::vector<LightSample> stream_;
+  std::vector<HistoryStore> histories_; // one per lane
+  std::vector<std::vector<LightSample>> streams_;  // one per lane, row for row
   std::uint64_t stream_seq_ = 0;
   std::deque<RunnerEvent> events_;
   std::uint64_t event_seq_ = 0;

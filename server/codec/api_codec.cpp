@@ -123,9 +123,9 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
       for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
       throw CodecError("preset", "unknown preset \"" + name + "\" (" + names + ")");
     }
-    return runtime::LoadScenario{scenario_from_text(std::string(text))};
+    return runtime::LoadScenario{scenario_from_text(std::string(text)), {}};
   }
-  return runtime::LoadScenario{scenario_from_json(body, lines)};
+  return runtime::LoadScenario{scenario_from_json(body, lines), {}};
 }
 
 RunnerCommand fault_from_body(const json& body) {

@@ -15,6 +15,7 @@
 #include <thread>
 
 #include "manual_clock.hpp"
+#include "runner_test_support.hpp"
 #include "paper_cases.hpp"
 
 namespace hstsim::runtime {
@@ -22,14 +23,6 @@ namespace {
 
 using namespace std::chrono_literals;
 
-/// Submits and waits for the answer (tests only: handlers never wait).
-CommandResult call(SimRunner& r, RunnerCommand c) {
-  std::promise<CommandResult> p;
-  auto f = p.get_future();
-  EXPECT_TRUE(r.submit(std::move(c), [&](const CommandResult& res) { p.set_value(res); }));
-  EXPECT_EQ(f.wait_for(5s), std::future_status::ready);
-  return f.get();
-}
 
 template <class Pred>
 bool wait_for(Pred&& pred, std::chrono::milliseconds limit = 10s) {
@@ -274,7 +267,6 @@ TEST(SimRunner, ResetReturnsToTheLoadedScenario) {
   EXPECT_TRUE(r.export_session().schedule.empty());
 }
 
-bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
 /// Every channel the run fills, to the bit, but V2: the Lyapunov monitor's, which the live
 /// history adds and a bare Simulation leaves NaN (the server's export test compares it).

@@ -1,0 +1,25 @@
+#pragma once
+// What the runner's tests share: a command answered synchronously, bitwise equality.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cstring>
+#include <future>
+
+#include "engine/runtime/sim_runner.hpp"
+
+namespace hstsim::runtime {
+
+/// Submits and waits for the answer (tests only: handlers never wait).
+inline CommandResult call(SimRunner& r, RunnerCommand c) {
+  std::promise<CommandResult> p;
+  auto f = p.get_future();
+  EXPECT_TRUE(r.submit(std::move(c), [&](const CommandResult& res) { p.set_value(res); }));
+  EXPECT_EQ(f.wait_for(std::chrono::seconds(5)), std::future_status::ready);
+  return f.get();
+}
+
+inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+}  // namespace hstsim::runtime
