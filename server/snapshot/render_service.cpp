@@ -4,6 +4,7 @@
 #include <condition_variable>
 #include <cstdio>
 #include <deque>
+#include <limits>
 #include <mutex>
 #include <thread>
 
@@ -42,6 +43,25 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   cols.intervals = render::scenario_intervals(sc, std::max(to, now), cols.t, cols.x);
   if (sc.line) cols.profile = render::line_profile(*sc.line);
   cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
+  // A comparison: every other run's history over the same window, drawn beside the primary's.
+  if (!snap->runs.empty()) {
+    auto diverged_at = [](const SimStatus& s) {
+      return s.state == RunState::diverged ? s.t : std::numeric_limits<double>::quiet_NaN();
+    };
+    cols.run_name = snap->runs.front().name;
+    cols.run_diverged_at = diverged_at(snap->runs.front().status);
+    for (std::size_t i = 1; i < snap->runs.size(); ++i) {
+      const runtime::HistoryColumns hi = runner.history(i, from, to, static_cast<std::size_t>(width_px) * 4);
+      render::ComparedTrack track;
+      track.name = snap->runs[i].name;
+      track.t = hi.c[L::t];
+      track.e = hi.c[L::e];
+      track.ev = hi.c[L::ev];
+      track.F = hi.c[L::F];
+      track.diverged_at = diverged_at(snap->runs[i].status);
+      cols.compared.push_back(std::move(track));
+    }
+  }
   return cols;
 }
 

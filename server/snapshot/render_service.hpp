@@ -14,6 +14,8 @@ namespace hstsim::snapshot {
 /// history decimated to about `width_px` columns (its min/max envelopes keep the peaks), the modes
 /// of the scenario as loaded and every fault the run has (injected ones too, not repaired-before-
 /// start ones), the title marked when the run diverged. Sets from/to to the window it used.
+/// A comparison's other runs come with their own histories over the same window (compared), the
+/// runs named as loaded and marked when they diverged.
 render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px);
 
 /// The render service for `hstsim serve`. Its thread creates the GL context in the background;

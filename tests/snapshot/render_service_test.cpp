@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <cstdlib>
 #include <future>
 #include <optional>
@@ -16,6 +17,7 @@
 
 #include "paper_cases.hpp"
 #include "png_image.hpp"
+#include "server/render/theme_style.hpp"
 
 namespace hstsim::snapshot {
 namespace {
@@ -74,6 +76,96 @@ TEST(HistoryTrackColumns, ARunThatHasNotMovedStillGetsAWindow) {
   const render::TrackColumns c = history_track_columns(runner, from, to, 640);
   EXPECT_GT(to, from);
   EXPECT_EQ(c.t.size(), 1u);
+}
+
+/// Paper case 1 with the adaptive law, the fixed-gain law and the PID side by side, as the
+/// server loads a scenario with "compare".
+runtime::LoadScenario three_controllers() {
+  Scenario base = fixtures::paper_case(1);
+  base.duration = 100.0;
+  auto with_kind = [&](ControllerKind k) {
+    Scenario sc = base;
+    sc.controller.kind = k;
+    return sc;
+  };
+  return {base,
+          {{"adaptive", base}, {"fixed_gain", with_kind(ControllerKind::fixed_gain)}, {"pid", with_kind(ControllerKind::pid)}}};
+}
+
+TEST(HistoryTrackColumns, AComparisonBringsEveryRunsHistory) {
+  runtime::SimRunner runner(fixtures::paper_case(1));
+  runtime::LoadScenario load = three_controllers();
+  load.compare[2].scenario.limits.max_abs_e = 0.1;  // pid: exceeded at once (the initial offset is 0.55 m)
+  ASSERT_TRUE(call(runner, load).ok);
+  call(runner, runtime::Control{runtime::Control::Action::step, 3000});
+  double from = 0.0, to = 0.0;
+  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  EXPECT_DOUBLE_EQ(to, 3.0);
+  EXPECT_EQ(c.run_name, "adaptive");
+  EXPECT_TRUE(std::isnan(c.run_diverged_at));
+  ASSERT_EQ(c.compared.size(), 2u);
+  EXPECT_EQ(c.compared[0].name, "fixed_gain");
+  EXPECT_EQ(c.compared[1].name, "pid");
+  for (std::size_t k = 0; k < 2; ++k) {
+    const runtime::HistoryColumns h = runner.history(k + 1, from, to, 640 * 4);
+    EXPECT_EQ(c.compared[k].t, h.c[LightSample::t]) << c.compared[k].name;
+    EXPECT_EQ(c.compared[k].e, h.c[LightSample::e]) << c.compared[k].name;
+    EXPECT_EQ(c.compared[k].ev, h.c[LightSample::ev]) << c.compared[k].name;
+    EXPECT_EQ(c.compared[k].F, h.c[LightSample::F]) << c.compared[k].name;
+    ASSERT_FALSE(c.compared[k].e.empty()) << c.compared[k].name;
+  }
+  EXPECT_EQ(c.t, runner.history(0, from, to, 640 * 4).c[LightSample::t]) << "the primary's columns are run 0's";
+  EXPECT_NE(c.compared[0].e.back(), c.e.back()) << "fixed_gain is not the adaptive run";
+  EXPECT_TRUE(std::isnan(c.compared[0].diverged_at));
+  const auto snap = runner.latest();
+  ASSERT_EQ(snap->runs.size(), 3u);
+  ASSERT_EQ(snap->runs[2].status.state, RunState::diverged);
+  EXPECT_EQ(c.compared[1].diverged_at, snap->runs[2].status.t);
+  const render::Figure f = render::build_track_figure(c, {render::TrackPanel::error}, from, to);
+  ASSERT_EQ(f.legend.size(), 3u);
+  EXPECT_EQ(f.legend[2].label.rfind("pid (diverged at ", 0), 0u) << f.legend[2].label;
+
+  // Loaded again without compare: one run, no compared columns.
+  ASSERT_TRUE(call(runner, runtime::LoadScenario{fixtures::paper_case(1), {}}).ok);
+  call(runner, runtime::Control{runtime::Control::Action::step, 100});
+  from = to = 0.0;
+  const render::TrackColumns single = history_track_columns(runner, from, to, 640);
+  EXPECT_TRUE(single.compared.empty());
+  EXPECT_EQ(single.run_name, "");
+}
+
+/// Pixels of exactly the palette's third and fourth colours: a comparison's second and third runs.
+std::pair<int, int> compared_run_pixels(const render::test::Image& img) {
+  const render::ThemeStyle& st = render::theme_style(render::Theme::light);
+  int second = 0, third = 0;
+  for (int y = 0; y < img.height; ++y)
+    for (int x = 0; x < img.width; ++x) {
+      second += img.at(x, y) == st.palette[static_cast<std::size_t>(render::compared_run_color(1))];
+      third += img.at(x, y) == st.palette[static_cast<std::size_t>(render::compared_run_color(2))];
+    }
+  return {second, third};
+}
+
+TEST(RenderService, TheLiveSnapshotOfAComparisonDrawsEveryRun) {
+  runtime::SimRunner runner(fixtures::paper_case(1));
+  call(runner, runtime::Control{runtime::Control::Action::step, 20000});
+  const auto service = make_render_service(runner);
+  http::SnapshotService::Request req;
+  req.width = 800;
+  req.height = 450;
+  req.panels = {"error", "speed_error", "force"};
+  Rendered r = render_and_wait(*service, req);
+  ASSERT_EQ(r.error, "");
+  const auto [second0, third0] = compared_run_pixels(render::test::decode_png(r.png));
+  EXPECT_EQ(second0 + third0, 0) << "one run: no compared run's colour";
+
+  ASSERT_TRUE(call(runner, three_controllers()).ok);
+  call(runner, runtime::Control{runtime::Control::Action::step, 20000});
+  r = render_and_wait(*service, req);
+  ASSERT_EQ(r.error, "");
+  const auto [second, third] = compared_run_pixels(render::test::decode_png(r.png));
+  EXPECT_GT(second, 100) << "fixed_gain's curves and legend swatch";
+  EXPECT_GT(third, 100) << "pid's curves and legend swatch";
 }
 
 TEST(RenderService, RendersTheLiveRunToAPngOfTheRequestedSize) {
