@@ -103,9 +103,10 @@ constexpr std::size_t kStreamCap = 200000;  // samples kept for dashboards if no
 
 }  // namespace
 
-SimRunner::SimRunner(Scenario scenario, RunnerOptions options)
+SimRunner::SimRunner(LoadScenario initial, RunnerOptions options)
     : opt_(options), clock_(options.clock ? *options.clock : WallClock::steady()) {
-  base_ = std::move(scenario);
+  base_ = std::move(initial.scenario);
+  compare_ = std::move(initial.compare);
   lag_samples_.reserve(kLagSamples);
   reset_simulation();
   publish(clock_.now());

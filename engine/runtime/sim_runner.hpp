@@ -142,7 +142,9 @@ struct RunnerOptions {
 class SimRunner {
  public:
   /// Starts the simulation thread with `scenario` loaded and paused (validate it first).
-  explicit SimRunner(Scenario scenario, RunnerOptions options = {});
+  explicit SimRunner(Scenario scenario, RunnerOptions options = {}) : SimRunner(LoadScenario{std::move(scenario), {}}, options) {}
+  /// The same with a comparison loaded (LoadScenario::compare).
+  explicit SimRunner(LoadScenario initial, RunnerOptions options = {});
   ~SimRunner();
   SimRunner(const SimRunner&) = delete;
   SimRunner& operator=(const SimRunner&) = delete;

@@ -27,6 +27,7 @@ struct ServeOptions {
   std::string bind = "127.0.0.1";
   int port = 8080;
   std::string scenario = "paper-case2";
+  std::vector<std::string> compare;     // controller kinds side by side (replaces the file's compare)
   std::string token;
   std::string web_root;                 // empty: the build's web output
   std::string lines_dir;                // empty: the source tree's assets/lines

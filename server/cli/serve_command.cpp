@@ -7,8 +7,10 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/cli/cli_options.hpp"
+#include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
 #include "server/http/http_server.hpp"
 #include "server/snapshot/render_service.hpp"
 
@@ -22,9 +24,15 @@
 namespace hstsim::cli {
 
 int serve_command(const ServeOptions& o) {
-  Scenario scenario;
+  runtime::LoadScenario initial;
   try {
-    scenario = codec::load_scenario(o.scenario);
+    // A comparison (the file's compare list, or --compare) is one run per controller.
+    nlohmann::json file = codec::scenario_source_json(o.scenario);
+    if (auto runs = codec::compared_runs_from_json(file, o.compare)) {
+      initial.compare = std::move(*runs);
+      file.erase("compare");
+    }
+    initial.scenario = codec::scenario_from_json(file);
   } catch (const codec::CodecError& e) {
     std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
                  e.path() == "scenario" ? "" : ": ", e.what());
@@ -49,7 +57,7 @@ int serve_command(const ServeOptions& o) {
     lines_dir.clear();  // an installed binary without the source tree: no lines unless --lines
   }
 
-  runtime::SimRunner runner(std::move(scenario));
+  runtime::SimRunner runner(std::move(initial));
   std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service(runner);
   http::ServerOptions so;
   so.bind = o.bind;

@@ -5,8 +5,10 @@
 #include <cstdio>
 
 #include "engine/core/gain_rules.hpp"
+#include "server/codec/comparison.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_status.hpp"
+#include "server/codec/run_report.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {
@@ -113,9 +115,11 @@ RunnerCommand speed_from_json(const json& body) {
 
 RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
   if (!body.is_object()) throw CodecError("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
+  json scenario = body;
   if (body.contains("preset")) {
     ObjectReader r(body, "");
     const std::string name = r.required_string("preset");
+    const json* compare = r.get("compare");
     r.finish();
     const std::string_view text = preset_text(name);
     if (text.empty()) {
@@ -123,9 +127,15 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
       for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
       throw CodecError("preset", "unknown preset \"" + name + "\" (" + names + ")");
     }
-    return runtime::LoadScenario{scenario_from_text(std::string(text)), {}};
+    if (!compare) return runtime::LoadScenario{scenario_from_text(std::string(text)), {}};
+    scenario = scenario_json_from_text(std::string(text));
+    scenario["compare"] = *compare;
   }
-  return runtime::LoadScenario{scenario_from_json(body, lines), {}};
+  if (auto runs = compared_runs_from_json(scenario, {}, lines)) {
+    scenario.erase("compare");
+    return runtime::LoadScenario{scenario_from_json(scenario, lines), std::move(*runs)};
+  }
+  return runtime::LoadScenario{scenario_from_json(scenario, lines), {}};
 }
 
 RunnerCommand fault_from_body(const json& body) {
@@ -276,8 +286,34 @@ json event_to_json(const runtime::RunnerEvent& e) {
   } else if (e.kind == "scenario") {
     j["scenario"] = e.scenario;
   }
+  if (!e.run.empty()) j["run"] = e.run;
   return j;
 }
+
+json run_json(const runtime::RunView& r, bool brief) {
+  json j = {{"name", r.name}, {"status", run_status_name(r.status.state)}, {"metrics", metrics_to_json(r.metrics)}};
+  if (r.status.state == RunState::diverged) {
+    j["reason"] = r.status.reason;
+    j["diverged_at"] = r.status.t;
+  }
+  if (brief) return j;
+  const Sample& p = r.sample;
+  j["controller"] = controller_kind_name(r.controller.kind);
+  j["steps"] = r.steps;
+  j["sample"] = {{"t", p.p.t},   {"x", p.p.x}, {"v", p.p.v},     {"e", p.p.e},
+                 {"ev", p.p.ev}, {"F", p.p.F}, {"nu0", p.p.nu0}, {"V2", finite_or_null(p.v2)}};
+  return j;
+}
+
+namespace {
+
+json runs_json(const runtime::Snapshot& s, bool brief) {
+  json list = json::array();
+  for (const runtime::RunView& r : s.runs) list.push_back(run_json(r, brief));
+  return list;
+}
+
+}  // namespace
 
 json brief_state_json(const runtime::Snapshot& s) {
   json j = {{"t", s.t},
@@ -289,6 +325,7 @@ json brief_state_json(const runtime::Snapshot& s) {
           {"healthy", s.sample.healthy_true},
           {"healthy_est", finite_or_null(s.sample.healthy_est)},
           {"steps", s.steps}};
+  if (!s.runs.empty()) j["runs"] = runs_json(s, true);
   if (s.status.state == RunState::diverged) {
     j["reason"] = s.status.reason;
     j["diverged_at"] = s.status.t;
@@ -355,7 +392,8 @@ json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
             {"motors", s.motors},
             {"output_every", s.output_every},
             {"modes", modes_json(s)},
-            {"line", line ? line_profile_json(*line) : json(nullptr)}};
+            {"line", line ? line_profile_json(*line) : json(nullptr)},
+            {"runs", runs_json(s, false)}};
   if (s.status.state == RunState::diverged) {
     j["reason"] = s.status.reason;
     j["diverged_at"] = s.status.t;
@@ -391,12 +429,33 @@ std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot
   append_number(out, wall_ms, 0);
   out += ",\"state\":" + brief_state_json(s).dump();
   append_columns(out, cols, 7);
+  if (!b.runs.empty()) {
+    out += ",\"runs\":[";
+    for (std::size_t k = 0; k < b.runs.size(); ++k) {
+      out += k ? ",{\"name\":" : "{\"name\":";
+      out += json(b.run_names[k]).dump();
+      for (int ch : kComparedChannels) {
+        out += ",\"";
+        out += LightSample::name(ch);
+        out += "\":[";
+        for (std::size_t i = 0; i < b.runs[k].size(); ++i) {
+          if (i) out += ',';
+          append_number(out, b.runs[k][i].c[ch], 7);
+        }
+        out += ']';
+      }
+      out += '}';
+    }
+    out += ']';
+  }
   out += '}';
   return out;
 }
 
-std::string history_message(const runtime::HistoryColumns& h) {
-  std::string out = "{\"type\":\"history\",\"envelope\":";
+std::string history_message(const runtime::HistoryColumns& h, const std::string& run) {
+  std::string out = "{\"type\":\"history\",";
+  if (!run.empty()) out += "\"run\":" + json(run).dump() + ",";
+  out += "\"envelope\":";
   out += h.envelope ? "true" : "false";
   out += ",\"resolution\":";
   append_number(out, h.resolution, 0);

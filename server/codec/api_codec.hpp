@@ -65,6 +65,12 @@ nlohmann::json gain_schema_json();
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
 /// {"type": "event", "seq", "t", "kind", "text", "id", ...the fields of its kind}.
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);
+/// A compared run in GET /api/state's "runs": name, status (reason, diverged_at), metrics so far,
+/// and unless `brief` (a batch's state) its controller kind, steps and sample.
+nlohmann::json run_json(const runtime::RunView& r, bool brief);
+/// The channels a batch carries of each compared run besides the primary (the plots that
+/// overlay them): e, ev, F.
+inline constexpr int kComparedChannels[] = {LightSample::e, LightSample::ev, LightSample::F};
 /// The few fields a dashboard's status line needs with every batch.
 nlohmann::json brief_state_json(const runtime::Snapshot& s);
 
@@ -77,7 +83,8 @@ runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b);
 /// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`
 /// is when the batch left the server (Unix ms), so clients can measure delivery latency.
 std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
-/// {"type": "history", ...columns} sent to a dashboard that joins late.
-std::string history_message(const runtime::HistoryColumns& h);
+/// {"type": "history", ...columns} sent to a dashboard that joins late; a compared run's other
+/// than the primary's carries "run": NAME after "type".
+std::string history_message(const runtime::HistoryColumns& h, const std::string& run = "");
 
 }  // namespace hstsim::codec

@@ -33,15 +33,22 @@ inline constexpr const char kColumnsMagic[4] = {'H', 'S', 'C', '1'};
 /// Whether channel `k` (LightSample::Channel) goes as float64 in the compact encoding.
 bool channel_is_f64(int k);
 
-/// One frame: `header`'s fields (in their order) plus points and columns, then the columns of `h`'s rows
-/// [first, first + count).
-std::string columns_frame(nlohmann::ordered_json header, const runtime::HistoryColumns& h, std::size_t first, std::size_t count);
+/// Float32 columns beyond a history's channels, by name (a compared run's "pid.e").
+using ExtraColumns = std::vector<std::pair<std::string, std::vector<double>>>;
 
-/// The binary twin of batch_to_json: the same fields, the same samples.
+/// One frame: `header`'s fields (in their order) plus points and columns, then the columns of `h`'s rows
+/// [first, first + count), then `extra`'s (float32, as many rows as h).
+std::string columns_frame(nlohmann::ordered_json header, const runtime::HistoryColumns& h, std::size_t first, std::size_t count,
+                          const ExtraColumns& extra = {});
+
+/// The binary twin of batch_to_json: the same fields, the same samples; a comparison's other runs
+/// as "runs": [names] in the header and the float32 columns "NAME.e", "NAME.ev", "NAME.F".
 std::string batch_to_binary(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
 
 /// The history in binary frames of at most `points_per_part` rows each, in time order, each with
 /// "part" (from 0) and "parts"; at least one frame (an empty history is one frame of 0 points).
-std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::HistoryColumns& h, std::size_t points_per_part);
+/// A compared run's other than the primary's carries "run": NAME after "type".
+std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::HistoryColumns& h, std::size_t points_per_part,
+                                                              const std::string& run = "");
 
 }  // namespace hstsim::codec

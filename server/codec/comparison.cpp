@@ -35,14 +35,15 @@ void collect_entry_errors(const CodecError& e, const std::string& at, bool bare_
 
 }  // namespace
 
-std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, const std::vector<std::string>& compare) {
+std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, const std::vector<std::string>& compare,
+                                                                const LineResolver& lines) {
   if (!j.is_object() || (compare.empty() && !j.contains("compare"))) return std::nullopt;
   const std::string list_path = compare.empty() ? "compare" : "--compare";
   json entries = compare.empty() ? j["compare"] : json(compare);
   json base = j;
   base.erase("compare");
   // The scenario without the list must be valid on its own: its mistakes under their own names.
-  const Scenario base_scenario = scenario_from_json(base);
+  const Scenario base_scenario = scenario_from_json(base, lines);
   if (!entries.is_array() || entries.empty())
     throw CodecError(list_path, "must list at least one controller: a kind (adaptive, fixed_gain, pid) or an object of "
                                 "controller fields");
@@ -92,13 +93,29 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
     controller.merge_patch(patch);
     scenario["controller"] = controller;
     try {
-      runs.push_back({name, scenario_from_json(scenario)});
+      runs.push_back({name, scenario_from_json(scenario, lines)});
     } catch (const CodecError& e) {
       collect_entry_errors(e, at, entry.is_string(), errors);
     }
   }
   if (!errors.empty()) throw CodecError(std::move(errors));
   return runs;
+}
+
+json comparison_to_json(const Scenario& base, const std::vector<ComparedRun>& runs) {
+  json j = scenario_to_json(base);
+  json list = json::array();
+  for (const ComparedRun& r : runs) {
+    json controller = scenario_to_json(r.scenario)["controller"];
+    // A merge patch leaves what it does not name: a bound this run derives must say so.
+    for (const char* bound : {"mass_max", "max_failed_motors", "delta0"})
+      if (!controller["bounds"].contains(bound)) controller["bounds"][bound] = nullptr;
+    json entry = {{"name", r.name}};
+    entry.update(controller);
+    list.push_back(std::move(entry));
+  }
+  j["compare"] = std::move(list);
+  return j;
 }
 
 void refuse_controller_override(bool comparison, bool controller_given) {

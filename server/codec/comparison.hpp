@@ -11,22 +11,30 @@
 #include <vector>
 
 #include "engine/core/scenario.hpp"
+#include "engine/runtime/runner_command.hpp"
+#include "server/codec/line_codec.hpp"
 
 namespace hstsim::codec {
 
-struct ComparedRun {
-  std::string name;   // the entry's name, or its controller kind; [A-Za-z0-9_-]+, unique
-  Scenario scenario;  // the base scenario with this entry's controller
-};
+/// One run of a comparison: the entry's name (or its controller kind) and the base scenario with
+/// this entry's controller. The same type the live session loads.
+using ComparedRun = runtime::CompareRun;
 
 /// The runs of a scenario object with a "compare" list; entries are a controller kind
 /// ("pid": as --controller pid does) or an object of controller fields merged over the
 /// scenario's "controller" (JSON merge patch), with an optional "name". `compare`, when given,
 /// replaces the file's list (the --compare option: kind names). Without either, nullopt: the
 /// scenario is not a comparison. Throws CodecError with every mistake; an entry's are named
-/// compare[i].field.
+/// compare[i].field. A `"line": NAME` is read by `lines` (as scenario_from_json).
 std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::json& j,
-                                                                const std::vector<std::string>& compare = {});
+                                                                const std::vector<std::string>& compare = {},
+                                                                const LineResolver& lines = {});
+
+/// A comparison as a scenario file that compared_runs_from_json reads back into exactly `runs`:
+/// `base` complete (scenario_to_json) with a "compare" list whose entries are each run's name and
+/// complete controller (settings a run leaves unset written as null, so that the merge over
+/// base's controller unsets them). The runs must be `base` with only their controllers changed.
+nlohmann::json comparison_to_json(const Scenario& base, const std::vector<ComparedRun>& runs);
 
 /// A comparison names its controllers itself, so a --controller override beside it is refused
 /// (hstsim run and hstsim batch alike). Throws CodecError naming --controller.

@@ -10,6 +10,9 @@
 namespace hstsim::codec {
 
 /// The report of `run` of `scenario`, which took `wall_s` seconds of wall time.
+/// The figures of merit of metrics.json (max_abs_e ... saturated_s_per_motor), also the live
+/// metrics of a compared run in GET /api/state.
+nlohmann::json metrics_to_json(const RunMetrics& m);
 nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::HeadlessRun& run, double wall_s);
 
 }  // namespace hstsim::codec

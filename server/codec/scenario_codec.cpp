@@ -445,8 +445,8 @@ Scenario scenario_from_json(const json& j, const LineResolver& lines) {
   ObjectReader r(j, "", &errors);
   Scenario sc;  // the engine's defaults: {} is Scenario{}
   if (r.get("compare"))  // read, so that it is named once, with the reason
-    r.fail("compare", "controllers side by side run headless, with hstsim run (or hstsim run --compare); here a "
-                      "scenario has one controller: remove compare");
+    r.fail("compare", "controllers side by side are read by hstsim run, serve, snapshot and batch and by POST "
+                      "/api/scenario; here a scenario has one controller: remove compare");
   sc.name = r.string("name", sc.name);
   sc.description = r.string("description", sc.description);
   sc.duration = r.number("duration", sc.duration);

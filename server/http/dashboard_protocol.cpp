@@ -1,5 +1,7 @@
 #include "server/http/dashboard_protocol.hpp"
 
+#include <algorithm>
+
 #include <nlohmann/json.hpp>
 
 #include "hstsim_version.hpp"
@@ -17,14 +19,27 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
     json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
                   {"last_event", runner_.last_event_seq()}};
     out.control.push_back(WsFrame::text(hello.dump()));
-    auto recent = [this](const runtime::Snapshot& s) { return runner_.history(s.t - 600.0, s.t, 6000); };
+    // The primary's history, then each other compared run's, named.
+    auto recent = [this](const runtime::Snapshot& s, std::size_t run) { return runner_.history(run, s.t - 600.0, s.t, 6000); };
+    auto run_name = [](const runtime::Snapshot& s, std::size_t run) { return run == 0 ? std::string() : s.runs[run].name; };
+    auto runs = [](const runtime::Snapshot& s) { return std::max<std::size_t>(s.runs.size(), 1); };
     if (encoding_ == StreamEncoding::json) {
-      out.control.push_back({histories_.get(snap, [&](const runtime::Snapshot& s) { return codec::history_message(recent(s)); }), false});
+      const auto messages = histories_.get(snap, [&](const runtime::Snapshot& s) {
+        FrameList list;
+        for (std::size_t k = 0; k < runs(s); ++k)
+          list.push_back(std::make_shared<const std::string>(codec::history_message(recent(s, k), run_name(s, k))));
+        return list;
+      });
+      for (const auto& m : *messages) out.control.push_back({m, false});
     } else {
       // In parts, behind the live batches (WsOutput::bulk): 500 viewers opening the page at once
       // then see the run move at once, and the past fills in within a second or two.
-      const auto parts = binary_histories_.get(
-          snap, [&](const runtime::Snapshot& s) { return codec::history_parts(recent(s), kHistoryPartPoints); });
+      const auto parts = binary_histories_.get(snap, [&](const runtime::Snapshot& s) {
+        FrameList list;
+        for (std::size_t k = 0; k < runs(s); ++k)
+          for (auto& p : codec::history_parts(recent(s, k), kHistoryPartPoints, run_name(s, k))) list.push_back(std::move(p));
+        return list;
+      });
       for (const auto& p : *parts) out.bulk.push_back({p, true});
     }
   }

@@ -22,7 +22,7 @@ class DashboardProtocol : public WsProtocol {
   /// `histories`, `binary_histories`: the history per snapshot in each encoding, shared by every
   /// session of the server, so that clients connecting together (a class opening the page) cost
   /// one serialization of the history between two publications, not one each.
-  DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<>& histories, const SnapshotMemo<FrameList>& binary_histories,
+  DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<FrameList>& histories, const SnapshotMemo<FrameList>& binary_histories,
                     StreamEncoding encoding = StreamEncoding::json)
       : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding) {}
 
@@ -32,7 +32,7 @@ class DashboardProtocol : public WsProtocol {
 
  private:
   runtime::SimRunner& runner_;
-  const SnapshotMemo<>& histories_;
+  const SnapshotMemo<FrameList>& histories_;
   const SnapshotMemo<FrameList>& binary_histories_;
   const StreamEncoding encoding_;
   std::weak_ptr<WsPeer> peer_;

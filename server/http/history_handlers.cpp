@@ -16,8 +16,28 @@ namespace hstsim::http {
 
 using nlohmann::json;
 
+namespace {
+
+/// The run `?run=NAME` names: 0 (the primary) without it; a name the session does not compare is
+/// a 404 naming the runs it does.
+std::size_t run_index(const ApiContext& ctx, const HttpRequest& req) {
+  const auto it = req.query.find("run");
+  if (it == req.query.end()) return 0;
+  const std::vector<std::string> names = ctx.runner.run_names();
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == it->second) return i;
+  std::string known;
+  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
+  throw codec::CodecError({Error{ErrorKind::not_found, "run",
+                                 names.empty() ? "this session compares no controllers"
+                                               : "no compared run \"" + it->second + "\" (" + known + ")"}});
+}
+
+}  // namespace
+
 void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
   const HttpRequest& req = call.req;
+  const std::size_t run = run_index(ctx, req);
   const double from = query_number(req, "from").value_or(-kInf);
   const double to = query_number(req, "to").value_or(kInf);
   if (to < from) throw codec::CodecError("to", "must not be before from");
@@ -41,7 +61,7 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
     throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
   if (!file) {
-    const runtime::HistoryColumns h = ctx.runner.history(from, to, static_cast<std::size_t>(mp));
+    const runtime::HistoryColumns h = ctx.runner.history(run, from, to, static_cast<std::size_t>(mp));
     return respond({200, "application/json", codec::history_to_json(h, 0), {}});
   }
 
@@ -49,6 +69,10 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   // from the history (whose older part is min/max envelopes), so every row is the state at its
   // time stamp, as `hstsim run` on the session export writes it.
   runtime::SimRunner::RecordedSession session = ctx.runner.export_recorded_session();
+  // A compared run is replayed alone: its trajectory is the one it has by itself.
+  // Its file is named for it, as `hstsim run --compare` names it.
+  const std::string stem = session.compare.empty() ? "trace" : "trace-" + session.compare[run].name;
+  if (!session.compare.empty()) session.scenario = std::move(session.compare[run].scenario);
   codec::TraceExportRequest er;
   er.from = std::max(from, 0.0);
   er.to = std::min(to, session.t);
@@ -56,12 +80,12 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   er.max_rows = static_cast<std::size_t>(mp);
   if (codec::export_row_bound(session.scenario, er) > static_cast<double>(er.max_rows))
     codec::replay_trace(session.scenario, er, {});  // throws the refusal naming the parameter
-  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, format, mat_version,
+  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, format, mat_version, stem,
                                           respond](const std::atomic<bool>& stop) {
     try {
       if (format == "csv") {
         HttpResponse r{200, "text/csv; charset=utf-8", codec::replay_trace_csv(sc, er, &stop), {}};
-        r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.csv\"");
+        r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + stem + ".csv\"");
         return respond(std::move(r));
       }
       // The same replay, its rows kept in columns for matio (8 bytes per value, as the file).
@@ -70,7 +94,7 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
       const codec::TraceMatInfo info{sc.name, sc.dt, codec::trace_spacing_text(sc, er.every_steps),
                                      "hstsim serve: replay of the live session", kVersion};
       HttpResponse r{200, "application/x-matlab-data", codec::trace_mat_bytes(table, info, mat_version), {}};
-      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"trace.mat\"");
+      r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + stem + ".mat\"");
       respond(std::move(r));
     } catch (const codec::ExportCancelled&) {
       // The server is shutting down: nobody is left to answer.

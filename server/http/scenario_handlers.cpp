@@ -2,6 +2,7 @@
 // GET /api/lines (the line files a scenario may name).
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/comparison.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/http/api_handlers.hpp"
@@ -19,11 +20,21 @@ void get_scenarios(const ApiContext&, const ApiCall& call, const Respond& respon
   respond(json_response(200, {{"presets", list}, {"current", call.snap->scenario}}));
 }
 
+namespace {
+
+/// A session as a scenario file: with a comparison, its runs in its "compare" list.
+json session_json(const runtime::SimRunner::RecordedSession& s) {
+  return s.compare.empty() ? codec::scenario_to_json(s.scenario) : codec::comparison_to_json(s.scenario, s.compare);
+}
+
+}  // namespace
+
 void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
   // The scenario as loaded: the session without the commands applied since.
-  Scenario base = ctx.runner.export_session();
-  base.schedule.clear();
-  respond(json_response(200, codec::scenario_to_json(base)));
+  runtime::SimRunner::RecordedSession s = ctx.runner.export_recorded_session();
+  s.scenario.schedule.clear();
+  for (runtime::CompareRun& run : s.compare) run.scenario.schedule.clear();
+  respond(json_response(200, session_json(s)));
 }
 
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
@@ -55,9 +66,9 @@ void get_lines(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
 }
 
 void get_session_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
-  const Scenario s = ctx.runner.export_session();
-  HttpResponse r{200, "application/json", codec::scenario_to_json(s).dump(2), {}};
-  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + s.name + "-session.json\"");
+  const runtime::SimRunner::RecordedSession s = ctx.runner.export_recorded_session();
+  HttpResponse r{200, "application/json", session_json(s).dump(2), {}};
+  r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + s.scenario.name + "-session.json\"");
   respond(r);
 }
 

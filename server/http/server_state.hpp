@@ -56,7 +56,7 @@ class ServerState {
   void leave(WebSocketSession* s);
   std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
 
-  SnapshotMemo<> histories;                 // the /ws history message per published snapshot (DashboardProtocol)
+  SnapshotMemo<FrameList> histories;        // the /ws history messages (one per compared run) per published snapshot (DashboardProtocol)
   SnapshotMemo<FrameList> binary_histories;  // the same history in the compact encoding's parts
 
   std::atomic<std::size_t> connections{0};  // TCP connections open (HTTP and WebSocket)

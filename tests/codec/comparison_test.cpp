@@ -113,4 +113,36 @@ TEST(Comparison, OneControllerReadersRefuseTheListByName) {
   }
 }
 
+// The session export of a comparison reads back into exactly its runs, whatever each entry
+// changed: a bound the base sets and a run derives, a projection, a basis, a scaled gain.
+TEST(Comparison, AComparisonWrittenOutReadsBackIntoTheSameRuns) {
+  json j = paper_case2();
+  j["controller"]["bounds"] = {{"mass_max", 5e5}, {"delta0", 1e4}};
+  j["controller"]["projection"] = {{"rho_min", 0.0}, {"rho_max", 1e-5}, {"rho_knu_min", 0.0}, {"rho_knu_max", 10.0}};
+  j["compare"] = json::array({"adaptive",
+                              {{"name", "derived"}, {"bounds", {{"mass_max", nullptr}}}, {"projection", nullptr}},
+                              {{"name", "sat"}, {"switching", {{"kind", "sat"}, {"eps", 2e-3}}}, {"gains", {{"rho", 123.0}}}},
+                              "pid"});
+  const auto runs = codec::compared_runs_from_json(j);
+  ASSERT_TRUE(runs);
+  ASSERT_FALSE((*runs)[1].scenario.controller.mass_max.has_value());
+  ASSERT_FALSE((*runs)[1].scenario.controller.projection.has_value());
+  json base_json = j;
+  base_json.erase("compare");
+  const Scenario base = codec::scenario_from_json(base_json);
+  const json written = codec::comparison_to_json(base, *runs);
+  ASSERT_EQ(written["compare"].size(), 4u);
+  const auto back = codec::compared_runs_from_json(written);
+  ASSERT_TRUE(back);
+  ASSERT_EQ(back->size(), runs->size());
+  for (std::size_t i = 0; i < runs->size(); ++i) {
+    EXPECT_EQ((*back)[i].name, (*runs)[i].name);
+    EXPECT_TRUE((*back)[i].scenario == (*runs)[i].scenario) << (*runs)[i].name;
+  }
+  // And the base scenario itself, without its list.
+  json written_base = written;
+  written_base.erase("compare");
+  EXPECT_TRUE(codec::scenario_from_json(written_base) == base);
+}
+
 }  // namespace

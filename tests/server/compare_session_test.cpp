@@ -1,0 +1,245 @@
+// Controllers side by side in `hstsim serve` (issue 12), over real sockets: a comparison loaded
+// over REST, each run's state, history, trace and stream; the session export read back into the
+// very runs the server steps, each replaying to the bit what the live history holds.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <cmath>
+#include <cstring>
+#include <map>
+#include <set>
+#include <sstream>
+#include <string>
+
+#include "server/codec/comparison.hpp"
+#include "server/codec/csv_fields.hpp"
+#include "server/codec/scenario_codec.hpp"
+#include "server_fixture.hpp"
+#include "tests/lib/columns_read.hpp"
+
+namespace hstsim::testing_client {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+const json kThree = {"adaptive", "fixed_gain", "pid"};
+
+class CompareSession : public ServerFixture {
+ protected:
+  void load_three() {
+    const Reply r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", kThree}});
+    ASSERT_EQ(r.status, 200) << r.body;
+  }
+  void step(long n) { ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", n}}).status, 200); }
+};
+
+bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
+
+TEST_F(CompareSession, StateNamesEveryRunWithItsStatusSampleAndMetricsSoFar) {
+  start();
+  EXPECT_EQ(get_json("/api/state")["runs"], json::array()) << "no comparison: no runs";
+  load_three();
+  step(20000);
+  const json state = get_json("/api/state");
+  ASSERT_EQ(state["runs"].size(), 3u) << state.dump();
+  std::vector<std::string> names, kinds;
+  for (const json& r : state["runs"]) {
+    names.push_back(r["name"]);
+    kinds.push_back(r["controller"]);
+    EXPECT_EQ(r["status"], "ok");
+    EXPECT_EQ(r["steps"], state["steps"]);
+    EXPECT_EQ(r["sample"]["t"], state["t"]);
+    EXPECT_GT(r["metrics"]["rms_e"].get<double>(), 0.0);
+    EXPECT_GT(r["metrics"]["max_abs_F"].get<double>(), 0.0);
+  }
+  EXPECT_EQ(names, (std::vector<std::string>{"adaptive", "fixed_gain", "pid"}));
+  EXPECT_EQ(kinds, names);
+  // The primary's fields are the first run's.
+  EXPECT_EQ(state["runs"][0]["sample"]["e"], state["sample"]["e"]);
+  EXPECT_NE(state["runs"][1]["sample"]["e"], state["sample"]["e"]);
+  EXPECT_EQ(state["gains"]["r2"], 2.0);
+}
+
+TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
+  start();
+  Reply r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"adaptive", "pdi"}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "compare[1]") << r.body;
+  r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", json::array()}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "compare") << r.body;
+  r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"pid", "pid"}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "compare[1]") << r.body;
+  EXPECT_EQ(get_json("/api/state")["runs"], json::array());
+  // The trace of a run the session does not compare.
+  r = request(port_, "GET", "/api/trace?run=pid");
+  EXPECT_EQ(r.status, 404);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "run") << r.body;
+  load_three();
+  r = request(port_, "GET", "/api/trace?run=pdi");
+  EXPECT_EQ(r.status, 404);
+  EXPECT_NE(json::parse(r.body)["error"]["message"].get<std::string>().find("adaptive, fixed_gain, pid"), std::string::npos) << r.body;
+}
+
+TEST_F(CompareSession, AGainUpdateGoesToTheLawsThatReadItAndIsRefusedWhenNoneDoes) {
+  start();
+  ASSERT_EQ(post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"fixed_gain", "pid"}}}).status, 200);
+  step(1000);
+  Reply r = post("/api/gains", {{"gamma_rho", 3e4}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "gamma_rho") << r.body;
+  r = post("/api/gains", {{"kp", 5e5}});
+  ASSERT_EQ(r.status, 200) << r.body;
+  const json events = get_json("/api/events")["events"];
+  std::vector<std::string> took;
+  for (const json& e : events)
+    if (e["kind"] == "gains") took.push_back(e["run"]);
+  EXPECT_EQ(took, std::vector<std::string>{"pid"});
+}
+
+// Live: a fault and a gain change between steps; then the session export. Read back, it is
+// exactly the runs the server steps; each run's CSV trace (its replay alone) has, at every row,
+// the live history's values of that run to the bit; the three differ.
+TEST_F(CompareSession, TheExportIsEveryRunAndEachRunsTraceIsItsLiveHistory) {
+  start();
+  load_three();
+  step(30011);
+  ASSERT_EQ(post("/api/faults", {{"motor", 3}, {"effectiveness", 0.3}}).status, 201);
+  step(12345);
+  ASSERT_EQ(post("/api/gains", {{"r2", 2.5}, {"kd", 9e5}}).status, 200);
+  step(20000);
+
+  const Reply exported = request(port_, "GET", "/api/session/scenario");
+  ASSERT_EQ(exported.status, 200);
+  EXPECT_NE(exported.headers.at("content-disposition").find("paper-case2-session.json"), std::string::npos);
+  const json session = json::parse(exported.body);
+  ASSERT_EQ(session["compare"].size(), 3u);
+  const auto runs = codec::compared_runs_from_json(session);
+  ASSERT_TRUE(runs);
+  const runtime::SimRunner::RecordedSession live = runner_->export_recorded_session();
+  ASSERT_EQ(runs->size(), live.compare.size());
+  for (std::size_t i = 0; i < runs->size(); ++i) {
+    EXPECT_EQ((*runs)[i].name, live.compare[i].name);
+    EXPECT_TRUE((*runs)[i].scenario == live.compare[i].scenario) << (*runs)[i].name << " read back differs";
+    EXPECT_EQ((*runs)[i].scenario.schedule.size(), 2u);
+  }
+  // GET /api/scenario: the runs as loaded, without the session's commands.
+  const json loaded = get_json("/api/scenario");
+  ASSERT_EQ(loaded["compare"].size(), 3u);
+  EXPECT_EQ(loaded["schedule"], json::array());
+
+  std::set<std::string> distinct;
+  for (const std::string name : {"adaptive", "fixed_gain", "pid"}) {
+    const Reply csv = request(port_, "GET", "/api/trace?format=csv&every_steps=1&run=" + name);
+    ASSERT_EQ(csv.status, 200) << csv.body;
+    EXPECT_NE(csv.headers.at("content-disposition").find("trace-" + name + ".csv"), std::string::npos);
+    distinct.insert(csv.body);
+    // The live history of the run, every raw row: a shortest round-trip JSON number each.
+    const json h = get_json("/api/trace?max_points=1000000&run=" + name);
+    ASSERT_FALSE(h["envelope"].get<bool>());
+    std::map<double, std::size_t> row_at;
+    for (std::size_t i = 0; i < h["t"].size(); ++i) row_at[h["t"][i].get<double>()] = i;
+    std::stringstream in(csv.body);
+    std::string line;
+    std::getline(in, line);
+    const std::vector<std::string> header = codec::split_csv_line(line);
+    std::size_t compared = 0, replayed = 0;
+    while (std::getline(in, line)) {
+      ++replayed;
+      const std::vector<std::string> cells = codec::split_csv_line(line);
+      // The CSV prints t on the step grid (trace_csv.hpp), the JSON every double in full.
+      const double t = std::stod(cells[0]);
+      const auto it = row_at.lower_bound(t - 1e-9);
+      if (it == row_at.end() || it->first > t + 1e-9) continue;
+      for (std::size_t k = 1; k < header.size(); ++k) {
+        if (header[k] == "V2" || !h.contains(header[k])) continue;
+        const json& v = h[header[k]][it->second];
+        if (v.is_null()) continue;
+        ASSERT_TRUE(same_bits(std::stod(cells[k]), v.get<double>()))
+            << name << ": " << header[k] << " at t = " << cells[0] << ": replay " << cells[k] << ", live " << v.dump();
+      }
+      ++compared;
+    }
+    // The replay has every step; each of the live history's rows is one of them.
+    EXPECT_EQ(compared, h["t"].size()) << name;
+    EXPECT_GT(replayed, compared);
+    EXPECT_GT(compared, 6000u) << name;  // 62 s at 100 Hz
+  }
+  EXPECT_EQ(distinct.size(), 3u) << "three different runs";
+}
+
+TEST_F(CompareSession, TheStreamCarriesEveryRunInBothEncodings) {
+  start();
+  load_three();
+  step(3000);
+  WsClient js(port_);
+  WsClient bin(port_, "/ws", {{"Sec-WebSocket-Protocol", "hstsim.binary.v1"}});
+  ASSERT_TRUE(js.connected() && bin.connected());
+
+  // JSON: the hello's state names the runs; then the primary's history, then each other run's.
+  const json hello = json::parse(*js.recv());
+  ASSERT_EQ(hello["state"]["runs"].size(), 3u);
+  const json h0 = json::parse(*js.recv()), h1 = json::parse(*js.recv()), h2 = json::parse(*js.recv());
+  EXPECT_EQ(h0["type"], "history");
+  EXPECT_FALSE(h0.contains("run"));
+  EXPECT_EQ(h1["run"], "fixed_gain");
+  EXPECT_EQ(h2["run"], "pid");
+  EXPECT_EQ(h1["t"], h0["t"]);
+  EXPECT_NE(h1["e"], h0["e"]);
+
+  // Compact: the same histories, in parts, each part naming its run.
+  ASSERT_EQ(json::parse(*bin.recv())["type"], "hello");
+  std::map<std::string, std::size_t> rows;
+  while (rows["pid"] < h2["t"].size()) {
+    auto m = bin.recv(10s);
+    ASSERT_TRUE(m);
+    if (!bin.last_binary()) continue;  // an event of the last tick
+    const auto f = testing_columns::read_frame(*m);
+    if (f.header["type"] == "samples") continue;  // live batches may come first
+    ASSERT_EQ(f.header["type"], "history");
+    rows[f.header.value("run", "")] += f.cols.at("t").size();
+  }
+  EXPECT_EQ(rows[""], h0["t"].size());
+  EXPECT_EQ(rows["fixed_gain"], h1["t"].size());
+
+  ASSERT_EQ(post("/api/speed", {{"factor", 20}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  int js_batches = 0, bin_batches = 0;
+  const auto end = std::chrono::steady_clock::now() + 20s;  // patience, not a rate
+  while ((js_batches < 5 || bin_batches < 5) && std::chrono::steady_clock::now() < end) {
+    if (js_batches < 5)
+      if (auto m = js.recv(5s)) {
+        const json j = json::parse(*m);
+        if (j["type"] == "samples" && j["t"].size() > 0) {
+          ASSERT_EQ(j["runs"].size(), 2u) << m->substr(0, 200);
+          EXPECT_EQ(j["runs"][0]["name"], "fixed_gain");
+          EXPECT_EQ(j["runs"][1]["name"], "pid");
+          for (const json& r : j["runs"])
+            for (const char* ch : {"e", "ev", "F"}) EXPECT_EQ(r[ch].size(), j["t"].size()) << ch;
+          EXPECT_EQ(j["state"]["runs"].size(), 3u);
+          ++js_batches;
+        }
+      }
+    if (bin_batches < 5)
+      if (auto m = bin.recv(5s)) {
+        if (!bin.last_binary()) continue;
+        const auto f = testing_columns::read_frame(*m);
+        if (f.header["type"] != "samples" || f.cols.at("t").empty()) continue;
+        EXPECT_EQ(f.header["runs"], json({"fixed_gain", "pid"}));
+        for (const char* c : {"fixed_gain.e", "fixed_gain.ev", "fixed_gain.F", "pid.e", "pid.ev", "pid.F"}) {
+          ASSERT_TRUE(f.cols.count(c)) << c;
+          EXPECT_EQ(f.cols.at(c).size(), f.cols.at("t").size());
+          for (double v : f.cols.at(c)) EXPECT_TRUE(std::isfinite(v)) << c;
+        }
+        ++bin_batches;
+      }
+  }
+  EXPECT_EQ(js_batches, 5);
+  EXPECT_EQ(bin_batches, 5);
+}
+
+}  // namespace
+}  // namespace hstsim::testing_client
