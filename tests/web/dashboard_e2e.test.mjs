@@ -590,6 +590,175 @@ test('the controller picker reloads the scenario with a baseline and back', { ti
   assert.equal((await server.state()).scenario, 'paper-case2-4000s');
 });
 
+// A live comparison: the picker loads three controllers side by side; each run is drawn in its
+// own colour where its values put it, named in the legend, its metrics in the table as the server
+// has them; its history comes back on reconnecting; a plain scenario removes it all.
+test('a comparison picked on loading: every run drawn in its colour, named, its metrics in the table', { timeout: 60000 }, async () => {
+  if (!(await js(() => !!globalThis.hstsim).catch(() => false))) {
+    await page.goto(pageUrl); // run alone (--test-name-pattern)
+    await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
+  }
+  await setRunning(false);
+  const base = (await server.get('/api/scenario')).body;
+  const kinds = ['adaptive', 'fixed_gain', 'pid'];
+  await waitFor('the preset list', async () => (await page.locator('#preset option').count()) >= 5);
+  await page.selectOption('#preset', 'paper-case2');
+  for (const k of kinds) await page.check(`#compare-picker input[value="${k}"]`);
+  await page.click('#btn-load-preset');
+  await waitFor('three runs on the server', async () => {
+    const s = await server.state();
+    return s.scenario === 'paper-case2' && s.t === 0 && s.runs.map((r) => r.name).join() === kinds.join();
+  });
+  assert.equal(await page.locator('#scenario-error').isVisible(), false);
+  await page.selectOption('#speed', '100');
+  await setRunning(true);
+  await waitFor('past 450 s', async () => (await server.state()).t > 450, 20000);
+  await setRunning(false);
+  const s = await server.state();
+  assert.ok(s.runs.every((r) => r.metrics.max_abs_e_after_100s > 0), 'metrics past 100 s');
+
+  // The legend over the error plot names every run, the primary first, in the plot's colours.
+  await waitFor('the legend naming the runs', async () =>
+    (await page.locator('#plot-e .run-legend li').allTextContents()).join() === kinds.join());
+  assert.equal(await page.locator('#plot-e .run-legend').isVisible(), true);
+  const colours = await js(() => Object.fromEntries(hstsim.compare.colours));
+  assert.deepEqual(Object.keys(colours), ['fixed_gain', 'pid']);
+  assert.notEqual(colours.fixed_gain, colours.pid);
+  for (const id of ['ev', 'F']) {
+    assert.deepEqual(await page.locator(`#plot-${id} .run-legend li`).allTextContents(), kinds, `the ${id} plot's legend`);
+  }
+  const uLegend = await text('#plot-e .u-legend');
+  assert.ok(uLegend.includes('fixed_gain') && uLegend.includes('pid'), `uPlot's legend: ${uLegend}`);
+
+  // The metrics table: a row per run with the server's numbers (paused: GET /api/state's).
+  const shown = await waitFor('the table with the server\'s metrics', async () => {
+    const rows = await js(() => [...document.querySelectorAll('#compare-rows tr')].map((tr) => ({
+      run: tr.dataset.run,
+      cells: Object.fromEntries([...tr.querySelectorAll('td[data-metric]')].map((td) => [td.dataset.metric, { value: td.dataset.value, text: td.textContent }])),
+    })));
+    if (rows.length !== 3) return null;
+    const same = rows.every((row, i) => row.run === s.runs[i].name &&
+      ['max_abs_e', 'rms_e', 'max_abs_e_after_100s', 'max_abs_F'].every((m) => row.cells[m].value === String(s.runs[i].metrics[m])));
+    return same ? rows : null;
+  });
+  assert.equal(await page.locator('#panel-compare').isVisible(), true);
+  shown.forEach((row, i) => {
+    const m = s.runs[i].metrics;
+    const close = (txt, v) => Math.abs(Number(txt) - v) <= 5e-4 * Math.abs(v);
+    assert.ok(close(row.cells.max_abs_e.text, m.max_abs_e * 1e3), `${row.run} max |e| ${row.cells.max_abs_e.text} mm`);
+    assert.ok(close(row.cells.rms_e.text, m.rms_e * 1e3), `${row.run} RMS e ${row.cells.rms_e.text} mm`);
+    assert.ok(close(row.cells.max_abs_e_after_100s.text, m.max_abs_e_after_100s * 1e3), `${row.run} after 100 s`);
+    assert.ok(close(row.cells.max_abs_F.text, m.max_abs_F * 1e-3), `${row.run} max |F| ${row.cells.max_abs_F.text} kN`);
+    assert.equal(row.cells.status.text, s.runs[i].status);
+  });
+
+  // Pixels: zoomed past the start (each run's /api/trace over the range, so that the y axis
+  // spreads the runs apart); at times where the three curves lie apart, the error plot's canvas
+  // has each run's colour where that run's e puts it.
+  await js(() => hstsim.board.handlers.onSelect(120, 440));
+  await waitFor('every run in the zoomed error plot', async () => js(() => {
+    const u = hstsim.board.charts.find((c) => c.panel.id === 'e').u;
+    const t = u.data[0];
+    return u.series.length === 4 && u.data.length === 4 && [1, 2, 3].every((k) => u.data[k].some((v) => v !== null && v !== undefined)) &&
+      t[0] > 110 && t[0] < 121 && t[t.length - 1] > 439;
+  }));
+  await page.waitForTimeout(300); // the frame after the data
+  await page.screenshot({ path: path.join(outDir, 'dashboard-compare.png') });
+  const seen = await js((want) => {
+    const u = hstsim.board.charts.find((c) => c.panel.id === 'e').u;
+    const d = u.data;
+    const { left, top, width, height } = u.bbox;
+    const W = u.ctx.canvas.width;
+    const img = u.ctx.getImageData(0, 0, W, u.ctx.canvas.height).data; // one readback
+    const faults = hstsim.board.faults.map((f) => u.valToPos(f.t, 'x', true));
+    const rgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
+    const targets = want.map(rgb);
+    const px = (x, y) => Array.from(img.slice(4 * (y * W + x), 4 * (y * W + x) + 4));
+    // The pixel nearest in colour to `c` within 3 px of (x, y).
+    const best = (x, y, c) => {
+      let b = null;
+      for (let dy = -3; dy <= 3; dy++) {
+        for (let dx = -1; dx <= 1; dx++) {
+          const p = px(Math.round(x) + dx, Math.round(y) + dy);
+          const dist = p[3] < 128 ? Infinity : Math.hypot(p[0] - c[0], p[1] - c[1], p[2] - c[2]);
+          if (!b || dist < b.dist) b = { dist, p };
+        }
+      }
+      return b;
+    };
+    const found = [];
+    for (let i = 1; i + 1 < d[0].length && found.length < 3; i++) {
+      const x = u.valToPos(d[0][i], 'x', true);
+      if (x < left + 10 || x > left + width - 10 || faults.some((f) => Math.abs(f - x) < 8)) continue;
+      const spans = [1, 2, 3].map((k) => {
+        const ys = [d[k][i - 1], d[k][i], d[k][i + 1]];
+        if (ys.some((v) => v === null || v === undefined)) return null;
+        const p = ys.map((v) => u.valToPos(v, 'y', true));
+        return { y: p[1], lo: Math.min(...p), hi: Math.max(...p) };
+      });
+      if (spans.some((sp) => !sp || sp.lo < top + 20 || sp.hi > top + height - 4)) continue;
+      const apart = spans.every((a, j) => spans.every((b, k) => j === k || a.hi + 8 < b.lo || b.hi + 8 < a.lo));
+      if (!apart) continue;
+      found.push({ t: d[0][i], x, at: spans.map((sp, k) => ({ y: sp.y, ...best(x, sp.y, targets[k]) })) });
+      i += 20; // a few places well apart
+    }
+    return found;
+  }, ['#c62828', colours.fixed_gain, colours.pid]);
+  assert.ok(seen.length >= 1, 'a time where the three runs lie apart in the error plot');
+  for (const place of seen) {
+    place.at.forEach((hit, k) => {
+      assert.ok(hit.dist < 60, `${kinds[k]}'s colour at t = ${place.t} s, y = ${hit.y.toFixed(1)} px: found ${JSON.stringify(hit.p)} (distance ${hit.dist})`);
+    });
+  }
+  await page.click('#btn-zoom-reset');
+
+  // The histories of the other runs come with the reconnection, as the primary's does.
+  const tEnd = (await server.state()).t;
+  tolerateWsFailures = true;
+  await js(() => { for (const st of hstsim.compare.stores.values()) st.clear(); hstsim.conn.ws.close(); });
+  await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  tolerateWsFailures = false;
+  const primaryEnd = await waitFor('the primary\'s history', async () => js(() => (hstsim.store.length > 1000 ? hstsim.store.lastT : null)));
+  assert.ok(Math.abs(primaryEnd - tEnd) < 0.011, `the history ends where the run stands: ${primaryEnd} vs ${tEnd}`);
+  const filled = await waitFor('each run\'s history in its store', async () => {
+    const r = await js(() => [...hstsim.compare.stores].map(([name, st]) => ({ name, n: st.length, first: st.firstT, last: st.lastT, e: st.last('e'), F: st.last('F') })));
+    return r.length === 2 && r.every((x) => x.n > 1000 && x.first < 1 && x.last === primaryEnd) ? r : null;
+  });
+  // Each store holds its own run: the history keeps every peak (min/max thinning), so its largest
+  // |e| after 100 s is that run's metric (sampled at 100 Hz where the metric sees every step).
+  const s2 = await server.state();
+  for (const x of filled) {
+    const peak = await js((name) => {
+      const st = hstsim.compare.stores.get(name);
+      let m = 0;
+      for (let i = st.lowerBound(100); i < st.length; i++) m = Math.max(m, Math.abs(st.at('e', i)));
+      return m;
+    }, x.name);
+    const want = s2.runs.find((r) => r.name === x.name).metrics.max_abs_e_after_100s;
+    assert.ok(Math.abs(peak - want) <= 1e-3 * want, `${x.name}: max |e| after 100 s in its history ${peak} vs its metric ${want}`);
+  }
+
+  // A plain run again: no overlays, no legend, no table.
+  for (const k of kinds) await page.uncheck(`#compare-picker input[value="${k}"]`);
+  await page.click('#btn-load-preset');
+  await waitFor('a single run on the server', async () => {
+    const st = await server.state();
+    return st.t === 0 && st.runs.length === 0;
+  });
+  await waitFor('the overlays gone', async () => js(() => {
+    const charts = hstsim.board.charts.filter((c) => c.panel.runs);
+    return charts.every((c) => c.u.series.length === 1 + c.panel.series.length && c.runLegend.hidden) &&
+      document.getElementById('panel-compare').hidden && hstsim.compare.names.length === 0;
+  }));
+  assert.equal(await page.locator('#plot-e .run-legend').isVisible(), false);
+  assert.equal(await page.locator('#panel-compare').isVisible(), false);
+  assert.ok(!(await text('#plot-e .u-legend')).includes('pid'));
+  // Back to the scenario the later tests expect.
+  assert.equal((await server.post('/api/scenario', base)).status, 200);
+  await waitFor('the scenario back', async () => (await text('#scenario-name')) === base.name);
+});
+
 test('Reset returns the run to t = 0 and the plots start over', { timeout: 20000 }, async () => {
   await page.selectOption('#speed', '100');
   await setRunning(true);

@@ -6,6 +6,8 @@
 // resolution, until "Reset zoom".
 
 import { ApiError, Commander, getJson } from './api.js';
+import { CompareRuns, RUN_COLUMNS } from './compare.js';
+import { setupComparePicker, setupCompareTable } from './compare_panel.js';
 import { Connection } from './connection.js';
 import { num, seconds } from './format.js';
 import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, setupSnapshot, showMessage } from './panels.js';
@@ -17,6 +19,7 @@ const $ = (id) => document.getElementById(id);
 
 const conn = new Connection('ws');
 const store = new ColumnStore();
+const compare = new CompareRuns(); // the other runs of a comparison (empty for a single run)
 const stats = {
   frames: 0,     // animation frames seen
   redraws: 0,    // frames in which the charts were redrawn
@@ -30,6 +33,8 @@ const app = {
   conn,
   cmd: new Commander(conn),
   store,
+  compare,
+  comparePicker: setupComparePicker(),
   stats,
   state: { t: 0, running: false, speed: 1, status: 'ok', mode: 1, healthy: NaN, healthy_est: NaN, realtime_factor: 0 },
   meta: { scenario: '', duration: 0, motors: 0 },
@@ -99,7 +104,7 @@ function newestArrived(t, now, rewound) {
 }
 
 // History from the server for frozen views: whole run when paused, or the zoomed range.
-const trace = { store: null, key: '', wanted: '', busy: false, failedAt: -Infinity };
+const trace = { store: null, runs: new Map(), key: '', wanted: '', busy: false, failedAt: -Infinity };
 function wantTrace(key, t0, t1) {
   if (trace.key === key || trace.wanted === key) return;
   // Offline the live store stands in (the reconnect brings the history); after a failure, wait.
@@ -115,10 +120,19 @@ function wantTrace(key, t0, t1) {
     }
     try {
       const msg = await getJson(`api/trace?${q}`);
+      // A comparison's other runs over the same range (GET /api/trace?run=NAME).
+      const runs = new Map();
+      for (const name of compare.others) {
+        const r = await getJson(`api/trace?${q}&${new URLSearchParams({ run: name })}`);
+        const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
+        rs.load(r);
+        runs.set(name, rs);
+      }
       if (trace.wanted === key) {
         const s = new ColumnStore(Math.max(2, msg.t.length + 1));
         s.load(msg);
         trace.store = s;
+        trace.runs = runs;
         trace.key = key;
       }
     } catch {
@@ -159,11 +173,13 @@ function frame(now) {
   requestAnimationFrame(frame);
   stats.frames++;
   const [t0, t1, src] = currentView(now);
-  const key = `${t0}|${t1}|${src === store ? 's' : 't'}${src.version}|${markersGen}|${board.charts[0].u.width}`;
+  // The other runs of a comparison from the live stores, or with a fetched trace, from its runs'.
+  const runs = compare.overlays(src === store ? compare.stores : trace.runs);
+  const key = `${t0}|${t1}|${src === store ? 's' : 't'}${src.version}|${compare.version}|${markersGen}|${board.charts[0].u.width}`;
   if (key === lastKey) return;
   lastKey = key;
   const a = performance.now();
-  board.render(t0, t1, src);
+  board.render(t0, t1, src, runs);
   if (lineStrip.line) lineStrip.setTrain(store.length ? store.at('x', store.length - 1) : NaN);
   stats.renderMs = performance.now() - a;
   stats.maxRenderMs = Math.max(stats.maxRenderMs, stats.renderMs);
@@ -342,6 +358,7 @@ async function refreshGainSchema() {
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
 function applyFullState(s, fromRest = false) {
   app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
+  applyRuns(s.runs);
   app.modes = s.modes || [];
   // GET /api/state carries the line's profile; the WebSocket hello's state does not (null), so a
   // hello asks for it (refreshLine).
@@ -358,6 +375,37 @@ function applyFullState(s, fromRest = false) {
   });
   refreshScenario();
   scenarioPanel.refresh();
+}
+
+// ------------------------------------------------------------------------------------------------
+// A comparison: its runs' overlays and legends, the metrics table, the picker following the session.
+
+const compareTable = setupCompareTable();
+
+function showRuns() {
+  board.setRuns(compare.names[0] || '', compare.overlays().map(({ name, colour }) => ({ name, colour })));
+  compareTable.render(compare);
+}
+
+/** The runs of a full state (hello, GET /api/state). */
+function applyRuns(runs) {
+  if (compare.setRuns(runs)) historyGen++; // a fetched trace holds other runs
+  app.comparePicker.follow(runs);
+  showRuns();
+}
+
+/** The table at most four times a second from the batches' brief states. */
+let tableTimer = 0;
+function tableSoon() {
+  if (tableTimer) return;
+  tableTimer = setTimeout(() => { tableTimer = 0; compareTable.render(compare); }, 250);
+}
+
+/** After a pause, a reset or a run's own event: the exact numbers and times from GET /api/state. */
+async function refreshRuns() {
+  try {
+    applyRuns((await getJson('api/state')).runs);
+  } catch { /* the next batch updates the table */ }
 }
 
 async function refreshLine() {
@@ -392,6 +440,8 @@ async function refreshEvents() {
 }
 
 function onEvent(e) {
+  compare.event(e);
+  if (compare.active && (e.run || e.kind === 'control')) debounce('runs', 100, refreshRuns);
   app.events.push(e);
   if (app.events.length > 2000) app.events.splice(0, app.events.length - 2000);
   eventLog.add([e]);
@@ -424,6 +474,7 @@ conn.addEventListener('message', (ev) => {
   const now = performance.now();
   switch (msg.type) {
     case 'hello':
+      compare.hello(msg.state);
       liveBeforeHistory = [];
       refreshGainSchema();
       applyFullState(msg.state);
@@ -431,6 +482,10 @@ conn.addEventListener('message', (ev) => {
       refreshEvents();
       break;
     case 'history':
+      if (msg.run) { // a compared run's, after the primary's
+        compare.history(msg);
+        break;
+      }
       store.load(msg);
       // The compact encoding sends the history behind the first live batches: put them back
       // after it (those the history already holds are skipped by time).
@@ -442,6 +497,15 @@ conn.addEventListener('message', (ev) => {
     case 'samples': {
       if (liveBeforeHistory) liveBeforeHistory.push(msg);
       stats.batches++;
+      const before = compare.generation;
+      compare.batch(msg);
+      if (compare.generation !== before) {
+        historyGen++;
+        showRuns();
+        debounce('runs', 100, refreshRuns); // the new runs' controllers
+      } else if (compare.active) {
+        tableSoon();
+      }
       const { added, rewound } = store.appendColumns(msg);
       stats.samples += added;
       if (rewound) historyGen++;

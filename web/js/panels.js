@@ -62,7 +62,8 @@ function flash(el, text) {
 }
 
 // ----------------------------------------------------------------------------------------------
-// Scenario: presets, file upload, controller (baselines by reloading with controller.kind).
+// Scenario: presets, file upload, controller (baselines by reloading with controller.kind), each
+// a comparison when the picker (compare_panel.js, app.comparePicker) has two or more ticked.
 
 export function setupScenarioPanel(app) {
   const preset = $('preset');
@@ -85,7 +86,9 @@ export function setupScenarioPanel(app) {
   $('btn-load-preset').addEventListener('click', async () => {
     showMessage(err, null);
     try {
-      await app.cmd.command('scenario', { preset: preset.value });
+      const compare = app.comparePicker.picked();
+      await app.cmd.command('scenario', compare ? { preset: preset.value, compare } : { preset: preset.value });
+      app.comparePicker.applied();
     } catch (e) {
       showMessage(err, e);
     }
@@ -103,8 +106,12 @@ export function setupScenarioPanel(app) {
       file.value = '';
       return;
     }
+    // A file's own comparison stands; else the picker's, if any.
+    const compare = app.comparePicker.picked();
+    if (compare && body && typeof body === 'object' && !Array.isArray(body) && !('compare' in body)) body = { ...body, compare };
     try {
       await app.cmd.command('scenario', { scenario: body });
+      app.comparePicker.applied();
       flash(desc, `loaded ${f.name}`);
     } catch (e) {
       showMessage(err, `${f.name}: ${e.field ? `${e.field}: ` : ''}${e.message}`);
@@ -117,8 +124,13 @@ export function setupScenarioPanel(app) {
     try {
       const sc = await getJson('api/scenario');
       sc.controller = { ...(sc.controller || {}), kind: kind.value };
+      // The picker says whether the reload is a comparison (of which controllers) or a plain run.
+      const compare = app.comparePicker.picked();
+      if (compare) sc.compare = compare;
+      else delete sc.compare;
       await app.cmd.command('scenario', { scenario: sc });
       kindPicked = false;
+      app.comparePicker.applied();
     } catch (e) {
       showMessage(kindErr, e);
     }

@@ -20,11 +20,12 @@ const C = {
 
 /**
  * Each panel: its channels, their units (`k` scales the SI value for display) and styling.
- * `big` marks the headline chart.
+ * `big` marks the headline chart; `runs` the panels that draw every run of a comparison (their
+ * first series, in each run's colour).
  */
 export const PANELS = [
   {
-    id: 'e', title: 'Tracking error e = x − xₘ', unit: 'mm', big: true,
+    id: 'e', title: 'Tracking error e = x − xₘ', unit: 'mm', big: true, runs: true,
     series: [{ col: 'e', label: 'e [mm]', k: 1e3, stroke: C.red, width: 1.6 }],
   },
   {
@@ -42,11 +43,11 @@ export const PANELS = [
     ],
   },
   {
-    id: 'ev', title: 'Speed error eᵥ = v − vₘ', unit: 'm/s',
+    id: 'ev', title: 'Speed error eᵥ = v − vₘ', unit: 'm/s', runs: true,
     series: [{ col: 'ev', label: 'eᵥ [m/s]', stroke: C.orange }],
   },
   {
-    id: 'F', title: 'Control: total force F and per-motor command ν₀', unit: 'kN',
+    id: 'F', title: 'Control: total force F and per-motor command ν₀', unit: 'kN', runs: true,
     series: [
       { col: 'F', label: 'F total [kN]', k: 1e-3, stroke: C.purple },
       { col: 'nu0', label: 'ν₀ per motor [kN]', k: 1e-3, stroke: C.teal, scale: 'nu' },
@@ -101,6 +102,14 @@ function clipToPlot(u) {
   u.ctx.clip();
 }
 
+/** A column in display units (k: the scale of the SI value; nulls stay gaps). */
+function scaled(col, k) {
+  if (!k) return col;
+  const out = new Array(col.length);
+  for (let i = 0; i < col.length; i++) out[i] = col[i] === null ? null : col[i] * k;
+  return out;
+}
+
 export class PlotBoard {
   /**
    * @param {HTMLElement} container
@@ -137,6 +146,14 @@ export class PlotBoard {
     const host = document.createElement('div');
     host.className = 'plot-host';
     card.append(cap, host);
+    let runLegend = null;
+    if (panel.runs) {
+      // A comparison's runs, named in their colours (hidden for a single run).
+      runLegend = document.createElement('ul');
+      runLegend.className = 'run-legend';
+      runLegend.hidden = true;
+      cap.after(runLegend);
+    }
     this.container.append(card);
 
     const board = this;
@@ -199,7 +216,7 @@ export class PlotBoard {
     const empty = [[], ...panel.series.map(() => [])];
     const u = new uPlot(opts, empty, host);
     this.attachNavigation(u);
-    return { panel, u, host, card };
+    return { panel, u, host, card, runLegend, runs: [] };
   }
 
   /** Wheel zoom, Shift+wheel / Shift+drag / middle-drag pan, double-click reset. */
@@ -331,23 +348,65 @@ export class PlotBoard {
     return Math.max(100, Math.ceil(w || 800));
   }
 
-  /** Draws every chart over [t0, t1] from `store` (ColumnStore). Returns the points in view. */
-  render(t0, t1, store) {
+  /**
+   * The runs of a comparison besides the primary, [{name, colour}] ([] for a single run): one more
+   * series each in the panels that draw every run, and the legend naming them all.
+   * @param {string} primary the primary run's name
+   */
+  setRuns(primary, runs) {
+    for (const c of this.charts) {
+      if (!c.panel.runs) continue;
+      const same = c.runs.length === runs.length && c.runs.every((r, i) => r.name === runs[i].name && r.colour === runs[i].colour);
+      if (same && c.primary === primary) continue;
+      const first = 1 + c.panel.series.length;
+      while (c.u.series.length > first) c.u.delSeries(c.u.series.length - 1);
+      const s0 = c.panel.series[0];
+      for (const r of runs) {
+        c.u.addSeries({
+          label: `${r.name} ${s0.label}`,
+          scale: 'y',
+          stroke: r.colour,
+          width: 1.25,
+          spanGaps: false,
+          points: { show: false },
+          value: (_u, v) => (v === null || v === undefined ? '–' : num(v, 5)),
+        });
+      }
+      c.runs = runs.map((r) => ({ ...r }));
+      c.primary = primary;
+      const item = (name, colour) => {
+        const li = document.createElement('li');
+        li.dataset.run = name;
+        li.style.setProperty('--run-colour', colour);
+        li.textContent = name;
+        return li;
+      };
+      c.runLegend.replaceChildren(...(runs.length ? [item(primary, s0.stroke), ...runs.map((r) => item(r.name, r.colour))] : []));
+      c.runLegend.hidden = runs.length === 0;
+    }
+  }
+
+  /**
+   * Draws every chart over [t0, t1] from `store` (ColumnStore), and in the panels that draw every
+   * run, each of `runs` ([{name, store}], in the order of setRuns) from its own store. Returns the
+   * points in view.
+   */
+  render(t0, t1, store, runs = []) {
     this.t0 = t0;
     this.t1 = t1 > t0 ? t1 : t0 + 1;
-    const v = store.view(this.t0, this.t1, this.buckets(), this.columns);
+    const buckets = this.buckets();
+    const v = store.view(this.t0, this.t1, buckets, this.columns);
+    const rv = runs.map((r) => r.store.view(this.t0, this.t1, buckets, ['e', 'ev', 'F']));
     for (const c of this.charts) {
-      const data = [v.t];
-      for (const s of c.panel.series) {
-        const col = v[s.col];
-        if (!s.k) {
-          data.push(col);
-        } else {
-          const k = s.k;
-          const scaled = new Array(col.length);
-          for (let i = 0; i < col.length; i++) scaled[i] = col[i] === null ? null : col[i] * k;
-          data.push(scaled);
-        }
+      let data = [v.t];
+      for (const s of c.panel.series) data.push(scaled(v[s.col], s.k));
+      if (c.runs.length && rv.length === c.runs.length) {
+        // Each run on its own times (its history may be thinned apart from the primary's):
+        // uPlot.join aligns them, leaving undefined (not a gap) where a run has no point.
+        const s0 = c.panel.series[0];
+        data = uPlot.join([data, ...rv.map((r) => [r.t, scaled(r[s0.col], s0.k)])]);
+      } else if (c.runs.length) {
+        for (let i = 0; i < c.runs.length; i++) data.push(v.t.map(() => null));
       }
       // Immediate mode: drawn now, not in a microtask, so a frame's cost is measurable.
       c.u.batch(() => c.u.setData(data));

@@ -12,11 +12,15 @@ export const COLUMNS = ['t', 'x', 'v', 'xm', 'vm', 'e', 'ev', 'z2', 'F', 'nu0', 
 const isColumn = (a) => Array.isArray(a) || ArrayBuffer.isView(a);
 
 export class ColumnStore {
-  /** @param {number} capacity samples kept; the oldest are dropped beyond it */
-  constructor(capacity = 1 << 17) {
+  /**
+   * @param {number} capacity samples kept; the oldest are dropped beyond it
+   * @param {string[]} columns the channels kept (with 't'); a compared run keeps only its own few
+   */
+  constructor(capacity = 1 << 17, columns = COLUMNS) {
     this.capacity = capacity;
+    this.columns = columns;
     this.cols = {};
-    for (const c of COLUMNS) this.cols[c] = new Float64Array(capacity);
+    for (const c of columns) this.cols[c] = new Float64Array(capacity);
     this.head = 0; // index of the oldest
     this.length = 0;
     this.version = 0; // bumps on every change, for redraw decisions
@@ -45,7 +49,8 @@ export class ColumnStore {
   appendColumns(msg, { allowEqual = false } = {}) {
     const t = msg.t;
     if (!isColumn(t) || t.length === 0) return { added: 0, rewound: false };
-    const src = COLUMNS.map((c) => (isColumn(msg[c]) ? msg[c] : null));
+    const names = this.columns;
+    const src = names.map((c) => (isColumn(msg[c]) ? msg[c] : null));
     let added = 0;
     let rewound = false;
     for (let i = 0; i < t.length; i++) {
@@ -69,10 +74,10 @@ export class ColumnStore {
         slot = this.head;
         this.head = (this.head + 1) % this.capacity;
       }
-      for (let k = 0; k < COLUMNS.length; k++) {
+      for (let k = 0; k < names.length; k++) {
         const col = src[k];
         const v = col ? col[i] : null;
-        this.cols[COLUMNS[k]][slot] = v === null || v === undefined ? NaN : v;
+        this.cols[names[k]][slot] = v === null || v === undefined ? NaN : v;
       }
       added++;
     }
