@@ -2,13 +2,13 @@
 // The dashboard end to end: the real `hstsim serve --port 0` on 127.0.0.1 and the page in headless
 // Chromium (Debian's /usr/bin/chromium driven by playwright-core from web/node_modules), one story
 // in order: load, start, inject a fault, change gains, refuse a bad gain, snapshot, downloads,
-// scenario upload, baseline controllers, smoothness at 100x with 10 minutes of history,
+// scenario upload, baseline controllers, a live comparison of three, smoothness at 100x with 10 minutes of history,
 // screenshots at 1280x720 and 400 px, the Space key, and a reconnect after the server restarts.
 //
 //   node tests/web/dashboard_e2e.test.mjs path/to/hstsim path/to/build/web OUT_DIR [--through-nginx]
 //
 // ctest runs it as dashboard_e2e (tests/web/CMakeLists.txt). It writes OUT_DIR/dashboard.png,
-// OUT_DIR/dashboard-narrow.png and OUT_DIR/dashboard_fps.json; with HSTSIM_UPDATE_SCREENSHOT=1 it
+// OUT_DIR/dashboard-narrow.png, OUT_DIR/dashboard-compare.png and OUT_DIR/dashboard_fps.json; with HSTSIM_UPDATE_SCREENSHOT=1 it
 // also refreshes assets/screenshots/dashboard.png.
 //
 // --through-nginx (ctest: dashboard_e2e_nginx): the same story with the page loaded from
