@@ -181,6 +181,7 @@ StreamBatch SimRunner::take_stream() {
     for (std::size_t i : rows) out.push_back(in[i]);
   };
   pick(streams_.front(), b.samples);
+  if (!compare_.empty()) b.primary = compare_.front().name;
   for (std::size_t k = 1; k < streams_.size(); ++k) {
     b.run_names.push_back(compare_[k].name);
     pick(streams_[k], b.runs.emplace_back());

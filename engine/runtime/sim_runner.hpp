@@ -117,6 +117,8 @@ struct StreamBatch {
   /// primary has once it ended while the others go on. Empty without a comparison.
   std::vector<std::string> run_names;
   std::vector<std::vector<LightSample>> runs;
+  /// The primary's name in a comparison (whose rows are `samples`); empty without one.
+  std::string primary;
 };
 
 struct RunnerStats {

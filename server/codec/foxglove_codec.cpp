@@ -75,6 +75,21 @@ json sample_schema() {
           {"required", required}};
 }
 
+json run_sample_schema() {
+  json props = {{"t", number("s, simulated time")},
+                {"e", nullable("m, position error x - x_m; null once the run has ended")},
+                {"e_v", nullable("m/s, speed error v - v_m; null once the run has ended")},
+                {"F", nullable("N, total traction force; null once the run has ended")}};
+  return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
+          {"title", "hstsim.RunSample"},
+          {"description", "one sample of one run of a comparison, at the times of /hstsim/samples (why a run ended: "
+                          "its diverged or finished event on /hstsim/events)"},
+          {"type", "object"},
+          {"properties", props},
+          {"required", {"t", "e", "e_v", "F"}},
+          {"additionalProperties", false}};
+}
+
 json event_schema() {
   return {{"$schema", "https://json-schema.org/draft/2020-12/schema"},
           {"title", "hstsim.Event"},
@@ -89,14 +104,38 @@ json event_schema() {
           {"required", {"seq", "t", "kind", "text", "id"}}};
 }
 
-json advertise() {
-  auto channel = [](ChannelId id, const char* topic, const char* schema_name, const json& schema) {
-    return json{{"id", id}, {"topic", topic}, {"encoding", "json"}, {"schemaName", schema_name},
-                {"schema", schema.dump()}, {"schemaEncoding", "jsonschema"}};
-  };
-  return {{"op", "advertise"},
-          {"channels", {channel(kSampleChannel, kSampleTopic, "hstsim.Sample", sample_schema()),
-                        channel(kEventChannel, kEventTopic, "hstsim.Event", event_schema())}}};
+namespace {
+
+json channel(std::uint32_t id, const std::string& topic, const char* schema_name, const json& schema) {
+  return json{{"id", id}, {"topic", topic}, {"encoding", "json"}, {"schemaName", schema_name},
+              {"schema", schema.dump()}, {"schemaEncoding", "jsonschema"}};
+}
+
+void add_run_channels(json& channels, const std::vector<RunChannel>& runs) {
+  if (runs.empty()) return;
+  const json schema = run_sample_schema();
+  for (const RunChannel& r : runs) channels.push_back(channel(r.id, run_topic(r.run), "hstsim.RunSample", schema));
+}
+
+}  // namespace
+
+std::string run_topic(const std::string& run) { return "/hstsim/runs/" + run + "/samples"; }
+
+json advertise(const std::vector<RunChannel>& runs) {
+  json channels = {channel(kSampleChannel, kSampleTopic, "hstsim.Sample", sample_schema()),
+                   channel(kEventChannel, kEventTopic, "hstsim.Event", event_schema())};
+  add_run_channels(channels, runs);
+  return {{"op", "advertise"}, {"channels", std::move(channels)}};
+}
+
+json advertise_runs(const std::vector<RunChannel>& runs) {
+  json channels = json::array();
+  add_run_channels(channels, runs);
+  return {{"op", "advertise"}, {"channels", std::move(channels)}};
+}
+
+json unadvertise(const std::vector<std::uint32_t>& channel_ids) {
+  return {{"op", "unadvertise"}, {"channelIds", channel_ids}};
 }
 
 std::string sample_payload(const LightSample& s, int xi) {
@@ -126,6 +165,13 @@ std::string sample_payload(const LightSample& s, int xi) {
                     {"xi", xs}}}};
   // Invalid UTF-8 cannot occur (numbers only); NaN in a required field would dump as null.
   return j.dump();
+}
+
+std::string run_sample_payload(const LightSample& s) {
+  using C = LightSample;
+  return json{{"t", s.c[C::t]}, {"e", number_or_null(s.c[C::e])}, {"e_v", number_or_null(s.c[C::ev])},
+              {"F", number_or_null(s.c[C::F])}}
+      .dump();
 }
 
 std::uint64_t time_ns(double t_s) {

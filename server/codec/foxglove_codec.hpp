@@ -1,8 +1,9 @@
 #pragma once
 // The Foxglove WebSocket protocol's messages (foxglove.websocket.v1, also offered as
 // foxglove.sdk.v1), without Beast: the server's JSON messages, the JSON schemas of the channels
-// it advertises, the payloads of samples and events, the binary messageData frame, and the gains
-// as Foxglove parameters. server/http/foxglove_protocol.* speaks it; server/INTERFACES.md
+// it advertises (and, for a comparison's runs, unadvertises), the payloads of samples, of each
+// compared run's samples and of events, the binary messageData frame, and the gains as Foxglove
+// parameters. server/http/foxglove_protocol.* speaks it; server/INTERFACES.md
 // ("Foxglove WebSocket") documents it.
 
 #include <nlohmann/json.hpp>
@@ -26,18 +27,37 @@ std::string pick_subprotocol(std::string_view offered);
 enum ChannelId : std::uint32_t { kSampleChannel = 1, kEventChannel = 2 };
 inline constexpr const char* kSampleTopic = "/hstsim/samples";
 inline constexpr const char* kEventTopic = "/hstsim/events";
+/// A comparison's runs have a channel each, numbered from here, per connection (never reused on
+/// a connection, so that a subscribe sent before an unadvertise arrived cannot reach another run).
+inline constexpr std::uint32_t kFirstRunChannel = 3;
+
+/// The channel of one run of a comparison: `/hstsim/runs/NAME/samples`.
+struct RunChannel {
+  std::uint32_t id = 0;
+  std::string run;  // the run's name (letters, digits, _ and -: a valid topic segment)
+};
+std::string run_topic(const std::string& run);
 
 /// {"op": "serverInfo", ...}: the capabilities time, parameters and parametersSubscribe.
 nlohmann::json server_info(const std::string& session_id, const std::string& scenario);
-/// {"op": "advertise", "channels": [...]}: both channels, json encoding, jsonschema schemas.
-nlohmann::json advertise();
+/// {"op": "advertise", "channels": [...]}: samples, events, then `runs`' channels; json encoding,
+/// jsonschema schemas.
+nlohmann::json advertise(const std::vector<RunChannel>& runs = {});
+/// {"op": "advertise", "channels": [...]}: `runs`' channels only (runs that appeared).
+nlohmann::json advertise_runs(const std::vector<RunChannel>& runs);
+/// {"op": "unadvertise", "channelIds": [...]}.
+nlohmann::json unadvertise(const std::vector<std::uint32_t>& channel_ids);
 /// The JSON schemas themselves (a JSON Schema document each).
 nlohmann::json sample_schema();
+nlohmann::json run_sample_schema();
 nlohmann::json event_schema();
 
 /// One sample's message: t, e, e_v, x, x_m, v, v_m, F, nu0, z2, a_m, mode, healthy, V2 and
 /// estimates {rho, rho_true, healthy, lambda, dbar, xi: [...]}, SI units; NaN becomes null.
 std::string sample_payload(const LightSample& s, int xi);
+/// One row of a compared run's messages: t, e, e_v, F (the names and units of sample_payload);
+/// NaN (the run has ended) becomes null, `t` stays.
+std::string run_sample_payload(const LightSample& s);
 /// Simulated time in whole nanoseconds (the log time of a message); negative times give 0.
 std::uint64_t time_ns(double t_s);
 /// A binary messageData frame: opcode 0x01, the subscription id (uint32, little endian), the log

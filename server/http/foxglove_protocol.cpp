@@ -2,6 +2,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <algorithm>
 #include <limits>
 
 #include "server/codec/api_codec.hpp"
@@ -64,8 +65,39 @@ json current_gains(const runtime::SimRunner& runner) {
 
 void FoxgloveProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
   peer_ = std::move(peer);
-  out.control.push_back(WsFrame::text(fox::server_info(session_id_, runner_.latest()->scenario).dump()));
-  out.control.push_back(WsFrame::text(fox::advertise().dump()));
+  const auto snap = runner_.latest();
+  opened_version_ = snap->version;
+  for (const runtime::RunView& r : snap->runs) runs_.push_back(r.name);
+  out.control.push_back(WsFrame::text(fox::server_info(session_id_, snap->scenario).dump()));
+  out.control.push_back(WsFrame::text(fox::advertise(new_run_channels(runs_)).dump()));
+}
+
+std::vector<fox::RunChannel> FoxgloveProtocol::new_run_channels(const std::vector<std::string>& runs) {
+  std::vector<fox::RunChannel> added;
+  for (const std::string& name : runs) {
+    if (run_channels_.count(name)) continue;
+    added.push_back({next_channel_++, name});
+    run_channels_.emplace(name, added.back().id);
+  }
+  return added;
+}
+
+void FoxgloveProtocol::follow_runs(const std::vector<std::string>& runs, WsOutput& out) {
+  std::vector<std::uint32_t> gone;
+  for (auto it = run_channels_.begin(); it != run_channels_.end();) {
+    if (std::find(runs.begin(), runs.end(), it->first) != runs.end()) {
+      ++it;
+      continue;
+    }
+    gone.push_back(it->second);
+    it = run_channels_.erase(it);
+  }
+  // A channel that vanished takes its subscriptions with it (a client forgets them on unadvertise).
+  std::erase_if(subscriptions_, [&](const auto& sub) { return std::find(gone.begin(), gone.end(), sub.second) != gone.end(); });
+  if (!gone.empty()) out.control.push_back(WsFrame::text(fox::unadvertise(gone).dump()));
+  const std::vector<fox::RunChannel> added = new_run_channels(runs);
+  if (!added.empty()) out.control.push_back(WsFrame::text(fox::advertise_runs(added).dump()));
+  runs_ = runs;
 }
 
 void FoxgloveProtocol::message(std::string_view data, bool binary, WsOutput& out) {
@@ -95,6 +127,12 @@ void FoxgloveProtocol::message(std::string_view data, bool binary, WsOutput& out
   }
 }
 
+bool FoxgloveProtocol::is_run_channel(std::uint32_t channel) const {
+  for (const auto& [name, id] : run_channels_)
+    if (id == channel) return true;
+  return false;
+}
+
 void FoxgloveProtocol::subscribe(const json& msg, WsOutput& out) {
   const json& subs = array_field(msg, "subscriptions");
   // Checked whole first: a refused message subscribes nothing.
@@ -104,7 +142,7 @@ void FoxgloveProtocol::subscribe(const json& msg, WsOutput& out) {
     if (!subs[i].is_object()) throw codec::CodecError(where, "must be {id, channelId}");
     const std::uint32_t id = uint32_field(subs[i], "id", where);
     const std::uint32_t channel = uint32_field(subs[i], "channelId", where);
-    if (channel != fox::kSampleChannel && channel != fox::kEventChannel)
+    if (channel != fox::kSampleChannel && channel != fox::kEventChannel && !is_run_channel(channel))
       throw codec::CodecError(where + ".channelId", "no channel " + std::to_string(channel) + " is advertised");
     if (subscriptions_.count(id) || !added.emplace(id, channel).second)
       throw codec::CodecError(where + ".id", "subscription " + std::to_string(id) + " exists already");
@@ -167,11 +205,20 @@ void FoxgloveProtocol::parameter_updates(const json& msg, bool subscribe, WsOutp
 }
 
 void FoxgloveProtocol::broadcast(const Broadcast& b, WsOutput& out) {
+  // Before this tick's messages, so that a client knows every channel it gets messages on.
+  if (b.version >= opened_version_ && b.runs != runs_) follow_runs(b.runs, out);
+  // The rows of each run advertised, by channel.
+  std::map<std::uint32_t, const std::vector<StampedPayload>*> run_rows;
+  for (std::size_t k = 0; k < b.run_samples.size() && k < b.runs.size(); ++k)
+    if (auto it = run_channels_.find(b.runs[k]); it != run_channels_.end()) run_rows[it->second] = &b.run_samples[k];
   for (const auto& [sub, channel] : subscriptions_) {
-    if (channel == fox::kSampleChannel)
+    if (channel == fox::kSampleChannel) {
       for (const StampedPayload& p : b.samples) out.stream.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
-    else
+    } else if (channel == fox::kEventChannel) {
       for (const StampedPayload& p : b.event_payloads) out.control.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
+    } else if (auto it = run_rows.find(channel); it != run_rows.end()) {
+      for (const StampedPayload& p : *it->second) out.stream.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
+    }
   }
   // The clock after the tick's messages: whether or not anything is subscribed.
   if (!b.samples.empty()) out.stream.push_back(WsFrame::bytes(fox::time_message(b.samples.back().log_time_ns)));

@@ -20,6 +20,20 @@ runtime::WallClock::time_point StreamBroadcaster::next_tick() {
   return due_;
 }
 
+namespace {
+
+/// Whether the batch's rows are those of the snapshot's runs, by name.
+bool same_runs(const runtime::StreamBatch& batch, const runtime::Snapshot& snap) {
+  if (snap.runs.empty() || batch.primary != snap.runs.front().name || batch.run_names.size() + 1 != snap.runs.size() ||
+      batch.runs.size() != batch.run_names.size())
+    return false;
+  for (std::size_t k = 0; k < batch.run_names.size(); ++k)
+    if (batch.run_names[k] != snap.runs[k + 1].name) return false;
+  return true;
+}
+
+}  // namespace
+
 Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
   Broadcast out;
   runtime::StreamBatch batch = runner_.take_stream();
@@ -31,7 +45,20 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
     out.samples.reserve(batch.samples.size());
     for (const LightSample& s : batch.samples)
       out.samples.push_back({codec::foxglove::time_ns(s.c[LightSample::t]), codec::foxglove::sample_payload(s, batch.xi)});
+    if (same_runs(batch, *snap)) {
+      auto rows = [](const std::vector<LightSample>& in) {
+        std::vector<StampedPayload> msgs;
+        msgs.reserve(in.size());
+        for (const LightSample& s : in)
+          msgs.push_back({codec::foxglove::time_ns(s.c[LightSample::t]), codec::foxglove::run_sample_payload(s)});
+        return msgs;
+      };
+      out.run_samples.push_back(rows(batch.samples));
+      for (const std::vector<LightSample>& run : batch.runs) out.run_samples.push_back(rows(run));
+    }
   }
+  out.version = snap->version;
+  for (const runtime::RunView& r : snap->runs) out.runs.push_back(r.name);
   if (snap->version != last_version_) {
     // Any path may change the gains (REST, /ws, Foxglove, a schedule, a scenario load).
     std::string gains = codec::gains_to_json(snap->controller, snap->bounds).dump();

@@ -28,6 +28,17 @@ struct Broadcast {
   std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
   std::vector<StampedPayload> samples;                     // the batch's samples, one message each
   std::vector<StampedPayload> event_payloads;              // the events, one message each
+  /// A comparison's runs as the tick's snapshot has them: their names (Snapshot::runs, the primary
+  /// first; empty without a comparison) and that snapshot's version, always set, so that a
+  /// Foxglove session tells its client when runs appear or vanish (a snapshot older than the one a
+  /// session opened with says nothing: it was read before the session advertised its channels).
+  std::uint64_t version = 0;
+  std::vector<std::string> runs;
+  /// Aligned with `runs`: each run's rows of the batch (the primary's are `samples`' rows), one
+  /// message each, stamped like `samples`. Empty when there is no batch, or when the batch and the
+  /// snapshot disagree on the runs (a scenario loaded between reading one and the other): no row
+  /// goes out under another run's name.
+  std::vector<std::vector<StampedPayload>> run_samples;
   std::shared_ptr<const runtime::Snapshot> gains_changed;  // the snapshot, when its gains differ
                                                            // from the previous tick's; else null
 };

@@ -9,7 +9,10 @@
 
 #include <cmath>
 #include <condition_variable>
+#include <future>
 #include <mutex>
+#include <optional>
+#include <set>
 #include <nlohmann/json.hpp>
 
 #include "server/codec/api_codec.hpp"
@@ -75,6 +78,24 @@ TEST(FoxgloveCodec, SamplePayloadHasEveryFieldItsSchemaRequiresAndNullForNaN) {
   EXPECT_TRUE(p["estimates"]["healthy"].is_null());
   EXPECT_EQ(p["estimates"]["rho"], s.c[LightSample::rho_h]);
   EXPECT_EQ(p["estimates"]["xi"], json::array({s.c[LightSample::xi0], s.c[LightSample::xi0 + 1]}));
+}
+
+TEST(FoxgloveCodec, ARunSampleIsItsSchemaWithNullOnceTheRunHasEnded) {
+  LightSample s;
+  for (int k = 0; k < LightSample::kChannels; ++k) s.c[k] = k + 0.25;
+  const json schema = fox::run_sample_schema();
+  EXPECT_EQ(schema["title"], "hstsim.RunSample");
+  const json p = json::parse(fox::run_sample_payload(s));
+  ASSERT_EQ(p.size(), schema["properties"].size()) << p;
+  for (const auto& [name, prop] : schema["properties"].items()) EXPECT_TRUE(p.contains(name)) << name;
+  for (const auto& name : schema["required"]) EXPECT_TRUE(p.contains(name.get<std::string>())) << name;
+  EXPECT_EQ(p, json({{"t", s.c[LightSample::t]}, {"e", s.c[LightSample::e]}, {"e_v", s.c[LightSample::ev]}, {"F", s.c[LightSample::F]}}));
+  // A run that has ended: its row is NaN but for t (StreamBatch::runs).
+  LightSample ended;
+  ended.c.fill(std::nan(""));
+  ended.c[LightSample::t] = 12.5;
+  EXPECT_EQ(json::parse(fox::run_sample_payload(ended)), json::parse(R"({"t":12.5,"e":null,"e_v":null,"F":null})"));
+  EXPECT_EQ(fox::run_topic("fixed_gain"), "/hstsim/runs/fixed_gain/samples");
 }
 
 TEST(FoxgloveCodec, ParametersBecomeAGainsBodyOrANamedError) {
@@ -253,6 +274,157 @@ TEST_F(FoxgloveProtocolTest, ParameterSubscribersGetChangesOfTheirParametersOnly
   WsOutput none;
   protocol_->broadcast(b, none);
   EXPECT_TRUE(none.control.empty());
+}
+
+/// A comparison's runs in the protocol: a channel each, with the runner loaded as `hstsim serve
+/// --compare adaptive,fixed_gain,pid` loads it.
+class FoxgloveCompareTest : public FoxgloveProtocolTest {
+ protected:
+  void SetUp() override {
+    runner_ = std::make_unique<runtime::SimRunner>(codec::load_scenario("paper-case2"), runtime::RunnerOptions{});
+    load({"adaptive", "fixed_gain", "pid"});
+    protocol_ = std::make_unique<FoxgloveProtocol>(*runner_, "42");
+    WsOutput out;
+    protocol_->open(peer_, out);
+    ASSERT_EQ(out.control.size(), 2u);
+    advertise_ = json::parse(*out.control[1].data);
+  }
+
+  void load(const std::vector<std::string>& kinds) {
+    runtime::LoadScenario l{codec::load_scenario("paper-case2"), {}};
+    for (const std::string& k : kinds) {
+      Scenario sc = l.scenario;
+      sc.controller.kind = k == "pid" ? ControllerKind::pid : k == "fixed_gain" ? ControllerKind::fixed_gain : ControllerKind::adaptive;
+      l.compare.push_back({k, sc});
+    }
+    std::promise<bool> done;
+    auto f = done.get_future();
+    ASSERT_TRUE(runner_->submit(std::move(l), [&](const runtime::CommandResult& r) { done.set_value(r.ok); }));
+    ASSERT_EQ(f.wait_for(20s), std::future_status::ready);
+    ASSERT_TRUE(f.get());
+  }
+
+  /// The channel advertised for `topic`, or null.
+  static json channel_of(const json& advertise, const std::string& topic) {
+    for (const json& c : advertise["channels"])
+      if (c["topic"] == topic) return c;
+    return nullptr;
+  }
+
+  /// A tick of the runs `runs` at the runner's snapshot (or `version`), each run one row whose
+  /// payload names it.
+  Broadcast tick(const std::vector<std::string>& runs, std::optional<std::uint64_t> version = {}) {
+    Broadcast b;
+    b.version = version ? *version : runner_->latest()->version;
+    b.runs = runs;
+    b.samples = {{1000, "{\"t\":1e-6}"}};
+    for (const std::string& r : runs) b.run_samples.push_back({{1000, "{\"run\":\"" + r + "\"}"}});
+    return b;
+  }
+
+  /// Each JSON control frame of `out`, in order.
+  static std::vector<json> control_json(const WsOutput& out) {
+    std::vector<json> v;
+    for (const WsFrame& f : out.control)
+      if (!f.binary) v.push_back(json::parse(*f.data));
+    return v;
+  }
+
+  /// The payloads `out` streams on subscription `sub`.
+  static std::vector<std::string> stream_of(const WsOutput& out, std::uint32_t sub) {
+    std::vector<std::string> v;
+    for (const WsFrame& f : out.stream) {
+      const std::string& d = *f.data;
+      if (d[0] != '\x01') continue;
+      std::uint32_t id = 0;
+      for (int i = 0; i < 4; ++i) id |= static_cast<std::uint32_t>(static_cast<unsigned char>(d[1 + i])) << (8 * i);
+      if (id == sub) v.push_back(d.substr(13));
+    }
+    return v;
+  }
+};
+
+TEST_F(FoxgloveCompareTest, OpensWithAChannelPerRunBesideSamplesAndEvents) {
+  ASSERT_EQ(advertise_["channels"].size(), 5u) << advertise_;
+  EXPECT_EQ(advertise_["channels"][0]["topic"], "/hstsim/samples");
+  EXPECT_EQ(advertise_["channels"][1]["topic"], "/hstsim/events");
+  std::set<std::uint32_t> ids;
+  for (const char* run : {"adaptive", "fixed_gain", "pid"}) {
+    const json c = channel_of(advertise_, std::string("/hstsim/runs/") + run + "/samples");
+    ASSERT_TRUE(c.is_object()) << run << " in " << advertise_;
+    EXPECT_EQ(c["schemaName"], "hstsim.RunSample");
+    EXPECT_EQ(c["encoding"], "json");
+    EXPECT_EQ(c["schemaEncoding"], "jsonschema");
+    EXPECT_EQ(json::parse(c["schema"].get<std::string>()), fox::run_sample_schema());
+    EXPECT_EQ(protocol_->run_channels().at(run), c["id"].get<std::uint32_t>());
+    ids.insert(c["id"].get<std::uint32_t>());
+  }
+  EXPECT_EQ(ids, (std::set<std::uint32_t>{3, 4, 5}));
+}
+
+TEST_F(FoxgloveCompareTest, EachRunsChannelCarriesItsRowsAndFollowsTheRunsLoaded) {
+  const std::uint32_t adaptive = protocol_->run_channels().at("adaptive");
+  const std::uint32_t fixed = protocol_->run_channels().at("fixed_gain");
+  const std::uint32_t pid = protocol_->run_channels().at("pid");
+  EXPECT_TRUE(say(R"({"op":"subscribe","subscriptions":[{"id":10,"channelId":)" + std::to_string(fixed) +
+                  R"(},{"id":11,"channelId":)" + std::to_string(pid) + R"(},{"id":12,"channelId":1}]})")
+                  .empty());
+  WsOutput out;
+  protocol_->broadcast(tick({"adaptive", "fixed_gain", "pid"}), out);
+  EXPECT_TRUE(out.control.empty()) << "the same runs: nothing to advertise";
+  EXPECT_EQ(stream_of(out, 10), std::vector<std::string>{R"({"run":"fixed_gain"})"});
+  EXPECT_EQ(stream_of(out, 11), std::vector<std::string>{R"({"run":"pid"})"});
+  EXPECT_EQ(stream_of(out, 12), std::vector<std::string>{R"({"t":1e-6})"});
+  EXPECT_EQ(*out.stream[0].data, fox::message_data(10, 1000, R"({"run":"fixed_gain"})")) << "stamped with the row's time";
+
+  // A snapshot older than the one the connection opened with says nothing about the runs.
+  WsOutput stale;
+  protocol_->broadcast(tick({}, 0), stale);
+  EXPECT_TRUE(stale.control.empty());
+  EXPECT_EQ(protocol_->run_channels().size(), 3u);
+
+  // fixed_gain leaves the comparison: its channel is unadvertised and its subscription ends.
+  load({"adaptive", "pid"});
+  WsOutput fewer;
+  protocol_->broadcast(tick({"adaptive", "pid"}), fewer);
+  ASSERT_EQ(control_json(fewer), std::vector<json>{json({{"op", "unadvertise"}, {"channelIds", {fixed}}})});
+  EXPECT_EQ(protocol_->subscriptions(), (std::map<std::uint32_t, std::uint32_t>{{11, pid}, {12, fox::kSampleChannel}}));
+  EXPECT_TRUE(stream_of(fewer, 10).empty());
+  EXPECT_EQ(stream_of(fewer, 11), std::vector<std::string>{R"({"run":"pid"})"}) << "pid's channel stays, subscribed";
+  const std::vector<json> refused =
+      say(R"({"op":"subscribe","subscriptions":[{"id":13,"channelId":)" + std::to_string(fixed) + "}]}");
+  ASSERT_EQ(refused.size(), 1u);
+  EXPECT_EQ(refused[0]["level"], 2);
+  EXPECT_NE(refused[0]["message"].get<std::string>().find("no channel " + std::to_string(fixed)), std::string::npos) << refused[0];
+
+  // A plain scenario: every run's channel goes, /hstsim/samples stays.
+  load({});
+  WsOutput plain;
+  protocol_->broadcast(tick({}), plain);
+  ASSERT_EQ(control_json(plain).size(), 1u);
+  EXPECT_EQ(control_json(plain)[0], json({{"op", "unadvertise"}, {"channelIds", {adaptive, pid}}}));
+  EXPECT_EQ(protocol_->subscriptions(), (std::map<std::uint32_t, std::uint32_t>{{12, fox::kSampleChannel}}));
+  EXPECT_TRUE(protocol_->run_channels().empty());
+  EXPECT_EQ(stream_of(plain, 12).size(), 1u);
+
+  // A comparison again: new channels with new ids (an id is never another run's on a connection).
+  load({"pid", "adaptive"});
+  WsOutput again;
+  protocol_->broadcast(tick({"pid", "adaptive"}), again);
+  const std::vector<json> adv = control_json(again);
+  ASSERT_EQ(adv.size(), 1u);
+  EXPECT_EQ(adv[0]["op"], "advertise");
+  ASSERT_EQ(adv[0]["channels"].size(), 2u);
+  EXPECT_EQ(adv[0]["channels"][0]["topic"], "/hstsim/runs/pid/samples");
+  EXPECT_EQ(adv[0]["channels"][0]["id"], 6);
+  EXPECT_EQ(adv[0]["channels"][1]["topic"], "/hstsim/runs/adaptive/samples");
+  EXPECT_EQ(adv[0]["channels"][1]["id"], 7);
+  EXPECT_EQ(adv[0]["channels"][1]["schemaName"], "hstsim.RunSample");
+  EXPECT_TRUE(say(R"({"op":"subscribe","subscriptions":[{"id":10,"channelId":7}]})").empty());
+  WsOutput next;
+  protocol_->broadcast(tick({"pid", "adaptive"}), next);
+  EXPECT_TRUE(next.control.empty());
+  EXPECT_EQ(stream_of(next, 10), std::vector<std::string>{R"({"run":"adaptive"})"});
 }
 
 }  // namespace

@@ -15,6 +15,7 @@
 
 #include "manual_clock.hpp"
 #include "server/codec/api_codec.hpp"
+#include "server/codec/foxglove_codec.hpp"
 #include "server/codec/preset_library.hpp"
 
 namespace hstsim::http {
@@ -183,6 +184,101 @@ TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {
   const json j = json::parse(*next.batch);
   EXPECT_GT(j["t"][0].get<double>(), t1) << "only what came after: the earlier samples were taken";
   EXPECT_EQ(j["seq"], 1) << "numbered as sent";
+}
+
+LightSample row_of(const runtime::HistoryColumns& h, std::size_t i) {
+  LightSample s;
+  for (int k = 0; k < LightSample::kChannels; ++k) s.c[k] = h.c[k].empty() ? std::nan("") : h.c[k][i];
+  return s;
+}
+
+/// paper-case2 with the adaptive law, the fixed-gain law and the PID side by side (or `kinds`).
+runtime::LoadScenario comparison(const std::vector<std::pair<std::string, ControllerKind>>& kinds) {
+  const Scenario base = codec::load_scenario("paper-case2");
+  runtime::LoadScenario load{base, {}};
+  for (const auto& [name, kind] : kinds) {
+    Scenario sc = base;
+    sc.controller.kind = kind;
+    load.compare.push_back({name, sc});
+  }
+  return load;
+}
+
+TEST_F(StreamBroadcasterTest, AComparisonsRunsGoToFoxgloveByNameEachWithItsOwnRows) {
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  const Broadcast plain = tick_at_next(b, 0.0);
+  ASSERT_TRUE(plain.batch);
+  EXPECT_TRUE(plain.runs.empty()) << "without a comparison: no runs";
+  EXPECT_TRUE(plain.run_samples.empty());
+  EXPECT_EQ(plain.version, runner_->latest()->version);
+
+  call(comparison({{"adaptive", ControllerKind::adaptive}, {"fixed_gain", ControllerKind::fixed_gain}, {"pid", ControllerKind::pid}}));
+  call(Control{Control::Action::step, 500});  // 0.5 s at dt = 1 ms: 51 rows at 100 Hz
+  const Broadcast out = tick_at_next(b, 0.0);
+  ASSERT_TRUE(out.batch);
+  EXPECT_EQ(out.runs, (std::vector<std::string>{"adaptive", "fixed_gain", "pid"}));
+  EXPECT_EQ(out.version, runner_->latest()->version);
+  ASSERT_EQ(out.run_samples.size(), 3u);
+  ASSERT_EQ(out.samples.size(), 51u);
+  for (std::size_t k = 0; k < 3; ++k) {
+    const std::vector<StampedPayload>& rows = out.run_samples[k];
+    ASSERT_EQ(rows.size(), out.samples.size()) << out.runs[k] << ": row for row with the samples";
+    const runtime::HistoryColumns h = runner_->history(k, 0.0, 1e9, 1u << 20);
+    ASSERT_EQ(h.size(), rows.size()) << out.runs[k];
+    for (std::size_t i = 0; i < rows.size(); ++i) {
+      const json m = json::parse(rows[i].json);
+      ASSERT_EQ(m, json::parse(codec::foxglove::run_sample_payload(row_of(h, i)))) << out.runs[k] << " row " << i;
+      EXPECT_EQ(m["t"], json::parse(out.samples[i].json)["t"]);
+      EXPECT_EQ(rows[i].log_time_ns, out.samples[i].log_time_ns);
+      // Each its own run: the laws differ, so do their forces after the first step.
+      if (k > 0 && i > 1) {
+        EXPECT_NE(m["F"], json::parse(out.run_samples[0][i].json)["F"]) << out.runs[k] << " row " << i;
+      }
+    }
+  }
+  EXPECT_EQ(json::parse(out.run_samples[0].back().json)["e"], json::parse(out.samples.back().json)["e"])
+      << "the primary's rows are its samples'";
+
+  call(runtime::LoadScenario{codec::load_scenario("paper-case2"), {}});
+  const Broadcast back = tick_at_next(b, 0.0);
+  EXPECT_TRUE(back.runs.empty()) << "a plain scenario loaded: no runs";
+  EXPECT_TRUE(back.run_samples.empty());
+  EXPECT_GT(back.version, out.version);
+}
+
+TEST_F(StreamBroadcasterTest, ARunThatHasEndedSendsNullsAtTheTimesOfTheOthers) {
+  runtime::LoadScenario load = comparison({{"adaptive", ControllerKind::adaptive}, {"weak_pid", ControllerKind::pid}});
+  // A PID too weak to follow diverges past 5 m (SimRunnerCompare.ARunThatDivergesStopsAndTheOthersGoOn).
+  load.compare[1].scenario.controller.kp = 10.0;
+  load.compare[1].scenario.controller.ki = 0.0;
+  load.compare[1].scenario.controller.kd = 10.0;
+  for (runtime::CompareRun& c : load.compare) {
+    c.scenario.duration = 120.0;
+    c.scenario.limits.max_abs_e = 5.0;
+  }
+  load.scenario = load.compare[0].scenario;
+  call(load);
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  ASSERT_TRUE(tick_at_next(b, 0.0).batch);
+  call(Control{Control::Action::step, 10'000'000});  // to the end
+  const auto snap = runner_->latest();
+  ASSERT_EQ(snap->runs.size(), 2u);
+  ASSERT_EQ(snap->runs[1].status.state, RunState::diverged);
+  const double diverged_at = snap->runs[1].status.t;
+  const Broadcast out = tick_at_next(b, 0.0);
+  ASSERT_EQ(out.run_samples.size(), 2u);
+  ASSERT_EQ(out.run_samples[1].size(), out.samples.size());
+  std::size_t ended = 0;
+  for (std::size_t i = 0; i < out.samples.size(); ++i) {
+    const json a = json::parse(out.run_samples[0][i].json), w = json::parse(out.run_samples[1][i].json);
+    EXPECT_EQ(w["t"], a["t"]) << "row for row";
+    EXPECT_TRUE(a["e"].is_number()) << "adaptive goes on to the end";
+    if (w["t"].get<double>() > diverged_at) {
+      EXPECT_EQ(w, json({{"t", a["t"]}, {"e", nullptr}, {"e_v", nullptr}, {"F", nullptr}}));
+      ++ended;
+    }
+  }
+  EXPECT_GT(ended, 0u) << "diverged at " << diverged_at << ", the batch's rows go on to 120 s";
 }
 
 }  // namespace
