@@ -6,8 +6,11 @@
 // answered subprotocol, serverInfo, the advertised channels and their JSON schemas, samples
 // decoded and checked (t increasing, log time = t in ns, every field there), unsubscribe (nothing
 // more), events, the gains as parameters (get, set and seen in GET /api/gains, a bad value refused
-// with an error status and nothing changed, updates pushed to subscribers), and the token and
-// Origin refusals.
+// with an error status and nothing changed, updates pushed to subscribers), the token and Origin
+// refusals, and a comparison (`hstsim serve --compare adaptive,fixed_gain,pid`): a channel per
+// run, its schema valid JSON Schema (ajv, draft 2020-12) that every message meets, each run's e
+// that of GET /api/trace?run=NAME at the same t, and its channel unadvertised when a scenario
+// loaded leaves the run out.
 //
 //   node tests/foxglove/foxglove_live.test.mjs path/to/hstsim
 //
@@ -29,13 +32,14 @@ if (!binary) {
   process.exit(2);
 }
 const webDir = process.env.HSTSIM_WEB_DIR || path.join(repo, 'web');
-let FoxgloveClient, WebSocket;
+let FoxgloveClient, WebSocket, Ajv2020;
 try {
   const require = createRequire(path.join(webDir, 'package.json'));
   ({ FoxgloveClient } = require('@foxglove/ws-protocol'));
   WebSocket = require('ws');
+  Ajv2020 = require('ajv/dist/2020').default;
 } catch (e) {
-  console.error(`@foxglove/ws-protocol or ws is not installed in ${webDir}/node_modules: run (cd web && npm ci) or ./dev.sh build\n${e.message}`);
+  console.error(`@foxglove/ws-protocol, ws or ajv is not installed in ${webDir}/node_modules: run (cd web && npm ci) or ./dev.sh build\n${e.message}`);
   process.exit(1);
 }
 
@@ -79,7 +83,7 @@ class Fox {
   constructor(url, protocols, options = {}) {
     this.ws = new WebSocket(url, protocols, options);
     this.client = new FoxgloveClient({ ws: this.ws });
-    this.events = { serverInfo: [], advertise: [], status: [], parameterValues: [], message: [], time: [] };
+    this.events = { serverInfo: [], advertise: [], unadvertise: [], status: [], parameterValues: [], message: [], time: [] };
     this.waiters = [];
     for (const name of Object.keys(this.events))
       this.client.on(name, (e) => { this.events[name].push(e); this.wake(); });
@@ -288,5 +292,100 @@ test('token and Origin: the rules of /ws', async () => {
     }
   } finally {
     await locked.stop();
+  }
+});
+
+test('a comparison: a channel per run with its schema, each run\'s e as GET /api/trace?run=NAME has it, unadvertised when the runs change', async () => {
+  const RUNS = ['adaptive', 'fixed_gain', 'pid'];
+  const cmp = new Server();
+  await cmp.start(['--compare', RUNS.join(',')]);
+  const fox = new Fox(cmp.ws + '/foxglove', ['foxglove.sdk.v1']);
+  try {
+    const { channels } = await fox.opened();
+    assert.equal(channels.length, 2 + RUNS.length, `channels: ${channels.map((c) => c.topic)}`);
+    const ajv = new Ajv2020({ strict: true, allErrors: true });
+    const runs = {};
+    for (const name of RUNS) {
+      const c = channels.find((x) => x.topic === `/hstsim/runs/${name}/samples`);
+      assert.ok(c, `${name}'s channel in ${channels.map((x) => x.topic)}`);
+      assert.equal(c.schemaName, 'hstsim.RunSample');
+      assert.equal(c.encoding, 'json');
+      assert.equal(c.schemaEncoding, 'jsonschema');
+      const schema = JSON.parse(c.schema);
+      assert.ok(ajv.validateSchema(schema), `${name}'s schema is JSON Schema: ${ajv.errorsText()}`);
+      assert.deepEqual([...schema.required].sort(), ['F', 'e', 'e_v', 't']);
+      runs[name] = { channel: c, validate: ajv.compile(schema), sub: fox.client.subscribe(c.id) };
+    }
+    const primary = fox.client.subscribe(channels.find((x) => x.topic === '/hstsim/samples').id);
+    await sleep(200);  // subscribed before the run starts
+    assert.equal((await cmp.post('/api/speed', { factor: 20 })).status, 200);
+    assert.equal((await cmp.post('/api/control', { action: 'start' })).status, 200);
+    await fox.until('40 messages of every run', () => RUNS.every((n) => fox.messagesOf(runs[n].sub).length >= 40));
+    assert.equal((await cmp.post('/api/control', { action: 'pause' })).status, 200);
+    await sleep(300);  // the last tick is in
+
+    const primaryE = new Map(fox.messagesOf(primary).map((m) => { const s = decode(m); return [s.t, s.e]; }));
+    for (const name of RUNS) {
+      const { body: trace } = await cmp.get(`/api/trace?run=${name}`);
+      assert.equal(trace.envelope, false, 'raw history');
+      const traceE = new Map(trace.t.map((t, i) => [t, trace.e[i]]));
+      const msgs = fox.messagesOf(runs[name].sub);
+      let prev = -Infinity;
+      for (const m of msgs) {
+        const s = decode(m);
+        assert.ok(runs[name].validate(s), `${name}: ${JSON.stringify(s)} against its schema: ${ajv.errorsText(runs[name].validate.errors)}`);
+        assert.equal(m.timestamp, BigInt(Math.round(s.t * 1e9)), `${name}: log time ${m.timestamp} ns is t = ${s.t} s`);
+        assert.ok(s.t > prev, `${name}: t increases: ${s.t} after ${prev}`);
+        prev = s.t;
+        assert.ok(traceE.has(s.t), `${name}: t = ${s.t} is a row of its trace`);
+        // Both print the double's shortest round trip: the same number.
+        assert.equal(s.e, traceE.get(s.t), `${name}: e at t = ${s.t}`);
+        assert.equal(typeof s.F, 'number', `${name} is running: F at t = ${s.t}`);
+      }
+      assert.ok(prev > 0, `${name} moves`);
+    }
+    // The primary's run channel is its /hstsim/samples, and the runs differ from one another.
+    const first = fox.messagesOf(runs.adaptive.sub).map(decode);
+    assert.ok(first.some((s) => primaryE.has(s.t)), 'the primary\'s samples at the same times');
+    for (const s of first) if (primaryE.has(s.t)) assert.equal(s.e, primaryE.get(s.t), `adaptive e at t = ${s.t}`);
+    const pidAt = new Map(fox.messagesOf(runs.pid.sub).map(decode).map((s) => [s.t, s.F]));
+    assert.ok(first.some((s) => s.t > 0 && pidAt.has(s.t) && pidAt.get(s.t) !== s.F), 'each run its own: the forces differ');
+
+    // fixed_gain leaves: its channel is unadvertised, its subscription ends, the others stay.
+    let r = await cmp.post('/api/scenario', { preset: 'paper-case2', compare: ['adaptive', 'pid'] });
+    assert.equal(r.status, 200, JSON.stringify(r.body));
+    const gone = await fox.until('unadvertise', () => fox.events.unadvertise[0]);
+    assert.deepEqual(gone, [runs.fixed_gain.channel.id]);
+    assert.equal((await cmp.post('/api/control', { action: 'start' })).status, 200);
+    const mark = fox.messagesOf(runs.pid.sub).length;
+    await fox.until('pid goes on', () => fox.messagesOf(runs.pid.sub).length >= mark + 20);
+    const fixedAfter = fox.messagesOf(runs.fixed_gain.sub).length;
+
+    // A plain scenario: every run's channel goes; /hstsim/samples stays.
+    r = await cmp.post('/api/scenario', { preset: 'paper-case2' });
+    assert.equal(r.status, 200, JSON.stringify(r.body));
+    const rest = await fox.until('the second unadvertise', () => fox.events.unadvertise[1]);
+    assert.deepEqual([...rest].sort(), [runs.adaptive.channel.id, runs.pid.channel.id].sort());
+    assert.equal((await cmp.post('/api/control', { action: 'start' })).status, 200);
+    await sleep(300);  // what was in flight before the unadvertise
+    const counts = RUNS.map((n) => fox.messagesOf(runs[n].sub).length);
+    const samples = fox.messagesOf(primary).length;
+    await fox.until('samples of the plain run', () => fox.messagesOf(primary).length >= samples + 20);
+    assert.deepEqual(RUNS.map((n) => fox.messagesOf(runs[n].sub).length), counts, 'no run messages after unadvertise');
+    assert.equal(fox.messagesOf(runs.fixed_gain.sub).length, fixedAfter, 'none for fixed_gain since its unadvertise');
+    assert.equal(fox.events.advertise.length, 1, 'nothing new advertised');
+    assert.deepEqual(fox.events.status.filter((s) => s.level >= 2), [], 'no error status');
+
+    // A client connecting now gets the two channels of a single run.
+    const late = new Fox(cmp.ws + '/foxglove', ['foxglove.websocket.v1']);
+    try {
+      const { channels: now } = await late.opened();
+      assert.deepEqual(now.map((c) => c.topic), ['/hstsim/samples', '/hstsim/events']);
+    } finally {
+      late.close();
+    }
+  } finally {
+    fox.close();
+    await cmp.stop();
   }
 });
