@@ -46,7 +46,7 @@ struct HttpServer::Impl {
     const auto address = net::ip::make_address(opt.bind, ec);
     if (ec) throw std::runtime_error("--bind: \"" + opt.bind + "\" is not an IP address");
     try {
-      listener = std::make_shared<Listener>(ioc, tcp::endpoint{address, static_cast<unsigned short>(opt.port)}, state);
+      listener = std::make_shared<Listener>(ioc, tcp::endpoint{address, static_cast<unsigned short>(opt.port)}, state, opt.threads > 1);
     } catch (const boost::system::system_error& e) {
       throw std::runtime_error("cannot listen on " + opt.bind + ":" + std::to_string(opt.port) + ": " + e.code().message());
     }

@@ -4,8 +4,8 @@
 
 namespace hstsim::http {
 
-Listener::Listener(net::io_context& ioc, tcp::endpoint endpoint, std::shared_ptr<ServerState> state)
-    : ioc_(ioc), acceptor_(net::make_strand(ioc)), state_(std::move(state)) {
+Listener::Listener(net::io_context& ioc, tcp::endpoint endpoint, std::shared_ptr<ServerState> state, bool strands)
+    : ioc_(ioc), strands_(strands), acceptor_(session_executor()), state_(std::move(state)) {
   acceptor_.open(endpoint.protocol());
   acceptor_.set_option(net::socket_base::reuse_address(true));
   acceptor_.bind(endpoint);
@@ -23,8 +23,13 @@ void Listener::stop() {
   });
 }
 
+net::any_io_executor Listener::session_executor() {
+  if (strands_) return net::make_strand(ioc_);
+  return ioc_.get_executor();
+}
+
 void Listener::do_accept() {
-  acceptor_.async_accept(net::make_strand(ioc_), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
+  acceptor_.async_accept(session_executor(), beast::bind_front_handler(&Listener::on_accept, shared_from_this()));
 }
 
 void Listener::on_accept(beast::error_code ec, tcp::socket socket) {
