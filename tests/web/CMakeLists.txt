@@ -23,3 +23,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
   LABELS "web;proxy"
   RUN_SERIAL TRUE
   ENVIRONMENT "HSTSIM_WEB_DIR=${PROJECT_SOURCE_DIR}/web;HSTSIM_CHROMIUM=${HSTSIM_CHROMIUM}")
+
+# web/js/compare.js alone in Node (no browser): a comparison's runs from batches in either /ws
+# encoding, their histories, and their states.
+add_test(NAME dashboard_compare_runs
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.test.mjs ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(dashboard_compare_runs PROPERTIES TIMEOUT 30 LABELS web)

@@ -593,11 +593,15 @@ test('the controller picker reloads the scenario with a baseline and back', { ti
 // A live comparison: the picker loads three controllers side by side; each run is drawn in its
 // own colour where its values put it, named in the legend, its metrics in the table as the server
 // has them; its history comes back on reconnecting; a plain scenario removes it all.
+/** The page, when a test runs alone (node --test-name-pattern) and no earlier one loaded it. */
+async function pageLoaded() {
+  if (await js(() => !!globalThis.hstsim).catch(() => false)) return;
+  await page.goto(pageUrl);
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
+}
+
 test('a comparison picked on loading: every run drawn in its colour, named, its metrics in the table', { timeout: 60000 }, async () => {
-  if (!(await js(() => !!globalThis.hstsim).catch(() => false))) {
-    await page.goto(pageUrl); // run alone (--test-name-pattern)
-    await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
-  }
+  await pageLoaded();
   await setRunning(false);
   const base = (await server.get('/api/scenario')).body;
   const kinds = ['adaptive', 'fixed_gain', 'pid'];
@@ -757,6 +761,51 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   // Back to the scenario the later tests expect.
   assert.equal((await server.post('/api/scenario', base)).status, 200);
   await waitFor('the scenario back', async () => (await text('#scenario-name')) === base.name);
+});
+
+test('a compared run that diverges is shown diverged with its time while the other goes on', { timeout: 40000 }, async () => {
+  await pageLoaded();
+  await setRunning(false);
+  const base = (await server.get('/api/scenario')).body;
+  // A PID too weak to follow: its |e| passes the limit within half a minute; the adaptive law's
+  // stays far inside. Its own compare list, from a file (the picker, unticked, leaves it be).
+  const sc = structuredClone(base);
+  sc.name = 'weak-pid';
+  sc.duration = 120;
+  sc.limits = { ...(sc.limits || {}), max_abs_e: 5 };
+  sc.compare = ['adaptive', { name: 'weak_pid', kind: 'pid', pid: { kp: 10, ki: 0, kd: 10 } }];
+  assert.deepEqual(await js(() => [...document.querySelectorAll('#compare-picker input:checked')].length), 0);
+  await page.setInputFiles('#scenario-file', { name: 'weak.json', mimeType: 'application/json', buffer: Buffer.from(JSON.stringify(sc)) });
+  await waitFor('the comparison on the server', async () => (await server.state()).runs.map((r) => r.name).join() === 'adaptive,weak_pid');
+  await waitFor('the picker following the session', async () =>
+    (await js(() => [...document.querySelectorAll('#compare-picker input:checked')].map((b) => b.value))).join() === 'adaptive,pid');
+  await page.selectOption('#speed', '100');
+  await setRunning(true);
+  const s = await waitFor('the weak PID diverged and the run at its end', async () => {
+    const st = await server.state();
+    return st.runs[1].status === 'diverged' && st.t >= 120 ? st : null;
+  }, 20000);
+  const at = s.runs[1].diverged_at;
+  assert.ok(at > 0 && at < 120, `diverged at ${at}`);
+  await waitFor('its row: diverged, at its time', async () => {
+    const row = await js(() => [...document.querySelectorAll('#compare-rows tr')].map((tr) => ({
+      run: tr.dataset.run, status: tr.querySelector('[data-metric="status"]').textContent, state: tr.dataset.status })));
+    return row.length === 2 && row[1].run === 'weak_pid' && row[1].state === 'diverged' &&
+      row[1].status === `diverged at ${Number(at.toPrecision(5))} s` && row[0].status === s.runs[0].status;
+  });
+  // Its curve stops where it diverged: its store has nothing finite after that time.
+  const after = await js((t) => {
+    const st = hstsim.compare.stores.get('weak_pid');
+    let finite = 0;
+    for (let i = st.lowerBound(t + 0.011); i < st.length; i++) if (Number.isFinite(st.at('e', i))) finite++;
+    return { finite, lastT: st.lastT };
+  }, at);
+  assert.equal(after.finite, 0, 'no values after it diverged');
+  assert.ok(after.lastT > at + 10, `its rows go on (NaN) with the others' times: ${after.lastT}`);
+  // Back to the scenario the later tests expect; the picker follows the plain run.
+  assert.equal((await server.post('/api/scenario', base)).status, 200);
+  await waitFor('the scenario back, the comparison gone', async () => (await text('#scenario-name')) === base.name &&
+    (await js(() => document.getElementById('panel-compare').hidden && !document.querySelector('#compare-picker input:checked'))));
 });
 
 test('Reset returns the run to t = 0 and the plots start over', { timeout: 20000 }, async () => {

@@ -119,15 +119,18 @@ function wantTrace(key, t0, t1) {
       q.set('to', String(Math.max(t1, t0 + 1e-3)));
     }
     try {
-      const msg = await getJson(`api/trace?${q}`);
-      // A comparison's other runs over the same range (GET /api/trace?run=NAME).
+      // A comparison's other runs over the same range (GET /api/trace?run=NAME), asked for at
+      // the same moment as the primary's, so that all come from one session (a scenario loaded
+      // in between could leave a run's name unknown: a 404, retried by a later frame).
+      const names = compare.others;
+      const [msg, ...rest] = await Promise.all([getJson(`api/trace?${q}`),
+        ...names.map((name) => getJson(`api/trace?${q}&${new URLSearchParams({ run: name })}`))]);
       const runs = new Map();
-      for (const name of compare.others) {
-        const r = await getJson(`api/trace?${q}&${new URLSearchParams({ run: name })}`);
+      rest.forEach((r, i) => {
         const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
         rs.load(r);
-        runs.set(name, rs);
-      }
+        runs.set(names[i], rs);
+      });
       if (trace.wanted === key) {
         const s = new ColumnStore(Math.max(2, msg.t.length + 1));
         s.load(msg);
