@@ -136,15 +136,21 @@ void expect_same_columns(const json& js, const testing_columns::Frame& bin, cons
 /// The history's parts, read in order from `c` (binary frames only), joined.
 testing_columns::Frame read_history(WsClient& c) {
   testing_columns::Frame whole;
-  for (std::size_t part = 0;; ++part) {
+  for (std::size_t part = 0;;) {
     auto m = c.recv(10s);
     if (!m) throw std::runtime_error("no history part " + std::to_string(part));
-    if (!c.last_binary()) throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
+    if (!c.last_binary()) {
+      // Events are text and may come between parts (parts go only when nothing else waits): the
+      // control event of the step before connecting, when the broadcaster's next tick finds this
+      // client already registered. Anything else in text is not part of a history.
+      if (json::parse(*m)["type"] == "event") continue;
+      throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
+    }
     auto f = testing_columns::read_frame(*m);
     if (f.header["type"] != "history" || f.header["part"] != part) throw std::runtime_error("not part " + std::to_string(part));
     for (auto& [name, col] : f.cols) whole.cols[name].insert(whole.cols[name].end(), col.begin(), col.end());
     whole.header = f.header;
-    if (part + 1 == f.header["parts"].get<std::size_t>()) return whole;
+    if (++part == f.header["parts"].get<std::size_t>()) return whole;
   }
 }
 
