@@ -16,8 +16,9 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
   peer_ = std::move(peer);
   // A late joiner gets the state and the recent history first, then the live batches.
   if (auto snap = runner_.latest()) {
+    hello_last_event_ = runner_.last_event_seq();
     json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
-                  {"last_event", runner_.last_event_seq()}};
+                  {"last_event", hello_last_event_}};
     out.control.push_back(WsFrame::text(hello.dump()));
     // The primary's history, then each other compared run's, named.
     auto recent = [this](const runtime::Snapshot& s, std::size_t run) { return runner_.history(run, s.t - 600.0, s.t, 6000); };
@@ -82,7 +83,8 @@ void DashboardProtocol::broadcast(const Broadcast& b, WsOutput& out) {
   } else if (b.batch) {
     out.stream.push_back({b.batch, false});
   }
-  for (const auto& e : b.events) out.control.push_back({e, false});
+  for (std::size_t k = 0; k < b.events.size(); ++k)
+    if (b.event_seqs.at(k) > hello_last_event_) out.control.push_back({b.events[k], false});
 }
 
 }  // namespace hstsim::http

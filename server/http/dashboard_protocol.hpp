@@ -36,6 +36,12 @@ class DashboardProtocol : public WsProtocol {
   const SnapshotMemo<FrameList>& binary_histories_;
   const StreamEncoding encoding_;
   std::weak_ptr<WsPeer> peer_;
+  /// The hello's last_event: the events up to it are the client's past (GET /api/events), not
+  /// its stream. The broadcaster's next tick can still carry some of them, taken from the runner
+  /// before this client registered and sent after: left out, so that the stream after the hello
+  /// is exactly the events with seq > last_event (and a compact history's parts, which go only
+  /// when no control frame waits, are not split by an event the hello already counted).
+  std::uint64_t hello_last_event_ = 0;
 };
 
 }  // namespace hstsim::http

@@ -54,11 +54,15 @@ struct HttpServer::Impl {
 
   /// One tick of the stream (stream_broadcaster.hpp), fanned out to the sessions.
   void broadcast() {
-    const auto sessions = state->sessions();
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-    auto b = std::make_shared<const Broadcast>(broadcaster.tick(sessions.size(), wall_ms));
+    auto b = std::make_shared<const Broadcast>(broadcaster.tick(state->sessions().size(), wall_ms));
     if (!b->batch && b->events.empty() && !b->gains_changed) return;
+    // The sessions as they are once the tick has taken its events, not before: with several I/O
+    // threads, a session that registers (then reads its hello's last_event) while the tick is
+    // being made still gets the tick's events its hello did not count. One that registers later
+    // counted them all; DashboardProtocol leaves out what a hello counted.
+    const auto sessions = state->sessions();
     std::size_t n = 0;
     for (const auto& w : sessions)
       if (auto s = w.lock()) {

@@ -26,6 +26,9 @@ struct Broadcast {
   std::shared_ptr<const std::string> batch;                // null: nothing new, or nobody listening
   std::shared_ptr<const std::string> batch_binary;         // the same batch, compact (columns_frame.hpp)
   std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
+  /// Aligned with `events`: each one's seq, so that a session leaves out what its hello counted
+  /// (a session registered between the events and the tick that takes them).
+  std::vector<std::uint64_t> event_seqs;
   std::vector<StampedPayload> samples;                     // the batch's samples, one message each
   std::vector<StampedPayload> event_payloads;              // the events, one message each
   /// A comparison's runs as the tick's snapshot has them: their names (Snapshot::runs, the primary

@@ -17,6 +17,7 @@
 #include "server/codec/api_codec.hpp"
 #include "server/codec/foxglove_codec.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/http/dashboard_protocol.hpp"
 
 namespace hstsim::http {
 namespace {
@@ -167,6 +168,79 @@ TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
   ASSERT_TRUE(gained.gains_changed) << "parameter subscribers hear of it";
   EXPECT_EQ(codec::gains_to_json(gained.gains_changed->controller, gained.gains_changed->bounds)["r2"], 3.0);
   EXPECT_FALSE(tick_at_next(b, 0.0).gains_changed) << "once";
+}
+
+// A client that registers between an event and the tick that takes it from the runner (the
+// server's order: join, hello, and the next tick finds the client listening): its hello counts
+// the event in last_event, and the tick still carries it. The client gets it once, as the past
+// (GET /api/events), never after its hello, in either encoding (in the compact one, an event
+// after the hello is a control frame that goes out before the history's remaining parts).
+TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter) {
+  StreamBroadcaster b(*runner_, clock_, 30.0);
+  ASSERT_TRUE(tick_at_next(b, 0.0).batch);  // the run as loaded, and its events, taken
+  const std::uint64_t before = runner_->last_event_seq();
+  call(Control{Control::Action::step, 500});  // an event, not yet taken by the broadcaster
+  ASSERT_GT(runner_->last_event_seq(), before) << "the step is told as an event";
+
+  SnapshotMemo<FrameList> histories, binary_histories;
+  struct Client {
+    std::string name;
+    std::unique_ptr<DashboardProtocol> protocol;
+    std::uint64_t last_event = 0;
+  };
+  std::vector<std::unique_ptr<Client>> clients;
+  for (const StreamEncoding enc : {StreamEncoding::json, StreamEncoding::binary}) {
+    auto c = std::make_unique<Client>();
+    c->name = enc == StreamEncoding::json ? "json" : "compact";
+    c->protocol = std::make_unique<DashboardProtocol>(*runner_, histories, binary_histories, enc);
+    WsOutput out;
+    c->protocol->open({}, out);
+    ASSERT_FALSE(out.control.empty()) << c->name;
+    const json hello = json::parse(*out.control.front().data);
+    ASSERT_EQ(hello["type"], "hello") << c->name;
+    c->last_event = hello["last_event"].get<std::uint64_t>();
+    EXPECT_EQ(c->last_event, runner_->last_event_seq()) << c->name << ": the step's event is counted";
+    if (enc == StreamEncoding::binary) {
+      EXPECT_EQ(out.bulk.size(), 1u) << "the history: 51 points, one part";
+    }
+    clients.push_back(std::move(c));
+  }
+
+  const Broadcast tick = tick_at_next(b, 0.0);
+  ASSERT_EQ(tick.event_seqs.size(), tick.events.size());
+  ASSERT_FALSE(tick.events.empty()) << "the tick carries the step's event (the case under test)";
+  for (std::size_t k = 0; k < tick.events.size(); ++k) {
+    EXPECT_EQ(json::parse(*tick.events[k])["seq"], tick.event_seqs[k]);
+    EXPECT_LE(tick.event_seqs[k], clients.front()->last_event);
+  }
+  for (const auto& c : clients) {
+    WsOutput out;
+    c->protocol->broadcast(tick, out);
+    for (const WsFrame& f : out.control)
+      ADD_FAILURE() << c->name << ": after a hello with last_event " << c->last_event << ": " << *f.data;
+    EXPECT_EQ(out.stream.size(), 1u) << c->name << ": the batch still goes";
+  }
+
+  // What happens after the hello goes to both, once, in order.
+  FaultSpec f;
+  f.motor = 2;
+  f.from = runtime::kNow;
+  f.force = constant_signal(1e5);
+  call(Command{InjectFault{f}});
+  const Broadcast later = tick_at_next(b, 0.0);
+  ASSERT_FALSE(later.events.empty());
+  for (const auto& c : clients) {
+    WsOutput out;
+    c->protocol->broadcast(later, out);
+    ASSERT_EQ(out.control.size(), later.events.size()) << c->name;
+    std::uint64_t seq = c->last_event;
+    for (const WsFrame& e : out.control) {
+      const json j = json::parse(*e.data);
+      EXPECT_EQ(j["type"], "event") << c->name;
+      EXPECT_EQ(j["seq"].get<std::uint64_t>(), ++seq) << c->name << ": every event after the hello, in order";
+    }
+    EXPECT_EQ(json::parse(*out.control.front().data)["kind"], "fault_injected") << c->name;
+  }
 }
 
 TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {

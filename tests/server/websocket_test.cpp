@@ -139,13 +139,12 @@ testing_columns::Frame read_history(WsClient& c) {
   for (std::size_t part = 0;;) {
     auto m = c.recv(10s);
     if (!m) throw std::runtime_error("no history part " + std::to_string(part));
-    if (!c.last_binary()) {
-      // Events are text and may come between parts (parts go only when nothing else waits): the
-      // control event of the step before connecting, when the broadcaster's next tick finds this
-      // client already registered. Anything else in text is not part of a history.
-      if (json::parse(*m)["type"] == "event") continue;
-      throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
-    }
+    // Nothing happens between the hello and the last part (the run is paused, nobody sends a
+    // command), so no event may come in between: the server leaves out of a client's stream the
+    // events its hello counted, such as the step before connecting when the broadcaster's next
+    // tick finds this client already registered
+    // (StreamBroadcasterTest.AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter).
+    if (!c.last_binary()) throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
     auto f = testing_columns::read_frame(*m);
     if (f.header["type"] != "history" || f.header["part"] != part) throw std::runtime_error("not part " + std::to_string(part));
     for (auto& [name, col] : f.cols) whole.cols[name].insert(whole.cols[name].end(), col.begin(), col.end());
