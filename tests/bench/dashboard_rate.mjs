@@ -1,9 +1,13 @@
 // How many /ws batches a dashboard page receives, and how often it redraws, while the server runs
 // at 100x: the real page in headless Chromium (Debian's /usr/bin/chromium via playwright-core),
 // counting window.hstsim's stats over a window. A measurement, not a test.
-//   node tests/bench/dashboard_rate.mjs PORT [SECONDS=10]
+//   node tests/bench/dashboard_rate.mjs PORT [SECONDS=10] [WINDOW_S]
 // against e.g. `hstsim serve --port PORT --compare adaptive,fixed_gain,pid`: resets the run, sets
 // speed 100, starts, waits 3 s, then counts for SECONDS (keep it under the run's duration / 100).
+// With WINDOW_S (one of the page's windows: 30, 60, 120, 300, 600), the plots show the last
+// WINDOW_S seconds and the count starts once the page holds that much history: 600 is the
+// dashboard's hardest case, all ten minutes on screen (the e2e test's story, which prints the
+// same figure as information). Without it, the page's default window (2 min).
 import { createRequire } from 'node:module';
 import path from 'node:path';
 import { fileURLToPath } from 'node:url';
@@ -13,8 +17,14 @@ const webDir = process.env.HSTSIM_WEB_DIR || path.resolve(here, '../../web');
 const { chromium } = createRequire(path.join(webDir, 'package.json'))('playwright-core');
 const port = Number(process.argv[2]);
 const seconds = Number(process.argv[3] ?? 10);
+const windows = [30, 60, 120, 300, 600]; // web/index.html's #window
+const windowS = process.argv[4] === undefined ? null : Number(process.argv[4]);
 if (!port || !(seconds > 0)) {
-  console.error('usage: dashboard_rate.mjs PORT [SECONDS=10]');
+  console.error('usage: dashboard_rate.mjs PORT [SECONDS=10] [WINDOW_S]');
+  process.exit(2);
+}
+if (windowS !== null && !windows.includes(windowS)) {
+  console.error(`dashboard_rate.mjs: WINDOW_S "${process.argv[4]}" is none of the page's windows (${windows.join(', ')} s)`);
   process.exit(2);
 }
 const base = `http://127.0.0.1:${port}`;
@@ -31,16 +41,26 @@ try {
   await page.waitForSelector('#conn-status[data-state="open"]');
   await post('/api/control', { action: 'reset' });
   await post('/api/speed', { factor: 100 });
+  if (windowS !== null) {
+    await page.selectOption('#window', String(windowS));
+    await page.click('#btn-zoom-reset'); // the rolling window, not a zoomed range
+  }
   await post('/api/control', { action: 'start' });
   await page.waitForTimeout(3000);
-  const probe = () => page.evaluate(() => ({ batches: hstsim.stats.batches, redraws: hstsim.stats.redraws, missed: hstsim.conn.missed,
-    at: performance.now(), t: hstsim.state.t, runs: hstsim.compare.names }));
+  if (windowS !== null) {
+    await page.waitForFunction((w) => hstsim.store.lastT - hstsim.store.firstT >= w, windowS, { timeout: 60000, polling: 100 });
+  }
+  const probe = () => page.evaluate(() => ({ batches: hstsim.stats.batches, redraws: hstsim.stats.redraws, draws: hstsim.board.draws,
+    missed: hstsim.conn.missed, at: performance.now(), t: hstsim.state.t, runs: hstsim.compare.names,
+    window_s: hstsim.view.span, history_s: hstsim.store.lastT - hstsim.store.firstT }));
   const a = await probe();
   await page.waitForTimeout(seconds * 1000);
   const b = await probe();
   const s = (b.at - a.at) / 1000;
-  console.log(JSON.stringify({ runs: a.runs, seconds: Number(s.toFixed(2)), batches_per_s: Number(((b.batches - a.batches) / s).toFixed(1)),
-    redraws_per_s: Number(((b.redraws - a.redraws) / s).toFixed(1)), missed: b.missed - a.missed, sim_from: a.t, sim_to: b.t }));
+  const rate = (k) => Number(((b[k] - a[k]) / s).toFixed(1));
+  console.log(JSON.stringify({ runs: a.runs, window_s: a.window_s, history_s: Number(a.history_s.toFixed(1)), seconds: Number(s.toFixed(2)),
+    batches_per_s: rate('batches'), redraws_per_s: rate('redraws'), draws_per_s: rate('draws'), missed: b.missed - a.missed,
+    sim_from: a.t, sim_to: b.t }));
 } finally {
   await browser.close();
 }

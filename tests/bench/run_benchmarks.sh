@@ -14,3 +14,14 @@ for extra in tests/bench/render_compare.sh tests/bench/rest_compare.sh tests/ben
     BUILD=$build "$extra"
   fi
 done
+# The dashboard page in headless Chromium at 100x, all ten minutes of history on screen (the
+# figure the e2e test prints as information only).
+echo "== tests/bench/dashboard_rate.mjs: the dashboard at 100x holding 10 minutes of history"
+if [ -d web/node_modules/playwright-core ] && [ -x "${HSTSIM_CHROMIUM:-/usr/bin/chromium}" ] && [ -d "$build/web" ]; then
+  . tests/server/serve_helper.sh
+  start_hstsim "$build/server/hstsim" --scenario paper-case2 --web-root "$build/web"
+  node tests/bench/dashboard_rate.mjs "$HSTSIM_PORT" 10 600 || { stop_hstsim; exit 1; }
+  stop_hstsim
+else
+  echo "skipped: needs web/node_modules (cd web && npm ci), Chromium (HSTSIM_CHROMIUM or /usr/bin/chromium) and $build/web"
+fi

@@ -1,6 +1,7 @@
 # The dashboard end to end: the real `hstsim serve` on 127.0.0.1, the page in headless Chromium
 # (Debian's /usr/bin/chromium, driven by playwright-core from web/node_modules). Writes screenshots
-# and the measured frame rate into this build folder.
+# and the page's redraw rate at 100x (information, not pass/fail: tests/bench/dashboard_rate.mjs
+# measures it) into this build folder.
 set(HSTSIM_CHROMIUM /usr/bin/chromium CACHE FILEPATH "Chromium for the dashboard e2e test")
 
 add_test(NAME dashboard_e2e
@@ -9,7 +10,8 @@ add_test(NAME dashboard_e2e
 set_tests_properties(dashboard_e2e PROPERTIES
   TIMEOUT 240
   LABELS web
-  # Alone on the machine: it measures the page's frame rate.
+  # Alone on the machine: a browser and a server at 100x on two cores, with waits that have patience
+  # but not without bound, and the rate it prints as information is only worth reading then.
   RUN_SERIAL TRUE
   ENVIRONMENT "HSTSIM_WEB_DIR=${PROJECT_SOURCE_DIR}/web;HSTSIM_CHROMIUM=${HSTSIM_CHROMIUM}")
 
