@@ -155,8 +155,12 @@ HistoryColumns SimRunner::history(std::size_t run, double t0, double t1, std::si
   std::lock_guard lk(mu_);
   if (run >= histories_.size()) return {};
   HistoryColumns h = histories_[run].query(t0, t1, max_points);
-  h.xi = xi_size(compare_.empty() ? base_.controller : compare_[run].scenario.controller);
+  h.xi = xi_size(controller_of(run));
   return h;
+}
+
+const ControllerSpec& SimRunner::controller_of(std::size_t run) const {
+  return compare_.empty() ? base_.controller : compare_[run].scenario.controller;
 }
 
 std::vector<std::string> SimRunner::run_names() const {
@@ -172,7 +176,7 @@ StreamBatch SimRunner::take_stream() {
   std::vector<std::size_t> rows;
   std::lock_guard lk(mu_);
   b.seq = ++stream_seq_;
-  b.xi = xi_size(compare_.empty() ? base_.controller : compare_.front().scenario.controller);
+  b.xi = xi_size(controller_of(0));
   // Thinned here, under the lock, so that the streams keep their capacity: handing the buffers
   // out would make the simulation thread allocate (and page-fault) megabytes per batch at max speed.
   peak_rows(streams_, cap, rows);

@@ -225,6 +225,9 @@ class SimRunner {
   std::optional<Error> compared_gains(const GainUpdate& update);
 
   void reset_simulation();
+  /// The controller of run `run` as loaded (0 = the primary; without a comparison, base_'s).
+  /// Caller holds mu_; `run` is within the runs.
+  const ControllerSpec& controller_of(std::size_t run) const;
   /// The run whose clock the session follows: the first that has not ended (else the primary).
   Lane& lead();
   double time() const;     // the session's simulated time: the furthest any run has got
