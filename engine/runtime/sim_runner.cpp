@@ -361,6 +361,7 @@ bool SimRunner::record(Lane& lane) {
 }
 
 void SimRunner::record_stream_row(double t) {
+  if (lanes_.size() == 1) return;  // one run's rows are its history records (flush_records)
   for (std::size_t i = 0; i < lanes_.size(); ++i)
     pending_stream_[i].push_back(lanes_[i].last_record_t == t ? lanes_[i].light : ended_row(t));
 }
@@ -416,20 +417,25 @@ void SimRunner::rerecord() {
 }
 
 void SimRunner::flush_records() {
+  // Without a comparison the stream rows are the run's history records, row for row: one vector
+  // serves both (a second would copy every record once more on the hot path).
+  auto stream_rows = [this](std::size_t i) -> const std::vector<LightSample>& {
+    return lanes_.size() == 1 ? lanes_[i].pending : pending_stream_[i];
+  };
   const bool any = std::any_of(lanes_.begin(), lanes_.end(), [](const Lane& l) { return !l.pending.empty(); }) ||
-                   !pending_stream_.front().empty();
+                   !stream_rows(0).empty();
   if (!any) return;
   std::lock_guard lk(mu_);
+  // The streams stay row for row: they are cleared and filled together.
+  const bool untaken = streams_.front().size() + stream_rows(0).size() > kStreamCap;  // nobody is taking them
+  for (std::size_t i = 0; i < lanes_.size(); ++i) {
+    if (untaken) streams_[i].clear();
+    streams_[i].insert(streams_[i].end(), stream_rows(i).begin(), stream_rows(i).end());
+    pending_stream_[i].clear();
+  }
   for (std::size_t i = 0; i < lanes_.size(); ++i) {
     for (const LightSample& s : lanes_[i].pending) histories_[i].append(s);
     lanes_[i].pending.clear();
-  }
-  // The streams stay row for row: they are cleared and filled together.
-  const bool untaken = streams_.front().size() + pending_stream_.front().size() > kStreamCap;  // nobody is taking them
-  for (std::size_t i = 0; i < lanes_.size(); ++i) {
-    if (untaken) streams_[i].clear();
-    streams_[i].insert(streams_[i].end(), pending_stream_[i].begin(), pending_stream_[i].end());
-    pending_stream_[i].clear();
   }
 }
 

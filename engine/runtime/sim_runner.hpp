@@ -203,7 +203,7 @@ class SimRunner {
     double next_record_t = 0.0;
     double last_record_t = std::numeric_limits<double>::quiet_NaN();
     LightSample light;
-    std::vector<LightSample> pending;  // history records not handed over yet
+    std::vector<LightSample> pending;  // history records not handed over yet (one run: its stream rows too)
   };
   // The simulation thread's loop, one pass: apply what is queued, step to where the pacer says,
   // publish at 50 Hz, sleep until there is work. apply_queued and wait_for_work return false on stop().
@@ -242,7 +242,7 @@ class SimRunner {
   /// After each step: the lane's history at the history rate; true if it recorded.
   bool record(Lane& lane);
   /// After a round whose lead recorded at `t`: one stream row per run (NaN rows for runs that
-  /// have no record at t: they have ended).
+  /// have no record at t: they have ended). One run keeps none: its rows are its records.
   void record_stream_row(double t);
   void rerecord();         // after a command: the sample at this instant shows its effect
   void flush_records();    // hands the thread-local records to the shared stores
@@ -268,7 +268,7 @@ class SimRunner {
   std::shared_ptr<const std::vector<ModeView>> modes_;  // of the primary's scenario
   Pacer pacer_;
   bool running_ = false;
-  std::vector<std::vector<LightSample>> pending_stream_;  // one per lane: rows not handed over yet
+  std::vector<std::vector<LightSample>> pending_stream_;  // one per lane: rows not handed over yet (empty for one run)
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;

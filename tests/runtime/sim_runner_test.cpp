@@ -330,6 +330,43 @@ TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
   EXPECT_EQ(checked_instants, 3u);
 }
 
+// One run's stream rows are its history records: row for row and bit for bit, across a hand-over
+// inside a long step command (every 4096 records) and a command at a recorded instant whose row
+// had been handed over already (replaced in both).
+TEST(SimRunner, TheStreamOfOneRunIsItsHistoryBitForBit) {
+  Scenario sc = fixtures::paper_case(2);
+  std::uint64_t to_50 = 0;  // steps to t = 50 s, a point of the output grid
+  for (Simulation probe(sc); probe.time() < 50.0 - 1e-9; ++to_50) probe.step();
+  RunnerOptions o;
+  o.stream_max_samples = 1u << 20;  // nothing thinned
+  SimRunner r(sc, o);
+  call(r, Control{Control::Action::step, to_50});
+  ASSERT_EQ(r.latest()->t, 50.0);
+  const HistoryColumns before = r.history(50.0, 50.0, 10);
+  FaultSpec stuck;
+  stuck.motor = 6;
+  stuck.from = kNow;
+  stuck.force = constant_signal(1.2e5);
+  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  call(r, Control{Control::Action::step, 1000});
+  const StreamBatch b = r.take_stream();
+  const HistoryColumns h = r.history(0.0, r.latest()->t, 1u << 30);
+  ASSERT_EQ(b.skipped, 0u);
+  ASSERT_EQ(b.samples.size(), h.size());
+  ASSERT_GT(h.size(), 4096u + 100u);
+  ASSERT_EQ(b.xi, h.xi);
+  std::size_t at_50 = 0;
+  for (std::size_t i = 0; i < h.size(); ++i) {
+    for (int k = 0; k < LightSample::channels(h.xi); ++k)
+      ASSERT_TRUE(same_bits(b.samples[i].c[k], h.c[k][i]))
+          << LightSample::name(k) << " at t = " << h.c[LightSample::t][i] << ": " << b.samples[i].c[k] << " vs " << h.c[k][i];
+    if (h.c[LightSample::t][i] == 50.0) at_50 = i;
+  }
+  // The row at the fault's instant shows the fault in both.
+  ASSERT_EQ(before.size(), 1u);
+  EXPECT_NE(h.c[LightSample::F][at_50], before.c[LightSample::F][0]);
+}
+
 // A live session with commands at arbitrary step boundaries, exported and replayed headless:
 // every history sample is the same to the bit.
 TEST(SimRunner, ExportReplaysBitIdentical) {
