@@ -21,6 +21,13 @@ namespace {
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+/// The sample fields a compared run shows: t, x, v, e, ev, F, nu0, V2 (null until the monitor has
+/// a value). state_to_json's sample is these and the rest of the Sample.
+json run_sample_json(const Sample& p) {
+  return {{"t", p.p.t},   {"x", p.p.x}, {"v", p.p.v},     {"e", p.p.e},
+          {"ev", p.p.ev}, {"F", p.p.F}, {"nu0", p.p.nu0}, {"V2", finite_or_null(p.v2)}};
+}
+
 json error_entry(const Error& e) {
   return {{"message", e.message}, {"field", e.path}, {"kind", error_kind_name(e.kind)}};
 }
@@ -297,11 +304,9 @@ json run_json(const runtime::RunView& r, bool brief) {
     j["diverged_at"] = r.status.t;
   }
   if (brief) return j;
-  const Sample& p = r.sample;
   j["controller"] = controller_kind_name(r.controller.kind);
   j["steps"] = r.steps;
-  j["sample"] = {{"t", p.p.t},   {"x", p.p.x}, {"v", p.p.v},     {"e", p.p.e},
-                 {"ev", p.p.ev}, {"F", p.p.F}, {"nu0", p.p.nu0}, {"V2", finite_or_null(p.v2)}};
+  j["sample"] = run_sample_json(r.sample);
   return j;
 }
 
@@ -356,10 +361,9 @@ json line_profile_json(const LineSpec& line) {
 
 json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
   const Sample& p = s.sample;
-  json sample = {{"t", p.p.t},     {"x", p.p.x},         {"v", p.p.v},   {"xm", p.p.xm},      {"vm", p.p.vm},
-                 {"am", p.am},     {"e", p.p.e},         {"ev", p.p.ev}, {"z2", p.p.z2},      {"F", p.p.F},
-                 {"nu0", p.p.nu0}, {"mode", p.mode + 1}, {"healthy", p.healthy_true},          {"dbar", p.dbar},
-                 {"V2", finite_or_null(p.v2)}};
+  json sample = run_sample_json(p);
+  sample.update({{"xm", p.p.xm}, {"vm", p.p.vm},     {"am", p.am},
+                 {"z2", p.p.z2}, {"mode", p.mode + 1}, {"healthy", p.healthy_true}, {"dbar", p.dbar}});
   json forces = json::array();
   for (double f : p.motor_force) forces.push_back(f);
   sample["motor_force"] = forces;
