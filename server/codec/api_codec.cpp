@@ -129,11 +129,7 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
     const json* compare = r.get("compare");
     r.finish();
     const std::string_view text = preset_text(name);
-    if (text.empty()) {
-      std::string names;
-      for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
-      throw CodecError("preset", "unknown preset \"" + name + "\" (" + names + ")");
-    }
+    if (text.empty()) throw CodecError("preset", "unknown preset \"" + name + "\" (" + join_names(preset_names()) + ")");
     if (!compare) return runtime::LoadScenario{scenario_from_text(std::string(text)), {}};
     scenario = scenario_json_from_text(std::string(text));
     scenario["compare"] = *compare;

@@ -34,6 +34,18 @@ class CodecError : public std::runtime_error {
   std::vector<Error> errors_;
 };
 
+/// "a, b, c": the names a message lists, as the known ones after an unknown one (a preset, a
+/// line, a compared run). Any range of strings or string literals.
+template <class Names>
+std::string join_names(const Names& names) {
+  std::string out;
+  for (const auto& n : names) {
+    if (!out.empty()) out += ", ";
+    out += n;
+  }
+  return out;
+}
+
 /// Where readers collect what they cannot read (all of kind invalid).
 using ErrorList = std::vector<Error>;
 

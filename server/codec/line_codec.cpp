@@ -277,11 +277,8 @@ LineResolver lines_in_directory(const std::string& dir) {
       throw CodecError("", "\"" + name + "\": a line is named by its file name in the server's lines directory (GET /api/lines), "
                                "without a directory");
     const std::vector<std::string> names = line_file_names(dir);
-    if (std::find(names.begin(), names.end(), name) == names.end()) {
-      std::string known;
-      for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
-      throw CodecError("", "unknown line \"" + name + "\" (" + (known.empty() ? "the server has no lines" : known) + ")");
-    }
+    if (std::find(names.begin(), names.end(), name) == names.end())
+      throw CodecError("", "unknown line \"" + name + "\" (" + (names.empty() ? "the server has no lines" : join_names(names)) + ")");
     return load_line_file((std::filesystem::path(dir) / name).string(), name);
   };
 }

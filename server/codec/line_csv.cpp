@@ -29,11 +29,7 @@ enum Column { kind, from_km, to_km, gradient_permille, radius_m, curvature_per_m
 using Reader = io::CSVReader<kColumns, io::trim_chars<' ', '\t'>, io::double_quote_escape<',', '"'>, io::throw_on_overflow,
                              io::single_and_empty_line_comment<'#'>>;
 
-std::string known_columns() {
-  std::string s;
-  for (const char* c : kColumnNames) s += (s.empty() ? "" : ", ") + std::string(c);
-  return s;
-}
+std::string known_columns() { return join_names(kColumnNames); }
 
 /// One data row's cells and where it is, with the conversions that report by column.
 struct Row {

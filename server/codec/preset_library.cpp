@@ -22,11 +22,8 @@ std::string_view preset_text(std::string_view name) {
 std::string scenario_source_text(const std::string& file_or_preset) {
   if (std::string_view text = preset_text(file_or_preset); !text.empty()) return std::string(text);
   std::ifstream in(file_or_preset, std::ios::binary);
-  if (!in) {
-    std::string names;
-    for (const std::string& n : preset_names()) names += (names.empty() ? "" : ", ") + n;
-    throw CodecError("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + names + ")");
-  }
+  if (!in)
+    throw CodecError("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + join_names(preset_names()) + ")");
   std::ostringstream buf;
   buf << in.rdbuf();
   if (buf.str().size() > 16 * 1024 * 1024) throw CodecError("scenario", "file larger than 16 MiB");

@@ -26,11 +26,9 @@ std::size_t run_index(const ApiContext& ctx, const HttpRequest& req) {
   const std::vector<std::string> names = ctx.runner.run_names();
   for (std::size_t i = 0; i < names.size(); ++i)
     if (names[i] == it->second) return i;
-  std::string known;
-  for (const std::string& n : names) known += (known.empty() ? "" : ", ") + n;
   throw codec::CodecError({Error{ErrorKind::not_found, "run",
                                  names.empty() ? "this session compares no controllers"
-                                               : "no compared run \"" + it->second + "\" (" + known + ")"}});
+                                               : "no compared run \"" + it->second + "\" (" + codec::join_names(names) + ")"}});
 }
 
 }  // namespace

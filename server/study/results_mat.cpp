@@ -9,6 +9,7 @@
 #include <variant>
 
 #include "hstsim_version.hpp"
+#include "server/codec/json_reader.hpp"
 #include "server/study/results_file.hpp"
 #include "server/study/results_table.hpp"
 
@@ -65,9 +66,7 @@ std::vector<Column> columns_of(const Campaign& c) {
   cols.push_back({"sample", "", "", "sample number: its drawn values depend only on the seed and it", true, {}, {}});
   for (std::size_t k = 0; k < c.columns().size(); ++k) {
     const VarySpec& v = c.spec().vary[k];
-    std::string paths;
-    for (const std::string& p : v.paths) paths += (paths.empty() ? "" : ", ") + p;
-    cols.push_back({c.columns()[k], "", "", "drawn from " + c.distribution(k).text + " into " + paths,
+    cols.push_back({c.columns()[k], "", "", "drawn from " + c.distribution(k).text + " into " + codec::join_names(v.paths),
                     c.distribution(k).numeric(), {}, {}});
   }
   cols.push_back({"controller", "", "", "the controller of the row (a compare list's name)", false, {}, {}});

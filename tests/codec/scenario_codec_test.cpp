@@ -401,7 +401,9 @@ TEST(ScenarioCodec, UnknownPresetOrFileIsNamed) {
     FAIL();
   } catch (const CodecError& e) {
     EXPECT_EQ(e.path(), "scenario");
-    EXPECT_NE(std::string(e.what()).find("paper-case1"), std::string::npos);
+    EXPECT_EQ(e.error().message,
+              "\"paper-case9\" is neither a readable file nor a preset (paper-case1, paper-case2, paper-case3, paper-case4, "
+              "paper-case5-scaled, paper-case5)");
   }
 }
 

@@ -41,5 +41,22 @@ TEST(Vocabulary, FaultKindsAreTheFileFormatsKeys) {
   EXPECT_EQ(event_to_json(e)["fault_kind"], "lock_in_place");
 }
 
+// The names a refusal lists after an unknown one (presets, lines, compared runs, CSV columns)
+// are joined one way.
+TEST(Vocabulary, KnownNamesAreListedWithCommas) {
+  EXPECT_EQ(join_names(std::vector<std::string>{}), "");
+  EXPECT_EQ(join_names(std::vector<std::string>{"pid"}), "pid");
+  EXPECT_EQ(join_names(std::vector<std::string>{"adaptive", "fixed_gain", "pid"}), "adaptive, fixed_gain, pid");
+  const char* const columns[] = {"kind", "from_km"};
+  EXPECT_EQ(join_names(columns), "kind, from_km");
+  try {
+    scenario_from_body(nlohmann::json{{"preset", "paper-case9"}});
+    FAIL() << "an unknown preset was taken";
+  } catch (const CodecError& e) {
+    EXPECT_EQ(e.path(), "preset");
+    EXPECT_STREQ(e.what(), "unknown preset \"paper-case9\" (paper-case1, paper-case2, paper-case3, paper-case4, paper-case5-scaled, paper-case5)");
+  }
+}
+
 }  // namespace
 }  // namespace hstsim::codec

@@ -81,7 +81,7 @@ TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
   load_three();
   r = request(port_, "GET", "/api/trace?run=pdi");
   EXPECT_EQ(r.status, 404);
-  EXPECT_NE(json::parse(r.body)["error"]["message"].get<std::string>().find("adaptive, fixed_gain, pid"), std::string::npos) << r.body;
+  EXPECT_EQ(json::parse(r.body)["error"]["message"], "no compared run \"pdi\" (adaptive, fixed_gain, pid)") << r.body;
 }
 
 TEST_F(CompareSession, AGainUpdateGoesToTheLawsThatReadItAndIsRefusedWhenNoneDoes) {
