@@ -22,4 +22,13 @@ inline CommandResult call(SimRunner& r, RunnerCommand c) {
 
 inline bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; }
 
+/// The fault the tests inject live: motor 6 stuck at 120 kN from the run's present time.
+inline Command stuck_motor_6_now() {
+  FaultSpec stuck;
+  stuck.motor = 6;
+  stuck.from = kNow;
+  stuck.force = constant_signal(1.2e5);
+  return InjectFault{stuck};
+}
+
 }  // namespace hstsim::runtime

@@ -112,11 +112,7 @@ TEST(SimRunnerCompare, LiveCommandsReachEveryRunTheyApplyToAndTheExportReplaysEa
   SimRunner r(fixtures::paper_case(1));
   ASSERT_TRUE(call(r, three_controllers(300.0)).ok);
   call(r, Control{Control::Action::step, 8123});
-  FaultSpec stuck;
-  stuck.motor = 6;
-  stuck.from = kNow;
-  stuck.force = constant_signal(1.2e5);
-  const CommandResult injected = call(r, Command{InjectFault{stuck}});
+  const CommandResult injected = call(r, stuck_motor_6_now());
   ASSERT_TRUE(injected.ok) << injected.error.message;
   call(r, Control{Control::Action::step, 5555});
   GainUpdate g;

@@ -304,11 +304,7 @@ TEST(SimRunner, CommandsAtARecordedInstantReplayAsRecorded) {
   ASSERT_TRUE(call(r, Command{g}).ok);
   call(r, Control{Control::Action::step, steps_to(100, 150)});
   ASSERT_EQ(r.latest()->t, 150.0);
-  FaultSpec stuck;
-  stuck.motor = 6;
-  stuck.from = kNow;
-  stuck.force = constant_signal(1.2e5);
-  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  ASSERT_TRUE(call(r, stuck_motor_6_now()).ok);
   call(r, Control{Control::Action::step, steps_to(150, 200)});
   ASSERT_TRUE(call(r, Command{RepairFault{4}}).ok);
   call(r, Control{Control::Action::step, 10000});
@@ -343,11 +339,7 @@ TEST(SimRunner, TheStreamOfOneRunIsItsHistoryBitForBit) {
   call(r, Control{Control::Action::step, to_50});
   ASSERT_EQ(r.latest()->t, 50.0);
   const HistoryColumns before = r.history(50.0, 50.0, 10);
-  FaultSpec stuck;
-  stuck.motor = 6;
-  stuck.from = kNow;
-  stuck.force = constant_signal(1.2e5);
-  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  ASSERT_TRUE(call(r, stuck_motor_6_now()).ok);
   call(r, Control{Control::Action::step, 1000});
   const StreamBatch b = r.take_stream();
   const HistoryColumns h = r.history(0.0, r.latest()->t, 1u << 30);
@@ -374,11 +366,7 @@ TEST(SimRunner, ExportReplaysBitIdentical) {
   sc.duration = 700;
   SimRunner r(sc);
   call(r, Control{Control::Action::step, 100123});
-  FaultSpec stuck;
-  stuck.motor = 6;
-  stuck.from = kNow;
-  stuck.force = constant_signal(1.2e5);
-  ASSERT_TRUE(call(r, Command{InjectFault{stuck}}).ok);
+  ASSERT_TRUE(call(r, stuck_motor_6_now()).ok);
   call(r, Control{Control::Action::step, 55555});
   GainUpdate g;
   g.r2 = 2.5;
