@@ -108,6 +108,7 @@ target_compile_definitions(hstsim_beast PUBLIC BOOST_ASIO_SEPARATE_COMPILATION B
 target_link_libraries(hstsim_beast PUBLIC Boost::headers Threads::Threads)
 add_library(hstsim_http STATIC
   http/http_server.cpp
+  http/connection_deadline.cpp
   http/http_session.cpp
   http/listener.cpp
   http/websocket_session.cpp

@@ -3,7 +3,6 @@
 #include <nlohmann/json.hpp>
 
 #include "server/codec/api_codec.hpp"
-#include "server/http/route_table.hpp"
 
 namespace hstsim::http {
 
@@ -38,13 +37,14 @@ std::string openapi_document(const BasePath& mount) {
   return doc.dump(1);
 }
 
-std::string Api::route_of(const std::string& method, const std::string& path) {
-  const RouteMatch m = api_routes().match(method, path);
-  if (!m.pattern.empty()) return method + " " + m.pattern;
-  return is_api_path(path) ? "unknown" : "static";
+Api::Routed Api::route(const HttpRequest& req) {
+  if (!is_api_path(req.path)) return {{}, "static"};
+  Routed r{api_routes().match(req.method, req.path), {}};
+  r.label = r.match.pattern.empty() ? std::string_view("unknown") : r.match.label;
+  return r;
 }
 
-void Api::handle(const HttpRequest& req, Respond respond) {
+void Api::handle(const HttpRequest& req, const Routed& routed, Respond respond) {
   const std::string& m = req.method;
   if (!is_api_path(req.path)) {
     if (m != "GET" && m != "HEAD")
@@ -66,10 +66,12 @@ void Api::handle(const HttpRequest& req, Respond respond) {
   }
 
   try {
-    const RouteMatch match = api_routes().match(m, req.path);
+    const RouteMatch& match = routed.match;
     if (match.pattern.empty()) return respond(error_response(404, "", "no such endpoint"));
-    if (!match.route)
-      return respond(with_allow(error_response(405, "", "method not allowed here; allowed: " + match.allowed), match.allowed));
+    if (!match.route) {
+      const std::string allowed(match.allowed);
+      return respond(with_allow(error_response(405, "", "method not allowed here; allowed: " + allowed), allowed));
+    }
     nlohmann::json body;
     if (match.route->json_body) {
       if (!is_json_body(req)) return respond(error_response(415, "Content-Type", "send the body as application/json"));

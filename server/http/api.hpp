@@ -15,6 +15,7 @@
 #include "server/http/export_pool.hpp"
 #include "server/http/http_types.hpp"
 #include "server/http/request_guard.hpp"
+#include "server/http/route_table.hpp"
 #include "server/http/server_metrics.hpp"
 #include "server/http/state_cache.hpp"
 #include "server/http/static_files.hpp"
@@ -46,12 +47,19 @@ class Api {
   Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
       SnapshotService* snapshots, const BasePath& mount = BasePath(), std::string lines_dir = "");
 
+  /// Where a request goes, worked out once: its route in the table (for API paths) and the label
+  /// metrics count it under ("GET /api/faults", "OTHER /api/state", "unknown", "static"), a view
+  /// of storage that lives as long as the program.
+  struct Routed {
+    RouteMatch match;
+    std::string_view label;
+  };
+  static Routed route(const HttpRequest& req);
+
   /// Answers one request whose Host header was already checked. `respond` is called exactly
   /// once, possibly later and from another thread.
-  void handle(const HttpRequest& req, Respond respond);
-
-  /// The route pattern a request maps to, for metrics ("/api/faults/{id}", "static", ...).
-  static std::string route_of(const std::string& method, const std::string& path);
+  void handle(const HttpRequest& req, const Routed& routed, Respond respond);
+  void handle(const HttpRequest& req, Respond respond) { handle(req, route(req), std::move(respond)); }
 
  private:
   std::string openapi_;  // before ctx_, which refers to it

@@ -2,7 +2,8 @@
 
 #include <algorithm>
 #include <array>
-#include <cctype>
+#include <iterator>
+#include <utility>
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/columns_frame.hpp"
@@ -16,22 +17,29 @@ namespace hstsim::http {
 
 namespace {
 
-std::string lower(std::string s) {
-  std::transform(s.begin(), s.end(), s.begin(), [](unsigned char c) { return static_cast<char>(std::tolower(c)); });
-  return s;
-}
+// Headers every answer carries, set once per connection: Beast allocates and indexes each field
+// it is given, and these never change. An answer may still override one for itself.
+constexpr std::pair<std::string_view, std::string_view> kEveryAnswer[] = {
+    {"Server", "hstsim"},
+    {"X-Content-Type-Options", "nosniff"},
+    {"Referrer-Policy", "no-referrer"},
+    {"X-Frame-Options", "DENY"},
+    {"Content-Security-Policy",
+     "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'"},
+};
 
 }  // namespace
 
 HttpSession::HttpSession(tcp::socket&& socket, std::shared_ptr<ServerState> state)
-    : stream_(std::move(socket)), state_(std::move(state)) {
+    : socket_(std::move(socket)), state_(std::move(state)) {
   ++state_->connections;
+  for (const auto& [name, value] : kEveryAnswer) res_.set(name, value);
 }
 
 HttpSession::~HttpSession() { --state_->connections; }
 
 void HttpSession::run() {
-  net::dispatch(stream_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
+  net::dispatch(socket_.get_executor(), beast::bind_front_handler(&HttpSession::do_read, shared_from_this()));
 }
 
 void HttpSession::do_read() {
@@ -39,8 +47,8 @@ void HttpSession::do_read() {
   parser_->body_limit(state_->limits.max_body);
   parser_->header_limit(16 * 1024);
   // The whole request (headers and body) must arrive in time: a slow or half-open client is cut.
-  stream_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s));
-  bhttp::async_read(stream_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
+  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this());
+  bhttp::async_read(socket_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
 void HttpSession::reject(bhttp::status status, const std::string& field, const std::string& message) {
@@ -51,12 +59,14 @@ void HttpSession::reject(bhttp::status status, const std::string& field, const s
 }
 
 void HttpSession::on_read(beast::error_code ec, std::size_t) {
-  if (ec == bhttp::error::end_of_stream || ec == beast::error::timeout || ec == net::error::operation_aborted) {
+  // The client closed, or the deadline closed the socket under the read.
+  if (ec == bhttp::error::end_of_stream || ec == net::error::operation_aborted || !socket_.is_open()) {
     beast::error_code ignored;
-    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    socket_.shutdown(tcp::socket::shutdown_send, ignored);
     return;
   }
   started_ = std::chrono::steady_clock::now();
+  deadline_.suspend();  // until the answer is written: the client waits for us now
   if (ec == bhttp::error::body_limit) return reject(bhttp::status::payload_too_large, "", "body larger than 1 MiB");
   if (ec == bhttp::error::header_limit) return reject(bhttp::status::request_header_fields_too_large, "", "headers too large");
   if (ec) return reject(bhttp::status::bad_request, "", "malformed HTTP request");
@@ -72,7 +82,8 @@ void HttpSession::handle() {
   r.method = std::string(req_.method_string());
   r.target = std::string(req_.target());
   if (!parse_target(r.target, r.path, r.query)) return reject(bhttp::status::bad_request, "", "malformed request target");
-  for (const auto& f : req_) r.headers[lower(std::string(f.name_string()))] = std::string(f.value());
+  r.headers.reserve(static_cast<std::size_t>(std::distance(req_.begin(), req_.end())));
+  for (const auto& f : req_) r.add_header(f.name_string(), f.value());
   if (std::optional<HttpResponse> outside = state_->base_path.enter(r)) {
     route_ = "outside base path";
     return send(std::move(*outside));
@@ -100,33 +111,27 @@ void HttpSession::handle() {
     std::unique_ptr<WsProtocol> protocol;
     if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
     else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories, state_->binary_histories, encoding);
-    std::make_shared<WebSocketSession>(stream_.release_socket(), state_, std::move(protocol), subprotocol)->run(std::move(req_));
+    std::make_shared<WebSocketSession>(std::move(socket_), state_, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }
 
-  route_ = Api::route_of(r.method, r.path);
+  const Api::Routed routed = Api::route(r);
+  route_ = routed.label;
   r.body = std::move(req_.body());
   auto self = shared_from_this();
-  state_->api.handle(r, [self](HttpResponse response) {
+  state_->api.handle(r, routed, [self](HttpResponse response) {
     // The answer may come from the simulation or render thread: back onto this session's strand
     // (a handler answering at once is on it already, and sends without a detour).
-    net::dispatch(self->stream_.get_executor(),
+    net::dispatch(self->socket_.get_executor(),
                   [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
   });
 }
 
 void HttpSession::send(HttpResponse response) {
   answer_ = std::move(response);
-  res_ = {};
   res_.result(static_cast<bhttp::status>(answer_.status));
   res_.version(req_.version());
-  res_.set(bhttp::field::server, "hstsim");
   res_.set(bhttp::field::content_type, answer_.content_type);
-  res_.set("X-Content-Type-Options", "nosniff");
-  res_.set("Referrer-Policy", "no-referrer");
-  res_.set("X-Frame-Options", "DENY");
-  res_.set("Content-Security-Policy",
-           "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'");
   bool close = !req_.keep_alive() || state_->stopping.load();
   for (auto& [name, value] : answer_.headers) {
     if (name == "Connection" && value == "close") close = true;
@@ -139,21 +144,31 @@ void HttpSession::send(HttpResponse response) {
   if (req_.method() == bhttp::verb::head) res_.content_length(body.size());
   state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status,
                           std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
-  stream_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s));
-  bhttp::async_write(stream_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this());
+  bhttp::async_write(socket_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
+}
+
+void HttpSession::forget_answer() {
+  // This answer's own headers go; one that replaced a header of every answer's gets it back.
+  for (const auto& [name, value] : answer_.headers) {
+    res_.erase(name);
+    for (const auto& [every, every_value] : kEveryAnswer)
+      if (beast::iequals(name, every)) res_.set(every, every_value);
+  }
+  res_.body() = {};
+  answer_ = {};
 }
 
 void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
-  res_ = {};
-  answer_ = {};
+  forget_answer();
   if (ec) return;
   if (close) {
     beast::error_code ignored;
-    stream_.socket().shutdown(tcp::socket::shutdown_send, ignored);
+    socket_.shutdown(tcp::socket::shutdown_send, ignored);
     // A lingering close: closing with unread input (the rest of an over-long body) would make
     // the kernel send a reset that can destroy the answer before the client reads it. Read and
     // discard until the client closes or 2 s pass.
-    stream_.expires_after(std::chrono::seconds(2));
+    deadline_.expires_after(std::chrono::seconds(2), shared_from_this());
     drain();
     return;
   }
@@ -162,7 +177,7 @@ void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
 
 void HttpSession::drain() {
   auto scratch = std::make_shared<std::array<char, 4096>>();
-  stream_.async_read_some(net::buffer(*scratch), [self = shared_from_this(), scratch](beast::error_code ec, std::size_t) {
+  socket_.async_read_some(net::buffer(*scratch), [self = shared_from_this(), scratch](beast::error_code ec, std::size_t) {
     if (!ec) self->drain();
   });
 }

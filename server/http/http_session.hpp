@@ -11,6 +11,7 @@
 #include <boost/beast/http/span_body.hpp>
 
 #include "server/http/beast.hpp"
+#include "server/http/connection_deadline.hpp"
 #include "server/http/server_state.hpp"
 
 namespace hstsim::http {
@@ -27,19 +28,22 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   void handle();
   void send(HttpResponse response);
   void on_write(bool close, beast::error_code ec, std::size_t bytes);
+  void forget_answer();
   void drain();
   void reject(bhttp::status status, const std::string& field, const std::string& message);
 
-  beast::tcp_stream stream_;
+  tcp::socket socket_;
+  ConnectionDeadline deadline_{socket_.get_executor(), socket_};
   beast::flat_buffer buffer_;
   std::shared_ptr<ServerState> state_;
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
   bhttp::request<bhttp::string_body> req_;
   // The answer being written: res_'s body is a view of answer_'s (its own string or the shared
-  // one), so neither is copied; both live until the write completes.
+  // one), so neither is copied; both live until the write completes. res_ lives as long as the
+  // connection: the headers every answer carries are set once, the rest per answer.
   HttpResponse answer_;
   bhttp::response<bhttp::span_body<const char>> res_;
-  std::string route_;
+  std::string_view route_;  // a label of the route table's, or a literal
   std::chrono::steady_clock::time_point started_;
 };
 

@@ -11,6 +11,13 @@ int hex(char c) {
 }
 }  // namespace
 
+void HttpRequest::add_header(std::string_view name, std::string_view value) {
+  std::string lower(name);
+  for (char& c : lower)
+    if (c >= 'A' && c <= 'Z') c = static_cast<char>(c - 'A' + 'a');
+  headers.emplace_back(std::move(lower), std::string(value));
+}
+
 bool percent_decode(std::string_view in, std::string& out, bool plus_is_space) {
   out.clear();
   out.reserve(in.size());

@@ -17,12 +17,18 @@ struct HttpRequest {
   std::string target;  // as received: path and query, percent-encoded
   std::string path;    // percent-decoded path, no query
   std::map<std::string, std::string> query;    // decoded; a repeated key keeps its last value
-  std::map<std::string, std::string> headers;  // names in lower case
+  /// In the order received, names in lower case. A flat list: a request carries a handful, and
+  /// each would be an allocation of its own in a map.
+  std::vector<std::pair<std::string, std::string>> headers;
   std::string body;
 
-  std::string header(const std::string& lower_name) const {
-    auto it = headers.find(lower_name);
-    return it == headers.end() ? std::string() : it->second;
+  /// `name` in any case; stored in lower case.
+  void add_header(std::string_view name, std::string_view value);
+  /// The value of the last header of that name (a repeated header keeps its last value), or "".
+  std::string header(std::string_view lower_name) const {
+    for (auto it = headers.rbegin(); it != headers.rend(); ++it)
+      if (it->first == lower_name) return it->second;
+    return {};
   }
 };
 

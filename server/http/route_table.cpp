@@ -1,5 +1,7 @@
 #include "server/http/route_table.hpp"
 
+#include <algorithm>
+
 #include "server/http/api_handlers.hpp"
 
 namespace hstsim::http {
@@ -13,20 +15,30 @@ bool pattern_matches(std::string_view pattern, std::string_view path, std::strin
   return true;
 }
 
+RouteTable::RouteTable(std::vector<Route> routes) : routes_(std::move(routes)) {
+  for (std::size_t i = 0; i < routes_.size(); ++i) {
+    const Route& r = routes_[i];
+    labels_.push_back(std::string(r.method) + " " + r.pattern);
+    auto p = std::find_if(patterns_.begin(), patterns_.end(), [&](const Pattern& q) { return q.pattern == r.pattern; });
+    if (p == patterns_.end()) p = patterns_.insert(p, Pattern{r.pattern, "", "OTHER " + std::string(r.pattern), {}});
+    p->allowed += (p->allowed.empty() ? "" : ", ") + std::string(r.method);
+    p->routes.push_back(i);
+  }
+}
+
 RouteMatch RouteTable::match(std::string_view method, std::string_view path) const {
   RouteMatch m;
-  for (const Route& r : routes_) {
-    if (m.pattern.empty()) {
-      std::string param;
-      if (!pattern_matches(r.pattern, path, param)) continue;
-      m.pattern = r.pattern;
-      m.param = std::move(param);
-    } else if (m.pattern != r.pattern) {
-      continue;
-    }
-    if (!m.allowed.empty()) m.allowed += ", ";
-    m.allowed += r.method;
-    if (method == r.method) m.route = &r;
+  for (const Pattern& p : patterns_) {
+    if (!pattern_matches(p.pattern, path, m.param)) continue;
+    m.pattern = p.pattern;
+    m.allowed = p.allowed;
+    m.label = p.other_label;
+    for (std::size_t i : p.routes)
+      if (method == routes_[i].method) {
+        m.route = &routes_[i];
+        m.label = labels_[i];
+      }
+    return m;
   }
   return m;
 }

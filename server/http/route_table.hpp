@@ -19,12 +19,17 @@ struct Route {
   bool json_body = false;  // the body must be application/json; parsed before the handler runs
 };
 
-/// Where a request lands in the table.
+/// Where a request lands in the table. The views point into the table, which lives as long as
+/// the program: a match costs no allocation beyond the parameter.
 struct RouteMatch {
   const Route* route = nullptr;  // null: the path has no route for this method
-  std::string pattern;           // the matched pattern; empty when no route has the path
-  std::string allowed;           // every method of that pattern, "GET, POST"
+  std::string_view pattern;      // the matched pattern; empty when no route has the path
+  std::string_view allowed;      // every method of that pattern, "GET, POST"
   std::string param;             // the "{name}" part of the path, when the pattern has one
+  /// What metrics count the request under: "GET /api/state", or "OTHER /api/state" for a method
+  /// the pattern does not have (any method a client sends is one series, not one each); empty
+  /// when no route has the path.
+  std::string_view label;
 };
 
 /// Whether `path` fits `pattern`; the parameter's text (possibly empty) goes to `param`.
@@ -32,13 +37,22 @@ bool pattern_matches(std::string_view pattern, std::string_view path, std::strin
 
 class RouteTable {
  public:
-  explicit RouteTable(std::vector<Route> routes) : routes_(std::move(routes)) {}
+  explicit RouteTable(std::vector<Route> routes);
 
   RouteMatch match(std::string_view method, std::string_view path) const;
   const std::vector<Route>& routes() const { return routes_; }
 
  private:
+  /// The routes of one pattern, with what a match on it answers, made once.
+  struct Pattern {
+    std::string pattern;
+    std::string allowed;      // "GET, POST"
+    std::string other_label;  // "OTHER /api/gains"
+    std::vector<std::size_t> routes;
+  };
   std::vector<Route> routes_;
+  std::vector<std::string> labels_;  // of routes_[i]: "GET /api/gains"
+  std::vector<Pattern> patterns_;    // in the table's order
 };
 
 /// The API's table: every endpoint of server/INTERFACES.md and the handler that answers it.

@@ -9,6 +9,7 @@
 #include <memory>
 #include <mutex>
 #include <string>
+#include <string_view>
 
 namespace prometheus {
 class Registry;
@@ -31,7 +32,7 @@ class ServerMetrics {
   ~ServerMetrics();
 
   /// One request on `route` (a route pattern, never a raw path) answered with `status`.
-  void request(const std::string& route, int status, double seconds);
+  void request(std::string_view route, int status, double seconds);
   void ws_opened();
   void ws_closed();
   void ws_batch_sent(std::size_t clients);

@@ -56,7 +56,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
     pos = end == std::string::npos ? in.size() : end + 1;
     if (line.empty()) break;
     const std::size_t colon = line.find(':');
-    if (colon != std::string::npos) req.headers[line.substr(0, colon)] = line.substr(colon + 1);
+    if (colon != std::string::npos) req.add_header(line.substr(0, colon), line.substr(colon + 1));
   }
   req.body = in.substr(std::min(pos, in.size()));
   // The guards as the session applies them, then the API.

@@ -10,6 +10,7 @@
 
 #include <chrono>
 #include <map>
+#include <string>
 #include <thread>
 
 #include "server/http/api.hpp"
@@ -25,8 +26,10 @@ using Clock = std::chrono::steady_clock;
 /// A raw TCP connection that sends what it is told and nothing else.
 class RawSocket {
  public:
-  explicit RawSocket(int port) {
+  /// `receive_buffer` > 0: the socket's receive buffer, set before connecting (a small window).
+  explicit RawSocket(int port, int receive_buffer = 0) {
     fd_ = ::socket(AF_INET, SOCK_STREAM, 0);
+    if (receive_buffer > 0) ::setsockopt(fd_, SOL_SOCKET, SO_RCVBUF, &receive_buffer, sizeof receive_buffer);
     sockaddr_in a{};
     a.sin_family = AF_INET;
     a.sin_port = htons(static_cast<uint16_t>(port));
@@ -46,6 +49,19 @@ class RawSocket {
     return n == 0 || (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK);
   }
   bool ok() const { return ok_; }
+  /// Reads everything until the peer ends the connection (true) or `patience` runs out (false).
+  bool read_to_end(std::string& out, std::chrono::milliseconds patience) {
+    const auto end = Clock::now() + patience;
+    timeval tv{0, 200000};
+    ::setsockopt(fd_, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+    char buf[65536];
+    while (Clock::now() < end) {
+      const ssize_t n = ::recv(fd_, buf, sizeof buf, 0);
+      if (n > 0) out.append(buf, static_cast<std::size_t>(n));
+      else if (n == 0 || (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR)) return true;
+    }
+    return false;
+  }
 
  private:
   int fd_ = -1;
@@ -222,6 +238,33 @@ TEST_F(Resilience, SlowAndHalfOpenConnectionsDoNotBlockOthers) {
   } while (cut < 150 && Clock::now() < end);
   EXPECT_EQ(cut, 150) << "the read timeout closes slow and silent connections";
   EXPECT_TRUE(state_answered());
+}
+
+// The same for plain HTTP: a client that asks and never reads is cut once a write has made no
+// progress for the timeout, and the server goes on answering others meanwhile.
+TEST_F(Resilience, StuckHttpReaderIsCutByTheWriteTimeout) {
+  http::ServerOptions o = options();
+  o.read_timeout_s = 2;
+  start(o);
+  RawSocket stuck(port_, 4096);
+  ASSERT_TRUE(stuck.ok());
+  // 200 pipelined requests for the 45 KB OpenAPI document: 9 MB of answers, far more than a
+  // 4 KiB window and the server's send buffer hold.
+  std::string asks;
+  for (int i = 0; i < 200; ++i) asks += "GET /api/openapi.json HTTP/1.1\r\nHost: 127.0.0.1\r\n\r\n";
+  stuck.send(asks);
+  for (int i = 0; i < 5; ++i) EXPECT_TRUE(state_answered()) << "others are answered while the reader is stuck";
+  // Not reading for twice the timeout: the blocked write is then past it.
+  std::this_thread::sleep_for(4s);
+  EXPECT_TRUE(state_answered());
+  // What the server had written before the cut still arrives, then the end of the connection.
+  std::string got;
+  const bool ended = stuck.read_to_end(got, 30s);
+  EXPECT_TRUE(ended) << "the connection was not ended";
+  std::size_t answers = 0;
+  for (std::size_t at = got.find("HTTP/1.1 200"); at != std::string::npos; at = got.find("HTTP/1.1 200", at + 1)) ++answers;
+  EXPECT_GT(answers, 0u);
+  EXPECT_LT(answers, 200u) << "every answer was written: nothing cut the stuck reader";
 }
 
 TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) { stuck_reader_is_cut("/ws", {}, ""); }

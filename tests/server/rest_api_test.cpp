@@ -4,11 +4,13 @@
 
 #include <gtest/gtest.h>
 
+#include <cctype>
 #include <chrono>
 #include <cstdio>
 #include <map>
 #include <set>
 #include <thread>
+#include <vector>
 
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/mode_label.hpp"
@@ -425,6 +427,74 @@ TEST_F(RestApi, StaticFilesStayInsideTheWebRoot) {
   EXPECT_EQ(raw.find("passwd"), std::string::npos) << "a 404 must not echo the target";
   for (const char* target : {"/%00", "/a%zz", "/%"}) EXPECT_EQ(request(port_, "GET", target).status, 400) << target;
   EXPECT_EQ(request(port_, "POST", "/index.html", "{}").status, 405);
+}
+
+/// The answers in `raw`, one after another as a keep-alive connection carries them: each one's
+/// status line and headers (names in lower case, a repeated name once per occurrence).
+std::vector<std::multimap<std::string, std::string>> split_answers(const std::string& raw) {
+  std::vector<std::multimap<std::string, std::string>> out;
+  std::size_t at = 0;
+  while (at < raw.size()) {
+    const std::size_t end = raw.find("\r\n\r\n", at);
+    if (end == std::string::npos) break;
+    std::multimap<std::string, std::string> h;
+    std::size_t line = raw.find("\r\n", at);
+    h.emplace(":status", raw.substr(at, line - at));
+    while (line < end) {
+      const std::size_t next = raw.find("\r\n", line + 2);
+      const std::string field = raw.substr(line + 2, next - line - 2);
+      const std::size_t colon = field.find(':');
+      std::string name = field.substr(0, colon);
+      for (char& c : name) c = static_cast<char>(std::tolower(static_cast<unsigned char>(c)));
+      h.emplace(name, field.substr(field.find_first_not_of(' ', colon + 1)));
+      line = next;
+    }
+    const auto length = h.find("content-length");
+    at = end + 4 + (length == h.end() ? 0 : std::stoul(length->second));
+    out.push_back(std::move(h));
+  }
+  return out;
+}
+
+// The session keeps one response object for the life of a connection, with the headers every
+// answer carries set once: each answer on a keep-alive connection carries those exactly once,
+// and nothing of the answer before it (a file's Cache-Control, a 405's Allow, a HEAD's length).
+TEST_F(RestApi, EachAnswerOnAConnectionCarriesTheCommonHeadersAndOnlyItsOwn) {
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(port_) + "\r\n";
+  const std::string raw = raw_exchange(port_, "GET /js/app.js HTTP/1.1\r\n" + host + "\r\n" +
+                                                  "PUT /api/state HTTP/1.1\r\n" + host + "Content-Length: 0\r\n\r\n" +
+                                                  "HEAD /index.html HTTP/1.1\r\n" + host + "\r\n" +
+                                                  "GET /api/health HTTP/1.1\r\n" + host + "Connection: close\r\n\r\n");
+  const auto answers = split_answers(raw);
+  ASSERT_EQ(answers.size(), 4u) << raw.substr(0, 400);
+  const std::map<std::string, std::string> common = {
+      {"server", "hstsim"},
+      {"x-content-type-options", "nosniff"},
+      {"referrer-policy", "no-referrer"},
+      {"x-frame-options", "DENY"},
+      {"content-security-policy",
+       "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'"}};
+  for (std::size_t i = 0; i < answers.size(); ++i)
+    for (const auto& [name, value] : common) {
+      EXPECT_EQ(answers[i].count(name), 1u) << "answer " << i << ": " << name;
+      if (answers[i].count(name)) EXPECT_EQ(answers[i].find(name)->second, value) << "answer " << i;
+    }
+  EXPECT_EQ(answers[0].find(":status")->second, "HTTP/1.1 200 OK");
+  EXPECT_EQ(answers[0].find("cache-control")->second, "no-cache");
+  EXPECT_EQ(answers[0].find("content-type")->second, "text/javascript; charset=utf-8");
+  EXPECT_EQ(answers[1].find(":status")->second, "HTTP/1.1 405 Method Not Allowed");
+  EXPECT_EQ(answers[1].count("cache-control"), 0u);
+  EXPECT_EQ(answers[1].find("allow")->second, "GET");
+  EXPECT_EQ(answers[1].find("content-type")->second, "application/json");
+  EXPECT_EQ(answers[2].find(":status")->second, "HTTP/1.1 200 OK");
+  EXPECT_EQ(answers[2].count("allow"), 0u);
+  EXPECT_EQ(answers[2].find("content-type")->second, "text/html; charset=utf-8");
+  EXPECT_EQ(answers[3].find(":status")->second, "HTTP/1.1 200 OK");
+  EXPECT_EQ(answers[3].count("cache-control"), 0u);
+  EXPECT_EQ(answers[3].count("allow"), 0u);
+  EXPECT_EQ(answers[3].find("connection")->second, "close");
+  EXPECT_EQ(answers[3].find("content-type")->second, "application/json");
+  EXPECT_EQ(answers[3].count("content-length"), 1u);
 }
 
 TEST_F(RestApi, HostAndOriginAreChecked) {

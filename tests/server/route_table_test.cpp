@@ -47,12 +47,25 @@ TEST(RouteTable, MethodAndPatternDecideTheRoute) {
   EXPECT_TRUE(t.match("GET", "/api/state/").pattern.empty());
 }
 
+std::string label_of(const std::string& method, const std::string& path) {
+  HttpRequest req;
+  req.method = method;
+  req.path = path;
+  return std::string(Api::route(req).label);
+}
+
 TEST(RouteTable, MetricsCountUnderThePattern) {
-  EXPECT_EQ(Api::route_of("DELETE", "/api/faults/77"), "DELETE /api/faults/{id}");
-  EXPECT_EQ(Api::route_of("GET", "/api/state"), "GET /api/state");
-  EXPECT_EQ(Api::route_of("PUT", "/api/state"), "PUT /api/state");
-  EXPECT_EQ(Api::route_of("GET", "/api/whatever"), "unknown");
-  EXPECT_EQ(Api::route_of("GET", "/js/main.js"), "static");
+  EXPECT_EQ(label_of("DELETE", "/api/faults/77"), "DELETE /api/faults/{id}");
+  EXPECT_EQ(label_of("GET", "/api/state"), "GET /api/state");
+  EXPECT_EQ(label_of("POST", "/api/gains"), "POST /api/gains");
+  // Methods the pattern does not have share one series: a client inventing methods cannot
+  // make the metrics grow without bound.
+  EXPECT_EQ(label_of("PUT", "/api/state"), "OTHER /api/state");
+  EXPECT_EQ(label_of("X-INVENTED-1", "/api/state"), "OTHER /api/state");
+  EXPECT_EQ(label_of("GET", "/api/faults/3"), "OTHER /api/faults/{id}");
+  EXPECT_EQ(label_of("GET", "/api/whatever"), "unknown");
+  EXPECT_EQ(label_of("GET", "/js/main.js"), "static");
+  EXPECT_EQ(api_routes().match("GET", "/api/nope").label, "");
 }
 
 TEST(RouteTable, TableAndOpenApiDocumentListTheSameRoutes) {
