@@ -227,6 +227,11 @@ SimRunner::RecordedSession SimRunner::export_recorded_session() const {
   return r;
 }
 
+SimRunner::RecordedSession SimRunner::loaded_session() const {
+  std::lock_guard lk(mu_);
+  return {base_, 0.0, compare_};
+}
+
 RunnerStats SimRunner::stats() const {
   std::lock_guard lk(mu_);
   RunnerStats s = stats_;

@@ -179,6 +179,9 @@ class SimRunner {
     std::vector<CompareRun> compare;  // a comparison's runs, each with the session's schedule
   };
   RecordedSession export_recorded_session() const;
+  /// The scenario (and a comparison's runs) as loaded: the file's own schedule, none of the
+  /// commands applied since; `t` is 0.
+  RecordedSession loaded_session() const;
   RunnerStats stats() const;
 
   /// Stops the thread and drops unanswered commands (their completions are destroyed, not

@@ -30,11 +30,8 @@ json session_json(const runtime::SimRunner::RecordedSession& s) {
 }  // namespace
 
 void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
-  // The scenario as loaded: the session without the commands applied since.
-  runtime::SimRunner::RecordedSession s = ctx.runner.export_recorded_session();
-  s.scenario.schedule.clear();
-  for (runtime::CompareRun& run : s.compare) run.scenario.schedule.clear();
-  respond(json_response(200, session_json(s)));
+  // The scenario as loaded, its own schedule included: posted back, it is the same run.
+  respond(json_response(200, session_json(ctx.runner.loaded_session())));
 }
 
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

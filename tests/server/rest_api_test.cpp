@@ -111,6 +111,25 @@ TEST_F(RestApi, ScenariosAndLoading) {
   EXPECT_EQ(s["motors"], 8);
 }
 
+// GET /api/scenario is the file as loaded: its own schedule kept, the session's commands left
+// to the session export. Posted back, it loads what was loaded.
+TEST_F(RestApi, TheScenarioAsLoadedKeepsItsOwnScheduleAndNotTheSessions) {
+  json mine = get_json("/api/scenario");
+  mine["name"] = "scheduled";
+  mine["schedule"] = json::array({{{"at", 5.0}, {"op", "gains"}, {"r2", 2.5}}});
+  ASSERT_EQ(post("/api/scenario", mine).status, 200);
+  ASSERT_EQ(post("/api/gains", {{"k1", 0.002}}).status, 200);  // a command of the session
+  const json loaded = get_json("/api/scenario");
+  ASSERT_EQ(loaded["schedule"].size(), 1u) << loaded["schedule"];
+  EXPECT_EQ(loaded["schedule"][0]["at"], 5.0);
+  EXPECT_EQ(loaded["schedule"][0]["r2"], 2.5);
+  EXPECT_EQ(loaded["description"], mine["description"]);
+  EXPECT_EQ(get_json("/api/session/scenario")["schedule"].size(), 2u) << "the session export has both";
+  // Written back, it reads as the same file.
+  ASSERT_EQ(post("/api/scenario", loaded).status, 200);
+  EXPECT_EQ(get_json("/api/scenario"), loaded);
+}
+
 TEST_F(RestApi, FaultsInjectListRepair) {
   const Reply inj = post("/api/faults", {{"motor", 3}, {"force", json::array({{{"const", 2e5}}})}});
   ASSERT_EQ(inj.status, 201) << inj.body;
