@@ -26,8 +26,9 @@ Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& m
          SnapshotService* snapshots, const BasePath& mount, std::string lines_dir)
     : openapi_(openapi_document(mount)),
       lines_dir_(std::move(lines_dir)),
+      lines_(lines_dir_.empty() ? codec::LineResolver{} : codec::lines_in_directory(lines_dir_)),
       state_(&runner),
-      ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_, lines_dir_} {}
+      ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_, lines_dir_, lines_} {}
 
 std::string openapi_document(const BasePath& mount) {
   if (mount.is_root()) return openapi_document();

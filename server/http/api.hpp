@@ -61,9 +61,14 @@ class Api {
   void handle(const HttpRequest& req, const Routed& routed, Respond respond);
   void handle(const HttpRequest& req, Respond respond) { handle(req, route(req), std::move(respond)); }
 
+  /// The lines a scenario may name (`"line": "x.json"`): the files of --lines-dir, for the
+  /// WebSocket's `scenario` op as for POST /api/scenario. Empty without a lines directory.
+  const codec::LineResolver& lines() const { return lines_; }
+
  private:
   std::string openapi_;  // before ctx_, which refers to it
   std::string lines_dir_;  // likewise
+  codec::LineResolver lines_;  // likewise: of lines_dir_
   StateCache state_;     // likewise
   /// Two replays at a time (the machine's other cores belong to the run and the I/O), two more
   /// waiting. A job holds what it answers with (its scenario, its respond), nothing of ctx_.

@@ -10,6 +10,7 @@
 #include <string>
 
 #include "engine/runtime/sim_runner.hpp"
+#include "server/codec/line_codec.hpp"
 #include "server/http/http_types.hpp"
 
 namespace hstsim::http {
@@ -31,6 +32,7 @@ struct ApiContext {
   const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
   const StateCache& state;      // GET /api/state's body per published snapshot
   const std::string& lines_dir; // where `"line": "name"` of a posted scenario is read; "" : none
+  const codec::LineResolver& lines;  // that directory's lines by file name; empty without one
 };
 
 /// One routed request.

@@ -53,7 +53,7 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
   try {
     const json msg = codec::parse_json(std::string(data));
     auto snap = runner_.latest();
-    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller);
+    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_);
     runtime::SimRunner* runner = &runner_;
     const std::string op = cmd.op;
     const json cid = cmd.id;

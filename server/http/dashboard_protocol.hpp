@@ -6,6 +6,7 @@
 // behind the live batches instead of ahead of them.
 
 #include "engine/runtime/sim_runner.hpp"
+#include "server/codec/line_codec.hpp"
 #include "server/http/snapshot_memo.hpp"
 #include "server/http/ws_protocol.hpp"
 
@@ -23,8 +24,9 @@ class DashboardProtocol : public WsProtocol {
   /// session of the server, so that clients connecting together (a class opening the page) cost
   /// one serialization of the history between two publications, not one each.
   DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<FrameList>& histories, const SnapshotMemo<FrameList>& binary_histories,
-                    StreamEncoding encoding = StreamEncoding::json)
-      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding) {}
+                    StreamEncoding encoding = StreamEncoding::json, codec::LineResolver lines = {})
+      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding),
+        lines_(std::move(lines)) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -35,6 +37,7 @@ class DashboardProtocol : public WsProtocol {
   const SnapshotMemo<FrameList>& histories_;
   const SnapshotMemo<FrameList>& binary_histories_;
   const StreamEncoding encoding_;
+  const codec::LineResolver lines_;  // the scenario op's lines by name (the server's lines directory)
   std::weak_ptr<WsPeer> peer_;
   /// The hello's last_event: the events up to it are the client's past (GET /api/events), not
   /// its stream. The broadcaster's next tick can still carry some of them, taken from the runner

@@ -35,14 +35,13 @@ void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond)
 }
 
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  const codec::LineResolver lines = ctx.lines_dir.empty() ? codec::LineResolver{} : codec::lines_in_directory(ctx.lines_dir);
-  submit_command(ctx, codec::scenario_from_body(call.body, lines), 200, respond, false);
+  submit_command(ctx, codec::scenario_from_body(call.body, ctx.lines), 200, respond, false);
 }
 
 void get_lines(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
   json list = json::array();
   if (!ctx.lines_dir.empty()) {
-    const codec::LineResolver lines = codec::lines_in_directory(ctx.lines_dir);
+    const codec::LineResolver& lines = ctx.lines;
     for (const std::string& n : codec::line_file_names(ctx.lines_dir)) {
       json entry = {{"file", n}};
       try {

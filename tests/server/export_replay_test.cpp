@@ -218,6 +218,43 @@ TEST_F(ExportReplay, ALineSessionReplaysBitForBit) {
   EXPECT_EQ(csv.body, head_lines(run_trace(exported.body, ""), rows + 1));
 }
 
+// The WebSocket's scenario op names a line as POST /api/scenario does: a file of the lines
+// directory by its name, a path refused at "line", the state afterwards on the named line.
+TEST_F(ExportReplay, TheWebSocketScenarioOpNamesALineOfTheLinesDirectory) {
+  http::ServerOptions o = options();
+  o.lines_dir = std::string(HSTSIM_SOURCE_DIR) + "/assets/lines";
+  start(o);
+  std::ifstream in(o.lines_dir + "/neustadt-bergheim-motor-failure-freeze.scenario.json");
+  json scenario = json::parse(in);
+  WsClient ws(port_);
+  ASSERT_TRUE(ws.connected());
+  // The answer to message `id`: its ack or its error, past the stream around it.
+  auto answer = [&](int id) {
+    for (int i = 0; i < 200; ++i) {
+      auto m = ws.recv(10s);
+      if (!m) break;
+      const json j = json::parse(*m);
+      if ((j["type"] == "ack" || j["type"] == "error") && j["id"] == id) return j;
+    }
+    return json();
+  };
+  scenario["line"] = "../lines/neustadt-bergheim.json";
+  ws.send(json{{"type", "command"}, {"id", 1}, {"op", "scenario"}, {"scenario", scenario}}.dump());
+  const json refused = answer(1);
+  ASSERT_EQ(refused["type"], "error") << refused.dump();
+  EXPECT_EQ(refused["error"]["field"], "line") << refused.dump();
+  EXPECT_NE(get_json("/api/state")["scenario"], scenario["name"]) << "a refused load changes nothing";
+  scenario["line"] = "neustadt-bergheim.csv";
+  ws.send(json{{"type", "command"}, {"id", 2}, {"op", "scenario"}, {"scenario", scenario}}.dump());
+  const json ack = answer(2);
+  ASSERT_EQ(ack["type"], "ack") << ack.dump();
+  const json state = get_json("/api/state");
+  EXPECT_EQ(state["scenario"], scenario["name"]);
+  ASSERT_TRUE(state["line"].is_object()) << state.dump();
+  EXPECT_EQ(state["line"]["sections"]["from"].size(), 20u);
+  EXPECT_EQ(state["line"]["stations"][1]["position"], 47500.0);
+}
+
 TEST_F(ExportReplay, RefusesWhatItCannotExportExactly) {
   start();
   auto ok = [&](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
