@@ -41,6 +41,14 @@ class StreamBroadcasterTest : public ::testing::Test {
     ASSERT_TRUE(runner_->submit(std::move(c), [&](const runtime::CommandResult&) { p.set_value(); }));
     ASSERT_EQ(f.wait_for(20s), std::future_status::ready);
   }
+  /// A constant 100 kN fault on `motor`, from now.
+  void inject_fault(int motor) {
+    FaultSpec f;
+    f.motor = motor;
+    f.from = runtime::kNow;
+    f.force = constant_signal(1e5);
+    call(Command{InjectFault{f}});
+  }
 
   /// Moves the clock to the next tick, waits (real time, patience only) until the runner shows
   /// `target` (s simulated), and ticks for one listener.
@@ -142,11 +150,7 @@ TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
   ASSERT_TRUE(first.batch) << "the run as loaded";
   EXPECT_FALSE(tick_at_next(b, 0.0).batch) << "paused, nothing changed";
   EXPECT_FALSE(tick_at_next(b, 0.0).batch);
-  FaultSpec f;
-  f.motor = 4;
-  f.from = runtime::kNow;
-  f.force = constant_signal(1e5);
-  call(Command{InjectFault{f}});
+  inject_fault(4);
   const Broadcast after = tick_at_next(b, 0.0);
   ASSERT_TRUE(after.batch) << "a command changes the snapshot: the state goes out";
   EXPECT_EQ(json::parse(*after.batch)["state"]["healthy"], 15.0);
@@ -222,11 +226,7 @@ TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter)
   }
 
   // What happens after the hello goes to both, once, in order.
-  FaultSpec f;
-  f.motor = 2;
-  f.from = runtime::kNow;
-  f.force = constant_signal(1e5);
-  call(Command{InjectFault{f}});
+  inject_fault(2);
   const Broadcast later = tick_at_next(b, 0.0);
   ASSERT_FALSE(later.events.empty());
   for (const auto& c : clients) {
