@@ -496,7 +496,9 @@ TEST_F(RestApi, EachAnswerOnAConnectionCarriesTheCommonHeadersAndOnlyItsOwn) {
   for (std::size_t i = 0; i < answers.size(); ++i)
     for (const auto& [name, value] : common) {
       EXPECT_EQ(answers[i].count(name), 1u) << "answer " << i << ": " << name;
-      if (answers[i].count(name)) EXPECT_EQ(answers[i].find(name)->second, value) << "answer " << i;
+      if (answers[i].count(name)) {
+        EXPECT_EQ(answers[i].find(name)->second, value) << "answer " << i;
+      }
     }
   EXPECT_EQ(answers[0].find(":status")->second, "HTTP/1.1 200 OK");
   EXPECT_EQ(answers[0].find("cache-control")->second, "no-cache");
