@@ -13,7 +13,9 @@ void ConnectionDeadline::arm(DeadlineRule::Clock::time_point at, std::weak_ptr<v
   timer_.expires_at(at);  // cancels a wait for a later time; its handler sees operation_aborted
   timer_.async_wait([this, owner = std::move(owner)](beast::error_code ec) {
     if (ec) return;  // re-armed or destroyed: `this` may be gone, touch nothing
-    if (owner.lock()) on_wake(owner);
+    // Held for the whole wake-up: the last other reference can go on another thread (a command's
+    // completion dropped by the simulation thread), which must not destroy `this` meanwhile.
+    if (const std::shared_ptr<void> alive = owner.lock()) on_wake(owner);
   });
 }
 
