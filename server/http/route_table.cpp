@@ -2,6 +2,7 @@
 
 #include <algorithm>
 
+#include "server/codec/json_reader.hpp"
 #include "server/http/api_handlers.hpp"
 
 namespace hstsim::http {
@@ -21,8 +22,13 @@ RouteTable::RouteTable(std::vector<Route> routes) : routes_(std::move(routes)) {
     labels_.push_back(std::string(r.method) + " " + r.pattern);
     auto p = std::find_if(patterns_.begin(), patterns_.end(), [&](const Pattern& q) { return q.pattern == r.pattern; });
     if (p == patterns_.end()) p = patterns_.insert(p, Pattern{r.pattern, "", "OTHER " + std::string(r.pattern), {}});
-    p->allowed += (p->allowed.empty() ? "" : ", ") + std::string(r.method);
     p->routes.push_back(i);
+  }
+  // The Allow list, "GET, POST": the pattern's methods in the table's order.
+  for (Pattern& p : patterns_) {
+    std::vector<const char*> methods;
+    for (std::size_t i : p.routes) methods.push_back(routes_[i].method);
+    p.allowed = codec::join_names(methods);
   }
 }
 
