@@ -39,7 +39,7 @@ std::string openapi_document(const BasePath& mount) {
 }
 
 Api::Routed Api::route(const HttpRequest& req) {
-  if (!is_api_path(req.path)) return {{}, "static"};
+  if (!is_api_path(req.path)) return {{}, kStaticLabel};
   Routed r{api_routes().match(req.method, req.path), {}};
   r.label = r.match.pattern.empty() ? std::string_view("unknown") : r.match.label;
   return r;
@@ -47,7 +47,7 @@ Api::Routed Api::route(const HttpRequest& req) {
 
 void Api::handle(const HttpRequest& req, const Routed& routed, Respond respond) {
   const std::string& m = req.method;
-  if (!is_api_path(req.path)) {
+  if (routed.label == kStaticLabel) {  // route() decided: not an API path
     if (m != "GET" && m != "HEAD")
       return respond(with_allow(error_response(405, "", "static files answer GET and HEAD only"), "GET, HEAD"));
     if (!ctx_.files) return respond(error_response(404, "", "not found"));

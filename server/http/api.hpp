@@ -54,10 +54,13 @@ class Api {
     RouteMatch match;
     std::string_view label;
   };
+  /// The label of a request for a static file (any path outside /api/ and /metrics).
+  static constexpr std::string_view kStaticLabel = "static";
   static Routed route(const HttpRequest& req);
 
-  /// Answers one request whose Host header was already checked. `respond` is called exactly
-  /// once, possibly later and from another thread.
+  /// Answers one request whose Host header was already checked; `routed` is route(req), whose
+  /// decision (static file or API) is not made again. `respond` is called exactly once, possibly
+  /// later and from another thread.
   void handle(const HttpRequest& req, const Routed& routed, Respond respond);
   void handle(const HttpRequest& req, Respond respond) { handle(req, route(req), std::move(respond)); }
 
