@@ -2,9 +2,10 @@
 
 namespace hstsim::http {
 
-void ConnectionDeadline::expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner) {
+void ConnectionDeadline::expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner,
+                                       DeadlineRule::Clock::time_point now) {
   within_ = within;
-  const auto at = DeadlineRule::Clock::now() + within;
+  const auto at = now + within;
   if (rule_.limit(at)) arm(at, owner);
 }
 

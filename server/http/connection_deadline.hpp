@@ -57,7 +57,9 @@ class ConnectionDeadline {
   ConnectionDeadline(const net::any_io_executor& ex, tcp::socket& socket) : timer_(ex), socket_(socket) {}
 
   /// `owner` keeps the socket alive; called on the socket's executor, as is everything here.
-  void expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner);
+  /// `now`: the caller's reading of the clock, when it has one already.
+  void expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner,
+                     DeadlineRule::Clock::time_point now = DeadlineRule::Clock::now());
   void suspend() { rule_.suspend(); }
 
  private:

@@ -143,9 +143,10 @@ void HttpSession::send(HttpResponse response) {
   if (req_.method() != bhttp::verb::head) res_.body() = {body.data(), body.size()};
   res_.prepare_payload();
   if (req_.method() == bhttp::verb::head) res_.content_length(body.size());
-  state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status,
-                          std::chrono::duration<double>(std::chrono::steady_clock::now() - started_).count());
-  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this());
+  // One reading of the clock for the latency and the write's deadline.
+  const auto now = std::chrono::steady_clock::now();
+  state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status, std::chrono::duration<double>(now - started_).count());
+  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this(), now);
   bhttp::async_write(socket_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
 }
 
