@@ -2,13 +2,6 @@
 
 namespace hstsim::http {
 
-void ConnectionDeadline::expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner,
-                                       DeadlineRule::Clock::time_point now) {
-  within_ = within;
-  const auto at = now + within;
-  if (rule_.limit(at)) arm(at, owner);
-}
-
 void ConnectionDeadline::arm(DeadlineRule::Clock::time_point at, std::weak_ptr<void> owner) {
   rule_.armed(at);
   timer_.expires_at(at);  // cancels a wait for a later time; its handler sees operation_aborted

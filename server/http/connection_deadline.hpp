@@ -56,10 +56,18 @@ class ConnectionDeadline {
  public:
   ConnectionDeadline(const net::any_io_executor& ex, tcp::socket& socket) : timer_(ex), socket_(socket) {}
 
-  /// `owner` keeps the socket alive; called on the socket's executor, as is everything here.
+  /// `owner` keeps the socket alive: an object of a std::enable_shared_from_this class, owned by
+  /// a shared_ptr. Only a limit earlier than the timer's arms it (the first one, a lingering
+  /// close); only then is the owner's weak pointer taken: a read or a write that merely moves the
+  /// limit costs no reference count. Called on the socket's executor, as is everything here.
   /// `now`: the caller's reading of the clock, when it has one already.
-  void expires_after(DeadlineRule::Clock::duration within, const std::shared_ptr<void>& owner,
-                     DeadlineRule::Clock::time_point now = DeadlineRule::Clock::now());
+  template <class Owner>
+  void expires_after(DeadlineRule::Clock::duration within, Owner& owner,
+                     DeadlineRule::Clock::time_point now = DeadlineRule::Clock::now()) {
+    within_ = within;
+    const auto at = now + within;
+    if (rule_.limit(at)) arm(at, owner.weak_from_this());
+  }
   void suspend() { rule_.suspend(); }
 
  private:

@@ -47,7 +47,7 @@ void HttpSession::do_read() {
   parser_->body_limit(state_->limits.max_body);
   parser_->header_limit(16 * 1024);
   // The whole request (headers and body) must arrive in time: a slow or half-open client is cut.
-  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this());
+  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), *this);
   bhttp::async_read(socket_, buffer_, *parser_, beast::bind_front_handler(&HttpSession::on_read, shared_from_this()));
 }
 
@@ -146,7 +146,7 @@ void HttpSession::send(HttpResponse response) {
   // One reading of the clock for the latency and the write's deadline.
   const auto now = std::chrono::steady_clock::now();
   state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status, std::chrono::duration<double>(now - started_).count());
-  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), shared_from_this(), now);
+  deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), *this, now);
   bhttp::async_write(socket_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
 }
 
@@ -170,7 +170,7 @@ void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {
     // A lingering close: closing with unread input (the rest of an over-long body) would make
     // the kernel send a reset that can destroy the answer before the client reads it. Read and
     // discard until the client closes or 2 s pass.
-    deadline_.expires_after(std::chrono::seconds(2), shared_from_this());
+    deadline_.expires_after(std::chrono::seconds(2), *this);
     drain();
     return;
   }
