@@ -83,8 +83,8 @@ void DashboardProtocol::broadcast(const Broadcast& b, WsOutput& out) {
   } else if (b.batch) {
     out.stream.push_back({b.batch, false});
   }
-  for (std::size_t k = 0; k < b.events.size(); ++k)
-    if (b.event_seqs.at(k) > hello_last_event_) out.control.push_back({b.events[k], false});
+  for (const BroadcastEvent& e : b.events)
+    if (e.seq > hello_last_event_) out.control.push_back({e.json, false});
 }
 
 }  // namespace hstsim::http

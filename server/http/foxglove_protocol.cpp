@@ -215,7 +215,7 @@ void FoxgloveProtocol::broadcast(const Broadcast& b, WsOutput& out) {
     if (channel == fox::kSampleChannel) {
       for (const StampedPayload& p : b.samples) out.stream.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
     } else if (channel == fox::kEventChannel) {
-      for (const StampedPayload& p : b.event_payloads) out.control.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
+      for (const BroadcastEvent& e : b.events) out.control.push_back(WsFrame::bytes(fox::message_data(sub, e.log_time_ns, *e.json)));
     } else if (auto it = run_rows.find(channel); it != run_rows.end()) {
       for (const StampedPayload& p : *it->second) out.stream.push_back(WsFrame::bytes(fox::message_data(sub, p.log_time_ns, p.json)));
     }

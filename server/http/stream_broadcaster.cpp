@@ -70,9 +70,7 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
   last_version_ = snap->version;
   for (const runtime::RunnerEvent& e : runner_.events_since(last_event_)) {
     last_event_ = e.seq;
-    out.event_seqs.push_back(e.seq);
-    out.events.push_back(std::make_shared<const std::string>(codec::event_to_json(e).dump()));
-    out.event_payloads.push_back({codec::foxglove::time_ns(e.t), *out.events.back()});  // the same object
+    out.events.push_back({e.seq, codec::foxglove::time_ns(e.t), std::make_shared<const std::string>(codec::event_to_json(e).dump())});
   }
   return out;
 }

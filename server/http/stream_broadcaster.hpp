@@ -20,17 +20,23 @@ struct StampedPayload {
   std::string json;
 };
 
+/// One event of a tick, for both kinds of session: /ws sends `json` as it is, Foxglove wraps the
+/// same text in a message stamped `log_time_ns`.
+struct BroadcastEvent {
+  /// Its seq, so that a session leaves out what its hello counted (a session registered between
+  /// the event and the tick that takes it).
+  std::uint64_t seq = 0;
+  std::uint64_t log_time_ns = 0;  // ns, simulated time
+  std::shared_ptr<const std::string> json;  // the event message (server/INTERFACES.md, "Events")
+};
+
 /// What one tick sends, built once for every session: /ws sessions take `batch` and `events`,
-/// Foxglove sessions the per-message payloads and the gains.
+/// Foxglove sessions the per-message payloads, the events and the gains.
 struct Broadcast {
   std::shared_ptr<const std::string> batch;                // null: nothing new, or nobody listening
   std::shared_ptr<const std::string> batch_binary;         // the same batch, compact (columns_frame.hpp)
-  std::vector<std::shared_ptr<const std::string>> events;  // in the order they happened
-  /// Aligned with `events`: each one's seq, so that a session leaves out what its hello counted
-  /// (a session registered between the events and the tick that takes them).
-  std::vector<std::uint64_t> event_seqs;
+  std::vector<BroadcastEvent> events;                      // in the order they happened
   std::vector<StampedPayload> samples;                     // the batch's samples, one message each
-  std::vector<StampedPayload> event_payloads;              // the events, one message each
   /// A comparison's runs as the tick's snapshot has them: their names (Snapshot::runs, the primary
   /// first; empty without a comparison) and that snapshot's version, always set, so that a
   /// Foxglove session tells its client when runs appear or vanish (a snapshot older than the one a

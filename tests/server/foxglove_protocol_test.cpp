@@ -186,7 +186,7 @@ TEST_F(FoxgloveProtocolTest, OpensWithServerInfoThenBothChannels) {
 TEST_F(FoxgloveProtocolTest, SubscribedChannelsGetTheirMessagesStampedUntilUnsubscribed) {
   Broadcast b;
   b.samples = {{1000, "{\"t\":1e-6}"}, {2000, "{\"t\":2e-6}"}};
-  b.event_payloads = {{1500, "{\"kind\":\"speed\"}"}};
+  b.events = {{1, 1500, std::make_shared<const std::string>("{\"kind\":\"speed\"}")}};
   WsOutput none;
   protocol_->broadcast(b, none);
   ASSERT_EQ(none.stream.size(), 1u) << "before a subscription only the clock";

@@ -155,15 +155,12 @@ TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
   ASSERT_TRUE(after.batch) << "a command changes the snapshot: the state goes out";
   EXPECT_EQ(json::parse(*after.batch)["state"]["healthy"], 15.0);
   std::vector<std::string> kinds;
-  for (const auto& e : after.events) kinds.push_back(json::parse(*e)["kind"]);
+  for (const auto& e : after.events) kinds.push_back(json::parse(*e.json)["kind"]);
   EXPECT_NE(std::find(kinds.begin(), kinds.end(), "fault_injected"), kinds.end());
-  ASSERT_EQ(after.event_payloads.size(), after.events.size());
-  EXPECT_EQ(after.event_payloads.back().json, *after.events.back()) << "Foxglove gets the same event object";
   EXPECT_FALSE(after.gains_changed) << "a fault changes no gain";
   const Broadcast again = tick_at_next(b, 0.0);
   EXPECT_FALSE(again.batch);
   EXPECT_TRUE(again.events.empty()) << "each event once";
-  EXPECT_TRUE(again.event_payloads.empty());
 
   GainUpdate g;
   g.r2 = 3.0;
@@ -211,11 +208,10 @@ TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter)
   }
 
   const Broadcast tick = tick_at_next(b, 0.0);
-  ASSERT_EQ(tick.event_seqs.size(), tick.events.size());
   ASSERT_FALSE(tick.events.empty()) << "the tick carries the step's event (the case under test)";
-  for (std::size_t k = 0; k < tick.events.size(); ++k) {
-    EXPECT_EQ(json::parse(*tick.events[k])["seq"], tick.event_seqs[k]);
-    EXPECT_LE(tick.event_seqs[k], clients.front()->last_event);
+  for (const BroadcastEvent& e : tick.events) {
+    EXPECT_EQ(json::parse(*e.json)["seq"], e.seq);
+    EXPECT_LE(e.seq, clients.front()->last_event);
   }
   for (const auto& c : clients) {
     WsOutput out;
@@ -229,6 +225,11 @@ TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter)
   inject_fault(2);
   const Broadcast later = tick_at_next(b, 0.0);
   ASSERT_FALSE(later.events.empty());
+  for (const BroadcastEvent& e : later.events) {
+    const double t = json::parse(*e.json)["t"].get<double>();
+    ASSERT_GT(t, 0.0) << "after the step, so that a missing stamp shows";
+    EXPECT_EQ(e.log_time_ns, codec::foxglove::time_ns(t)) << "Foxglove's stamp is the event's t";
+  }
   for (const auto& c : clients) {
     WsOutput out;
     c->protocol->broadcast(later, out);
