@@ -56,12 +56,13 @@ struct HttpServer::Impl {
   void broadcast() {
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-    auto b = std::make_shared<const Broadcast>(broadcaster.tick(state->sessions().size(), wall_ms));
+    auto b = std::make_shared<const Broadcast>(broadcaster.tick(state->session_count(), wall_ms));
     if (!b->batch && b->events.empty() && !b->gains_changed) return;
     // The sessions as they are once the tick has taken its events, not before: with several I/O
     // threads, a session that registers (then reads its hello's last_event) while the tick is
     // being made still gets the tick's events its hello did not count. One that registers later
-    // counted them all; DashboardProtocol leaves out what a hello counted.
+    // counted them all; DashboardProtocol leaves out what a hello counted. So the list is copied
+    // here, once per tick, and the listeners the tick is made for are only counted before.
     const auto sessions = state->sessions();
     std::size_t n = 0;
     for (const auto& w : sessions)

@@ -22,4 +22,9 @@ std::vector<std::weak_ptr<WebSocketSession>> ServerState::sessions() const {
   return out;
 }
 
+std::size_t ServerState::session_count() const {
+  std::lock_guard lk(mu_);
+  return sessions_.size();
+}
+
 }  // namespace hstsim::http

@@ -55,6 +55,8 @@ class ServerState {
   void join(const std::shared_ptr<WebSocketSession>& s);
   void leave(WebSocketSession* s);
   std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
+  /// How many are registered, without copying the list.
+  std::size_t session_count() const;
 
   SnapshotMemo<FrameList> histories;        // the /ws history messages (one per compared run) per published snapshot (DashboardProtocol)
   SnapshotMemo<FrameList> binary_histories;  // the same history in the compact encoding's parts
