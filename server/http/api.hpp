@@ -65,7 +65,8 @@ class Api {
   void handle(const HttpRequest& req, Respond respond) { handle(req, route(req), std::move(respond)); }
 
   /// The lines a scenario may name (`"line": "x.json"`): the files of --lines-dir, for the
-  /// WebSocket's `scenario` op as for POST /api/scenario. Empty without a lines directory.
+  /// WebSocket's `scenario` op as for POST /api/scenario. Empty without a lines directory. Set
+  /// once, here; the /ws sessions refer to it, and any thread may call it.
   const codec::LineResolver& lines() const { return lines_; }
 
  private:

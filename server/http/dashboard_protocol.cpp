@@ -12,6 +12,10 @@ namespace hstsim::http {
 
 using nlohmann::json;
 
+namespace {
+const codec::LineResolver kNoLines;  // a protocol without a lines directory
+}  // namespace
+
 void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
   peer_ = std::move(peer);
   // A late joiner gets the state and the recent history first, then the live batches.
@@ -53,7 +57,7 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
   try {
     const json msg = codec::parse_json(std::string(data));
     auto snap = runner_.latest();
-    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_);
+    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_ ? *lines_ : kNoLines);
     runtime::SimRunner* runner = &runner_;
     const std::string op = cmd.op;
     const json cid = cmd.id;

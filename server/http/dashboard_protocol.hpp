@@ -23,10 +23,12 @@ class DashboardProtocol : public WsProtocol {
   /// `histories`, `binary_histories`: the history per snapshot in each encoding, shared by every
   /// session of the server, so that clients connecting together (a class opening the page) cost
   /// one serialization of the history between two publications, not one each.
+  /// `lines`: the scenario op's lines by name, the server's (Api::lines()), not copied: it must
+  /// outlive the protocol's message() calls, as the Api outlives the I/O that runs them; null: no
+  /// lines directory.
   DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<FrameList>& histories, const SnapshotMemo<FrameList>& binary_histories,
-                    StreamEncoding encoding = StreamEncoding::json, codec::LineResolver lines = {})
-      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding),
-        lines_(std::move(lines)) {}
+                    StreamEncoding encoding = StreamEncoding::json, const codec::LineResolver* lines = nullptr)
+      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding), lines_(lines) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -37,7 +39,7 @@ class DashboardProtocol : public WsProtocol {
   const SnapshotMemo<FrameList>& histories_;
   const SnapshotMemo<FrameList>& binary_histories_;
   const StreamEncoding encoding_;
-  const codec::LineResolver lines_;  // the scenario op's lines by name (the server's lines directory)
+  const codec::LineResolver* const lines_;  // the scenario op's lines by name (the server's lines directory)
   std::weak_ptr<WsPeer> peer_;
   /// The hello's last_event: the events up to it are the client's past (GET /api/events), not
   /// its stream. The broadcaster's next tick can still carry some of them, taken from the runner

@@ -102,6 +102,8 @@ struct HttpServer::Impl {
   ServerMetrics metrics;
   RequestGuard guard;
   std::unique_ptr<StaticFiles> files;
+  // Before ioc, so destroyed after it: the sessions, owned by ioc's handlers and gone with them,
+  // refer to the Api (ServerState::api, each /ws protocol's lines).
   Api api;
   StreamBroadcaster broadcaster;
   net::io_context ioc;

@@ -111,7 +111,7 @@ void HttpSession::handle() {
     std::unique_ptr<WsProtocol> protocol;
     if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
     else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories, state_->binary_histories, encoding,
-                                                   state_->api.lines());
+                                                   &state_->api.lines());
     std::make_shared<WebSocketSession>(std::move(socket_), state_, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }
