@@ -154,6 +154,19 @@ std::shared_ptr<const Snapshot> SimRunner::latest() const {
 HistoryColumns SimRunner::history(std::size_t run, double t0, double t1, std::size_t max_points) const {
   std::lock_guard lk(mu_);
   if (run >= histories_.size()) return {};
+  return query_history(run, t0, t1, max_points);
+}
+
+std::vector<SimRunner::RunHistory> SimRunner::histories(double t0, double t1, std::size_t max_points) const {
+  std::lock_guard lk(mu_);
+  std::vector<RunHistory> out;
+  out.reserve(histories_.size());
+  for (std::size_t run = 0; run < histories_.size(); ++run)
+    out.push_back({compare_.empty() ? std::string() : compare_[run].name, query_history(run, t0, t1, max_points)});
+  return out;
+}
+
+HistoryColumns SimRunner::query_history(std::size_t run, double t0, double t1, std::size_t max_points) const {
   HistoryColumns h = histories_[run].query(t0, t1, max_points);
   h.xi = xi_size(controller_of(run));
   return h;

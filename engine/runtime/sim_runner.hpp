@@ -163,6 +163,14 @@ class SimRunner {
   HistoryColumns history(std::size_t run, double t0, double t1, std::size_t max_points) const;
   /// The names of a comparison's runs, the primary first; empty without a comparison.
   std::vector<std::string> run_names() const;
+  /// One run's history with its name ("" without a comparison).
+  struct RunHistory {
+    std::string name;
+    HistoryColumns columns;
+  };
+  /// Every run's history over the same range, the primary first, read under one lock: all of one
+  /// session, where separate calls could straddle a scenario load and mix two sessions' runs.
+  std::vector<RunHistory> histories(double t0, double t1, std::size_t max_points) const;
   /// The samples since the last call, thinned to at most stream_max_samples.
   StreamBatch take_stream();
   std::vector<RunnerEvent> events_since(std::uint64_t seq) const;
@@ -231,6 +239,8 @@ class SimRunner {
   /// The controller of run `run` as loaded (0 = the primary; without a comparison, base_'s).
   /// Caller holds mu_; `run` is within the runs.
   const ControllerSpec& controller_of(std::size_t run) const;
+  /// Run `run`'s history with its xi count. Caller holds mu_; `run` is within the runs.
+  HistoryColumns query_history(std::size_t run, double t0, double t1, std::size_t max_points) const;
   /// The run whose clock the session follows: the first that has not ended (else the primary).
   Lane& lead();
   double time() const;     // the session's simulated time: the furthest any run has got

@@ -401,14 +401,43 @@ json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
   return j;
 }
 
-std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
-  std::string out = "{\"envelope\":";
+namespace {
+
+/// "envelope": ..., "resolution": ..., "points": N and the columns: a trace object's fields.
+void append_history_fields(std::string& out, const runtime::HistoryColumns& h, int significant) {
+  out += "\"envelope\":";
   out += h.envelope ? "true" : "false";
   out += ",\"resolution\":";
   append_number(out, h.resolution, 0);
   out += ",\"points\":" + std::to_string(h.size());
   append_columns(out, h, significant);
+}
+
+}  // namespace
+
+std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
+  std::string out = "{";
+  append_history_fields(out, h, significant);
   out += '}';
+  return out;
+}
+
+std::string histories_to_json(const std::vector<runtime::SimRunner::RunHistory>& runs, int significant) {
+  std::string out = "{";
+  if (!runs.empty()) {
+    if (!runs.front().name.empty()) out += "\"run\":" + json(runs.front().name).dump() + ",";
+    append_history_fields(out, runs.front().columns, significant);
+  } else {
+    append_history_fields(out, {}, significant);
+  }
+  out += ",\"others\":[";
+  for (std::size_t k = 1; k < runs.size(); ++k) {
+    out += k > 1 ? ",{\"run\":" : "{\"run\":";
+    out += json(runs[k].name).dump() + ",";
+    append_history_fields(out, runs[k].columns, significant);
+    out += '}';
+  }
+  out += "]}";
   return out;
 }
 

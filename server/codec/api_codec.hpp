@@ -78,6 +78,10 @@ nlohmann::json brief_state_json(const runtime::Snapshot& s);
 /// CSV (trace_csv.hpp, history_to_csv). `significant` digits per number (0 = shortest
 /// round trip); non-finite values are null. Built by hand: these arrays hold up to 10^5 numbers.
 std::string history_to_json(const runtime::HistoryColumns& h, int significant);
+/// Every run of a session over one range (SimRunner::histories): the primary's trace object, with
+/// "run": NAME in a comparison, and "others": [{"run": NAME, ...its trace fields}] for the runs
+/// after it ([] without a comparison).
+std::string histories_to_json(const std::vector<runtime::SimRunner::RunHistory>& runs, int significant);
 /// A batch's samples as columns (what both /ws encodings send).
 runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b);
 /// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`

@@ -31,11 +31,21 @@ std::size_t run_index(const ApiContext& ctx, const HttpRequest& req) {
                                                : "no compared run \"" + it->second + "\" (" + codec::join_names(names) + ")"}});
 }
 
+/// `?runs=all`: every run of the session in one answer, for a page that shows them together (one
+/// read, so a scenario loaded meanwhile cannot leave it asking for a run that has gone).
+bool wants_all_runs(const HttpRequest& req, const std::string& format) {
+  const auto it = req.query.find("runs");
+  if (it == req.query.end()) return false;
+  if (it->second != "all") throw codec::CodecError("runs", "must be all (or leave it out and name one run with run)");
+  if (req.query.count("run")) throw codec::CodecError("runs", "is every run: leave out run, or leave out runs");
+  if (format != "json") throw codec::CodecError("runs", "applies to format=json only; a CSV or MAT file is one run, named with run");
+  return true;
+}
+
 }  // namespace
 
 void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
   const HttpRequest& req = call.req;
-  const std::size_t run = run_index(ctx, req);
   const double from = query_number(req, "from").value_or(-kInf);
   const double to = query_number(req, "to").value_or(kInf);
   if (to < from) throw codec::CodecError("to", "must not be before from");
@@ -44,6 +54,8 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   std::string format = "json";
   if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
   if (format != "json" && format != "csv" && format != "mat") throw codec::CodecError("format", "must be json, csv or mat");
+  const bool all_runs = wants_all_runs(req, format);
+  const std::size_t run = run_index(ctx, req);
   codec::MatVersion mat_version = codec::MatVersion::v5;
   if (auto it = req.query.find("mat_version"); it != req.query.end()) {
     if (format != "mat") throw codec::CodecError("mat_version", "applies to format=mat only");
@@ -59,6 +71,9 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
     throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
   if (!file) {
+    if (all_runs)
+      return respond({200, "application/json",
+                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)), 0), {}});
     const runtime::HistoryColumns h = ctx.runner.history(run, from, to, static_cast<std::size_t>(mp));
     return respond({200, "application/json", codec::history_to_json(h, 0), {}});
   }

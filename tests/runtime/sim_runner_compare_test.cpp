@@ -54,6 +54,17 @@ std::size_t expect_history_is_the_run_alone(const HistoryColumns& live, const Sc
   return live.size();
 }
 
+/// The same columns to the bit (NaN included: a channel a run does not fill is NaN in both).
+bool same_columns(const HistoryColumns& a, const HistoryColumns& b) {
+  if (a.xi != b.xi || a.envelope != b.envelope || a.size() != b.size()) return false;
+  for (std::size_t k = 0; k < a.c.size(); ++k) {
+    if (a.c[k].size() != b.c[k].size()) return false;
+    for (std::size_t i = 0; i < a.c[k].size(); ++i)
+      if (!same_bits(a.c[k][i], b.c[k][i])) return false;
+  }
+  return true;
+}
+
 void expect_same_metrics(const RunMetrics& a, const RunMetrics& b, const std::string& name) {
   EXPECT_TRUE(same_bits(a.max_abs_e, b.max_abs_e)) << name << ": " << a.max_abs_e << " vs " << b.max_abs_e;
   EXPECT_TRUE(same_bits(a.rms_e, b.rms_e)) << name << ": " << a.rms_e << " vs " << b.rms_e;
@@ -83,6 +94,11 @@ TEST(SimRunnerCompare, EachRunIsBitForBitTheRunAloneAndItsMetricsThoseOfHstsimRu
     EXPECT_EQ(view.status.state, RunState::finished) << run.name;
     const HistoryColumns h = r.history(i, 0.0, 1e9, 1u << 30);
     EXPECT_EQ(h.size(), 15001u) << run.name;
+    // histories() reads every run at once: each is its run's history, under its name.
+    const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1u << 30);
+    ASSERT_EQ(all.size(), 3u);
+    EXPECT_EQ(all[i].name, run.name);
+    EXPECT_TRUE(same_columns(all[i].columns, h)) << run.name;
     EXPECT_EQ(expect_history_is_the_run_alone(h, run.scenario, run.name), h.size());
     expect_same_metrics(view.metrics, run_headless(run.scenario, [](const Simulation&) {}).metrics, run.name);
   }
@@ -99,6 +115,10 @@ TEST(SimRunnerCompare, WithoutAComparisonThereAreNoRunsAndNothingElseChanges) {
   call(r, Control{Control::Action::step, 500});
   EXPECT_TRUE(r.latest()->runs.empty());
   EXPECT_TRUE(r.run_names().empty());
+  const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1000);
+  ASSERT_EQ(all.size(), 1u);
+  EXPECT_EQ(all[0].name, "");
+  EXPECT_TRUE(same_columns(all[0].columns, r.history(0.0, 1e9, 1000)));
   const StreamBatch b = r.take_stream();
   EXPECT_TRUE(b.runs.empty());
   EXPECT_TRUE(b.run_names.empty());

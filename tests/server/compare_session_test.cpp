@@ -84,6 +84,49 @@ TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
   EXPECT_EQ(json::parse(r.body)["error"]["message"], "no compared run \"pdi\" (adaptive, fixed_gain, pid)") << r.body;
 }
 
+// runs=all: every run in one answer, each exactly what ?run=NAME gives of it, over a range too;
+// without a comparison the plain trace with no others. Its mistakes are named and change nothing.
+TEST_F(CompareSession, EveryRunsTraceComesInOneAnswerEachAsItsOwn) {
+  start();
+  json plain = get_json("/api/trace?runs=all");
+  EXPECT_EQ(plain["others"], json::array());
+  EXPECT_FALSE(plain.contains("run"));
+  plain.erase("others");
+  EXPECT_EQ(plain, get_json("/api/trace"));
+
+  load_three();
+  step(25000);
+  for (const std::string range : {"", "&from=10.5&to=20&max_points=300"}) {
+    json all = get_json("/api/trace?runs=all" + range);
+    ASSERT_EQ(all["others"].size(), 2u) << range;
+    std::vector<std::string> names{all["run"].get<std::string>()};
+    for (const json& other : all["others"]) names.push_back(other["run"]);
+    EXPECT_EQ(names, (std::vector<std::string>{"adaptive", "fixed_gain", "pid"}));
+    std::set<std::string> distinct;
+    for (std::size_t i = 0; i < names.size(); ++i) {
+      json got = i == 0 ? all : all["others"][i - 1];
+      got.erase("run");
+      got.erase("others");
+      EXPECT_EQ(got, get_json("/api/trace?run=" + names[i] + range)) << names[i] << range;
+      EXPECT_GT(got["points"].get<int>(), 10) << names[i] << range;
+      distinct.insert(got["e"].dump());
+    }
+    EXPECT_EQ(distinct.size(), 3u) << "the runs differ" << range;
+  }
+
+  for (const auto& [query, message] : std::vector<std::pair<std::string, std::string>>{
+           {"runs=some", "must be all (or leave it out and name one run with run)"},
+           {"runs=all&run=pid", "is every run: leave out run, or leave out runs"},
+           {"runs=all&format=csv", "applies to format=json only; a CSV or MAT file is one run, named with run"}}) {
+    const Reply r = request(port_, "GET", "/api/trace?" + query);
+    EXPECT_EQ(r.status, 400) << query;
+    const json e = json::parse(r.body)["error"];
+    EXPECT_EQ(e["field"], "runs") << query;
+    EXPECT_EQ(e["message"], message) << query;
+  }
+  EXPECT_EQ(get_json("/api/state")["runs"].size(), 3u);
+}
+
 TEST_F(CompareSession, AGainUpdateGoesToTheLawsThatReadItAndIsRefusedWhenNoneDoes) {
   start();
   ASSERT_EQ(post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"fixed_gain", "pid"}}}).status, 200);

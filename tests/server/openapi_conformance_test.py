@@ -102,6 +102,18 @@ def main(binary):
             assert status == expected, f"{method} {target}: {status}, expected {expected}: {raw[:200]}"
             validate({"$ref": "#/components/schemas/Error"}, json.loads(raw), f"{method} {target}")
             checked += 1
+        # Every run in one trace answer (runs=all), without a comparison and with one.
+        trace_schema = doc["paths"]["/api/trace"]["get"]["responses"]["200"]["content"]["application/json"]["schema"]
+        for compare in (None, ["adaptive", "fixed_gain", "pid"]):
+            if compare:
+                assert call("POST", "/api/scenario", {"preset": "paper-case2", "compare": compare})[0] == 200
+                assert call("POST", "/api/control", {"action": "step", "steps": 3000})[0] == 200
+            status, _, raw = call("GET", "/api/trace?runs=all")
+            assert status == 200, raw[:200]
+            answer = json.loads(raw)
+            assert len(answer["others"]) == (len(compare) - 1 if compare else 0), answer.keys()
+            validate(trace_schema, answer, f"GET /api/trace?runs=all ({'compare' if compare else 'single'})")
+            checked += 1
         assert not problems, "the document and the server differ:\n  " + "\n  ".join(problems)
         assert checked >= 20, checked
         print(f"openapi conformance: {checked} answers valid against the document")
