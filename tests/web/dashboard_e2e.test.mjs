@@ -140,6 +140,7 @@ let page;
 let profileDir;
 const problems = [];      // console errors, page errors, failed requests, HTTP errors
 const external = [];      // requests that left the page's own origin
+const tracesAsked = [];   // the page's JSON /api/trace requests, as URLSearchParams
 let tolerateWsFailures = false; // while the server is down on purpose
 
 /** Polls fn until it returns something truthy; on timeout fails with what the page shows. */
@@ -222,6 +223,8 @@ before(async () => {
     const u = r.url();
     const wsOrigin = pageOrigin.replace(/^http/, 'ws');
     if (!u.startsWith(`${pageOrigin}/`) && !u.startsWith(`${wsOrigin}/`) && !u.startsWith('data:') && !u.startsWith('blob:')) external.push(u);
+    const url = new URL(u);
+    if (url.pathname.endsWith('/api/trace') && !url.searchParams.has('format')) tracesAsked.push(url.searchParams);
   });
   page.on('response', (r) => {
     // nginx answers 502 while hstsim is down on purpose.
@@ -656,16 +659,24 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
     assert.equal(row.cells.status.text, s.runs[i].status);
   });
 
-  // Pixels: zoomed past the start (each run's /api/trace over the range, so that the y axis
+  // Pixels: zoomed past the start (every run's /api/trace over the range, so that the y axis
   // spreads the runs apart); at times where the three curves lie apart, the error plot's canvas
   // has each run's colour where that run's e puts it.
+  const asked = tracesAsked.length;
+  const zoomAnswer = page.waitForResponse((r) => /\/api\/trace\?/.test(r.url()) && new URL(r.url()).searchParams.has('from'));
   await js(() => hstsim.board.handlers.onSelect(120, 440));
+  assert.equal((await zoomAnswer).status(), 200);
   await waitFor('every run in the zoomed error plot', async () => js(() => {
     const u = hstsim.board.charts.find((c) => c.panel.id === 'e').u;
     const t = u.data[0];
     return u.series.length === 4 && u.data.length === 4 && [1, 2, 3].every((k) => u.data[k].some((v) => v !== null && v !== undefined)) &&
       t[0] > 110 && t[0] < 121 && t[t.length - 1] > 439;
   }));
+  // The runs came in one answer (runs=all), never asked for one by one: a scenario loaded between
+  // two such requests made the second a 404.
+  const zoomAsks = tracesAsked.slice(asked);
+  assert.ok(zoomAsks.some((q) => q.get('runs') === 'all' && q.get('from') !== null), `the zoom's trace requests: ${zoomAsks.map(String)}`);
+  assert.deepEqual(zoomAsks.filter((q) => q.get('runs') !== 'all' || q.has('run')).map(String), []);
   await page.waitForTimeout(300); // the frame after the data
   await page.screenshot({ path: path.join(outDir, 'dashboard-compare.png') });
   const seen = await js((want) => {
@@ -1081,4 +1092,7 @@ test('after the server restarts, the page reconnects and re-fetches the history'
 test('no console errors, page errors or failed requests over the whole session', () => {
   assert.deepEqual(problems, []);
   assert.deepEqual(external, []);
+  // Every plot's trace of the session was one answer with all the runs (see the comparison's test).
+  assert.ok(tracesAsked.length > 0);
+  assert.deepEqual(tracesAsked.filter((q) => q.get('runs') !== 'all' || q.has('run')).map(String), []);
 });

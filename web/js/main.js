@@ -118,19 +118,18 @@ function wantTrace(key, t0, t1) {
       q.set('from', String(Math.max(0, t0)));
       q.set('to', String(Math.max(t1, t0 + 1e-3)));
     }
+    // Every run over the same range in one answer (runs=all: the primary's columns, a
+    // comparison's other runs in "others"), read by the server at once, so that all are of one
+    // session: asked for one by one, a scenario loaded in between left a name unknown (a 404).
+    q.set('runs', 'all');
     try {
-      // A comparison's other runs over the same range (GET /api/trace?run=NAME), asked for at
-      // the same moment as the primary's, so that all come from one session (a scenario loaded
-      // in between could leave a run's name unknown: a 404, retried by a later frame).
-      const names = compare.others;
-      const [msg, ...rest] = await Promise.all([getJson(`api/trace?${q}`),
-        ...names.map((name) => getJson(`api/trace?${q}&${new URLSearchParams({ run: name })}`))]);
+      const msg = await getJson(`api/trace?${q}`);
       const runs = new Map();
-      rest.forEach((r, i) => {
+      for (const r of msg.others) {
         const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
         rs.load(r);
-        runs.set(names[i], rs);
-      });
+        runs.set(r.run, rs);
+      }
       if (trace.wanted === key) {
         const s = new ColumnStore(Math.max(2, msg.t.length + 1));
         s.load(msg);
