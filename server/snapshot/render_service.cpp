@@ -23,7 +23,10 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   to = std::max(to, from + 1e-3);  // a run that has not moved yet still gets axes
   // Two points per pixel column are all the renderer keeps; the history's envelope pairs
   // preserve the peaks.
-  const runtime::HistoryColumns h = runner.history(from, to, static_cast<std::size_t>(width_px) * 4);
+  // Every run's in one read, so that the runs drawn together are of one session.
+  const std::vector<runtime::SimRunner::RunHistory> runs =
+      runner.histories(from, to, static_cast<std::size_t>(width_px) * 4);
+  const runtime::HistoryColumns& h = runs.front().columns;
   render::TrackColumns cols;
   using L = LightSample;
   cols.t = h.c[L::t];
@@ -44,21 +47,25 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   if (sc.line) cols.profile = render::line_profile(*sc.line);
   cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
   // A comparison: every other run's history over the same window, drawn beside the primary's.
-  if (!snap->runs.empty()) {
-    auto diverged_at = [](const SimStatus& s) {
-      return s.state == RunState::diverged ? s.t : std::numeric_limits<double>::quiet_NaN();
+  if (!runs.front().name.empty()) {  // a comparison: its runs are named
+    // A run's status from the snapshot taken before the read: a run it does not name (a scenario
+    // loaded in between) is drawn without a divergence mark.
+    auto diverged_at = [&snap](const std::string& name) {
+      for (const runtime::RunView& r : snap->runs)
+        if (r.name == name && r.status.state == RunState::diverged) return r.status.t;
+      return std::numeric_limits<double>::quiet_NaN();
     };
-    cols.run_name = snap->runs.front().name;
-    cols.run_diverged_at = diverged_at(snap->runs.front().status);
-    for (std::size_t i = 1; i < snap->runs.size(); ++i) {
-      const runtime::HistoryColumns hi = runner.history(i, from, to, static_cast<std::size_t>(width_px) * 4);
+    cols.run_name = runs.front().name;
+    cols.run_diverged_at = diverged_at(runs.front().name);
+    for (std::size_t i = 1; i < runs.size(); ++i) {
+      const runtime::HistoryColumns& hi = runs[i].columns;
       render::ComparedTrack track;
-      track.name = snap->runs[i].name;
+      track.name = runs[i].name;
       track.t = hi.c[L::t];
       track.e = hi.c[L::e];
       track.ev = hi.c[L::ev];
       track.F = hi.c[L::F];
-      track.diverged_at = diverged_at(snap->runs[i].status);
+      track.diverged_at = diverged_at(runs[i].name);
       cols.compared.push_back(std::move(track));
     }
   }
