@@ -1,7 +1,5 @@
 #include "server/http/dashboard_protocol.hpp"
 
-#include <algorithm>
-
 #include <nlohmann/json.hpp>
 
 #include "hstsim_version.hpp"
@@ -24,15 +22,18 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
     json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
                   {"last_event", hello_last_event_}};
     out.control.push_back(WsFrame::text(hello.dump()));
-    // The primary's history, then each other compared run's, named.
-    auto recent = [this](const runtime::Snapshot& s, std::size_t run) { return runner_.history(run, s.t - 600.0, s.t, 6000); };
-    auto run_name = [](const runtime::Snapshot& s, std::size_t run) { return run == 0 ? std::string() : s.runs[run].name; };
-    auto runs = [](const runtime::Snapshot& s) { return std::max<std::size_t>(s.runs.size(), 1); };
+    // The primary's history, then each other compared run's, named: every run's in one read, so
+    // that all are of one session even when a scenario is loaded meanwhile.
+    auto recent = [this](const runtime::Snapshot& s) { return runner_.histories(s.t - 600.0, s.t, 6000); };
+    auto run_name = [](const std::vector<runtime::SimRunner::RunHistory>& runs, std::size_t k) {
+      return k == 0 ? std::string() : runs[k].name;
+    };
     if (encoding_ == StreamEncoding::json) {
       const auto messages = histories_.get(snap, [&](const runtime::Snapshot& s) {
         FrameList list;
-        for (std::size_t k = 0; k < runs(s); ++k)
-          list.push_back(std::make_shared<const std::string>(codec::history_message(recent(s, k), run_name(s, k))));
+        const auto runs = recent(s);
+        for (std::size_t k = 0; k < runs.size(); ++k)
+          list.push_back(std::make_shared<const std::string>(codec::history_message(runs[k].columns, run_name(runs, k))));
         return list;
       });
       for (const auto& m : *messages) out.control.push_back({m, false});
@@ -41,8 +42,9 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
       // then see the run move at once, and the past fills in within a second or two.
       const auto parts = binary_histories_.get(snap, [&](const runtime::Snapshot& s) {
         FrameList list;
-        for (std::size_t k = 0; k < runs(s); ++k)
-          for (auto& p : codec::history_parts(recent(s, k), kHistoryPartPoints, run_name(s, k))) list.push_back(std::move(p));
+        const auto runs = recent(s);
+        for (std::size_t k = 0; k < runs.size(); ++k)
+          for (auto& p : codec::history_parts(runs[k].columns, kHistoryPartPoints, run_name(runs, k))) list.push_back(std::move(p));
         return list;
       });
       for (const auto& p : *parts) out.bulk.push_back({p, true});
