@@ -133,8 +133,9 @@ void expect_same_columns(const json& js, const testing_columns::Frame& bin, cons
     }
 }
 
-/// The history's parts, read in order from `c` (binary frames only), joined.
-testing_columns::Frame read_history(WsClient& c) {
+/// The history's parts, read in order from `c` (binary frames only), joined. The live batches
+/// that come between the parts (INTERFACES.md: the history comes behind them) go to `between`.
+testing_columns::Frame read_history(WsClient& c, std::vector<testing_columns::Frame>& between) {
   testing_columns::Frame whole;
   for (std::size_t part = 0;;) {
     auto m = c.recv(10s);
@@ -143,9 +144,14 @@ testing_columns::Frame read_history(WsClient& c) {
     // command), so no event may come in between: the server leaves out of a client's stream the
     // events its hello counted, such as the step before connecting when the broadcaster's next
     // tick finds this client already registered
-    // (StreamBroadcasterTest.AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter).
+    // (StreamBroadcasterTest.AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter). That tick's
+    // batch does come, ahead of the parts still queued.
     if (!c.last_binary()) throw std::runtime_error("a text frame inside the history: " + m->substr(0, 80));
     auto f = testing_columns::read_frame(*m);
+    if (f.header["type"] == "samples") {
+      between.push_back(std::move(f));
+      continue;
+    }
     if (f.header["type"] != "history" || f.header["part"] != part) throw std::runtime_error("not part " + std::to_string(part));
     for (auto& [name, col] : f.cols) whole.cols[name].insert(whole.cols[name].end(), col.begin(), col.end());
     whole.header = f.header;
@@ -167,10 +173,15 @@ TEST_F(WebSocket, CompactEncodingIsNegotiatedAndCarriesWhatTheJsonStreamCarries)
   EXPECT_FALSE(bin.last_binary()) << "the hello stays JSON text";
   EXPECT_EQ(hello["type"], "hello");
   EXPECT_NEAR(hello["state"]["t"].get<double>(), 5.0, 1e-9);
-  const auto history = compact::read_history(bin);
+  std::vector<testing_columns::Frame> between;
+  const auto history = compact::read_history(bin, between);
   EXPECT_EQ(history.header["parts"], 2) << "501 points in parts of 256";
   ASSERT_EQ(history.cols.at("t").size(), 501u);
   EXPECT_EQ(history.cols.at("t").back(), 5.0);
+  // A batch between the parts can only be the step's, taken by a tick after this client joined:
+  // paused, nothing newer than the history exists.
+  for (const auto& f : between)
+    for (double t : f.cols.at("t")) EXPECT_LE(t, 5.0) << "a batch between the history's parts";
   ASSERT_EQ(json::parse(*js.recv())["type"], "hello");
   const json js_history = json::parse(*js.recv());
   ASSERT_EQ(js_history["type"], "history");
