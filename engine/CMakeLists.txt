@@ -28,8 +28,12 @@ target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_N
 # engine/runtime: the live runner (a thread, a clock, a command queue, the history) and the headless
 # run of `hstsim run`. No Beast, no JSON, no files: the server and the codec adapt them.
 add_library(hstsim_runtime STATIC
+  runtime/event_log.cpp
   runtime/headless_run.cpp
   runtime/history_store.cpp
+  runtime/session_info.cpp
+  runtime/session_recorder.cpp
+  runtime/session_stepper.cpp
   runtime/sim_runner.cpp
   runtime/thread_name.cpp
   runtime/wall_clock.cpp

@@ -422,7 +422,7 @@ std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
   return out;
 }
 
-std::string histories_to_json(const std::vector<runtime::SimRunner::RunHistory>& runs, int significant) {
+std::string histories_to_json(const std::vector<runtime::RunHistory>& runs, int significant) {
   std::string out = "{";
   if (!runs.empty()) {
     if (!runs.front().name.empty()) out += "\"run\":" + json(runs.front().name).dump() + ",";

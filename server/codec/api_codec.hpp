@@ -81,7 +81,7 @@ std::string history_to_json(const runtime::HistoryColumns& h, int significant);
 /// Every run of a session over one range (SimRunner::histories): the primary's trace object, with
 /// "run": NAME in a comparison, and "others": [{"run": NAME, ...its trace fields}] for the runs
 /// after it ([] without a comparison).
-std::string histories_to_json(const std::vector<runtime::SimRunner::RunHistory>& runs, int significant);
+std::string histories_to_json(const std::vector<runtime::RunHistory>& runs, int significant);
 /// A batch's samples as columns (what both /ws encodings send).
 runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b);
 /// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`

@@ -27,7 +27,6 @@ Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& m
     : openapi_(openapi_document(mount)),
       lines_dir_(std::move(lines_dir)),
       lines_(lines_dir_.empty() ? codec::LineResolver{} : codec::lines_in_directory(lines_dir_)),
-      state_(&runner),
       ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_, lines_dir_, lines_} {}
 
 std::string openapi_document(const BasePath& mount) {

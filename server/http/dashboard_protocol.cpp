@@ -24,8 +24,8 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
     out.control.push_back(WsFrame::text(hello.dump()));
     // The primary's history, then each other compared run's, named: every run's in one read, so
     // that all are of one session even when a scenario is loaded meanwhile.
-    auto recent = [this](const runtime::Snapshot& s) { return runner_.histories(s.t - 600.0, s.t, 6000); };
-    auto run_name = [](const std::vector<runtime::SimRunner::RunHistory>& runs, std::size_t k) {
+    auto recent = [this](const runtime::Snapshot& s) { return runner_.histories(s.t - 600.0, s.t, 6000).runs; };
+    auto run_name = [](const std::vector<runtime::RunHistory>& runs, std::size_t k) {
       return k == 0 ? std::string() : runs[k].name;
     };
     if (encoding_ == StreamEncoding::json) {

@@ -2,7 +2,9 @@
 // and GET /api/events.
 
 #include <cmath>
+#include <optional>
 #include <stdexcept>
+#include <string_view>
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/trace_csv.hpp"
@@ -18,17 +20,22 @@ using nlohmann::json;
 
 namespace {
 
-/// The run `?run=NAME` names: 0 (the primary) without it; a name the session does not compare is
-/// a 404 naming the runs it does.
-std::size_t run_index(const ApiContext& ctx, const HttpRequest& req) {
+/// The run `?run=NAME` names (nullopt without it: the primary).
+std::optional<std::string_view> run_asked(const HttpRequest& req) {
   const auto it = req.query.find("run");
-  if (it == req.query.end()) return 0;
-  const std::vector<std::string> names = ctx.runner.run_names();
-  for (std::size_t i = 0; i < names.size(); ++i)
-    if (names[i] == it->second) return i;
+  if (it == req.query.end()) return std::nullopt;
+  return it->second;
+}
+
+/// The index of the run `asked` names in `session`: 0 without a name; a name the session does
+/// not compare is a 404 naming the runs it does.
+std::size_t run_index(const runtime::SessionInfo& session, const std::optional<std::string_view>& asked) {
+  if (!asked) return 0;
+  if (const auto k = session.find(*asked)) return *k;
   throw codec::CodecError({Error{ErrorKind::not_found, "run",
-                                 names.empty() ? "this session compares no controllers"
-                                               : "no compared run \"" + it->second + "\" (" + codec::join_names(names) + ")"}});
+                                 !session.compared() ? "this session compares no controllers"
+                                                     : "no compared run \"" + std::string(*asked) + "\" (" +
+                                                           codec::join_names(session.names()) + ")"}});
 }
 
 /// `?runs=all`: every run of the session in one answer, for a page that shows them together (one
@@ -55,7 +62,7 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
   if (format != "json" && format != "csv" && format != "mat") throw codec::CodecError("format", "must be json, csv or mat");
   const bool all_runs = wants_all_runs(req, format);
-  const std::size_t run = run_index(ctx, req);
+  const std::optional<std::string_view> asked = run_asked(req);
   codec::MatVersion mat_version = codec::MatVersion::v5;
   if (auto it = req.query.find("mat_version"); it != req.query.end()) {
     if (format != "mat") throw codec::CodecError("mat_version", "applies to format=mat only");
@@ -70,18 +77,21 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   if (every && !file) throw codec::CodecError("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
   if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
     throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
+  // Each answer is of one read: the run is looked up in the load its history (or export) is of.
   if (!file) {
     if (all_runs)
       return respond({200, "application/json",
-                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)), 0), {}});
-    const runtime::HistoryColumns h = ctx.runner.history(run, from, to, static_cast<std::size_t>(mp));
-    return respond({200, "application/json", codec::history_to_json(h, 0), {}});
+                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)).runs, 0), {}});
+    const runtime::RunHistoryRead h = ctx.runner.history(asked, from, to, static_cast<std::size_t>(mp));
+    if (!h.run) run_index(*h.session, asked);  // throws the 404 naming the session's runs
+    return respond({200, "application/json", codec::history_to_json(h.columns, 0), {}});
   }
 
   // A file of the run over [from, to]: replayed from the session on the export pool, never read
   // from the history (whose older part is min/max envelopes), so every row is the state at its
   // time stamp, as `hstsim run` on the session export writes it.
   runtime::SimRunner::RecordedSession session = ctx.runner.export_recorded_session();
+  const std::size_t run = run_index(*session.session, asked);
   // A compared run is replayed alone: its trajectory is the one it has by itself.
   // Its file is named for it, as `hstsim run --compare` names it.
   const std::string stem = session.compare.empty() ? "trace" : "trace-" + session.compare[run].name;

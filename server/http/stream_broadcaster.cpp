@@ -22,14 +22,9 @@ runtime::WallClock::time_point StreamBroadcaster::next_tick() {
 
 namespace {
 
-/// Whether the batch's rows are those of the snapshot's runs, by name.
+/// Whether the batch's rows are a comparison's runs, those of the snapshot's load.
 bool same_runs(const runtime::StreamBatch& batch, const runtime::Snapshot& snap) {
-  if (snap.runs.empty() || batch.primary != snap.runs.front().name || batch.run_names.size() + 1 != snap.runs.size() ||
-      batch.runs.size() != batch.run_names.size())
-    return false;
-  for (std::size_t k = 0; k < batch.run_names.size(); ++k)
-    if (batch.run_names[k] != snap.runs[k + 1].name) return false;
-  return true;
+  return !snap.runs.empty() && batch.session && snap.session && batch.session->epoch == snap.session->epoch;
 }
 
 }  // namespace

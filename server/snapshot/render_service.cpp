@@ -24,8 +24,8 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   // Two points per pixel column are all the renderer keeps; the history's envelope pairs
   // preserve the peaks.
   // Every run's in one read, so that the runs drawn together are of one session.
-  const std::vector<runtime::SimRunner::RunHistory> runs =
-      runner.histories(from, to, static_cast<std::size_t>(width_px) * 4);
+  const runtime::SessionHistories read = runner.histories(from, to, static_cast<std::size_t>(width_px) * 4);
+  const std::vector<runtime::RunHistory>& runs = read.runs;
   const runtime::HistoryColumns& h = runs.front().columns;
   render::TrackColumns cols;
   using L = LightSample;
@@ -38,12 +38,13 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   cols.nu0 = h.c[L::nu0];
   cols.healthy_true = h.c[L::healthy];
   cols.healthy_est = h.c[L::healthy_est];
-  // The modes of the scenario as loaded, and every fault the live run has (injected ones too).
-  Scenario sc = runner.export_session();
-  sc.faults.clear();
+  // The modes and the line of the load the histories are of, and every fault the live run has
+  // (injected ones too).
+  const Scenario& sc = read.session->scenario;
+  std::vector<FaultSpec> faults;
   for (const runtime::FaultView& f : snap->faults)
-    if (!f.cancelled) sc.faults.push_back(f.spec);
-  cols.intervals = render::scenario_intervals(sc, std::max(to, now), cols.t, cols.x);
+    if (!f.cancelled) faults.push_back(f.spec);
+  cols.intervals = render::scenario_intervals(sc, faults, std::max(to, now), cols.t, cols.x);
   if (sc.line) cols.profile = render::line_profile(*sc.line);
   cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
   // A comparison: every other run's history over the same window, drawn beside the primary's.

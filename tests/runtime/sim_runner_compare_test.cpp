@@ -95,7 +95,7 @@ TEST(SimRunnerCompare, EachRunIsBitForBitTheRunAloneAndItsMetricsThoseOfHstsimRu
     const HistoryColumns h = r.history(i, 0.0, 1e9, 1u << 30);
     EXPECT_EQ(h.size(), 15001u) << run.name;
     // histories() reads every run at once: each is its run's history, under its name.
-    const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1u << 30);
+    const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1u << 30).runs;
     ASSERT_EQ(all.size(), 3u);
     EXPECT_EQ(all[i].name, run.name);
     EXPECT_TRUE(same_columns(all[i].columns, h)) << run.name;
@@ -115,7 +115,7 @@ TEST(SimRunnerCompare, WithoutAComparisonThereAreNoRunsAndNothingElseChanges) {
   call(r, Control{Control::Action::step, 500});
   EXPECT_TRUE(r.latest()->runs.empty());
   EXPECT_TRUE(r.run_names().empty());
-  const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1000);
+  const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1000).runs;
   ASSERT_EQ(all.size(), 1u);
   EXPECT_EQ(all[0].name, "");
   EXPECT_TRUE(same_columns(all[0].columns, r.history(0.0, 1e9, 1000)));
