@@ -1,8 +1,6 @@
 #include "server/http/websocket_session.hpp"
 
 #include <algorithm>
-#include <cstdint>
-#include <limits>
 
 namespace hstsim::http {
 
@@ -29,16 +27,16 @@ void WebSocketSession::run(bhttp::request<bhttp::string_body> upgrade) {
   beast::get_lowest_layer(ws_).socket().set_option(net::socket_base::send_buffer_size(state_->limits.ws_send_buffer), ignored);
   // A Beast WebSocket has no timeouts unless set: handshake, idle with keep-alive pings.
   websocket::stream_base::timeout t{};
-  t.handshake_timeout = std::chrono::seconds(10);
+  t.handshake_timeout = kWsClosingTimeout;  // the opening and the closing handshake
   t.idle_timeout = std::chrono::seconds(state_->limits.ws_idle_timeout_s);
   t.keep_alive_pings = true;
   ws_.set_option(t);
-  // The message limit is on_read's, not Beast's: Beast would fail the connection itself, sending
-  // 1009 and then resetting the link while the client is still sending (its teardown reads at most
-  // one chunk before closing, and unread data makes the kernel answer RST), so a client that
-  // writes the whole message before reading lost the close frame. Beast keeps only the RFC 6455
-  // rule that a 64-bit length has its top bit clear (such a frame closes with 1009 at once).
-  ws_.read_message_max(static_cast<std::uint64_t>(std::numeric_limits<std::int64_t>::max()));
+  // Beast checks the limit at each frame header (its declared length plus what the message holds
+  // already), so a frame declaring more is refused before any of its payload is waited for: a
+  // client cannot hold the connection by trickling, or by never sending, what it declared. Beast
+  // sends the 1009 itself; WsTransport's teardown then lets a client still writing finish, so
+  // that the close frame reaches it.
+  ws_.read_message_max(state_->limits.max_ws_message);
   ws_.set_option(websocket::stream_base::decorator([sub = subprotocol_](websocket::response_type& res) {
     res.set(bhttp::field::server, "hstsim");
     if (!sub.empty()) res.set(bhttp::field::sec_websocket_protocol, sub);
@@ -62,20 +60,16 @@ void WebSocketSession::on_accept(beast::error_code ec) {
 }
 
 void WebSocketSession::do_read() {
-  // A piece at a time, never more than one byte past the limit: a message is held whole only
-  // when it is allowed.
-  const std::size_t room = state_->limits.max_ws_message + 1 - buffer_.size();
-  ws_.async_read_some(buffer_, room, beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
+  ws_.async_read(buffer_, beast::bind_front_handler(&WebSocketSession::on_read, shared_from_this()));
 }
 
 void WebSocketSession::on_read(beast::error_code ec, std::size_t) {
   if (ec) {
-    // Closed, timed out, or a protocol error (Beast answers 1002/1007 itself).
+    // Closed, timed out, a protocol error or an oversize message (Beast has sent 1002, 1007 or
+    // 1009 and torn the connection down).
     fail();
     return;
   }
-  if (buffer_.size() > state_->limits.max_ws_message) return close_oversize();
-  if (!ws_.is_message_done()) return do_read();
   const std::string data = beast::buffers_to_string(buffer_.data());
   buffer_.consume(buffer_.size());
   WsOutput out;
@@ -104,19 +98,6 @@ void WebSocketSession::close() {
     if (self->closed_ || !self->open_) return;
     self->closed_ = true;
     self->ws_.async_close(websocket::close_code::going_away, [self](beast::error_code) {});
-  });
-}
-
-void WebSocketSession::close_oversize() {
-  // Beast's close handshake: the close frame goes out after the write in flight, then what the
-  // client still sends is read and dropped until its close frame (or the closing timeout), so
-  // the 1009 reaches a client that is still writing the message.
-  buffer_.clear();
-  closed_ = true;
-  stop_sending();
-  ws_.async_close(websocket::close_code::too_big, [self = shared_from_this()](beast::error_code) {
-    beast::error_code ignored;  // closed by the handshake, or not when it failed or timed out
-    beast::get_lowest_layer(self->ws_).socket().close(ignored);
   });
 }
 

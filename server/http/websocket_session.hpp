@@ -8,15 +8,71 @@
 // others; and bulk frames (a history in parts), sent when neither of the others waits. One write in flight; a write that does not
 // finish within the write timeout, or more than 4 MiB of unsent control messages, cuts the client.
 
+#include <array>
+#include <chrono>
 #include <deque>
 #include <memory>
 #include <string>
+#include <utility>
+
+#include <boost/asio/compose.hpp>
 
 #include "server/http/beast.hpp"
 #include "server/http/server_state.hpp"
 #include "server/http/ws_protocol.hpp"
 
 namespace hstsim::http {
+
+/// How long a closing connection may take: the client's close frame after ours, or its end of the
+/// connection after a refusal.
+inline constexpr std::chrono::seconds kWsClosingTimeout{10};
+
+/// The stream under the WebSocket: a tcp_stream with its own teardown (Beast's customization
+/// point, async_teardown below, run after a close frame: a refused message, a protocol error, the
+/// end of the closing handshake). Beast's TCP teardown stops at the first read that returns data
+/// and closes; with more of the client's message unread, the kernel answers that close with a
+/// reset, which discards the close frame before a client that is still writing has read it.
+class WsTransport : public beast::tcp_stream {
+ public:
+  explicit WsTransport(tcp::socket&& socket) : beast::tcp_stream(std::move(socket)) {}
+};
+
+namespace detail {
+
+/// As the server, stops sending (the close frame is out); then reads and drops until the peer
+/// ends the connection or the closing timeout, and closes.
+struct WsDrain {
+  WsTransport& stream;
+  beast::role_type role;
+  std::unique_ptr<std::array<char, 4096>> scratch = std::make_unique<std::array<char, 4096>>();  // survives moves
+  bool started = false;
+
+  template <class Self>
+  void operator()(Self& self, beast::error_code ec = {}, std::size_t = 0) {
+    if (!started) {
+      started = true;
+      // An error here (the peer already gone) shows in the read, which never completes inline.
+      beast::error_code ignored;
+      if (role == beast::role_type::server) stream.socket().shutdown(net::socket_base::shutdown_send, ignored);
+      stream.expires_after(kWsClosingTimeout);
+      return stream.async_read_some(net::buffer(*scratch), std::move(self));
+    }
+    if (!ec) return stream.async_read_some(net::buffer(*scratch), std::move(self));
+    if (ec == net::error::eof) ec = {};
+    beast::error_code ignored;
+    if (!ec && role == beast::role_type::client) stream.socket().shutdown(net::socket_base::shutdown_send, ignored);
+    stream.socket().close(ignored);
+    self.complete(ec);
+  }
+};
+
+}  // namespace detail
+
+/// Found by argument-dependent lookup from Beast's WebSocket operations.
+template <class Handler>
+void async_teardown(beast::role_type role, WsTransport& stream, Handler&& handler) {
+  net::async_compose<Handler, void(beast::error_code)>(detail::WsDrain{stream, role}, handler, stream);
+}
 
 class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebSocketSession> {
  public:
@@ -36,7 +92,6 @@ class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebS
   void on_accept(beast::error_code ec);
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
-  void close_oversize();  // 1009, sent so that a client still writing gets it
   void flush(WsOutput& out);
   void queue_control(WsFrame frame);
   void do_write();
@@ -44,7 +99,7 @@ class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebS
   void fail();
   void stop_sending();  // out of the broadcast, nothing queued
 
-  websocket::stream<beast::tcp_stream> ws_;
+  websocket::stream<WsTransport> ws_;
   std::shared_ptr<ServerState> state_;
   std::unique_ptr<WsProtocol> protocol_;  // strand only
   const std::string subprotocol_;

@@ -1,6 +1,7 @@
-// An Autobahn-style WebSocket conformance run against /ws, from RFC 6455, with raw frames on a
-// plain POSIX socket so that no client library can mend a bad frame. Not the Autobahn test suite
-// (it needs Python 2.7 and Docker, neither of which this project has): a case set in its spirit.
+// An Autobahn-style WebSocket conformance run against /ws (and /foxglove, for the limit at the
+// frame header), from RFC 6455, with raw frames on a plain POSIX socket so that no client
+// library can mend a bad frame. Not the Autobahn test suite (it needs Python 2.7 and Docker,
+// neither of which this project has): a case set in its spirit.
 //   ws_conformance PORT [--expect-fail ID,ID,...]
 // Prints one line per case and "Autobahn-style N/M passed". Exits 0 when exactly the cases named
 // by --expect-fail fail (none by default) and every other case passes, 1 otherwise, 2 on bad
@@ -13,6 +14,8 @@
 #include <sys/socket.h>
 #include <unistd.h>
 
+#include <cerrno>
+#include <chrono>
 #include <cstdint>
 #include <cstdio>
 #include <cstdlib>
@@ -72,6 +75,8 @@ class Conn {
     return true;
   }
   std::string& in() { return in_; }
+  /// One recv() past what is buffered (a timeout gives -1 with EAGAIN).
+  ssize_t recv_some(char* buf, std::size_t size) { return ::recv(fd_, buf, size, 0); }
 
  private:
   int fd_ = -1;
@@ -137,8 +142,9 @@ std::optional<Frame> read_frame(Conn& c) {
 
 /// Sends the opening handshake; returns the response head.
 std::string handshake(Conn& c, const std::string& extra_headers = "", const std::string& method = "GET",
-                      const std::string& key = "dGhlIHNhbXBsZSBub25jZQ==", const std::string& version = "13") {
-  std::string req = method + " /ws HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(g_port) +
+                      const std::string& key = "dGhlIHNhbXBsZSBub25jZQ==", const std::string& version = "13",
+                      const std::string& target = "/ws") {
+  std::string req = method + " " + target + " HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(g_port) +
                     "\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n";
   if (!key.empty()) req += "Sec-WebSocket-Key: " + key + "\r\n";
   if (!version.empty()) req += "Sec-WebSocket-Version: " + version + "\r\n";
@@ -172,6 +178,19 @@ int close_code(Conn& c) {
     if (f->opcode == 8) return f->payload.size() >= 2 ? (static_cast<unsigned char>(f->payload[0]) << 8) | static_cast<unsigned char>(f->payload[1]) : 1005;
   }
   return -1;
+}
+
+/// Whether the server ends the connection in order (end of stream, no reset) within `limit`;
+/// whatever else comes is dropped.
+bool closed_by_server(Conn& c, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    char buf[4096];
+    const ssize_t n = c.recv_some(buf, sizeof buf);
+    if (n == 0) return true;
+    if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;  // a reset is no orderly close
+  }
+  return false;
 }
 
 /// The next text frame that is not a stream batch or an event (an ack or error answer).
@@ -445,6 +464,21 @@ std::vector<Case> cases() {
                  c.send(encode({false, 0, 1, part}) + encode({false, 0, 0, part}) + encode({true, 0, 0, part}));
                  return close_code(c) == 1009;
                }});
+  // The limit holds at the frame header, on both endpoints: a frame declaring 2^40 bytes and
+  // carrying 10 gets the 1009 and the end of the connection with nothing more sent. A server
+  // that only counted what arrived would wait for the rest, as long as the client trickles it.
+  n = 2;
+  for (const std::string target : {"/ws", "/foxglove"}) {
+    v.push_back({id("9." + std::to_string(++n)), id("a frame declaring 2^40 bytes closes with 1009 at its header, " + target),
+                 [target] {
+                   Conn c;
+                   const std::string extra = target == "/ws" ? "" : "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n";
+                   if (handshake(c, extra, "GET", "dGhlIHNhbXBsZSBub25jZQ==", "13", target).rfind("HTTP/1.1 101", 0) != 0)
+                     return false;
+                   c.send(encode({true, 0, 1, "0123456789"}, true, uint64_t{1} << 40));
+                   return close_code(c) == 1009 && closed_by_server(c, std::chrono::seconds(30));
+                 }});
+  }
   return v;
 }
 
