@@ -1,10 +1,10 @@
-// Campaign throughput (README, "Performance"): 1,000 samples of a 100 s paper-case2 scenario
+// Campaign throughput (tests/bench/RESULTS.md): 1,000 samples of a 100 s paper-case2 scenario
 // (fault start, motor and stuck force drawn) three ways:
 //   sum_of_single_runs   each sample's scenario run alone by runtime::run_headless, one after
 //                        the other, only the runs timed: what the samples cost in themselves
 //   campaign/jobs:1, :2  the whole `hstsim batch` (study::start_campaign: draws, validation,
 //                        the rows on disk, summary, worst files, plots), 1 and 2 worker threads
-// and, at the end, the two ratios the README quotes: jobs:1 over jobs:2 (the speed-up on 2 cores)
+// and, at the end, the two ratios RESULTS.md records: jobs:1 over jobs:2 (the speed-up on 2 cores)
 // and jobs:2 over (sum of single runs / 2 cores) (the overhead of the campaign machinery).
 // HSTSIM_BENCH_SAMPLES changes the number of samples.
 

@@ -1,5 +1,5 @@
 // Engine throughput: integrator steps per second on the presets (no trace, no I/O), and the
-// same scenario through the naive reference integrator for the ratio in the README.
+// same scenario through the naive reference integrator for the ratio (tests/bench/RESULTS.md).
 
 #include <benchmark/benchmark.h>
 
@@ -83,7 +83,7 @@ BENCHMARK(BM_EngineStepLateInALongRun);
 // What `hstsim serve` adds to the engine at max speed: every 10 ms of simulated time a light
 // sample, V2 from the Lyapunov monitor (computed only now, not in every step) and the append to
 // the live history, as SimRunner::record does. Its steps/s over BM_EnginePreset/paper_case2's is
-// the share of the engine's speed that the history leaves (the README quotes the cost); v2:0 is
+// the share of the engine's speed that the history leaves (tests/bench/RESULTS.md); v2:0 is
 // the same without V2, to show what the monitor's share of that cost is.
 void BM_EngineWithHistory(benchmark::State& state) {
   const Scenario sc = codec::load_scenario("paper-case2");

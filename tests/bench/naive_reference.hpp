@@ -4,8 +4,8 @@
 // lists in every stage, every signal evaluated with libm, a fresh vector per RK4 stage. It shares
 // with the engine only the scenario types and the rules that fill in a scenario's unset settings
 // (effective_controller, design_bounds); its equations, constants (g, 0.004) and fallbacks are
-// its own, on purpose. Two uses: the speed reference the README's ratio is measured against, and
-// a cross-check that the engine computes the same trajectory.
+// its own, on purpose. Two uses: the speed reference the engine's ratio (tests/bench/RESULTS.md)
+// is measured against, and a cross-check that the engine computes the same trajectory.
 //
 // Supports what the paper presets use: modes with ramps, disturbance pieces with known or
 // unknown bounds, force faults with unparameterizable terms, Theorems 1-5.

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
-# Every benchmark of the README, in order (./dev.sh bench builds first). Timings are measured
-# here, never asserted in tests.
+# Every benchmark of the README's "Performance", in order (./dev.sh bench builds first). Timings
+# are measured here, never asserted in tests; the figures are in tests/bench/RESULTS.md.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${BUILD:-build/release}

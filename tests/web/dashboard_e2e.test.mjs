@@ -911,7 +911,7 @@ test('a line scenario shows its profile under the distance plot, with the train 
 // the stream: it redraws, the plots' window is the ten minutes and follows the newest samples, and
 // it misses no batch but those the server dropped for it as a slow reader (a correct client
 // misses nothing else). How fast it redraws is a measurement, not a pass/fail: printed here and
-// written to OUT_DIR/dashboard_fps.json, and measured by tests/bench/dashboard_rate.mjs (README).
+// written to OUT_DIR/dashboard_fps.json, and measured by tests/bench/dashboard_rate.mjs (RESULTS.md).
 // Through nginx (its TLS on the same two cores) the same story checks that the stream arrives
 // whole.
 const smoothName = proxy
