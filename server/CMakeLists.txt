@@ -71,6 +71,7 @@ add_library(hstsim_api STATIC
   http/fault_handlers.cpp
   http/gain_handlers.cpp
   http/history_handlers.cpp
+  http/live_session.cpp
   http/meta_handlers.cpp
   http/route_table.cpp
   http/run_handlers.cpp
@@ -80,9 +81,11 @@ add_library(hstsim_api STATIC
   http/http_types.cpp
   http/request_guard.cpp
   http/server_metrics.cpp
-  http/server_state.cpp
+  http/session_handlers.cpp
+  http/session_registry.cpp
   http/static_files.cpp
   http/stream_broadcaster.cpp
+  http/tick_schedule.cpp
   http/dashboard_protocol.cpp
   http/foxglove_protocol.cpp
   ${HSTSIM_OPENAPI_CPP}

@@ -36,6 +36,9 @@ struct ServeOptions {
   std::vector<std::string> allow_hosts;
   int threads = 1;
   std::size_t ws_max_message = 1 << 20;  // bytes
+  std::size_t max_sessions = 64;         // created sessions at once
+  int session_idle_timeout_s = 30 * 60;  // s
+  bool no_root_session = false;          // only created sessions, under /s/{id}/
 };
 
 struct SnapshotOptions {

@@ -81,6 +81,13 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--allow-host", serve.allow_hosts,
                          "extra host name accepted in the Host header, on any port, or as name:port (repeatable)");
   serve_cmd->add_option("--threads", serve.threads, "I/O threads")->check(CLI::Range(1, 64));
+  serve_cmd->add_option("--max-sessions", serve.max_sessions, "sessions clients may create at once (POST /api/sessions; 429 beyond)")
+      ->check(CLI::Range(0, 100000));
+  serve_cmd->add_option("--session-idle-timeout", serve.session_idle_timeout_s,
+                        "seconds a created session lives with no client connected and no request")
+      ->check(CLI::Range(1, 30 * 24 * 3600));
+  serve_cmd->add_flag("--no-root-session", serve.no_root_session,
+                      "serve no default session at /api, /ws, /foxglove and /: only sessions created under /s/{id}/");
   serve_cmd->add_option("--ws-max-message", serve.ws_max_message, "largest WebSocket message accepted, bytes (1009 beyond)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
 

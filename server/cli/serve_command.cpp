@@ -2,7 +2,9 @@
 
 #include <cstdio>
 #include <filesystem>
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <stdexcept>
 
 #include "engine/runtime/sim_runner.hpp"
@@ -57,8 +59,11 @@ int serve_command(const ServeOptions& o) {
     lines_dir.clear();  // an installed binary without the source tree: no lines unless --lines
   }
 
-  runtime::SimRunner runner(std::move(initial));
-  std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service(runner);
+  // The root session's run (unless --no-root-session); a created session loads the same scenario
+  // unless its creation names another.
+  std::optional<runtime::SimRunner> runner;
+  if (!o.no_root_session) runner.emplace(initial);
+  std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service();
   http::ServerOptions so;
   so.bind = o.bind;
   so.port = o.port;
@@ -70,15 +75,22 @@ int serve_command(const ServeOptions& o) {
   so.allow_hosts = o.allow_hosts;
   so.threads = o.threads;
   so.ws_max_message = o.ws_max_message;
+  so.max_sessions = o.max_sessions;
+  so.session_idle_timeout = std::chrono::seconds(o.session_idle_timeout_s);
+  so.session_scenario = std::move(initial);
   try {
-    http::HttpServer server(runner, snapshots.get(), so);
+    http::HttpServer server(runner ? &*runner : nullptr, snapshots.get(), so);
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;
     const char* base = server.base_path().c_str();
-    std::printf("hstsim: serving %s on http://%s:%d%s (dashboard, REST %sapi, WebSocket %sws, Foxglove %sfoxglove)%s\n",
-                o.scenario.c_str(), host.c_str(), server.port(), base, base, base, base, o.token.empty() ? "" : "; token required");
+    if (runner)
+      std::printf("hstsim: serving %s on http://%s:%d%s (dashboard, REST %sapi, WebSocket %sws, Foxglove %sfoxglove)%s\n",
+                  o.scenario.c_str(), host.c_str(), server.port(), base, base, base, base, o.token.empty() ? "" : "; token required");
+    else
+      std::printf("hstsim: serving sessions of %s on http://%s:%d%s (POST %sapi/sessions; no root session)%s\n",
+                  o.scenario.c_str(), host.c_str(), server.port(), base, base, o.token.empty() ? "" : "; token required");
     std::fflush(stdout);
     server.run(true);
-    runner.stop();  // before the server goes: unanswered commands hold its sessions
+    if (runner) runner->stop();  // before the server goes: unanswered commands hold its connections
   } catch (const std::exception& e) {
     std::fprintf(stderr, "hstsim serve: %s\n", e.what());
     return 2;

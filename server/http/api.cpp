@@ -22,12 +22,17 @@ HttpResponse with_allow(HttpResponse r, const std::string& allowed) {
 
 }  // namespace
 
-Api::Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
+Api::Api(SessionRegistry& sessions, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
          SnapshotService* snapshots, const BasePath& mount, std::string lines_dir)
     : openapi_(openapi_document(mount)),
+      mount_(mount.prefix()),
       lines_dir_(std::move(lines_dir)),
       lines_(lines_dir_.empty() ? codec::LineResolver{} : codec::lines_in_directory(lines_dir_)),
-      ctx_{runner, guard, metrics, files, snapshots, exports_, openapi_, state_, lines_dir_, lines_} {}
+      sessions_(sessions),
+      guard_(guard),
+      metrics_(metrics),
+      files_(files),
+      snapshots_(snapshots) {}
 
 std::string openapi_document(const BasePath& mount) {
   if (mount.is_root()) return openapi_document();
@@ -44,29 +49,57 @@ Api::Routed Api::route(const HttpRequest& req) {
   return r;
 }
 
-void Api::handle(const HttpRequest& req, const Routed& routed, Respond respond) {
+Api::Entered Api::enter_session(HttpRequest& req) const {
+  if (req.path.compare(0, 3, "/s/") != 0) return {sessions_.root(), std::nullopt};
+  const std::size_t end = req.path.find('/', 3);
+  const std::string_view id = std::string_view(req.path).substr(3, end == std::string::npos ? std::string::npos : end - 3);
+  std::shared_ptr<LiveSession> session = sessions_.find(id);
+  // The id is not echoed: an answer says no more of it than the request did.
+  if (!session) return {nullptr, error_response(404, "session", "no such session: it has ended, expired or never existed")};
+  if (end == std::string::npos) {  // "/s/ID": the dashboard is at "/s/ID/"
+    HttpResponse r{308, "text/plain; charset=utf-8", "", {}};
+    r.headers.emplace_back("Location", mount_ + req.path.substr(1) + "/" + (req.target.find('?') == std::string::npos
+                                                                               ? ""
+                                                                               : req.target.substr(req.target.find('?'))));
+    return {nullptr, std::move(r)};
+  }
+  req.path.erase(0, end);
+  return {std::move(session), std::nullopt};
+}
+
+void Api::handle(HttpRequest req, Respond respond) {
+  Entered entered = enter_session(req);
+  if (entered.refusal) return respond(std::move(*entered.refusal));
+  const Routed routed = route(req);
+  handle(req, routed, entered.session, std::move(respond));
+}
+
+void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared_ptr<LiveSession>& session, Respond respond) {
   const std::string& m = req.method;
+  if (session) session->touch();
   if (routed.label == kStaticLabel) {  // route() decided: not an API path
     if (m != "GET" && m != "HEAD")
       return respond(with_allow(error_response(405, "", "static files answer GET and HEAD only"), "GET, HEAD"));
-    if (!ctx_.files) return respond(error_response(404, "", "not found"));
-    return respond(ctx_.files->serve(req.path, m == "HEAD"));
+    if (!files_) return respond(error_response(404, "", "not found"));
+    return respond(files_->serve(req.path, m == "HEAD"));
   }
+  const RouteMatch& match = routed.match;
+  const bool server_endpoint = match.route && match.route->server_handler;
+  if (server_endpoint && session && !session->is_root())
+    return respond(error_response(404, "", "the sessions are the server's: ask at /api/sessions, not inside one"));
+  if (!server_endpoint && !session && !match.pattern.empty())
+    return respond(error_response(404, "session", "this server has no root session: create one with POST /api/sessions"));
 
-  // State-changing calls, whatever their path: the token, then an Origin of our own (no
-  // cross-site form posts).
+  // State-changing calls, whatever their path: the right to steer (a session's endpoints; the
+  // server's own check theirs), then an Origin of our own (no cross-site form posts).
   if (m == "POST" || m == "DELETE" || m == "PUT" || m == "PATCH") {
-    if (!ctx_.guard.token_ok(req, false)) {
-      HttpResponse r = error_response(401, "Authorization", "missing or wrong bearer token");
-      r.headers.emplace_back("WWW-Authenticate", "Bearer");
-      return respond(r);
-    }
-    if (!ctx_.guard.origin_allowed(req))
+    if (!server_endpoint && session)
+      if (std::optional<HttpResponse> refused = steering_refusal(guard_, req, *session)) return respond(std::move(*refused));
+    if (!guard_.origin_allowed(req))
       return respond(error_response(403, "Origin", "cross-origin requests are not allowed"));
   }
 
   try {
-    const RouteMatch& match = routed.match;
     if (match.pattern.empty()) return respond(error_response(404, "", "no such endpoint"));
     if (!match.route) {
       const std::string allowed(match.allowed);
@@ -78,8 +111,15 @@ void Api::handle(const HttpRequest& req, const Routed& routed, Respond respond) 
       if (req.body.size() > kMaxBody) return respond(error_response(413, "", "body larger than 1 MiB"));
       body = codec::parse_json(req.body);
     }
-    const ApiCall call{req, body, match.param, ctx_.runner.latest()};
-    match.route->handler(ctx_, call, respond);
+    if (server_endpoint) {
+      const ServerContext ctx{sessions_, guard_, lines_, mount_};
+      const ApiCall call{req, body, match.param, nullptr};
+      return match.route->server_handler(ctx, call, respond);
+    }
+    const ApiContext ctx{session->runner(), session, guard_, metrics_, files_, snapshots_, exports_, openapi_,
+                         session->state(), lines_dir_, lines_, &sessions_};
+    const ApiCall call{req, body, match.param, session->runner().latest()};
+    match.route->handler(ctx, call, respond);
   } catch (const codec::CodecError& e) {
     respond(error_response(e.errors()));
   }

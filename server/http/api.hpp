@@ -6,6 +6,8 @@
 
 #include <cstdint>
 #include <functional>
+#include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -14,10 +16,11 @@
 #include "server/http/base_path.hpp"
 #include "server/http/export_pool.hpp"
 #include "server/http/http_types.hpp"
+#include "server/http/live_session.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/route_table.hpp"
 #include "server/http/server_metrics.hpp"
-#include "server/http/state_cache.hpp"
+#include "server/http/session_registry.hpp"
 #include "server/http/static_files.hpp"
 
 namespace hstsim::http {
@@ -30,6 +33,8 @@ class SnapshotService {
     double from = 0.0, to = 0.0;     // s; to <= from means the whole history
     std::vector<std::string> panels;
     std::string theme = "light";
+    /// The session's runner, held for as long as the render needs it; null: the service's own.
+    std::shared_ptr<const runtime::SimRunner> runner;
   };
   using Done = std::function<void(std::vector<std::uint8_t> png, std::string error)>;
   virtual ~SnapshotService() = default;
@@ -44,7 +49,8 @@ class Api {
 
   /// `mount`: where a reverse proxy mounts the server (--base-path); the OpenAPI document then
   /// names it as its server. Requests reach handle() with the prefix already taken off.
-  Api(runtime::SimRunner& runner, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
+  /// `sessions`: the server's sessions, the root one included; must outlive the Api.
+  Api(SessionRegistry& sessions, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
       SnapshotService* snapshots, const BasePath& mount = BasePath(), std::string lines_dir = "");
 
   /// Where a request goes, worked out once: its route in the table (for API paths) and the label
@@ -58,11 +64,21 @@ class Api {
   static constexpr std::string_view kStaticLabel = "static";
   static Routed route(const HttpRequest& req);
 
-  /// Answers one request whose Host header was already checked; `routed` is route(req), whose
-  /// decision (static file or API) is not made again. `respond` is called exactly once, possibly
-  /// later and from another thread.
-  void handle(const HttpRequest& req, const Routed& routed, Respond respond);
-  void handle(const HttpRequest& req, Respond respond) { handle(req, route(req), std::move(respond)); }
+  /// The session a request is for: under /s/{id}/ that session (the prefix taken off req.path),
+  /// elsewhere the root session (null when the server has none). A path under /s/ naming no
+  /// session gets `refusal` (404; "/s/{id}" without its slash: a redirect to it).
+  struct Entered {
+    std::shared_ptr<LiveSession> session;
+    std::optional<HttpResponse> refusal;
+  };
+  Entered enter_session(HttpRequest& req) const;
+
+  /// Answers one request for `session` (enter_session's) whose Host header was already checked;
+  /// `routed` is route(req), whose decision (static file or API) is not made again. `respond` is
+  /// called exactly once, possibly later and from another thread.
+  void handle(const HttpRequest& req, const Routed& routed, const std::shared_ptr<LiveSession>& session, Respond respond);
+  /// The same from the raw path: enter_session, route, handle.
+  void handle(HttpRequest req, Respond respond);
 
   /// The lines a scenario may name (`"line": "x.json"`): the files of --lines-dir, for the
   /// WebSocket's `scenario` op as for POST /api/scenario. Empty without a lines directory. Set
@@ -70,14 +86,18 @@ class Api {
   const codec::LineResolver& lines() const { return lines_; }
 
  private:
-  std::string openapi_;  // before ctx_, which refers to it
-  std::string lines_dir_;  // likewise
-  codec::LineResolver lines_;  // likewise: of lines_dir_
-  StateCache state_;     // likewise
+  std::string openapi_;
+  std::string mount_;  // "/" or the --base-path prefix
+  std::string lines_dir_;
+  codec::LineResolver lines_;  // of lines_dir_
+  SessionRegistry& sessions_;
   /// Two replays at a time (the machine's other cores belong to the run and the I/O), two more
-  /// waiting. A job holds what it answers with (its scenario, its respond), nothing of ctx_.
+  /// waiting. A job holds what it answers with (its scenario, its respond), nothing of a context.
   ExportPool exports_{2, 2};
-  ApiContext ctx_;
+  const RequestGuard& guard_;
+  ServerMetrics& metrics_;
+  const StaticFiles* files_;
+  SnapshotService* snapshots_;
 };
 
 /// The OpenAPI document served at /api/openapi.json.

@@ -4,6 +4,8 @@
 #include <cmath>
 
 #include "server/codec/api_codec.hpp"
+#include "server/http/live_session.hpp"
+#include "server/http/request_guard.hpp"
 
 namespace hstsim::http {
 
@@ -42,6 +44,24 @@ std::optional<double> query_number(const HttpRequest& req, const char* name) {
   auto r = std::from_chars(b, e, v);
   if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) throw codec::CodecError(name, "must be a number");
   return v;
+}
+
+std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session) {
+  auto unauthorized = [](const char* message) {
+    HttpResponse r = error_response(401, "Authorization", message);
+    r.headers.emplace_back("WWW-Authenticate", "Bearer");
+    return r;
+  };
+  if (session.is_root()) {
+    if (guard.token_ok(req, false)) return std::nullopt;
+    return unauthorized("missing or wrong bearer token");
+  }
+  switch (guard.steer(req, false, session.token())) {
+    case RequestGuard::Steer::allowed: return std::nullopt;
+    case RequestGuard::Steer::missing: return unauthorized("steering this session needs its token as a bearer token");
+    case RequestGuard::Steer::wrong: break;
+  }
+  return error_response(403, "Authorization", "that token does not steer this session");
 }
 
 void submit_command(const ApiContext& ctx, runtime::RunnerCommand cmd, int ok_status, const Respond& respond,

@@ -21,18 +21,23 @@ class StaticFiles;
 class SnapshotService;
 class StateCache;
 class ExportPool;
+class LiveSession;
+class SessionRegistry;
 
+/// A request's context: the session it is for (its runner and state cache) and the server's parts.
 struct ApiContext {
-  runtime::SimRunner& runner;
+  runtime::SimRunner& runner;   // session's
+  const std::shared_ptr<LiveSession>& session;  // the session the request is for
   const RequestGuard& guard;
   ServerMetrics& metrics;
   const StaticFiles* files;     // null: no dashboard files
   SnapshotService* snapshots;   // null: no renderer
   ExportPool& exports;          // the replays of exact trace exports
   const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
-  const StateCache& state;      // GET /api/state's body per published snapshot
+  const StateCache& state;      // GET /api/state's body per published snapshot, the session's
   const std::string& lines_dir; // where `"line": "name"` of a posted scenario is read; "" : none
   const codec::LineResolver& lines;  // that directory's lines by file name; empty without one
+  SessionRegistry* sessions;    // the server's sessions (POST /api/sessions ...); null: none
 };
 
 /// One routed request.
@@ -45,6 +50,15 @@ struct ApiCall {
 
 using ApiHandler = void (*)(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
+/// What the server's own endpoints get (the sessions): no session, the server's parts.
+struct ServerContext {
+  SessionRegistry& sessions;
+  const RequestGuard& guard;
+  const codec::LineResolver& lines;
+  const std::string& mount;  // "/" or the --base-path prefix: where the sessions' links start
+};
+using SessionsHandler = void (*)(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
+
 HttpResponse json_response(int status, const nlohmann::json& body);
 /// The HTTP status of a refusal of this kind: invalid 400, not_found 404, conflict 409.
 int http_status(ErrorKind kind);
@@ -53,6 +67,11 @@ int http_status(ErrorKind kind);
 HttpResponse error_response(const std::vector<Error>& errors);
 /// A refusal of the protocol (codec::error_json(field, message): no kind).
 HttpResponse error_response(int status, const std::string& field, const std::string& message);
+
+/// Why `req` may not steer `session`, or nullopt when it may. The root session: the operator's
+/// --token when one is set (401 otherwise); a created one: its token or the operator's, 401 when
+/// the request offers none and 403 when it offers another.
+std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session);
 
 /// A query parameter as a finite number; nullopt when absent or empty; throws CodecError naming
 /// the parameter otherwise.

@@ -2,7 +2,8 @@
 // The REST handlers, one function per route (the table in route_table.cpp says which answers
 // what). Each file holds one group: run_handlers (health, state, control, speed),
 // scenario_handlers, fault_handlers, gain_handlers, history_handlers (trace, events),
-// snapshot_handler, meta_handlers (OpenAPI document, Prometheus metrics).
+// snapshot_handler, meta_handlers (OpenAPI document, Prometheus metrics), session_handlers (the
+// server's sessions).
 
 #include "server/http/api_context.hpp"
 
@@ -31,6 +32,11 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
 void get_events(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_snapshot(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+
+// session_handlers: the server's sessions.
+void get_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
+void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
+void delete_session(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_openapi(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_metrics(const ApiContext& ctx, const ApiCall& call, const Respond& respond);

@@ -60,6 +60,9 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
     const json msg = codec::parse_json(std::string(data));
     auto snap = runner_.latest();
     codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_ ? *lines_ : kNoLines);
+    if (!can_steer_)
+      return out.control.push_back(WsFrame::text(
+          codec::ws_error_message(cmd.id, cmd.op, codec::error_json("token", kWatchOnly)).dump()));
     runtime::SimRunner* runner = &runner_;
     const std::string op = cmd.op;
     const json cid = cmd.id;

@@ -25,10 +25,16 @@ class DashboardProtocol : public WsProtocol {
   /// one serialization of the history between two publications, not one each.
   /// `lines`: the scenario op's lines by name, the server's (Api::lines()), not copied: it must
   /// outlive the protocol's message() calls, as the Api outlives the I/O that runs them; null: no
-  /// lines directory.
+  /// lines directory. `can_steer` false: a watch-only connection, whose commands are refused.
   DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<FrameList>& histories, const SnapshotMemo<FrameList>& binary_histories,
-                    StreamEncoding encoding = StreamEncoding::json, const codec::LineResolver* lines = nullptr)
-      : runner_(runner), histories_(histories), binary_histories_(binary_histories), encoding_(encoding), lines_(lines) {}
+                    StreamEncoding encoding = StreamEncoding::json, const codec::LineResolver* lines = nullptr,
+                    bool can_steer = true)
+      : runner_(runner),
+        histories_(histories),
+        binary_histories_(binary_histories),
+        encoding_(encoding),
+        lines_(lines),
+        can_steer_(can_steer) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -40,6 +46,7 @@ class DashboardProtocol : public WsProtocol {
   const SnapshotMemo<FrameList>& binary_histories_;
   const StreamEncoding encoding_;
   const codec::LineResolver* const lines_;  // the scenario op's lines by name (the server's lines directory)
+  const bool can_steer_;
   std::weak_ptr<WsPeer> peer_;
   /// The hello's last_event: the events up to it are the client's past (GET /api/events), not
   /// its stream. The broadcaster's next tick can still carry some of them, taken from the runner

@@ -177,6 +177,7 @@ void FoxgloveProtocol::set_parameters(const json& msg, WsOutput& out) {
   std::vector<std::string> names;
   for (const auto& [name, value] : body.items()) names.push_back(name);
   try {
+    if (!can_steer_) throw codec::CodecError("token", kWatchOnly);
     // The checks of POST /api/gains, against the settings as they are now; the simulation
     // checks again when it applies the update.
     runtime::RunnerCommand cmd = codec::gains_from_body(body, runner_.latest()->controller);

@@ -24,9 +24,11 @@ namespace hstsim::http {
 
 class FoxgloveProtocol : public WsProtocol {
  public:
-  /// `session_id` names this server process (a Foxglove client resets its state when it changes).
-  FoxgloveProtocol(runtime::SimRunner& runner, std::string session_id)
-      : runner_(runner), session_id_(std::move(session_id)) {}
+  /// `session_id` names the session (the root's: this server process; a Foxglove client resets
+  /// its state when it changes).
+  /// `can_steer` false: a watch-only connection, whose parameter changes are refused.
+  FoxgloveProtocol(runtime::SimRunner& runner, std::string session_id, bool can_steer = true)
+      : runner_(runner), session_id_(std::move(session_id)), can_steer_(can_steer) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -51,6 +53,7 @@ class FoxgloveProtocol : public WsProtocol {
 
   runtime::SimRunner& runner_;
   const std::string session_id_;
+  const bool can_steer_;
   std::weak_ptr<WsPeer> peer_;
   std::map<std::uint32_t, std::uint32_t> subscriptions_;  // subscription id -> channel id
   std::set<std::string> parameter_subscriptions_;

@@ -12,7 +12,9 @@
 #include "server/http/beast.hpp"
 #include "engine/runtime/thread_name.hpp"
 #include "server/http/listener.hpp"
+#include "server/http/session_registry.hpp"
 #include "server/http/stream_broadcaster.hpp"
+#include "server/http/tick_schedule.hpp"
 #include "server/http/websocket_session.hpp"
 
 namespace hstsim::http {
@@ -24,14 +26,41 @@ namespace hstsim::http {
 /// signal handler runs), and the I/O threads are joined exactly once, by the first thread that
 /// waits for them (run(), or stop() from outside the I/O threads); any other waiter blocks until
 /// that join is done. So run() and stop() on two threads never join the same thread twice.
+namespace {
+
+SessionOptions session_options(const ServerOptions& o, runtime::SimRunner* root) {
+  SessionOptions s;
+  s.max_sessions = o.max_sessions;
+  s.idle_timeout = o.session_idle_timeout;
+  s.broadcast_hz = o.broadcast_hz;
+  s.runner = o.session_runner;
+  if (o.session_scenario) {
+    s.initial = *o.session_scenario;
+  } else {
+    if (!root) throw std::invalid_argument("a server without a root session needs the scenario its sessions load");
+    runtime::RecordedSession loaded = root->loaded_session();
+    s.initial = {std::move(loaded.scenario), std::move(loaded.compare)};
+  }
+  return s;
+}
+
+/// This process, Unix ms at start: the root session's Foxglove serverInfo.sessionId.
+std::string process_session_id() {
+  return std::to_string(
+      std::chrono::duration_cast<std::chrono::milliseconds>(std::chrono::system_clock::now().time_since_epoch()).count());
+}
+
+}  // namespace
+
 struct HttpServer::Impl {
-  Impl(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions o)
+  Impl(runtime::SimRunner* root, SnapshotService* snapshots, ServerOptions o)
       : opt(std::move(o)),
         mount(opt.base_path),
         guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
-        api(runner, guard, metrics, files.get(), snapshots, mount, opt.lines_dir),
-        broadcaster(runner, runtime::WallClock::steady(), opt.broadcast_hz),
+        sessions(session_options(opt, root), opt.session_clock ? *opt.session_clock : runtime::WallClock::steady()),
+        api(sessions, guard, metrics, files.get(), snapshots, mount, opt.lines_dir),
+        ticks(runtime::WallClock::steady(), opt.broadcast_hz),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),
         signals(strand, SIGINT, SIGTERM),
@@ -41,7 +70,8 @@ struct HttpServer::Impl {
     limits.ws_write_timeout_s = opt.ws_write_timeout_s;
     limits.read_timeout_s = opt.read_timeout_s;
     limits.max_ws_message = opt.ws_max_message;
-    state = std::make_shared<ServerState>(runner, api, guard, metrics, limits, mount);
+    if (root) sessions.set_root(std::make_shared<LiveSession>(*root, process_session_id(), opt.broadcast_hz, sessions.clock()));
+    state = std::make_shared<ServerState>(sessions, api, guard, metrics, limits, mount);
     beast::error_code ec;
     const auto address = net::ip::make_address(opt.bind, ec);
     if (ec) throw std::runtime_error("--bind: \"" + opt.bind + "\" is not an IP address");
@@ -52,29 +82,37 @@ struct HttpServer::Impl {
     }
   }
 
-  /// One tick of the stream (stream_broadcaster.hpp), fanned out to the sessions.
+  /// One tick of every session's stream (stream_broadcaster.hpp), each fanned out to its clients;
+  /// about once a second, the idle sessions end.
   void broadcast() {
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
-    auto b = std::make_shared<const Broadcast>(broadcaster.tick(state->session_count(), wall_ms));
+    for (const std::shared_ptr<LiveSession>& s : sessions.all()) broadcast(*s, wall_ms);
+    if (++ticks_since_expiry >= static_cast<int>(opt.broadcast_hz)) {
+      ticks_since_expiry = 0;
+      sessions.expire();
+    }
+  }
+
+  void broadcast(LiveSession& session, double wall_ms) {
+    auto b = std::make_shared<const Broadcast>(session.broadcaster().tick(session.client_count(), wall_ms));
     if (!b->batch && b->events.empty() && !b->gains_changed) return;
-    // The sessions as they are once the tick has taken its events, not before: with several I/O
-    // threads, a session that registers (then reads its hello's last_event) while the tick is
+    // The clients as they are once the tick has taken its events, not before: with several I/O
+    // threads, a client that registers (then reads its hello's last_event) while the tick is
     // being made still gets the tick's events its hello did not count. One that registers later
     // counted them all; DashboardProtocol leaves out what a hello counted. So the list is copied
     // here, once per tick, and the listeners the tick is made for are only counted before.
-    const auto sessions = state->sessions();
     std::size_t n = 0;
-    for (const auto& w : sessions)
-      if (auto s = w.lock()) {
-        s->deliver(b);  // each session takes what its protocol sends
+    for (const auto& w : session.clients())
+      if (auto c = w.lock()) {
+        c->deliver(b);  // each client takes what its protocol sends
         ++n;
       }
     if (b->batch) metrics.ws_batch_sent(n);
   }
 
   void schedule_broadcast() {
-    broadcast_timer.expires_at(broadcaster.next_tick());
+    broadcast_timer.expires_at(ticks.next());
     broadcast_timer.async_wait([this](beast::error_code ec) {
       if (ec || state->stopping) return;
       broadcast();
@@ -90,8 +128,9 @@ struct HttpServer::Impl {
       beast::error_code ignored;
       signals.cancel(ignored);
     });
-    for (const auto& w : state->sessions())
-      if (auto s = w.lock()) s->close();
+    for (const std::shared_ptr<LiveSession>& session : sessions.all())
+      for (const auto& w : session->clients())
+        if (auto c = w.lock()) c->close();
     // Give close frames and in-flight answers a moment, then end the I/O threads.
     stop_timer.expires_after(std::chrono::milliseconds(opt.shutdown_grace_ms));
     stop_timer.async_wait([this](beast::error_code) { ioc.stop(); });
@@ -102,10 +141,12 @@ struct HttpServer::Impl {
   ServerMetrics metrics;
   RequestGuard guard;
   std::unique_ptr<StaticFiles> files;
-  // Before ioc, so destroyed after it: the sessions, owned by ioc's handlers and gone with them,
-  // refer to the Api (ServerState::api, each /ws protocol's lines).
+  // Before ioc, so destroyed after it: the connections, owned by ioc's handlers and gone with
+  // them, refer to the sessions and the Api (ServerState::api, each /ws protocol's lines).
+  SessionRegistry sessions;
   Api api;
-  StreamBroadcaster broadcaster;
+  TickSchedule ticks;
+  int ticks_since_expiry = 0;  // the broadcast strand
   net::io_context ioc;
   net::strand<net::io_context::executor_type> strand;
   net::steady_timer broadcast_timer;
@@ -141,6 +182,9 @@ struct HttpServer::Impl {
     std::vector<std::thread> mine = std::move(threads);
     lk.unlock();
     for (std::thread& t : mine) t.join();
+    // The created sessions' runners stop while the io_context still stands: a command they have
+    // not answered holds a connection of it.
+    sessions.end_all();
     lk.lock();
     joined = true;
     joined_cv.notify_all();
@@ -157,8 +201,8 @@ struct HttpServer::Impl {
   bool joined = false;   // and has finished it
 };
 
-HttpServer::HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions options)
-    : impl_(std::make_unique<Impl>(runner, snapshots, std::move(options))) {}
+HttpServer::HttpServer(runtime::SimRunner* root, SnapshotService* snapshots, ServerOptions options)
+    : impl_(std::make_unique<Impl>(root, snapshots, std::move(options))) {}
 
 HttpServer::~HttpServer() { stop(); }
 

@@ -1,14 +1,16 @@
 #pragma once
 // The server as the command line sees it: one port for the dashboard's files, the REST API and
-// /ws. Beast stays behind this header.
+// /ws, for the root session and every session created under /s/{id}/. Beast stays behind this
+// header.
 
+#include <chrono>
 #include <memory>
+#include <optional>
 #include <string>
 #include <vector>
 
-namespace hstsim::runtime {
-class SimRunner;
-}
+#include "engine/runtime/sim_runner.hpp"
+#include "engine/runtime/wall_clock.hpp"
 
 namespace hstsim::http {
 
@@ -29,13 +31,26 @@ struct ServerOptions {
   int read_timeout_s = 15;
   std::size_t ws_max_message = 1 << 20;  // bytes; larger WebSocket messages close with 1009
   int shutdown_grace_ms = 300;           // close frames and answers in flight get this long
+  // Sessions (POST /api/sessions): each its own run under /s/{id}/.
+  std::size_t max_sessions = 64;         // created sessions at once; beyond: 429
+  std::chrono::seconds session_idle_timeout{30 * 60};  // no client and no request: ended
+  runtime::RunnerOptions session_runner;  // a created session's runner
+  /// What a session created without a body loads; unset: what the root session had loaded when
+  /// the server started.
+  std::optional<runtime::LoadScenario> session_scenario;
+  /// The clock session idle times are measured on; null: the steady clock. Must outlive the server.
+  const runtime::WallClock* session_clock = nullptr;
 };
 
 class HttpServer {
  public:
   /// Binds at once; throws std::runtime_error with the address when it cannot, and
-  /// std::invalid_argument naming the option for a bad allowed host or base path.
-  HttpServer(runtime::SimRunner& runner, SnapshotService* snapshots, ServerOptions options);
+  /// std::invalid_argument naming the option for a bad allowed host or base path. `root`: the run
+  /// served at /api, /ws, /foxglove and / (the root session); null: none (--no-root-session),
+  /// and then options.session_scenario must be set.
+  HttpServer(runtime::SimRunner* root, SnapshotService* snapshots, ServerOptions options);
+  HttpServer(runtime::SimRunner& root, SnapshotService* snapshots, ServerOptions options)
+      : HttpServer(&root, snapshots, std::move(options)) {}
   ~HttpServer();
 
   int port() const;

@@ -88,6 +88,12 @@ void HttpSession::handle() {
     route_ = "outside base path";
     return send(std::move(*outside));
   }
+  Api::Entered entered = state_->api.enter_session(r);
+  if (entered.refusal) {
+    route_ = "unknown session";
+    return send(std::move(*entered.refusal));
+  }
+  const std::shared_ptr<LiveSession>& session = entered.session;
 
   if (r.path == "/ws" || r.path == "/foxglove") {
     // The same rules for both: Host above, then Origin and token. A client offering a Foxglove
@@ -104,15 +110,26 @@ void HttpSession::handle() {
     if (r.path == "/foxglove" && !foxglove)
       return reject(bhttp::status::bad_request, "Sec-WebSocket-Protocol",
                     "/foxglove speaks the Foxglove WebSocket protocol: offer foxglove.sdk.v1 or foxglove.websocket.v1");
+    if (!session) return reject(bhttp::status::not_found, "session", "this server has no root session: create one with POST /api/sessions");
     if (!state_->guard.origin_allowed(r))
       return reject(bhttp::status::forbidden, "Origin", "WebSocket connections from other origins are not allowed");
-    if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
+    // The root session: the operator's token, when set, for any connection. A created one: the
+    // id lets a client watch; its token (or the operator's) lets it steer; another token is refused.
+    bool can_steer = true;
+    if (session->is_root()) {
+      if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
+    } else {
+      const RequestGuard::Steer steer = state_->guard.steer(r, true, session->token());
+      if (steer == RequestGuard::Steer::wrong) return reject(bhttp::status::forbidden, "token", "that token does not steer this session");
+      can_steer = steer == RequestGuard::Steer::allowed;
+    }
+    session->touch();
     state_->metrics.request(route_, 101, 0.0);
     std::unique_ptr<WsProtocol> protocol;
-    if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(state_->runner, state_->session_id);
-    else protocol = std::make_unique<DashboardProtocol>(state_->runner, state_->histories, state_->binary_histories, encoding,
-                                                   &state_->api.lines());
-    std::make_shared<WebSocketSession>(std::move(socket_), state_, std::move(protocol), subprotocol)->run(std::move(req_));
+    if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(session->runner(), session->foxglove_id(), can_steer);
+    else protocol = std::make_unique<DashboardProtocol>(session->runner(), session->histories, session->binary_histories, encoding,
+                                                   &state_->api.lines(), can_steer);
+    std::make_shared<WebSocketSession>(std::move(socket_), state_, session, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }
 
@@ -120,7 +137,7 @@ void HttpSession::handle() {
   route_ = routed.label;
   r.body = std::move(req_.body());
   auto self = shared_from_this();
-  state_->api.handle(r, routed, [self](HttpResponse response) {
+  state_->api.handle(r, routed, session, [self](HttpResponse response) {
     // The answer may come from the simulation or render thread: back onto this session's strand
     // (a handler answering at once is on it already, and sends without a detour).
     net::dispatch(self->socket_.get_executor(),

@@ -2,6 +2,7 @@
 
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/session_registry.hpp"
 #include "server/http/server_metrics.hpp"
 
 namespace hstsim::http {
@@ -11,7 +12,7 @@ void get_openapi(const ApiContext& ctx, const ApiCall&, const Respond& respond) 
 }
 
 void get_metrics(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
-  respond({200, "text/plain; version=0.0.4; charset=utf-8", ctx.metrics.scrape(ctx.runner.stats()), {}});
+  respond({200, "text/plain; version=0.0.4; charset=utf-8", ctx.metrics.scrape(ctx.runner.stats(), ctx.sessions ? ctx.sessions->counts() : SessionCounts{}), {}});
 }
 
 }  // namespace hstsim::http

@@ -1,6 +1,7 @@
 #include "server/http/request_guard.hpp"
 
 #include <algorithm>
+#include <array>
 #include <cctype>
 #include <stdexcept>
 
@@ -74,7 +75,7 @@ std::string with_port(const Authority& a, const std::string& scheme) {
 }
 
 /// Compares in constant time for equal lengths, so the token does not leak through timing.
-bool same_secret(const std::string& a, const std::string& b) {
+bool same_secret(std::string_view a, std::string_view b) {
   if (a.size() != b.size()) return false;
   unsigned char diff = 0;
   for (std::size_t i = 0; i < a.size(); ++i) diff |= static_cast<unsigned char>(a[i] ^ b[i]);
@@ -130,18 +131,36 @@ bool RequestGuard::origin_allowed(const HttpRequest& req) const {
   return false;
 }
 
-bool RequestGuard::token_ok(const HttpRequest& req, bool allow_query) const {
-  if (opt_.token.empty()) return true;
+namespace {
+
+/// The tokens a request offers: its bearer token, and ?token= when `allow_query` (empty: none).
+std::array<std::string, 2> offered_tokens(const HttpRequest& req, bool allow_query) {
+  std::array<std::string, 2> out;
   const std::string auth = req.header("authorization");
   const std::string prefix = "Bearer ";
-  if (auth.size() > prefix.size() && auth.compare(0, prefix.size(), prefix) == 0 &&
-      same_secret(auth.substr(prefix.size()), opt_.token))
-    return true;
-  if (allow_query) {
-    auto it = req.query.find("token");
-    if (it != req.query.end() && same_secret(it->second, opt_.token)) return true;
-  }
+  if (auth.size() > prefix.size() && auth.compare(0, prefix.size(), prefix) == 0) out[0] = auth.substr(prefix.size());
+  if (allow_query)
+    if (auto it = req.query.find("token"); it != req.query.end()) out[1] = it->second;
+  return out;
+}
+
+}  // namespace
+
+bool RequestGuard::token_ok(const HttpRequest& req, bool allow_query) const {
+  if (opt_.token.empty()) return true;
+  for (const std::string& t : offered_tokens(req, allow_query))
+    if (!t.empty() && same_secret(t, opt_.token)) return true;
   return false;
+}
+
+RequestGuard::Steer RequestGuard::steer(const HttpRequest& req, bool allow_query, std::string_view session_token) const {
+  bool offered = false;
+  for (const std::string& t : offered_tokens(req, allow_query)) {
+    if (t.empty()) continue;
+    offered = true;
+    if (same_secret(t, session_token) || (!opt_.token.empty() && same_secret(t, opt_.token))) return Steer::allowed;
+  }
+  return offered ? Steer::wrong : Steer::missing;
 }
 
 }  // namespace hstsim::http

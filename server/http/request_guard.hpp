@@ -5,6 +5,7 @@
 // REST and /ws.
 
 #include <string>
+#include <string_view>
 #include <vector>
 
 #include "server/http/http_types.hpp"
@@ -36,6 +37,12 @@ class RequestGuard {
   bool origin_allowed(const HttpRequest& req) const;
   /// With a token configured: "Authorization: Bearer T", or ?token=T when `allow_query`.
   bool token_ok(const HttpRequest& req, bool allow_query) const;
+  /// Who may steer a created session: its own token or the operator's (--token). `missing`: the
+  /// request offers none (401); `wrong`: it offers another (403).
+  enum class Steer { allowed, missing, wrong };
+  Steer steer(const HttpRequest& req, bool allow_query, std::string_view session_token) const;
+  /// The operator's right: --token is set and the request offers it.
+  bool is_operator(const HttpRequest& req) const { return token_required() && token_ok(req, false); }
   bool token_required() const { return !opt_.token.empty(); }
 
  private:

@@ -72,6 +72,9 @@ const RouteTable& api_routes() {
       {"GET", "/api/events", get_events},
       {"GET", "/api/openapi.json", get_openapi},
       {"GET", "/metrics", get_metrics},
+      {"GET", "/api/sessions", nullptr, false, get_sessions},
+      {"POST", "/api/sessions", nullptr, false, post_sessions},
+      {"DELETE", "/api/sessions/{id}", nullptr, false, delete_session},
   });
   return table;
 }

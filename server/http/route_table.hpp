@@ -15,8 +15,9 @@ namespace hstsim::http {
 struct Route {
   const char* method;   // "GET", "POST", "DELETE"
   const char* pattern;  // "/api/state", "/api/faults/{id}"
-  ApiHandler handler;
+  ApiHandler handler;   // a session's endpoint (null for the server's own)
   bool json_body = false;  // the body must be application/json; parsed before the handler runs
+  SessionsHandler server_handler = nullptr;  // the server's own endpoint (/api/sessions), no session
 };
 
 /// Where a request lands in the table. The views point into the table, which lives as long as

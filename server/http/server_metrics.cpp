@@ -9,6 +9,8 @@
 
 #include <vector>
 
+#include "server/http/session_registry.hpp"
+
 #include "engine/runtime/sim_runner.hpp"
 
 namespace hstsim::http {
@@ -50,6 +52,17 @@ std::vector<MetricFamily> runner_families(const runtime::RunnerStats& s) {
       sampled("hstsim_history_bytes", "Memory held by the history store", MetricType::Gauge, count(s.history_bytes)),
   };
 }
+/// The sessions clients created (POST /api/sessions), the root session aside.
+std::vector<MetricFamily> session_families(const SessionCounts& n) {
+  auto count = [](std::uint64_t v) { return static_cast<double>(v); };
+  return {
+      sampled("hstsim_sessions_open", "Sessions clients created that are open now", MetricType::Gauge, count(n.open)),
+      sampled("hstsim_sessions_created_total", "Sessions created", MetricType::Counter, count(n.created)),
+      sampled("hstsim_sessions_expired_total", "Sessions ended for being idle", MetricType::Counter, count(n.expired)),
+      sampled("hstsim_sessions_refused_total", "Session creations refused at the cap", MetricType::Counter, count(n.refused)),
+  };
+}
+
 }  // namespace
 
 ServerMetrics::ServerMetrics() : registry_(std::make_shared<Registry>()) {
@@ -101,9 +114,10 @@ void ServerMetrics::render(bool ok, double seconds) {
   if (ok) render_seconds_->Observe(seconds);
 }
 
-std::string ServerMetrics::scrape(const runtime::RunnerStats& s) {
+std::string ServerMetrics::scrape(const runtime::RunnerStats& s, const SessionCounts& sessions) {
   std::vector<MetricFamily> families = registry_->Collect();
   for (MetricFamily& f : runner_families(s)) families.push_back(std::move(f));
+  for (MetricFamily& f : session_families(sessions)) families.push_back(std::move(f));
   return TextSerializer().Serialize(families);
 }
 

@@ -1,21 +1,16 @@
 #pragma once
-// What every session shares: the runner, the API, the guard, the metrics, and the set of open
-// WebSocket sessions the broadcaster fans out to. Sessions register on open and leave on close;
-// the broadcaster copies weak pointers under the mutex and sends after releasing it.
+// What every connection shares: the API, the sessions, the guard, the metrics, the limits. Each
+// session keeps the WebSocket clients watching it (LiveSession), which the broadcaster fans out to.
 
 #include <atomic>
-#include <chrono>
 #include <memory>
-#include <mutex>
 #include <string>
-#include <vector>
 
-#include "engine/runtime/sim_runner.hpp"
 #include "server/http/api.hpp"
 #include "server/http/base_path.hpp"
 #include "server/http/request_guard.hpp"
 #include "server/http/server_metrics.hpp"
-#include "server/http/snapshot_memo.hpp"
+#include "server/http/session_registry.hpp"
 
 namespace hstsim::http {
 
@@ -36,37 +31,20 @@ struct SessionLimits {
 
 class ServerState {
  public:
-  ServerState(runtime::SimRunner& runner_in, Api& api_in, RequestGuard& guard_in, ServerMetrics& metrics_in,
+  ServerState(SessionRegistry& sessions_in, Api& api_in, RequestGuard& guard_in, ServerMetrics& metrics_in,
               SessionLimits limits_in, BasePath base_path_in = BasePath())
-      : runner(runner_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in),
-        base_path(std::move(base_path_in)),
-        session_id(std::to_string(std::chrono::duration_cast<std::chrono::milliseconds>(
-            std::chrono::system_clock::now().time_since_epoch()).count())) {}
+      : sessions(sessions_in), api(api_in), guard(guard_in), metrics(metrics_in), limits(limits_in),
+        base_path(std::move(base_path_in)) {}
 
-  runtime::SimRunner& runner;
+  SessionRegistry& sessions;
   Api& api;
   RequestGuard& guard;
   ServerMetrics& metrics;
   const SessionLimits limits;
   const BasePath base_path;  // where a proxy mounts the server; "/" without one
-  const std::string session_id;  // this process (Unix ms at start): Foxglove's serverInfo.sessionId
-
-  // Any thread.
-  void join(const std::shared_ptr<WebSocketSession>& s);
-  void leave(WebSocketSession* s);
-  std::vector<std::weak_ptr<WebSocketSession>> sessions() const;
-  /// How many are registered, without copying the list.
-  std::size_t session_count() const;
-
-  SnapshotMemo<FrameList> histories;        // the /ws history messages (one per compared run) per published snapshot (DashboardProtocol)
-  SnapshotMemo<FrameList> binary_histories;  // the same history in the compact encoding's parts
 
   std::atomic<std::size_t> connections{0};  // TCP connections open (HTTP and WebSocket)
   std::atomic<bool> stopping{false};
-
- private:
-  mutable std::mutex mu_;
-  std::vector<std::pair<WebSocketSession*, std::weak_ptr<WebSocketSession>>> sessions_;
 };
 
 }  // namespace hstsim::http

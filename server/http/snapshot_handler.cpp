@@ -7,6 +7,7 @@
 #include "server/codec/json_reader.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/live_session.hpp"
 #include "server/http/server_metrics.hpp"
 #include "server/render/track_panels.hpp"
 
@@ -42,7 +43,8 @@ SnapshotService::Request read_request(const HttpRequest& req) {
 }  // namespace
 
 void get_snapshot(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  const SnapshotService::Request sr = read_request(call.req);
+  SnapshotService::Request sr = read_request(call.req);
+  sr.runner = std::shared_ptr<const runtime::SimRunner>(ctx.session, &ctx.session->runner());  // held while it draws
   if (!ctx.snapshots) return respond(error_response(503, "", "no renderer is available in this server"));
   ServerMetrics* metrics = &ctx.metrics;
   const auto t0 = Clock::now();

@@ -7,18 +7,7 @@
 namespace hstsim::http {
 
 StreamBroadcaster::StreamBroadcaster(runtime::SimRunner& runner, const runtime::WallClock& clock, double hz)
-    : runner_(runner),
-      clock_(clock),
-      period_(std::chrono::duration_cast<runtime::WallClock::duration>(std::chrono::duration<double>(1.0 / hz))),
-      due_(clock.now()),
-      last_event_(runner.last_event_seq()) {}
-
-runtime::WallClock::time_point StreamBroadcaster::next_tick() {
-  const auto now = clock_.now();
-  due_ += period_;
-  if (due_ + period_ < now) due_ = now;
-  return due_;
-}
+    : runner_(runner), schedule_(clock, hz), last_event_(runner.last_event_seq()) {}
 
 namespace {
 

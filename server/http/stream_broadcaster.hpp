@@ -11,6 +11,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "engine/runtime/wall_clock.hpp"
+#include "server/http/tick_schedule.hpp"
 
 namespace hstsim::http {
 
@@ -59,7 +60,7 @@ class StreamBroadcaster {
   /// When the next tick is due: one period after the previous one was due, so that the rate
   /// holds whatever a tick costs; if the server fell more than a period behind, now (late ticks
   /// are dropped, not sent in a burst).
-  runtime::WallClock::time_point next_tick();
+  runtime::WallClock::time_point next_tick() { return schedule_.next(); }
   /// One tick for `listeners` sessions, at Unix time `wall_ms` (the batch's "wall"). The runner's
   /// stream is taken even when nobody listens, so that a dashboard joining later gets the recent
   /// history (in its hello), not a backlog. A batch goes out when there are new samples or a new
@@ -69,9 +70,7 @@ class StreamBroadcaster {
 
  private:
   runtime::SimRunner& runner_;
-  const runtime::WallClock& clock_;
-  const runtime::WallClock::duration period_;
-  runtime::WallClock::time_point due_{};
+  TickSchedule schedule_;
   std::uint64_t last_version_ = 0;
   std::uint64_t sent_batches_ = 0;
   std::uint64_t last_event_ = 0;

@@ -4,10 +4,11 @@
 
 namespace hstsim::http {
 
-WebSocketSession::WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerState> state,
+WebSocketSession::WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerState> state, std::shared_ptr<LiveSession> session,
                                    std::unique_ptr<WsProtocol> protocol, std::string subprotocol)
     : ws_(std::move(socket)),
       state_(std::move(state)),
+      session_(std::move(session)),
       protocol_(std::move(protocol)),
       subprotocol_(std::move(subprotocol)),
       write_deadline_(ws_.get_executor()) {
@@ -15,7 +16,7 @@ WebSocketSession::WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerS
 }
 
 WebSocketSession::~WebSocketSession() {
-  state_->leave(this);
+  session_->leave(this);
   --state_->connections;
   if (open_) state_->metrics.ws_closed();
 }
@@ -52,7 +53,7 @@ void WebSocketSession::on_accept(beast::error_code ec) {
   if (ec) return;
   open_ = true;
   state_->metrics.ws_opened();
-  state_->join(shared_from_this());
+  session_->join(shared_from_this());
   WsOutput out;
   protocol_->open(weak_from_this(), out);
   flush(out);
@@ -180,7 +181,7 @@ void WebSocketSession::fail() {
 }
 
 void WebSocketSession::stop_sending() {
-  state_->leave(this);
+  session_->leave(this);
   control_.clear();
   control_bytes_ = 0;
   stream_.clear();

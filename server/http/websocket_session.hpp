@@ -74,19 +74,19 @@ void async_teardown(beast::role_type role, WsTransport& stream, Handler&& handle
   net::async_compose<Handler, void(beast::error_code)>(detail::WsDrain{stream, role}, handler, stream);
 }
 
-class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebSocketSession> {
+class WebSocketSession : public WsPeer, public StreamClient, public std::enable_shared_from_this<WebSocketSession> {
  public:
-  /// `subprotocol`: the Sec-WebSocket-Protocol to answer with ("" for none).
-  WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerState> state, std::unique_ptr<WsProtocol> protocol,
-                   std::string subprotocol = "");
+  /// Watches `session`; `subprotocol`: the Sec-WebSocket-Protocol to answer with ("" for none).
+  WebSocketSession(tcp::socket&& socket, std::shared_ptr<ServerState> state, std::shared_ptr<LiveSession> session,
+                   std::unique_ptr<WsProtocol> protocol, std::string subprotocol = "");
   ~WebSocketSession() override;
 
   void run(bhttp::request<bhttp::string_body> upgrade);
 
   // Any thread: they post onto the session's strand.
   void send_control(WsFrame frame) override;
-  void deliver(std::shared_ptr<const Broadcast> tick);
-  void close();
+  void deliver(std::shared_ptr<const Broadcast> tick) override;
+  void close() override;
 
  private:
   void on_accept(beast::error_code ec);
@@ -101,6 +101,7 @@ class WebSocketSession : public WsPeer, public std::enable_shared_from_this<WebS
 
   websocket::stream<WsTransport> ws_;
   std::shared_ptr<ServerState> state_;
+  const std::shared_ptr<LiveSession> session_;  // held: its protocol refers to its runner
   std::unique_ptr<WsProtocol> protocol_;  // strand only
   const std::string subprotocol_;
   beast::flat_buffer buffer_;

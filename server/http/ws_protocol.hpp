@@ -37,6 +37,10 @@ struct WsOutput {
 
 /// The connection as a protocol sees it, for answers that come later (a command's result from
 /// the simulation thread). Any thread.
+/// Why a watch-only connection's command is refused (the dashboard's and Foxglove's alike).
+inline constexpr const char* kWatchOnly =
+    "this connection only watches the session: connect with its token (?token=) to steer it";
+
 class WsPeer {
  public:
   virtual ~WsPeer() = default;

@@ -6,6 +6,7 @@
 #include <deque>
 #include <limits>
 #include <mutex>
+#include <stdexcept>
 #include <thread>
 
 #include "engine/runtime/thread_name.hpp"
@@ -82,7 +83,7 @@ class RenderThreadService : public http::SnapshotService {
   static constexpr std::size_t kQueue = 4;
 
   /// Starts the render thread, which creates the context without holding up the server's start.
-  explicit RenderThreadService(runtime::SimRunner& runner) : runner_(runner) {
+  explicit RenderThreadService(const runtime::SimRunner* runner) : runner_(runner) {
     thread_ = std::thread([this] {
       runtime::name_this_thread("hstsim-render");
       std::string backend, failure;
@@ -156,7 +157,9 @@ class RenderThreadService : public http::SnapshotService {
 
   std::vector<std::uint8_t> draw(const Request& r) {
     double from = r.from, to = r.to;
-    const render::TrackColumns cols = history_track_columns(runner_, from, to, r.width);
+    const runtime::SimRunner* runner = r.runner ? r.runner.get() : runner_;
+    if (!runner) throw std::invalid_argument("the render asked for names no run");
+    const render::TrackColumns cols = history_track_columns(*runner, from, to, r.width);
     std::string panels;
     for (const std::string& p : r.panels) panels += (panels.empty() ? "" : ",") + p;
     const render::Figure fig = render::build_track_figure(cols, render::parse_track_panels(panels), from, to);
@@ -167,7 +170,7 @@ class RenderThreadService : public http::SnapshotService {
     return renderer_->render_png(fig, opt);
   }
 
-  runtime::SimRunner& runner_;
+  const runtime::SimRunner* const runner_;  // a request's own runner comes first; may be null
   std::unique_ptr<render::Renderer> renderer_;  // render thread only
   mutable std::mutex mu_;
   std::string backend_ = "starting";  // guarded by mu_
@@ -180,7 +183,7 @@ class RenderThreadService : public http::SnapshotService {
 
 }  // namespace
 
-std::unique_ptr<http::SnapshotService> make_render_service(runtime::SimRunner& runner) {
+std::unique_ptr<http::SnapshotService> make_render_service(const runtime::SimRunner* runner) {
   return std::make_unique<RenderThreadService>(runner);
 }
 

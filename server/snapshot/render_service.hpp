@@ -18,8 +18,12 @@ namespace hstsim::snapshot {
 /// runs named as loaded and marked when they diverged.
 render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px);
 
-/// The render service for `hstsim serve`. Its thread creates the GL context in the background;
-/// if no back end works, renders fail with the reason (500) and /api/health says "none".
-std::unique_ptr<http::SnapshotService> make_render_service(runtime::SimRunner& runner);
+/// The render service for `hstsim serve`, one for every session. Its thread creates the GL context
+/// in the background; if no back end works, renders fail with the reason (500) and /api/health
+/// says "none". A request draws its own runner (Request::runner), else `runner` (may be null).
+std::unique_ptr<http::SnapshotService> make_render_service(const runtime::SimRunner* runner = nullptr);
+inline std::unique_ptr<http::SnapshotService> make_render_service(const runtime::SimRunner& runner) {
+  return make_render_service(&runner);
+}
 
 }  // namespace hstsim::snapshot

@@ -28,10 +28,18 @@ struct World {
     std::ofstream(root / "index.html") << "<!doctype html>";
     std::ofstream(root / "js" / "app.js") << "1";
     files = std::make_unique<http::StaticFiles>(root);
-    api = std::make_unique<http::Api>(runner, guard, metrics, files.get(), nullptr);
+    sessions.set_root(std::make_shared<http::LiveSession>(runner, "fuzz", 30.0, runtime::WallClock::steady()));
+    api = std::make_unique<http::Api>(sessions, guard, metrics, files.get(), nullptr);
+  }
+  static http::SessionOptions session_options() {
+    http::SessionOptions o;
+    o.max_sessions = 4;  // a few created by the inputs, then refused: creation and the cap get fuzzed
+    o.initial = {codec::load_scenario("paper-case1"), {}};
+    return o;
   }
   std::filesystem::path root;
   runtime::SimRunner runner;
+  http::SessionRegistry sessions{session_options(), runtime::WallClock::steady()};
   http::RequestGuard guard;
   http::ServerMetrics metrics;
   std::unique_ptr<http::StaticFiles> files;
@@ -67,7 +75,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   static const http::BasePath mount("/hstsim/");
   if (req.path.rfind("/hstsim", 0) == 0 && mount.enter(req)) return 0;
   // Commands answer later, from the runner's thread: the callback captures nothing of this frame.
-  world->api->handle(req, [](http::HttpResponse r) {
+  world->api->handle(std::move(req), [](http::HttpResponse r) {
     if (r.status < 100 || r.status > 599) std::abort();
   });
   return 0;

@@ -1,0 +1,234 @@
+// Sessions over real sockets: POST /api/sessions makes a run of one's own under /s/{id}/, which
+// no other session's commands touch; its id lets anyone watch it, its token (or the operator's)
+// lets one steer it; the cap refuses with 429 and changes nothing; DELETE ends one; the root
+// session at /api is the server without sessions. And the registry's idle expiry on a synthetic
+// clock.
+
+#include <gtest/gtest.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <thread>
+
+#include "manual_clock.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/http/session_registry.hpp"
+#include "server_fixture.hpp"
+
+namespace hstsim::testing_client {
+namespace {
+
+using nlohmann::json;
+using namespace std::chrono_literals;
+
+class Sessions : public ServerFixture {
+ protected:
+  struct Created {
+    std::string id, token;
+    json body;
+  };
+  Created create(const json& body = nullptr, int expected = 201) {
+    const Reply r = body.is_null() ? request(port_, "POST", "/api/sessions") : post("/api/sessions", body);
+    EXPECT_EQ(r.status, expected) << r.body;
+    const json j = json::parse(r.body, nullptr, false);
+    if (r.status != 201) return {"", "", j};
+    return {j["id"], j["token"], j};
+  }
+  static std::map<std::string, std::string> bearer(const std::string& token) { return {{"Authorization", "Bearer " + token}}; }
+  Reply steer(const Created& s, const std::string& path, const json& body, const std::string& token) {
+    return request(port_, "POST", "/s/" + s.id + path, body.dump(), bearer(token));
+  }
+  json state(const std::string& prefix) { return get_json(prefix + "/api/state"); }
+  /// Sends a 5-step control command with `id` and returns its answer (ack or error; null if none
+  /// came), passing over the stream's messages.
+  static json step_over(WsClient& c, int id) {
+    c.send(json{{"type", "command"}, {"op", "control"}, {"action", "step"}, {"steps", 5}, {"id", id}}.dump());
+    for (int i = 0; i < 200; ++i) {
+      const auto msg = c.recv(2s);
+      if (!msg) break;
+      const json j = json::parse(*msg, nullptr, false);
+      if (j.is_object() && j.contains("id") && j["id"] == id) return j;
+    }
+    return nullptr;
+  }
+};
+
+TEST_F(Sessions, ACreatedSessionIsARunOfItsOwnThatNoOtherCommandTouches) {
+  start();
+  const Created a = create(), b = create({{"preset", "paper-case1"}});
+  ASSERT_EQ(a.id.size(), 32u);
+  ASSERT_EQ(a.token.size(), 64u);
+  EXPECT_NE(a.id, b.id);
+  EXPECT_EQ(a.body["links"]["dashboard"], "/s/" + a.id + "/");
+  EXPECT_EQ(state("/s/" + a.id)["scenario"], "paper-case2") << "no body: the server's scenario";
+  EXPECT_EQ(state("/s/" + b.id)["scenario"], "paper-case1");
+
+  // Steps, a fault, a gain change and a speed in a; a reset in b; nothing of it in the root.
+  ASSERT_EQ(steer(a, "/api/control", {{"action", "step"}, {"steps", 3000}}, a.token).status, 200);
+  ASSERT_EQ(steer(a, "/api/faults", {{"motor", 4}, {"effectiveness", 0.5}}, a.token).status, 201);
+  ASSERT_EQ(steer(a, "/api/gains", {{"r2", 2.5}}, a.token).status, 200);
+  ASSERT_EQ(steer(a, "/api/speed", {{"factor", 50}}, a.token).status, 200);
+  ASSERT_EQ(steer(b, "/api/control", {{"action", "step"}, {"steps", 700}}, b.token).status, 200);
+  ASSERT_EQ(steer(b, "/api/control", {{"action", "reset"}}, b.token).status, 200);
+  const json sa = state("/s/" + a.id), sb = state("/s/" + b.id), root = state("");
+  EXPECT_EQ(sa["steps"], 3000);
+  EXPECT_EQ(sa["speed"], 50);
+  EXPECT_EQ(sb["steps"], 0);
+  EXPECT_EQ(root["steps"], 0);
+  EXPECT_EQ(root["speed"], 1);
+  EXPECT_EQ(root["gains"], get_json("/api/gains")) << "the root's gains";
+  EXPECT_NE(get_json("/s/" + a.id + "/api/gains")["r2"], get_json("/api/gains")["r2"]);
+  const json root_faults = get_json("/api/faults"), a_faults = get_json("/s/" + a.id + "/api/faults");
+  EXPECT_EQ(a_faults.size(), root_faults.size() + 1) << a_faults.dump();
+
+  // Its export is its own, and the commands a steered are in it.
+  const json exported = get_json("/s/" + a.id + "/api/session/scenario");
+  EXPECT_EQ(exported["schedule"].size(), get_json("/api/session/scenario")["schedule"].size() + 2)
+      << "the fault and the gain change, at their times";
+  // The root's dashboard files are every session's.
+  EXPECT_EQ(request(port_, "GET", "/s/" + a.id + "/").status, 200);
+  EXPECT_EQ(request(port_, "GET", "/s/" + a.id + "/js/app.js").body, "console.log('hi');");
+  const Reply bare = request(port_, "GET", "/s/" + a.id + "?x=1");
+  EXPECT_EQ(bare.status, 308);
+  EXPECT_EQ(bare.headers.at("location"), "/s/" + a.id + "/?x=1");
+}
+
+TEST_F(Sessions, TheIdWatchesTheTokenSteersAndAnotherTokenIsRefused) {
+  http::ServerOptions o = options();
+  o.token = "operator-secret";
+  start(o);
+  const Created a = create(), b = create();
+  const std::string p = "/s/" + a.id;
+  const json before = state(p);
+  // Reads need only the id.
+  EXPECT_EQ(request(port_, "GET", p + "/api/trace?max_points=10").status, 200);
+  // No token: 401; b's token: 403; a wrong one: 403; nothing changed.
+  const json step = {{"action", "step"}, {"steps", 10}};
+  const Reply none = post(p + "/api/control", step);
+  EXPECT_EQ(none.status, 401) << none.body;
+  EXPECT_EQ(none.headers.at("www-authenticate"), "Bearer");
+  EXPECT_EQ(steer(a, "/api/control", step, b.token).status, 403);
+  EXPECT_EQ(steer(a, "/api/control", step, "0000").status, 403);
+  EXPECT_EQ(request(port_, "DELETE", "/api/sessions/" + a.id, "", bearer(b.token)).status, 403);
+  EXPECT_EQ(state(p)["steps"], before["steps"]);
+  // Its token and the operator's steer it; a's token does not steer the root.
+  EXPECT_EQ(steer(a, "/api/control", step, a.token).status, 200);
+  EXPECT_EQ(steer(a, "/api/control", step, "operator-secret").status, 200);
+  EXPECT_EQ(state(p)["steps"], 20);
+  EXPECT_EQ(request(port_, "POST", "/api/control", step.dump(), bearer(a.token)).status, 401);
+
+  // The list is the operator's: none 401, a session's token 403; it holds both sessions.
+  EXPECT_EQ(request(port_, "GET", "/api/sessions").status, 401);
+  EXPECT_EQ(request(port_, "GET", "/api/sessions", "", bearer(a.token)).status, 403);
+  const Reply list = request(port_, "GET", "/api/sessions", "", bearer("operator-secret"));
+  ASSERT_EQ(list.status, 200);
+  const json l = json::parse(list.body);
+  ASSERT_EQ(l["sessions"].size(), 2u);
+  EXPECT_EQ(l["sessions"][0]["id"], a.id);
+  EXPECT_FALSE(l["sessions"][0].contains("token")) << "a token is told once, to its creator";
+  // Neither ids nor tokens reach the metrics.
+  const Reply m = request(port_, "GET", "/metrics");
+  EXPECT_EQ(m.body.find(a.id), std::string::npos);
+  EXPECT_EQ(m.body.find(a.token), std::string::npos);
+  EXPECT_EQ(metric("hstsim_sessions_open"), 2.0);
+  EXPECT_EQ(metric("hstsim_sessions_created_total"), 2.0);
+
+  // Its WebSocket: the id watches (commands refused), the token steers, another token is refused.
+  {
+    WsClient watch(port_, p + "/ws");
+    ASSERT_TRUE(watch.connected());
+    const json refused = step_over(watch, 7);
+    EXPECT_EQ(refused.value("type", ""), "error") << refused.dump();
+    EXPECT_EQ(refused["error"]["field"], "token") << "a watch-only connection's command is refused naming the token";
+    WsClient other(port_, p + "/ws?token=" + b.token);
+    EXPECT_FALSE(other.connected());
+    EXPECT_EQ(other.refusal_status(), 403);
+    WsClient own(port_, p + "/ws?token=" + a.token);
+    ASSERT_TRUE(own.connected());
+    EXPECT_EQ(step_over(own, 8).value("type", ""), "ack");
+  }
+  EXPECT_EQ(state(p)["steps"], 25);
+  EXPECT_EQ(state("")["steps"], 0) << "the root session took none of it";
+}
+
+TEST_F(Sessions, TheCapRefusesWith429AndDeleteEndsASession) {
+  http::ServerOptions o = options();
+  o.max_sessions = 2;
+  start(o);
+  const Created a = create(), b = create();
+  const Created refused = create(nullptr, 429);
+  const Reply again = request(port_, "POST", "/api/sessions");
+  EXPECT_EQ(again.status, 429);
+  EXPECT_FALSE(again.headers.count("retry-after") == 0 || again.headers.at("retry-after").empty());
+  EXPECT_NE(again.body.find("2"), std::string::npos) << again.body;
+  EXPECT_EQ(metric("hstsim_sessions_refused_total"), 2.0);
+  // A bad body is refused, naming the field, and creates nothing.
+  ASSERT_EQ(request(port_, "DELETE", "/api/sessions/" + b.id, "", bearer(b.token)).status, 200);
+  const Reply bad = post("/api/sessions", {{"preset", "paper-case9"}});
+  EXPECT_EQ(bad.status, 400) << bad.body;
+  EXPECT_NE(bad.body.find("preset"), std::string::npos);
+  EXPECT_EQ(metric("hstsim_sessions_open"), 1.0);
+  // Ended: its paths answer 404, its WebSocket is refused; the other session goes on.
+  EXPECT_EQ(request(port_, "GET", "/s/" + b.id + "/api/state").status, 404);
+  EXPECT_EQ(request(port_, "DELETE", "/api/sessions/" + b.id, "", bearer(b.token)).status, 404);
+  WsClient gone(port_, "/s/" + b.id + "/ws");
+  EXPECT_FALSE(gone.connected());
+  EXPECT_EQ(gone.refusal_status(), 404);
+  EXPECT_EQ(request(port_, "GET", "/s/" + a.id + "/api/state").status, 200);
+  const Created c = create();
+  EXPECT_EQ(c.id.size(), 32u) << "a place is free again";
+  // The server's endpoints are not inside a session.
+  EXPECT_EQ(request(port_, "GET", "/s/" + a.id + "/api/sessions").status, 404);
+}
+
+TEST_F(Sessions, DeletingASessionClosesItsClients) {
+  start();
+  const Created a = create();
+  WsClient c(port_, "/s/" + a.id + "/ws");
+  ASSERT_TRUE(c.connected());
+  ASSERT_TRUE(c.recv(2s).has_value()) << "the hello";
+  ASSERT_EQ(request(port_, "DELETE", "/api/sessions/" + a.id, "", bearer(a.token)).status, 200);
+  const auto end = std::chrono::steady_clock::now() + 10s;
+  while (c.recv(1s) && std::chrono::steady_clock::now() < end) {
+  }
+  EXPECT_EQ(c.close_code(), 1001) << "going away";
+}
+
+TEST(SessionRegistry, AnIdleSessionExpiresOnTheClockOneWithAClientDoesNot) {
+  runtime::testing::ManualClock clock;
+  http::SessionOptions o;
+  o.idle_timeout = std::chrono::seconds(60);
+  o.initial = {codec::load_scenario("paper-case1"), {}};
+  http::SessionRegistry reg(o, clock);
+  const auto idle = reg.create(o.initial), watched = reg.create(o.initial);
+  ASSERT_TRUE(idle && watched);
+  struct Client final : http::StreamClient {
+    void deliver(std::shared_ptr<const http::Broadcast>) override {}
+    void close() override { closed = true; }
+    bool closed = false;
+  };
+  auto client = std::make_shared<Client>();
+  watched->join(client);
+  clock.advance(std::chrono::seconds(59));
+  EXPECT_EQ(reg.expire(), 0u);
+  idle->touch();  // a request: its idle time starts again
+  clock.advance(std::chrono::seconds(59));
+  EXPECT_EQ(reg.expire(), 0u);
+  clock.advance(std::chrono::seconds(1));
+  EXPECT_EQ(reg.expire(), 1u);
+  EXPECT_EQ(reg.find(idle->id()), nullptr);
+  EXPECT_NE(reg.find(watched->id()), nullptr) << "a client is connected";
+  watched->leave(client.get());  // idle from now
+  clock.advance(std::chrono::seconds(59));
+  EXPECT_EQ(reg.expire(), 0u);
+  clock.advance(std::chrono::seconds(1));
+  EXPECT_EQ(reg.expire(), 1u);
+  const http::SessionCounts n = reg.counts();
+  EXPECT_EQ(n.open, 0u);
+  EXPECT_EQ(n.created, 2u);
+  EXPECT_EQ(n.expired, 2u);
+  EXPECT_FALSE(idle->runner().submit(runtime::Control{})) << "an ended session's runner takes no command";
+}
+
+}  // namespace
+}  // namespace hstsim::testing_client
