@@ -31,3 +31,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 add_test(NAME dashboard_compare_runs
   COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.test.mjs ${PROJECT_SOURCE_DIR}/web)
 set_tests_properties(dashboard_compare_runs PROPERTIES TIMEOUT 30 LABELS web)
+
+# web/js/session.js alone in Node: which session an address names, its token kept by the browser,
+# steer or watch, the watch-only link, creating a session.
+add_test(NAME dashboard_session
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/session.test.mjs ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(dashboard_session PROPERTIES TIMEOUT 30 LABELS web)

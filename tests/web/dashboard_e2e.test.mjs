@@ -142,6 +142,7 @@ const problems = [];      // console errors, page errors, failed requests, HTTP 
 const external = [];      // requests that left the page's own origin
 const tracesAsked = [];   // the page's JSON /api/trace requests, as URLSearchParams
 let tolerateWsFailures = false; // while the server is down on purpose
+let navigating = false;          // while the page leaves on purpose: what it still had asked for is aborted
 
 /** Polls fn until it returns something truthy; on timeout fails with what the page shows. */
 async function waitFor(what, fn, timeout = 15000, every = 100) {
@@ -217,6 +218,7 @@ before(async () => {
     if (tolerateWsFailures) return;
     // A download the page hands to the browser is "aborted" for the page; it is not a failure.
     if (/\/api\/(trace\?.*format=csv|session\/scenario)/.test(r.url())) return;
+    if (navigating && r.failure()?.errorText === 'net::ERR_ABORTED') return;
     problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
   });
   page.on('request', (r) => {
@@ -1050,6 +1052,59 @@ test('Space toggles run/pause, but not while typing in a field', { timeout: 2000
   await page.click('h1');
   await page.keyboard.press('Space');
   await waitFor('back', async () => (await server.state()).running === running0);
+});
+
+test('New session: a run of its own at s/ID/, steered from this browser; its watch-only link watches', { timeout: 60000 }, async () => {
+  await pageLoaded();
+  await setRunning(false);
+  assert.equal(await page.getAttribute('#session-right', 'data-right'), 'root');
+  const root0 = await server.state();
+  navigating = true;
+  await page.click('#btn-new-session');
+  await page.waitForURL(/\/s\/[0-9a-f]{32}\/$/, { timeout: 15000 });
+  const id = /\/s\/([0-9a-f]{32})\/$/.exec(page.url())[1];
+  assert.equal(new URL(page.url()).pathname, `${basePath}s/${id}/`, 'under the mount point');
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  navigating = false;
+  await waitFor('the page to say it steers', async () => (await page.getAttribute('#session-right', 'data-right')) === 'steer');
+  assert.equal(await text('#session-name'), id.slice(0, 8));
+  const session = async () => (await server.get(`/s/${id}/api/state`)).body;
+  await page.click('#btn-step');
+  await waitFor('the session to step', async () => (await session()).steps === 100);
+  assert.equal((await server.state()).steps, root0.steps, 'the root session took none of it');
+
+  // Reloaded without any token in the address, the page still steers: this browser keeps it.
+  navigating = true;
+  await page.reload();
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  navigating = false;
+  assert.equal(await page.getAttribute('#session-right', 'data-right'), 'steer');
+  const watch = await page.getAttribute('#lnk-watch', 'href');
+  assert.equal(watch, page.url(), 'the address is the watch-only link: it carries no token');
+  assert.ok(!/token/.test(watch));
+
+  // The link in another browser (nothing kept): the page watches, and its Start is refused.
+  const other = await chromium.launch({ executablePath: chromiumPath, headless: true,
+    args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-quic', '--no-first-run', '--disable-component-update',
+      '--disable-sync', ...(proxy ? proxy.chromiumArgs : [])] });
+  try {
+    const viewer = await (await other.newContext()).newPage();
+    await viewer.goto(watch);
+    await viewer.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+    assert.equal(await viewer.getAttribute('#session-right', 'data-right'), 'watch');
+    assert.ok(await viewer.isHidden('#lnk-watch'));
+    await viewer.waitForFunction(() => globalThis.hstsim && hstsim.store.length > 0, null, { timeout: 15000 });
+    await viewer.click('#btn-run');
+    await viewer.waitForSelector('#toolbar-error:not([hidden])', { timeout: 10000 });
+    assert.match(await viewer.locator('#toolbar-error').textContent(), /token/);
+    assert.equal((await session()).running, false, 'a watcher cannot start it');
+  } finally {
+    await other.close();
+  }
+  navigating = true;
+  await page.goto(pageUrl);  // back to the root session for the tests after this one
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  navigating = false;
 });
 
 test('after the server restarts, the page reconnects and re-fetches the history', { timeout: 40000 }, async () => {

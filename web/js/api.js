@@ -2,6 +2,8 @@
 // error with the command's id) and over REST otherwise; both report a refusal as an ApiError with
 // the server's {message, field}, so panels can show it next to the offending field.
 
+import { pageToken } from './session.js';
+
 /** A refusal by the server (4xx/5xx or a WebSocket "error"), or a transport failure. */
 export class ApiError extends Error {
   constructor(message, field = '', status = 0) {
@@ -12,8 +14,12 @@ export class ApiError extends Error {
   }
 }
 
-/** `?token=T` in the page's address: sent as a bearer token (hstsim serve --token). */
-export const token = new URLSearchParams(location.search).get('token') || '';
+/**
+ * The token the page steers with (sent as a bearer token, and on the WebSocket as ?token=): a
+ * created session's, kept by this browser (session.js), or `?token=T` in the address (the
+ * operator's, hstsim serve --token).
+ */
+export const token = pageToken(location.search, location.pathname, globalThis.localStorage || null);
 
 export function apiUrl(path) {
   return new URL(path.replace(/^\//, ''), document.baseURI).toString();

@@ -5,7 +5,7 @@
 // (/api/trace); a zoom (drag, wheel) or pan freezes a range, fetched from /api/trace at full
 // resolution, until "Reset zoom".
 
-import { ApiError, Commander, getJson } from './api.js';
+import { ApiError, Commander, getJson, token } from './api.js';
 import { CompareRuns, RUN_COLUMNS } from './compare.js';
 import { setupComparePicker, setupCompareTable } from './compare_panel.js';
 import { Connection } from './connection.js';
@@ -14,6 +14,7 @@ import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, set
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
+import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -574,6 +575,43 @@ for (const format of ['csv', 'mat']) {
   });
 }
 
+// The session this page shows, whether it may steer it, and a session of one's own.
+function showSession() {
+  const { id } = sessionOf(location.pathname);
+  const right = rightOf(location.pathname, token);
+  setText('session-name', sessionLabel(id));
+  $('session-name').title = id ? `session ${id}` : 'the server\'s root session, shared by everyone who opens its address';
+  const badge = $('session-right');
+  badge.dataset.right = right;
+  badge.textContent = { root: 'shared', steer: 'steering', watch: 'watching' }[right];
+  badge.title = {
+    root: 'the root session: whoever opens this address sees and steers the same run',
+    steer: 'this browser holds the session\'s token: it may steer the run',
+    watch: 'no token for this session: the page watches, and its commands are refused',
+  }[right];
+  const link = $('lnk-watch');
+  link.hidden = right !== 'steer';
+  link.href = watchLink(location.href);
+}
+$('btn-new-session').addEventListener('click', async () => {
+  showMessage(toolbarError, null);
+  try {
+    location.assign(await createSession(fetch, location.origin, sessionOf(location.pathname).mount, globalThis.localStorage || null));
+  } catch (e) {
+    showMessage(toolbarError, new ApiError(`new session: ${e.message}`));
+  }
+});
+$('lnk-watch').addEventListener('click', async (e) => {
+  // Copied rather than followed: opened here, this browser (which holds the token) would steer.
+  e.preventDefault();
+  try {
+    await navigator.clipboard.writeText(e.currentTarget.href);
+    showMessage(toolbarError, null);
+  } catch {
+    showMessage(toolbarError, `watch-only link: ${e.currentTarget.href}`);
+  }
+});
+
 // Space toggles run/pause, except while typing in a field or on a focused control.
 document.addEventListener('keydown', (e) => {
   if (e.code !== 'Space' && e.key !== ' ') return;
@@ -585,4 +623,5 @@ document.addEventListener('keydown', (e) => {
 });
 
 updateViewLabel();
+showSession();
 conn.start();
