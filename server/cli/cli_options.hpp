@@ -39,6 +39,7 @@ struct ServeOptions {
   std::size_t max_sessions = 64;         // created sessions at once
   int session_idle_timeout_s = 30 * 60;  // s
   bool no_root_session = false;          // only created sessions, under /s/{id}/
+  std::string instance;                  // prefix of the session ids (several processes behind a proxy)
 };
 
 struct SnapshotOptions {

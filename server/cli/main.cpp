@@ -86,6 +86,10 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--session-idle-timeout", serve.session_idle_timeout_s,
                         "seconds a created session lives with no client connected and no request")
       ->check(CLI::Range(1, 30 * 24 * 3600));
+  serve_cmd->add_option("--instance", serve.instance,
+                        "this process's name when several serve behind one proxy: session ids start with NAME- "
+                        "so that the proxy can route them (a-z, 0-9, '-')")
+      ->envname("HSTSIM_INSTANCE");
   serve_cmd->add_flag("--no-root-session", serve.no_root_session,
                       "serve no default session at /api, /ws, /foxglove and /: only sessions created under /s/{id}/");
   serve_cmd->add_option("--ws-max-message", serve.ws_max_message, "largest WebSocket message accepted, bytes (1009 beyond)")

@@ -78,6 +78,7 @@ int serve_command(const ServeOptions& o) {
   so.max_sessions = o.max_sessions;
   so.session_idle_timeout = std::chrono::seconds(o.session_idle_timeout_s);
   so.session_scenario = std::move(initial);
+  so.instance = o.instance;
   try {
     http::HttpServer server(runner ? &*runner : nullptr, snapshots.get(), so);
     const std::string host = o.bind == "0.0.0.0" ? "127.0.0.1" : o.bind;

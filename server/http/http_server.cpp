@@ -34,6 +34,7 @@ SessionOptions session_options(const ServerOptions& o, runtime::SimRunner* root)
   s.idle_timeout = o.session_idle_timeout;
   s.broadcast_hz = o.broadcast_hz;
   s.runner = o.session_runner;
+  s.instance = o.instance;
   if (o.session_scenario) {
     s.initial = *o.session_scenario;
   } else {

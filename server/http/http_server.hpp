@@ -38,6 +38,9 @@ struct ServerOptions {
   /// What a session created without a body loads; unset: what the root session had loaded when
   /// the server started.
   std::optional<runtime::LoadScenario> session_scenario;
+  /// This process's name behind a proxy that spreads sessions over several (--instance): the
+  /// prefix of every session id it makes. Empty: none.
+  std::string instance;
   /// The clock session idle times are measured on; null: the steady clock. Must outlive the server.
   const runtime::WallClock* session_clock = nullptr;
 };

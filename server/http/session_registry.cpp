@@ -25,8 +25,20 @@ std::string random_hex(std::size_t bytes) {
   return out;
 }
 
+std::string instance_name_error(const std::string& name) {
+  if (name.empty() || name.size() > 63) return "must be 1 to 63 characters";
+  auto alnum = [](char c) { return (c >= 'a' && c <= 'z') || (c >= '0' && c <= '9'); };
+  for (char c : name)
+    if (!alnum(c) && c != '-') return "may hold only a-z, 0-9 and '-'";
+  if (!alnum(name.front()) || !alnum(name.back())) return "must begin and end with a letter or a digit";
+  return "";
+}
+
 SessionRegistry::SessionRegistry(SessionOptions options, const runtime::WallClock& clock)
-    : opt_(std::move(options)), clock_(clock) {}
+    : opt_(std::move(options)), clock_(clock) {
+  if (const std::string why = instance_name_error(opt_.instance); !opt_.instance.empty() && !why.empty())
+    throw std::invalid_argument("--instance: \"" + opt_.instance + "\" " + why);
+}
 
 SessionRegistry::~SessionRegistry() { end_all(); }
 
@@ -40,7 +52,8 @@ std::shared_ptr<LiveSession> SessionRegistry::create(runtime::LoadScenario initi
   }
   // The runner starts its thread: outside the lock, so that lookups do not wait on it.
   auto runner = std::make_unique<runtime::SimRunner>(std::move(initial), opt_.runner);
-  auto session = std::make_shared<LiveSession>(random_hex(16), random_hex(32), std::move(runner), opt_.broadcast_hz, clock_);
+  std::string id = opt_.instance.empty() ? random_hex(16) : opt_.instance + "-" + random_hex(16);
+  auto session = std::make_shared<LiveSession>(std::move(id), random_hex(32), std::move(runner), opt_.broadcast_hz, clock_);
   {
     std::lock_guard lk(mu_);
     if (sessions_.size() < opt_.max_sessions) {

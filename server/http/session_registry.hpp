@@ -1,7 +1,7 @@
 #pragma once
 // SessionRegistry: the sessions a server holds. The root session (unless the server has none)
-// and those clients created (POST /api/sessions), each with an id of 128 random bits and a token
-// of 256, both URL-safe hex; at most `max_sessions` created ones (a create beyond is refused);
+// and those clients created (POST /api/sessions), each with an id of 128 random bits (behind the
+// instance's name, when the process has one) and a token of 256, both URL-safe hex; at most `max_sessions` created ones (a create beyond is refused);
 // one that has had no client connected and no request for `idle_timeout` is ended by expire().
 // Time is the given WallClock's, so that tests expire sessions on a synthetic clock.
 // Thread-safe.
@@ -27,7 +27,15 @@ struct SessionOptions {
   double broadcast_hz = 30.0;
   runtime::RunnerOptions runner;                   // each created session's runner
   runtime::LoadScenario initial;                   // what a session created without a body loads
+  /// This process's name among several behind one proxy (--instance): every id it makes starts
+  /// with "NAME-", so that the proxy sends a session's traffic to the process that holds it.
+  /// Empty: ids are the random part alone. Check it with instance_name_error() first.
+  std::string instance;
 };
+
+/// Why `name` cannot be an instance name (1..63 of a-z, 0-9 and '-', a letter or digit at each
+/// end: a DNS label, as a Kubernetes pod's name is), or "" when it can.
+std::string instance_name_error(const std::string& name);
 
 /// The figures Prometheus reads (hstsim_sessions_*).
 struct SessionCounts {

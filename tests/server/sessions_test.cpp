@@ -194,6 +194,26 @@ TEST_F(Sessions, DeletingASessionClosesItsClients) {
   EXPECT_EQ(c.close_code(), 1001) << "going away";
 }
 
+TEST_F(Sessions, AnInstanceNameLeadsItsSessionIdsSoThatAProxyCanRouteThem) {
+  http::ServerOptions o = options();
+  o.instance = "hstsim-2";
+  start(o);
+  const Created a = create();
+  EXPECT_EQ(a.id.rfind("hstsim-2-", 0), 0u) << a.id;
+  EXPECT_EQ(a.id.size(), 9u + 32u);
+  EXPECT_EQ(state("/s/" + a.id)["scenario"], "paper-case2");
+  for (const char* bad : {"-x", "x-", "Upper", "a_b", ""}) {
+    if (!*bad) continue;  // empty: no instance name, which is allowed
+    o.instance = bad;
+    try {
+      http::HttpServer refused(*runner_, nullptr, o);
+      ADD_FAILURE() << bad << " was taken as an instance name";
+    } catch (const std::invalid_argument& e) {
+      EXPECT_NE(std::string(e.what()).find("--instance"), std::string::npos) << e.what();
+    }
+  }
+}
+
 TEST(SessionRegistry, AnIdleSessionExpiresOnTheClockOneWithAClientDoesNot) {
   runtime::testing::ManualClock clock;
   http::SessionOptions o;

@@ -28,6 +28,8 @@ test('an address names its session under any mount point, or the root', () => {
   assert.deepEqual(s.sessionOf('/'), { mount: '/', id: '' });
   assert.deepEqual(s.sessionOf('/hstsim/index.html'), { mount: '/hstsim/', id: '' });
   assert.deepEqual(s.sessionOf('/s/short/'), { mount: '/s/short/', id: '' }, 'not an id: not a session');
+  assert.deepEqual(s.sessionOf(`/s/hstsim-2-${ID}/`), { mount: '/', id: `hstsim-2-${ID}` }, "an instance's id");
+  assert.deepEqual(s.sessionOf(`/s/-x-${ID}/`), { mount: `/s/-x-${ID}/`, id: '' }, 'not an instance name');
 });
 
 test('a token given in the address is kept for the session; a reload without it still steers', () => {
@@ -50,6 +52,7 @@ test('the page steers with a token, watches without one; the root keeps its own 
   assert.equal(s.watchLink(`http://h:1/s/${ID}/?token=abc&x=1#top`), `http://h:1/s/${ID}/?x=1`);
   assert.equal(s.sessionLabel(ID), '01234567');
   assert.equal(s.sessionLabel(''), 'root');
+  assert.equal(s.sessionLabel(`b-2-${ID}`), 'b-2-01234567');
 });
 
 test('creating a session keeps its token and goes to its dashboard; a refusal says why', async () => {

@@ -4,7 +4,8 @@
 // created the session or was given the token once (so a reload keeps steering, and the address
 // without ?token= is a watch-only link to share). Plain functions, no DOM: Node tests them.
 
-const SESSION_PATH = /^(.*\/)s\/([0-9a-f]{32})\/$/;
+// An id is 32 hex digits, behind the server's instance name and '-' when it has one.
+const SESSION_PATH = /^(.*\/)s\/((?:[a-z0-9](?:[a-z0-9-]{0,61}[a-z0-9])?-)?[0-9a-f]{32})\/$/;
 
 /** {mount, id} of a page path: id '' for the root session; mount ends with '/'. */
 export function sessionOf(pathname) {
@@ -46,8 +47,12 @@ export function watchLink(href) {
   return u.toString();
 }
 
-/** A short name for the session: its id's first 8 characters, or "root". */
-export const sessionLabel = (id) => (id ? id.slice(0, 8) : 'root');
+/** A short name for the session: its instance and the random part's first 8 characters, or "root". */
+export function sessionLabel(id) {
+  if (!id) return 'root';
+  const instance = id.slice(0, -32);
+  return `${instance}${id.slice(-32, -24)}`;
+}
 
 /**
  * Creates a session (POST MOUNT/api/sessions), keeps its token in `storage` and returns where its
