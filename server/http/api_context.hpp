@@ -50,10 +50,12 @@ struct ApiCall {
 
 using ApiHandler = void (*)(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
-/// What the server's own endpoints get (the sessions): no session, the server's parts.
+/// What the server's own endpoints get (health, the documents, the sessions): no session.
 struct ServerContext {
   SessionRegistry& sessions;
   const RequestGuard& guard;
+  SnapshotService* snapshots;   // null: no renderer
+  const std::string& openapi;
   const codec::LineResolver& lines;
   const std::string& mount;  // "/" or the --base-path prefix: where the sessions' links start
 };

@@ -9,7 +9,7 @@
 
 namespace hstsim::http {
 
-void get_health(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_health(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_state(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_speed(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
@@ -26,7 +26,7 @@ void delete_fault(const ApiContext& ctx, const ApiCall& call, const Respond& res
 
 void get_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
-void get_gain_schema(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_gain_schema(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_events(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
@@ -38,7 +38,7 @@ void get_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& 
 void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void delete_session(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
-void get_openapi(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_openapi(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_metrics(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
 }  // namespace hstsim::http

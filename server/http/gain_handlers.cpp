@@ -9,7 +9,7 @@ void get_gains(const ApiContext&, const ApiCall& call, const Respond& respond) {
   respond(json_response(200, codec::gains_to_json(call.snap->controller, call.snap->bounds)));
 }
 
-void get_gain_schema(const ApiContext&, const ApiCall&, const Respond& respond) {
+void get_gain_schema(const ServerContext&, const ApiCall&, const Respond& respond) {
   respond(json_response(200, codec::gain_schema_json()));
 }
 

@@ -7,7 +7,7 @@
 
 namespace hstsim::http {
 
-void get_openapi(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+void get_openapi(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
   respond({200, "application/json", ctx.openapi, {}});
 }
 

@@ -52,7 +52,7 @@ RouteMatch RouteTable::match(std::string_view method, std::string_view path) con
 const RouteTable& api_routes() {
   // Parameterised patterns after the literal ones they could shadow (none do today).
   static const RouteTable table({
-      {"GET", "/api/health", get_health},
+      {"GET", "/api/health", nullptr, false, get_health},
       {"GET", "/api/state", get_state},
       {"POST", "/api/control", post_control, true},
       {"POST", "/api/speed", post_speed, true},
@@ -65,16 +65,16 @@ const RouteTable& api_routes() {
       {"DELETE", "/api/faults/{id}", delete_fault},
       {"GET", "/api/gains", get_gains},
       {"POST", "/api/gains", post_gains, true},
-      {"GET", "/api/gains/schema", get_gain_schema},
+      {"GET", "/api/gains/schema", nullptr, false, get_gain_schema},
       {"GET", "/api/trace", get_trace},
       {"GET", "/api/snapshot.png", get_snapshot},
       {"GET", "/api/session/scenario", get_session_scenario},
       {"GET", "/api/events", get_events},
-      {"GET", "/api/openapi.json", get_openapi},
+      {"GET", "/api/openapi.json", nullptr, false, get_openapi},
       {"GET", "/metrics", get_metrics},
-      {"GET", "/api/sessions", nullptr, false, get_sessions},
-      {"POST", "/api/sessions", nullptr, false, post_sessions},
-      {"DELETE", "/api/sessions/{id}", nullptr, false, delete_session},
+      {"GET", "/api/sessions", nullptr, false, get_sessions, true},
+      {"POST", "/api/sessions", nullptr, false, post_sessions, true},
+      {"DELETE", "/api/sessions/{id}", nullptr, false, delete_session, true},
   });
   return table;
 }

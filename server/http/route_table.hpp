@@ -17,7 +17,9 @@ struct Route {
   const char* pattern;  // "/api/state", "/api/faults/{id}"
   ApiHandler handler;   // a session's endpoint (null for the server's own)
   bool json_body = false;  // the body must be application/json; parsed before the handler runs
-  SessionsHandler server_handler = nullptr;  // the server's own endpoint (/api/sessions), no session
+  /// The server's own endpoint, answered without a session (health, the documents, the sessions).
+  SessionsHandler server_handler = nullptr;
+  bool outside_sessions = false;  // the server's, and not under /s/{id}/ (the sessions themselves)
 };
 
 /// Where a request lands in the table. The views point into the table, which lives as long as

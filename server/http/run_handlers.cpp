@@ -8,7 +8,7 @@
 
 namespace hstsim::http {
 
-void get_health(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+void get_health(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
   respond(json_response(200, {{"status", "ok"},
                               {"version", kVersion},
                               {"renderer", ctx.snapshots ? ctx.snapshots->backend() : "none"}}));

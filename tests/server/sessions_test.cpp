@@ -214,6 +214,26 @@ TEST_F(Sessions, AnInstanceNameLeadsItsSessionIdsSoThatAProxyCanRouteThem) {
   }
 }
 
+TEST_F(Sessions, WithoutARootSessionOnlyCreatedOnesRunAndTheServerStillAnswersForItself) {
+  http::ServerOptions o = options();
+  o.session_scenario = runtime::LoadScenario{codec::load_scenario("paper-case1"), {}};
+  server_ = std::make_unique<http::HttpServer>(nullptr, nullptr, o);
+  server_->start();
+  port_ = server_->port();
+  EXPECT_EQ(get_json("/api/health")["status"], "ok");
+  EXPECT_EQ(request(port_, "GET", "/api/openapi.json").status, 200);
+  const Reply none = request(port_, "GET", "/api/state");
+  EXPECT_EQ(none.status, 404);
+  EXPECT_NE(none.body.find("session"), std::string::npos) << none.body;
+  WsClient ws(port_, "/ws");
+  EXPECT_FALSE(ws.connected());
+  EXPECT_EQ(ws.refusal_status(), 404);
+  const Created a = create();
+  EXPECT_EQ(state("/s/" + a.id)["scenario"], "paper-case1") << "the server's scenario for sessions";
+  EXPECT_EQ(get_json("/s/" + a.id + "/api/health")["status"], "ok");
+  EXPECT_EQ(request(port_, "GET", "/").status, 200) << "the dashboard, to create one from";
+}
+
 TEST(SessionRegistry, AnIdleSessionExpiresOnTheClockOneWithAClientDoesNot) {
   runtime::testing::ManualClock clock;
   http::SessionOptions o;
