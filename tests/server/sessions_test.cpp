@@ -8,7 +8,9 @@
 
 #include <chrono>
 #include <nlohmann/json.hpp>
+#include <atomic>
 #include <thread>
+#include <vector>
 
 #include "manual_clock.hpp"
 #include "server/codec/preset_library.hpp"
@@ -232,6 +234,43 @@ TEST_F(Sessions, WithoutARootSessionOnlyCreatedOnesRunAndTheServerStillAnswersFo
   EXPECT_EQ(state("/s/" + a.id)["scenario"], "paper-case1") << "the server's scenario for sessions";
   EXPECT_EQ(get_json("/s/" + a.id + "/api/health")["status"], "ok");
   EXPECT_EQ(request(port_, "GET", "/").status, 200) << "the dashboard, to create one from";
+}
+
+TEST_F(Sessions, ConcurrentCreateSteerAndDeleteKeepEachSessionItsOwn) {
+  // Four clients at once, each creating sessions, steering its own, watching it over /ws and
+  // ending it, while the broadcaster streams to all: under ThreadSanitizer this is the race test
+  // of the registry, the sessions' client lists and the per-session state caches.
+  http::ServerOptions o = options();
+  o.max_sessions = 8;
+  start(o);
+  std::atomic<int> wrong{0}, done{0};
+  std::vector<std::thread> clients;
+  for (int c = 0; c < 4; ++c)
+    clients.emplace_back([&, c] {
+      for (int round = 0; round < 3; ++round) {
+        const Reply made = request(port_, "POST", "/api/sessions");
+        if (made.status != 201) {
+          ++wrong;
+          continue;
+        }
+        const json j = json::parse(made.body);
+        const std::string p = "/s/" + j["id"].get<std::string>(), token = j["token"];
+        const int steps = 100 * (c + 1) + round;
+        WsClient watch(port_, p + "/ws");
+        const Reply stepped = request(port_, "POST", p + "/api/control", json{{"action", "step"}, {"steps", steps}}.dump(),
+                                      bearer(token));
+        const json st = json::parse(request(port_, "GET", p + "/api/state").body, nullptr, false);
+        if (stepped.status != 200 || !st.is_object() || st["steps"] != steps || !watch.connected()) ++wrong;
+        if (request(port_, "DELETE", "/api/sessions/" + j["id"].get<std::string>(), "", bearer(token)).status != 200) ++wrong;
+        ++done;
+      }
+    });
+  for (std::thread& t : clients) t.join();
+  EXPECT_EQ(wrong.load(), 0);
+  EXPECT_EQ(done.load(), 12);
+  EXPECT_EQ(metric("hstsim_sessions_open"), 0.0);
+  EXPECT_EQ(metric("hstsim_sessions_created_total"), 12.0);
+  EXPECT_EQ(state("")["steps"], 0) << "the root session took none of it";
 }
 
 TEST(SessionRegistry, AnIdleSessionExpiresOnTheClockOneWithAClientDoesNot) {
