@@ -34,7 +34,9 @@ void push_envelope(HistoryColumns& out, std::size_t first, std::size_t last, Get
 }  // namespace
 
 HistoryStore::HistoryStore(Options options) : opt_(options), bucket_width_(options.interval) {
-  recent_.resize(opt_.recent_capacity);
+  // Reserved, not filled: the pages become resident as the run records into them, so that a
+  // session that has not run (one of many on a server) costs kilobytes, not the whole window.
+  recent_.reserve(opt_.recent_capacity);
   overview_.reserve(opt_.overview_capacity);
 }
 
@@ -53,9 +55,14 @@ void HistoryStore::append(const LightSample& s) {
   if (empty_) {
     run_first_ = s.c[LightSample::t];
     empty_ = false;
+    // A copy holds only what it was copied with: the whole window again, in one piece.
+    recent_.reserve(opt_.recent_capacity);
+    overview_.reserve(opt_.overview_capacity);
   }
-  if (recent_size_ < recent_.size()) {
-    recent_[(recent_head_ + recent_size_) % recent_.size()] = s;
+  if (recent_size_ < opt_.recent_capacity) {
+    // Not full yet: the head is still at 0, so the next place is recent_size_.
+    if (recent_size_ < recent_.size()) recent_[recent_size_] = s;
+    else recent_.push_back(s);
     ++recent_size_;
   } else {
     recent_[recent_head_] = s;
