@@ -14,6 +14,8 @@ for extra in tests/bench/render_compare.sh tests/bench/rest_compare.sh tests/ben
     BUILD=$build "$extra"
   fi
 done
+echo "== tests/bench/sessions_bench.py: 100 sessions at 1x, a viewer each; idle memory; create/delete cycles"
+/usr/bin/python3 tests/bench/sessions_bench.py "$build" 100 10 1000
 # The dashboard page in headless Chromium at 100x, all ten minutes of history on screen (the
 # figure the e2e test prints as information only).
 echo "== tests/bench/dashboard_rate.mjs: the dashboard at 100x holding 10 minutes of history"

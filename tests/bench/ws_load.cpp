@@ -10,6 +10,8 @@
 // ENCODING json (the default stream) or binary (offers hstsim.binary.v1: the compact encoding,
 // its history in parts behind the live batches; the history counts as arrived with its last part).
 // Usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30] [ENCODING=json]
+// With WS_LOAD_TARGETS=FILE (one path a line, e.g. /s/ID/ws), client i opens line i mod their
+// count instead of /ws: one viewer per session (tests/bench/sessions_bench.py).
 
 #include <boost/asio/connect.hpp>
 #include <boost/asio/io_context.hpp>
@@ -25,6 +27,7 @@
 #include <cstdio>
 #include <cstdlib>
 #include <deque>
+#include <fstream>
 #include <map>
 #include <memory>
 #include <mutex>
@@ -47,13 +50,14 @@ double unix_ms() {
 /// What one client saw; written on its strand, read by main only after the io threads stopped
 /// (phase switches are posted to the strand).
 struct Client : std::enable_shared_from_this<Client> {
-  explicit Client(net::io_context& ioc, Clock::time_point start, int rate, bool compact)
-      : ws(net::make_strand(ioc)), t0(start), full_rate(rate), binary(compact) {}
+  Client(net::io_context& ioc, Clock::time_point start, int rate, bool compact, std::string path)
+      : ws(net::make_strand(ioc)), t0(start), full_rate(rate), binary(compact), target(std::move(path)) {}
   websocket::stream<beast::tcp_stream> ws;
   beast::flat_buffer buf;
   const Clock::time_point t0;  // when the storm began
   const int full_rate;
   const bool binary;  // asks for the compact encoding
+  const std::string target;  // the path it upgrades on
   bool failed = false;
   std::string failure;  // where and why: "connect: ...", "handshake: ...", "read: ..."
   void fail(const char* where, const beast::error_code& ec) {
@@ -83,7 +87,7 @@ struct Client : std::enable_shared_from_this<Client> {
           if (self->binary)
             self->ws.set_option(websocket::stream_base::decorator(
                 [](websocket::request_type& req) { req.set(beast::http::field::sec_websocket_protocol, "hstsim.binary.v1"); }));
-          self->ws.async_handshake("127.0.0.1:" + std::to_string(port), "/ws", [self](beast::error_code e) {
+          self->ws.async_handshake("127.0.0.1:" + std::to_string(port), self->target, [self](beast::error_code e) {
             if (e) return self->fail("handshake", e);
             self->read();
           });
@@ -168,11 +172,23 @@ int main(int argc, char** argv) {
   const double seconds = std::atof(argv[3]);
   const double storm_limit = argc > 4 ? std::atof(argv[4]) : 30.0;
   const int full_rate = argc > 5 ? std::atoi(argv[5]) : 30;
+  std::vector<std::string> targets;
+  if (const char* file = std::getenv("WS_LOAD_TARGETS")) {
+    std::ifstream in(file);
+    for (std::string line; std::getline(in, line);)
+      if (!line.empty()) targets.push_back(line);
+    if (targets.empty()) {
+      std::fprintf(stderr, "ws_load: WS_LOAD_TARGETS names no path (%s)\n", file);
+      return 2;
+    }
+  } else {
+    targets.push_back("/ws");
+  }
   net::io_context ioc;
   const Clock::time_point t0 = Clock::now();
   std::vector<std::shared_ptr<Client>> clients;
   for (int i = 0; i < n; ++i) {
-    clients.push_back(std::make_shared<Client>(ioc, t0, full_rate, encoding == "binary"));
+    clients.push_back(std::make_shared<Client>(ioc, t0, full_rate, encoding == "binary", targets[static_cast<std::size_t>(i) % targets.size()]));
     clients.back()->start(port);
   }
   // Two threads: one client thread cannot parse 500 x 30 messages per second and would measure
