@@ -116,7 +116,7 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
       const ApiCall call{req, body, match.param, nullptr};
       return match.route->server_handler(ctx, call, respond);
     }
-    const ApiContext ctx{session->runner(), session, guard_, metrics_, files_, snapshots_, exports_, openapi_,
+    const ApiContext ctx{session->runner(), session, guard_, metrics_, files_, snapshots_, exports_,
                          session->state(), lines_dir_, lines_, &sessions_};
     const ApiCall call{req, body, match.param, session->runner().latest()};
     match.route->handler(ctx, call, respond);

@@ -33,7 +33,6 @@ struct ApiContext {
   const StaticFiles* files;     // null: no dashboard files
   SnapshotService* snapshots;   // null: no renderer
   ExportPool& exports;          // the replays of exact trace exports
-  const std::string& openapi;   // the OpenAPI document as this server serves it (its mount point)
   const StateCache& state;      // GET /api/state's body per published snapshot, the session's
   const std::string& lines_dir; // where `"line": "name"` of a posted scenario is read; "" : none
   const codec::LineResolver& lines;  // that directory's lines by file name; empty without one
