@@ -6,11 +6,21 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
+#include <charconv>
 #include <chrono>
+#include <cstdio>
+#include <cstdlib>
+#include <filesystem>
+#include <fstream>
+#include <map>
+#include <sstream>
 #include <nlohmann/json.hpp>
 #include <atomic>
 #include <thread>
 #include <vector>
+
+#include <sys/wait.h>
 
 #include "manual_clock.hpp"
 #include "server/codec/preset_library.hpp"
@@ -271,6 +281,62 @@ TEST_F(Sessions, ConcurrentCreateSteerAndDeleteKeepEachSessionItsOwn) {
   EXPECT_EQ(metric("hstsim_sessions_open"), 0.0);
   EXPECT_EQ(metric("hstsim_sessions_created_total"), 12.0);
   EXPECT_EQ(state("")["steps"], 0) << "the root session took none of it";
+}
+
+TEST_F(Sessions, EachSessionsExportReplaysItsOwnRunBitForBit) {
+  start();
+  const Created a = create(), b = create();
+  auto ok = [](const Reply& r) { ASSERT_TRUE(r.status == 200 || r.status == 201) << r.body; };
+  ok(steer(a, "/api/control", {{"action", "step"}, {"steps", 20000}}, a.token));
+  ok(steer(b, "/api/control", {{"action", "step"}, {"steps", 7000}}, b.token));
+  ok(steer(a, "/api/faults", {{"motor", 5}, {"force", json::array({{{"const", 1.5e5}}})}}, a.token));
+  ok(steer(b, "/api/faults", {{"motor", 2}, {"effectiveness", 0.3}}, b.token));
+  ok(steer(b, "/api/gains", {{"r2", 4.0}}, b.token));
+  ok(steer(a, "/api/gains", {{"r2", 2.5}}, a.token));
+  ok(steer(a, "/api/control", {{"action", "step"}, {"steps", 30000}}, a.token));
+  const std::string p = "/s/" + a.id;
+  const double t_end = state(p)["t"];
+  const json exported = get_json(p + "/api/session/scenario");
+  ASSERT_EQ(exported["schedule"].size(), get_json("/api/scenario")["schedule"].size() + 2) << "a's fault and gains, not b's";
+
+  // hstsim run on a's export, to where a is.
+  const std::filesystem::path file = base_ / "a-session.json", out = base_ / "a-replay";
+  std::ofstream(file) << exported.dump();
+  char until[32];
+  std::snprintf(until, sizeof until, "%.17g", t_end);
+  const std::string cmd = std::string(HSTSIM_BIN) + " run --quiet --scenario " + file.string() + " --duration " + until +
+                          " --out " + out.string();
+  const int st = std::system(cmd.c_str());
+  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << cmd;
+  std::ifstream tf(out / "trace.csv");
+  std::string line;
+  std::getline(tf, line);
+  std::vector<std::string> names;
+  for (std::stringstream h(line); std::getline(h, line, ',');) names.push_back(line);
+  auto col = [&](const std::string& n) { return std::find(names.begin(), names.end(), n) - names.begin(); };
+  const auto ix = col("x"), ie = col("e"), iF = col("F");
+  std::map<std::string, std::vector<std::string>> replay;  // by the CSV's time text (12 digits)
+  for (std::string row; std::getline(tf, row);) {
+    std::vector<std::string> cells;
+    for (std::stringstream r(row); std::getline(r, line, ',');) cells.push_back(line);
+    replay[cells[0]] = cells;
+  }
+
+  // a's live history (raw: the last 50 s), every value exact in JSON, at the rows they share.
+  const json live = get_json(p + "/api/trace?from=" + std::to_string(t_end - 50) + "&max_points=1000000");
+  ASSERT_FALSE(live["envelope"].get<bool>());
+  std::size_t compared = 0;
+  for (std::size_t i = 0; i < live["t"].size(); ++i) {
+    char tb[32];
+    const auto res = std::to_chars(tb, tb + sizeof tb, live["t"][i].get<double>(), std::chars_format::general, 12);
+    const auto it = replay.find(std::string(tb, res.ptr));
+    if (it == replay.end()) continue;
+    EXPECT_EQ(std::stod(it->second[static_cast<std::size_t>(ix)]), live["x"][i].get<double>()) << "x at " << it->first;
+    EXPECT_EQ(std::stod(it->second[static_cast<std::size_t>(ie)]), live["e"][i].get<double>()) << "e at " << it->first;
+    EXPECT_EQ(std::stod(it->second[static_cast<std::size_t>(iF)]), live["F"][i].get<double>()) << "F at " << it->first;
+    ++compared;
+  }
+  EXPECT_GT(compared, 400u) << "rows at 0.1 s over 50 s";
 }
 
 TEST(SessionRegistry, AnIdleSessionExpiresOnTheClockOneWithAClientDoesNot) {
