@@ -158,7 +158,7 @@ class RenderThreadService : public http::SnapshotService {
   std::vector<std::uint8_t> draw(const Request& r) {
     double from = r.from, to = r.to;
     const runtime::SimRunner* runner = r.runner ? r.runner.get() : runner_;
-    if (!runner) throw std::invalid_argument("the render asked for names no run");
+    if (!runner) throw std::invalid_argument("the render request names no run to draw");
     const render::TrackColumns cols = history_track_columns(*runner, from, to, r.width);
     std::string panels;
     for (const std::string& p : r.panels) panels += (panels.empty() ? "" : ",") + p;

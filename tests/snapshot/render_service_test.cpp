@@ -185,6 +185,25 @@ TEST(RenderService, RendersTheLiveRunToAPngOfTheRequestedSize) {
   EXPECT_NE(service->backend(), "none");
 }
 
+TEST(RenderService, ARequestDrawsTheRunItHoldsAndWithoutOneNothing) {
+  // One render service for every session of a server: each request names its session's runner.
+  auto run = std::make_shared<runtime::SimRunner>(fixtures::paper_case(2));
+  call(*run, runtime::Control{runtime::Control::Action::step, 5000});
+  const auto service = make_render_service();
+  http::SnapshotService::Request req;
+  req.width = 400;
+  req.height = 260;
+  const Rendered none = render_and_wait(*service, req);
+  EXPECT_TRUE(none.png.empty());
+  EXPECT_NE(none.error.find("no run"), std::string::npos) << none.error;
+  req.runner = run;
+  const Rendered r = render_and_wait(*service, req);
+  ASSERT_EQ(r.error, "");
+  const render::test::Image img = render::test::decode_png(r.png);
+  EXPECT_EQ(img.width, 400);
+  run->stop();
+}
+
 TEST(RenderService, AnUnknownPanelIsAnErrorAnswerNotACrash) {
   runtime::SimRunner runner(fixtures::paper_case(2));
   const auto service = make_render_service(runner);
