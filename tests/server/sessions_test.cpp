@@ -163,6 +163,43 @@ TEST_F(Sessions, TheIdWatchesTheTokenSteersAndAnotherTokenIsRefused) {
   EXPECT_EQ(state("")["steps"], 0) << "the root session took none of it";
 }
 
+TEST_F(Sessions, FoxgloveNamesTheSessionAndAWatcherCannotSetItsParameters) {
+  start();
+  const Created a = create();
+  const std::map<std::string, std::string> fox = {{"Sec-WebSocket-Protocol", "foxglove.sdk.v1"}};
+  auto first_json = [](WsClient& c) {
+    for (int i = 0; i < 20; ++i) {
+      const auto m = c.recv(2s);
+      if (!m) break;
+      if (c.last_binary()) continue;
+      const json j = json::parse(*m, nullptr, false);
+      if (j.is_object() && j.contains("op")) return j;
+    }
+    return json();
+  };
+  WsClient watch(port_, "/s/" + a.id + "/foxglove", fox);
+  ASSERT_TRUE(watch.connected());
+  const json info = first_json(watch);
+  EXPECT_EQ(info["op"], "serverInfo");
+  EXPECT_EQ(info["sessionId"], a.id);
+  const json gains0 = get_json("/s/" + a.id + "/api/gains");
+  watch.send(R"({"op":"setParameters","parameters":[{"name":"r2","value":2.5}]})");
+  bool refused = false;
+  for (int i = 0; i < 50 && !refused; ++i) {
+    const auto m = watch.recv(2s);
+    if (!m) break;
+    if (watch.last_binary()) continue;
+    const json j = json::parse(*m, nullptr, false);
+    refused = j.value("op", "") == "status" && j.value("message", "").find("token") != std::string::npos;
+  }
+  EXPECT_TRUE(refused) << "a watch-only Foxglove client's parameter change is refused naming the token";
+  EXPECT_EQ(get_json("/s/" + a.id + "/api/gains"), gains0);
+  // The root's Foxglove endpoint names the process, not a session.
+  WsClient root(port_, "/foxglove", fox);
+  ASSERT_TRUE(root.connected());
+  EXPECT_NE(first_json(root)["sessionId"], a.id);
+}
+
 TEST_F(Sessions, TheCapRefusesWith429AndDeleteEndsASession) {
   http::ServerOptions o = options();
   o.max_sessions = 2;
