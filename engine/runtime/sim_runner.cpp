@@ -89,9 +89,18 @@ std::shared_ptr<const Snapshot> SimRunner::latest() const {
 
 RunnerStats SimRunner::stats() const {
   RunnerStats s;
+  std::vector<double> lags;
   {
     std::lock_guard lk(mu_);
     s = stats_;
+    lags = lag_samples_;
+  }
+  // Worked out when asked (a scrape), not at every publication: with many sessions, 50 copies
+  // and selections of 20,000 lags a second each were a fifth of the server's time.
+  if (!lags.empty()) {
+    const std::size_t k = static_cast<std::size_t>(0.99 * static_cast<double>(lags.size() - 1));
+    std::nth_element(lags.begin(), lags.begin() + static_cast<std::ptrdiff_t>(k), lags.end());
+    s.pacing_p99_ms = lags[k];
   }
   s.history_bytes = recorder_.memory_bytes();
   return s;
@@ -309,6 +318,7 @@ void SimRunner::advance_paced(WallClock::time_point now) {
 }
 
 void SimRunner::record_lag(double lag_ms) {
+  std::lock_guard lk(mu_);
   if (lag_samples_.size() < kLagSamples) {
     lag_samples_.push_back(lag_ms);
   } else {
@@ -320,13 +330,6 @@ void SimRunner::record_lag(double lag_ms) {
 void SimRunner::publish_if_due(WallClock::time_point now, bool stopped) {
   // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
   if (!(running_ && now - last_publish_ >= std::chrono::milliseconds(20)) && !stopped) return;
-  if (!lag_samples_.empty()) {
-    std::vector<double> lags = lag_samples_;
-    const std::size_t k = static_cast<std::size_t>(0.99 * (lags.size() - 1));
-    std::nth_element(lags.begin(), lags.begin() + k, lags.end());
-    std::lock_guard lk(mu_);
-    stats_.pacing_p99_ms = lags[k];
-  }
   last_publish_ = now;
   publish(now);
 }

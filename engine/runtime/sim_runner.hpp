@@ -192,8 +192,6 @@ class SimRunner {
   std::vector<RunnerEvent> drained_;
   Pacer pacer_;
   bool running_ = false;
-  std::vector<double> lag_samples_;  // wall ms, ring for the p99
-  std::size_t lag_next_ = 0;
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
   WallClock::time_point last_publish_{};
   std::uint64_t command_seq_ = 0;
@@ -204,7 +202,9 @@ class SimRunner {
   std::deque<Queued> queue_;
   bool stop_ = false;
   std::shared_ptr<const Snapshot> snapshot_;
-  RunnerStats stats_;
+  RunnerStats stats_;                // its pacing_p99_ms aside, which stats() works out
+  std::vector<double> lag_samples_;  // wall ms, ring for the p99
+  std::size_t lag_next_ = 0;
   std::uint64_t snapshot_version_ = 0;
 
   std::thread thread_;  // last: starts after everything above is constructed
