@@ -87,7 +87,7 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
   const bool server_endpoint = match.route && match.route->server_handler;
   if (server_endpoint && match.route->outside_sessions && session && !session->is_root())
     return respond(error_response(404, "", "the sessions are the server's: ask at /api/sessions, not inside one"));
-  if (!server_endpoint && !session && !match.pattern.empty())
+  if (match.route && !server_endpoint && !session)
     return respond(error_response(404, "session", "this server has no root session: create one with POST /api/sessions"));
 
   // State-changing calls, whatever their path: the right to steer (a session's endpoints; the
@@ -112,7 +112,7 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
       body = codec::parse_json(req.body);
     }
     if (server_endpoint) {
-      const ServerContext ctx{sessions_, guard_, snapshots_, openapi_, lines_, mount_};
+      const ServerContext ctx{sessions_, session.get(), guard_, metrics_, snapshots_, openapi_, lines_dir_, lines_, mount_};
       const ApiCall call{req, body, match.param, nullptr};
       return match.route->server_handler(ctx, call, respond);
     }

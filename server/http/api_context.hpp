@@ -52,9 +52,12 @@ using ApiHandler = void (*)(const ApiContext& ctx, const ApiCall& call, const Re
 /// What the server's own endpoints get (health, the documents, the sessions): no session.
 struct ServerContext {
   SessionRegistry& sessions;
+  const LiveSession* session;   // the session the path is under (the root's elsewhere); null: none
   const RequestGuard& guard;
+  ServerMetrics& metrics;
   SnapshotService* snapshots;   // null: no renderer
   const std::string& openapi;
+  const std::string& lines_dir; // where `"line": "name"` is read; "": none
   const codec::LineResolver& lines;
   const std::string& mount;  // "/" or the --base-path prefix: where the sessions' links start
 };

@@ -14,8 +14,8 @@ void get_state(const ApiContext& ctx, const ApiCall& call, const Respond& respon
 void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_speed(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 
-void get_scenarios(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
-void get_lines(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_scenarios(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
+void get_lines(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
 void get_session_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
@@ -39,6 +39,6 @@ void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond&
 void delete_session(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_openapi(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
-void get_metrics(const ApiContext& ctx, const ApiCall& call, const Respond& respond);
+void get_metrics(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
 }  // namespace hstsim::http

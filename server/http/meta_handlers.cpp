@@ -1,7 +1,10 @@
 // GET /api/openapi.json and GET /metrics (Prometheus text).
 
+#include <optional>
+
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/live_session.hpp"
 #include "server/http/session_registry.hpp"
 #include "server/http/server_metrics.hpp"
 
@@ -11,8 +14,12 @@ void get_openapi(const ServerContext& ctx, const ApiCall&, const Respond& respon
   respond({200, "application/json", ctx.openapi, {}});
 }
 
-void get_metrics(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
-  respond({200, "text/plain; version=0.0.4; charset=utf-8", ctx.metrics.scrape(ctx.runner.stats(), ctx.sessions ? ctx.sessions->counts() : SessionCounts{}), {}});
+void get_metrics(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
+  // The runner's series are the session's the path is under (the root's at /metrics); a server
+  // without a root session has none there, and its sessions' figures still.
+  const std::optional<runtime::RunnerStats> runner =
+      ctx.session ? std::optional<runtime::RunnerStats>(ctx.session->runner().stats()) : std::nullopt;
+  respond({200, "text/plain; version=0.0.4; charset=utf-8", ctx.metrics.scrape(runner ? &*runner : nullptr, ctx.sessions.counts()), {}});
 }
 
 }  // namespace hstsim::http

@@ -6,18 +6,21 @@
 #include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/http/api_handlers.hpp"
+#include "server/http/live_session.hpp"
 
 namespace hstsim::http {
 
 using nlohmann::json;
 
-void get_scenarios(const ApiContext&, const ApiCall& call, const Respond& respond) {
+void get_scenarios(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
   json list = json::array();
   for (const std::string& n : codec::preset_names()) {
     const json preset = json::parse(codec::preset_text(n));
     list.push_back({{"name", n}, {"description", preset.value("description", "")}});
   }
-  respond(json_response(200, {{"presets", list}, {"current", call.snap->scenario}}));
+  json body = {{"presets", list}};
+  if (ctx.session) body["current"] = ctx.session->runner().latest()->scenario;  // none: no session here
+  respond(json_response(200, body));
 }
 
 namespace {
@@ -38,7 +41,7 @@ void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& re
   submit_command(ctx, codec::scenario_from_body(call.body, ctx.lines), 200, respond, false);
 }
 
-void get_lines(const ApiContext& ctx, const ApiCall&, const Respond& respond) {
+void get_lines(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
   json list = json::array();
   if (!ctx.lines_dir.empty()) {
     const codec::LineResolver& lines = ctx.lines;

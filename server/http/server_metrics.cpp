@@ -114,9 +114,10 @@ void ServerMetrics::render(bool ok, double seconds) {
   if (ok) render_seconds_->Observe(seconds);
 }
 
-std::string ServerMetrics::scrape(const runtime::RunnerStats& s, const SessionCounts& sessions) {
+std::string ServerMetrics::scrape(const runtime::RunnerStats* s, const SessionCounts& sessions) {
   std::vector<MetricFamily> families = registry_->Collect();
-  for (MetricFamily& f : runner_families(s)) families.push_back(std::move(f));
+  if (s)
+    for (MetricFamily& f : runner_families(*s)) families.push_back(std::move(f));
   for (MetricFamily& f : session_families(sessions)) families.push_back(std::move(f));
   return TextSerializer().Serialize(families);
 }

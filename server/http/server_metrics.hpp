@@ -41,8 +41,8 @@ class ServerMetrics {
   void ws_batch_dropped();
   void render(bool ok, double seconds);
 
-  /// The text exposition, with the runner's and the sessions' figures sampled now.
-  std::string scrape(const runtime::RunnerStats& runner, const SessionCounts& sessions);
+  /// The text exposition, with the runner's (null: none) and the sessions' figures sampled now.
+  std::string scrape(const runtime::RunnerStats* runner, const SessionCounts& sessions);
 
   std::int64_t ws_clients() const { return clients_.load(); }
   std::uint64_t dropped_batches() const { return dropped_.load(); }

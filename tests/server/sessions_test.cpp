@@ -281,6 +281,19 @@ TEST_F(Sessions, WithoutARootSessionOnlyCreatedOnesRunAndTheServerStillAnswersFo
   EXPECT_EQ(state("/s/" + a.id)["scenario"], "paper-case1") << "the server's scenario for sessions";
   EXPECT_EQ(get_json("/s/" + a.id + "/api/health")["status"], "ok");
   EXPECT_EQ(request(port_, "GET", "/").status, 200) << "the dashboard, to create one from";
+  // What is the server's, not a session's, answers too: the presets, the lines, the metrics
+  // (the sessions' figures; no runner's, there being no root run), a wrong method's 405.
+  EXPECT_FALSE(get_json("/api/scenarios").contains("current"));
+  EXPECT_EQ(get_json("/s/" + a.id + "/api/scenarios")["current"], "paper-case1");
+  EXPECT_EQ(request(port_, "GET", "/api/lines").status, 200);
+  const Reply m = request(port_, "GET", "/metrics");
+  ASSERT_EQ(m.status, 200);
+  EXPECT_NE(m.body.find("\nhstsim_sessions_open 1"), std::string::npos) << m.body.substr(0, 400);
+  EXPECT_EQ(m.body.find("hstsim_sim_steps_total"), std::string::npos);
+  EXPECT_NE(request(port_, "GET", "/s/" + a.id + "/metrics").body.find("hstsim_sim_steps_total"), std::string::npos);
+  const Reply wrong = request(port_, "PUT", "/api/sessions");
+  EXPECT_EQ(wrong.status, 405);
+  EXPECT_EQ(wrong.headers.count("allow"), 1u);
 }
 
 TEST_F(Sessions, ConcurrentCreateSteerAndDeleteKeepEachSessionItsOwn) {
