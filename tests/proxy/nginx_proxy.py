@@ -6,7 +6,10 @@ hstsim.example.org (also localhost and 127.0.0.1) are made with openssl for each
 in the foreground as this process's child, with its pid, logs and temp files in a private folder.
 
 As a module: `with NginxProxy(upstream_port) as proxy: ...` (proxy.https_port, proxy.ca_file,
-proxy.spki, proxy.context()). As a program, for the dashboard's browser test:
+proxy.spki, proxy.context()). Another example of the same form (docker/nginx/hstsim-sessions.conf,
+several upstreams): `NginxProxy({8081: port1, 8082: port2}, example=..., upstream_count=2)`, each
+`server 127.0.0.1:8081;` of the file replaced by the port given for it. As a program, for the
+dashboard's browser test:
 
     nginx_proxy.py --upstream PORT [--host-header '$http_host']
 
@@ -17,6 +20,7 @@ import argparse
 import json
 import os
 import pathlib
+import re
 import shutil
 import signal
 import socket
@@ -63,32 +67,50 @@ def make_certificates(d):
     return subprocess.run(["openssl", "base64"], input=digest, check=True, capture_output=True).stdout.decode().strip()
 
 
-def substitute(text, old, new, count):
+def substitute(text, old, new, count, example=EXAMPLE):
     """Replaces `old`, which must occur exactly `count` times: the example changes, the test notices."""
     found = text.count(old)
     if found != count:
-        raise AssertionError(f"{EXAMPLE.name}: expected {count} x {old!r}, found {found}; update tests/proxy")
+        raise AssertionError(f"{example.name}: expected {count} x {old!r}, found {found}; update tests/proxy")
     return text.replace(old, new)
 
 
-def render_site(upstream, https_port, http_port, cert, key, host_header="$host"):
-    site = EXAMPLE.read_text()
-    site = substitute(site, "listen 80;", f"listen 127.0.0.1:{http_port};", 1)
-    site = substitute(site, "listen 443 ssl http2;", f"listen 127.0.0.1:{https_port} ssl http2;", 1)
-    site = substitute(site, "server 127.0.0.1:8080;", f"server 127.0.0.1:{upstream};", 1)
-    site = substitute(site, f"/etc/ssl/certs/{NAME}.pem", str(cert), 1)
-    site = substitute(site, f"/etc/ssl/private/{NAME}.key", str(key), 1)
+def render_site(upstream, https_port, http_port, cert, key, host_header="$host", example=EXAMPLE, upstream_count=1):
+    """`upstream`: the port for the example's 127.0.0.1:8080, or {example's port: port}; each
+    example port occurs `upstream_count` times (a server line may be in more than one upstream)."""
+    site = example.read_text()
+    sub = lambda text, old, new, count: substitute(text, old, new, count, example)
+    site = sub(site, "listen 80;", f"listen 127.0.0.1:{http_port};", 1)
+    site = sub(site, "listen 443 ssl http2;", f"listen 127.0.0.1:{https_port} ssl http2;", 1)
+    ports = upstream if isinstance(upstream, dict) else {8080: upstream}
+    # Each port where a server line names it (followed by ';' or its parameters), in one pass so
+    # that a new port equal to another example port is not replaced again.
+    for old in ports:
+        found = len(re.findall(rf"server 127\.0\.0\.1:{old}[; ]", site))
+        if found != upstream_count:
+            raise AssertionError(f"{example.name}: expected {upstream_count} server lines for port {old}, "
+                                 f"found {found}; update tests/proxy")
+    named = {int(p) for p in re.findall(r"server 127\.0\.0\.1:(\d+)(?=[; ])", site)}
+    if named != set(ports):
+        raise AssertionError(f"{example.name}: its server lines name ports {sorted(named)}, the test "
+                             f"gives {sorted(ports)}; update tests/proxy")
+    site = re.sub(r"server 127\.0\.0\.1:(\d+)(?=[; ])", lambda m: f"server 127.0.0.1:{ports[int(m.group(1))]}", site)
+    site = sub(site, f"/etc/ssl/certs/{NAME}.pem", str(cert), 1)
+    site = sub(site, f"/etc/ssl/private/{NAME}.key", str(key), 1)
     if host_header != "$host":
-        site = substitute(site, "proxy_set_header Host $host;", f"proxy_set_header Host {host_header};", 2)
+        site = sub(site, "proxy_set_header Host $host;", f"proxy_set_header Host {host_header};", 2)
     return site
 
 
 class NginxProxy:
-    """nginx with the example config in front of 127.0.0.1:`upstream`."""
+    """nginx with the example config in front of 127.0.0.1:`upstream` (or of several upstreams,
+    see render_site)."""
 
-    def __init__(self, upstream, host_header="$host"):
+    def __init__(self, upstream, host_header="$host", example=EXAMPLE, upstream_count=1):
         self.upstream = upstream
         self.host_header = host_header
+        self.example = example
+        self.upstream_count = upstream_count
         self.dir = None
         self.proc = None
         self.https_port = self.http_port = 0
@@ -113,7 +135,7 @@ class NginxProxy:
         for attempt in range(5):
             self.https_port, self.http_port = free_port(), free_port()
             site = render_site(self.upstream, self.https_port, self.http_port, self.dir / "server.pem",
-                               self.dir / "server.key", self.host_header)
+                               self.dir / "server.key", self.host_header, self.example, self.upstream_count)
             (self.dir / "hstsim.conf").write_text(site)
             d = self.dir
             (d / "nginx.conf").write_text(
