@@ -21,7 +21,7 @@
 #     ones (404). The others' sessions are untouched.
 #   - Capacity is per pod (--max-sessions, 64 by default). GET /api/sessions, /api/health and
 #     /metrics answer for the one pod that serves the request: ask each pod (its DNS name under
-#     the headless Service). With --no-root-session, /metrics answers 404 in this version.
+#     the headless Service); its /metrics holds its hstsim_sessions_* figures.
 #   - More replicas need a Service and two Ingress paths per new pod below.
 #
 # TLS: the Ingress expects a Secret hstsim-tls for hstsim.example.org
