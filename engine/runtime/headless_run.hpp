@@ -1,11 +1,11 @@
 #pragma once
-// A scenario run headless, as fast as it goes: what `hstsim run` does, as a library. No clock, no
-// thread, no I/O: every step point feeds the metrics, every output time goes to the caller, and
-// the scheduled commands the run refuses when their time comes are collected. The caller writes
-// the files. The output times are the scenario's grid j * output_every (the initial point
-// included), or every N-th point of the step grid k * dt: a finer or coarser trace of the same
-// trajectory, since choosing them never adds a step (output_every does, where it is not a multiple
-// of dt).
+// A scenario run headless, as fast as it goes: what `hstsim run` does, as a library, stepped as a
+// live session of one run is (SessionStepper). No clock, no thread, no I/O: every step point
+// feeds the metrics, every output time goes to the caller, and the scheduled commands the run
+// refuses when their time comes are collected. The caller writes the files. The output times are
+// the scenario's grid j * output_every (the initial point included), or every N-th point of the
+// step grid k * dt: a finer or coarser trace of the same trajectory, since choosing them never
+// adds a step (output_every does, where it is not a multiple of dt).
 
 #include <cstdint>
 #include <functional>
@@ -14,6 +14,7 @@
 #include "engine/core/constants.hpp"
 #include "engine/core/run_metrics.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/runtime/event_log.hpp"
 
 namespace hstsim::runtime {
 
@@ -24,7 +25,7 @@ struct HeadlessRun {
   /// Scheduled commands the run refused when their time came (validation cannot see the run's
   /// state then: a repair of a fault that has already ended, an injection on a motor already
   /// failed): the command_error events, in the order they happened.
-  std::vector<SimEvent> refused;
+  std::vector<RunnerEvent> refused;
 };
 
 struct HeadlessOptions {

@@ -75,7 +75,7 @@ bool SessionStepper::all_done() const {
 }
 
 void SessionStepper::step(Run& run) {
-  if (info_->compared() && run.unmetered) run.metrics.add(*run.sim, *run.unmetered);  // a comparison's live metrics
+  if (run.unmetered) run.metrics.add(*run.sim, *run.unmetered);
   run.sim->step();
   run.unmetered = run.sim->last_step();
 }
@@ -209,6 +209,13 @@ void SessionStepper::take_events(std::size_t k, std::vector<RunnerEvent>& out) {
   }
 }
 
+RunMetrics SessionStepper::metrics(std::size_t k) const {
+  const Run& run = runs_[k];
+  MetricsAccumulator so_far = run.metrics;
+  if (run.unmetered) so_far.add(*run.sim, *run.unmetered);
+  return so_far.result();
+}
+
 std::vector<RunView> SessionStepper::run_views() const {
   std::vector<RunView> views;
   if (!info_->compared()) return views;
@@ -220,9 +227,7 @@ std::vector<RunView> SessionStepper::run_views() const {
     v.status = run.sim->status();
     v.sample = run.sim->sample();
     run.monitor->annotate(v.sample);
-    MetricsAccumulator so_far = run.metrics;
-    if (run.unmetered) so_far.add(*run.sim, *run.unmetered);
-    v.metrics = so_far.result();
+    v.metrics = metrics(k);
     v.steps = run.sim->steps();
   }
   return views;

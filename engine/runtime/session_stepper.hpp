@@ -86,6 +86,9 @@ class SessionStepper {
   /// Moves the events since the last take to the end of `out`, in the order they happened:
   /// what all runs share told once, by the first run still going at the time.
   void take_events(std::vector<RunnerEvent>& out);
+  /// Run k's metrics so far, over every point it has reached: what `hstsim run` computes over
+  /// the whole run, when the run is at its end.
+  RunMetrics metrics(std::size_t k) const;
   /// Every run's view (a comparison's live metrics included); empty without a comparison.
   std::vector<RunView> run_views() const;
 

@@ -152,7 +152,7 @@ int run_command(const RunOptions& o) {
     }
     const double wall = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
     const runtime::HeadlessRun& run = results.back();
-    for (const SimEvent& e : run.refused)
+    for (const runtime::RunnerEvent& e : run.refused)
       std::fprintf(stderr, "hstsim run: warning: %s%sat t = %.6g s, %s\n", runs[i].name.c_str(),
                    runs[i].name.empty() ? "" : ": ", e.t, e.text.c_str());
     nlohmann::json report = codec::run_report_to_json(sc, run, wall);

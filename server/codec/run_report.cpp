@@ -32,7 +32,7 @@ nlohmann::json run_report_to_json(const Scenario& scenario, const runtime::Headl
   };
   j.update(metrics_to_json(m));
   j["refused_commands"] = nlohmann::json::array();
-  for (const SimEvent& e : run.refused) j["refused_commands"].push_back({{"t", e.t}, {"message", e.text}});
+  for (const runtime::RunnerEvent& e : run.refused) j["refused_commands"].push_back({{"t", e.t}, {"message", e.text}});
   if (run.status.state == RunState::diverged) {
     j["diverged_at"] = run.status.t;
     j["reason"] = run.status.reason;

@@ -23,7 +23,7 @@ std::string run_message(const runtime::HeadlessRun& run) {
   std::string s;
   if (run.status.state == RunState::diverged)
     s = "diverged at t = " + format_number(run.status.t) + " s: " + run.status.reason;
-  for (const SimEvent& e : run.refused)
+  for (const runtime::RunnerEvent& e : run.refused)
     s += (s.empty() ? "" : "; ") + std::string("refused at t = ") + format_number(e.t) + " s: " + e.text;
   return s;
 }

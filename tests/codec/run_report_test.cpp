@@ -81,8 +81,8 @@ TEST(RunReport, ADivergedRunSaysWhenAndWhy) {
 TEST(RunReport, RefusedCommandsCarryTheirTimeAndMessage) {
   runtime::HeadlessRun run;
   run.status.state = RunState::finished;
-  SimEvent refused;
-  refused.kind = SimEvent::Kind::command_error;
+  runtime::RunnerEvent refused;
+  refused.kind = "command_error";
   refused.t = 3.0;
   refused.text = "schedule[0].id: fault 1 already ended";
   run.refused.push_back(refused);

@@ -72,7 +72,7 @@ TEST(HeadlessRun, CollectsTheScheduledCommandsTheRunRefuses) {
   double r2_at_end = 0.0;
   const HeadlessRun run = run_headless(sc, [&](const Simulation& sim) { r2_at_end = sim.controller().r2; });
   ASSERT_EQ(run.refused.size(), 1u);
-  EXPECT_EQ(run.refused[0].kind, SimEvent::Kind::command_error);
+  EXPECT_EQ(run.refused[0].kind, "command_error");
   EXPECT_DOUBLE_EQ(run.refused[0].t, 3.0);
   EXPECT_NE(run.refused[0].text.find("already ended"), std::string::npos) << run.refused[0].text;
   EXPECT_EQ(r2_at_end, 2.5) << "the run goes on: the later command applies";

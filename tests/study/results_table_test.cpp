@@ -31,8 +31,8 @@ TEST(ResultsTable, EveryKeyOfMetricsJsonIsAColumnOrLeftOutOnPurpose) {
   sc.duration = 5.0;
   sc.limits.max_abs_e = 0.1;
   runtime::HeadlessRun run = runtime::run_headless(sc, [](const Simulation&) {});
-  SimEvent refused;
-  refused.kind = SimEvent::Kind::command_error;
+  runtime::RunnerEvent refused;
+  refused.kind = "command_error";
   refused.t = 0.5;
   refused.text = "schedule[0].id: fault 1 already ended";
   run.refused.push_back(refused);
