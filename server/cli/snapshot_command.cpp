@@ -41,7 +41,7 @@ class BadArgument : public std::runtime_error {
 };
 
 struct Request {
-  std::vector<snapshot::NamedScenario> runs;  // one unnamed run, or a comparison's (the first the primary)
+  std::vector<runtime::CompareRun> runs;  // one unnamed run, or a comparison's (the first the primary)
   std::vector<render::TrackPanel> panels;
   render::RenderOptions render;
   double from = 0.0, to = 0.0;  // s

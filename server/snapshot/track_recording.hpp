@@ -1,5 +1,5 @@
 #pragma once
-// The recording behind `hstsim snapshot`: a scenario run headless to the end of a time window,
+// The recording behind `hstsim snapshot`: a session run headless to the end of a time window,
 // keeping every step in the window (2,000,001 samples per column for a 2000 s preset at
 // dt = 1 ms) and only the columns the panels read.
 
@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "engine/core/simulation.hpp"
+#include "engine/runtime/runner_command.hpp"
 #include "server/render/track_figure.hpp"
 
 namespace hstsim::snapshot {
@@ -24,22 +25,17 @@ struct TrackRecording {
 /// last step before `from` on, so that the curves reach the window's left edge.
 TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to);
 
-/// One run of a comparison: its name and its scenario (the base scenario with its controller).
-struct NamedScenario {
-  std::string name;
-  Scenario scenario;
-};
-
 /// A comparison's runs recorded over the window: the first as record_track records a single
 /// run (its columns are the primary's, named runs[0].name), the others' error, speed error and
-/// force (only those of `panels`) as its compared tracks. Each run is simulated alone, one after
-/// the other, so each trace is the one the run has by itself (what `hstsim run` writes for it).
+/// force (only those of `panels`) as its compared tracks. The runs are stepped in lockstep as a
+/// live comparison's are, and each trace is the one the run has by itself (what `hstsim run`
+/// writes for it).
 /// When no panel draws every run (none of error, speed_error, force), only the first is run.
 struct ComparisonRecording {
   TrackRecording primary;         // columns.compared: runs 1..
   std::vector<SimStatus> status;  // per run recorded, in the list's order
 };
-ComparisonRecording record_comparison(const std::vector<NamedScenario>& runs, const std::vector<render::TrackPanel>& panels,
+ComparisonRecording record_comparison(const std::vector<runtime::CompareRun>& runs, const std::vector<render::TrackPanel>& panels,
                                       double from, double to);
 
 }  // namespace hstsim::snapshot

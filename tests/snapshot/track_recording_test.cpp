@@ -161,18 +161,18 @@ TEST(TrackRecording, ADivergedRunIsRecordedUpToThereAndMarked) {
 }
 
 /// paper-case1 for 20 s with adaptive, pid and fixed_gain side by side, as a scenario file has it.
-std::vector<NamedScenario> three_controllers() {
+std::vector<runtime::CompareRun> three_controllers() {
   nlohmann::json j = codec::scenario_source_json("paper-case1");
   j["duration"] = 20;
   j["compare"] = {"adaptive", "pid", "fixed_gain"};
-  std::vector<NamedScenario> runs;
+  std::vector<runtime::CompareRun> runs;
   auto compared = codec::compared_runs_from_json(j);  // kept: the loop must not range over a temporary's inside
   for (codec::ComparedRun& r : compared.value()) runs.push_back({r.name, std::move(r.scenario)});
   return runs;
 }
 
 TEST(TrackRecording, AComparisonRecordsEachRunAsItRunsAlone) {
-  const std::vector<NamedScenario> runs = three_controllers();
+  const std::vector<runtime::CompareRun> runs = three_controllers();
   ASSERT_EQ(runs.size(), 3u);
   const ComparisonRecording rec = record_comparison(runs, {TrackPanel::distance, TrackPanel::error, TrackPanel::force}, 5.0, 15.0);
   const render::TrackColumns& c = rec.primary.columns;
@@ -218,7 +218,7 @@ TEST(TrackRecording, AComparisonWithoutAPanelThatDrawsEveryRunRecordsOnlyThePrim
 }
 
 TEST(TrackRecording, ADivergedComparedRunIsNamedWithItsTime) {
-  std::vector<NamedScenario> runs = three_controllers();
+  std::vector<runtime::CompareRun> runs = three_controllers();
   runs[1].scenario.limits.max_abs_e = 0.1;  // pid: exceeded at once (the initial offset is 0.55 m)
   const ComparisonRecording rec = record_comparison(runs, {TrackPanel::error}, 0.0, 20.0);
   EXPECT_EQ(rec.status[1].state, RunState::diverged);
