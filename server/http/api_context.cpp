@@ -46,22 +46,26 @@ std::optional<double> query_number(const HttpRequest& req, const char* name) {
   return v;
 }
 
-std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session) {
-  auto unauthorized = [](const char* message) {
-    HttpResponse r = error_response(401, "Authorization", message);
-    r.headers.emplace_back("WWW-Authenticate", "Bearer");
-    return r;
-  };
+SessionAccess session_access(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session, bool allow_query) {
+  using Right = SessionAccess::Right;
   if (session.is_root()) {
-    if (guard.token_ok(req, false)) return std::nullopt;
-    return unauthorized("missing or wrong bearer token");
+    if (guard.token_ok(req, allow_query)) return {Right::steer, 0, {}};
+    return {Right::refused, 401, "missing or wrong token"};
   }
-  switch (guard.steer(req, false, session.token())) {
-    case RequestGuard::Steer::allowed: return std::nullopt;
-    case RequestGuard::Steer::missing: return unauthorized("steering this session needs its token as a bearer token");
+  switch (guard.steer(req, allow_query, session.token())) {
+    case RequestGuard::Steer::allowed: return {Right::steer, 0, {}};
+    case RequestGuard::Steer::missing: return {Right::watch, 401, "steering this session needs its token as a bearer token"};
     case RequestGuard::Steer::wrong: break;
   }
-  return error_response(403, "Authorization", "that token does not steer this session");
+  return {Right::refused, 403, "that token does not steer this session"};
+}
+
+std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session) {
+  const SessionAccess access = session_access(guard, req, session, false);
+  if (access.right == SessionAccess::Right::steer) return std::nullopt;
+  HttpResponse r = error_response(access.status, "Authorization", access.message);
+  if (access.status == 401) r.headers.emplace_back("WWW-Authenticate", "Bearer");
+  return r;
 }
 
 void submit_command(const ApiContext& ctx, runtime::RunnerCommand cmd, int ok_status, const Respond& respond,

@@ -72,9 +72,21 @@ HttpResponse error_response(const std::vector<Error>& errors);
 /// A refusal of the protocol (codec::error_json(field, message): no kind).
 HttpResponse error_response(int status, const std::string& field, const std::string& message);
 
-/// Why `req` may not steer `session`, or nullopt when it may. The root session: the operator's
-/// --token when one is set (401 otherwise); a created one: its token or the operator's, 401 when
-/// the request offers none and 403 when it offers another.
+/// What a request may do with a session: the one rule for REST, the dashboard's WebSocket and
+/// Foxglove. The root session: anyone, or with the operator's --token set, whoever offers it
+/// (nobody else, not even to watch). A created one: its token or the operator's steers, none
+/// watches (the id is the right to watch), another token is refused.
+struct SessionAccess {
+  enum class Right { steer, watch, refused };
+  Right right = Right::refused;
+  int status = 0;       // refused, or a watcher that would steer: 401 (no token) or 403
+  std::string message;  // why not, when not steer
+};
+/// `allow_query`: a ?token= counts as well (WebSocket upgrades, whose browsers cannot set headers).
+SessionAccess session_access(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session, bool allow_query);
+
+/// The refusal of a request that must steer `session` and may not (401 with WWW-Authenticate, or
+/// 403), or nullopt when it may.
 std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session);
 
 /// A query parameter as a finite number; nullopt when absent or empty; throws CodecError naming

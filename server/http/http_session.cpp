@@ -9,6 +9,7 @@
 #include "server/codec/columns_frame.hpp"
 #include "server/codec/foxglove_codec.hpp"
 #include "server/codec/subprotocols.hpp"
+#include "server/http/api_context.hpp"
 #include "server/http/dashboard_protocol.hpp"
 #include "server/http/foxglove_protocol.hpp"
 #include "server/http/websocket_session.hpp"
@@ -113,16 +114,10 @@ void HttpSession::handle() {
     if (!session) return reject(bhttp::status::not_found, "session", "this server has no root session: create one with POST /api/sessions");
     if (!state_->guard.origin_allowed(r))
       return reject(bhttp::status::forbidden, "Origin", "WebSocket connections from other origins are not allowed");
-    // The root session: the operator's token, when set, for any connection. A created one: the
-    // id lets a client watch; its token (or the operator's) lets it steer; another token is refused.
-    bool can_steer = true;
-    if (session->is_root()) {
-      if (!state_->guard.token_ok(r, true)) return reject(bhttp::status::unauthorized, "token", "missing or wrong token");
-    } else {
-      const RequestGuard::Steer steer = state_->guard.steer(r, true, session->token());
-      if (steer == RequestGuard::Steer::wrong) return reject(bhttp::status::forbidden, "token", "that token does not steer this session");
-      can_steer = steer == RequestGuard::Steer::allowed;
-    }
+    const SessionAccess access = session_access(state_->guard, r, *session, true);
+    if (access.right == SessionAccess::Right::refused)
+      return reject(access.status == 401 ? bhttp::status::unauthorized : bhttp::status::forbidden, "token", access.message);
+    const bool can_steer = access.right == SessionAccess::Right::steer;
     session->touch();
     state_->metrics.request(route_, 101, 0.0);
     std::unique_ptr<WsProtocol> protocol;
