@@ -43,9 +43,12 @@ std::string openapi_document(const BasePath& mount) {
 }
 
 Api::Routed Api::route(const HttpRequest& req) {
-  if (!is_api_path(req.path)) return {{}, kStaticLabel};
-  Routed r{api_routes().match(req.method, req.path), {}};
+  if (!is_api_path(req.path)) return {RouteKind::static_file, {}, kStaticLabel};
+  Routed r{RouteKind::session, api_routes().match(req.method, req.path), {}};
   r.label = r.match.pattern.empty() ? std::string_view("unknown") : r.match.label;
+  if (r.match.pattern.empty()) r.kind = RouteKind::no_endpoint;
+  else if (!r.match.route) r.kind = RouteKind::wrong_method;
+  else if (r.match.route->server_handler) r.kind = r.match.route->outside_sessions ? RouteKind::server_only : RouteKind::server;
   return r;
 }
 
@@ -76,22 +79,30 @@ void Api::handle(HttpRequest req, Respond respond) {
 
 void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared_ptr<LiveSession>& session, Respond respond) {
   const std::string& m = req.method;
-  if (session) session->touch();
-  if (routed.label == kStaticLabel) {  // route() decided: not an API path
-    if (m != "GET" && m != "HEAD")
-      return respond(with_allow(error_response(405, "", "static files answer GET and HEAD only"), "GET, HEAD"));
-    if (!files_) return respond(error_response(404, "", "not found"));
-    return respond(files_->serve(req.path, m == "HEAD"));
-  }
   const RouteMatch& match = routed.match;
-  const bool server_endpoint = match.route && match.route->server_handler;
-  if (server_endpoint && match.route->outside_sessions && session && !session->is_root())
-    return respond(error_response(404, "", "the sessions are the server's: ask at /api/sessions, not inside one"));
-  if (match.route && !server_endpoint && !session)
-    return respond(error_response(404, "session", "this server has no root session: create one with POST /api/sessions"));
+  if (session) session->touch();
+  switch (routed.kind) {
+    case RouteKind::static_file:
+      if (m != "GET" && m != "HEAD")
+        return respond(with_allow(error_response(405, "", "static files answer GET and HEAD only"), "GET, HEAD"));
+      if (!files_) return respond(error_response(404, "", "not found"));
+      return respond(files_->serve(req.path, m == "HEAD"));
+    case RouteKind::server_only:
+      if (session && !session->is_root())
+        return respond(error_response(404, "", "the sessions are the server's: ask at /api/sessions, not inside one"));
+      break;
+    case RouteKind::session:
+      if (!session) return respond(error_response(404, "session", "this server has no root session: create one with POST /api/sessions"));
+      break;
+    case RouteKind::no_endpoint:
+    case RouteKind::wrong_method:
+    case RouteKind::server: break;
+  }
+  const bool server_endpoint = routed.kind == RouteKind::server || routed.kind == RouteKind::server_only;
 
-  // State-changing calls, whatever their path: the right to steer (a session's endpoints; the
-  // server's own check theirs), then an Origin of our own (no cross-site form posts).
+  // State-changing calls, whatever their path: the right to steer (anything under a session but
+  // the server's own endpoints, which check theirs), then an Origin of our own (no cross-site
+  // form posts).
   if (m == "POST" || m == "DELETE" || m == "PUT" || m == "PATCH") {
     if (!server_endpoint && session)
       if (std::optional<HttpResponse> refused = steering_refusal(guard_, req, *session)) return respond(std::move(*refused));
@@ -100,8 +111,8 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
   }
 
   try {
-    if (match.pattern.empty()) return respond(error_response(404, "", "no such endpoint"));
-    if (!match.route) {
+    if (routed.kind == RouteKind::no_endpoint) return respond(error_response(404, "", "no such endpoint"));
+    if (routed.kind == RouteKind::wrong_method) {
       const std::string allowed(match.allowed);
       return respond(with_allow(error_response(405, "", "method not allowed here; allowed: " + allowed), allowed));
     }

@@ -56,7 +56,17 @@ class Api {
   /// Where a request goes, worked out once: its route in the table (for API paths) and the label
   /// metrics count it under ("GET /api/faults", "OTHER /api/state", "unknown", "static"), a view
   /// of storage that lives as long as the program.
+  /// What a request is, decided once from its method and path.
+  enum class RouteKind {
+    static_file,     // outside /api/ and /metrics: a file of the dashboard
+    no_endpoint,     // under /api/, no such path (404)
+    wrong_method,    // a path the table has, not with this method (405 with Allow)
+    session,         // a session's endpoint: needs a session, steering needs its right
+    server,          // the server's own, answered with or without a session
+    server_only,     // the server's own and not under /s/{id}/ (the sessions themselves)
+  };
   struct Routed {
+    RouteKind kind = RouteKind::static_file;
     RouteMatch match;
     std::string_view label;
   };
