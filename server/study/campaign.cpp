@@ -88,6 +88,7 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     for (const codec::ComparedRun& r : runs(base_)) compare_names_.push_back(r.name);
   }
 
+  bool undrawn = false;  // some distribution did not parse
   std::set<std::string> seen_paths, seen_columns(result_fixed_columns().begin(), result_fixed_columns().end());
   for (const VarySpec& v : spec_.vary) {
     Target t;
@@ -97,6 +98,7 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     } catch (const CodecError& e) {
       note(e);
       ok = false;
+      undrawn = true;
     }
     for (std::size_t p = 0; p < v.paths.size(); ++p) {
       const std::string& path = v.paths[p];
@@ -179,7 +181,10 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     }
     grid_points_ *= std::max<std::uint64_t>(1, t.dist.points);
   }
-  if (spec_.samples == 0) {
+  // A distribution that did not parse may be random or not: what follows from that is not known.
+  if (undrawn) {
+    per_point_ = std::max<std::uint64_t>(1, spec_.samples);
+  } else if (spec_.samples == 0) {
     if (random) errors.push_back({ErrorKind::invalid, "--samples", "is required: how many random draws (per grid point)"});
     per_point_ = 1;
   } else {

@@ -134,6 +134,37 @@ TEST(CampaignDesign, EveryMistakeIsRefusedAtOnceNamingItsArgument) {
   EXPECT_FALSE(has(e, "--vary controller.failure_compensation=choice(true,false)", ""));
 }
 
+TEST(CampaignDesign, AMalformedDistributionIsRefusedWithoutWhatWouldOnlyFollowFromIt) {
+  // With the only random draw unreadable, the design cannot tell whether --samples 5 repeats
+  // identical runs: that is not said, only what is wrong.
+  CampaignSpec s = small_spec(5);
+  s.vary = {parse_vary_argument("faults[0].from=uniform(1,")};
+  const std::vector<Error> e = refusals(s);
+  ASSERT_EQ(e.size(), 1u) << e.back().path << ": " << e.back().message;
+  EXPECT_EQ(e[0].path, "--vary faults[0].from=uniform(1,");
+}
+
+TEST(CampaignDesign, ACountWrittenWithAnExponentIsAWholeNumberAndMeetsTheCampaignsLimit) {
+  const auto spec = [](const json& samples) {
+    json j = json::parse(R"js({"scenario": "paper-case2", "vary": [{"path": "faults[0].from", "dist": "uniform(20,110)"}]})js");
+    j["samples"] = samples;
+    return campaign_spec_from_json(j, "");
+  };
+  EXPECT_EQ(spec(json::parse("1e3")).samples, 1000u);
+  const std::vector<Error> e = refusals(spec(json::parse("1e12")));
+  ASSERT_EQ(e.size(), 1u);
+  EXPECT_TRUE(has(e, "--samples", "more than 1e9 samples")) << e[0].path << ": " << e[0].message;
+  for (const char* bad : {"1.5", "-1", "1e30", "\"ten\""}) {
+    try {
+      spec(json::parse(bad));
+      ADD_FAILURE() << bad << " was taken as a count";
+    } catch (const codec::CodecError& err) {
+      EXPECT_EQ(err.errors()[0].path, "samples") << bad;
+      EXPECT_EQ(err.errors()[0].message, "expected a whole number >= 0") << bad;
+    }
+  }
+}
+
 TEST(CampaignDesign, SamplesAreRequiredWithRandomDraws) {
   EXPECT_TRUE(has(refusals(small_spec(0)), "--samples", "is required"));
 }
