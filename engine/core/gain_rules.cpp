@@ -5,6 +5,7 @@
 #include <iterator>
 #include <string>
 
+#include "engine/core/enum_names.hpp"
 #include "engine/core/scenario.hpp"
 
 namespace hstsim {
@@ -77,7 +78,6 @@ std::optional<double> field_value(const ControllerSpec& c, const GainField& f) {
   return c.*(f.bound_member);
 }
 
-constexpr const char* kSwitchingNames[] = {"sign", "sat"};
 
 std::optional<std::string> range_error(const GainField& f, double v) {
   if (!std::isfinite(v)) return "must be a finite number";
@@ -117,14 +117,9 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
     set_field(next, f, *v);
   }
   if (u.switching) {
-    // kSwitchingNames in SwitchingKind's order.
-    if (*u.switching == kSwitchingNames[0]) {
-      next.switching = SwitchingKind::sign;
-    } else if (*u.switching == kSwitchingNames[1]) {
-      next.switching = SwitchingKind::sat;
-    } else {
-      return Error{ErrorKind::invalid, "switching", "must be \"sign\" or \"sat\""};
-    }
+    const std::optional<SwitchingKind> kind = kSwitchingKinds.value_of(*u.switching);
+    if (!kind) return Error{ErrorKind::invalid, "switching", "must be \"sign\" or \"sat\""};
+    next.switching = *kind;
   }
   c = next;
   return std::nullopt;
@@ -168,7 +163,7 @@ const std::vector<const char*>& gain_names() {
 }
 
 const std::vector<const char*>& switching_names() {
-  static const std::vector<const char*> names(std::begin(kSwitchingNames), std::end(kSwitchingNames));
+  static const std::vector<const char*> names(std::begin(kSwitchingKinds.names), std::end(kSwitchingKinds.names));
   return names;
 }
 

@@ -7,6 +7,7 @@
 #include <optional>
 #include <string>
 
+#include "engine/core/enum_names.hpp"
 #include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
 
@@ -17,8 +18,8 @@ void add_scenario_overrides(CLI::App* cmd, std::optional<double>& dt, std::optio
                             std::optional<std::string>& controller) {
   cmd->add_option("--dt", dt, "integration step [s], overrides the scenario");
   cmd->add_option("--duration", duration, "simulated time [s], overrides the scenario");
-  cmd->add_option("--controller", controller, "run this controller on the scenario instead: adaptive, fixed_gain, pid")
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+  cmd->add_option("--controller", controller, "run this controller on the scenario instead: " + hstsim::kControllerKinds.joined())
+      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
 }
 
 }  // namespace
@@ -45,7 +46,7 @@ int main(int argc, char** argv) {
   run_cmd->add_option("--compare", run.compare,
                       "controllers side by side, e.g. adaptive,fixed_gain,pid: trace-NAME.csv each, metrics.json keyed by name")
       ->delimiter(',')
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
   run_cmd->add_option("--every-steps", run.every_steps,
                       "a trace row every N steps of dt (1: every step) instead of --output-every; the trajectory is unchanged")
@@ -68,7 +69,7 @@ int main(int argc, char** argv) {
   serve_cmd->add_option("--scenario", serve.scenario, "scenario file or preset name loaded at start");
   serve_cmd->add_option("--compare", serve.compare, "controllers side by side in the live run, e.g. adaptive,fixed_gain,pid")
       ->delimiter(',')
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
   serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws")
       ->envname("HSTSIM_TOKEN");
   serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files")->envname("HSTSIM_WEB_ROOT");
@@ -108,7 +109,7 @@ int main(int argc, char** argv) {
   snap_cmd->add_option("--compare", snap.compare,
                        "controllers side by side, e.g. adaptive,fixed_gain,pid: every run in the error, speed_error and force panels")
       ->delimiter(',')
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
 
   BatchOptions batch;
   CLI::App* batch_cmd = app.add_subcommand(
@@ -124,7 +125,7 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--compare", batch.compare,
                         "controllers side by side on every sample, e.g. adaptive,fixed_gain,pid: one results row each")
       ->delimiter(',')
-      ->check(CLI::IsMember({"adaptive", "fixed_gain", "pid"}));
+      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
   batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
   batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
   batch_cmd->add_option("--format", batch.formats,

@@ -2,6 +2,7 @@
 
 #include <set>
 
+#include "engine/core/enum_names.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/scenario_codec.hpp"
 
@@ -45,8 +46,8 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
   // The scenario without the list must be valid on its own: its mistakes under their own names.
   const Scenario base_scenario = scenario_from_json(base, lines);
   if (!entries.is_array() || entries.empty())
-    throw CodecError(list_path, "must list at least one controller: a kind (adaptive, fixed_gain, pid) or an object of "
-                                "controller fields");
+    throw CodecError(list_path, "must list at least one controller: a kind (" + kControllerKinds.joined() +
+                                    ") or an object of controller fields");
   const json base_controller = base.contains("controller") ? base["controller"] : json::object();
 
   ErrorList errors;

@@ -4,6 +4,7 @@
 #include <map>
 #include <set>
 
+#include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
 
 namespace hstsim::codec {
@@ -205,40 +206,9 @@ void read_initial(ObjectReader r, InitialSpec& i) {
   r.finish();
 }
 
-/// The names of an enum's values, in one table for reading and writing.
-template <class T, std::size_t N>
-struct Choices {
-  const char* what;  // for messages: "controller kind"
-  const char* names[N];
-  T values[N];
-  const char* name_of(T v) const {
-    for (std::size_t i = 0; i < N; ++i)
-      if (values[i] == v) return names[i];
-    return names[0];
-  }
-  std::optional<T> value_of(const std::string& s) const {
-    for (std::size_t i = 0; i < N; ++i)
-      if (s == names[i]) return values[i];
-    return std::nullopt;
-  }
-  /// unknown controller kind "x": must be "adaptive", "fixed_gain" or "pid"
-  std::string unknown(const std::string& s) const {
-    std::string out = std::string("unknown ") + what + " \"" + s + "\": must be ";
-    for (std::size_t i = 0; i < N; ++i) out += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string("\"") + names[i] + "\"";
-    return out;
-  }
-};
-
-constexpr Choices<ControllerKind, 3> kControllerKinds{"controller kind",
-                                                      {"adaptive", "fixed_gain", "pid"},
-                                                      {ControllerKind::adaptive, ControllerKind::fixed_gain, ControllerKind::pid}};
-constexpr Choices<SwitchingKind, 2> kSwitchingKinds{"switching kind", {"sign", "sat"}, {SwitchingKind::sign, SwitchingKind::sat}};
-constexpr Choices<AntiWindupKind, 2> kAntiWindupKinds{"anti-windup kind", {"none", "freeze"}, {AntiWindupKind::none, AntiWindupKind::freeze}};
-constexpr Choices<SamplingKind, 2> kSamplingKinds{"sampling", {"continuous", "zoh"}, {SamplingKind::continuous, SamplingKind::zoh}};
-
 /// A name among `choices` at `key`, if present; another one is reported.
 template <class T, std::size_t N>
-void read_choice(ObjectReader& r, const char* key, const Choices<T, N>& choices, T& out) {
+void read_choice(ObjectReader& r, const char* key, const EnumNames<T, N>& choices, T& out) {
   if (!r.has(key)) return;
   const std::string s = r.string(key, choices.name_of(out));
   if (const std::optional<T> v = choices.value_of(s)) {

@@ -1,6 +1,7 @@
 // Build-time tool: writes the OpenAPI document the server embeds, from the hand-written
 // server/http/openapi.json completed with what has its one source of truth in C++: info.version
-// (CMake's project version) and the gains' schema (the gain table, engine/core/gain_rules.cpp).
+// (CMake's project version), the gains' schema (the gain table, engine/core/gain_rules.cpp) and
+// every enumeration the document marks "x-hstsim-enum": NAME (engine/core/enum_names.hpp).
 // Usage: openapi_generator IN.json OUT.json
 
 #include <nlohmann/json.hpp>
@@ -8,7 +9,9 @@
 #include <cstdio>
 #include <fstream>
 #include <string>
+#include <vector>
 
+#include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
 #include "hstsim_version.hpp"
 
@@ -27,10 +30,43 @@ json gain_properties() {
     p["description"] = std::string(g.symbol) + unit + ": " + g.description + "; controller." + g.path + " in a scenario";
     props[g.name] = p;
   }
-  json kinds = json::array();
-  for (const char* s : hstsim::switching_names()) kinds.push_back(s);
-  props["switching"] = {{"type", "string"}, {"enum", kinds}};
+  props["switching"] = {{"type", "string"}, {"enum", hstsim::kSwitchingKinds.list()}};
   return props;
+}
+
+/// The values of the enumeration a schema names by "x-hstsim-enum"; empty for an unknown name.
+std::vector<std::string> enum_values(const std::string& name) {
+  if (name == "controller_kind") return hstsim::kControllerKinds.list();
+  if (name == "switching_kind") return hstsim::kSwitchingKinds.list();
+  if (name == "sampling") return hstsim::kSamplingKinds.list();
+  if (name == "anti_windup") return hstsim::kAntiWindupKinds.list();
+  return {};
+}
+
+/// Replaces every "x-hstsim-enum": NAME by "enum": [its values], in place; false (and says
+/// which) on an unknown name.
+bool fill_enums(json& j) {
+  if (j.is_array()) {
+    for (json& e : j)
+      if (!fill_enums(e)) return false;
+    return true;
+  }
+  if (!j.is_object()) return true;
+  if (auto it = j.find("x-hstsim-enum"); it != j.end()) {
+    const std::string name = it->get<std::string>();
+    const std::vector<std::string> values = enum_values(name);
+    if (values.empty()) {
+      std::fprintf(stderr, "openapi_generator: unknown x-hstsim-enum \"%s\"\n", name.c_str());
+      return false;
+    }
+    json filled = json::object();
+    for (auto& [k, v] : j.items()) filled[k == "x-hstsim-enum" ? std::string("enum") : k] = k == "x-hstsim-enum" ? json(values) : v;
+    j = std::move(filled);
+    return true;
+  }
+  for (auto& [k, v] : j.items())
+    if (!fill_enums(v)) return false;
+  return true;
 }
 
 }  // namespace
@@ -55,6 +91,7 @@ int main(int argc, char** argv) {
                  argv[1]);
     return 1;
   }
+  if (!fill_enums(doc)) return 1;
   doc["info"]["version"] = hstsim::kVersion;
   gains["properties"] = gain_properties();
   gains["description"] = "the live settings, flat: every gain of GET /api/gains/schema, and switching";

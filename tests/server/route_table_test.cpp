@@ -9,6 +9,7 @@
 #include <algorithm>
 #include <set>
 
+#include "engine/core/enum_names.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/route_table.hpp"
@@ -79,6 +80,24 @@ TEST(RouteTable, TableAndOpenApiDocumentListTheSameRoutes) {
     }
   for (const Route& r : api_routes().routes()) routed.insert(std::string(r.method) + " " + r.pattern);
   EXPECT_EQ(documented, routed);
+}
+
+/// Every enumeration of the document that holds a controller kind, wherever it is.
+void collect_kind_enums(const nlohmann::json& j, std::vector<nlohmann::json>& out) {
+  if (j.is_object()) {
+    if (j.contains("enum") && j["enum"].is_array() && !j["enum"].empty() && j["enum"][0] == "adaptive") out.push_back(j["enum"]);
+    if (j.contains("x-hstsim-enum")) out.push_back(j);  // a marker the generator left: a failure below
+    for (const auto& [k, v] : j.items()) collect_kind_enums(v, out);
+  } else if (j.is_array()) {
+    for (const auto& v : j) collect_kind_enums(v, out);
+  }
+}
+
+TEST(RouteTable, TheDocumentsControllerKindsAreTheEnginesTable) {
+  std::vector<nlohmann::json> found;
+  collect_kind_enums(nlohmann::json::parse(openapi_document()), found);
+  ASSERT_EQ(found.size(), 3u) << "a scenario's compare list, the live comparison's, a compared run's controller";
+  for (const nlohmann::json& e : found) EXPECT_EQ(e, nlohmann::json(kControllerKinds.list()));
 }
 
 }  // namespace
