@@ -6,6 +6,8 @@
 #include <string>
 #include <vector>
 
+#include "server/render/snapshot_look.hpp"
+
 namespace hstsim::cli {
 
 struct RunOptions {
@@ -45,10 +47,7 @@ struct ServeOptions {
 struct SnapshotOptions {
   std::string scenario;
   std::string out;
-  int width = 1280;
-  int height = 720;
-  std::string theme = "light";
-  std::string panels;                   // comma list, empty = default
+  render::SnapshotLookText look;       // width, height, theme, panels as given
   std::optional<double> from, to;       // s
   std::vector<std::string> compare;     // controller kinds side by side (replaces the file's compare)
 };

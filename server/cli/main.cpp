@@ -100,10 +100,11 @@ int main(int argc, char** argv) {
   CLI::App* snap_cmd = app.add_subcommand("snapshot", "run a scenario headless and render the track plot to PNG (OSMesa)");
   snap_cmd->add_option("--scenario", snap.scenario, "scenario file or preset name")->required();
   snap_cmd->add_option("--out", snap.out, "PNG file to write")->required();
-  snap_cmd->add_option("--width", snap.width, "image width in pixels")->check(CLI::Range(64, 4096));
-  snap_cmd->add_option("--height", snap.height, "image height in pixels")->check(CLI::Range(64, 4096));
-  snap_cmd->add_option("--theme", snap.theme, "light or print")->check(CLI::IsMember({"light", "print"}));
-  snap_cmd->add_option("--panels", snap.panels, "comma-separated panels: distance,error,speed_error,force,healthy");
+  // Checked by read_snapshot_look(), as GET /api/snapshot.png's query is: one wording of each refusal.
+  snap_cmd->add_option("--width", snap.look.width, "image width in pixels, 64..4096 (default 1280)");
+  snap_cmd->add_option("--height", snap.look.height, "image height in pixels, 64..4096 (default 720)");
+  snap_cmd->add_option("--theme", snap.look.theme, "light (default) or print");
+  snap_cmd->add_option("--panels", snap.look.panels, "comma-separated panels: distance,error,speed_error,force,healthy");
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
   snap_cmd->add_option("--compare", snap.compare,

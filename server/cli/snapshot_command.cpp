@@ -56,17 +56,11 @@ std::string seconds(double s) {
 /// Every check that can fail before anything runs; throws BadArgument or codec::CodecError.
 Request prepare(const SnapshotOptions& o) {
   Request r;
-  try {
-    r.panels = render::parse_track_panels(o.panels);
-  } catch (const std::invalid_argument& e) {
-    throw BadArgument("--panels", e.what());
-  }
-  if (o.theme != "light" && o.theme != "print") throw BadArgument("--theme", "\"" + o.theme + "\" is neither light nor print");
-  r.render.theme = o.theme == "print" ? render::Theme::print : render::Theme::light;
-  if (o.width < 64 || o.width > 4096) throw BadArgument("--width", std::to_string(o.width) + " is outside 64..4096");
-  if (o.height < 64 || o.height > 4096) throw BadArgument("--height", std::to_string(o.height) + " is outside 64..4096");
-  r.render.width = o.width;
-  r.render.height = o.height;
+  std::vector<Error> refused;
+  const render::SnapshotLook look = render::read_snapshot_look(o.look, refused);
+  if (!refused.empty()) throw BadArgument("--" + refused.front().path, refused.front().message);
+  r.panels = look.panels;
+  r.render = look.render;
 
   const std::filesystem::path out(o.out);
   if (o.out.empty()) throw BadArgument("--out", "no file name");

@@ -22,6 +22,7 @@
 #include "server/http/server_metrics.hpp"
 #include "server/http/session_registry.hpp"
 #include "server/http/static_files.hpp"
+#include "server/render/snapshot_look.hpp"
 
 namespace hstsim::http {
 
@@ -29,10 +30,8 @@ namespace hstsim::http {
 class SnapshotService {
  public:
   struct Request {
-    int width = 1280, height = 720;  // px
-    double from = 0.0, to = 0.0;     // s; to <= from means the whole history
-    std::vector<std::string> panels;
-    std::string theme = "light";
+    render::SnapshotLook look;    // size, theme, panels
+    double from = 0.0, to = 0.0;  // s; to <= from means the whole history
     /// The session's runner, held for as long as the render needs it; null: the service's own.
     std::shared_ptr<const runtime::SimRunner> runner;
   };

@@ -9,7 +9,7 @@
 #include "server/http/api_handlers.hpp"
 #include "server/http/live_session.hpp"
 #include "server/http/server_metrics.hpp"
-#include "server/render/track_panels.hpp"
+#include "server/render/snapshot_look.hpp"
 
 namespace hstsim::http {
 
@@ -20,23 +20,16 @@ using Clock = std::chrono::steady_clock;
 /// The render request from the query; throws CodecError naming a wrong parameter.
 SnapshotService::Request read_request(const HttpRequest& req) {
   SnapshotService::Request sr;
-  const double w = query_number(req, "width").value_or(1280), h = query_number(req, "height").value_or(720);
-  if (!(w >= 64 && w <= 4096) || std::floor(w) != w) throw codec::CodecError("width", "must be an integer within 64..4096");
-  if (!(h >= 64 && h <= 4096) || std::floor(h) != h) throw codec::CodecError("height", "must be an integer within 64..4096");
-  sr.width = static_cast<int>(w);
-  sr.height = static_cast<int>(h);
+  const auto given = [&](const char* name) -> std::optional<std::string> {
+    const auto it = req.query.find(name);
+    return it == req.query.end() ? std::nullopt : std::optional<std::string>(it->second);
+  };
+  std::vector<Error> refused;
+  sr.look = render::read_snapshot_look({given("width"), given("height"), given("theme"), given("panels")}, refused);
+  if (!refused.empty()) throw codec::CodecError(std::move(refused));
   sr.from = query_number(req, "from").value_or(0.0);
   sr.to = query_number(req, "to").value_or(0.0);
   if (req.query.count("to") && sr.to <= sr.from) throw codec::CodecError("to", "must be after from");
-  if (auto it = req.query.find("theme"); it != req.query.end()) sr.theme = it->second;
-  if (sr.theme != "light" && sr.theme != "print") throw codec::CodecError("theme", "must be light or print");
-  try {
-    const auto it = req.query.find("panels");
-    for (render::TrackPanel p : render::parse_track_panels(it == req.query.end() ? "" : it->second))
-      sr.panels.emplace_back(render::track_panel_name(p));
-  } catch (const std::invalid_argument& e) {
-    throw codec::CodecError("panels", e.what());
-  }
   return sr;
 }
 

@@ -9,8 +9,9 @@ find_package(Freetype REQUIRED)
 find_package(ZLIB REQUIRED)
 find_path(HSTSIM_GLCOREARB_DIR GL/glcorearb.h REQUIRED DOC "GL/glcorearb.h (Debian package libgl-dev)")
 
-# The panel names alone, without OpenGL: the API library checks ?panels= with them.
-add_library(hstsim_track_panels STATIC track_panels.cpp)
+# The panel names and the look of a snapshot, without OpenGL: the API library checks the
+# snapshot query with them.
+add_library(hstsim_track_panels STATIC snapshot_look.cpp track_panels.cpp)
 target_include_directories(hstsim_track_panels PUBLIC ${PROJECT_SOURCE_DIR})
 target_link_libraries(hstsim_track_panels PRIVATE hstsim_warnings)
 

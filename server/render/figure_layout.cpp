@@ -4,6 +4,7 @@
 #include <cmath>
 #include <functional>
 
+#include "server/render/snapshot_look.hpp"
 #include "server/render/column_decimation.hpp"
 #include "server/render/font_atlas.hpp"
 #include "server/render/renderer.hpp"
@@ -52,8 +53,12 @@ void validate_profile(const LineProfile& lp, const std::function<void(const std:
 
 void validate(const Figure& f, const RenderOptions& o) {
   auto fail = [](const std::string& m) { throw RenderError("cannot render the figure: " + m); };
-  if (o.width < 64 || o.width > 4096) fail("width " + std::to_string(o.width) + " px is outside 64..4096");
-  if (o.height < 64 || o.height > 4096) fail("height " + std::to_string(o.height) + " px is outside 64..4096");
+  // The readers refuse these first (read_snapshot_look); a caller that builds options by hand
+  // meets the same bounds here.
+  const auto outside = [](int px) { return px < kMinImageSide || px > kMaxImageSide; };
+  const std::string bounds = std::to_string(kMinImageSide) + ".." + std::to_string(kMaxImageSide);
+  if (outside(o.width)) fail("width " + std::to_string(o.width) + " px is outside " + bounds);
+  if (outside(o.height)) fail("height " + std::to_string(o.height) + " px is outside " + bounds);
   if (f.panels.empty()) fail("no panel");
   if (f.panels.size() > 16) fail(std::to_string(f.panels.size()) + " panels (at most 16)");
   if (!std::isfinite(f.t0) || !std::isfinite(f.t1) || !(f.t1 > f.t0))

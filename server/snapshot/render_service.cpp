@@ -159,15 +159,9 @@ class RenderThreadService : public http::SnapshotService {
     double from = r.from, to = r.to;
     const runtime::SimRunner* runner = r.runner ? r.runner.get() : runner_;
     if (!runner) throw std::invalid_argument("the render request names no run to draw");
-    const render::TrackColumns cols = history_track_columns(*runner, from, to, r.width);
-    std::string panels;
-    for (const std::string& p : r.panels) panels += (panels.empty() ? "" : ",") + p;
-    const render::Figure fig = render::build_track_figure(cols, render::parse_track_panels(panels), from, to);
-    render::RenderOptions opt;
-    opt.width = r.width;
-    opt.height = r.height;
-    opt.theme = r.theme == "print" ? render::Theme::print : render::Theme::light;
-    return renderer_->render_png(fig, opt);
+    const render::TrackColumns cols = history_track_columns(*runner, from, to, r.look.render.width);
+    const render::Figure fig = render::build_track_figure(cols, r.look.panels, from, to);
+    return renderer_->render_png(fig, r.look.render);
   }
 
   const runtime::SimRunner* const runner_;  // a request's own runner comes first; may be null

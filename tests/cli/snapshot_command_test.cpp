@@ -10,6 +10,7 @@
 #include <string>
 
 #include "png_image.hpp"
+#include "server/render/snapshot_look.hpp"
 
 #ifndef HSTSIM_BIN
 #error "HSTSIM_BIN must name the hstsim executable"
@@ -58,6 +59,25 @@ TEST_F(SnapshotCommand, WritesThePngOfAShortRun) {
   EXPECT_EQ(img.height, 300);
   // Atomic write: only the final file is left, no temporary.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator{}), 1);
+}
+
+TEST_F(SnapshotCommand, ALookRefusalIsWordedAsTheHttpQuerysIs) {
+  // The same reader (read_snapshot_look) behind --width/--height/--theme/--panels and the
+  // snapshot query: the command line says what GET /api/snapshot.png says, under "--" + field.
+  const std::pair<std::string, render::SnapshotLookText> cases[] = {
+      {"--width 20", {"20", std::nullopt, std::nullopt, std::nullopt}},
+      {"--height 99999", {std::nullopt, "99999", std::nullopt, std::nullopt}},
+      {"--theme dark", {std::nullopt, std::nullopt, "dark", std::nullopt}},
+      {"--panels error,error", {std::nullopt, std::nullopt, std::nullopt, "error,error"}},
+  };
+  for (const auto& [args, text] : cases) {
+    std::vector<Error> expected;
+    render::read_snapshot_look(text, expected);
+    ASSERT_EQ(expected.size(), 1u) << args;
+    const Outcome o = run("--scenario paper-case1 " + args + " --out " + out());
+    EXPECT_EQ(o.status, 2) << args;
+    EXPECT_EQ(o.err, "hstsim snapshot: --" + expected[0].path + ": " + expected[0].message + "\n") << args;
+  }
 }
 
 TEST_F(SnapshotCommand, BadArgumentsExitTwoNamingTheFieldAndWriteNothing) {

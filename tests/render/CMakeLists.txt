@@ -15,6 +15,7 @@ add_executable(render_tests
   marker_series_test.cpp
   profile_strip_test.cpp
   renderer_test.cpp
+  snapshot_look_test.cpp
   tick_label_test.cpp
   track_figure_test.cpp
 )

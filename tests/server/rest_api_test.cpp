@@ -15,6 +15,7 @@
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/mode_label.hpp"
 #include "hstsim_version.hpp"
+#include "server/render/snapshot_look.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {
@@ -413,6 +414,25 @@ TEST_F(RestApi, BadInputsAreRefusedNamingTheFieldAndChangeNothing) {
   }
   EXPECT_EQ(fingerprint(), before);
   RecordProperty("bad_inputs", n);
+}
+
+TEST_F(RestApi, ASnapshotQueryRefusalIsWordedAsTheCommandLinesIs) {
+  // One reader (read_snapshot_look) for the query and `hstsim snapshot`'s options.
+  const std::pair<const char*, render::SnapshotLookText> cases[] = {
+      {"width=20", {"20", std::nullopt, std::nullopt, std::nullopt}},
+      {"theme=dark", {std::nullopt, std::nullopt, "dark", std::nullopt}},
+      {"panels=pie", {std::nullopt, std::nullopt, std::nullopt, "pie"}},
+  };
+  for (const auto& [query, text] : cases) {
+    std::vector<Error> expected;
+    render::read_snapshot_look(text, expected);
+    ASSERT_EQ(expected.size(), 1u) << query;
+    const Reply r = request(port_, "GET", std::string("/api/snapshot.png?") + query);
+    EXPECT_EQ(r.status, 400) << query;
+    const json e = json::parse(r.body, nullptr, false);
+    EXPECT_EQ(e["error"]["field"], expected[0].path) << r.body;
+    EXPECT_EQ(e["error"]["message"], expected[0].message) << r.body;
+  }
 }
 
 TEST_F(RestApi, OversizeBodyIs413AndChangesNothing) {

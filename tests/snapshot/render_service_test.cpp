@@ -151,9 +151,9 @@ TEST(RenderService, TheLiveSnapshotOfAComparisonDrawsEveryRun) {
   call(runner, runtime::Control{runtime::Control::Action::step, 20000});
   const auto service = make_render_service(runner);
   http::SnapshotService::Request req;
-  req.width = 800;
-  req.height = 450;
-  req.panels = {"error", "speed_error", "force"};
+  req.look.render.width = 800;
+  req.look.render.height = 450;
+  req.look.panels = {render::TrackPanel::error, render::TrackPanel::speed_error, render::TrackPanel::force};
   Rendered r = render_and_wait(*service, req);
   ASSERT_EQ(r.error, "");
   const auto [second0, third0] = compared_run_pixels(render::test::decode_png(r.png));
@@ -173,10 +173,10 @@ TEST(RenderService, RendersTheLiveRunToAPngOfTheRequestedSize) {
   call(runner, runtime::Control{runtime::Control::Action::step, 5000});
   const auto service = make_render_service(runner);
   http::SnapshotService::Request req;
-  req.width = 400;
-  req.height = 260;
-  req.panels = {"error", "healthy"};
-  req.theme = "print";
+  req.look.render.width = 400;
+  req.look.render.height = 260;
+  req.look.panels = {render::TrackPanel::error, render::TrackPanel::healthy};
+  req.look.render.theme = render::Theme::print;
   const Rendered r = render_and_wait(*service, req);
   ASSERT_EQ(r.error, "");
   const render::test::Image img = render::test::decode_png(r.png);
@@ -191,8 +191,8 @@ TEST(RenderService, ARequestDrawsTheRunItHoldsAndWithoutOneNothing) {
   call(*run, runtime::Control{runtime::Control::Action::step, 5000});
   const auto service = make_render_service();
   http::SnapshotService::Request req;
-  req.width = 400;
-  req.height = 260;
+  req.look.render.width = 400;
+  req.look.render.height = 260;
   const Rendered none = render_and_wait(*service, req);
   EXPECT_TRUE(none.png.empty());
   EXPECT_NE(none.error.find("no run"), std::string::npos) << none.error;
@@ -204,16 +204,6 @@ TEST(RenderService, ARequestDrawsTheRunItHoldsAndWithoutOneNothing) {
   run->stop();
 }
 
-TEST(RenderService, AnUnknownPanelIsAnErrorAnswerNotACrash) {
-  runtime::SimRunner runner(fixtures::paper_case(2));
-  const auto service = make_render_service(runner);
-  http::SnapshotService::Request req;
-  req.panels = {"torque"};
-  const Rendered r = render_and_wait(*service, req);
-  EXPECT_TRUE(r.png.empty());
-  EXPECT_NE(r.error.find("torque"), std::string::npos) << r.error;
-}
-
 TEST(RenderService, TheQueueIsBoundedAndEveryAcceptedRenderIsAnswered) {
   runtime::SimRunner runner(fixtures::paper_case(2));
   call(runner, runtime::Control{runtime::Control::Action::step, 20000});
@@ -221,8 +211,8 @@ TEST(RenderService, TheQueueIsBoundedAndEveryAcceptedRenderIsAnswered) {
   std::atomic<int> answered{0};
   int accepted = 0, refused = 0;
   http::SnapshotService::Request req;
-  req.width = 1280;
-  req.height = 720;
+  req.look.render.width = 1280;
+  req.look.render.height = 720;
   // Fifty requests in a burst: the render thread draws one in milliseconds, the burst takes
   // microseconds, so all but the few it can hold are refused.
   for (int i = 0; i < 50; ++i) {
