@@ -13,6 +13,8 @@
 
 namespace {
 
+using namespace hstsim::cli;
+
 /// The overrides `run` and `batch` both take, with one wording and one list of controllers.
 void add_scenario_overrides(CLI::App* cmd, std::optional<double>& dt, std::optional<double>& duration,
                             std::optional<std::string>& controller) {
@@ -22,15 +24,8 @@ void add_scenario_overrides(CLI::App* cmd, std::optional<double>& dt, std::optio
       ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
 }
 
-}  // namespace
-
-int main(int argc, char** argv) {
-  using namespace hstsim::cli;
-  CLI::App app{"hstsim: adaptive fault-tolerant position tracking of a high-speed train (Mao et al., IEEE TVT 2018)"};
-  app.set_version_flag("--version", std::string("hstsim ") + hstsim::kVersion);
-  app.require_subcommand(1);
-
-  RunOptions run;
+/// hstsim run: one scenario (or a comparison) headless, its files written.
+CLI::App* add_run(CLI::App& app, RunOptions& run) {
   CLI::App* run_cmd = app.add_subcommand("run", "simulate a scenario as fast as possible; write trace.csv and metrics.json");
   CLI::Option* run_scenario =
       run_cmd->add_option("--scenario", run.scenario, "scenario file or preset name (paper-case1 .. paper-case5)");
@@ -57,12 +52,13 @@ int main(int argc, char** argv) {
       ->check(CLI::IsMember({"csv", "mat"}));
   run_cmd->add_option("--mat-version", run.mat_version, "MAT file version: 5, or 7.3 (HDF5) where matio has it")
       ->check(CLI::IsMember({"5", "7.3"}));
-  bool quiet = false;
-  run_cmd->add_flag("--quiet", quiet, "no progress bar");
+  run_cmd->add_flag_callback("--quiet", [&run] { run.progress = false; }, "no progress bar");
+  return run_cmd;
+}
 
-  // The main serve options may also come from HSTSIM_* variables (the container image sets them, so
-  // that its health check and a `serve --token T` override agree); the command line wins.
-  ServeOptions serve;
+/// hstsim serve. The main options may also come from HSTSIM_* variables (the container image
+/// sets them, so that its health check and a `serve --token T` override agree); the command line wins.
+CLI::App* add_serve(CLI::App& app, ServeOptions& serve) {
   CLI::App* serve_cmd = app.add_subcommand("serve", "serve the dashboard, REST and WebSocket API on one port");
   serve_cmd->add_option("--bind", serve.bind, "address to listen on")->envname("HSTSIM_BIND");
   serve_cmd->add_option("--port", serve.port, "TCP port (0 = any free port)")->check(CLI::Range(0, 65535))->envname("HSTSIM_PORT");
@@ -95,8 +91,11 @@ int main(int argc, char** argv) {
                       "serve no default session at /api, /ws, /foxglove and /: only sessions created under /s/{id}/");
   serve_cmd->add_option("--ws-max-message", serve.ws_max_message, "largest WebSocket message accepted, bytes (1009 beyond)")
       ->check(CLI::Range(std::size_t{1024}, std::size_t{1} << 30));
+  return serve_cmd;
+}
 
-  SnapshotOptions snap;
+/// hstsim snapshot: a scenario run headless and drawn to PNG.
+CLI::App* add_snapshot(CLI::App& app, SnapshotOptions& snap) {
   CLI::App* snap_cmd = app.add_subcommand("snapshot", "run a scenario headless and render the track plot to PNG (OSMesa)");
   snap_cmd->add_option("--scenario", snap.scenario, "scenario file or preset name")->required();
   snap_cmd->add_option("--out", snap.out, "PNG file to write")->required();
@@ -111,8 +110,11 @@ int main(int argc, char** argv) {
                        "controllers side by side, e.g. adaptive,fixed_gain,pid: every run in the error, speed_error and force panels")
       ->delimiter(',')
       ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+  return snap_cmd;
+}
 
-  BatchOptions batch;
+/// hstsim batch: a campaign.
+CLI::App* add_batch(CLI::App& app, BatchOptions& batch) {
   CLI::App* batch_cmd = app.add_subcommand(
       "batch", "a campaign: many runs of a scenario with fields drawn from distributions; results.csv, summary.json, worst/, plots/");
   batch_cmd->add_option("--scenario", batch.scenario, "base scenario: file or preset name");
@@ -139,21 +141,51 @@ int main(int argc, char** argv) {
   batch_cmd->add_option("--shard", batch.shard, "run only shard i of N (i/N, from 0): the samples with number mod N = i");
   batch_cmd->add_option("--out", batch.out, "output directory (must not hold a campaign)");
   batch_cmd->add_option("--resume", batch.resume, "finish the interrupted campaign in this directory");
-  bool batch_quiet = false;
-  batch_cmd->add_flag("--quiet", batch_quiet, "no progress bar");
+  batch_cmd->add_flag_callback("--quiet", [&batch] { batch.progress = false; }, "no progress bar");
+  return batch_cmd;
+}
 
-  BatchMergeOptions merge;
+/// hstsim batch-merge: a sharded campaign's directories combined.
+CLI::App* add_batch_merge(CLI::App& app, BatchMergeOptions& merge) {
   CLI::App* merge_cmd = app.add_subcommand("batch-merge", "combine the shard directories of a campaign into the files of the whole campaign");
   merge_cmd->add_option("dirs", merge.shard_dirs, "shard directories (hstsim batch --shard i/N --out DIR)")->required();
   merge_cmd->add_option("--out", merge.out, "output directory (must not hold a campaign)")->required();
+  return merge_cmd;
+}
 
-  if (argc > 1 && argv[1][0] != '-') {
-    const std::string cmd = argv[1];
-    if (cmd != "run" && cmd != "serve" && cmd != "snapshot" && cmd != "batch" && cmd != "batch-merge") {
-      std::fprintf(stderr, "hstsim: unknown command \"%s\" (run, serve, snapshot, batch, batch-merge; see hstsim --help)\n",
-                   cmd.c_str());
-      return 2;
-    }
+bool is_command(CLI::App& app, const std::string& word) {
+  for (const CLI::App* sub : app.get_subcommands({}))
+    if (sub->get_name() == word) return true;
+  return false;
+}
+
+/// "run, serve, snapshot, batch, batch-merge": for the refusal of a word that is none of them.
+std::string command_names(CLI::App& app) {
+  std::string names;
+  for (const CLI::App* sub : app.get_subcommands({})) names += (names.empty() ? "" : ", ") + sub->get_name();
+  return names;
+}
+
+}  // namespace
+
+int main(int argc, char** argv) {
+  CLI::App app{"hstsim: adaptive fault-tolerant position tracking of a high-speed train (Mao et al., IEEE TVT 2018)"};
+  app.set_version_flag("--version", std::string("hstsim ") + hstsim::kVersion);
+  app.require_subcommand(1);
+  RunOptions run;
+  ServeOptions serve;
+  SnapshotOptions snap;
+  BatchOptions batch;
+  BatchMergeOptions merge;
+  CLI::App* run_cmd = add_run(app, run);
+  CLI::App* serve_cmd = add_serve(app, serve);
+  CLI::App* snap_cmd = add_snapshot(app, snap);
+  CLI::App* batch_cmd = add_batch(app, batch);
+  CLI::App* merge_cmd = add_batch_merge(app, merge);
+
+  if (argc > 1 && argv[1][0] != '-' && !is_command(app, argv[1])) {
+    std::fprintf(stderr, "hstsim: unknown command \"%s\" (%s; see hstsim --help)\n", argv[1], command_names(app).c_str());
+    return 2;
   }
   try {
     app.parse(argc, argv);
@@ -167,8 +199,6 @@ int main(int argc, char** argv) {
     std::fprintf(stderr, "hstsim: %s (see hstsim --help)\n", e.what());
     return 2;
   }
-  run.progress = !quiet;
-  batch.progress = !batch_quiet;
   if (*run_cmd) return run_command(run);
   if (*serve_cmd) return serve_command(serve);
   if (*snap_cmd) return snapshot_command(snap);
