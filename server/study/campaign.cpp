@@ -70,11 +70,17 @@ Shard parse_shard(const std::string& text) {
 }
 
 Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
+  read_base();
   std::vector<Error> errors;
-  auto note = [&](const CodecError& e) { errors.insert(errors.end(), e.errors().begin(), e.errors().end()); };
+  const bool undrawn = read_targets(errors);
+  check_outputs(errors);
+  lay_out_design(undrawn, errors);
+  if (!errors.empty()) throw CodecError(std::move(errors));
+}
 
+void Campaign::read_base() {
   // The base: the overrides applied and checked as `hstsim run` checks them.
-  // Nothing below can be checked without a valid base: its errors are thrown at once.
+  // Nothing else can be checked without a valid base: its errors are thrown at once.
   {
     Scenario sc = codec::scenario_from_json(spec_.scenario);
     codec::apply_run_overrides(sc, {spec_.dt, spec_.duration, std::nullopt, spec_.controller});
@@ -87,7 +93,10 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     codec::refuse_controller_override(true, spec_.controller.has_value());
     for (const codec::ComparedRun& r : runs(base_)) compare_names_.push_back(r.name);
   }
+}
 
+bool Campaign::read_targets(std::vector<Error>& errors) {
+  auto note = [&](const CodecError& e) { errors.insert(errors.end(), e.errors().begin(), e.errors().end()); };
   bool undrawn = false;  // some distribution did not parse
   std::set<std::string> seen_paths, seen_columns(result_fixed_columns().begin(), result_fixed_columns().end());
   for (const VarySpec& v : spec_.vary) {
@@ -149,7 +158,10 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     }
     targets_.push_back(std::move(t));
   }
+  return undrawn;
+}
 
+void Campaign::check_outputs(std::vector<Error>& errors) const {
   if (std::find(result_metric_columns().begin(), result_metric_columns().end(), spec_.rank_by) == result_metric_columns().end()) {
     std::string names;
     for (const std::string& m : result_metric_columns())
@@ -164,8 +176,9 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
     errors.push_back({ErrorKind::invalid, "mat_version", "must be 5 or 7.3"});
   else if (spec_.mat_version == "7.3" && wants_mat() && !codec::mat_v73_available())
     errors.push_back({ErrorKind::invalid, "mat_version", "this build's matio has no HDF5, so no MAT v7.3; use 5"});
+}
 
-  // The design.
+void Campaign::lay_out_design(bool undrawn, std::vector<Error>& errors) {
   bool random = false;
   grid_points_ = 1;
   for (std::size_t k = targets_.size(); k-- > 0;) {
@@ -197,7 +210,6 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
   if (per_point_ > kMaxSamples / grid_points_)
     errors.push_back({ErrorKind::invalid, "--samples", "the campaign would have more than 1e9 samples"});
   total_ = grid_points_ * per_point_;
-  if (!errors.empty()) throw CodecError(std::move(errors));
 }
 
 std::vector<codec::ComparedRun> Campaign::runs(const json& scenario) const {

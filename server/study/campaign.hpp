@@ -91,6 +91,15 @@ class Campaign {
     FieldKind kind = FieldKind::real;
     std::uint64_t radix = 1;  // grids: the number of grid points of the grids after this one
   };
+  /// The construction's steps; each adds what it refuses to `errors`, except read_base(), which
+  /// throws at once (nothing else can be judged without a valid base).
+  void read_base();
+  /// Each --vary's paths and distribution, checked on the base; whether a distribution did not
+  /// parse (the design cannot tell then whether it draws at random).
+  bool read_targets(std::vector<Error>& errors);
+  void check_outputs(std::vector<Error>& errors) const;
+  /// The grids' full factorial crossed with the random draws: grid_points_, per_point_, total_.
+  void lay_out_design(bool undrawn, std::vector<Error>& errors);
   CampaignSpec spec_;
   nlohmann::json base_;
   std::vector<Target> targets_;
