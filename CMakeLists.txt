@@ -1,5 +1,5 @@
 cmake_minimum_required(VERSION 3.25)
-project(hstsim VERSION 0.2.0 LANGUAGES CXX)
+project(hstsim VERSION 0.3.0 LANGUAGES CXX)
 
 # Options: the engine always builds; the rest can be switched off for a lean build.
 option(HSTSIM_BUILD_TESTS "Build the GoogleTest suite" ON)

@@ -218,7 +218,7 @@ RunMetrics SessionStepper::metrics(std::size_t k) const {
 
 std::vector<RunView> SessionStepper::run_views() const {
   std::vector<RunView> views;
-  if (!info_->compared()) return views;
+  views.reserve(runs_.size());
   for (std::size_t k = 0; k < runs_.size(); ++k) {
     const Run& run = runs_[k];
     RunView& v = views.emplace_back();

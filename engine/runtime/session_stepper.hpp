@@ -89,7 +89,7 @@ class SessionStepper {
   /// Run k's metrics so far, over every point it has reached: what `hstsim run` computes over
   /// the whole run, when the run is at its end.
   RunMetrics metrics(std::size_t k) const;
-  /// Every run's view (a comparison's live metrics included); empty without a comparison.
+  /// Every run's view with its live metrics, run 0 first: one for a single run, named "".
   std::vector<RunView> run_views() const;
 
  private:

@@ -63,7 +63,7 @@ struct Snapshot {
   double duration = 0.0;         // s
   std::shared_ptr<const std::vector<ModeView>> modes;  // session->modes (shared: fixed per load)
   std::shared_ptr<const SessionInfo> session;          // the load this is of
-  /// A comparison's runs, the primary (whose fields are the ones above) first; empty otherwise.
+  /// Every run, run 0 (whose fields are the ones above) first: one for a single run.
   /// `t` above is the session's time: the furthest any run has got.
   std::vector<RunView> runs;
 };

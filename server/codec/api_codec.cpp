@@ -21,6 +21,8 @@ namespace {
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
+std::uint64_t epoch_of(const std::shared_ptr<const runtime::SessionInfo>& session) { return session ? session->epoch : 0; }
+
 /// The sample fields a compared run shows: t, x, v, e, ev, F, nu0, V2 (null until the monitor has
 /// a value). state_to_json's sample is these and the rest of the Sample.
 json run_sample_json(const Sample& p) {
@@ -316,7 +318,7 @@ json runs_json(const runtime::Snapshot& s, bool brief) {
 
 }  // namespace
 
-json brief_state_json(const runtime::Snapshot& s) {
+json session_header_json(const runtime::Snapshot& s) {
   json j = {{"t", s.t},
           {"running", s.running},
           {"speed", s.max_speed ? json("max") : json(s.speed)},
@@ -326,11 +328,16 @@ json brief_state_json(const runtime::Snapshot& s) {
           {"healthy", s.sample.healthy_true},
           {"healthy_est", finite_or_null(s.sample.healthy_est)},
           {"steps", s.steps}};
-  if (!s.runs.empty()) j["runs"] = runs_json(s, true);
   if (s.status.state == RunState::diverged) {
     j["reason"] = s.status.reason;
     j["diverged_at"] = s.status.t;
   }
+  return j;
+}
+
+json brief_state_json(const runtime::Snapshot& s) {
+  json j = session_header_json(s);
+  j["runs"] = runs_json(s, true);
   return j;
 }
 
@@ -378,6 +385,7 @@ json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
                     {"xi", xi},
                     {"xi_true", xi_true}};
   json j = {{"t", s.t},
+            {"epoch", epoch_of(s)},
             {"running", s.running},
             {"speed", s.max_speed ? json("max") : json(s.speed)},
             {"scenario", s.scenario},
@@ -401,6 +409,8 @@ json state_to_json(const runtime::Snapshot& s, const LineSpec* line) {
   return j;
 }
 
+std::uint64_t epoch_of(const runtime::Snapshot& s) { return epoch_of(s.session); }
+
 namespace {
 
 /// "envelope": ..., "resolution": ..., "points": N and the columns: a trace object's fields.
@@ -413,6 +423,23 @@ void append_history_fields(std::string& out, const runtime::HistoryColumns& h, i
   append_columns(out, h, significant);
 }
 
+/// {"name": NAME, ...the trace object's fields}: one run of a history answer.
+void append_history_run(std::string& out, const runtime::RunHistory& run, int significant) {
+  out += "{\"name\":" + json(run.name).dump() + ",";
+  append_history_fields(out, run.columns, significant);
+  out += '}';
+}
+
+/// "epoch": E,"runs":[every run's trace object, named]: what a history answer holds after its type.
+void append_histories(std::string& out, const runtime::SessionHistories& h, int significant) {
+  out += "\"epoch\":" + std::to_string(epoch_of(h.session)) + ",\"runs\":[";
+  for (std::size_t k = 0; k < h.runs.size(); ++k) {
+    if (k) out += ',';
+    append_history_run(out, h.runs[k], significant);
+  }
+  out += ']';
+}
+
 }  // namespace
 
 std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
@@ -422,73 +449,64 @@ std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
   return out;
 }
 
-std::string histories_to_json(const std::vector<runtime::RunHistory>& runs, int significant) {
+std::string run_history_to_json(const runtime::RunHistoryRead& h, int significant) {
+  std::string out = "{\"epoch\":" + std::to_string(epoch_of(h.session)) + ",\"name\":";
+  out += json(h.session && h.run ? h.session->name(*h.run) : std::string()).dump() + ",";
+  append_history_fields(out, h.columns, significant);
+  out += '}';
+  return out;
+}
+
+std::string histories_to_json(const runtime::SessionHistories& h, int significant) {
   std::string out = "{";
-  if (!runs.empty()) {
-    if (!runs.front().name.empty()) out += "\"run\":" + json(runs.front().name).dump() + ",";
-    append_history_fields(out, runs.front().columns, significant);
-  } else {
-    append_history_fields(out, {}, significant);
+  append_histories(out, h, significant);
+  out += '}';
+  return out;
+}
+
+runtime::HistoryColumns rows_to_columns(const std::vector<LightSample>& rows, int xi) {
+  runtime::HistoryColumns cols;
+  cols.xi = xi;
+  for (int k = 0; k < LightSample::channels(xi); ++k) {
+    cols.c[k].reserve(rows.size());
+    for (const LightSample& x : rows) cols.c[k].push_back(x.c[k]);
   }
-  out += ",\"others\":[";
-  for (std::size_t k = 1; k < runs.size(); ++k) {
-    out += k > 1 ? ",{\"run\":" : "{\"run\":";
-    out += json(runs[k].name).dump() + ",";
-    append_history_fields(out, runs[k].columns, significant);
+  return cols;
+}
+
+std::vector<runtime::HistoryColumns> batch_columns(const runtime::StreamBatch& b, const runtime::Snapshot& s) {
+  std::vector<runtime::HistoryColumns> out(s.runs.size());
+  // Rows of another load than the snapshot's would go out under its runs' names and statuses:
+  // they are of a load the page no longer shows (or not yet), and its history covers them.
+  if (!b.session || !s.session || b.session->epoch != s.session->epoch) return out;
+  for (std::size_t k = 0; k < out.size(); ++k) {
+    const std::vector<LightSample>& rows = k == 0 ? b.samples : b.runs.at(k - 1);
+    out[k] = rows_to_columns(rows, xi_size(b.session->run_scenario(k).controller));
+  }
+  return out;
+}
+
+std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
+  const std::vector<runtime::HistoryColumns> cols = batch_columns(b, s);
+  std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
+                    ",\"wall\":";
+  append_number(out, wall_ms, 0);
+  out += ",\"epoch\":" + std::to_string(epoch_of(s)) + ",\"state\":" + session_header_json(s).dump() + ",\"runs\":[";
+  for (std::size_t k = 0; k < s.runs.size(); ++k) {
+    if (k) out += ',';
+    std::string run = run_json(s.runs[k], true).dump();
+    run.pop_back();  // the run's columns go inside its object
+    out += run;
+    append_columns(out, cols[k], 7);
     out += '}';
   }
   out += "]}";
   return out;
 }
 
-runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b) {
-  runtime::HistoryColumns cols;
-  cols.xi = b.xi;
-  for (int k = 0; k < LightSample::channels(b.xi); ++k) {
-    cols.c[k].reserve(b.samples.size());
-    for (const LightSample& x : b.samples) cols.c[k].push_back(x.c[k]);
-  }
-  return cols;
-}
-
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
-  const runtime::HistoryColumns cols = batch_columns(b);
-  std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
-                    ",\"wall\":";
-  append_number(out, wall_ms, 0);
-  out += ",\"state\":" + brief_state_json(s).dump();
-  append_columns(out, cols, 7);
-  if (!b.runs.empty()) {
-    out += ",\"runs\":[";
-    for (std::size_t k = 0; k < b.runs.size(); ++k) {
-      out += k ? ",{\"name\":" : "{\"name\":";
-      out += json(b.run_names[k]).dump();
-      for (int ch : kComparedChannels) {
-        out += ",\"";
-        out += LightSample::name(ch);
-        out += "\":[";
-        for (std::size_t i = 0; i < b.runs[k].size(); ++i) {
-          if (i) out += ',';
-          append_number(out, b.runs[k][i].c[ch], 7);
-        }
-        out += ']';
-      }
-      out += '}';
-    }
-    out += ']';
-  }
-  out += '}';
-  return out;
-}
-
-std::string history_message(const runtime::HistoryColumns& h, const std::string& run) {
+std::string history_message(const runtime::SessionHistories& h) {
   std::string out = "{\"type\":\"history\",";
-  if (!run.empty()) out += "\"run\":" + json(run).dump() + ",";
-  out += "\"envelope\":";
-  out += h.envelope ? "true" : "false";
-  out += ",\"resolution\":";
-  append_number(out, h.resolution, 0);
-  append_columns(out, h, 7);
+  append_histories(out, h, 7);
   out += '}';
   return out;
 }

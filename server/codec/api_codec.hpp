@@ -6,7 +6,9 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <string>
+#include <vector>
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/json_reader.hpp"
@@ -49,8 +51,12 @@ nlohmann::json error_json(const Error& error);
 nlohmann::json error_json(const std::string& field, const std::string& message);
 /// A WebSocket error message: {"type": "error", "id", "op" (when known)} beside an error body.
 nlohmann::json ws_error_message(const nlohmann::json& id, const std::string& op, nlohmann::json body);
-/// GET /api/state; `line`: the loaded scenario's line, given as line_profile_json ("line": null
-/// without one).
+/// The load a snapshot is of (SessionInfo::epoch; 0 for a snapshot without one): every answer
+/// about the session carries it as "epoch", so that a client can drop what is of an older load.
+std::uint64_t epoch_of(const runtime::Snapshot& s);
+/// GET /api/state: the session's fields ("epoch", t, scenario, modes, line, ...), run 0's fields
+/// at the top level as well (for scripts that read one run) and "runs": [every run, run_json];
+/// `line`: the loaded scenario's line, given as line_profile_json ("line": null without one).
 nlohmann::json state_to_json(const runtime::Snapshot& s, const LineSpec* line = nullptr);
 /// The profile a dashboard draws under the distance plot, in SI units, column by column:
 /// {"name", "sections": {"from": [m], "to": [m], "gradient_permille": [], "curvature": [1/m],
@@ -65,30 +71,36 @@ nlohmann::json gain_schema_json();
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
 /// {"type": "event", "seq", "t", "kind", "text", "id", ...the fields of its kind}.
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);
-/// A compared run in GET /api/state's "runs": name, status (reason, diverged_at), metrics so far,
-/// and unless `brief` (a batch's state) its controller kind, steps and sample.
+/// One run of a state's "runs" (every run, run 0 first; one named "" without a comparison): name,
+/// status (reason, diverged_at), metrics so far, and unless `brief` (a batch's) its controller
+/// kind, steps and sample.
 nlohmann::json run_json(const runtime::RunView& r, bool brief);
-/// The channels a batch carries of each compared run besides the primary (the plots that
-/// overlay them): e, ev, F.
-inline constexpr int kComparedChannels[] = {LightSample::e, LightSample::ev, LightSample::F};
-/// The few fields a dashboard's status line needs with every batch.
+/// What a batch's "state" holds: the session's clock and pace (t, running, speed,
+/// realtime_factor, steps) and run 0's status, mode and health for a status line.
+nlohmann::json session_header_json(const runtime::Snapshot& s);
+/// A command's answer's "state": session_header_json and "runs": [every run, brief].
 nlohmann::json brief_state_json(const runtime::Snapshot& s);
 
 /// History columns as JSON {"t": [...], ...}: the channels the run fills, named as in the trace
 /// CSV (trace_csv.hpp, history_to_csv). `significant` digits per number (0 = shortest
 /// round trip); non-finite values are null. Built by hand: these arrays hold up to 10^5 numbers.
 std::string history_to_json(const runtime::HistoryColumns& h, int significant);
-/// Every run of a session over one range (SimRunner::histories): the primary's trace object, with
-/// "run": NAME in a comparison, and "others": [{"run": NAME, ...its trace fields}] for the runs
-/// after it ([] without a comparison).
-std::string histories_to_json(const std::vector<runtime::RunHistory>& runs, int significant);
-/// A batch's samples as columns (what both /ws encodings send).
-runtime::HistoryColumns batch_columns(const runtime::StreamBatch& b);
-/// {"type": "samples", "seq", "skipped", "wall", "state": {...}, "t": [...], ...} for /ws; `wall_ms`
-/// is when the batch left the server (Unix ms), so clients can measure delivery latency.
+/// GET /api/trace of one run: {"epoch", "name", ...history_to_json's fields}.
+std::string run_history_to_json(const runtime::RunHistoryRead& h, int significant);
+/// GET /api/trace?runs=all: {"epoch", "runs": [{"name", ...history_to_json's fields}, ...]},
+/// every run of the load, run 0 first (one for a single run).
+std::string histories_to_json(const runtime::SessionHistories& h, int significant);
+/// Rows as columns of the channels `xi` fills.
+runtime::HistoryColumns rows_to_columns(const std::vector<LightSample>& rows, int xi);
+/// Every run's rows of a batch as columns, aligned with `s.runs`; none (every run empty) when
+/// the batch is of another load than the snapshot.
+std::vector<runtime::HistoryColumns> batch_columns(const runtime::StreamBatch& b, const runtime::Snapshot& s);
+/// {"type": "samples", "seq", "skipped", "wall", "epoch", "state": session_header_json, "runs":
+/// [{run_json brief, "t": [...], "x": [...], ...}, ...every run]} for /ws; `wall_ms` is when the
+/// batch left the server (Unix ms), so clients can measure delivery latency.
 std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
-/// {"type": "history", ...columns} sent to a dashboard that joins late; a compared run's other
-/// than the primary's carries "run": NAME after "type".
-std::string history_message(const runtime::HistoryColumns& h, const std::string& run = "");
+/// {"type": "history", "epoch", "runs": [...]} (the runs as in histories_to_json) sent to a
+/// dashboard that joins late.
+std::string history_message(const runtime::SessionHistories& h);
 
 }  // namespace hstsim::codec

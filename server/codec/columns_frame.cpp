@@ -28,72 +28,79 @@ void append_column(std::string& out, const std::vector<double>& col, std::size_t
 
 }  // namespace
 
-std::string columns_frame(nlohmann::ordered_json header, const runtime::HistoryColumns& h, std::size_t first, std::size_t count,
-                          const ExtraColumns& extra) {
-  const int channels = LightSample::channels(h.xi);
-  std::vector<int> order;  // float64 columns first (alignment), then float32
-  for (int pass = 0; pass < 2; ++pass)
-    for (int k = 0; k < channels; ++k)
-      if (channel_is_f64(k) == (pass == 0)) order.push_back(k);
+std::string columns_frame(nlohmann::ordered_json header, const std::vector<FrameRun>& runs, std::size_t count) {
+  struct Column {
+    const std::vector<double>* values;
+    std::size_t first;
+    bool f64;
+  };
+  std::vector<Column> order;  // float64 columns first (alignment), then float32
   nlohmann::ordered_json names = nlohmann::ordered_json::array();
-  for (int k : order) names.push_back(std::string(LightSample::name(k)) + (channel_is_f64(k) ? ":f64" : ":f32"));
-  for (const auto& [name, col] : extra) names.push_back(name + ":f32");
+  for (int pass = 0; pass < 2; ++pass)
+    for (const FrameRun& r : runs)
+      for (int k = 0; k < LightSample::channels(r.columns->xi); ++k)
+        if (channel_is_f64(k) == (pass == 0)) {
+          order.push_back({&r.columns->c[k], r.first, pass == 0});
+          names.push_back(std::to_string(r.index) + "." + LightSample::name(k) + (pass == 0 ? ":f64" : ":f32"));
+        }
   header["points"] = count;
   header["columns"] = std::move(names);
   std::string head = header.dump();
   head.append((8 - head.size() % 8) % 8, ' ');
 
   std::size_t bytes = 8 + head.size();
-  for (int k : order) bytes += count * (channel_is_f64(k) ? 8 : 4);
-  bytes += extra.size() * count * 4;
+  for (const Column& c : order) bytes += count * (c.f64 ? 8 : 4);
   std::string out;
   out.reserve(bytes);
   out.append(kColumnsMagic, 4);
   const auto length = static_cast<std::uint32_t>(head.size());
   for (int i = 0; i < 4; ++i) out.push_back(static_cast<char>((length >> (8 * i)) & 0xff));
   out += head;
-  for (int k : order) {
-    if (channel_is_f64(k)) append_column<double>(out, h.c[k], first, count);
-    else append_column<float>(out, h.c[k], first, count);
+  for (const Column& c : order) {
+    if (c.f64) append_column<double>(out, *c.values, c.first, count);
+    else append_column<float>(out, *c.values, c.first, count);
   }
-  for (const auto& [name, col] : extra) append_column<float>(out, col, first, count);
   return out;
 }
 
 std::string batch_to_binary(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
-  const runtime::HistoryColumns cols = batch_columns(b);
+  const std::vector<runtime::HistoryColumns> cols = batch_columns(b, s);
   // The JSON encoding's field order, so that a reader can find seq and wall in the first bytes.
-  nlohmann::ordered_json header = {{"type", "samples"}, {"seq", b.seq}, {"skipped", b.skipped}, {"wall", wall_ms}};
-  header["state"] = nlohmann::ordered_json::parse(brief_state_json(s).dump());
-  ExtraColumns extra;
-  if (!b.runs.empty()) {
-    header["runs"] = b.run_names;
-    for (std::size_t k = 0; k < b.runs.size(); ++k)
-      for (int ch : kComparedChannels) {
-        std::vector<double> col;
-        col.reserve(b.runs[k].size());
-        for (const LightSample& x : b.runs[k]) col.push_back(x.c[ch]);
-        extra.emplace_back(b.run_names[k] + "." + LightSample::name(ch), std::move(col));
-      }
+  nlohmann::ordered_json header = {{"type", "samples"}, {"seq", b.seq}, {"skipped", b.skipped}, {"wall", wall_ms},
+                                   {"epoch", epoch_of(s)}};
+  header["state"] = nlohmann::ordered_json::parse(session_header_json(s).dump());
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  std::vector<FrameRun> frame_runs;
+  for (std::size_t k = 0; k < s.runs.size(); ++k) {
+    runs.push_back(nlohmann::ordered_json::parse(run_json(s.runs[k], true).dump()));
+    frame_runs.push_back({k, &cols[k], 0});
   }
-  return columns_frame(std::move(header), cols, 0, cols.size(), extra);
+  header["runs"] = std::move(runs);
+  // Every run has a row at each of the batch's times (NaN once it ended), or none of them has.
+  return columns_frame(std::move(header), frame_runs, cols.empty() ? 0 : cols.front().size());
 }
 
-std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::HistoryColumns& h, std::size_t points_per_part,
-                                                              const std::string& run) {
-  const std::size_t n = h.size(), per = std::max<std::size_t>(points_per_part, 1);
-  const std::size_t parts = std::max<std::size_t>((n + per - 1) / per, 1);
+std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::SessionHistories& h, std::size_t points_per_part) {
+  const std::size_t per = std::max<std::size_t>(points_per_part, 1);
+  auto parts_of = [per](const runtime::HistoryColumns& c) { return std::max<std::size_t>((c.size() + per - 1) / per, 1); };
+  std::size_t parts = 0;
+  nlohmann::ordered_json runs = nlohmann::ordered_json::array();
+  for (const runtime::RunHistory& r : h.runs) {
+    parts += parts_of(r.columns);
+    runs.push_back({{"name", r.name}, {"envelope", r.columns.envelope}, {"resolution", r.columns.resolution},
+                    {"points", r.columns.size()}});
+  }
+  const std::uint64_t epoch = h.session ? h.session->epoch : 0;
   std::vector<std::shared_ptr<const std::string>> out;
   out.reserve(parts);
-  for (std::size_t p = 0; p < parts; ++p) {
-    const std::size_t first = p * per, count = std::min(per, n - std::min(n, first));
-    nlohmann::ordered_json header = {{"type", "history"}};
-    if (!run.empty()) header["run"] = run;
-    header["envelope"] = h.envelope;
-    header["resolution"] = h.resolution;
-    header["part"] = p;
-    header["parts"] = parts;
-    out.push_back(std::make_shared<const std::string>(columns_frame(std::move(header), h, first, count)));
+  for (std::size_t k = 0; k < h.runs.size(); ++k) {
+    const runtime::HistoryColumns& c = h.runs[k].columns;
+    const std::size_t n = c.size();
+    for (std::size_t p = 0; p < parts_of(c); ++p) {
+      const std::size_t first = p * per, count = std::min(per, n - std::min(n, first));
+      nlohmann::ordered_json header = {{"type", "history"}, {"epoch", epoch}, {"runs", runs}, {"part", out.size()}, {"parts", parts}};
+      out.push_back(std::make_shared<const std::string>(columns_frame(std::move(header), {{k, &c, first}}, count)));
+    }
   }
   return out;
 }

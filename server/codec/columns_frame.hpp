@@ -5,8 +5,9 @@
 //   bytes 0-3   "HSC1"
 //   bytes 4-7   L, uint32 little-endian: the length of the header that follows
 //   8 .. 8+L    the header, UTF-8 JSON: the message's fields as the JSON encoding has them (type,
-//               seq, state, ...), "points": N, "columns": ["t:f64", "x:f64", "v:f32", ...];
-//               padded with spaces so that 8 + L is a multiple of 8
+//               seq, epoch, state, runs without their columns, ...), "points": N, "columns":
+//               ["0.t:f64", "0.x:f64", "1.t:f64", ..., "0.v:f32", ...], "K.CH" being channel CH
+//               of run K; padded with spaces so that 8 + L is a multiple of 8
 //   then        the columns in the header's order, N values each, little-endian; the float64
 //               columns first, so that every column starts aligned to its element size (a
 //               browser's Float64Array and Float32Array read them in place)
@@ -33,22 +34,26 @@ inline constexpr const char kColumnsMagic[4] = {'H', 'S', 'C', '1'};
 /// Whether channel `k` (LightSample::Channel) goes as float64 in the compact encoding.
 bool channel_is_f64(int k);
 
-/// Float32 columns beyond a history's channels, by name (a compared run's "pid.e").
-using ExtraColumns = std::vector<std::pair<std::string, std::vector<double>>>;
+/// Rows [first, first + count) of one run's columns, written under the names "K.CH" (K: the
+/// run's index in the session, CH: the channel).
+struct FrameRun {
+  std::size_t index = 0;
+  const runtime::HistoryColumns* columns = nullptr;
+  std::size_t first = 0;
+};
 
-/// One frame: `header`'s fields (in their order) plus points and columns, then the columns of `h`'s rows
-/// [first, first + count), then `extra`'s (float32, as many rows as h).
-std::string columns_frame(nlohmann::ordered_json header, const runtime::HistoryColumns& h, std::size_t first, std::size_t count,
-                          const ExtraColumns& extra = {});
+/// One frame of `count` rows: `header`'s fields (in their order) plus points and columns, then
+/// the runs' columns, every run's float64 ones first and then every run's float32 ones.
+std::string columns_frame(nlohmann::ordered_json header, const std::vector<FrameRun>& runs, std::size_t count);
 
-/// The binary twin of batch_to_json: the same fields, the same samples; a comparison's other runs
-/// as "runs": [names] in the header and the float32 columns "NAME.e", "NAME.ev", "NAME.F".
+/// The binary twin of batch_to_json: the same fields with each run's object in "runs" without its
+/// columns, which follow as "K.t", "K.x", ... for run K.
 std::string batch_to_binary(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
 
-/// The history in binary frames of at most `points_per_part` rows each, in time order, each with
-/// "part" (from 0) and "parts"; at least one frame (an empty history is one frame of 0 points).
-/// A compared run's other than the primary's carries "run": NAME after "type".
-std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::HistoryColumns& h, std::size_t points_per_part,
-                                                              const std::string& run = "");
+/// The twin of history_message in frames of at most `points_per_part` rows of one run each, run
+/// by run in time order, each with "part" (from 0) and "parts" over all runs and the whole
+/// message's "epoch" and "runs" (each {"name", "envelope", "resolution", "points"}, the columns
+/// left out); a run has at least one part (an empty history is one part of 0 points).
+std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::SessionHistories& h, std::size_t points_per_part);
 
 }  // namespace hstsim::codec

@@ -121,6 +121,13 @@ void add_run_channels(json& channels, const std::vector<RunChannel>& runs) {
 
 std::string run_topic(const std::string& run) { return "/hstsim/runs/" + run + "/samples"; }
 
+std::vector<std::string> channel_runs(const runtime::Snapshot& s) {
+  std::vector<std::string> names;
+  if (!s.session || !s.session->compared()) return names;
+  for (const runtime::RunView& r : s.runs) names.push_back(r.name);
+  return names;
+}
+
 json advertise(const std::vector<RunChannel>& runs) {
   json channels = {channel(kSampleChannel, kSampleTopic, "hstsim.Sample", sample_schema()),
                    channel(kEventChannel, kEventTopic, "hstsim.Event", event_schema())};

@@ -37,6 +37,9 @@ struct RunChannel {
   std::string run;  // the run's name (letters, digits, _ and -: a valid topic segment)
 };
 std::string run_topic(const std::string& run);
+/// The runs of `s` that have a channel: a comparison's, in order; none for a single run, whose
+/// samples are /hstsim/samples.
+std::vector<std::string> channel_runs(const runtime::Snapshot& s);
 
 /// {"op": "serverInfo", ...}: the capabilities time, parameters and parametersSubscribe.
 nlohmann::json server_info(const std::string& session_id, const std::string& scenario);

@@ -19,33 +19,22 @@ void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
   // A late joiner gets the state and the recent history first, then the live batches.
   if (auto snap = runner_.latest()) {
     hello_last_event_ = runner_.last_event_seq();
-    json hello = {{"type", "hello"}, {"version", kVersion}, {"state", codec::state_to_json(*snap)},
-                  {"last_event", hello_last_event_}};
+    json hello = {{"type", "hello"},  {"version", kVersion},           {"epoch", codec::epoch_of(*snap)},
+                  {"state", codec::state_to_json(*snap)}, {"last_event", hello_last_event_}};
     out.control.push_back(WsFrame::text(hello.dump()));
-    // The primary's history, then each other compared run's, named: every run's in one read, so
-    // that all are of one session even when a scenario is loaded meanwhile.
-    auto recent = [this](const runtime::Snapshot& s) { return runner_.histories(s.t - 600.0, s.t, 6000).runs; };
-    auto run_name = [](const std::vector<runtime::RunHistory>& runs, std::size_t k) {
-      return k == 0 ? std::string() : runs[k].name;
-    };
+    // Every run's history in one read, so that all are of one load even when a scenario is
+    // loaded meanwhile (its epoch then says which).
+    auto recent = [this](const runtime::Snapshot& s) { return runner_.histories(s.t - 600.0, s.t, 6000); };
     if (encoding_ == StreamEncoding::json) {
       const auto messages = histories_.get(snap, [&](const runtime::Snapshot& s) {
-        FrameList list;
-        const auto runs = recent(s);
-        for (std::size_t k = 0; k < runs.size(); ++k)
-          list.push_back(std::make_shared<const std::string>(codec::history_message(runs[k].columns, run_name(runs, k))));
-        return list;
+        return FrameList{std::make_shared<const std::string>(codec::history_message(recent(s)))};
       });
       for (const auto& m : *messages) out.control.push_back({m, false});
     } else {
       // In parts, behind the live batches (WsOutput::bulk): 500 viewers opening the page at once
       // then see the run move at once, and the past fills in within a second or two.
       const auto parts = binary_histories_.get(snap, [&](const runtime::Snapshot& s) {
-        FrameList list;
-        const auto runs = recent(s);
-        for (std::size_t k = 0; k < runs.size(); ++k)
-          for (auto& p : codec::history_parts(runs[k].columns, kHistoryPartPoints, run_name(runs, k))) list.push_back(std::move(p));
-        return list;
+        return codec::history_parts(recent(s), kHistoryPartPoints);
       });
       for (const auto& p : *parts) out.bulk.push_back({p, true});
     }

@@ -67,7 +67,7 @@ void FoxgloveProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
   peer_ = std::move(peer);
   const auto snap = runner_.latest();
   opened_version_ = snap->version;
-  for (const runtime::RunView& r : snap->runs) runs_.push_back(r.name);
+  runs_ = fox::channel_runs(*snap);
   out.control.push_back(WsFrame::text(fox::server_info(session_id_, snap->scenario).dump()));
   out.control.push_back(WsFrame::text(fox::advertise(new_run_channels(runs_)).dump()));
 }

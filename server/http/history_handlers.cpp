@@ -81,10 +81,10 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   if (!file) {
     if (all_runs)
       return respond({200, "application/json",
-                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)).runs, 0), {}});
+                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)), 0), {}});
     const runtime::RunHistoryRead h = ctx.runner.history(asked, from, to, static_cast<std::size_t>(mp));
     if (!h.run) run_index(*h.session, asked);  // throws the 404 naming the session's runs
-    return respond({200, "application/json", codec::history_to_json(h.columns, 0), {}});
+    return respond({200, "application/json", codec::run_history_to_json(h, 0), {}});
   }
 
   // A file of the run over [from, to]: replayed from the session on the export pool, never read

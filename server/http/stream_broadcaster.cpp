@@ -13,7 +13,7 @@ namespace {
 
 /// Whether the batch's rows are a comparison's runs, those of the snapshot's load.
 bool same_runs(const runtime::StreamBatch& batch, const runtime::Snapshot& snap) {
-  return !snap.runs.empty() && batch.session && snap.session && batch.session->epoch == snap.session->epoch;
+  return snap.session && snap.session->compared() && batch.session && batch.session->epoch == snap.session->epoch;
 }
 
 }  // namespace
@@ -42,7 +42,7 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
     }
   }
   out.version = snap->version;
-  for (const runtime::RunView& r : snap->runs) out.runs.push_back(r.name);
+  out.runs = codec::foxglove::channel_runs(*snap);
   if (snap->version != last_version_) {
     // Any path may change the gains (REST, /ws, Foxglove, a schedule, a scenario load).
     std::string gains = codec::gains_to_json(snap->controller, snap->bounds).dump();

@@ -1,7 +1,8 @@
 // The compact /ws encoding against its documented layout (tests/lib/columns_read.hpp reads it
 // from the description, not from the writer): what is float64 and float32, the alignment that
 // lets a browser read the columns in place, the values (exact for float64, the float32 rounding of
-// each double otherwise, NaN kept), and a history cut into parts that join to the whole.
+// each double otherwise, NaN kept), every run's columns under "K.CH", and a history cut into parts
+// that join to the whole.
 
 #include <gtest/gtest.h>
 
@@ -10,6 +11,7 @@
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/columns_frame.hpp"
+#include "tests/codec/session_fixture.hpp"
 #include "tests/lib/columns_read.hpp"
 
 namespace hstsim::codec {
@@ -31,15 +33,15 @@ runtime::HistoryColumns history(std::size_t n, int xi) {
 
 TEST(ColumnsFrame, TimeAndPositionsAreFloat64AndTheRestFloat32InPlaceReadableColumns) {
   const runtime::HistoryColumns h = history(37, 2);
-  const std::string frame = columns_frame({{"type", "history"}, {"seq", 5}}, h, 0, h.size());
+  const std::string frame = columns_frame({{"type", "history"}, {"seq", 5}}, {{0, &h, 0}}, h.size());
   const auto f = read_frame(frame);
   EXPECT_EQ(f.header["type"], "history");
   EXPECT_EQ(f.header["seq"], 5);
   EXPECT_EQ(f.header["points"], 37);
   ASSERT_EQ(f.cols.size(), static_cast<std::size_t>(LightSample::channels(2)));
   for (int k = 0; k < LightSample::channels(2); ++k) {
-    const std::string name = LightSample::name(k);
-    const bool f64 = name == "t" || name == "x" || name == "xm";
+    const std::string name = std::string("0.") + LightSample::name(k);
+    const bool f64 = name == "0.t" || name == "0.x" || name == "0.xm";
     EXPECT_EQ(f.types.at(name), f64 ? "f64" : "f32") << name;
     const std::vector<double>& got = f.cols.at(name);
     ASSERT_EQ(got.size(), h.size()) << name;
@@ -66,58 +68,75 @@ TEST(ColumnsFrame, TimeAndPositionsAreFloat64AndTheRestFloat32InPlaceReadableCol
 }
 
 TEST(ColumnsFrame, ABatchCarriesTheFieldsOfItsJsonTwinInTheSameOrderAndTheSameSamples) {
-  runtime::StreamBatch b;
-  b.seq = 42;
-  b.skipped = 3;
-  b.xi = 1;
-  for (int i = 0; i < 5; ++i) {
-    LightSample s;
-    for (int k = 0; k < LightSample::kChannels; ++k) s.c[k] = 0.1 * i + 1.0 / (k + 3);
-    b.samples.push_back(s);
-  }
-  runtime::Snapshot snap;
-  const std::string bin = batch_to_binary(b, snap, 1765800000123.5);
-  const nlohmann::json js = nlohmann::json::parse(batch_to_json(b, snap, 1765800000123.5));
-  const auto f = read_frame(bin);
-  // The header's first bytes are what a load generator scans for: type first, then seq and wall.
-  EXPECT_EQ(bin.compare(8, 24, "{\"type\":\"samples\",\"seq\":"), 0) << bin.substr(8, 40);
-  for (const char* k : {"type", "seq", "skipped", "wall", "state"}) EXPECT_EQ(f.header[k], js[k]) << k;
-  for (const auto& [name, col] : f.cols) {
-    ASSERT_TRUE(js.contains(name)) << name;
-    ASSERT_EQ(col.size(), js[name].size()) << name;
-    for (std::size_t i = 0; i < col.size(); ++i)  // JSON has 7 significant digits, float32 about 7.2
-      EXPECT_NEAR(col[i], js[name][i].get<double>(), 1e-6 * std::abs(col[i])) << name << "[" << i << "]";
+  for (const std::vector<std::string>& names : {std::vector<std::string>{""}, {"adaptive", "fixed_gain", "pid"}}) {
+    const auto info = testing_session::session(names, 7);
+    const runtime::StreamBatch b = testing_session::batch(info, 5);
+    const runtime::Snapshot snap = testing_session::snapshot(info);
+    const std::string bin = batch_to_binary(b, snap, 1765800000123.5);
+    const nlohmann::json js = nlohmann::json::parse(batch_to_json(b, snap, 1765800000123.5));
+    const auto f = read_frame(bin);
+    // The header's first bytes are what a load generator scans for: type first, then seq and wall.
+    EXPECT_EQ(bin.compare(8, 24, "{\"type\":\"samples\",\"seq\":"), 0) << bin.substr(8, 40);
+    for (const char* k : {"type", "seq", "skipped", "wall", "epoch", "state"}) EXPECT_EQ(f.header[k], js[k]) << k;
+    EXPECT_EQ(f.header["epoch"], 7);
+    ASSERT_EQ(f.header["runs"].size(), names.size());
+    ASSERT_EQ(js["runs"].size(), names.size());
+    std::size_t columns = 0;
+    for (std::size_t k = 0; k < names.size(); ++k) {
+      nlohmann::json described = js["runs"][k];
+      for (int ch = 0; ch < LightSample::channels(b.xi); ++ch) {
+        const std::string name = std::to_string(k) + "." + LightSample::name(ch);
+        const nlohmann::json& want = js["runs"][k][LightSample::name(ch)];
+        ASSERT_TRUE(f.cols.count(name)) << name;
+        const std::vector<double>& col = f.cols.at(name);
+        ASSERT_EQ(col.size(), want.size()) << name;
+        for (std::size_t i = 0; i < col.size(); ++i)  // JSON has 7 significant digits, float32 about 7.2
+          EXPECT_NEAR(col[i], want[i].get<double>(), 1e-6 * std::abs(col[i])) << name << "[" << i << "]";
+        described.erase(LightSample::name(ch));
+        ++columns;
+      }
+      EXPECT_EQ(f.header["runs"][k], described) << "run " << k << ": the same object less its columns";
+    }
+    EXPECT_EQ(f.cols.size(), columns) << "no column beyond the runs'";
   }
 }
 
-TEST(ColumnsFrame, AHistoryInPartsJoinsToTheWholeAndAnEmptyOneIsOnePart) {
-  const runtime::HistoryColumns h = history(1000, 2);
+TEST(ColumnsFrame, AHistoryInPartsJoinsToTheWholeRunByRunAndAnEmptyRunIsOnePart) {
+  const auto info = testing_session::session({"adaptive", "pid", "fixed_gain"}, 3);
+  const runtime::SessionHistories h = testing_session::histories(info, {1000, 300, 0});
   const auto parts = history_parts(h, 256);
-  ASSERT_EQ(parts.size(), 4u);
-  std::vector<double> t, e;
+  ASSERT_EQ(parts.size(), 4u + 2u + 1u);
+  std::vector<std::vector<double>> t(3), e(3);
   for (std::size_t p = 0; p < parts.size(); ++p) {
     const auto f = read_frame(*parts[p]);
+    const std::size_t run = p < 4 ? 0 : p < 6 ? 1 : 2;
     EXPECT_EQ(f.header["type"], "history");
+    EXPECT_EQ(f.header["epoch"], 3);
     EXPECT_EQ(f.header["part"], p);
-    EXPECT_EQ(f.header["parts"], 4);
-    EXPECT_EQ(f.header["points"], p < 3 ? 256 : 1000 - 3 * 256);
-    EXPECT_EQ(f.header["resolution"], 0.01);
-    EXPECT_EQ(f.header["envelope"], false);
-    t.insert(t.end(), f.cols.at("t").begin(), f.cols.at("t").end());
-    e.insert(e.end(), f.cols.at("e").begin(), f.cols.at("e").end());
+    EXPECT_EQ(f.header["parts"], parts.size());
+    ASSERT_EQ(f.header["runs"].size(), 3u);
+    for (std::size_t k = 0; k < 3; ++k) {
+      EXPECT_EQ(f.header["runs"][k]["name"], h.runs[k].name);
+      EXPECT_EQ(f.header["runs"][k]["points"], h.runs[k].columns.size());
+      EXPECT_EQ(f.header["runs"][k]["resolution"], 0.01);
+      EXPECT_EQ(f.header["runs"][k]["envelope"], false);
+    }
+    const std::size_t first_of_run = run == 0 ? 0 : run == 1 ? 4 : 6;
+    const std::size_t n = h.runs[run].columns.size(), at = (p - first_of_run) * 256;
+    EXPECT_EQ(f.header["points"], std::min<std::size_t>(256, n - std::min(n, at))) << "part " << p;
+    const std::string key = std::to_string(run) + ".";
+    for (const auto& [name, col] : f.cols) EXPECT_EQ(name.rfind(key, 0), 0u) << name << ": a part holds one run";
+    t[run].insert(t[run].end(), f.cols.at(key + "t").begin(), f.cols.at(key + "t").end());
+    e[run].insert(e[run].end(), f.cols.at(key + "e").begin(), f.cols.at(key + "e").end());
   }
-  ASSERT_EQ(t.size(), 1000u);
-  for (std::size_t i = 0; i < t.size(); ++i) {
-    EXPECT_EQ(t[i], h.c[LightSample::t][i]);
-    EXPECT_EQ(e[i], static_cast<double>(static_cast<float>(h.c[LightSample::e][i])));
+  for (std::size_t k = 0; k < 3; ++k) {
+    const runtime::HistoryColumns& c = h.runs[k].columns;
+    ASSERT_EQ(t[k].size(), c.size()) << k;
+    for (std::size_t i = 0; i < c.size(); ++i) {
+      EXPECT_EQ(t[k][i], c.c[LightSample::t][i]);
+      EXPECT_EQ(e[k][i], static_cast<double>(static_cast<float>(c.c[LightSample::e][i])));
+    }
   }
-
-  const auto none = history_parts(runtime::HistoryColumns{}, 256);
-  ASSERT_EQ(none.size(), 1u);
-  const auto f = read_frame(*none[0]);
-  EXPECT_EQ(f.header["points"], 0);
-  EXPECT_EQ(f.header["parts"], 1);
-  EXPECT_EQ(f.cols.at("t").size(), 0u);
 }
 
 }  // namespace

@@ -130,7 +130,7 @@ async def check_websocket(proxy):
         hello = json.loads(await ws.recv())
         assert hello["type"] == "hello" and hello["state"]["scenario"] == "paper-case2", hello["type"]
         history = json.loads(await ws.recv())
-        assert history["type"] == "history" and len(history["t"]) > 100, history["type"]
+        assert history["type"] == "history" and len(history["runs"][0]["t"]) > 100, history["type"]
         await ws.send(json.dumps({"type": "command", "id": "w1", "op": "speed", "factor": 20}))
         await ws.send(json.dumps({"type": "command", "id": "w2", "op": "control", "action": "start"}))
         acks, seqs = set(), []

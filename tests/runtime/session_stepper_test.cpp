@@ -68,7 +68,11 @@ TEST(SessionStepper, OneRunIsTheRunAloneStepForStep) {
   EXPECT_TRUE(alone.done());
   EXPECT_EQ(seen.points[0], alone.steps());
   EXPECT_EQ(seen.rounds, alone.steps()) << "one run: a round is a step";
-  EXPECT_TRUE(s.run_views().empty()) << "only a comparison has run views";
+  const std::vector<RunView> views = s.run_views();
+  ASSERT_EQ(views.size(), 1u) << "one run is a session of one run";
+  EXPECT_EQ(views[0].name, "");
+  EXPECT_EQ(views[0].steps, alone.steps());
+  EXPECT_EQ(views[0].status.state, alone.status().state);
 }
 
 TEST(SessionStepper, AComparisonGoesInLockstepAndACommandReachesEveryRun) {

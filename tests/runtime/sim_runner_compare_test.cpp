@@ -110,10 +110,16 @@ TEST(SimRunnerCompare, EachRunIsBitForBitTheRunAloneAndItsMetricsThoseOfHstsimRu
   EXPECT_NE(snap->runs[0].metrics.rms_e, snap->runs[2].metrics.rms_e);
 }
 
-TEST(SimRunnerCompare, WithoutAComparisonThereAreNoRunsAndNothingElseChanges) {
+TEST(SimRunnerCompare, WithoutAComparisonTheOneRunIsRunZeroAndNothingElseChanges) {
   SimRunner r(fixtures::paper_case(2));
   call(r, Control{Control::Action::step, 500});
-  EXPECT_TRUE(r.latest()->runs.empty());
+  const auto snap = r.latest();
+  ASSERT_EQ(snap->runs.size(), 1u) << "one run is a session of one run";
+  EXPECT_EQ(snap->runs[0].name, "");
+  EXPECT_EQ(snap->runs[0].steps, snap->steps);
+  EXPECT_EQ(snap->runs[0].status.state, snap->status.state);
+  EXPECT_TRUE(same_bits(snap->runs[0].sample.p.e, snap->sample.p.e));
+  EXPECT_GT(snap->runs[0].metrics.rms_e, 0.0);
   EXPECT_TRUE(r.run_names().empty());
   const std::vector<SimRunner::RunHistory> all = r.histories(0.0, 1e9, 1000).runs;
   ASSERT_EQ(all.size(), 1u);

@@ -39,11 +39,21 @@ bool same_bits(double a, double b) { return std::memcmp(&a, &b, sizeof a) == 0; 
 
 TEST_F(CompareSession, StateNamesEveryRunWithItsStatusSampleAndMetricsSoFar) {
   start();
-  EXPECT_EQ(get_json("/api/state")["runs"], json::array()) << "no comparison: no runs";
+  const json single = get_json("/api/state");
+  ASSERT_EQ(single["runs"].size(), 1u) << "one run is a session of one run";
+  EXPECT_EQ(single["runs"][0]["name"], "");
+  EXPECT_EQ(single["runs"][0]["status"], single["status"]);
+  const auto first_epoch = single["epoch"].get<std::uint64_t>();
+  EXPECT_GE(first_epoch, 1u);
   load_three();
   step(20000);
   const json state = get_json("/api/state");
   ASSERT_EQ(state["runs"].size(), 3u) << state.dump();
+  EXPECT_GT(state["epoch"].get<std::uint64_t>(), first_epoch) << "a load is a new epoch";
+  std::set<std::string> single_keys, compared_keys;
+  for (const auto& [k, v] : single["runs"][0].items()) single_keys.insert(k);
+  for (const auto& [k, v] : state["runs"][0].items()) compared_keys.insert(k);
+  EXPECT_EQ(single_keys, compared_keys) << "a single run is described as a compared one is";
   std::vector<std::string> names, kinds;
   for (const json& r : state["runs"]) {
     names.push_back(r["name"]);
@@ -73,7 +83,7 @@ TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
   r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"pid", "pid"}}});
   EXPECT_EQ(r.status, 400);
   EXPECT_EQ(json::parse(r.body)["error"]["field"], "compare[1]") << r.body;
-  EXPECT_EQ(get_json("/api/state")["runs"], json::array());
+  EXPECT_EQ(get_json("/api/state")["runs"].size(), 1u);
   // The trace of a run the session does not compare.
   r = request(port_, "GET", "/api/trace?run=pid");
   EXPECT_EQ(r.status, 404);
@@ -84,30 +94,35 @@ TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
   EXPECT_EQ(json::parse(r.body)["error"]["message"], "no compared run \"pdi\" (adaptive, fixed_gain, pid)") << r.body;
 }
 
-// runs=all: every run in one answer, each exactly what ?run=NAME gives of it, over a range too;
-// without a comparison the plain trace with no others. Its mistakes are named and change nothing.
+// runs=all: {"epoch", "runs": [every run]}, each run exactly what ?run=NAME gives of it (less the
+// epoch), over a range too; a single run is the same with its one run. Its mistakes are named
+// and change nothing.
 TEST_F(CompareSession, EveryRunsTraceComesInOneAnswerEachAsItsOwn) {
   start();
   json plain = get_json("/api/trace?runs=all");
-  EXPECT_EQ(plain["others"], json::array());
-  EXPECT_FALSE(plain.contains("run"));
-  plain.erase("others");
-  EXPECT_EQ(plain, get_json("/api/trace"));
+  ASSERT_EQ(plain["runs"].size(), 1u);
+  json one = get_json("/api/trace");
+  EXPECT_EQ(one["epoch"], plain["epoch"]);
+  EXPECT_EQ(one["name"], "");
+  one.erase("epoch");
+  EXPECT_EQ(plain["runs"][0], one);
 
   load_three();
   step(25000);
   for (const std::string range : {"", "&from=10.5&to=20&max_points=300"}) {
-    json all = get_json("/api/trace?runs=all" + range);
-    ASSERT_EQ(all["others"].size(), 2u) << range;
-    std::vector<std::string> names{all["run"].get<std::string>()};
-    for (const json& other : all["others"]) names.push_back(other["run"]);
+    const json all = get_json("/api/trace?runs=all" + range);
+    ASSERT_EQ(all["runs"].size(), 3u) << range;
+    EXPECT_GT(all["epoch"].get<std::uint64_t>(), plain["epoch"].get<std::uint64_t>());
+    std::vector<std::string> names;
+    for (const json& r : all["runs"]) names.push_back(r["name"]);
     EXPECT_EQ(names, (std::vector<std::string>{"adaptive", "fixed_gain", "pid"}));
     std::set<std::string> distinct;
     for (std::size_t i = 0; i < names.size(); ++i) {
-      json got = i == 0 ? all : all["others"][i - 1];
-      got.erase("run");
-      got.erase("others");
-      EXPECT_EQ(got, get_json("/api/trace?run=" + names[i] + range)) << names[i] << range;
+      const json& got = all["runs"][i];
+      json alone = get_json("/api/trace?run=" + names[i] + range);
+      EXPECT_EQ(alone["epoch"], all["epoch"]);
+      alone.erase("epoch");
+      EXPECT_EQ(got, alone) << names[i] << range;
       EXPECT_GT(got["points"].get<int>(), 10) << names[i] << range;
       distinct.insert(got["e"].dump());
     }
@@ -222,31 +237,42 @@ TEST_F(CompareSession, TheStreamCarriesEveryRunInBothEncodings) {
   WsClient bin(port_, "/ws", {{"Sec-WebSocket-Protocol", "hstsim.binary.v1"}});
   ASSERT_TRUE(js.connected() && bin.connected());
 
-  // JSON: the hello's state names the runs; then the primary's history, then each other run's.
+  // JSON: the hello's state names the runs and its epoch; then one history of every run.
   const json hello = json::parse(*js.recv());
   ASSERT_EQ(hello["state"]["runs"].size(), 3u);
-  const json h0 = json::parse(*js.recv()), h1 = json::parse(*js.recv()), h2 = json::parse(*js.recv());
-  EXPECT_EQ(h0["type"], "history");
-  EXPECT_FALSE(h0.contains("run"));
-  EXPECT_EQ(h1["run"], "fixed_gain");
-  EXPECT_EQ(h2["run"], "pid");
+  EXPECT_EQ(hello["epoch"], hello["state"]["epoch"]);
+  const json history = json::parse(*js.recv());
+  EXPECT_EQ(history["type"], "history");
+  EXPECT_EQ(history["epoch"], hello["epoch"]);
+  ASSERT_EQ(history["runs"].size(), 3u);
+  const json &h0 = history["runs"][0], &h1 = history["runs"][1], &h2 = history["runs"][2];
+  EXPECT_EQ(h0["name"], "adaptive");
+  EXPECT_EQ(h1["name"], "fixed_gain");
+  EXPECT_EQ(h2["name"], "pid");
   EXPECT_EQ(h1["t"], h0["t"]);
   EXPECT_NE(h1["e"], h0["e"]);
 
-  // Compact: the same histories, in parts, each part naming its run.
+  // Compact: the same history, in parts, each part of one run ("K.t" ...).
   ASSERT_EQ(json::parse(*bin.recv())["type"], "hello");
-  std::map<std::string, std::size_t> rows;
-  while (rows["pid"] < h2["t"].size()) {
+  std::map<std::size_t, std::size_t> rows;
+  std::size_t parts = 0, seen = 0;
+  while (parts == 0 || seen < parts) {
     auto m = bin.recv(10s);
     ASSERT_TRUE(m);
     if (!bin.last_binary()) continue;  // an event of the last tick
     const auto f = testing_columns::read_frame(*m);
     if (f.header["type"] == "samples") continue;  // live batches may come first
     ASSERT_EQ(f.header["type"], "history");
-    rows[f.header.value("run", "")] += f.cols.at("t").size();
+    EXPECT_EQ(f.header["epoch"], hello["epoch"]);
+    EXPECT_EQ(f.header["part"], seen);
+    parts = f.header["parts"];
+    ++seen;
+    for (std::size_t k = 0; k < 3; ++k)
+      if (f.cols.count(std::to_string(k) + ".t")) rows[k] += f.cols.at(std::to_string(k) + ".t").size();
   }
-  EXPECT_EQ(rows[""], h0["t"].size());
-  EXPECT_EQ(rows["fixed_gain"], h1["t"].size());
+  EXPECT_EQ(rows[0], h0["t"].size());
+  EXPECT_EQ(rows[1], h1["t"].size());
+  EXPECT_EQ(rows[2], h2["t"].size());
 
   ASSERT_EQ(post("/api/speed", {{"factor", 20}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
@@ -256,13 +282,16 @@ TEST_F(CompareSession, TheStreamCarriesEveryRunInBothEncodings) {
     if (js_batches < 5)
       if (auto m = js.recv(5s)) {
         const json j = json::parse(*m);
-        if (j["type"] == "samples" && j["t"].size() > 0) {
-          ASSERT_EQ(j["runs"].size(), 2u) << m->substr(0, 200);
-          EXPECT_EQ(j["runs"][0]["name"], "fixed_gain");
-          EXPECT_EQ(j["runs"][1]["name"], "pid");
-          for (const json& r : j["runs"])
-            for (const char* ch : {"e", "ev", "F"}) EXPECT_EQ(r[ch].size(), j["t"].size()) << ch;
-          EXPECT_EQ(j["state"]["runs"].size(), 3u);
+        if (j["type"] == "samples" && j["runs"][0]["t"].size() > 0) {
+          ASSERT_EQ(j["runs"].size(), 3u) << m->substr(0, 200);
+          EXPECT_EQ(j["epoch"], hello["epoch"]);
+          EXPECT_EQ(j["runs"][0]["name"], "adaptive");
+          EXPECT_EQ(j["runs"][1]["name"], "fixed_gain");
+          EXPECT_EQ(j["runs"][2]["name"], "pid");
+          for (const json& r : j["runs"]) {
+            EXPECT_TRUE(r.contains("status") && r.contains("metrics")) << r.dump().substr(0, 200);
+            for (const char* ch : {"x", "v", "e", "ev", "F", "mode"}) EXPECT_EQ(r[ch].size(), j["runs"][0]["t"].size()) << ch;
+          }
           ++js_batches;
         }
       }
@@ -270,11 +299,13 @@ TEST_F(CompareSession, TheStreamCarriesEveryRunInBothEncodings) {
       if (auto m = bin.recv(5s)) {
         if (!bin.last_binary()) continue;
         const auto f = testing_columns::read_frame(*m);
-        if (f.header["type"] != "samples" || f.cols.at("t").empty()) continue;
-        EXPECT_EQ(f.header["runs"], json({"fixed_gain", "pid"}));
-        for (const char* c : {"fixed_gain.e", "fixed_gain.ev", "fixed_gain.F", "pid.e", "pid.ev", "pid.F"}) {
+        if (f.header["type"] != "samples" || f.cols.at("0.t").empty()) continue;
+        ASSERT_EQ(f.header["runs"].size(), 3u);
+        EXPECT_EQ(f.header["runs"][1]["name"], "fixed_gain");
+        EXPECT_EQ(f.header["runs"][2]["name"], "pid");
+        for (const char* c : {"0.e", "1.e", "1.ev", "1.F", "2.e", "2.ev", "2.F"}) {
           ASSERT_TRUE(f.cols.count(c)) << c;
-          EXPECT_EQ(f.cols.at(c).size(), f.cols.at("t").size());
+          EXPECT_EQ(f.cols.at(c).size(), f.cols.at("0.t").size());
           for (double v : f.cols.at(c)) EXPECT_TRUE(std::isfinite(v)) << c;
         }
         ++bin_batches;

@@ -111,7 +111,7 @@ def main(binary):
             status, _, raw = call("GET", "/api/trace?runs=all")
             assert status == 200, raw[:200]
             answer = json.loads(raw)
-            assert len(answer["others"]) == (len(compare) - 1 if compare else 0), answer.keys()
+            assert [r["name"] for r in answer["runs"]] == (compare or [""]), answer.keys()
             validate(trace_schema, answer, f"GET /api/trace?runs=all ({'compare' if compare else 'single'})")
             checked += 1
         assert not problems, "the document and the server differ:\n  " + "\n  ".join(problems)

@@ -65,7 +65,8 @@ def main(binary):
                         acked = msg["fault_id"] == 4
                     elif msg["type"] == "samples":
                         batches += 1
-                        healthy_15 |= bool(msg["healthy"]) and msg["healthy"][-1] == 15
+                        healthy = msg["runs"][0]["healthy"]
+                        healthy_15 |= bool(healthy) and healthy[-1] == 15
                     elif msg["type"] == "error":
                         raise AssertionError(msg)
                 assert acked, "no ack for the fault command"

@@ -98,7 +98,7 @@ TEST_F(StreamBroadcasterTest, AtTenTimesEveryTickSendsOneBatchWithEverySample) {
     EXPECT_EQ(j["seq"].get<std::uint64_t>(), ++seq) << "numbered as sent";
     EXPECT_EQ(j["skipped"], 0) << "at 10x a third of a second of samples fits a batch";
     EXPECT_TRUE(j["state"]["running"].get<bool>());
-    const auto& t = j["t"];
+    const auto& t = j["runs"][0]["t"];
     ASSERT_FALSE(t.empty()) << "tick " << k;
     EXPECT_LE(t.size(), 64u);
     // Contiguous at the history's 100 Hz: nothing lost, nothing sent twice.
@@ -131,11 +131,11 @@ TEST_F(StreamBroadcasterTest, AtFiveHundredTimesStillOneBatchPerTickThinnedKeepi
     const double now = runner_->latest()->t;
     const runtime::HistoryColumns h = runner_->history(std::nextafter(prev_t, 1e9), now, 1u << 20);
     ASSERT_FALSE(h.envelope);
-    EXPECT_EQ(j["t"].size(), 64u) << "tick " << k;
-    EXPECT_EQ(j["t"].size() + j["skipped"].get<std::size_t>(), h.size()) << "what is not sent is counted as skipped";
+    EXPECT_EQ(j["runs"][0]["t"].size(), 64u) << "tick " << k;
+    EXPECT_EQ(j["runs"][0]["t"].size() + j["skipped"].get<std::size_t>(), h.size()) << "what is not sent is counted as skipped";
     const auto& e = h.c[LightSample::e];
     std::vector<double> sent;
-    for (const auto& v : j["e"]) sent.push_back(v.get<double>());
+    for (const auto& v : j["runs"][0]["e"]) sent.push_back(v.get<double>());
     // Sent with 7 significant digits: the peaks to that precision.
     const double lo = *std::min_element(e.begin(), e.end()), hi = *std::max_element(e.begin(), e.end());
     EXPECT_NEAR(*std::min_element(sent.begin(), sent.end()), lo, 1e-6 * std::abs(lo)) << "tick " << k;
@@ -257,7 +257,7 @@ TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {
   const Broadcast next = tick_at_next(b, 2 * target);
   ASSERT_TRUE(next.batch);
   const json j = json::parse(*next.batch);
-  EXPECT_GT(j["t"][0].get<double>(), t1) << "only what came after: the earlier samples were taken";
+  EXPECT_GT(j["runs"][0]["t"][0].get<double>(), t1) << "only what came after: the earlier samples were taken";
   EXPECT_EQ(j["seq"], 1) << "numbered as sent";
 }
 

@@ -52,10 +52,15 @@ TEST_F(WebSocket, HelloHistoryThenTheStream) {
   const json hello = json::parse(*c.recv());
   EXPECT_EQ(hello["type"], "hello");
   EXPECT_NEAR(hello["state"]["t"].get<double>(), 5.0, 1e-9);
+  EXPECT_EQ(hello["epoch"], 1) << "the session's first load";
+  EXPECT_EQ(hello["state"]["epoch"], 1);
   const json history = json::parse(*c.recv());
   EXPECT_EQ(history["type"], "history");
-  EXPECT_EQ(history["t"].size(), 501u);  // 100 Hz over the first 5 s
-  EXPECT_EQ(history["t"].back(), 5.0);
+  EXPECT_EQ(history["epoch"], 1);
+  ASSERT_EQ(history["runs"].size(), 1u) << "one run: a session of one run";
+  EXPECT_EQ(history["runs"][0]["name"], "");
+  EXPECT_EQ(history["runs"][0]["t"].size(), 501u);  // 100 Hz over the first 5 s
+  EXPECT_EQ(history["runs"][0]["t"].back(), 5.0);
 
   ASSERT_EQ(post("/api/speed", {{"factor", 10}}).status, 200);
   ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
@@ -68,13 +73,17 @@ TEST_F(WebSocket, HelloHistoryThenTheStream) {
     const json j = json::parse(*m);
     if (j["type"] != "samples") continue;
     ++batches;
-    for (const char* k : {"t", "e", "ev", "x", "xm", "v", "vm", "F", "nu0", "healthy", "healthy_est", "skipped", "wall"})
-      ASSERT_TRUE(j.contains(k)) << k;
+    for (const char* k : {"skipped", "wall", "epoch", "state", "runs"}) ASSERT_TRUE(j.contains(k)) << k;
+    EXPECT_EQ(j["epoch"], 1);
+    ASSERT_EQ(j["runs"].size(), 1u);
+    const json& run = j["runs"][0];
+    for (const char* k : {"name", "status", "metrics", "t", "e", "ev", "x", "xm", "v", "vm", "F", "nu0", "healthy", "healthy_est"})
+      ASSERT_TRUE(run.contains(k)) << k;
     EXPECT_GT(j["seq"].get<std::uint64_t>(), last_seq);
     last_seq = j["seq"];
-    if (!j["t"].empty()) {
-      EXPECT_GE(j["t"][0].get<double>(), last_t);
-      last_t = j["t"].back();
+    if (!run["t"].empty()) {
+      EXPECT_GE(run["t"][0].get<double>(), last_t);
+      last_t = run["t"].back();
     }
     EXPECT_TRUE(j["state"]["running"].get<bool>() || batches < 3);
   }
@@ -87,7 +96,7 @@ TEST_F(WebSocket, HelloHistoryThenTheStream) {
 TEST_F(WebSocket, ClientsOfOneSnapshotShareItsHistoryAndLaterOnesGetTheirOwn) {
   ASSERT_EQ(post("/api/control", {{"action", "step"}, {"steps", 3000}}).status, 200);
   const auto snap = runner_->latest();
-  const std::string expected = codec::history_message(runner_->history(snap->t - 600.0, snap->t, 6000));
+  const std::string expected = codec::history_message(runner_->histories(snap->t - 600.0, snap->t, 6000));
   std::vector<std::string> histories;
   for (int i = 0; i < 3; ++i) {
     WsClient c(port_);
@@ -101,7 +110,7 @@ TEST_F(WebSocket, ClientsOfOneSnapshotShareItsHistoryAndLaterOnesGetTheirOwn) {
   WsClient late(port_);
   ASSERT_TRUE(late.connected());
   EXPECT_NEAR(json::parse(*late.recv())["state"]["t"].get<double>(), 4.0, 1e-9);
-  const json h = json::parse(*late.recv());
+  const json h = json::parse(*late.recv())["runs"][0];
   EXPECT_EQ(h["t"].size(), 401u);  // 100 Hz over the first 4 s
   EXPECT_EQ(h["t"].back(), 4.0);
 }
@@ -113,24 +122,29 @@ namespace compact {
 
 const std::map<std::string, std::string> kOffer = {{"Sec-WebSocket-Protocol", "hstsim.binary.v1"}};
 
+/// Every run's columns of a JSON message ("runs": [{..., "t": [...], ...}]) against the binary
+/// frame's "K.t", ... of the same message.
 void expect_same_columns(const json& js, const testing_columns::Frame& bin, const std::string& what) {
-  for (const auto& [name, col] : bin.cols) {
-    ASSERT_TRUE(js.contains(name)) << what << ": " << name;
-    ASSERT_EQ(js[name].size(), col.size()) << what << ": " << name;
-    for (std::size_t i = 0; i < col.size(); ++i) {
-      if (js[name][i].is_null()) {
-        EXPECT_TRUE(std::isnan(col[i])) << what << ": " << name << "[" << i << "]";
-      } else if (name == "t") {
-        EXPECT_EQ(col[i], js[name][i].get<double>()) << what << ": t[" << i << "]";
-      } else {
-        EXPECT_NEAR(col[i], js[name][i].get<double>(), 1e-6 * std::abs(col[i]) + 1e-300) << what << ": " << name << "[" << i << "]";
+  std::size_t columns = 0;
+  for (std::size_t k = 0; k < js["runs"].size(); ++k)
+    for (const auto& [ch, values] : js["runs"][k].items()) {
+      if (!values.is_array()) continue;
+      const std::string name = std::to_string(k) + "." + ch;
+      ASSERT_TRUE(bin.cols.count(name)) << what << ": column " << name << " missing from the binary frame";
+      const std::vector<double>& col = bin.cols.at(name);
+      ++columns;
+      ASSERT_EQ(values.size(), col.size()) << what << ": " << name;
+      for (std::size_t i = 0; i < col.size(); ++i) {
+        if (values[i].is_null()) {
+          EXPECT_TRUE(std::isnan(col[i])) << what << ": " << name << "[" << i << "]";
+        } else if (ch == "t") {
+          EXPECT_EQ(col[i], values[i].get<double>()) << what << ": " << name << "[" << i << "]";
+        } else {
+          EXPECT_NEAR(col[i], values[i].get<double>(), 1e-6 * std::abs(col[i]) + 1e-300) << what << ": " << name << "[" << i << "]";
+        }
       }
     }
-  }
-  for (const auto& [key, value] : js.items())
-    if (value.is_array()) {
-      EXPECT_TRUE(bin.cols.count(key)) << what << ": column " << key << " missing from the binary frame";
-    }
+  EXPECT_EQ(columns, bin.cols.size()) << what << ": the binary frame has columns the JSON message has not";
 }
 
 /// The history's parts, read in order from `c` (binary frames only), joined. The live batches
@@ -176,12 +190,13 @@ TEST_F(WebSocket, CompactEncodingIsNegotiatedAndCarriesWhatTheJsonStreamCarries)
   std::vector<testing_columns::Frame> between;
   const auto history = compact::read_history(bin, between);
   EXPECT_EQ(history.header["parts"], 2) << "501 points in parts of 256";
-  ASSERT_EQ(history.cols.at("t").size(), 501u);
-  EXPECT_EQ(history.cols.at("t").back(), 5.0);
+  EXPECT_EQ(history.header["epoch"], hello["epoch"]);
+  ASSERT_EQ(history.cols.at("0.t").size(), 501u);
+  EXPECT_EQ(history.cols.at("0.t").back(), 5.0);
   // A batch between the parts can only be the step's, taken by a tick after this client joined:
   // paused, nothing newer than the history exists.
   for (const auto& f : between)
-    for (double t : f.cols.at("t")) EXPECT_LE(t, 5.0) << "a batch between the history's parts";
+    for (double t : f.cols.at("0.t")) EXPECT_LE(t, 5.0) << "a batch between the history's parts";
   ASSERT_EQ(json::parse(*js.recv())["type"], "hello");
   const json js_history = json::parse(*js.recv());
   ASSERT_EQ(js_history["type"], "history");
@@ -220,7 +235,7 @@ TEST_F(WebSocket, CompactEncodingIsNegotiatedAndCarriesWhatTheJsonStreamCarries)
     auto it = js_batches.find(seq);
     if (it == js_batches.end()) continue;
     ++common;
-    for (const char* k : {"skipped", "wall", "state"}) EXPECT_EQ(f.header[k], it->second[k]) << "seq " << seq << ": " << k;
+    for (const char* k : {"skipped", "wall", "epoch", "state"}) EXPECT_EQ(f.header[k], it->second[k]) << "seq " << seq << ": " << k;
     compact::expect_same_columns(it->second, f, "seq " + std::to_string(seq));
   }
   EXPECT_GE(common, 5) << "the two clients saw the same batches";
@@ -267,7 +282,7 @@ TEST_F(WebSocket, CompactHistoryGoesBehindTheLiveBatches) {
     ASSERT_EQ(f.header["type"], "history");
     ASSERT_EQ(f.header["part"], next_part) << "parts in order, none lost";
     parts = f.header["parts"];
-    points += f.cols.at("t").size();
+    points += f.cols.at("0.t").size();
     ++next_part;
   }
   ASSERT_EQ(next_part, parts);
@@ -290,7 +305,7 @@ TEST_F(WebSocket, FaultCommandIsAckedAndShowsInTheStream) {
   const json started = until(c, [](const json& j) { return j["type"] == "event" && j["kind"] == "fault_start"; });
   ASSERT_FALSE(started.is_null());
   EXPECT_EQ(started["id"], 4);
-  const json effect = until(c, [](const json& j) { return j["type"] == "samples" && !j["healthy"].empty() && j["healthy"].back() == 15.0; });
+  const json effect = until(c, [](const json& j) { return j["type"] == "samples" && !j["runs"][0]["healthy"].empty() && j["runs"][0]["healthy"].back() == 15.0; });
   ASSERT_FALSE(effect.is_null()) << "the stream should show 15 healthy motors";
   EXPECT_EQ(get_json("/api/state")["sample"]["healthy"], 15.0);
   // The adaptation sees it: 1/rho_knu_h sits at its initial 20 (case 2 starts at 80 % of the
@@ -455,6 +470,40 @@ TEST_F(WebSocketOnAClock, StuckClientDoesNotStallOthersOrTheRunner) {
     std::this_thread::sleep_for(5ms);
   }
   reading_thread.join();
+}
+
+// Every load is a new epoch (server/INTERFACES.md "Epochs"): a client that follows the stream
+// through a load sees the epoch move on once, with the new load's runs, and never back.
+TEST_F(WebSocket, ALoadMovesTheEpochOnInTheStreamAndNeverBack) {
+  WsClient c(port_);
+  ASSERT_TRUE(c.connected());
+  const json hello = json::parse(*c.recv());
+  const auto first = hello["epoch"].get<std::uint64_t>();
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  ASSERT_FALSE(until(c, [&](const json& j) { return j["type"] == "samples" && j["epoch"] == first; }).is_null());
+  ASSERT_EQ(post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"adaptive", "pid"}}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  std::uint64_t newest = first;
+  int after = 0;
+  const auto end = Clock::now() + 20s;  // patience, not a rate
+  while (after < 10 && Clock::now() < end) {
+    const json j = until(c, [](const json& m) { return m["type"] == "samples"; });
+    ASSERT_FALSE(j.is_null());
+    const auto epoch = j["epoch"].get<std::uint64_t>();
+    ASSERT_GE(epoch, newest) << "a batch of an older load after one of a newer";
+    newest = epoch;
+    if (epoch == first) {
+      ASSERT_EQ(j["runs"].size(), 1u) << "the old load's one run";
+      continue;
+    }
+    EXPECT_EQ(epoch, first + 1) << "one load, one epoch";
+    ASSERT_EQ(j["runs"].size(), 2u);
+    EXPECT_EQ(j["runs"][1]["name"], "pid");
+    ++after;
+  }
+  EXPECT_EQ(after, 10);
+  EXPECT_EQ(get_json("/api/state")["epoch"], first + 1);
+  EXPECT_EQ(get_json("/api/trace?runs=all")["epoch"], first + 1);
 }
 
 TEST_F(WebSocket, ManyClientsAllReceive) {

@@ -68,6 +68,8 @@ export async function drive(baseUrl: string, token: string): Promise<Observed> {
   );
   // The document offers JSON or CSV for the trace; format=json asks for the first.
   if (typeof trace === "string") throw new Error("GET /api/trace?format=json answered text");
+  // Without runs=all the answer is one run's trace, not every run's.
+  if (!("t" in trace) || "runs" in trace) throw new Error("GET /api/trace answered every run");
   const repair = await client.DELETE("/api/faults/{id}", { params: { path: { id: fault.id } } });
   const bad = await client.POST("/api/gains", { body: { r2: -1 } });
 

@@ -759,15 +759,17 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   // A plain run again: no overlays, no legend, no table.
   for (const k of kinds) await page.uncheck(`#compare-picker input[value="${k}"]`);
   await page.click('#btn-load-preset');
-  await waitFor('a single run on the server', async () => {
+  const single = await waitFor('a single run on the server', async () => {
     const st = await server.state();
-    return st.t === 0 && st.runs.length === 0;
+    return st.t === 0 && st.runs.length === 1 && st.runs[0].name === '' ? st : null;
   });
   await waitFor('the overlays gone', async () => js(() => {
     const charts = hstsim.board.charts.filter((c) => c.panel.runs);
     return charts.every((c) => c.u.series.length === 1 + c.panel.series.length && c.runLegend.hidden) &&
-      document.getElementById('panel-compare').hidden && hstsim.compare.names.length === 0;
+      document.getElementById('panel-compare').hidden && JSON.stringify(hstsim.compare.names) === '[""]';
   }));
+  // The page follows the load the server shows, by its epoch, never an older one.
+  await waitFor('the page on the new load', async () => js((e) => hstsim.compare.epochs.epoch >= e, single.epoch));
   assert.equal(await page.locator('#plot-e .run-legend').isVisible(), false);
   assert.equal(await page.locator('#panel-compare').isVisible(), false);
   assert.ok(!(await text('#plot-e .u-legend')).includes('pid'));

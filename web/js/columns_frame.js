@@ -1,16 +1,21 @@
 // The compact /ws encoding (subprotocol hstsim.binary.v1; server/INTERFACES.md "Compact
 // encoding"): a binary frame holding a JSON header (the message's fields, "points", "columns")
-// and the columns as little-endian float64/float32 arrays, read in place as typed arrays.
-// The history comes in parts ("part", "parts"); HistoryParts joins them into one message.
+// and the columns as little-endian float64/float32 arrays, read in place as typed arrays. A
+// column "K.CH" is channel CH of run K, and lands in the header's runs[K], so that a message
+// has the JSON encoding's shape: {..., runs: [{name, status, t, x, ...}]}.
+// The history comes in parts ("part", "parts"), each a piece of one run; HistoryParts joins them
+// into one message.
 
 export const BINARY_SUBPROTOCOL = 'hstsim.binary.v1';
 
 const MAGIC = [0x48, 0x53, 0x43, 0x31]; // "HSC1"
 const LITTLE = new Uint8Array(new Uint16Array([1]).buffer)[0] === 1;
+const RUN_COLUMN = /^(\d+)\.(.+)$/;
 
 /**
  * The message in a binary frame: the header's fields, and each column as a Float64Array or
- * Float32Array under its name (like the JSON encoding's arrays). Throws on a malformed frame.
+ * Float32Array under its channel's name in its run's object (like the JSON encoding's arrays).
+ * Throws on a malformed frame.
  * @param {ArrayBuffer} buf
  */
 export function decodeColumnsFrame(buf) {
@@ -33,7 +38,10 @@ export function decodeColumnsFrame(buf) {
       col = type === 'f64' ? new Float64Array(n) : new Float32Array(n);
       for (let i = 0; i < n; i++) col[i] = type === 'f64' ? view.getFloat64(at + 8 * i, true) : view.getFloat32(at + 4 * i, true);
     }
-    msg[name] = col;
+    const m = RUN_COLUMN.exec(name);
+    const run = m && msg.runs?.[Number(m[1])];
+    if (!run || typeof run !== 'object') throw new Error(`columns frame: column ${name} of no run`);
+    run[m[2]] = col;
     at += n * size;
   }
   return msg;
@@ -50,17 +58,18 @@ export class HistoryParts {
     if (this.parts.length < msg.parts) return null;
     const parts = this.parts;
     this.parts = [];
-    const whole = { ...parts[0], points: 0 };
-    delete whole.part;
-    delete whole.parts;
-    for (const p of parts) whole.points += p.points;
-    for (const spec of parts[0].columns) {
-      const name = spec.split(':')[0];
-      const col = new Float64Array(whole.points);
-      let at = 0;
-      for (const p of parts) { col.set(p[name], at); at += p.points; }
-      whole[name] = col;
-    }
+    const whole = { ...parts[0], runs: parts[0].runs.map((r) => ({ ...r })) };
+    for (const k of ['part', 'parts', 'points', 'columns']) delete whole[k];
+    whole.runs.forEach((run, k) => {
+      const pieces = parts.map((p) => p.runs[k]).filter((r) => ArrayBuffer.isView(r.t));
+      for (const ch of Object.keys(pieces[0] || {})) {
+        if (!ArrayBuffer.isView(pieces[0][ch])) continue;
+        const col = new Float64Array(run.points);
+        let at = 0;
+        for (const p of pieces) { col.set(p[ch], at); at += p[ch].length; }
+        run[ch] = col;
+      }
+    });
     return whole;
   }
 }

@@ -1,11 +1,12 @@
-// A live comparison (server/INTERFACES.md "A comparison, live"): the runs besides the primary,
-// each with its own column store of e, ev and F, and every run's status and metrics so far.
+// The runs of the session (server/INTERFACES.md "A comparison, live"): every run's status and
+// metrics so far, and the runs besides the primary each with its own column store of e, ev and F.
 //
-// The primary (the comparison's first run) stays in the page's main store, drawn as a single run
-// is; the others come in every batch row for row with it (JSON: "runs": [{name, e, ev, F}];
-// compact: header "runs": [names] and the columns NAME.e, NAME.ev, NAME.F) and have a history of
-// their own after the primary's ("run": NAME). Without a comparison every list here is empty.
+// A batch and a history are every run's, run 0 first ("runs": [{name, status, t, e, ...}], in
+// either /ws encoding once decoded); run 0, the primary, is drawn from the page's main store as a
+// single run is, which is a display convention only: a single run is the one run of the list, and
+// then there is nothing to overlay.
 
+import { EpochGate } from './epoch.js';
 import { ColumnStore } from './store.js';
 
 /** The channels a compared run streams. */
@@ -14,23 +15,21 @@ export const RUN_COLUMNS = ['t', 'e', 'ev', 'F'];
 /** The colours of the runs after the primary, in order (the primary keeps each panel's own). */
 export const RUN_COLOURS = ['#1565c0', '#2e7d32', '#8d6e63', '#d81b60', '#37474f', '#f9a825'];
 
-/** A run's columns out of a batch, in either encoding; null when the batch lacks that run. */
-function runColumns(msg, name, index) {
+/** Run `index`'s entry of a batch or history when it is the run `name`; else null. */
+function runOf(msg, name, index) {
   const r = msg.runs?.[index];
-  if (r && typeof r === 'object') return r.name === name ? { t: msg.t, e: r.e, ev: r.ev, F: r.F } : null;
-  if (r === name) return { t: msg.t, e: msg[`${name}.e`], ev: msg[`${name}.ev`], F: msg[`${name}.F`] };
-  return null;
+  return r && r.name === name ? r : null;
 }
 
 export class CompareRuns {
   constructor() {
-    this.names = [];        // every run, the primary first ([] without a comparison)
+    this.names = [];        // every run, the primary first (one, "", for a single run)
     this.info = new Map();  // name -> {name, controller, status, reason, diverged_at, metrics}
     this.stores = new Map(); // name -> ColumnStore, the runs after the primary
     this.colours = new Map();
     this.generation = 0;    // bumps when the set of runs changes
-    this.waiting = null;    // the batches since the hello, while some run's history is still coming
-    this.missing = new Set();
+    this.waiting = null;    // the batches since the hello, while the runs' history is still coming
+    this.epochs = new EpochGate(); // the load shown
   }
 
   get others() { return this.names.slice(1); }
@@ -44,10 +43,16 @@ export class CompareRuns {
     return v;
   }
 
-  /** Takes the runs of a full state (hello, GET /api/state) or a brief one; returns true when the set changed. */
+  /** Takes the runs of a full state (hello, GET /api/state) or a batch; returns true when the set changed. */
   setRuns(runs) {
     const list = Array.isArray(runs) ? runs : [];
     const names = list.map((r) => r.name);
+    // A batch's runs carry their columns too: the table keeps only what describes the run.
+    const info = (r) => {
+      const { name, controller, status, reason, diverged_at: at, metrics } = r;
+      return Object.fromEntries(Object.entries({ name, controller, status, reason, diverged_at: at, metrics })
+        .filter(([, v]) => v !== undefined));
+    };
     const changed = names.length !== this.names.length || names.some((n, i) => n !== this.names[i]);
     if (changed) {
       this.names = names;
@@ -61,46 +66,73 @@ export class CompareRuns {
       this.generation++;
     }
     for (const r of list) {
-      const merged = { ...(this.info.get(r.name) || {}), ...r };
+      const merged = { ...(this.info.get(r.name) || {}), ...info(r) };
       if (merged.status !== 'diverged') { delete merged.diverged_at; delete merged.reason; } // a reset or reload
       this.info.set(r.name, merged);
     }
     return changed;
   }
 
-  /** A new connection: the histories of the runs after the primary are on their way. */
+  /**
+   * A new connection's hello, or a new load followed: the runs' history is on its way; the batches
+   * until it comes are kept to be put back after it.
+   */
   hello(state) {
-    this.setRuns(state.runs);
-    this.missing = new Set(this.others);
-    this.waiting = this.missing.size ? [] : null;
+    this.epochs.reset(state.epoch);
+    this.expectHistory(state.runs);
   }
 
-  /** A live batch: each run's rows, and its status and metrics from the brief state. */
+  /** @private */
+  expectHistory(runs) {
+    this.setRuns(runs);
+    this.waiting = this.others.length ? [] : null;
+  }
+
+  /**
+   * What a message of load `epoch` (with its runs) is to the page (EpochGate.see): for 'new',
+   * nothing held is of that load any more, and its history is to be read.
+   */
+  follow(epoch, runs) {
+    const seen = this.epochs.see(epoch);
+    if (seen === 'new') {
+      this.names = [];
+      this.expectHistory(runs);
+    }
+    return seen;
+  }
+
+  /** A live batch: each run's rows, status and metrics; returns follow()'s verdict ('old': dropped). */
   batch(msg) {
-    // A brief state without runs is a single run's (a plain scenario loaded since).
-    if (msg.state) this.setRuns(msg.state.runs);
+    const seen = this.follow(msg.epoch, msg.runs);
+    if (seen === 'old') return seen;
+    this.setRuns(msg.runs);
     if (this.waiting) {
       this.waiting.push(msg);
-      if (this.waiting.length > 600) this.waiting = null; // 20 s and a history still missing: none comes
+      if (this.waiting.length > 600) this.waiting = null; // 20 s and no history: none comes
     }
     this.others.forEach((name, i) => {
-      const cols = runColumns(msg, name, i);
-      if (cols) this.stores.get(name).appendColumns(cols);
+      const r = runOf(msg, name, i + 1);
+      if (r) this.stores.get(name).appendColumns(r);
     });
+    return seen;
   }
 
-  /** A history message with "run": that run's store is replaced, the batches since the hello put back. */
+  /** A history (every run's): the stores are replaced, the batches since the hello put back. */
   history(msg) {
-    const store = this.stores.get(msg.run);
-    if (!store) return;
-    store.load(msg);
-    const i = this.others.indexOf(msg.run);
-    for (const m of this.waiting || []) {
-      const cols = runColumns(m, msg.run, i);
-      if (cols) store.appendColumns(cols);
-    }
-    this.missing.delete(msg.run);
-    if (!this.missing.size) this.waiting = null;
+    const seen = this.follow(msg.epoch, msg.runs);
+    if (seen === 'old') return seen;
+    this.others.forEach((name, i) => {
+      const r = runOf(msg, name, i + 1);
+      if (!r) return;
+      const store = this.stores.get(name);
+      store.load(r);
+      for (const m of this.waiting || []) {
+        const rm = runOf(m, name, i + 1);
+        if (rm) store.appendColumns(rm);
+      }
+    });
+    this.waiting = null;
+    return seen;
   }
 
   /** A run's own event (diverged, finished) brings its time. */

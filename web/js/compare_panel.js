@@ -30,10 +30,14 @@ export function setupComparePicker() {
     },
     /** The list was sent: from now on the picker follows the session again. */
     applied() { touched = false; },
-    /** The session's runs (GET /api/state "runs"), shown unless the user is choosing. */
+    /**
+     * The session's runs (GET /api/state "runs"), shown unless the user is choosing; a single
+     * run (one run) ticks nothing, as the next plain load is picked with nothing ticked.
+     */
     follow(runs) {
       if (touched) return;
-      const kinds = new Set((runs || []).map((r) => r.controller));
+      const list = runs || [];
+      const kinds = new Set(list.length > 1 ? list.map((r) => r.controller) : []);
       for (const b of boxes()) b.checked = kinds.has(b.value);
     },
   };

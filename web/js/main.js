@@ -20,7 +20,7 @@ const $ = (id) => document.getElementById(id);
 
 const conn = new Connection('ws');
 const store = new ColumnStore();
-const compare = new CompareRuns(); // the other runs of a comparison (empty for a single run)
+const compare = new CompareRuns(); // every run and the load shown; the runs after the primary have stores of their own
 const stats = {
   frames: 0,     // animation frames seen
   redraws: 0,    // frames in which the charts were redrawn
@@ -28,6 +28,7 @@ const stats = {
   maxRenderMs: 0,
   batches: 0,
   samples: 0,
+  dropped: 0,   // batches and history answers of an older load than the one shown
 };
 
 const app = {
@@ -119,21 +120,29 @@ function wantTrace(key, t0, t1) {
       q.set('from', String(Math.max(0, t0)));
       q.set('to', String(Math.max(t1, t0 + 1e-3)));
     }
-    // Every run over the same range in one answer (runs=all: the primary's columns, a
-    // comparison's other runs in "others"), read by the server at once, so that all are of one
-    // session: asked for one by one, a scenario loaded in between left a name unknown (a 404).
+    // Every run over the same range in one answer (runs=all), read by the server at once, so
+    // that all are of one load: asked for one by one, a scenario loaded in between left a name
+    // unknown (a 404).
     q.set('runs', 'all');
     try {
       const msg = await getJson(`api/trace?${q}`);
+      const seen = compare.follow(msg.epoch, msg.runs);
+      if (seen === 'new') followNewLoad();
+      if (seen === 'old') {
+        stats.dropped++;
+        if (trace.wanted === key) trace.wanted = '';
+        return;
+      }
+      const [primary, ...others] = msg.runs;
       const runs = new Map();
-      for (const r of msg.others) {
+      for (const r of others) {
         const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
         rs.load(r);
-        runs.set(r.run, rs);
+        runs.set(r.name, rs);
       }
       if (trace.wanted === key) {
-        const s = new ColumnStore(Math.max(2, msg.t.length + 1));
-        s.load(msg);
+        const s = new ColumnStore(Math.max(2, primary.t.length + 1));
+        s.load(primary);
         trace.store = s;
         trace.runs = runs;
         trace.key = key;
@@ -360,6 +369,11 @@ async function refreshGainSchema() {
 
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
 function applyFullState(s, fromRest = false) {
+  if (fromRest) {
+    const seen = compare.follow(s.epoch, s.runs);
+    if (seen === 'old') return; // an answer that took longer than the next load
+    if (seen === 'new') followNewLoad(false);
+  }
   app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
   applyRuns(s.runs);
   app.modes = s.modes || [];
@@ -407,7 +421,10 @@ function tableSoon() {
 /** After a pause, a reset or a run's own event: the exact numbers and times from GET /api/state. */
 async function refreshRuns() {
   try {
-    applyRuns((await getJson('api/state')).runs);
+    const s = await getJson('api/state');
+    const seen = compare.follow(s.epoch, s.runs);
+    if (seen === 'new') followNewLoad();
+    if (seen !== 'old') applyRuns(s.runs);
   } catch { /* the next batch updates the table */ }
 }
 
@@ -471,7 +488,44 @@ function onEvent(e) {
 // The stream.
 
 conn.addEventListener('state', (ev) => connectionBadge(ev.detail));
-let liveBeforeHistory = null; // the batches since the hello while its history is still coming
+let liveBeforeHistory = null; // the batches since the hello (or a new load) while its history is still coming
+
+/** A history message or answer (every run's): the stores replaced, the batches since put back. */
+function applyHistory(msg, now) {
+  const primary = msg.runs?.[0];
+  if (!primary) return;
+  const seen = compare.history(msg);
+  if (seen === 'old') {
+    stats.dropped++;
+    return;
+  }
+  store.load(primary);
+  // The compact encoding sends the history behind the first live batches: put them back
+  // after it (those the history already holds are skipped by time).
+  for (const m of liveBeforeHistory || []) if (m.epoch === msg.epoch) store.appendColumns(m.runs?.[0] ?? {});
+  liveBeforeHistory = null;
+  historyGen++;
+  newestArrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
+}
+
+/**
+ * The session moved on to a newer load than the one shown (seen in a batch or a state): what is
+ * held is of the old one, so the history of the new one is read (its batches until then kept).
+ */
+async function followNewLoad(withState = true) {
+  store.clear();
+  liveBeforeHistory = [];
+  historyGen++;
+  if (withState) debounce('all', 0, refreshAll);
+  const epoch = compare.epochs.epoch;
+  try {
+    const q = new URLSearchParams({ runs: 'all', max_points: '6000' }); // a new load: its whole history is short
+    const msg = await getJson(`api/trace?${q}`);
+    if (compare.epochs.epoch === epoch) applyHistory(msg, performance.now());
+  } catch {
+    liveBeforeHistory = null; // the next hello brings the history
+  }
+}
 conn.addEventListener('message', (ev) => {
   const msg = ev.detail;
   const now = performance.now();
@@ -485,23 +539,18 @@ conn.addEventListener('message', (ev) => {
       refreshEvents();
       break;
     case 'history':
-      if (msg.run) { // a compared run's, after the primary's
-        compare.history(msg);
-        break;
-      }
-      store.load(msg);
-      // The compact encoding sends the history behind the first live batches: put them back
-      // after it (those the history already holds are skipped by time).
-      for (const m of liveBeforeHistory || []) store.appendColumns(m);
-      liveBeforeHistory = null;
-      historyGen++;
-      newestArrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
+      applyHistory(msg, now);
       break;
     case 'samples': {
+      const before = compare.generation;
+      const seen = compare.batch(msg);
+      if (seen === 'old') { // in flight when the next load was published
+        stats.dropped++;
+        break;
+      }
+      if (seen === 'new') followNewLoad();
       if (liveBeforeHistory) liveBeforeHistory.push(msg);
       stats.batches++;
-      const before = compare.generation;
-      compare.batch(msg);
       if (compare.generation !== before) {
         historyGen++;
         showRuns();
@@ -509,7 +558,7 @@ conn.addEventListener('message', (ev) => {
       } else if (compare.active) {
         tableSoon();
       }
-      const { added, rewound } = store.appendColumns(msg);
+      const { added, rewound } = store.appendColumns(msg.runs?.[0] ?? {});
       stats.samples += added;
       if (rewound) historyGen++;
       if (added) newestArrived(store.lastT, now, rewound);
