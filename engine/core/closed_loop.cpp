@@ -79,6 +79,39 @@ void ClosedLoop::compile_signals(double t) {
   for (auto* v : {&scratch_s_, &scratch_c_, &half_s_, &half_c_, &end_s_, &end_c_}) v->assign(n, 0.0);
 }
 
+// Inlined into compute_exogenous() (twice per step) and the stages of a position ramp.
+[[gnu::always_inline]] inline void ClosedLoop::set_indicators(Exogenous& ex, double t, double x) const {
+  const Segment& s = *seg_;
+  // Indicators (6): 1 in the active mode, or the known ramp Psi while the parameter enters.
+  if (any_ramp_ && !std::isnan(x)) {
+    // The ramp's own formula also at stage states a rounding beyond its ends: smooth for RK4.
+    for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.indicator(k, t, x);
+  } else {
+    ex.chi.fill(1.0);
+  }
+  ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b(), s.c * ex.chi[2] + ex.delta_c(),
+              kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
+}
+
+// Inlined into prepare_step(), twice: the two instants of a step then share their loads and
+// loop overheads.
+[[gnu::always_inline]] inline void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs,
+                                                                  Exogenous& ex) const {
+  const Segment& s = *seg_;
+  ex.t = t;
+  if (reference_sine_ >= 0) {
+    ex.ref = ReferenceProfile::eval_transition(s.reference, t, sn[reference_sine_], cs[reference_sine_]);
+  } else {
+    ex.ref = ReferenceProfile::eval(s.reference, t);
+  }
+  signals_.eval(t, sn, ex.signals.data());
+  ex.z2_ref = ex.ref.v + k_.r1 * ex.ref.x;
+  ex.w_ref = k_.c1 * ex.ref.x + k_.c2 * ex.ref.v + ex.ref.a;
+  // A ramp by position is a function of x: eval_impl sets it per stage (the cache holds the
+  // entered value there, which no stage uses).
+  set_indicators(ex, t, s.ramp_by_position ? kNaN : 0.0);
+}
+
 void ClosedLoop::prepare_step(double t, double t_end, bool resync) {
   assert(bank_.base_time() == t);
   bank_.advance(t_end, resync, half_s_.data(), half_c_.data(), end_s_.data(), end_c_.data());
@@ -101,44 +134,6 @@ const Exogenous& ClosedLoop::exogenous(double t) {
   }
   return cache_[2];
 }
-
-// Inlined into compute_exogenous() (twice per step) and the stages of a position ramp.
-[[gnu::always_inline]] inline void ClosedLoop::set_indicators(Exogenous& ex, double t, double x) const {
-  const Segment& s = *seg_;
-  // Indicators (6): 1 in the active mode, or the known ramp Psi while the parameter enters.
-  if (any_ramp_ && !std::isnan(x)) {
-    // The ramp's own formula also at stage states a rounding beyond its ends: smooth for RK4.
-    for (int k = 0; k < kRampedParams; ++k) ex.chi[k] = s.indicator(k, t, x);
-  } else {
-    ex.chi.fill(1.0);
-  }
-  ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b, s.c * ex.chi[2] + ex.delta_c,
-              kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
-}
-
-void ClosedLoop::compute_exogenous(double t, const double* sn, const double* cs, Exogenous& ex) const {
-  const Segment& s = *seg_;
-  ex.t = t;
-  if (reference_sine_ >= 0) {
-    ex.ref = ReferenceProfile::eval_transition(s.reference, t, sn[reference_sine_], cs[reference_sine_]);
-  } else {
-    ex.ref = ReferenceProfile::eval(s.reference, t);
-  }
-  double q[SignalTable::kQuantities];
-  signals_.eval(t, sn, q);
-  ex.dbar = q[SignalTable::kDbar];
-  ex.fault_force = q[SignalTable::kFaultForce];
-  ex.varpi[0] = 1.0;
-  for (int k = 1; k < layout_.n_xi; ++k) ex.varpi[k] = q[SignalTable::kBasis + k - 1];
-  ex.delta_b = q[SignalTable::kDeltaB];
-  ex.delta_c = q[SignalTable::kDeltaC];
-  ex.z2_ref = ex.ref.v + k_.r1 * ex.ref.x;
-  ex.w_ref = k_.c1 * ex.ref.x + k_.c2 * ex.ref.v + ex.ref.a;
-  // A ramp by position is a function of x: eval_impl sets it per stage (the cache holds the
-  // entered value there, which no stage uses).
-  set_indicators(ex, t, s.ramp_by_position ? kNaN : 0.0);
-}
-
 
 double ClosedLoop::command(double t, const StateVector& y) {
   StateVector dy = StateVector::Zero();
@@ -198,7 +193,7 @@ template <bool Fast>
 
 // Inlined into step(). Fast = the paper's configurations (the adaptive law with sgn, the printed
 // signs off, no sigma-modification, projection, actuator limit or zoh): those branches fold away.
-template <bool Fast>
+template <bool Fast, int NXi, int NLambda>
 [[gnu::always_inline]] inline void ClosedLoop::eval_impl(double t, const StateVector& y, StateVector& dy,
                                                           StageOutputs& out, const double* held_nu0) {
   if constexpr (!Fast) {
@@ -210,10 +205,10 @@ template <bool Fast>
       return eval_at<Fast>(ex, y, dy, out, held_nu0);
     }
   }
-  eval_at<Fast>(exogenous(t), y, dy, out, held_nu0);
+  eval_at<Fast, NXi, NLambda>(exogenous(t), y, dy, out, held_nu0);
 }
 
-template <bool Fast>
+template <bool Fast, int NXi, int NLambda>
 [[gnu::always_inline]] inline void ClosedLoop::eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy,
                                                         StageOutputs& out, const double* held_nu0) {
   const Constants& K = k_;
@@ -233,7 +228,7 @@ template <bool Fast>
   const double z1 = x1 - ex.ref.x;
   const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
   const LawTerms law = on.pid ? pid_law(Y, z1, x2 - ex.ref.v, d)
-                              : backstepping_law<Fast>(on, ex, Y, x1, x2, z2, d);
+                              : backstepping_law<Fast, NXi, NLambda>(on, ex, Y, x1, x2, z2, d);
   const double nu0 = held_nu0 ? *held_nu0 : law.u * K.out_scale;
   out.F = plant(on, ex, x2, nu0, law, held_nu0 != nullptr, d);
   // Out of the fast path's code altogether: GCC then keeps eval_impl<true> inlined into step().
@@ -256,13 +251,16 @@ template <bool Fast>
 }
 
 // The law of Theorems 1-5 and, with `on.adaptive`, its adaptive laws.
-template <bool Fast>
+template <bool Fast, int NXi, int NLambda>
 [[gnu::always_inline]] inline ClosedLoop::LawTerms ClosedLoop::backstepping_law(const Switches& on, const Exogenous& ex,
                                                                                   const double* Y, double x1, double x2,
                                                                                   double z2, double* d) const {
   const Segment& s = *seg_;
   const Constants& K = k_;
   const StateLayout& L = layout_;
+  const int n_xi = NXi >= 0 ? NXi : L.n_xi;
+  const int n_lambda = NLambda >= 0 ? NLambda : L.n_lambda;
+  const int lambda_at = NXi >= 0 ? StateLayout::xi + NXi : L.lambda;
   const double eta_r2z2 = (K.c1 * x1 + K.c2 * x2) - ex.w_ref;
   const double* est = Y + L.est;
   const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
@@ -275,19 +273,20 @@ template <bool Fast>
   double lambda = s.lambda_known;
   if (K.unknown_bounds) {
     lambda = 0.0;
-    for (int j = 0; j < L.n_lambda; ++j) lambda += Y[L.lambda + j];
+    for (int j = 0; j < n_lambda; ++j) lambda += Y[lambda_at + j];
   }
   // (62) nonlinear damping, Theorem 5.
   const double nu_delta = K.damping ? -(K.k1 * x2sq + K.k2 * x2sq * x2sq) * z2 : 0.0;
   const double w = (nu_delta + zeta) - eta_r2z2;
   double xi_varpi = 0.0;
-  for (int k = 0; k < L.n_xi; ++k) xi_varpi += Y[L.xi + k] * ex.varpi[k];
+  for (int k = 0; k < n_xi; ++k) xi_varpi += Y[L.xi + k] * ex.varpi()[k];
   // (35)/(43): the law; (42)/(48)/(55)/(60) add the failure terms: cancel the estimated failed
   // force and, (49), the bounded remainder.
   double robust = (lambda * K.inv_rho0 + K.nu_s) * sw;
-  if (K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
+  // xi_size(): n_xi > 0 exactly with failure compensation.
+  if (NXi >= 0 ? NXi > 0 : K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
   if (on.adaptive) {
-    adaptive_laws<Fast>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
+    adaptive_laws<Fast, NXi, NLambda>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
   } else {
     for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
   }
@@ -304,8 +303,8 @@ template <bool Fast>
   const Segment& s = *seg_;
   const Constants& K = k_;
   const PlantCoefficients& p = ex.plant;
-  const double other = s.locked_force + ex.fault_force;
-  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar) + x2 * (p.b + p.c * x2);
+  const double other = s.locked_force + ex.fault_force();
+  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar()) + x2 * (p.b + p.c * x2);
   if (on.clamp || held) {
     // The effort curves at this stage's speed x2: the limit moves with the state within a step.
     const double F = s.k_cmd * (on.clamp ? limited_clamp(nu0, x2) : nu0) + other;
@@ -317,13 +316,16 @@ template <bool Fast>
   return s.k_cmd * nu0 + other;
 }
 
-template <bool Fast>
+template <bool Fast, int NXi, int NLambda>
 [[gnu::always_inline]] inline void ClosedLoop::adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y,
                                                               double z2, double x2, double x2sq, double w,
                                                               double nu_delta, double xi_varpi, double sw,
                                                               double* d) const {
   const StateLayout& L = layout_;
   const Constants::Gains& G = k_.G;
+  const int n_xi = NXi >= 0 ? NXi : L.n_xi;
+  const int n_lambda = NLambda >= 0 ? NLambda : L.n_lambda;
+  const int lambda_at = NXi >= 0 ? StateLayout::xi + NXi : L.lambda;
   // (27)-(31)
   d[L.est + 0] = -G.a * z2 * ex.chi[0];
   d[L.est + 1] = -G.b * z2 * ex.chi[1] * x2;
@@ -334,9 +336,9 @@ template <bool Fast>
   d[L.est + 5] = -G.rho * z2 * (on.lit > 0 ? w : w - 2.0 * nu_delta);
   // (41), and (44), printed with a minus.
   d[StateLayout::rho_knu] = on.lit * G.rho_knu * z2 * xi_varpi;
-  for (int k = 0; k < L.n_xi; ++k) d[L.xi + k] = G.xi * z2 * ex.varpi[k];
+  for (int k = 0; k < n_xi; ++k) d[L.xi + k] = G.xi * z2 * ex.varpi()[k];
   // (54), printed as -Gamma z2 sgn(z2), which drives the estimate negative.
-  for (int j = 0; j < L.n_lambda; ++j) d[L.lambda + j] = on.lit * G.lambda * z2 * sw;
+  for (int j = 0; j < n_lambda; ++j) d[lambda_at + j] = on.lit * G.lambda * z2 * sw;
   if (on.sigma)
     for (int k = L.est; k < L.size; ++k) d[k] -= k_.sigma_gain * (Y[k] - theta0_[k]);
   if (on.projection) {
@@ -373,8 +375,8 @@ void ClosedLoop::freeze_windup(const Switches& on, const Exogenous& ex, const do
   du[L.est + 5] = law.w;                                      // rho_h
   double xi_varpi = 0.0;
   for (int k = 0; k < L.n_xi; ++k) {
-    xi_varpi += Y[L.xi + k] * ex.varpi[k];
-    du[L.xi + k] = -Y[StateLayout::rho_knu] * ex.varpi[k];
+    xi_varpi += Y[L.xi + k] * ex.varpi()[k];
+    du[L.xi + k] = -Y[StateLayout::rho_knu] * ex.varpi()[k];
   }
   du[StateLayout::rho_knu] = K.failure_comp ? -xi_varpi : 0.0;
   const double sw = switching(on.sat, z2, K.inv_eps);
@@ -386,20 +388,58 @@ void ClosedLoop::freeze_windup(const Switches& on, const Exogenous& ex, const do
 void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, StateVector& k1, StageOutputs& out,
                       Rk4Scratch<StateVector>& scratch) {
   prepare_step(t, t_end, resync);
-  StageOutputs stage;
   if (fast_) {
-    auto f = [&](double ts, const StateVector& ys, StateVector& dy) __attribute__((always_inline)) {
-      eval_impl<true>(ts, ys, dy, stage, nullptr);
-    };
-    rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
-    eval_impl<true>(t_end, y, k1, out, nullptr);
-    return;
+    // The paper's shapes: Theorem 1 (no xi), one basis signal, and that with one bound estimate.
+    const StateLayout& L = layout_;
+    if (L.n_xi == 0 && L.n_lambda == 0) return fast_step<0, 0>(t, t_end, y, k1, out, scratch);
+    if (L.n_xi == 2 && L.n_lambda == 0) return fast_step<2, 0>(t, t_end, y, k1, out, scratch);
+    if (L.n_xi == 2 && L.n_lambda == 1) return fast_step<2, 1>(t, t_end, y, k1, out, scratch);
+    return fast_step<-1, -1>(t, t_end, y, k1, out, scratch);
   }
+  StageOutputs stage;
   const bool zoh = ctl_.sampling == SamplingKind::zoh;
   const double held = out.nu0;  // zoh: the command computed at the start of the step
   auto f = [&](double ts, const StateVector& ys, StateVector& dy) { eval_impl<false>(ts, ys, dy, stage, zoh ? &held : nullptr); };
   rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
   eval_impl<false>(t_end, y, k1, out, nullptr);
+}
+
+template <int NXi, int NLambda>
+void ClosedLoop::fast_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
+                           Rk4Scratch<StateVector>& scratch) {
+  StageOutputs stage;
+  if constexpr (NXi >= 0 && NLambda >= 0) {
+    // The step's two instants looked up once, as eval_impl would at every stage (the fast path
+    // has no ramp by position): no stage then calls out of line, and the loop's constants can
+    // stay in registers across stages.
+    const Exogenous& ex_half = exogenous(t + 0.5 * (t_end - t));  // exactly what rk4_step computes
+    const Exogenous& ex_end = exogenous(t_end);
+    auto f = [&](double ts, const StateVector& ys, StateVector& dy) __attribute__((always_inline)) {
+      eval_at<true, NXi, NLambda>(ts == t_end ? ex_end : ex_half, ys, dy, stage, nullptr);
+    };
+    // The stages on local copies: the compiler then knows they alias nothing (the member state,
+    // the caller's vectors), and keeps the chain from one stage to the next out of memory.
+    // Only the layout's N entries are read or written: the rest stays untouched.
+    constexpr int N = StateLayout::xi + NXi + NLambda;
+    StateVector yl, k1l;
+    Rk4Scratch<StateVector> sl;
+    for (int i = 0; i < N; ++i) {
+      yl[i] = y[i];
+      k1l[i] = k1[i];
+    }
+    rk4_step<N>(f, t, t_end, yl, k1l, sl, N);
+    eval_at<true, NXi, NLambda>(ex_end, yl, k1l, out, nullptr);
+    for (int i = 0; i < N; ++i) {
+      y[i] = yl[i];
+      k1[i] = k1l[i];
+    }
+  } else {
+    auto f = [&](double ts, const StateVector& ys, StateVector& dy) __attribute__((always_inline)) {
+      eval_impl<true>(ts, ys, dy, stage, nullptr);
+    };
+    rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
+    eval_impl<true, NXi, NLambda>(t_end, y, k1, out, nullptr);
+  }
 }
 
 }  // namespace hstsim

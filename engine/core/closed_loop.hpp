@@ -53,31 +53,18 @@ inline constexpr int kStateCapacity = StateLayout::kMaxSize;
 static_assert(kStateCapacity == 24, "x1, x2, 6 mode estimates, rho_knu, 7 xi, 8 lambda");
 using StateVector = Eigen::Matrix<double, kStateCapacity, 1>;
 
-/// Time signals at one instant, shared by every stage that runs at that instant.
-struct Exogenous {
-  double t = 0.0;
-  ReferencePoint ref;
-  std::array<double, kRampedParams> chi{};  // indicators of a, b, c, vartheta, D in the active mode
-  double dbar = 0.0;         // m/s^2, true disturbance per unit mass
-  double fault_force = 0.0;  // N, failed motors' forces that do not follow the command
-  std::array<double, kMaxXi> varpi{};  // [1, f_1(t), ...]
-  double delta_b = 0.0, delta_c = 0.0;  // 1/s, 1/m
-  PlantCoefficients plant{};  // the true coefficients with indicators and Delta b, Delta c applied
-  double z2_ref = 0.0;  // m/s, xm' + r1 xm
-  double w_ref = 0.0;   // m/s^2, (1 + r1 r2) xm + (r1 + r2) xm' + xm''
-};
-
 /// Every time signal of a segment flattened into one table for the right-hand side: constants
 /// folded per output quantity, sines as indices into the segment's SineBank, exp_rise terms with
 /// their origin. One pass over the table fills all quantities of an instant.
 class SignalTable {
  public:
-  // Output quantities.
-  static constexpr int kDbar = 0, kFaultForce = 1, kDeltaB = 2, kDeltaC = 3, kBasis = 4;
+  // Output quantities: varpi = [1, f_1(t), ...] from kVarpi on, its 1 a constant of the table.
+  static constexpr int kDbar = 0, kFaultForce = 1, kDeltaB = 2, kDeltaC = 3, kVarpi = 4, kBasis = kVarpi + 1;
   static constexpr int kQuantities = kBasis + kMaxBasisSignals;
 
   void clear() {
     constant_.fill(0.0);
+    constant_[kVarpi] = 1.0;
     sines_.clear();
     rises_.clear();
   }
@@ -103,6 +90,24 @@ class SignalTable {
   std::array<double, kQuantities> constant_{};
   std::vector<Sine> sines_;
   std::vector<Rise> rises_;
+};
+
+/// Time signals at one instant, shared by every stage that runs at that instant.
+struct Exogenous {
+  double t = 0.0;
+  ReferencePoint ref;
+  std::array<double, kRampedParams> chi{};  // indicators of a, b, c, vartheta, D in the active mode
+  /// The segment's signals as SignalTable::eval writes them: in place, because copying them out
+  /// right after its stores stalled on store-to-load forwarding (wide loads of narrow stores).
+  std::array<double, SignalTable::kQuantities> signals{};
+  double dbar() const { return signals[SignalTable::kDbar]; }               // m/s^2, per unit mass
+  double fault_force() const { return signals[SignalTable::kFaultForce]; }  // N, not following the command
+  double delta_b() const { return signals[SignalTable::kDeltaB]; }          // 1/s
+  double delta_c() const { return signals[SignalTable::kDeltaC]; }          // 1/m
+  const double* varpi() const { return &signals[SignalTable::kVarpi]; }     // [1, f_1(t), ...]
+  PlantCoefficients plant{};  // the true coefficients with indicators and Delta b, Delta c applied
+  double z2_ref = 0.0;  // m/s, xm' + r1 xm
+  double w_ref = 0.0;   // m/s^2, (1 + r1 r2) xm + (r1 + r2) xm' + xm''
 };
 
 /// What one evaluation reports besides the derivative.
@@ -182,10 +187,16 @@ class ClosedLoop {
   };
   template <bool Fast>
   Switches switches() const;
-  template <bool Fast>
+  /// NXi, NLambda >= 0: the layout's n_xi and n_lambda as constants (fast path only), so that
+  /// the loops over them unroll; -1: read from layout_.
+  template <bool Fast, int NXi = -1, int NLambda = -1>
   void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
-  template <bool Fast>
+  template <bool Fast, int NXi = -1, int NLambda = -1>
   void eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
+  /// step() on the fast path for one shape of the layout.
+  template <int NXi, int NLambda>
+  void fast_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
+                 Rk4Scratch<StateVector>& scratch);
   /// The indicators (6) at (t, x) and the true coefficients they scale, into ex.
   void set_indicators(Exogenous& ex, double t, double x) const;
   /// The law's output u (total force for Theorem 1 and PID, else per-motor command) as
@@ -194,13 +205,13 @@ class ClosedLoop {
     double u, u_w, u_rest, w;
   };
   LawTerms pid_law(const double* Y, double z1, double ev, double* d) const;
-  template <bool Fast>
+  template <bool Fast, int NXi, int NLambda>
   LawTerms backstepping_law(const Switches& on, const Exogenous& ex, const double* Y, double x1, double x2, double z2,
                             double* d) const;
   double plant(const Switches& on, const Exogenous& ex, double x2, double nu0, const LawTerms& law, bool held,
                double* d) const;
   /// dtheta/dt of the adaptive laws (27)-(31), (37)/(61), (41), (44), (54) into d.
-  template <bool Fast>
+  template <bool Fast, int NXi, int NLambda>
   void adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y, double z2, double x2, double x2sq,
                      double w, double nu_delta, double xi_varpi, double sw, double* d) const;
   /// Conditional integration against windup: zeroes in d the updates that push nu0 further

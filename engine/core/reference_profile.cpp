@@ -8,10 +8,6 @@
 
 namespace hstsim {
 
-namespace {
-constexpr double kTwoPi = 2.0 * std::numbers::pi;
-}
-
 ReferenceProfile::ReferenceProfile(const ReferenceSpec& spec) {
   const double lowest = -std::numeric_limits<double>::infinity();
   const double v_start = spec.transitions.empty() ? 0.0 : spec.transitions.front().v0;
@@ -39,25 +35,6 @@ const ReferenceProfile::Piece& ReferenceProfile::piece_at(double t) const {
   auto it = std::upper_bound(pieces_.begin() + 1, pieces_.end(), t,
                              [](double value, const Piece& p) { return value < p.t_start; });
   return *(it - 1);
-}
-
-ReferencePoint ReferenceProfile::eval(const Piece& p, double t) {
-  if (p.duration == 0.0) {
-    const double t_ref = std::isinf(p.t_start) ? 0.0 : p.t_start;
-    return {p.x_start + p.v0 * (t - t_ref), p.v0, 0.0};
-  }
-  const double phase = kTwoPi * (t - p.t_start) / p.duration;
-  return eval_transition(p, t, std::sin(phase), std::cos(phase));
-}
-
-ReferencePoint ReferenceProfile::eval_transition(const Piece& p, double t, double sn, double cs) {
-  const double s = t - p.t_start;
-  const double tau = s / p.duration;
-  ReferencePoint r;
-  r.v = p.v0 + p.dv * (tau - sn / kTwoPi);
-  r.a = p.dv / p.duration * (1.0 - cs);
-  r.x = p.x_start + p.v0 * s + p.dv * p.duration * (0.5 * tau * tau + (cs - 1.0) / (kTwoPi * kTwoPi));
-  return r;
 }
 
 std::vector<double> ReferenceProfile::breakpoints() const {

@@ -6,6 +6,8 @@
 //     v = v0 + (v1 - v0) (tau - sin(2 pi tau) / (2 pi)),   tau = (t - t0) / (t1 - t0),
 // so that x_m, x_m' and x_m'' are continuous and known in closed form.
 
+#include <cmath>
+#include <numbers>
 #include <vector>
 
 namespace hstsim {
@@ -54,14 +56,33 @@ class ReferenceProfile {
 
   ReferencePoint at(double t) const { return eval(piece_at(t), t); }
   const Piece& piece_at(double t) const;
-  static ReferencePoint eval(const Piece& piece, double t);
-  /// A transition piece with sin(2 pi tau) and cos(2 pi tau) given (by a SineBank).
-  static ReferencePoint eval_transition(const Piece& piece, double t, double sin2pitau, double cos2pitau);
+  /// Inline, as eval_transition: for a cruise piece this is two flops, and the right-hand side
+  /// calls it twice per step.
+  static ReferencePoint eval(const Piece& p, double t) {
+    if (p.duration == 0.0) {
+      const double t_ref = std::isinf(p.t_start) ? 0.0 : p.t_start;
+      return {p.x_start + p.v0 * (t - t_ref), p.v0, 0.0};
+    }
+    const double phase = kTwoPi * (t - p.t_start) / p.duration;
+    return eval_transition(p, t, std::sin(phase), std::cos(phase));
+  }
+  /// A transition piece with sin(2 pi tau) and cos(2 pi tau) given (by a SineBank). Inline: the
+  /// right-hand side evaluates it twice per step, and a call there cost more than its flops.
+  static ReferencePoint eval_transition(const Piece& p, double t, double sn, double cs) {
+    const double s = t - p.t_start;
+    const double tau = s / p.duration;
+    ReferencePoint r;
+    r.v = p.v0 + p.dv * (tau - sn / kTwoPi);
+    r.a = p.dv / p.duration * (1.0 - cs);
+    r.x = p.x_start + p.v0 * s + p.dv * p.duration * (0.5 * tau * tau + (cs - 1.0) / (kTwoPi * kTwoPi));
+    return r;
+  }
 
   /// Times where x_m''' jumps: every transition's t0 and t1.
   std::vector<double> breakpoints() const;
 
  private:
+  static constexpr double kTwoPi = 2.0 * std::numbers::pi;
   std::vector<Piece> pieces_;
 };
 

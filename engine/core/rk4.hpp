@@ -15,8 +15,10 @@ struct Rk4Scratch {
 /// vectors (contiguous, with data()); f(t, y, dy) writes dy = f(t, y) on those entries.
 /// Stages 2 and 3 share the time t + h/2 and stage 4 is evaluated at exactly t_end (not t + h,
 /// which may differ by an ulp), so that f can evaluate time signals once per distinct time.
-template <class Vec, class F>
+/// N >= 0: n is the constant N, so that the loops unroll (the same operations per entry).
+template <int N = -1, class Vec, class F>
 void rk4_step(F&& f, double t, double t_end, Vec& y, const Vec& k1, Rk4Scratch<Vec>& s, int n) {
+  if constexpr (N >= 0) n = N;
   const double h = t_end - t;
   const double half = 0.5 * h;
   const double t_half = t + half;

@@ -402,7 +402,7 @@ void Simulation::update_point() {
   point_.nu0 = out_.nu0;
   point_.saturated = loop_.saturation(out_.nu0, point_.v);
   am_ = ex.ref.a;
-  dbar_ = ex.dbar;
+  dbar_ = ex.dbar();
 }
 
 void Simulation::process_boundary(bool switching) {
@@ -443,10 +443,14 @@ void Simulation::apply_schedule() {
 
 void Simulation::check_divergence() {
   if (status_.state != RunState::running) return;
-  std::string reason;
   // Every state entry feeds x2' and F within one evaluation, so a NaN or inf anywhere shows here.
-  if (!std::isfinite(out_.F + y_[StateLayout::x1] + y_[StateLayout::x2] + k1_[StateLayout::x2]) ||
-      !std::isfinite(out_.nu0)) {
+  const bool finite = std::isfinite(out_.F + y_[StateLayout::x1] + y_[StateLayout::x2] + k1_[StateLayout::x2]) &&
+                      std::isfinite(out_.nu0);
+  // The test of every step, before any string is made.
+  if (finite && !(std::abs(point_.e) > sc_.limits.max_abs_e) && !(std::abs(point_.v) > sc_.limits.max_abs_v))
+    [[likely]] return;
+  std::string reason;
+  if (!finite) {
     reason = "non-finite state or control";
   } else if (std::abs(point_.e) > sc_.limits.max_abs_e) {
     reason = "|e| = " + fmt_time(std::abs(point_.e)) + " m exceeds limits.max_abs_e";
