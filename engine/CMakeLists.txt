@@ -25,7 +25,7 @@ target_compile_options(hstsim_engine PRIVATE -fno-tree-vectorize)
 # Eigen's default assertions cost a factor in the inner loop; keep them in Debug only.
 target_compile_definitions(hstsim_engine PUBLIC $<$<NOT:$<CONFIG:Debug>>:EIGEN_NO_DEBUG>)
 
-# engine/runtime: the live runner (a thread, a clock, a command queue, the history) and the headless
+# engine/runtime: the live runner (a scheduler of worker threads, a clock, a command queue, the history) and the headless
 # run of `hstsim run`. No Beast, no JSON, no files: the server and the codec adapt them.
 add_library(hstsim_runtime STATIC
   runtime/event_log.cpp
@@ -35,6 +35,7 @@ add_library(hstsim_runtime STATIC
   runtime/session_recorder.cpp
   runtime/session_stepper.cpp
   runtime/sim_runner.cpp
+  runtime/sim_scheduler.cpp
   runtime/thread_name.cpp
   runtime/wall_clock.cpp
 )

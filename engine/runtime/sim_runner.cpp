@@ -4,7 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
-#include "engine/runtime/thread_name.hpp"
+#include <stdexcept>
 
 namespace hstsim::runtime {
 
@@ -34,22 +34,32 @@ std::string fmt(double v) {
 }
 
 constexpr std::size_t kLagSamples = 20000;
+constexpr auto kPublishEvery = std::chrono::milliseconds(20);  // 50 Hz while running
+
+std::unique_ptr<SimScheduler> own_scheduler(const RunnerOptions& o) {
+  if (o.scheduler) {
+    if (o.clock && o.clock != &o.scheduler->clock())
+      throw std::invalid_argument("a runner's clock must be its scheduler's: the scheduler waits on it");
+    return nullptr;
+  }
+  return std::make_unique<SimScheduler>(1, o.clock ? *o.clock : WallClock::steady());
+}
 
 }  // namespace
 
 SimRunner::SimRunner(LoadScenario initial, RunnerOptions options)
     : opt_(options),
-      clock_(options.clock ? *options.clock : WallClock::steady()),
+      own_scheduler_(own_scheduler(options)),
+      scheduler_(options.scheduler ? *options.scheduler : *own_scheduler_),
+      clock_(scheduler_.clock()),
       events_(options.event_capacity),
       recorder_(options.history),
       stepper_(describe_session(std::move(initial), ++epoch_), &recorder_) {
   lag_samples_.reserve(kLagSamples);
   drain_events();
-  publish(clock_.now());
-  thread_ = std::thread([this] {
-    name_this_thread("hstsim-sim");
-    loop();
-  });
+  last_publish_ = clock_.now();
+  publish(last_publish_);
+  scheduler_.add(*this);
 }
 
 SimRunner::~SimRunner() { stop(); }
@@ -59,8 +69,7 @@ void SimRunner::stop() {
     std::lock_guard lk(mu_);
     stop_ = true;
   }
-  wake_.notify_all();
-  if (thread_.joinable()) thread_.join();
+  scheduler_.remove(*this);
   // Unanswered commands are dropped now, while whatever their completions hold is still alive.
   std::deque<Queued> dropped;
   {
@@ -78,7 +87,7 @@ bool SimRunner::submit(RunnerCommand command, Completion done) {
     }
     queue_.push_back({std::move(command), std::move(done)});
   }
-  wake_.notify_one();
+  scheduler_.wake(*this);
   return true;
 }
 
@@ -266,18 +275,26 @@ std::optional<Error> SimRunner::load(LoadScenario l) {
   return std::nullopt;
 }
 
-void SimRunner::loop() {
-  last_publish_ = clock_.now();
-  for (;;) {
-    if (!apply_queued()) return;
-    // One reading of the clock for the pass: the burst's target and the snapshot that shows it
-    // agree on what "now" is, even when the clock moves in between.
-    const auto now = clock_.now();
-    const bool was_running = running_;
-    if (running_ && !stepper_.all_done()) advance_paced(now);
-    publish_if_due(now, was_running && !running_);
-    if (!wait_for_work()) return;
-  }
+SimScheduler::Next SimRunner::run_slice() {
+  if (!apply_queued()) return SimScheduler::Next::when_woken();
+  // One reading of the clock for the slice: the burst's target and the snapshot that shows it
+  // agree on what "now" is, even when the clock moves in between.
+  const auto now = clock_.now();
+  const bool was_running = running_;
+  if (running_ && !stepper_.all_done()) advance_paced(now);
+  publish_if_due(now, was_running && !running_);
+  return next_slice(now);
+}
+
+SimScheduler::Next SimRunner::next_slice(WallClock::time_point now) const {
+  // Paused or ended: nothing until a command (submit wakes the runner).
+  if (!running_ || stepper_.all_done()) return SimScheduler::Next::when_woken();
+  if (pacer_.max()) return SimScheduler::Next::max_speed();
+  // When the next step is due, or the next snapshot (so that a slow run's snapshots, and its
+  // real-time factor, stay fresh), but not sooner than pace_interval.
+  const auto step_due = pacer_.due(stepper_.time() + stepper_.sim(stepper_.lead()).scenario().dt);
+  const auto due = std::min(step_due, last_publish_ + kPublishEvery);
+  return SimScheduler::Next::at_time(std::max(due, now + std::chrono::duration_cast<WallClock::duration>(opt_.pace_interval)));
 }
 
 bool SimRunner::apply_queued() {
@@ -329,23 +346,9 @@ void SimRunner::record_lag(double lag_ms) {
 
 void SimRunner::publish_if_due(WallClock::time_point now, bool stopped) {
   // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
-  if (!(running_ && now - last_publish_ >= std::chrono::milliseconds(20)) && !stopped) return;
+  if (!(running_ && now - last_publish_ >= kPublishEvery) && !stopped) return;
   last_publish_ = now;
   publish(now);
-}
-
-bool SimRunner::wait_for_work() {
-  std::unique_lock lk(mu_);
-  if (stop_) return false;
-  if (!queue_.empty()) return true;
-  if (!running_ || stepper_.all_done()) {
-    clock_.wait_until(lk, wake_, clock_.now() + std::chrono::milliseconds(50));
-  } else if (!pacer_.max()) {
-    // Sleep until the next step is due (at most 2 ms, so that snapshots stay fresh).
-    const auto due = pacer_.due(stepper_.time() + stepper_.sim(stepper_.lead()).scenario().dt);
-    clock_.wait_until(lk, wake_, std::min(due, clock_.now() + std::chrono::milliseconds(2)));
-  }
-  return true;
 }
 
 }  // namespace hstsim::runtime

@@ -1,14 +1,16 @@
 #pragma once
-// SimRunner: the one facade between the server and a live session. A thin thread paces the
-// session's stepping (SessionStepper) against a wall clock (the steady clock, unless the options
-// give a synthetic one) at 1x..1000x or as fast as it goes, applies commands from a bounded queue
-// only at step boundaries, and publishes what readers need (the latest snapshot; the history and
-// the stream through the SessionRecorder; the EventLog) without ever making a reader wait on a
-// step. Every artifact carries the SessionInfo of the load it is of. No Beast, no JSON: the
-// server adapts.
+// SimRunner: the one facade between the server and a live session. It paces the session's
+// stepping (SessionStepper) against a wall clock (the steady clock, unless the options give a
+// synthetic one) at 1x..1000x or as fast as it goes, applies commands from a bounded queue only
+// at step boundaries, and publishes what readers need (the latest snapshot; the history and the
+// stream through the SessionRecorder; the EventLog) without ever making a reader wait on a step.
+// Every artifact carries the SessionInfo of the load it is of. No Beast, no JSON: the server
+// adapts.
 //
-// Threads: the simulation thread runs loop() and owns the stepper; everything public is callable
-// from any thread. Shared members say which threads touch them.
+// Threads: a runner is a task of a SimScheduler (sim_scheduler.hpp): the server's pool, shared by
+// every session, or one of its own with one thread when the options give none. Whichever worker
+// runs a slice owns the stepper for that slice; slices never overlap. Everything public is
+// callable from any thread. Shared members say which threads touch them.
 
 #include <algorithm>
 #include <chrono>
@@ -21,7 +23,6 @@
 #include <optional>
 #include <string>
 #include <string_view>
-#include <thread>
 #include <vector>
 
 #include "engine/core/simulation.hpp"
@@ -32,6 +33,7 @@
 #include "engine/runtime/session_info.hpp"
 #include "engine/runtime/session_recorder.hpp"
 #include "engine/runtime/session_stepper.hpp"
+#include "engine/runtime/sim_scheduler.hpp"
 #include "engine/runtime/wall_clock.hpp"
 
 namespace hstsim::runtime {
@@ -82,18 +84,28 @@ struct RunnerOptions {
   std::size_t queue_capacity = 256;
   std::size_t stream_max_samples = 64;   // per batch taken
   std::size_t event_capacity = 2000;
-  std::chrono::milliseconds burst{4};    // wall time per burst of steps before commands are read
+  /// Wall time per slice at max speed (and per burst of a long step command) before commands
+  /// are read and the other sessions on the scheduler get a turn.
+  std::chrono::milliseconds burst{4};
+  /// Wall time at least between two slices of a paced run: at 10x and beyond a step is due every
+  /// 0.1 ms or less, and a slice per step would cost more in scheduling than in stepping. The
+  /// run is never ahead of the clock; it trails it by up to this much between slices.
+  std::chrono::microseconds pace_interval{2000};
   /// What pacing, the 50 Hz snapshots and the real-time factor measure wall time with; null: the
-  /// steady clock. Must outlive the runner.
+  /// scheduler's clock, or the steady clock. Must outlive the runner.
   const WallClock* clock = nullptr;
+  /// The pool that steps the runner (its clock is the runner's: `clock`, if set, must be it);
+  /// null: the runner makes its own, with one thread. Must outlive the runner.
+  SimScheduler* scheduler = nullptr;
 };
 
-class SimRunner {
+class SimRunner : private SimScheduler::Task {
  public:
   using RunHistory = runtime::RunHistory;
   using RecordedSession = runtime::RecordedSession;
 
-  /// Starts the simulation thread with `scenario` loaded and paused (validate it first).
+  /// Adds the runner to its scheduler with `scenario` loaded and paused (validate it first).
+  /// Throws std::invalid_argument when the options give a scheduler on another clock.
   explicit SimRunner(Scenario scenario, RunnerOptions options = {}) : SimRunner(LoadScenario{std::move(scenario), {}}, options) {}
   /// The same with a comparison loaded (LoadScenario::compare).
   explicit SimRunner(LoadScenario initial, RunnerOptions options = {});
@@ -101,8 +113,9 @@ class SimRunner {
   SimRunner(const SimRunner&) = delete;
   SimRunner& operator=(const SimRunner&) = delete;
 
-  /// Queues a command; `done` is called on the simulation thread once it was applied or refused
-  /// and the snapshot showing its effect is published.
+  /// Queues a command and wakes the runner (a paused or paced one gets a slice at once, ahead of
+  /// max-speed sessions); `done` is called on the worker once it was applied or refused and the
+  /// snapshot showing its effect is published.
   /// Returns false (and does not call `done`) when the queue is full.
   bool submit(RunnerCommand command, Completion done = {});
 
@@ -142,8 +155,9 @@ class SimRunner {
   RecordedSession loaded_session() const { return recorder_.loaded_session(); }
   RunnerStats stats() const;
 
-  /// Stops the thread and drops unanswered commands (their completions are destroyed, not
-  /// called); also done by the destructor. Call it before destroying what completions refer to.
+  /// Takes the runner off its scheduler (waiting for a slice in progress) and drops unanswered
+  /// commands (their completions are destroyed, not called); also done by the destructor. Call it
+  /// before destroying what completions refer to; not from a completion.
   void stop();
 
  private:
@@ -151,14 +165,14 @@ class SimRunner {
     RunnerCommand command;
     Completion done;
   };
-  // The simulation thread's loop, one pass: apply what is queued, step to where the pacer says,
-  // publish at 50 Hz, sleep until there is work. apply_queued and wait_for_work return false on stop().
-  void loop();
+  // One slice: apply what is queued, step to where the pacer says (at max speed: a burst),
+  // publish at 50 Hz, and say when the next slice is due. apply_queued returns false on stop().
+  SimScheduler::Next run_slice() override;
+  SimScheduler::Next next_slice(WallClock::time_point now) const;
   bool apply_queued();
   void advance_paced(WallClock::time_point now);
-  /// `stopped`: the run ended by itself in this pass (finished or diverged).
+  /// `stopped`: the run ended by itself in this slice (finished or diverged).
   void publish_if_due(WallClock::time_point now, bool stopped);
-  bool wait_for_work();
 
   // Commands; each returns the refusal, if any.
   CommandResult apply(Queued& q);
@@ -182,11 +196,13 @@ class SimRunner {
   double realtime_factor(double sim_t, WallClock::time_point now);
 
   const RunnerOptions opt_;
+  std::unique_ptr<SimScheduler> own_scheduler_;  // when the options give none
+  SimScheduler& scheduler_;
   const WallClock& clock_;
   EventLog events_;              // thread-safe
   SessionRecorder recorder_;     // thread-safe for readers; watches the stepper
 
-  // Simulation thread only.
+  // The slices only.
   std::uint64_t epoch_ = 0;      // of the last load
   SessionStepper stepper_;       // after recorder_, which it tells from its construction on
   std::vector<RunnerEvent> drained_;
@@ -196,9 +212,8 @@ class SimRunner {
   WallClock::time_point last_publish_{};
   std::uint64_t command_seq_ = 0;
 
-  // Guarded by mu_ (simulation thread writes, any thread reads).
+  // Guarded by mu_ (the slices write, any thread reads).
   mutable std::mutex mu_;
-  std::condition_variable wake_;
   std::deque<Queued> queue_;
   bool stop_ = false;
   std::shared_ptr<const Snapshot> snapshot_;
@@ -206,8 +221,6 @@ class SimRunner {
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
   std::uint64_t snapshot_version_ = 0;
-
-  std::thread thread_;  // last: starts after everything above is constructed
 };
 
 }  // namespace hstsim::runtime

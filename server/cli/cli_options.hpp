@@ -37,6 +37,7 @@ struct ServeOptions {
   std::vector<std::string> allow_origins;
   std::vector<std::string> allow_hosts;
   int threads = 1;
+  unsigned sim_threads = 0;              // the pool that steps every session; 0: one per core
   std::size_t ws_max_message = 1 << 20;  // bytes
   std::size_t max_sessions = 64;         // created sessions at once
   int session_idle_timeout_s = 30 * 60;  // s

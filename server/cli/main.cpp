@@ -78,6 +78,9 @@ CLI::App* add_serve(CLI::App& app, ServeOptions& serve) {
   serve_cmd->add_option("--allow-host", serve.allow_hosts,
                          "extra host name accepted in the Host header, on any port, or as name:port (repeatable)");
   serve_cmd->add_option("--threads", serve.threads, "I/O threads")->check(CLI::Range(1, 64));
+  serve_cmd->add_option("--sim-threads", serve.sim_threads,
+                        "threads that step every session, paced ones before those at max speed (default: one per core)")
+      ->check(CLI::Range(1u, 1024u));
   serve_cmd->add_option("--max-sessions", serve.max_sessions, "sessions clients may create at once (POST /api/sessions; 429 beyond)")
       ->check(CLI::Range(0, 100000));
   serve_cmd->add_option("--session-idle-timeout", serve.session_idle_timeout_s,

@@ -1,4 +1,5 @@
-// hstsim serve: the dashboard, the REST API and /ws on one port, around one SimRunner.
+// hstsim serve: the dashboard, the REST API and /ws on one port, around the root session's
+// SimRunner and those clients create, all stepped by one pool of simulation threads.
 
 #include <cstdio>
 #include <filesystem>
@@ -8,6 +9,7 @@
 #include <stdexcept>
 
 #include "engine/runtime/sim_runner.hpp"
+#include "engine/runtime/sim_scheduler.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
@@ -59,10 +61,15 @@ int serve_command(const ServeOptions& o) {
     lines_dir.clear();  // an installed binary without the source tree: no lines unless --lines
   }
 
+  // Every session is a task of one pool (--sim-threads): a hundred paced sessions need no hundred
+  // threads. Declared first, so that it outlives every runner on it.
+  runtime::SimScheduler scheduler(o.sim_threads);
+  runtime::RunnerOptions runner_options;
+  runner_options.scheduler = &scheduler;
   // The root session's run (unless --no-root-session); a created session loads the same scenario
   // unless its creation names another.
   std::optional<runtime::SimRunner> runner;
-  if (!o.no_root_session) runner.emplace(initial);
+  if (!o.no_root_session) runner.emplace(initial, runner_options);
   std::unique_ptr<http::SnapshotService> snapshots = snapshot::make_render_service();
   http::ServerOptions so;
   so.bind = o.bind;
@@ -78,6 +85,7 @@ int serve_command(const ServeOptions& o) {
   so.max_sessions = o.max_sessions;
   so.session_idle_timeout = std::chrono::seconds(o.session_idle_timeout_s);
   so.session_scenario = std::move(initial);
+  so.session_runner = runner_options;
   so.instance = o.instance;
   try {
     http::HttpServer server(runner ? &*runner : nullptr, snapshots.get(), so);

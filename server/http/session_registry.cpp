@@ -50,7 +50,8 @@ std::shared_ptr<LiveSession> SessionRegistry::create(runtime::LoadScenario initi
       return nullptr;
     }
   }
-  // The runner starts its thread: outside the lock, so that lookups do not wait on it.
+  // The runner is made (its first snapshot, its place on the scheduler) outside the lock, so
+  // that lookups do not wait on it.
   auto runner = std::make_unique<runtime::SimRunner>(std::move(initial), opt_.runner);
   std::string id = opt_.instance.empty() ? random_hex(16) : opt_.instance + "-" + random_hex(16);
   auto session = std::make_shared<LiveSession>(std::move(id), random_hex(32), std::move(runner), opt_.broadcast_hz, clock_);
@@ -84,7 +85,7 @@ bool SessionRegistry::remove(std::string_view id) {
     sessions_.erase(it);
     order_.erase(std::find(order_.begin(), order_.end(), gone->id()));
   }
-  gone->end();  // joins its simulation thread: outside the lock
+  gone->end();  // waits for a slice of its runner in progress: outside the lock
   return true;
 }
 

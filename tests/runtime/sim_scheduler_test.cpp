@@ -1,0 +1,227 @@
+// Many runners on one pool of workers: every paced session reaches the simulated time its clock
+// says on a pool of fewer threads than sessions, max-speed sessions get only what the paced ones
+// leave, stopping a runner waits for its slice in progress, and runners come and go while others
+// step (run under ThreadSanitizer too). Pacing is checked on a synthetic clock, by simulated
+// times: the machine's load changes only how long a test takes.
+
+#include "engine/runtime/sim_scheduler.hpp"
+
+#include <gtest/gtest.h>
+
+#include <atomic>
+#include <chrono>
+#include <future>
+#include <memory>
+#include <stdexcept>
+#include <thread>
+#include <vector>
+
+#include "engine/runtime/sim_runner.hpp"
+#include "manual_clock.hpp"
+#include "paper_cases.hpp"
+#include "runner_test_support.hpp"
+
+namespace hstsim::runtime {
+namespace {
+
+using namespace std::chrono_literals;
+
+template <class Pred>
+bool wait_for(Pred&& pred, std::chrono::milliseconds limit = 20s) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  while (std::chrono::steady_clock::now() < end) {
+    if (pred()) return true;
+    std::this_thread::sleep_for(1ms);
+  }
+  return pred();
+}
+
+constexpr double kDt = 1e-3;  // paper_case's step
+
+std::unique_ptr<SimRunner> runner_on(SimScheduler& s, Scenario sc = fixtures::paper_case(1)) {
+  RunnerOptions o;
+  o.scheduler = &s;
+  return std::make_unique<SimRunner>(std::move(sc), o);
+}
+
+TEST(SimScheduler, DefaultsToOneWorkerPerCore) {
+  SimScheduler s;
+  EXPECT_EQ(s.threads(), std::max(1u, std::thread::hardware_concurrency()));
+  EXPECT_EQ(SimScheduler(3).threads(), 3u);
+}
+
+TEST(SimScheduler, ARunnerPacesAgainstItsSchedulersClock) {
+  testing::ManualClock clock, other;
+  SimScheduler s(1, clock);
+  RunnerOptions o;
+  o.scheduler = &s;
+  o.clock = &other;
+  EXPECT_THROW(SimRunner(fixtures::paper_case(1), o), std::invalid_argument) << "the pool waits on its own clock only";
+  o.clock = &clock;
+  SimRunner same(fixtures::paper_case(1), o);
+  EXPECT_TRUE(call(same, Control{Control::Action::step, 3}).ok);
+}
+
+// Eight sessions at four speeds on two workers: after every tick of the clock each one is where
+// its own speed says, to a step, and never ahead.
+TEST(SimScheduler, PacedSessionsOnTwoWorkersEachReachTheirDueTime) {
+  testing::ManualClock clock;
+  SimScheduler s(2, clock);
+  const double speeds[] = {1, 2, 5, 10, 1, 2, 5, 10};
+  std::vector<std::unique_ptr<SimRunner>> runners;
+  for (double v : speeds) {
+    runners.push_back(runner_on(s));
+    call(*runners.back(), Speed{v, false});
+    call(*runners.back(), Control{Control::Action::start});
+  }
+  for (int k = 1; k <= 100; ++k) {
+    clock.advance(20ms);
+    for (std::size_t i = 0; i < runners.size(); ++i) {
+      const double target = speeds[i] * 0.02 * k;
+      ASSERT_TRUE(wait_for([&] { return runners[i]->latest()->t >= target - 1e-9; }))
+          << "tick " << k << ", session " << i << " at " << speeds[i] << "x stays at " << runners[i]->latest()->t;
+      ASSERT_LT(runners[i]->latest()->t, target + kDt + 1e-9) << "tick " << k << ", session " << i << ": ahead of the clock";
+    }
+  }
+  for (std::size_t i = 0; i < runners.size(); ++i) {
+    EXPECT_EQ(runners[i]->stats().pacing_resyncs, 0u) << i;
+    EXPECT_NEAR(runners[i]->latest()->realtime_factor, speeds[i], speeds[i] * kDt) << i;
+  }
+}
+
+// Two sessions at max speed and one at 1x on a single worker. A max-speed slice lasts until the
+// clock passes its burst, so on this clock, which moves only between ticks, each one holds the
+// worker until the next tick: if the second took its turn before the paced session did, the
+// paced one would miss every tick. It reaches each tick's time before the clock moves again, and
+// both max-speed sessions still advance.
+TEST(SimScheduler, MaxSpeedSessionsGetOnlyWhatThePacedOnesLeave) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  Scenario long_run = fixtures::paper_case(1);
+  long_run.duration = 1e6;
+  auto fast1 = runner_on(s, long_run), fast2 = runner_on(s, long_run);
+  auto paced = runner_on(s);
+  call(*paced, Control{Control::Action::start});  // at 1x from t = 0, now
+  const auto t0 = clock.now();
+  const auto due = [&] { return std::chrono::duration<double>(clock.now() - t0).count(); };
+  for (SimRunner* r : {fast1.get(), fast2.get()}) call(*r, Speed{1, true});
+  for (SimRunner* r : {fast1.get(), fast2.get()}) r->submit(Control{Control::Action::start});
+  // The first start holds the worker until the clock moves: move it until both run.
+  ASSERT_TRUE(wait_for([&] {
+    clock.advance(1ms);
+    return fast1->latest()->running && fast2->latest()->running;
+  }));
+  std::uint64_t fast_steps = 0;
+  for (int k = 1; k <= 60; ++k) {
+    clock.advance(20ms);
+    const double target = due();
+    ASSERT_TRUE(wait_for([&] { return paced->latest()->t >= target - 1e-9; }))
+        << "tick " << k << ": the paced session stays at " << paced->latest()->t << " of " << target << " behind the max-speed ones";
+    ASSERT_LT(paced->latest()->t, target + kDt + 1e-9) << "tick " << k;
+    if (k % 10 == 0) {
+      const std::uint64_t steps = fast1->stats().steps + fast2->stats().steps;
+      EXPECT_GT(steps, fast_steps) << "tick " << k << ": the max-speed sessions got the rest";
+      fast_steps = steps;
+    }
+  }
+  EXPECT_EQ(paced->stats().pacing_resyncs, 0u);
+  EXPECT_NEAR(paced->latest()->realtime_factor, 1.0, kDt);
+  EXPECT_GT(fast1->stats().steps, 0u);
+  EXPECT_GT(fast2->stats().steps, 0u);
+  // Both pause (each at the end of its slice in progress, which a move of the clock ends), so
+  // that the runners go without waiting for a million seconds of run.
+  for (SimRunner* r : {fast1.get(), fast2.get()}) r->submit(Control{Control::Action::pause});
+  ASSERT_TRUE(wait_for([&] {
+    clock.advance(10ms);
+    return !fast1->latest()->running && !fast2->latest()->running;
+  }));
+}
+
+// A paused session has no slices until a command wakes it, and then one at once, on the worker
+// that a paced session at 1000x shares.
+TEST(SimScheduler, ACommandWakesAPausedSession) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  auto busy = runner_on(s), idle = runner_on(s);
+  call(*busy, Speed{1000, false});
+  call(*busy, Control{Control::Action::start});
+  for (int i = 1; i <= 20; ++i) {
+    const CommandResult r = call(*idle, Control{Control::Action::step, 10});
+    EXPECT_TRUE(r.ok);
+    EXPECT_NEAR(idle->latest()->t, 10 * i * kDt, 1e-12);
+    clock.advance(1ms);
+  }
+  EXPECT_EQ(idle->stats().steps, 200u);
+  EXPECT_TRUE(wait_for([&] { return busy->stats().steps > 0; })) << "the paced session steps on the same worker";
+}
+
+// stop() while a slice of the runner runs (held in a command's completion, which runs in the
+// slice) waits for the slice to end; the worker never touches the runner afterwards (ASan and
+// TSan see the destroyed runner), and the pool goes on stepping the others.
+TEST(SimScheduler, StopWaitsForTheSliceInProgress) {
+  SimScheduler s(1);
+  auto other = runner_on(s);
+  auto r = runner_on(s);
+  std::promise<void> in_slice, release;
+  std::shared_future<void> released = release.get_future().share();
+  std::atomic<bool> stop_returned{false};
+  std::atomic<int> seen_stop_returned{-1};
+  ASSERT_TRUE(r->submit(Control{Control::Action::step, 1}, [&, released](const CommandResult&) {
+    in_slice.set_value();
+    released.wait();
+    seen_stop_returned = stop_returned.load() ? 1 : 0;
+  }));
+  in_slice.get_future().wait();
+  std::thread stopper([&] {
+    r->stop();
+    stop_returned = true;
+  });
+  // Once a submit is refused, stop() has begun.
+  ASSERT_TRUE(wait_for([&] { return !r->submit(Control{Control::Action::pause}); }));
+  release.set_value();
+  stopper.join();
+  EXPECT_EQ(seen_stop_returned.load(), 0) << "stop() returned while the slice still ran";
+  r.reset();
+  EXPECT_TRUE(call(*other, Control{Control::Action::step, 5}).ok);
+  EXPECT_EQ(other->latest()->steps, 5u);
+}
+
+// Runners are created and destroyed on four threads while others run paced and at max speed on
+// the same two workers; every command answered before a stop is answered once, none after.
+TEST(SimScheduler, RunnersComeAndGoWhileOthersStep) {
+  SimScheduler s(2);
+  auto fast = runner_on(s), paced = runner_on(s);
+  call(*fast, Speed{1, true});
+  call(*fast, Control{Control::Action::start});
+  call(*paced, Speed{10, false});
+  call(*paced, Control{Control::Action::start});
+  std::atomic<int> answered{0}, accepted{0};
+  std::vector<std::thread> makers;
+  for (int m = 0; m < 4; ++m)
+    makers.emplace_back([&, m] {
+      for (int i = 0; i < 15; ++i) {
+        auto r = runner_on(s);
+        if ((i + m) % 3 == 0) {
+          call(*r, Speed{1, true});
+          call(*r, Control{Control::Action::start});
+        } else if ((i + m) % 3 == 1) {
+          call(*r, Control{Control::Action::start});
+        }
+        const CommandResult res = call(*r, Control{Control::Action::step, 3});
+        EXPECT_TRUE(res.ok);
+        // Left queued or in flight as the runner goes: answered or dropped, never after the runner.
+        for (int k = 0; k < 3; ++k) accepted += r->submit(Control{Control::Action::pause}, [&](const CommandResult&) { ++answered; });
+        if (i % 2) r->stop();
+        r.reset();
+      }
+    });
+  for (std::thread& t : makers) t.join();
+  EXPECT_LE(answered.load(), accepted.load());
+  EXPECT_TRUE(fast->latest()->running);
+  EXPECT_GT(fast->stats().steps, 0u);
+  EXPECT_TRUE(call(*paced, Control{Control::Action::pause}).ok);
+  EXPECT_GT(paced->latest()->t, 0.0);
+}
+
+}  // namespace
+}  // namespace hstsim::runtime
