@@ -32,7 +32,6 @@ SessionOptions session_options(const ServerOptions& o, runtime::SimRunner* root)
   SessionOptions s;
   s.max_sessions = o.max_sessions;
   s.idle_timeout = o.session_idle_timeout;
-  s.broadcast_hz = o.broadcast_hz;
   s.runner = o.session_runner;
   s.instance = o.instance;
   if (o.session_scenario) {
@@ -71,7 +70,7 @@ struct HttpServer::Impl {
     limits.ws_write_timeout_s = opt.ws_write_timeout_s;
     limits.read_timeout_s = opt.read_timeout_s;
     limits.max_ws_message = opt.ws_max_message;
-    if (root) sessions.set_root(std::make_shared<LiveSession>(*root, process_session_id(), opt.broadcast_hz, sessions.clock()));
+    if (root) sessions.set_root(std::make_shared<LiveSession>(*root, process_session_id(), sessions.clock()));
     state = std::make_shared<ServerState>(sessions, api, guard, metrics, limits, mount);
     beast::error_code ec;
     const auto address = net::ip::make_address(opt.bind, ec);

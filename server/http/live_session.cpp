@@ -4,15 +4,14 @@
 
 namespace hstsim::http {
 
-LiveSession::LiveSession(runtime::SimRunner& runner, std::string foxglove_id, double broadcast_hz,
-                         const runtime::WallClock& clock)
+LiveSession::LiveSession(runtime::SimRunner& runner, std::string foxglove_id, const runtime::WallClock& clock)
     : foxglove_id_(std::move(foxglove_id)),
       runner_(runner),
       clock_(clock),
-      broadcaster_(runner, clock, broadcast_hz),
+      broadcaster_(runner),
       last_active_(clock.now().time_since_epoch().count()) {}
 
-LiveSession::LiveSession(std::string id, std::string token, std::unique_ptr<runtime::SimRunner> runner, double broadcast_hz,
+LiveSession::LiveSession(std::string id, std::string token, std::unique_ptr<runtime::SimRunner> runner,
                          const runtime::WallClock& clock)
     : id_(std::move(id)),
       token_(std::move(token)),
@@ -20,7 +19,7 @@ LiveSession::LiveSession(std::string id, std::string token, std::unique_ptr<runt
       owned_(std::move(runner)),
       runner_(*owned_),
       clock_(clock),
-      broadcaster_(runner_, clock, broadcast_hz),
+      broadcaster_(runner_),
       last_active_(clock.now().time_since_epoch().count()) {}
 
 LiveSession::~LiveSession() = default;

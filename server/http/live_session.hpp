@@ -39,10 +39,9 @@ class LiveSession {
   /// The root session, over `runner` (which must outlive it); `foxglove_id` is what Foxglove's
   /// serverInfo.sessionId says for it.
   /// `clock` (which must outlive it) tells its idle time.
-  LiveSession(runtime::SimRunner& runner, std::string foxglove_id, double broadcast_hz, const runtime::WallClock& clock);
+  LiveSession(runtime::SimRunner& runner, std::string foxglove_id, const runtime::WallClock& clock);
   /// A created session with its own runner; its id and token are given (SessionRegistry makes them).
-  LiveSession(std::string id, std::string token, std::unique_ptr<runtime::SimRunner> runner, double broadcast_hz,
-              const runtime::WallClock& clock);
+  LiveSession(std::string id, std::string token, std::unique_ptr<runtime::SimRunner> runner, const runtime::WallClock& clock);
   ~LiveSession();
   LiveSession(const LiveSession&) = delete;
   LiveSession& operator=(const LiveSession&) = delete;
@@ -71,7 +70,8 @@ class LiveSession {
     return runtime::WallClock::time_point(runtime::WallClock::duration(last_active_.load()));
   }
   /// Ends the session: stops its own runner (commands not yet applied are dropped) and closes its
-  /// clients. Not on the session's simulation thread. Idempotent; the root's runner is the caller's.
+  /// clients. Not from a completion of its runner's commands (it waits for the slice that runs
+  /// it). Idempotent; the root's runner is the caller's.
   void end();
 
  private:

@@ -3,6 +3,8 @@
 #include <sys/random.h>
 
 #include <algorithm>
+#include <cerrno>
+#include <cstring>
 #include <stdexcept>
 
 namespace hstsim::http {
@@ -10,9 +12,14 @@ namespace hstsim::http {
 std::string random_hex(std::size_t bytes) {
   std::vector<unsigned char> raw(bytes);
   std::size_t got = 0;
+  // getrandom may return fewer bytes than asked (a signal during a large read) or fail with
+  // EINTR (a signal before any byte): both only mean "ask again" for the rest.
   while (got < bytes) {
     const ssize_t n = getrandom(raw.data() + got, bytes - got, 0);
-    if (n < 0) throw std::runtime_error("the system's random generator failed");
+    if (n < 0) {
+      if (errno == EINTR) continue;
+      throw std::runtime_error(std::string("the system's random generator failed: ") + std::strerror(errno));
+    }
     got += static_cast<std::size_t>(n);
   }
   static constexpr char kHex[] = "0123456789abcdef";
@@ -54,7 +61,7 @@ std::shared_ptr<LiveSession> SessionRegistry::create(runtime::LoadScenario initi
   // that lookups do not wait on it.
   auto runner = std::make_unique<runtime::SimRunner>(std::move(initial), opt_.runner);
   std::string id = opt_.instance.empty() ? random_hex(16) : opt_.instance + "-" + random_hex(16);
-  auto session = std::make_shared<LiveSession>(std::move(id), random_hex(32), std::move(runner), opt_.broadcast_hz, clock_);
+  auto session = std::make_shared<LiveSession>(std::move(id), random_hex(32), std::move(runner), clock_);
   {
     std::lock_guard lk(mu_);
     if (sessions_.size() < opt_.max_sessions) {

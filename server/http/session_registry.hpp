@@ -24,7 +24,6 @@ namespace hstsim::http {
 struct SessionOptions {
   std::size_t max_sessions = 64;                   // created sessions at once (the root aside)
   std::chrono::seconds idle_timeout{30 * 60};      // no client and no request for this long: ended
-  double broadcast_hz = 30.0;
   runtime::RunnerOptions runner;                   // each created session's runner
   runtime::LoadScenario initial;                   // what a session created without a body loads
   /// This process's name among several behind one proxy (--instance): every id it makes starts

@@ -6,8 +6,7 @@
 
 namespace hstsim::http {
 
-StreamBroadcaster::StreamBroadcaster(runtime::SimRunner& runner, const runtime::WallClock& clock, double hz)
-    : runner_(runner), schedule_(clock, hz), last_event_(runner.last_event_seq()) {}
+StreamBroadcaster::StreamBroadcaster(runtime::SimRunner& runner) : runner_(runner), last_event_(runner.last_event_seq()) {}
 
 namespace {
 

@@ -2,7 +2,8 @@
 // The live stream to dashboards, without Beast: at a fixed rate (30 Hz) on a wall clock, one batch
 // of the samples the runner recorded since the previous tick (thinned to at most 64, keeping the
 // peaks of e), built once for every session, and the events since the previous tick. The server's
-// timer calls tick() when next_tick() says; tests drive it with a synthetic clock.
+// one timer ticks every session's broadcaster together, when its TickSchedule says (a schedule
+// per session would be as many timers); tests drive it with a synthetic clock.
 
 #include <cstdint>
 #include <memory>
@@ -10,8 +11,6 @@
 #include <vector>
 
 #include "engine/runtime/sim_runner.hpp"
-#include "engine/runtime/wall_clock.hpp"
-#include "server/http/tick_schedule.hpp"
 
 namespace hstsim::http {
 
@@ -55,12 +54,8 @@ struct Broadcast {
 
 class StreamBroadcaster {
  public:
-  StreamBroadcaster(runtime::SimRunner& runner, const runtime::WallClock& clock, double hz);
+  explicit StreamBroadcaster(runtime::SimRunner& runner);
 
-  /// When the next tick is due: one period after the previous one was due, so that the rate
-  /// holds whatever a tick costs; if the server fell more than a period behind, now (late ticks
-  /// are dropped, not sent in a burst).
-  runtime::WallClock::time_point next_tick() { return schedule_.next(); }
   /// One tick for `listeners` sessions, at Unix time `wall_ms` (the batch's "wall"). The runner's
   /// stream is taken even when nobody listens, so that a dashboard joining later gets the recent
   /// history (in its hello), not a backlog. A batch goes out when there are new samples or a new
@@ -70,7 +65,6 @@ class StreamBroadcaster {
 
  private:
   runtime::SimRunner& runner_;
-  TickSchedule schedule_;
   std::uint64_t last_version_ = 0;
   std::uint64_t sent_batches_ = 0;
   std::uint64_t last_event_ = 0;

@@ -28,7 +28,7 @@ struct World {
     std::ofstream(root / "index.html") << "<!doctype html>";
     std::ofstream(root / "js" / "app.js") << "1";
     files = std::make_unique<http::StaticFiles>(root);
-    sessions.set_root(std::make_shared<http::LiveSession>(runner, "fuzz", 30.0, runtime::WallClock::steady()));
+    sessions.set_root(std::make_shared<http::LiveSession>(runner, "fuzz", runtime::WallClock::steady()));
     api = std::make_unique<http::Api>(sessions, guard, metrics, files.get(), nullptr);
   }
   static http::SessionOptions session_options() {

@@ -40,8 +40,8 @@ RequestGuard guard(std::string operator_token) {
 class SessionAccessTest : public ::testing::Test {
  protected:
   runtime::SimRunner root_runner{codec::load_scenario("paper-case1")};
-  LiveSession root{root_runner, "root", 30.0, runtime::WallClock::steady()};
-  LiveSession created{"0123abcd", "own-token", std::make_unique<runtime::SimRunner>(codec::load_scenario("paper-case1")), 30.0,
+  LiveSession root{root_runner, "root", runtime::WallClock::steady()};
+  LiveSession created{"0123abcd", "own-token", std::make_unique<runtime::SimRunner>(codec::load_scenario("paper-case1")),
                       runtime::WallClock::steady()};
 };
 

@@ -18,6 +18,7 @@
 #include "server/codec/foxglove_codec.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/http/dashboard_protocol.hpp"
+#include "server/http/tick_schedule.hpp"
 
 namespace hstsim::http {
 namespace {
@@ -53,7 +54,7 @@ class StreamBroadcasterTest : public ::testing::Test {
   /// Moves the clock to the next tick, waits (real time, patience only) until the runner shows
   /// `target` (s simulated), and ticks for one listener.
   Broadcast tick_at_next(StreamBroadcaster& b, double target) {
-    clock_.set(b.next_tick());
+    clock_.set(ticks_.next());
     const auto end = std::chrono::steady_clock::now() + 20s;
     while (runner_->latest()->t < target - 1e-9 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(1ms);
     EXPECT_GE(runner_->latest()->t, target - 1e-9) << "the runner did not follow its clock";
@@ -61,6 +62,7 @@ class StreamBroadcasterTest : public ::testing::Test {
   }
 
   runtime::testing::ManualClock clock_;
+  TickSchedule ticks_{clock_, 30.0};  // the server's one schedule for every session's ticks
   std::unique_ptr<runtime::SimRunner> runner_;
 };
 
@@ -68,10 +70,9 @@ const runtime::WallClock::duration kPeriod = std::chrono::duration_cast<runtime:
 
 TEST_F(StreamBroadcasterTest, TicksAreOnePeriodApartWhateverATickCosts) {
   const auto t0 = clock_.now();
-  StreamBroadcaster b(*runner_, clock_, 30.0);
   runtime::WallClock::time_point due{};
   for (int k = 1; k <= 60; ++k) {
-    due = b.next_tick();
+    due = ticks_.next();
     ASSERT_EQ(due, t0 + k * kPeriod) << k;
     clock_.set(due + 10ms);  // each tick takes 10 ms: the rate holds
   }
@@ -79,14 +80,14 @@ TEST_F(StreamBroadcasterTest, TicksAreOnePeriodApartWhateverATickCosts) {
   // More than a period late (the server was starved): the next tick is now, not a burst of
   // the missed ones.
   clock_.advance(1s);
-  EXPECT_EQ(b.next_tick(), clock_.now());
-  EXPECT_EQ(b.next_tick(), clock_.now() + kPeriod);
+  EXPECT_EQ(ticks_.next(), clock_.now());
+  EXPECT_EQ(ticks_.next(), clock_.now() + kPeriod);
 }
 
 TEST_F(StreamBroadcasterTest, AtTenTimesEveryTickSendsOneBatchWithEverySample) {
   call(Speed{10, false});
   call(Control{Control::Action::start});
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   std::uint64_t seq = 0;
   double last_t = -0.01;
   std::size_t samples = 0;
@@ -122,7 +123,7 @@ TEST_F(StreamBroadcasterTest, AtTenTimesEveryTickSendsOneBatchWithEverySample) {
 TEST_F(StreamBroadcasterTest, AtFiveHundredTimesStillOneBatchPerTickThinnedKeepingThePeaks) {
   call(Speed{500, false});
   call(Control{Control::Action::start});
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   double prev_t = -1.0;
   for (int k = 1; k <= 30; ++k) {  // 500 s: inside the history's raw 10 minutes
     const Broadcast out = tick_at_next(b, 500.0 * std::chrono::duration<double>(k * kPeriod).count());
@@ -145,7 +146,7 @@ TEST_F(StreamBroadcasterTest, AtFiveHundredTimesStillOneBatchPerTickThinnedKeepi
 }
 
 TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   const Broadcast first = tick_at_next(b, 0.0);
   ASSERT_TRUE(first.batch) << "the run as loaded";
   EXPECT_FALSE(tick_at_next(b, 0.0).batch) << "paused, nothing changed";
@@ -177,7 +178,7 @@ TEST_F(StreamBroadcasterTest, NothingNewNothingSentAndEventsOnce) {
 // (GET /api/events), never after its hello, in either encoding (in the compact one, an event
 // after the hello is a control frame that goes out before the history's remaining parts).
 TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter) {
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   ASSERT_TRUE(tick_at_next(b, 0.0).batch);  // the run as loaded, and its events, taken
   const std::uint64_t before = runner_->last_event_seq();
   call(Control{Control::Action::step, 500});  // an event, not yet taken by the broadcaster
@@ -247,8 +248,8 @@ TEST_F(StreamBroadcasterTest, AClientGetsNoEventItsHelloCountedOnlyTheOnesAfter)
 TEST_F(StreamBroadcasterTest, WithNobodyListeningTheStreamIsDrainedNotHeld) {
   call(Speed{10, false});
   call(Control{Control::Action::start});
-  StreamBroadcaster b(*runner_, clock_, 30.0);
-  clock_.set(b.next_tick());
+  StreamBroadcaster b(*runner_);
+  clock_.set(ticks_.next());
   const double target = 10.0 * std::chrono::duration<double>(kPeriod).count();
   const auto end = std::chrono::steady_clock::now() + 20s;
   while (runner_->latest()->t < target - 1e-9 && std::chrono::steady_clock::now() < end) std::this_thread::sleep_for(1ms);
@@ -280,7 +281,7 @@ runtime::LoadScenario comparison(const std::vector<std::pair<std::string, Contro
 }
 
 TEST_F(StreamBroadcasterTest, AComparisonsRunsGoToFoxgloveByNameEachWithItsOwnRows) {
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   const Broadcast plain = tick_at_next(b, 0.0);
   ASSERT_TRUE(plain.batch);
   EXPECT_TRUE(plain.runs.empty()) << "without a comparison: no runs";
@@ -333,7 +334,7 @@ TEST_F(StreamBroadcasterTest, ARunThatHasEndedSendsNullsAtTheTimesOfTheOthers) {
   }
   load.scenario = load.compare[0].scenario;
   call(load);
-  StreamBroadcaster b(*runner_, clock_, 30.0);
+  StreamBroadcaster b(*runner_);
   ASSERT_TRUE(tick_at_next(b, 0.0).batch);
   call(Control{Control::Action::step, 10'000'000});  // to the end
   const auto snap = runner_->latest();
