@@ -3,15 +3,15 @@
 WebSocket viewer on its /s/ID/ws (tests/bench/ws_load, a Beast client on two threads: a Python
 client of 100 connections measures itself), for a while; then every session's real-time factor
 (from its own GET /s/ID/api/state) and the viewers' batches per second, gaps and losses; the
-server's resident memory per idle session; and the RSS before and after many create/delete
-cycles. A benchmark, not a test: it prints figures and asserts nothing about them. Loopback
+server's resident memory per idle session and its threads (as ps -o nlwp counts them); and the
+RSS before and after many create/delete cycles. A benchmark, not a test: it prints figures and asserts nothing about them. Loopback
 only; everything it starts it stops.
 
     /usr/bin/python3 tests/bench/sessions_bench.py BUILD [SESSIONS=100] [SECONDS=10] [CYCLES=1000]
 
-BUILD is a build folder (build/release). Figures depend on the cores (every session steps on a
-thread of its own; the viewers and the server share the same cores), on the load besides, and on
-the scenario (paper-case2). tests/bench/RESULTS.md keeps what was measured."""
+BUILD is a build folder (build/release). Figures depend on the cores (the sessions step on the
+server's pool of --sim-threads, one per core by default; the viewers and the server share the
+same cores), on the load besides, and on the scenario (paper-case2). tests/bench/RESULTS.md keeps what was measured."""
 
 import json
 import os
