@@ -36,12 +36,14 @@ struct EnumNames {
     for (std::size_t i = 0; i < N; ++i) out += (i == 0 ? "" : ", ") + std::string(names[i]);
     return out;
   }
-  /// unknown controller kind "x": must be "adaptive", "fixed_gain" or "pid"
-  std::string unknown(const std::string& s) const {
-    std::string out = std::string("unknown ") + what + " \"" + s + "\": must be ";
+  /// must be "adaptive", "fixed_gain" or "pid"
+  std::string must_be() const {
+    std::string out = "must be ";
     for (std::size_t i = 0; i < N; ++i) out += (i == 0 ? "" : i + 1 == N ? " or " : ", ") + std::string("\"") + names[i] + "\"";
     return out;
   }
+  /// unknown controller kind "x": must be "adaptive", "fixed_gain" or "pid"
+  std::string unknown(const std::string& s) const { return std::string("unknown ") + what + " \"" + s + "\": " + must_be(); }
 };
 
 inline constexpr EnumNames<ControllerKind, 3> kControllerKinds{

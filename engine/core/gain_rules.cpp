@@ -2,7 +2,6 @@
 
 #include <cmath>
 #include <cstring>
-#include <iterator>
 #include <string>
 
 #include "engine/core/enum_names.hpp"
@@ -118,7 +117,7 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
   }
   if (u.switching) {
     const std::optional<SwitchingKind> kind = kSwitchingKinds.value_of(*u.switching);
-    if (!kind) return Error{ErrorKind::invalid, "switching", "must be \"sign\" or \"sat\""};
+    if (!kind) return Error{ErrorKind::invalid, "switching", kSwitchingKinds.must_be()};
     next.switching = *kind;
   }
   c = next;
@@ -159,11 +158,6 @@ const std::vector<const char*>& gain_names() {
     for (const GainField& f : kFields) v.push_back(f.info.name);
     return v;
   }();
-  return names;
-}
-
-const std::vector<const char*>& switching_names() {
-  static const std::vector<const char*> names(std::begin(kSwitchingKinds.names), std::end(kSwitchingKinds.names));
   return names;
 }
 

@@ -47,9 +47,6 @@ const std::vector<GainInfo>& gain_table();
 /// The table's names, in its order.
 const std::vector<const char*>& gain_names();
 
-/// The switching kinds a gain update may name: "sign", "sat".
-const std::vector<const char*>& switching_names();
-
 /// Reads a gain by its flat name (switching excluded); nullopt for an unknown name or a setting
 /// left unset (read an effective_controller() for the values a run uses).
 std::optional<double> gain_value(const ControllerSpec& c, const char* name);

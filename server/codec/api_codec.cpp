@@ -4,6 +4,7 @@
 #include <cmath>
 #include <cstdio>
 
+#include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
 #include "server/codec/comparison.hpp"
 #include "server/codec/preset_library.hpp"
@@ -233,7 +234,7 @@ json gains_to_json(const ControllerSpec& c, const DesignBounds& b) {
   // when the scenario left it to be derived.
   for (const GainInfo& g : gain_table()) j[g.name] = gain_value(c, g.name).value_or(0.0);
   j["delta0"] = b.delta0;
-  j["switching"] = switching_names()[c.switching == SwitchingKind::sign ? 0 : 1];
+  j["switching"] = kSwitchingKinds.name_of(c.switching);
   return j;
 }
 
@@ -247,9 +248,7 @@ json gain_schema_json() {
                      {"scenario_field", std::string("controller.") + g.path},
                      {"minimum", 0},
                      {"exclusive_minimum", g.strictly_positive}});
-  json switching = json::array();
-  for (const char* s : switching_names()) switching.push_back(s);
-  return {{"gains", gains}, {"switching", switching}};
+  return {{"gains", gains}, {"switching", kSwitchingKinds.list()}};
 }
 
 json faults_to_json(const std::vector<runtime::FaultView>& faults) {

@@ -63,6 +63,14 @@ TEST_F(Refusal, BadValuesAreInvalid) {
   expect_refused(sw, ErrorKind::invalid, "switching");
 }
 
+TEST_F(Refusal, AnUnknownSwitchingKindNamesTheKindsOfTheTable) {
+  GainUpdate sw;
+  sw.switching = "smooth";
+  const std::optional<Error> err = sim_.apply(Command{sw});
+  ASSERT_TRUE(err.has_value());
+  EXPECT_EQ(err->message, "must be \"sign\" or \"sat\"");
+}
+
 TEST_F(Refusal, AnUnknownFaultIdIsNotFound) { expect_refused(RepairFault{42}, ErrorKind::not_found, "id"); }
 
 TEST_F(Refusal, WhatTheRunsStateForbidsIsAConflict) {
