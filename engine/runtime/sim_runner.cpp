@@ -153,21 +153,21 @@ void SimRunner::publish(WallClock::time_point now) {
   s->speed = pacer_.max() ? 0.0 : pacer_.factor();
   s->max_speed = pacer_.max();
   s->scenario = sc.name;
-  s->status = sim.status();
-  s->sample = sim.sample();
-  stepper_.monitor(0).annotate(s->sample);
+  // Run 0's view is the session's display: taken once, with its V2 annotated once.
+  s->runs = stepper_.run_views();
+  s->status = s->runs[0].status;
+  s->sample = s->runs[0].sample;
   // The faults of a run that goes on: one that has ended took no commands since.
   for (const FaultSpec& f : stepper_.sim(stepper_.lead()).faults())
     s->faults.push_back({f, f.active_at(s->t), f.from > s->t && f.to > f.from, f.to <= f.from});
-  s->controller = sim.controller();
+  s->controller = s->runs[0].controller;
   s->bounds = sim.bounds();
   s->motors = sc.train.motors;
-  s->steps = sim.steps();
+  s->steps = s->runs[0].steps;
   s->output_every = sc.output_every;
   s->duration = sc.duration;
   s->session = stepper_.info();
   s->modes = std::shared_ptr<const std::vector<ModeView>>(s->session, &s->session->modes);
-  s->runs = stepper_.run_views();
 
   s->realtime_factor = realtime_factor(s->t, now);
 
