@@ -1,7 +1,7 @@
-// hstsim snapshot: run a scenario headless, recording every step (snapshot::record_track), and
+// hstsim snapshot: run a scenario headless, recording every step (snapshot::record_session), and
 // render the track plot to PNG off-screen. This file checks the arguments and wires the pieces.
-// A comparison ("compare" in the file, or --compare) records each run alone, one after the other
-// (snapshot::record_comparison), and draws them all.
+// A comparison ("compare" in the file, or --compare) is a session of several runs, stepped in
+// lockstep, each recorded as it runs alone, and drawn together.
 //
 // Exit status: 2 for bad arguments or a bad scenario (one line naming the field, nothing
 // written); 1 when no renderer can be created or drawing fails (nothing written), or when the
@@ -41,7 +41,7 @@ class BadArgument : public std::runtime_error {
 };
 
 struct Request {
-  std::vector<runtime::CompareRun> runs;  // one unnamed run, or a comparison's (the first the primary)
+  std::vector<runtime::CompareRun> runs;  // the session: one unnamed run, or a comparison's runs
   std::vector<render::TrackPanel> panels;
   render::RenderOptions render;
   double from = 0.0, to = 0.0;  // s
@@ -121,15 +121,9 @@ int snapshot_command(const SnapshotOptions& o) {
   std::vector<SimStatus> status;  // per run recorded
   std::vector<std::uint8_t> png;
   try {
-    snapshot::ComparisonRecording rec;
-    if (r.runs.size() == 1) {
-      rec.primary = snapshot::record_track(r.runs.front().scenario, r.panels, r.from, r.to);
-      rec.status = {rec.primary.status};
-    } else {
-      rec = snapshot::record_comparison(r.runs, r.panels, r.from, r.to);
-    }
+    snapshot::SessionRecording rec = snapshot::record_session(r.runs, r.panels, r.from, r.to);
     status = rec.status;
-    const render::Figure figure = render::build_track_figure(rec.primary.columns, r.panels, r.from, r.to);
+    const render::Figure figure = render::build_track_figure(rec.track, r.panels, r.from, r.to);
     png = renderer->render_png(figure, r.render);
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "hstsim snapshot: render failed: %s\n", e.what());

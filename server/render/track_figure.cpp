@@ -79,7 +79,7 @@ TrackColumnSet track_panel_columns(const std::vector<TrackPanel>& panels) {
   return c;
 }
 
-void TrackColumns::reserve(std::size_t n, const TrackColumnSet& w) {
+void RunTrack::reserve(std::size_t n, const TrackColumnSet& w) {
   t.reserve(n);
   const std::pair<bool, std::vector<double>*> cols[] = {{w.x, &x},   {w.xm, &xm},   {w.e, &e},
                                                         {w.ev, &ev}, {w.F, &F},     {w.nu0, &nu0},
@@ -88,7 +88,7 @@ void TrackColumns::reserve(std::size_t n, const TrackColumnSet& w) {
     if (on) col->reserve(n);
 }
 
-void TrackColumns::append(const StepPoint& p, const TrackColumnSet& w, double healthy_true_motors,
+void RunTrack::append(const StepPoint& p, const TrackColumnSet& w, double healthy_true_motors,
                           double healthy_est_motors) {
   t.push_back(p.t);
   if (w.x) x.push_back(p.x);
@@ -103,59 +103,66 @@ void TrackColumns::append(const StepPoint& p, const TrackColumnSet& w, double he
   }
 }
 
-Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& panels, double from, double to) {
+namespace {
+
+/// "pid (diverged at 12.3 s)": a run's entry in a comparison's legend.
+LegendEntry legend_entry(const RunTrack& r, std::size_t i) {
+  std::string label = r.name;
+  if (std::isfinite(r.diverged_at)) {
+    char buf[64];
+    std::snprintf(buf, sizeof buf, " (diverged at %.1f s)", r.diverged_at);
+    label += buf;
+  }
+  return LegendEntry{label, compared_run_color(i), false};
+}
+
+/// The line's profile with the train where run 0's last recorded x at or before `to` puts it.
+LineProfile profile_at(const LineProfile& profile, const RunTrack& r, double to) {
+  LineProfile p = profile;
+  const auto end = std::upper_bound(r.t.begin(), r.t.end(), to) - r.t.begin();
+  for (auto k = end; k > 0 && r.x.size() == r.t.size(); --k)
+    if (std::isfinite(r.x[static_cast<std::size_t>(k - 1)])) {
+      p.train_km = r.x[static_cast<std::size_t>(k - 1)] * 1e-3;
+      break;
+    }
+  return p;
+}
+
+}  // namespace
+
+Figure build_track_figure(const SessionTrack& session, const std::vector<TrackPanel>& panels, double from, double to) {
   if (!(to > from) || !std::isfinite(from) || !std::isfinite(to))
     throw std::invalid_argument("the time window [" + std::to_string(from) + ", " + std::to_string(to) + "] is empty");
+  if (session.runs.empty()) throw std::invalid_argument("a session track needs at least one run");
+  const RunTrack& c = session.runs.front();
   Figure f;
-  f.title = c.title;
+  f.title = session.title;
   f.t0 = from;
   f.t1 = to;
-  f.intervals = c.intervals;
+  f.intervals = session.intervals;
   const auto w = window(c.t, from, to);
-  if (c.profile) {
-    f.profile = c.profile;
-    const auto end = std::upper_bound(c.t.begin(), c.t.end(), to) - c.t.begin();
-    for (auto k = end; k > 0 && c.x.size() == c.t.size(); --k)
-      if (std::isfinite(c.x[static_cast<std::size_t>(k - 1)])) {
-        f.profile->train_km = c.x[static_cast<std::size_t>(k - 1)] * 1e-3;
-        break;
-      }
-  }
+  if (session.profile) f.profile = profile_at(*session.profile, c, to);
   // Only the error, speed_error and force panels draw every run: without one of them the figure
-  // is the primary run's alone (no legend naming runs that are not drawn).
-  const bool comparing = !c.compared.empty() && std::any_of(panels.begin(), panels.end(), [](TrackPanel p) {
+  // is run 0's alone (no legend naming runs that are not drawn).
+  const bool comparing = session.runs.size() > 1 && std::any_of(panels.begin(), panels.end(), [](TrackPanel p) {
     return p == TrackPanel::error || p == TrackPanel::speed_error || p == TrackPanel::force;
   });
-  // A comparison: the panels that draw every run, one series per run in the run's colour (the
-  // legend names them, so the series carry no label of their own).
-  auto every_run = [&](Panel& panel, const std::vector<double>& primary,
-                       std::vector<double> ComparedTrack::*column, double scale) {
-    panel.series.push_back(make_series("", c.t, primary, w, scale, compared_run_color(0), false));
-    for (std::size_t i = 0; i < c.compared.size(); ++i) {
-      const ComparedTrack& r = c.compared[i];
-      panel.series.push_back(make_series("", r.t, r.*column, window(r.t, from, to), scale, compared_run_color(i + 1), false));
+  // The panels that draw every run: one series per run in the run's colour (the legend names
+  // them, so the series carry no label of their own).
+  auto every_run = [&](Panel& panel, std::vector<double> RunTrack::*column, double scale) {
+    for (std::size_t i = 0; i < session.runs.size(); ++i) {
+      const RunTrack& r = session.runs[i];
+      panel.series.push_back(make_series("", r.t, r.*column, window(r.t, from, to), scale, compared_run_color(i), false));
     }
   };
-  if (comparing) {
-    auto entry = [](const std::string& name, double diverged_at, std::size_t i) {
-      std::string label = name;
-      if (std::isfinite(diverged_at)) {
-        char buf[64];
-        std::snprintf(buf, sizeof buf, " (diverged at %.1f s)", diverged_at);
-        label += buf;
-      }
-      return LegendEntry{label, compared_run_color(i), false};
-    };
-    f.legend.push_back(entry(c.run_name, c.run_diverged_at, 0));
-    for (std::size_t i = 0; i < c.compared.size(); ++i)
-      f.legend.push_back(entry(c.compared[i].name, c.compared[i].diverged_at, i + 1));
-  }
-  const std::string primary = comparing ? " (" + c.run_name + ")" : "";
+  if (comparing)
+    for (std::size_t i = 0; i < session.runs.size(); ++i) f.legend.push_back(legend_entry(session.runs[i], i));
+  const std::string first = comparing ? " (" + c.name + ")" : "";
   for (TrackPanel p : panels) {
     Panel panel;
     switch (p) {
       case TrackPanel::distance:
-        panel.title = "position" + primary;
+        panel.title = "position" + first;
         panel.y_label = "x [km]";
         panel.series.push_back(make_series("x (train)", c.t, c.x, w, 1e-3, 0, false));
         panel.series.push_back(make_series("xₘ (reference)", c.t, c.xm, w, 1e-3, 1, true));
@@ -163,13 +170,13 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
       case TrackPanel::error:
         panel.title = "position tracking error";
         panel.y_label = "e [m]";
-        if (comparing) every_run(panel, c.e, &ComparedTrack::e, 1.0);
+        if (comparing) every_run(panel, &RunTrack::e, 1.0);
         else panel.series.push_back(make_series("e = x − xₘ", c.t, c.e, w, 1.0, 0, false));
         break;
       case TrackPanel::speed_error:
         panel.title = "speed tracking error";
         panel.y_label = "eᵥ [m/s]";
-        if (comparing) every_run(panel, c.ev, &ComparedTrack::ev, 1.0);
+        if (comparing) every_run(panel, &RunTrack::ev, 1.0);
         else panel.series.push_back(make_series("eᵥ = v − vₘ", c.t, c.ev, w, 1.0, 0, false));
         break;
       case TrackPanel::force:
@@ -177,14 +184,14 @@ Figure build_track_figure(const TrackColumns& c, const std::vector<TrackPanel>& 
         panel.y_label = "F [kN]";
         if (comparing) {
           panel.title = "traction force F (all motors, delivered)";
-          every_run(panel, c.F, &ComparedTrack::F, 1e-3);
+          every_run(panel, &RunTrack::F, 1e-3);
           break;
         }
         panel.series.push_back(make_series("F (all motors, delivered)", c.t, c.F, w, 1e-3, 0, false));
         panel.series.push_back(make_series("ν₀ (command per motor)", c.t, c.nu0, w, 1e-3, 1, false));
         break;
       case TrackPanel::healthy:
-        panel.title = "healthy motors" + primary;
+        panel.title = "healthy motors" + first;
         panel.y_label = "kν [motors]";
         panel.series.push_back(make_series("kν (true)", c.t, c.healthy_true, w, 1.0, 2, false));
         panel.series.push_back(make_series("k̂ν = 1/ρ̂ (estimate)", c.t, c.healthy_est, w, 1.0, 3, true));

@@ -22,23 +22,13 @@ struct TrackColumnSet {
 };
 TrackColumnSet track_panel_columns(const std::vector<TrackPanel>& panels);
 
-/// A run compared with the primary one (a comparison's second and later runs): the columns of
-/// the panels that draw every run (error, speed_error, force), on its own time column (a run that
-/// diverged ends early). A column has t's length, or is empty when not recorded.
-struct ComparedTrack {
-  std::string name;        // the run's name in the comparison, e.g. "pid"
-  std::vector<double> t;   // s, non-decreasing
-  std::vector<double> e;   // m
-  std::vector<double> ev;  // m/s
-  std::vector<double> F;   // N
+/// One run's columns sharing its time column `t`: every step (hstsim snapshot) or decimated (the
+/// server's history store). A column has t's length, or is empty when it was not recorded (a
+/// producer may record only what its panels read, see track_panel_columns); a series of an empty
+/// column is drawn as "no data". A run that diverged ends early.
+struct RunTrack {
+  std::string name;                  // the run's name in its session, e.g. "pid"; "" for a single run
   double diverged_at = std::numeric_limits<double>::quiet_NaN();  // s; NaN: it did not
-};
-
-/// Columns of one run sharing the time column `t`: every step (hstsim snapshot) or decimated
-/// (the server's history store). A column has t's length, or is empty when it was not recorded
-/// (a producer may record only what its panels read, see track_panel_columns); a series of an
-/// empty column is drawn as "no data".
-struct TrackColumns {
   std::vector<double> t;             // s, non-decreasing
   std::vector<double> x;             // m, train position x1
   std::vector<double> xm;            // m, reference position
@@ -48,17 +38,6 @@ struct TrackColumns {
   std::vector<double> nu0;           // N, the control law's per-motor command
   std::vector<double> healthy_true;  // motors, k_nu: motors following the command
   std::vector<double> healthy_est;   // motors, 1 / rho_knu estimate; NaN without failure compensation
-  std::vector<Interval> intervals;   // modes, faults and instants, s
-  std::string title;
-  /// The line the run follows (Scenario::line); the train's position on it is x at the window's
-  /// end (line_profile()).
-  std::optional<LineProfile> profile;
-  /// A comparison: the primary run's name and when it diverged (NaN: it did not), and the other
-  /// runs, drawn beside it in the error, speed_error and force panels and named in a legend.
-  /// Empty `compared`: one run, drawn as always.
-  std::string run_name;
-  double run_diverged_at = std::numeric_limits<double>::quiet_NaN();
-  std::vector<ComparedTrack> compared;
 
   void reserve(std::size_t n, const TrackColumnSet& which);
   /// One row of the columns in `which` (the health values only when which.health).
@@ -67,19 +46,33 @@ struct TrackColumns {
   std::size_t size() const { return t.size(); }
 };
 
+/// What a figure draws of a session: a shared header (title, modes and faults, line) and one
+/// track per run, runs[0..N), N >= 1. Run 0 is the display's: the distance and healthy panels,
+/// the mode bands and the train on the line are its; the error, speed_error and force panels
+/// draw every run when there is more than one.
+struct SessionTrack {
+  std::string title;
+  std::vector<Interval> intervals;  // modes, faults and instants, s
+  /// The line the runs follow (Scenario::line); the train's position on it is run 0's x at the
+  /// window's end (line_profile()).
+  std::optional<LineProfile> profile;
+  std::vector<RunTrack> runs;
+};
+
 /// The figure of the panels over [from, to] (s, to > from; throws std::invalid_argument
-/// otherwise). Only the samples in the window (and one on each side) are copied. Units on the
-/// plot: km for positions, kN for forces, the columns' units otherwise. With a profile, the
-/// train's position on it is the last recorded x at or before `to`.
-/// With compared runs, the error, speed_error and force panels draw one curve per run (the
+/// otherwise; a session with no run is a std::invalid_argument too). Only the samples in the
+/// window (and one on each side) are copied. Units on the plot: km for positions, kN for forces,
+/// the columns' units otherwise. With a profile, the train's position on it is run 0's last
+/// recorded x at or before `to`.
+/// With more than one run, the error, speed_error and force panels draw one curve per run (the
 /// force panel F only, no ν₀), run i in palette colour compared_run_color(i), and the figure's
 /// legend names the runs (with "diverged at T s" for one that did); the distance and healthy
-/// panels draw the primary run, named in their titles. Without one of the three panels, the
-/// figure is the primary run's alone, as without compared runs.
-Figure build_track_figure(const TrackColumns& columns, const std::vector<TrackPanel>& panels, double from, double to);
+/// panels draw run 0, named in their titles. Without one of the three panels, the figure is run
+/// 0's alone, as a single run's.
+Figure build_track_figure(const SessionTrack& session, const std::vector<TrackPanel>& panels, double from, double to);
 
-/// The palette index of run i of a comparison (0 = the primary): the primary keeps the colour of
-/// a single run's curves (0); the others skip colour 1, the reference's and ν₀'s.
+/// The palette index of run i of a session: run 0 keeps the colour of a single run's curves (0);
+/// the others skip colour 1, the reference's and ν₀'s.
 inline int compared_run_color(std::size_t run) { return run == 0 ? 0 : static_cast<int>(run) + 1; }
 
 /// The scenario's modes over [0, end) and its faults (clipped to `end`, s), as intervals.

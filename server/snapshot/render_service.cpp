@@ -14,7 +14,7 @@
 
 namespace hstsim::snapshot {
 
-render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px) {
+render::SessionTrack history_track(const runtime::SimRunner& runner, double& from, double& to, int width_px) {
   const auto snap = runner.latest();
   const double now = snap->t;
   if (!(to > from)) {
@@ -26,52 +26,41 @@ render::TrackColumns history_track_columns(const runtime::SimRunner& runner, dou
   // preserve the peaks.
   // Every run's in one read, so that the runs drawn together are of one session.
   const runtime::SessionHistories read = runner.histories(from, to, static_cast<std::size_t>(width_px) * 4);
-  const std::vector<runtime::RunHistory>& runs = read.runs;
-  const runtime::HistoryColumns& h = runs.front().columns;
-  render::TrackColumns cols;
+  // A run's status from the snapshot taken before the read: a run it does not name (a scenario
+  // loaded in between) is drawn without a divergence mark.
+  auto diverged_at = [&snap](const std::string& name) {
+    for (const runtime::RunView& r : snap->runs)
+      if (r.name == name && r.status.state == RunState::diverged) return r.status.t;
+    return std::numeric_limits<double>::quiet_NaN();
+  };
+  render::SessionTrack track;
   using L = LightSample;
-  cols.t = h.c[L::t];
-  cols.x = h.c[L::x];
-  cols.xm = h.c[L::xm];
-  cols.e = h.c[L::e];
-  cols.ev = h.c[L::ev];
-  cols.F = h.c[L::F];
-  cols.nu0 = h.c[L::nu0];
-  cols.healthy_true = h.c[L::healthy];
-  cols.healthy_est = h.c[L::healthy_est];
+  for (const runtime::RunHistory& run : read.runs) {
+    const runtime::HistoryColumns& h = run.columns;
+    render::RunTrack& r = track.runs.emplace_back();
+    r.name = run.name;
+    r.diverged_at = diverged_at(run.name);
+    r.t = h.c[L::t];
+    r.x = h.c[L::x];
+    r.xm = h.c[L::xm];
+    r.e = h.c[L::e];
+    r.ev = h.c[L::ev];
+    r.F = h.c[L::F];
+    r.nu0 = h.c[L::nu0];
+    r.healthy_true = h.c[L::healthy];
+    r.healthy_est = h.c[L::healthy_est];
+  }
   // The modes and the line of the load the histories are of, and every fault the live run has
   // (injected ones too).
   const Scenario& sc = read.session->scenario;
   std::vector<FaultSpec> faults;
   for (const runtime::FaultView& f : snap->faults)
     if (!f.cancelled) faults.push_back(f.spec);
-  cols.intervals = render::scenario_intervals(sc, faults, std::max(to, now), cols.t, cols.x);
-  if (sc.line) cols.profile = render::line_profile(*sc.line);
-  cols.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
-  // A comparison: every other run's history over the same window, drawn beside the primary's.
-  if (!runs.front().name.empty()) {  // a comparison: its runs are named
-    // A run's status from the snapshot taken before the read: a run it does not name (a scenario
-    // loaded in between) is drawn without a divergence mark.
-    auto diverged_at = [&snap](const std::string& name) {
-      for (const runtime::RunView& r : snap->runs)
-        if (r.name == name && r.status.state == RunState::diverged) return r.status.t;
-      return std::numeric_limits<double>::quiet_NaN();
-    };
-    cols.run_name = runs.front().name;
-    cols.run_diverged_at = diverged_at(runs.front().name);
-    for (std::size_t i = 1; i < runs.size(); ++i) {
-      const runtime::HistoryColumns& hi = runs[i].columns;
-      render::ComparedTrack track;
-      track.name = runs[i].name;
-      track.t = hi.c[L::t];
-      track.e = hi.c[L::e];
-      track.ev = hi.c[L::ev];
-      track.F = hi.c[L::F];
-      track.diverged_at = diverged_at(runs[i].name);
-      cols.compared.push_back(std::move(track));
-    }
-  }
-  return cols;
+  const render::RunTrack& first = track.runs.front();
+  track.intervals = render::scenario_intervals(sc, faults, std::max(to, now), first.t, first.x);
+  if (sc.line) track.profile = render::line_profile(*sc.line);
+  track.title = snap->scenario + (snap->status.state == RunState::diverged ? " (diverged)" : "");
+  return track;
 }
 
 namespace {
@@ -159,8 +148,8 @@ class RenderThreadService : public http::SnapshotService {
     double from = r.from, to = r.to;
     const runtime::SimRunner* runner = r.runner ? r.runner.get() : runner_;
     if (!runner) throw std::invalid_argument("the render request names no run to draw");
-    const render::TrackColumns cols = history_track_columns(*runner, from, to, r.look.render.width);
-    const render::Figure fig = render::build_track_figure(cols, r.look.panels, from, to);
+    const render::SessionTrack track = history_track(*runner, from, to, r.look.render.width);
+    const render::Figure fig = render::build_track_figure(track, r.look.panels, from, to);
     return renderer_->render_png(fig, r.look.render);
   }
 

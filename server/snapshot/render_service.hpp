@@ -10,13 +10,13 @@
 
 namespace hstsim::snapshot {
 
-/// The live run over [from, to] (s; to <= from: the whole run so far) as track columns: the
-/// history decimated to about `width_px` columns (its min/max envelopes keep the peaks), the modes
-/// of the scenario as loaded and every fault the run has (injected ones too, not repaired-before-
-/// start ones), the title marked when the run diverged. Sets from/to to the window it used.
-/// A comparison's other runs come with their own histories over the same window (compared), the
-/// runs named as loaded and marked when they diverged.
-render::TrackColumns history_track_columns(const runtime::SimRunner& runner, double& from, double& to, int width_px);
+/// The live session over [from, to] (s; to <= from: the whole run so far) as a session track:
+/// every run's history, read in one go, decimated to about `width_px` columns (its min/max
+/// envelopes keep the peaks), each run named as loaded and marked when it diverged; the modes of
+/// the scenario as loaded and every fault the session has (injected ones too, not
+/// repaired-before-start ones); the title marked when run 0 diverged. Sets from/to to the window
+/// it used.
+render::SessionTrack history_track(const runtime::SimRunner& runner, double& from, double& to, int width_px);
 
 /// The render service for `hstsim serve`, one for every session. Its thread creates the GL context
 /// in the background; if no back end works, renders fail with the reason (500) and /api/health

@@ -1,6 +1,7 @@
 #include "server/snapshot/track_recording.hpp"
 
 #include <algorithm>
+#include <iterator>
 #include <stdexcept>
 
 #include "engine/runtime/session_stepper.hpp"
@@ -22,7 +23,8 @@ class WindowRecorder final : public runtime::StepObserver {
       // Steps are at most dt apart, so this keeps the last step before the window as well: the
       // curve reaches the left edge.
       runs_[k].keep_from = from - sc.dt * (1.0 + 1e-9);
-      runs_[k].rec.columns.reserve(static_cast<std::size_t>((to - from) / sc.dt) + 16, which_[k]);
+      runs_[k].track.name = info.name(k);
+      runs_[k].track.reserve(static_cast<std::size_t>((to - from) / sc.dt) + 16, which_[k]);
     }
   }
 
@@ -34,7 +36,7 @@ class WindowRecorder final : public runtime::StepObserver {
     if (run.ended) return;
     const Simulation& sim = s.sim(k);
     if (sim.time() >= run.keep_from) keep(sim, k);
-    if (sim.done() || sim.time() >= to_) end(sim, run);
+    if (sim.done() || sim.time() >= to_) end(sim, k);
   }
   void on_round(runtime::SessionStepper&, std::size_t) override {}
   void on_command(runtime::SessionStepper&, const ScheduledCommand&) override {}
@@ -44,28 +46,40 @@ class WindowRecorder final : public runtime::StepObserver {
     return std::any_of(runs_.begin(), runs_.end(), [](const Run& r) { return !r.ended; });
   }
 
-  TrackRecording take(std::size_t k) { return std::move(runs_[k].rec); }
+  SessionRecording take() {
+    SessionRecording out;
+    out.track.intervals = std::move(intervals_);
+    for (Run& r : runs_) {
+      out.track.runs.push_back(std::move(r.track));
+      out.status.push_back(r.status);
+    }
+    return out;
+  }
 
  private:
   struct Run {
-    TrackRecording rec;
+    render::RunTrack track;
+    SimStatus status;
     double keep_from = 0.0;
     bool ended = false;
   };
 
-  /// The run's modes, faults (scheduled ones too) and divergence, as they stand at the window's end.
-  static void end(const Simulation& sim, Run& run) {
+  /// The run's divergence, and for run 0 (the display's) the modes and faults (scheduled ones
+  /// too), as they stand at the window's end.
+  void end(const Simulation& sim, std::size_t k) {
+    Run& run = runs_[k];
     run.ended = true;
-    run.rec.status = sim.status();
-    render::TrackColumns& c = run.rec.columns;
-    c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), sim.scenario().duration, c.t, c.x);
-    if (run.rec.status.state == RunState::diverged)
-      c.intervals.push_back({render::Interval::Kind::fault, run.rec.status.t, run.rec.status.t, "diverged"});
+    run.status = sim.status();
+    if (run.status.state == RunState::diverged) run.track.diverged_at = run.status.t;
+    if (k != 0) return;
+    intervals_ = render::scenario_intervals(sim.scenario(), sim.faults(), sim.scenario().duration, run.track.t, run.track.x);
+    if (run.status.state == RunState::diverged)
+      intervals_.push_back({render::Interval::Kind::fault, run.status.t, run.status.t, "diverged"});
   }
 
   void keep(const Simulation& sim, std::size_t k) {
     const render::TrackColumnSet& which = which_[k];
-    render::TrackColumns& c = runs_[k].rec.columns;
+    render::RunTrack& c = runs_[k].track;
     // The healthy panel needs the estimates, which cost a pass over the adaptive state per step.
     if (which.health) {
       sim.light_sample(light_);
@@ -78,76 +92,42 @@ class WindowRecorder final : public runtime::StepObserver {
   std::vector<render::TrackColumnSet> which_;
   double to_;
   std::vector<Run> runs_;
+  std::vector<render::Interval> intervals_;
   LightSample light_;  // reused: light_sample() does not allocate, unlike sample()
 };
 
-/// The session's runs recorded over [from, to], run k keeping the columns which[k].
-std::vector<TrackRecording> record_session(runtime::LoadScenario load, std::vector<render::TrackColumnSet> which, double from,
-                                           double to) {
-  const auto info = runtime::describe_session(std::move(load), 1);
-  WindowRecorder recorder(std::move(which), from, to, *info);
-  runtime::SessionStepper stepper(info, &recorder);
-  while (recorder.going()) stepper.step_round();
-  std::vector<TrackRecording> out;
-  for (std::size_t k = 0; k < info->size(); ++k) out.push_back(recorder.take(k));
-  return out;
-}
-
-render::TrackColumnSet primary_columns(const Scenario& scenario, const std::vector<render::TrackPanel>& panels) {
-  render::TrackColumnSet which = render::track_panel_columns(panels);
-  which.x = which.x || render::needs_positions(scenario);  // mode bands and the line follow the train
-  return which;
-}
-
-void title(render::TrackColumns& c, const Scenario& scenario) {
-  if (scenario.line) c.profile = render::line_profile(*scenario.line);
-  c.title = scenario.name;
-  if (!scenario.description.empty()) c.title += " — " + scenario.description;
+bool draws_every_run(render::TrackPanel p) {
+  return p == render::TrackPanel::error || p == render::TrackPanel::speed_error || p == render::TrackPanel::force;
 }
 
 }  // namespace
 
-TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to) {
-  TrackRecording r = std::move(record_session({scenario, {}}, {primary_columns(scenario, panels)}, from, to).front());
-  title(r.columns, scenario);
-  return r;
-}
-
-ComparisonRecording record_comparison(const std::vector<runtime::CompareRun>& runs, const std::vector<render::TrackPanel>& panels,
-                                      double from, double to) {
-  if (runs.empty()) throw std::invalid_argument("a comparison needs at least one run");
-  // The others draw only in these panels: record nothing else of them.
-  std::vector<render::TrackPanel> drawn;
-  for (render::TrackPanel p : panels)
-    if (p == render::TrackPanel::error || p == render::TrackPanel::speed_error || p == render::TrackPanel::force)
-      drawn.push_back(p);
+SessionRecording record_session(const std::vector<runtime::CompareRun>& runs, const std::vector<render::TrackPanel>& panels,
+                                double from, double to) {
+  if (runs.empty()) throw std::invalid_argument("a session needs at least one run");
   const Scenario& first = runs.front().scenario;
-  std::vector<render::TrackColumnSet> which{primary_columns(first, panels)};
+  render::TrackColumnSet which0 = render::track_panel_columns(panels);
+  which0.x = which0.x || render::needs_positions(first);  // mode bands and the line follow the train
+  std::vector<render::TrackColumnSet> which{which0};
+  // The others draw only in the panels that draw every run: record nothing else of them.
+  std::vector<render::TrackPanel> drawn;
+  std::copy_if(panels.begin(), panels.end(), std::back_inserter(drawn), draws_every_run);
   runtime::LoadScenario load{first, {}};
   if (!drawn.empty() && runs.size() > 1) {
     load.compare = runs;
     which.resize(runs.size(), render::track_panel_columns(drawn));
   }
-  std::vector<TrackRecording> recorded = record_session(std::move(load), std::move(which), from, to);
 
-  ComparisonRecording out;
-  out.primary = std::move(recorded.front());
-  render::TrackColumns& c = out.primary.columns;
-  title(c, first);
-  c.run_name = runs.front().name;
-  if (out.primary.status.state == RunState::diverged) c.run_diverged_at = out.primary.status.t;
-  out.status.push_back(out.primary.status);
-  for (std::size_t k = 1; k < recorded.size(); ++k) {
-    TrackRecording& r = recorded[k];
-    render::ComparedTrack& track = c.compared.emplace_back();
-    track.name = runs[k].name;
-    track.t = std::move(r.columns.t);
-    track.e = std::move(r.columns.e);
-    track.ev = std::move(r.columns.ev);
-    track.F = std::move(r.columns.F);
-    if (r.status.state == RunState::diverged) track.diverged_at = r.status.t;
-    out.status.push_back(r.status);
-  }
+  const auto info = runtime::describe_session(std::move(load), 1);
+  WindowRecorder recorder(std::move(which), from, to, *info);
+  runtime::SessionStepper stepper(info, &recorder);
+  while (recorder.going()) stepper.step_round();
+  SessionRecording out = recorder.take();
+  // A single run keeps the name it was given (the session calls it "").
+  out.track.runs.front().name = runs.front().name;
+  if (first.line) out.track.profile = render::line_profile(*first.line);
+  out.track.title = first.name;
+  if (!first.description.empty()) out.track.title += " — " + first.description;
   return out;
 }
 

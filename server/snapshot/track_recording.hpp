@@ -16,26 +16,21 @@ namespace hstsim::snapshot {
 /// a window of more steps than this is refused (by the command line) rather than exhausting memory.
 inline constexpr double kMaxRecordedSteps = 50e6;
 
-struct TrackRecording {
-  render::TrackColumns columns;  // with the scenario's modes and every fault (scheduled ones too)
-  SimStatus status;              // finished (at or after `to`), or diverged: then marked "diverged"
+/// A session recorded over a window: what the figure draws, and each recorded run's status
+/// (finished at or after the window's end, or diverged: then it ends there, marked).
+struct SessionRecording {
+  render::SessionTrack track;     // run 0's modes and every fault (scheduled ones too)
+  std::vector<SimStatus> status;  // per run recorded, in the session's order
 };
 
-/// Runs `scenario` (valid) until the first step at or past `to` (s) or its end, recording from the
-/// last step before `from` on, so that the curves reach the window's left edge.
-TrackRecording record_track(const Scenario& scenario, const std::vector<render::TrackPanel>& panels, double from, double to);
-
-/// A comparison's runs recorded over the window: the first as record_track records a single
-/// run (its columns are the primary's, named runs[0].name), the others' error, speed error and
-/// force (only those of `panels`) as its compared tracks. The runs are stepped in lockstep as a
-/// live comparison's are, and each trace is the one the run has by itself (what `hstsim run`
-/// writes for it).
-/// When no panel draws every run (none of error, speed_error, force), only the first is run.
-struct ComparisonRecording {
-  TrackRecording primary;         // columns.compared: runs 1..
-  std::vector<SimStatus> status;  // per run recorded, in the list's order
-};
-ComparisonRecording record_comparison(const std::vector<runtime::CompareRun>& runs, const std::vector<render::TrackPanel>& panels,
-                                      double from, double to);
+/// A session's runs (one: a single run, as `hstsim run` has it; more: a comparison) stepped in
+/// lockstep as a live session's are until each stands at or past `to` (s) or ends, recording
+/// from the last step before `from` on, so that the curves reach the window's left edge. Each
+/// run's recording is the one it has by itself (what `hstsim run` writes for it). Run 0 records
+/// the columns of `panels`; the others only those of the panels that draw every run (error,
+/// speed_error, force), and when `panels` has none of them only run 0 is run.
+/// `runs` must not be empty (std::invalid_argument); a single run's name may be "".
+SessionRecording record_session(const std::vector<runtime::CompareRun>& runs, const std::vector<render::TrackPanel>& panels,
+                                double from, double to);
 
 }  // namespace hstsim::snapshot

@@ -24,28 +24,32 @@ namespace {
 
 using namespace hstsim;
 
-const render::TrackColumns& full_run() {
-  static const render::TrackColumns columns = [] {
+const render::SessionTrack& full_run() {
+  static const render::SessionTrack session = [] {
     const Scenario sc = codec::load_scenario("paper-case2");
     Simulation sim(sc);
-    render::TrackColumns c;
+    render::SessionTrack s;
+    render::RunTrack& c = s.runs.emplace_back();
     const render::TrackColumnSet all{true, true, true, true, true, true, true};
     c.reserve(static_cast<std::size_t>(sc.duration / sc.dt) + 16, all);
     auto keep = [&] {
-      const Sample s = sim.sample();
-      c.append(sim.point(), all, s.healthy_true, s.healthy_est);
+      const Sample p = sim.sample();
+      c.append(sim.point(), all, p.healthy_true, p.healthy_est);
     };
     keep();
     while (!sim.done()) {
       sim.step();
       keep();
     }
-    c.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), sc.duration);
-    c.title = sc.name;
-    return c;
+    s.intervals = render::scenario_intervals(sim.scenario(), sim.faults(), sc.duration);
+    s.title = sc.name;
+    return s;
   }();
-  return columns;
+  return session;
 }
+
+/// The run the session holds.
+const render::RunTrack& full_track() { return full_run().runs.front(); }
 
 render::Renderer& renderer() {
   static const std::unique_ptr<render::Renderer> r = render::make_renderer();
@@ -53,8 +57,8 @@ render::Renderer& renderer() {
 }
 
 void BM_RenderFullRun(benchmark::State& state, const char* panels, render::Theme theme) {
-  const render::TrackColumns& c = full_run();
-  const render::Figure fig = render::build_track_figure(c, render::parse_track_panels(panels), 0.0, c.t.back());
+  const render::RunTrack& c = full_track();
+  const render::Figure fig = render::build_track_figure(full_run(), render::parse_track_panels(panels), 0.0, c.t.back());
   render::RenderOptions opt;
   opt.theme = theme;
   std::size_t bytes = 0;
@@ -81,17 +85,17 @@ BENCHMARK_CAPTURE(BM_RenderFullRun, distance_error_print, "distance,error", rend
 
 // Building the figure copies the columns (what a snapshot pays once per image).
 void BM_BuildTrackFigure(benchmark::State& state) {
-  const render::TrackColumns& c = full_run();
+  const render::RunTrack& c = full_track();
   const auto panels = render::parse_track_panels("distance,error");
   for (auto _ : state) {
-    render::Figure f = render::build_track_figure(c, panels, 0.0, c.t.back());
+    render::Figure f = render::build_track_figure(full_run(), panels, 0.0, c.t.back());
     benchmark::DoNotOptimize(f.panels.data());
   }
 }
 BENCHMARK(BM_BuildTrackFigure)->Unit(benchmark::kMillisecond);
 
 void BM_DecimateOneSeries(benchmark::State& state) {
-  const render::TrackColumns& c = full_run();
+  const render::RunTrack& c = full_track();
   std::vector<std::size_t> kept;
   for (auto _ : state) {
     render::decimate_min_max(c.t, c.e, 0.0, c.t.back(), 1200, kept);
@@ -118,7 +122,7 @@ void BM_EncodePng1280x720(benchmark::State& state) {
 BENCHMARK(BM_EncodePng1280x720)->Unit(benchmark::kMillisecond);
 
 bool dump(const std::string& dir) {
-  const render::TrackColumns& c = full_run();
+  const render::RunTrack& c = full_track();
   const std::pair<const char*, const std::vector<double>*> cols[] = {{"t", &c.t}, {"x", &c.x}, {"xm", &c.xm}, {"e", &c.e}};
   for (const auto& [name, col] : cols) {
     const std::string path = dir + "/" + name + ".f64";
@@ -134,7 +138,7 @@ bool dump(const std::string& dir) {
   const std::string path = dir + "/intervals.txt";
   std::FILE* f = std::fopen(path.c_str(), "w");
   if (!f) return false;
-  for (const render::Interval& iv : c.intervals)
+  for (const render::Interval& iv : full_run().intervals)
     std::fprintf(f, "%s %.17g %.17g %s\n", iv.kind == render::Interval::Kind::mode ? "mode" : "fault", iv.t0, iv.t1,
                  iv.label.c_str());
   std::fclose(f);

@@ -1,7 +1,7 @@
 // Compared runs in one track plot (a comparison's runs side by side): every run's curve in the
 // error, speed-error and force panels in its own colour, where its values put it on the decoded
-// PNG, and the legend under the title naming the runs with swatches of those colours. Without
-// compared runs the figure is the single run's, as before.
+// PNG, and the legend under the title naming the runs with swatches of those colours. With one
+// run the figure is the single run's.
 
 #include <gtest/gtest.h>
 
@@ -14,11 +14,14 @@
 namespace hstsim::render::test {
 namespace {
 
-/// Three runs over [0, 100] s with constant, distinct values: the primary ("adaptive") at 0.1 m,
+/// Three runs over [0, 100] s with constant, distinct values: run 0 ("adaptive") at 0.1 m,
 /// 0.01 m/s, 110 kN; "pid" at -0.2, -0.02, -45; "fixed_gain" at 0.3, 0.03, 190, diverged at 60 s
 /// (so its curves end there).
-TrackColumns three_runs() {
-  TrackColumns c;
+SessionTrack three_runs() {
+  SessionTrack s;
+  s.title = "comparison";
+  s.runs.resize(3);
+  RunTrack& c = s.runs[0];
   const TrackColumnSet all = track_panel_columns(
       {TrackPanel::distance, TrackPanel::error, TrackPanel::speed_error, TrackPanel::force, TrackPanel::healthy});
   for (int i = 0; i <= 1000; ++i) {
@@ -32,10 +35,11 @@ TrackColumns three_runs() {
     p.nu0 = 25e3;
     c.append(p, all, 4.0, 4.0);
   }
-  c.title = "comparison";
-  c.run_name = "adaptive";
-  ComparedTrack pid{"pid", {}, {}, {}, {}};
-  ComparedTrack fixed{"fixed_gain", {}, {}, {}, {}};
+  c.name = "adaptive";
+  RunTrack& pid = s.runs[1];
+  RunTrack& fixed = s.runs[2];
+  pid.name = "pid";
+  fixed.name = "fixed_gain";
   fixed.diverged_at = 60.0;
   for (int i = 0; i <= 1000; ++i) {
     const double t = i * 0.1;
@@ -49,8 +53,7 @@ TrackColumns three_runs() {
     fixed.ev.push_back(0.03);
     fixed.F.push_back(190e3);
   }
-  c.compared = {std::move(pid), std::move(fixed)};
-  return c;
+  return s;
 }
 
 const std::vector<TrackPanel> kPanels = {TrackPanel::distance, TrackPanel::error, TrackPanel::speed_error,
@@ -64,7 +67,7 @@ TEST(CompareFigure, EveryRunIsASeriesOfItsOwnColourInTheComparedPanelsAndTheLege
   EXPECT_EQ(f.legend[2].label, "fixed_gain (diverged at 60.0 s)");
   ASSERT_EQ(f.panels.size(), 4u);
   EXPECT_EQ(f.panels[0].title, "position (adaptive)");
-  ASSERT_EQ(f.panels[0].series.size(), 2u) << "x and xm of the primary run only";
+  ASSERT_EQ(f.panels[0].series.size(), 2u) << "x and xm of run 0 only";
   for (std::size_t p = 1; p < 4; ++p) {
     const Panel& panel = f.panels[p];
     ASSERT_EQ(panel.series.size(), 3u) << panel.title << ": one series per run (the force panel without ν₀)";
@@ -73,16 +76,16 @@ TEST(CompareFigure, EveryRunIsASeriesOfItsOwnColourInTheComparedPanelsAndTheLege
       EXPECT_TRUE(panel.series[k].label.empty()) << "the figure's legend names the runs, not each panel";
     }
   }
-  EXPECT_EQ(f.legend[0].color, 0) << "the primary keeps a single run's colour";
+  EXPECT_EQ(f.legend[0].color, 0) << "run 0 keeps a single run's colour";
   EXPECT_NE(f.legend[1].color, 1) << "colour 1 is the reference's";
   EXPECT_NE(f.legend[2].color, f.legend[1].color);
   EXPECT_DOUBLE_EQ(f.panels[3].series[1].v.front(), -45.0);  // kN
   EXPECT_LE(f.panels[1].series[2].t.back(), 60.1) << "the diverged run ends where its recording does";
 }
 
-TEST(CompareFigure, WithoutComparedRunsTheFigureIsTheSingleRunsOne) {
-  TrackColumns c = three_runs();
-  c.compared.clear();
+TEST(CompareFigure, WithOneRunTheFigureIsTheSingleRunsOne) {
+  SessionTrack c = three_runs();
+  c.runs.resize(1);
   const Figure f = build_track_figure(c, kPanels, 0.0, 100.0);
   EXPECT_TRUE(f.legend.empty());
   EXPECT_EQ(f.panels[0].title, "position");
@@ -95,7 +98,7 @@ TEST(CompareFigure, WithoutComparedRunsTheFigureIsTheSingleRunsOne) {
   EXPECT_TRUE(r.layout.legend_swatches.empty());
 }
 
-TEST(CompareFigure, PanelsThatDrawOnlyThePrimaryNameNoRuns) {
+TEST(CompareFigure, PanelsThatDrawOnlyRunZeroNameNoRuns) {
   const Figure f = build_track_figure(three_runs(), {TrackPanel::distance, TrackPanel::healthy}, 0.0, 100.0);
   EXPECT_TRUE(f.legend.empty()) << "no legend naming runs that are not drawn";
   EXPECT_EQ(f.panels[0].title, "position");
@@ -103,7 +106,7 @@ TEST(CompareFigure, PanelsThatDrawOnlyThePrimaryNameNoRuns) {
 }
 
 TEST(CompareFigure, EachRunsColourIsWhereItsValuesPutItAndTheLegendSwatchesHaveThem) {
-  const TrackColumns c = three_runs();
+  const SessionTrack c = three_runs();
   const Figure f = build_track_figure(c, kPanels, 0.0, 100.0);
   const RenderResult r = shared_renderer().render(f, RenderOptions{});
   const Image img = decode_png(r.png);

@@ -72,7 +72,8 @@ TEST(TrackFigure, PanelsNameTheColumnsTheyRead) {
 }
 
 TEST(TrackFigure, OnlyTheWindowIsCopiedWithOneSampleEachSide) {
-  TrackColumns c;
+  SessionTrack s;
+  RunTrack& c = s.runs.emplace_back();
   for (int i = 0; i <= 1000; ++i) {
     StepPoint p;
     p.t = i;
@@ -82,7 +83,7 @@ TEST(TrackFigure, OnlyTheWindowIsCopiedWithOneSampleEachSide) {
     p.F = 2000.0;
     c.append(p, track_panel_columns({TrackPanel::distance, TrackPanel::force}));
   }
-  const Figure f = build_track_figure(c, {TrackPanel::distance, TrackPanel::force, TrackPanel::healthy}, 100.5, 200.5);
+  const Figure f = build_track_figure(s, {TrackPanel::distance, TrackPanel::force, TrackPanel::healthy}, 100.5, 200.5);
   ASSERT_EQ(f.panels.size(), 3u);
   const Series& x = f.panels[0].series[0];
   EXPECT_EQ(x.t.size(), 102u);  // 100 .. 201
@@ -93,7 +94,8 @@ TEST(TrackFigure, OnlyTheWindowIsCopiedWithOneSampleEachSide) {
   EXPECT_TRUE(c.e.empty());                       // nor the error
   EXPECT_DOUBLE_EQ(f.t0, 100.5);
   EXPECT_DOUBLE_EQ(f.t1, 200.5);
-  EXPECT_THROW(build_track_figure(c, {TrackPanel::error}, 5.0, 5.0), std::invalid_argument);
+  EXPECT_THROW(build_track_figure(s, {TrackPanel::error}, 5.0, 5.0), std::invalid_argument);
+  EXPECT_THROW(build_track_figure(SessionTrack{}, {TrackPanel::error}, 0.0, 5.0), std::invalid_argument) << "no run";
 }
 
 }  // namespace

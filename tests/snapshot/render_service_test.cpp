@@ -45,7 +45,7 @@ Rendered render_and_wait(http::SnapshotService& s, const http::SnapshotService::
   return f.get();
 }
 
-TEST(HistoryTrackColumns, AreTheLiveHistoryWithTheInjectedFaults) {
+TEST(HistoryTrack, AreTheLiveHistoryWithTheInjectedFaults) {
   runtime::SimRunner runner(fixtures::paper_case(1));
   call(runner, runtime::Control{runtime::Control::Action::step, 2000});
   FaultSpec f;
@@ -55,27 +55,31 @@ TEST(HistoryTrackColumns, AreTheLiveHistoryWithTheInjectedFaults) {
   ASSERT_TRUE(call(runner, Command{InjectFault{f}}).ok);
   call(runner, runtime::Control{runtime::Control::Action::step, 1000});
   double from = 0.0, to = 0.0;  // the whole run
-  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  const render::SessionTrack s = history_track(runner, from, to, 640);
   EXPECT_EQ(from, 0.0);
   EXPECT_DOUBLE_EQ(to, 3.0);
+  ASSERT_EQ(s.runs.size(), 1u);
+  const render::RunTrack& c = s.runs[0];
+  EXPECT_EQ(c.name, "");
   const runtime::HistoryColumns h = runner.history(0.0, 3.0, 1u << 20);
   EXPECT_EQ(c.t, h.c[LightSample::t]);
   EXPECT_EQ(c.e, h.c[LightSample::e]);
   EXPECT_EQ(c.healthy_true, h.c[LightSample::healthy]);
   EXPECT_EQ(c.healthy_true.back(), 15.0);
-  const bool injected = std::any_of(c.intervals.begin(), c.intervals.end(), [](const render::Interval& i) {
+  const bool injected = std::any_of(s.intervals.begin(), s.intervals.end(), [](const render::Interval& i) {
     return i.kind == render::Interval::Kind::fault && i.t0 == 2.0 && i.label.find("motor 5") != std::string::npos;
   });
   EXPECT_TRUE(injected);
-  EXPECT_EQ(c.title, "paper-case1");
+  EXPECT_EQ(s.title, "paper-case1");
 }
 
-TEST(HistoryTrackColumns, ARunThatHasNotMovedStillGetsAWindow) {
+TEST(HistoryTrack, ARunThatHasNotMovedStillGetsAWindow) {
   runtime::SimRunner runner(fixtures::paper_case(1));
   double from = 0.0, to = 0.0;
-  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  const render::SessionTrack s = history_track(runner, from, to, 640);
   EXPECT_GT(to, from);
-  EXPECT_EQ(c.t.size(), 1u);
+  ASSERT_EQ(s.runs.size(), 1u);
+  EXPECT_EQ(s.runs[0].t.size(), 1u);
 }
 
 /// Paper case 1 with the adaptive law, the fixed-gain law and the PID side by side, as the
@@ -92,46 +96,48 @@ runtime::LoadScenario three_controllers() {
           {{"adaptive", base}, {"fixed_gain", with_kind(ControllerKind::fixed_gain)}, {"pid", with_kind(ControllerKind::pid)}}};
 }
 
-TEST(HistoryTrackColumns, AComparisonBringsEveryRunsHistory) {
+TEST(HistoryTrack, AComparisonBringsEveryRunsHistory) {
   runtime::SimRunner runner(fixtures::paper_case(1));
   runtime::LoadScenario load = three_controllers();
   load.compare[2].scenario.limits.max_abs_e = 0.1;  // pid: exceeded at once (the initial offset is 0.55 m)
   ASSERT_TRUE(call(runner, load).ok);
   call(runner, runtime::Control{runtime::Control::Action::step, 3000});
   double from = 0.0, to = 0.0;
-  const render::TrackColumns c = history_track_columns(runner, from, to, 640);
+  const render::SessionTrack s = history_track(runner, from, to, 640);
   EXPECT_DOUBLE_EQ(to, 3.0);
-  EXPECT_EQ(c.run_name, "adaptive");
-  EXPECT_TRUE(std::isnan(c.run_diverged_at));
-  ASSERT_EQ(c.compared.size(), 2u);
-  EXPECT_EQ(c.compared[0].name, "fixed_gain");
-  EXPECT_EQ(c.compared[1].name, "pid");
-  for (std::size_t k = 0; k < 2; ++k) {
-    const runtime::HistoryColumns h = runner.history(k + 1, from, to, 640 * 4);
-    EXPECT_EQ(c.compared[k].t, h.c[LightSample::t]) << c.compared[k].name;
-    EXPECT_EQ(c.compared[k].e, h.c[LightSample::e]) << c.compared[k].name;
-    EXPECT_EQ(c.compared[k].ev, h.c[LightSample::ev]) << c.compared[k].name;
-    EXPECT_EQ(c.compared[k].F, h.c[LightSample::F]) << c.compared[k].name;
-    ASSERT_FALSE(c.compared[k].e.empty()) << c.compared[k].name;
+  ASSERT_EQ(s.runs.size(), 3u);
+  EXPECT_EQ(s.runs[0].name, "adaptive");
+  EXPECT_EQ(s.runs[1].name, "fixed_gain");
+  EXPECT_EQ(s.runs[2].name, "pid");
+  EXPECT_TRUE(std::isnan(s.runs[0].diverged_at));
+  EXPECT_TRUE(std::isnan(s.runs[1].diverged_at));
+  for (std::size_t k = 0; k < 3; ++k) {
+    const render::RunTrack& r = s.runs[k];
+    const runtime::HistoryColumns h = runner.history(k, from, to, 640 * 4);
+    EXPECT_EQ(r.t, h.c[LightSample::t]) << r.name;
+    EXPECT_EQ(r.x, h.c[LightSample::x]) << r.name;
+    EXPECT_EQ(r.e, h.c[LightSample::e]) << r.name;
+    EXPECT_EQ(r.ev, h.c[LightSample::ev]) << r.name;
+    EXPECT_EQ(r.F, h.c[LightSample::F]) << r.name;
+    EXPECT_EQ(r.healthy_true, h.c[LightSample::healthy]) << r.name;
+    ASSERT_FALSE(r.e.empty()) << r.name;
   }
-  EXPECT_EQ(c.t, runner.history(0, from, to, 640 * 4).c[LightSample::t]) << "the primary's columns are run 0's";
-  EXPECT_NE(c.compared[0].e.back(), c.e.back()) << "fixed_gain is not the adaptive run";
-  EXPECT_TRUE(std::isnan(c.compared[0].diverged_at));
+  EXPECT_NE(s.runs[1].e.back(), s.runs[0].e.back()) << "fixed_gain is not the adaptive run";
   const auto snap = runner.latest();
   ASSERT_EQ(snap->runs.size(), 3u);
   ASSERT_EQ(snap->runs[2].status.state, RunState::diverged);
-  EXPECT_EQ(c.compared[1].diverged_at, snap->runs[2].status.t);
-  const render::Figure f = render::build_track_figure(c, {render::TrackPanel::error}, from, to);
+  EXPECT_EQ(s.runs[2].diverged_at, snap->runs[2].status.t);
+  const render::Figure f = render::build_track_figure(s, {render::TrackPanel::error}, from, to);
   ASSERT_EQ(f.legend.size(), 3u);
   EXPECT_EQ(f.legend[2].label.rfind("pid (diverged at ", 0), 0u) << f.legend[2].label;
 
-  // Loaded again without compare: one run, no compared columns.
+  // Loaded again without compare: one run, unnamed.
   ASSERT_TRUE(call(runner, runtime::LoadScenario{fixtures::paper_case(1), {}}).ok);
   call(runner, runtime::Control{runtime::Control::Action::step, 100});
   from = to = 0.0;
-  const render::TrackColumns single = history_track_columns(runner, from, to, 640);
-  EXPECT_TRUE(single.compared.empty());
-  EXPECT_EQ(single.run_name, "");
+  const render::SessionTrack single = history_track(runner, from, to, 640);
+  ASSERT_EQ(single.runs.size(), 1u);
+  EXPECT_EQ(single.runs[0].name, "");
 }
 
 /// Pixels of exactly the palette's third and fourth colours: a comparison's second and third runs.

@@ -28,9 +28,17 @@ Scenario case1(double duration) {
   return sc;
 }
 
+/// A single run: a session of one, its run unnamed.
+SessionRecording record_one(const Scenario& sc, const std::vector<TrackPanel>& panels, double from, double to) {
+  SessionRecording r = record_session({{"", sc}}, panels, from, to);
+  EXPECT_EQ(r.track.runs.size(), 1u);
+  EXPECT_EQ(r.status.size(), 1u);
+  return r;
+}
+
 TEST(TrackRecording, KeepsEveryStepOfTheWindowFromTheOneBeforeIt) {
-  const TrackRecording r = record_track(case1(30.0), {TrackPanel::error}, 10.0, 12.0);
-  const std::vector<double>& t = r.columns.t;
+  const SessionRecording r = record_one(case1(30.0), {TrackPanel::error}, 10.0, 12.0);
+  const std::vector<double>& t = r.track.runs[0].t;
   ASSERT_FALSE(t.empty());
   EXPECT_LT(t.front(), 10.0) << "the curve reaches the left edge";
   EXPECT_GE(t.front(), 10.0 - 1e-3 - 1e-9);
@@ -38,21 +46,21 @@ TEST(TrackRecording, KeepsEveryStepOfTheWindowFromTheOneBeforeIt) {
   EXPECT_LT(t.back(), 12.0 + 1e-3 + 1e-9) << "stops after the first step at or past the end";
   EXPECT_EQ(t.size(), 2002u);  // 9.999, 10.000, ..., 12.000 at dt = 1 ms
   for (std::size_t i = 1; i < t.size(); ++i) ASSERT_LE(t[i] - t[i - 1], 1e-3 + 1e-12) << i;
-  EXPECT_EQ(r.status.state, RunState::running) << "the run goes no further than the window";
+  EXPECT_EQ(r.status[0].state, RunState::running) << "the run goes no further than the window";
 }
 
 TEST(TrackRecording, RecordsOnlyTheColumnsThePanelsRead) {
-  const TrackRecording err = record_track(case1(5.0), {TrackPanel::error}, 0.0, 5.0);
-  EXPECT_EQ(err.columns.e.size(), err.columns.t.size());
-  EXPECT_TRUE(err.columns.x.empty());
-  EXPECT_TRUE(err.columns.F.empty());
-  EXPECT_TRUE(err.columns.healthy_true.empty());
-  const TrackRecording health = record_track(case1(5.0), {TrackPanel::healthy}, 0.0, 5.0);
-  EXPECT_EQ(health.columns.healthy_true.size(), health.columns.t.size());
-  EXPECT_EQ(health.columns.healthy_est.size(), health.columns.t.size());
-  EXPECT_EQ(health.columns.healthy_true.front(), 16.0);
-  EXPECT_TRUE(health.columns.e.empty());
-  EXPECT_EQ(health.status.state, RunState::finished);
+  const SessionRecording err = record_one(case1(5.0), {TrackPanel::error}, 0.0, 5.0);
+  EXPECT_EQ(err.track.runs[0].e.size(), err.track.runs[0].t.size());
+  EXPECT_TRUE(err.track.runs[0].x.empty());
+  EXPECT_TRUE(err.track.runs[0].F.empty());
+  EXPECT_TRUE(err.track.runs[0].healthy_true.empty());
+  const SessionRecording health = record_one(case1(5.0), {TrackPanel::healthy}, 0.0, 5.0);
+  EXPECT_EQ(health.track.runs[0].healthy_true.size(), health.track.runs[0].t.size());
+  EXPECT_EQ(health.track.runs[0].healthy_est.size(), health.track.runs[0].t.size());
+  EXPECT_EQ(health.track.runs[0].healthy_true.front(), 16.0);
+  EXPECT_TRUE(health.track.runs[0].e.empty());
+  EXPECT_EQ(health.status[0].state, RunState::finished);
 }
 
 TEST(TrackRecording, AModeByPositionIsABandFromTheStepThatCrossedIntoIt) {
@@ -64,10 +72,10 @@ TEST(TrackRecording, AModeByPositionIsABandFromTheStepThatCrossedIntoIt) {
   sc.modes.push_back(slope);
   ASSERT_TRUE(validate(sc).empty());
   // Only the error panel: the positions are recorded anyway, for the bands.
-  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 120.0);
-  ASSERT_EQ(r.columns.x.size(), r.columns.t.size());
+  const SessionRecording r = record_one(sc, {TrackPanel::error}, 0.0, 120.0);
+  ASSERT_EQ(r.track.runs[0].x.size(), r.track.runs[0].t.size());
   std::vector<render::Interval> modes;
-  for (const render::Interval& i : r.columns.intervals)
+  for (const render::Interval& i : r.track.intervals)
     if (i.kind == render::Interval::Kind::mode) modes.push_back(i);
   ASSERT_EQ(modes.size(), 2u);
   // The engine lands a step on the crossing: the band starts at that step, where x = 500 m.
@@ -82,7 +90,7 @@ TEST(TrackRecording, AModeByPositionIsABandFromTheStepThatCrossedIntoIt) {
   EXPECT_DOUBLE_EQ(modes[0].t1, crossed);
   EXPECT_DOUBLE_EQ(modes[1].t0, crossed);
   EXPECT_EQ(modes[1].label, "M2: slope");
-  EXPECT_DOUBLE_EQ(modes[1].t1, r.columns.t.back());
+  EXPECT_DOUBLE_EQ(modes[1].t1, r.track.runs[0].t.back());
 }
 
 /// 6 km: 3 km level at 200 km/h, then 3 km of +10 per mille in a tunnel at 160 km/h; stops at
@@ -102,22 +110,22 @@ Scenario short_line() {
 TEST(TrackRecording, ALineRunCarriesItsProfileAndTheTrainIsWhereTheRunLeftIt) {
   const Scenario sc = short_line();
   ASSERT_TRUE(validate(sc).empty()) << validate(sc).front().message;
-  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 150.0);
-  ASSERT_TRUE(r.columns.profile.has_value());
-  const render::LineProfile& p = *r.columns.profile;
+  const SessionRecording r = record_one(sc, {TrackPanel::error}, 0.0, 150.0);
+  ASSERT_TRUE(r.track.profile.has_value());
+  const render::LineProfile& p = *r.track.profile;
   ASSERT_EQ(p.sections.size(), 2u);
   EXPECT_EQ(p.sections[1].from_km, 3.0);
   EXPECT_TRUE(p.sections[1].tunnel);
   EXPECT_NEAR(p.sections[1].speed_limit_kmh, 160.0, 1e-12);
   ASSERT_EQ(p.stations.size(), 2u);
   EXPECT_EQ(p.stations[1].name, "B");
-  ASSERT_EQ(r.columns.x.size(), r.columns.t.size()) << "the positions are recorded for the train's marker";
+  ASSERT_EQ(r.track.runs[0].x.size(), r.track.runs[0].t.size()) << "the positions are recorded for the train's marker";
 
   // The figure of [0, 100] s puts the train where x was at 100 s, and the PNG draws it there.
-  const render::Figure f = render::build_track_figure(r.columns, {TrackPanel::error}, 0.0, 100.0);
+  const render::Figure f = render::build_track_figure(r.track, {TrackPanel::error}, 0.0, 100.0);
   ASSERT_TRUE(f.profile.has_value());
-  const auto at100 = std::upper_bound(r.columns.t.begin(), r.columns.t.end(), 100.0) - r.columns.t.begin() - 1;
-  const double x100 = r.columns.x[static_cast<std::size_t>(at100)];
+  const auto at100 = std::upper_bound(r.track.runs[0].t.begin(), r.track.runs[0].t.end(), 100.0) - r.track.runs[0].t.begin() - 1;
+  const double x100 = r.track.runs[0].x[static_cast<std::size_t>(at100)];
   EXPECT_GT(x100, 500.0) << "the train has moved";
   EXPECT_DOUBLE_EQ(f.profile->train_km, x100 * 1e-3);
   const auto renderer = render::make_renderer("osmesa");
@@ -138,26 +146,26 @@ TEST(TrackRecording, IntervalsHoldTheModesAndTheScheduledFaults) {
   f.force = constant_signal(1e5);
   sc.schedule = {{20.0, Command{InjectFault{f}}}};
   ASSERT_TRUE(validate(sc).empty());
-  const TrackRecording r = record_track(sc, {TrackPanel::healthy}, 0.0, 50.0);
-  const auto& iv = r.columns.intervals;
+  const SessionRecording r = record_one(sc, {TrackPanel::healthy}, 0.0, 50.0);
+  const auto& iv = r.track.intervals;
   const bool injected = std::any_of(iv.begin(), iv.end(), [](const render::Interval& i) {
     return i.kind == render::Interval::Kind::fault && i.t0 == 20.0 && i.label.find("motor 3") != std::string::npos;
   });
   EXPECT_TRUE(injected) << "a fault the schedule injected is drawn";
   EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [](const render::Interval& i) { return i.kind == render::Interval::Kind::mode; }));
-  EXPECT_EQ(r.columns.title, "paper-case1");
-  EXPECT_EQ(r.columns.healthy_true.back(), 15.0);
+  EXPECT_EQ(r.track.title, "paper-case1");
+  EXPECT_EQ(r.track.runs[0].healthy_true.back(), 15.0);
 }
 
 TEST(TrackRecording, ADivergedRunIsRecordedUpToThereAndMarked) {
   Scenario sc = case1(100.0);
   sc.limits.max_abs_e = 0.1;  // exceeded at once: the initial offset is 0.55 m
-  const TrackRecording r = record_track(sc, {TrackPanel::error}, 0.0, 100.0);
-  EXPECT_EQ(r.status.state, RunState::diverged);
-  ASSERT_FALSE(r.columns.t.empty());
-  EXPECT_LE(r.columns.t.back(), r.status.t);
-  const auto& iv = r.columns.intervals;
-  EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [&](const render::Interval& i) { return i.label == "diverged" && i.t0 == r.status.t; }));
+  const SessionRecording r = record_one(sc, {TrackPanel::error}, 0.0, 100.0);
+  EXPECT_EQ(r.status[0].state, RunState::diverged);
+  ASSERT_FALSE(r.track.runs[0].t.empty());
+  EXPECT_LE(r.track.runs[0].t.back(), r.status[0].t);
+  const auto& iv = r.track.intervals;
+  EXPECT_TRUE(std::any_of(iv.begin(), iv.end(), [&](const render::Interval& i) { return i.label == "diverged" && i.t0 == r.status[0].t; }));
 }
 
 /// paper-case1 for 20 s with adaptive, pid and fixed_gain side by side, as a scenario file has it.
@@ -174,14 +182,16 @@ std::vector<runtime::CompareRun> three_controllers() {
 TEST(TrackRecording, AComparisonRecordsEachRunAsItRunsAlone) {
   const std::vector<runtime::CompareRun> runs = three_controllers();
   ASSERT_EQ(runs.size(), 3u);
-  const ComparisonRecording rec = record_comparison(runs, {TrackPanel::distance, TrackPanel::error, TrackPanel::force}, 5.0, 15.0);
-  const render::TrackColumns& c = rec.primary.columns;
-  EXPECT_EQ(c.run_name, "adaptive");
-  ASSERT_EQ(c.compared.size(), 2u);
-  EXPECT_EQ(c.compared[0].name, "pid");
-  EXPECT_EQ(c.compared[1].name, "fixed_gain");
+  const SessionRecording rec = record_session(runs, {TrackPanel::distance, TrackPanel::error, TrackPanel::force}, 5.0, 15.0);
+  const std::vector<render::RunTrack>& tracks = rec.track.runs;
+  ASSERT_EQ(tracks.size(), 3u);
+  EXPECT_EQ(tracks[0].name, "adaptive");
+  EXPECT_EQ(tracks[1].name, "pid");
+  EXPECT_EQ(tracks[2].name, "fixed_gain");
   ASSERT_EQ(rec.status.size(), 3u);
-  EXPECT_TRUE(c.compared[0].ev.empty()) << "the speed_error panel is not drawn";
+  EXPECT_FALSE(tracks[0].x.empty()) << "run 0 records the distance panel";
+  EXPECT_TRUE(tracks[1].x.empty()) << "the others record only what every run draws";
+  EXPECT_TRUE(tracks[1].ev.empty()) << "the speed_error panel is not drawn";
   // Each run's error and force at every recorded step are those of the run by itself, as
   // `hstsim run --every-steps 1` writes them (run_headless_rows), bit for bit.
   for (std::size_t k = 0; k < runs.size(); ++k) {
@@ -192,41 +202,54 @@ TEST(TrackRecording, AComparisonRecordsEachRunAsItRunsAlone) {
           alone[row.c[LightSample::t]] = {row.c[LightSample::e], row.c[LightSample::F]};
         },
         {1, 15.0 + 1e-3});
-    const std::vector<double>& t = k == 0 ? c.t : c.compared[k - 1].t;
-    const std::vector<double>& e = k == 0 ? c.e : c.compared[k - 1].e;
-    const std::vector<double>& F = k == 0 ? c.F : c.compared[k - 1].F;
-    ASSERT_EQ(t.size(), 10002u) << runs[k].name;  // 4.999 .. 15.000 at 1 ms
-    ASSERT_EQ(e.size(), t.size());
-    ASSERT_EQ(F.size(), t.size());
-    for (std::size_t i = 0; i < t.size(); ++i) {
-      const auto it = alone.find(t[i]);
-      ASSERT_NE(it, alone.end()) << runs[k].name << ": t = " << t[i] << " is not a step of the run alone";
-      ASSERT_EQ(e[i], it->second.first) << runs[k].name << " at t = " << t[i];
-      ASSERT_EQ(F[i], it->second.second) << runs[k].name << " at t = " << t[i];
+    const render::RunTrack& r = tracks[k];
+    ASSERT_EQ(r.t.size(), 10002u) << runs[k].name;  // 4.999 .. 15.000 at 1 ms
+    ASSERT_EQ(r.e.size(), r.t.size());
+    ASSERT_EQ(r.F.size(), r.t.size());
+    for (std::size_t i = 0; i < r.t.size(); ++i) {
+      const auto it = alone.find(r.t[i]);
+      ASSERT_NE(it, alone.end()) << runs[k].name << ": t = " << r.t[i] << " is not a step of the run alone";
+      ASSERT_EQ(r.e[i], it->second.first) << runs[k].name << " at t = " << r.t[i];
+      ASSERT_EQ(r.F[i], it->second.second) << runs[k].name << " at t = " << r.t[i];
     }
   }
   // The controllers really differ.
-  EXPECT_NE(c.e.back(), c.compared[0].e.back());
-  EXPECT_NE(c.compared[0].e.back(), c.compared[1].e.back());
+  EXPECT_NE(tracks[0].e.back(), tracks[1].e.back());
+  EXPECT_NE(tracks[1].e.back(), tracks[2].e.back());
 }
 
-TEST(TrackRecording, AComparisonWithoutAPanelThatDrawsEveryRunRecordsOnlyThePrimary) {
-  const ComparisonRecording rec = record_comparison(three_controllers(), {TrackPanel::distance}, 0.0, 5.0);
-  EXPECT_TRUE(rec.primary.columns.compared.empty());
+TEST(TrackRecording, AComparisonWithoutAPanelThatDrawsEveryRunRecordsOnlyTheFirst) {
+  const SessionRecording rec = record_session(three_controllers(), {TrackPanel::distance}, 0.0, 5.0);
+  ASSERT_EQ(rec.track.runs.size(), 1u);
+  EXPECT_EQ(rec.track.runs[0].name, "adaptive");
   EXPECT_EQ(rec.status.size(), 1u);
-  EXPECT_THROW(record_comparison({}, {TrackPanel::error}, 0.0, 5.0), std::invalid_argument);
+  EXPECT_THROW(record_session({}, {TrackPanel::error}, 0.0, 5.0), std::invalid_argument);
+}
+
+TEST(TrackRecording, ASingleRunAndAComparisonOfOneAreTheSameRecording) {
+  const std::vector<runtime::CompareRun> runs = three_controllers();
+  const SessionRecording one = record_one(runs[0].scenario, {TrackPanel::error, TrackPanel::force}, 2.0, 4.0);
+  const SessionRecording first = record_session({runs[0]}, {TrackPanel::error, TrackPanel::force}, 2.0, 4.0);
+  ASSERT_EQ(first.track.runs.size(), 1u);
+  EXPECT_EQ(first.track.runs[0].name, "adaptive");
+  EXPECT_EQ(one.track.runs[0].name, "");
+  EXPECT_EQ(one.track.runs[0].t, first.track.runs[0].t);
+  EXPECT_EQ(one.track.runs[0].e, first.track.runs[0].e);
+  EXPECT_EQ(one.track.runs[0].F, first.track.runs[0].F);
+  EXPECT_EQ(one.track.title, first.track.title);
+  EXPECT_EQ(one.track.intervals.size(), first.track.intervals.size());
 }
 
 TEST(TrackRecording, ADivergedComparedRunIsNamedWithItsTime) {
   std::vector<runtime::CompareRun> runs = three_controllers();
   runs[1].scenario.limits.max_abs_e = 0.1;  // pid: exceeded at once (the initial offset is 0.55 m)
-  const ComparisonRecording rec = record_comparison(runs, {TrackPanel::error}, 0.0, 20.0);
+  const SessionRecording rec = record_session(runs, {TrackPanel::error}, 0.0, 20.0);
   EXPECT_EQ(rec.status[1].state, RunState::diverged);
-  const render::ComparedTrack& pid = rec.primary.columns.compared[0];
+  const render::RunTrack& pid = rec.track.runs[1];
   EXPECT_EQ(pid.diverged_at, rec.status[1].t);
   EXPECT_LE(pid.t.back(), rec.status[1].t);
-  EXPECT_TRUE(std::isnan(rec.primary.columns.run_diverged_at));
-  const render::Figure f = render::build_track_figure(rec.primary.columns, {TrackPanel::error}, 0.0, 20.0);
+  EXPECT_TRUE(std::isnan(rec.track.runs[0].diverged_at));
+  const render::Figure f = render::build_track_figure(rec.track, {TrackPanel::error}, 0.0, 20.0);
   ASSERT_EQ(f.legend.size(), 3u);
   EXPECT_EQ(f.legend[1].label.rfind("pid (diverged at ", 0), 0u) << f.legend[1].label;
 }
