@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <cstdio>
+#include <iterator>
 
 #include <stdexcept>
 
@@ -70,7 +71,9 @@ void SimRunner::stop() {
     stop_ = true;
   }
   scheduler_.remove(*this);
-  // Unanswered commands are dropped now, while whatever their completions hold is still alive.
+  // Unanswered commands are dropped now, while whatever their completions hold is still alive
+  // (no slice runs any more: the step in progress is this thread's to drop).
+  stepping_.reset();
   std::deque<Queued> dropped;
   {
     std::lock_guard lk(mu_);
@@ -192,6 +195,8 @@ CommandResult SimRunner::apply(Queued& q) {
     r.ok = false;
     r.error = std::move(*refused);
   }
+  // A step that ended in its first burst is answered as any command.
+  if (stepping_ && step_ended()) stepping_.reset();
   {
     std::lock_guard lk(mu_);
     ++stats_.commands;
@@ -221,7 +226,7 @@ std::optional<Error> SimRunner::control(const Control& c) {
       add_event(control_event("pause", "paused"));
       return std::nullopt;
     case Control::Action::step:
-      return step_now(c.steps);
+      return start_step(c.steps);
     case Control::Action::reset:
       stepper_.reset();
       running_ = false;
@@ -232,22 +237,40 @@ std::optional<Error> SimRunner::control(const Control& c) {
   return std::nullopt;
 }
 
-std::optional<Error> SimRunner::step_now(std::uint64_t steps) {
+std::optional<Error> SimRunner::start_step(std::uint64_t steps) {
   running_ = false;
   if (stepper_.all_done()) return Error{ErrorKind::conflict, "action", "the run has ended; reset it first"};
-  // A long step command is one command (nothing else applies before it ends), but readers
-  // still see it progress: bursts of 20 ms, each followed by a publication.
-  std::uint64_t n = 0;
-  for (;;) {
-    n += run_burst(steps - n, kInf, clock_.now() + std::chrono::milliseconds(20));
-    if (n == steps || stepper_.all_done()) break;
-    recorder_.flush();
-    publish(clock_.now());
-  }
-  RunnerEvent stepped = control_event("step", "stepped " + std::to_string(n) + (n == 1 ? " step" : " steps"));
-  stepped.steps = n;
-  add_event(std::move(stepped));
+  stepping_ = Stepping{steps, 0, {}, {}};
+  continue_step();
   return std::nullopt;
+}
+
+void SimRunner::continue_step() {
+  Stepping& s = *stepping_;
+  s.taken += run_burst(s.steps - s.taken, kInf, clock_.now() + opt_.burst);
+  if (step_ended()) {
+    drain_events();  // what the runs met on the way goes in the log before the step's own event
+    RunnerEvent stepped = control_event("step", "stepped " + std::to_string(s.taken) + (s.taken == 1 ? " step" : " steps"));
+    stepped.steps = s.taken;
+    add_event(std::move(stepped));
+    return;
+  }
+  // Readers see a long step progress.
+  recorder_.flush();
+  drain_events();
+  publish_if_due(clock_.now(), false);
+}
+
+bool SimRunner::step_ended() const { return stepping_->taken == stepping_->steps || stepper_.all_done(); }
+
+void SimRunner::finish_step() {
+  Stepping s = std::move(*stepping_);
+  stepping_.reset();
+  recorder_.flush();
+  drain_events();
+  last_publish_ = clock_.now();
+  publish(last_publish_);
+  if (s.done) s.done(s.result);
 }
 
 std::optional<Error> SimRunner::set_speed(const Speed& s) {
@@ -276,7 +299,18 @@ std::optional<Error> SimRunner::load(LoadScenario l) {
 }
 
 SimScheduler::Next SimRunner::run_slice() {
+  if (stepping_) {
+    {
+      std::lock_guard lk(mu_);
+      if (stop_) return SimScheduler::Next::when_woken();
+    }
+    continue_step();
+    // The rest of a long step competes as max-speed work does: the paced sessions go first.
+    if (!step_ended()) return SimScheduler::Next::max_speed();
+    finish_step();
+  }
   if (!apply_queued()) return SimScheduler::Next::when_woken();
+  if (stepping_) return SimScheduler::Next::max_speed();
   // One reading of the clock for the slice: the burst's target and the snapshot that shows it
   // agree on what "now" is, even when the clock moves in between.
   const auto now = clock_.now();
@@ -307,11 +341,22 @@ bool SimRunner::apply_queued() {
   if (batch.empty()) return true;
   std::vector<CommandResult> results;
   results.reserve(batch.size());
-  for (Queued& q : batch) results.push_back(apply(q));
+  std::size_t applied = 0;
+  while (applied < batch.size() && !stepping_) results.push_back(apply(batch[applied++]));
+  if (stepping_) {
+    // A step command goes on in the slices that follow: it is answered when it ends, and what was
+    // queued after it waits for it, in its order.
+    stepping_->result = results.back();
+    stepping_->done = std::move(batch[applied - 1].done);
+    results.pop_back();
+    std::lock_guard lk(mu_);
+    queue_.insert(queue_.begin(), std::make_move_iterator(batch.begin() + static_cast<std::ptrdiff_t>(applied)),
+                  std::make_move_iterator(batch.end()));
+  }
   // Answer after publishing, so that a client reading the state after its answer sees it.
   last_publish_ = clock_.now();
   publish(last_publish_);
-  for (std::size_t i = 0; i < batch.size(); ++i)
+  for (std::size_t i = 0; i < results.size(); ++i)
     if (batch[i].done) batch[i].done(results[i]);
   return true;
 }
@@ -346,7 +391,7 @@ void SimRunner::record_lag(double lag_ms) {
 
 void SimRunner::publish_if_due(WallClock::time_point now, bool stopped) {
   // Fresh snapshots at 50 Hz while running, and one more when the run stops by itself.
-  if (!(running_ && now - last_publish_ >= kPublishEvery) && !stopped) return;
+  if (!((running_ || stepping_) && now - last_publish_ >= kPublishEvery) && !stopped) return;
   last_publish_ = now;
   publish(now);
 }

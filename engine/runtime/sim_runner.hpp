@@ -177,7 +177,14 @@ class SimRunner : private SimScheduler::Task {
   // Commands; each returns the refusal, if any.
   CommandResult apply(Queued& q);
   std::optional<Error> control(const Control& c);
-  std::optional<Error> step_now(std::uint64_t steps);
+  /// Starts a step command: its first burst runs now, the rest in the slices that follow.
+  std::optional<Error> start_step(std::uint64_t steps);
+  /// One burst of the step command in progress; when it ends, its event, publication and answer.
+  void continue_step();
+  /// Whether the step command in progress has taken its steps, or every run has ended.
+  bool step_ended() const;
+  /// Its publication and answer.
+  void finish_step();
   std::optional<Error> set_speed(const Speed& s);
   std::optional<Error> load(LoadScenario l);
 
@@ -211,6 +218,15 @@ class SimRunner : private SimScheduler::Task {
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
   WallClock::time_point last_publish_{};
   std::uint64_t command_seq_ = 0;
+  /// A step command in progress. It runs over as many slices as it needs, each a bounded burst as
+  /// a max-speed slice is, so that it holds a worker no longer than one; it is still one command:
+  /// the commands queued after it wait until it ends.
+  struct Stepping {
+    std::uint64_t steps = 0, taken = 0;
+    CommandResult result;
+    Completion done;
+  };
+  std::optional<Stepping> stepping_;
 
   // Guarded by mu_ (the slices write, any thread reads).
   mutable std::mutex mu_;

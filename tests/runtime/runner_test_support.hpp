@@ -11,12 +11,14 @@
 
 namespace hstsim::runtime {
 
-/// Submits and waits for the answer (tests only: handlers never wait).
+/// Submits and waits for the answer (tests only: handlers never wait). The limit only turns a
+/// hang into a failure: it is sized for a step command of a million steps in a sanitizer build on
+/// a loaded machine, and no test measures time with it.
 inline CommandResult call(SimRunner& r, RunnerCommand c) {
   std::promise<CommandResult> p;
   auto f = p.get_future();
   EXPECT_TRUE(r.submit(std::move(c), [&](const CommandResult& res) { p.set_value(res); }));
-  EXPECT_EQ(f.wait_for(std::chrono::seconds(5)), std::future_status::ready);
+  EXPECT_EQ(f.wait_for(std::chrono::seconds(60)), std::future_status::ready);
   return f.get();
 }
 

@@ -8,10 +8,12 @@
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <atomic>
 #include <chrono>
 #include <future>
 #include <memory>
+#include <mutex>
 #include <stdexcept>
 #include <thread>
 #include <vector>
@@ -135,6 +137,117 @@ TEST(SimScheduler, MaxSpeedSessionsGetOnlyWhatThePacedOnesLeave) {
     clock.advance(10ms);
     return !fast1->latest()->running && !fast2->latest()->running;
   }));
+}
+
+/// Stops a runner while the clock moves, also when a test fails half-way: a burst in progress
+/// ends only once the clock passes its end.
+struct StopWhileTicking {
+  SimRunner& runner;
+  testing::ManualClock& clock;
+  ~StopWhileTicking() {
+    std::atomic<bool> stopped{false};
+    std::thread ticker([&] {
+      while (!stopped) {
+        clock.advance(1ms);
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+    runner.stop();
+    stopped = true;
+    ticker.join();
+  }
+};
+
+/// Forty ticks of 20 ms: at each, the paced session reaches the clock's time, and every ten the
+/// stepping one has published progress.
+void expect_paced_ticks(SimRunner& paced, testing::ManualClock& clock, WallClock::time_point t0, SimRunner& stepping) {
+  double seen = 0.0;
+  for (int k = 1; k <= 40; ++k) {
+    clock.advance(20ms);
+    const double target = std::chrono::duration<double>(clock.now() - t0).count();
+    ASSERT_TRUE(wait_for([&] { return paced.latest()->t >= target - 1e-9; }))
+        << "tick " << k << ": the paced session stays at " << paced.latest()->t << " of " << target;
+    if (k % 10 == 0) {
+      const double now = stepping.latest()->t;
+      EXPECT_GT(now, seen) << "tick " << k << ": the step's progress is published";
+      seen = now;
+    }
+  }
+}
+
+// A step command of a billion steps on one session and a paced session at 1x on a single worker:
+// the step runs in bursts as long as a max-speed slice, each ended by a move of the clock, so the
+// paced session keeps every tick while the step goes on and readers see it progress. Were the
+// step one slice, the paced session would miss every tick.
+TEST(SimScheduler, ALongStepCommandHoldsTheWorkerNoLongerThanASlice) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  Scenario long_run = fixtures::paper_case(1);
+  long_run.duration = 1e7;
+  auto stepping = runner_on(s, long_run);
+  auto paced = runner_on(s);
+  std::atomic<bool> answered{false};
+  {
+    StopWhileTicking stop{*stepping, clock};
+    call(*paced, Control{Control::Action::start});
+    const auto t0 = clock.now();
+    ASSERT_TRUE(stepping->submit(Control{Control::Action::step, 1'000'000'000}, [&](const CommandResult&) { answered = true; }));
+    // Its first burst ends when the clock moves: move it until the step has begun.
+    ASSERT_TRUE(wait_for([&] {
+      clock.advance(1ms);
+      return stepping->latest()->steps > 0;
+    }));
+    ASSERT_NO_FATAL_FAILURE(expect_paced_ticks(*paced, clock, t0, *stepping));
+    EXPECT_FALSE(answered) << "a billion steps are not done yet";
+    EXPECT_EQ(paced->stats().pacing_resyncs, 0u);
+  }
+  EXPECT_FALSE(answered) << "a stopped runner's step is dropped, not answered";
+}
+
+// What is queued behind a step command waits until the step has taken all its steps, over
+// however many slices, and is then applied in its order at the time the step reached.
+TEST(SimScheduler, CommandsQueuedAfterALongStepApplyWhenItEnds) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  Scenario long_run = fixtures::paper_case(1);
+  long_run.duration = 1e4;
+  auto r = runner_on(s, long_run);
+  StopWhileTicking stop{*r, clock};
+  constexpr std::uint64_t kSteps = 1'000'000;
+  std::mutex mu;
+  std::vector<std::pair<std::string, CommandResult>> answers;
+  auto note = [&](std::string what) {
+    return [&, what](const CommandResult& res) {
+      std::lock_guard lk(mu);
+      answers.emplace_back(what, res);
+    };
+  };
+  ASSERT_TRUE(r->submit(Control{Control::Action::step, kSteps}, note("step")));
+  ASSERT_TRUE(r->submit(stuck_motor_6_now(), note("fault")));
+  ASSERT_TRUE(r->submit(Control{Control::Action::step, 1}, note("one")));
+  bool progress = false;
+  ASSERT_TRUE(wait_for([&] {
+    clock.advance(1ms);
+    const auto snap = r->latest();
+    progress |= snap->steps > 0 && snap->steps < kSteps;
+    std::lock_guard lk(mu);
+    return answers.size() == 3;
+  }, 120s));
+  EXPECT_TRUE(progress) << "the step was published on its way";
+  ASSERT_EQ(answers[0].first, "step");
+  ASSERT_EQ(answers[1].first, "fault");
+  ASSERT_EQ(answers[2].first, "one");
+  for (const auto& [what, res] : answers) EXPECT_TRUE(res.ok) << what << ": " << res.error.message;
+  EXPECT_EQ(answers[0].second.t, 0.0) << "a command's time is when it was applied";
+  EXPECT_NEAR(answers[1].second.t, kSteps * kDt, 1e-6) << "the fault waited for the whole step";
+  EXPECT_EQ(r->latest()->steps, kSteps + 1);
+  // The log has the step's own event after what the run met on the way, then the fault's.
+  const std::vector<RunnerEvent> events = r->events_since(0);
+  const auto stepped = std::find_if(events.begin(), events.end(), [](const RunnerEvent& e) { return e.kind == "control" && e.steps == kSteps; });
+  ASSERT_NE(stepped, events.end());
+  EXPECT_NEAR(stepped->t, kSteps * kDt, 1e-6);
+  for (auto e = events.begin(); e != stepped; ++e) EXPECT_LE(e->t, stepped->t) << e->kind;
+  EXPECT_TRUE(std::any_of(stepped, events.end(), [](const RunnerEvent& e) { return e.kind == "fault_start"; }));
 }
 
 // A paused session has no slices until a command wakes it, and then one at once, on the worker
