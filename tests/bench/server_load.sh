@@ -37,11 +37,17 @@ echo "pacing error p99: $(/usr/bin/python3 -c "print(f'{1000 * $(metric hstsim_p
 
 echo "== max speed against the headless engine, three alternating pairs (this VM's speed drifts)"
 # Two ratios. Per wall second: what a user sees, but on a loaded machine it measures how much of
-# a core the simulation thread gets. Per CPU second of the simulation thread (hstsim-sim), set
-# against the engine benchmark's steps per CPU second: what the history, the monitor and the
-# runner cost, whatever else runs on the machine.
-sim_tid=$(grep -lx hstsim-sim /proc/"$pid"/task/*/comm | head -1 | cut -d/ -f5)
-sim_ticks() { awk '{print $14 + $15}' "/proc/$pid/task/$sim_tid/stat"; }
+# a core the simulation gets. Per CPU second of the simulation threads (the hstsim-sim pool: one
+# session's slices run on whichever worker is free, so their times are summed), set against the
+# engine benchmark's steps per CPU second: what the history, the monitor and the runner cost,
+# whatever else runs on the machine.
+sim_ticks() {
+  local f total=0
+  for f in $(grep -lx hstsim-sim /proc/"$pid"/task/*/comm); do
+    total=$((total + $(awk '{print $14 + $15}' "${f%/comm}/stat")))
+  done
+  echo "$total"
+}
 hz=$(getconf CLK_TCK)
 post /api/speed '{"factor":"max"}'
 sleep 1
@@ -59,7 +65,7 @@ for _ in 1 2 3; do
   rc=$(/usr/bin/python3 -c "print(($st1-$st0)/(($c1-$c0)/$hz))")
   ratios+=("$(/usr/bin/python3 -c "print(f'{100*$r/$engine:.0f}')")")
   cpu_ratios+=("$(/usr/bin/python3 -c "print(f'{100*$rc/$engine:.0f}')")")
-  /usr/bin/python3 -c "print(f'  server {$r/1e6:.2f} M steps per wall s, {$rc/1e6:.2f} M per CPU s of hstsim-sim; headless engine {$engine/1e6:.2f} M steps per CPU s: {100*$r/$engine:.0f} % / {100*$rc/$engine:.0f} %')"
+  /usr/bin/python3 -c "print(f'  server {$r/1e6:.2f} M steps per wall s, {$rc/1e6:.2f} M per CPU s of the hstsim-sim pool; headless engine {$engine/1e6:.2f} M steps per CPU s: {100*$r/$engine:.0f} % / {100*$rc/$engine:.0f} %')"
 done
 echo "  median: $(printf '%s\n' "${ratios[@]}" | sort -n | sed -n 2p) % of the engine per wall second, $(printf '%s\n' "${cpu_ratios[@]}" | sort -n | sed -n 2p) % per CPU second"
 post /api/control '{"action":"pause"}'
