@@ -23,7 +23,7 @@ inline double gradient_theta_deg(double gradient_permille) {
   return std::atan(gradient_permille / 1000.0) * 180.0 / std::numbers::pi;
 }
 
-/// The degree of curvature D [-] of (3) for a curvature [1/m] of either hand.
+/// The degree of curvature D [-] of (3) for a curvature [1/m].
 inline double curvature_degree(double curvature) { return kDegreesPerCurvature * std::abs(curvature); }
 
 /// What a line turns into.
@@ -37,7 +37,8 @@ struct LineExpansion {
   std::vector<double> station_departures;  // s, per station: when it leaves (terminus: +inf)
 };
 
-/// Every rule the line breaks, with paths under "line." ("line.sections[3].to"); empty = valid.
+/// Every rule the line breaks (check_line_rules(), and the base train's), with paths under
+/// "line." in SI units ("line.sections[3].to"); empty = valid.
 std::vector<Error> check_line(const LineSpec& line);
 
 /// The line's modes: the base resistance a, b, mass of line.base; c times tunnel_drag_factor in

@@ -16,8 +16,8 @@ namespace hstsim {
 struct LineSection {
   double from = 0.0;               // m
   double to = 0.0;                 // m, > from
-  double gradient_permille = 0.0;  // per mille, + uphill in the running direction
-  double curvature = 0.0;          // 1/m, 0 = straight (1 / radius; either hand)
+  double gradient_permille = 0.0;  // per mille, + uphill in the running direction, within +-100
+  double curvature = 0.0;          // 1/m, 0 = straight, 1 / radius otherwise (either hand), <= 1
   bool tunnel = false;             // the air drag c is multiplied by LineSpec::tunnel_drag_factor
   double speed_limit = 0.0;        // m/s, > 0
   std::string name;                // optional label ("Tunnel Hochwald")

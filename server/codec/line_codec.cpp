@@ -8,6 +8,7 @@
 #include <limits>
 #include <sstream>
 
+#include "engine/core/line_rules.hpp"
 #include "server/codec/line_csv.hpp"
 
 namespace hstsim::codec {
@@ -71,8 +72,7 @@ LineSection section_from_json(const json& j, const std::string& path, ErrorList*
     if (!(*radius > 0)) r.fail("radius_m", "must be > 0 (leave it out, or null, for straight track)");
     else s.curvature = radius_to_curvature(*radius);
   } else if (curvature) {
-    if (!(*curvature >= 0)) r.fail("curvature_per_m", "must be >= 0 (0 is straight track)");
-    else s.curvature = *curvature;
+    s.curvature = *curvature;  // the line's rules judge it (check_line_rows)
   }
   s.tunnel = r.boolean("tunnel", false);
   s.speed_limit = kmh_to_ms(r.required_number("speed_limit_kmh"));
@@ -115,63 +115,43 @@ std::string LineRows::at(const std::string& row, const std::string& field) const
   return csv ? row + ": " + field : join_path(row, field);
 }
 
+namespace {
+
+/// The engine's line rules named by the file's rows and columns, in its units (km, km/h).
+class FileNaming final : public LineNaming {
+ public:
+  explicit FileNaming(const LineRows& rows) : rows_(rows) {}
+  std::string section(std::size_t i, SectionField f) const override {
+    if (f == SectionField::curvature)
+      return rows_.at(rows_.sections[i], i < rows_.by_curvature.size() && rows_.by_curvature[i] ? "curvature_per_m" : "radius_m");
+    return rows_.at(rows_.sections[i], field_name(f));
+  }
+  std::string station(std::size_t i, StationField f) const override {
+    static const char* const names[] = {"name", "position_km", "dwell_s"};
+    return rows_.at(rows_.stations[i], names[static_cast<int>(f)]);
+  }
+  std::string line(LineField f) const override {
+    static const char* const names[] = {"sections",         "stations",         "tunnel_drag_factor",   "driving.max_acceleration",
+                                        "driving.max_deceleration", "driving.max_jerk", "driving.speed_margin_kmh"};
+    return rows_.at(rows_.whole, names[static_cast<int>(f)]);
+  }
+  std::string field_name(SectionField f) const override {
+    static const char* const names[] = {"from_km", "to_km", "gradient_permille", "radius_m", "speed_limit_kmh"};
+    return names[static_cast<int>(f)];
+  }
+  std::string section_row(std::size_t i) const override { return row_name(rows_, rows_.sections[i]); }
+  std::string station_row(std::size_t i) const override { return row_name(rows_, rows_.stations[i]); }
+  std::string position(double m) const override { return km(m); }
+  std::string speed(double v) const override { return shortest(file_value(v, v * 3.6, kmh_to_ms)) + " km/h"; }
+
+ private:
+  const LineRows& rows_;
+};
+
+}  // namespace
+
 void check_line_rows(const LineSpec& line, const LineRows& rows, ErrorList* errors) {
-  const auto fail = [&](const std::string& row, const char* field, const std::string& message) {
-    report(errors, rows.at(row, field), message);
-  };
-  const std::string& whole = rows.whole;
-  if (line.sections.empty()) report(errors, rows.at(whole, "sections"), "a line needs at least one section");
-  for (std::size_t i = 0; i < line.sections.size(); ++i) {
-    const LineSection& s = line.sections[i];
-    const std::string& row = rows.sections[i];
-    if (!std::isfinite(s.from)) fail(row, "from_km", "must be a finite number");
-    if (!(s.to > s.from)) fail(row, "to_km", "must be greater than from_km (" + km(s.from) + ")");
-    if (!(s.speed_limit > 0) || !std::isfinite(s.speed_limit)) fail(row, "speed_limit_kmh", "must be > 0");
-    if (!(std::abs(s.gradient_permille) <= 100)) fail(row, "gradient_permille", "must be within -100 .. 100 per mille");
-    if (!std::isfinite(s.curvature) || s.curvature < 0) fail(row, "radius_m", "must be > 0");
-    if (i > 0) {
-      const LineSection& prev = line.sections[i - 1];
-      if (s.from > prev.to)
-        fail(row, "from_km", "leaves a gap: the section before (" + row_name(rows, rows.sections[i - 1]) + ") ends at " + km(prev.to) +
-                                 ", this one starts at " + km(s.from));
-      else if (s.from < prev.to)
-        fail(row, "from_km", "overlaps the section before (" + row_name(rows, rows.sections[i - 1]) + "), which ends at " +
-                                 km(prev.to) + ": this one starts at " + km(s.from));
-    }
-  }
-  if (line.stations.size() < 2)
-    report(errors, rows.at(whole, "stations"), "a line needs at least two stations (the origin and the terminus)");
-  const double start = line.sections.empty() ? 0.0 : line.sections.front().from;
-  const double end = line.sections.empty() ? 0.0 : line.sections.back().to;
-  for (std::size_t i = 0; i < line.stations.size(); ++i) {
-    const LineStation& st = line.stations[i];
-    const std::string& row = rows.stations[i];
-    if (st.name.empty()) fail(row, "name", "a station needs a name");
-    if (!line.sections.empty() && !(st.position >= start && st.position <= end))
-      fail(row, "position_km", km(st.position) + " is outside the line (" + km(start) + " .. " + km(end) + ")");
-    else if (i > 0 && !(st.position > line.stations[i - 1].position))
-      fail(row, "position_km", "stations are listed in order along the line: " + km(st.position) + " is not beyond " +
-                                   line.stations[i - 1].name + " (" + row_name(rows, rows.stations[i - 1]) + ", " +
-                                   km(line.stations[i - 1].position) + ")");
-    if (!(st.dwell >= 0) || !std::isfinite(st.dwell)) fail(row, "dwell_s", "must be >= 0");
-  }
-  if (!(line.tunnel_drag_factor > 0) || !std::isfinite(line.tunnel_drag_factor))
-    report(errors, rows.at(whole, "tunnel_drag_factor"), "must be > 0");
-  const DrivingSpec& d = line.driving;
-  const std::pair<const char*, double> limits[] = {
-      {"driving.max_acceleration", d.max_acceleration}, {"driving.max_deceleration", d.max_deceleration}, {"driving.max_jerk", d.max_jerk}};
-  for (const auto& [field, v] : limits)
-    if (!(v > 0) || !std::isfinite(v)) report(errors, rows.at(whole, field), "must be > 0");
-  if (!(d.speed_margin >= 0) || !std::isfinite(d.speed_margin))
-    report(errors, rows.at(whole, "driving.speed_margin_kmh"), "must be >= 0");
-  else
-    for (std::size_t i = 0; i < line.sections.size(); ++i)
-      if (line.sections[i].speed_limit > 0 && d.speed_margin >= line.sections[i].speed_limit) {
-        report(errors, rows.at(whole, "driving.speed_margin_kmh"),
-               "must be below every speed limit (" + row_name(rows, rows.sections[i]) + " allows " +
-                   shortest(file_value(line.sections[i].speed_limit, line.sections[i].speed_limit * 3.6, kmh_to_ms)) + " km/h)");
-        break;
-      }
+  for (Error& e : check_line_rules(line, FileNaming(rows))) report(errors, e.path, e.message);
 }
 
 LineSpec line_from_json(const json& j, const std::string& path, ErrorList* errors) {
@@ -185,6 +165,8 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   line.name = r.string("name", line.name);
   line.description = r.string("description", line.description);
   read_rows(r, "sections", line.sections, rows.sections, section_from_json);
+  if (const json* a = r.get("sections"); a && a->is_array())
+    for (const json& sj : *a) rows.by_curvature.push_back(sj.is_object() && sj.contains("curvature_per_m") && !sj["curvature_per_m"].is_null());
   read_rows(r, "stations", line.stations, rows.stations, station_from_json);
   line.tunnel_drag_factor = r.number("tunnel_drag_factor", line.tunnel_drag_factor);
   if (r.has("driving")) read_driving(r.object("driving"), line.driving);

@@ -32,14 +32,14 @@ struct LineRows {
   std::string whole;                   // the line itself ("line", "x.csv")
   std::vector<std::string> sections;   // one per LineSpec::sections
   std::vector<std::string> stations;   // one per LineSpec::stations
+  std::vector<bool> by_curvature;      // per section: the file gave curvature_per_m, not radius_m
   bool csv = false;                    // "x.csv:14: field" rather than "sections[3].field"
   /// The path of `field` at a row ("x.csv:14: speed_limit_kmh", "line.sections[3].speed_limit_kmh").
   std::string at(const std::string& row, const std::string& field) const;
 };
 
-/// The rules of a line file, in its own units: contiguous sorted sections (a gap or an overlap
-/// names both rows), to > from, speed limits > 0, gradients within +-100 per mille, at least two
-/// stations in order inside the line, dwell >= 0, drag factor and driving limits > 0.
+/// The engine's line rules (check_line_rules(), engine/core/line_rules.hpp) named by the file's
+/// rows and columns, in its units: "x.csv:7: to_km: must be greater than from_km (7 km)".
 void check_line_rows(const LineSpec& line, const LineRows& rows, ErrorList* errors);
 
 /// The line at `path` of a JSON document ("line" in a scenario, "" for a whole file), read and

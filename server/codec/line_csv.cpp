@@ -83,9 +83,7 @@ LineSection section_of(const Row& row) {
     if (!(r > 0)) row.fail(radius_m, "must be > 0 (leave it empty for straight track)");
     else s.curvature = radius_to_curvature(r);
   } else if (!row.empty(curvature_per_m)) {
-    const double k = row.number(curvature_per_m, 0.0);
-    if (!(k >= 0)) row.fail(curvature_per_m, "must be >= 0 (0 is straight track)");
-    else s.curvature = k;
+    s.curvature = row.number(curvature_per_m, 0.0);  // the line's rules judge it (check_line_rows)
   }
   s.tunnel = row.flag(tunnel);
   s.speed_limit = kmh_to_ms(row.number(speed_limit_kmh, 0.0, true));
@@ -202,6 +200,7 @@ LineSpec line_from_csv_text(const std::string& text, const std::string& file_nam
       if (c[kind] == "section") {
         line.sections.push_back(section_of(row));
         rows.sections.push_back(row.where);
+        rows.by_curvature.push_back(!row.empty(curvature_per_m));
       } else if (c[kind] == "station") {
         line.stations.push_back(station_of(row));
         rows.stations.push_back(row.where);

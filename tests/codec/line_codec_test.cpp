@@ -7,6 +7,7 @@
 
 #include <random>
 
+#include "engine/core/line_rules.hpp"
 #include "server/codec/line_csv.hpp"
 #include "server/codec/scenario_codec.hpp"
 
@@ -223,6 +224,44 @@ TEST(LineFiles, JsonMistakesNameTheFileAndField) {
   EXPECT_EQ(messages_of([] { line_from_json_text("{", "lines/x.json"); }).rfind("lines/x.json: malformed JSON", 0), 0u);
   EXPECT_EQ(messages_of([] { load_line_file("lines/x.txt", "x.txt"); }), "x.txt: a line file is .json or .csv\n");
   EXPECT_EQ(messages_of([] { load_line_file("/nonexistent/x.csv", "x.csv"); }), "x.csv: cannot read the line file\n");
+}
+
+// The file is held to the engine's own rules, named in its rows and units: what the engine
+// refuses of a line built in code, a file refuses with the same words.
+TEST(LineFiles, AFileKeepsTheEnginesLineRules) {
+  const LineSpec good = line_from_csv_text(small_csv(), "x.csv");
+  const auto engine_says = [&](auto&& edit) {
+    LineSpec l = good;
+    edit(l);
+    std::string out;
+    for (const Error& e : check_line_rules(l, scenario_line_naming())) out += to_string(e) + "\n";
+    return out;
+  };
+  // A radius under 1 m and a curvature over 1/m are one rule.
+  EXPECT_EQ(csv_errors(small_csv("section,20,30,0,0.5,no,200,,,\n")),
+            "lines/x.csv:7: radius_m: must be within 0 .. 1 1/m (a radius of at least 1 m)\n");
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.sections[1].curvature = 2.0; }),
+            "line.sections[1].curvature: must be within 0 .. 1 1/m (a radius of at least 1 m)\n");
+  // So is a negative curvature, named by the column the file gave it in.
+  const std::string by_curvature = "kind,from_km,to_km,gradient_permille,curvature_per_m,tunnel,speed_limit_kmh,name,position_km,dwell_s\n";
+  EXPECT_EQ(csv_errors("# name: Small\n" + by_curvature +
+                       "station,,,,,,,A,0.5,30\nsection,0,10,12,-0.001,no,350,,,\nstation,,,,,,,B,9.5,0\n"),
+            "lines/x.csv:4: curvature_per_m: must be within 0 .. 1 1/m (a radius of at least 1 m)\n");
+  json j = line_to_json(good);
+  j["sections"][1]["curvature_per_m"] = -1e-3;
+  EXPECT_EQ(messages_of([&] { line_from_json_text(j.dump(), "lines/x.json"); }),
+            "lines/x.json: sections[1].curvature_per_m: must be within 0 .. 1 1/m (a radius of at least 1 m)\n");
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.sections[1].curvature = -1e-3; }),
+            "line.sections[1].curvature: must be within 0 .. 1 1/m (a radius of at least 1 m)\n");
+  // The gradient's bound, the station's name and the speed margin.
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.sections[0].gradient_permille = 150.0; }),
+            "line.sections[0].gradient_permille: must be within -100 .. 100 per mille\n");
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.stations[1].name.clear(); }), "line.stations[1].name: a station needs a name\n");
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.driving.speed_margin = 300 / 3.6; }),
+            "line.driving.speed_margin: must be below every speed limit (line.sections[1] allows 69.44444444 m/s)\n");
+  // The gap, quoted in metres by the engine and in kilometres by the file.
+  EXPECT_EQ(engine_says([](LineSpec& l) { l.sections[1].from = 11e3; }),
+            "line.sections[1].from: leaves a gap: the section before (line.sections[0]) ends at 10000 m, this one starts at 11000 m\n");
 }
 
 TEST(LineFiles, TheServerReadsLinesOnlyByNameInItsDirectory) {

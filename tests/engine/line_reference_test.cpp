@@ -219,7 +219,7 @@ TEST(LineReference, KeepsEveryRuleOnRandomLines) {
     std::sort(at.begin(), at.end());
     at.erase(std::unique(at.begin(), at.end()), at.end());
     if (at.size() < 2) continue;
-    for (double p : at) l.stations.push_back({"", p, uniform(0, 60)});
+    for (double p : at) l.stations.push_back({"S" + std::to_string(l.stations.size()), p, uniform(0, 60)});
     l.driving.max_acceleration = uniform(0.2, 1.2);
     l.driving.max_deceleration = uniform(0.2, 1.2);
     l.driving.max_jerk = uniform(0.1, 1.0);

@@ -31,10 +31,14 @@ TEST(LineValidation, EachRuleNamesItsField) {
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[3].to = s.line->sections[3].from; }), "line.sections[3].to"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[2].from += 1.0; }), "line.sections[2].from"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[1].speed_limit = 0.0; }), "line.sections[1].speed_limit"));
-  EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->driving.speed_margin = 30.0; }), "line.sections[0].speed_limit"));
+  EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->driving.speed_margin = 30.0; }), "line.driving.speed_margin"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[4].gradient_permille = kNaN; }),
                   "line.sections[4].gradient_permille"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[4].curvature = 2.0; }), "line.sections[4].curvature"));
+  EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[4].curvature = -1e-3; }), "line.sections[4].curvature"));
+  EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections[4].gradient_permille = 101.0; }),
+                  "line.sections[4].gradient_permille"));
+  EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->stations[1].name.clear(); }), "line.stations[1].name"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->sections.clear(); }), "line.sections"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->stations.pop_back(); }), "line.stations"));
   EXPECT_TRUE(has(paths_after([](Scenario& s) { s.line->stations[1].position = 25000.0; }), "line.stations[1].position"));
@@ -59,8 +63,8 @@ TEST(LineValidation, MessagesSayWhatIsWrong) {
     FAIL() << "expand_line accepted a bad line";
   } catch (const ScenarioError& e) {
     ASSERT_FALSE(e.errors().empty());
-    EXPECT_EQ(to_string(e.errors().front()), "line.sections[3].to: must be > from (7000 m)");
-    EXPECT_STREQ(e.what(), "line.sections[3].to: must be > from (7000 m)");
+    EXPECT_EQ(to_string(e.errors().front()), "line.sections[3].to: must be greater than from (7000 m)");
+    EXPECT_STREQ(e.what(), "line.sections[3].to: must be greater than from (7000 m)");
   }
   // apply_line leaves the scenario as it was.
   Scenario sc;
