@@ -15,13 +15,21 @@
 
 namespace hstsim::runtime {
 
+/// How many integrator steps one step command may ask for.
+inline constexpr int kMinStepsPerCommand = 1;
+inline constexpr int kMaxStepsPerCommand = 10'000'000;
+
 struct Control {
   enum class Action { start, pause, step, reset };
   Action action = Action::start;
   std::uint64_t steps = 1;  // for step: how many integrator steps
 };
 
-/// Simulated seconds per wall second (1..1000), or as fast as possible.
+/// The speed factors a session can be set to (simulated seconds per wall second).
+inline constexpr int kMinSpeedFactor = 1;
+inline constexpr int kMaxSpeedFactor = 1000;
+
+/// Simulated seconds per wall second (kMinSpeedFactor..kMaxSpeedFactor), or as fast as possible.
 struct Speed {
   double factor = 1.0;
   bool max = false;

@@ -10,6 +10,8 @@
 #include "engine/core/enum_names.hpp"
 #include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
+#include "server/codec/mat_writer.hpp"
+#include "server/render/snapshot_look.hpp"
 
 namespace {
 
@@ -51,7 +53,7 @@ CLI::App* add_run(CLI::App& app, RunOptions& run) {
       ->delimiter(',')
       ->check(CLI::IsMember({"csv", "mat"}));
   run_cmd->add_option("--mat-version", run.mat_version, "MAT file version: 5, or 7.3 (HDF5) where matio has it")
-      ->check(CLI::IsMember({"5", "7.3"}));
+      ->check(CLI::IsMember(hstsim::codec::kMatVersions.list()));
   run_cmd->add_flag_callback("--quiet", [&run] { run.progress = false; }, "no progress bar");
   return run_cmd;
 }
@@ -103,10 +105,16 @@ CLI::App* add_snapshot(CLI::App& app, SnapshotOptions& snap) {
   snap_cmd->add_option("--scenario", snap.scenario, "scenario file or preset name")->required();
   snap_cmd->add_option("--out", snap.out, "PNG file to write")->required();
   // Checked by read_snapshot_look(), as GET /api/snapshot.png's query is: one wording of each refusal.
-  snap_cmd->add_option("--width", snap.look.width, "image width in pixels, 64..4096 (default 1280)");
-  snap_cmd->add_option("--height", snap.look.height, "image height in pixels, 64..4096 (default 720)");
-  snap_cmd->add_option("--theme", snap.look.theme, "light (default) or print");
-  snap_cmd->add_option("--panels", snap.look.panels, "comma-separated panels: distance,error,speed_error,force,healthy");
+  using namespace hstsim::render;
+  const std::string sides = std::to_string(kMinImageSide) + ".." + std::to_string(kMaxImageSide);
+  std::string panels;
+  for (const char* p : kTrackPanels.names) panels += (panels.empty() ? "" : ",") + std::string(p);
+  snap_cmd->add_option("--width", snap.look.width, "image width in pixels, " + sides + " (default 1280)");
+  snap_cmd->add_option("--height", snap.look.height, "image height in pixels, " + sides + " (default 720)");
+  std::string themes = kThemes.alternatives();  // the first is the default
+  themes.insert(std::string(kThemes.names[0]).size(), " (default)");
+  snap_cmd->add_option("--theme", snap.look.theme, themes);
+  snap_cmd->add_option("--panels", snap.look.panels, "comma-separated panels: " + panels);
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
   snap_cmd->add_option("--compare", snap.compare,
@@ -139,7 +147,7 @@ CLI::App* add_batch(CLI::App& app, BatchOptions& batch) {
       ->delimiter(',')
       ->check(CLI::IsMember({"csv", "mat"}));
   batch_cmd->add_option("--mat-version", batch.mat_version, "results.mat version: 5, or 7.3 (HDF5) where matio has it")
-      ->check(CLI::IsMember({"5", "7.3"}));
+      ->check(CLI::IsMember(hstsim::codec::kMatVersions.list()));
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));
   batch_cmd->add_option("--shard", batch.shard, "run only shard i of N (i/N, from 0): the samples with number mod N = i");
   batch_cmd->add_option("--out", batch.out, "output directory (must not hold a campaign)");

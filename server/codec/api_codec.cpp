@@ -6,6 +6,7 @@
 
 #include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
+#include "server/codec/api_vocabulary.hpp"
 #include "server/codec/comparison.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_status.hpp"
@@ -19,6 +20,9 @@ using runtime::Control;
 using runtime::RunnerCommand;
 
 namespace {
+
+/// "1..1000": a range as the refusals write it.
+std::string range_text(int lo, int hi) { return std::to_string(lo) + ".." + std::to_string(hi); }
 
 json finite_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -100,7 +104,8 @@ RunnerCommand control_from_json(const json& body) {
   if (r.has("steps")) {
     if (c.action != Control::Action::step) throw CodecError("steps", "only with action step");
     const int steps = r.integer("steps", 1);
-    if (steps < 1 || steps > 10000000) throw CodecError("steps", "must be within 1..10000000");
+    if (steps < runtime::kMinStepsPerCommand || steps > runtime::kMaxStepsPerCommand)
+      throw CodecError("steps", "must be within " + range_text(runtime::kMinStepsPerCommand, runtime::kMaxStepsPerCommand));
     c.steps = static_cast<std::uint64_t>(steps);
   }
   r.finish();
@@ -110,14 +115,16 @@ RunnerCommand control_from_json(const json& body) {
 RunnerCommand speed_from_json(const json& body) {
   ObjectReader r(body, "");
   const json* f = r.get("factor");
-  if (!f) throw CodecError("factor", "is required (1..1000 or \"max\")");
+  const std::string range = range_text(runtime::kMinSpeedFactor, runtime::kMaxSpeedFactor);
+  if (!f) throw CodecError("factor", "is required (" + range + " or \"max\")");
   runtime::Speed s;
   if (f->is_string()) {
-    if (f->get<std::string>() != "max") throw CodecError("factor", "must be a number 1..1000 or \"max\"");
+    if (f->get<std::string>() != "max") throw CodecError("factor", "must be a number " + range + " or \"max\"");
     s.max = true;
   } else {
     s.factor = as_number(*f, "factor");
-    if (!(s.factor >= 1.0 && s.factor <= 1000.0)) throw CodecError("factor", "must be within 1..1000 (or \"max\")");
+    if (!(s.factor >= runtime::kMinSpeedFactor && s.factor <= runtime::kMaxSpeedFactor))
+      throw CodecError("factor", "must be within " + range + " (or \"max\")");
   }
   r.finish();
   return s;
@@ -249,6 +256,14 @@ json gain_schema_json() {
                      {"minimum", 0},
                      {"exclusive_minimum", g.strictly_positive}});
   return {{"gains", gains}, {"switching", kSwitchingKinds.list()}};
+}
+
+json meta_json() {
+  json enums = json::object(), ranges = json::object(), kind_labels = json::object();
+  for (const ApiEnum& e : api_enums()) enums[e.name] = e.values;
+  for (const ApiRange& r : api_ranges()) ranges[r.name] = {{"minimum", r.minimum}, {"maximum", r.maximum}};
+  for (ControllerKind k : kControllerKinds.values) kind_labels[kControllerKinds.name_of(k)] = controller_kind_label(k);
+  return {{"enums", enums}, {"ranges", ranges}, {"labels", {{"controller_kind", kind_labels}}}};
 }
 
 json faults_to_json(const std::vector<runtime::FaultView>& faults) {

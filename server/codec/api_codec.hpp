@@ -68,6 +68,9 @@ nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
 /// GET /api/gains/schema: the gain table, {"gains": [{name, symbol, unit, description,
 /// scenario_field, minimum, exclusive_minimum}], "switching": [names]}.
 nlohmann::json gain_schema_json();
+/// GET /api/meta: every enumeration and range of api_vocabulary.hpp, and the controller kinds'
+/// labels: what a client builds its selects and input limits from.
+nlohmann::json meta_json();
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
 /// {"type": "event", "seq", "t", "kind", "text", "id", ...the fields of its kind}.
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);

@@ -50,9 +50,8 @@ MatVar cell_var(const char* name, const std::vector<std::string>& cells, std::si
 }  // namespace
 
 MatVersion parse_mat_version(const std::string& text, const std::string& field) {
-  if (text == "5") return MatVersion::v5;
-  if (text == "7.3") return MatVersion::v73;
-  throw CodecError(field, "must be 5 or 7.3");
+  if (const std::optional<MatVersion> v = kMatVersions.value_of(text)) return *v;
+  throw CodecError(field, "must be " + kMatVersions.alternatives());
 }
 
 bool mat_v73_available() {

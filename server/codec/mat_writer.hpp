@@ -10,11 +10,15 @@
 #include <variant>
 #include <vector>
 
+#include "engine/core/enum_table.hpp"
+
 struct _mat_t;
 
 namespace hstsim::codec {
 
 enum class MatVersion { v5, v73 };
+
+inline constexpr EnumNames<MatVersion, 2> kMatVersions{"MAT version", {"5", "7.3"}, {MatVersion::v5, MatVersion::v73}};
 
 /// "5" or "7.3"; throws CodecError naming `field` otherwise.
 MatVersion parse_mat_version(const std::string& text, const std::string& field);

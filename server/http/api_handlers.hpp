@@ -2,7 +2,8 @@
 // The REST handlers, one function per route (the table in route_table.cpp says which answers
 // what). Each file holds one group: run_handlers (health, state, control, speed),
 // scenario_handlers, fault_handlers, gain_handlers, history_handlers (trace, events),
-// snapshot_handler, meta_handlers (OpenAPI document, Prometheus metrics), session_handlers (the
+// snapshot_handler, meta_handlers (the API's enumerations and ranges, OpenAPI
+// document, Prometheus metrics), session_handlers (the
 // server's sessions).
 
 #include "server/http/api_context.hpp"
@@ -38,6 +39,7 @@ void get_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& 
 void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void delete_session(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
+void get_meta(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_openapi(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_metrics(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 

@@ -1,7 +1,9 @@
-// GET /api/openapi.json and GET /metrics (Prometheus text).
+// GET /api/meta (the enumerations and ranges), GET /api/openapi.json and GET /metrics (Prometheus
+// text).
 
 #include <optional>
 
+#include "server/codec/api_codec.hpp"
 #include "server/http/api.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/live_session.hpp"
@@ -9,6 +11,10 @@
 #include "server/http/server_metrics.hpp"
 
 namespace hstsim::http {
+
+void get_meta(const ServerContext&, const ApiCall&, const Respond& respond) {
+  respond(json_response(200, codec::meta_json()));
+}
 
 void get_openapi(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
   respond({200, "application/json", ctx.openapi, {}});

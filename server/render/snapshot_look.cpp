@@ -17,7 +17,7 @@ std::optional<int> image_side(const std::string& text) {
 
 }  // namespace
 
-const char* theme_name(Theme theme) { return theme == Theme::print ? "print" : "light"; }
+const char* theme_name(Theme theme) { return kThemes.name_of(theme); }
 
 SnapshotLook read_snapshot_look(const SnapshotLookText& text, std::vector<Error>& errors) {
   SnapshotLook look;
@@ -34,9 +34,8 @@ SnapshotLook read_snapshot_look(const SnapshotLookText& text, std::vector<Error>
     (std::string(field) == "width" ? look.render.width : look.render.height) = *v;
   }
   if (text.theme) {
-    if (*text.theme == "light") look.render.theme = Theme::light;
-    else if (*text.theme == "print") look.render.theme = Theme::print;
-    else errors.push_back({ErrorKind::invalid, "theme", "must be light or print (got \"" + *text.theme + "\")"});
+    if (const std::optional<Theme> theme = kThemes.value_of(*text.theme)) look.render.theme = *theme;
+    else errors.push_back({ErrorKind::invalid, "theme", "must be " + kThemes.alternatives() + " (got \"" + *text.theme + "\")"});
   }
   if (text.panels) {
     try {

@@ -8,11 +8,14 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/enum_table.hpp"
 #include "engine/core/error.hpp"
 #include "server/render/figure.hpp"
 #include "server/render/track_panels.hpp"
 
 namespace hstsim::render {
+
+inline constexpr EnumNames<Theme, 2> kThemes{"theme", {"light", "print"}, {Theme::light, Theme::print}};
 
 /// An image side [px], each way.
 inline constexpr int kMinImageSide = 64;

@@ -6,9 +6,16 @@
 #include <string>
 #include <vector>
 
+#include "engine/core/enum_table.hpp"
+
 namespace hstsim::render {
 
 enum class TrackPanel { distance, error, speed_error, force, healthy };
+
+inline constexpr EnumNames<TrackPanel, 5> kTrackPanels{
+    "panel",
+    {"distance", "error", "speed_error", "force", "healthy"},
+    {TrackPanel::distance, TrackPanel::error, TrackPanel::speed_error, TrackPanel::force, TrackPanel::healthy}};
 
 /// "distance", "error", "speed_error", "force", "healthy".
 const char* track_panel_name(TrackPanel panel);

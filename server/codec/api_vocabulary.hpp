@@ -1,0 +1,55 @@
+#pragma once
+// The API's enumerations and ranges, each under the name the OpenAPI document marks it by
+// ("x-hstsim-enum": NAME, "x-hstsim-range": NAME) and GET /api/meta answers it by: the one list
+// that the document, the server's answers and the dashboard's selects and limits all read. Each
+// entry points at the table that owns it; none spells a value. Header-only, so that the
+// build-time OpenAPI generator reads it without linking the codec.
+
+#include <string>
+#include <vector>
+
+#include "engine/core/enum_names.hpp"
+#include "engine/runtime/runner_command.hpp"
+#include "server/codec/mat_writer.hpp"
+#include "server/render/snapshot_look.hpp"
+#include "server/render/track_panels.hpp"
+
+namespace hstsim::codec {
+
+struct ApiEnum {
+  const char* name;
+  std::vector<std::string> values;
+};
+
+/// A closed range of whole numbers: what a field accepts.
+struct ApiRange {
+  const char* name;
+  long long minimum;
+  long long maximum;
+};
+
+inline std::vector<ApiEnum> api_enums() {
+  return {{"controller_kind", kControllerKinds.list()}, {"switching_kind", kSwitchingKinds.list()},
+          {"sampling", kSamplingKinds.list()},          {"anti_windup", kAntiWindupKinds.list()},
+          {"theme", render::kThemes.list()},            {"panel", render::kTrackPanels.list()},
+          {"mat_version", kMatVersions.list()}};
+}
+
+inline std::vector<ApiRange> api_ranges() {
+  return {{"speed_factor", runtime::kMinSpeedFactor, runtime::kMaxSpeedFactor},
+          {"steps", runtime::kMinStepsPerCommand, runtime::kMaxStepsPerCommand},
+          {"image_side", render::kMinImageSide, render::kMaxImageSide}};
+}
+
+/// How a person is shown a controller kind (the dashboard's select): the kind's name and what
+/// it is. A switch, so that a new kind without a label does not compile warning-free.
+inline const char* controller_kind_label(ControllerKind kind) {
+  switch (kind) {
+    case ControllerKind::adaptive: return "adaptive (Theorems 1-5)";
+    case ControllerKind::fixed_gain: return "fixed_gain baseline";
+    case ControllerKind::pid: return "pid baseline";
+  }
+  return "";
+}
+
+}  // namespace hstsim::codec
