@@ -1,6 +1,6 @@
 // Each enumeration and range of the API has one source, its C++ table: GET /api/meta answers the
 // tables, the OpenAPI document's enumerations and bounds are filled from them (the hand-written
-// document holds none of their values).
+// document holds none of their values), and the dashboard's page hard-codes none of them.
 
 #include <gtest/gtest.h>
 
@@ -134,6 +134,21 @@ TEST(ApiVocabulary, TheServedDocumentsEnumsAndBoundsAreTheTables) {
     EXPECT_EQ(meta["ranges"]["properties"][name]["properties"]["minimum"]["const"], r["minimum"]) << name;
     EXPECT_EQ(meta["ranges"]["properties"][name]["properties"]["maximum"]["const"], r["maximum"]) << name;
   }
+}
+
+TEST(ApiVocabulary, ThePageHardCodesNoneOfThem) {
+  const std::string page = source_file("web/index.html");
+  for (const codec::ApiEnum& e : codec::api_enums())
+    for (const std::string& v : e.values)
+      EXPECT_EQ(page.find("value=\"" + v + "\""), std::string::npos) << e.name << " " << v << ": the page builds it from /api/meta";
+  // The selects and limits /api/meta fills: empty in the page.
+  EXPECT_NE(page.find("<select id=\"controller-kind\"></select>"), std::string::npos);
+  EXPECT_NE(page.find("<select id=\"speed\"></select>"), std::string::npos);
+  const std::size_t steps = page.find("id=\"step-count\"");
+  ASSERT_NE(steps, std::string::npos);
+  const std::string input = page.substr(steps, page.find('>', steps) - steps);
+  EXPECT_EQ(input.find("min="), std::string::npos) << input;
+  EXPECT_EQ(input.find("max="), std::string::npos) << input;
 }
 
 class ApiMeta : public ServerFixture {};

@@ -37,3 +37,9 @@ set_tests_properties(dashboard_compare_runs PROPERTIES TIMEOUT 30 LABELS web)
 add_test(NAME dashboard_session
   COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/session.test.mjs ${PROJECT_SOURCE_DIR}/web)
 set_tests_properties(dashboard_session PROPERTIES TIMEOUT 30 LABELS web)
+
+# web/js/meta.js alone in Node: the selects' choices, the inputs' limits and the snapshot's query
+# built from GET /api/meta, as the generated OpenAPI document pins that answer.
+add_test(NAME dashboard_meta
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/meta.test.mjs ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/server/openapi.json)
+set_tests_properties(dashboard_meta PROPERTIES TIMEOUT 30 LABELS web)

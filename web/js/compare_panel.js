@@ -19,13 +19,33 @@ const METRICS = [
  * the user ticks something, it follows the session's comparison.
  */
 export function setupComparePicker() {
-  const boxes = () => [...document.querySelectorAll('#compare-picker input[type=checkbox]')];
+  const picker = $('compare-picker');
+  const boxes = () => [...picker.querySelectorAll('input[type=checkbox]')];
   let touched = false;
-  $('compare-picker').addEventListener('change', () => { touched = true; });
+  let followed = null; // the runs last followed, ticked again once the kinds are listed
+  picker.addEventListener('change', () => { touched = true; });
   return {
+    /** A checkbox per controller kind (GET /api/meta), in its order; what was ticked stays. */
+    setKinds(kinds) {
+      const ticked = new Set(this.ticked());
+      for (const label of picker.querySelectorAll('label.check')) label.remove();
+      for (const k of kinds) {
+        const label = document.createElement('label');
+        label.className = 'check';
+        const box = document.createElement('input');
+        box.type = 'checkbox';
+        box.value = k;
+        box.checked = ticked.has(k);
+        label.append(box, ` ${k}`);
+        picker.append(label);
+      }
+      if (!touched && followed) this.follow(followed);
+    },
+    /** The kinds ticked, in the order listed. */
+    ticked() { return boxes().filter((b) => b.checked).map((b) => b.value); },
     /** The compare list to send, or null for a plain run. */
     picked() {
-      const kinds = boxes().filter((b) => b.checked).map((b) => b.value);
+      const kinds = this.ticked();
       return kinds.length >= 2 ? kinds : null;
     },
     /** The list was sent: from now on the picker follows the session again. */
@@ -35,6 +55,7 @@ export function setupComparePicker() {
      * run (one run) ticks nothing, as the next plain load is picked with nothing ticked.
      */
     follow(runs) {
+      followed = runs;
       if (touched) return;
       const list = runs || [];
       const kinds = new Set(list.length > 1 ? list.map((r) => r.controller) : []);

@@ -14,6 +14,7 @@ import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, set
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
+import { controllerKindChoices, speedChoices, stepLimits } from './meta.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
 const $ = (id) => document.getElementById(id);
@@ -48,6 +49,7 @@ const app = {
   visibleRange: () => [board.t0, board.t1],
   refreshFaults: () => debounce('faults', 100, refreshFaults),
   refreshGains: () => debounce('gains', 100, refreshGains),
+  vocabulary: () => vocabulary || loadVocabulary(), // GET /api/meta
 };
 globalThis.hstsim = app; // for the console and the end-to-end tests
 
@@ -367,6 +369,32 @@ async function refreshGainSchema() {
   } catch { /* retried with the next hello */ }
 }
 
+// The server's enumerations and ranges (GET /api/meta): what the selects offer and the inputs
+// allow, asked again with each hello as the gain schema is (the server may have changed).
+let vocabulary = null; // the promise of the last answer; null after a failure
+function loadVocabulary() {
+  const p = getJson('api/meta');
+  vocabulary = p;
+  p.catch(() => { if (vocabulary === p) vocabulary = null; });
+  return p;
+}
+
+function showVocabulary(meta) {
+  const speed = $('speed');
+  const sv = app.state.speed === 'max' ? 'max' : String(app.state.speed);
+  speed.replaceChildren(...speedChoices(meta.ranges.speed_factor).map((c) => new Option(c.label, c.value)));
+  if ([...speed.options].some((o) => o.value === sv)) speed.value = sv;
+  scenarioPanel.setKinds(controllerKindChoices(meta));
+  app.comparePicker.setKinds(meta.enums.controller_kind);
+  Object.assign($('step-count'), stepLimits(meta));
+}
+
+async function refreshVocabulary() {
+  try {
+    showVocabulary(await loadVocabulary());
+  } catch { /* retried with the next hello */ }
+}
+
 /** The full state (hello, GET /api/state): session, faults, gains, status, then the scenario. */
 function applyFullState(s, fromRest = false) {
   if (fromRest) {
@@ -534,6 +562,7 @@ conn.addEventListener('message', (ev) => {
       compare.hello(msg.state);
       liveBeforeHistory = [];
       refreshGainSchema();
+      refreshVocabulary();
       applyFullState(msg.state);
       refreshLine();
       refreshEvents();

@@ -4,6 +4,7 @@
 
 import { ApiError, getBlob, getJson } from './api.js';
 import { faultText, num, parseNumber } from './format.js';
+import { snapshotQuery } from './meta.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -76,6 +77,7 @@ export function setupScenarioPanel(app) {
 
   // The user's pick stands until it is applied; till then the server's value does not overwrite it.
   let kindPicked = false;
+  let serverKind = ''; // the session's controller, shown once the kinds are listed
   kind.addEventListener('change', () => { kindPicked = true; });
   const describe = () => {
     const p = presets.find((x) => x.name === preset.value);
@@ -151,7 +153,14 @@ export function setupScenarioPanel(app) {
       }
     },
     setController(k) {
+      if (k) serverKind = k;
       if (k && !kindPicked) kind.value = k;
+    },
+    /** The kinds to offer ({value, label}, from GET /api/meta); the pick or the session's stays. */
+    setKinds(choices) {
+      const keep = kindPicked ? kind.value : serverKind || kind.value;
+      kind.replaceChildren(...choices.map((c) => new Option(c.label, c.value)));
+      if (choices.some((c) => c.value === keep)) kind.value = keep;
     },
   };
 }
@@ -482,7 +491,14 @@ export function setupSnapshot(app) {
     showMessage(err, null);
     btn.disabled = true;
     const [t0, t1] = app.visibleRange();
-    const q = new URLSearchParams({ width: '1280', height: '720', theme: 'light', panels: 'distance,error,speed_error,force,healthy' });
+    let q;
+    try {
+      q = new URLSearchParams(snapshotQuery(await app.vocabulary()));
+    } catch (e) {
+      showMessage(err, e);
+      btn.disabled = false;
+      return;
+    }
     if (t1 > t0 + 1e-6) {
       q.set('from', String(t0));
       q.set('to', String(t1));

@@ -1,0 +1,56 @@
+#!/usr/bin/env node
+// web/js/meta.js without a browser: the choices and limits the page builds from GET /api/meta.
+// The answer is the one the served OpenAPI document pins (components.schemas.Meta, whose members
+// the generator writes from the C++ tables), so these run on the tables as built.
+//
+//   node tests/web/meta.test.mjs [WEB_DIR] [OPENAPI_JSON]
+
+import assert from 'node:assert/strict';
+import fs from 'node:fs';
+import path from 'node:path';
+import { test } from 'node:test';
+import { fileURLToPath, pathToFileURL } from 'node:url';
+
+const here = path.dirname(fileURLToPath(import.meta.url));
+const webDir = process.argv[2] || process.env.HSTSIM_WEB_DIR || path.resolve(here, '../../web');
+const openapi = process.argv[3] || path.resolve(here, '../../build/release/server/openapi.json');
+const m = await import(pathToFileURL(path.join(webDir, 'js/meta.js')).href);
+
+/** GET /api/meta as the document pins it: each member's const. */
+function metaOf(doc) {
+  const schema = doc.components.schemas.Meta.properties;
+  const consts = (props) => Object.fromEntries(Object.entries(props).map(([k, v]) => [k, v.const]));
+  const ranges = Object.fromEntries(Object.entries(schema.ranges.properties)
+    .map(([k, v]) => [k, { minimum: v.properties.minimum.const, maximum: v.properties.maximum.const }]));
+  return { enums: consts(schema.enums.properties), ranges, labels: { controller_kind: {} } };
+}
+const meta = metaOf(JSON.parse(fs.readFileSync(openapi, 'utf8')));
+
+test('the speeds offered are 1, 2, 5 per decade within the range, then max', () => {
+  const speeds = m.speedChoices(meta.ranges.speed_factor).map((c) => c.value);
+  assert.deepEqual(speeds, ['1', '2', '5', '10', '20', '50', '100', '200', '500', '1000', 'max']);
+  assert.deepEqual(m.speedChoices(meta.ranges.speed_factor)[3], { value: '10', label: '10x' });
+  // Another range, another list: nothing but the range decides.
+  assert.deepEqual(m.speedChoices({ minimum: 2, maximum: 20 }).map((c) => c.value), ['2', '5', '10', '20', 'max']);
+});
+
+test('the controller kinds are the table\'s, labelled where the server labels them', () => {
+  const labelled = { ...meta, labels: { controller_kind: { [meta.enums.controller_kind[0]]: 'the first kind' } } };
+  const choices = m.controllerKindChoices(labelled);
+  assert.deepEqual(choices.map((c) => c.value), meta.enums.controller_kind);
+  assert.equal(choices[0].label, 'the first kind');
+  assert.equal(choices[1].label, meta.enums.controller_kind[1], 'no label: the name');
+});
+
+test('the step count input is limited to the server\'s range', () => {
+  assert.deepEqual(m.stepLimits(meta), { min: String(meta.ranges.steps.minimum), max: String(meta.ranges.steps.maximum) });
+});
+
+test('the snapshot asks for the default theme and every panel, at a size the server allows', () => {
+  const q = m.snapshotQuery(meta);
+  assert.equal(q.theme, meta.enums.theme[0]);
+  assert.equal(q.panels, meta.enums.panel.join(','));
+  assert.deepEqual([q.width, q.height], ['1280', '720']);
+  const small = m.snapshotQuery({ ...meta, ranges: { ...meta.ranges, image_side: { minimum: 800, maximum: 1000 } } });
+  assert.deepEqual([small.width, small.height], ['1000', '800']);
+});

@@ -1,0 +1,39 @@
+// What the page offers, from the server's GET /api/meta (its enumerations and ranges, each from
+// the one C++ table the server checks with): the choices of the selects, the limits of the inputs
+// and the snapshot's query. Plain data and functions, no DOM: main.js and panels.js put them on
+// screen, tests/web/meta.test.mjs runs them under node --test.
+
+/** The speed factors offered: 1, 2, 5 times each power of ten within the range, then "max". */
+export function speedChoices(range) {
+  const out = [];
+  for (let decade = 1; decade <= range.maximum; decade *= 10) {
+    for (const m of [1, 2, 5]) {
+      const f = m * decade;
+      if (f >= range.minimum && f <= range.maximum) out.push({ value: String(f), label: `${f}x` });
+    }
+  }
+  out.push({ value: 'max', label: 'max' });
+  return out;
+}
+
+/** The controller kinds as the select shows them: each kind's name and its label. */
+export function controllerKindChoices(meta) {
+  const labels = meta.labels?.controller_kind || {};
+  return meta.enums.controller_kind.map((k) => ({ value: k, label: labels[k] || k }));
+}
+
+/** The step count input's limits. */
+export function stepLimits(meta) {
+  const r = meta.ranges.steps;
+  return { min: String(r.minimum), max: String(r.maximum) };
+}
+
+/**
+ * The snapshot the page asks for: 1280 x 720 (within the server's image sides), the first theme
+ * (the default) and every panel in the table's order.
+ */
+export function snapshotQuery(meta) {
+  const side = meta.ranges.image_side;
+  const clamp = (v) => String(Math.min(side.maximum, Math.max(side.minimum, v)));
+  return { width: clamp(1280), height: clamp(720), theme: meta.enums.theme[0], panels: meta.enums.panel.join(',') };
+}
