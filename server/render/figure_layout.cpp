@@ -190,123 +190,147 @@ void scale_profile(const LineProfile& lp, FigureLayout& L, FontAtlas& fonts) {
   L.km_ticks = fit_ticks(L.km0, L.km1, L.profile.width(), L, fonts);
 }
 
-}  // namespace
+/// A base size [px at 1280 x 720] at the figure's scale.
+int scaled(double base, double scale) { return static_cast<int>(std::lround(base * scale)); }
 
-FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& fonts) {
-  validate(f, o);
+/// The layout's frame: the image, the time range, a slot per panel, the fault lanes.
+FigureLayout start_layout(const Figure& f, const RenderOptions& o) {
   FigureLayout L;
   L.width = o.width;
   L.height = o.height;
   L.t0 = f.t0;
   L.t1 = f.t1;
-  const int n = static_cast<int>(f.panels.size());
-  L.panels.resize(static_cast<std::size_t>(n));
+  L.panels.resize(f.panels.size());
   L.fault_lanes = assign_lanes(f, L.lane);
-  const bool modes = has_modes(f);
+  return L;
+}
 
-  // Text scales with the square root of the size: a 4K image gets larger text, not four times.
+/// The text and stroke sizes. Text scales with the square root of the size: a 4K image gets
+/// larger text, not four times.
+void size_text(FigureLayout& L, const RenderOptions& o) {
   const double s = std::clamp(std::sqrt(std::min(o.width / 1280.0, o.height / 720.0)), 0.75, 2.0);
   L.scale = s;
-  auto px = [&](double base) { return static_cast<int>(std::lround(base * s)); };
-  L.tick_px = px(12);
-  L.label_px = px(13);
-  L.title_px = px(15);
-  L.small_px = px(11);
-  L.pad = px(10);
-  L.gap = px(4);
-  L.tick_len = px(5);
+  L.tick_px = scaled(12, s);
+  L.label_px = scaled(13, s);
+  L.title_px = scaled(15, s);
+  L.small_px = scaled(11, s);
+  L.pad = scaled(10, s);
+  L.gap = scaled(4, s);
+  L.tick_len = scaled(5, s);
   L.line_width = static_cast<float>(1.5 * s);
+}
 
-  const FontMetrics tick_m = fonts.metrics(FontFace::regular, L.tick_px);
-  const FontMetrics label_m = fonts.metrics(FontFace::regular, L.label_px);
-  const FontMetrics title_m = fonts.metrics(FontFace::bold, L.title_px);
-  const FontMetrics small_m = fonts.metrics(FontFace::regular, L.small_px);
+/// The line metrics of the four text sizes.
+struct TextRows {
+  FontMetrics tick, label, title, small;
+};
 
-  // Vertical: title, strips, then the panels (header row + plot each), then the time axis.
-  auto vertical = [&](bool compact) {
-    L.compact = compact;
-    const int pad = compact ? 2 : L.pad;
-    int y = pad;
-    L.title = {};
-    if (!compact && !f.title.empty()) {
-      L.title = {0, y, o.width, y + title_m.line_height};
-      y = L.title.y1 + L.gap;
-    }
-    L.legend = {};
-    if (!compact && !f.legend.empty()) {
-      L.legend = {0, y, 0, y + label_m.line_height};
-      y = L.legend.y1 + L.gap;
-    }
-    const int strip_row = compact ? 3 : small_m.line_height + 2;
-    L.mode_strip = {};
-    L.fault_strip = {};
-    if (modes) {
-      L.mode_strip = {0, y, 0, y + strip_row};
-      y = L.mode_strip.y1 + (compact ? 1 : 2);
-    }
-    if (L.fault_lanes > 0) {
-      L.fault_strip = {0, y, 0, y + L.fault_lanes * strip_row};
-      y = L.fault_strip.y1 + (compact ? 1 : 2);
-    }
-    if (modes || L.fault_lanes > 0) y += compact ? 1 : L.gap;
-    const int header = compact ? 0 : label_m.line_height + L.gap;
-    const int panel_gap = compact ? 2 : px(12);
-    const int bottom = compact ? pad : L.tick_len + L.gap + tick_m.line_height + L.gap + label_m.line_height + pad;
-    // The profile strip under the time axis: a legend row, the strip, its own km axis.
-    const int strip_h = !f.profile ? 0
-                        : compact  ? std::max(6, o.height / 10)
-                                   : std::clamp(static_cast<int>(std::lround(0.12 * o.height)), px(36), px(120));
-    const int profile_block = !f.profile ? 0
-                              : compact  ? 2 + strip_h
-                                         : 2 * L.gap + header + strip_h + L.tick_len + L.gap + tick_m.line_height + L.gap +
-                                              label_m.line_height;
-    const int avail = o.height - y - bottom - profile_block - n * header - (n - 1) * panel_gap;
-    const int each = avail / n;
-    int extra = avail - each * n;
-    for (int p = 0; p < n; ++p) {
-      PanelLayout& pl = L.panels[static_cast<std::size_t>(p)];
-      pl.header = compact ? PixelRect{0, y, 0, y} : PixelRect{0, y, 0, y + header};
-      y += header;
-      const int h = each + (extra-- > 0 ? 1 : 0);
-      pl.plot = {0, y, 0, y + h};
-      y += h + panel_gap;
-    }
-    L.x_labels_baseline = L.panels.back().plot.y1 + 1 + L.tick_len + L.gap + tick_m.ascent;
-    L.x_title_baseline = L.x_labels_baseline + tick_m.descent + L.gap + label_m.ascent;
-    L.profile = L.profile_header = {};
-    if (f.profile) {
-      int py = compact ? L.panels.back().plot.y1 + 2 : L.x_title_baseline + label_m.descent + 2 * L.gap;
-      if (!compact) {
-        L.profile_header = {0, py, 0, py + header};
-        py += header;
-      }
-      L.profile = {0, py, 0, py + strip_h};
-      L.km_labels_baseline = L.profile.y1 + 1 + L.tick_len + L.gap + tick_m.ascent;
-      L.km_title_baseline = L.km_labels_baseline + tick_m.descent + L.gap + label_m.ascent;
-    }
-    return each;
-  };
-  int plot_h = vertical(false);
-  if (o.width < 320 || plot_h < std::max(24, 2 * tick_m.line_height)) plot_h = vertical(true);
-  if (plot_h < 2)
-    throw RenderError("cannot render the figure: " + std::to_string(o.height) + " px is too short for " +
-                      std::to_string(n) + " panels");
+TextRows text_rows(const FigureLayout& L, FontAtlas& fonts) {
+  return {fonts.metrics(FontFace::regular, L.tick_px), fonts.metrics(FontFace::regular, L.label_px),
+          fonts.metrics(FontFace::bold, L.title_px), fonts.metrics(FontFace::regular, L.small_px)};
+}
 
-  // The y ranges, whose tick labels decide the left margin.
-  int label_w = 0;
+/// Vertical: title, strips, then the panels (header row + plot each), then the time axis and the
+/// profile strip. Returns the height of each panel's plot (the last ones may be 1 px taller).
+int place_rows(const Figure& f, const RenderOptions& o, FigureLayout& L, const TextRows& m, bool modes, bool compact) {
+  const int n = static_cast<int>(f.panels.size());
+  L.compact = compact;
+  const int pad = compact ? 2 : L.pad;
+  int y = pad;
+  L.title = {};
+  if (!compact && !f.title.empty()) {
+    L.title = {0, y, o.width, y + m.title.line_height};
+    y = L.title.y1 + L.gap;
+  }
+  L.legend = {};
+  if (!compact && !f.legend.empty()) {
+    L.legend = {0, y, 0, y + m.label.line_height};
+    y = L.legend.y1 + L.gap;
+  }
+  const int strip_row = compact ? 3 : m.small.line_height + 2;
+  L.mode_strip = {};
+  L.fault_strip = {};
+  if (modes) {
+    L.mode_strip = {0, y, 0, y + strip_row};
+    y = L.mode_strip.y1 + (compact ? 1 : 2);
+  }
+  if (L.fault_lanes > 0) {
+    L.fault_strip = {0, y, 0, y + L.fault_lanes * strip_row};
+    y = L.fault_strip.y1 + (compact ? 1 : 2);
+  }
+  if (modes || L.fault_lanes > 0) y += compact ? 1 : L.gap;
+  const int header = compact ? 0 : m.label.line_height + L.gap;
+  const int panel_gap = compact ? 2 : scaled(12, L.scale);
+  const int bottom = compact ? pad : L.tick_len + L.gap + m.tick.line_height + L.gap + m.label.line_height + pad;
+  // The profile strip under the time axis: a legend row, the strip, its own km axis.
+  const int strip_h = !f.profile ? 0
+                      : compact  ? std::max(6, o.height / 10)
+                                 : std::clamp(static_cast<int>(std::lround(0.12 * o.height)), scaled(36, L.scale), scaled(120, L.scale));
+  const int profile_block = !f.profile ? 0
+                            : compact  ? 2 + strip_h
+                                       : 2 * L.gap + header + strip_h + L.tick_len + L.gap + m.tick.line_height + L.gap +
+                                            m.label.line_height;
+  const int avail = o.height - y - bottom - profile_block - n * header - (n - 1) * panel_gap;
+  const int each = avail / n;
+  int extra = avail - each * n;
   for (int p = 0; p < n; ++p) {
     PanelLayout& pl = L.panels[static_cast<std::size_t>(p)];
-    const double target = std::max(2.0, pl.plot.height() / (38.0 * s));
-    scale_panel(f.panels[static_cast<std::size_t>(p)], pl, f.t0, f.t1, target);
+    pl.header = compact ? PixelRect{0, y, 0, y} : PixelRect{0, y, 0, y + header};
+    y += header;
+    const int h = each + (extra-- > 0 ? 1 : 0);
+    pl.plot = {0, y, 0, y + h};
+    y += h + panel_gap;
+  }
+  L.x_labels_baseline = L.panels.back().plot.y1 + 1 + L.tick_len + L.gap + m.tick.ascent;
+  L.x_title_baseline = L.x_labels_baseline + m.tick.descent + L.gap + m.label.ascent;
+  L.profile = L.profile_header = {};
+  if (f.profile) {
+    int py = compact ? L.panels.back().plot.y1 + 2 : L.x_title_baseline + m.label.descent + 2 * L.gap;
+    if (!compact) {
+      L.profile_header = {0, py, 0, py + header};
+      py += header;
+    }
+    L.profile = {0, py, 0, py + strip_h};
+    L.km_labels_baseline = L.profile.y1 + 1 + L.tick_len + L.gap + m.tick.ascent;
+    L.km_title_baseline = L.km_labels_baseline + m.tick.descent + L.gap + m.label.ascent;
+  }
+  return each;
+}
+
+/// The rows at full size, else compact (no text) when the image is narrow or the plots would be
+/// too low for their tick labels; throws when even compact plots would not fit.
+void fit_rows(const Figure& f, const RenderOptions& o, FigureLayout& L, const TextRows& m, bool modes) {
+  int plot_h = place_rows(f, o, L, m, modes, false);
+  if (o.width < 320 || plot_h < std::max(24, 2 * m.tick.line_height)) plot_h = place_rows(f, o, L, m, modes, true);
+  if (plot_h < 2)
+    throw RenderError("cannot render the figure: " + std::to_string(o.height) + " px is too short for " +
+                      std::to_string(f.panels.size()) + " panels");
+}
+
+/// The y ranges and ticks of every panel, and the widest y tick label (0 for a compact figure):
+/// the labels decide the left margin.
+int scale_panels(const Figure& f, FigureLayout& L, FontAtlas& fonts) {
+  int label_w = 0;
+  for (std::size_t p = 0; p < f.panels.size(); ++p) {
+    PanelLayout& pl = L.panels[p];
+    const double target = std::max(2.0, pl.plot.height() / (38.0 * L.scale));
+    scale_panel(f.panels[p], pl, f.t0, f.t1, target);
     if (!L.compact) label_w = std::max(label_w, widest(fonts, L.tick_px, pl.y_ticks.labels));
   }
+  return label_w;
+}
+
+/// Horizontal: the left margin holds the y title and tick labels (and the strips' names), the
+/// right one a little room; every row spans the plot columns between. Throws when too narrow.
+void place_columns(const Figure& f, const RenderOptions& o, FigureLayout& L, FontAtlas& fonts, const TextRows& m,
+                   bool modes, int label_w) {
   int x0 = 2, x1 = o.width - 2;
   if (!L.compact) {
     if (modes) label_w = std::max(label_w, fonts.text_width(FontFace::regular, L.small_px, "mode"));
     if (L.fault_lanes > 0) label_w = std::max(label_w, fonts.text_width(FontFace::regular, L.small_px, "fault"));
     L.y_title_x = L.pad;
-    x0 = L.pad + label_m.line_height + L.gap + label_w + L.gap + L.tick_len + 1;
-    x1 = o.width - px(22);
+    x0 = L.pad + m.label.line_height + L.gap + label_w + L.gap + L.tick_len + 1;
+    x1 = o.width - scaled(22, L.scale);
   }
   if (x1 - x0 < 16)
     throw RenderError("cannot render the figure: " + std::to_string(o.width) + " px is too narrow for the axis labels");
@@ -325,8 +349,19 @@ FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& f
   L.mode_strip.x1 = L.fault_strip.x1 = x1;
   if (L.mode_strip.height() == 0) L.mode_strip = {};
   if (L.fault_strip.height() == 0) L.fault_strip = {};
+}
 
-  L.x_ticks = fit_ticks(f.t0, f.t1, x1 - x0, L, fonts);
+}  // namespace
+
+FigureLayout layout_figure(const Figure& f, const RenderOptions& o, FontAtlas& fonts) {
+  validate(f, o);
+  FigureLayout L = start_layout(f, o);
+  size_text(L, o);
+  const TextRows rows = text_rows(L, fonts);
+  const bool modes = has_modes(f);
+  fit_rows(f, o, L, rows, modes);
+  place_columns(f, o, L, fonts, rows, modes, scale_panels(f, L, fonts));
+  L.x_ticks = fit_ticks(f.t0, f.t1, L.panels.front().plot.width(), L, fonts);
   return L;
 }
 
