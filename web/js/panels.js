@@ -168,22 +168,86 @@ export function setupScenarioPanel(app) {
 // ----------------------------------------------------------------------------------------------
 // Faults.
 
+/** Shows the fields of the picked kind (and of the unparameterizable term when ticked). */
+function syncFaultFields(form, { kind, unparam, when, at }) {
+  for (const row of form.querySelectorAll('.kind-field')) row.hidden = !row.dataset.kinds.split(' ').includes(kind.value);
+  for (const row of form.querySelectorAll('.unparam-field')) row.hidden = !unparam.checked;
+  at.disabled = when.value !== 'at';
+}
+
+/** The request body from the form, or throws ApiError for input that is not a number. */
+function faultBody({ kind, unparam, when }) {
+  const number = (id, field) => {
+    const v = parseNumber($(id).value);
+    if (Number.isNaN(v)) throw new ApiError('not a number', field);
+    return v;
+  };
+  const b = { motor: number('fault-motor', 'motor') };
+  switch (kind.value) {
+    case 'total': b.force = [{ const: 0 }]; break;
+    case 'stuck': b.force = [{ const: number('fault-force', 'force') }]; break;
+    case 'periodic':
+      b.force = [{ sine: { amp: number('fault-amp', 'force'), omega: number('fault-omega', 'force'), phase: number('fault-phase', 'force') } }];
+      break;
+    case 'timevarying': {
+      // The paper's basis (67): A (1 + sin(0.05 t - 30)).
+      const A = number('fault-A', 'force');
+      b.force = [{ const: A }, { sine: { amp: A, omega: 0.05, phase: -30 } }];
+      break;
+    }
+    case 'effectiveness': b.effectiveness = number('fault-eff', 'effectiveness'); break;
+    case 'lock_in_place': b.lock_in_place = true; break;
+    default: break;
+  }
+  if (unparam.checked) {
+    b.unparam = [{ sine: { amp: number('fault-unparam-amp', 'unparam'), omega: number('fault-unparam-omega', 'unparam'), phase: 0 } }];
+    b.unparam_bound = number('fault-unparam-bound', 'unparam');
+  }
+  if (when.value === 'at') b.at = number('fault-at', 'at');
+  if ($('fault-until').value.trim() !== '') b.until = number('fault-until', 'until');
+  return b;
+}
+
+/** One row of the fault list: id, motor, what, from–to, and Repair while it is active or pending. */
+function faultRow(f) {
+  const tr = document.createElement('tr');
+  tr.dataset.faultId = f.id;
+  const state = f.active ? 'active' : f.pending ? 'pending' : f.cancelled ? 'cancelled' : 'over';
+  tr.className = state;
+  const cells = [f.id, f.motor, faultText(f), `${num(f.from)}–${f.to === null ? 'end' : num(f.to)}`];
+  for (const c of cells) {
+    const td = document.createElement('td');
+    td.textContent = String(c);
+    tr.append(td);
+  }
+  tr.children[2].title = state;
+  const td = document.createElement('td');
+  if (f.active || f.pending) {
+    const b = document.createElement('button');
+    b.type = 'button';
+    b.className = 'small';
+    b.dataset.repair = f.id;
+    b.textContent = 'Repair';
+    b.title = `repair fault ${f.id} (${state})`;
+    td.append(b);
+  } else {
+    td.textContent = state;
+    td.className = 'muted small';
+  }
+  tr.append(td);
+  return tr;
+}
+
 export function setupFaultPanel(app) {
   const form = $('fault-form');
-  const kind = $('fault-kind');
-  const when = $('fault-when');
-  const at = $('fault-at');
-  const unparam = $('fault-unparam');
+  const fields = { kind: $('fault-kind'), when: $('fault-when'), at: $('fault-at'), unparam: $('fault-unparam') };
+  const { kind, when, at, unparam } = fields;
   const err = $('fault-error');
   const ok = $('fault-ok');
   const list = $('fault-list');
   clearErrorsOnEdit(form);
 
-  const sync = () => {
-    for (const row of form.querySelectorAll('.kind-field')) row.hidden = !row.dataset.kinds.split(' ').includes(kind.value);
-    for (const row of form.querySelectorAll('.unparam-field')) row.hidden = !unparam.checked;
-    at.disabled = when.value !== 'at';
-  };
+  const sync = () => syncFaultFields(form, fields);
   kind.addEventListener('change', sync);
   unparam.addEventListener('change', sync);
   when.addEventListener('change', () => {
@@ -192,44 +256,11 @@ export function setupFaultPanel(app) {
   });
   sync();
 
-  /** The request body from the form, or throws ApiError for input that is not a number. */
-  function body() {
-    const number = (id, field) => {
-      const v = parseNumber($(id).value);
-      if (Number.isNaN(v)) throw new ApiError('not a number', field);
-      return v;
-    };
-    const b = { motor: number('fault-motor', 'motor') };
-    switch (kind.value) {
-      case 'total': b.force = [{ const: 0 }]; break;
-      case 'stuck': b.force = [{ const: number('fault-force', 'force') }]; break;
-      case 'periodic':
-        b.force = [{ sine: { amp: number('fault-amp', 'force'), omega: number('fault-omega', 'force'), phase: number('fault-phase', 'force') } }];
-        break;
-      case 'timevarying': {
-        // The paper's basis (67): A (1 + sin(0.05 t - 30)).
-        const A = number('fault-A', 'force');
-        b.force = [{ const: A }, { sine: { amp: A, omega: 0.05, phase: -30 } }];
-        break;
-      }
-      case 'effectiveness': b.effectiveness = number('fault-eff', 'effectiveness'); break;
-      case 'lock_in_place': b.lock_in_place = true; break;
-      default: break;
-    }
-    if (unparam.checked) {
-      b.unparam = [{ sine: { amp: number('fault-unparam-amp', 'unparam'), omega: number('fault-unparam-omega', 'unparam'), phase: 0 } }];
-      b.unparam_bound = number('fault-unparam-bound', 'unparam');
-    }
-    if (when.value === 'at') b.at = number('fault-at', 'at');
-    if ($('fault-until').value.trim() !== '') b.until = number('fault-until', 'until');
-    return b;
-  }
-
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
     showFieldError(form, err, null);
     try {
-      const r = await app.cmd.command('fault', body());
+      const r = await app.cmd.command('fault', faultBody(fields));
       flash(ok, `fault ${r.fault_id ?? ''} injected`);
       app.refreshFaults();
     } catch (e) {
@@ -254,35 +285,7 @@ export function setupFaultPanel(app) {
   return {
     render(faults, motors) {
       if (motors) $('fault-motor').max = String(motors);
-      const rows = faults.map((f) => {
-        const tr = document.createElement('tr');
-        tr.dataset.faultId = f.id;
-        const state = f.active ? 'active' : f.pending ? 'pending' : f.cancelled ? 'cancelled' : 'over';
-        tr.className = state;
-        const cells = [f.id, f.motor, faultText(f), `${num(f.from)}–${f.to === null ? 'end' : num(f.to)}`];
-        for (const c of cells) {
-          const td = document.createElement('td');
-          td.textContent = String(c);
-          tr.append(td);
-        }
-        tr.children[2].title = state;
-        const td = document.createElement('td');
-        if (f.active || f.pending) {
-          const b = document.createElement('button');
-          b.type = 'button';
-          b.className = 'small';
-          b.dataset.repair = f.id;
-          b.textContent = 'Repair';
-          b.title = `repair fault ${f.id} (${state})`;
-          td.append(b);
-        } else {
-          td.textContent = state;
-          td.className = 'muted small';
-        }
-        tr.append(td);
-        return tr;
-      });
-      list.replaceChildren(...rows);
+      list.replaceChildren(...faults.map(faultRow));
     },
   };
 }
@@ -292,6 +295,72 @@ export function setupFaultPanel(app) {
 
 // The gains and their labels come from the server (GET /api/gains/schema: the one table in the
 // engine), so that the panel lists exactly what the server accepts.
+
+function formatGain(v) { return v === undefined || v === null ? '' : String(v); }
+
+/** A gain's row: its symbol, an input, the value in force and the slot for a refusal. */
+function gainRow({ name, symbol, unit, description }) {
+  const help = `${name}: ${description}${unit ? ` [${unit}]` : ''}`;
+  const row = document.createElement('div');
+  row.className = 'gain-row';
+  const l = document.createElement('label');
+  l.htmlFor = `gain-${name}`;
+  l.textContent = symbol;
+  l.title = help;
+  const input = document.createElement('input');
+  input.id = `gain-${name}`;
+  input.name = name;
+  input.type = 'text';
+  input.inputMode = 'decimal';
+  input.autocomplete = 'off';
+  input.spellcheck = false;
+  input.title = help;
+  const cur = document.createElement('span');
+  cur.className = 'current muted small';
+  cur.id = `gain-current-${name}`;
+  const e = document.createElement('span');
+  e.className = 'error field-error';
+  e.id = `gain-error-${name}`;
+  e.dataset.errorFor = name;
+  row.append(l, input, cur, e);
+  return { row, name, input, cur };
+}
+
+/** The switching row: sgn or sat. */
+function switchingRow(kinds) {
+  const row = document.createElement('div');
+  row.className = 'gain-row';
+  const l = document.createElement('label');
+  l.htmlFor = 'gain-switching';
+  l.textContent = 'switching';
+  const sel = document.createElement('select');
+  sel.id = 'gain-switching';
+  sel.name = 'switching';
+  const label = { sign: 'sgn(z₂)', sat: 'sat(z₂/ε)' };
+  for (const k of kinds) sel.append(new Option(label[k] || k, k));
+  const cur = document.createElement('span');
+  cur.className = 'current muted small';
+  cur.id = 'gain-current-switching';
+  const e = document.createElement('span');
+  e.className = 'error field-error';
+  e.dataset.errorFor = 'switching';
+  row.append(l, sel, cur, e);
+  return { row, sel };
+}
+
+/** The edited gains as a request body, or throws ApiError naming a gain that is not a number. */
+function editedGains(rows) {
+  const body = {};
+  for (const { name, input } of rows) {
+    if (!input.classList.contains('edited')) continue;
+    const v = parseNumber(input.value);
+    if (Number.isNaN(v)) throw new ApiError('not a number', name);
+    body[name] = v;
+  }
+  const sel = $('gain-switching');
+  if (sel?.classList.contains('edited')) body.switching = sel.value;
+  return body;
+}
 
 export function setupGainPanel(app) {
   const form = $('gain-form');
@@ -303,70 +372,24 @@ export function setupGainPanel(app) {
   clearErrorsOnEdit(form);
 
   const rows = [];
-  function gainRow({ name, symbol, unit, description }) {
-    const help = `${name}: ${description}${unit ? ` [${unit}]` : ''}`;
-    const row = document.createElement('div');
-    row.className = 'gain-row';
-    const l = document.createElement('label');
-    l.htmlFor = `gain-${name}`;
-    l.textContent = symbol;
-    l.title = help;
-    const input = document.createElement('input');
-    input.id = `gain-${name}`;
-    input.name = name;
-    input.type = 'text';
-    input.inputMode = 'decimal';
-    input.autocomplete = 'off';
-    input.spellcheck = false;
-    input.title = help;
-    const cur = document.createElement('span');
-    cur.className = 'current muted small';
-    cur.id = `gain-current-${name}`;
-    const e = document.createElement('span');
-    e.className = 'error field-error';
-    e.id = `gain-error-${name}`;
-    e.dataset.errorFor = name;
-    row.append(l, input, cur, e);
-    rows.push({ name, input, cur });
-    input.addEventListener('input', () => {
-      input.classList.toggle('edited', input.value.trim() !== format(current[name]));
-    });
-    return row;
-  }
-  // Switching: sgn or sat.
-  function switchingRow(kinds) {
-    const row = document.createElement('div');
-    row.className = 'gain-row';
-    const l = document.createElement('label');
-    l.htmlFor = 'gain-switching';
-    l.textContent = 'switching';
-    const sel = document.createElement('select');
-    sel.id = 'gain-switching';
-    sel.name = 'switching';
-    const label = { sign: 'sgn(z₂)', sat: 'sat(z₂/ε)' };
-    for (const k of kinds) sel.append(new Option(label[k] || k, k));
-    const cur = document.createElement('span');
-    cur.className = 'current muted small';
-    cur.id = 'gain-current-switching';
-    const e = document.createElement('span');
-    e.className = 'error field-error';
-    e.dataset.errorFor = 'switching';
-    row.append(l, sel, cur, e);
-    sel.addEventListener('change', () => sel.classList.toggle('edited', sel.value !== current.switching));
-    return row;
-  }
-
   /** (Re)builds the rows from the server's schema; a no-op when it has not changed. */
   function build(schema) {
     const key = JSON.stringify(schema);
     if (built === key) return;
     built = key;
     rows.length = 0;
-    host.replaceChildren(...schema.gains.map(gainRow), switchingRow(schema.switching || []));
+    const gains = schema.gains.map(gainRow);
+    for (const { name, input } of gains) {
+      input.addEventListener('input', () => {
+        input.classList.toggle('edited', input.value.trim() !== formatGain(current[name]));
+      });
+    }
+    rows.push(...gains);
+    const { row: switching, sel } = switchingRow(schema.switching || []);
+    sel.addEventListener('change', () => sel.classList.toggle('edited', sel.value !== current.switching));
+    host.replaceChildren(...gains.map((g) => g.row), switching);
     show(current, { keepEdits: false });
   }
-
-  function format(v) { return v === undefined || v === null ? '' : String(v); }
 
   function show(gains, { keepEdits = true } = {}) {
     current = { ...gains };
@@ -375,7 +398,7 @@ export function setupGainPanel(app) {
       const v = gains[name];
       cur.textContent = v === undefined ? '' : `= ${num(v)}`;
       if (!(keepEdits && input.classList.contains('edited'))) {
-        input.value = format(v);
+        input.value = formatGain(v);
         input.classList.remove('edited');
       }
     }
@@ -390,20 +413,14 @@ export function setupGainPanel(app) {
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
     showFieldError(form, err, null);
-    const body = {};
+    const sel = $('gain-switching');
+    let body;
     try {
-      for (const { name, input } of rows) {
-        if (!input.classList.contains('edited')) continue;
-        const v = parseNumber(input.value);
-        if (Number.isNaN(v)) throw new ApiError('not a number', name);
-        body[name] = v;
-      }
+      body = editedGains(rows);
     } catch (e) {
       showFieldError(form, err, e);
       return;
     }
-    const sel = $('gain-switching');
-    if (sel?.classList.contains('edited')) body.switching = sel.value;
     if (!Object.keys(body).length) {
       flash(ok, 'nothing changed');
       return;
