@@ -43,3 +43,9 @@ set_tests_properties(dashboard_session PROPERTIES TIMEOUT 30 LABELS web)
 add_test(NAME dashboard_meta
   COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/meta.test.mjs ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/server/openapi.json)
 set_tests_properties(dashboard_meta PROPERTIES TIMEOUT 30 LABELS web)
+
+# web/js/view_model.js alone in Node: the live window's gliding edge, the zoom, the view's label,
+# the mode bands and fault markers.
+add_test(NAME dashboard_view_model
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view_model.test.mjs ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(dashboard_view_model PROPERTIES TIMEOUT 30 LABELS web)

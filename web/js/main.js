@@ -15,6 +15,7 @@ import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { controllerKindChoices, speedChoices, stepLimits } from './meta.js';
+import { faultMarks, Glide, liveWindow, modeIntervals, viewLabel, wholeRun, zoomedRange } from './view_model.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
 const $ = (id) => document.getElementById(id);
@@ -64,12 +65,7 @@ function debounce(key, ms, fn) {
 
 const board = new PlotBoard($('plots'), {
   onSelect: (t0, t1) => setRange(t0, t1),
-  onZoom: (factor, at) => {
-    const [a, b] = [board.t0, board.t1];
-    const span = Math.max(0.05, (b - a) * factor);
-    const f = (at - a) / (b - a || 1);
-    setRange(at - f * span, at + (1 - f) * span);
-  },
+  onZoom: (factor, at) => setRange(...zoomedRange(board.t0, board.t1, factor, at)),
   onPan: (dt) => setRange(board.t0 + dt, board.t1 + dt),
   onReset: () => resetZoom(),
 });
@@ -91,21 +87,8 @@ function resetZoom() {
   updateViewLabel();
 }
 
-// Smooth scrolling: the window's right edge glides from where it is to the newest time over 1.5
-// batch intervals (so it is still moving when the next batch comes), and the plots move on every
-// frame rather than in 30 Hz jumps; the price is ~50 ms of display lag.
-const glide = { from: 0, to: 0, at: 0, interval: 33 };
-function glideTime(now) {
-  const f = Math.min(1, Math.max(0, (now - glide.at) / (1.5 * glide.interval)));
-  return glide.from + (glide.to - glide.from) * f;
-}
-function newestArrived(t, now, rewound) {
-  const shown = rewound ? t : glideTime(now);
-  if (glide.at) glide.interval = Math.min(200, Math.max(16, 0.8 * glide.interval + 0.2 * (now - glide.at)));
-  glide.from = Math.min(shown, t);
-  glide.to = t;
-  glide.at = now;
-}
+// The live window's right edge, gliding to the newest time (view_model.js).
+const glide = new Glide();
 
 // History from the server for frozen views: whole run when paused, or the zoomed range.
 const trace = { store: null, runs: new Map(), key: '', wanted: '', busy: false, failedAt: -Infinity };
@@ -168,16 +151,13 @@ function currentView(now) {
     return [v.t0, v.t1, trace.key === key ? trace.store : store];
   }
   if (app.state.running) {
-    const tR = Math.max(glideTime(now), 1e-3);
-    return [Math.max(0, tR - v.span), tR, store];
+    return [...liveWindow(glide.time(now), v.span), store];
   }
   // Paused: the whole run, as far as the server keeps it.
   const key = `w:${store.lastT}:${historyGen}`;
   wantTrace(key, null, null);
   const src = trace.key === key ? trace.store : store;
-  const t0 = Number.isFinite(src.firstT) ? Math.min(src.firstT, 0) : 0;
-  const t1 = Number.isFinite(src.lastT) ? src.lastT : 0;
-  return [t0, Math.max(t1, t0 + 1), src];
+  return [...wholeRun(src.firstT, src.lastT), src];
 }
 
 let historyGen = 0; // bumps when the stored history is replaced (reconnect, reset, new scenario)
@@ -202,12 +182,7 @@ function frame(now) {
 requestAnimationFrame(frame);
 
 function updateViewLabel() {
-  const v = app.view;
-  let text;
-  if (v.mode === 'range') text = `zoomed: ${num(v.t0, 5)}–${num(v.t1, 5)} s`;
-  else if (app.state.running) text = `live: last ${num(v.span)} s`;
-  else text = 'paused: whole run';
-  $('view-label').textContent = text;
+  $('view-label').textContent = viewLabel(app.view, app.state.running, num);
 }
 
 $('window').addEventListener('change', (e) => {
@@ -219,73 +194,12 @@ $('btn-zoom-reset').addEventListener('click', resetZoom);
 // ------------------------------------------------------------------------------------------------
 // Markers: mode intervals from the scenario, fault times from the fault list and the events.
 
-// The labels come from the server (GET /api/state "modes"): the same the snapshot draws.
-function modeIntervals() {
-  const modes = app.modes || [];
-  const end = app.meta.duration || app.scenario?.duration || 0;
-  if (modes.some((m) => m.from === null)) return positionModeIntervals(modes, end);
-  return modes.map((m, i) => ({
-    t0: m.from,
-    t1: i + 1 < modes.length ? modes[i + 1].from : end,
-    index: i,
-    label: m.label,
-  }));
-}
-
-/** The events of the run as it stands: those since the last scenario load or reset. */
-function runEvents() {
-  let first = 0;
-  app.events.forEach((e, i) => {
-    if (e.kind === 'scenario' || (e.kind === 'control' && e.action === 'reset')) first = i + 1;
-  });
-  return app.events.slice(first);
-}
-
-// Modes by position ("from": null) start when the train gets there: their stretches of time are
-// the run's, told by its mode events (one at every switch, at the crossing the engine located
-// inside its step). The run starts in the first mode; the current one reaches to the end.
-function positionModeIntervals(modes, end) {
-  const label = (i) => modes[i]?.label ?? `M${i + 1}`;
-  const out = [];
-  let current = 0;
-  let t0 = 0;
-  for (const e of runEvents()) {
-    if (e.kind !== 'mode' || !Number.isInteger(e.mode) || e.mode - 1 === current) continue;
-    if (e.t > t0) out.push({ t0, t1: e.t, index: current, label: label(current) });
-    current = e.mode - 1;
-    t0 = e.t;
-  }
-  out.push({ t0, t1: Math.max(end, t0), index: current, label: label(current) });
-  return out;
+function modeBands() {
+  return modeIntervals(app.modes || [], app.events, app.meta.duration || app.scenario?.duration || 0);
 }
 
 function updateMarkers() {
-  const marks = [];
-  const seen = new Set();
-  const add = (t, label, end) => {
-    if (!Number.isFinite(t)) return;
-    const k = `${t.toFixed(3)}|${end}`;
-    if (seen.has(k)) return;
-    seen.add(k);
-    marks.push({ t, label, end });
-  };
-  // Past fault times from this run's events (a repaired fault leaves the fault list), ...
-  for (const e of runEvents()) {
-    if (e.kind === 'fault_start') {
-      add(e.t, `motor ${e.motor} fails (#${e.fault_id})`, false);
-    } else if (e.kind === 'fault_end') {
-      add(e.t, `#${e.fault_id} ends`, true);
-    } else if (e.kind === 'fault_repaired') {
-      add(e.t, `#${e.fault_id} repaired`, true);
-    }
-  }
-  // ... and the scheduled ones from the fault list.
-  for (const f of app.faults) {
-    add(f.from, `motor ${f.motor} fails (#${f.id})`, false);
-    if (f.to !== null && f.to !== undefined) add(f.to, `#${f.id} ends`, true);
-  }
-  marks.sort((a, b) => a.t - b.t);
-  board.setMarkers(modeIntervals(), marks);
+  board.setMarkers(modeBands(), faultMarks(app.events, app.faults));
   markersGen++;
 }
 
@@ -298,7 +212,7 @@ function setText(id, text) {
 }
 
 function currentModeLabel(mode) {
-  const m = modeIntervals()[mode - 1];
+  const m = modeBands()[mode - 1];
   return m ? m.label : `mode ${mode}`;
 }
 
@@ -533,7 +447,7 @@ function applyHistory(msg, now) {
   for (const m of liveBeforeHistory || []) if (m.epoch === msg.epoch) store.appendColumns(m.runs?.[0] ?? {});
   liveBeforeHistory = null;
   historyGen++;
-  newestArrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
+  glide.arrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
 }
 
 /**
@@ -590,7 +504,7 @@ conn.addEventListener('message', (ev) => {
       const { added, rewound } = store.appendColumns(msg.runs?.[0] ?? {});
       stats.samples += added;
       if (rewound) historyGen++;
-      if (added) newestArrived(store.lastT, now, rewound);
+      if (added) glide.arrived(store.lastT, now, rewound);
       if (msg.state) {
         if (msg.state.t < app.state.t - 1e-9 || rewound) historyGen++;
         applyState(msg.state);
