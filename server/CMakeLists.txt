@@ -19,6 +19,7 @@ add_library(hstsim_codec STATIC
   codec/run_overrides.cpp
   codec/run_report.cpp
   codec/scenario_codec.cpp
+  codec/scenario_request.cpp
   codec/comparison.cpp
   codec/foxglove_codec.cpp
   codec/subprotocols.cpp

@@ -13,13 +13,10 @@
 #include "engine/runtime/headless_run.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
-#include "server/codec/comparison.hpp"
-#include "server/codec/line_codec.hpp"
-#include "server/codec/preset_library.hpp"
-#include "server/codec/run_overrides.hpp"
+#include "server/codec/json_reader.hpp"
 #include "server/codec/run_report.hpp"
 #include "server/codec/run_status.hpp"
-#include "server/codec/scenario_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_mat.hpp"
 #include "hstsim_version.hpp"
@@ -30,39 +27,18 @@ namespace {
 
 namespace fs = std::filesystem;
 
-/// What to run: one unnamed scenario, or the named runs of a comparison; with the command-line
-/// overrides, re-validated so that a bad --dt is named as such. The file is read and parsed once.
+/// What to run: one unnamed scenario, or the named runs of a comparison, with the command-line
+/// overrides. The file is read once.
 std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
+  codec::ScenarioRequest request;
   // --line alone: the line with the default scenario (the paper's train and adaptive law).
-  nlohmann::json file = o.scenario.empty() ? nlohmann::json::object() : codec::scenario_source_json(o.scenario);
-  if (o.line) {
-    LineSpec line;
-    try {
-      line = codec::load_line_file(*o.line, *o.line);
-    } catch (const codec::CodecError& e) {
-      std::vector<Error> errors;
-      for (const Error& err : e.errors()) errors.push_back({err.kind, "--line", to_string(err)});
-      throw codec::CodecError(std::move(errors));
-    }
-    codec::replace_line(file, line);
-  }
-  auto runs = codec::compared_runs_from_json(file, o.compare);
-  comparison = runs.has_value();
-  codec::refuse_controller_override(comparison, o.controller.has_value());
-  if (!runs) runs = std::vector<codec::ComparedRun>{{"", codec::scenario_from_json(file)}};
-  std::vector<Error> errors;
-  for (codec::ComparedRun& r : *runs) {
-    try {
-      codec::apply_run_overrides(r.scenario, {o.dt, o.duration, o.output_every, o.controller});
-    } catch (const codec::CodecError& e) {
-      for (Error err : e.errors()) {
-        if (!r.name.empty()) err.message += " (run " + r.name + ")";
-        errors.push_back(std::move(err));
-      }
-    }
-  }
-  if (!errors.empty()) throw codec::CodecError(std::move(errors));
-  return std::move(*runs);
+  if (!o.scenario.empty()) request.source = o.scenario;
+  request.line_file = o.line;
+  request.compare = o.compare;
+  request.overrides = {o.dt, o.duration, o.output_every, o.controller};
+  codec::LoadedScenario loaded = codec::load_scenario_request(request);
+  comparison = !loaded.compare.empty();
+  return codec::runs_of(std::move(loaded));
 }
 
 std::string time_text(double t) {

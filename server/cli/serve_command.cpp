@@ -11,10 +11,8 @@
 #include "engine/runtime/sim_runner.hpp"
 #include "engine/runtime/sim_scheduler.hpp"
 #include "server/cli/cli_options.hpp"
-#include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
-#include "server/codec/preset_library.hpp"
-#include "server/codec/scenario_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/http_server.hpp"
 #include "server/snapshot/render_service.hpp"
 
@@ -31,12 +29,10 @@ int serve_command(const ServeOptions& o) {
   runtime::LoadScenario initial;
   try {
     // A comparison (the file's compare list, or --compare) is one run per controller.
-    nlohmann::json file = codec::scenario_source_json(o.scenario);
-    if (auto runs = codec::compared_runs_from_json(file, o.compare)) {
-      initial.compare = std::move(*runs);
-      file.erase("compare");
-    }
-    initial.scenario = codec::scenario_from_json(file);
+    codec::ScenarioRequest request;
+    request.source = o.scenario;
+    request.compare = o.compare;
+    initial = codec::load_scenario_request(request);
   } catch (const codec::CodecError& e) {
     std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
                  e.path() == "scenario" ? "" : ": ", e.what());

@@ -18,10 +18,8 @@
 #include <string>
 
 #include "server/cli/cli_options.hpp"
-#include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
-#include "server/codec/preset_library.hpp"
-#include "server/codec/scenario_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/render/renderer.hpp"
 #include "server/render/track_figure.hpp"
 #include "server/snapshot/atomic_file.hpp"
@@ -71,12 +69,10 @@ Request prepare(const SnapshotOptions& o) {
   if (access(dir.c_str(), W_OK) != 0) throw BadArgument("--out", "the directory " + dir.string() + " is not writable");
 
   // The file is read once; a comparison's runs differ only in their controllers.
-  const nlohmann::json file = codec::scenario_source_json(o.scenario);
-  if (auto compared = codec::compared_runs_from_json(file, o.compare)) {
-    for (codec::ComparedRun& c : *compared) r.runs.push_back({c.name, std::move(c.scenario)});
-  } else {
-    r.runs.push_back({"", codec::scenario_from_json(file)});
-  }
+  codec::ScenarioRequest request;
+  request.source = o.scenario;
+  request.compare = o.compare;
+  r.runs = codec::runs_of(codec::load_scenario_request(request));
   const Scenario& base = r.runs.front().scenario;
   const double duration = base.duration;
   r.from = o.from.value_or(0.0);

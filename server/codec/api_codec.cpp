@@ -7,7 +7,7 @@
 #include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
 #include "server/codec/api_vocabulary.hpp"
-#include "server/codec/comparison.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_status.hpp"
 #include "server/codec/run_report.hpp"
@@ -140,15 +140,13 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
     r.finish();
     const std::string_view text = preset_text(name);
     if (text.empty()) throw CodecError("preset", "unknown preset \"" + name + "\" (" + join_names(preset_names()) + ")");
-    if (!compare) return runtime::LoadScenario{scenario_from_text(std::string(text)), {}};
     scenario = scenario_json_from_text(std::string(text));
-    scenario["compare"] = *compare;
+    if (compare) scenario["compare"] = *compare;
   }
-  if (auto runs = compared_runs_from_json(scenario, {}, lines)) {
-    scenario.erase("compare");
-    return runtime::LoadScenario{scenario_from_json(scenario, lines), std::move(*runs)};
-  }
-  return runtime::LoadScenario{scenario_from_json(scenario, lines), {}};
+  ScenarioRequest request;
+  request.source = std::move(scenario);
+  request.lines = lines;
+  return load_scenario_request(request);
 }
 
 RunnerCommand fault_from_body(const json& body) {

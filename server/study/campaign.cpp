@@ -6,8 +6,8 @@
 
 #include "server/codec/json_reader.hpp"
 #include "server/codec/mat_writer.hpp"
-#include "server/codec/run_overrides.hpp"
 #include "server/codec/scenario_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/study/results_table.hpp"
 
 namespace hstsim::study {
@@ -82,9 +82,10 @@ void Campaign::read_base() {
   // The base: the overrides applied and checked as `hstsim run` checks them.
   // Nothing else can be checked without a valid base: its errors are thrown at once.
   {
-    Scenario sc = codec::scenario_from_json(spec_.scenario);
-    codec::apply_run_overrides(sc, {spec_.dt, spec_.duration, std::nullopt, spec_.controller});
-    base_ = codec::scenario_to_json(sc);
+    codec::ScenarioRequest request;
+    request.source = spec_.scenario;
+    request.overrides = {spec_.dt, spec_.duration, std::nullopt, spec_.controller};
+    base_ = codec::scenario_to_json(codec::load_scenario_request(request).scenario);
   }
   // A comparison: every entry checked on the base now (names, fields), so that a typo is refused
   // before anything runs; thrown at once like the base's errors.
@@ -213,10 +214,13 @@ void Campaign::lay_out_design(bool undrawn, std::vector<Error>& errors) {
 }
 
 std::vector<codec::ComparedRun> Campaign::runs(const json& scenario) const {
-  if (spec_.compare.empty()) return {{codec::single_run_name(scenario), codec::scenario_from_json(scenario)}};
-  json with_list = scenario;
-  with_list["compare"] = spec_.compare;
-  return *codec::compared_runs_from_json(with_list);
+  codec::ScenarioRequest request;
+  request.source = scenario;
+  if (!spec_.compare.empty()) std::get<json>(request.source)["compare"] = spec_.compare;
+  codec::LoadedScenario loaded = codec::load_scenario_request(request);
+  // A single run is named for its controller in the results rows.
+  if (loaded.compare.empty()) return {{codec::single_run_name(scenario), std::move(loaded.scenario)}};
+  return std::move(loaded.compare);
 }
 
 std::vector<std::string> Campaign::run_names(const json& scenario) const {

@@ -1,0 +1,66 @@
+#include "server/codec/scenario_request.hpp"
+
+#include "server/codec/json_reader.hpp"
+#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_codec.hpp"
+
+namespace hstsim::codec {
+
+namespace {
+
+using nlohmann::json;
+
+/// The line file's mistakes, each under --line: the flag is what the user typed.
+LineSpec line_of_flag(const std::string& file) {
+  try {
+    return load_line_file(file, file);
+  } catch (const CodecError& e) {
+    std::vector<Error> errors;
+    for (const Error& err : e.errors()) errors.push_back({err.kind, "--line", to_string(err)});
+    throw CodecError(std::move(errors));
+  }
+}
+
+bool any(const RunOverrides& o) { return o.dt || o.duration || o.output_every || o.controller; }
+
+}  // namespace
+
+LoadedScenario load_scenario_request(const ScenarioRequest& req) {
+  json file = std::holds_alternative<std::string>(req.source) ? scenario_source_json(std::get<std::string>(req.source))
+                                                              : std::get<json>(req.source);
+  if (req.line_file) replace_line(file, line_of_flag(*req.line_file));
+
+  LoadedScenario loaded;
+  auto runs = compared_runs_from_json(file, req.compare, req.lines);
+  refuse_controller_override(runs.has_value(), req.overrides.controller.has_value());
+  if (runs) {
+    file.erase("compare");
+    loaded.compare = std::move(*runs);
+  }
+  loaded.scenario = scenario_from_json(file, req.lines);
+  if (!any(req.overrides)) return loaded;
+
+  // Every run's mistakes at once; the base is checked after them (the runs differ from it only
+  // in their controllers, so a base that fails has failed in every run already).
+  std::vector<Error> errors;
+  for (ComparedRun& r : loaded.compare) {
+    try {
+      apply_run_overrides(r.scenario, req.overrides);
+    } catch (const CodecError& e) {
+      for (Error err : e.errors()) {
+        err.message += " (run " + r.name + ")";
+        errors.push_back(std::move(err));
+      }
+    }
+  }
+  if (!errors.empty()) throw CodecError(std::move(errors));
+  apply_run_overrides(loaded.scenario, req.overrides);
+  return loaded;
+}
+
+std::vector<ComparedRun> runs_of(LoadedScenario loaded) {
+  if (!loaded.compare.empty()) return std::move(loaded.compare);
+  return {{"", std::move(loaded.scenario)}};
+}
+
+}  // namespace hstsim::codec

@@ -1,0 +1,49 @@
+#pragma once
+// "Load this scenario, with its line, its comparison and the overrides": what hstsim run,
+// snapshot, serve and batch and POST /api/scenario each ask for, read by one function so that
+// the same input is loaded, and refused, with the same words wherever it comes from.
+
+#include <nlohmann/json.hpp>
+
+#include <optional>
+#include <string>
+#include <variant>
+#include <vector>
+
+#include "engine/runtime/runner_command.hpp"
+#include "server/codec/comparison.hpp"
+#include "server/codec/line_codec.hpp"
+#include "server/codec/run_overrides.hpp"
+
+namespace hstsim::codec {
+
+struct ScenarioRequest {
+  /// A preset name or a scenario file (scenario_source_json: a file's `"line": NAME` is read
+  /// beside it), or the scenario object itself (a REST body, a campaign's sample; `{}` is the
+  /// default scenario).
+  std::variant<std::string, nlohmann::json> source = nlohmann::json::object();
+  /// --line: a line file that replaces the scenario's line, modes, reference and duration
+  /// (replace_line); its mistakes are named --line.
+  std::optional<std::string> line_file;
+  /// --compare: controller kinds that replace the file's "compare" list.
+  std::vector<std::string> compare;
+  /// Applied to every run; a comparison refuses --controller.
+  RunOverrides overrides;
+  /// How a `"line": NAME` of an object source is read (the server's lines directory; none:
+  /// refused, naming the field).
+  LineResolver lines;
+};
+
+/// The loaded scenario: `scenario` alone, or with `compare` the runs of a comparison, `scenario`
+/// being the base they share. The type the live session loads.
+using LoadedScenario = runtime::LoadScenario;
+
+/// Reads the source, drives it over the line, makes the comparison's runs and applies the
+/// overrides. Throws CodecError with every mistake found at the first stage that has any; an
+/// override's mistake in a comparison names the run ("--dt: must be > 0 (run pid)").
+LoadedScenario load_scenario_request(const ScenarioRequest& request);
+
+/// What runs: the comparison's runs, or the one scenario as a run named "".
+std::vector<ComparedRun> runs_of(LoadedScenario loaded);
+
+}  // namespace hstsim::codec
