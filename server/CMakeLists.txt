@@ -87,6 +87,7 @@ add_library(hstsim_api STATIC
   http/static_files.cpp
   http/stream_broadcaster.cpp
   http/tick_schedule.cpp
+  http/trace_query.cpp
   http/dashboard_protocol.cpp
   http/foxglove_protocol.cpp
   ${HSTSIM_OPENAPI_CPP}

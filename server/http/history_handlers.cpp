@@ -1,7 +1,6 @@
 // GET /api/trace (the history as JSON columns for plots; CSV and MAT files as an exact replay)
 // and GET /api/events.
 
-#include <cmath>
 #include <optional>
 #include <stdexcept>
 #include <string_view>
@@ -13,19 +12,13 @@
 #include "hstsim_version.hpp"
 #include "server/http/api_handlers.hpp"
 #include "server/http/export_pool.hpp"
+#include "server/http/trace_query.hpp"
 
 namespace hstsim::http {
 
 using nlohmann::json;
 
 namespace {
-
-/// The run `?run=NAME` names (nullopt without it: the primary).
-std::optional<std::string_view> run_asked(const HttpRequest& req) {
-  const auto it = req.query.find("run");
-  if (it == req.query.end()) return std::nullopt;
-  return it->second;
-}
 
 /// The index of the run `asked` names in `session`: 0 without a name; a name the session does
 /// not compare is a 404 naming the runs it does.
@@ -38,51 +31,17 @@ std::size_t run_index(const runtime::SessionInfo& session, const std::optional<s
                                                            codec::join_names(session.names()) + ")"}});
 }
 
-/// `?runs=all`: every run of the session in one answer, for a page that shows them together (one
-/// read, so a scenario loaded meanwhile cannot leave it asking for a run that has gone).
-bool wants_all_runs(const HttpRequest& req, const std::string& format) {
-  const auto it = req.query.find("runs");
-  if (it == req.query.end()) return false;
-  if (it->second != "all") throw codec::CodecError("runs", "must be all (or leave it out and name one run with run)");
-  if (req.query.count("run")) throw codec::CodecError("runs", "is every run: leave out run, or leave out runs");
-  if (format != "json") throw codec::CodecError("runs", "applies to format=json only; a CSV or MAT file is one run, named with run");
-  return true;
-}
-
 }  // namespace
 
 void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  const HttpRequest& req = call.req;
-  const double from = query_number(req, "from").value_or(-kInf);
-  const double to = query_number(req, "to").value_or(kInf);
-  if (to < from) throw codec::CodecError("to", "must not be before from");
-  const std::optional<double> mp_given = query_number(req, "max_points");
-  const std::optional<double> every = query_number(req, "every_steps");
-  std::string format = "json";
-  if (auto it = req.query.find("format"); it != req.query.end()) format = it->second;
-  if (format != "json" && format != "csv" && format != "mat") throw codec::CodecError("format", "must be json, csv or mat");
-  const bool all_runs = wants_all_runs(req, format);
-  const std::optional<std::string_view> asked = run_asked(req);
-  codec::MatVersion mat_version = codec::MatVersion::v5;
-  if (auto it = req.query.find("mat_version"); it != req.query.end()) {
-    if (format != "mat") throw codec::CodecError("mat_version", "applies to format=mat only");
-    mat_version = codec::parse_mat_version(it->second, "mat_version");
-    if (mat_version == codec::MatVersion::v73 && !codec::mat_v73_available())
-      throw codec::CodecError("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
-  }
-  const bool file = format != "json";
-  const double mp = mp_given.value_or(file ? 1e6 : 5000);
-  if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
-    throw codec::CodecError("max_points", "must be an integer within 2..1000000");
-  if (every && !file) throw codec::CodecError("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
-  if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
-    throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
+  const TraceQuery q = trace_query_from(call.req);
+  const std::optional<std::string_view> asked = q.run_view();
   // Each answer is of one read: the run is looked up in the load its history (or export) is of.
-  if (!file) {
-    if (all_runs)
+  if (!q.file()) {
+    if (q.all_runs)
       return respond({200, "application/json",
-                      codec::histories_to_json(ctx.runner.histories(from, to, static_cast<std::size_t>(mp)), 0), {}});
-    const runtime::RunHistoryRead h = ctx.runner.history(asked, from, to, static_cast<std::size_t>(mp));
+                      codec::histories_to_json(ctx.runner.histories(q.from, q.to, q.max_points), 0), {}});
+    const runtime::RunHistoryRead h = ctx.runner.history(asked, q.from, q.to, q.max_points);
     if (!h.run) run_index(*h.session, asked);  // throws the 404 naming the session's runs
     return respond({200, "application/json", codec::run_history_to_json(h, 0), {}});
   }
@@ -97,16 +56,16 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
   const std::string stem = session.compare.empty() ? "trace" : "trace-" + session.compare[run].name;
   if (!session.compare.empty()) session.scenario = std::move(session.compare[run].scenario);
   codec::TraceExportRequest er;
-  er.from = std::max(from, 0.0);
-  er.to = std::min(to, session.t);
-  er.every_steps = every ? static_cast<std::uint64_t>(*every) : 0;
-  er.max_rows = static_cast<std::size_t>(mp);
+  er.from = std::max(q.from, 0.0);
+  er.to = std::min(q.to, session.t);
+  er.every_steps = q.every_steps;
+  er.max_rows = q.max_points;
   if (codec::export_row_bound(session.scenario, er) > static_cast<double>(er.max_rows))
     codec::replay_trace(session.scenario, er, {});  // throws the refusal naming the parameter
-  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, format, mat_version, stem,
+  const bool queued = ctx.exports.submit([sc = std::move(session.scenario), er, format = q.format, mat_version = q.mat_version, stem,
                                           respond](const std::atomic<bool>& stop) {
     try {
-      if (format == "csv") {
+      if (format == TraceFormat::csv) {
         HttpResponse r{200, "text/csv; charset=utf-8", codec::replay_trace_csv(sc, er, &stop), {}};
         r.headers.emplace_back("Content-Disposition", "attachment; filename=\"" + stem + ".csv\"");
         return respond(std::move(r));
