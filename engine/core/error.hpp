@@ -4,9 +4,10 @@
 // chooses its answer (400, 404, 409) from `kind` and never from the wording of `message`.
 
 #include <cstddef>
-#include <utility>
-#include <stdexcept>
+#include <exception>
+#include <memory>
 #include <string>
+#include <utility>
 #include <vector>
 
 namespace hstsim {
@@ -55,17 +56,31 @@ inline Error under(const std::string& base, Error e) {
 /// "path: message", or the message alone for a whole-input error: one line of a report.
 inline std::string to_string(const Error& e) { return e.path.empty() ? e.message : e.path + ": " + e.message; }
 
-/// Thrown where a function cannot return its errors (expand_line() on a bad line): every Error
-/// found, the first one as what().
-class ScenarioError : public std::runtime_error {
+/// The one exception of a refusal: the input (or the command, in the run's present state) is
+/// wrong, for every reason in errors(), in the order found. The engine throws it where a function
+/// cannot return its errors (expand_line() on a bad line), the codecs and the command line where
+/// they read the user's input; std::runtime_error and its kin stay for failures that are not the
+/// user's mistake (a full disk, no GL context), so that a caller tells the two apart by type.
+/// what() is the first error's message; to_string(error()) adds its field.
+class Refusal : public std::exception {
  public:
-  explicit ScenarioError(std::vector<Error> errors)
-      : std::runtime_error(errors.empty() ? std::string("invalid scenario") : to_string(errors.front())),
-        errors_(std::move(errors)) {}
-  const std::vector<Error>& errors() const { return errors_; }
+  /// One error of kind invalid.
+  Refusal(std::string path, std::string message)
+      : errors_(std::make_shared<const std::vector<Error>>(
+            std::vector<Error>{{ErrorKind::invalid, std::move(path), std::move(message)}})) {}
+  /// Every error found; an empty list is the whole input refused without a reason.
+  explicit Refusal(std::vector<Error> errors)
+      : errors_(std::make_shared<const std::vector<Error>>(
+            errors.empty() ? std::vector<Error>{{ErrorKind::invalid, "", "refused"}} : std::move(errors))) {}
+
+  const char* what() const noexcept override { return errors_->front().message.c_str(); }
+  const Error& error() const { return errors_->front(); }
+  const std::string& path() const { return errors_->front().path; }
+  const std::vector<Error>& errors() const { return *errors_; }
 
  private:
-  std::vector<Error> errors_;
+  // Shared, so that copying the exception (as throw and catch may) cannot throw.
+  std::shared_ptr<const std::vector<Error>> errors_;
 };
 
 }  // namespace hstsim

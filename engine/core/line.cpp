@@ -81,7 +81,7 @@ LineExpansion expand_line(const LineSpec& line, const TrainSpec& train) {
   std::vector<Error> errors = check_line(line);
   if (!(std::isfinite(train.length) && train.length > 0.0))
     errors.push_back({ErrorKind::invalid, "train.length", "must be > 0"});
-  if (!errors.empty()) throw ScenarioError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
   LineExpansion e;
   e.modes = line_modes(line, train);
   PlannedReference plan = plan_reference(head_speed_caps(line, train.length), line.stations, line.driving);

@@ -47,13 +47,13 @@ std::vector<Error> check_line(const LineSpec& line);
 /// is closer to the track than a step (engine/MODEL.md, "Lines"). `line` must be valid.
 std::vector<ModeSpec> line_modes(const LineSpec& line, const TrainSpec& train);
 
-/// The line turned into modes and a reference for `train`; throws ScenarioError naming the field
+/// The line turned into modes and a reference for `train`; throws Refusal naming the field
 /// on a bad line.
 LineExpansion expand_line(const LineSpec& line, const TrainSpec& train);
 
 /// Replaces scenario.modes and scenario.reference by what expand_line() makes of scenario.line,
 /// places the train at the first station (initial.x) and, unless the file gave a duration, sets
-/// duration to the arrival at the terminus + 60 s. Throws ScenarioError on a bad line; the
+/// duration to the arrival at the terminus + 60 s. Throws Refusal on a bad line; the
 /// scenario is unchanged then.
 void apply_line(Scenario& scenario, bool duration_given);
 

@@ -43,7 +43,7 @@ int usable_cores() {
   return std::max(1u, std::thread::hardware_concurrency());
 }
 
-void print_errors(const char* cmd, const codec::CodecError& e) {
+void print_errors(const char* cmd, const Refusal& e) {
   for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim %s: %s\n", cmd, to_string(err).c_str());
 }
 
@@ -86,11 +86,11 @@ std::function<render::Renderer*()> lazy_renderer(const char* cmd) {
 study::CampaignSpec spec_of(const BatchOptions& o) {
   study::CampaignSpec s;
   if (!o.spec.empty()) {
-    if (!o.scenario.empty()) throw codec::CodecError("--spec", "give --scenario or --spec, not both");
-    if (!o.vary.empty()) throw codec::CodecError("--vary", "the campaign file has the varied fields: edit it, or use --scenario");
+    if (!o.scenario.empty()) throw Refusal("--spec", "give --scenario or --spec, not both");
+    if (!o.vary.empty()) throw Refusal("--vary", "the campaign file has the varied fields: edit it, or use --scenario");
     s = study::load_campaign_spec(o.spec);
   } else {
-    if (o.scenario.empty()) throw codec::CodecError("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
+    if (o.scenario.empty()) throw Refusal("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
     s.scenario = study::base_scenario_json(o.scenario, &s.compare);
     s.scenario_source = o.scenario;
   }
@@ -100,7 +100,7 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   for (const std::string& v : o.vary) {
     try {
       s.vary.push_back(study::parse_vary_argument(v));
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       errors.insert(errors.end(), e.errors().begin(), e.errors().end());
     }
   }
@@ -118,10 +118,10 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   if (!errors.empty()) {
     try {
       const study::Campaign check(s);
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       errors.insert(errors.end(), e.errors().begin(), e.errors().end());
     }
-    throw codec::CodecError(std::move(errors));
+    throw Refusal(std::move(errors));
   }
   return s;
 }
@@ -131,7 +131,7 @@ template <class F>
 int guarded(const char* cmd, F&& f) {
   try {
     return f();
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     print_errors(cmd, e);
     return 2;
   } catch (const std::exception& e) {
@@ -178,12 +178,12 @@ int batch_command(const BatchOptions& o) {
       if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
           o.controller || o.worst || o.rank_by || !o.formats.empty() || o.mat_version || !o.shard.empty() ||
           !o.out.empty())
-        throw codec::CodecError("--resume", "takes the campaign from " + o.resume + "/campaign.json: only --jobs and --quiet go with it");
+        throw Refusal("--resume", "takes the campaign from " + o.resume + "/campaign.json: only --jobs and --quiet go with it");
       catch_stop_signals();
       const study::BatchResult r = study::resume_campaign(o.resume, run);
       return report("batch", o.resume, r, study::read_campaign_record(o.resume).shard.count > 1, bar);
     }
-    if (o.out.empty()) throw codec::CodecError("--out", "is required: the directory the campaign writes");
+    if (o.out.empty()) throw Refusal("--out", "is required: the directory the campaign writes");
     const study::Shard shard = o.shard.empty() ? study::Shard{} : study::parse_shard(o.shard);
     const study::CampaignSpec spec = spec_of(o);
     catch_stop_signals();

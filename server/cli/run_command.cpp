@@ -101,7 +101,7 @@ int run_command(const RunOptions& o) {
   bool comparison = false;
   try {
     runs = prepare(o, comparison);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     // Every mistake, one line each, naming its field.
     for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim run: %s\n", to_string(err).c_str());
     return 2;

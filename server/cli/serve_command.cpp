@@ -33,7 +33,7 @@ int serve_command(const ServeOptions& o) {
     request.source = o.scenario;
     request.compare = o.compare;
     initial = codec::load_scenario_request(request);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
                  e.path() == "scenario" ? "" : ": ", e.what());
     return 2;

@@ -29,15 +29,6 @@ namespace hstsim::cli {
 
 namespace {
 
-class BadArgument : public std::runtime_error {
- public:
-  BadArgument(std::string field, const std::string& message) : std::runtime_error(message), field_(std::move(field)) {}
-  const std::string& field() const { return field_; }
-
- private:
-  std::string field_;
-};
-
 struct Request {
   std::vector<runtime::CompareRun> runs;  // the session: one unnamed run, or a comparison's runs
   std::vector<render::TrackPanel> panels;
@@ -51,22 +42,22 @@ std::string seconds(double s) {
   return buf;
 }
 
-/// Every check that can fail before anything runs; throws BadArgument or codec::CodecError.
+/// Every check that can fail before anything runs; throws Refusal naming the option or field.
 Request prepare(const SnapshotOptions& o) {
   Request r;
   std::vector<Error> refused;
   const render::SnapshotLook look = render::read_snapshot_look(o.look, refused);
-  if (!refused.empty()) throw BadArgument("--" + refused.front().path, refused.front().message);
+  if (!refused.empty()) throw Refusal("--" + refused.front().path, refused.front().message);
   r.panels = look.panels;
   r.render = look.render;
 
   const std::filesystem::path out(o.out);
-  if (o.out.empty()) throw BadArgument("--out", "no file name");
+  if (o.out.empty()) throw Refusal("--out", "no file name");
   std::error_code ec;
-  if (std::filesystem::is_directory(out, ec)) throw BadArgument("--out", o.out + " is a directory");
+  if (std::filesystem::is_directory(out, ec)) throw Refusal("--out", o.out + " is a directory");
   const std::filesystem::path dir = out.has_parent_path() ? out.parent_path() : std::filesystem::path(".");
-  if (!std::filesystem::is_directory(dir, ec)) throw BadArgument("--out", "the directory " + dir.string() + " does not exist");
-  if (access(dir.c_str(), W_OK) != 0) throw BadArgument("--out", "the directory " + dir.string() + " is not writable");
+  if (!std::filesystem::is_directory(dir, ec)) throw Refusal("--out", "the directory " + dir.string() + " does not exist");
+  if (access(dir.c_str(), W_OK) != 0) throw Refusal("--out", "the directory " + dir.string() + " is not writable");
 
   // The file is read once; a comparison's runs differ only in their controllers.
   codec::ScenarioRequest request;
@@ -77,16 +68,16 @@ Request prepare(const SnapshotOptions& o) {
   const double duration = base.duration;
   r.from = o.from.value_or(0.0);
   r.to = o.to.value_or(duration);
-  if (!std::isfinite(r.from) || r.from < 0.0) throw BadArgument("--from", "must be a time >= 0 s");
-  if (r.from >= duration) throw BadArgument("--from", seconds(r.from) + " is not before the end of the run (" + seconds(duration) + ")");
-  if (!std::isfinite(r.to) || r.to <= r.from) throw BadArgument("--to", "must be later than --from (" + seconds(r.from) + ")");
-  if (r.to > duration) throw BadArgument("--to", seconds(r.to) + " is beyond the end of the run (" + seconds(duration) + ")");
+  if (!std::isfinite(r.from) || r.from < 0.0) throw Refusal("--from", "must be a time >= 0 s");
+  if (r.from >= duration) throw Refusal("--from", seconds(r.from) + " is not before the end of the run (" + seconds(duration) + ")");
+  if (!std::isfinite(r.to) || r.to <= r.from) throw Refusal("--to", "must be later than --from (" + seconds(r.from) + ")");
+  if (r.to > duration) throw Refusal("--to", seconds(r.to) + " is beyond the end of the run (" + seconds(duration) + ")");
   const double steps = (r.to - r.from) / base.dt;
   const double runs = static_cast<double>(r.runs.size());
   if (steps * runs > snapshot::kMaxRecordedSteps) {
     const std::string held = std::to_string(static_cast<long long>(steps)) + " steps" +
                              (r.runs.size() > 1 ? " for each of " + std::to_string(r.runs.size()) + " runs" : "");
-    throw BadArgument(o.to ? "--to" : "--from", "the window holds " + held + ", more than the 50 million a snapshot records; narrow it");
+    throw Refusal(o.to ? "--to" : "--from", "the window holds " + held + ", more than the 50 million a snapshot records; narrow it");
   }
   return r;
 }
@@ -97,11 +88,8 @@ int snapshot_command(const SnapshotOptions& o) {
   Request r;
   try {
     r = prepare(o);
-  } catch (const BadArgument& e) {
-    std::fprintf(stderr, "hstsim snapshot: %s: %s\n", e.field().c_str(), e.what());
-    return 2;
-  } catch (const codec::CodecError& e) {
-    std::fprintf(stderr, "hstsim snapshot: %s%s%s\n", e.path().c_str(), e.path().empty() ? "" : ": ", e.what());
+  } catch (const Refusal& e) {
+    std::fprintf(stderr, "hstsim snapshot: %s\n", to_string(e.error()).c_str());
     return 2;
   }
 

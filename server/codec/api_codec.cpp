@@ -88,7 +88,7 @@ json parse_json(const std::string& text) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {
-    throw CodecError("", std::string("malformed JSON: ") + e.what());
+    throw Refusal("", std::string("malformed JSON: ") + e.what());
   }
 }
 
@@ -100,12 +100,12 @@ RunnerCommand control_from_json(const json& body) {
   else if (action == "pause") c.action = Control::Action::pause;
   else if (action == "step") c.action = Control::Action::step;
   else if (action == "reset") c.action = Control::Action::reset;
-  else throw CodecError("action", "must be start, pause, step or reset (got \"" + action + "\")");
+  else throw Refusal("action", "must be start, pause, step or reset (got \"" + action + "\")");
   if (r.has("steps")) {
-    if (c.action != Control::Action::step) throw CodecError("steps", "only with action step");
+    if (c.action != Control::Action::step) throw Refusal("steps", "only with action step");
     const int steps = r.integer("steps", 1);
     if (steps < runtime::kMinStepsPerCommand || steps > runtime::kMaxStepsPerCommand)
-      throw CodecError("steps", "must be within " + range_text(runtime::kMinStepsPerCommand, runtime::kMaxStepsPerCommand));
+      throw Refusal("steps", "must be within " + range_text(runtime::kMinStepsPerCommand, runtime::kMaxStepsPerCommand));
     c.steps = static_cast<std::uint64_t>(steps);
   }
   r.finish();
@@ -116,22 +116,22 @@ RunnerCommand speed_from_json(const json& body) {
   ObjectReader r(body, "");
   const json* f = r.get("factor");
   const std::string range = range_text(runtime::kMinSpeedFactor, runtime::kMaxSpeedFactor);
-  if (!f) throw CodecError("factor", "is required (" + range + " or \"max\")");
+  if (!f) throw Refusal("factor", "is required (" + range + " or \"max\")");
   runtime::Speed s;
   if (f->is_string()) {
-    if (f->get<std::string>() != "max") throw CodecError("factor", "must be a number " + range + " or \"max\"");
+    if (f->get<std::string>() != "max") throw Refusal("factor", "must be a number " + range + " or \"max\"");
     s.max = true;
   } else {
     s.factor = as_number(*f, "factor");
     if (!(s.factor >= runtime::kMinSpeedFactor && s.factor <= runtime::kMaxSpeedFactor))
-      throw CodecError("factor", "must be within " + range + " (or \"max\")");
+      throw Refusal("factor", "must be within " + range + " (or \"max\")");
   }
   r.finish();
   return s;
 }
 
 RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
-  if (!body.is_object()) throw CodecError("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
+  if (!body.is_object()) throw Refusal("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
   json scenario = body;
   if (body.contains("preset")) {
     ObjectReader r(body, "");
@@ -139,7 +139,7 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
     const json* compare = r.get("compare");
     r.finish();
     const std::string_view text = preset_text(name);
-    if (text.empty()) throw CodecError("preset", "unknown preset \"" + name + "\" (" + join_names(preset_names()) + ")");
+    if (text.empty()) throw Refusal("preset", "unknown preset \"" + name + "\" (" + join_names(preset_names()) + ")");
     scenario = scenario_json_from_text(std::string(text));
     if (compare) scenario["compare"] = *compare;
   }
@@ -158,26 +158,26 @@ RunnerCommand fault_from_body(const json& body) {
 
 RunnerCommand gains_from_body(const json& body, const ControllerSpec& current) {
   ObjectReader r(body, "");
-  if (body.empty()) throw CodecError("", "no gain given (any of r1, r2, gamma_a, ..., k1, k2, eps, switching)");
+  if (body.empty()) throw Refusal("", "no gain given (any of r1, r2, gamma_a, ..., k1, k2, eps, switching)");
   GainUpdate g = gain_update_from_json(r);
   r.finish();
   ControllerSpec check = current;
-  if (auto err = apply_gains(check, g)) throw CodecError({std::move(*err)});
+  if (auto err = apply_gains(check, g)) throw Refusal({std::move(*err)});
   return Command{g};
 }
 
 WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current, const LineResolver& lines) {
-  if (!message.is_object()) throw CodecError("", std::string("expected a JSON object, got ") + type_name(message));
+  if (!message.is_object()) throw Refusal("", std::string("expected a JSON object, got ") + type_name(message));
   if (auto it = message.find("id"); it != message.end()) {
-    if (!it->is_string() && !it->is_number_integer()) throw CodecError("id", "must be a string or an integer");
+    if (!it->is_string() && !it->is_number_integer()) throw Refusal("id", "must be a string or an integer");
     id = *it;
   }
   auto type = message.find("type");
   if (type == message.end() || !type->is_string() || *type != "command")
-    throw CodecError("type", "the server accepts {\"type\": \"command\", ...} messages");
+    throw Refusal("type", "the server accepts {\"type\": \"command\", ...} messages");
   auto op = message.find("op");
   if (op == message.end() || !op->is_string())
-    throw CodecError("op", "is required: control, speed, fault, repair, gains or scenario");
+    throw Refusal("op", "is required: control, speed, fault, repair, gains or scenario");
   WsCommand out;
   out.id = id;
   out.op = op->get<std::string>();
@@ -196,7 +196,7 @@ WsCommand ws_command_from_json(const json& message, json& id, const ControllerSp
     // "id" is the envelope's (the answer echoes it): the fault is named by "fault_id".
     ObjectReader r(body, "");
     const int fault = r.required_integer("fault_id");
-    if (fault < 1) throw CodecError("fault_id", "must be a positive integer");
+    if (fault < 1) throw Refusal("fault_id", "must be a positive integer");
     out.command = Command{RepairFault{fault}};
     r.finish();
   } else if (out.op == "gains") {
@@ -204,7 +204,7 @@ WsCommand ws_command_from_json(const json& message, json& id, const ControllerSp
   } else if (out.op == "scenario") {
     out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body, lines);
   } else {
-    throw CodecError("op", "unknown op \"" + out.op + "\" (control, speed, fault, repair, gains, scenario)");
+    throw Refusal("op", "unknown op \"" + out.op + "\" (control, speed, fault, repair, gains, scenario)");
   }
   return out;
 }

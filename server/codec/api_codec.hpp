@@ -1,6 +1,6 @@
 #pragma once
 // The REST and WebSocket bodies of server/INTERFACES.md <-> runtime types. Parsing is strict (types,
-// ranges that need no simulation state, unknown fields) and throws CodecError naming the field;
+// ranges that need no simulation state, unknown fields) and throws Refusal naming the field;
 // what depends on the run's state (a motor already failed, an unknown fault id) is the
 // simulation's to refuse, and comes back through the command's answer.
 
@@ -16,7 +16,7 @@
 
 namespace hstsim::codec {
 
-/// Parses text into JSON; throws CodecError("", "malformed JSON: ...").
+/// Parses text into JSON; throws Refusal("", "malformed JSON: ...").
 nlohmann::json parse_json(const std::string& text);
 
 // REST bodies, one per endpoint.
@@ -35,7 +35,7 @@ struct WsCommand {
   std::string op;
   runtime::RunnerCommand command;
 };
-/// Throws CodecError; `id` is filled in first so that the error can be answered with it.
+/// Throws Refusal; `id` is filled in first so that the error can be answered with it.
 WsCommand ws_command_from_json(const nlohmann::json& message, nlohmann::json& id,
                                const ControllerSpec& current, const LineResolver& lines = {});
 

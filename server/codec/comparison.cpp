@@ -22,7 +22,7 @@ bool valid_name(const std::string& name) {
 
 /// An entry's errors under its own name: "controller.switching.kind" -> "compare[1].switching.kind";
 /// a mistake elsewhere that this controller causes keeps its field in the message.
-void collect_entry_errors(const CodecError& e, const std::string& at, bool bare_kind, ErrorList& out) {
+void collect_entry_errors(const Refusal& e, const std::string& at, bool bare_kind, ErrorList& out) {
   for (Error err : e.errors()) {
     if (err.path.rfind("controller", 0) == 0) {
       err.path = bare_kind ? at : at + err.path.substr(std::string("controller").size());
@@ -46,8 +46,8 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
   // The scenario without the list must be valid on its own: its mistakes under their own names.
   const Scenario base_scenario = scenario_from_json(base, lines);
   if (!entries.is_array() || entries.empty())
-    throw CodecError(list_path, "must list at least one controller: a kind (" + kControllerKinds.joined() +
-                                    ") or an object of controller fields");
+    throw Refusal(list_path, "must list at least one controller: a kind (" + kControllerKinds.joined() +
+                                 ") or an object of controller fields");
   const json base_controller = base.contains("controller") ? base["controller"] : json::object();
 
   ErrorList errors;
@@ -95,11 +95,11 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
     scenario["controller"] = controller;
     try {
       runs.push_back({name, scenario_from_json(scenario, lines)});
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       collect_entry_errors(e, at, entry.is_string(), errors);
     }
   }
-  if (!errors.empty()) throw CodecError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
   return runs;
 }
 
@@ -121,7 +121,7 @@ json comparison_to_json(const Scenario& base, const std::vector<ComparedRun>& ru
 
 void refuse_controller_override(bool comparison, bool controller_given) {
   if (comparison && controller_given)
-    throw CodecError("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
+    throw Refusal("--controller", "a comparison runs the controllers it lists; name them with --compare instead");
 }
 
 std::string single_run_name(const nlohmann::json& scenario) {

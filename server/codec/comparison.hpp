@@ -24,7 +24,7 @@ using ComparedRun = runtime::CompareRun;
 /// ("pid": as --controller pid does) or an object of controller fields merged over the
 /// scenario's "controller" (JSON merge patch), with an optional "name". `compare`, when given,
 /// replaces the file's list (the --compare option: kind names). Without either, nullopt: the
-/// scenario is not a comparison. Throws CodecError with every mistake; an entry's are named
+/// scenario is not a comparison. Throws Refusal with every mistake; an entry's are named
 /// compare[i].field. A `"line": NAME` is read by `lines` (as scenario_from_json).
 std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::json& j,
                                                                 const std::vector<std::string>& compare = {},
@@ -37,7 +37,7 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::
 nlohmann::json comparison_to_json(const Scenario& base, const std::vector<ComparedRun>& runs);
 
 /// A comparison names its controllers itself, so a --controller override beside it is refused
-/// (hstsim run and hstsim batch alike). Throws CodecError naming --controller.
+/// (hstsim run and hstsim batch alike). Throws Refusal naming --controller.
 void refuse_controller_override(bool comparison, bool controller_given);
 
 /// The name a run that is not a comparison carries in results rows: its controller's kind as

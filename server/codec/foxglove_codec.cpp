@@ -227,16 +227,16 @@ json parameter_values(const json& gains, const std::vector<std::string>& names, 
 }
 
 json gains_body_from_parameters(const json& parameters) {
-  if (!parameters.is_array()) throw CodecError("parameters", "must be an array of {name, value}");
+  if (!parameters.is_array()) throw Refusal("parameters", "must be an array of {name, value}");
   json body = json::object();
   for (std::size_t i = 0; i < parameters.size(); ++i) {
     const json& p = parameters[i];
     const std::string where = "parameters[" + std::to_string(i) + "]";
     if (!p.is_object() || !p.contains("name") || !p["name"].is_string())
-      throw CodecError(where + ".name", "is required: the name of a gain");
+      throw Refusal(where + ".name", "is required: the name of a gain");
     const std::string name = p["name"].get<std::string>();
     if (!p.contains("value") || p["value"].is_null())
-      throw CodecError(where + ".value", "is required: a gain (" + name + ") cannot be deleted");
+      throw Refusal(where + ".value", "is required: a gain (" + name + ") cannot be deleted");
     body[name] = p["value"];
   }
   return body;

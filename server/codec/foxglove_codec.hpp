@@ -79,7 +79,7 @@ nlohmann::json status(Level level, const std::string& message);
 /// object. `id` is omitted when empty.
 nlohmann::json parameter_values(const nlohmann::json& gains, const std::vector<std::string>& names,
                                 const std::string& id);
-/// The parameters of a setParameters message as a POST /api/gains body; throws CodecError naming
+/// The parameters of a setParameters message as a POST /api/gains body; throws Refusal naming
 /// "parameters[i]" for an entry that is not {name: string, value: ...} or has no value (Foxglove's
 /// way to delete a parameter: gains cannot be deleted).
 nlohmann::json gains_body_from_parameters(const nlohmann::json& parameters);

@@ -6,14 +6,8 @@ namespace hstsim::codec {
 
 using nlohmann::json;
 
-CodecError::CodecError(std::string path, const std::string& message)
-    : std::runtime_error(message), errors_{{ErrorKind::invalid, std::move(path), message}} {}
-
-CodecError::CodecError(std::vector<Error> errors)
-    : std::runtime_error(errors.at(0).message), errors_(std::move(errors)) {}
-
 void report(ErrorList* errors, std::string path, std::string message) {
-  if (!errors) throw CodecError(std::move(path), message);
+  if (!errors) throw Refusal(std::move(path), message);
   errors->push_back({ErrorKind::invalid, std::move(path), std::move(message)});
 }
 
@@ -32,7 +26,7 @@ const char* type_name(const json& j) {
 }
 
 double as_number(const json& j, const std::string& path) {
-  if (!j.is_number()) throw CodecError(path, std::string("expected a number, got ") + type_name(j));
+  if (!j.is_number()) throw Refusal(path, std::string("expected a number, got ") + type_name(j));
   return j.get<double>();
 }
 

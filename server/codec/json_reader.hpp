@@ -2,7 +2,7 @@
 // Strict reading of JSON objects: every field is typed, range errors and unknown fields are
 // reported with the field's path ("controller.gains.rho"), and nothing is read twice.
 //
-// Two ways to fail. Without an ErrorList a reader throws CodecError at the first mistake (REST
+// Two ways to fail. Without an ErrorList a reader throws Refusal at the first mistake (REST
 // and WebSocket commands). With one, a field that cannot be read is recorded there and keeps
 // its default, and reading goes on, so that a scenario file with several mistakes reports all.
 
@@ -17,22 +17,6 @@
 #include "engine/core/error.hpp"
 
 namespace hstsim::codec {
-
-/// A bad input: one or more Errors (every mistake found, in reading order). `path()` and `what()`
-/// are the first one's, for callers that report a single line.
-class CodecError : public std::runtime_error {
- public:
-  /// One error of kind invalid.
-  CodecError(std::string path, const std::string& message);
-  /// Precondition: `errors` is not empty.
-  explicit CodecError(std::vector<Error> errors);
-  const std::string& path() const { return errors_.front().path; }
-  const Error& error() const { return errors_.front(); }
-  const std::vector<Error>& errors() const { return errors_; }
-
- private:
-  std::vector<Error> errors_;
-};
 
 /// "a, b, c": the names a message lists, as the known ones after an unknown one (a preset, a
 /// line, a compared run). Any range of strings or string literals.
@@ -49,7 +33,7 @@ std::string join_names(const Names& names) {
 /// Where readers collect what they cannot read (all of kind invalid).
 using ErrorList = std::vector<Error>;
 
-/// Records the error in `errors`, or throws it as a CodecError when `errors` is null.
+/// Records the error in `errors`, or throws it as a Refusal when `errors` is null.
 void report(ErrorList* errors, std::string path, std::string message);
 
 /// What a JSON value is, for messages ("expected a number, got a string").

@@ -173,7 +173,7 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   r.finish();
   // The rules judge values as read: a row that could not be read would be judged on defaults.
   if (errs->size() == before) check_line_rows(line, rows, errs);
-  if (!errors && !local.empty()) throw CodecError(std::move(local));
+  if (!errors && !local.empty()) throw Refusal(std::move(local));
   return line;
 }
 
@@ -182,13 +182,13 @@ LineSpec line_from_json_text(const std::string& text, const std::string& file_na
   try {
     j = json::parse(text);
   } catch (const json::exception& e) {
-    throw CodecError(file_name, std::string("malformed JSON: ") + e.what());
+    throw Refusal(file_name, std::string("malformed JSON: ") + e.what());
   }
   ErrorList errors;
   LineSpec line = line_from_json(j, "", &errors);
   if (errors.empty()) return line;
   for (Error& e : errors) e.path = e.path.empty() ? file_name : file_name + ": " + e.path;
-  throw CodecError(std::move(errors));
+  throw Refusal(std::move(errors));
 }
 
 json line_to_json(const LineSpec& line) {
@@ -236,12 +236,12 @@ bool ends_with(const std::string& s, const char* tail) {
 
 LineSpec load_line_file(const std::string& file, const std::string& shown) {
   const bool is_csv = ends_with(file, ".csv"), is_json = ends_with(file, ".json");
-  if (!is_csv && !is_json) throw CodecError(shown, "a line file is .json or .csv");
+  if (!is_csv && !is_json) throw Refusal(shown, "a line file is .json or .csv");
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CodecError(shown, "cannot read the line file");
+  if (!in) throw Refusal(shown, "cannot read the line file");
   std::ostringstream buf;
   buf << in.rdbuf();
-  if (buf.str().size() > 16 * 1024 * 1024) throw CodecError(shown, "line file larger than 16 MiB");
+  if (buf.str().size() > 16 * 1024 * 1024) throw Refusal(shown, "line file larger than 16 MiB");
   return is_csv ? line_from_csv_text(buf.str(), shown) : line_from_json_text(buf.str(), shown);
 }
 
@@ -256,11 +256,11 @@ LineResolver lines_beside(const std::string& scenario_file) {
 LineResolver lines_in_directory(const std::string& dir) {
   return [dir](const std::string& name) {
     if (name.empty() || name.find_first_of("/\\") != std::string::npos || name.front() == '.')
-      throw CodecError("", "\"" + name + "\": a line is named by its file name in the server's lines directory (GET /api/lines), "
-                               "without a directory");
+      throw Refusal("", "\"" + name + "\": a line is named by its file name in the server's lines directory (GET /api/lines), "
+                            "without a directory");
     const std::vector<std::string> names = line_file_names(dir);
     if (std::find(names.begin(), names.end(), name) == names.end())
-      throw CodecError("", "unknown line \"" + name + "\" (" + (names.empty() ? "the server has no lines" : join_names(names)) + ")");
+      throw Refusal("", "unknown line \"" + name + "\" (" + (names.empty() ? "the server has no lines" : join_names(names)) + ")");
     return load_line_file((std::filesystem::path(dir) / name).string(), name);
   };
 }
@@ -269,10 +269,10 @@ void inline_line(json& scenario, const LineResolver& lines) {
   if (!scenario.is_object() || !scenario.contains("line") || !scenario["line"].is_string() || !lines) return;
   try {
     scenario["line"] = line_to_json(lines(scenario["line"].get<std::string>()));
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::vector<Error> errors;
     for (const Error& err : e.errors()) errors.push_back({err.kind, "line", to_string(err)});
-    throw CodecError(std::move(errors));
+    throw Refusal(std::move(errors));
   }
 }
 

@@ -45,7 +45,7 @@ void check_line_rows(const LineSpec& line, const LineRows& rows, ErrorList* erro
 /// The line at `path` of a JSON document ("line" in a scenario, "" for a whole file), read and
 /// checked; mistakes go to `errors` (null: throw at the first) with paths under `path`.
 LineSpec line_from_json(const nlohmann::json& j, const std::string& path, ErrorList* errors);
-/// A line file's JSON text; every mistake is a CodecError whose paths start with `file_name`
+/// A line file's JSON text; every mistake is a Refusal whose paths start with `file_name`
 /// ("lines/x.json: sections[3].speed_limit_kmh").
 LineSpec line_from_json_text(const std::string& text, const std::string& file_name);
 
@@ -57,7 +57,7 @@ nlohmann::json line_to_json(const LineSpec& line);
 /// give it (the path as the user typed it, or the name in the server's lines directory).
 LineSpec load_line_file(const std::string& file, const std::string& shown);
 
-/// How a scenario's `"line": "name"` becomes a line; throws CodecError (the file's errors).
+/// How a scenario's `"line": "name"` becomes a line; throws Refusal (the file's errors).
 using LineResolver = std::function<LineSpec(const std::string& name)>;
 /// For hstsim run: a path relative to the scenario file's directory (`scenario_file` "" : the
 /// working directory), or absolute.
@@ -66,7 +66,7 @@ LineResolver lines_beside(const std::string& scenario_file);
 LineResolver lines_in_directory(const std::string& dir);
 /// A scenario object's `"line": "name"` replaced by the line itself (line_to_json), read by
 /// `lines`, so that what follows (comparisons, campaigns, the run) sees one self-contained
-/// scenario. Anything else is left as it is. Throws CodecError with the file's mistakes under
+/// scenario. Anything else is left as it is. Throws Refusal with the file's mistakes under
 /// "line" ("line: lines/x.csv:14: speed_limit_kmh: must be > 0").
 void inline_line(nlohmann::json& scenario, const LineResolver& lines);
 /// `scenario` driven over `line` instead (hstsim run --line): the line replaces its line, modes,

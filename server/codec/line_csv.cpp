@@ -185,7 +185,7 @@ LineSpec line_from_csv_text(const std::string& text, const std::string& file_nam
     for (Column c : {kind, from_km, to_km, speed_limit_kmh, position_km})
       if (!reader.has_column(kColumnNames[c]))
         report(&errors, header_at + ": " + kColumnNames[c], "the header row lacks this column (the columns are " + known_columns() + ")");
-    if (!errors.empty()) throw CodecError(std::move(errors));
+    if (!errors.empty()) throw Refusal(std::move(errors));
     for (;;) {
       Row row{{}, "", &errors};
       auto& c = row.cell;
@@ -212,7 +212,7 @@ LineSpec line_from_csv_text(const std::string& text, const std::string& file_nam
     errors.push_back(parser_error(e, file_name, 1));
   }
   if (errors.empty()) check_line_rows(line, rows, &errors);
-  if (!errors.empty()) throw CodecError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
   return line;
 }
 

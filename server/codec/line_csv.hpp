@@ -12,7 +12,7 @@
 
 namespace hstsim::codec {
 
-/// The line in `text`; throws CodecError with every mistake ("lines/x.csv:14: speed_limit_kmh:
+/// The line in `text`; throws Refusal with every mistake ("lines/x.csv:14: speed_limit_kmh:
 /// must be > 0"), `file_name` being how the messages name the file.
 LineSpec line_from_csv_text(const std::string& text, const std::string& file_name);
 

@@ -51,7 +51,7 @@ MatVar cell_var(const char* name, const std::vector<std::string>& cells, std::si
 
 MatVersion parse_mat_version(const std::string& text, const std::string& field) {
   if (const std::optional<MatVersion> v = kMatVersions.value_of(text)) return *v;
-  throw CodecError(field, "must be " + kMatVersions.alternatives());
+  throw Refusal(field, "must be " + kMatVersions.alternatives());
 }
 
 bool mat_v73_available() {

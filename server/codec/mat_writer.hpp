@@ -20,7 +20,7 @@ enum class MatVersion { v5, v73 };
 
 inline constexpr EnumNames<MatVersion, 2> kMatVersions{"MAT version", {"5", "7.3"}, {MatVersion::v5, MatVersion::v73}};
 
-/// "5" or "7.3"; throws CodecError naming `field` otherwise.
+/// "5" or "7.3"; throws Refusal naming `field` otherwise.
 MatVersion parse_mat_version(const std::string& text, const std::string& field);
 /// Whether this matio writes v7.3 (it needs HDF5), found by trying: matio has no query for it.
 bool mat_v73_available();

@@ -23,10 +23,10 @@ std::string scenario_source_text(const std::string& file_or_preset) {
   if (std::string_view text = preset_text(file_or_preset); !text.empty()) return std::string(text);
   std::ifstream in(file_or_preset, std::ios::binary);
   if (!in)
-    throw CodecError("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + join_names(preset_names()) + ")");
+    throw Refusal("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + join_names(preset_names()) + ")");
   std::ostringstream buf;
   buf << in.rdbuf();
-  if (buf.str().size() > 16 * 1024 * 1024) throw CodecError("scenario", "file larger than 16 MiB");
+  if (buf.str().size() > 16 * 1024 * 1024) throw Refusal("scenario", "file larger than 16 MiB");
   return buf.str();
 }
 

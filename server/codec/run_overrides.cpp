@@ -17,7 +17,7 @@ void apply_run_overrides(Scenario& sc, const RunOverrides& o) {
     if (e.path == "duration" && o.duration) e.path = "--duration";
     if (e.path == "output_every" && o.output_every) e.path = "--output-every";
   }
-  throw CodecError(std::move(errors));
+  throw Refusal(std::move(errors));
 }
 
 }  // namespace hstsim::codec

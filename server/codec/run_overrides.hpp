@@ -18,7 +18,7 @@ struct RunOverrides {
 };
 
 /// Applies the overrides to `scenario` and validates the result; an error caused by an override
-/// names its flag ("--dt: must be > 0") rather than the field. Throws CodecError with every error.
+/// names its flag ("--dt: must be > 0") rather than the field. Throws Refusal with every error.
 void apply_run_overrides(Scenario& scenario, const RunOverrides& overrides);
 
 }  // namespace hstsim::codec

@@ -348,7 +348,7 @@ bool judged_unread_values(const std::string& section, const std::set<std::string
 
 ControllerKind controller_kind(const std::string& s, const std::string& path) {
   if (const std::optional<ControllerKind> k = kControllerKinds.value_of(s)) return *k;
-  throw CodecError(path, kControllerKinds.unknown(s));
+  throw Refusal(path, kControllerKinds.unknown(s));
 }
 
 const char* controller_kind_name(ControllerKind k) { return kControllerKinds.name_of(k); }
@@ -385,7 +385,7 @@ void read_line(ObjectReader& r, const json& j, Scenario& sc, const LineResolver&
     json named = {{"line", *v}};
     try {
       inline_line(named, lines);
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       for (const Error& err : e.errors()) errors.push_back(err);
       return;
     }
@@ -447,7 +447,7 @@ Scenario scenario_from_json(const json& j, const LineResolver& lines) {
   if (sc.line && errors.empty()) {
     try {
       apply_line(sc, j.contains("duration"));
-    } catch (const ScenarioError& e) {  // the engine's rules of a line, by field ("line.sections[3].to")
+    } catch (const Refusal& e) {  // the engine's rules of a line, by field ("line.sections[3].to")
       for (const Error& err : e.errors()) errors.push_back(err);
     }
   }
@@ -456,7 +456,7 @@ Scenario scenario_from_json(const json& j, const LineResolver& lines) {
   for (const Error& e : errors) unread.insert(section_of(e.path));
   for (Error& e : validate(sc))
     if (!judged_unread_values(section_of(e.path), unread)) errors.push_back(std::move(e));
-  if (!errors.empty()) throw CodecError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
   return sc;
 }
 
@@ -464,7 +464,7 @@ json scenario_json_from_text(const std::string& text) {
   try {
     return json::parse(text);
   } catch (const json::exception& e) {  // parse_error, or out_of_range for 1e400
-    throw CodecError("", std::string("malformed JSON: ") + e.what());
+    throw Refusal("", std::string("malformed JSON: ") + e.what());
   }
 }
 

@@ -12,13 +12,13 @@
 
 namespace hstsim::codec {
 
-/// Parses and validates; throws CodecError naming the first offending field. A line given by
+/// Parses and validates; throws Refusal naming the first offending field. A line given by
 /// name (`"line": "x.json"`) is read by `lines` (none: refused, naming the field); a line
 /// scenario's modes and reference are then made from the line (apply_line).
 Scenario scenario_from_json(const nlohmann::json& j, const LineResolver& lines = {});
 /// Parses text (JSON syntax errors are reported with path "" and the parser's position).
 Scenario scenario_from_text(const std::string& text, const LineResolver& lines = {});
-/// The JSON of a scenario file's text; a syntax error is a CodecError as scenario_from_text's.
+/// The JSON of a scenario file's text; a syntax error is a Refusal as scenario_from_text's.
 nlohmann::json scenario_json_from_text(const std::string& text);
 
 /// The complete scenario (every field explicit), readable back by scenario_from_json. A line
@@ -26,7 +26,7 @@ nlohmann::json scenario_json_from_text(const std::string& text);
 /// reference the line made, so that reading it back gives the same Scenario.
 nlohmann::json scenario_to_json(const Scenario& sc);
 
-/// "adaptive", "fixed_gain", "pid" (throws CodecError at `path` for anything else), and back.
+/// "adaptive", "fixed_gain", "pid" (throws Refusal at `path` for anything else), and back.
 ControllerKind controller_kind(const std::string& name, const std::string& path);
 const char* controller_kind_name(ControllerKind kind);
 
@@ -34,7 +34,7 @@ Signal signal_from_json(const nlohmann::json& j, const std::string& path);
 nlohmann::json signal_to_json(const Signal& s);
 
 /// Commands with the REST/WebSocket bodies (the "op" already known). `now` is the simulated time
-/// a fault without "at" starts at. Throws CodecError.
+/// a fault without "at" starts at. Throws Refusal.
 Command fault_command_from_json(ObjectReader& r, double now);
 Command repair_command_from_json(ObjectReader& r);
 GainUpdate gain_update_from_json(ObjectReader& r);

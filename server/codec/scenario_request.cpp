@@ -14,10 +14,10 @@ using nlohmann::json;
 LineSpec line_of_flag(const std::string& file) {
   try {
     return load_line_file(file, file);
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::vector<Error> errors;
     for (const Error& err : e.errors()) errors.push_back({err.kind, "--line", to_string(err)});
-    throw CodecError(std::move(errors));
+    throw Refusal(std::move(errors));
   }
 }
 
@@ -46,14 +46,14 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
   for (ComparedRun& r : loaded.compare) {
     try {
       apply_run_overrides(r.scenario, req.overrides);
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       for (Error err : e.errors()) {
         err.message += " (run " + r.name + ")";
         errors.push_back(std::move(err));
       }
     }
   }
-  if (!errors.empty()) throw CodecError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
   apply_run_overrides(loaded.scenario, req.overrides);
   return loaded;
 }

@@ -39,7 +39,7 @@ struct ScenarioRequest {
 using LoadedScenario = runtime::LoadScenario;
 
 /// Reads the source, drives it over the line, makes the comparison's runs and applies the
-/// overrides. Throws CodecError with every mistake found at the first stage that has any; an
+/// overrides. Throws Refusal with every mistake found at the first stage that has any; an
 /// override's mistake in a comparison names the run ("--dt: must be > 0 (run pid)").
 LoadedScenario load_scenario_request(const ScenarioRequest& request);
 

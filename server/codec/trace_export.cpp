@@ -21,10 +21,10 @@ runtime::HeadlessRun replay_trace(const Scenario& sc, const TraceExportRequest& 
                                   const std::atomic<bool>* cancel) {
   const double bound = export_row_bound(sc, r);
   if (bound > static_cast<double>(r.max_rows))
-    throw CodecError(r.every_steps ? "every_steps" : "max_points",
-                     "the range has about " + std::to_string(static_cast<long long>(bound)) +
-                         " rows at this resolution, more than " + std::to_string(r.max_rows) +
-                         "; ask for a shorter range or a coarser every_steps (an export is never thinned)");
+    throw Refusal(r.every_steps ? "every_steps" : "max_points",
+                  "the range has about " + std::to_string(static_cast<long long>(bound)) +
+                      " rows at this resolution, more than " + std::to_string(r.max_rows) +
+                      "; ask for a shorter range or a coarser every_steps (an export is never thinned)");
   std::size_t rows = 0;
   return runtime::run_headless_rows(
       sc,
@@ -33,7 +33,7 @@ runtime::HeadlessRun replay_trace(const Scenario& sc, const TraceExportRequest& 
         const double t = row.c[LightSample::t];
         if (t < r.from || t > r.to) return;
         if (++rows > r.max_rows)  // in case the bound above was off by a rounding
-          throw CodecError("max_points", "more than " + std::to_string(r.max_rows) + " rows");
+          throw Refusal("max_points", "more than " + std::to_string(r.max_rows) + " rows");
         on_row(row);
       },
       {r.every_steps, r.to});

@@ -25,7 +25,7 @@ struct TraceExportRequest {
 double export_row_bound(const Scenario& scenario, const TraceExportRequest& request);
 
 /// Replays `scenario` to min(request.to, its end) and hands over the rows within [from, to].
-/// Throws CodecError naming the parameter when the range has more than max_rows rows (checked
+/// Throws Refusal naming the parameter when the range has more than max_rows rows (checked
 /// before the replay), ExportCancelled when `cancel` becomes true (checked every row).
 class ExportCancelled : public std::exception {
  public:

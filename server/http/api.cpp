@@ -131,7 +131,7 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
                          session->state(), lines_dir_, lines_, &sessions_};
     const ApiCall call{req, body, match.param, session->runner().latest()};
     match.route->handler(ctx, call, respond);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     respond(error_response(e.errors()));
   }
 }

@@ -42,7 +42,7 @@ std::optional<double> query_number(const HttpRequest& req, const char* name) {
   const char* b = it->second.data();
   const char* e = b + it->second.size();
   auto r = std::from_chars(b, e, v);
-  if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) throw codec::CodecError(name, "must be a number");
+  if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) throw Refusal(name, "must be a number");
   return v;
 }
 

@@ -89,7 +89,7 @@ SessionAccess session_access(const RequestGuard& guard, const HttpRequest& req, 
 /// 403), or nullopt when it may.
 std::optional<HttpResponse> steering_refusal(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session);
 
-/// A query parameter as a finite number; nullopt when absent or empty; throws CodecError naming
+/// A query parameter as a finite number; nullopt when absent or empty; throws Refusal naming
 /// the parameter otherwise.
 std::optional<double> query_number(const HttpRequest& req, const char* name);
 

@@ -70,7 +70,7 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
       self->send_control(WsFrame::text(a.dump()));
     });
     if (!queued) answer_error(codec::error_json("", "the command queue is full; retry shortly"));
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     answer_error(codec::error_json(e.errors()));
   }
 }

@@ -20,7 +20,7 @@ void delete_fault(const ApiContext& ctx, const ApiCall& call, const Respond& res
   int id = 0;
   const auto res = std::from_chars(text.data(), text.data() + text.size(), id);
   if (res.ec != std::errc() || res.ptr != text.data() + text.size() || id < 1)
-    throw codec::CodecError("id", "the fault id must be a positive integer");
+    throw Refusal("id", "the fault id must be a positive integer");
   submit_command(ctx, Command{RepairFault{id}}, 200, respond, false);
 }
 

@@ -22,20 +22,20 @@ WsFrame error_status(const std::string& message) { return WsFrame::text(fox::sta
 const json& field(const json& msg, const char* name, const std::string& where = "") {
   const std::string path = where.empty() ? name : where + "." + name;
   auto it = msg.find(name);
-  if (it == msg.end()) throw codec::CodecError(path, "is required");
+  if (it == msg.end()) throw Refusal(path, "is required");
   return *it;
 }
 
 std::uint32_t uint32_field(const json& msg, const char* name, const std::string& where) {
   const json& v = field(msg, name, where);
   if (!v.is_number_integer() || v.get<std::int64_t>() < 0 || v.get<std::int64_t>() > std::numeric_limits<std::uint32_t>::max())
-    throw codec::CodecError(where + "." + name, "must be an integer from 0 to 4294967295");
+    throw Refusal(where + "." + name, "must be an integer from 0 to 4294967295");
   return v.get<std::uint32_t>();
 }
 
 const json& array_field(const json& msg, const char* name) {
   const json& v = field(msg, name);
-  if (!v.is_array()) throw codec::CodecError(name, "must be an array");
+  if (!v.is_array()) throw Refusal(name, "must be an array");
   return v;
 }
 
@@ -43,7 +43,7 @@ std::vector<std::string> names_field(const json& msg) {
   std::vector<std::string> names;
   const json& a = array_field(msg, "parameterNames");
   for (std::size_t i = 0; i < a.size(); ++i) {
-    if (!a[i].is_string()) throw codec::CodecError("parameterNames[" + std::to_string(i) + "]", "must be a string");
+    if (!a[i].is_string()) throw Refusal("parameterNames[" + std::to_string(i) + "]", "must be a string");
     names.push_back(a[i].get<std::string>());
   }
   return names;
@@ -52,7 +52,7 @@ std::vector<std::string> names_field(const json& msg) {
 std::string id_field(const json& msg) {
   auto it = msg.find("id");
   if (it == msg.end() || it->is_null()) return {};
-  if (!it->is_string()) throw codec::CodecError("id", "must be a string");
+  if (!it->is_string()) throw Refusal("id", "must be a string");
   return it->get<std::string>();
 }
 
@@ -109,9 +109,9 @@ void FoxgloveProtocol::message(std::string_view data, bool binary, WsOutput& out
   std::string op;
   try {
     const json msg = codec::parse_json(std::string(data));
-    if (!msg.is_object()) throw codec::CodecError("", "expected a JSON object with \"op\"");
+    if (!msg.is_object()) throw Refusal("", "expected a JSON object with \"op\"");
     const json& o = field(msg, "op");
-    if (!o.is_string()) throw codec::CodecError("op", "must be a string");
+    if (!o.is_string()) throw Refusal("op", "must be a string");
     op = o.get<std::string>();
     if (op == "subscribe") subscribe(msg, out);
     else if (op == "unsubscribe") unsubscribe(msg, out);
@@ -120,9 +120,9 @@ void FoxgloveProtocol::message(std::string_view data, bool binary, WsOutput& out
     else if (op == "subscribeParameterUpdates") parameter_updates(msg, true, out);
     else if (op == "unsubscribeParameterUpdates") parameter_updates(msg, false, out);
     else
-      throw codec::CodecError("op", "\"" + op + "\" is not supported (subscribe, unsubscribe, getParameters, setParameters, "
-                                    "subscribeParameterUpdates, unsubscribeParameterUpdates)");
-  } catch (const codec::CodecError& e) {
+      throw Refusal("op", "\"" + op + "\" is not supported (subscribe, unsubscribe, getParameters, setParameters, "
+                          "subscribeParameterUpdates, unsubscribeParameterUpdates)");
+  } catch (const Refusal& e) {
     out.control.push_back(error_status((op.empty() ? "" : op + ": ") + describe(e.error())));
   }
 }
@@ -139,13 +139,13 @@ void FoxgloveProtocol::subscribe(const json& msg, WsOutput& out) {
   std::map<std::uint32_t, std::uint32_t> added;
   for (std::size_t i = 0; i < subs.size(); ++i) {
     const std::string where = "subscriptions[" + std::to_string(i) + "]";
-    if (!subs[i].is_object()) throw codec::CodecError(where, "must be {id, channelId}");
+    if (!subs[i].is_object()) throw Refusal(where, "must be {id, channelId}");
     const std::uint32_t id = uint32_field(subs[i], "id", where);
     const std::uint32_t channel = uint32_field(subs[i], "channelId", where);
     if (channel != fox::kSampleChannel && channel != fox::kEventChannel && !is_run_channel(channel))
-      throw codec::CodecError(where + ".channelId", "no channel " + std::to_string(channel) + " is advertised");
+      throw Refusal(where + ".channelId", "no channel " + std::to_string(channel) + " is advertised");
     if (subscriptions_.count(id) || !added.emplace(id, channel).second)
-      throw codec::CodecError(where + ".id", "subscription " + std::to_string(id) + " exists already");
+      throw Refusal(where + ".id", "subscription " + std::to_string(id) + " exists already");
   }
   subscriptions_.merge(added);
   (void)out;
@@ -177,7 +177,7 @@ void FoxgloveProtocol::set_parameters(const json& msg, WsOutput& out) {
   std::vector<std::string> names;
   for (const auto& [name, value] : body.items()) names.push_back(name);
   try {
-    if (!can_steer_) throw codec::CodecError("token", kWatchOnly);
+    if (!can_steer_) throw Refusal("token", kWatchOnly);
     // The checks of POST /api/gains, against the settings as they are now; the simulation
     // checks again when it applies the update.
     runtime::RunnerCommand cmd = codec::gains_from_body(body, runner_.latest()->controller);
@@ -190,8 +190,8 @@ void FoxgloveProtocol::set_parameters(const json& msg, WsOutput& out) {
       // unchanged ones after a refusal.
       if (!id.empty()) self->send_control(WsFrame::text(fox::parameter_values(current_gains(*runner), names, id).dump()));
     });
-    if (!queued) throw codec::CodecError("", "the command queue is full; retry shortly");
-  } catch (const codec::CodecError& e) {
+    if (!queued) throw Refusal("", "the command queue is full; retry shortly");
+  } catch (const Refusal& e) {
     out.control.push_back(error_status("setParameters: " + describe(e.error())));
     if (!id.empty()) out.control.push_back(WsFrame::text(fox::parameter_values(current_gains(runner_), names, id).dump()));
   }

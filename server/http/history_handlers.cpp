@@ -25,10 +25,10 @@ namespace {
 std::size_t run_index(const runtime::SessionInfo& session, const std::optional<std::string_view>& asked) {
   if (!asked) return 0;
   if (const auto k = session.find(*asked)) return *k;
-  throw codec::CodecError({Error{ErrorKind::not_found, "run",
-                                 !session.compared() ? "this session compares no controllers"
-                                                     : "no compared run \"" + std::string(*asked) + "\" (" +
-                                                           codec::join_names(session.names()) + ")"}});
+  throw Refusal({Error{ErrorKind::not_found, "run",
+                       !session.compared() ? "this session compares no controllers"
+                                           : "no compared run \"" + std::string(*asked) + "\" (" +
+                                                 codec::join_names(session.names()) + ")"}});
 }
 
 }  // namespace
@@ -80,7 +80,7 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
       respond(std::move(r));
     } catch (const codec::ExportCancelled&) {
       // The server is shutting down: nobody is left to answer.
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       respond(error_response(e.errors()));
     } catch (const std::exception& e) {
       respond(error_response(500, "", std::string("export failed: ") + e.what()));

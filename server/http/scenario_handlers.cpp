@@ -55,7 +55,7 @@ void get_lines(const ServerContext& ctx, const ApiCall&, const Respond& respond)
         json stations = json::array();
         for (const LineStation& st : l.stations) stations.push_back(st.name);
         entry["stations"] = stations;
-      } catch (const codec::CodecError& e) {  // listed, with why it cannot be loaded
+      } catch (const Refusal& e) {  // listed, with why it cannot be loaded
         entry["error"] = to_string(e.error());
       }
       list.push_back(std::move(entry));

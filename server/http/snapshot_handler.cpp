@@ -17,7 +17,7 @@ namespace {
 
 using Clock = std::chrono::steady_clock;
 
-/// The render request from the query; throws CodecError naming a wrong parameter.
+/// The render request from the query; throws Refusal naming a wrong parameter.
 SnapshotService::Request read_request(const HttpRequest& req) {
   SnapshotService::Request sr;
   const auto given = [&](const char* name) -> std::optional<std::string> {
@@ -26,10 +26,10 @@ SnapshotService::Request read_request(const HttpRequest& req) {
   };
   std::vector<Error> refused;
   sr.look = render::read_snapshot_look({given("width"), given("height"), given("theme"), given("panels")}, refused);
-  if (!refused.empty()) throw codec::CodecError(std::move(refused));
+  if (!refused.empty()) throw Refusal(std::move(refused));
   sr.from = query_number(req, "from").value_or(0.0);
   sr.to = query_number(req, "to").value_or(0.0);
-  if (req.query.count("to") && sr.to <= sr.from) throw codec::CodecError("to", "must be after from");
+  if (req.query.count("to") && sr.to <= sr.from) throw Refusal("to", "must be after from");
   return sr;
 }
 

@@ -14,10 +14,10 @@ namespace {
 bool wants_all_runs(const HttpRequest& req, TraceFormat format) {
   const auto it = req.query.find("runs");
   if (it == req.query.end()) return false;
-  if (it->second != "all") throw codec::CodecError("runs", "must be all (or leave it out and name one run with run)");
-  if (req.query.count("run")) throw codec::CodecError("runs", "is every run: leave out run, or leave out runs");
+  if (it->second != "all") throw Refusal("runs", "must be all (or leave it out and name one run with run)");
+  if (req.query.count("run")) throw Refusal("runs", "is every run: leave out run, or leave out runs");
   if (format != TraceFormat::json)
-    throw codec::CodecError("runs", "applies to format=json only; a CSV or MAT file is one run, named with run");
+    throw Refusal("runs", "applies to format=json only; a CSV or MAT file is one run, named with run");
   return true;
 }
 
@@ -26,7 +26,7 @@ TraceFormat format_of(const HttpRequest& req) {
   if (it == req.query.end() || it->second == "json") return TraceFormat::json;
   if (it->second == "csv") return TraceFormat::csv;
   if (it->second == "mat") return TraceFormat::mat;
-  throw codec::CodecError("format", "must be json, csv or mat");
+  throw Refusal("format", "must be json, csv or mat");
 }
 
 }  // namespace
@@ -35,26 +35,26 @@ TraceQuery trace_query_from(const HttpRequest& req) {
   TraceQuery q;
   if (const auto from = query_number(req, "from")) q.from = *from;
   if (const auto to = query_number(req, "to")) q.to = *to;
-  if (q.to < q.from) throw codec::CodecError("to", "must not be before from");
+  if (q.to < q.from) throw Refusal("to", "must not be before from");
   const std::optional<double> max_points = query_number(req, "max_points");
   const std::optional<double> every = query_number(req, "every_steps");
   q.format = format_of(req);
   q.all_runs = wants_all_runs(req, q.format);
   if (const auto it = req.query.find("run"); it != req.query.end()) q.run = it->second;
   if (const auto it = req.query.find("mat_version"); it != req.query.end()) {
-    if (q.format != TraceFormat::mat) throw codec::CodecError("mat_version", "applies to format=mat only");
+    if (q.format != TraceFormat::mat) throw Refusal("mat_version", "applies to format=mat only");
     q.mat_version = codec::parse_mat_version(it->second, "mat_version");
     if (q.mat_version == codec::MatVersion::v73 && !codec::mat_v73_available())
-      throw codec::CodecError("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
+      throw Refusal("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
   }
   const double mp = max_points.value_or(q.file() ? 1e6 : 5000);
   if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
-    throw codec::CodecError("max_points", "must be an integer within 2..1000000");
+    throw Refusal("max_points", "must be an integer within 2..1000000");
   q.max_points = static_cast<std::size_t>(mp);
   if (every && !q.file())
-    throw codec::CodecError("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
+    throw Refusal("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
   if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
-    throw codec::CodecError("every_steps", "must be an integer within 1..1000000000");
+    throw Refusal("every_steps", "must be an integer within 1..1000000000");
   if (every) q.every_steps = static_cast<std::uint64_t>(*every);
   return q;
 }

@@ -33,7 +33,7 @@ struct TraceQuery {
   }
 };
 
-/// The query of `req`; throws CodecError naming the first parameter that is wrong, checked in
+/// The query of `req`; throws Refusal naming the first parameter that is wrong, checked in
 /// the order: the numbers, to before from, format, runs, mat_version, max_points, every_steps.
 TraceQuery trace_query_from(const HttpRequest& req);
 

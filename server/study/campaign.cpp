@@ -13,7 +13,6 @@
 namespace hstsim::study {
 
 using nlohmann::json;
-using codec::CodecError;
 
 namespace {
 
@@ -62,10 +61,10 @@ Shard parse_shard(const std::string& text) {
     s.count = parse_count(text.substr(slash + 1), ok_n);
   }
   if (!ok_i || !ok_n || s.count == 0)
-    throw CodecError("--shard", "\"" + text + "\": expected i/N with 0 <= i < N (shards are numbered from 0)");
+    throw Refusal("--shard", "\"" + text + "\": expected i/N with 0 <= i < N (shards are numbered from 0)");
   if (s.index >= s.count)
-    throw CodecError("--shard", "\"" + text + "\": shard " + std::to_string(s.index) + " of " +
-                                    std::to_string(s.count) + " does not exist (0.." + std::to_string(s.count - 1) + ")");
+    throw Refusal("--shard", "\"" + text + "\": shard " + std::to_string(s.index) + " of " +
+                                 std::to_string(s.count) + " does not exist (0.." + std::to_string(s.count - 1) + ")");
   return s;
 }
 
@@ -75,7 +74,7 @@ Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
   const bool undrawn = read_targets(errors);
   check_outputs(errors);
   lay_out_design(undrawn, errors);
-  if (!errors.empty()) throw CodecError(std::move(errors));
+  if (!errors.empty()) throw Refusal(std::move(errors));
 }
 
 void Campaign::read_base() {
@@ -89,7 +88,7 @@ void Campaign::read_base() {
   }
   // A comparison: every entry checked on the base now (names, fields), so that a typo is refused
   // before anything runs; thrown at once like the base's errors.
-  if (!spec_.compare.is_array()) throw CodecError("compare", "expected a list of controllers (kind names or controller objects)");
+  if (!spec_.compare.is_array()) throw Refusal("compare", "expected a list of controllers (kind names or controller objects)");
   if (!spec_.compare.empty()) {
     codec::refuse_controller_override(true, spec_.controller.has_value());
     for (const codec::ComparedRun& r : runs(base_)) compare_names_.push_back(r.name);
@@ -97,7 +96,7 @@ void Campaign::read_base() {
 }
 
 bool Campaign::read_targets(std::vector<Error>& errors) {
-  auto note = [&](const CodecError& e) { errors.insert(errors.end(), e.errors().begin(), e.errors().end()); };
+  auto note = [&](const Refusal& e) { errors.insert(errors.end(), e.errors().begin(), e.errors().end()); };
   bool undrawn = false;  // some distribution did not parse
   std::set<std::string> seen_paths, seen_columns(result_fixed_columns().begin(), result_fixed_columns().end());
   for (const VarySpec& v : spec_.vary) {
@@ -105,7 +104,7 @@ bool Campaign::read_targets(std::vector<Error>& errors) {
     bool ok = true;
     try {
       t.dist = parse_distribution(v.dist, v.origin);
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       note(e);
       ok = false;
       undrawn = true;
@@ -113,7 +112,7 @@ bool Campaign::read_targets(std::vector<Error>& errors) {
     for (std::size_t p = 0; p < v.paths.size(); ++p) {
       const std::string& path = v.paths[p];
       try {
-        if (!seen_paths.insert(path).second) throw CodecError(v.origin, path + " is varied twice");
+        if (!seen_paths.insert(path).second) throw Refusal(v.origin, path + " is varied twice");
         std::vector<PathStep> steps = parse_scenario_path(path, v.origin);
         const json& leaf = field_at(base_, steps, path, v.origin);
         FieldKind kind;
@@ -121,12 +120,12 @@ bool Campaign::read_targets(std::vector<Error>& errors) {
         else if (leaf.is_number_integer() || leaf.is_number_unsigned()) kind = FieldKind::integer;
         else if (leaf.is_string()) kind = FieldKind::text;
         else if (leaf.is_boolean()) kind = FieldKind::boolean;
-        else throw CodecError(v.origin, path + " is " + codec::type_name(leaf) + ", not a number, word or true/false; name one of its fields");
+        else throw Refusal(v.origin, path + " is " + codec::type_name(leaf) + ", not a number, word or true/false; name one of its fields");
         if (p > 0 && kind != t.kind)
-          throw CodecError(v.origin, path + " is not the same kind of field as " + v.paths.front() + " (one draw is written to both)");
+          throw Refusal(v.origin, path + " is not the same kind of field as " + v.paths.front() + " (one draw is written to both)");
         t.kind = kind;
         t.paths.push_back(std::move(steps));
-      } catch (const CodecError& e) {
+      } catch (const Refusal& e) {
         note(e);
         ok = false;
       }
@@ -147,7 +146,7 @@ bool Campaign::read_targets(std::vector<Error>& errors) {
         for (std::size_t p = 0; p < t.paths.size(); ++p) field_at(trial, t.paths[p], v.paths[p], v.origin) = value;
         try {
           (void)codec::scenario_from_json(trial);
-        } catch (const CodecError& e) {
+        } catch (const Refusal& e) {
           for (const Error& err : e.errors())
             if (std::find(v.paths.begin(), v.paths.end(), err.path) != v.paths.end()) {
               errors.push_back({ErrorKind::invalid, v.origin, "choice " + value.dump() + ": " + to_string(err)});

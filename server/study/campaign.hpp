@@ -38,7 +38,7 @@ struct Shard {
   std::uint64_t sample(std::uint64_t k) const { return index + k * count; }
 };
 
-/// "i/N", 0 <= i < N. Throws codec::CodecError at "--shard".
+/// "i/N", 0 <= i < N. Throws Refusal at "--shard".
 Shard parse_shard(const std::string& text);
 
 /// The kind of scenario field a path names, from its value in the complete form.
@@ -49,7 +49,7 @@ class Campaign {
   /// Checks the spec: the overrides (as `hstsim run` does), every path (it must name a number,
   /// an enumerated string or a boolean of the base scenario), every distribution (syntax, range,
   /// and that it fits the field: integers for integer fields, words for enumerations), the
-  /// design's size. Throws codec::CodecError listing every mistake, each naming its argument.
+  /// design's size. Throws Refusal listing every mistake, each naming its argument.
   explicit Campaign(CampaignSpec spec);
 
   const CampaignSpec& spec() const { return spec_; }
@@ -73,7 +73,7 @@ class Campaign {
   const std::vector<std::string>& compare_names() const { return compare_names_; }
   /// The runs of a sample's scenario (from scenario_json()): each compared controller on its own
   /// copy, named as in the list; or the scenario alone, named for its controller kind. Throws
-  /// codec::CodecError when the drawn scenario is invalid.
+  /// Refusal when the drawn scenario is invalid.
   std::vector<codec::ComparedRun> runs(const nlohmann::json& scenario) const;
   /// The names runs() gives its runs, without building them: what the rows of a sample whose
   /// drawn scenario is invalid are named.

@@ -19,7 +19,6 @@ namespace hstsim::study {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
-using codec::CodecError;
 
 namespace {
 
@@ -56,10 +55,10 @@ void write_record(const Campaign& c, const Shard& shard, const std::string& dir)
 /// `dir` is usable for a new campaign: absent, or without a campaign in it.
 void claim_directory(const std::string& dir, const char* flag) {
   if (fs::exists(in_dir(dir, kCampaignFile)) || fs::exists(in_dir(dir, kResultsFile)))
-    throw CodecError(flag, dir + " holds a campaign already: finish it with --resume " + dir + ", or choose another directory");
+    throw Refusal(flag, dir + " holds a campaign already: finish it with --resume " + dir + ", or choose another directory");
   std::error_code ec;
   fs::create_directories(dir, ec);
-  if (ec) throw CodecError(flag, "cannot create " + dir + ": " + ec.message());
+  if (ec) throw Refusal(flag, "cannot create " + dir + ": " + ec.message());
 }
 
 /// What results.csv of a (part-)finished shard holds.
@@ -189,16 +188,16 @@ CampaignRecord read_campaign_record(const std::string& dir) {
       rec.shard.index = static_cast<std::uint64_t>(r.required_integer("index"));
       rec.shard.count = static_cast<std::uint64_t>(r.required_integer("count"));
       r.finish();
-      if (rec.shard.count == 0 || rec.shard.index >= rec.shard.count) throw CodecError("shard", "index must be < count");
-    } catch (const CodecError& e) {
-      throw CodecError(file, to_string(e.error()));
+      if (rec.shard.count == 0 || rec.shard.index >= rec.shard.count) throw Refusal("shard", "index must be < count");
+    } catch (const Refusal& e) {
+      throw Refusal(file, to_string(e.error()));
     }
     j.erase("shard");
   }
   try {
     rec.spec = campaign_spec_from_json(j, dir);
-  } catch (const CodecError& e) {
-    throw CodecError(file, to_string(e.error()));
+  } catch (const Refusal& e) {
+    throw Refusal(file, to_string(e.error()));
   }
   return rec;
 }
@@ -215,8 +214,8 @@ BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const s
 BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
   const CampaignRecord rec = read_campaign_record(dir);
   if (rec.spec.hstsim_version != kVersion)
-    throw CodecError("--resume", dir + " was started by hstsim " + rec.spec.hstsim_version + ", this is " + kVersion +
-                                     ": finish it with that version, or start the campaign again");
+    throw Refusal("--resume", dir + " was started by hstsim " + rec.spec.hstsim_version + ", this is " + kVersion +
+                                  ": finish it with that version, or start the campaign again");
   const Campaign c(rec.spec);
   const std::string header = results_header(c.columns());
   const std::string table = in_dir(dir, kResultsFile), staged = in_dir(dir, kResumeFile);
@@ -246,9 +245,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
     }
     if (result.complete && rec.shard.count == 1) finish(c, dir, o.renderer, result);
     return result;
-  } catch (const CodecError&) {
-    throw;
-  } catch (const std::runtime_error& e) {
+  } catch (const std::runtime_error& e) {  // a failure of the run, not a refusal: reported, rows kept
     BatchResult failed;
     failed.error = e.what();
     return failed;
@@ -257,7 +254,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
 
 BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::string& out,
                             const std::function<render::Renderer*()>& renderer) {
-  if (dirs.empty()) throw CodecError("batch-merge", "no shard directories given");
+  if (dirs.empty()) throw Refusal("batch-merge", "no shard directories given");
   std::vector<CampaignRecord> recs;
   for (const std::string& d : dirs) recs.push_back(read_campaign_record(d));
   const json first = campaign_spec_to_json(recs.front().spec, 0);
@@ -265,16 +262,16 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
   std::vector<std::string> by_index(count);
   for (std::size_t i = 0; i < recs.size(); ++i) {
     if (campaign_spec_to_json(recs[i].spec, 0) != first)
-      throw CodecError(dirs[i], "is a shard of another campaign than " + dirs.front() + " (their campaign.json differ)");
+      throw Refusal(dirs[i], "is a shard of another campaign than " + dirs.front() + " (their campaign.json differ)");
     if (recs[i].shard.count != count)
-      throw CodecError(dirs[i], "is shard " + std::to_string(recs[i].shard.index) + "/" + std::to_string(recs[i].shard.count) +
-                                    ", " + dirs.front() + " is one of " + std::to_string(count));
+      throw Refusal(dirs[i], "is shard " + std::to_string(recs[i].shard.index) + "/" + std::to_string(recs[i].shard.count) +
+                                 ", " + dirs.front() + " is one of " + std::to_string(count));
     std::string& slot = by_index[recs[i].shard.index];
-    if (!slot.empty()) throw CodecError(dirs[i], "is shard " + std::to_string(recs[i].shard.index) + " again (also " + slot + ")");
+    if (!slot.empty()) throw Refusal(dirs[i], "is shard " + std::to_string(recs[i].shard.index) + " again (also " + slot + ")");
     slot = dirs[i];
   }
   for (std::uint64_t k = 0; k < count; ++k)
-    if (by_index[k].empty()) throw CodecError("batch-merge", "shard " + std::to_string(k) + "/" + std::to_string(count) + " is missing");
+    if (by_index[k].empty()) throw Refusal("batch-merge", "shard " + std::to_string(k) + "/" + std::to_string(count) + " is missing");
 
   const Campaign c(recs.front().spec);
   const std::string header = results_header(c.columns());
@@ -287,7 +284,7 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
     const Shard whole;
     auto missing = [&](std::uint64_t s) {
       const std::string& d = by_index[static_cast<std::size_t>(s % count)];
-      return CodecError(d, "sample " + std::to_string(s) + " is not in its results.csv: finish the shard with hstsim batch --resume " + d);
+      return Refusal(d, "sample " + std::to_string(s) + " is not in its results.csv: finish the shard with hstsim batch --resume " + d);
     };
     merge_results(tables, in_dir(out, kResultsFile), header, [&](std::uint64_t s, std::uint64_t rows) {
       if (s != expected) throw missing(expected);
@@ -299,7 +296,7 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
     result.complete = true;
     result.progress.total = result.progress.done = c.total();
     finish(c, out, renderer, result);
-  } catch (const CodecError&) {
+  } catch (const Refusal&) {
     std::error_code ec;
     fs::remove(in_dir(out, kResultsFile), ec);
     fs::remove(in_dir(out, kResultsFile) + ".tmp", ec);

@@ -39,21 +39,21 @@ struct BatchResult {
   std::vector<std::string> warnings;
 };
 
-/// Starts `spec` (its shard) in `dir`, which must not hold a campaign. Throws codec::CodecError
+/// Starts `spec` (its shard) in `dir`, which must not hold a campaign. Throws Refusal
 /// for a bad spec or directory, before anything runs.
 BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const std::string& dir, const BatchOptions& options);
 
 /// Runs the samples of the campaign in `dir` that are not in its results.csv yet, then finishes
-/// it. Throws codec::CodecError when `dir` holds no campaign this hstsim can resume.
+/// it. Throws Refusal when `dir` holds no campaign this hstsim can resume.
 BatchResult resume_campaign(const std::string& dir, const BatchOptions& options);
 
 /// Combines the shard directories of one campaign into `out` (which must not hold a campaign):
-/// exactly the files the unsharded campaign writes. Throws codec::CodecError naming the
+/// exactly the files the unsharded campaign writes. Throws Refusal naming the
 /// directory for shards of different campaigns, missing or repeated shards, unfinished shards.
 BatchResult merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out,
                             const std::function<render::Renderer*()>& renderer);
 
-/// campaign.json of a directory: the spec and the shard. Throws codec::CodecError.
+/// campaign.json of a directory: the spec and the shard. Throws Refusal.
 struct CampaignRecord {
   CampaignSpec spec;
   Shard shard;

@@ -13,14 +13,13 @@
 namespace hstsim::study {
 
 using nlohmann::json;
-using codec::CodecError;
 
 VarySpec parse_vary_argument(const std::string& arg) {
   VarySpec v;
   v.origin = "--vary " + arg;
   const auto eq = arg.find('=');
   if (eq == std::string::npos || eq == 0 || eq + 1 == arg.size())
-    throw CodecError(v.origin, "expected PATH=DIST, e.g. faults[0].from=uniform(100,900)");
+    throw Refusal(v.origin, "expected PATH=DIST, e.g. faults[0].from=uniform(100,900)");
   std::string paths = arg.substr(0, eq);
   std::size_t start = 0;
   while (start <= paths.size()) {
@@ -28,7 +27,7 @@ VarySpec parse_vary_argument(const std::string& arg) {
     std::string p = paths.substr(start, comma == std::string::npos ? std::string::npos : comma - start);
     const auto b = p.find_first_not_of(' '), e = p.find_last_not_of(' ');
     p = b == std::string::npos ? "" : p.substr(b, e - b + 1);
-    if (p.empty()) throw CodecError(v.origin, "an empty path in \"" + paths + "\"");
+    if (p.empty()) throw Refusal(v.origin, "an empty path in \"" + paths + "\"");
     v.paths.push_back(p);
     if (comma == std::string::npos) break;
     start = comma + 1;
@@ -67,7 +66,7 @@ std::uint64_t read_count(codec::ObjectReader& r, const char* key, std::uint64_t 
     const double d = v->get<double>();
     if (d >= 0 && d == std::floor(d) && d < 18446744073709551616.0) return static_cast<std::uint64_t>(d);
   }
-  throw CodecError(r.path(key), "expected a whole number >= 0");
+  throw Refusal(r.path(key), "expected a whole number >= 0");
 }
 
 VarySpec vary_from_json(const json& j, const std::string& path) {
@@ -75,16 +74,16 @@ VarySpec vary_from_json(const json& j, const std::string& path) {
   VarySpec v;
   v.origin = path;
   const json* p = r.get("path");
-  if (!p) throw CodecError(r.path("path"), "is required");
+  if (!p) throw Refusal(r.path("path"), "is required");
   if (p->is_string()) {
     v.paths.push_back(p->get<std::string>());
   } else if (p->is_array() && !p->empty()) {
     for (std::size_t i = 0; i < p->size(); ++i) {
-      if (!(*p)[i].is_string()) throw CodecError(index_path(r.path("path"), i), "expected a field path (a string)");
+      if (!(*p)[i].is_string()) throw Refusal(index_path(r.path("path"), i), "expected a field path (a string)");
       v.paths.push_back((*p)[i].get<std::string>());
     }
   } else {
-    throw CodecError(r.path("path"), "expected a field path or a non-empty list of them");
+    throw Refusal(r.path("path"), "expected a field path or a non-empty list of them");
   }
   v.dist = r.required_string("dist");
   v.name = r.string("name", "");
@@ -98,7 +97,7 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
   codec::ObjectReader r(j, "");
   CampaignSpec s;
   const json* sc = r.get("scenario");
-  if (!sc) throw CodecError("scenario", "is required (a preset name, a scenario file or a scenario object)");
+  if (!sc) throw Refusal("scenario", "is required (a preset name, a scenario file or a scenario object)");
   if (sc->is_string()) {
     s.scenario_source = sc->get<std::string>();
     std::string file = s.scenario_source;
@@ -106,45 +105,45 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
       file = (std::filesystem::path(base_dir) / file).string();
     try {
       s.scenario = base_scenario_json(file, &s.compare);
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       std::vector<Error> errs = e.errors();
       for (Error& err : errs) err.path = err.path == "scenario" ? "scenario" : join_path("scenario", err.path);
-      throw CodecError(std::move(errs));
+      throw Refusal(std::move(errs));
     }
   } else if (sc->is_object()) {
     try {
       s.scenario = complete_form(*sc, &s.compare);
-    } catch (const CodecError& e) {
+    } catch (const Refusal& e) {
       std::vector<Error> errs = e.errors();
       for (Error& err : errs) err = under("scenario", err);
-      throw CodecError(std::move(errs));
+      throw Refusal(std::move(errs));
     }
     s.scenario_source = r.string("scenario_source", "");
   } else {
-    throw CodecError("scenario", "expected a preset name, a file name or a scenario object");
+    throw Refusal("scenario", "expected a preset name, a file name or a scenario object");
   }
   if (!sc->is_object() && r.has("scenario_source")) r.get("scenario_source");
   s.samples = read_count(r, "samples", 0);
   s.seed = read_count(r, "seed", s.seed);
   if (const json* v = r.get("vary")) {
-    if (!v->is_array()) throw CodecError("vary", "expected a list of {\"path\", \"dist\"}");
+    if (!v->is_array()) throw Refusal("vary", "expected a list of {\"path\", \"dist\"}");
     for (std::size_t i = 0; i < v->size(); ++i) s.vary.push_back(vary_from_json((*v)[i], index_path("vary", i)));
   }
   s.dt = r.optional_number("dt");
   s.duration = r.optional_number("duration");
   if (const json* c = r.get("controller"); c && !c->is_null()) {
-    if (!c->is_string()) throw CodecError("controller", "expected adaptive, fixed_gain or pid");
+    if (!c->is_string()) throw Refusal("controller", "expected adaptive, fixed_gain or pid");
     s.controller = c->get<std::string>();
   }
   if (const json* c = r.get("compare")) {
-    if (!c->is_array()) throw CodecError("compare", "expected a list of controllers (kind names or controller objects)");
+    if (!c->is_array()) throw Refusal("compare", "expected a list of controllers (kind names or controller objects)");
     s.compare = *c;
   }
   s.worst = static_cast<int>(read_count(r, "worst", static_cast<std::uint64_t>(s.worst)));
   s.rank_by = r.string("rank_by", s.rank_by);
   if (const json* f = r.get("formats")) {
     if (!f->is_array() || f->empty() || !std::all_of(f->begin(), f->end(), [](const json& x) { return x.is_string(); }))
-      throw CodecError("formats", "expected a list of result formats: [\"csv\"] or [\"csv\", \"mat\"]");
+      throw Refusal("formats", "expected a list of result formats: [\"csv\"] or [\"csv\", \"mat\"]");
     s.formats = f->get<std::vector<std::string>>();
   }
   s.mat_version = r.string("mat_version", s.mat_version);
@@ -156,13 +155,13 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
 
 json read_json_file(const std::string& file, const std::string& path, const std::string& unreadable) {
   std::ifstream in(file, std::ios::binary);
-  if (!in) throw CodecError(path, unreadable);
+  if (!in) throw Refusal(path, unreadable);
   std::ostringstream buf;
   buf << in.rdbuf();
   try {
     return json::parse(buf.str());
   } catch (const json::exception& e) {
-    throw CodecError(path, file + ": malformed JSON: " + e.what());
+    throw Refusal(path, file + ": malformed JSON: " + e.what());
   }
 }
 

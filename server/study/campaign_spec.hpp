@@ -47,24 +47,24 @@ struct CampaignSpec {
   bool operator==(const CampaignSpec& o) const = default;
 };
 
-/// `PATH[,PATH...]=DIST`, as --vary takes it. Throws codec::CodecError at "--vary".
+/// `PATH[,PATH...]=DIST`, as --vary takes it. Throws Refusal at "--vary".
 VarySpec parse_vary_argument(const std::string& arg);
 
 /// The base scenario of a preset name or a scenario file, in its complete form; a "compare" list
 /// in it goes to `*compare` (the complete form has none; without `compare` it is refused). Throws
-/// codec::CodecError (path "scenario" when it is neither, the field's path for a bad file).
+/// Refusal (path "scenario" when it is neither, the field's path for a bad file).
 nlohmann::json base_scenario_json(const std::string& file_or_preset, nlohmann::json* compare = nullptr);
 
 /// A campaign file: "scenario" (a preset, a file relative to `base_dir`, or a scenario object),
 /// "samples", "seed", "vary": [{"path": P | [P...], "dist": D, "name"?}], "dt", "duration",
 /// "controller", "compare" (replaces the scenario's list), "worst", "rank_by", "formats"
 /// (["csv"] or ["csv", "mat"]), "mat_version" ("5" or "7.3"); also "hstsim_version" and "total_samples" as campaign.json
-/// writes them. Strict: unknown fields are refused. Throws codec::CodecError.
+/// writes them. Strict: unknown fields are refused. Throws Refusal.
 CampaignSpec campaign_spec_from_json(const nlohmann::json& j, const std::string& base_dir);
-/// Reads and parses a campaign file (JSON). Throws codec::CodecError.
+/// Reads and parses a campaign file (JSON). Throws Refusal.
 CampaignSpec load_campaign_spec(const std::string& file);
 
-/// The JSON of a file; throws codec::CodecError at `path` with `unreadable` when it cannot be
+/// The JSON of a file; throws Refusal at `path` with `unreadable` when it cannot be
 /// read, or naming the parser's position when it is not JSON.
 nlohmann::json read_json_file(const std::string& file, const std::string& path, const std::string& unreadable);
 

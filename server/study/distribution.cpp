@@ -37,7 +37,7 @@ std::vector<std::string> split_arguments(const std::string& inner, const std::st
       cur += c;
     }
   }
-  if (quoted) throw codec::CodecError(path, "\"" + text + "\": a quoted value is not closed");
+  if (quoted) throw Refusal(path, "\"" + text + "\": a quoted value is not closed");
   args.push_back(trim(cur));
   if (args.size() == 1 && args[0].empty()) args.clear();
   return args;
@@ -77,25 +77,25 @@ json choice_value(const std::string& tok, const std::string& path, const std::st
   if (tok == "false") return false;
   if (tok.size() >= 2 && tok.front() == '"' && tok.back() == '"') {
     const std::string s = tok.substr(1, tok.size() - 2);
-    if (s.find('"') != std::string::npos) throw codec::CodecError(path, "\"" + text + "\": a value holds a quote");
+    if (s.find('"') != std::string::npos) throw Refusal(path, "\"" + text + "\": a value holds a quote");
     return s;
   }
   if (is_word(tok)) return tok;
-  throw codec::CodecError(path, "\"" + text + "\": \"" + tok +
-                                    "\" is not a number, true, false, a word or a \"quoted string\"");
+  throw Refusal(path, "\"" + text + "\": \"" + tok +
+                          "\" is not a number, true, false, a word or a \"quoted string\"");
 }
 
 double number_argument(const std::string& tok, const char* name, const std::string& path, const std::string& text) {
   json v;
   if (!parse_number(tok, v))
-    throw codec::CodecError(path, "\"" + text + "\": " + name + " = \"" + tok + "\" is not a finite number");
+    throw Refusal(path, "\"" + text + "\": " + name + " = \"" + tok + "\" is not a finite number");
   return v.get<double>();
 }
 
 double integer_argument(const std::string& tok, const char* name, const std::string& path, const std::string& text) {
   json v;
   if (!parse_number(tok, v) || !v.is_number_integer())
-    throw codec::CodecError(path, "\"" + text + "\": " + name + " = \"" + tok + "\" is not an integer (at most 2^53)");
+    throw Refusal(path, "\"" + text + "\": " + name + " = \"" + tok + "\" is not an integer (at most 2^53)");
   return v.get<double>();
 }
 
@@ -168,18 +168,18 @@ Distribution parse_distribution(const std::string& raw, const std::string& path)
   const std::string text = trim(raw);
   const auto open = text.find('(');
   if (open == std::string::npos || text.back() != ')')
-    throw codec::CodecError(path, "\"" + text +
-                                      "\" is not a distribution: uniform(a,b), loguniform(a,b), normal(mu,sigma), "
-                                      "int(a,b), choice(x,y,...) or grid(a,b,n)");
+    throw Refusal(path, "\"" + text +
+                            "\" is not a distribution: uniform(a,b), loguniform(a,b), normal(mu,sigma), "
+                            "int(a,b), choice(x,y,...) or grid(a,b,n)");
   const std::string name = trim(text.substr(0, open));
   const std::vector<std::string> args = split_arguments(text.substr(open + 1, text.size() - open - 2), path, text);
   Distribution d;
   d.text = text;
   auto want = [&](std::size_t n, const char* form) {
     if (args.size() != n)
-      throw codec::CodecError(path, "\"" + text + "\": " + name + " takes " + std::to_string(n) + " arguments: " + form);
+      throw Refusal(path, "\"" + text + "\": " + name + " takes " + std::to_string(n) + " arguments: " + form);
   };
-  auto fail = [&](const std::string& why) { throw codec::CodecError(path, "\"" + text + "\": " + why); };
+  auto fail = [&](const std::string& why) { throw Refusal(path, "\"" + text + "\": " + why); };
   if (name == "uniform" || name == "loguniform") {
     want(2, (name + "(a, b)").c_str());
     d.kind = name == "uniform" ? DistKind::uniform : DistKind::loguniform;

@@ -46,7 +46,7 @@ struct Distribution {
   nlohmann::json grid_point(std::uint64_t k) const;
 };
 
-/// Parses a distribution and checks its range; throws codec::CodecError at `path` naming what is
+/// Parses a distribution and checks its range; throws Refusal at `path` naming what is
 /// wrong ("uniform(5, 1): a must be less than b").
 Distribution parse_distribution(const std::string& text, const std::string& path);
 

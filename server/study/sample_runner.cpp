@@ -37,7 +37,7 @@ SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const st
   std::vector<codec::ComparedRun> runs;
   try {
     runs = campaign.runs(scenario_json);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     for (const std::string& name : campaign.run_names(scenario_json)) {
       append_result_row(out.rows, sample, values, name, "invalid", nullptr, joined(e.errors()));
       ++out.failed;

@@ -30,7 +30,7 @@ SampleResult run_sample(const Campaign& campaign, std::uint64_t sample, const st
 
 /// The scenario of a sample as a file `hstsim run` reproduces its row from: the complete form
 /// with that row's controller (in a comparison, the run named `controller`), named
-/// "<base> sample <i>", its description listing the drawn values. Throws codec::CodecError when
+/// "<base> sample <i>", its description listing the drawn values. Throws Refusal when
 /// the drawn scenario is invalid.
 nlohmann::json sample_scenario_file(const Campaign& campaign, std::uint64_t sample, const std::string& controller = "");
 

@@ -10,8 +10,8 @@ using nlohmann::json;
 
 std::vector<PathStep> parse_scenario_path(const std::string& path, const std::string& where) {
   auto fail = [&](const std::string& why) {
-    throw codec::CodecError(where, "\"" + path + "\" is not a scenario field path (" + why +
-                                       "); write it as faults[0].force[0].const");
+    throw Refusal(where, "\"" + path + "\" is not a scenario field path (" + why +
+                             "); write it as faults[0].force[0].const");
   };
   std::vector<PathStep> steps;
   std::size_t i = 0;
@@ -50,7 +50,7 @@ json& field_at(json& doc, const std::vector<PathStep>& steps, const std::string&
   for (const PathStep& s : steps) {
     const std::string here = s.key.empty() ? so_far + "[" + std::to_string(s.index) + "]"
                                            : (so_far.empty() ? s.key : so_far + "." + s.key);
-    auto fail = [&](const std::string& why) { throw codec::CodecError(where, path + ": " + why); };
+    auto fail = [&](const std::string& why) { throw Refusal(where, path + ": " + why); };
     if (s.key.empty()) {
       if (!cur->is_array()) fail((so_far.empty() ? std::string("the scenario") : so_far) + " is not a list");
       if (s.index >= cur->size()) {

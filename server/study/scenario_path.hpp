@@ -15,11 +15,11 @@ struct PathStep {
   std::size_t index = 0;
 };
 
-/// `key(.key | [index])*`, keys of letters, digits and underscores. Throws codec::CodecError at
+/// `key(.key | [index])*`, keys of letters, digits and underscores. Throws Refusal at
 /// `where` for anything else.
 std::vector<PathStep> parse_scenario_path(const std::string& path, const std::string& where);
 
-/// The value at `steps` in `doc`, or throws codec::CodecError at `where` naming the first step
+/// The value at `steps` in `doc`, or throws Refusal at `where` naming the first step
 /// that does not exist and what is there instead ("faults[3]: the scenario has 3 faults (0..2)",
 /// "controller.gain: no such field; controller has kind, r1, r2, ...").
 nlohmann::json& field_at(nlohmann::json& doc, const std::vector<PathStep>& steps, const std::string& path,

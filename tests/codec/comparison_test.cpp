@@ -22,7 +22,7 @@ std::vector<std::string> errors_of(const json& j, const std::vector<std::string>
   std::vector<std::string> out;
   try {
     codec::compared_runs_from_json(j, compare);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     for (const Error& err : e.errors()) out.push_back(to_string(err));
   }
   return out;
@@ -106,7 +106,7 @@ TEST(Comparison, OneControllerReadersRefuseTheListByName) {
   try {
     codec::scenario_from_json(j);
     FAIL() << "accepted";
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     ASSERT_EQ(e.errors().size(), 1u) << "named once, not also as an unknown field";
     EXPECT_EQ(e.path(), "compare");
     EXPECT_NE(std::string(e.what()).find("hstsim run"), std::string::npos) << e.what();

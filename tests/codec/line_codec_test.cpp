@@ -18,12 +18,12 @@ using nlohmann::json;
 
 const std::string kLines = std::string(HSTSIM_SOURCE_DIR) + "/assets/lines/";
 
-/// Every message of the CodecError `f` throws, one per line.
+/// Every message of the Refusal `f` throws, one per line.
 template <class F>
 std::string messages_of(F&& f) {
   try {
     f();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::string out;
     for (const Error& err : e.errors()) out += to_string(err) + "\n";
     return out;

@@ -29,7 +29,7 @@ json line_scenario() {
 std::string first_error(const json& j, const LineResolver& lines = {}) {
   try {
     scenario_from_json(j, lines);
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     return to_string(e.error());
   }
   return "(no error)";

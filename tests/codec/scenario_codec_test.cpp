@@ -183,7 +183,7 @@ TEST(ScenarioCodec, EveryMistakeIsReported) {
   try {
     scenario_from_json(j);
     FAIL() << "accepted";
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::vector<std::string> paths;
     for (const Error& err : e.errors()) {
       paths.push_back(err.path);
@@ -204,7 +204,7 @@ TEST(ScenarioCodec, EveryMistakeIsReported) {
   try {
     scenario_from_json(j);
     FAIL();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::vector<std::string> paths;
     for (const Error& err : e.errors()) paths.push_back(err.path);
     const std::vector<std::string> expected = {"dt",        "train.wheels",       "faults[0].force",
@@ -215,7 +215,7 @@ TEST(ScenarioCodec, EveryMistakeIsReported) {
   try {
     scenario_from_json(j);
     FAIL();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     std::vector<std::string> paths;
     for (const Error& err : e.errors()) paths.push_back(err.path);
     const std::vector<std::string> expected = {"dt",          "faults[0].force",      "initial.x", "modes[1].theta_deg",
@@ -250,7 +250,7 @@ TEST_P(RejectsBadScenario, NamingTheField) {
   try {
     scenario_from_json(j);
     FAIL() << "accepted " << c.patch;
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), c.path) << e.what();
     EXPECT_NE(std::string(e.what()).find(c.words), std::string::npos) << "message: " << e.what();
   }
@@ -381,7 +381,7 @@ TEST(ScenarioCodec, MalformedJsonIsReported) {
   try {
     scenario_from_text("{\"duration\": 20");
     FAIL();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_NE(std::string(e.what()).find("malformed JSON"), std::string::npos);
   }
 }
@@ -390,7 +390,7 @@ TEST(ScenarioCodec, NumbersBeyondDoubleAreRejected) {
   try {
     scenario_from_text(R"({"duration": 1e400})");
     FAIL();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_NE(std::string(e.what()).find("overflow"), std::string::npos) << e.what();
   }
 }
@@ -399,7 +399,7 @@ TEST(ScenarioCodec, UnknownPresetOrFileIsNamed) {
   try {
     load_scenario("paper-case9");
     FAIL();
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "scenario");
     EXPECT_EQ(e.error().message,
               "\"paper-case9\" is neither a readable file nor a preset (paper-case1, paper-case2, paper-case3, paper-case4, "

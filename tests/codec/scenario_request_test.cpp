@@ -29,7 +29,7 @@ std::vector<std::string> refusal_of(const codec::ScenarioRequest& request) {
   std::vector<std::string> out;
   try {
     (void)codec::load_scenario_request(request);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     for (const Error& err : e.errors()) out.push_back(to_string(err));
   }
   return out;
@@ -116,7 +116,7 @@ TEST(ScenarioRequest, TheRestBodyLoadsAsTheRequestOfItsObject) {
   std::vector<std::string> answered;
   try {
     (void)codec::scenario_from_body(bad);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     for (const Error& err : e.errors()) answered.push_back(to_string(err));
   }
   EXPECT_FALSE(answered.empty());

@@ -80,7 +80,7 @@ TEST(TraceMat, V73HoldsTheCsvsValues) {
 }
 
 TEST(TraceMat, VersionIsNamed) {
-  EXPECT_THROW(parse_mat_version("7", "--mat-version"), CodecError);
+  EXPECT_THROW(parse_mat_version("7", "--mat-version"), Refusal);
   EXPECT_EQ(parse_mat_version("7.3", "x"), MatVersion::v73);
 }
 

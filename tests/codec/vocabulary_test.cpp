@@ -52,7 +52,7 @@ TEST(Vocabulary, KnownNamesAreListedWithCommas) {
   try {
     scenario_from_body(nlohmann::json{{"preset", "paper-case9"}});
     FAIL() << "an unknown preset was taken";
-  } catch (const CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "preset");
     EXPECT_STREQ(e.what(), "unknown preset \"paper-case9\" (paper-case1, paper-case2, paper-case3, paper-case4, paper-case5-scaled, paper-case5)");
   }

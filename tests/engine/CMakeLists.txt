@@ -14,6 +14,7 @@ add_executable(engine_tests
   sample_test.cpp
   sine_bank_test.cpp
   reference_profile_test.cpp
+  refusal_test.cpp
   traction_limits_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)

@@ -61,16 +61,16 @@ TEST(LineValidation, MessagesSayWhatIsWrong) {
   try {
     expand_line(l, TrainSpec{});
     FAIL() << "expand_line accepted a bad line";
-  } catch (const ScenarioError& e) {
+  } catch (const Refusal& e) {
     ASSERT_FALSE(e.errors().empty());
     EXPECT_EQ(to_string(e.errors().front()), "line.sections[3].to: must be greater than from (7000 m)");
-    EXPECT_STREQ(e.what(), "line.sections[3].to: must be greater than from (7000 m)");
+    EXPECT_STREQ(e.what(), "must be greater than from (7000 m)") << "what() is the message; to_string() adds the field";
   }
   // apply_line leaves the scenario as it was.
   Scenario sc;
   sc.line = l;
   const Scenario before = sc;
-  EXPECT_THROW(apply_line(sc, false), ScenarioError);
+  EXPECT_THROW(apply_line(sc, false), Refusal);
   EXPECT_EQ(sc, before);
 }
 

@@ -1,5 +1,5 @@
 // libFuzzer target: the scenario file format. Any bytes must give a Scenario that validates, or a
-// CodecError naming a field; never a crash, a hang or an exception of another kind. Accepted
+// Refusal naming a field; never a crash, a hang or an exception of another kind. Accepted
 // scenarios also round-trip through JSON, and the engine takes a few hundred steps of them
 // (valid input must never make it misbehave: NaN or runaway is a reported state, not UB).
 
@@ -22,7 +22,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
       for (int i = 0; i < 300 && !sim.done(); ++i) sim.step();
       sim.sample();
     }
-  } catch (const hstsim::codec::CodecError&) {
+  } catch (const hstsim::Refusal&) {
   }
   return 0;
 }

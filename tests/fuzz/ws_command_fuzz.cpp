@@ -1,5 +1,5 @@
 // libFuzzer target: WebSocket command messages, parsed as the session does. Any bytes give a
-// command or a CodecError; never a crash or another exception.
+// command or a Refusal; never a crash or another exception.
 
 #include <cstddef>
 #include <cstdint>
@@ -14,7 +14,7 @@ extern "C" int LLVMFuzzerTestOneInput(const std::uint8_t* data, std::size_t size
   try {
     const nlohmann::json msg = hstsim::codec::parse_json(text);
     hstsim::codec::ws_command_from_json(msg, id, current);
-  } catch (const hstsim::codec::CodecError&) {
+  } catch (const hstsim::Refusal&) {
   }
   return 0;
 }

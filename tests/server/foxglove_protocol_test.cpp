@@ -104,7 +104,7 @@ TEST(FoxgloveCodec, ParametersBecomeAGainsBodyOrANamedError) {
   auto error_of = [](const char* text) {
     try {
       fox::gains_body_from_parameters(json::parse(text));
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       return e.path();
     }
     return std::string("no error");

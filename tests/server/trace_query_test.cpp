@@ -26,7 +26,7 @@ http::HttpRequest get(const std::string& target) {
 std::string refusal(const std::string& target) {
   try {
     (void)http::trace_query_from(get(target));
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     return to_string(e.error());
   }
   return "";
@@ -101,7 +101,7 @@ TEST_F(TraceQueryServed, TheServerAnswersTheParsersRefusal) {
     std::vector<Error> errors;
     try {
       (void)http::trace_query_from(get(target));
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       errors = e.errors();
     }
     EXPECT_EQ(json::parse(r.body, nullptr, false), codec::error_json(errors)) << target;

@@ -86,7 +86,7 @@ TEST(CampaignCompare, MistakesAreNamedAndRefusedBeforeAnythingRuns) {
   try {
     (void)Campaign(s);
     FAIL() << "--controller with a comparison was accepted";
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.errors().front().path, "--controller");
   }
   s = compare_spec();
@@ -94,7 +94,7 @@ TEST(CampaignCompare, MistakesAreNamedAndRefusedBeforeAnythingRuns) {
   try {
     (void)Campaign(s);
     FAIL() << "an unknown controller field was accepted";
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_NE(e.errors().front().path.find("compare[1]"), std::string::npos) << to_string(e.errors().front());
   }
 }

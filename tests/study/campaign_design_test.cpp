@@ -19,7 +19,7 @@ using test::small_spec;
 std::vector<Error> refusals(const CampaignSpec& spec) {
   try {
     Campaign c(spec);
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     return e.errors();
   }
   return {};
@@ -158,7 +158,7 @@ TEST(CampaignDesign, ACountWrittenWithAnExponentIsAWholeNumberAndMeetsTheCampaig
     try {
       spec(json::parse(bad));
       ADD_FAILURE() << bad << " was taken as a count";
-    } catch (const codec::CodecError& err) {
+    } catch (const Refusal& err) {
       EXPECT_EQ(err.errors()[0].path, "samples") << bad;
       EXPECT_EQ(err.errors()[0].message, "expected a whole number >= 0") << bad;
     }
@@ -175,7 +175,7 @@ TEST(CampaignDesign, ABadOverrideIsNamedByItsFlag) {
   try {
     Campaign c(s);
     FAIL() << "accepted";
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "--dt");
   }
   s.dt.reset();
@@ -185,7 +185,7 @@ TEST(CampaignDesign, ABadOverrideIsNamedByItsFlag) {
 
 TEST(CampaignDesign, ShardsOwnEverySampleOnce) {
   EXPECT_EQ(parse_shard("2/4"), (Shard{2, 4}));
-  for (const char* bad : {"4/4", "1", "a/b", "1/0", "-1/3", "1/3x"}) EXPECT_THROW(parse_shard(bad), codec::CodecError) << bad;
+  for (const char* bad : {"4/4", "1", "a/b", "1/0", "-1/3", "1/3x"}) EXPECT_THROW(parse_shard(bad), Refusal) << bad;
   std::vector<int> owners(103, 0);
   for (std::uint64_t k = 0; k < 4; ++k) {
     const Shard s{k, 4};

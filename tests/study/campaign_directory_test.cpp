@@ -70,7 +70,7 @@ TEST_F(CampaignDirectory, MergeRefusesMissingRepeatedForeignAndUnfinishedShards)
   auto refusal = [&](const std::vector<std::string>& dirs) -> std::string {
     try {
       merge_campaigns(dirs, dir("out"), {});
-    } catch (const codec::CodecError& e) {
+    } catch (const Refusal& e) {
       EXPECT_FALSE(fs::exists(fs::path(dir("out")) / "results.csv"));
       return to_string(e.error());
     }
@@ -142,7 +142,7 @@ TEST_F(CampaignDirectory, ADirectoryWithACampaignIsNotOverwritten) {
   try {
     start_campaign(small_spec(5), {}, dir("c"), options(1));
     FAIL() << "overwrote a campaign";
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "--out");
     EXPECT_NE(std::string(e.what()).find("holds a campaign already"), std::string::npos);
   }
@@ -152,7 +152,7 @@ TEST_F(CampaignDirectory, ADirectoryWithACampaignIsNotOverwritten) {
 TEST_F(CampaignDirectory, ABadSpecLeavesNoDirectory) {
   CampaignSpec s = small_spec();
   s.vary.push_back(parse_vary_argument("faults[9].from=uniform(1,2)"));
-  EXPECT_THROW(start_campaign(s, {}, dir("never"), options(1)), codec::CodecError);
+  EXPECT_THROW(start_campaign(s, {}, dir("never"), options(1)), Refusal);
   EXPECT_FALSE(fs::exists(dir("never")));
 }
 

@@ -17,7 +17,7 @@ using nlohmann::json;
 std::string refusal(const std::string& text) {
   try {
     parse_distribution(text, "--vary x");
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "--vary x");
     return e.what();
   }

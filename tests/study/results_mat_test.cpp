@@ -133,7 +133,7 @@ TEST_F(ResultsMat, HoldsTheCsvValueByValue) {
 
 TEST_F(ResultsMat, V73) {
   if (!codec::mat_v73_available()) {
-    EXPECT_THROW(start_campaign(mat_spec("7.3"), {}, dir("c"), one_job()), codec::CodecError);
+    EXPECT_THROW(start_campaign(mat_spec("7.3"), {}, dir("c"), one_job()), Refusal);
     GTEST_SKIP() << "this matio has no HDF5: no MAT v7.3 (refused before anything runs)";
   }
   ASSERT_TRUE(start_campaign(mat_spec("7.3"), {}, dir("c"), one_job()).finished);
@@ -146,10 +146,10 @@ TEST_F(ResultsMat, OnlyWhenAskedFor) {
   ASSERT_TRUE(start_campaign(s, {}, dir("c"), one_job()).finished);
   EXPECT_FALSE(fs::exists(fs::path(dir("c")) / "results.mat"));
   s.formats = {"csv", "xlsx"};
-  EXPECT_THROW(start_campaign(s, {}, dir("d"), one_job()), codec::CodecError);
+  EXPECT_THROW(start_campaign(s, {}, dir("d"), one_job()), Refusal);
   s.formats = {"mat"};
   s.mat_version = "7";
-  EXPECT_THROW(start_campaign(s, {}, dir("d"), one_job()), codec::CodecError);
+  EXPECT_THROW(start_campaign(s, {}, dir("d"), one_job()), Refusal);
 }
 
 TEST_F(ResultsMat, ResumedAndMergedCampaignsWriteItFromResultsCsv) {

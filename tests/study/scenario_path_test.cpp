@@ -15,7 +15,7 @@ std::string refusal(const std::string& path) {
   try {
     json doc = base_scenario_json("paper-case2");
     field_at(doc, parse_scenario_path(path, "w"), path, "w");
-  } catch (const codec::CodecError& e) {
+  } catch (const Refusal& e) {
     EXPECT_EQ(e.path(), "w");
     return e.what();
   }
@@ -38,7 +38,7 @@ TEST(ScenarioPath, KeysAndIndicesInTheCodecsSpelling) {
 
 TEST(ScenarioPath, BadSyntaxIsRefused) {
   for (const char* bad : {"", "[0]", "faults..from", "faults[", "faults[x]", "faults[]", "fault-s", "faults[0]from", ".a"}) {
-    EXPECT_THROW(parse_scenario_path(bad, "w"), codec::CodecError) << bad;
+    EXPECT_THROW(parse_scenario_path(bad, "w"), Refusal) << bad;
   }
 }
 
