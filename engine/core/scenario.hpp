@@ -36,6 +36,11 @@ struct TrainSpec {
   EffortCurve traction;
   EffortCurve braking;
   double length = 400.0;  // m, head to tail: a line's ramps and its speed limits' tail rule
+  /// What reaches the wheel of what the train draws from the line while motoring, and what
+  /// reaches the line of what the motors take at the wheel while braking (0 = no regeneration).
+  /// Only the energy metrics read them (engine/MODEL.md, "Energy, comfort and stops").
+  double traction_efficiency = 0.85;  // -, in (0, 1]
+  double regen_efficiency = 0.7;      // -, in [0, 1]
   bool operator==(const TrainSpec&) const = default;
 };
 
@@ -141,10 +146,12 @@ inline constexpr int kMaxActiveDisturbances = 8;
 /// the constant and one per basis signal f_k, none without failure compensation.
 inline int xi_size(const ControllerSpec& c) { return c.failure_compensation ? static_cast<int>(c.basis.size()) + 1 : 0; }
 
-/// Divergence limits: beyond them, or on NaN/inf, the run stops in the diverged state.
+/// Divergence limits: beyond them, or on NaN/inf, the run stops in the diverged state; and the
+/// passenger-comfort limit the ride metrics count time above (it stops nothing).
 struct LimitsSpec {
   double max_abs_e = 1.0e4;  // m
   double max_abs_v = 1.0e3;  // m/s
+  double comfort_jerk = 1.0;  // m/s^3, > 0
   bool operator==(const LimitsSpec&) const = default;
 };
 

@@ -116,6 +116,12 @@ void check_train(Checker& ck, const TrainSpec& t) {
   check_effort_curve(ck, "train.traction", t.traction);
   check_effort_curve(ck, "train.braking", t.braking);
   ck.positive("train.length", t.length);
+  if (ck.finite("train.traction_efficiency", t.traction_efficiency) &&
+      !(t.traction_efficiency > 0.0 && t.traction_efficiency <= 1.0))
+    ck.fail("train.traction_efficiency", "must be in (0, 1]");
+  if (ck.finite("train.regen_efficiency", t.regen_efficiency) &&
+      !(t.regen_efficiency >= 0.0 && t.regen_efficiency <= 1.0))
+    ck.fail("train.regen_efficiency", "must be in [0, 1]");
 }
 
 // A line's own rules, then that the modes and the reference are what it makes (apply_line()):
@@ -322,6 +328,7 @@ void check_schedule(Checker& ck, const Scenario& sc, FaultIds& ids) {
 void check_limits(Checker& ck, const LimitsSpec& l) {
   ck.positive("limits.max_abs_e", l.max_abs_e);
   ck.positive("limits.max_abs_v", l.max_abs_v);
+  ck.positive("limits.comfort_jerk", l.comfort_jerk);
 }
 
 }  // namespace

@@ -15,6 +15,7 @@ add_executable(engine_tests
   sine_bank_test.cpp
   reference_profile_test.cpp
   refusal_test.cpp
+  ride_metrics_test.cpp
   traction_limits_test.cpp
 )
 target_link_libraries(engine_tests PRIVATE hstsim_engine GTest::gtest_main hstsim_warnings)

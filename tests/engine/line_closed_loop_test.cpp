@@ -51,8 +51,30 @@ TEST(LineClosedLoop, AdaptiveControllerTracksTheLineAndEndsAtRest) {
     }
   }
   EXPECT_NEAR(r.status.t, e.arrival_time + 60.0, 1e-9);
+
+  // The stops as the ride metrics see them: both made, on time and on the mark to the tracking
+  // error, the origin's dwell held until the reference leaves, the terminus held to the end.
+  const RunMetrics& m = r.metrics;
+  ASSERT_EQ(m.stations.size(), 2u);
+  EXPECT_EQ(m.stations_missed, 0);
+  EXPECT_EQ(m.stations[0].arrival, 0.0);
+  EXPECT_EQ(m.stations[0].delay, 0.0);
+  EXPECT_NEAR(m.stations[0].dwell, e.station_departures[0], 5.0);
+  const StationMetrics& terminus = m.stations[1];
+  EXPECT_NEAR(terminus.reference_arrival, e.arrival_time, 15.0);  // below 0.01 m/s before the exact end
+  EXPECT_LT(std::abs(terminus.delay), 1.0);
+  EXPECT_LT(std::abs(terminus.stop_error), 0.02);
+  EXPECT_NEAR(terminus.arrival + terminus.dwell, r.status.t, 1e-6);
+  EXPECT_LT(m.worst_stop_error_m, 0.02);
+  // Energy: the climb and the runs take traction, the stops give braking energy back.
+  EXPECT_GT(m.traction_energy_kwh, 0.0);
+  EXPECT_GT(m.braking_energy_kwh, 0.0);
+  EXPECT_DOUBLE_EQ(m.energy_returned_kwh, 0.7 * m.braking_energy_kwh);
+  EXPECT_NEAR(m.distance_km, 19.6, 0.01);
   std::printf("synthetic-20km: arrival %.1f s, max|e| %.3g m, after 100 s %.3g m, final %.3g m\n", e.arrival_time,
               r.metrics.max_abs_e, r.metrics.max_abs_e_after_100s, r.metrics.final_abs_e);
+  std::printf("synthetic-20km: terminus delay %.3g s, stop error %.3g m, origin dwell %.1f s, %.1f kWh drawn\n",
+              terminus.delay, terminus.stop_error, m.stations[0].dwell, m.energy_drawn_kwh);
 }
 
 }  // namespace
