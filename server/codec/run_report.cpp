@@ -5,7 +5,24 @@
 
 namespace hstsim::codec {
 
+namespace {
+
+nlohmann::json stations_to_json(const std::vector<StationMetrics>& stations) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const StationMetrics& s : stations)
+    list.push_back({{"position", s.position},
+                    {"arrival", s.arrival},
+                    {"reference_arrival", s.reference_arrival},
+                    {"delay", s.delay},
+                    {"stop_error", s.stop_error},
+                    {"dwell", s.dwell}});
+  return list;
+}
+
+}  // namespace
+
 nlohmann::json metrics_to_json(const RunMetrics& m) {
+  // NaN (no line, a stop not made) is written as null.
   return {
       {"max_abs_e", m.max_abs_e},
       {"rms_e", m.rms_e},
@@ -18,6 +35,20 @@ nlohmann::json metrics_to_json(const RunMetrics& m) {
       {"sim_time", m.sim_time},
       {"saturated_s", m.saturated_s},
       {"saturated_s_per_motor", m.saturated_s_per_motor},
+      {"traction_energy_kwh", m.traction_energy_kwh},
+      {"braking_energy_kwh", m.braking_energy_kwh},
+      {"energy_drawn_kwh", m.energy_drawn_kwh},
+      {"energy_returned_kwh", m.energy_returned_kwh},
+      {"energy_net_kwh", m.energy_net_kwh},
+      {"distance_km", m.distance_km},
+      {"energy_net_kwh_per_km", m.energy_net_kwh_per_km},
+      {"max_abs_jerk", m.max_abs_jerk},
+      {"rms_jerk", m.rms_jerk},
+      {"jerk_above_comfort_s", m.jerk_above_comfort_s},
+      {"stations", stations_to_json(m.stations)},
+      {"worst_delay_s", m.worst_delay_s},
+      {"worst_stop_error_m", m.worst_stop_error_m},
+      {"stations_missed", m.stations_missed},
   };
 }
 

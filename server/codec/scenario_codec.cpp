@@ -109,6 +109,8 @@ void read_train(ObjectReader r, TrainSpec& t) {
   t.length = r.number("length", t.length);
   read_effort_curve(r, "traction", t.traction);
   read_effort_curve(r, "braking", t.braking);
+  t.traction_efficiency = r.number("traction_efficiency", t.traction_efficiency);
+  t.regen_efficiency = r.number("regen_efficiency", t.regen_efficiency);
   r.finish();
 }
 
@@ -292,6 +294,7 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
 void read_limits(ObjectReader r, LimitsSpec& l) {
   l.max_abs_e = r.number("max_abs_e", l.max_abs_e);
   l.max_abs_v = r.number("max_abs_v", l.max_abs_v);
+  l.comfort_jerk = r.number("comfort_jerk", l.comfort_jerk);
   r.finish();
 }
 
@@ -528,7 +531,9 @@ json scenario_to_json(const Scenario& sc) {
                 {"max_motor_force", number_or_null(sc.train.max_motor_force)},
                 {"length", sc.train.length},
                 {"traction", effort_curve_to_json(sc.train.traction)},
-                {"braking", effort_curve_to_json(sc.train.braking)}};
+                {"braking", effort_curve_to_json(sc.train.braking)},
+                {"traction_efficiency", sc.train.traction_efficiency},
+                {"regen_efficiency", sc.train.regen_efficiency}};
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions)
     tr.push_back({{"t0", t.t0}, {"t1", t.t1}, {"v0", t.v0}, {"v1", t.v1}});
@@ -598,7 +603,8 @@ json scenario_to_json(const Scenario& sc) {
     sched.push_back(e);
   }
   j["schedule"] = sched;
-  j["limits"] = {{"max_abs_e", sc.limits.max_abs_e}, {"max_abs_v", sc.limits.max_abs_v}};
+  j["limits"] = {
+      {"max_abs_e", sc.limits.max_abs_e}, {"max_abs_v", sc.limits.max_abs_v}, {"comfort_jerk", sc.limits.comfort_jerk}};
   if (sc.line) j["line"] = line_to_json(*sc.line);
   return j;
 }

@@ -29,6 +29,27 @@ TEST(RunReport, HoldsTheMetricsTheStatusAndTheRate) {
   EXPECT_FALSE(j.contains("reason"));
 }
 
+// The ride's figures sit beside the tracking ones; without a line the stops are an empty list
+// and their worst figures null in the file.
+TEST(RunReport, HoldsTheEnergyComfortAndStops) {
+  Scenario sc = fixtures::paper_case(2);
+  sc.duration = 50.0;
+  sc.train.traction_efficiency = 0.8;
+  sc.train.regen_efficiency = 0.5;
+  const runtime::HeadlessRun run = runtime::run_headless(sc, [](const Simulation&) {});
+  const nlohmann::json j = nlohmann::json::parse(run_report_to_json(sc, run, 0.5).dump());
+  EXPECT_GT(j["traction_energy_kwh"].get<double>(), 0.0);
+  EXPECT_EQ(j["traction_energy_kwh"].get<double>(), run.metrics.traction_energy_kwh);
+  EXPECT_DOUBLE_EQ(j["energy_drawn_kwh"].get<double>(), run.metrics.traction_energy_kwh / 0.8);
+  EXPECT_DOUBLE_EQ(j["energy_returned_kwh"].get<double>(), run.metrics.braking_energy_kwh * 0.5);
+  EXPECT_EQ(j["max_abs_jerk"].get<double>(), run.metrics.max_abs_jerk);
+  EXPECT_GT(j["distance_km"].get<double>(), 0.0);
+  EXPECT_TRUE(j["stations"].is_array() && j["stations"].empty());
+  EXPECT_TRUE(j["worst_delay_s"].is_null());
+  EXPECT_TRUE(j["worst_stop_error_m"].is_null());
+  EXPECT_EQ(j["stations_missed"], 0);
+}
+
 // Paper case 1 starts 0.55 m behind: with a 10 kN limit per motor the law is at it for the first
 // seconds. The report gives the time in total and per motor; motor 3 fails (dead) at 1 s, and
 // from then on it no longer counts.

@@ -61,6 +61,9 @@ TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   sc.train.traction.max_force = 3e4;
   sc.train.traction.power = 5e5;
   sc.train.braking.table = {{0, 2e4}, {30, 2e4}, {90, 7e3}};
+  sc.train.traction_efficiency = 0.9;
+  sc.train.regen_efficiency = 0.0;
+  sc.limits.comfort_jerk = 0.6;
   sc.controller.anti_windup = AntiWindupKind::freeze;
   sc.controller.projection = ProjectionSpec{1e3, 1e5, 0.01, 0.2};
   sc.controller.sigma = 0.01;
@@ -270,6 +273,11 @@ const BadCase kBadScenarios[] = {
     {R"({"train": {"mass": -4}})", "train.mass", "> 0"},
     {R"({"train": {"max_motor_force": 0}})", "train.max_motor_force", "> 0"},
     {R"({"train": {"wheels": 8}})", "train.wheels", "unknown field"},
+    {R"({"train": {"traction_efficiency": 0}})", "train.traction_efficiency", "in (0, 1]"},
+    {R"({"train": {"traction_efficiency": 1.2}})", "train.traction_efficiency", "in (0, 1]"},
+    {R"({"train": {"regen_efficiency": -0.1}})", "train.regen_efficiency", "in [0, 1]"},
+    {R"({"train": {"regen_efficiency": "some"}})", "train.regen_efficiency", "number"},
+    {R"({"limits": {"comfort_jerk": 0}})", "limits.comfort_jerk", "> 0"},
     {R"({"train": {"traction": {"max_force": 3e4, "power": 0}}})", "train.traction.power", "must be > 0"},
     {R"({"train": {"traction": {"max_force": -1}}})", "train.traction.max_force", "must be > 0"},
     {R"({"train": {"braking": {"power": 5e5}}})", "train.braking.max_force", "required with power"},
