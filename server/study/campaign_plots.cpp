@@ -25,6 +25,12 @@ MetricAxis metric_axis(const std::string& m) {
   if (m == "max_abs_F") return {"max |F| [kN]", 1e-3};
   if (m == "chattering_hz") return {"sign changes of ν₀ [1/s]", 1.0};
   if (m == "sim_time") return {"simulated time [s]", 1.0};
+  if (m == "energy_drawn_kwh") return {"energy drawn [kWh]", 1.0};
+  if (m == "energy_net_kwh_per_km") return {"net energy [kWh/km]", 1.0};
+  if (m == "max_abs_jerk") return {"max |jerk| [m/s³]", 1.0};
+  if (m == "rms_jerk") return {"RMS jerk [m/s³]", 1.0};
+  if (m == "worst_delay_s") return {"worst delay [s]", 1.0};
+  if (m == "worst_stop_error_m") return {"worst stopping error [m]", 1.0};
   return {m, 1.0};
 }
 

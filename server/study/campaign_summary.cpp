@@ -1,6 +1,7 @@
 #include "server/study/campaign_summary.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <stdexcept>
@@ -22,6 +23,8 @@ std::string file_safe(const std::string& s) {
 }
 
 json percentiles(std::vector<double> v) {
+  // A run without a line has no stops: its worst delay is NaN, and not a value to rank.
+  v.erase(std::remove_if(v.begin(), v.end(), [](double x) { return std::isnan(x); }), v.end());
   if (v.empty()) return {{"p5", nullptr}, {"p50", nullptr}, {"p95", nullptr}, {"max", nullptr}};
   std::sort(v.begin(), v.end());
   return {{"p5", percentile_of_sorted(v, 0.05)},

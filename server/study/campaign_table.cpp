@@ -11,13 +11,17 @@
 namespace hstsim::study {
 
 const std::vector<std::string>& summary_metrics() {
-  static const std::vector<std::string> m = {"max_abs_e_after_100s", "final_abs_e", "rms_e", "max_abs_F"};
+  static const std::vector<std::string> m = {"max_abs_e_after_100s", "final_abs_e", "rms_e", "max_abs_F",
+                                             "energy_drawn_kwh", "energy_returned_kwh", "energy_net_kwh_per_km",
+                                             "max_abs_jerk", "rms_jerk", "worst_delay_s", "worst_stop_error_m"};
   return m;
 }
 
 bool worse_than(const ControllerRows::Ran& a, const ControllerRows::Ran& b) {
   if (a.diverged != b.diverged) return a.diverged;
   if (a.diverged && a.diverged_at != b.diverged_at) return a.diverged_at < b.diverged_at;
+  // A figure a run does not have (a worst delay without stops) ranks below every real one.
+  if (!a.diverged && std::isnan(a.rank) != std::isnan(b.rank)) return !std::isnan(a.rank);
   if (!a.diverged && a.rank != b.rank) return a.rank > b.rank;
   return a.sample < b.sample;
 }

@@ -33,6 +33,19 @@ ResultColumnInfo result_metric_info(const std::string& m) {
       {"diverged_at", {"s", "when the run diverged (NaN unless it did)"}},
       {"refused_commands", {"", "how many scheduled commands the run refused (their text is in message)"}},
       {"saturated_s", {"s", "time some commanded motor spent at its traction or braking curve"}},
+      {"traction_energy_kwh", {"kWh", "traction energy at the wheel, integral of F v where positive"}},
+      {"braking_energy_kwh", {"kWh", "braking energy at the wheel, integral of -F v where negative"}},
+      {"energy_drawn_kwh", {"kWh", "energy drawn from the line, traction / train.traction_efficiency"}},
+      {"energy_returned_kwh", {"kWh", "energy returned to the line, braking x train.regen_efficiency"}},
+      {"energy_net_kwh", {"kWh", "energy drawn less energy returned"}},
+      {"distance_km", {"km", "distance travelled, integral of |v|"}},
+      {"energy_net_kwh_per_km", {"kWh/km", "net energy per km travelled"}},
+      {"max_abs_jerk", {"m/s^3", "largest |jerk| of the train over 0.1 s windows"}},
+      {"rms_jerk", {"m/s^3", "root mean square of the jerk"}},
+      {"jerk_above_comfort_s", {"s", "time with |jerk| above limits.comfort_jerk"}},
+      {"worst_delay_s", {"s", "largest arrival delay over the stops made (NaN without a line)"}},
+      {"worst_stop_error_m", {"m", "largest |stopping position error| over the stops made (NaN without a line)"}},
+      {"stations_missed", {"", "stops of the line the train did not make"}},
   };
   for (const Entry& e : table)
     if (m == e.name) return e.info;

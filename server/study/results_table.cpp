@@ -16,16 +16,22 @@ const std::vector<std::string>& result_fixed_columns() {
 const std::vector<std::string>& result_metric_columns() {
   static const std::vector<std::string> c = {"max_abs_e",   "rms_e",     "max_abs_e_after_100s", "final_abs_e",
                                              "max_abs_ev",  "max_abs_F", "chattering_hz",        "steps",
-                                             "sim_time",    "diverged_at", "refused_commands",     "saturated_s"};
+                                             "sim_time",    "diverged_at", "refused_commands",     "saturated_s",
+                                             // The ride (engine/MODEL.md, "Energy, comfort and stops").
+                                             "traction_energy_kwh", "braking_energy_kwh", "energy_drawn_kwh",
+                                             "energy_returned_kwh", "energy_net_kwh", "distance_km",
+                                             "energy_net_kwh_per_km", "max_abs_jerk", "rms_jerk",
+                                             "jerk_above_comfort_s", "worst_delay_s", "worst_stop_error_m",
+                                             "stations_missed"};
   return c;
 }
 
 const std::vector<std::string>& result_excluded_report_keys() {
   // wall_s and steps_per_second measure the machine (identical campaigns would differ);
   // saturated_s_per_motor has one entry per motor, and the motors may be drawn: its total
-  // saturated_s is the column.
+  // saturated_s is the column; stations has one entry per stop, its worst figures are columns.
   static const std::vector<std::string> c = {"wall_s", "steps_per_second", "scenario", "controller", "status", "reason",
-                                             "saturated_s_per_motor"};
+                                             "saturated_s_per_motor", "stations"};
   return c;
 }
 

@@ -8,8 +8,10 @@
 // itself, with its message). The metrics are those of `hstsim run`'s metrics.json, with the same
 // names: every figure of merit, steps, sim_time, diverged_at (empty unless diverged) and
 // refused_commands (how many scheduled commands the run refused; their text goes to message,
-// as does a divergence's reason). metrics.json's wall_s and steps_per_second are left out: they
-// measure the machine, not the run, and would make two identical campaigns differ.
+// as does a divergence's reason), then the ride's energy, jerk and stop figures (nan for the
+// worst delay and stopping error without a line). metrics.json's wall_s and steps_per_second
+// are left out: they measure the machine, not the run, and would make two identical campaigns
+// differ.
 //
 // Numbers are written in the shortest form that reads back to the same double (as trace.csv),
 // text fields quoted as RFC 4180 says when they hold a comma or a quote. A row is one line.

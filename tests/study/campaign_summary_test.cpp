@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 
 #include "engine/runtime/headless_run.hpp"
@@ -62,10 +63,17 @@ TEST_F(CampaignSummary, CountsPercentilesAndTheWorstAreThoseOfTheTable) {
   EXPECT_EQ(js["diverged"], a.diverged);
   EXPECT_EQ(js["invalid"], a.invalid);
   for (std::size_t m = 0; m < summary_metrics().size(); ++m) {
-    std::vector<double> v = a.metric[m];
-    ASSERT_EQ(v.size(), a.finished);
+    ASSERT_EQ(a.metric[m].size(), a.finished);
+    // A figure a run does not have (the worst delay: this campaign has no line) is left out.
+    std::vector<double> v;
+    for (double x : a.metric[m])
+      if (!std::isnan(x)) v.push_back(x);
     std::sort(v.begin(), v.end());
     const json& p = js[summary_metrics()[m]];
+    if (v.empty()) {
+      EXPECT_TRUE(p["p50"].is_null() && p["max"].is_null()) << summary_metrics()[m];
+      continue;
+    }
     EXPECT_EQ(p["p50"].get<double>(), percentile_of_sorted(v, 0.5)) << summary_metrics()[m];
     EXPECT_EQ(p["max"].get<double>(), v.back());
     EXPECT_LE(p["p5"].get<double>(), p["p50"].get<double>());
@@ -128,7 +136,9 @@ json expect_worst_files_reproduce_their_rows(const CampaignSpec& s, const std::s
       if (f.size() != header.size()) continue;
       for (std::size_t k = 0; k < header.size(); ++k)
         if (report.contains(header[k]) && report[header[k]].is_number()) {
-          EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << file << " " << header[k];
+          const double want = report[header[k]].get<double>();  // NaN: a stop figure without a line
+          if (std::isnan(want)) EXPECT_TRUE(std::isnan(std::stod(f[k]))) << file << " " << header[k];
+          else EXPECT_EQ(std::stod(f[k]), want) << file << " " << header[k];
         }
     }
   }

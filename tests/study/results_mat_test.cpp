@@ -120,14 +120,16 @@ TEST_F(ResultsMat, HoldsTheCsvValueByValue) {
   const BatchResult r = start_campaign(mat_spec(), {}, dir("c"), one_job());
   ASSERT_TRUE(r.finished) << r.error;
   const Counts n = expect_mat_is_csv(dir("c"), MAT_FT_MAT5);
-  // 24 rows (12 samples x 2 controllers): sample, three drawn numbers and 12 metrics as doubles;
+  // 24 rows (12 samples x 2 controllers): sample, three drawn numbers and 25 metrics as doubles;
   // the drawn word, controller, status and message as text.
-  EXPECT_EQ(n.numbers, 24u * 16u);
+  EXPECT_EQ(n.numbers, 24u * 29u);
   EXPECT_EQ(n.texts, 24u * 4u);
   EXPECT_GT(n.nans, 24u) << "diverged_at of finished rows and the metrics of invalid ones are NaN";
   const std::string csv = test::slurp(fs::path(dir("c")) / "results.csv");
   ASSERT_NE(csv.find(",invalid,"), std::string::npos) << "motor 17 of 16 makes invalid samples";
-  EXPECT_EQ(n.nans, 2u * 12u + 22u) << "the metrics of the invalid sample's two rows, diverged_at of the others";
+  // No line: the worst delay and stopping error are NaN in every row that ran.
+  EXPECT_EQ(n.nans, 2u * 25u + 22u + 2u * 22u)
+      << "the metrics of the invalid sample's two rows, diverged_at and the two stop figures of the others";
   ASSERT_NE(csv.find(",sat,"), std::string::npos);
 }
 

@@ -4,6 +4,7 @@
 #include <gtest/gtest.h>
 
 #include <algorithm>
+#include <cmath>
 
 #include "engine/runtime/headless_run.hpp"
 #include "server/codec/preset_library.hpp"
@@ -87,7 +88,9 @@ TEST(ResultsTable, ARowHoldsTheDrawnValuesTheStatusAndTheRunsMetrics) {
     for (std::size_t k = 0; k < header.size(); ++k) {
       if (!report.contains(header[k]) || header[k] == "controller" || header[k] == "status") continue;
       if (header[k] == "refused_commands") continue;
-      EXPECT_EQ(std::stod(f[k]), report[header[k]].get<double>()) << header[k] << " of sample " << i;
+      const double want = report[header[k]].get<double>();  // NaN: a stop figure without a line
+      if (std::isnan(want)) EXPECT_TRUE(std::isnan(std::stod(f[k]))) << header[k] << " of sample " << i;
+      else EXPECT_EQ(std::stod(f[k]), want) << header[k] << " of sample " << i;
     }
   }
   EXPECT_TRUE(saw_invalid);
