@@ -94,6 +94,28 @@ void print_table(const std::vector<codec::ComparedRun>& runs, const std::vector<
   }
 }
 
+/// What a railway engineer reads besides the tracking: energy, comfort, and the stops when the
+/// scenario has a line (engine/MODEL.md, "Energy, comfort and stops").
+void print_ride_table(const std::vector<codec::ComparedRun>& runs, const std::vector<runtime::HeadlessRun>& results) {
+  bool stops = false;
+  for (const codec::ComparedRun& r : runs) stops = stops || r.scenario.line.has_value();
+  std::printf("\n%-20s %10s %10s %10s %10s %10s %10s %10s", "controller", "drawn", "returned", "net", "net/km",
+              "max|jerk|", "RMS jerk", ">comfort");
+  if (stops) std::printf(" %10s %10s", "max delay", "max stop");
+  std::printf("\n%-20s %10s %10s %10s %10s %10s %10s %10s", "", "[kWh]", "[kWh]", "[kWh]", "[kWh/km]", "[m/s^3]",
+              "[m/s^3]", "[s]");
+  if (stops) std::printf(" %10s %10s", "[s]", "[m]");
+  std::printf("\n");
+  for (std::size_t i = 0; i < runs.size(); ++i) {
+    const RunMetrics& m = results[i].metrics;
+    std::printf("%-20s %10.2f %10.2f %10.2f %10.3f %10.3f %10.3f %10.1f", runs[i].name.c_str(), m.energy_drawn_kwh,
+                m.energy_returned_kwh, m.energy_net_kwh, m.energy_net_kwh_per_km, m.max_abs_jerk, m.rms_jerk,
+                m.jerk_above_comfort_s);
+    if (stops) std::printf(" %10.2f %10.3f", m.worst_delay_s, m.worst_stop_error_m);
+    std::printf("\n");
+  }
+}
+
 }  // namespace
 
 int run_command(const RunOptions& o) {
@@ -145,7 +167,10 @@ int run_command(const RunOptions& o) {
     std::fprintf(stderr, "hstsim run: --out: cannot write metrics.json\n");
     return 2;
   }
-  if (comparison) print_table(runs, results);
+  if (comparison) {
+    print_table(runs, results);
+    print_ride_table(runs, results);
+  }
   int status = 0;
   for (std::size_t i = 0; i < runs.size(); ++i) {
     if (results[i].status.state != RunState::diverged) continue;

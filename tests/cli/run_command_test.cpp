@@ -244,6 +244,20 @@ TEST_F(RunCommand, EachComparedControllerRunsExactlyAsItDoesAlone) {
   EXPECT_LT(table.err.find("\nadaptive "), table.err.find("\nfixed_gain "));
   EXPECT_LT(table.err.find("\npid "), table.err.find("\nadaptive-sat "));
   EXPECT_LT(metrics["adaptive"]["max_abs_e_after_100s"].get<double>(), metrics["fixed_gain"]["max_abs_e_after_100s"].get<double>());
+  // Then the energy and comfort table, the runs again in the list's order, with metrics.json's figures.
+  const std::size_t ride = table.err.find("\n\ncontroller ");
+  ASSERT_NE(ride, std::string::npos) << table.err;
+  EXPECT_NE(table.err.find("drawn", ride), std::string::npos);
+  EXPECT_EQ(table.err.find("max delay"), std::string::npos) << "no line, no stop columns";
+  std::size_t previous = ride;
+  for (const char* name : {"adaptive", "fixed_gain", "pid", "adaptive-sat"}) {
+    const std::size_t row = table.err.find(std::string("\n") + name + " ", previous + 1);
+    ASSERT_NE(row, std::string::npos) << name << " in " << table.err;
+    char drawn[32];
+    std::snprintf(drawn, sizeof drawn, " %.2f ", metrics[name]["energy_drawn_kwh"].get<double>());
+    EXPECT_NE(table.err.substr(row, table.err.find('\n', row + 1) - row).find(drawn), std::string::npos) << name;
+    previous = row;
+  }
 }
 
 TEST_F(RunCommand, CompareOnTheCommandLineNamesTheKinds) {
