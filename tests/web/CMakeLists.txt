@@ -32,6 +32,11 @@ add_test(NAME dashboard_compare_runs
   COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.test.mjs ${PROJECT_SOURCE_DIR}/web)
 set_tests_properties(dashboard_compare_runs PROPERTIES TIMEOUT 30 LABELS web)
 
+# web/js/ride_panel.js alone in Node: the energy, jerk and next-stop cells of a run's metrics.
+add_test(NAME dashboard_ride_panel
+  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ride_panel.test.mjs ${PROJECT_SOURCE_DIR}/web)
+set_tests_properties(dashboard_ride_panel PROPERTIES TIMEOUT 30 LABELS web)
+
 # web/js/session.js alone in Node: which session an address names, its token kept by the browser,
 # steer or watch, the watch-only link, creating a session.
 add_test(NAME dashboard_session

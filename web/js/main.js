@@ -16,6 +16,7 @@ import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { controllerKindChoices, speedChoices, stepLimits } from './meta.js';
 import { faultMarks, Glide, liveWindow, modeIntervals, viewLabel, wholeRun, zoomedRange } from './view_model.js';
+import { setupRideTable } from './ride_panel.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
 const $ = (id) => document.getElementById(id);
@@ -340,10 +341,12 @@ function applyFullState(s, fromRest = false) {
 // A comparison: its runs' overlays and legends, the metrics table, the picker following the session.
 
 const compareTable = setupCompareTable();
+const rideTable = setupRideTable();
 
 function showRuns() {
   board.setRuns(compare.names[0] || '', compare.overlays().map(({ name, colour }) => ({ name, colour })));
   compareTable.render(compare);
+  rideTable.render(compare);
 }
 
 /** The runs of a full state (hello, GET /api/state). */
@@ -357,7 +360,7 @@ function applyRuns(runs) {
 let tableTimer = 0;
 function tableSoon() {
   if (tableTimer) return;
-  tableTimer = setTimeout(() => { tableTimer = 0; compareTable.render(compare); }, 250);
+  tableTimer = setTimeout(() => { tableTimer = 0; compareTable.render(compare); rideTable.render(compare); }, 250);
 }
 
 /** After a pause, a reset or a run's own event: the exact numbers and times from GET /api/state. */
@@ -498,8 +501,8 @@ conn.addEventListener('message', (ev) => {
         historyGen++;
         showRuns();
         debounce('runs', 100, refreshRuns); // the new runs' controllers
-      } else if (compare.active) {
-        tableSoon();
+      } else {
+        tableSoon(); // the ride table shows a single run too
       }
       const { added, rewound } = store.appendColumns(msg.runs?.[0] ?? {});
       stats.samples += added;
