@@ -15,6 +15,7 @@ add_library(hstsim_engine STATIC
   core/reference_profile.cpp
   core/run_metrics.cpp
   core/scenario_validation.cpp
+  core/spec_fields.cpp
   core/simulation.cpp
 )
 target_include_directories(hstsim_engine PUBLIC ${PROJECT_SOURCE_DIR})

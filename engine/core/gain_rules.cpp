@@ -63,11 +63,25 @@ const GainField kFields[] = {
     {{"kd", "pid.kd", "k_d", "N s/m", "PID baseline, derivative", false, &U::kd}, &C::kd, nullptr, nullptr, nullptr, kPidLaw},
 };
 
-void set_field(ControllerSpec& c, const GainField& f, double v) {
-  if (f.spec_member) c.*(f.spec_member) = v;
-  else if (f.gains_member) c.gains.*(f.gains_member) = v;
-  else if (f.scaled_member) c.gains.*(f.scaled_member) = v;
-  else c.*(f.bound_member) = v;
+/// v nullopt: unsets a gain that may be unset; ignored for the others.
+void set_field(ControllerSpec& c, const GainField& f, std::optional<double> v) {
+  if (f.scaled_member) c.gains.*(f.scaled_member) = v;
+  else if (f.bound_member) c.*(f.bound_member) = v;
+  else if (!v) return;
+  else if (f.spec_member) c.*(f.spec_member) = *v;
+  else c.gains.*(f.gains_member) = *v;
+}
+
+GainUnset unset_of(const GainField& f) {
+  if (f.scaled_member) return GainUnset::scales_with_train;
+  if (f.bound_member) return GainUnset::derived;
+  return GainUnset::never;
+}
+
+const GainField* field_named(const char* name) {
+  for (const GainField& f : kFields)
+    if (std::strcmp(f.info.name, name) == 0) return &f;
+  return nullptr;
 }
 /// nullopt: a gain left to scale with the train, or a bound left to be derived.
 std::optional<double> field_value(const ControllerSpec& c, const GainField& f) {
@@ -146,7 +160,10 @@ std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& u
 const std::vector<GainInfo>& gain_table() {
   static const std::vector<GainInfo> table = [] {
     std::vector<GainInfo> v;
-    for (const GainField& f : kFields) v.push_back(f.info);
+    for (const GainField& f : kFields) {
+      v.push_back(f.info);
+      v.back().unset = unset_of(f);
+    }
     return v;
   }();
   return table;
@@ -161,9 +178,12 @@ const std::vector<const char*>& gain_names() {
   return names;
 }
 
+void set_gain_value(ControllerSpec& c, const char* name, std::optional<double> value) {
+  if (const GainField* f = field_named(name)) set_field(c, *f, value);
+}
+
 std::optional<double> gain_value(const ControllerSpec& c, const char* name) {
-  for (const GainField& f : kFields)
-    if (std::strcmp(f.info.name, name) == 0) return field_value(c, f);  // delta0 unset: see design_bounds()
+  if (const GainField* f = field_named(name)) return field_value(c, *f);  // delta0 unset: see design_bounds()
   return std::nullopt;
 }
 

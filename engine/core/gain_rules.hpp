@@ -26,6 +26,10 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
 /// run in `hstsim serve` takes only its part of a live gain update.
 std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& update);
 
+/// What a setting left unset means: it never is; it scales with the train (scaled_gains(); a
+/// scenario file writes null); it is derived from the scenario (design_bounds(); left out).
+enum class GainUnset { never, scales_with_train, derived };
+
 /// One controller setting that a live gain update may change, and what a display, a schema
 /// or a document needs to know of it.
 struct GainInfo {
@@ -36,6 +40,7 @@ struct GainInfo {
   const char* description;  // one line, for tooltips and documents
   bool strictly_positive;   // its range: > 0, else >= 0
   std::optional<double> GainUpdate::*update;  // its field in a GainUpdate
+  GainUnset unset = GainUnset::never;
 };
 
 /// The one table of the gains, in display order. Scenario validation, live updates, the codec's
@@ -46,6 +51,10 @@ const std::vector<GainInfo>& gain_table();
 
 /// The table's names, in its order.
 const std::vector<const char*>& gain_names();
+
+/// Sets a gain by its flat name; nullopt unsets one that may be unset (GainUnset). No range
+/// check: that is validation's (check_controller) or apply_gains'.
+void set_gain_value(ControllerSpec& c, const char* name, std::optional<double> value);
 
 /// Reads a gain by its flat name (switching excluded); nullopt for an unknown name or a setting
 /// left unset (read an effective_controller() for the values a run uses).

@@ -10,6 +10,7 @@
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/line.hpp"
 #include "engine/core/scenario.hpp"
+#include "engine/core/spec_fields.hpp"
 
 namespace hstsim {
 
@@ -109,19 +110,9 @@ void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve&
 }
 
 void check_train(Checker& ck, const TrainSpec& t) {
-  ck.positive("train.mass", t.mass);
-  if (t.motors < 1) ck.fail("train.motors", "must be >= 1");
-  if (t.motors > 1024) ck.fail("train.motors", "must be <= 1024");
-  if (!(t.max_motor_force > 0)) ck.fail("train.max_motor_force", "must be > 0 (or null for no limit)");
+  check_fields(ck, "train", train_fields(), t);
   check_effort_curve(ck, "train.traction", t.traction);
   check_effort_curve(ck, "train.braking", t.braking);
-  ck.positive("train.length", t.length);
-  if (ck.finite("train.traction_efficiency", t.traction_efficiency) &&
-      !(t.traction_efficiency > 0.0 && t.traction_efficiency <= 1.0))
-    ck.fail("train.traction_efficiency", "must be in (0, 1]");
-  if (ck.finite("train.regen_efficiency", t.regen_efficiency) &&
-      !(t.regen_efficiency >= 0.0 && t.regen_efficiency <= 1.0))
-    ck.fail("train.regen_efficiency", "must be in [0, 1]");
 }
 
 // A line's own rules, then that the modes and the reference are what it makes (apply_line()):
@@ -285,9 +276,7 @@ void check_faults(Checker& ck, const Scenario& sc, FaultIds& ids) {
 void check_signals_and_initial(Checker& ck, const Scenario& sc) {
   ck.signal("uncertainty.delta_b", sc.uncertainty.delta_b);
   ck.signal("uncertainty.delta_c", sc.uncertainty.delta_c);
-  ck.finite("initial.x", sc.initial.x);
-  ck.finite("initial.v", sc.initial.v);
-  ck.positive("initial.estimate_ratio", sc.initial.estimate_ratio);
+  check_fields(ck, "initial", initial_fields(), sc.initial);
 }
 
 void check_controller_section(Checker& ck, const Scenario& sc) {
@@ -326,9 +315,7 @@ void check_schedule(Checker& ck, const Scenario& sc, FaultIds& ids) {
 }
 
 void check_limits(Checker& ck, const LimitsSpec& l) {
-  ck.positive("limits.max_abs_e", l.max_abs_e);
-  ck.positive("limits.max_abs_v", l.max_abs_v);
-  ck.positive("limits.comfort_jerk", l.comfort_jerk);
+  check_fields(ck, "limits", limits_fields(), l);
 }
 
 }  // namespace

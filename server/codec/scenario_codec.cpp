@@ -3,9 +3,12 @@
 #include <cmath>
 #include <map>
 #include <set>
+#include <span>
+#include <string_view>
 
 #include "engine/core/enum_names.hpp"
 #include "engine/core/gain_rules.hpp"
+#include "engine/core/spec_fields.hpp"
 
 namespace hstsim::codec {
 
@@ -102,15 +105,26 @@ json effort_curve_to_json(const EffortCurve& c) {
   return {{"max_force", number_or_null(c.max_force)}, {"power", number_or_null(c.power)}};
 }
 
+/// The scalar settings of a section as its field list has them (spec_fields.hpp).
+template <class S>
+void read_fields(ObjectReader& r, std::span<const SpecField<S>> fields, S& s) {
+  for (const SpecField<S>& f : fields) {
+    if (f.integer) s.*f.integer = r.integer(f.key, s.*f.integer);
+    else if (f.nullable()) s.*f.number = r.number_or_inf(f.key, s.*f.number);
+    else s.*f.number = r.number(f.key, s.*f.number);
+  }
+}
+
+template <class S>
+void write_fields(json& j, std::span<const SpecField<S>> fields, const S& s) {
+  for (const SpecField<S>& f : fields)
+    j[f.key] = f.integer ? json(s.*f.integer) : f.nullable() ? number_or_null(s.*f.number) : json(s.*f.number);
+}
+
 void read_train(ObjectReader r, TrainSpec& t) {
-  t.mass = r.number("mass", t.mass);
-  t.motors = r.integer("motors", t.motors);
-  t.max_motor_force = r.number_or_inf("max_motor_force", t.max_motor_force);
-  t.length = r.number("length", t.length);
+  read_fields(r, train_fields(), t);
   read_effort_curve(r, "traction", t.traction);
   read_effort_curve(r, "braking", t.braking);
-  t.traction_efficiency = r.number("traction_efficiency", t.traction_efficiency);
-  t.regen_efficiency = r.number("regen_efficiency", t.regen_efficiency);
   r.finish();
 }
 
@@ -202,9 +216,7 @@ void read_uncertainty(ObjectReader r, UncertaintySpec& u) {
 }
 
 void read_initial(ObjectReader r, InitialSpec& i) {
-  i.x = r.number("x", i.x);
-  i.v = r.number("v", i.v);
-  i.estimate_ratio = r.number("estimate_ratio", i.estimate_ratio);
+  read_fields(r, initial_fields(), i);
   r.finish();
 }
 
@@ -220,26 +232,43 @@ void read_choice(ObjectReader& r, const char* key, const EnumNames<T, N>& choice
   }
 }
 
+/// The key of gain `g` inside `group` ("gains" for "gains.rho"; "" for the controller's own
+/// keys), or null when it lives elsewhere.
+const char* key_in_group(const GainInfo& g, std::string_view group) {
+  const std::string_view path = g.path;
+  const std::size_t dot = path.find('.');
+  if (dot == std::string_view::npos) return group.empty() ? g.path : nullptr;
+  return path.substr(0, dot) == group ? g.path + dot + 1 : nullptr;
+}
+
+/// The gain table's settings that live in `group`, read from `r` (the group's object).
+void read_gains_in(ObjectReader& r, std::string_view group, ControllerSpec& c) {
+  for (const GainInfo& g : gain_table())
+    if (const char* key = key_in_group(g, group)) {
+      // null or absent: left to scale with the train, or to be derived
+      if (g.unset != GainUnset::never) set_gain_value(c, g.name, r.optional_number(key));
+      else set_gain_value(c, g.name, r.number(key, *gain_value(c, g.name)));
+    }
+}
+
+void write_gains_in(json& j, std::string_view group, const ControllerSpec& c) {
+  for (const GainInfo& g : gain_table())
+    if (const char* key = key_in_group(g, group)) {
+      const std::optional<double> v = gain_value(c, g.name);
+      if (v) j[key] = *v;
+      else if (g.unset == GainUnset::scales_with_train) j[key] = nullptr;
+    }
+}
+
 void read_controller(ObjectReader r, ControllerSpec& c) {
   read_choice(r, "kind", kControllerKinds, c.kind);
-  c.r1 = r.number("r1", c.r1);
-  c.r2 = r.number("r2", c.r2);
+  read_gains_in(r, "", c);
   c.failure_compensation = r.boolean("failure_compensation", c.failure_compensation);
   c.unknown_disturbance_bounds = r.boolean("unknown_disturbance_bounds", c.unknown_disturbance_bounds);
   c.paper_signs = r.boolean("paper_signs", c.paper_signs);
-  c.sigma = r.number("sigma", c.sigma);
   if (r.has("gains")) {
     ObjectReader gr = r.object("gains");
-    AdaptationGains& G = c.gains;
-    G.a = gr.number("a", G.a);
-    G.b = gr.number("b", G.b);
-    G.c = gr.number("c", G.c);
-    G.theta = gr.number("theta", G.theta);
-    G.D = gr.number("D", G.D);
-    G.rho = gr.optional_number("rho");  // null or absent: scaled with the train
-    G.xi = gr.optional_number("xi");
-    G.rho_knu = gr.optional_number("rho_knu");
-    G.lambda = gr.number("lambda", G.lambda);
+    read_gains_in(gr, "gains", c);
     gr.finish();
   }
   read_array(r, "basis", c.basis, [&](const json& v, const std::string& p, std::size_t) { return signal_at(v, p, r.errors()); });
@@ -251,15 +280,14 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
     } else {
       ObjectReader nr = r.object("nonlinear_damping");
       c.nonlinear_damping = nr.boolean("enabled", true);
-      c.k1 = nr.number("k1", c.k1);
-      c.k2 = nr.number("k2", c.k2);
+      read_gains_in(nr, "nonlinear_damping", c);
       nr.finish();
     }
   }
   if (r.has("switching")) {
     ObjectReader sr = r.object("switching");
     read_choice(sr, "kind", kSwitchingKinds, c.switching);
-    c.eps = sr.number("eps", c.eps);
+    read_gains_in(sr, "switching", c);
     sr.finish();
   }
   read_choice(r, "sampling", kSamplingKinds, c.sampling);
@@ -268,7 +296,7 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
     ObjectReader br = r.object("bounds");
     c.mass_max = br.optional_number("mass_max");
     c.max_failed_motors = br.optional_integer("max_failed_motors");
-    c.delta0 = br.optional_number("delta0");
+    read_gains_in(br, "bounds", c);
     br.finish();
   }
   if (const json* p = r.get("projection"); p && !p->is_null()) {
@@ -283,18 +311,14 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
   }
   if (r.has("pid")) {
     ObjectReader pr = r.object("pid");
-    c.kp = pr.number("kp", c.kp);
-    c.ki = pr.number("ki", c.ki);
-    c.kd = pr.number("kd", c.kd);
+    read_gains_in(pr, "pid", c);
     pr.finish();
   }
   r.finish();
 }
 
 void read_limits(ObjectReader r, LimitsSpec& l) {
-  l.max_abs_e = r.number("max_abs_e", l.max_abs_e);
-  l.max_abs_v = r.number("max_abs_v", l.max_abs_v);
-  l.comfort_jerk = r.number("comfort_jerk", l.comfort_jerk);
+  read_fields(r, limits_fields(), l);
   r.finish();
 }
 
@@ -526,14 +550,10 @@ json scenario_to_json(const Scenario& sc) {
   j["duration"] = sc.duration;
   j["dt"] = sc.dt;
   j["output_every"] = sc.output_every;
-  j["train"] = {{"mass", sc.train.mass},
-                {"motors", sc.train.motors},
-                {"max_motor_force", number_or_null(sc.train.max_motor_force)},
-                {"length", sc.train.length},
-                {"traction", effort_curve_to_json(sc.train.traction)},
-                {"braking", effort_curve_to_json(sc.train.braking)},
-                {"traction_efficiency", sc.train.traction_efficiency},
-                {"regen_efficiency", sc.train.regen_efficiency}};
+  json& train = j["train"];
+  write_fields(train, train_fields(), sc.train);
+  train["traction"] = effort_curve_to_json(sc.train.traction);
+  train["braking"] = effort_curve_to_json(sc.train.braking);
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions)
     tr.push_back({{"t0", t.t0}, {"t1", t.t1}, {"v0", t.v0}, {"v1", t.v1}});
@@ -559,31 +579,29 @@ json scenario_to_json(const Scenario& sc) {
   for (const FaultSpec& f : sc.faults) faults.push_back(fault_to_json(f));
   j["faults"] = faults;
   j["uncertainty"] = {{"delta_b", signal_to_json(sc.uncertainty.delta_b)}, {"delta_c", signal_to_json(sc.uncertainty.delta_c)}};
-  j["initial"] = {{"x", sc.initial.x}, {"v", sc.initial.v}, {"estimate_ratio", sc.initial.estimate_ratio}};
+  write_fields(j["initial"], initial_fields(), sc.initial);
 
   const ControllerSpec& c = sc.controller;
   json cj;
   cj["kind"] = controller_kind_name(c.kind);
-  cj["r1"] = c.r1;
-  cj["r2"] = c.r2;
-  const AdaptationGains& G = c.gains;
-  // null: scaled with the train (scaled_gains()).
-  cj["gains"] = {{"a", G.a},   {"b", G.b},   {"c", G.c}, {"theta", G.theta}, {"D", G.D}, {"rho", optional_or_null(G.rho)},
-                 {"xi", optional_or_null(G.xi)}, {"rho_knu", optional_or_null(G.rho_knu)}, {"lambda", G.lambda}};
+  write_gains_in(cj, "", c);
+  write_gains_in(cj["gains"], "gains", c);
   json basis = json::array();
   for (const Signal& s : c.basis) basis.push_back(signal_to_json(s));
   cj["basis"] = basis;
   cj["failure_compensation"] = c.failure_compensation;
   cj["unknown_disturbance_bounds"] = c.unknown_disturbance_bounds;
-  cj["nonlinear_damping"] = {{"enabled", c.nonlinear_damping}, {"k1", c.k1}, {"k2", c.k2}};
-  cj["switching"] = {{"kind", kSwitchingKinds.name_of(c.switching)}, {"eps", c.eps}};
+  cj["nonlinear_damping"] = {{"enabled", c.nonlinear_damping}};
+  write_gains_in(cj["nonlinear_damping"], "nonlinear_damping", c);
+  cj["switching"] = {{"kind", kSwitchingKinds.name_of(c.switching)}};
+  write_gains_in(cj["switching"], "switching", c);
   cj["paper_signs"] = c.paper_signs;
   cj["sampling"] = kSamplingKinds.name_of(c.sampling);
   cj["anti_windup"] = kAntiWindupKinds.name_of(c.anti_windup);
   json bounds = json::object();
   if (c.mass_max) bounds["mass_max"] = *c.mass_max;
   if (c.max_failed_motors) bounds["max_failed_motors"] = *c.max_failed_motors;
-  if (c.delta0) bounds["delta0"] = *c.delta0;
+  write_gains_in(bounds, "bounds", c);
   cj["bounds"] = bounds;
   if (c.projection) {
     const ProjectionSpec& p = *c.projection;
@@ -592,8 +610,7 @@ json scenario_to_json(const Scenario& sc) {
   } else {
     cj["projection"] = nullptr;
   }
-  cj["sigma"] = c.sigma;
-  cj["pid"] = {{"kp", c.kp}, {"ki", c.ki}, {"kd", c.kd}};
+  write_gains_in(cj["pid"], "pid", c);
   j["controller"] = cj;
 
   json sched = json::array();
@@ -603,8 +620,7 @@ json scenario_to_json(const Scenario& sc) {
     sched.push_back(e);
   }
   j["schedule"] = sched;
-  j["limits"] = {
-      {"max_abs_e", sc.limits.max_abs_e}, {"max_abs_v", sc.limits.max_abs_v}, {"comfort_jerk", sc.limits.comfort_jerk}};
+  write_fields(j["limits"], limits_fields(), sc.limits);
   if (sc.line) j["line"] = line_to_json(*sc.line);
   return j;
 }

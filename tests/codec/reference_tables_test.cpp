@@ -1,0 +1,141 @@
+// The reference tables of server/INTERFACES.md against the field lists the code reads, writes
+// and validates with (engine/core/spec_fields.hpp, the gain table): a setting added, renamed or
+// given another default or range in one place and not in the other fails here.
+
+#include <gtest/gtest.h>
+
+#include <cmath>
+#include <cstdlib>
+#include <fstream>
+#include <sstream>
+#include <string>
+#include <vector>
+
+#include "engine/core/gain_rules.hpp"
+#include "engine/core/spec_fields.hpp"
+
+namespace hstsim {
+namespace {
+
+using Row = std::vector<std::string>;
+
+std::string trim(const std::string& s) {
+  const std::size_t a = s.find_first_not_of(' '), b = s.find_last_not_of(' ');
+  return a == std::string::npos ? "" : s.substr(a, b - a + 1);
+}
+
+/// The cells of a table row "| a | b \| c |": split on the unescaped bars.
+Row cells(const std::string& line) {
+  Row out;
+  std::string cell;
+  for (std::size_t i = 1; i < line.size(); ++i) {
+    if (line[i] == '|' && line[i - 1] != '\\') {
+      out.push_back(trim(cell));
+      cell.clear();
+    } else {
+      cell += line[i];
+    }
+  }
+  return out;
+}
+
+/// The body rows of the n-th table (from 0) after the heading `heading`.
+std::vector<Row> table_after(const std::string& heading, int n = 0) {
+  std::ifstream in(HSTSIM_SOURCE_DIR "/server/INTERFACES.md");
+  std::string line;
+  bool under = false, in_table = false;
+  int seen = -1;
+  std::vector<Row> rows;
+  while (std::getline(in, line)) {
+    if (line.rfind("#", 0) == 0) {
+      if (under) break;
+      under = line == heading;
+      continue;
+    }
+    if (!under) continue;
+    const bool row = line.rfind("|", 0) == 0;
+    if (row && !in_table) {
+      ++seen;
+      in_table = true;
+      std::getline(in, line);  // the separator
+      continue;
+    }
+    in_table = row;
+    if (row && seen == n) rows.push_back(cells(line));
+  }
+  return rows;
+}
+
+std::string code(const char* key) { return std::string("`") + key + "`"; }
+
+/// The leading number of a default cell ("4e5", "0.85", "null (no limit)" = +inf).
+double default_of(const std::string& cell) {
+  if (cell.rfind("null", 0) == 0) return kInf;
+  char* end = nullptr;
+  const double v = std::strtod(cell.c_str(), &end);
+  EXPECT_NE(end, cell.c_str()) << "no number in the default " << cell;
+  return v;
+}
+
+template <class S>
+void expect_table_matches(const std::string& heading, std::span<const SpecField<S>> fields) {
+  SCOPED_TRACE(heading);
+  const std::vector<Row> rows = table_after(heading);
+  ASSERT_FALSE(rows.empty());
+  static const S kDefaults;
+  for (const SpecField<S>& f : fields) {
+    SCOPED_TRACE(f.key);
+    const Row* row = nullptr;
+    for (const Row& r : rows)
+      if (r.at(0) == code(f.key)) row = &r;
+    ASSERT_NE(row, nullptr) << "no row for the field";
+    ASSERT_GE(row->size(), 4u);
+    std::string type = f.integer ? "integer" : "number";
+    if (*f.unit) type += std::string(", ") + f.unit;
+    if (f.nullable()) type += ", or null";
+    EXPECT_EQ(row->at(1), type);
+    EXPECT_EQ(default_of(row->at(2)), f.value(kDefaults));
+    EXPECT_EQ(row->at(3).rfind(range_rule(f.range), 0), 0u) << "rules " << row->at(3);
+  }
+  // And no scalar in the document that the list does not have.
+  for (const Row& r : rows) {
+    if (r.at(1).rfind("number", 0) != 0 && r.at(1).rfind("integer", 0) != 0) continue;
+    bool listed = false;
+    for (const SpecField<S>& f : fields) listed = listed || r.at(0) == code(f.key);
+    EXPECT_TRUE(listed) << r.at(0) << " is documented as a scalar setting but not in the field list";
+  }
+}
+
+TEST(ReferenceTables, TrainInitialAndLimitsAreTheFieldLists) {
+  expect_table_matches("### `train`", train_fields());
+  expect_table_matches("### `initial`", initial_fields());
+  expect_table_matches("### `limits`", limits_fields());
+}
+
+TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
+  const std::vector<Row> rows = table_after("### `controller`", 1);
+  const std::vector<GainInfo>& table = gain_table();
+  ASSERT_EQ(rows.size(), table.size());
+  const ControllerSpec defaults;
+  for (std::size_t i = 0; i < table.size(); ++i) {
+    const GainInfo& g = table[i];
+    const Row& r = rows[i];
+    SCOPED_TRACE(g.name);
+    ASSERT_EQ(r.size(), 5u);
+    EXPECT_EQ(r[0], code(g.path));
+    EXPECT_EQ(r[1], code(g.name));
+    EXPECT_EQ(r[2], g.unit);
+    switch (g.unset) {
+      case GainUnset::never: EXPECT_EQ(default_of(r[3]), gain_value(defaults, g.name).value()); break;
+      case GainUnset::scales_with_train: EXPECT_EQ(r[3].rfind("null: ", 0), 0u) << r[3]; break;
+      case GainUnset::derived: EXPECT_EQ(r[3].rfind("derived: ", 0), 0u) << r[3]; break;
+    }
+    if (g.unset != GainUnset::never) {
+      EXPECT_FALSE(gain_value(defaults, g.name)) << "a default that is not unset";
+    }
+    EXPECT_EQ(r[4], g.strictly_positive ? "> 0" : ">= 0");
+  }
+}
+
+}  // namespace
+}  // namespace hstsim
