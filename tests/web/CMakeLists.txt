@@ -26,31 +26,25 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
   RUN_SERIAL TRUE
   ENVIRONMENT "HSTSIM_WEB_DIR=${PROJECT_SOURCE_DIR}/web;HSTSIM_CHROMIUM=${HSTSIM_CHROMIUM}")
 
-# web/js/compare.js alone in Node (no browser): a comparison's runs from batches in either /ws
-# encoding, their histories, and their states.
-add_test(NAME dashboard_compare_runs
-  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/compare_runs.test.mjs ${PROJECT_SOURCE_DIR}/web)
-set_tests_properties(dashboard_compare_runs PROPERTIES TIMEOUT 30 LABELS web)
-
-# web/js/ride_panel.js alone in Node: the energy, jerk and next-stop cells of a run's metrics.
-add_test(NAME dashboard_ride_panel
-  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/ride_panel.test.mjs ${PROJECT_SOURCE_DIR}/web)
-set_tests_properties(dashboard_ride_panel PROPERTIES TIMEOUT 30 LABELS web)
-
-# web/js/session.js alone in Node: which session an address names, its token kept by the browser,
-# steer or watch, the watch-only link, creating a session.
-add_test(NAME dashboard_session
-  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/session.test.mjs ${PROJECT_SOURCE_DIR}/web)
-set_tests_properties(dashboard_session PROPERTIES TIMEOUT 30 LABELS web)
+# The page's modules without the DOM, each alone in Node (no browser), as dashboard_<module>:
+#   compare_runs  a comparison's runs from batches in either /ws encoding, their histories, their states
+#   ride_panel    the energy, jerk and next-stop cells of a run's metrics
+#   session       which session an address names, its token kept by the browser, steer or watch,
+#                 the watch-only link, creating a session
+#   view_model    the live window's gliding edge, the zoom, the view's label, the mode bands and
+#                 fault markers, when a frame redraws
+#   trace_cache   which /api/trace answers the frozen views ask for and when, which are drawn, the
+#                 range and store of each frame
+#   live_history  the history replacing the store, the batches before it put back, its generation
+#   pacing        the debounced refreshes and the throttled tables
+foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing)
+  add_test(NAME dashboard_${module}
+    COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${module}.test.mjs ${PROJECT_SOURCE_DIR}/web)
+  set_tests_properties(dashboard_${module} PROPERTIES TIMEOUT 30 LABELS web)
+endforeach()
 
 # web/js/meta.js alone in Node: the selects' choices, the inputs' limits and the snapshot's query
 # built from GET /api/meta, as the generated OpenAPI document pins that answer.
 add_test(NAME dashboard_meta
   COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/meta.test.mjs ${PROJECT_SOURCE_DIR}/web ${PROJECT_BINARY_DIR}/server/openapi.json)
 set_tests_properties(dashboard_meta PROPERTIES TIMEOUT 30 LABELS web)
-
-# web/js/view_model.js alone in Node: the live window's gliding edge, the zoom, the view's label,
-# the mode bands and fault markers.
-add_test(NAME dashboard_view_model
-  COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/view_model.test.mjs ${PROJECT_SOURCE_DIR}/web)
-set_tests_properties(dashboard_view_model PROPERTIES TIMEOUT 30 LABELS web)

@@ -1,5 +1,6 @@
 #!/usr/bin/env node
-// web/js/meta.js without a browser: the choices and limits the page builds from GET /api/meta.
+// web/js/meta.js without a browser: the choices and limits the page builds from GET /api/meta,
+// and the last answer kept (asked again after a failure).
 // The answer is the one the served OpenAPI document pins (components.schemas.Meta, whose members
 // the generator writes from the C++ tables), so these run on the tables as built.
 //
@@ -53,4 +54,19 @@ test('the snapshot asks for the default theme and every panel, at a size the ser
   assert.deepEqual([q.width, q.height], ['1280', '720']);
   const small = m.snapshotQuery({ ...meta, ranges: { ...meta.ranges, image_side: { minimum: 800, maximum: 1000 } } });
   assert.deepEqual([small.width, small.height], ['1000', '800']);
+});
+
+test('the last answer of GET /api/meta is shared, asked again on reload, forgotten when it failed', async () => {
+  const answers = [];
+  const last = new m.LastAnswer(() => {
+    const p = answers.length === 1 ? Promise.reject(new Error('502')) : Promise.resolve(answers.length);
+    answers.push(p);
+    return p;
+  });
+  assert.equal(await last.get(), 0);
+  assert.equal(last.get(), answers[0], 'shared: not asked again');
+  await assert.rejects(last.reload(), /502/);
+  await new Promise((r) => setImmediate(r));
+  assert.equal(await last.get(), 2, 'the failure forgotten: asked again');
+  assert.equal(answers.length, 3);
 });

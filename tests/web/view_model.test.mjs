@@ -87,3 +87,17 @@ test('fault markers: past ones from the events, scheduled ones from the list, ea
     { t: 900, label: 'motor 4 fails (#3)', end: false },
   ]);
 });
+
+test('a frame redraws only when what it draws changed', () => {
+  const g = new vm.RedrawGate();
+  const f = { t0: 0, t1: 10, source: 's', version: 3, runsVersion: 1, width: 800 };
+  assert.equal(g.due(f), true, 'the first frame');
+  assert.equal(g.due({ ...f }), false, 'the same again');
+  for (const [k, v] of Object.entries({ t0: 1, t1: 11, source: 't', version: 4, runsVersion: 2, width: 400 })) {
+    assert.equal(g.due({ ...f, [k]: v }), true, `${k} changed`);
+    assert.equal(g.due({ ...f }), true, `${k} back`);
+  }
+  g.markersMoved();
+  assert.equal(g.due({ ...f }), true, 'the markers moved');
+  assert.equal(g.due({ ...f }), false);
+});

@@ -14,8 +14,11 @@ import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, set
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
-import { controllerKindChoices, speedChoices, stepLimits } from './meta.js';
-import { faultMarks, Glide, liveWindow, modeIntervals, viewLabel, wholeRun, zoomedRange } from './view_model.js';
+import { controllerKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
+import { faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
+import { LiveHistory } from './live_history.js';
+import { Debouncer, Throttle } from './pacing.js';
+import { frameView, TraceCache, traceQuery } from './trace_cache.js';
 import { setupRideTable } from './ride_panel.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
@@ -51,15 +54,12 @@ const app = {
   visibleRange: () => [board.t0, board.t1],
   refreshFaults: () => debounce('faults', 100, refreshFaults),
   refreshGains: () => debounce('gains', 100, refreshGains),
-  vocabulary: () => vocabulary || loadVocabulary(), // GET /api/meta
+  vocabulary: () => vocabulary.get(), // GET /api/meta
 };
 globalThis.hstsim = app; // for the console and the end-to-end tests
 
-const timers = {};
-function debounce(key, ms, fn) {
-  clearTimeout(timers[key]);
-  timers[key] = setTimeout(fn, ms);
-}
+const debouncer = new Debouncer();
+const debounce = (key, ms, fn) => debouncer.call(key, ms, fn);
 
 // ------------------------------------------------------------------------------------------------
 // Plots and the view.
@@ -92,87 +92,44 @@ function resetZoom() {
 const glide = new Glide();
 
 // History from the server for frozen views: whole run when paused, or the zoomed range.
-const trace = { store: null, runs: new Map(), key: '', wanted: '', busy: false, failedAt: -Infinity };
-function wantTrace(key, t0, t1) {
-  if (trace.key === key || trace.wanted === key) return;
-  // Offline the live store stands in (the reconnect brings the history); after a failure, wait.
-  if (!conn.isOpen() || performance.now() - trace.failedAt < 2000) return;
-  trace.wanted = key;
-  debounce('trace', 120, async () => {
-    if (trace.busy) { trace.wanted = ''; return; } // the next frame asks again
-    trace.busy = true;
-    const q = new URLSearchParams({ max_points: String(Math.min(20000, 4 * board.buckets())) });
-    if (t0 !== null) {
-      q.set('from', String(Math.max(0, t0)));
-      q.set('to', String(Math.max(t1, t0 + 1e-3)));
+const trace = new TraceCache({
+  fetchTrace: (t0, t1) => getJson(`api/trace?${traceQuery(t0, t1, board.buckets())}`),
+  accept: (msg) => {
+    const seen = compare.follow(msg.epoch, msg.runs);
+    if (seen === 'new') followNewLoad();
+    if (seen === 'old') stats.dropped++;
+    return seen !== 'old';
+  },
+  build: (msg) => {
+    const [primary, ...others] = msg.runs;
+    const runs = new Map();
+    for (const r of others) {
+      const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
+      rs.load(r);
+      runs.set(r.name, rs);
     }
-    // Every run over the same range in one answer (runs=all), read by the server at once, so
-    // that all are of one load: asked for one by one, a scenario loaded in between left a name
-    // unknown (a 404).
-    q.set('runs', 'all');
-    try {
-      const msg = await getJson(`api/trace?${q}`);
-      const seen = compare.follow(msg.epoch, msg.runs);
-      if (seen === 'new') followNewLoad();
-      if (seen === 'old') {
-        stats.dropped++;
-        if (trace.wanted === key) trace.wanted = '';
-        return;
-      }
-      const [primary, ...others] = msg.runs;
-      const runs = new Map();
-      for (const r of others) {
-        const rs = new ColumnStore(Math.max(2, r.t.length + 1), RUN_COLUMNS);
-        rs.load(r);
-        runs.set(r.name, rs);
-      }
-      if (trace.wanted === key) {
-        const s = new ColumnStore(Math.max(2, primary.t.length + 1));
-        s.load(primary);
-        trace.store = s;
-        trace.runs = runs;
-        trace.key = key;
-      }
-    } catch {
-      // The live store stands in; a later frame asks again.
-      trace.failedAt = performance.now();
-      if (trace.wanted === key) trace.wanted = '';
-    } finally {
-      trace.busy = false;
-    }
-  });
-}
+    const s = new ColumnStore(Math.max(2, primary.t.length + 1));
+    s.load(primary);
+    return { store: s, runs };
+  },
+  isOpen: () => conn.isOpen(),
+  now: () => performance.now(),
+  defer: (fn) => debounce('trace', 120, fn),
+});
 
-/** The range to show now and the store to draw it from. */
-function currentView(now) {
-  const v = app.view;
-  if (v.mode === 'range') {
-    const key = `r:${v.t0}:${v.t1}:${historyGen}`;
-    wantTrace(key, v.t0, v.t1);
-    return [v.t0, v.t1, trace.key === key ? trace.store : store];
-  }
-  if (app.state.running) {
-    return [...liveWindow(glide.time(now), v.span), store];
-  }
-  // Paused: the whole run, as far as the server keeps it.
-  const key = `w:${store.lastT}:${historyGen}`;
-  wantTrace(key, null, null);
-  const src = trace.key === key ? trace.store : store;
-  return [...wholeRun(src.firstT, src.lastT), src];
-}
-
-let historyGen = 0; // bumps when the stored history is replaced (reconnect, reset, new scenario)
-let lastKey = '';
-let markersGen = 0;
+// The live run's samples and the generation of its history (reconnect, reset, new scenario).
+const feed = new LiveHistory(store);
+const redraw = new RedrawGate();
 function frame(now) {
   requestAnimationFrame(frame);
   stats.frames++;
-  const [t0, t1, src] = currentView(now);
+  const [t0, t1, src] = frameView({
+    view: app.view, running: app.state.running, liveEdge: glide.time(now), live: store, gen: feed.gen, cache: trace,
+  });
   // The other runs of a comparison from the live stores, or with a fetched trace, from its runs'.
   const runs = compare.overlays(src === store ? compare.stores : trace.runs);
-  const key = `${t0}|${t1}|${src === store ? 's' : 't'}${src.version}|${compare.version}|${markersGen}|${board.charts[0].u.width}`;
-  if (key === lastKey) return;
-  lastKey = key;
+  const width = board.charts[0].u.width;
+  if (!redraw.due({ t0, t1, source: src === store ? 's' : 't', version: src.version, runsVersion: compare.version, width })) return;
   const a = performance.now();
   board.render(t0, t1, src, runs);
   if (lineStrip.line) lineStrip.setTrain(store.length ? store.at('x', store.length - 1) : NaN);
@@ -201,7 +158,7 @@ function modeBands() {
 
 function updateMarkers() {
   board.setMarkers(modeBands(), faultMarks(app.events, app.faults));
-  markersGen++;
+  redraw.markersMoved();
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -286,13 +243,7 @@ async function refreshGainSchema() {
 
 // The server's enumerations and ranges (GET /api/meta): what the selects offer and the inputs
 // allow, asked again with each hello as the gain schema is (the server may have changed).
-let vocabulary = null; // the promise of the last answer; null after a failure
-function loadVocabulary() {
-  const p = getJson('api/meta');
-  vocabulary = p;
-  p.catch(() => { if (vocabulary === p) vocabulary = null; });
-  return p;
-}
+const vocabulary = new LastAnswer(() => getJson('api/meta'));
 
 function showVocabulary(meta) {
   const speed = $('speed');
@@ -306,7 +257,7 @@ function showVocabulary(meta) {
 
 async function refreshVocabulary() {
   try {
-    showVocabulary(await loadVocabulary());
+    showVocabulary(await vocabulary.reload());
   } catch { /* retried with the next hello */ }
 }
 
@@ -351,17 +302,13 @@ function showRuns() {
 
 /** The runs of a full state (hello, GET /api/state). */
 function applyRuns(runs) {
-  if (compare.setRuns(runs)) historyGen++; // a fetched trace holds other runs
+  if (compare.setRuns(runs)) feed.replaced(); // a fetched trace holds other runs
   app.comparePicker.follow(runs);
   showRuns();
 }
 
 /** The table at most four times a second from the batches' brief states. */
-let tableTimer = 0;
-function tableSoon() {
-  if (tableTimer) return;
-  tableTimer = setTimeout(() => { tableTimer = 0; compareTable.render(compare); rideTable.render(compare); }, 250);
-}
+const tables = new Throttle(250, () => { compareTable.render(compare); rideTable.render(compare); });
 
 /** After a pause, a reset or a run's own event: the exact numbers and times from GET /api/state. */
 async function refreshRuns() {
@@ -433,7 +380,6 @@ function onEvent(e) {
 // The stream.
 
 conn.addEventListener('state', (ev) => connectionBadge(ev.detail));
-let liveBeforeHistory = null; // the batches since the hello (or a new load) while its history is still coming
 
 /** A history message or answer (every run's): the stores replaced, the batches since put back. */
 function applyHistory(msg, now) {
@@ -444,12 +390,8 @@ function applyHistory(msg, now) {
     stats.dropped++;
     return;
   }
-  store.load(primary);
-  // The compact encoding sends the history behind the first live batches: put them back
-  // after it (those the history already holds are skipped by time).
-  for (const m of liveBeforeHistory || []) if (m.epoch === msg.epoch) store.appendColumns(m.runs?.[0] ?? {});
-  liveBeforeHistory = null;
-  historyGen++;
+  // The compact encoding sends the history behind the first live batches: they are put back.
+  feed.history(primary, msg.epoch);
   glide.arrived(Number.isFinite(store.lastT) ? store.lastT : 0, now, true);
 }
 
@@ -458,9 +400,7 @@ function applyHistory(msg, now) {
  * held is of the old one, so the history of the new one is read (its batches until then kept).
  */
 async function followNewLoad(withState = true) {
-  store.clear();
-  liveBeforeHistory = [];
-  historyGen++;
+  feed.newLoad();
   if (withState) debounce('all', 0, refreshAll);
   const epoch = compare.epochs.epoch;
   try {
@@ -468,7 +408,7 @@ async function followNewLoad(withState = true) {
     const msg = await getJson(`api/trace?${q}`);
     if (compare.epochs.epoch === epoch) applyHistory(msg, performance.now());
   } catch {
-    liveBeforeHistory = null; // the next hello brings the history
+    feed.lost(); // the next hello brings the history
   }
 }
 conn.addEventListener('message', (ev) => {
@@ -477,7 +417,7 @@ conn.addEventListener('message', (ev) => {
   switch (msg.type) {
     case 'hello':
       compare.hello(msg.state);
-      liveBeforeHistory = [];
+      feed.hello();
       refreshGainSchema();
       refreshVocabulary();
       applyFullState(msg.state);
@@ -495,23 +435,18 @@ conn.addEventListener('message', (ev) => {
         break;
       }
       if (seen === 'new') followNewLoad();
-      if (liveBeforeHistory) liveBeforeHistory.push(msg);
       stats.batches++;
       if (compare.generation !== before) {
-        historyGen++;
+        feed.replaced();
         showRuns();
         debounce('runs', 100, refreshRuns); // the new runs' controllers
       } else {
-        tableSoon(); // the ride table shows a single run too
+        tables.soon(); // the ride table shows a single run too
       }
-      const { added, rewound } = store.appendColumns(msg.runs?.[0] ?? {});
+      const { added, rewound } = feed.batch(msg, app.state.t);
       stats.samples += added;
-      if (rewound) historyGen++;
       if (added) glide.arrived(store.lastT, now, rewound);
-      if (msg.state) {
-        if (msg.state.t < app.state.t - 1e-9 || rewound) historyGen++;
-        applyState(msg.state);
-      }
+      if (msg.state) applyState(msg.state);
       break;
     }
     case 'event':

@@ -37,3 +37,26 @@ export function snapshotQuery(meta) {
   const clamp = (v) => String(Math.min(side.maximum, Math.max(side.minimum, v)));
   return { width: clamp(1280), height: clamp(720), theme: meta.enums.theme[0], panels: meta.enums.panel.join(',') };
 }
+
+/**
+ * The last GET /api/meta asked for (`load()` makes the request): `get()` shares the pending or
+ * last answer, `reload()` asks again (with each hello: the server may have changed); a failed
+ * answer is forgotten, so that the next `get()` asks again.
+ */
+export class LastAnswer {
+  constructor(load) {
+    this.load = load;
+    this.promise = null;
+  }
+
+  get() {
+    return this.promise || this.reload();
+  }
+
+  reload() {
+    const p = this.load();
+    this.promise = p;
+    p.catch(() => { if (this.promise === p) this.promise = null; });
+    return p;
+  }
+}

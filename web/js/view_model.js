@@ -133,3 +133,26 @@ export function faultMarks(events, faults) {
   marks.sort((a, b) => a.t - b.t);
   return marks;
 }
+
+/**
+ * Whether a frame must redraw: only when what it would draw changed (the range, the source and
+ * its version, the comparison, the markers, the width). The markers count their own changes.
+ */
+export class RedrawGate {
+  constructor() {
+    this.last = '';
+    this.markers = 0;
+  }
+
+  markersMoved() {
+    this.markers++;
+  }
+
+  /** `source`: 's' the live store, 't' a fetched trace; `version`: that store's version. */
+  due({ t0, t1, source, version, runsVersion, width }) {
+    const key = `${t0}|${t1}|${source}${version}|${runsVersion}|${this.markers}|${width}`;
+    if (key === this.last) return false;
+    this.last = key;
+    return true;
+  }
+}
