@@ -1,6 +1,7 @@
 // How many /ws batches a dashboard page receives, and how often it redraws, while the server runs
 // at 100x: the real page in headless Chromium (Debian's /usr/bin/chromium via playwright-core),
-// counting window.hstsim's stats over a window. A measurement, not a test.
+// counting its stats over a window through the page's test hook (?test, web/README.md "Test hook").
+// A measurement, not a test.
 //   node tests/bench/dashboard_rate.mjs PORT [SECONDS=10] [WINDOW_S]
 // against e.g. `hstsim serve --port PORT --compare adaptive,fixed_gain,pid`: resets the run, sets
 // speed 100, starts, waits 3 s, then counts for SECONDS (keep it under the run's duration / 100).
@@ -37,7 +38,7 @@ const browser = await chromium.launch({ executablePath: process.env.HSTSIM_CHROM
     '--disable-component-update', '--disable-sync'] });
 try {
   const page = await browser.newPage({ viewport: { width: 1280, height: 720 } });
-  await page.goto(`${base}/`);
+  await page.goto(`${base}/?test`);
   await page.waitForSelector('#conn-status[data-state="open"]');
   await post('/api/control', { action: 'reset' });
   await post('/api/speed', { factor: 100 });
@@ -48,11 +49,15 @@ try {
   await post('/api/control', { action: 'start' });
   await page.waitForTimeout(3000);
   if (windowS !== null) {
-    await page.waitForFunction((w) => hstsim.store.lastT - hstsim.store.firstT >= w, windowS, { timeout: 60000, polling: 100 });
+    await page.waitForFunction((w) => { const st = __hstsimTestHook.store(); return st.lastT - st.firstT >= w; }, windowS, { timeout: 60000, polling: 100 });
   }
-  const probe = () => page.evaluate(() => ({ batches: hstsim.stats.batches, redraws: hstsim.stats.redraws, draws: hstsim.board.draws,
-    missed: hstsim.conn.missed, at: performance.now(), t: hstsim.state.t, runs: hstsim.compare.names,
-    window_s: hstsim.view.span, history_s: hstsim.store.lastT - hstsim.store.firstT }));
+  const probe = () => page.evaluate(() => {
+    const h = __hstsimTestHook;
+    const s = h.snapshot();
+    const st = h.store();
+    return { batches: s.stats.batches, redraws: s.stats.redraws, draws: s.plots.draws, missed: s.stream.missed, at: performance.now(),
+      t: s.state.t, runs: s.runs.names, window_s: s.view.span, history_s: st.lastT - st.firstT };
+  });
   const a = await probe();
   await page.waitForTimeout(seconds * 1000);
   const b = await probe();

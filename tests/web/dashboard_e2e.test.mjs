@@ -16,6 +16,12 @@
 // (tests/proxy/nginx_proxy.py) in front of `hstsim serve --base-path /hstsim/`, TLS with a
 // certificate made for the run (Chromium trusts exactly that certificate's key), the name mapped to
 // 127.0.0.1 inside Chromium. The test's own checks still ask hstsim directly.
+//
+// What it checks is what the page shows (text, attributes, canvas pixels) and what it asks of the
+// server; what a user cannot read off the page (the samples behind the curves, the markers'
+// times, the stream's counters, the charts' scales to find a curve's pixels) through the page's
+// one test hook, window.__hstsimTestHook, which the page installs when its address has ?test
+// (web/js/test_hook.js, web/README.md "Test hook"): read-only, and one action, dropLink().
 
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -141,6 +147,7 @@ let profileDir;
 const problems = [];      // console errors, page errors, failed requests, HTTP errors
 const external = [];      // requests that left the page's own origin
 const tracesAsked = [];   // the page's JSON /api/trace requests, as URLSearchParams
+const sockets = [];       // the addresses of the page's WebSockets, in order
 let tolerateWsFailures = false; // while the server is down on purpose
 let navigating = false;          // while the page leaves on purpose: what it still had asked for is aborted
 
@@ -169,6 +176,8 @@ async function waitFor(what, fn, timeout = 15000, every = 100) {
 }
 
 const js = (fn, arg) => page.evaluate(fn, arg);
+/** The test hook's snapshot of the page (plain data, copied). */
+const snap = () => js(() => __hstsimTestHook.snapshot());
 
 /** Starts or pauses with the page's run/pause button (a precondition of several tests). */
 async function setRunning(on) {
@@ -182,10 +191,10 @@ before(async () => {
   await server.start();
   if (proxy) {
     await proxy.start(server.port);
-    pageUrl = `${proxy.origin}${basePath}`;
+    pageUrl = `${proxy.origin}${basePath}?test`;
     pageOrigin = proxy.origin;
   } else {
-    pageUrl = `${server.base}/`;
+    pageUrl = `${server.base}/?test`;
     pageOrigin = `http://127.0.0.1:${server.port}`;
   }
   profileDir = fs.mkdtempSync(path.join(os.tmpdir(), 'hstsim-chromium-'));
@@ -221,6 +230,7 @@ before(async () => {
     if (navigating && r.failure()?.errorText === 'net::ERR_ABORTED') return;
     problems.push(`request failed: ${r.url()} ${r.failure()?.errorText}`);
   });
+  page.on('websocket', (ws) => sockets.push(ws.url()));
   page.on('request', (r) => {
     const u = r.url();
     const wsOrigin = pageOrigin.replace(/^http/, 'ws');
@@ -267,12 +277,13 @@ test('the page loads from the server alone, connects and shows no console errors
   assert.deepEqual(external, [], `nothing is fetched from outside ${pageOrigin}`);
   if (proxy) {
     assert.equal(await js(() => location.href), pageUrl, 'loaded through nginx, under the mount');
-    assert.equal(await js(() => hstsim.conn.url), `${proxy.origin.replace(/^https/, 'wss')}${basePath}ws`);
+    assert.equal(sockets.at(-1), `${proxy.origin.replace(/^https/, 'wss')}${basePath}ws`);
   }
 });
 
 test('starting the simulation makes the error plot grow', { timeout: 30000 }, async () => {
-  const before0 = await js(() => ({ ...hstsim.board.info('e'), len: hstsim.store.length }));
+  const drawn = () => js(() => ({ ...__hstsimTestHook.snapshot().plots.info, len: __hstsimTestHook.store().length }));
+  const before0 = await drawn();
   const pixels0 = await js(() => document.querySelector('#plot-e canvas').toDataURL());
   await page.selectOption('#speed', '100');
   await waitFor('speed 100 on the server', async () => (await server.state()).speed === 100);
@@ -280,13 +291,13 @@ test('starting the simulation makes the error plot grow', { timeout: 30000 }, as
   await waitFor('running on the server', async () => (await server.state()).running === true);
   await waitFor('the run/pause button to say Pause', async () => (await text('#btn-run')) === 'Pause');
   const grown = await waitFor('e(t) to cover 40 s', async () => {
-    const i = await js(() => ({ ...hstsim.board.info('e'), len: hstsim.store.length }));
+    const i = await drawn();
     return i.lastT > 40 && i.points > before0.points + 50 && i.len > before0.len + 200 ? i : null;
   });
   assert.ok(grown.xmax > before0.xmax);
   assert.notEqual(await js(() => document.querySelector('#plot-e canvas').toDataURL()), pixels0, 'the canvas changed');
   // What is plotted is the server's e(t): one stored sample against /api/trace at the same time.
-  const s = await js(() => { const i = hstsim.store.length >> 1; return { t: hstsim.store.at('t', i), e: hstsim.store.at('e', i) }; });
+  const s = await js(() => { const st = __hstsimTestHook.store(); const i = st.length >> 1; return { t: st.at('t', i), e: st.at('e', i) }; });
   const tr = (await server.get(`/api/trace?from=${s.t}&to=${s.t}`)).body;
   assert.equal(tr.t.length, 1, `one trace row at t = ${s.t}`);
   assert.ok(Math.abs(tr.e[0] - s.e) <= 1e-6 * Math.abs(tr.e[0]) + 1e-12, `e(${s.t}) plotted ${s.e}, served ${tr.e[0]}`);
@@ -295,7 +306,8 @@ test('starting the simulation makes the error plot grow', { timeout: 30000 }, as
 test('the page asks for the compact stream and plots the server\'s values to float32', { timeout: 30000 }, async () => {
   // Negotiated: the server answered the page's subprotocol, and every batch came binary.
   const got = await waitFor('50 binary frames', async () => {
-    const r = await js(() => ({ protocol: hstsim.conn.ws.protocol, ...hstsim.conn.received }));
+    const { stream } = await snap();
+    const r = { protocol: stream.protocol, ...stream.received };
     return r.binary > 50 ? r : null;
   });
   assert.equal(got.protocol, 'hstsim.binary.v1', 'the subprotocol the server chose');
@@ -306,11 +318,12 @@ test('the page asks for the compact stream and plots the server\'s values to flo
   await setRunning(false);
   const rows = await js(() => {
     const out = [];
-    const n = hstsim.store.length;
+    const st = __hstsimTestHook.store();
+    const n = st.length;
     for (let k = 1; k <= 12; k++) {
       const i = Math.floor((k * (n - 1)) / 13);
       const row = {};
-      for (const c of Object.keys(hstsim.store.cols)) row[c] = hstsim.store.at(c, i);
+      for (const c of st.columns()) row[c] = st.at(c, i);
       out.push(row);
     }
     return out;
@@ -330,20 +343,29 @@ test('the page asks for the compact stream and plots the server\'s values to flo
     }
   }
   assert.ok(compared >= 12 * 15, `values compared: ${compared}`);
-  await setRunning(true);
+  // Left paused: the next test injects a fault that must have 150 s before the one at 600 s.
 });
 
 test('a stuck-motor fault injected from the panel reaches the server, the log and the estimate', { timeout: 40000 }, async () => {
-  // Paused while the form is filled: at 100x a loaded machine would otherwise let the run reach
-  // the scenario's own fault at 600 s before this one has had its 150 s.
+  // Paused, and stepped from the toolbar rather than run: at 100x a loaded machine would otherwise
+  // let the run reach the scenario's own fault at 600 s before this one has had its 150 s.
   await setRunning(false);
+  const stepCount0 = await page.inputValue('#step-count');
+  /** Steps the paused run n times (1 ms each) with the toolbar, until the page shows the new time. */
+  const step = async (n) => {
+    const t = (await server.state()).t;
+    await page.fill('#step-count', String(n));
+    await page.click('#btn-step');
+    await waitFor(`${n} steps on the page`, async () =>
+      (await js(() => parseFloat(document.getElementById('sim-time').textContent))) >= Math.floor(10 * (t + n / 1000 - 0.05)) / 10, 20000);
+  };
   await page.fill('#fault-motor', '5');
   await page.selectOption('#fault-kind', 'stuck');
   await page.fill('#fault-force', '2e5');
   await page.selectOption('#fault-when', 'now');
   await page.click('#btn-fault');
   await waitFor('the fault on the server', async () => (await server.get('/api/faults')).body.some((x) => x.motor === 5));
-  await setRunning(true);
+  await step(1000);
   const st = await waitFor('the fault in /api/state', async () => {
     const s = await server.state();
     const f = s.faults.find((x) => x.motor === 5 && x.active);
@@ -359,17 +381,20 @@ test('a stuck-motor fault injected from the panel reaches the server, the log an
   });
   await waitFor('the fault in the panel list', async () => (await page.locator(`#fault-list tr[data-fault-id="${st.f.id}"]`).count()) === 1);
   await waitFor('the truth in the status line', async () => (await text('#healthy-true')) === '15');
-  assert.ok(await js((t) => hstsim.board.faults.some((m) => Math.abs(m.t - t) < 1e-6 && !m.end), tInj), 'a fault marker at the injection time');
+  assert.ok((await snap()).plots.faults.some((m) => Math.abs(m.t - tInj) < 1e-6 && !m.end), 'a fault marker at the injection time');
 
   // The adaptation's view: 1/rho_knu sits at its initial 20 until the fault, then moves toward
   // the new truth, 15 (not monotonically: the speed transitions stir it, hence the margin).
-  await waitFor('150 s of simulated time after the fault', async () => (await js(() => hstsim.state.t)) > tInj + 150, 20000);
-  await setRunning(false);
+  await step(150000 - 1000 + 500); // to 150.5 s after the fault
+  await page.fill('#step-count', stepCount0);
+  assert.ok((await server.state()).t > tInj + 150, '150 s of simulated time after the fault');
   const seen = await js((t) => {
-    const s = hstsim.store;
+    const s = __hstsimTestHook.store();
     const at = (tt) => { const i = Math.min(s.length - 1, s.lowerBound(tt)); return { t: s.at('t', i), est: s.at('healthy_est', i), truth: s.at('healthy', i) }; };
-    return { before: at(t - 1), after: at(t + 150), now: at(Infinity), shown: hstsim.state.healthy_est };
+    return { before: at(t - 1), after: at(t + 150), now: at(Infinity) };
   }, tInj);
+  // Paused: what the status line shows is the server's estimate now.
+  seen.shown = (await server.state()).estimates.healthy_est;
   assert.equal(seen.before.truth, 16);
   assert.equal(seen.after.truth, 15);
   assert.ok(Math.abs(seen.before.est - 20) < 0.01, `estimate at its start value before the fault: ${JSON.stringify(seen.before)}`);
@@ -401,7 +426,7 @@ test('scheduled and time-varying faults, loss of effectiveness, lock_in_place, a
   assert.equal(tv.pending, true);
   assert.equal(tv.from, Math.round(t + 50));
   assert.deepEqual(tv.force, [{ const: 200000 }, { sine: { amp: 200000, omega: 0.05, phase: -30 } }]);
-  await waitFor('the scheduled time marked on the plots', async () => js((t1) => hstsim.board.faults.some((m) => m.t === t1 && !m.end), tv.from));
+  await waitFor('the scheduled time marked on the plots', async () => (await snap()).plots.faults.some((m) => m.t === tv.from && !m.end));
   await waitFor('the pending fault in the list', async () => (await page.locator(`#fault-list tr.pending[data-fault-id="${tv.id}"]`).count()) === 1);
   // Loss of effectiveness with an unparameterizable term, now.
   await page.selectOption('#fault-when', 'now');
@@ -449,7 +474,8 @@ test('paused, the plots show the whole run; drag zooms, the wheel zooms, Shift+d
   await setRunning(false);
   const tNow = (await server.state()).t;
   const whole = await waitFor('the whole run from /api/trace', async () => {
-    const b = await js(() => ({ t0: hstsim.board.t0, t1: hstsim.board.t1, label: document.getElementById('view-label').textContent }));
+    const { plots } = await snap();
+    const b = { t0: plots.t0, t1: plots.t1, label: await text('#view-label') };
     return b.t0 === 0 && Math.abs(b.t1 - tNow) < 0.2 ? b : null;
   });
   assert.match(whole.label, /whole run/);
@@ -460,21 +486,29 @@ test('paused, the plots show the whole run; drag zooms, the wheel zooms, Shift+d
   await page.mouse.down();
   await page.mouse.move(box.x + box.width * 0.5, y, { steps: 6 });
   await page.mouse.up();
-  const zoomed = await js(() => ({ ...hstsim.view }));
+  const zoomed = (await snap()).view;
   assert.equal(zoomed.mode, 'range');
+  assert.match(await text('#view-label'), /^zoomed: /);
   const q = tNow / 4;
   assert.ok(Math.abs(zoomed.t0 - q) < 0.05 * tNow && Math.abs(zoomed.t1 - 2 * q) < 0.05 * tNow, `zoomed to ${zoomed.t0}..${zoomed.t1} of ${tNow}`);
   await waitFor('the zoomed range fetched at full resolution', async () => js(() => {
-    const e = hstsim.board.charts[0].u.data[0];
-    return e.length > 100 && e[0] <= hstsim.board.t0 + 1 && e[e.length - 1] >= hstsim.board.t1 - 1;
+    const h = __hstsimTestHook;
+    const e = h.plot(h.plotIds()[0]).data[0];
+    const { plots } = h.snapshot();
+    return e.length > 100 && e[0] <= plots.t0 + 1 && e[e.length - 1] >= plots.t1 - 1;
   }));
   // Every chart shares the time axis.
-  assert.ok(await js(() => hstsim.board.charts.every((c) => c.u.scales.x.min === hstsim.board.t0 && c.u.scales.x.max === hstsim.board.t1)));
+  assert.ok(await js(() => {
+    const h = __hstsimTestHook;
+    const { plots } = h.snapshot();
+    return h.plotIds().every((id) => { const { x } = h.plot(id); return x.min === plots.t0 && x.max === plots.t1; });
+  }));
   // Wheel: zoom in around the cursor.
   await page.mouse.move(box.x + box.width / 2, y);
   await page.mouse.wheel(0, -300);
   const wheeled = await waitFor('a narrower range', async () => {
-    const v = await js(() => [hstsim.view.t0, hstsim.view.t1]);
+    const { view } = await snap();
+    const v = [view.t0, view.t1];
     return v[1] - v[0] < 0.8 * (zoomed.t1 - zoomed.t0) ? v : null;
   });
   // Shift+drag: pan left by about a quarter of the range.
@@ -484,12 +518,13 @@ test('paused, the plots show the whole run; drag zooms, the wheel zooms, Shift+d
   await page.mouse.move(box.x + box.width * 0.65, y, { steps: 5 });
   await page.mouse.up();
   await page.keyboard.up('Shift');
-  const panned = await js(() => [hstsim.view.t0, hstsim.view.t1]);
+  const panned = await snap().then(({ view }) => [view.t0, view.t1]);
   const span = wheeled[1] - wheeled[0];
   assert.ok(Math.abs((panned[1] - panned[0]) - span) < 1e-6 * span + 1e-9, 'panning keeps the span');
   assert.ok(Math.abs((wheeled[0] - panned[0]) - 0.25 * span) < 0.05 * span, `panned by a quarter: ${wheeled} -> ${panned}`);
   await page.click('#btn-zoom-reset');
-  await waitFor('the whole run again', async () => js((t) => hstsim.board.t0 === 0 && Math.abs(hstsim.board.t1 - t) < 0.2, tNow));
+  await waitFor('the whole run again', async () => snap().then(({ plots }) => plots.t0 === 0 && Math.abs(plots.t1 - tNow) < 0.2));
+  assert.match(await text('#view-label'), /whole run/);
 });
 
 test('changing r2 in the gain panel changes /api/gains', { timeout: 20000 }, async () => {
@@ -600,7 +635,7 @@ test('the controller picker reloads the scenario with a baseline and back', { ti
 // has them; its history comes back on reconnecting; a plain scenario removes it all.
 /** The page, when a test runs alone (node --test-name-pattern) and no earlier one loaded it. */
 async function pageLoaded() {
-  if (await js(() => !!globalThis.hstsim).catch(() => false)) return;
+  if (await js(() => !!globalThis.__hstsimTestHook).catch(() => false)) return;
   await page.goto(pageUrl);
   await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 10000 });
 }
@@ -630,7 +665,11 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   await waitFor('the legend naming the runs', async () =>
     (await page.locator('#plot-e .run-legend li').allTextContents()).join() === kinds.join());
   assert.equal(await page.locator('#plot-e .run-legend').isVisible(), true);
-  const colours = await js(() => Object.fromEntries(hstsim.compare.colours));
+  // Each run's colour as its legend item shows it; the primary's is the plot's own.
+  const legend = await js(() => [...document.querySelectorAll('#plot-e .run-legend li')]
+    .map((li) => [li.textContent, li.style.getPropertyValue('--run-colour').trim()]));
+  assert.equal(legend[0][1], '#c62828', 'the primary in the error plot\'s colour');
+  const colours = Object.fromEntries(legend.slice(1));
   assert.deepEqual(Object.keys(colours), ['fixed_gain', 'pid']);
   assert.notEqual(colours.fixed_gain, colours.pid);
   for (const id of ['ev', 'F']) {
@@ -666,12 +705,18 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   // has each run's colour where that run's e puts it.
   const asked = tracesAsked.length;
   const zoomAnswer = page.waitForResponse((r) => /\/api\/trace\?/.test(r.url()) && new URL(r.url()).searchParams.has('from'));
-  await js(() => hstsim.board.handlers.onSelect(120, 440));
+  // Drag-select 120 s .. 441 s on the error plot, where its time axis has them.
+  const over = await page.locator('#plot-e .u-over').boundingBox();
+  const [x120, x441] = await js(() => [120, 441].map((t) => __hstsimTestHook.plot('e').pos(t, 'x', false)));
+  await page.mouse.move(over.x + x120, over.y + over.height / 2);
+  await page.mouse.down();
+  await page.mouse.move(over.x + x441, over.y + over.height / 2, { steps: 6 });
+  await page.mouse.up();
   assert.equal((await zoomAnswer).status(), 200);
   await waitFor('every run in the zoomed error plot', async () => js(() => {
-    const u = hstsim.board.charts.find((c) => c.panel.id === 'e').u;
+    const u = __hstsimTestHook.plot('e');
     const t = u.data[0];
-    return u.series.length === 4 && u.data.length === 4 && [1, 2, 3].every((k) => u.data[k].some((v) => v !== null && v !== undefined)) &&
+    return u.series === 4 && u.data.length === 4 && [1, 2, 3].every((k) => u.data[k].some((v) => v !== null && v !== undefined)) &&
       t[0] > 110 && t[0] < 121 && t[t.length - 1] > 439;
   }));
   // The runs came in one answer (runs=all), never asked for one by one: a scenario loaded between
@@ -682,12 +727,14 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   await page.waitForTimeout(300); // the frame after the data
   await page.screenshot({ path: path.join(outDir, 'dashboard-compare.png') });
   const seen = await js((want) => {
-    const u = hstsim.board.charts.find((c) => c.panel.id === 'e').u;
+    const h = __hstsimTestHook;
+    const u = h.plot('e');
     const d = u.data;
     const { left, top, width, height } = u.bbox;
-    const W = u.ctx.canvas.width;
-    const img = u.ctx.getImageData(0, 0, W, u.ctx.canvas.height).data; // one readback
-    const faults = hstsim.board.faults.map((f) => u.valToPos(f.t, 'x', true));
+    const canvas = document.querySelector('#plot-e .uplot canvas');
+    const W = canvas.width;
+    const img = canvas.getContext('2d').getImageData(0, 0, W, canvas.height).data; // one readback
+    const faults = h.snapshot().plots.faults.map((f) => u.pos(f.t, 'x'));
     const rgb = (hex) => [1, 3, 5].map((i) => parseInt(hex.slice(i, i + 2), 16));
     const targets = want.map(rgb);
     const px = (x, y) => Array.from(img.slice(4 * (y * W + x), 4 * (y * W + x) + 4));
@@ -705,12 +752,12 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
     };
     const found = [];
     for (let i = 1; i + 1 < d[0].length && found.length < 3; i++) {
-      const x = u.valToPos(d[0][i], 'x', true);
+      const x = u.pos(d[0][i], 'x');
       if (x < left + 10 || x > left + width - 10 || faults.some((f) => Math.abs(f - x) < 8)) continue;
       const spans = [1, 2, 3].map((k) => {
         const ys = [d[k][i - 1], d[k][i], d[k][i + 1]];
         if (ys.some((v) => v === null || v === undefined)) return null;
-        const p = ys.map((v) => u.valToPos(v, 'y', true));
+        const p = ys.map((v) => u.pos(v, 'y'));
         return { y: p[1], lo: Math.min(...p), hi: Math.max(...p) };
       });
       if (spans.some((sp) => !sp || sp.lo < top + 20 || sp.hi > top + height - 4)) continue;
@@ -729,25 +776,37 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   }
   await page.click('#btn-zoom-reset');
 
-  // The histories of the other runs come with the reconnection, as the primary's does.
-  const tEnd = (await server.state()).t;
+  // The histories of the other runs come with the reconnection, as the primary's does: the 2 s
+  // stepped while the link is down reach every run's store only through it.
+  const tAway = (await server.state()).t;
   tolerateWsFailures = true;
-  await js(() => { for (const st of hstsim.compare.stores.values()) st.clear(); hstsim.conn.ws.close(); });
+  await js(() => __hstsimTestHook.dropLink());
   await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
+  assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
   await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
   tolerateWsFailures = false;
-  const primaryEnd = await waitFor('the primary\'s history', async () => js(() => (hstsim.store.length > 1000 ? hstsim.store.lastT : null)));
+  const tEnd = (await server.state()).t;
+  assert.ok(Math.abs(tEnd - (tAway + 2)) < 1e-6, `stepped 2 s while away: ${tAway} -> ${tEnd}`);
+  const primaryEnd = await waitFor('the primary\'s history', async () => js((t) => {
+    const st = __hstsimTestHook.store();
+    return st.length > 1000 && st.lastT > t + 1 ? st.lastT : null;
+  }, tAway));
   assert.ok(Math.abs(primaryEnd - tEnd) < 0.011, `the history ends where the run stands: ${primaryEnd} vs ${tEnd}`);
   const filled = await waitFor('each run\'s history in its store', async () => {
-    const r = await js(() => [...hstsim.compare.stores].map(([name, st]) => ({ name, n: st.length, first: st.firstT, last: st.lastT, e: st.last('e'), F: st.last('F') })));
-    return r.length === 2 && r.every((x) => x.n > 1000 && x.first < 1 && x.last === primaryEnd) ? r : null;
+    const r = await js((away) => __hstsimTestHook.snapshot().runs.others.map((name) => {
+      const st = __hstsimTestHook.store(name);
+      let gap = 0; // its samples of the 2 s away (thinned, as the history of a long run is)
+      for (let i = st.lowerBound(away + 0.005); i < st.length && st.at('t', i) <= away + 2 + 1e-9; ++i) ++gap;
+      return { name, n: st.length, first: st.firstT, last: st.lastT, gap, e: st.last('e'), F: st.last('F') };
+    }), tAway);
+    return r.length === 2 && r.every((x) => x.n > 1000 && x.first < 1 && x.last === primaryEnd && x.gap > 0) ? r : null;
   });
   // Each store holds its own run: the history keeps every peak (min/max thinning), so its largest
   // |e| after 100 s is that run's metric (sampled at 100 Hz where the metric sees every step).
   const s2 = await server.state();
   for (const x of filled) {
     const peak = await js((name) => {
-      const st = hstsim.compare.stores.get(name);
+      const st = __hstsimTestHook.store(name);
       let m = 0;
       for (let i = st.lowerBound(100); i < st.length; i++) m = Math.max(m, Math.abs(st.at('e', i)));
       return m;
@@ -764,12 +823,13 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
     return st.t === 0 && st.runs.length === 1 && st.runs[0].name === '' ? st : null;
   });
   await waitFor('the overlays gone', async () => js(() => {
-    const charts = hstsim.board.charts.filter((c) => c.panel.runs);
-    return charts.every((c) => c.u.series.length === 1 + c.panel.series.length && c.runLegend.hidden) &&
-      document.getElementById('panel-compare').hidden && JSON.stringify(hstsim.compare.names) === '[""]';
+    const h = __hstsimTestHook;
+    const charts = h.plotIds().map((id) => h.plot(id)).filter((c) => c.comparesRuns);
+    return charts.length === 3 && charts.every((c) => c.series === 1 + c.ownSeries && document.querySelector(`#plot-${c.id} .run-legend`).hidden) &&
+      document.getElementById('panel-compare').hidden && JSON.stringify(h.snapshot().runs.names) === '[""]';
   }));
   // The page follows the load the server shows, by its epoch, never an older one.
-  await waitFor('the page on the new load', async () => js((e) => hstsim.compare.epochs.epoch >= e, single.epoch));
+  await waitFor('the page on the new load', async () => (await snap()).runs.epoch >= single.epoch);
   assert.equal(await page.locator('#plot-e .run-legend').isVisible(), false);
   assert.equal(await page.locator('#panel-compare').isVisible(), false);
   assert.ok(!(await text('#plot-e .u-legend')).includes('pid'));
@@ -810,7 +870,7 @@ test('a compared run that diverges is shown diverged with its time while the oth
   });
   // Its curve stops where it diverged: its store has nothing finite after that time.
   const after = await js((t) => {
-    const st = hstsim.compare.stores.get('weak_pid');
+    const st = __hstsimTestHook.store('weak_pid');
     let finite = 0;
     for (let i = st.lowerBound(t + 0.011); i < st.length; i++) if (Number.isFinite(st.at('e', i))) finite++;
     return { finite, lastT: st.lastT };
@@ -826,12 +886,12 @@ test('a compared run that diverges is shown diverged with its time while the oth
 test('Reset returns the run to t = 0 and the plots start over', { timeout: 20000 }, async () => {
   await page.selectOption('#speed', '100');
   await setRunning(true);
-  await waitFor('some history', async () => (await js(() => hstsim.store.lastT)) > 50);
+  await waitFor('some history', async () => (await js(() => __hstsimTestHook.store().lastT)) > 50);
   await page.click('#btn-reset');
   await waitFor('t = 0 on the server', async () => (await server.state()).t < 1e-9);
   await waitFor('paused, as a reset leaves it', async () => (await text('#btn-run')) === 'Start');
   await waitFor('a reset in the event log', async () => (await page.locator('#event-log li[data-kind="control"]').allTextContents()).some((x) => /reset/.test(x)));
-  await waitFor('the page to drop the old run', async () => js(() => !(hstsim.store.lastT > 1) && hstsim.store.length <= 2));
+  await waitFor('the page to drop the old run', async () => js(() => { const st = __hstsimTestHook.store(); return !(st.lastT > 1) && st.length <= 2; }));
 });
 
 test('modes by position are shaded from where the run crossed into them', { timeout: 40000 }, async () => {
@@ -856,7 +916,7 @@ test('modes by position are shaded from where the run crossed into them', { time
     return ev.filter((e) => e.kind === 'mode' && e.mode === 2).at(-1) || null;
   });
   const bands = await waitFor('two bands on the page', async () => {
-    const m = await js(() => hstsim.board.modes.map((b) => ({ ...b })));
+    const m = (await snap()).plots.modes;
     return m.length === 2 ? m : null;
   });
   assert.equal(bands[0].t0, 0);
@@ -883,7 +943,7 @@ test('a line scenario shows its profile under the distance plot, with the train 
   const line = (await server.state()).line;
   assert.ok(line && line.sections.from.length > 10);
   await waitFor('the strip shown with the server\'s sections', async () => js((n) => !document.getElementById('line-strip').hidden &&
-    hstsim.lineStrip.line?.sections.from.length === n, line.sections.from.length));
+    __hstsimTestHook.snapshot().line.sections === n, line.sections.from.length));
   assert.equal(await page.locator('#line-strip').isVisible(), true);
   // Pixels: a tunnel's middle is shaded, the train is where the newest sample has it.
   const tunnel = line.sections.tunnel.indexOf(true);
@@ -893,14 +953,16 @@ test('a line scenario shows its profile under the distance plot, with the train 
   await waitFor('the train past 2 km', async () => (await server.state()).sample.x > 2000);
   await setRunning(false);
   await waitFor('the marker at the newest x', async () =>
-    js(() => hstsim.lineStrip.trainX === hstsim.store.at('x', hstsim.store.length - 1)));
+    js(() => { const h = __hstsimTestHook; const st = h.store(); return h.snapshot().line.trainX === st.at('x', st.length - 1); }));
   // One readback of one row (several would make Chromium warn about readback speed).
   const seen = await js((m) => {
-    const s = hstsim.lineStrip;
-    const y = Math.round(s.canvas.height / 2);
-    const row = s.canvas.getContext('2d').getImageData(0, y, s.canvas.width, 1).data;
-    const px = (x) => Array.from(row.slice(4 * Math.round(s.pxOf(x)), 4 * Math.round(s.pxOf(x)) + 4));
-    return { x: s.trainX, train: px(s.trainX), tunnel: px(m), open: px(1000) };
+    const h = __hstsimTestHook;
+    const canvas = document.querySelector('#line-strip canvas');
+    const y = Math.round(canvas.height / 2);
+    const row = canvas.getContext('2d').getImageData(0, y, canvas.width, 1).data;
+    const px = (x) => Array.from(row.slice(4 * Math.round(h.lineStripPx(x)), 4 * Math.round(h.lineStripPx(x)) + 4));
+    const { trainX } = h.snapshot().line;
+    return { x: trainX, train: px(trainX), tunnel: px(m), open: px(1000) };
   }, mid);
   assert.deepEqual(seen.train.slice(0, 3), [0xd6, 0x27, 0x28], `the train's red at ${seen.x} m`);
   assert.deepEqual(seen.tunnel.slice(0, 3), [0xcd, 0xc8, 0xbe], 'the tunnel shaded');
@@ -938,13 +1000,13 @@ test(smoothName, { timeout: 60000 }, async () => {
   // below and their counterparts after the next pause bound the same batches.
   assert.equal((await server.state()).running, false);
   const dropped0 = await droppedBatches();
-  const missed0 = await js(() => hstsim.conn.missed);
+  const missed0 = (await snap()).stream.missed;
   await setRunning(true);
-  await waitFor('600 s of history in the page', async () => (await js(() => hstsim.store.lastT - hstsim.store.firstT)) >= 600, 20000);
+  await waitFor('600 s of history in the page', async () => (await js(() => { const st = __hstsimTestHook.store(); return st.lastT - st.firstT; })) >= 600, 20000);
   const m = await js(async () => {
-    const s = hstsim.stats;
-    const b = hstsim.board;
-    const start = { frames: s.frames, redraws: s.redraws, draws: b.draws, batches: s.batches, missed: hstsim.conn.missed, drawn: b.info('e') };
+    const h = __hstsimTestHook;
+    const first = h.snapshot();
+    const start = { ...first.stats, draws: first.plots.draws, missed: first.stream.missed, drawn: first.plots.info };
     const times = [];
     let worstGap = 0;
     let prev = performance.now();
@@ -953,7 +1015,7 @@ test(smoothName, { timeout: 60000 }, async () => {
       const tick = (now) => {
         worstGap = Math.max(worstGap, now - prev);
         prev = now;
-        times.push(s.renderMs);
+        times.push(h.snapshot().stats.renderMs);
         if (now - t0 < 5000) requestAnimationFrame(tick);
         else resolve();
       };
@@ -961,7 +1023,11 @@ test(smoothName, { timeout: 60000 }, async () => {
     });
     const secs = (performance.now() - t0) / 1000;
     times.sort((x, y) => x - y);
-    const drawn = b.info('e');
+    const end = h.snapshot();
+    const s = end.stats;
+    const b = end.plots;
+    const st = h.store();
+    const drawn = b.info;
     return {
       seconds: secs,
       redraws: s.redraws - start.redraws,
@@ -971,14 +1037,14 @@ test(smoothName, { timeout: 60000 }, async () => {
       draws_per_s: (b.draws - start.draws) / secs,
       frames_per_s: (s.frames - start.frames) / secs,
       batches_per_s: (s.batches - start.batches) / secs,
-      missed_batches: hstsim.conn.missed - start.missed,
+      missed_batches: end.stream.missed - start.missed,
       redraw_ms_median: times[times.length >> 1],
       redraw_ms_p95: times[Math.floor(times.length * 0.95)],
       worst_frame_gap_ms: worstGap,
-      history_s: hstsim.store.lastT - hstsim.store.firstT,
-      samples_held: hstsim.store.length,
-      newest_t: hstsim.store.lastT,
-      window_s: hstsim.view.span,
+      history_s: st.lastT - st.firstT,
+      samples_held: st.length,
+      newest_t: st.lastT,
+      window_s: end.view.span,
       drawn_from: start.drawn,
       drawn_to: drawn,
       points_drawn_per_series: drawn.points,
@@ -1006,8 +1072,8 @@ test(smoothName, { timeout: 60000 }, async () => {
   // to the pause after (the page has taken a batch of the paused run, the last the server sends),
   // are batches the server dropped for a slow reader.
   await setRunning(false);
-  await waitFor('the page to take the paused run\'s batch', async () => js(() => hstsim.conn.lastRunning === false));
-  const missed = (await js(() => hstsim.conn.missed)) - missed0;
+  await waitFor('the page to take the paused run\'s batch', async () => (await snap()).stream.lastRunning === false);
+  const missed = (await snap()).stream.missed - missed0;
   const dropped = (await droppedBatches()) - dropped0;
   assert.ok(missed <= dropped, `the page missed ${missed} batches, the server dropped ${dropped}`);
   await setRunning(true); // the next tests show the running dashboard
@@ -1091,11 +1157,11 @@ test('New session: a run of its own at s/ID/, steered from this browser; its wat
       '--disable-sync', ...(proxy ? proxy.chromiumArgs : [])] });
   try {
     const viewer = await (await other.newContext()).newPage();
-    await viewer.goto(watch);
+    await viewer.goto(`${watch}?test`); // the same page, with the test hook
     await viewer.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
     assert.equal(await viewer.getAttribute('#session-right', 'data-right'), 'watch');
     assert.ok(await viewer.isHidden('#lnk-watch'));
-    await viewer.waitForFunction(() => globalThis.hstsim && hstsim.store.length > 0, null, { timeout: 15000 });
+    await viewer.waitForFunction(() => globalThis.__hstsimTestHook?.store().length > 0, null, { timeout: 15000 });
     await viewer.click('#btn-run');
     await viewer.waitForSelector('#toolbar-error:not([hidden])', { timeout: 10000 });
     assert.match(await viewer.locator('#toolbar-error').textContent(), /token/);
@@ -1121,7 +1187,7 @@ test('after the server restarts, the page reconnects and re-fetches the history'
   tolerateWsFailures = false;
   await waitFor('the new session on the page', async () => (await text('#scenario-name')) === 'paper-case1');
   await page.click('#btn-step');
-  await waitFor('the new history in the store', async () => js(() => hstsim.store.length > 0 && hstsim.store.lastT < 1));
+  await waitFor('the new history in the store', async () => js(() => { const st = __hstsimTestHook.store(); return st.length > 0 && st.lastT < 1; }));
   await waitFor('the new scenario\'s faults (none) in the panel', async () => (await page.locator('#fault-list tr').count()) === 0);
 
   // A link that drops while the run goes on: what happened meanwhile comes back with the history
@@ -1129,14 +1195,14 @@ test('after the server restarts, the page reconnects and re-fetches the history'
   await setRunning(false);
   const t1 = (await server.state()).t;
   tolerateWsFailures = true;
-  await js(() => hstsim.conn.ws.close());
+  await js(() => __hstsimTestHook.dropLink());
   await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
   assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
   await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
   tolerateWsFailures = false;
   const gap = await waitFor('the 2 s missed while away in the store', async () => {
     const r = await js((t) => {
-      const s = hstsim.store;
+      const s = __hstsimTestHook.store();
       let n = 0;
       for (let i = s.lowerBound(t + 0.005); i < s.length && s.at('t', i) <= t + 2 + 1e-9; ++i) ++n;
       return { n, lastT: s.lastT };

@@ -18,6 +18,7 @@ import { controllerKindChoices, LastAnswer, speedChoices, stepLimits } from './m
 import { faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
+import { testHook } from './test_hook.js';
 import { frameView, TraceCache, traceQuery } from './trace_cache.js';
 import { setupRideTable } from './ride_panel.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
@@ -37,13 +38,10 @@ const stats = {
   dropped: 0,   // batches and history answers of an older load than the one shown
 };
 
+// What the panels share (panels.js, compare_panel.js).
 const app = {
-  conn,
   cmd: new Commander(conn),
-  store,
-  compare,
   comparePicker: setupComparePicker(),
-  stats,
   state: { t: 0, running: false, speed: 1, status: 'ok', mode: 1, healthy: NaN, healthy_est: NaN, realtime_factor: 0 },
   meta: { scenario: '', duration: 0, motors: 0 },
   scenario: null, // GET /api/scenario
@@ -56,7 +54,6 @@ const app = {
   refreshGains: () => debounce('gains', 100, refreshGains),
   vocabulary: () => vocabulary.get(), // GET /api/meta
 };
-globalThis.hstsim = app; // for the console and the end-to-end tests
 
 const debouncer = new Debouncer();
 const debounce = (key, ms, fn) => debouncer.call(key, ms, fn);
@@ -70,10 +67,8 @@ const board = new PlotBoard($('plots'), {
   onPan: (dt) => setRange(board.t0 + dt, board.t1 + dt),
   onReset: () => resetZoom(),
 });
-app.board = board;
 // The line under the train, under the distance plot (line scenarios only).
 const lineStrip = new LineStrip($('plot-x'));
-app.lineStrip = lineStrip;
 
 function setRange(t0, t1) {
   if (!(t1 > t0)) return;
@@ -551,6 +546,12 @@ document.addEventListener('keydown', (e) => {
   e.preventDefault();
   toggleRun();
 });
+
+// ?test in the address: the one hook the end-to-end test reads what the page does not show
+// through (test_hook.js, web/README.md "Test hook").
+if (new URLSearchParams(location.search).has('test')) {
+  globalThis.__hstsimTestHook = testHook({ app, store, board, conn, compare, lineStrip, stats });
+}
 
 updateViewLabel();
 showSession();
