@@ -32,9 +32,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #   session       which session an address names, its token kept by the browser, steer or watch,
 #                 the watch-only link, creating a session
 #   view_model    the live window's gliding edge, the zoom, the view's label, the mode bands and
-#                 fault markers, when a frame redraws
+#                 fault markers, when a frame redraws, what an event makes the page read again
 #   trace_cache   which /api/trace answers the frozen views ask for and when, which are drawn, the
-#                 range and store of each frame
+#                 range and store of each frame, a download's query
 #   live_history  the history replacing the store, the batches before it put back, its generation
 #   pacing        the debounced refreshes and the throttled tables
 foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing)

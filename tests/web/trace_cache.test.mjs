@@ -12,7 +12,7 @@ import { fileURLToPath, pathToFileURL } from 'node:url';
 
 const here = path.dirname(fileURLToPath(import.meta.url));
 const webDir = process.argv[2] || process.env.HSTSIM_WEB_DIR || path.resolve(here, '../../web');
-const { frameView, TraceCache, traceQuery } = await import(pathToFileURL(path.join(webDir, 'js/trace_cache.js')).href);
+const { downloadQuery, frameView, TraceCache, traceQuery } = await import(pathToFileURL(path.join(webDir, 'js/trace_cache.js')).href);
 
 /** A cache whose requests wait until the test answers them, with a clock and deferral by hand. */
 function harness({ open = true } = {}) {
@@ -34,6 +34,11 @@ test('the query: every run in one answer, the range when zoomed, at most 20000 p
   assert.equal(String(traceQuery(null, null, 300)), 'max_points=1200&runs=all');
   assert.equal(String(traceQuery(10, 20, 300)), 'max_points=1200&from=10&to=20&runs=all');
   assert.equal(String(traceQuery(-5, -5, 9000)), 'max_points=20000&from=0&to=-4.999&runs=all', 'never empty, never before 0');
+});
+
+test('a download: the zoomed range, else the whole run, at full resolution', () => {
+  assert.equal(String(downloadQuery('csv', { mode: 'live', t0: 5, t1: 9, span: 120 })), 'format=csv&max_points=1000000');
+  assert.equal(String(downloadQuery('mat', { mode: 'range', t0: -1, t1: 9, span: 120 })), 'format=mat&max_points=1000000&from=0&to=9');
 });
 
 test('a view asks once, after the deferral, and its answer is drawn', async () => {

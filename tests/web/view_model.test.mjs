@@ -101,3 +101,18 @@ test('a frame redraws only when what it draws changed', () => {
   assert.equal(g.due({ ...f }), true, 'the markers moved');
   assert.equal(g.due({ ...f }), false);
 });
+
+test('what an event makes the page read again', () => {
+  const none = { runs: false, markers: false, faults: false, gains: false, all: false };
+  const of = (e, comparing = false) => vm.eventRefreshes(e, comparing);
+  assert.deepEqual(of({ kind: 'fault_injected' }), { ...none, markers: true, faults: true });
+  assert.deepEqual(of({ kind: 'fault_end' }), { ...none, markers: true, faults: true });
+  assert.deepEqual(of({ kind: 'gains' }), { ...none, gains: true });
+  assert.deepEqual(of({ kind: 'scenario' }), { ...none, markers: true, all: true });
+  assert.deepEqual(of({ kind: 'mode', mode: 2 }), { ...none, markers: true });
+  assert.deepEqual(of({ kind: 'control', action: 'start' }), { ...none, markers: true });
+  assert.deepEqual(of({ kind: 'control', action: 'reset' }), { ...none, markers: true, faults: true });
+  assert.deepEqual(of({ kind: 'control', action: 'start' }, true), { ...none, markers: true, runs: true }, 'a comparison reads its runs again');
+  assert.deepEqual(of({ kind: 'diverged', run: 'pid' }, true), { ...none, runs: true }, 'a run\'s own event');
+  assert.deepEqual(of({ kind: 'diverged', run: 'pid' }, false), none);
+});

@@ -15,11 +15,11 @@ import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { controllerKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
-import { faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
+import { eventRefreshes, faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
 import { testHook } from './test_hook.js';
-import { frameView, TraceCache, traceQuery } from './trace_cache.js';
+import { downloadQuery, frameView, TraceCache, traceQuery } from './trace_cache.js';
 import { setupRideTable } from './ride_panel.js';
 import { createSession, rightOf, sessionLabel, sessionOf, watchLink } from './session.js';
 
@@ -348,27 +348,15 @@ async function refreshEvents() {
 
 function onEvent(e) {
   compare.event(e);
-  if (compare.active && (e.run || e.kind === 'control')) debounce('runs', 100, refreshRuns);
+  const again = eventRefreshes(e, compare.active);
+  if (again.runs) debounce('runs', 100, refreshRuns);
   app.events.push(e);
   if (app.events.length > 2000) app.events.splice(0, app.events.length - 2000);
   eventLog.add([e]);
-  if (e.kind.startsWith('fault_') || e.kind === 'control' || e.kind === 'scenario' || e.kind === 'mode') updateMarkers();
-  switch (e.kind) {
-    case 'fault_injected': case 'fault_repaired': case 'fault_start': case 'fault_end':
-      app.refreshFaults();
-      break;
-    case 'gains':
-      app.refreshGains();
-      break;
-    case 'scenario':
-      debounce('all', 50, refreshAll);
-      break;
-    case 'control':
-      if (e.action === 'reset') app.refreshFaults();
-      break;
-    default:
-      break;
-  }
+  if (again.markers) updateMarkers();
+  if (again.faults) app.refreshFaults();
+  if (again.gains) app.refreshGains();
+  if (again.all) debounce('all', 50, refreshAll);
 }
 
 // ------------------------------------------------------------------------------------------------
@@ -490,13 +478,7 @@ $('speed').addEventListener('change', async (e) => {
 });
 for (const format of ['csv', 'mat']) {
   $(`lnk-${format}`).addEventListener('click', (e) => {
-    // The visible range when zoomed, else the whole run.
-    const q = new URLSearchParams({ format, max_points: '1000000' });
-    if (app.view.mode === 'range') {
-      q.set('from', String(Math.max(0, app.view.t0)));
-      q.set('to', String(app.view.t1));
-    }
-    e.currentTarget.href = `api/trace?${q}`;
+    e.currentTarget.href = `api/trace?${downloadQuery(format, app.view)}`;
   });
 }
 

@@ -20,6 +20,16 @@ export function traceQuery(t0, t1, buckets) {
   return q;
 }
 
+/** GET /api/trace's query for a download (CSV, MAT): the zoomed range, else the whole run. */
+export function downloadQuery(format, view) {
+  const q = new URLSearchParams({ format, max_points: '1000000' });
+  if (view.mode === 'range') {
+    q.set('from', String(Math.max(0, view.t0)));
+    q.set('to', String(view.t1));
+  }
+  return q;
+}
+
 export class TraceCache {
   /**
    * fetchTrace(t0, t1): the promise of the answer; accept(answer): false when it is of an older

@@ -1,6 +1,7 @@
 // What the plots show, decided without the DOM: the live window's gliding right edge, the zoom
 // arithmetic, the label of the view, and the mode bands and fault markers from the run's events
-// and fault list. main.js feeds it what arrives and puts its answers on screen;
+// and fault list, when a frame redraws and what an event makes the page read again. main.js
+// feeds it what arrives and puts its answers on screen;
 // tests/web/view_model.test.mjs runs it under node --test.
 
 /**
@@ -155,4 +156,21 @@ export class RedrawGate {
     this.last = key;
     return true;
   }
+}
+
+const FAULT_LIST_EVENTS = new Set(['fault_injected', 'fault_repaired', 'fault_start', 'fault_end']);
+
+/**
+ * What an event makes the page read again or redraw: the runs' exact numbers (`runs`, in a
+ * comparison: a run's own event or a control), the markers, the fault list, the gains, and
+ * after a new scenario the whole state (`all`).
+ */
+export function eventRefreshes(e, comparing) {
+  return {
+    runs: comparing && (!!e.run || e.kind === 'control'),
+    markers: e.kind.startsWith('fault_') || e.kind === 'control' || e.kind === 'scenario' || e.kind === 'mode',
+    faults: FAULT_LIST_EVENTS.has(e.kind) || (e.kind === 'control' && e.action === 'reset'),
+    gains: e.kind === 'gains',
+    all: e.kind === 'scenario',
+  };
 }
