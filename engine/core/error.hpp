@@ -10,6 +10,8 @@
 #include <utility>
 #include <vector>
 
+#include "engine/core/enum_table.hpp"
+
 namespace hstsim {
 
 /// What kind of refusal an Error is.
@@ -20,15 +22,10 @@ enum class ErrorKind {
               // a motor that already has a fault, a run that has diverged or finished)
 };
 
-/// "invalid", "not_found", "conflict": the spelling the REST and WebSocket answers use.
-constexpr const char* error_kind_name(ErrorKind kind) {
-  switch (kind) {
-    case ErrorKind::invalid: return "invalid";
-    case ErrorKind::not_found: return "not_found";
-    case ErrorKind::conflict: return "conflict";
-  }
-  return "invalid";
-}
+/// The spelling the REST and WebSocket answers use.
+inline constexpr EnumNames<ErrorKind, 3> kErrorKinds{
+    "error kind", {"invalid", "not_found", "conflict"}, {ErrorKind::invalid, ErrorKind::not_found, ErrorKind::conflict}};
+inline const char* error_kind_name(ErrorKind kind) { return kErrorKinds.name_of(kind); }
 
 struct Error {
   ErrorKind kind = ErrorKind::invalid;

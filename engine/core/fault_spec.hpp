@@ -5,6 +5,7 @@
 #include <optional>
 
 #include "engine/core/constants.hpp"
+#include "engine/core/enum_table.hpp"
 #include "engine/core/signal.hpp"
 
 namespace hstsim {
@@ -30,16 +31,12 @@ struct FaultSpec {
   double unparam_limit() const { return unparam_bound.value_or(unparam.bound()); }
 };
 
-/// The one spelling of a fault's kind in every output (REST, events, the file format's key):
-/// "force", "effectiveness", "lock_in_place".
-constexpr const char* fault_kind_name(FaultSpec::Kind k) {
-  switch (k) {
-    case FaultSpec::Kind::force: return "force";
-    case FaultSpec::Kind::effectiveness: return "effectiveness";
-    case FaultSpec::Kind::lock_in_place: return "lock_in_place";
-  }
-  return "force";
-}
+/// The one spelling of a fault's kind in every output (REST, events, the file format's key).
+inline constexpr EnumNames<FaultSpec::Kind, 3> kFaultKinds{
+    "fault kind",
+    {"force", "effectiveness", "lock_in_place"},
+    {FaultSpec::Kind::force, FaultSpec::Kind::effectiveness, FaultSpec::Kind::lock_in_place}};
+inline const char* fault_kind_name(FaultSpec::Kind k) { return kFaultKinds.name_of(k); }
 
 /// How a run numbers its faults, in the order they are defined or injected: an explicit id is
 /// kept (a replayed session keeps the ids the live one gave out), 0 takes the next after the

@@ -18,6 +18,7 @@
 #include <vector>
 
 #include "engine/core/closed_loop.hpp"
+#include "engine/core/enum_table.hpp"
 #include "engine/core/mode_regions.hpp"
 #include "engine/core/reference_profile.hpp"
 #include "engine/core/scenario.hpp"
@@ -115,6 +116,14 @@ struct SimEvent {
   GainUpdate gains;                                      // gains: the update applied
   std::optional<Error> error;                            // command_error: why, under schedule[i]
 };
+
+/// The kinds' names in event logs (the runner adds its own: runner_event_kinds()).
+inline constexpr EnumNames<SimEvent::Kind, 9> kSimEventKinds{
+    "event kind",
+    {"mode", "fault_injected", "fault_start", "fault_end", "fault_repaired", "gains", "command_error", "diverged", "finished"},
+    {SimEvent::Kind::mode, SimEvent::Kind::fault_injected, SimEvent::Kind::fault_start, SimEvent::Kind::fault_end,
+     SimEvent::Kind::fault_repaired, SimEvent::Kind::gains, SimEvent::Kind::command_error, SimEvent::Kind::diverged,
+     SimEvent::Kind::finished}};
 
 class Simulation {
  public:

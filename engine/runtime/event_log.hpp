@@ -13,17 +13,29 @@
 #include "engine/core/command.hpp"
 #include "engine/core/error.hpp"
 #include "engine/core/fault_spec.hpp"
+#include "engine/core/simulation.hpp"
 
 namespace hstsim::runtime {
 
 /// Something that happened, for event logs: the engine's events plus the runner's own.
 /// Besides its sentence, each carries the fields of its kind (server/INTERFACES.md, "Events");
 /// the others keep their defaults.
+/// The kinds of event the runner logs of its own, besides a simulation's (kSimEventKinds).
+inline constexpr const char* kControlEvent = "control";
+inline constexpr const char* kSpeedEvent = "speed";
+inline constexpr const char* kScenarioEvent = "scenario";
+
+/// Every kind an event log holds: a simulation's, then the runner's.
+inline std::vector<std::string> event_kind_names() {
+  std::vector<std::string> out = kSimEventKinds.list();
+  for (const char* k : {kControlEvent, kSpeedEvent, kScenarioEvent}) out.emplace_back(k);
+  return out;
+}
+
 struct RunnerEvent {
   std::uint64_t seq = 0;
   double t = 0.0;      // s simulated
-  std::string kind;    // mode, fault_start, fault_end, fault_injected, fault_repaired, gains,
-                       // command_error, diverged, finished, control, speed, scenario
+  std::string kind;    // one of event_kind_names()
   std::string text;    // a sentence for a log
   int id = 0;          // fault events: the fault id; mode: the mode's index from 0
   int mode = 0;                               // mode: the mode, from 1

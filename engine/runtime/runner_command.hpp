@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/core/command.hpp"
+#include "engine/core/enum_table.hpp"
 #include "engine/core/scenario.hpp"
 
 namespace hstsim::runtime {
@@ -21,6 +22,8 @@ inline constexpr int kMaxStepsPerCommand = 10'000'000;
 
 struct Control {
   enum class Action { start, pause, step, reset };
+  static constexpr EnumNames<Action, 4> kActions{
+      "action", {"start", "pause", "step", "reset"}, {Action::start, Action::pause, Action::step, Action::reset}};
   Action action = Action::start;
   std::uint64_t steps = 1;  // for step: how many integrator steps
 };

@@ -10,21 +10,6 @@ namespace hstsim::runtime {
 
 namespace {
 
-const char* event_kind(SimEvent::Kind k) {
-  switch (k) {
-    case SimEvent::Kind::mode: return "mode";
-    case SimEvent::Kind::fault_start: return "fault_start";
-    case SimEvent::Kind::fault_end: return "fault_end";
-    case SimEvent::Kind::gains: return "gains";
-    case SimEvent::Kind::fault_injected: return "fault_injected";
-    case SimEvent::Kind::fault_repaired: return "fault_repaired";
-    case SimEvent::Kind::command_error: return "command_error";
-    case SimEvent::Kind::diverged: return "diverged";
-    case SimEvent::Kind::finished: return "finished";
-  }
-  return "event";
-}
-
 /// Whether an event of one run of a comparison is that run's own (the others share the rest:
 /// the same faults at the same times, the same modes by time).
 bool own_event(const SimEvent& e, const Scenario& sc) {
@@ -119,7 +104,7 @@ std::optional<Error> SessionStepper::apply(Command& c, int& fault_id) {
       if (auto err = run.sim->apply(copy)) {
         RunnerEvent e;
         e.t = time();
-        e.kind = "command_error";
+        e.kind = kSimEventKinds.name_of(SimEvent::Kind::command_error);
         e.text = info_->name(k) + ": " + err->message;
         e.error = std::move(err);
         e.run = info_->name(k);
@@ -184,7 +169,7 @@ void SessionStepper::take_events(std::size_t k, std::vector<RunnerEvent>& out) {
     RunnerEvent& r = out.emplace_back();
     if (own) r.run = info_->name(k);
     r.t = e.t;
-    r.kind = event_kind(e.kind);
+    r.kind = kSimEventKinds.name_of(e.kind);
     r.text = std::move(e.text);
     r.id = e.id;
     switch (e.kind) {

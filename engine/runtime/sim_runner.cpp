@@ -20,10 +20,10 @@ struct Overloaded : F... {
 template <class... F>
 Overloaded(F...) -> Overloaded<F...>;
 
-RunnerEvent control_event(const char* action, std::string text) {
+RunnerEvent control_event(Control::Action action, std::string text) {
   RunnerEvent e;
-  e.kind = "control";
-  e.action = action;
+  e.kind = kControlEvent;
+  e.action = Control::kActions.name_of(action);
   e.text = std::move(text);
   return e;
 }
@@ -219,11 +219,11 @@ std::optional<Error> SimRunner::control(const Control& c) {
       running_ = true;
       pacer_.anchor(stepper_.time(), clock_.now());
       rtf_window_.clear();
-      add_event(control_event("start", "started"));
+      add_event(control_event(Control::Action::start, "started"));
       return std::nullopt;
     case Control::Action::pause:
       running_ = false;
-      add_event(control_event("pause", "paused"));
+      add_event(control_event(Control::Action::pause, "paused"));
       return std::nullopt;
     case Control::Action::step:
       return start_step(c.steps);
@@ -231,7 +231,7 @@ std::optional<Error> SimRunner::control(const Control& c) {
       stepper_.reset();
       running_ = false;
       drain_events();
-      add_event(control_event("reset", "reset"));
+      add_event(control_event(Control::Action::reset, "reset"));
       return std::nullopt;
   }
   return std::nullopt;
@@ -250,7 +250,7 @@ void SimRunner::continue_step() {
   s.taken += run_burst(s.steps - s.taken, kInf, clock_.now() + opt_.burst);
   if (step_ended()) {
     drain_events();  // what the runs met on the way goes in the log before the step's own event
-    RunnerEvent stepped = control_event("step", "stepped " + std::to_string(s.taken) + (s.taken == 1 ? " step" : " steps"));
+    RunnerEvent stepped = control_event(Control::Action::step, "stepped " + std::to_string(s.taken) + (s.taken == 1 ? " step" : " steps"));
     stepped.steps = s.taken;
     add_event(std::move(stepped));
     return;
@@ -278,7 +278,7 @@ std::optional<Error> SimRunner::set_speed(const Speed& s) {
   pacer_.anchor(stepper_.time(), clock_.now());
   rtf_window_.clear();
   RunnerEvent e;
-  e.kind = "speed";
+  e.kind = kSpeedEvent;
   e.text = s.max ? "speed max" : "speed " + fmt(s.factor) + "x";
   if (!s.max) e.speed = s.factor;
   add_event(std::move(e));
@@ -291,7 +291,7 @@ std::optional<Error> SimRunner::load(LoadScenario l) {
   running_ = false;
   drain_events();
   RunnerEvent e;
-  e.kind = "scenario";
+  e.kind = kScenarioEvent;
   e.text = "loaded " + name;
   e.scenario = name;
   add_event(std::move(e));

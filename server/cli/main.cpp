@@ -11,6 +11,7 @@
 #include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/codec/mat_writer.hpp"
+#include "server/codec/trace_format.hpp"
 #include "server/render/snapshot_look.hpp"
 
 namespace {
@@ -51,7 +52,7 @@ CLI::App* add_run(CLI::App& app, RunOptions& run) {
       ->excludes("--output-every");
   run_cmd->add_option("--format", run.formats, "trace files: csv (trace.csv), mat (trace.mat, MATLAB), or csv,mat")
       ->delimiter(',')
-      ->check(CLI::IsMember({"csv", "mat"}));
+      ->check(CLI::IsMember(hstsim::codec::kTraceFileFormats.list()));
   run_cmd->add_option("--mat-version", run.mat_version, "MAT file version: 5, or 7.3 (HDF5) where matio has it")
       ->check(CLI::IsMember(hstsim::codec::kMatVersions.list()));
   run_cmd->add_flag_callback("--quiet", [&run] { run.progress = false; }, "no progress bar");
@@ -145,7 +146,7 @@ CLI::App* add_batch(CLI::App& app, BatchOptions& batch) {
   batch_cmd->add_option("--format", batch.formats,
                         "results files: csv (results.csv, always written), mat (results.mat too, for MATLAB), or csv,mat")
       ->delimiter(',')
-      ->check(CLI::IsMember({"csv", "mat"}));
+      ->check(CLI::IsMember(hstsim::codec::kTraceFileFormats.list()));
   batch_cmd->add_option("--mat-version", batch.mat_version, "results.mat version: 5, or 7.3 (HDF5) where matio has it")
       ->check(CLI::IsMember(hstsim::codec::kMatVersions.list()));
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));

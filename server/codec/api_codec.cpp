@@ -96,11 +96,9 @@ RunnerCommand control_from_json(const json& body) {
   ObjectReader r(body, "");
   const std::string action = r.required_string("action");
   Control c;
-  if (action == "start") c.action = Control::Action::start;
-  else if (action == "pause") c.action = Control::Action::pause;
-  else if (action == "step") c.action = Control::Action::step;
-  else if (action == "reset") c.action = Control::Action::reset;
-  else throw Refusal("action", "must be start, pause, step or reset (got \"" + action + "\")");
+  const std::optional<Control::Action> a = Control::kActions.value_of(action);
+  if (!a) throw Refusal("action", "must be " + Control::kActions.alternatives() + " (got \"" + action + "\")");
+  c.action = *a;
   if (r.has("steps")) {
     if (c.action != Control::Action::step) throw Refusal("steps", "only with action step");
     const int steps = r.integer("steps", 1);
@@ -261,7 +259,9 @@ json meta_json() {
   for (const ApiEnum& e : api_enums()) enums[e.name] = e.values;
   for (const ApiRange& r : api_ranges()) ranges[r.name] = {{"minimum", r.minimum}, {"maximum", r.maximum}};
   for (ControllerKind k : kControllerKinds.values) kind_labels[kControllerKinds.name_of(k)] = controller_kind_label(k);
-  return {{"enums", enums}, {"ranges", ranges}, {"labels", {{"controller_kind", kind_labels}}}};
+  json fault_labels = json::object();
+  for (FaultSpec::Kind k : kFaultKinds.values) fault_labels[kFaultKinds.name_of(k)] = fault_kind_label(k);
+  return {{"enums", enums}, {"ranges", ranges}, {"labels", {{"controller_kind", kind_labels}, {"fault_kind", fault_labels}}}};
 }
 
 json faults_to_json(const std::vector<runtime::FaultView>& faults) {

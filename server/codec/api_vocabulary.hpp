@@ -9,8 +9,11 @@
 #include <vector>
 
 #include "engine/core/enum_names.hpp"
+#include "engine/runtime/event_log.hpp"
 #include "engine/runtime/runner_command.hpp"
 #include "server/codec/mat_writer.hpp"
+#include "server/codec/run_status.hpp"
+#include "server/codec/trace_format.hpp"
 #include "server/render/snapshot_look.hpp"
 #include "server/render/track_panels.hpp"
 
@@ -32,13 +35,18 @@ inline std::vector<ApiEnum> api_enums() {
   return {{"controller_kind", kControllerKinds.list()}, {"switching_kind", kSwitchingKinds.list()},
           {"sampling", kSamplingKinds.list()},          {"anti_windup", kAntiWindupKinds.list()},
           {"theme", render::kThemes.list()},            {"panel", render::kTrackPanels.list()},
-          {"mat_version", kMatVersions.list()}};
+          {"mat_version", kMatVersions.list()},         {"trace_format", kTraceFormats.list()},
+          {"fault_kind", kFaultKinds.list()},           {"event_kind", runtime::event_kind_names()},
+          {"run_status", kRunStatuses.list()},          {"error_kind", kErrorKinds.list()},
+          {"control_action", runtime::Control::kActions.list()}};
 }
 
 inline std::vector<ApiRange> api_ranges() {
   return {{"speed_factor", runtime::kMinSpeedFactor, runtime::kMaxSpeedFactor},
           {"steps", runtime::kMinStepsPerCommand, runtime::kMaxStepsPerCommand},
-          {"image_side", render::kMinImageSide, render::kMaxImageSide}};
+          {"image_side", render::kMinImageSide, render::kMaxImageSide},
+          {"max_points", kMinTracePoints, kMaxTracePoints},
+          {"every_steps", kMinEverySteps, kMaxEverySteps}};
 }
 
 /// How a person is shown a controller kind (the dashboard's select): the kind's name and what
@@ -48,6 +56,16 @@ inline const char* controller_kind_label(ControllerKind kind) {
     case ControllerKind::adaptive: return "adaptive (Theorems 1-5)";
     case ControllerKind::fixed_gain: return "fixed_gain baseline";
     case ControllerKind::pid: return "pid baseline";
+  }
+  return "";
+}
+
+/// How the page's fault form shows a fault kind.
+inline const char* fault_kind_label(FaultSpec::Kind kind) {
+  switch (kind) {
+    case FaultSpec::Kind::force: return "a force of its own instead of the command";
+    case FaultSpec::Kind::effectiveness: return "loss of effectiveness";
+    case FaultSpec::Kind::lock_in_place: return "lock_in_place (frozen at its last force)";
   }
   return "";
 }

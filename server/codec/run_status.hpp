@@ -4,17 +4,13 @@
 // paused: that is the separate "running" flag of the state), "finished" at its duration,
 // "diverged" when it was stopped by a non-finite or over-limit value.
 
+#include "engine/core/enum_table.hpp"
 #include "engine/core/simulation.hpp"
 
 namespace hstsim::codec {
 
-constexpr const char* run_status_name(RunState s) {
-  switch (s) {
-    case RunState::running: return "ok";
-    case RunState::finished: return "finished";
-    case RunState::diverged: return "diverged";
-  }
-  return "ok";
-}
+inline constexpr EnumNames<RunState, 3> kRunStatuses{
+    "run status", {"ok", "finished", "diverged"}, {RunState::running, RunState::finished, RunState::diverged}};
+inline const char* run_status_name(RunState s) { return kRunStatuses.name_of(s); }
 
 }  // namespace hstsim::codec

@@ -23,10 +23,9 @@ bool wants_all_runs(const HttpRequest& req, TraceFormat format) {
 
 TraceFormat format_of(const HttpRequest& req) {
   const auto it = req.query.find("format");
-  if (it == req.query.end() || it->second == "json") return TraceFormat::json;
-  if (it->second == "csv") return TraceFormat::csv;
-  if (it->second == "mat") return TraceFormat::mat;
-  throw Refusal("format", "must be json, csv or mat");
+  if (it == req.query.end()) return TraceFormat::json;
+  if (const std::optional<TraceFormat> f = codec::kTraceFormats.value_of(it->second)) return *f;
+  throw Refusal("format", "must be " + codec::kTraceFormats.alternatives());
 }
 
 }  // namespace
@@ -47,14 +46,15 @@ TraceQuery trace_query_from(const HttpRequest& req) {
     if (q.mat_version == codec::MatVersion::v73 && !codec::mat_v73_available())
       throw Refusal("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
   }
-  const double mp = max_points.value_or(q.file() ? 1e6 : 5000);
-  if (!(mp >= 2 && mp <= 1e6) || std::floor(mp) != mp)
-    throw Refusal("max_points", "must be an integer within 2..1000000");
+  using codec::kMaxTracePoints, codec::kMinTracePoints, codec::kMaxEverySteps, codec::kMinEverySteps;
+  const double mp = max_points.value_or(q.file() ? static_cast<double>(kMaxTracePoints) : 5000);
+  if (!(mp >= kMinTracePoints && mp <= kMaxTracePoints) || std::floor(mp) != mp)
+    throw Refusal("max_points", "must be an integer within " + std::to_string(kMinTracePoints) + ".." + std::to_string(kMaxTracePoints));
   q.max_points = static_cast<std::size_t>(mp);
   if (every && !q.file())
     throw Refusal("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
-  if (every && (!(*every >= 1 && *every <= 1e9) || std::floor(*every) != *every))
-    throw Refusal("every_steps", "must be an integer within 1..1000000000");
+  if (every && (!(*every >= kMinEverySteps && *every <= kMaxEverySteps) || std::floor(*every) != *every))
+    throw Refusal("every_steps", "must be an integer within " + std::to_string(kMinEverySteps) + ".." + std::to_string(kMaxEverySteps));
   if (every) q.every_steps = static_cast<std::uint64_t>(*every);
   return q;
 }

@@ -10,11 +10,12 @@
 #include <string_view>
 
 #include "server/codec/mat_writer.hpp"
+#include "server/codec/trace_format.hpp"
 #include "server/http/http_types.hpp"
 
 namespace hstsim::http {
 
-enum class TraceFormat { json, csv, mat };
+using codec::TraceFormat;
 
 struct TraceQuery {
   double from = -std::numeric_limits<double>::infinity();  // s
@@ -23,7 +24,7 @@ struct TraceQuery {
   bool all_runs = false;                   // runs=all: every run of the load (JSON only)
   std::optional<std::string> run;          // the compared run named; nullopt: the primary
   codec::MatVersion mat_version = codec::MatVersion::v5;
-  std::size_t max_points = 5000;           // 2..1e6; without it 5000 for JSON, 1e6 for a file
+  std::size_t max_points = 5000;           // kMin..kMaxTracePoints; without it 5000 for JSON, the maximum for a file
   std::uint64_t every_steps = 0;           // a file's row every N steps; 0: not asked
 
   /// A CSV or MAT file (an exact replay) rather than the JSON history.

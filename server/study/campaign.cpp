@@ -6,6 +6,7 @@
 
 #include "server/codec/json_reader.hpp"
 #include "server/codec/mat_writer.hpp"
+#include "server/codec/trace_format.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/study/results_table.hpp"
@@ -170,10 +171,10 @@ void Campaign::check_outputs(std::vector<Error>& errors) const {
   }
   if (spec_.worst < 0 || spec_.worst > 1000) errors.push_back({ErrorKind::invalid, "worst", "must be 0 .. 1000"});
   for (const std::string& f : spec_.formats)
-    if (f != "csv" && f != "mat")
-      errors.push_back({ErrorKind::invalid, "formats", "\"" + f + "\" is not a results format (csv, mat)"});
-  if (spec_.mat_version != "5" && spec_.mat_version != "7.3")
-    errors.push_back({ErrorKind::invalid, "mat_version", "must be 5 or 7.3"});
+    if (!codec::kTraceFileFormats.value_of(f))
+      errors.push_back({ErrorKind::invalid, "formats", "\"" + f + "\" is not a results format (" + codec::kTraceFileFormats.joined() + ")"});
+  if (!codec::kMatVersions.value_of(spec_.mat_version))
+    errors.push_back({ErrorKind::invalid, "mat_version", "must be " + codec::kMatVersions.alternatives()});
   else if (spec_.mat_version == "7.3" && wants_mat() && !codec::mat_v73_available())
     errors.push_back({ErrorKind::invalid, "mat_version", "this build's matio has no HDF5, so no MAT v7.3; use 5"});
 }

@@ -63,14 +63,26 @@ TEST(ApiVocabulary, MetaIsTheTables) {
         {"anti_windup", kAntiWindupKinds.list()},
         {"theme", render::kThemes.list()},
         {"panel", render::kTrackPanels.list()},
-        {"mat_version", codec::kMatVersions.list()}}},
+        {"mat_version", codec::kMatVersions.list()},
+        {"trace_format", codec::kTraceFormats.list()},
+        {"fault_kind", kFaultKinds.list()},
+        {"event_kind", runtime::event_kind_names()},
+        {"run_status", codec::kRunStatuses.list()},
+        {"error_kind", kErrorKinds.list()},
+        {"control_action", runtime::Control::kActions.list()}}},
       {"ranges",
        {{"speed_factor", {{"minimum", runtime::kMinSpeedFactor}, {"maximum", runtime::kMaxSpeedFactor}}},
         {"steps", {{"minimum", runtime::kMinStepsPerCommand}, {"maximum", runtime::kMaxStepsPerCommand}}},
-        {"image_side", {{"minimum", render::kMinImageSide}, {"maximum", render::kMaxImageSide}}}}},
+        {"image_side", {{"minimum", render::kMinImageSide}, {"maximum", render::kMaxImageSide}}},
+        {"max_points", {{"minimum", codec::kMinTracePoints}, {"maximum", codec::kMaxTracePoints}}},
+        {"every_steps", {{"minimum", codec::kMinEverySteps}, {"maximum", codec::kMaxEverySteps}}}}},
       {"labels",
        {{"controller_kind",
-         {{"adaptive", "adaptive (Theorems 1-5)"}, {"fixed_gain", "fixed_gain baseline"}, {"pid", "pid baseline"}}}}}};
+         {{"adaptive", "adaptive (Theorems 1-5)"}, {"fixed_gain", "fixed_gain baseline"}, {"pid", "pid baseline"}}},
+        {"fault_kind",
+         {{"force", "a force of its own instead of the command"},
+          {"effectiveness", "loss of effectiveness"},
+          {"lock_in_place", "lock_in_place (frozen at its last force)"}}}}}};
   EXPECT_EQ(codec::meta_json(), expected);
   EXPECT_EQ(codec::meta_json()["labels"]["controller_kind"].size(), kControllerKinds.list().size());
 }
@@ -109,8 +121,10 @@ TEST(ApiVocabulary, TheServedDocumentsEnumsAndBoundsAreTheTables) {
         ++from_tables;
       }
   // Three controller kinds (a scenario's compare list, the live comparison's, a compared run's
-  // controller), mat_version, theme, and switching in Gains and in GainSchema.
-  EXPECT_EQ(from_tables, 7u);
+  // controller), mat_version, theme, switching in Gains and in GainSchema, the trace format,
+  // two fault kinds (a fault, an event's), the event kind, three run statuses (the state, a
+  // compared run's, a session's), the error kind and two control actions (a command, an event's).
+  EXPECT_EQ(from_tables, 17u);
 
   const json& speed = doc["paths"]["/api/speed"]["post"]["requestBody"]["content"]["application/json"]["schema"]["properties"]["factor"]["oneOf"][0];
   EXPECT_EQ(speed["minimum"], runtime::kMinSpeedFactor);

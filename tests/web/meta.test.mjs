@@ -43,6 +43,20 @@ test('the controller kinds are the table\'s, labelled where the server labels th
   assert.equal(choices[1].label, meta.enums.controller_kind[1], 'no label: the name');
 });
 
+test('the fault kinds are the table\'s, its force kind as the page\'s forms of a force', () => {
+  const labelled = { ...meta, labels: { fault_kind: { effectiveness: 'loss of effectiveness' } } };
+  const choices = m.faultKindChoices(labelled);
+  const expected = meta.enums.fault_kind.flatMap((k) => (k === 'force' ? m.FORCE_FAULTS.map((f) => f.value) : [k]));
+  assert.deepEqual(choices.map((c) => c.value), expected);
+  assert.ok(meta.enums.fault_kind.includes('force') && meta.enums.fault_kind.length > 1);
+  assert.equal(choices.find((c) => c.value === 'effectiveness').label, 'loss of effectiveness');
+  const other = meta.enums.fault_kind.find((k) => k !== 'force' && k !== 'effectiveness');
+  assert.equal(choices.find((c) => c.value === other).label, other, 'no label: the name');
+  // A kind the table gains is offered.
+  const grown = m.faultKindChoices({ ...meta, enums: { ...meta.enums, fault_kind: [...meta.enums.fault_kind, 'new_kind'] } });
+  assert.equal(grown.at(-1).value, 'new_kind');
+});
+
 test('the step count input is limited to the server\'s range', () => {
   assert.deepEqual(m.stepLimits(meta), { min: String(meta.ranges.steps.minimum), max: String(meta.ranges.steps.maximum) });
 });

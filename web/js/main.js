@@ -14,7 +14,7 @@ import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, set
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
-import { controllerKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
+import { controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
 import { eventRefreshes, faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
@@ -246,6 +246,7 @@ function showVocabulary(meta) {
   speed.replaceChildren(...speedChoices(meta.ranges.speed_factor).map((c) => new Option(c.label, c.value)));
   if ([...speed.options].some((o) => o.value === sv)) speed.value = sv;
   scenarioPanel.setKinds(controllerKindChoices(meta));
+  faultPanel.setKinds(faultKindChoices(meta));
   app.comparePicker.setKinds(meta.enums.controller_kind);
   Object.assign($('step-count'), stepLimits(meta));
 }

@@ -22,6 +22,23 @@ export function controllerKindChoices(meta) {
   return meta.enums.controller_kind.map((k) => ({ value: k, label: labels[k] || k }));
 }
 
+/**
+ * The forms of a force fault the fault form offers (panels.js builds each one's signal): in the
+ * select, they stand where the server's table has its "force" kind.
+ */
+export const FORCE_FAULTS = [
+  { value: 'total', label: 'total failure (0 N)' },
+  { value: 'stuck', label: 'stuck at a force' },
+  { value: 'periodic', label: 'periodic (sine)' },
+  { value: 'timevarying', label: 'time-varying, paper basis' },
+];
+
+/** The fault form's kinds: the server's, in its order and with its labels, "force" as FORCE_FAULTS. */
+export function faultKindChoices(meta) {
+  const labels = meta.labels?.fault_kind || {};
+  return meta.enums.fault_kind.flatMap((k) => (k === 'force' ? FORCE_FAULTS : [{ value: k, label: labels[k] || k }]));
+}
+
 /** The step count input's limits. */
 export function stepLimits(meta) {
   const r = meta.ranges.steps;

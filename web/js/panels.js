@@ -287,6 +287,13 @@ export function setupFaultPanel(app) {
       if (motors) $('fault-motor').max = String(motors);
       list.replaceChildren(...faults.map(faultRow));
     },
+    /** The kinds offered (meta.js faultKindChoices); the one picked stays, "stuck" at first. */
+    setKinds(choices) {
+      const keep = kind.value || 'stuck';
+      kind.replaceChildren(...choices.map((c) => new Option(c.label, c.value)));
+      if (choices.some((c) => c.value === keep)) kind.value = keep;
+      sync();
+    },
   };
 }
 
