@@ -33,7 +33,11 @@ add_library(hstsim_codec STATIC
   codec/trace_export.cpp
   ${HSTSIM_PRESETS_CPP}
 )
-target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE PkgConfig::MATIO hstsim_version hstsim_warnings)
+target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_mat_matio hstsim_version hstsim_warnings)
+# matio itself, behind codec/mat_file.hpp.
+add_library(hstsim_mat_matio STATIC codec/matio_file.cpp)
+target_include_directories(hstsim_mat_matio PRIVATE ${PROJECT_SOURCE_DIR})
+target_link_libraries(hstsim_mat_matio PRIVATE PkgConfig::MATIO hstsim_warnings)
 
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)

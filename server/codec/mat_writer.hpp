@@ -6,13 +6,13 @@
 // and metadata. MAT v5 always; v7.3 (HDF5) where this matio has it (mat_v73_available()).
 
 #include <functional>
+#include <memory>
 #include <string>
 #include <variant>
 #include <vector>
 
 #include "engine/core/enum_table.hpp"
 
-struct _mat_t;
 
 namespace hstsim::codec {
 
@@ -36,6 +36,8 @@ struct MatField {
   std::variant<std::string, double, std::vector<std::string>> value;
 };
 
+class MatFile;
+
 class MatWriter {
  public:
   /// Creates `path` with `header` as the v5 file's descriptive text (at most 116 bytes are kept).
@@ -56,8 +58,10 @@ class MatWriter {
   void close();
 
  private:
+  MatFile& open_file() const;  // throws once closed
+
   std::string path_;
-  _mat_t* mat_ = nullptr;
+  std::unique_ptr<MatFile> file_;
 };
 
 /// What `write(path)` writes, as bytes (for a download): written to a temporary file that is
