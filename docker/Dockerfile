@@ -35,7 +35,7 @@ RUN --mount=type=cache,target=/root/.cache/ccache \
     export CCACHE_DIR=/root/.cache/ccache && if [ "$HSTSIM_CCACHE" = off ]; then export CCACHE_DISABLE=1; fi \
  && cmake --preset release -DHSTSIM_BUILD_TESTS=OFF -DHSTSIM_BUILD_BENCHMARKS=OFF >/dev/null \
  && cmake --build --preset release --target hstsim hstsim_web \
- && strip build/release/server/hstsim
+ && strip build/release/server/hstsim build/release/server/libhstsim_render.so build/release/server/libhstsim_mat.so
 
 FROM ${BASE_IMAGE} AS runtime
 COPY .ci/deps .ci/apt-packages /tmp/ci/
@@ -46,6 +46,8 @@ RUN groupadd --system --gid 10001 hstsim \
  && useradd --system --uid 10001 --gid hstsim --no-create-home --home-dir /nonexistent --shell /usr/sbin/nologin hstsim \
  && install -d -o hstsim -g hstsim /out
 COPY --from=builder /src/build/release/server/hstsim /usr/local/bin/hstsim
+# The renderer and matio, opened on first use from ../lib/hstsim beside the binary.
+COPY --from=builder /src/build/release/server/libhstsim_render.so /src/build/release/server/libhstsim_mat.so /usr/local/lib/hstsim/
 COPY --from=builder /src/build/release/web /usr/local/share/hstsim/web
 COPY assets/scenarios /usr/local/share/hstsim/scenarios
 COPY assets/lines /usr/local/share/hstsim/lines

@@ -34,10 +34,12 @@ add_library(hstsim_codec STATIC
   ${HSTSIM_PRESETS_CPP}
 )
 target_link_libraries(hstsim_codec PUBLIC hstsim_runtime nlohmann_json::nlohmann_json PRIVATE hstsim_mat_matio hstsim_version hstsim_warnings)
-# matio itself, behind codec/mat_file.hpp.
+# matio itself, behind codec/mat_file.hpp: linked by everything but the hstsim binary, which has
+# it from the MAT module (server/module/). Position-independent, for the module.
 add_library(hstsim_mat_matio STATIC codec/matio_file.cpp)
 target_include_directories(hstsim_mat_matio PRIVATE ${PROJECT_SOURCE_DIR})
 target_link_libraries(hstsim_mat_matio PRIVATE PkgConfig::MATIO hstsim_warnings)
+set_target_properties(hstsim_mat_matio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)
@@ -124,6 +126,28 @@ add_library(hstsim_http STATIC
 )
 target_link_libraries(hstsim_http PUBLIC hstsim_api hstsim_beast PRIVATE hstsim_version hstsim_warnings)
 
+# server/module: the renderer and matio as MODULE libraries built beside the binary and opened on
+# first use (module/module_loader.hpp says why, and where they are looked for). Each holds the
+# static library and exports only its entry points (module/module_entries.hpp).
+add_library(hstsim_module_loader STATIC module/module_loader.cpp)
+target_include_directories(hstsim_module_loader PUBLIC ${PROJECT_SOURCE_DIR})
+target_link_libraries(hstsim_module_loader PUBLIC ${CMAKE_DL_LIBS} PRIVATE hstsim_warnings)
+add_library(hstsim_render_module MODULE module/render_module.cpp)
+target_link_libraries(hstsim_render_module PRIVATE hstsim_render hstsim_warnings)
+add_library(hstsim_mat_module MODULE module/mat_module.cpp)
+target_link_libraries(hstsim_mat_module PRIVATE hstsim_mat_matio hstsim_engine hstsim_warnings)
+foreach(m render mat)
+  set_target_properties(hstsim_${m}_module PROPERTIES OUTPUT_NAME hstsim_${m} LIBRARY_OUTPUT_DIRECTORY ${CMAKE_CURRENT_BINARY_DIR}
+                                                      CXX_VISIBILITY_PRESET hidden)
+  # (No -z defs: in the fuzz preset's build the sanitizers' runtime is the binary's, not the module's.)
+  target_link_options(hstsim_${m}_module PRIVATE -Wl,--exclude-libs,ALL)
+endforeach()
+# The binary's make_renderer, open_mat_file and mat_v73_available: the modules'. An OBJECT
+# library, so that these definitions come before the archives' in the link and those (with OSMesa
+# and matio) are not taken; --as-needed then drops the libraries nothing calls any more.
+add_library(hstsim_from_modules OBJECT module/render_from_module.cpp module/mat_from_module.cpp)
+target_link_libraries(hstsim_from_modules PUBLIC hstsim_module_loader PRIVATE hstsim_engine hstsim_warnings)
+
 # The one binary: hstsim run | serve | snapshot | batch | batch-merge.
 add_executable(hstsim
   cli/batch_command.cpp
@@ -134,4 +158,6 @@ add_executable(hstsim
 )
 target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web" HSTSIM_LINES_DIR="${PROJECT_SOURCE_DIR}/assets/lines")
-target_link_libraries(hstsim PRIVATE hstsim_study)
+target_link_libraries(hstsim PRIVATE hstsim_study hstsim_from_modules)
+target_link_options(hstsim PRIVATE -Wl,--as-needed)
+add_dependencies(hstsim hstsim_render_module hstsim_mat_module)

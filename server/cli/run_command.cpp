@@ -19,6 +19,7 @@
 #include "server/codec/scenario_request.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_mat.hpp"
+#include "server/module/module_loader.hpp"
 #include "hstsim_version.hpp"
 
 namespace hstsim::cli {
@@ -144,6 +145,9 @@ int run_command(const RunOptions& o) {
     const auto t0 = std::chrono::steady_clock::now();
     try {
       results.push_back(run_one(o, sc, dir, runs[i].name, bar, i, runs.size()));
+    } catch (const module::MissingModule& e) {  // --format mat without the MAT module: not --out's fault
+      std::fprintf(stderr, "hstsim run: %s\n", e.what());
+      return 2;
     } catch (const std::exception& e) {
       std::fprintf(stderr, "hstsim run: --out: %s\n", e.what());
       return 2;

@@ -4,7 +4,7 @@
 // lockstep, each recorded as it runs alone, and drawn together.
 //
 // Exit status: 2 for bad arguments or a bad scenario (one line naming the field, nothing
-// written); 1 when no renderer can be created or drawing fails (nothing written), or when the
+// written) or when the render module is not installed (naming it); 1 when no renderer can be created or drawing fails (nothing written), or when the
 // run (in a comparison: any run) diverged (the plot up to the divergence is written, marked "diverged", as `hstsim run`
 // writes its trace); 0 otherwise. The PNG appears atomically: written to a temporary file in the
 // same directory, then renamed over --out.
@@ -20,6 +20,7 @@
 #include "server/cli/cli_options.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/scenario_request.hpp"
+#include "server/module/module_loader.hpp"
 #include "server/render/renderer.hpp"
 #include "server/render/track_figure.hpp"
 #include "server/snapshot/atomic_file.hpp"
@@ -97,6 +98,9 @@ int snapshot_command(const SnapshotOptions& o) {
   std::unique_ptr<render::Renderer> renderer;
   try {
     renderer = render::make_renderer();
+  } catch (const module::MissingModule& e) {  // an incomplete installation: nothing rendered here ever
+    std::fprintf(stderr, "hstsim snapshot: cannot render: %s\n", e.what());
+    return 2;
   } catch (const render::RenderError& e) {
     std::fprintf(stderr, "hstsim snapshot: cannot render: %s\n", e.what());
     return 1;

@@ -31,6 +31,8 @@ add_library(hstsim_render STATIC
   track_figure.cpp
 )
 target_include_directories(hstsim_render PUBLIC ${PROJECT_SOURCE_DIR} PRIVATE ${HSTSIM_GLCOREARB_DIR})
+# Position-independent: the render module (server/module/) holds it.
+set_target_properties(hstsim_render hstsim_track_panels PROPERTIES POSITION_INDEPENDENT_CODE ON)
 target_link_libraries(hstsim_render
   PUBLIC hstsim_engine hstsim_track_panels
   PRIVATE PkgConfig::OSMESA PNG::PNG Freetype::Freetype ZLIB::ZLIB hstsim_warnings)
