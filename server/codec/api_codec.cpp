@@ -486,30 +486,36 @@ runtime::HistoryColumns rows_to_columns(const std::vector<LightSample>& rows, in
   return cols;
 }
 
-std::vector<runtime::HistoryColumns> batch_columns(const runtime::StreamBatch& b, const runtime::Snapshot& s) {
-  std::vector<runtime::HistoryColumns> out(s.runs.size());
+SamplesMessage samples_message(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
+  SamplesMessage m;
+  m.seq = b.seq;
+  m.skipped = b.skipped;
+  m.wall_ms = wall_ms;
+  m.epoch = epoch_of(s);
+  m.state = session_header_json(s);
+  m.columns.resize(s.runs.size());
+  for (const runtime::RunView& r : s.runs) m.runs.push_back(run_json(r, true));
   // Rows of another load than the snapshot's would go out under its runs' names and statuses:
   // they are of a load the page no longer shows (or not yet), and its history covers them.
-  if (!b.session || !s.session || b.session->epoch != s.session->epoch) return out;
-  for (std::size_t k = 0; k < out.size(); ++k) {
+  if (!b.session || !s.session || b.session->epoch != s.session->epoch) return m;
+  for (std::size_t k = 0; k < m.columns.size(); ++k) {
     const std::vector<LightSample>& rows = k == 0 ? b.samples : b.runs.at(k - 1);
-    out[k] = rows_to_columns(rows, xi_size(b.session->run_scenario(k).controller));
+    m.columns[k] = rows_to_columns(rows, xi_size(b.session->run_scenario(k).controller));
   }
-  return out;
+  return m;
 }
 
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
-  const std::vector<runtime::HistoryColumns> cols = batch_columns(b, s);
-  std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(b.seq) + ",\"skipped\":" + std::to_string(b.skipped) +
+std::string batch_to_json(const SamplesMessage& m) {
+  std::string out = "{\"type\":\"samples\",\"seq\":" + std::to_string(m.seq) + ",\"skipped\":" + std::to_string(m.skipped) +
                     ",\"wall\":";
-  append_number(out, wall_ms, 0);
-  out += ",\"epoch\":" + std::to_string(epoch_of(s)) + ",\"state\":" + session_header_json(s).dump() + ",\"runs\":[";
-  for (std::size_t k = 0; k < s.runs.size(); ++k) {
+  append_number(out, m.wall_ms, 0);
+  out += ",\"epoch\":" + std::to_string(m.epoch) + ",\"state\":" + m.state.dump() + ",\"runs\":[";
+  for (std::size_t k = 0; k < m.runs.size(); ++k) {
     if (k) out += ',';
-    std::string run = run_json(s.runs[k], true).dump();
+    std::string run = m.runs[k].dump();
     run.pop_back();  // the run's columns go inside its object
     out += run;
-    append_columns(out, cols[k], 7);
+    append_columns(out, m.columns[k], 7);
     out += '}';
   }
   out += "]}";

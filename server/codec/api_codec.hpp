@@ -95,13 +95,21 @@ std::string run_history_to_json(const runtime::RunHistoryRead& h, int significan
 std::string histories_to_json(const runtime::SessionHistories& h, int significant);
 /// Rows as columns of the channels `xi` fills.
 runtime::HistoryColumns rows_to_columns(const std::vector<LightSample>& rows, int xi);
-/// Every run's rows of a batch as columns, aligned with `s.runs`; none (every run empty) when
-/// the batch is of another load than the snapshot.
-std::vector<runtime::HistoryColumns> batch_columns(const runtime::StreamBatch& b, const runtime::Snapshot& s);
-/// {"type": "samples", "seq", "skipped", "wall", "epoch", "state": session_header_json, "runs":
-/// [{run_json brief, "t": [...], "x": [...], ...}, ...every run]} for /ws; `wall_ms` is when the
-/// batch left the server (Unix ms), so clients can measure delivery latency.
-std::string batch_to_json(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
+/// The /ws "samples" message, gathered once for both of its encodings (batch_to_json here,
+/// batch_to_binary in columns_frame.hpp): a batch of rows with the session's state at its end.
+struct SamplesMessage {
+  std::uint64_t seq = 0, skipped = 0;
+  double wall_ms = 0.0;  // when the batch left the server (Unix ms): clients measure delivery latency
+  std::uint64_t epoch = 0;
+  nlohmann::json state;                        // session_header_json
+  std::vector<nlohmann::json> runs;            // run_json brief, aligned with the snapshot's runs
+  std::vector<runtime::HistoryColumns> columns;  // each run's rows; every one empty when the batch
+                                                 // is of another load than the snapshot
+};
+SamplesMessage samples_message(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
+/// {"type": "samples", "seq", "skipped", "wall", "epoch", "state", "runs": [{run, "t": [...],
+/// "x": [...], ...}, ...every run]} for /ws.
+std::string batch_to_json(const SamplesMessage& m);
 /// {"type": "history", "epoch", "runs": [...]} (the runs as in histories_to_json) sent to a
 /// dashboard that joins late.
 std::string history_message(const runtime::SessionHistories& h);

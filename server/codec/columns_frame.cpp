@@ -63,21 +63,20 @@ std::string columns_frame(nlohmann::ordered_json header, const std::vector<Frame
   return out;
 }
 
-std::string batch_to_binary(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms) {
-  const std::vector<runtime::HistoryColumns> cols = batch_columns(b, s);
+std::string batch_to_binary(const SamplesMessage& m) {
   // The JSON encoding's field order, so that a reader can find seq and wall in the first bytes.
-  nlohmann::ordered_json header = {{"type", "samples"}, {"seq", b.seq}, {"skipped", b.skipped}, {"wall", wall_ms},
-                                   {"epoch", epoch_of(s)}};
-  header["state"] = nlohmann::ordered_json::parse(session_header_json(s).dump());
+  nlohmann::ordered_json header = {{"type", "samples"}, {"seq", m.seq}, {"skipped", m.skipped}, {"wall", m.wall_ms},
+                                   {"epoch", m.epoch}};
+  header["state"] = nlohmann::ordered_json::parse(m.state.dump());
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   std::vector<FrameRun> frame_runs;
-  for (std::size_t k = 0; k < s.runs.size(); ++k) {
-    runs.push_back(nlohmann::ordered_json::parse(run_json(s.runs[k], true).dump()));
-    frame_runs.push_back({k, &cols[k], 0});
+  for (std::size_t k = 0; k < m.runs.size(); ++k) {
+    runs.push_back(nlohmann::ordered_json::parse(m.runs[k].dump()));
+    frame_runs.push_back({k, &m.columns[k], 0});
   }
   header["runs"] = std::move(runs);
   // Every run has a row at each of the batch's times (NaN once it ended), or none of them has.
-  return columns_frame(std::move(header), frame_runs, cols.empty() ? 0 : cols.front().size());
+  return columns_frame(std::move(header), frame_runs, m.columns.empty() ? 0 : m.columns.front().size());
 }
 
 std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::SessionHistories& h, std::size_t points_per_part) {

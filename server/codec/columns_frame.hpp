@@ -25,6 +25,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/runtime/sim_runner.hpp"
+#include "server/codec/api_codec.hpp"
 
 namespace hstsim::codec {
 
@@ -48,7 +49,7 @@ std::string columns_frame(nlohmann::ordered_json header, const std::vector<Frame
 
 /// The binary twin of batch_to_json: the same fields with each run's object in "runs" without its
 /// columns, which follow as "K.t", "K.x", ... for run K.
-std::string batch_to_binary(const runtime::StreamBatch& b, const runtime::Snapshot& s, double wall_ms);
+std::string batch_to_binary(const SamplesMessage& m);
 
 /// The twin of history_message in frames of at most `points_per_part` rows of one run each, run
 /// by run in time order, each with "part" (from 0) and "parts" over all runs and the whole

@@ -23,8 +23,9 @@ Broadcast StreamBroadcaster::tick(std::size_t listeners, double wall_ms) {
   const auto snap = runner_.latest();
   if (listeners > 0 && (!batch.samples.empty() || snap->version != last_version_)) {
     batch.seq = ++sent_batches_;
-    out.batch = std::make_shared<const std::string>(codec::batch_to_json(batch, *snap, wall_ms));
-    out.batch_binary = std::make_shared<const std::string>(codec::batch_to_binary(batch, *snap, wall_ms));
+    const codec::SamplesMessage message = codec::samples_message(batch, *snap, wall_ms);
+    out.batch = std::make_shared<const std::string>(codec::batch_to_json(message));
+    out.batch_binary = std::make_shared<const std::string>(codec::batch_to_binary(message));
     out.samples.reserve(batch.samples.size());
     for (const LightSample& s : batch.samples)
       out.samples.push_back({codec::foxglove::time_ns(s.c[LightSample::t]), codec::foxglove::sample_payload(s, batch.xi)});

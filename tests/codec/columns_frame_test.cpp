@@ -72,8 +72,8 @@ TEST(ColumnsFrame, ABatchCarriesTheFieldsOfItsJsonTwinInTheSameOrderAndTheSameSa
     const auto info = testing_session::session(names, 7);
     const runtime::StreamBatch b = testing_session::batch(info, 5);
     const runtime::Snapshot snap = testing_session::snapshot(info);
-    const std::string bin = batch_to_binary(b, snap, 1765800000123.5);
-    const nlohmann::json js = nlohmann::json::parse(batch_to_json(b, snap, 1765800000123.5));
+    const std::string bin = batch_to_binary(samples_message(b, snap, 1765800000123.5));
+    const nlohmann::json js = nlohmann::json::parse(batch_to_json(samples_message(b, snap, 1765800000123.5)));
     const auto f = read_frame(bin);
     // The header's first bytes are what a load generator scans for: type first, then seq and wall.
     EXPECT_EQ(bin.compare(8, 24, "{\"type\":\"samples\",\"seq\":"), 0) << bin.substr(8, 40);

@@ -52,8 +52,8 @@ TEST(SessionShape, TheStateIsEveryRunWithTheLoadsEpochAndRunZerosFieldsAtTheTop)
 
 TEST(SessionShape, ABatchIsOneHeaderAndEveryRunsRowsAlikeForOneRunAndForSeveral) {
   const auto one = ts::session(kSingle, 9), three = ts::session(kCompared, 10);
-  const json single = json::parse(batch_to_json(ts::batch(one, 4), ts::snapshot(one), 1.0));
-  const json compared = json::parse(batch_to_json(ts::batch(three, 4), ts::snapshot(three), 1.0));
+  const json single = json::parse(batch_to_json(samples_message(ts::batch(one, 4), ts::snapshot(one), 1.0)));
+  const json compared = json::parse(batch_to_json(samples_message(ts::batch(three, 4), ts::snapshot(three), 1.0)));
   EXPECT_EQ(single["epoch"], 9);
   EXPECT_EQ(compared["epoch"], 10);
   EXPECT_EQ(shape(single, kSingle), shape(compared, kCompared));
@@ -71,7 +71,7 @@ TEST(SessionShape, ABatchIsOneHeaderAndEveryRunsRowsAlikeForOneRunAndForSeveral)
 
 TEST(SessionShape, ABatchTakenAcrossALoadSendsNoRowsUnderTheNewLoadsRuns) {
   const auto old_load = ts::session(kCompared, 2), new_load = ts::session(kSingle, 3);
-  const json j = json::parse(batch_to_json(ts::batch(old_load, 4), ts::snapshot(new_load), 1.0));
+  const json j = json::parse(batch_to_json(samples_message(ts::batch(old_load, 4), ts::snapshot(new_load), 1.0)));
   EXPECT_EQ(j["epoch"], 3) << "the state's load";
   ASSERT_EQ(j["runs"].size(), 1u);
   EXPECT_EQ(j["runs"][0]["name"], "");
