@@ -12,6 +12,7 @@ add_library(hstsim_engine STATIC
   core/lyapunov_monitor.cpp
   core/mode_label.cpp
   core/mode_regions.cpp
+  core/plugin_law.cpp
   core/reference_profile.cpp
   core/run_metrics.cpp
   core/scenario_validation.cpp
@@ -42,3 +43,7 @@ add_library(hstsim_runtime STATIC
   runtime/wall_clock.cpp
 )
 target_link_libraries(hstsim_runtime PUBLIC hstsim_engine Threads::Threads PRIVATE hstsim_warnings)
+
+# engine/plugin: the dlopen loader of user control laws (hstsim_controller.h is their C ABI).
+add_library(hstsim_plugin STATIC plugin/plugin_library.cpp)
+target_link_libraries(hstsim_plugin PUBLIC hstsim_engine PRIVATE ${CMAKE_DL_LIBS} hstsim_warnings)

@@ -28,9 +28,23 @@ inline double switching(bool sat, double z2, double inv_eps) {
 }  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds)
-    : sc_(model), ctl_(controller), bounds_(bounds) {
+    : sc_(model),
+      ctl_(controller),
+      bounds_(bounds),
+      plugin_instance_(controller.kind == ControllerKind::plugin ? PluginInstance(controller, model.train.motors, model.dt)
+                                                                  : PluginInstance()) {
   envelope_ = MotorEnvelope(model.train.traction, model.train.braking, model.train.max_motor_force);
+  if (plugin_instance_) {
+    const hstsim_controller& law = *plugin_instance_.law();
+    if (law.n_states > 0) law.initial_state(plugin_instance_.self(), plugin_.state.data());
+  }
   invalidate_cache();
+}
+
+std::vector<double> ClosedLoop::plugin_initial_state() const {
+  if (!plugin_instance_) return {};
+  const int n = plugin_instance_.law()->n_states;
+  return std::vector<double>(plugin_.state.begin(), plugin_.state.begin() + n);
 }
 
 void SignalTable::add(int q, const Signal& s, double from, double scale, SineBank& bank) {
@@ -50,6 +64,11 @@ void ClosedLoop::set_segment(const Segment* segment, const StateLayout& layout, 
   compile_signals(t);
   compute_constants();
   invalidate_cache();
+  // The active mode's switching instants, as a plugin law is told them.
+  const std::vector<ModeSpec>& modes = sc_.modes;
+  const std::size_t i = static_cast<std::size_t>(segment->mode);
+  plugin_mode_from_ = i < modes.size() && !modes[i].at_position ? modes[i].from : kNaN;
+  plugin_next_mode_from_ = i + 1 < modes.size() && !modes[i + 1].at_position ? modes[i + 1].from : kInf;
 }
 
 void ClosedLoop::compile_signals(double t) {
@@ -171,6 +190,14 @@ void ClosedLoop::compute_constants() {
   k.kp = c.kp;
   k.ki = c.ki;
   k.kd = c.kd;
+  k.plugin = c.kind == ControllerKind::plugin;
+  if (k.plugin) {
+    const hstsim_controller& law = *plugin_instance_.law();
+    k.plugin_discrete = law.form == HSTSIM_FORM_DISCRETE;
+    k.plugin_period = plugin_period(c, sc_.dt);
+    // The total force divided among the motors as for the pid.
+    k.out_scale = law.command == HSTSIM_COMMAND_TOTAL_FORCE ? k.inv_motors : 1.0;
+  }
   const AdaptationGains& g = c.gains;
   assert(g.rho && g.xi && g.rho_knu);  // an effective_controller()
   k.G = {g.a, g.b, g.c, g.theta, g.D, g.rho.value_or(0.0), g.xi.value_or(0.0), g.rho_knu.value_or(0.0), g.lambda};
@@ -179,6 +206,10 @@ void ClosedLoop::compute_constants() {
 }
 
 void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0) {
+  if (k_.plugin) {
+    plugin_.stage = 0;
+    sample_plugin(t, y);
+  }
   // The same code path as step()'s, so that a k1 recomputed after a rebuild equals the step's.
   if (fast_ && !held_nu0) return eval_impl<true>(t, y, dy, out, nullptr);
   eval_impl<false>(t, y, dy, out, held_nu0);
@@ -186,9 +217,9 @@ void ClosedLoop::eval(double t, const StateVector& y, StateVector& dy, StageOutp
 
 template <bool Fast>
 [[gnu::always_inline]] inline ClosedLoop::Switches ClosedLoop::switches() const {
-  if constexpr (Fast) return {false, true, false, false, false, false, false, 1.0};
+  if constexpr (Fast) return {false, true, false, false, false, false, false, false, 1.0};
   const Constants& K = k_;
-  return {K.pid, K.adaptive, K.sat, K.sigma, K.projection, K.clamp, K.windup, K.lit};
+  return {K.pid, K.adaptive, K.sat, K.sigma, K.projection, K.clamp, K.windup, K.plugin, K.lit};
 }
 
 // Inlined into step(). Fast = the paper's configurations (the adaptive law with sgn, the printed
@@ -227,8 +258,9 @@ template <bool Fast, int NXi, int NLambda>
   // c1 = 1 + r1 r2, c2 = r1 + r2.
   const double z1 = x1 - ex.ref.x;
   const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
-  const LawTerms law = on.pid ? pid_law(Y, z1, x2 - ex.ref.v, d)
-                              : backstepping_law<Fast, NXi, NLambda>(on, ex, Y, x1, x2, z2, d);
+  const LawTerms law = on.pid      ? pid_law(Y, z1, x2 - ex.ref.v, d)
+                       : on.plugin ? plugin_law(ex, Y, x1, x2, d)
+                                   : backstepping_law<Fast, NXi, NLambda>(on, ex, Y, x1, x2, z2, d);
   const double nu0 = held_nu0 ? *held_nu0 : law.u * K.out_scale;
   out.F = plant(on, ex, x2, nu0, law, held_nu0 != nullptr, d);
   // Out of the fast path's code altogether: GCC then keeps eval_impl<true> inlined into step().
@@ -248,6 +280,61 @@ template <bool Fast, int NXi, int NLambda>
   const double u = -(K.kp * z1 + K.kd * ev) + K.ki * Y[layout_.pid_integral];
   d[layout_.pid_integral] = -z1;
   return {u, 0.0, -u, 0.0};
+}
+
+hstsim_controller_input ClosedLoop::plugin_input(const Exogenous& ex, double x1, double x2) const {
+  hstsim_controller_input in{};
+  in.t = ex.t;
+  in.dt = sc_.dt;
+  in.stage = plugin_.stage;
+  in.motors = sc_.train.motors;
+  in.x = x1;
+  in.v = x2;
+  in.xm = ex.ref.x;
+  in.vm = ex.ref.v;
+  in.am = ex.ref.a;
+  in.mode = seg_->mode;
+  in.mode_from = plugin_mode_from_;
+  in.next_mode_from = plugin_next_mode_from_;
+  return in;
+}
+
+// A user's law: its command in its own form (out_scale makes it per motor), as the pid's
+// terms, so that the plant forms x2' with the same operations as for the pid.
+ClosedLoop::LawTerms ClosedLoop::plugin_law(const Exogenous& ex, const double* Y, double x1, double x2, double* d) const {
+  double u = plugin_.held;
+  if (!k_.plugin_discrete) {
+    const hstsim_controller_input in = plugin_input(ex, x1, x2);
+    plugin_instance_.law()->derivatives(plugin_instance_.self(), &in, Y + StateLayout::plugin, d + StateLayout::plugin, &u);
+  }
+  return {u, 0.0, -u, 0.0};
+}
+
+void ClosedLoop::sample_plugin(double t, const StateVector& y) {
+  if (!k_.plugin_discrete) return;
+  const double period = k_.plugin_period;
+  // Step points land on every grid point, so on every multiple of the period; within this of
+  // one is at it (Simulation's tolerance for two instants).
+  const double tol = 1e-9 * sc_.dt;
+  if (t < static_cast<double>(plugin_.next_call) * period - tol) return;
+  plugin_.stage = 0;
+  const hstsim_controller_input in = plugin_input(exogenous(t), y[StateLayout::x1], y[StateLayout::x2]);
+  plugin_instance_.law()->step(plugin_instance_.self(), &in, plugin_.state.data(), &plugin_.held);
+  plugin_.next_call = static_cast<std::int64_t>(std::floor((t + tol) / period)) + 1;
+}
+
+void ClosedLoop::plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
+                             Rk4Scratch<StateVector>& scratch) {
+  StageOutputs stage;
+  int n = 0;
+  auto f = [&](double ts, const StateVector& ys, StateVector& dy) {
+    plugin_.stage = ++n;
+    eval_impl<false>(ts, ys, dy, stage, nullptr);
+  };
+  rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
+  plugin_.stage = 0;
+  sample_plugin(t_end, y);
+  eval_impl<false>(t_end, y, k1, out, nullptr);
 }
 
 // The law of Theorems 1-5 and, with `on.adaptive`, its adaptive laws.
@@ -396,6 +483,7 @@ void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, State
     if (L.n_xi == 2 && L.n_lambda == 1) return fast_step<2, 1>(t, t_end, y, k1, out, scratch);
     return fast_step<-1, -1>(t, t_end, y, k1, out, scratch);
   }
+  if (k_.plugin) return plugin_step(t, t_end, y, k1, out, scratch);
   StageOutputs stage;
   const bool zoh = ctl_.sampling == SamplingKind::zoh;
   const double held = out.nu0;  // zoh: the command computed at the start of the step

@@ -13,10 +13,13 @@
 // steps land on every known switching instant (Simulation).
 
 #include <array>
+#include <cstdint>
+#include <vector>
 
 #include <Eigen/Core>
 
 #include "engine/core/effort_curve.hpp"
+#include "engine/core/plugin_law.hpp"
 #include "engine/core/rk4.hpp"
 #include "engine/core/scenario.hpp"
 #include "engine/core/segment.hpp"
@@ -37,6 +40,8 @@ struct StateLayout {
   static constexpr int xi = rho_knu + 1;
   // pid
   static constexpr int pid_integral = 2;
+  // plugin, continuous form: its states
+  static constexpr int plugin = 2;
   /// The largest layout: every xi coefficient and a bound estimate per active disturbance piece.
   static constexpr int kMaxSize = xi + kMaxXi + kMaxActiveDisturbances;
   int n_xi = 0;      // size of varpi (0 without failure compensation)
@@ -153,11 +158,20 @@ class ClosedLoop {
 
   /// Keeps the state of the time signals at the start of a step, and returns to it, so that the
   /// step can be repeated with another end time (a position crossing located inside it).
-  void mark_step_start() { bank_.save(bank_mark_); }
+  void mark_step_start() {
+    bank_.save(bank_mark_);
+    plugin_mark_ = plugin_;
+  }
   void rewind_to_mark() {
     bank_.restore(bank_mark_);
+    plugin_ = plugin_mark_;
     invalidate_cache();
   }
+
+  /// A plugin law's initial continuous states (size n_states), for the run's estimates.
+  std::vector<double> plugin_initial_state() const;
+  /// The plugin law's name for messages ("" for a built-in law).
+  const char* plugin_name() const { return k_.plugin && plugin_instance_.law()->name ? plugin_instance_.law()->name : ""; }
 
   /// The time signals at t, cached for the instants of the current step.
   const Exogenous& exogenous(double t);
@@ -182,7 +196,7 @@ class ClosedLoop {
   /// The configuration flags eval_impl branches on; Fast = the paper's configuration, where
   /// they are constants and their branches fold away.
   struct Switches {
-    bool pid, adaptive, sat, sigma, projection, clamp, windup;
+    bool pid, adaptive, sat, sigma, projection, clamp, windup, plugin;
     double lit;  // +1, or -1 with the printed signs
   };
   template <bool Fast>
@@ -205,6 +219,17 @@ class ClosedLoop {
     double u, u_w, u_rest, w;
   };
   LawTerms pid_law(const double* Y, double z1, double ev, double* d) const;
+  /// A plugin law's output (its own form: per motor or total force) and, continuous, its states'
+  /// derivatives into d; discrete, the command it holds.
+  LawTerms plugin_law(const Exogenous& ex, const double* Y, double x1, double x2, double* d) const;
+  /// The discrete law's call at step point t when one is due (t on its period's grid, not
+  /// called there yet): its command held from t on and its next state.
+  void sample_plugin(double t, const StateVector& y);
+  /// The measurement and the reference at (ex, x1, x2) as the C ABI gives them.
+  hstsim_controller_input plugin_input(const Exogenous& ex, double x1, double x2) const;
+  /// step() for a plugin law: the stages numbered for it, its discrete call at the step's end.
+  void plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
+                   Rk4Scratch<StateVector>& scratch);
   template <bool Fast, int NXi, int NLambda>
   LawTerms backstepping_law(const Switches& on, const Exogenous& ex, const double* Y, double x1, double x2, double z2,
                             double* d) const;
@@ -237,6 +262,8 @@ class ClosedLoop {
     double r1 = 0, r2 = 0, c1 = 0, c2 = 0, inv_eps = 0, inv_rho0 = 0, nu_s = 0, k1 = 0, k2 = 0, out_scale = 1;
     double lit = 1, sigma_gain = 0;
     double kp = 0, ki = 0, kd = 0, inv_motors = 1;
+    bool plugin = false, plugin_discrete = false;
+    double plugin_period = 0;
     /// The adaptation gains Gamma, resolved.
     struct Gains {
       double a = 0, b = 0, c = 0, theta = 0, D = 0, rho = 0, xi = 0, rho_knu = 0, lambda = 0;
@@ -254,6 +281,16 @@ class ClosedLoop {
   std::array<Exogenous, 3> cache_;
   std::vector<double> scratch_s_, scratch_c_, half_s_, half_c_, end_s_, end_c_;
   MotorEnvelope envelope_;  // the train's effort curves and max_motor_force (last: off the hot members)
+  // A plugin law: this run's instance, and what the C ABI gives it besides the measurement.
+  PluginInstance plugin_instance_;
+  struct PluginRun {
+    int stage = 0;  // the RK4 stage being evaluated (0: a step point)
+    // Discrete form: the command held, the law's state, the index of its next call.
+    double held = 0.0;
+    std::array<double, HSTSIM_CONTROLLER_MAX_STATES> state{};
+    std::int64_t next_call = 0;
+  } plugin_, plugin_mark_;
+  double plugin_mode_from_ = 0.0, plugin_next_mode_from_ = 0.0;  // of the segment's mode
 };
 
 }  // namespace hstsim

@@ -9,8 +9,10 @@
 
 namespace hstsim {
 
-inline constexpr EnumNames<ControllerKind, 3> kControllerKinds{
-    "controller kind", {"adaptive", "fixed_gain", "pid"}, {ControllerKind::adaptive, ControllerKind::fixed_gain, ControllerKind::pid}};
+inline constexpr EnumNames<ControllerKind, 4> kControllerKinds{
+    "controller kind",
+    {"adaptive", "fixed_gain", "pid", "plugin"},
+    {ControllerKind::adaptive, ControllerKind::fixed_gain, ControllerKind::pid, ControllerKind::plugin}};
 inline constexpr EnumNames<SwitchingKind, 2> kSwitchingKinds{"switching kind", {"sign", "sat"}, {SwitchingKind::sign, SwitchingKind::sat}};
 inline constexpr EnumNames<AntiWindupKind, 2> kAntiWindupKinds{"anti-windup kind", {"none", "freeze"}, {AntiWindupKind::none, AntiWindupKind::freeze}};
 inline constexpr EnumNames<SamplingKind, 2> kSamplingKinds{"sampling", {"continuous", "zoh"}, {SamplingKind::continuous, SamplingKind::zoh}};

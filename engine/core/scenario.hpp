@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <memory>
 #include <numbers>
 #include <optional>
 #include <string>
@@ -24,6 +25,8 @@
 #include "engine/core/mode_spec.hpp"
 #include "engine/core/reference_profile.hpp"
 #include "engine/core/signal.hpp"
+
+struct hstsim_controller;  // engine/plugin/hstsim_controller.h
 
 namespace hstsim {
 
@@ -70,7 +73,9 @@ struct InitialSpec {
   bool operator==(const InitialSpec&) const = default;
 };
 
-enum class ControllerKind { adaptive, fixed_gain, pid };
+enum class ControllerKind { adaptive, fixed_gain, pid, plugin };
+/// The kinds whose law is the backstepping law of Theorems 1-5, with its estimates in the state.
+inline bool backstepping(ControllerKind k) { return k == ControllerKind::adaptive || k == ControllerKind::fixed_gain; }
 enum class SwitchingKind { sign, sat };
 /// How the control law meets the integrator (see ClosedLoop's class comment).
 enum class SamplingKind { continuous, zoh };
@@ -103,6 +108,17 @@ struct ProjectionSpec {
   bool operator==(const ProjectionSpec&) const = default;
 };
 
+/// A user control law in a C library (engine/plugin/hstsim_controller.h). The engine never opens
+/// the file: a loader outside it (engine/plugin/plugin_library.hpp) sets `law`, and validate()
+/// then checks what the loaded law declares. Two specs are equal when they name the same library
+/// with the same configuration, loaded or not.
+struct PluginSpec {
+  std::string library;          // the file, as named (a relative one from the current directory)
+  std::string config = "{}";    // JSON text, handed to the law's create() unread
+  std::shared_ptr<const hstsim_controller> law;  // the loaded descriptor; keeps its library open
+  bool operator==(const PluginSpec& o) const { return library == o.library && config == o.config; }
+};
+
 struct ControllerSpec {
   ControllerKind kind = ControllerKind::adaptive;
   double r1 = 1.0;  // 1/s, (21)
@@ -131,6 +147,9 @@ struct ControllerSpec {
   double kp = 4.0e5;  // N/m
   double ki = 4.0e4;  // N/(m s)
   double kd = 8.0e5;  // N s/m
+  PluginSpec plugin;  // kind plugin
+  /// s, the period of a discrete plugin law (a whole multiple of dt); unset: dt.
+  std::optional<double> period;
   bool operator==(const ControllerSpec&) const = default;
 };
 

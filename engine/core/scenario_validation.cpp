@@ -9,6 +9,7 @@
 #include "engine/core/field_checker.hpp"
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/line.hpp"
+#include "engine/core/plugin_law.hpp"
 #include "engine/core/scenario.hpp"
 #include "engine/core/spec_fields.hpp"
 
@@ -282,6 +283,7 @@ void check_signals_and_initial(Checker& ck, const Scenario& sc) {
 void check_controller_section(Checker& ck, const Scenario& sc) {
   const ControllerSpec& c = sc.controller;
   for (Error& e : check_controller(c, sc.train.motors)) ck.errors.push_back(under("controller", std::move(e)));
+  for (Error& e : check_plugin(c, sc.train.motors, sc.dt)) ck.errors.push_back(under("controller", std::move(e)));
   for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(index_path("controller.basis", i), c.basis[i]);
 }
 

@@ -139,6 +139,7 @@ void Simulation::init_estimates() {
     for (int k = 0; k < n_xi; ++k) est_.xi[k] = ratio * fit.xi[k];
   est_.rho_knu = c.failure_compensation ? ratio / std::max(seg_.k_cmd, 1e-12) : 0.0;
   est_.pid_integral = 0.0;
+  est_.plugin = loop_.plugin_initial_state();
   est0_ = est_;
 }
 
@@ -294,7 +295,7 @@ bool Simulation::motor_commanded(int j) const {
 
 StateVector Simulation::initial_compact(const StateLayout& L) const {
   StateVector v = StateVector::Zero();
-  if (controller_.kind == ControllerKind::pid) return v;
+  if (!backstepping(controller_.kind)) return v;
   const ModeEstimates& m = est0_.mode[seg_.mode];
   v.segment(L.est, StateLayout::kModeEstimates) << m.a, m.b, m.c, m.vartheta, m.D, m.rho;
   v[StateLayout::rho_knu] = est0_.rho_knu;
@@ -315,6 +316,10 @@ void Simulation::pack() {
   if (c.kind == ControllerKind::pid) {
     L.size = 3;
     y_[StateLayout::pid_integral] = est_.pid_integral;
+  } else if (c.kind == ControllerKind::plugin) {
+    // A discrete law's state is the loop's: est_.plugin is empty then.
+    L.size = StateLayout::plugin + static_cast<int>(est_.plugin.size());
+    for (std::size_t i = 0; i < est_.plugin.size(); ++i) y_[StateLayout::plugin + i] = est_.plugin[i];
   } else {
     L.n_xi = xi_size(c);
     L.lambda = StateLayout::xi + L.n_xi;
@@ -339,7 +344,7 @@ void Simulation::pack() {
 }
 
 bool Simulation::packed() const {
-  return controller_.kind == ControllerKind::pid || loop_.layout().size > 2;
+  return !backstepping(controller_.kind) || loop_.layout().size > 2;
 }
 
 void Simulation::unpack_into(Estimates& e) const {
@@ -347,6 +352,10 @@ void Simulation::unpack_into(Estimates& e) const {
   if (!packed()) return;
   if (controller_.kind == ControllerKind::pid) {
     e.pid_integral = y_[StateLayout::pid_integral];
+    return;
+  }
+  if (controller_.kind == ControllerKind::plugin) {
+    for (std::size_t i = 0; i < e.plugin.size(); ++i) e.plugin[i] = y_[StateLayout::plugin + i];
     return;
   }
   e.mode[seg_.mode] = mode_estimates(seg_.mode);
@@ -362,7 +371,7 @@ Estimates Simulation::estimates() const {
 }
 
 ModeEstimates Simulation::mode_estimates(int i) const {
-  if (i != seg_.mode || controller_.kind == ControllerKind::pid || !packed()) return est_.mode[i];
+  if (i != seg_.mode || !backstepping(controller_.kind) || !packed()) return est_.mode[i];
   const double* y = y_.data() + StateLayout::est;
   return {y[0], y[1], y[2], y[3], y[4], y[5]};
 }
@@ -373,7 +382,7 @@ double Simulation::xi_estimate(int k) const {
 }
 
 double Simulation::rho_knu_estimate() const {
-  return controller_.kind == ControllerKind::pid || !packed() ? est_.rho_knu : y_[StateLayout::rho_knu];
+  return !backstepping(controller_.kind) || !packed() ? est_.rho_knu : y_[StateLayout::rho_knu];
 }
 
 double Simulation::lambda_estimate(int j) const {
@@ -451,7 +460,9 @@ void Simulation::check_divergence() {
     [[likely]] return;
   std::string reason;
   if (!finite) {
-    reason = "non-finite state or control";
+    reason = controller_.kind == ControllerKind::plugin
+                 ? std::string("non-finite command or state of the plugin law \"") + loop_.plugin_name() + "\""
+                 : "non-finite state or control";
   } else if (std::abs(point_.e) > sc_.limits.max_abs_e) {
     reason = "|e| = " + fmt_time(std::abs(point_.e)) + " m exceeds limits.max_abs_e";
   } else if (std::abs(point_.v) > sc_.limits.max_abs_v) {
@@ -635,8 +646,8 @@ Sample Simulation::sample() const {
   s.healthy_true = seg_.k_cmd;
   const Estimates e = estimates();
   const ControllerSpec& c = controller_;
-  s.healthy_est = c.failure_compensation && c.kind != ControllerKind::pid ? 1.0 / e.rho_knu : kNaN;
-  if (c.kind != ControllerKind::pid) s.est = e.mode[seg_.mode];
+  s.healthy_est = c.failure_compensation && backstepping(c.kind) ? 1.0 / e.rho_knu : kNaN;
+  if (backstepping(c.kind)) s.est = e.mode[seg_.mode];
   s.rho_true = rho_true();
   if (c.unknown_disturbance_bounds) {
     for (int j : seg_.lambda_index) s.lambda += e.lambda[j];
@@ -667,7 +678,7 @@ void Simulation::light_sample(LightSample& out) const {
   c[L::am] = am_;
   c[L::mode] = seg_.mode + 1;
   c[L::healthy] = seg_.k_cmd;
-  const bool law = ctl.kind != ControllerKind::pid;
+  const bool law = backstepping(ctl.kind);
   c[L::healthy_est] = law && ctl.failure_compensation ? 1.0 / rho_knu_estimate() : kNaN;
   c[L::rho_h] = law ? mode_estimates(seg_.mode).rho : kNaN;
   c[L::rho_true] = rho_true();

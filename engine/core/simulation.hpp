@@ -56,6 +56,7 @@ struct Estimates {
   std::vector<double> xi;           // N, coefficients on [1, f_1, ...] (41)
   double rho_knu = 0.0;             // -, estimate of 1/k_nu (44)
   double pid_integral = 0.0;        // m s, PID baseline
+  std::vector<double> plugin;       // a continuous plugin law's states
 };
 
 /// A rich sample: what the trace, the dashboard and the REST state show. `v2` and `xi_true` are an

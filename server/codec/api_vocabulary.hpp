@@ -56,6 +56,7 @@ inline const char* controller_kind_label(ControllerKind kind) {
     case ControllerKind::adaptive: return "adaptive (Theorems 1-5)";
     case ControllerKind::fixed_gain: return "fixed_gain baseline";
     case ControllerKind::pid: return "pid baseline";
+    case ControllerKind::plugin: return "plugin (a C library: hstsim run, batch, snapshot; a server refuses it)";
   }
   return "";
 }

@@ -1,0 +1,68 @@
+#include "engine/plugin/plugin_library.hpp"
+
+#include <dlfcn.h>
+
+#include <cmath>
+#include <string>
+
+#include "engine/core/error.hpp"
+#include "engine/plugin/hstsim_controller.h"
+
+namespace hstsim {
+
+namespace {
+
+constexpr const char* kField = "controller.plugin.library";
+
+[[noreturn]] void refuse(const std::string& path, const std::string& why) {
+  throw Refusal(kField, "\"" + path + "\": " + why);
+}
+
+/// Why the descriptor cannot be used, or "".
+std::string descriptor_problem(const hstsim_controller& d) {
+  if (d.abi_version != HSTSIM_CONTROLLER_ABI_VERSION)
+    return "speaks plugin ABI version " + std::to_string(d.abi_version) + "; this hstsim speaks version " +
+           std::to_string(HSTSIM_CONTROLLER_ABI_VERSION) + " (rebuild it against this engine/plugin/hstsim_controller.h)";
+  if (d.form != HSTSIM_FORM_CONTINUOUS && d.form != HSTSIM_FORM_DISCRETE)
+    return "declares form " + std::to_string(d.form) + ": HSTSIM_FORM_CONTINUOUS or HSTSIM_FORM_DISCRETE";
+  if (d.command != HSTSIM_COMMAND_PER_MOTOR && d.command != HSTSIM_COMMAND_TOTAL_FORCE)
+    return "declares command " + std::to_string(d.command) + ": HSTSIM_COMMAND_PER_MOTOR or HSTSIM_COMMAND_TOTAL_FORCE";
+  if (d.n_states < 0 || d.n_states > HSTSIM_CONTROLLER_MAX_STATES)
+    return "declares " + std::to_string(d.n_states) + " states: 0.." + std::to_string(HSTSIM_CONTROLLER_MAX_STATES);
+  if (!d.create || !d.destroy) return "has no create or destroy function";
+  if (d.n_states > 0 && !d.initial_state) return "declares states but no initial_state function";
+  if (d.form == HSTSIM_FORM_CONTINUOUS && !d.derivatives) return "is continuous but has no derivatives function";
+  if (d.form == HSTSIM_FORM_DISCRETE && !d.step) return "is discrete but has no step function";
+  if (d.n_params < 0 || (d.n_params > 0 && (!d.params || !d.set_param)))
+    return "declares parameters without their table or set_param";
+  for (int i = 0; i < d.n_params; ++i) {
+    const hstsim_controller_param& p = d.params[i];
+    if (!p.name || !(p.min <= p.default_value && p.default_value <= p.max))
+      return "parameter " + std::to_string(i) + " needs a name and min <= default <= max";
+  }
+  return "";
+}
+
+}  // namespace
+
+std::shared_ptr<const hstsim_controller> load_plugin_library(const std::string& path) {
+  if (path.empty()) refuse(path, "no file named");
+  // dlopen searches the library path for a name without a slash: name the file itself.
+  const std::string file = path.find('/') == std::string::npos ? "./" + path : path;
+  void* handle = dlopen(file.c_str(), RTLD_NOW | RTLD_LOCAL);
+  if (!handle) {
+    const char* why = dlerror();
+    refuse(path, std::string("cannot be loaded: ") + (why ? why : "unknown reason"));
+  }
+  auto close = [](void* h) { dlclose(h); };
+  std::shared_ptr<void> library(handle, close);
+  void* entry = dlsym(handle, HSTSIM_CONTROLLER_ENTRY);
+  if (!entry) refuse(path, std::string("exports no ") + HSTSIM_CONTROLLER_ENTRY + "(): not an hstsim controller plugin");
+  const hstsim_controller* d = reinterpret_cast<hstsim_controller_entry>(entry)();
+  if (!d) refuse(path, std::string(HSTSIM_CONTROLLER_ENTRY) + "() returned NULL");
+  if (const std::string problem = descriptor_problem(*d); !problem.empty()) refuse(path, problem);
+  // The descriptor, owning the library: closed when the last run that uses it has ended.
+  return std::shared_ptr<const hstsim_controller>(library, d);
+}
+
+}  // namespace hstsim
