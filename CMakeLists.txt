@@ -41,6 +41,7 @@ pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB files; libmati
 
 add_subdirectory(engine)
 add_subdirectory(server)
+add_subdirectory(assets/controllers)  # the example plugin control laws
 add_subdirectory(web ${PROJECT_BINARY_DIR}/web-cmake)  # not build/web: that folder is the served dashboard
 
 if(HSTSIM_BUILD_FUZZERS)

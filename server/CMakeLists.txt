@@ -21,6 +21,7 @@ add_library(hstsim_codec STATIC
   codec/scenario_codec.cpp
   codec/scenario_request.cpp
   codec/comparison.cpp
+  codec/controller_choice.cpp
   codec/foxglove_codec.cpp
   codec/subprotocols.cpp
   codec/trace_columns.cpp
@@ -156,7 +157,7 @@ add_executable(hstsim
   cli/serve_command.cpp
   cli/snapshot_command.cpp
 )
-target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot CLI11::CLI11 hstsim_version hstsim_warnings)
+target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot hstsim_plugin CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web" HSTSIM_LINES_DIR="${PROJECT_SOURCE_DIR}/assets/lines")
 target_link_libraries(hstsim PRIVATE hstsim_study hstsim_from_modules)
 target_link_options(hstsim PRIVATE -Wl,--as-needed)

@@ -4,6 +4,7 @@ find_program(HSTSIM_NODE node)
 if(NOT HSTSIM_NODE)
   set(HSTSIM_NODE node)  # the test then fails saying node is missing, rather than vanishing
 endif()
+add_subdirectory(plugins)  # test plugin control laws, before the tests that load them
 add_subdirectory(engine)
 add_subdirectory(k8s)
 add_subdirectory(render)

@@ -10,6 +10,7 @@
 #include <memory>
 #include <thread>
 
+#include "engine/plugin/plugin_library.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
 #include "server/codec/json_reader.hpp"
@@ -117,7 +118,7 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   s.hstsim_version.clear();
   if (!errors.empty()) {
     try {
-      const study::Campaign check(s);
+      const study::Campaign check(s, load_plugin_library);
     } catch (const Refusal& e) {
       errors.insert(errors.end(), e.errors().begin(), e.errors().end());
     }
@@ -173,6 +174,7 @@ int batch_command(const BatchOptions& o) {
     if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));
   };
   run.renderer = lazy_renderer("batch");
+  run.plugins = load_plugin_library;
   return guarded("batch", [&] {
     if (!o.resume.empty()) {
       if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
@@ -194,7 +196,7 @@ int batch_command(const BatchOptions& o) {
 
 int batch_merge_command(const BatchMergeOptions& o) {
   return guarded("batch-merge", [&] {
-    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, lazy_renderer("batch-merge"));
+    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, lazy_renderer("batch-merge"), load_plugin_library);
     ProgressBar quiet(false);
     return report("batch-merge", o.out, r, false, quiet);
   });

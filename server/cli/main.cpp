@@ -10,6 +10,7 @@
 #include "engine/core/enum_names.hpp"
 #include "hstsim_version.hpp"
 #include "server/cli/cli_options.hpp"
+#include "server/codec/controller_choice.hpp"
 #include "server/codec/mat_writer.hpp"
 #include "server/codec/trace_format.hpp"
 #include "server/render/snapshot_look.hpp"
@@ -18,13 +19,26 @@ namespace {
 
 using namespace hstsim::cli;
 
+/// A built-in kind or plugin:FILE.so, refused in the codec's words.
+const CLI::Validator kControllerChoice(
+    [](std::string& name) -> std::string {
+      try {
+        (void)hstsim::codec::parse_controller_choice(name, "");
+        return "";
+      } catch (const hstsim::Refusal& e) {
+        return e.errors().front().message;
+      }
+    },
+    "KIND|plugin:FILE.so");
+const std::string kChoices = hstsim::kControllerKinds.joined() + " or plugin:FILE.so";
+
 /// The overrides `run` and `batch` both take, with one wording and one list of controllers.
 void add_scenario_overrides(CLI::App* cmd, std::optional<double>& dt, std::optional<double>& duration,
                             std::optional<std::string>& controller) {
   cmd->add_option("--dt", dt, "integration step [s], overrides the scenario");
   cmd->add_option("--duration", duration, "simulated time [s], overrides the scenario");
-  cmd->add_option("--controller", controller, "run this controller on the scenario instead: " + hstsim::kControllerKinds.joined())
-      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+  cmd->add_option("--controller", controller, "run this controller on the scenario instead: " + kChoices)
+      ->check(kControllerChoice);
 }
 
 /// hstsim run: one scenario (or a comparison) headless, its files written.
@@ -42,9 +56,9 @@ CLI::App* add_run(CLI::App& app, RunOptions& run) {
   run_cmd->add_option("--out", run.out_dir, "output directory (created if missing)");
   add_scenario_overrides(run_cmd, run.dt, run.duration, run.controller);
   run_cmd->add_option("--compare", run.compare,
-                      "controllers side by side, e.g. adaptive,fixed_gain,pid: trace-NAME.csv each, metrics.json keyed by name")
+                      "controllers side by side, e.g. adaptive,fixed_gain,pid,plugin:FILE.so: trace-NAME.csv each, metrics.json keyed by name")
       ->delimiter(',')
-      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+      ->check(kControllerChoice);
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
   run_cmd->add_option("--every-steps", run.every_steps,
                       "a trace row every N steps of dt (1: every step) instead of --output-every; the trajectory is unchanged")
@@ -119,9 +133,9 @@ CLI::App* add_snapshot(CLI::App& app, SnapshotOptions& snap) {
   snap_cmd->add_option("--from", snap.from, "start of the time window [s]");
   snap_cmd->add_option("--to", snap.to, "end of the time window [s]");
   snap_cmd->add_option("--compare", snap.compare,
-                       "controllers side by side, e.g. adaptive,fixed_gain,pid: every run in the error, speed_error and force panels")
+                       "controllers side by side, e.g. adaptive,fixed_gain,pid,plugin:FILE.so: every run in the error, speed_error and force panels")
       ->delimiter(',')
-      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+      ->check(kControllerChoice);
   return snap_cmd;
 }
 
@@ -138,9 +152,9 @@ CLI::App* add_batch(CLI::App& app, BatchOptions& batch) {
   batch_cmd->add_option("--seed", batch.seed, "seed of the draws (default 1)");
   add_scenario_overrides(batch_cmd, batch.dt, batch.duration, batch.controller);
   batch_cmd->add_option("--compare", batch.compare,
-                        "controllers side by side on every sample, e.g. adaptive,fixed_gain,pid: one results row each")
+                        "controllers side by side on every sample, e.g. adaptive,fixed_gain,pid,plugin:FILE.so: one results row each")
       ->delimiter(',')
-      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+      ->check(kControllerChoice);
   batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
   batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
   batch_cmd->add_option("--format", batch.formats,

@@ -16,6 +16,7 @@
 #include "server/codec/json_reader.hpp"
 #include "server/codec/run_report.hpp"
 #include "server/codec/run_status.hpp"
+#include "engine/plugin/plugin_library.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_mat.hpp"
@@ -37,6 +38,7 @@ std::vector<codec::ComparedRun> prepare(const RunOptions& o, bool& comparison) {
   request.line_file = o.line;
   request.compare = o.compare;
   request.overrides = {o.dt, o.duration, o.output_every, o.controller};
+  request.plugins = load_plugin_library;
   codec::LoadedScenario loaded = codec::load_scenario_request(request);
   comparison = !loaded.compare.empty();
   return codec::runs_of(std::move(loaded));

@@ -19,6 +19,7 @@
 
 #include "server/cli/cli_options.hpp"
 #include "server/codec/json_reader.hpp"
+#include "engine/plugin/plugin_library.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/module/module_loader.hpp"
 #include "server/render/renderer.hpp"
@@ -64,6 +65,7 @@ Request prepare(const SnapshotOptions& o) {
   codec::ScenarioRequest request;
   request.source = o.scenario;
   request.compare = o.compare;
+  request.plugins = load_plugin_library;
   r.runs = codec::runs_of(codec::load_scenario_request(request));
   const Scenario& base = r.runs.front().scenario;
   const double duration = base.duration;

@@ -3,6 +3,7 @@
 #include <set>
 
 #include "engine/core/enum_names.hpp"
+#include "server/codec/controller_choice.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/scenario_codec.hpp"
 
@@ -47,7 +48,7 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
   const Scenario base_scenario = scenario_from_json(base, lines);
   if (!entries.is_array() || entries.empty())
     throw Refusal(list_path, "must list at least one controller: a kind (" + kControllerKinds.joined() +
-                                 ") or an object of controller fields");
+                                 "), plugin:FILE.so, or an object of controller fields");
   const json base_controller = base.contains("controller") ? base["controller"] : json::object();
 
   ErrorList errors;
@@ -59,8 +60,14 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
     json patch;
     std::string name;
     if (entry.is_string()) {
-      name = entry.get<std::string>();
-      patch = {{"kind", entry}};
+      try {
+        const ControllerChoice choice = parse_controller_choice(entry.get<std::string>(), at);
+        name = choice_run_name(choice);
+        patch = controller_patch(choice);
+      } catch (const Refusal& e) {
+        for (const Error& err : e.errors()) errors.push_back(err);
+        continue;
+      }
     } else if (entry.is_object()) {
       patch = entry;
       if (patch.contains("name")) {

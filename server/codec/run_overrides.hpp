@@ -14,7 +14,7 @@ struct RunOverrides {
   std::optional<double> dt;            // s
   std::optional<double> duration;      // s
   std::optional<double> output_every;  // s
-  std::optional<std::string> controller;  // adaptive | fixed_gain | pid
+  std::optional<std::string> controller;  // adaptive | fixed_gain | pid | plugin:FILE (controller_choice.hpp)
 };
 
 /// Applies the overrides to `scenario` and validates the result; an error caused by an override

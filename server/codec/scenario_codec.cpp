@@ -314,6 +314,14 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
     read_gains_in(pr, "pid", c);
     pr.finish();
   }
+  if (r.has("plugin")) {
+    ObjectReader pr = r.object("plugin");
+    c.plugin.library = pr.string("library", c.plugin.library);
+    // The law's own configuration, handed over as text: only it reads it.
+    if (const json* config = pr.get("config"); config && !config->is_null()) c.plugin.config = config->dump();
+    pr.finish();
+  }
+  c.period = r.optional_number("period");
   r.finish();
 }
 
@@ -611,6 +619,10 @@ json scenario_to_json(const Scenario& sc) {
     cj["projection"] = nullptr;
   }
   write_gains_in(cj["pid"], "pid", c);
+  // Only a plugin controller names a library: the other kinds' files stay as they were.
+  if (c.kind == ControllerKind::plugin)
+    cj["plugin"] = {{"library", c.plugin.library}, {"config", json::parse(c.plugin.config, nullptr, false)}};
+  if (c.period) cj["period"] = *c.period;
   j["controller"] = cj;
 
   json sched = json::array();

@@ -21,6 +21,35 @@ LineSpec line_of_flag(const std::string& file) {
   }
 }
 
+/// A plugin controller's library opened, and the scenario checked again with what it declares
+/// (its form, its config). `run`: the comparison's run it is, for the messages.
+void attach_plugin(Scenario& sc, const PluginLoader& load, const std::string& run) {
+  PluginSpec& p = sc.controller.plugin;
+  if (sc.controller.kind != ControllerKind::plugin || p.law) return;
+  const std::string suffix = run.empty() ? "" : " (run " + run + ")";
+  std::vector<Error> errors;
+  if (!load) {
+    errors.push_back({ErrorKind::invalid, "controller.plugin.library",
+                      "a plugin law is a library that runs inside the process with its rights: this server opens none "
+                      "that a request names (run it with hstsim run, batch or snapshot)"});
+  } else {
+    try {
+      p.law = load(p.library);
+      errors = validate(sc);
+    } catch (const Refusal& e) {
+      errors = e.errors();
+    }
+  }
+  if (errors.empty()) return;
+  for (Error& err : errors) err.message += suffix;
+  throw Refusal(std::move(errors));
+}
+
+void attach_plugins(LoadedScenario& loaded, const PluginLoader& load) {
+  for (ComparedRun& r : loaded.compare) attach_plugin(r.scenario, load, r.name);
+  attach_plugin(loaded.scenario, load, "");
+}
+
 bool any(const RunOverrides& o) { return o.dt || o.duration || o.output_every || o.controller; }
 
 }  // namespace
@@ -38,7 +67,10 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
     loaded.compare = std::move(*runs);
   }
   loaded.scenario = scenario_from_json(file, req.lines);
-  if (!any(req.overrides)) return loaded;
+  if (!any(req.overrides)) {
+    attach_plugins(loaded, req.plugins);
+    return loaded;
+  }
 
   // Every run's mistakes at once; the base is checked after them (the runs differ from it only
   // in their controllers, so a base that fails has failed in every run already).
@@ -55,6 +87,7 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
   }
   if (!errors.empty()) throw Refusal(std::move(errors));
   apply_run_overrides(loaded.scenario, req.overrides);
+  attach_plugins(loaded, req.plugins);
   return loaded;
 }
 

@@ -4,6 +4,8 @@
 // the same input is loaded, and refused, with the same words wherever it comes from.
 
 #include <nlohmann/json.hpp>
+#include <functional>
+#include <memory>
 
 #include <optional>
 #include <string>
@@ -16,6 +18,9 @@
 #include "server/codec/run_overrides.hpp"
 
 namespace hstsim::codec {
+
+/// Opens a plugin law's library; throws Refusal naming controller.plugin.library.
+using PluginLoader = std::function<std::shared_ptr<const hstsim_controller>(const std::string& library)>;
 
 struct ScenarioRequest {
   /// A preset name or a scenario file (scenario_source_json: a file's `"line": NAME` is read
@@ -32,6 +37,10 @@ struct ScenarioRequest {
   /// How a `"line": NAME` of an object source is read (the server's lines directory; none:
   /// refused, naming the field).
   LineResolver lines;
+  /// How a plugin controller's library is opened (hstsim run, batch, snapshot:
+  /// load_plugin_library). None: a plugin controller is refused, naming
+  /// controller.plugin.library: a server opens no library a client names.
+  PluginLoader plugins;
 };
 
 /// The loaded scenario: `scenario` alone, or with `compare` the runs of a comparison, `scenario`

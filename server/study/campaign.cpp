@@ -69,7 +69,7 @@ Shard parse_shard(const std::string& text) {
   return s;
 }
 
-Campaign::Campaign(CampaignSpec spec) : spec_(std::move(spec)) {
+Campaign::Campaign(CampaignSpec spec, codec::PluginLoader plugins) : spec_(std::move(spec)), plugins_(std::move(plugins)) {
   read_base();
   std::vector<Error> errors;
   const bool undrawn = read_targets(errors);
@@ -85,6 +85,7 @@ void Campaign::read_base() {
     codec::ScenarioRequest request;
     request.source = spec_.scenario;
     request.overrides = {spec_.dt, spec_.duration, std::nullopt, spec_.controller};
+    request.plugins = plugins_;
     base_ = codec::scenario_to_json(codec::load_scenario_request(request).scenario);
   }
   // A comparison: every entry checked on the base now (names, fields), so that a typo is refused
@@ -217,6 +218,7 @@ std::vector<codec::ComparedRun> Campaign::runs(const json& scenario) const {
   codec::ScenarioRequest request;
   request.source = scenario;
   if (!spec_.compare.empty()) std::get<json>(request.source)["compare"] = spec_.compare;
+  request.plugins = plugins_;
   codec::LoadedScenario loaded = codec::load_scenario_request(request);
   // A single run is named for its controller in the results rows.
   if (loaded.compare.empty()) return {{codec::single_run_name(scenario), std::move(loaded.scenario)}};

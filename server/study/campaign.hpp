@@ -20,6 +20,7 @@
 #include <vector>
 
 #include "server/codec/comparison.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/study/campaign_spec.hpp"
 #include "server/study/distribution.hpp"
 #include "server/study/scenario_path.hpp"
@@ -50,7 +51,8 @@ class Campaign {
   /// an enumerated string or a boolean of the base scenario), every distribution (syntax, range,
   /// and that it fits the field: integers for integer fields, words for enumerations), the
   /// design's size. Throws Refusal listing every mistake, each naming its argument.
-  explicit Campaign(CampaignSpec spec);
+  /// `plugins` opens a plugin controller's library (none: one is refused, as by a server).
+  explicit Campaign(CampaignSpec spec, codec::PluginLoader plugins = {});
 
   const CampaignSpec& spec() const { return spec_; }
   /// The spec asks for results.mat.
@@ -101,6 +103,7 @@ class Campaign {
   /// The grids' full factorial crossed with the random draws: grid_points_, per_point_, total_.
   void lay_out_design(bool undrawn, std::vector<Error>& errors);
   CampaignSpec spec_;
+  codec::PluginLoader plugins_;
   nlohmann::json base_;
   std::vector<Target> targets_;
   std::uint64_t grid_points_ = 1, per_point_ = 1, total_ = 1;

@@ -203,7 +203,7 @@ CampaignRecord read_campaign_record(const std::string& dir) {
 }
 
 BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const std::string& dir, const BatchOptions& o) {
-  const Campaign c(spec);
+  const Campaign c(spec, o.plugins);
   claim_directory(dir, "--out");
   write_record(c, shard, dir);
   BatchResult result = run_into(c, shard, dir, in_dir(dir, kResultsFile), nullptr, o);
@@ -216,7 +216,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
   if (rec.spec.hstsim_version != kVersion)
     throw Refusal("--resume", dir + " was started by hstsim " + rec.spec.hstsim_version + ", this is " + kVersion +
                                   ": finish it with that version, or start the campaign again");
-  const Campaign c(rec.spec);
+  const Campaign c(rec.spec, o.plugins);
   const std::string header = results_header(c.columns());
   const std::string table = in_dir(dir, kResultsFile), staged = in_dir(dir, kResumeFile);
   if (!fs::exists(table)) ResultsWriter(table, header).close();  // killed before its first row
@@ -253,7 +253,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
 }
 
 BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::string& out,
-                            const std::function<render::Renderer*()>& renderer) {
+                            const std::function<render::Renderer*()>& renderer, const codec::PluginLoader& plugins) {
   if (dirs.empty()) throw Refusal("batch-merge", "no shard directories given");
   std::vector<CampaignRecord> recs;
   for (const std::string& d : dirs) recs.push_back(read_campaign_record(d));
@@ -273,7 +273,7 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
   for (std::uint64_t k = 0; k < count; ++k)
     if (by_index[k].empty()) throw Refusal("batch-merge", "shard " + std::to_string(k) + "/" + std::to_string(count) + " is missing");
 
-  const Campaign c(recs.front().spec);
+  const Campaign c(recs.front().spec, plugins);
   const std::string header = results_header(c.columns());
   std::vector<std::string> tables;
   for (const std::string& d : by_index) tables.push_back(in_dir(d, kResultsFile));

@@ -28,6 +28,8 @@ struct BatchOptions {
   std::function<void(const Progress&)> on_progress;     // from worker threads, serialised
   /// Draws the plots when the campaign is complete; null = none (say so in `warnings`).
   std::function<render::Renderer*()> renderer;
+  /// Opens a plugin controller's library (hstsim batch); none: a plugin controller is refused.
+  codec::PluginLoader plugins;
 };
 
 struct BatchResult {
@@ -51,7 +53,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& options)
 /// exactly the files the unsharded campaign writes. Throws Refusal naming the
 /// directory for shards of different campaigns, missing or repeated shards, unfinished shards.
 BatchResult merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out,
-                            const std::function<render::Renderer*()>& renderer);
+                            const std::function<render::Renderer*()>& renderer, const codec::PluginLoader& plugins = {});
 
 /// campaign.json of a directory: the spec and the shard. Throws Refusal.
 struct CampaignRecord {

@@ -2,10 +2,14 @@
 # `batch-merge` (exit status, one-line errors, the files written, signals, a terminal). What they
 # run is tested directly in tests/runtime, tests/codec, tests/snapshot and tests/study; these
 # check the wiring.
-add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp run_command_test.cpp snapshot_command_test.cpp)
+add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp run_command_test.cpp snapshot_command_test.cpp)
 target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cli_tests PRIVATE util)  # forkpty: the progress bar on a terminal
-add_dependencies(cli_tests hstsim)
+# The plugins as real libraries of this build: the examples and the test laws (tests/plugins).
+target_compile_definitions(cli_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>" SLIDING_MODE_PLUGIN="$<TARGET_FILE:sliding_mode>"
+  DISCRETE_COUNTER_PLUGIN="$<TARGET_FILE:test_discrete_counter>" NON_FINITE_PLUGIN="$<TARGET_FILE:test_non_finite>"
+  WRONG_ABI_PLUGIN="$<TARGET_FILE:test_wrong_abi>" NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>")
+add_dependencies(cli_tests hstsim pid sliding_mode test_discrete_counter test_non_finite test_wrong_abi test_no_entry)
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

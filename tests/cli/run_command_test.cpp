@@ -10,36 +10,13 @@
 #include <sstream>
 #include <string>
 
+#include "hstsim_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 
-struct Result {
-  int status = -1;
-  std::string err;  // stderr
-};
-
-/// Runs the hstsim binary with `args`, capturing what `redirect` leaves on the pipe.
-Result run_hstsim(const std::string& args, const char* redirect) {
-  const std::string cmd = std::string(HSTSIM_BIN) + " " + args + redirect;
-  Result r;
-  FILE* p = popen(cmd.c_str(), "r");
-  char buf[4096];
-  while (p && std::fgets(buf, sizeof buf, p)) r.err += buf;
-  const int st = pclose(p);
-  r.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
-  return r;
-}
-
-/// Runs the hstsim binary with `args`, capturing stderr.
-Result hstsim(const std::string& args) { return run_hstsim(args, " 2>&1 >/dev/null"); }
-
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using namespace cli_test;
 
 class RunCommand : public ::testing::Test {
  protected:

@@ -9,7 +9,8 @@ add_executable(server_tests api_vocabulary_test.cpp base_path_test.cpp compare_s
 target_link_libraries(server_tests PRIVATE hstsim_http hstsim_test_client hstsim_version PkgConfig::MATIO GTest::gtest_main hstsim_warnings)
 target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)  # manual_clock.hpp
-add_dependencies(server_tests hstsim)
+add_dependencies(server_tests hstsim pid)
+target_compile_definitions(server_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>")  # a real library the server must not open
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
 
 # The OpenAPI document against the server: every answer validated against its schema (Debian's

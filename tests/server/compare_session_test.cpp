@@ -14,6 +14,7 @@
 
 #include "server/codec/comparison.hpp"
 #include "server/codec/csv_fields.hpp"
+#include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server_fixture.hpp"
 #include "tests/lib/columns_read.hpp"
@@ -70,6 +71,23 @@ TEST_F(CompareSession, StateNamesEveryRunWithItsStatusSampleAndMetricsSoFar) {
   EXPECT_EQ(state["runs"][0]["sample"]["e"], state["sample"]["e"]);
   EXPECT_NE(state["runs"][1]["sample"]["e"], state["sample"]["e"]);
   EXPECT_EQ(state["gains"]["r2"], 2.0);
+}
+
+// A plugin law runs in the process with its rights: the server opens no library a client names,
+// even one that exists and would load (the pid example of this build), alone or compared.
+TEST_F(CompareSession, APluginControllerFromAClientIsRefused) {
+  start();
+  json scenario = json::parse(std::string(codec::preset_text("paper-case2")));
+  scenario["controller"] = {{"kind", "plugin"}, {"plugin", {{"library", PID_PLUGIN}}}};
+  Reply r = post("/api/scenario", scenario);
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "controller.plugin.library") << r.body;
+  EXPECT_NE(r.body.find("opens none"), std::string::npos) << r.body;
+  r = post("/api/scenario", {{"preset", "paper-case2"}, {"compare", {"adaptive", std::string("plugin:") + PID_PLUGIN}}});
+  EXPECT_EQ(r.status, 400);
+  EXPECT_EQ(json::parse(r.body)["error"]["field"], "controller.plugin.library") << r.body;
+  EXPECT_EQ(get_json("/api/state")["runs"].size(), 1u);
+  EXPECT_EQ(get_json("/api/state")["runs"][0]["name"], "");
 }
 
 TEST_F(CompareSession, MistakesInTheCompareListAreNamedAndChangeNothing) {
