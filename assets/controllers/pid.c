@@ -39,13 +39,12 @@ static void pid_initial(void* self, double* state) {
   state[0] = 0.0;
 }
 
-static void pid_derivatives(void* self, const struct hstsim_controller_input* in, const double* state, double* dstate,
-                            double* command) {
+static double pid_derivatives(void* self, const struct hstsim_controller_input* in, const double* state, double* dstate) {
   const struct pid* g = self;
   const double z1 = in->x - in->xm;
   const double ev = in->v - in->vm;
-  *command = -(g->kp * z1 + g->kd * ev) + g->ki * state[0];
   dstate[0] = -z1;
+  return -(g->kp * z1 + g->kd * ev) + g->ki * state[0];
 }
 
 static const struct hstsim_controller kPid = {

@@ -36,6 +36,7 @@ ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, 
   envelope_ = MotorEnvelope(model.train.traction, model.train.braking, model.train.max_motor_force);
   if (plugin_instance_) {
     const hstsim_controller& law = *plugin_instance_.law();
+    plugin_derivatives_ = law.derivatives;
     if (law.n_states > 0) law.initial_state(plugin_instance_.self(), plugin_.state.data());
   }
   invalidate_cache();
@@ -67,8 +68,11 @@ void ClosedLoop::set_segment(const Segment* segment, const StateLayout& layout, 
   // The active mode's switching instants, as a plugin law is told them.
   const std::vector<ModeSpec>& modes = sc_.modes;
   const std::size_t i = static_cast<std::size_t>(segment->mode);
-  plugin_mode_from_ = i < modes.size() && !modes[i].at_position ? modes[i].from : kNaN;
-  plugin_next_mode_from_ = i + 1 < modes.size() && !modes[i + 1].at_position ? modes[i + 1].from : kInf;
+  plugin_in_.dt = sc_.dt;
+  plugin_in_.motors = sc_.train.motors;
+  plugin_in_.mode = segment->mode;
+  plugin_in_.mode_from = i < modes.size() && !modes[i].at_position ? modes[i].from : kNaN;
+  plugin_in_.next_mode_from = i + 1 < modes.size() && !modes[i + 1].at_position ? modes[i + 1].from : kInf;
 }
 
 void ClosedLoop::compile_signals(double t) {
@@ -282,20 +286,16 @@ template <bool Fast, int NXi, int NLambda>
   return {u, 0.0, -u, 0.0};
 }
 
-hstsim_controller_input ClosedLoop::plugin_input(const Exogenous& ex, double x1, double x2) const {
-  hstsim_controller_input in{};
+// What is fixed over the segment was set by set_segment(): only the instant's fields change.
+const hstsim_controller_input& ClosedLoop::plugin_input(const Exogenous& ex, double x1, double x2) const {
+  hstsim_controller_input& in = plugin_in_;
   in.t = ex.t;
-  in.dt = sc_.dt;
   in.stage = plugin_.stage;
-  in.motors = sc_.train.motors;
   in.x = x1;
   in.v = x2;
   in.xm = ex.ref.x;
   in.vm = ex.ref.v;
   in.am = ex.ref.a;
-  in.mode = seg_->mode;
-  in.mode_from = plugin_mode_from_;
-  in.next_mode_from = plugin_next_mode_from_;
   return in;
 }
 
@@ -304,8 +304,7 @@ hstsim_controller_input ClosedLoop::plugin_input(const Exogenous& ex, double x1,
 ClosedLoop::LawTerms ClosedLoop::plugin_law(const Exogenous& ex, const double* Y, double x1, double x2, double* d) const {
   double u = plugin_.held;
   if (!k_.plugin_discrete) {
-    const hstsim_controller_input in = plugin_input(ex, x1, x2);
-    plugin_instance_.law()->derivatives(plugin_instance_.self(), &in, Y + StateLayout::plugin, d + StateLayout::plugin, &u);
+    u = plugin_derivatives_(plugin_instance_.self(), &plugin_input(ex, x1, x2), Y + StateLayout::plugin, d + StateLayout::plugin);
   }
   return {u, 0.0, -u, 0.0};
 }
@@ -318,7 +317,7 @@ void ClosedLoop::sample_plugin(double t, const StateVector& y) {
   const double tol = 1e-9 * sc_.dt;
   if (t < static_cast<double>(plugin_.next_call) * period - tol) return;
   plugin_.stage = 0;
-  const hstsim_controller_input in = plugin_input(exogenous(t), y[StateLayout::x1], y[StateLayout::x2]);
+  const hstsim_controller_input& in = plugin_input(exogenous(t), y[StateLayout::x1], y[StateLayout::x2]);
   plugin_instance_.law()->step(plugin_instance_.self(), &in, plugin_.state.data(), &plugin_.held);
   plugin_.next_call = static_cast<std::int64_t>(std::floor((t + tol) / period)) + 1;
 }

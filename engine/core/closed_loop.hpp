@@ -226,7 +226,7 @@ class ClosedLoop {
   /// called there yet): its command held from t on and its next state.
   void sample_plugin(double t, const StateVector& y);
   /// The measurement and the reference at (ex, x1, x2) as the C ABI gives them.
-  hstsim_controller_input plugin_input(const Exogenous& ex, double x1, double x2) const;
+  const hstsim_controller_input& plugin_input(const Exogenous& ex, double x1, double x2) const;
   /// step() for a plugin law: the stages numbered for it, its discrete call at the step's end.
   void plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                    Rk4Scratch<StateVector>& scratch);
@@ -290,7 +290,9 @@ class ClosedLoop {
     std::array<double, HSTSIM_CONTROLLER_MAX_STATES> state{};
     std::int64_t next_call = 0;
   } plugin_, plugin_mark_;
-  double plugin_mode_from_ = 0.0, plugin_next_mode_from_ = 0.0;  // of the segment's mode
+  // The law's input, its segment's fields set by set_segment(), and its derivatives function.
+  mutable hstsim_controller_input plugin_in_{};
+  decltype(hstsim_controller::derivatives) plugin_derivatives_ = nullptr;
 };
 
 }  // namespace hstsim

@@ -99,9 +99,9 @@ struct hstsim_controller {
   void (*destroy)(void* instance);
   /* Writes the n_states initial values (may be NULL when n_states is 0). */
   void (*initial_state)(void* instance, double* state);
-  /* Continuous form (NULL otherwise): ds/dt into dstate[0 .. n_states) and the command. */
-  void (*derivatives)(void* instance, const struct hstsim_controller_input* in, const double* state, double* dstate,
-                      double* command);
+  /* Continuous form (NULL otherwise): ds/dt into dstate[0 .. n_states); returns the command
+     (returned rather than stored: it is on the chain from one RK4 stage to the next). */
+  double (*derivatives)(void* instance, const struct hstsim_controller_input* in, const double* state, double* dstate);
   /* Discrete form (NULL otherwise): the command held until the next call, and state[0 ..
      n_states) replaced by the state of the next call. */
   void (*step)(void* instance, const struct hstsim_controller_input* in, double* state, double* command);

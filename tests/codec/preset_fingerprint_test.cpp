@@ -83,6 +83,7 @@ const char* kind_name(ControllerKind k) {
     case ControllerKind::adaptive: return "adaptive";
     case ControllerKind::fixed_gain: return "fixed_gain";
     case ControllerKind::pid: return "pid";
+    case ControllerKind::plugin: return "plugin";  // not fingerprinted: no library here
   }
   return "?";
 }

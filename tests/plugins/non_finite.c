@@ -15,12 +15,11 @@ static void* create(const char* config, int motors, double dt, double period, ch
   return &instance;
 }
 static void destroy(void* self) { (void)self; }
-static void derivatives(void* self, const struct hstsim_controller_input* in, const double* state, double* dstate,
-                        double* command) {
+static double derivatives(void* self, const struct hstsim_controller_input* in, const double* state, double* dstate) {
   (void)self;
   (void)state;
   (void)dstate;
-  *command = in->t < 1.0 ? 0.0 : NAN;
+  return in->t < 1.0 ? 0.0 : NAN;
 }
 static const struct hstsim_controller kLaw = {HSTSIM_CONTROLLER_ABI_VERSION, "non_finite", HSTSIM_FORM_CONTINUOUS,
                                               HSTSIM_COMMAND_TOTAL_FORCE, 0, create, destroy, NULL, derivatives, NULL, 0, NULL, NULL};
