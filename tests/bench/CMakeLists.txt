@@ -1,6 +1,8 @@
 find_package(benchmark REQUIRED)
 add_executable(engine_bench engine_bench.cpp)
-target_link_libraries(engine_bench PRIVATE hstsim_codec benchmark::benchmark hstsim_warnings)
+target_link_libraries(engine_bench PRIVATE hstsim_codec hstsim_plugin benchmark::benchmark hstsim_warnings)
+target_compile_definitions(engine_bench PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>")
+add_dependencies(engine_bench pid)
 target_include_directories(engine_bench PRIVATE ${CMAKE_CURRENT_SOURCE_DIR})
 
 # Snapshot rendering (tests/bench/render_compare.sh compares it with matplotlib).

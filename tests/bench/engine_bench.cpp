@@ -9,6 +9,7 @@
 #include "engine/core/line.hpp"
 #include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
+#include "engine/plugin/plugin_library.hpp"
 #include "engine/runtime/history_store.hpp"
 #include "naive_reference.hpp"
 #include "server/codec/preset_library.hpp"
@@ -38,6 +39,22 @@ BENCHMARK_CAPTURE(BM_EnginePreset, paper_case1, "paper-case1")->Unit(benchmark::
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case3, "paper-case3")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case4, "paper-case4")->Unit(benchmark::kMillisecond);
 BENCHMARK_CAPTURE(BM_EnginePreset, paper_case5, "paper-case5")->Unit(benchmark::kMillisecond);
+
+// The pid example plugin (assets/controllers/pid.c, same bits as the built-in) against the
+// built-in pid on paper-case2: the cost of calling a law through the C ABI in every RK4 stage.
+Scenario with_pid(bool plugin) {
+  Scenario sc = codec::load_scenario("paper-case2");
+  sc.controller.kind = plugin ? ControllerKind::plugin : ControllerKind::pid;
+  if (plugin) {
+    sc.controller.plugin.library = PID_PLUGIN;
+    sc.controller.plugin.law = load_plugin_library(PID_PLUGIN);
+  }
+  return sc;
+}
+void BM_PidBuiltin(benchmark::State& state) { run_whole(state, with_pid(false)); }
+void BM_PidPlugin(benchmark::State& state) { run_whole(state, with_pid(true)); }
+BENCHMARK(BM_PidBuiltin)->Unit(benchmark::kMillisecond)->MinTime(2.0);
+BENCHMARK(BM_PidPlugin)->Unit(benchmark::kMillisecond)->MinTime(2.0);
 
 // A 100 km line (bench_line.hpp): 14 modes by position, each crossing located inside its step,
 // ramps by position evaluated at every RK4 stage, the reference the line makes (about 60
