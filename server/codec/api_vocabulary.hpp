@@ -31,8 +31,18 @@ struct ApiRange {
   long long maximum;
 };
 
+/// The controller kinds a live session runs: every kind but plugin, since a server opens no
+/// library that a request names (attach_plugin, scenario_request.cpp). The dashboard offers these.
+inline std::vector<std::string> session_controller_kinds() {
+  std::vector<std::string> out;
+  for (ControllerKind k : kControllerKinds.values)
+    if (k != ControllerKind::plugin) out.emplace_back(kControllerKinds.name_of(k));
+  return out;
+}
+
 inline std::vector<ApiEnum> api_enums() {
-  return {{"controller_kind", kControllerKinds.list()}, {"switching_kind", kSwitchingKinds.list()},
+  return {{"controller_kind", kControllerKinds.list()}, {"session_controller_kind", session_controller_kinds()},
+          {"switching_kind", kSwitchingKinds.list()},
           {"sampling", kSamplingKinds.list()},          {"anti_windup", kAntiWindupKinds.list()},
           {"theme", render::kThemes.list()},            {"panel", render::kTrackPanels.list()},
           {"mat_version", kMatVersions.list()},         {"trace_format", kTraceFormats.list()},

@@ -58,6 +58,7 @@ TEST(ApiVocabulary, MetaIsTheTables) {
   const json expected = {
       {"enums",
        {{"controller_kind", kControllerKinds.list()},
+        {"session_controller_kind", {"adaptive", "fixed_gain", "pid"}},
         {"switching_kind", kSwitchingKinds.list()},
         {"sampling", kSamplingKinds.list()},
         {"anti_windup", kAntiWindupKinds.list()},

@@ -35,12 +35,16 @@ test('the speeds offered are 1, 2, 5 per decade within the range, then max', () 
   assert.deepEqual(m.speedChoices({ minimum: 2, maximum: 20 }).map((c) => c.value), ['2', '5', '10', '20', 'max']);
 });
 
-test('the controller kinds are the table\'s, labelled where the server labels them', () => {
-  const labelled = { ...meta, labels: { controller_kind: { [meta.enums.controller_kind[0]]: 'the first kind' } } };
+test('the controller kinds are those a session runs, labelled where the server labels them', () => {
+  const kinds = meta.enums.session_controller_kind;
+  const labelled = { ...meta, labels: { controller_kind: { [kinds[0]]: 'the first kind' } } };
   const choices = m.controllerKindChoices(labelled);
-  assert.deepEqual(choices.map((c) => c.value), meta.enums.controller_kind);
+  assert.deepEqual(choices.map((c) => c.value), kinds);
   assert.equal(choices[0].label, 'the first kind');
-  assert.equal(choices[1].label, meta.enums.controller_kind[1], 'no label: the name');
+  assert.equal(choices[1].label, kinds[1], 'no label: the name');
+  // A plugin is a scenario file's kind, not a session's: the page does not offer it.
+  assert.ok(meta.enums.controller_kind.includes('plugin'));
+  assert.ok(!choices.some((c) => c.value === 'plugin'));
 });
 
 test('the fault kinds are the table\'s, its force kind as the page\'s forms of a force', () => {

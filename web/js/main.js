@@ -247,7 +247,7 @@ function showVocabulary(meta) {
   if ([...speed.options].some((o) => o.value === sv)) speed.value = sv;
   scenarioPanel.setKinds(controllerKindChoices(meta));
   faultPanel.setKinds(faultKindChoices(meta));
-  app.comparePicker.setKinds(meta.enums.controller_kind);
+  app.comparePicker.setKinds(meta.enums.session_controller_kind);
   Object.assign($('step-count'), stepLimits(meta));
 }
 

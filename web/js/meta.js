@@ -16,10 +16,13 @@ export function speedChoices(range) {
   return out;
 }
 
-/** The controller kinds as the select shows them: each kind's name and its label. */
+/**
+ * The controller kinds as the select shows them: each kind a session runs (a server loads no
+ * plugin library) with its label.
+ */
 export function controllerKindChoices(meta) {
   const labels = meta.labels?.controller_kind || {};
-  return meta.enums.controller_kind.map((k) => ({ value: k, label: labels[k] || k }));
+  return meta.enums.session_controller_kind.map((k) => ({ value: k, label: labels[k] || k }));
 }
 
 /**
