@@ -139,6 +139,10 @@ std::uint64_t SimRunner::run_burst(std::uint64_t max_steps, double target, Clock
   return n;
 }
 
+WallClock::time_point SimRunner::open_burst_end(WallClock::time_point now) const {
+  return std::min(now + opt_.burst, yield_by_);
+}
+
 double SimRunner::realtime_factor(double sim_t, WallClock::time_point now) {
   // Over the last second of wall time.
   rtf_window_.emplace_back(now, sim_t);
@@ -247,7 +251,7 @@ std::optional<Error> SimRunner::start_step(std::uint64_t steps) {
 
 void SimRunner::continue_step() {
   Stepping& s = *stepping_;
-  s.taken += run_burst(s.steps - s.taken, kInf, clock_.now() + opt_.burst);
+  s.taken += run_burst(s.steps - s.taken, kInf, open_burst_end(clock_.now()));
   if (step_ended()) {
     drain_events();  // what the runs met on the way goes in the log before the step's own event
     RunnerEvent stepped = control_event(Control::Action::step, "stepped " + std::to_string(s.taken) + (s.taken == 1 ? " step" : " steps"));
@@ -298,7 +302,8 @@ std::optional<Error> SimRunner::load(LoadScenario l) {
   return std::nullopt;
 }
 
-SimScheduler::Next SimRunner::run_slice() {
+SimScheduler::Next SimRunner::run_slice(WallClock::time_point yield_by) {
+  yield_by_ = yield_by;
   if (stepping_) {
     {
       std::lock_guard lk(mu_);
@@ -370,7 +375,9 @@ void SimRunner::advance_paced(WallClock::time_point now) {
     }
     target = pacer_.target(now);
   }
-  const std::uint64_t steps = run_burst(std::numeric_limits<std::uint64_t>::max(), target, now + opt_.burst);
+  // A paced burst ends at its target; it is bounded by a burst only to catch up in turns.
+  const auto deadline = pacer_.max() ? open_burst_end(now) : now + opt_.burst;
+  const std::uint64_t steps = run_burst(std::numeric_limits<std::uint64_t>::max(), target, deadline);
   // Pacing error in wall milliseconds, after each burst that stepped: how far the run is from
   // where the clock now says it should be.
   if (!pacer_.max() && steps > 0) record_lag(std::abs(pacer_.target(clock_.now()) - stepper_.time()) / pacer_.factor() * 1e3);

@@ -167,7 +167,7 @@ class SimRunner : private SimScheduler::Task {
   };
   // One slice: apply what is queued, step to where the pacer says (at max speed: a burst),
   // publish at 50 Hz, and say when the next slice is due. apply_queued returns false on stop().
-  SimScheduler::Next run_slice() override;
+  SimScheduler::Next run_slice(WallClock::time_point yield_by) override;
   SimScheduler::Next next_slice(WallClock::time_point now) const;
   bool apply_queued();
   void advance_paced(WallClock::time_point now);
@@ -191,6 +191,9 @@ class SimRunner : private SimScheduler::Task {
   /// Steps until max_steps were taken, the run reaches `target` (s simulated) or ends, or the wall
   /// clock passes `deadline` (checked every 64 steps); returns the steps taken.
   std::uint64_t run_burst(std::uint64_t max_steps, double target, WallClock::time_point deadline);
+  /// Where a burst that could go on (max speed, a step command) ends: a burst after `now`, or
+  /// earlier when another session falls due (the slice's yield_by).
+  WallClock::time_point open_burst_end(WallClock::time_point now) const;
   void record_lag(double lag_ms);
   /// The stepper's events into the log.
   void drain_events();
@@ -217,6 +220,7 @@ class SimRunner : private SimScheduler::Task {
   bool running_ = false;
   std::deque<std::pair<WallClock::time_point, double>> rtf_window_;
   WallClock::time_point last_publish_{};
+  WallClock::time_point yield_by_ = WallClock::time_point::max();  // the slice's, from the scheduler
   std::uint64_t command_seq_ = 0;
   /// A step command in progress. It runs over as many slices as it needs, each a bounded burst as
   /// a max-speed slice is, so that it holds a worker no longer than one; it is still one command:

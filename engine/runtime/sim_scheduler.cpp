@@ -117,16 +117,19 @@ void SimScheduler::place(Task& task, const Next& next) {
   }
 }
 
-SimScheduler::Task* SimScheduler::pick(WallClock::time_point now, WallClock::time_point& deadline) {
+SimScheduler::Task* SimScheduler::pick(WallClock::time_point now, WallClock::time_point& deadline,
+                                       WallClock::time_point& yield_by) {
+  Task* t = nullptr;
   if (!due_.empty() && due_.front().at <= now) {
-    Task* t = due_.front().task;
+    t = due_.front().task;
     std::pop_heap(due_.begin(), due_.end());
     due_.pop_back();
-    return t;
-  }
-  if (!max_.empty()) {
-    Task* t = max_.front();
+  } else if (!max_.empty()) {
+    t = max_.front();
     max_.pop_front();
+  }
+  if (t) {
+    yield_by = due_.empty() ? WallClock::time_point::max() : due_.front().at;
     return t;
   }
   // Nothing due: sleep until the earliest task is, or a while (a wake() notifies anyway; a
@@ -139,8 +142,8 @@ SimScheduler::Task* SimScheduler::pick(WallClock::time_point now, WallClock::tim
 void SimScheduler::work() {
   std::unique_lock lk(mu_);
   while (!stop_) {
-    WallClock::time_point deadline{};
-    Task* task = pick(clock_.now(), deadline);
+    WallClock::time_point deadline{}, yield_by{};
+    Task* task = pick(clock_.now(), deadline, yield_by);
     if (!task) {
       ++sleeping_;
       clock_.wait_until(lk, work_, deadline);
@@ -149,7 +152,7 @@ void SimScheduler::work() {
     }
     task->state_ = Task::State::running;
     lk.unlock();
-    const Next next = task->run_slice();
+    const Next next = task->run_slice(yield_by);
     lk.lock();
     if (task->remove_requested_) {
       task->remove_requested_ = false;

@@ -46,7 +46,11 @@ class SimScheduler {
    public:
     virtual ~Task() = default;
     /// One slice; must return promptly (a bounded burst of work) and say when the next is due.
-    virtual Next run_slice() = 0;
+    /// `yield_by`: when the earliest other queued task falls due (time_point::max() when none).
+    /// Work that could go on (a max-speed burst) ends by then, so that a task falling due waits
+    /// for no whole burst, even when the clock moved between the choice of this slice and its
+    /// first reading of the clock.
+    virtual Next run_slice(WallClock::time_point yield_by) = 0;
 
    private:
     friend class SimScheduler;
@@ -86,8 +90,9 @@ class SimScheduler {
   };
 
   void work();
-  /// The next task to run, or null when none is (the lock held); `deadline` is then when to look again.
-  Task* pick(WallClock::time_point now, WallClock::time_point& deadline);
+  /// The next task to run and when the next queued one falls due (its `yield_by`), or null when
+  /// none is to run (the lock held); `deadline` is then when to look again.
+  Task* pick(WallClock::time_point now, WallClock::time_point& deadline, WallClock::time_point& yield_by);
   void push_due(Task& task, WallClock::time_point at);
   void unqueue(Task& task);
   /// Queues `task` as its slice said, waking a sleeping worker when it has something to take.

@@ -11,6 +11,7 @@
 #include <algorithm>
 #include <atomic>
 #include <chrono>
+#include <functional>
 #include <future>
 #include <memory>
 #include <mutex>
@@ -91,11 +92,71 @@ TEST(SimScheduler, PacedSessionsOnTwoWorkersEachReachTheirDueTime) {
   }
 }
 
+/// A task that records the yield_by of each of its slices and asks for the next one as told.
+struct RecordingTask : SimScheduler::Task {
+  std::function<SimScheduler::Next()> next;
+  std::mutex mu;
+  std::vector<WallClock::time_point> told;
+  SimScheduler::Next run_slice(WallClock::time_point yield_by) override {
+    {
+      std::lock_guard lk(mu);
+      told.push_back(yield_by);
+    }
+    std::this_thread::sleep_for(100us);
+    return next();
+  }
+  std::vector<WallClock::time_point> seen() {
+    std::lock_guard lk(mu);
+    return told;
+  }
+};
+
+// A max-speed slice is told when the next queued task falls due, and a lone one that nothing
+// is: its burst then ends by that time even if the clock moved between its choice and its start.
+TEST(SimScheduler, AMaxSpeedSliceIsToldWhenTheNextTaskFallsDue) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  const auto due = clock.now() + 10ms;
+  RecordingTask paced, fast;
+  paced.next = [&] { return SimScheduler::Next::at_time(due); };
+  fast.next = [] { return SimScheduler::Next::max_speed(); };
+  s.add(paced);
+  ASSERT_TRUE(wait_for([&] { return paced.seen().size() == 1; }));
+  s.add(fast);
+  ASSERT_TRUE(wait_for([&] { return fast.seen().size() >= 3; }));
+  for (const auto& t : fast.seen()) EXPECT_EQ(t, due) << "the paced task is queued at " << due.time_since_epoch().count();
+  s.remove(paced);
+  const std::size_t before = fast.seen().size();
+  ASSERT_TRUE(wait_for([&] { return fast.seen().size() >= before + 3; }));
+  EXPECT_EQ(fast.seen().back(), WallClock::time_point::max()) << "nothing else is queued";
+  s.remove(fast);
+}
+
+/// Stops a runner while the clock moves, also when a test fails half-way: a burst in progress
+/// ends only once the clock passes its end.
+struct StopWhileTicking {
+  SimRunner& runner;
+  testing::ManualClock& clock;
+  ~StopWhileTicking() {
+    std::atomic<bool> stopped{false};
+    std::thread ticker([&] {
+      while (!stopped) {
+        clock.advance(1ms);
+        std::this_thread::sleep_for(1ms);
+      }
+    });
+    runner.stop();
+    stopped = true;
+    ticker.join();
+  }
+};
+
 // Two sessions at max speed and one at 1x on a single worker. A max-speed slice lasts until the
-// clock passes its burst, so on this clock, which moves only between ticks, each one holds the
-// worker until the next tick: if the second took its turn before the paced session did, the
-// paced one would miss every tick. It reaches each tick's time before the clock moves again, and
-// both max-speed sessions still advance.
+// clock passes its burst or the paced session falls due, so on this clock, which moves only
+// between ticks, each one holds the worker until the next tick: if the second took its turn
+// before the paced session did, or a slice chosen just before a tick began after it (and so
+// measured its burst from the new time), the paced one would miss a tick. It reaches each tick's
+// time before the clock moves again, and both max-speed sessions still advance.
 TEST(SimScheduler, MaxSpeedSessionsGetOnlyWhatThePacedOnesLeave) {
   testing::ManualClock clock;
   SimScheduler s(1, clock);
@@ -103,6 +164,8 @@ TEST(SimScheduler, MaxSpeedSessionsGetOnlyWhatThePacedOnesLeave) {
   long_run.duration = 1e6;
   auto fast1 = runner_on(s, long_run), fast2 = runner_on(s, long_run);
   auto paced = runner_on(s);
+  // A max-speed slice in progress when a check fails would hold teardown until the clock moves.
+  StopWhileTicking stop1{*fast1, clock}, stop2{*fast2, clock};
   call(*paced, Control{Control::Action::start});  // at 1x from t = 0, now
   const auto t0 = clock.now();
   const auto due = [&] { return std::chrono::duration<double>(clock.now() - t0).count(); };
@@ -138,25 +201,6 @@ TEST(SimScheduler, MaxSpeedSessionsGetOnlyWhatThePacedOnesLeave) {
     return !fast1->latest()->running && !fast2->latest()->running;
   }));
 }
-
-/// Stops a runner while the clock moves, also when a test fails half-way: a burst in progress
-/// ends only once the clock passes its end.
-struct StopWhileTicking {
-  SimRunner& runner;
-  testing::ManualClock& clock;
-  ~StopWhileTicking() {
-    std::atomic<bool> stopped{false};
-    std::thread ticker([&] {
-      while (!stopped) {
-        clock.advance(1ms);
-        std::this_thread::sleep_for(1ms);
-      }
-    });
-    runner.stop();
-    stopped = true;
-    ticker.join();
-  }
-};
 
 /// Forty ticks of 20 ms: at each, the paced session reaches the clock's time, and every ten the
 /// stepping one has published progress.
