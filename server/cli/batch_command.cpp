@@ -94,6 +94,7 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
     if (o.scenario.empty()) throw Refusal("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
     s.scenario = study::base_scenario_json(o.scenario, &s.compare);
     s.scenario_source = o.scenario;
+    s.samples_origin = "--samples";  // the flag is where a campaign of the command line takes it
   }
   // Every mistake at once: the --vary arguments that do not parse, and what the campaign's own
   // check finds in the others.
@@ -105,7 +106,10 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
       errors.insert(errors.end(), e.errors().begin(), e.errors().end());
     }
   }
-  if (o.samples) s.samples = *o.samples;
+  if (o.samples) {
+    s.samples = *o.samples;
+    s.samples_origin = "--samples";
+  }
   if (o.seed) s.seed = *o.seed;
   if (o.dt) s.dt = o.dt;
   if (o.duration) s.duration = o.duration;

@@ -200,17 +200,22 @@ void Campaign::lay_out_design(bool undrawn, std::vector<Error>& errors) {
   if (undrawn) {
     per_point_ = std::max<std::uint64_t>(1, spec_.samples);
   } else if (spec_.samples == 0) {
-    if (random) errors.push_back({ErrorKind::invalid, "--samples", "is required: how many random draws (per grid point)"});
+    if (random) errors.push_back({ErrorKind::invalid, spec_.samples_origin, "is required: how many random draws (per grid point)"});
     per_point_ = 1;
   } else {
     per_point_ = spec_.samples;
-    if (!random && spec_.samples > 1)
-      errors.push_back({ErrorKind::invalid, "--samples",
+    // Leaving samples out is then the whole fix: the limit below is not a second mistake.
+    if (!random && spec_.samples > 1) {
+      errors.push_back({ErrorKind::invalid, spec_.samples_origin,
                         std::to_string(spec_.samples) + " samples with nothing drawn at random would repeat identical runs"
-                        " (grids alone make their full factorial: leave --samples out)"});
+                        " (grids alone make their full factorial: leave " + spec_.samples_origin + " out)"});
+      per_point_ = 1;
+    }
   }
   if (per_point_ > kMaxSamples / grid_points_)
-    errors.push_back({ErrorKind::invalid, "--samples", "the campaign would have more than 1e9 samples"});
+    errors.push_back({ErrorKind::invalid, spec_.samples_origin,
+                      std::to_string(per_point_) + (grid_points_ > 1 ? " per grid point times " + std::to_string(grid_points_) + " grid points" : "") +
+                          " would make more than 1e9 samples, the most a campaign runs"});
   total_ = grid_points_ * per_point_;
 }
 

@@ -35,6 +35,7 @@ struct CampaignSpec {
   /// Empty: the scenario's controller alone.
   nlohmann::json compare = nlohmann::json::array();
   std::uint64_t samples = 0;         // random draws per grid point; 0 = not given
+  std::string samples_origin = "samples";  // where it was given, for messages: "samples" or "--samples"
   std::uint64_t seed = 1;
   std::vector<VarySpec> vary;
   int worst = 10;                    // worst samples kept as scenario files, per controller

@@ -71,7 +71,7 @@ TEST(CampaignDesign, GridsAloneNeedNoSampleCount) {
   EXPECT_EQ(c.total(), 48u);
   EXPECT_EQ(c.draws(47)[1], json(16));
   s.samples = 2;
-  EXPECT_TRUE(has(refusals(s), "--samples", "would repeat identical runs"));
+  EXPECT_TRUE(has(refusals(s), "samples", "would repeat identical runs"));
 }
 
 TEST(CampaignDesign, SampleIsAFunctionOfSeedAndIndexOnly) {
@@ -153,7 +153,8 @@ TEST(CampaignDesign, ACountWrittenWithAnExponentIsAWholeNumberAndMeetsTheCampaig
   EXPECT_EQ(spec(json::parse("1e3")).samples, 1000u);
   const std::vector<Error> e = refusals(spec(json::parse("1e12")));
   ASSERT_EQ(e.size(), 1u);
-  EXPECT_TRUE(has(e, "--samples", "more than 1e9 samples")) << e[0].path << ": " << e[0].message;
+  EXPECT_TRUE(has(e, "samples", "1000000000000 would make more than 1e9 samples, the most a campaign runs"))
+      << "named as the file names it: " << e[0].path << ": " << e[0].message;
   for (const char* bad : {"1.5", "-1", "1e30", "\"ten\""}) {
     try {
       spec(json::parse(bad));
@@ -166,7 +167,21 @@ TEST(CampaignDesign, ACountWrittenWithAnExponentIsAWholeNumberAndMeetsTheCampaig
 }
 
 TEST(CampaignDesign, SamplesAreRequiredWithRandomDraws) {
-  EXPECT_TRUE(has(refusals(small_spec(0)), "--samples", "is required"));
+  EXPECT_TRUE(has(refusals(small_spec(0)), "samples", "is required"));
+  CampaignSpec s = small_spec(0);
+  s.samples_origin = "--samples";  // as hstsim batch's flag sets it
+  EXPECT_TRUE(has(refusals(s), "--samples", "is required"));
+}
+
+TEST(CampaignDesign, TooManySamplesWithNothingDrawnIsOneMistake) {
+  // Leaving samples out fixes it; the campaign's limit is not a second mistake then.
+  const json j = json::parse(R"js({"scenario": "paper-case2", "samples": 1e12,
+                                   "vary": [{"path": "faults[0].from", "dist": "grid(20,110,4)"}]})js");
+  const std::vector<Error> e = refusals(campaign_spec_from_json(j, ""));
+  ASSERT_EQ(e.size(), 1u) << e.back().message;
+  EXPECT_EQ(e[0].path, "samples");
+  EXPECT_EQ(e[0].message, "1000000000000 samples with nothing drawn at random would repeat identical runs"
+                          " (grids alone make their full factorial: leave samples out)");
 }
 
 TEST(CampaignDesign, ABadOverrideIsNamedByItsFlag) {
