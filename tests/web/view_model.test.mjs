@@ -46,6 +46,18 @@ test('the live window and the whole run', () => {
   assert.deepEqual(vm.wholeRun(-2, 0.5), [-2, 0.5]);
 });
 
+test('a view change makes a new view and leaves the old one as it was', () => {
+  const live = Object.freeze({ mode: 'live', t0: 0, t1: 0, span: 120 });
+  const zoomed = vm.rangeView(live, 10, 20);
+  assert.deepEqual(zoomed, { mode: 'range', t0: 10, t1: 20, span: 120 });
+  assert.equal(vm.rangeView(live, 20, 20), live, 'an empty range changes nothing');
+  assert.equal(vm.rangeView(live, 20, 10), live);
+  assert.deepEqual(vm.liveView(zoomed), { mode: 'live', t0: 10, t1: 20, span: 120 });
+  assert.deepEqual(vm.spanView(live, 30), { mode: 'live', t0: 0, t1: 0, span: 30 });
+  assert.equal(vm.spanView(live, NaN), live, 'a span that is not a number changes nothing');
+  assert.equal(vm.spanView(live, 0), live);
+});
+
 test('the view label says zoomed, live or paused', () => {
   assert.equal(vm.viewLabel({ mode: 'range', t0: 12.5, t1: 62.5, span: 120 }, true, num), 'zoomed: 12.5–62.5 s');
   assert.equal(vm.viewLabel({ mode: 'live', t0: 0, t1: 0, span: 120 }, true, num), 'live: last 120 s');

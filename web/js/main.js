@@ -15,7 +15,9 @@ import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
-import { eventRefreshes, faultMarks, Glide, modeIntervals, RedrawGate, viewLabel, zoomedRange } from './view_model.js';
+import {
+  eventRefreshes, faultMarks, Glide, liveView, modeIntervals, rangeView, RedrawGate, spanView, viewLabel, zoomedRange,
+} from './view_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
 import { testHook } from './test_hook.js';
@@ -70,18 +72,12 @@ const board = new PlotBoard($('plots'), {
 // The line under the train, under the distance plot (line scenarios only).
 const lineStrip = new LineStrip($('plot-x'));
 
-function setRange(t0, t1) {
-  if (!(t1 > t0)) return;
-  app.view.mode = 'range';
-  app.view.t0 = t0;
-  app.view.t1 = t1;
+function setView(view) {
+  app.view = view;
   updateViewLabel();
 }
-
-function resetZoom() {
-  app.view.mode = 'live';
-  updateViewLabel();
-}
+const setRange = (t0, t1) => setView(rangeView(app.view, t0, t1));
+const resetZoom = () => setView(liveView(app.view));
 
 // The live window's right edge, gliding to the newest time (view_model.js).
 const glide = new Glide();
@@ -138,10 +134,7 @@ function updateViewLabel() {
   $('view-label').textContent = viewLabel(app.view, app.state.running, num);
 }
 
-$('window').addEventListener('change', (e) => {
-  app.view.span = Number(e.target.value);
-  updateViewLabel();
-});
+$('window').addEventListener('change', (e) => setView(spanView(app.view, Number(e.target.value))));
 $('btn-zoom-reset').addEventListener('click', resetZoom);
 
 // ------------------------------------------------------------------------------------------------

@@ -53,6 +53,24 @@ export function wholeRun(firstT, lastT) {
   return [t0, Math.max(t1, t0 + 1)];
 }
 
+// The view: { mode: 'live' | 'range', t0, t1 (s, the frozen range), span (s, the live window) }.
+// Each change makes a new one, so that what a frame read is never changed under it.
+
+/** The range t0..t1 frozen (a drag, the wheel, a pan); the same view when the range is empty. */
+export function rangeView(view, t0, t1) {
+  return t1 > t0 ? { ...view, mode: 'range', t0, t1 } : view;
+}
+
+/** Back to the live window ("Reset zoom"). */
+export function liveView(view) {
+  return { ...view, mode: 'live' };
+}
+
+/** The live window `span` seconds wide; the same view for a span that is not a positive number. */
+export function spanView(view, span) {
+  return Number.isFinite(span) && span > 0 ? { ...view, span } : view;
+}
+
 /** What the label beside the zoom button says of the view. */
 export function viewLabel(view, running, num) {
   if (view.mode === 'range') return `zoomed: ${num(view.t0, 5)}–${num(view.t1, 5)} s`;
