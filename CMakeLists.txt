@@ -5,6 +5,9 @@ project(hstsim VERSION 0.3.0 LANGUAGES CXX)
 option(HSTSIM_BUILD_TESTS "Build the GoogleTest suite" ON)
 option(HSTSIM_BUILD_BENCHMARKS "Build the Google Benchmark targets" ON)
 option(HSTSIM_BUILD_FUZZERS "Build the libFuzzer targets (clang; the fuzz preset)" OFF)
+# The Python module (server/python/): Debian's /usr/bin/python3 cannot load a sanitizer-
+# instrumented extension, so the asan, tsan and fuzz presets switch it off.
+option(HSTSIM_BUILD_PYTHON "Build the hstsim Python module (pybind11, numpy)" ON)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -38,6 +41,16 @@ find_package(Boost 1.81 REQUIRED CONFIG)  # Beast and Asio, header-only; libboos
 find_package(prometheus-cpp CONFIG REQUIRED)
 find_package(PkgConfig REQUIRED)
 pkg_check_modules(MATIO REQUIRED IMPORTED_TARGET matio)  # MATLAB files; libmatio-dev
+
+if(HSTSIM_BUILD_PYTHON)
+  # Debian's interpreter, which sees python3-dev, python3-numpy and pybind11-dev (a python3 earlier
+  # on PATH, such as a pyenv build, does not).
+  if(NOT DEFINED Python_EXECUTABLE AND EXISTS /usr/bin/python3)
+    set(Python_EXECUTABLE /usr/bin/python3)
+  endif()
+  find_package(Python 3 REQUIRED COMPONENTS Interpreter Development.Module NumPy)
+  find_package(pybind11 CONFIG REQUIRED)
+endif()
 
 add_subdirectory(engine)
 add_subdirectory(server)
