@@ -23,3 +23,6 @@ if(HSTSIM_BUILD_BENCHMARKS)
   add_subdirectory(bench)
 endif()
 add_subdirectory(web)
+if(HSTSIM_BUILD_PYTHON)
+  add_subdirectory(python)  # the Python module, with pytest
+endif()
