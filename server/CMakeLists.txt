@@ -149,13 +149,15 @@ endforeach()
 add_library(hstsim_from_modules OBJECT module/render_from_module.cpp module/mat_from_module.cpp)
 target_link_libraries(hstsim_from_modules PUBLIC hstsim_module_loader PRIVATE hstsim_engine hstsim_warnings)
 
-# The one binary: hstsim run | serve | snapshot | batch | batch-merge.
+# The one binary: hstsim run | serve | snapshot | batch | batch-merge | tune.
 add_executable(hstsim
   cli/batch_command.cpp
   cli/main.cpp
   cli/run_command.cpp
   cli/serve_command.cpp
   cli/snapshot_command.cpp
+  cli/study_command.cpp
+  cli/tune_command.cpp
 )
 target_link_libraries(hstsim PRIVATE hstsim_http hstsim_snapshot hstsim_plugin CLI11::CLI11 hstsim_version hstsim_warnings)
 target_compile_definitions(hstsim PRIVATE HSTSIM_WEB_ROOT="${PROJECT_BINARY_DIR}/web" HSTSIM_LINES_DIR="${PROJECT_SOURCE_DIR}/assets/lines")

@@ -2,17 +2,13 @@
 // server/study; this file turns the command line into a spec, wires SIGINT/SIGTERM to a clean
 // stop, draws the progress bar and says how it ended.
 
-#include <sched.h>
-
-#include <atomic>
-#include <csignal>
 #include <cstdio>
 #include <memory>
-#include <thread>
 
 #include "engine/plugin/plugin_library.hpp"
 #include "server/cli/cli_options.hpp"
 #include "server/cli/progress_bar.hpp"
+#include "server/cli/study_command.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/render/renderer.hpp"
 #include "server/study/campaign.hpp"
@@ -21,40 +17,6 @@
 namespace hstsim::cli {
 
 namespace {
-
-std::atomic<bool> g_stop{false};
-
-extern "C" void on_stop_signal(int) { g_stop.store(true); }
-
-/// SIGINT and SIGTERM (Ctrl-C; a cluster's time limit) stop the campaign cleanly; a second one
-/// kills the process as usual (SA_RESETHAND).
-void catch_stop_signals() {
-  struct sigaction sa {};
-  sa.sa_handler = on_stop_signal;
-  sigemptyset(&sa.sa_mask);
-  sa.sa_flags = SA_RESETHAND;
-  sigaction(SIGINT, &sa, nullptr);
-  sigaction(SIGTERM, &sa, nullptr);
-}
-
-/// The cores this process may run on (a Slurm or container cpuset counts, the machine's size not).
-int usable_cores() {
-  cpu_set_t set;
-  if (sched_getaffinity(0, sizeof set, &set) == 0) return std::max(1, CPU_COUNT(&set));
-  return std::max(1u, std::thread::hardware_concurrency());
-}
-
-void print_errors(const char* cmd, const Refusal& e) {
-  for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim %s: %s\n", cmd, to_string(err).c_str());
-}
-
-std::string duration_text(double s) {
-  char buf[32];
-  const long t = static_cast<long>(s + 0.5);
-  if (t >= 3600) std::snprintf(buf, sizeof buf, "%ld:%02ld:%02ld", t / 3600, t / 60 % 60, t % 60);
-  else std::snprintf(buf, sizeof buf, "%ld:%02ld", t / 60, t % 60);
-  return buf;
-}
 
 std::string progress_text(const study::Progress& p) {
   char buf[160];
@@ -131,20 +93,6 @@ study::CampaignSpec spec_of(const BatchOptions& o) {
   return s;
 }
 
-/// Runs `f`, turning a refusal into its lines and exit status 2, any other failure into 1.
-template <class F>
-int guarded(const char* cmd, F&& f) {
-  try {
-    return f();
-  } catch (const Refusal& e) {
-    print_errors(cmd, e);
-    return 2;
-  } catch (const std::exception& e) {
-    std::fprintf(stderr, "hstsim %s: %s\n", cmd, e.what());
-    return 1;
-  }
-}
-
 int report(const char* cmd, const std::string& dir, const study::BatchResult& r, bool shard, ProgressBar& bar) {
   bar.done(r.progress.total ? static_cast<double>(r.progress.done) / r.progress.total : 1.0, progress_text(r.progress));
   for (const std::string& w : r.warnings) std::fprintf(stderr, "hstsim %s: %s\n", cmd, w.c_str());
@@ -172,7 +120,7 @@ int report(const char* cmd, const std::string& dir, const study::BatchResult& r,
 int batch_command(const BatchOptions& o) {
   study::BatchOptions run;
   run.jobs = o.jobs > 0 ? o.jobs : usable_cores();
-  run.stop = &g_stop;
+  run.stop = stop_flag();
   ProgressBar bar(o.progress);
   run.on_progress = [&bar](const study::Progress& p) {
     if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));

@@ -1,5 +1,5 @@
 #pragma once
-// Parsed command lines of `hstsim run | serve | snapshot | batch | batch-merge` (server/INTERFACES.md).
+// Parsed command lines of `hstsim run | serve | snapshot | batch | batch-merge | tune` (server/INTERFACES.md).
 
 #include <cstdint>
 #include <optional>
@@ -74,6 +74,26 @@ struct BatchOptions {
   bool progress = true;
 };
 
+struct TuneOptions {
+  std::string campaign;                 // campaign file (or --spec)
+  std::string spec;                     // tune file
+  std::string resume;                   // a tune directory to go on with
+  std::string out;
+  std::vector<std::string> params;      // PATH=lin(lo,hi) | PATH=log(lo,hi)
+  std::optional<std::string> objective;
+  std::optional<std::string> over;      // max | p95 | mean
+  std::vector<std::string> constraints; // METRIC<=VALUE
+  std::optional<std::string> optimizer;
+  std::optional<std::uint64_t> budget;
+  std::optional<std::uint64_t> seed;
+  std::optional<std::uint64_t> validate_seed;
+  std::optional<std::uint64_t> validate_samples;
+  std::optional<std::uint64_t> samples; // overrides the campaign's
+  std::optional<double> duration;       // s, overrides the campaign's
+  int jobs = 0;                         // 0 = every core this process may use
+  bool progress = true;
+};
+
 struct BatchMergeOptions {
   std::vector<std::string> shard_dirs;
   std::string out;
@@ -83,6 +103,7 @@ struct BatchMergeOptions {
 int run_command(const RunOptions& opts);
 int batch_command(const BatchOptions& opts);
 int batch_merge_command(const BatchMergeOptions& opts);
+int tune_command(const TuneOptions& opts);
 int serve_command(const ServeOptions& opts);
 int snapshot_command(const SnapshotOptions& opts);
 

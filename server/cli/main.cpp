@@ -1,4 +1,4 @@
-// hstsim: one binary: run, serve, snapshot, batch, batch-merge (server/INTERFACES.md). This file
+// hstsim: one binary: run, serve, snapshot, batch, batch-merge, tune (server/INTERFACES.md). This file
 // only parses the command line.
 
 #include <CLI/CLI.hpp>
@@ -179,6 +179,30 @@ CLI::App* add_batch_merge(CLI::App& app, BatchMergeOptions& merge) {
   return merge_cmd;
 }
 
+/// hstsim tune: a campaign's samples under candidate gains, an NLopt optimizer choosing them.
+CLI::App* add_tune(CLI::App& app, TuneOptions& tune) {
+  CLI::App* cmd = app.add_subcommand(
+      "tune", "tune number fields (gains) over a campaign's samples with an NLopt optimizer; tune.csv, tune.json, tuned.scenario.json");
+  cmd->add_option("--campaign", tune.campaign, "campaign file: the samples every candidate runs");
+  cmd->add_option("--spec", tune.spec, "tune file (JSON) instead of --campaign and --param");
+  cmd->add_option("--param", tune.params, "PATH=lin(lo,hi) or PATH=log(lo,hi), e.g. 'controller.r1=log(0.1,10)' (repeatable)");
+  cmd->add_option("--objective", tune.objective, "the metric to minimise (default max_abs_e_after_100s)");
+  cmd->add_option("--over", tune.over, "how the samples' values make the objective: max (default), p95 or mean");
+  cmd->add_option("--constraint", tune.constraints, "METRIC<=VALUE on the worst sample, e.g. 'max_abs_F<=1.2e6' (cobyla, isres; repeatable)");
+  cmd->add_option("--optimizer", tune.optimizer, "NLopt's bobyqa (default), cobyla, sbplx, crs2 or isres");
+  cmd->add_option("--budget", tune.budget, "evaluations (each a whole campaign)");
+  cmd->add_option("--seed", tune.seed, "seed of crs2's and isres's draws (default 1)");
+  cmd->add_option("--validate-seed", tune.validate_seed, "seed of the validation campaign (default: the campaign's + 1)");
+  cmd->add_option("--validate-samples", tune.validate_samples, "samples of the validation campaign (default: the campaign's)");
+  cmd->add_option("--samples", tune.samples, "samples of the tuning campaign, overrides the campaign file");
+  cmd->add_option("--duration", tune.duration, "simulated time [s], overrides the campaign file");
+  cmd->add_option("--jobs", tune.jobs, "worker threads per evaluation (default: every core this process may use)")->check(CLI::Range(1, 1024));
+  cmd->add_option("--out", tune.out, "output directory (must not hold a tune)");
+  cmd->add_option("--resume", tune.resume, "go on with the interrupted tune in this directory");
+  cmd->add_flag_callback("--quiet", [&tune] { tune.progress = false; }, "no progress bar");
+  return cmd;
+}
+
 bool is_command(CLI::App& app, const std::string& word) {
   for (const CLI::App* sub : app.get_subcommands({}))
     if (sub->get_name() == word) return true;
@@ -203,11 +227,13 @@ int main(int argc, char** argv) {
   SnapshotOptions snap;
   BatchOptions batch;
   BatchMergeOptions merge;
+  TuneOptions tune;
   CLI::App* run_cmd = add_run(app, run);
   CLI::App* serve_cmd = add_serve(app, serve);
   CLI::App* snap_cmd = add_snapshot(app, snap);
   CLI::App* batch_cmd = add_batch(app, batch);
   CLI::App* merge_cmd = add_batch_merge(app, merge);
+  CLI::App* tune_cmd = add_tune(app, tune);
 
   if (argc > 1 && argv[1][0] != '-' && !is_command(app, argv[1])) {
     std::fprintf(stderr, "hstsim: unknown command \"%s\" (%s; see hstsim --help)\n", argv[1], command_names(app).c_str());
@@ -230,5 +256,6 @@ int main(int argc, char** argv) {
   if (*snap_cmd) return snapshot_command(snap);
   if (*batch_cmd) return batch_command(batch);
   if (*merge_cmd) return batch_merge_command(merge);
+  if (*tune_cmd) return tune_command(tune);
   return 2;
 }

@@ -1,3 +1,5 @@
+# hstsim tune's optimizers: NLopt (Debian libnlopt-cxx-dev, its C++ API nlopt.hpp).
+find_package(NLopt CONFIG REQUIRED)
 # Counter-based random numbers: Random123's Philox (Debian librandom123-dev, header-only).
 find_path(HSTSIM_RANDOM123_DIR Random123/philox.h REQUIRED DOC "Random123 headers (Debian package librandom123-dev)")
 
@@ -16,6 +18,11 @@ add_library(hstsim_study STATIC
   sample_runner.cpp
   sample_scheduler.cpp
   scenario_path.cpp
+  tune_directory.cpp
+  tune_evaluation.cpp
+  tune_optimizer.cpp
+  tune_plan.cpp
+  tune_spec.cpp
 )
 target_include_directories(hstsim_study PRIVATE ${HSTSIM_RANDOM123_DIR})
-target_link_libraries(hstsim_study PUBLIC hstsim_codec hstsim_render Threads::Threads PRIVATE hstsim_version hstsim_warnings)
+target_link_libraries(hstsim_study PUBLIC hstsim_codec hstsim_render Threads::Threads PRIVATE NLopt::nlopt hstsim_version hstsim_warnings)
