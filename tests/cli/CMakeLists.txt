@@ -1,8 +1,9 @@
-# The binary as a user calls it: `hstsim run`, `hstsim snapshot`, `hstsim batch` and
+# The binary as a user calls it: `hstsim run`, `hstsim snapshot`, `hstsim batch`, `tune` and
 # `batch-merge` (exit status, one-line errors, the files written, signals, a terminal). What they
 # run is tested directly in tests/runtime, tests/codec, tests/snapshot and tests/study; these
 # check the wiring.
-add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp run_command_test.cpp snapshot_command_test.cpp)
+add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp run_command_test.cpp snapshot_command_test.cpp
+                         tune_command_test.cpp)
 target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
