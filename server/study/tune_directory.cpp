@@ -123,6 +123,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   };
   const OptimizeOutcome out = optimize(req);
   table.close();
+  const double tuning_wall_s = elapsed();
   result.ended = out.ended;
   if (out.interrupted) return result;
 
@@ -165,6 +166,9 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   }
   record["validation"] = {{"seed", plan.validation().seed}, {"samples", plan.validation().samples}};
   record["report"] = report;
+  // Wall times only here (never in tune.csv, which must not depend on the machine): the
+  // optimizer's evaluations alone, and everything this call did.
+  record["tuning_wall_s"] = tuning_wall_s;
   record["wall_s"] = elapsed();
   write_text(in_dir(dir, kSpecFile), record.dump(2) + "\n");
   result.complete = true;
