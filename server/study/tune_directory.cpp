@@ -37,8 +37,12 @@ void write_text(const std::string& path, const std::string& text) {
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
-json stats_json(const Evaluation& e) {
+json stats_json(const TunePlan& plan, const Evaluation& e) {
+  json bounded = json::object();
+  for (std::size_t k = 0; k < plan.constraints().size() && k < e.constraints.size(); ++k)
+    bounded[plan.constraints()[k].metric] = number_or_null(e.constraints[k]);
   return {{"objective", number_or_null(e.objective)},
+          {"constraints", bounded},
           {"worst", number_or_null(e.stats.worst)},
           {"p95", number_or_null(e.stats.p95)},
           {"p50", number_or_null(e.stats.p50)},
@@ -145,8 +149,8 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   auto side = [&](const std::vector<double>& x, bool tuned) {
     json s = json::object();
     s["values"] = values_json(plan, x);
-    s["tuning"] = stats_json(tuning_of(x));
-    s["validation"] = stats_json(evaluate_on_campaign(plan, plan.validation(), x, eo));
+    s["tuning"] = stats_json(plan, tuning_of(x));
+    s["validation"] = stats_json(plan, evaluate_on_campaign(plan, plan.validation(), x, eo));
     NominalRun nominal = run_nominal(plan, x, tuned);
     s["nominal"] = nominal.metrics;
     if (tuned) write_text(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
