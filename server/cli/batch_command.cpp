@@ -28,23 +28,6 @@ std::string progress_text(const study::Progress& p) {
   return buf;
 }
 
-/// One renderer, made when the first plot is due; null (and said why) when none works here.
-std::function<render::Renderer*()> lazy_renderer(const char* cmd) {
-  auto holder = std::make_shared<std::unique_ptr<render::Renderer>>();
-  auto tried = std::make_shared<bool>(false);
-  return [holder, tried, cmd]() -> render::Renderer* {
-    if (!*tried) {
-      *tried = true;
-      try {
-        *holder = render::make_renderer();
-      } catch (const std::exception& e) {
-        std::fprintf(stderr, "hstsim %s: %s\n", cmd, e.what());
-      }
-    }
-    return holder->get();
-  };
-}
-
 /// The spec of the command line: --scenario and --vary, or --spec with the options overriding it.
 study::CampaignSpec spec_of(const BatchOptions& o) {
   study::CampaignSpec s;

@@ -4,6 +4,7 @@
 
 #include <algorithm>
 #include <csignal>
+#include <memory>
 #include <thread>
 
 namespace hstsim::cli {
@@ -43,6 +44,22 @@ std::string duration_text(double s) {
 
 void print_errors(const char* cmd, const Refusal& e) {
   for (const Error& err : e.errors()) std::fprintf(stderr, "hstsim %s: %s\n", cmd, to_string(err).c_str());
+}
+
+std::function<render::Renderer*()> lazy_renderer(const char* cmd) {
+  auto holder = std::make_shared<std::unique_ptr<render::Renderer>>();
+  auto tried = std::make_shared<bool>(false);
+  return [holder, tried, cmd]() -> render::Renderer* {
+    if (!*tried) {
+      *tried = true;
+      try {
+        *holder = render::make_renderer();
+      } catch (const std::exception& e) {
+        std::fprintf(stderr, "hstsim %s: %s\n", cmd, e.what());
+      }
+    }
+    return holder->get();
+  };
 }
 
 }  // namespace hstsim::cli

@@ -1,12 +1,15 @@
 #pragma once
 // What the long study commands (`hstsim batch`, `hstsim tune`) share: the clean stop on
-// SIGINT/SIGTERM, the cores to use, the time format of the ETA, and the exit status of a refusal.
+// SIGINT/SIGTERM, the cores to use, the time format of the ETA, the exit status of a refusal,
+// and the renderer of the plots.
 
 #include <atomic>
 #include <cstdio>
+#include <functional>
 #include <string>
 
 #include "engine/core/error.hpp"
+#include "server/render/renderer.hpp"
 
 namespace hstsim::cli {
 
@@ -24,6 +27,9 @@ int usable_cores();
 std::string duration_text(double s);
 
 void print_errors(const char* cmd, const Refusal& e);
+
+/// One renderer, made when the first plot is due; null (and said why) when none works here.
+std::function<render::Renderer*()> lazy_renderer(const char* cmd);
 
 /// Runs `f`, turning a refusal into its lines and exit status 2, any other failure into 1.
 template <class F>

@@ -59,6 +59,7 @@ int tune_command(const TuneOptions& o) {
   run.jobs = o.jobs > 0 ? o.jobs : usable_cores();
   run.stop = stop_flag();
   run.plugins = load_plugin_library;
+  run.renderer = lazy_renderer("tune");
   ProgressBar bar(o.progress);
   run.on_progress = [&bar](const study::TuneProgress& p) {
     if (bar.due()) bar.update(p.budget ? static_cast<double>(p.evaluations) / p.budget : 1.0, tune_progress_text(p));
@@ -80,6 +81,7 @@ int tune_command(const TuneOptions& o) {
       r = study::start_tune(spec, o.out, run);
     }
     bar.done(r.progress.budget ? static_cast<double>(r.progress.evaluations) / r.progress.budget : 1.0, tune_progress_text(r.progress));
+    for (const std::string& w : r.warnings) std::fprintf(stderr, "hstsim tune: %s\n", w.c_str());
     if (!r.complete) {
       std::fprintf(stderr, "hstsim tune: stopped after %zu evaluations, kept in %s/tune.csv; go on with: hstsim tune --resume %s\n",
                    r.progress.evaluations, dir.c_str(), dir.c_str());
@@ -92,7 +94,7 @@ int tune_command(const TuneOptions& o) {
     }
     std::fprintf(stderr, "hstsim tune: %zu evaluations (%s), best %s; %s/tune.json, %s/tuned.scenario.json\n", r.progress.evaluations,
                  r.ended.c_str(), study::format_number(r.progress.best).c_str(), dir.c_str(), dir.c_str());
-    return 0;
+    return r.warnings.empty() ? 0 : 1;
   });
 }
 

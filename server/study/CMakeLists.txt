@@ -22,6 +22,7 @@ add_library(hstsim_study STATIC
   tune_evaluation.cpp
   tune_optimizer.cpp
   tune_plan.cpp
+  tune_plots.cpp
   tune_spec.cpp
 )
 target_include_directories(hstsim_study PRIVATE ${HSTSIM_RANDOM123_DIR})

@@ -70,19 +70,20 @@ std::string legend(const ControllerRows& c) {
 
 }  // namespace
 
-Figure ecdf_figure(const Campaign& campaign, const std::vector<ControllerRows>& table) {
-  const MetricAxis axis = metric_axis(campaign.spec().rank_by);
+Figure ecdf_figure_of(const std::string& title, const std::string& metric, const std::string& what,
+                     const std::vector<EcdfCurve>& curves) {
+  const MetricAxis axis = metric_axis(metric);
   Figure f;
-  f.title = headline(campaign);
+  f.title = title;
   f.x_label = axis.title;
   Panel p;
-  p.title = "empirical distribution of " + axis.title.substr(0, axis.title.find(" [")) + " (finished runs)";
+  p.title = "empirical distribution of " + axis.title.substr(0, axis.title.find(" [")) + " (" + what + ")";
   p.y_label = "fraction of runs ≤ x";
   p.y_min = 0.0;
   p.y_max = 1.0;
   std::vector<std::vector<double>> sorted;
-  for (const ControllerRows& c : table) {
-    std::vector<double> v = c.rank;
+  for (const EcdfCurve& c : curves) {
+    std::vector<double> v = c.values;
     for (double& x : v) x *= axis.scale;
     std::sort(v.begin(), v.end());
     sorted.push_back(std::move(v));
@@ -94,10 +95,10 @@ Figure ecdf_figure(const Campaign& campaign, const std::vector<ControllerRows>& 
   bool non_negative = true;
   for (const auto& v : sorted) non_negative = non_negative && (v.empty() || v.front() >= 0);
   if (non_negative && f.t0 < 0.5 * f.t1) f.t0 = 0.0;
-  for (std::size_t k = 0; k < table.size(); ++k) {
+  for (std::size_t k = 0; k < curves.size(); ++k) {
     const std::vector<double>& v = sorted[k];
     Series s;
-    s.label = legend(table[k]);
+    s.label = curves[k].label;
     s.color = static_cast<int>(k);
     const double n = static_cast<double>(v.size());
     if (!v.empty()) {
@@ -118,6 +119,12 @@ Figure ecdf_figure(const Campaign& campaign, const std::vector<ControllerRows>& 
   }
   f.panels.push_back(std::move(p));
   return f;
+}
+
+Figure ecdf_figure(const Campaign& campaign, const std::vector<ControllerRows>& table) {
+  std::vector<EcdfCurve> curves;
+  for (const ControllerRows& c : table) curves.push_back({legend(c), c.rank});
+  return ecdf_figure_of(headline(campaign), campaign.spec().rank_by, "finished runs", curves);
 }
 
 Figure scatter_figure(const Campaign& campaign, const std::vector<ControllerRows>& table, std::size_t vary) {

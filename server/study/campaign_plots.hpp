@@ -24,6 +24,13 @@ struct MetricAxis {
 };
 MetricAxis metric_axis(const std::string& metric);
 
+/// An empirical distribution per curve (values in SI; unsorted), a step curve each.
+struct EcdfCurve {
+  std::string label;
+  std::vector<double> values;
+};
+render::Figure ecdf_figure_of(const std::string& title, const std::string& metric, const std::string& what,
+                              const std::vector<EcdfCurve>& curves);
 render::Figure ecdf_figure(const Campaign& campaign, const std::vector<ControllerRows>& table);
 /// The scatter of vary entry `vary` against the ranking metric.
 render::Figure scatter_figure(const Campaign& campaign, const std::vector<ControllerRows>& table, std::size_t vary);

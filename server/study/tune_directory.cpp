@@ -9,6 +9,7 @@
 #include "server/study/results_file.hpp"
 #include "server/study/results_table.hpp"
 #include "server/study/tune_evaluation.hpp"
+#include "server/study/tune_plots.hpp"
 
 namespace hstsim::study {
 
@@ -146,11 +147,13 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
       if (e.x == x) return e;
     return evaluate_on_campaign(plan, plan.spec().campaign, x, eo);
   };
+  Evaluation start_validation, best_validation;
   auto side = [&](const std::vector<double>& x, bool tuned) {
     json s = json::object();
     s["values"] = values_json(plan, x);
     s["tuning"] = stats_json(plan, tuning_of(x));
-    s["validation"] = stats_json(plan, evaluate_on_campaign(plan, plan.validation(), x, eo));
+    (tuned ? best_validation : start_validation) = evaluate_on_campaign(plan, plan.validation(), x, eo);
+    s["validation"] = stats_json(plan, tuned ? best_validation : start_validation);
     NominalRun nominal = run_nominal(plan, x, tuned);
     s["nominal"] = nominal.metrics;
     if (tuned) write_text(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
@@ -175,6 +178,16 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   record["tuning_wall_s"] = tuning_wall_s;
   record["wall_s"] = elapsed();
   write_text(in_dir(dir, kSpecFile), record.dump(2) + "\n");
+  render::Renderer* renderer = o.renderer ? o.renderer() : nullptr;
+  if (!renderer) {
+    result.warnings.push_back("no plots: no off-screen renderer");
+  } else if (out.best >= 0) {
+    try {
+      write_tune_plots(plan, out.evaluations, start_validation, best_validation, dir, *renderer);
+    } catch (const std::exception& e) {
+      result.warnings.push_back(std::string("no plots: ") + e.what());
+    }
+  }
   result.complete = true;
   result.feasible = out.best >= 0;
   return result;

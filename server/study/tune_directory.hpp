@@ -15,6 +15,7 @@
 #include <string>
 #include <vector>
 
+#include "server/render/renderer.hpp"
 #include "server/study/tune_plan.hpp"
 #include "server/study/tune_optimizer.hpp"
 
@@ -35,6 +36,8 @@ struct TuneOptions {
   const std::atomic<bool>* stop = nullptr;
   codec::PluginLoader plugins;
   std::function<void(const TuneProgress&)> on_progress;  // from the tuning thread
+  /// Draws the plots at the end; null = none (said in `warnings`).
+  std::function<render::Renderer*()> renderer;
 };
 
 struct TuneResult {
@@ -42,6 +45,7 @@ struct TuneResult {
   bool feasible = false;  // some candidate was feasible (else no tuned.scenario.json)
   TuneProgress progress;
   std::string ended;      // the optimizer's end (budget, converged, stopped)
+  std::vector<std::string> warnings;  // plots that could not be drawn
 };
 
 /// Starts `spec` in `dir`, which must not hold a tune. Throws Refusal for a bad spec or directory

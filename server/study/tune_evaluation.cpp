@@ -100,6 +100,7 @@ Evaluation evaluate_on_campaign(const TunePlan& plan, const CampaignSpec& campai
     e.stats.p50 = percentile_of_sorted(values_of_objective, 0.5);
     e.stats.mean = aggregate("mean", values_of_objective);
     e.objective = aggregate(plan.spec().over, values_of_objective);
+    e.values = values_of_objective;
   }
   if (!e.reason.empty()) return e;
   if (!std::isfinite(e.objective)) {

@@ -38,6 +38,9 @@ struct Evaluation {
   bool feasible = false;
   std::string reason;               // why not feasible
   SampleStats stats;
+  /// The objective metric of each finished sample, sorted (for the plots; not in tune.csv, so
+  /// empty for a replayed evaluation).
+  std::vector<double> values;
 };
 
 /// Evaluates a candidate; throws TuneInterrupted when stopped in the middle (nothing of it is kept).

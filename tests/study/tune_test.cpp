@@ -14,6 +14,8 @@
 #include "server/codec/scenario_codec.hpp"
 #include "server/study/tune_directory.hpp"
 #include "server/study/tune_evaluation.hpp"
+#include "server/study/tune_plots.hpp"
+#include "png_image.hpp"
 #include "study_fixture.hpp"
 
 namespace hstsim::study {
@@ -296,6 +298,33 @@ TEST_F(TuneRun, TheReportSetsStartAgainstBestAndTheTunedScenarioReproducesItsNom
   metrics.erase("wall_s");
   metrics.erase("steps_per_second");
   EXPECT_EQ(metrics.dump(), best["nominal"].dump());
+}
+
+TEST_F(TuneRun, ThePlotsShowTheConvergenceAndTheValidationBeforeAndAfter) {
+  static const std::unique_ptr<render::Renderer> renderer = render::make_renderer("osmesa");
+  TuneOptions o;
+  o.renderer = [] { return renderer.get(); };
+  const TuneResult r = start_tune(small_tune(), dir("t"), o);
+  ASSERT_TRUE(r.complete);
+  EXPECT_TRUE(r.warnings.empty());
+  for (const char* f : {"plots/convergence.png", "plots/ecdf-validation.png"}) {
+    const render::test::Image img = render::test::read_png(dir("t") + "/" + f);
+    EXPECT_EQ(img.width, 1280) << f;
+    EXPECT_EQ(img.height, 720) << f;
+  }
+  // The best so far never rises, and starts at the first feasible evaluation.
+  const TunePlan plan(small_tune());
+  std::vector<Evaluation> evals;
+  for (double obj : {3.0, 5.0, 2.0, 4.0}) {
+    Evaluation e;
+    e.objective = obj;
+    e.feasible = obj != 5.0;
+    evals.push_back(e);
+  }
+  const render::Figure f = convergence_figure(plan, evals);
+  const render::Series& best = f.panels[0].series[0];
+  EXPECT_EQ(best.v, (std::vector<double>{3e3, 3e3, 2e3, 2e3}));  // mm
+  EXPECT_EQ(f.panels[0].series[1].t, (std::vector<double>{0, 2, 3}));  // the feasible ones
 }
 
 }  // namespace
