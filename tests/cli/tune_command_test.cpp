@@ -1,11 +1,19 @@
 // `hstsim tune` as a user calls it: refusals before anything runs (exit 2, every mistake, no
 // directory), the tune file and the flags giving the same tune.csv, --resume refusing other
-// options, and tuned.scenario.json reproducing the reported nominal metrics under `hstsim run`.
+// options, a real SIGINT and --resume to the same bytes, and tuned.scenario.json reproducing the
+// reported nominal metrics under `hstsim run`.
 
+#include <fcntl.h>
 #include <gtest/gtest.h>
+#include <signal.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
+#include <algorithm>
+#include <chrono>
 #include <filesystem>
+#include <thread>
+#include <vector>
 #include <fstream>
 #include <nlohmann/json.hpp>
 #include <string>
@@ -71,6 +79,46 @@ TEST_F(TuneCommand, ATuneFileGivesTheFlagsTuneAndTheTunedScenarioReproducesTheNo
   metrics.erase("wall_s");
   metrics.erase("steps_per_second");
   EXPECT_EQ(metrics.dump(), report["report"]["best"]["nominal"].dump());
+}
+
+TEST_F(TuneCommand, SigintKeepsTheEvaluationsAndResumeFinishesToTheSameBytes) {
+  const std::string args = "tune --campaign " + kCampaign +
+                           " --param 'controller.r1=log(0.2,5)' --param 'controller.r2=log(0.4,10)' --samples 3 --duration 120"
+                           " --budget 14 --validate-samples 2 --quiet --jobs 1";
+  ASSERT_EQ(hstsim(args + " --out " + dir("whole")).status, 0);
+  // The same tune, a real SIGINT once two evaluations are on disk.
+  const std::string err = dir("cut.txt");
+  const pid_t pid = fork();
+  if (pid == 0) {
+    const int fd = open(err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
+    dup2(fd, STDERR_FILENO);
+    execl("/bin/sh", "sh", "-c", ("exec " + std::string(HSTSIM_BIN) + " " + args + " --out " + dir("cut")).c_str(), nullptr);
+    _exit(127);
+  }
+  const fs::path table = dir("cut") + "/tune.csv";
+  auto rows = [&] {
+    const std::string t = slurp(table);
+    return std::count(t.begin(), t.end(), '\n');
+  };
+  const auto deadline = std::chrono::steady_clock::now() + std::chrono::seconds(120);
+  while (rows() < 3 && std::chrono::steady_clock::now() < deadline) std::this_thread::sleep_for(std::chrono::milliseconds(5));
+  ASSERT_EQ(kill(pid, SIGINT), 0);
+  int st = 0;
+  waitpid(pid, &st, 0);
+  const std::string said = slurp(err);
+  ASSERT_TRUE(WIFEXITED(st)) << said;
+  ASSERT_EQ(WEXITSTATUS(st), 130) << said;
+  EXPECT_NE(said.find("go on with: hstsim tune --resume " + dir("cut")), std::string::npos) << said;
+  const long kept = rows() - 1;
+  EXPECT_GE(kept, 2);
+  EXPECT_LT(kept, 14) << "the tune ended before the signal";
+  EXPECT_FALSE(fs::exists(dir("cut") + "/tuned.scenario.json"));
+  const std::string whole = slurp(dir("whole") + "/tune.csv");
+  EXPECT_EQ(whole.substr(0, slurp(table).size()), slurp(table));
+  const auto resumed = hstsim("tune --resume " + dir("cut") + " --quiet --jobs 2");
+  ASSERT_EQ(resumed.status, 0) << resumed.err;
+  EXPECT_EQ(slurp(table), whole);
+  EXPECT_EQ(slurp(dir("cut") + "/tuned.scenario.json"), slurp(dir("whole") + "/tuned.scenario.json"));
 }
 
 }  // namespace
