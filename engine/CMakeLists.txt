@@ -17,6 +17,7 @@ add_library(hstsim_engine STATIC
   core/run_metrics.cpp
   core/scenario_validation.cpp
   core/spec_fields.cpp
+  core/trace_shape.cpp
   core/simulation.cpp
 )
 target_include_directories(hstsim_engine PUBLIC ${PROJECT_SOURCE_DIR})

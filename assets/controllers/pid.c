@@ -49,6 +49,6 @@ static double pid_derivatives(void* self, const struct hstsim_controller_input* 
 
 static const struct hstsim_controller kPid = {
     HSTSIM_CONTROLLER_ABI_VERSION, "pid", HSTSIM_FORM_CONTINUOUS, HSTSIM_COMMAND_TOTAL_FORCE, 1,
-    pid_create, pid_destroy, pid_initial, pid_derivatives, NULL, 0, NULL, NULL};
+    pid_create, pid_destroy, pid_initial, pid_derivatives, NULL, 0, NULL, NULL, 0, NULL, NULL};
 
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kPid; }

@@ -42,19 +42,44 @@ static void* sm_create(const char* config, int motors, double dt, double period,
 
 static void sm_destroy(void* self) { free(self); }
 
-static void sm_step(void* self, const struct hstsim_controller_input* in, double* state, double* command) {
-  const struct sliding_mode* g = self;
+/* The law's terms at one measurement: what step() commands and diagnostics() records. */
+struct sm_terms {
+  double s, sat, equivalent, switching;
+};
+
+static struct sm_terms sm_terms(const struct sliding_mode* g, const struct hstsim_controller_input* in) {
+  struct sm_terms r;
   const double e = in->x - in->xm;
   const double ev = in->v - in->vm;
-  const double s = ev + g->lambda * e;
-  const double sat = fmax(-1.0, fmin(1.0, s / g->phi));
   const double resistance = g->a0 + g->b0 * in->v + g->c0 * in->v * in->v;
-  (void)state;
-  *command = g->mass * (in->am - g->lambda * ev + resistance) - g->mass * g->k * sat;
+  r.s = ev + g->lambda * e;
+  r.sat = fmax(-1.0, fmin(1.0, r.s / g->phi));
+  r.equivalent = g->mass * (in->am - g->lambda * ev + resistance);
+  r.switching = g->mass * g->k * r.sat;
+  return r;
 }
+
+static void sm_step(void* self, const struct hstsim_controller_input* in, double* state, double* command) {
+  const struct sm_terms r = sm_terms(self, in);
+  (void)state;
+  *command = r.equivalent - r.switching;
+}
+
+/* Diagnostic channels (trace columns diag_s, diag_sat, diag_equivalent): the sliding variable s
+ * (m/s), sat(s / phi) (+-1 outside the boundary layer, where the law switches at full gain) and
+ * the equivalent control (N), at the row's measurement. */
+static void sm_diagnostics(void* self, const struct hstsim_controller_input* in, const double* state, double* out) {
+  const struct sm_terms r = sm_terms(self, in);
+  (void)state;
+  out[0] = r.s;
+  out[1] = r.sat;
+  out[2] = r.equivalent;
+}
+
+static const char* const kDiagnostics[] = {"s", "sat", "equivalent"};
 
 static const struct hstsim_controller kSlidingMode = {
     HSTSIM_CONTROLLER_ABI_VERSION, "sliding_mode", HSTSIM_FORM_DISCRETE, HSTSIM_COMMAND_TOTAL_FORCE, 0,
-    sm_create, sm_destroy, NULL, NULL, sm_step, 0, NULL, NULL};
+    sm_create, sm_destroy, NULL, NULL, sm_step, 0, NULL, NULL, 3, kDiagnostics, sm_diagnostics};
 
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kSlidingMode; }

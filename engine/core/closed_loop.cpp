@@ -299,6 +299,24 @@ const hstsim_controller_input& ClosedLoop::plugin_input(const Exogenous& ex, dou
   return in;
 }
 
+int ClosedLoop::plugin_diagnostics(const ReferencePoint& ref, double t, const StateVector& y, double* out) const {
+  if (!plugin_instance_) return 0;
+  const hstsim_controller& law = *plugin_instance_.law();
+  if (law.n_diagnostics <= 0) return 0;
+  // A copy: the law's input of the step in progress stays as it is.
+  hstsim_controller_input in = plugin_in_;
+  in.t = t;
+  in.stage = 0;
+  in.x = y[StateLayout::x1];
+  in.v = y[StateLayout::x2];
+  in.xm = ref.x;
+  in.vm = ref.v;
+  in.am = ref.a;
+  const double* state = k_.plugin_discrete ? plugin_.state.data() : y.data() + StateLayout::plugin;
+  law.diagnostics(plugin_instance_.self(), &in, state, out);
+  return law.n_diagnostics;
+}
+
 // A user's law: its command in its own form (out_scale makes it per motor), as the pid's
 // terms, so that the plant forms x2' with the same operations as for the pid.
 ClosedLoop::LawTerms ClosedLoop::plugin_law(const Exogenous& ex, const double* Y, double x1, double x2, double* d) const {

@@ -170,6 +170,9 @@ class ClosedLoop {
 
   /// A plugin law's initial continuous states (size n_states), for the run's estimates.
   std::vector<double> plugin_initial_state() const;
+  /// A plugin law's diagnostic channels at the step point (t, y) with the reference `ref` there,
+  /// into out[0 .. n); returns n (0 for a law without them).
+  int plugin_diagnostics(const ReferencePoint& ref, double t, const StateVector& y, double* out) const;
   /// The plugin law's name for messages ("" for a built-in law).
   const char* plugin_name() const { return k_.plugin && plugin_instance_.law()->name ? plugin_instance_.law()->name : ""; }
 

@@ -692,14 +692,18 @@ void Simulation::light_sample(LightSample& out) const {
   c[L::dbar] = dbar_;
   const int n_xi = xi_size(ctl);
   for (int k = 0; k < L::kMaxXi; ++k) c[L::xi0 + k] = k < n_xi ? xi_estimate(k) : kNaN;
+  // A plugin law's diagnostics, asked for only here: a row costs one call, a step none.
+  const int n_diag = loop_.plugin_diagnostics(ReferencePoint{point_.xm, point_.vm, am_}, t_, y_, &c[L::diag0]);
+  for (int k = n_diag; k < L::kMaxDiagnostics; ++k) c[L::diag0 + k] = kNaN;
 }
 
 const char* LightSample::name(int channel) {
   static const char* names[kChannels] = {"t",   "x",     "v",           "xm",    "vm",       "e",      "ev",
                                          "F",   "nu0",   "z2",          "am",    "mode",     "healthy", "healthy_est",
                                          "rho_h", "rho_true", "lambda", "V2", "dbar",     "xi0",    "xi1",
-                                         "xi2", "xi3",   "xi4",         "xi5",   "xi6"};
-  static_assert(kChannels == 26, "one name per channel");
+                                         "xi2", "xi3",   "xi4",         "xi5",   "xi6",      "diag0",  "diag1",
+                                         "diag2", "diag3"};
+  static_assert(kChannels == 30, "one name per channel");
   return channel >= 0 && channel < kChannels ? names[channel] : "?";
 }
 

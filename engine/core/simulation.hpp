@@ -83,15 +83,18 @@ struct Sample {
 /// with n = xi_size(controller) coefficients fills exactly the channels [0, xi0 + n).
 struct LightSample {
   static constexpr int kMaxXi = hstsim::kMaxXi;
+  static constexpr int kMaxDiagnostics = HSTSIM_CONTROLLER_MAX_DIAGNOSTICS;
   enum Channel {
     t, x, v, xm, vm, e, ev, F, nu0, z2, am, mode, healthy, healthy_est, rho_h, rho_true, lambda, v2, dbar,
-    xi0, kChannels = xi0 + kMaxXi
+    xi0, diag0 = xi0 + kMaxXi, kChannels = diag0 + kMaxDiagnostics
   };
   std::array<double, kChannels> c{};  // SI units as in Sample; mode 1-based; NaN where undefined
                                       // (V2: NaN until LyapunovMonitor::annotate() fills it)
-  /// "t", "x", ..., "V2", "dbar", "xi0", "xi1", ...
+  /// "t", "x", ..., "V2", "dbar", "xi0", "xi1", ..., "diag0", ... (a trace names the diagnostic
+  /// channels after the law's declaration: TraceShape).
   static const char* name(int channel);
-  /// How many channels a run with `xi` coefficients fills (the first ones).
+  /// How many channels a run with `xi` coefficients fills (the first ones), besides the plugin
+  /// law's diagnostic channels diag0.. (TraceShape).
   static constexpr int channels(int xi) { return xi0 + xi; }
 };
 

@@ -51,6 +51,10 @@ extern "C" {
 #define HSTSIM_CONTROLLER_MAX_STATES 16
 /* The size of the error buffer create() may write its refusal into (with the final NUL). */
 #define HSTSIM_CONTROLLER_ERROR_SIZE 512
+/* The most diagnostic channels a law may declare. */
+#define HSTSIM_CONTROLLER_MAX_DIAGNOSTICS 4
+/* The longest name of a diagnostic channel (without the final NUL). */
+#define HSTSIM_CONTROLLER_DIAGNOSTIC_NAME_MAX 32
 /* The name of the exported entry point, for dlsym. */
 #define HSTSIM_CONTROLLER_ENTRY "hstsim_controller_v1"
 
@@ -111,6 +115,25 @@ struct hstsim_controller {
   int n_params;
   const struct hstsim_controller_param* params;
   int (*set_param)(void* instance, int index, double value);
+
+  /* Diagnostic channels: up to HSTSIM_CONTROLLER_MAX_DIAGNOSTICS quantities of the law's own (a
+     sliding variable, an integral, a gain in use) that hstsim records with every trace row, as
+     the columns diag_<name> after the trace's own in trace.csv, trace.mat and their exports.
+     Appended to ABI v1: a descriptor written before them (its trailing fields left out of the
+     initialiser, so zero; GCC's -Wextra then asks for them: add 0, NULL, NULL) declares none,
+     and its trace is unchanged; a library built against the header without them must be
+     rebuilt (hstsim would read past its descriptor). Checked at load. */
+  int n_diagnostics; /* 0 .. HSTSIM_CONTROLLER_MAX_DIAGNOSTICS; 0: the fields below are unused */
+  /* n_diagnostics names, each a C identifier ([A-Za-z_][A-Za-z0-9_]*) of at most
+     HSTSIM_CONTROLLER_DIAGNOSTIC_NAME_MAX characters, all different and none the name of a
+     trace column ("x", "e", "F", ...: the column would read as hstsim's own). */
+  const char* const* diagnostic_names;
+  /* Writes out[0 .. n_diagnostics) at a step point (never inside an RK4 step), at each row
+     hstsim records: `in` as the law's stage-0 call there sees it; `state` the law's state there
+     (continuous form: s(t); discrete form: the state its next step() call will receive). It
+     must not change the instance: the run's trajectory is the same with and without it. A NaN
+     is recorded as such (it does not stop the run). */
+  void (*diagnostics)(void* instance, const struct hstsim_controller_input* in, const double* state, double* out);
 };
 
 /* The entry point every plugin exports. */

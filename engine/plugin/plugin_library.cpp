@@ -2,10 +2,13 @@
 
 #include <dlfcn.h>
 
+#include <cctype>
 #include <cmath>
+#include <cstring>
 #include <string>
 
 #include "engine/core/error.hpp"
+#include "engine/core/simulation.hpp"
 #include "engine/plugin/hstsim_controller.h"
 
 namespace hstsim {
@@ -16,6 +19,39 @@ constexpr const char* kField = "controller.plugin.library";
 
 [[noreturn]] void refuse(const std::string& path, const std::string& why) {
   throw Refusal(kField, "\"" + path + "\": " + why);
+}
+
+bool identifier(const char* name) {
+  const std::size_t n = std::strlen(name);
+  if (n == 0 || n > HSTSIM_CONTROLLER_DIAGNOSTIC_NAME_MAX || std::isdigit(static_cast<unsigned char>(name[0]))) return false;
+  for (std::size_t i = 0; i < n; ++i)
+    if (!(std::isalnum(static_cast<unsigned char>(name[i])) || name[i] == '_')) return false;
+  return true;
+}
+
+/// Why the diagnostic channels cannot be recorded, or "". Their names become trace columns
+/// (diag_<name>), so they must be usable as such in every export.
+std::string diagnostics_problem(const hstsim_controller& d) {
+  if (d.n_diagnostics < 0 || d.n_diagnostics > HSTSIM_CONTROLLER_MAX_DIAGNOSTICS)
+    return "declares " + std::to_string(d.n_diagnostics) + " diagnostic channels: 0.." +
+           std::to_string(HSTSIM_CONTROLLER_MAX_DIAGNOSTICS);
+  if (d.n_diagnostics > 0 && (!d.diagnostic_names || !d.diagnostics))
+    return "declares diagnostic channels without their diagnostic_names or diagnostics function";
+  for (int i = 0; i < d.n_diagnostics; ++i) {
+    const char* name = d.diagnostic_names[i];
+    const std::string which = "diagnostic channel " + std::to_string(i);
+    if (!name || !*name) return which + " has no name";
+    const std::string quoted = which + " \"" + name + "\"";
+    if (!identifier(name))
+      return quoted + ": a name is a C identifier ([A-Za-z_][A-Za-z0-9_]*) of at most " +
+             std::to_string(HSTSIM_CONTROLLER_DIAGNOSTIC_NAME_MAX) + " characters";
+    for (int j = 0; j < i; ++j)
+      if (d.diagnostic_names[j] && std::strcmp(d.diagnostic_names[j], name) == 0)
+        return quoted + " repeats the name of channel " + std::to_string(j);
+    for (int k = 0; k < LightSample::diag0; ++k)
+      if (std::strcmp(LightSample::name(k), name) == 0) return quoted + " has the name of a trace column";
+  }
+  return "";
 }
 
 /// Why the descriptor cannot be used, or "".
@@ -40,7 +76,7 @@ std::string descriptor_problem(const hstsim_controller& d) {
     if (!p.name || !(p.min <= p.default_value && p.default_value <= p.max))
       return "parameter " + std::to_string(i) + " needs a name and min <= default <= max";
   }
-  return "";
+  return diagnostics_problem(d);
 }
 
 }  // namespace

@@ -60,11 +60,11 @@ bool wants(const RunOptions& o, const char* format) { return std::find(o.formats
 /// One run into its trace files (trace.csv and/or trace.mat); throws on a write failure.
 runtime::HeadlessRun run_one(const RunOptions& o, const Scenario& sc, const fs::path& dir, const std::string& name,
                              ProgressBar& bar, std::size_t index, std::size_t count) {
-  const int xi = xi_size(sc.controller);
+  const TraceShape shape = trace_shape(sc.controller);
   std::optional<codec::TraceCsvFile> csv;
-  if (wants(o, "csv")) csv.emplace(named(dir, "trace", name, ".csv").string(), xi);
+  if (wants(o, "csv")) csv.emplace(named(dir, "trace", name, ".csv").string(), shape);
   std::optional<codec::TraceTable> table;
-  if (wants(o, "mat")) table.emplace(xi);
+  if (wants(o, "mat")) table.emplace(shape);
   runtime::HeadlessRun run = runtime::run_headless_rows(
       sc,
       [&](const LightSample& row, const Simulation& sim) {

@@ -26,7 +26,9 @@ TraceColumnInfo trace_column_info(int channel) {
     case L::lambda: return {"m/s^2", "disturbance bound in use (known, or its estimate)"};
     case L::v2: return {"", "Lyapunov function with the true parameters"};
     case L::dbar: return {"m/s^2", "disturbance per unit mass"};
-    default: return {"N", "failed-force estimate xi_k (constant first, then one per basis signal)"};
+    default:
+      if (channel >= L::diag0) return {"", "diagnostic channel of the plugin law (in the law's own unit)"};
+      return {"N", "failed-force estimate xi_k (constant first, then one per basis signal)"};
   }
 }
 

@@ -11,7 +11,7 @@ struct TraceColumnInfo {
   const char* description;
 };
 
-/// Of LightSample channel `channel` (xi0.. share one entry).
+/// Of LightSample channel `channel` (xi0.. share one entry, diag0.. another).
 TraceColumnInfo trace_column_info(int channel);
 
 }  // namespace hstsim::codec

@@ -23,23 +23,23 @@ void append_number(std::string& out, double v) {
 
 }  // namespace
 
-std::string trace_csv_header(int xi) {
+std::string trace_csv_header(const TraceShape& shape) {
   std::string h;
-  for (int k = 0; k < LightSample::channels(xi); ++k) {
+  for (int k = 0; k < shape.columns(); ++k) {
     if (k) h += ',';
-    h += LightSample::name(k);
+    h += shape.name(k);
   }
   return h;
 }
 
-void append_trace_csv_row(std::string& out, const LightSample& s, int xi) {
+void append_trace_csv_row(std::string& out, const LightSample& s, const TraceShape& shape) {
   // Time on the output grid, printed short: 0.3 rather than 0.30000000000000004.
   char tb[32];
   auto res = std::to_chars(tb, tb + sizeof tb, s.c[LightSample::t], std::chars_format::general, 12);
   out.append(tb, res.ptr);
-  for (int k = 1; k < LightSample::channels(xi); ++k) {
+  for (int k = 1; k < shape.columns(); ++k) {
     out += ',';
-    append_number(out, s.c[k]);
+    append_number(out, s.c[shape.channel(k)]);
   }
   out += '\n';
 }
@@ -54,10 +54,10 @@ std::string history_to_csv(const runtime::HistoryColumns& h) {
   return out;
 }
 
-TraceCsvFile::TraceCsvFile(const std::string& path, int xi) : path_(path), xi_(xi) {
+TraceCsvFile::TraceCsvFile(const std::string& path, const TraceShape& shape) : path_(path), shape_(shape) {
   f_ = std::fopen(path.c_str(), "wb");
   if (!f_) throw std::runtime_error("cannot write " + path + ": " + std::strerror(errno));
-  put(trace_csv_header(xi) + "\n");
+  put(trace_csv_header(shape_) + "\n");
 }
 
 void TraceCsvFile::put(const std::string& text) {
@@ -70,7 +70,7 @@ TraceCsvFile::~TraceCsvFile() {
 
 void TraceCsvFile::write(const LightSample& s) {
   line_.clear();
-  append_trace_csv_row(line_, s, xi_);
+  append_trace_csv_row(line_, s, shape_);
   put(line_);
 }
 

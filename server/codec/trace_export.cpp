@@ -40,9 +40,9 @@ runtime::HeadlessRun replay_trace(const Scenario& sc, const TraceExportRequest& 
 }
 
 std::string replay_trace_csv(const Scenario& sc, const TraceExportRequest& r, const std::atomic<bool>* cancel) {
-  const int xi = xi_size(sc.controller);
-  std::string out = trace_csv_header(xi) + "\n";
-  replay_trace(sc, r, [&](const LightSample& row) { append_trace_csv_row(out, row, xi); }, cancel);
+  const TraceShape shape = trace_shape(sc.controller);
+  std::string out = trace_csv_header(shape) + "\n";
+  replay_trace(sc, r, [&](const LightSample& row) { append_trace_csv_row(out, row, shape); }, cancel);
   return out;
 }
 

@@ -31,11 +31,11 @@ std::string trace_spacing_text(const Scenario& sc, std::uint64_t every_steps) {
 void write_trace_mat(const std::string& path, const TraceTable& table, const TraceMatInfo& info, MatVersion version) {
   MatWriter mat(path, "MATLAB 5.0 MAT-file, written by hstsim " + info.version + ": trace of " + info.scenario, version);
   std::vector<std::string> names;
-  for (int k = 0; k < LightSample::channels(table.xi); ++k) names.emplace_back(LightSample::name(k));
+  for (int k = 0; k < table.shape.columns(); ++k) names.push_back(table.shape.name(k));
   for (std::size_t k = 0; k < names.size(); ++k) mat.doubles(names[k], table.columns[k]);
   std::vector<MatField> units, descriptions;
   for (std::size_t k = 0; k < names.size(); ++k) {
-    const TraceColumnInfo ci = trace_column_info(static_cast<int>(k));
+    const TraceColumnInfo ci = trace_column_info(table.shape.channel(static_cast<int>(k)));
     units.push_back({names[k], std::string(ci.unit)});
     descriptions.push_back({names[k], std::string(ci.description)});
   }

@@ -10,18 +10,20 @@
 #include <vector>
 
 #include "engine/core/simulation.hpp"
+#include "engine/core/trace_shape.hpp"
 #include "server/codec/mat_writer.hpp"
 
 namespace hstsim::codec {
 
-/// A trace held in memory, column by column (LightSample channel order, xi ones last).
+/// A trace held in memory, column by column (LightSample channel order, xi ones, then the
+/// law's diagnostic channels: TraceShape).
 struct TraceTable {
-  int xi = 0;
-  std::vector<std::vector<double>> columns;  // channels(xi) columns of equal length
+  TraceShape shape;
+  std::vector<std::vector<double>> columns;  // shape.columns() columns of equal length
 
-  explicit TraceTable(int xi_count) : xi(xi_count), columns(static_cast<std::size_t>(LightSample::channels(xi_count))) {}
+  explicit TraceTable(const TraceShape& s) : shape(s), columns(static_cast<std::size_t>(s.columns())) {}
   void append(const LightSample& s) {
-    for (std::size_t k = 0; k < columns.size(); ++k) columns[k].push_back(s.c[k]);
+    for (std::size_t k = 0; k < columns.size(); ++k) columns[k].push_back(s.c[shape.channel(static_cast<int>(k))]);
   }
   std::size_t rows() const { return columns.empty() ? 0 : columns[0].size(); }
 };

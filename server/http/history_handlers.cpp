@@ -71,7 +71,7 @@ void get_trace(const ApiContext& ctx, const ApiCall& call, const Respond& respon
         return respond(std::move(r));
       }
       // The same replay, its rows kept in columns for matio (8 bytes per value, as the file).
-      codec::TraceTable table(xi_size(sc.controller));
+      codec::TraceTable table(trace_shape(sc.controller));
       codec::replay_trace(sc, er, [&](const LightSample& row) { table.append(row); }, &stop);
       const codec::TraceMatInfo info{sc.name, sc.dt, codec::trace_spacing_text(sc, er.every_steps),
                                      "hstsim serve: replay of the live session", kVersion};

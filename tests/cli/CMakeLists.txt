@@ -2,8 +2,8 @@
 # `batch-merge` (exit status, one-line errors, the files written, signals, a terminal). What they
 # run is tested directly in tests/runtime, tests/codec, tests/snapshot and tests/study; these
 # check the wiring.
-add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp run_command_test.cpp snapshot_command_test.cpp
-                         tune_command_test.cpp)
+add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp plugin_diagnostics_test.cpp
+                         run_command_test.cpp snapshot_command_test.cpp tune_command_test.cpp)
 target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
@@ -11,6 +11,12 @@ target_link_libraries(cli_tests PRIVATE util)  # forkpty: the progress bar on a 
 # The plugins as real libraries of this build: the examples and the test laws (tests/plugins).
 target_compile_definitions(cli_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>" SLIDING_MODE_PLUGIN="$<TARGET_FILE:sliding_mode>"
   DISCRETE_COUNTER_PLUGIN="$<TARGET_FILE:test_discrete_counter>" NON_FINITE_PLUGIN="$<TARGET_FILE:test_non_finite>"
-  WRONG_ABI_PLUGIN="$<TARGET_FILE:test_wrong_abi>" NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>")
-add_dependencies(cli_tests hstsim pid sliding_mode test_discrete_counter test_non_finite test_wrong_abi test_no_entry)
+  WRONG_ABI_PLUGIN="$<TARGET_FILE:test_wrong_abi>" NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>"
+  PID_DIAGNOSTICS_PLUGIN="$<TARGET_FILE:test_pid_diagnostics>")
+add_dependencies(cli_tests hstsim pid sliding_mode test_discrete_counter test_non_finite test_wrong_abi test_no_entry
+  test_pid_diagnostics)
+foreach(way 1 2 3 4 5)
+  target_compile_definitions(cli_tests PRIVATE BAD_DIAGNOSTICS_${way}_PLUGIN="$<TARGET_FILE:test_bad_diagnostics_${way}>")
+  add_dependencies(cli_tests test_bad_diagnostics_${way})
+endforeach()
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)

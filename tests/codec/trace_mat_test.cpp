@@ -79,6 +79,43 @@ TEST(TraceMat, V73HoldsTheCsvsValues) {
   check_file(MatVersion::v73);
 }
 
+// A plugin law's diagnostic channels (TraceShape) go into the file as the CSV names them, after
+// the trace's own columns: values set here on each row of a real run.
+TEST(TraceMat, DiagnosticChannelsFollowTheCsv) {
+  Scenario sc = load_scenario("paper-case1");
+  sc.duration = 5;
+  TraceShape shape(xi_size(sc.controller));
+  shape.diagnostics = {"s", "gain_in_use"};
+  std::string csv = trace_csv_header(shape) + "\n";
+  TraceTable table(shape);
+  runtime::run_headless_rows(sc, [&](const LightSample& in, const Simulation&) {
+    LightSample row = in;
+    row.c[LightSample::diag0] = 2.0 * row.c[LightSample::t] + 0.1;
+    row.c[LightSample::diag0 + 1] = -row.c[LightSample::x] / 3.0;
+    append_trace_csv_row(csv, row, shape);
+    table.append(row);
+  });
+  const std::string header = csv.substr(0, csv.find('\n'));
+  EXPECT_EQ(header.substr(header.size() - 24), ",diag_s,diag_gain_in_use");
+  const std::string path = (std::filesystem::temp_directory_path() / ("hstsim_trace_mat_diag_" + std::to_string(::getpid()) + ".mat")).string();
+  write_trace_mat(path, table, {sc.name, sc.dt, trace_spacing_text(sc, 0), "test", "9.9.9"}, MatVersion::v5);
+  mat_t* mat = Mat_Open(path.c_str(), MAT_ACC_RDONLY);
+  ASSERT_NE(mat, nullptr);
+  std::size_t compared = 0;
+  EXPECT_TRUE(mat_holds_trace_csv(mat, csv, compared));
+  EXPECT_EQ(compared, table.rows() * split_csv_line(header).size());
+  matvar_t* units = Mat_VarRead(mat, "units");
+  ASSERT_NE(units, nullptr);
+  EXPECT_EQ(mat_text(Mat_VarGetStructFieldByName(units, "diag_s", 0)), "");
+  matvar_t* meta = Mat_VarRead(mat, "metadata");
+  ASSERT_NE(meta, nullptr);
+  EXPECT_EQ(mat_text(Mat_VarGetStructFieldByName(meta, "columns", 0)), header);
+  Mat_VarFree(units);
+  Mat_VarFree(meta);
+  Mat_Close(mat);
+  std::filesystem::remove(path);
+}
+
 TEST(TraceMat, VersionIsNamed) {
   EXPECT_THROW(parse_mat_version("7", "--mat-version"), Refusal);
   EXPECT_EQ(parse_mat_version("7.3", "x"), MatVersion::v73);

@@ -26,5 +26,5 @@ static void step(void* self, const struct hstsim_controller_input* in, double* s
   *command = *(const double*)self * state[0];
 }
 static const struct hstsim_controller kLaw = {HSTSIM_CONTROLLER_ABI_VERSION, "discrete_counter", HSTSIM_FORM_DISCRETE,
-                                              HSTSIM_COMMAND_PER_MOTOR, 1, create, destroy, initial, NULL, step, 0, NULL, NULL};
+                                              HSTSIM_COMMAND_PER_MOTOR, 1, create, destroy, initial, NULL, step, 0, NULL, NULL, 0, NULL, NULL};
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kLaw; }

@@ -37,5 +37,6 @@ static void step(void* self, const struct hstsim_controller_input* in, double* s
   *command = u / in->motors;
 }
 static const struct hstsim_controller kLaw = {HSTSIM_CONTROLLER_ABI_VERSION, "discrete_pid", HSTSIM_FORM_DISCRETE,
-                                              HSTSIM_COMMAND_PER_MOTOR, 1, create, destroy, initial, NULL, step, 0, NULL, NULL};
+                                              HSTSIM_COMMAND_PER_MOTOR, 1, create, destroy, initial, NULL, step, 0, NULL, NULL,
+                                              0, NULL, NULL};
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kLaw; }

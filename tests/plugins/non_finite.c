@@ -22,5 +22,5 @@ static double derivatives(void* self, const struct hstsim_controller_input* in, 
   return in->t < 1.0 ? 0.0 : NAN;
 }
 static const struct hstsim_controller kLaw = {HSTSIM_CONTROLLER_ABI_VERSION, "non_finite", HSTSIM_FORM_CONTINUOUS,
-                                              HSTSIM_COMMAND_TOTAL_FORCE, 0, create, destroy, NULL, derivatives, NULL, 0, NULL, NULL};
+                                              HSTSIM_COMMAND_TOTAL_FORCE, 0, create, destroy, NULL, derivatives, NULL, 0, NULL, NULL, 0, NULL, NULL};
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kLaw; }
