@@ -286,17 +286,25 @@ template <bool Fast, int NXi, int NLambda>
   return {u, 0.0, -u, 0.0};
 }
 
-// What is fixed over the segment was set by set_segment(): only the instant's fields change.
-const hstsim_controller_input& ClosedLoop::plugin_input(const Exogenous& ex, double x1, double x2) const {
-  hstsim_controller_input& in = plugin_in_;
-  in.t = ex.t;
-  in.stage = plugin_.stage;
+namespace {
+
+/// The instant's fields of a plugin law's input: what set_segment() has not set.
+[[gnu::always_inline]] inline void set_instant(hstsim_controller_input& in, double t, const ReferencePoint& ref, double x1,
+                                                double x2) {
+  in.t = t;
   in.x = x1;
   in.v = x2;
-  in.xm = ex.ref.x;
-  in.vm = ex.ref.v;
-  in.am = ex.ref.a;
-  return in;
+  in.xm = ref.x;
+  in.vm = ref.v;
+  in.am = ref.a;
+}
+
+}  // namespace
+
+const hstsim_controller_input& ClosedLoop::plugin_input(const Exogenous& ex, double x1, double x2) const {
+  set_instant(plugin_in_, ex.t, ex.ref, x1, x2);
+  plugin_in_.stage = plugin_.stage;
+  return plugin_in_;
 }
 
 int ClosedLoop::plugin_diagnostics(const ReferencePoint& ref, double t, const StateVector& y, double* out) const {
@@ -305,13 +313,8 @@ int ClosedLoop::plugin_diagnostics(const ReferencePoint& ref, double t, const St
   if (law.n_diagnostics <= 0) return 0;
   // A copy: the law's input of the step in progress stays as it is.
   hstsim_controller_input in = plugin_in_;
-  in.t = t;
+  set_instant(in, t, ref, y[StateLayout::x1], y[StateLayout::x2]);
   in.stage = 0;
-  in.x = y[StateLayout::x1];
-  in.v = y[StateLayout::x2];
-  in.xm = ref.x;
-  in.vm = ref.v;
-  in.am = ref.a;
   const double* state = k_.plugin_discrete ? plugin_.state.data() : y.data() + StateLayout::plugin;
   law.diagnostics(plugin_instance_.self(), &in, state, out);
   return law.n_diagnostics;
@@ -340,10 +343,52 @@ void ClosedLoop::sample_plugin(double t, const StateVector& y) {
   plugin_.next_call = static_cast<std::int64_t>(std::floor((t + tol) / period)) + 1;
 }
 
+// eval_at's operations for a continuous plugin law (its terms, plant(), the outputs), without
+// its branches on the other laws: the call into the library already clobbers every vector
+// register, so nothing more may sit on the chain from one stage to the next.
+[[gnu::always_inline]] inline void ClosedLoop::plugin_stage(const Exogenous& ex, const StateVector& y, StateVector& dy,
+                                                             StageOutputs& out, const PluginCall& call) const {
+  const Constants& K = k_;
+  const double* Y = y.data();
+  double* d = dy.data();
+  const double x1 = Y[StateLayout::x1];
+  const double x2 = Y[StateLayout::x2];
+  const double z1 = x1 - ex.ref.x;
+  const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
+  set_instant(*call.in, ex.t, ex.ref, x1, x2);
+  const double u = call.derivatives(call.self, call.in, Y + StateLayout::plugin, d + StateLayout::plugin);
+  const LawTerms law{u, 0.0, -u, 0.0};  // plugin_law's
+  const double nu0 = law.u * K.out_scale;
+  Switches on{};
+  on.plugin = true;
+  on.clamp = K.clamp;
+  on.lit = K.lit;
+  out.F = plant(on, ex, x2, nu0, law, false, d);
+  d[StateLayout::x1] = x2;
+  out.z1 = z1;
+  out.z2 = z2;
+  out.nu0 = nu0;
+}
+
 void ClosedLoop::plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                              Rk4Scratch<StateVector>& scratch) {
   StageOutputs stage;
   int n = 0;
+  if (!k_.plugin_discrete && !position_ramp_) {
+    // The step's two instants looked up once (as fast_step does), the law's entry, instance
+    // and input held in locals across the stages rather than reloaded through the members.
+    const Exogenous& ex_half = exogenous(t + 0.5 * (t_end - t));  // exactly what rk4_step computes
+    const Exogenous& ex_end = exogenous(t_end);
+    const PluginCall call{plugin_derivatives_, plugin_instance_.self(), &plugin_in_};
+    auto f = [&](double ts, const StateVector& ys, StateVector& dy) {
+      plugin_in_.stage = ++n;
+      plugin_stage(ts == t_end ? ex_end : ex_half, ys, dy, stage, call);
+    };
+    rk4_step(f, t, t_end, y, k1, scratch, layout_.size);
+    plugin_.stage = plugin_in_.stage = 0;
+    plugin_stage(ex_end, y, k1, out, call);
+    return;
+  }
   auto f = [&](double ts, const StateVector& ys, StateVector& dy) {
     plugin_.stage = ++n;
     eval_impl<false>(ts, ys, dy, stage, nullptr);

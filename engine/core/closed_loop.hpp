@@ -230,6 +230,14 @@ class ClosedLoop {
   void sample_plugin(double t, const StateVector& y);
   /// The measurement and the reference at (ex, x1, x2) as the C ABI gives them.
   const hstsim_controller_input& plugin_input(const Exogenous& ex, double x1, double x2) const;
+  /// What one call of a continuous plugin law needs, loaded once per step.
+  struct PluginCall {
+    decltype(hstsim_controller::derivatives) derivatives;
+    void* self;
+    hstsim_controller_input* in;  // the segment's fields set
+  };
+  void plugin_stage(const Exogenous& ex, const StateVector& y, StateVector& dy, StageOutputs& out,
+                    const PluginCall& call) const;
   /// step() for a plugin law: the stages numbered for it, its discrete call at the step's end.
   void plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                    Rk4Scratch<StateVector>& scratch);
