@@ -45,8 +45,13 @@
 extern "C" {
 #endif
 
-/* The version of this ABI; a descriptor carries the one it was built against. */
-#define HSTSIM_CONTROLLER_ABI_VERSION 1
+/* The version of this ABI; a descriptor carries the one it was built against. Version 2 appended
+   the diagnostic channels to version 1's descriptor; hstsim still loads a version 1 library (it
+   reads only the fields that version has, so the law has no channels). The entry point keeps its
+   name across versions. */
+#define HSTSIM_CONTROLLER_ABI_VERSION 2
+/* The oldest version hstsim loads. */
+#define HSTSIM_CONTROLLER_ABI_OLDEST 1
 /* The most states a law may declare. */
 #define HSTSIM_CONTROLLER_MAX_STATES 16
 /* The size of the error buffer create() may write its refusal into (with the final NUL). */
@@ -119,10 +124,9 @@ struct hstsim_controller {
   /* Diagnostic channels: up to HSTSIM_CONTROLLER_MAX_DIAGNOSTICS quantities of the law's own (a
      sliding variable, an integral, a gain in use) that hstsim records with every trace row, as
      the columns diag_<name> after the trace's own in trace.csv, trace.mat and their exports.
-     Appended to ABI v1: a descriptor written before them (its trailing fields left out of the
-     initialiser, so zero; GCC's -Wextra then asks for them: add 0, NULL, NULL) declares none,
-     and its trace is unchanged; a library built against the header without them must be
-     rebuilt (hstsim would read past its descriptor). Checked at load. */
+     Since ABI version 2: a version 1 library, built before them, is read without them and
+     declares none; a version 2 descriptor that leaves them out of its initialiser has them zero
+     (GCC's -Wextra then asks for them: add 0, NULL, NULL). Checked at load. */
   int n_diagnostics; /* 0 .. HSTSIM_CONTROLLER_MAX_DIAGNOSTICS; 0: the fields below are unused */
   /* n_diagnostics names, each a C identifier ([A-Za-z_][A-Za-z0-9_]*) of at most
      HSTSIM_CONTROLLER_DIAGNOSTIC_NAME_MAX characters, all different and none the name of a

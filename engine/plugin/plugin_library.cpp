@@ -4,6 +4,7 @@
 
 #include <cctype>
 #include <cmath>
+#include <cstddef>
 #include <cstring>
 #include <string>
 
@@ -56,9 +57,6 @@ std::string diagnostics_problem(const hstsim_controller& d) {
 
 /// Why the descriptor cannot be used, or "".
 std::string descriptor_problem(const hstsim_controller& d) {
-  if (d.abi_version != HSTSIM_CONTROLLER_ABI_VERSION)
-    return "speaks plugin ABI version " + std::to_string(d.abi_version) + "; this hstsim speaks version " +
-           std::to_string(HSTSIM_CONTROLLER_ABI_VERSION) + " (rebuild it against this engine/plugin/hstsim_controller.h)";
   if (d.form != HSTSIM_FORM_CONTINUOUS && d.form != HSTSIM_FORM_DISCRETE)
     return "declares form " + std::to_string(d.form) + ": HSTSIM_FORM_CONTINUOUS or HSTSIM_FORM_DISCRETE";
   if (d.command != HSTSIM_COMMAND_PER_MOTOR && d.command != HSTSIM_COMMAND_TOTAL_FORCE)
@@ -96,9 +94,28 @@ std::shared_ptr<const hstsim_controller> load_plugin_library(const std::string& 
   if (!entry) refuse(path, std::string("exports no ") + HSTSIM_CONTROLLER_ENTRY + "(): not an hstsim controller plugin");
   const hstsim_controller* d = reinterpret_cast<hstsim_controller_entry>(entry)();
   if (!d) refuse(path, std::string(HSTSIM_CONTROLLER_ENTRY) + "() returned NULL");
-  if (const std::string problem = descriptor_problem(*d); !problem.empty()) refuse(path, problem);
-  // The descriptor, owning the library: closed when the last run that uses it has ended.
-  return std::shared_ptr<const hstsim_controller>(library, d);
+  // The version first: it says how much of the descriptor there is to read.
+  const int version = d->abi_version;
+  if (version < HSTSIM_CONTROLLER_ABI_OLDEST || version > HSTSIM_CONTROLLER_ABI_VERSION)
+    refuse(path, "speaks plugin ABI version " + std::to_string(version) + "; this hstsim speaks versions " +
+                     std::to_string(HSTSIM_CONTROLLER_ABI_OLDEST) + ".." + std::to_string(HSTSIM_CONTROLLER_ABI_VERSION) +
+                     " (rebuild it against this engine/plugin/hstsim_controller.h)");
+  // The descriptor, owning the library: closed when the last run that uses it has ended. A
+  // version 1 descriptor ends before the diagnostic channels: its fields are copied into a whole
+  // one, the rest left zero.
+  std::shared_ptr<const hstsim_controller> law(library, d);
+  if (version == 1) {
+    struct Upgraded {
+      std::shared_ptr<void> library;
+      hstsim_controller descriptor{};
+    };
+    auto up = std::make_shared<Upgraded>();
+    up->library = library;
+    std::memcpy(&up->descriptor, d, offsetof(hstsim_controller, n_diagnostics));
+    law = std::shared_ptr<const hstsim_controller>(up, &up->descriptor);
+  }
+  if (const std::string problem = descriptor_problem(*law); !problem.empty()) refuse(path, problem);
+  return law;
 }
 
 }  // namespace hstsim

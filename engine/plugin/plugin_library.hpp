@@ -11,8 +11,8 @@ struct hstsim_controller;
 namespace hstsim {
 
 /// The library's descriptor. Throws hstsim::Refusal at "controller.plugin.library" for a file
-/// that cannot be opened, without the entry point hstsim_controller_v1, of another ABI
-/// version, or with an inconsistent descriptor. A relative path is opened from the current
+/// that cannot be opened, without the entry point hstsim_controller_v1, of an ABI version this
+/// hstsim does not read (1 and 2 it does), or with an inconsistent descriptor. A relative path is opened from the current
 /// directory (never searched for on the library path).
 std::shared_ptr<const hstsim_controller> load_plugin_library(const std::string& path);
 

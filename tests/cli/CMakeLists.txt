@@ -12,9 +12,9 @@ target_link_libraries(cli_tests PRIVATE util)  # forkpty: the progress bar on a 
 target_compile_definitions(cli_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>" SLIDING_MODE_PLUGIN="$<TARGET_FILE:sliding_mode>"
   DISCRETE_COUNTER_PLUGIN="$<TARGET_FILE:test_discrete_counter>" NON_FINITE_PLUGIN="$<TARGET_FILE:test_non_finite>"
   WRONG_ABI_PLUGIN="$<TARGET_FILE:test_wrong_abi>" NO_ENTRY_PLUGIN="$<TARGET_FILE:test_no_entry>"
-  PID_DIAGNOSTICS_PLUGIN="$<TARGET_FILE:test_pid_diagnostics>")
+  PID_DIAGNOSTICS_PLUGIN="$<TARGET_FILE:test_pid_diagnostics>" ABI_V1_COUNTER_PLUGIN="$<TARGET_FILE:test_abi_v1_counter>")
 add_dependencies(cli_tests hstsim pid sliding_mode test_discrete_counter test_non_finite test_wrong_abi test_no_entry
-  test_pid_diagnostics)
+  test_pid_diagnostics test_abi_v1_counter)
 foreach(way 1 2 3 4 5)
   target_compile_definitions(cli_tests PRIVATE BAD_DIAGNOSTICS_${way}_PLUGIN="$<TARGET_FILE:test_bad_diagnostics_${way}>")
   add_dependencies(cli_tests test_bad_diagnostics_${way})

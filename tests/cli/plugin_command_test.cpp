@@ -92,6 +92,23 @@ TEST_F(PluginCommand, DiscreteLawIsCalledEveryPeriodAndHeld) {
   EXPECT_EQ(rows, 401);
 }
 
+// A library built against ABI version 1 (its descriptor ends before the diagnostic channels)
+// still loads, and runs as the same law built against this header does: the same trace.csv.
+TEST_F(PluginCommand, AnABIVersion1LibraryRunsAsBefore) {
+  std::string traces[2];
+  int k = 0;
+  for (const char* library : {DISCRETE_COUNTER_PLUGIN, ABI_V1_COUNTER_PLUGIN}) {
+    const fs::path out = dir_ / ("out" + std::to_string(k));
+    const std::string file = scenario_with({{"kind", "plugin"}, {"plugin", {{"library", library}}}, {"period", 0.01}});
+    const Result r = hstsim("run --quiet --scenario " + file + " --every-steps 5 --out " + out.string());
+    ASSERT_EQ(r.status, 0) << library << ": " << r.err;
+    traces[k++] = slurp(out / "trace.csv");
+  }
+  EXPECT_EQ(traces[0].substr(0, traces[0].find('\n')).find("diag_"), std::string::npos) << "no diagnostic columns";
+  EXPECT_FALSE(traces[0].empty());
+  EXPECT_EQ(traces[0], traces[1]);
+}
+
 TEST_F(PluginCommand, PeriodMustBeAWholeMultipleOfDt) {
   const std::string file =
       scenario_with({{"kind", "plugin"}, {"plugin", {{"library", DISCRETE_COUNTER_PLUGIN}}}, {"period", 0.0125}});

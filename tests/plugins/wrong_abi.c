@@ -3,6 +3,6 @@
 
 #include "hstsim_controller.h"
 
-static const struct hstsim_controller kLaw = {HSTSIM_CONTROLLER_ABI_VERSION + 41, "wrong_abi", HSTSIM_FORM_CONTINUOUS,
+static const struct hstsim_controller kLaw = {42, "wrong_abi", HSTSIM_FORM_CONTINUOUS,
                                               HSTSIM_COMMAND_TOTAL_FORCE, 0, NULL, NULL, NULL, NULL, NULL, 0, NULL, NULL, 0, NULL, NULL};
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kLaw; }
