@@ -5,7 +5,8 @@
  *   u = -(kp z1 + kd (v - xm')) + ki I,   I' = -z1,   z1 = x - xm,
  *
  * u the total force, which hstsim divides among the motors. config: {"kp", "ki", "kd"}, the
- * defaults of the built-in (controller.pid). */
+ * defaults of the built-in (controller.pid). The three are also declared parameters: a scenario
+ * sets them with controller.plugin.params, and hstsim serve tunes them live like its gains. */
 #include <stdlib.h>
 
 #include "config_numbers.h"
@@ -47,8 +48,19 @@ static double pid_derivatives(void* self, const struct hstsim_controller_input* 
   return -(g->kp * z1 + g->kd * ev) + g->ki * state[0];
 }
 
+/* The built-in's defaults and the range a scenario may give them (controller.pid: >= 0). */
+static const struct hstsim_controller_param kParams[] = {
+    {"kp", 4.0e5, 0.0, 1.0e9}, {"ki", 4.0e4, 0.0, 1.0e9}, {"kd", 8.0e5, 0.0, 1.0e9}};
+
+static int pid_set_param(void* self, int index, double value) {
+  struct pid* g = self;
+  double* field[] = {&g->kp, &g->ki, &g->kd};
+  *field[index] = value;
+  return 0;
+}
+
 static const struct hstsim_controller kPid = {
     HSTSIM_CONTROLLER_ABI_VERSION, "pid", HSTSIM_FORM_CONTINUOUS, HSTSIM_COMMAND_TOTAL_FORCE, 1,
-    pid_create, pid_destroy, pid_initial, pid_derivatives, NULL, 0, NULL, NULL, 0, NULL, NULL};
+    pid_create, pid_destroy, pid_initial, pid_derivatives, NULL, 3, kParams, pid_set_param, 0, NULL, NULL};
 
 const struct hstsim_controller* hstsim_controller_v1(void) { return &kPid; }

@@ -173,6 +173,12 @@ class ClosedLoop {
   /// A plugin law's diagnostic channels at the step point (t, y) with the reference `ref` there,
   /// into out[0 .. n); returns n (0 for a law without them).
   int plugin_diagnostics(const ReferencePoint& ref, double t, const StateVector& y, double* out) const;
+  /// Hands changed declared parameters to the plugin law's instance (PluginInstance::set_params);
+  /// nothing for a built-in law.
+  std::optional<Error> set_plugin_params(const ControllerSpec& before, const std::map<std::string, double>& changes) {
+    if (!plugin_instance_ || changes.empty()) return std::nullopt;
+    return plugin_instance_.set_params(before, changes);
+  }
   /// The plugin law's name for messages ("" for a built-in law).
   const char* plugin_name() const { return k_.plugin && plugin_instance_.law()->name ? plugin_instance_.law()->name : ""; }
 

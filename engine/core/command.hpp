@@ -3,6 +3,7 @@
 // Simulation::apply, whether they come live (REST, WebSocket) or from a scenario's schedule:
 // one code path, so that a recorded session replays bit for bit.
 
+#include <map>
 #include <optional>
 #include <string>
 #include <variant>
@@ -20,6 +21,8 @@ struct GainUpdate {
   std::optional<double> k1, k2, eps, sigma, delta0;
   std::optional<double> kp, ki, kd;
   std::optional<std::string> switching;  // "sign" | "sat"
+  /// Declared parameters of plugin laws, by flat name "plugin.LAW.PARAM" (plugin_gain_name()).
+  std::map<std::string, double> plugin;
   bool operator==(const GainUpdate&) const = default;
 };
 

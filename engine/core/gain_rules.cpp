@@ -5,6 +5,7 @@
 #include <string>
 
 #include "engine/core/enum_names.hpp"
+#include "engine/core/plugin_law.hpp"
 #include "engine/core/scenario.hpp"
 
 namespace hstsim {
@@ -134,13 +135,34 @@ std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& u) {
     if (!kind) return Error{ErrorKind::invalid, "switching", kSwitchingKinds.must_be()};
     next.switching = *kind;
   }
+  for (const auto& [flat, v] : u.plugin) {
+    const hstsim_controller* law = c.kind == ControllerKind::plugin ? c.plugin.law.get() : nullptr;
+    if (!law) return Error{ErrorKind::invalid, flat, "is a plugin law's parameter; this run's controller is " +
+                                                        std::string(kControllerKinds.name_of(c.kind))};
+    const int i = plugin_param_index(*law, flat, true);
+    if (i < 0) {
+      std::string declared;
+      for (int k = 0; k < law->n_params; ++k) declared += (k ? ", " : "") + plugin_gain_name(*law, k);
+      return Error{ErrorKind::invalid, flat, "is no parameter of the plugin law \"" + std::string(law->name) + "\" (" +
+                                                 (declared.empty() ? "it declares none" : declared) + ")"};
+    }
+    if (auto e = plugin_param_range_error(*law, i, v)) return Error{ErrorKind::invalid, flat, *e};
+    next.plugin.params[law->params[i].name] = v;
+  }
   c = next;
   return std::nullopt;
 }
 
-std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& u) {
+std::optional<GainUpdate> gains_used_by(const ControllerSpec& c, const GainUpdate& u) {
+  const ControllerKind kind = c.kind;
   GainUpdate used;
   bool any = false;
+  if (kind == ControllerKind::plugin && c.plugin.law)
+    for (const auto& [flat, v] : u.plugin)
+      if (plugin_param_index(*c.plugin.law, flat, true) >= 0) {
+        used.plugin[flat] = v;
+        any = true;
+      }
   for (const GainField& f : kFields) {
     const std::optional<double>& v = u.*(f.info.update);
     if (v && (f.users & kind_bit(kind))) {

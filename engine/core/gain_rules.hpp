@@ -16,15 +16,17 @@ enum class ControllerKind;
 std::vector<Error> check_controller(const ControllerSpec& c, int motors);
 
 /// Applies a partial update atomically: on error (kind invalid, path = the update's name,
-/// "gamma_rho"),
-/// `c` is left unchanged.
+/// "gamma_rho"), `c` is left unchanged. A plugin law's parameter ("plugin.pid.kp") must be one
+/// its law declares, within the declared range; it lands in c.plugin.params (the law's
+/// set_param is the simulation's to call).
 std::optional<Error> apply_gains(ControllerSpec& c, const GainUpdate& update);
 
-/// The part of `update` that a controller of `kind` reads: the PID baseline only kp, ki and kd;
-/// the fixed-gain law the backstepping settings (r1, r2, k1, k2, eps, delta0, switching); the
-/// adaptive law everything but the PID's three. nullopt when it reads none of them. A compared
-/// run in `hstsim serve` takes only its part of a live gain update.
-std::optional<GainUpdate> gains_used_by(ControllerKind kind, const GainUpdate& update);
+/// The part of `update` that controller `c` reads: the PID baseline only kp, ki and kd; the
+/// fixed-gain law the backstepping settings (r1, r2, k1, k2, eps, delta0, switching); the
+/// adaptive law everything but the PID's three; a plugin law the parameters it declares.
+/// nullopt when it reads none of them. A compared run in `hstsim serve` takes only its part of
+/// a live gain update.
+std::optional<GainUpdate> gains_used_by(const ControllerSpec& c, const GainUpdate& update);
 
 /// What a setting left unset means: it never is; it scales with the train (scaled_gains(); a
 /// scenario file writes null); it is derived from the scenario (design_bounds(); left out).

@@ -4,6 +4,8 @@
 // engine calls the descriptor's functions; it never opens a file (engine/plugin/plugin_library
 // does, outside it).
 
+#include <map>
+#include <optional>
 #include <string>
 #include <vector>
 
@@ -18,10 +20,21 @@ struct ControllerSpec;
 /// for the continuous form.
 double plugin_period(const ControllerSpec& c, double dt);
 
-/// The mistakes of a plugin controller, paths under "controller": a library not loaded, a
-/// period that is not a whole multiple of dt, too many states, a config the law refuses (its
-/// own words, under plugin.config). Empty for another kind.
+/// The mistakes of a plugin controller, paths under "controller": no law named (plugin.library
+/// or plugin.name), a period that is not a whole multiple of dt, a config the law refuses (its
+/// own words, under plugin.config), a parameter it does not declare, out of its range or refused
+/// by its set_param (under plugin.params.NAME). Empty for another kind.
 std::vector<Error> check_plugin(const ControllerSpec& c, int motors, double dt);
+
+/// The flat name of the law's declared parameter `index` in live gain updates (REST, WebSocket,
+/// Foxglove): "plugin.LAW.PARAM", e.g. "plugin.pid.kp".
+std::string plugin_gain_name(const hstsim_controller& law, int index);
+/// The declared parameter of that flat name (or, `flat` false, of that declared name), or -1.
+int plugin_param_index(const hstsim_controller& law, const std::string& name, bool flat);
+/// A declared parameter's value in `c`: plugin.params, else its declared default.
+double plugin_param_value(const ControllerSpec& c, int index);
+/// Why `value` cannot be the parameter `index`'s (not finite, outside [min, max]), or nullopt.
+std::optional<std::string> plugin_param_range_error(const hstsim_controller& law, int index, double value);
 
 /// One run's instance of a plugin law: created with the run, destroyed with it. Move-only.
 class PluginInstance {
@@ -35,6 +48,10 @@ class PluginInstance {
   ~PluginInstance();
 
   const hstsim_controller* law() const { return law_; }
+  /// Sets declared parameters (flat names, as in a GainUpdate; the law's own, unknown ones are
+  /// skipped) with set_param(). When the law refuses one, those set before it get back the
+  /// values they had in `before` and the refusal is returned, naming the flat name.
+  std::optional<Error> set_params(const ControllerSpec& before, const std::map<std::string, double>& changes);
   void* self() const { return self_; }
   explicit operator bool() const { return self_ != nullptr; }
 

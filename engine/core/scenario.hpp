@@ -10,6 +10,7 @@
 
 #include <array>
 #include <cmath>
+#include <map>
 #include <memory>
 #include <numbers>
 #include <optional>
@@ -110,13 +111,19 @@ struct ProjectionSpec {
 
 /// A user control law in a C library (engine/plugin/hstsim_controller.h). The engine never opens
 /// the file: a loader outside it (engine/plugin/plugin_library.hpp) sets `law`, and validate()
-/// then checks what the loaded law declares. Two specs are equal when they name the same library
-/// with the same configuration, loaded or not.
+/// then checks what the loaded law declares. Two specs are equal when they name the same law
+/// with the same configuration and parameters, loaded or not.
 struct PluginSpec {
   std::string library;          // the file, as named (a relative one from the current directory)
+  std::string name;             // or a law of hstsim serve --controllers, by its declared name
   std::string config = "{}";    // JSON text, handed to the law's create() unread
+  /// Values of declared parameters (by their declared names), set with set_param() after
+  /// create(); one absent has the value create() gave it (its declared default).
+  std::map<std::string, double> params;
   std::shared_ptr<const hstsim_controller> law;  // the loaded descriptor; keeps its library open
-  bool operator==(const PluginSpec& o) const { return library == o.library && config == o.config; }
+  bool operator==(const PluginSpec& o) const {
+    return library == o.library && name == o.name && config == o.config && params == o.params;
+  }
 };
 
 struct ControllerSpec {

@@ -628,6 +628,7 @@ std::optional<Error> Simulation::repair(int id) {
 std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
   ControllerSpec next = controller_;
   if (auto err = apply_gains(next, update)) return err;
+  if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return err;
   unpack_into(est_);
   controller_ = next;
   bounds_ = design_bounds(sc_, controller_);

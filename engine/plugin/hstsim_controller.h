@@ -87,9 +87,11 @@ struct hstsim_controller_input {
                             begins at a position */
 };
 
-/* A tunable parameter the law declares (name, default, range). */
+/* A tunable parameter the law declares (name, default, range). default_value: its value after
+   create(), as hstsim shows it until it is set (a config that changes it makes that display
+   wrong: prefer controller.plugin.params for a declared parameter). */
 struct hstsim_controller_param {
-  const char* name;
+  const char* name; /* as a scenario's controller.plugin.params names it */
   double default_value, min, max;
 };
 
@@ -115,8 +117,13 @@ struct hstsim_controller {
      n_states) replaced by the state of the next call. */
   void (*step)(void* instance, const struct hstsim_controller_input* in, double* state, double* command);
 
-  /* Declared tunable parameters and their setter (set_param: 0 when accepted). hstsim checks
-     the declarations when it loads the library; live tuning of them is not offered yet. */
+  /* Declared tunable parameters and their setter (set_param: 0 when accepted, anything else
+     refuses the value and must leave the instance as it was). hstsim checks the declarations
+     when it loads the library and refuses a value outside [min, max] before calling set_param.
+     It calls set_param right after create() for each value of controller.plugin.params, and,
+     under hstsim serve, between two steps for a live change (POST /api/gains with
+     "plugin.LAW.NAME", the dashboard's gain panel, Foxglove parameters): a refusal is reported
+     to the client naming that parameter, and the run goes on with the values it had. */
   int n_params;
   const struct hstsim_controller_param* params;
   int (*set_param)(void* instance, int index, double value);

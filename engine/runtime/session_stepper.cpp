@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <set>
 
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/mode_label.hpp"
@@ -122,17 +123,26 @@ std::optional<Error> SessionStepper::compared_gains(const GainUpdate& update) {
   // Checked once against the ranges (the same for every kind), then each run that goes on takes
   // the part its law reads; the log keeps the whole update: a replayed run applying gains its
   // law does not read follows the same trajectory.
+  // A plugin law's parameters are its own: each run that declares one checks it.
+  GainUpdate shared = update;
+  shared.plugin.clear();
   ControllerSpec checked = runs_[lead()].sim->controller();
-  if (auto err = apply_gains(checked, update)) return err;
+  if (auto err = apply_gains(checked, shared)) return err;
   std::vector<Run*> takers;
   std::vector<GainUpdate> parts;
+  std::set<std::string> taken;
   for (Run& run : runs_) {
     if (run.sim->done()) continue;
-    if (auto part = gains_used_by(run.sim->controller().kind, update)) {
+    if (auto part = gains_used_by(run.sim->controller(), update)) {
+      ControllerSpec own = run.sim->controller();
+      if (auto err = apply_gains(own, *part)) return err;
+      for (const auto& [flat, v] : part->plugin) taken.insert(flat);
       takers.push_back(&run);
       parts.push_back(std::move(*part));
     }
   }
+  for (const auto& [flat, v] : update.plugin)
+    if (!taken.count(flat)) return Error{ErrorKind::invalid, flat, "no compared plugin law that is still running declares it"};
   if (takers.empty()) {
     std::string field = "switching";
     for (const GainInfo& g : gain_table())
@@ -144,7 +154,8 @@ std::optional<Error> SessionStepper::compared_gains(const GainUpdate& update) {
   }
   for (std::size_t i = 0; i < takers.size(); ++i) {
     Command part = parts[i];
-    if (auto err = takers[i]->sim->apply(part)) return err;  // cannot happen: checked above
+    // Checked above; only a plugin's set_param can still refuse, the runs before it keeping theirs.
+    if (auto err = takers[i]->sim->apply(part)) return err;
   }
   return std::nullopt;
 }

@@ -144,6 +144,13 @@ ObjectReader ObjectReader::object(const char* key) {
   return ObjectReader(v ? *v : empty_object(), path(key), errors_);
 }
 
+std::vector<std::string> ObjectReader::keys() const {
+  std::vector<std::string> out;
+  if (j_.is_object())
+    for (auto it = j_.begin(); it != j_.end(); ++it) out.push_back(it.key());
+  return out;
+}
+
 void ObjectReader::finish() const {
   for (auto it = j_.begin(); it != j_.end(); ++it)
     if (!read_.count(it.key())) report(errors_, join_path(path_, it.key()), "unknown field");

@@ -64,6 +64,8 @@ class ObjectReader {
   bool boolean(const char* key, bool fallback);
   std::string string(const char* key, const std::string& fallback);
   std::string required_string(const char* key);
+  /// The object's keys, read or not (none when it is not an object).
+  std::vector<std::string> keys() const;
   /// A reader of the object at `key` (absent: an empty one), reporting where this one does.
   ObjectReader object(const char* key);
 

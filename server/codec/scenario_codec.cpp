@@ -317,8 +317,15 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
   if (r.has("plugin")) {
     ObjectReader pr = r.object("plugin");
     c.plugin.library = pr.string("library", c.plugin.library);
+    c.plugin.name = pr.string("name", c.plugin.name);
     // The law's own configuration, handed over as text: only it reads it.
     if (const json* config = pr.get("config"); config && !config->is_null()) c.plugin.config = config->dump();
+    // Its declared parameters: which names it declares is checked once the law is loaded.
+    if (const json* params = pr.get("params"); params && !params->is_null()) {
+      ObjectReader vr = pr.object("params");
+      if (params->is_object())
+        for (const auto& [name, v] : params->items()) c.plugin.params[name] = vr.number(name.c_str(), 0.0);
+    }
     pr.finish();
   }
   c.period = r.optional_number("period");
@@ -547,6 +554,7 @@ json gain_update_to_json(const GainUpdate& u) {
   json j = json::object();
   for (const GainInfo& g : gain_table())
     if (const std::optional<double>& v = u.*(g.update)) j[g.name] = *v;
+  for (const auto& [flat, v] : u.plugin) j[flat] = v;
   if (u.switching) j["switching"] = *u.switching;
   return j;
 }
@@ -621,7 +629,13 @@ json scenario_to_json(const Scenario& sc) {
   write_gains_in(cj["pid"], "pid", c);
   // Only a plugin controller names a library: the other kinds' files stay as they were.
   if (c.kind == ControllerKind::plugin)
-    cj["plugin"] = {{"library", c.plugin.library}, {"config", json::parse(c.plugin.config, nullptr, false)}};
+  {
+    json& pj = cj["plugin"];
+    if (!c.plugin.library.empty()) pj["library"] = c.plugin.library;
+    if (!c.plugin.name.empty()) pj["name"] = c.plugin.name;
+    pj["config"] = json::parse(c.plugin.config, nullptr, false);
+    if (!c.plugin.params.empty()) pj["params"] = c.plugin.params;
+  }
   if (c.period) cj["period"] = *c.period;
   j["controller"] = cj;
 
@@ -654,6 +668,10 @@ GainUpdate gain_update_from_json(ObjectReader& r) {
   GainUpdate g;
   for (const GainInfo& gain : gain_table())
     if (r.has(gain.name)) g.*(gain.update) = r.number(gain.name, 0.0);
+  // A plugin law's parameters by flat name: whether the law in use declares one is the
+  // simulation's to judge (apply_gains).
+  for (const std::string& key : r.keys())
+    if (key.rfind("plugin.", 0) == 0) g.plugin[key] = r.number(key.c_str(), 0.0);
   if (r.has("switching")) g.switching = r.string("switching", "sign");
   return g;
 }
