@@ -21,6 +21,7 @@ add_library(hstsim_codec STATIC
   codec/scenario_codec.cpp
   codec/scenario_request.cpp
   codec/comparison.cpp
+  codec/plugin_catalog.cpp
   codec/controller_choice.cpp
   codec/foxglove_codec.cpp
   codec/subprotocols.cpp

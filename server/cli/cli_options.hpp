@@ -33,6 +33,7 @@ struct ServeOptions {
   std::string token;
   std::string web_root;                 // empty: the build's web output
   std::string lines_dir;                // empty: the source tree's assets/lines
+  std::string controllers_dir;          // --controllers: plugin laws clients may name; empty: none
   std::string base_path;                // a reverse proxy's mount point, e.g. /hstsim/; empty: the root
   std::vector<std::string> allow_origins;
   std::vector<std::string> allow_hosts;

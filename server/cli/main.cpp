@@ -88,6 +88,9 @@ CLI::App* add_serve(CLI::App& app, ServeOptions& serve) {
   serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files")->envname("HSTSIM_WEB_ROOT");
   serve_cmd->add_option("--lines", serve.lines_dir, "directory of the line files a scenario may name (GET /api/lines)")
       ->envname("HSTSIM_LINES_DIR");
+  serve_cmd->add_option("--controllers", serve.controllers_dir,
+                        "directory of plugin laws (*.so) clients may name by their declared name (GET /api/controllers); "
+                        "each runs inside the server with its rights");
   serve_cmd->add_option("--base-path", serve.base_path,
                          "serve everything under this path, where a reverse proxy mounts it (e.g. /hstsim/)")
       ->envname("HSTSIM_BASE_PATH");

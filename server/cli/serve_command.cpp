@@ -11,7 +11,9 @@
 #include "engine/runtime/sim_runner.hpp"
 #include "engine/runtime/sim_scheduler.hpp"
 #include "server/cli/cli_options.hpp"
+#include "engine/plugin/plugin_library.hpp"
 #include "server/codec/json_reader.hpp"
+#include "server/codec/plugin_catalog.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/http/http_server.hpp"
 #include "server/snapshot/render_service.hpp"
@@ -26,12 +28,23 @@
 namespace hstsim::cli {
 
 int serve_command(const ServeOptions& o) {
+  // The plugin laws first: the scenario may name one of them.
+  codec::PluginCatalog controllers;
+  if (!o.controllers_dir.empty()) {
+    try {
+      controllers = codec::PluginCatalog::from_directory(o.controllers_dir, load_plugin_library);
+    } catch (const Refusal& e) {
+      std::fprintf(stderr, "hstsim serve: --controllers: %s\n", e.what());
+      return 2;
+    }
+  }
   runtime::LoadScenario initial;
   try {
     // A comparison (the file's compare list, or --compare) is one run per controller.
     codec::ScenarioRequest request;
     request.source = o.scenario;
     request.compare = o.compare;
+    request.named_plugins = controllers.loader();
     initial = codec::load_scenario_request(request);
   } catch (const Refusal& e) {
     std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
@@ -73,6 +86,7 @@ int serve_command(const ServeOptions& o) {
   so.token = o.token;
   so.web_root = web_root;
   so.lines_dir = lines_dir;
+  so.controllers = controllers;
   so.base_path = o.base_path;
   so.allow_origins = o.allow_origins;
   so.allow_hosts = o.allow_hosts;

@@ -5,7 +5,9 @@
 #include <cstdio>
 
 #include "engine/core/enum_names.hpp"
+#include "engine/core/field_checker.hpp"
 #include "engine/core/gain_rules.hpp"
+#include "engine/core/plugin_law.hpp"
 #include "server/codec/api_vocabulary.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/codec/preset_library.hpp"
@@ -128,7 +130,7 @@ RunnerCommand speed_from_json(const json& body) {
   return s;
 }
 
-RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
+RunnerCommand scenario_from_body(const json& body, const LineResolver& lines, const PluginLoader& plugins) {
   if (!body.is_object()) throw Refusal("", std::string("expected a scenario object or {\"preset\": NAME}, got ") + type_name(body));
   json scenario = body;
   if (body.contains("preset")) {
@@ -144,6 +146,7 @@ RunnerCommand scenario_from_body(const json& body, const LineResolver& lines) {
   ScenarioRequest request;
   request.source = std::move(scenario);
   request.lines = lines;
+  request.named_plugins = plugins;
   return load_scenario_request(request);
 }
 
@@ -156,15 +159,20 @@ RunnerCommand fault_from_body(const json& body) {
 
 RunnerCommand gains_from_body(const json& body, const ControllerSpec& current) {
   ObjectReader r(body, "");
-  if (body.empty()) throw Refusal("", "no gain given (any of r1, r2, gamma_a, ..., k1, k2, eps, switching)");
+  if (body.empty())
+    throw Refusal("", "no gain given (any of r1, r2, gamma_a, ..., k1, k2, eps, switching, or a plugin law's plugin.LAW.PARAM)");
   GainUpdate g = gain_update_from_json(r);
   r.finish();
+  // A plugin law's parameters are the runs' to check (a comparison's lead may run another law).
+  GainUpdate builtin = g;
+  builtin.plugin.clear();
   ControllerSpec check = current;
-  if (auto err = apply_gains(check, g)) throw Refusal({std::move(*err)});
+  if (auto err = apply_gains(check, builtin)) throw Refusal({std::move(*err)});
   return Command{g};
 }
 
-WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current, const LineResolver& lines) {
+WsCommand ws_command_from_json(const json& message, json& id, const ControllerSpec& current, const LineResolver& lines,
+                               const PluginLoader& plugins) {
   if (!message.is_object()) throw Refusal("", std::string("expected a JSON object, got ") + type_name(message));
   if (auto it = message.find("id"); it != message.end()) {
     if (!it->is_string() && !it->is_number_integer()) throw Refusal("id", "must be a string or an integer");
@@ -200,7 +208,7 @@ WsCommand ws_command_from_json(const json& message, json& id, const ControllerSp
   } else if (out.op == "gains") {
     out.command = gains_from_body(body, current);
   } else if (out.op == "scenario") {
-    out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body, lines);
+    out.command = scenario_from_body(body.contains("scenario") ? body["scenario"] : body, lines, plugins);
   } else {
     throw Refusal("op", "unknown op \"" + out.op + "\" (control, speed, fault, repair, gains, scenario)");
   }
@@ -238,10 +246,12 @@ json gains_to_json(const ControllerSpec& c, const DesignBounds& b) {
   for (const GainInfo& g : gain_table()) j[g.name] = gain_value(c, g.name).value_or(0.0);
   j["delta0"] = b.delta0;
   j["switching"] = kSwitchingKinds.name_of(c.switching);
+  if (const hstsim_controller* law = c.kind == ControllerKind::plugin ? c.plugin.law.get() : nullptr)
+    for (int i = 0; i < law->n_params; ++i) j[plugin_gain_name(*law, i)] = plugin_param_value(c, i);
   return j;
 }
 
-json gain_schema_json() {
+json gain_schema_json(const PluginCatalog& plugins) {
   json gains = json::array();
   for (const GainInfo& g : gain_table())
     gains.push_back({{"name", g.name},
@@ -251,14 +261,51 @@ json gain_schema_json() {
                      {"scenario_field", std::string("controller.") + g.path},
                      {"minimum", 0},
                      {"exclusive_minimum", g.strictly_positive}});
+  for (const auto& [name, law] : plugins.laws())
+    for (int i = 0; i < law->n_params; ++i) {
+      const hstsim_controller_param& p = law->params[i];
+      gains.push_back({{"name", plugin_gain_name(*law, i)},
+                       {"symbol", name + "." + p.name},
+                       {"unit", ""},
+                       {"description", "parameter " + std::string(p.name) + " of the plugin law " + name + " (declared default " +
+                                           format_number(p.default_value) + ")"},
+                       {"scenario_field", std::string("controller.plugin.params.") + p.name},
+                       {"minimum", p.min},
+                       {"maximum", p.max},
+                       {"exclusive_minimum", false},
+                       {"plugin", name}});
+    }
   return {{"gains", gains}, {"switching", kSwitchingKinds.list()}};
 }
 
-json meta_json() {
+json controllers_json(const PluginCatalog& plugins) {
+  json list = json::array();
+  for (const auto& [name, law] : plugins.laws()) {
+    json params = json::array();
+    for (int i = 0; i < law->n_params; ++i) {
+      const hstsim_controller_param& p = law->params[i];
+      params.push_back({{"name", p.name},
+                        {"gain", plugin_gain_name(*law, i)},
+                        {"default", p.default_value},
+                        {"minimum", p.min},
+                        {"maximum", p.max}});
+    }
+    list.push_back({{"name", name},
+                    {"form", law->form == HSTSIM_FORM_DISCRETE ? "discrete" : "continuous"},
+                    {"command", law->command == HSTSIM_COMMAND_TOTAL_FORCE ? "total_force" : "per_motor"},
+                    {"states", law->n_states},
+                    {"params", params}});
+  }
+  return {{"controllers", list}};
+}
+
+json meta_json(bool plugins_loaded) {
   json enums = json::object(), ranges = json::object(), kind_labels = json::object();
   for (const ApiEnum& e : api_enums()) enums[e.name] = e.values;
+  if (plugins_loaded) enums["session_controller_kind"] = session_controller_kinds(true);
   for (const ApiRange& r : api_ranges()) ranges[r.name] = {{"minimum", r.minimum}, {"maximum", r.maximum}};
   for (ControllerKind k : kControllerKinds.values) kind_labels[kControllerKinds.name_of(k)] = controller_kind_label(k);
+  if (plugins_loaded) kind_labels[controller_kind_name(ControllerKind::plugin)] = served_plugin_kind_label();
   json fault_labels = json::object();
   for (FaultSpec::Kind k : kFaultKinds.values) fault_labels[kFaultKinds.name_of(k)] = fault_kind_label(k);
   return {{"enums", enums}, {"ranges", ranges}, {"labels", {{"controller_kind", kind_labels}, {"fault_kind", fault_labels}}}};

@@ -13,6 +13,7 @@
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/line_codec.hpp"
+#include "server/codec/plugin_catalog.hpp"
 
 namespace hstsim::codec {
 
@@ -24,7 +25,10 @@ runtime::RunnerCommand control_from_json(const nlohmann::json& body);   // POST 
 runtime::RunnerCommand speed_from_json(const nlohmann::json& body);     // POST /api/speed
 /// POST /api/scenario: a scenario object or {"preset": NAME}; `"line": "name"` is read by `lines`
 /// (the server's lines directory; none: refused).
-runtime::RunnerCommand scenario_from_body(const nlohmann::json& body, const LineResolver& lines = {});
+/// A plugin controller names one of the server's laws by name (`plugins`: PluginCatalog::loader;
+/// none: refused).
+runtime::RunnerCommand scenario_from_body(const nlohmann::json& body, const LineResolver& lines = {},
+                                          const PluginLoader& plugins = {});
 runtime::RunnerCommand fault_from_body(const nlohmann::json& body);     // POST /api/faults
 /// POST /api/gains: checked against the current settings (ranges, at least one gain).
 runtime::RunnerCommand gains_from_body(const nlohmann::json& body, const ControllerSpec& current);
@@ -37,7 +41,8 @@ struct WsCommand {
 };
 /// Throws Refusal; `id` is filled in first so that the error can be answered with it.
 WsCommand ws_command_from_json(const nlohmann::json& message, nlohmann::json& id,
-                               const ControllerSpec& current, const LineResolver& lines = {});
+                               const ControllerSpec& current, const LineResolver& lines = {},
+                               const PluginLoader& plugins = {});
 
 // Answers and views.
 /// The one error body of REST answers and WebSocket error messages:
@@ -63,14 +68,20 @@ nlohmann::json state_to_json(const runtime::Snapshot& s, const LineSpec* line = 
 /// "tunnel": [bool], "speed_limit": [m/s], "name": []}, "stations": [{"name", "position" m,
 /// "dwell" s}]}.
 nlohmann::json line_profile_json(const LineSpec& line);
-/// GET /api/gains: every gain of the table by its flat name, and "switching".
+/// GET /api/gains: every gain of the table by its flat name, and "switching"; a plugin law's
+/// declared parameters by their flat names ("plugin.pid.kp").
 nlohmann::json gains_to_json(const ControllerSpec& c, const DesignBounds& b);
 /// GET /api/gains/schema: the gain table, {"gains": [{name, symbol, unit, description,
-/// scenario_field, minimum, exclusive_minimum}], "switching": [names]}.
-nlohmann::json gain_schema_json();
+/// scenario_field, minimum, exclusive_minimum}], "switching": [names]}, then the declared
+/// parameters of the server's plugin laws (with "maximum" and "plugin", the law's name).
+nlohmann::json gain_schema_json(const PluginCatalog& plugins = PluginCatalog());
 /// GET /api/meta: every enumeration and range of api_vocabulary.hpp, and the controller kinds'
-/// labels: what a client builds its selects and input limits from.
-nlohmann::json meta_json();
+/// labels: what a client builds its selects and input limits from. With plugin laws loaded, the
+/// session kinds include plugin.
+nlohmann::json meta_json(bool plugins_loaded = false);
+/// GET /api/controllers: {"controllers": [{name, form, command, states, params: [{name,
+/// gain, default, minimum, maximum}]}]}, the server's plugin laws in name order.
+nlohmann::json controllers_json(const PluginCatalog& plugins);
 nlohmann::json faults_to_json(const std::vector<runtime::FaultView>& faults);
 /// {"type": "event", "seq", "t", "kind", "text", "id", ...the fields of its kind}.
 nlohmann::json event_to_json(const runtime::RunnerEvent& e);

@@ -31,12 +31,13 @@ struct ApiRange {
   long long maximum;
 };
 
-/// The controller kinds a live session runs: every kind but plugin, since a server opens no
-/// library that a request names (attach_plugin, scenario_request.cpp). The dashboard offers these.
-inline std::vector<std::string> session_controller_kinds() {
+/// The controller kinds a live session runs: every kind but plugin unless the server loaded
+/// plugin laws (--controllers), since it opens no library that a request names (attach_plugin,
+/// scenario_request.cpp). The dashboard offers these.
+inline std::vector<std::string> session_controller_kinds(bool plugins_loaded = false) {
   std::vector<std::string> out;
   for (ControllerKind k : kControllerKinds.values)
-    if (k != ControllerKind::plugin) out.emplace_back(kControllerKinds.name_of(k));
+    if (k != ControllerKind::plugin || plugins_loaded) out.emplace_back(kControllerKinds.name_of(k));
   return out;
 }
 
@@ -70,6 +71,9 @@ inline const char* controller_kind_label(ControllerKind kind) {
   }
   return "";
 }
+
+/// The plugin kind's label on a server that loaded plugin laws (--controllers).
+inline const char* served_plugin_kind_label() { return "plugin (a law this server loaded: GET /api/controllers)"; }
 
 /// How the page's fault form shows a fault kind.
 inline const char* fault_kind_label(FaultSpec::Kind kind) {

@@ -13,14 +13,6 @@ namespace {
 
 using nlohmann::json;
 
-bool valid_name(const std::string& name) {
-  if (name.empty() || name.size() > 64) return false;
-  for (char ch : name)
-    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
-      return false;
-  return true;
-}
-
 /// An entry's errors under its own name: "controller.switching.kind" -> "compare[1].switching.kind";
 /// a mistake elsewhere that this controller causes keeps its field in the message.
 void collect_entry_errors(const Refusal& e, const std::string& at, bool bare_kind, ErrorList& out) {
@@ -36,6 +28,14 @@ void collect_entry_errors(const Refusal& e, const std::string& at, bool bare_kin
 }
 
 }  // namespace
+
+bool valid_run_name(const std::string& name) {
+  if (name.empty() || name.size() > 64) return false;
+  for (char ch : name)
+    if (!((ch >= 'a' && ch <= 'z') || (ch >= 'A' && ch <= 'Z') || (ch >= '0' && ch <= '9') || ch == '_' || ch == '-'))
+      return false;
+  return true;
+}
 
 std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, const std::vector<std::string>& compare,
                                                                 const LineResolver& lines) {
@@ -87,7 +87,7 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const json& j, c
       continue;
     }
     const std::string name_path = entry.is_object() && entry.contains("name") ? at + ".name" : at;
-    if (!valid_name(name)) {
+    if (!valid_run_name(name)) {
       errors.push_back({ErrorKind::invalid, name_path,
                         "\"" + name + "\" cannot name a run: 1 to 64 letters, digits, '_' or '-' (it names the run's files)"});
       continue;

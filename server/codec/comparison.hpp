@@ -36,6 +36,9 @@ std::optional<std::vector<ComparedRun>> compared_runs_from_json(const nlohmann::
 /// base's controller unsets them). The runs must be `base` with only their controllers changed.
 nlohmann::json comparison_to_json(const Scenario& base, const std::vector<ComparedRun>& runs);
 
+/// Whether `name` may name a run (its files): 1 to 64 letters, digits, '_' or '-'.
+bool valid_run_name(const std::string& name);
+
 /// A comparison names its controllers itself, so a --controller override beside it is refused
 /// (hstsim run and hstsim batch alike). Throws Refusal naming --controller.
 void refuse_controller_override(bool comparison, bool controller_given);

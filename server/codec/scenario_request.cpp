@@ -21,20 +21,31 @@ LineSpec line_of_flag(const std::string& file) {
   }
 }
 
-/// A plugin controller's library opened, and the scenario checked again with what it declares
-/// (its form, its config). `run`: the comparison's run it is, for the messages.
-void attach_plugin(Scenario& sc, const PluginLoader& load, const std::string& run) {
+/// A plugin controller's law opened (its library, or found by its name among a server's), and
+/// the scenario checked again with what it declares (its form, its config, its parameters).
+/// `run`: the comparison's run it is, for the messages.
+void attach_plugin(Scenario& sc, const ScenarioRequest& req, const std::string& run) {
   PluginSpec& p = sc.controller.plugin;
   if (sc.controller.kind != ControllerKind::plugin || p.law) return;
   const std::string suffix = run.empty() ? "" : " (run " + run + ")";
   std::vector<Error> errors;
-  if (!load) {
+  const bool by_name = !p.name.empty() && p.library.empty();
+  const PluginLoader& load = by_name ? req.named_plugins : req.plugins;
+  if (!load && by_name) {
+    errors.push_back({ErrorKind::invalid, "controller.plugin.name",
+                      req.plugins ? "names a law that hstsim serve --controllers loaded; here name its file with plugin.library"
+                                  : "names a law of hstsim serve --controllers: this server was started without any"});
+  } else if (!load) {
     errors.push_back({ErrorKind::invalid, "controller.plugin.library",
-                      "a plugin law is a library that runs inside the process with its rights: this server opens none "
-                      "that a request names (run it with hstsim run, batch or snapshot)"});
+                      req.named_plugins
+                          ? "a server opens no library that a request names: name one of the laws it loaded with "
+                            "plugin.name (GET /api/controllers)"
+                          : "a plugin law is a library that runs inside the process with its rights: this server opens none "
+                            "that a request names (start it with --controllers DIR, or run it with hstsim run, batch or "
+                            "snapshot)"});
   } else {
     try {
-      p.law = load(p.library);
+      p.law = load(by_name ? p.name : p.library);
       errors = validate(sc);
     } catch (const Refusal& e) {
       errors = e.errors();
@@ -45,9 +56,9 @@ void attach_plugin(Scenario& sc, const PluginLoader& load, const std::string& ru
   throw Refusal(std::move(errors));
 }
 
-void attach_plugins(LoadedScenario& loaded, const PluginLoader& load) {
-  for (ComparedRun& r : loaded.compare) attach_plugin(r.scenario, load, r.name);
-  attach_plugin(loaded.scenario, load, "");
+void attach_plugins(LoadedScenario& loaded, const ScenarioRequest& req) {
+  for (ComparedRun& r : loaded.compare) attach_plugin(r.scenario, req, r.name);
+  attach_plugin(loaded.scenario, req, "");
 }
 
 bool any(const RunOverrides& o) { return o.dt || o.duration || o.output_every || o.controller; }
@@ -68,7 +79,7 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
   }
   loaded.scenario = scenario_from_json(file, req.lines);
   if (!any(req.overrides)) {
-    attach_plugins(loaded, req.plugins);
+    attach_plugins(loaded, req);
     return loaded;
   }
 
@@ -87,7 +98,7 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
   }
   if (!errors.empty()) throw Refusal(std::move(errors));
   apply_run_overrides(loaded.scenario, req.overrides);
-  attach_plugins(loaded, req.plugins);
+  attach_plugins(loaded, req);
   return loaded;
 }
 

@@ -41,6 +41,9 @@ struct ScenarioRequest {
   /// load_plugin_library). None: a plugin controller is refused, naming
   /// controller.plugin.library: a server opens no library a client names.
   PluginLoader plugins;
+  /// How a law named by controller.plugin.name is found (hstsim serve --controllers:
+  /// PluginCatalog). None: such a name is refused, naming controller.plugin.name.
+  PluginLoader named_plugins;
 };
 
 /// The loaded scenario: `scenario` alone, or with `compare` the runs of a comparison, `scenario`

@@ -3,6 +3,7 @@
 #include <nlohmann/json.hpp>
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/api_vocabulary.hpp"
 
 namespace hstsim::http {
 
@@ -23,22 +24,30 @@ HttpResponse with_allow(HttpResponse r, const std::string& allowed) {
 }  // namespace
 
 Api::Api(SessionRegistry& sessions, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-         SnapshotService* snapshots, const BasePath& mount, std::string lines_dir)
-    : openapi_(openapi_document(mount)),
+         SnapshotService* snapshots, const BasePath& mount, std::string lines_dir, codec::PluginCatalog controllers)
+    : openapi_(openapi_document(mount, !controllers.empty())),
       mount_(mount.prefix()),
       lines_dir_(std::move(lines_dir)),
       lines_(lines_dir_.empty() ? codec::LineResolver{} : codec::lines_in_directory(lines_dir_)),
+      controllers_(std::move(controllers)),
+      plugins_(controllers_.loader()),
       sessions_(sessions),
       guard_(guard),
       metrics_(metrics),
       files_(files),
       snapshots_(snapshots) {}
 
-std::string openapi_document(const BasePath& mount) {
-  if (mount.is_root()) return openapi_document();
+std::string openapi_document(const BasePath& mount, bool plugins_loaded) {
+  if (mount.is_root() && !plugins_loaded) return openapi_document();
   nlohmann::json doc = nlohmann::json::parse(openapi_document());
-  const std::string& p = mount.prefix();
-  doc["servers"] = {{{"url", p.substr(0, p.size() - 1)}, {"description", "this server, under its --base-path"}}};
+  if (!mount.is_root()) {
+    const std::string& p = mount.prefix();
+    doc["servers"] = {{{"url", p.substr(0, p.size() - 1)}, {"description", "this server, under its --base-path"}}};
+  }
+  // GET /api/meta answers what this server's sessions take (codec::meta_json).
+  if (plugins_loaded)
+    doc["components"]["schemas"]["Meta"]["properties"]["enums"]["properties"]["session_controller_kind"]["const"] =
+        codec::session_controller_kinds(true);
   return doc.dump(1);
 }
 
@@ -123,12 +132,13 @@ void Api::handle(const HttpRequest& req, const Routed& routed, const std::shared
       body = codec::parse_json(req.body);
     }
     if (server_endpoint) {
-      const ServerContext ctx{sessions_, session.get(), guard_, metrics_, snapshots_, openapi_, lines_dir_, lines_, mount_};
+      const ServerContext ctx{sessions_, session.get(), guard_, metrics_, snapshots_, openapi_, lines_dir_, lines_, mount_,
+                                controllers_, plugins_};
       const ApiCall call{req, body, match.param, nullptr};
       return match.route->server_handler(ctx, call, respond);
     }
     const ApiContext ctx{session->runner(), session, guard_, metrics_, files_, snapshots_, exports_,
-                         session->state(), lines_dir_, lines_, &sessions_};
+                         session->state(), lines_dir_, lines_, &sessions_, controllers_, plugins_};
     const ApiCall call{req, body, match.param, session->runner().latest()};
     match.route->handler(ctx, call, respond);
   } catch (const Refusal& e) {

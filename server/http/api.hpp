@@ -50,7 +50,8 @@ class Api {
   /// names it as its server. Requests reach handle() with the prefix already taken off.
   /// `sessions`: the server's sessions, the root one included; must outlive the Api.
   Api(SessionRegistry& sessions, const RequestGuard& guard, ServerMetrics& metrics, const StaticFiles* files,
-      SnapshotService* snapshots, const BasePath& mount = BasePath(), std::string lines_dir = "");
+      SnapshotService* snapshots, const BasePath& mount = BasePath(), std::string lines_dir = "",
+      codec::PluginCatalog controllers = codec::PluginCatalog());
 
   /// Where a request goes, worked out once: its route in the table (for API paths) and the label
   /// metrics count it under ("GET /api/faults", "OTHER /api/state", "unknown", "static"), a view
@@ -93,12 +94,16 @@ class Api {
   /// WebSocket's `scenario` op as for POST /api/scenario. Empty without a lines directory. Set
   /// once, here; the /ws sessions refer to it, and any thread may call it.
   const codec::LineResolver& lines() const { return lines_; }
+  /// The plugin laws a scenario may name (controller.plugin.name), as lines() is.
+  const codec::PluginLoader& plugins() const { return plugins_; }
 
  private:
   std::string openapi_;
   std::string mount_;  // "/" or the --base-path prefix
   std::string lines_dir_;
   codec::LineResolver lines_;  // of lines_dir_
+  codec::PluginCatalog controllers_;
+  codec::PluginLoader plugins_;  // of controllers_
   SessionRegistry& sessions_;
   /// Two replays at a time (the machine's other cores belong to the run and the I/O), two more
   /// waiting. A job holds what it answers with (its scenario, its respond), nothing of a context.
@@ -112,7 +117,8 @@ class Api {
 /// The OpenAPI document served at /api/openapi.json.
 const std::string& openapi_document();
 /// The same document for a server mounted at `mount`: "servers": [{"url": "/hstsim"}] when it is
-/// not the root (paths then resolve under the mount), unchanged otherwise.
-std::string openapi_document(const BasePath& mount);
+/// not the root (paths then resolve under the mount), unchanged otherwise. `plugins_loaded`: the
+/// server offers plugin laws (--controllers), so that its sessions take the kind plugin.
+std::string openapi_document(const BasePath& mount, bool plugins_loaded = false);
 
 }  // namespace hstsim::http

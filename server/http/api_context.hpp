@@ -11,6 +11,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/line_codec.hpp"
+#include "server/codec/plugin_catalog.hpp"
 #include "server/http/http_types.hpp"
 
 namespace hstsim::http {
@@ -37,6 +38,8 @@ struct ApiContext {
   const std::string& lines_dir; // where `"line": "name"` of a posted scenario is read; "" : none
   const codec::LineResolver& lines;  // that directory's lines by file name; empty without one
   SessionRegistry* sessions;    // the server's sessions (POST /api/sessions ...); null: none
+  const codec::PluginCatalog& controllers;  // the plugin laws a scenario may name (--controllers)
+  const codec::PluginLoader& plugins;       // of controllers; empty without any
 };
 
 /// One routed request.
@@ -60,6 +63,8 @@ struct ServerContext {
   const std::string& lines_dir; // where `"line": "name"` is read; "": none
   const codec::LineResolver& lines;
   const std::string& mount;  // "/" or the --base-path prefix: where the sessions' links start
+  const codec::PluginCatalog& controllers;  // the plugin laws a scenario may name (--controllers)
+  const codec::PluginLoader& plugins;       // of controllers; empty without any
 };
 using SessionsHandler = void (*)(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 

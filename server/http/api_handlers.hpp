@@ -40,6 +40,7 @@ void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond&
 void delete_session(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 
 void get_meta(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
+void get_controllers(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_openapi(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 void get_metrics(const ServerContext& ctx, const ApiCall& call, const Respond& respond);
 

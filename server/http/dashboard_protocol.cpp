@@ -12,6 +12,7 @@ using nlohmann::json;
 
 namespace {
 const codec::LineResolver kNoLines;  // a protocol without a lines directory
+const codec::PluginLoader kNoPlugins;  // nor plugin laws
 }  // namespace
 
 void DashboardProtocol::open(std::weak_ptr<WsPeer> peer, WsOutput& out) {
@@ -48,7 +49,8 @@ void DashboardProtocol::message(std::string_view data, bool binary, WsOutput& ou
   try {
     const json msg = codec::parse_json(std::string(data));
     auto snap = runner_.latest();
-    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_ ? *lines_ : kNoLines);
+    codec::WsCommand cmd = codec::ws_command_from_json(msg, id, snap->controller, lines_ ? *lines_ : kNoLines,
+                                                      plugins_ ? *plugins_ : kNoPlugins);
     if (!can_steer_)
       return out.control.push_back(WsFrame::text(
           codec::ws_error_message(cmd.id, cmd.op, codec::error_json("token", kWatchOnly)).dump()));

@@ -7,6 +7,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "server/codec/line_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/snapshot_memo.hpp"
 #include "server/http/ws_protocol.hpp"
 
@@ -26,15 +27,17 @@ class DashboardProtocol : public WsProtocol {
   /// `lines`: the scenario op's lines by name, the server's (Api::lines()), not copied: it must
   /// outlive the protocol's message() calls, as the Api outlives the I/O that runs them; null: no
   /// lines directory. `can_steer` false: a watch-only connection, whose commands are refused.
+  /// `plugins`: the scenario op's plugin laws by name (Api::plugins()), as `lines`.
   DashboardProtocol(runtime::SimRunner& runner, const SnapshotMemo<FrameList>& histories, const SnapshotMemo<FrameList>& binary_histories,
                     StreamEncoding encoding = StreamEncoding::json, const codec::LineResolver* lines = nullptr,
-                    bool can_steer = true)
+                    bool can_steer = true, const codec::PluginLoader* plugins = nullptr)
       : runner_(runner),
         histories_(histories),
         binary_histories_(binary_histories),
         encoding_(encoding),
         lines_(lines),
-        can_steer_(can_steer) {}
+        can_steer_(can_steer),
+        plugins_(plugins) {}
 
   void open(std::weak_ptr<WsPeer> peer, WsOutput& out) override;
   void message(std::string_view data, bool binary, WsOutput& out) override;
@@ -47,6 +50,7 @@ class DashboardProtocol : public WsProtocol {
   const StreamEncoding encoding_;
   const codec::LineResolver* const lines_;  // the scenario op's lines by name (the server's lines directory)
   const bool can_steer_;
+  const codec::PluginLoader* const plugins_;  // the scenario op's plugin laws by name (--controllers), as lines_
   std::weak_ptr<WsPeer> peer_;
   /// The hello's last_event: the events up to it are the client's past (GET /api/events), not
   /// its stream. The broadcaster's next tick can still carry some of them, taken from the runner

@@ -9,8 +9,8 @@ void get_gains(const ApiContext&, const ApiCall& call, const Respond& respond) {
   respond(json_response(200, codec::gains_to_json(call.snap->controller, call.snap->bounds)));
 }
 
-void get_gain_schema(const ServerContext&, const ApiCall&, const Respond& respond) {
-  respond(json_response(200, codec::gain_schema_json()));
+void get_gain_schema(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
+  respond(json_response(200, codec::gain_schema_json(ctx.controllers)));
 }
 
 void post_gains(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

@@ -59,7 +59,7 @@ struct HttpServer::Impl {
         guard(GuardOptions{opt.bind, opt.token, opt.allow_hosts, opt.allow_origins}),
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
         sessions(session_options(opt, root), opt.session_clock ? *opt.session_clock : runtime::WallClock::steady()),
-        api(sessions, guard, metrics, files.get(), snapshots, mount, opt.lines_dir),
+        api(sessions, guard, metrics, files.get(), snapshots, mount, opt.lines_dir, opt.controllers),
         ticks(runtime::WallClock::steady(), opt.broadcast_hz),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),

@@ -11,6 +11,7 @@
 
 #include "engine/runtime/sim_runner.hpp"
 #include "engine/runtime/wall_clock.hpp"
+#include "server/codec/plugin_catalog.hpp"
 
 namespace hstsim::http {
 
@@ -22,6 +23,8 @@ struct ServerOptions {
   std::string token;
   std::string web_root;  // empty: no static files
   std::string lines_dir;  // the line files clients may name (GET /api/lines); empty: none
+  /// The plugin laws clients may name (--controllers; GET /api/controllers); empty: none.
+  codec::PluginCatalog controllers;
   std::string base_path;  // a proxy's mount point, e.g. "/hstsim/"; empty: the root
   std::vector<std::string> allow_origins, allow_hosts;
   int threads = 1;       // I/O threads

@@ -123,7 +123,7 @@ void HttpSession::handle() {
     std::unique_ptr<WsProtocol> protocol;
     if (foxglove) protocol = std::make_unique<FoxgloveProtocol>(session->runner(), session->foxglove_id(), can_steer);
     else protocol = std::make_unique<DashboardProtocol>(session->runner(), session->histories, session->binary_histories, encoding,
-                                                   &state_->api.lines(), can_steer);
+                                                   &state_->api.lines(), can_steer, &state_->api.plugins());
     std::make_shared<WebSocketSession>(std::move(socket_), state_, session, std::move(protocol), subprotocol)->run(std::move(req_));
     return;
   }

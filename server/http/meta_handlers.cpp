@@ -1,4 +1,4 @@
-// GET /api/meta (the enumerations and ranges), GET /api/openapi.json and GET /metrics (Prometheus
+// GET /api/meta (the enumerations and ranges), GET /api/controllers (the plugin laws), GET /api/openapi.json and GET /metrics (Prometheus
 // text).
 
 #include <optional>
@@ -12,8 +12,12 @@
 
 namespace hstsim::http {
 
-void get_meta(const ServerContext&, const ApiCall&, const Respond& respond) {
-  respond(json_response(200, codec::meta_json()));
+void get_meta(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
+  respond(json_response(200, codec::meta_json(!ctx.controllers.empty())));
+}
+
+void get_controllers(const ServerContext& ctx, const ApiCall&, const Respond& respond) {
+  respond(json_response(200, codec::controllers_json(ctx.controllers)));
 }
 
 void get_openapi(const ServerContext& ctx, const ApiCall&, const Respond& respond) {

@@ -147,7 +147,10 @@ int main(int argc, char** argv) {
   doc["info"]["version"] = hstsim::kVersion;
   gains["properties"] = gain_properties();
   fill_meta(meta);
-  gains["description"] = "the live settings, flat: every gain of GET /api/gains/schema, and switching";
+  gains["description"] =
+      "the live settings, flat: every gain of GET /api/gains/schema, and switching; a session running a plugin law "
+      "(hstsim serve --controllers) has its declared parameters as plugin.LAW.PARAM";
+  gains["patternProperties"] = {{"^plugin\\.[A-Za-z0-9_-]+\\..+$", {{"type", "number"}}}};
   std::ofstream out(argv[2]);
   out << doc.dump(1) << '\n';
   return out ? 0 : 1;

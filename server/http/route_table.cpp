@@ -67,6 +67,7 @@ const RouteTable& api_routes() {
       {"POST", "/api/gains", post_gains, true},
       {"GET", "/api/gains/schema", nullptr, false, get_gain_schema},
       {"GET", "/api/meta", nullptr, false, get_meta},
+      {"GET", "/api/controllers", nullptr, false, get_controllers},
       {"GET", "/api/trace", get_trace},
       {"GET", "/api/snapshot.png", get_snapshot},
       {"GET", "/api/session/scenario", get_session_scenario},

@@ -38,7 +38,7 @@ void get_scenario(const ApiContext& ctx, const ApiCall&, const Respond& respond)
 }
 
 void post_scenario(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  submit_command(ctx, codec::scenario_from_body(call.body, ctx.lines), 200, respond, false);
+  submit_command(ctx, codec::scenario_from_body(call.body, ctx.lines, ctx.plugins), 200, respond, false);
 }
 
 void get_lines(const ServerContext& ctx, const ApiCall&, const Respond& respond) {

@@ -67,7 +67,7 @@ void post_sessions(const ServerContext& ctx, const ApiCall& call, const Respond&
     const std::string ct = req.header("content-type");
     if (ct.compare(0, 16, "application/json") != 0)
       return respond(error_response(415, "Content-Type", "send the body as application/json (or send none)"));
-    initial = std::get<runtime::LoadScenario>(codec::scenario_from_body(codec::parse_json(req.body), ctx.lines));
+    initial = std::get<runtime::LoadScenario>(codec::scenario_from_body(codec::parse_json(req.body), ctx.lines, ctx.plugins));
   }
   const std::shared_ptr<LiveSession> s = ctx.sessions.create(std::move(initial));
   if (!s) {

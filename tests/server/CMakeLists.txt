@@ -35,3 +35,8 @@ set_tests_properties(ws_conformance ws_conformance_detects_a_broken_limit PROPER
 
 add_test(NAME scripted_control_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/example_script_test.sh $<TARGET_FILE:hstsim>)
 set_tests_properties(scripted_control_example PROPERTIES LABELS server TIMEOUT 60)
+
+# hstsim serve --controllers: plugin laws offered by name, tuned live over REST and Foxglove.
+add_test(NAME served_plugins COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/served_plugins_test.py $<TARGET_FILE:hstsim>
+  $<TARGET_FILE:pid> $<TARGET_FILE:test_tunable> $<TARGET_FILE:test_wrong_abi> $<TARGET_FILE:test_no_entry>)
+set_tests_properties(served_plugins PROPERTIES LABELS server TIMEOUT 90)
