@@ -47,6 +47,18 @@ test('the controller kinds are those a session runs, labelled where the server l
   assert.ok(!choices.some((c) => c.value === 'plugin'));
 });
 
+test('a server with plugin laws offers each law by name, sent as controller.plugin.name', () => {
+  const served = { ...meta, enums: { ...meta.enums, session_controller_kind: [...meta.enums.session_controller_kind, 'plugin'] },
+    controllers: [{ name: 'pid', form: 'continuous' }, { name: 'sliding_mode', form: 'discrete' }] };
+  const choices = m.controllerKindChoices(served);
+  assert.deepEqual(choices.map((c) => c.value), [...meta.enums.session_controller_kind, 'plugin:pid', 'plugin:sliding_mode']);
+  assert.equal(choices.at(-1).label, 'plugin sliding_mode (discrete)');
+  assert.deepEqual(m.controllerOf('plugin:pid'), { kind: 'plugin', plugin: { name: 'pid' } });
+  assert.deepEqual(m.controllerOf('adaptive'), { kind: 'adaptive' });
+  assert.deepEqual(m.compareEntry('plugin:pid'), { name: 'pid', kind: 'plugin', plugin: { name: 'pid' } });
+  assert.equal(m.compareEntry('pid'), 'pid');
+});
+
 test('the fault kinds are the table\'s, its force kind as the page\'s forms of a force', () => {
   const labelled = { ...meta, labels: { fault_kind: { effectiveness: 'loss of effectiveness' } } };
   const choices = m.faultKindChoices(labelled);

@@ -2,6 +2,7 @@
 // scenario is loaded, and the table of each run's metrics so far (hidden for a single run).
 
 import { num } from './format.js';
+import { compareEntry } from './meta.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -46,7 +47,7 @@ export function setupComparePicker() {
     /** The compare list to send, or null for a plain run. */
     picked() {
       const kinds = this.ticked();
-      return kinds.length >= 2 ? kinds : null;
+      return kinds.length >= 2 ? kinds.map(compareEntry) : null;
     },
     /** The list was sent: from now on the picker follows the session again. */
     applied() { touched = false; },

@@ -231,7 +231,11 @@ async function refreshGainSchema() {
 
 // The server's enumerations and ranges (GET /api/meta): what the selects offer and the inputs
 // allow, asked again with each hello as the gain schema is (the server may have changed).
-const vocabulary = new LastAnswer(() => getJson('api/meta'));
+// The plugin laws of a server started with --controllers (GET /api/controllers) go with it.
+const vocabulary = new LastAnswer(async () => {
+  const [meta, laws] = await Promise.all([getJson('api/meta'), getJson('api/controllers')]);
+  return { ...meta, controllers: laws.controllers };
+});
 
 function showVocabulary(meta) {
   const speed = $('speed');
@@ -240,7 +244,7 @@ function showVocabulary(meta) {
   if ([...speed.options].some((o) => o.value === sv)) speed.value = sv;
   scenarioPanel.setKinds(controllerKindChoices(meta));
   faultPanel.setKinds(faultKindChoices(meta));
-  app.comparePicker.setKinds(meta.enums.session_controller_kind);
+  app.comparePicker.setKinds(controllerKindChoices(meta).map((c) => c.value));
   Object.assign($('step-count'), stepLimits(meta));
 }
 

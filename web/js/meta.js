@@ -17,12 +17,29 @@ export function speedChoices(range) {
 }
 
 /**
- * The controller kinds as the select shows them: each kind a session runs (a server loads no
- * plugin library) with its label.
+ * The controller kinds as the select shows them: each kind a session runs with its label; the
+ * plugin kind (only on a server started with --controllers) as one choice per law it loaded
+ * (meta.controllers: GET /api/controllers), "plugin:NAME".
  */
 export function controllerKindChoices(meta) {
   const labels = meta.labels?.controller_kind || {};
-  return meta.enums.session_controller_kind.map((k) => ({ value: k, label: labels[k] || k }));
+  return meta.enums.session_controller_kind.flatMap((k) => (k === 'plugin'
+    ? (meta.controllers || []).map((c) => ({ value: `plugin:${c.name}`, label: `plugin ${c.name} (${c.form})` }))
+    : [{ value: k, label: labels[k] || k }]));
+}
+
+const PLUGIN_CHOICE = 'plugin:';
+
+/** The controller fields a choice of controllerKindChoices sets. */
+export function controllerOf(choice) {
+  if (!choice.startsWith(PLUGIN_CHOICE)) return { kind: choice };
+  return { kind: 'plugin', plugin: { name: choice.slice(PLUGIN_CHOICE.length) } };
+}
+
+/** A choice as an entry of a scenario's compare list: the kind, or a plugin law by its name. */
+export function compareEntry(choice) {
+  if (!choice.startsWith(PLUGIN_CHOICE)) return choice;
+  return { name: choice.slice(PLUGIN_CHOICE.length), ...controllerOf(choice) };
 }
 
 /**

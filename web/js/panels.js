@@ -4,7 +4,7 @@
 
 import { ApiError, getBlob, getJson } from './api.js';
 import { faultText, num, parseNumber } from './format.js';
-import { snapshotQuery } from './meta.js';
+import { controllerOf, snapshotQuery } from './meta.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -125,7 +125,7 @@ export function setupScenarioPanel(app) {
     showMessage(kindErr, null);
     try {
       const sc = await getJson('api/scenario');
-      sc.controller = { ...(sc.controller || {}), kind: kind.value };
+      sc.controller = { ...(sc.controller || {}), ...controllerOf(kind.value) };
       // The picker says whether the reload is a comparison (of which controllers) or a plain run.
       const compare = app.comparePicker.picked();
       if (compare) sc.compare = compare;
