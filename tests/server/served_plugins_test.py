@@ -3,7 +3,8 @@
 refusals (no directory, no library in it, a library that is no plugin or speaks another ABI),
 GET /api/controllers and its schema, sessions and comparisons naming a law by name, a library
 path sent by a client refused, a plugin's declared parameter changed live over REST and Foxglove
-(the law's command follows it) and a change its set_param refuses leaving everything as it was.
+(the law's command follows it), a change its set_param refuses leaving everything as it was, and
+hstsim run applying a scenario's params as the server does.
 Run: served_plugins_test.py HSTSIM PID.so TUNABLE.so WRONG_ABI.so NO_ENTRY.so"""
 import asyncio
 import json
@@ -217,12 +218,32 @@ def check_served(binary, pid, tunable, tmp):
         proc.wait(timeout=10)
 
 
+def check_run_agrees(binary, tunable, tmp):
+    """hstsim run applies a scenario's params as the server does, and refuses a law by name."""
+    sc = os.path.join(tmp, "tunable.json")
+    with open(sc, "w") as f:
+        json.dump({"duration": 0.05, "controller": {"kind": "plugin",
+                                                     "plugin": {"library": tunable, "params": {"force": 20}}}}, f)
+    out = os.path.join(tmp, "run")
+    r = subprocess.run([binary, "run", "--scenario", sc, "--out", out], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 0, r.stderr
+    with open(os.path.join(out, "trace.csv")) as f:
+        rows = [line.rstrip("\n").split(",") for line in f if not line.startswith("#")]
+    col = rows[0].index("nu0")
+    assert {float(row[col]) for row in rows[1:]} == {20.0}, rows[:3]
+    with open(sc, "w") as f:
+        json.dump({"controller": {"kind": "plugin", "plugin": {"name": "tunable"}}}, f)
+    r = subprocess.run([binary, "run", "--scenario", sc, "--out", out + "2"], capture_output=True, text=True, timeout=60)
+    assert r.returncode == 2 and "controller.plugin.name" in r.stderr and "plugin.library" in r.stderr, r.stderr
+
+
 def main(binary, pid, tunable, wrong_abi, no_entry):
     tmp = tempfile.mkdtemp(prefix="hstsim_served_plugins_")
     try:
         check_start_up_refusals(binary, pid, tunable, wrong_abi, no_entry, tmp)
         check_without_controllers(binary, pid)
         check_served(binary, pid, tunable, tmp)
+        check_run_agrees(binary, tunable, tmp)
     finally:
         shutil.rmtree(tmp)
     print("ok")
