@@ -16,6 +16,7 @@ add_library(hstsim_study STATIC
   results_mat.cpp
   results_table.cpp
   sample_runner.cpp
+  text_file.cpp
   sample_scheduler.cpp
   scenario_path.cpp
   tune_directory.cpp

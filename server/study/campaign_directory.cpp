@@ -14,6 +14,7 @@
 #include "server/study/results_file.hpp"
 #include "server/study/results_mat.hpp"
 #include "server/study/results_table.hpp"
+#include "server/study/text_file.hpp"
 
 namespace hstsim::study {
 
@@ -28,18 +29,6 @@ constexpr const char* kResumeFile = "results.resume.csv";
 
 std::string in_dir(const std::string& dir, const char* file) { return (fs::path(dir) / file).string(); }
 
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot write " + path + ": " + ec.message());
-}
-
 json record_json(const Campaign& c, const Shard& shard) {
   CampaignSpec spec = c.spec();
   spec.hstsim_version = kVersion;
@@ -49,7 +38,7 @@ json record_json(const Campaign& c, const Shard& shard) {
 }
 
 void write_record(const Campaign& c, const Shard& shard, const std::string& dir) {
-  write_text(in_dir(dir, kCampaignFile), record_json(c, shard).dump(2) + "\n");
+  write_text_file(in_dir(dir, kCampaignFile), record_json(c, shard).dump(2) + "\n");
 }
 
 /// `dir` is usable for a new campaign: absent, or without a campaign in it.
@@ -136,7 +125,7 @@ void finish(const Campaign& c, const std::string& dir, const std::function<rende
   const std::vector<WorstSample> worst = select_worst(c, table);
   for (const ControllerRows& r : table) result.runs_not_finished += r.count - r.finished;
   write_worst_files(c, dir, worst);
-  write_text(in_dir(dir, "summary.json"), summary_to_json(c, table, worst).dump(2) + "\n");
+  write_text_file(in_dir(dir, "summary.json"), summary_to_json(c, table, worst).dump(2) + "\n");
   if (c.wants_mat())
     write_results_mat(c, in_dir(dir, kResultsFile), in_dir(dir, "results.mat"),
                       codec::parse_mat_version(c.spec().mat_version, "mat_version"));

@@ -8,6 +8,7 @@
 #include "hstsim_version.hpp"
 #include "server/study/results_file.hpp"
 #include "server/study/results_table.hpp"
+#include "server/study/text_file.hpp"
 #include "server/study/tune_evaluation.hpp"
 #include "server/study/tune_plots.hpp"
 
@@ -23,18 +24,6 @@ constexpr const char* kTableFile = "tune.csv";
 constexpr const char* kScenarioFile = "tuned.scenario.json";
 
 std::string in_dir(const std::string& dir, const char* file) { return (fs::path(dir) / file).string(); }
-
-void write_text(const std::string& path, const std::string& text) {
-  const std::string tmp = path + ".tmp";
-  {
-    std::ofstream out(tmp, std::ios::binary);
-    out << text;
-    if (!out) throw std::runtime_error("cannot write " + tmp);
-  }
-  std::error_code ec;
-  fs::rename(tmp, path, ec);
-  if (ec) throw std::runtime_error("cannot write " + path + ": " + ec.message());
-}
 
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 
@@ -156,7 +145,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
     s["validation"] = stats_json(plan, tuned ? best_validation : start_validation);
     NominalRun nominal = run_nominal(plan, x, tuned);
     s["nominal"] = nominal.metrics;
-    if (tuned) write_text(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
+    if (tuned) write_text_file(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
     return s;
   };
   try {
@@ -177,7 +166,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   // optimizer's evaluations alone, and everything this call did.
   record["tuning_wall_s"] = tuning_wall_s;
   record["wall_s"] = elapsed();
-  write_text(in_dir(dir, kSpecFile), record.dump(2) + "\n");
+  write_text_file(in_dir(dir, kSpecFile), record.dump(2) + "\n");
   render::Renderer* renderer = o.renderer ? o.renderer() : nullptr;
   if (!renderer) {
     result.warnings.push_back("no plots: no off-screen renderer");
@@ -256,7 +245,7 @@ TuneResult start_tune(const TuneSpec& spec, const std::string& dir, const TuneOp
   s.hstsim_version.clear();
   const TunePlan plan(s, options.plugins);
   claim_directory(dir);
-  write_text(in_dir(dir, kSpecFile), record_json(plan).dump(2) + "\n");
+  write_text_file(in_dir(dir, kSpecFile), record_json(plan).dump(2) + "\n");
   ResultsWriter table(in_dir(dir, kTableFile), tune_csv_header(plan));
   return run_tune(plan, dir, {}, table, options);
 }
