@@ -37,6 +37,9 @@ add_test(NAME scripted_control_example COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/examp
 set_tests_properties(scripted_control_example PROPERTIES LABELS server TIMEOUT 60)
 
 # hstsim serve --controllers: plugin laws offered by name, tuned live over REST and Foxglove.
+# Built with server_tests, so that every preset that builds the server's tests (tsan names its
+# targets) has the libraries this test serves.
+add_dependencies(server_tests test_tunable test_wrong_abi test_no_entry)
 add_test(NAME served_plugins COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/served_plugins_test.py $<TARGET_FILE:hstsim>
   $<TARGET_FILE:pid> $<TARGET_FILE:test_tunable> $<TARGET_FILE:test_wrong_abi> $<TARGET_FILE:test_no_entry>)
 set_tests_properties(served_plugins PROPERTIES LABELS server TIMEOUT 90)
