@@ -111,7 +111,10 @@ async def foxglove(port, sid, token, gain):
 
         async def answer(kind):
             while True:
-                m = json.loads(await ws.recv())
+                frame = await ws.recv()
+                if isinstance(frame, bytes):
+                    continue  # a binary message (channel data), not an answer
+                m = json.loads(frame)
                 if m.get("op") == kind:
                     return m
 
