@@ -93,6 +93,9 @@ struct TuneOptions {
   std::optional<double> duration;       // s, overrides the campaign's
   int jobs = 0;                         // 0 = every core this process may use
   bool progress = true;
+  std::string slurm;                    // the array task script: each campaign as a Slurm job array
+  std::optional<std::uint64_t> slurm_shards;
+  std::vector<std::string> slurm_options;  // sbatch's own options
 };
 
 struct BatchMergeOptions {

@@ -203,6 +203,12 @@ CLI::App* add_tune(CLI::App& app, TuneOptions& tune) {
   cmd->add_option("--out", tune.out, "output directory (must not hold a tune)");
   cmd->add_option("--resume", tune.resume, "go on with the interrupted tune in this directory");
   cmd->add_flag_callback("--quiet", [&tune] { tune.progress = false; }, "no progress bar");
+  cmd->add_option("--slurm", tune.slurm,
+                  "run each evaluation as a Slurm job array of this task script (docker/slurm/campaign-array.sbatch), "
+                  "with sbatch --wait; DIR must be on a file system the nodes see");
+  cmd->add_option("--slurm-shards", tune.slurm_shards, "array tasks per evaluation with --slurm (default 4)")->check(CLI::Range(1, 100000));
+  cmd->add_option("--slurm-opt", tune.slurm_options,
+                  "an sbatch option for every job with --slurm, e.g. --slurm-opt=--partition=compute (repeatable)");
   return cmd;
 }
 

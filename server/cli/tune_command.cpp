@@ -5,6 +5,7 @@
 
 #include <cmath>
 #include <cstdio>
+#include <filesystem>
 
 #include "engine/plugin/plugin_library.hpp"
 #include "server/cli/cli_options.hpp"
@@ -14,6 +15,8 @@
 #include "server/study/tune_directory.hpp"
 
 namespace hstsim::cli {
+
+namespace fs = std::filesystem;
 
 namespace {
 
@@ -52,6 +55,25 @@ study::TuneSpec spec_of(const TuneOptions& o) {
   return s;
 }
 
+/// --slurm and its options: how the tune's campaigns run, so they go with --resume as well.
+std::optional<study::SlurmArray> slurm_of(const TuneOptions& o) {
+  if (o.slurm.empty()) {
+    if (o.slurm_shards) throw Refusal("--slurm-shards", "goes with --slurm SCRIPT");
+    if (!o.slurm_options.empty()) throw Refusal("--slurm-opt", "goes with --slurm SCRIPT");
+    return std::nullopt;
+  }
+  std::error_code ec;
+  if (!fs::is_regular_file(o.slurm, ec)) throw Refusal("--slurm", "no file " + o.slurm + ": give the array task script, e.g. docker/slurm/campaign-array.sbatch");
+  study::SlurmArray s;
+  s.script = fs::absolute(o.slurm).string();
+  if (o.slurm_shards) s.shards = *o.slurm_shards;
+  s.sbatch_options = o.slurm_options;
+  // The tasks run this very binary, so that their rows are the ones a local evaluation makes.
+  s.hstsim = fs::read_symlink("/proc/self/exe", ec).string();
+  if (ec) throw std::runtime_error("cannot find this binary (/proc/self/exe): " + ec.message());
+  return s;
+}
+
 }  // namespace
 
 int tune_command(const TuneOptions& o) {
@@ -66,11 +88,12 @@ int tune_command(const TuneOptions& o) {
   };
   std::string dir = o.out;
   return guarded("tune", [&] {
+    run.slurm = slurm_of(o);
     study::TuneResult r;
     if (!o.resume.empty()) {
       if (!o.spec.empty() || !o.campaign.empty() || !o.params.empty() || o.objective || o.over || !o.constraints.empty() ||
           o.optimizer || o.budget || o.seed || o.validate_seed || o.validate_samples || o.samples || o.duration || !o.out.empty())
-        throw Refusal("--resume", "takes the tune from " + o.resume + "/tune.json: only --jobs and --quiet go with it");
+        throw Refusal("--resume", "takes the tune from " + o.resume + "/tune.json: only --jobs, --quiet and the --slurm options go with it");
       dir = o.resume;
       catch_stop_signals();
       r = study::resume_tune(o.resume, run);

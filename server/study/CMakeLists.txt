@@ -19,6 +19,7 @@ add_library(hstsim_study STATIC
   text_file.cpp
   sample_scheduler.cpp
   scenario_path.cpp
+  slurm_array.cpp
   tune_directory.cpp
   tune_evaluation.cpp
   tune_optimizer.cpp

@@ -100,10 +100,17 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
     p.elapsed_s = elapsed();
     if (o.on_progress) o.on_progress(p);
   };
+  if (o.slurm) eo.slurm = &*o.slurm;
+  auto on = [&](const std::string& label) -> const EvaluationOptions& {
+    eo.slurm_dir = (fs::path(dir) / "slurm" / label).string();
+    return eo;
+  };
   OptimizeRequest req;
   req.plan = &plan;
   req.replay = std::move(prior);
-  req.evaluate = [&](const std::vector<double>& x) { return evaluate_on_campaign(plan, plan.spec().campaign, x, eo); };
+  req.evaluate = [&](const std::vector<double>& x) {
+    return evaluate_on_campaign(plan, plan.spec().campaign, x, on("evaluation-" + std::to_string(p.evaluations)));
+  };
   req.stopped = [&] { return o.stop && o.stop->load(); };
   req.on_evaluation = [&](std::size_t k, const Evaluation& e, bool replayed) {
     if (!replayed) {
@@ -131,17 +138,18 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   record["ended"] = out.ended;
   record["start"] = values_json(plan, start);
   p.phase = "validating";
-  auto tuning_of = [&](const std::vector<double>& x) {
+  auto tuning_of = [&](const std::vector<double>& x, bool tuned) {
     for (const Evaluation& e : out.evaluations)
       if (e.x == x) return e;
-    return evaluate_on_campaign(plan, plan.spec().campaign, x, eo);
+    return evaluate_on_campaign(plan, plan.spec().campaign, x, on(tuned ? "tuning-best" : "tuning-start"));
   };
   Evaluation start_validation, best_validation;
   auto side = [&](const std::vector<double>& x, bool tuned) {
     json s = json::object();
     s["values"] = values_json(plan, x);
-    s["tuning"] = stats_json(plan, tuning_of(x));
-    (tuned ? best_validation : start_validation) = evaluate_on_campaign(plan, plan.validation(), x, eo);
+    s["tuning"] = stats_json(plan, tuning_of(x, tuned));
+    (tuned ? best_validation : start_validation) =
+        evaluate_on_campaign(plan, plan.validation(), x, on(tuned ? "validation-best" : "validation-start"));
     s["validation"] = stats_json(plan, tuned ? best_validation : start_validation);
     NominalRun nominal = run_nominal(plan, x, tuned);
     s["nominal"] = nominal.metrics;

@@ -9,13 +9,16 @@
 //                        (tune_csv.hpp): byte-identical whatever --jobs, since no wall time is in it
 //   tuned.scenario.json  the base scenario with the best values: `hstsim run` on it writes the
 //                        report's nominal metrics
+//   slurm/LABEL/         with TuneOptions::slurm: each campaign's job array (slurm_array.hpp)
 
 #include <atomic>
 #include <functional>
+#include <optional>
 #include <string>
 #include <vector>
 
 #include "server/render/renderer.hpp"
+#include "server/study/slurm_array.hpp"
 #include "server/study/tune_plan.hpp"
 #include "server/study/tune_optimizer.hpp"
 
@@ -38,6 +41,10 @@ struct TuneOptions {
   std::function<void(const TuneProgress&)> on_progress;  // from the tuning thread
   /// Draws the plots at the end; null = none (said in `warnings`).
   std::function<render::Renderer*()> renderer;
+  /// Set: every campaign of the tune (evaluations and validation) runs as a Slurm job array in
+  /// DIR/slurm/<evaluation-K | validation-start | ...>; how a tune runs, not what it is, so it
+  /// is not in tune.json and may change on --resume.
+  std::optional<SlurmArray> slurm;
 };
 
 struct TuneResult {

@@ -62,15 +62,23 @@ Evaluation evaluate_on_campaign(const TunePlan& plan, const CampaignSpec& campai
     return e;
   }
   std::string rows;
-  ScheduleRequest req;
-  req.campaign = &*c;
-  req.jobs = o.jobs;
-  req.stop = o.stop;
-  if (o.on_sample) req.on_progress = [&](const Progress& p) { o.on_sample(p.done, p.total); };
-  const ScheduleOutcome out = run_samples(req, [&](std::uint64_t, const std::string& r) { rows += r; });
-  if (out.interrupted) {
-    if (!out.error.empty()) throw std::runtime_error(out.error);
-    throw TuneInterrupted{};
+  if (o.slurm) {
+    try {
+      rows = run_campaign_on_slurm(*o.slurm, *c, o.slurm_dir, o.stop, o.plugins);
+    } catch (const SlurmInterrupted&) {
+      throw TuneInterrupted{};
+    }
+  } else {
+    ScheduleRequest req;
+    req.campaign = &*c;
+    req.jobs = o.jobs;
+    req.stop = o.stop;
+    if (o.on_sample) req.on_progress = [&](const Progress& p) { o.on_sample(p.done, p.total); };
+    const ScheduleOutcome out = run_samples(req, [&](std::uint64_t, const std::string& r) { rows += r; });
+    if (out.interrupted) {
+      if (!out.error.empty()) throw std::runtime_error(out.error);
+      throw TuneInterrupted{};
+    }
   }
   const std::vector<std::string> header = split_csv_line(results_header(c->columns()));
   const std::size_t status = column_of(header, "status"), message = column_of(header, "message"),

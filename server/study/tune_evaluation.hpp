@@ -3,11 +3,13 @@
 // candidate: common random numbers) under the candidate's values, on the campaign's worker pool
 // (sample_scheduler.hpp), read back from the rows it writes as results.csv would hold them. A
 // sample that diverges or is invalid makes the candidate infeasible, naming the first such
-// sample; nothing of it throws but an interruption (TuneInterrupted).
+// sample; nothing of it throws but an interruption (TuneInterrupted) and, on Slurm, a job that
+// failed (std::runtime_error naming it: the cluster's failure, not the candidate's).
 
 #include <atomic>
 #include <nlohmann/json.hpp>
 
+#include "server/study/slurm_array.hpp"
 #include "server/study/tune_optimizer.hpp"
 
 namespace hstsim::study {
@@ -18,6 +20,9 @@ struct EvaluationOptions {
   codec::PluginLoader plugins;
   /// After each sample of the running evaluation: done, total.
   std::function<void(std::uint64_t, std::uint64_t)> on_sample;
+  /// Set: the samples run as this job array in `slurm_dir` instead of on `jobs` threads here.
+  const SlurmArray* slurm = nullptr;
+  std::string slurm_dir;
 };
 
 /// `values` (in the plan's order) on the samples of `campaign` (the plan's own or its validation).

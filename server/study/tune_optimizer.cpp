@@ -59,6 +59,10 @@ struct Run {
       } catch (const TuneInterrupted&) {
         out.interrupted = true;
         throw nlopt::forced_stop();
+      } catch (const std::runtime_error& failed) {
+        // NLopt turns an exception out of a callback into "nlopt failure": keep what it said.
+        error_ = failed.what();
+        throw nlopt::forced_stop();
       }
       e.x = x;
     }
@@ -70,9 +74,9 @@ struct Run {
   std::string mismatch(std::size_t k, const std::vector<double>& x) {
     std::string want;
     for (double v : x) want += (want.empty() ? "" : ", ") + format_number(v);
-    mismatch_ = "evaluation " + std::to_string(k) + " of tune.csv is not the candidate the optimizer asks for (" + want +
+    error_ = "evaluation " + std::to_string(k) + " of tune.csv is not the candidate the optimizer asks for (" + want +
                 "): tune.csv belongs to another tune or was edited";
-    return mismatch_;
+    return error_;
   }
 
   double barrier() const {
@@ -102,7 +106,7 @@ struct Run {
     return (e.constraints[i] - c.limit) / scale;
   }
 
-  std::string mismatch_;
+  std::string error_;
 };
 
 struct ConstraintData {
@@ -164,12 +168,12 @@ OptimizeOutcome optimize(const OptimizeRequest& request) {
     const nlopt::result res = opt.optimize(u, f);
     run.out.ended = res == nlopt::MAXEVAL_REACHED ? "budget" : "converged";
   } catch (const nlopt::forced_stop&) {
-    if (!run.mismatch_.empty()) throw std::runtime_error(run.mismatch_);
+    if (!run.error_.empty()) throw std::runtime_error(run.error_);
     run.out.ended = run.out.interrupted ? "stopped" : "budget";
   } catch (const nlopt::roundoff_limited&) {
     run.out.ended = "converged (roundoff limited)";
   } catch (const std::runtime_error&) {
-    if (!run.mismatch_.empty()) throw std::runtime_error(run.mismatch_);
+    if (!run.error_.empty()) throw std::runtime_error(run.error_);
     throw;
   }
   run.out.best = best_of(run.out.evaluations);

@@ -59,6 +59,21 @@ TEST_F(TuneCommand, BadInputIsRefusedBeforeAnythingRunsEveryMistakeNamed) {
   EXPECT_NE(resume.err.find("--resume: takes the tune from"), std::string::npos) << resume.err;
 }
 
+// --slurm's own mistakes, before anything is submitted (tests/cluster/slurm_tune_test.sh runs it).
+TEST_F(TuneCommand, SlurmOptionsWithoutAScriptOrWithAMissingOneAreRefused) {
+  const std::string base = "tune --campaign " + kCampaign + " --param 'controller.r1=log(0.1,10)' --param 'controller.r2=log(0.1,20)'" + kSmall;
+  const auto alone = hstsim(base + " --slurm-shards 4 --out " + dir("a"));
+  EXPECT_EQ(alone.status, 2);
+  EXPECT_NE(alone.err.find("hstsim tune: --slurm-shards: goes with --slurm SCRIPT"), std::string::npos) << alone.err;
+  const auto opt = hstsim(base + " --slurm-opt=--partition=x --out " + dir("b"));
+  EXPECT_EQ(opt.status, 2);
+  EXPECT_NE(opt.err.find("hstsim tune: --slurm-opt: goes with --slurm SCRIPT"), std::string::npos) << opt.err;
+  const auto missing = hstsim(base + " --slurm " + dir("no.sbatch") + " --out " + dir("c"));
+  EXPECT_EQ(missing.status, 2);
+  EXPECT_NE(missing.err.find("hstsim tune: --slurm: no file " + dir("no.sbatch")), std::string::npos) << missing.err;
+  EXPECT_FALSE(fs::exists(dir("a")) || fs::exists(dir("b")) || fs::exists(dir("c")));
+}
+
 TEST_F(TuneCommand, ATuneFileGivesTheFlagsTuneAndTheTunedScenarioReproducesTheNominalMetrics) {
   const std::string params = " --param 'controller.r1=log(0.2,5)' --param 'controller.r2=log(0.4,10)'";
   const auto flags = hstsim("tune --campaign " + kCampaign + params + kSmall + " --jobs 2 --out " + dir("flags"));
