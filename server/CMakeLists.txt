@@ -46,9 +46,10 @@ set_target_properties(hstsim_mat_matio PROPERTIES POSITION_INDEPENDENT_CODE ON)
 # server/render: the OSMesa/EGL track-plot renderer (hstsim snapshot, /api/snapshot.png).
 add_subdirectory(render)
 
-# server/study: campaigns (hstsim batch, batch-merge): sampling, the worker pool, the results
-# table, summaries and plots. Needs the codec (fields are varied by their path in the scenario's
-# JSON form) and the renderer (the plots); no Beast.
+# server/study: campaigns (hstsim batch, batch-merge, tune): hstsim_campaign, the runner
+# (sampling, the worker pool, the results table, summaries; needs the codec: fields are varied by
+# their path in the scenario's JSON form), and hstsim_study over it with the renderer (the
+# plots) and the tune; no Beast.
 add_subdirectory(study)
 
 # server/http, Beast-free half: routing, validation, handlers, static files, guards, metrics.

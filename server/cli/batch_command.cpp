@@ -13,6 +13,8 @@
 #include "server/render/renderer.hpp"
 #include "server/study/campaign.hpp"
 #include "server/study/campaign_directory.hpp"
+#include "server/study/campaign_flags.hpp"
+#include "server/study/campaign_plots.hpp"
 
 namespace hstsim::cli {
 
@@ -26,54 +28,6 @@ std::string progress_text(const study::Progress& p) {
                 static_cast<unsigned long long>(p.total), static_cast<unsigned long long>(p.failed), rate,
                 rate > 0 ? duration_text(eta).c_str() : "?");
   return buf;
-}
-
-/// The spec of the command line: --scenario and --vary, or --spec with the options overriding it.
-study::CampaignSpec spec_of(const BatchOptions& o) {
-  study::CampaignSpec s;
-  if (!o.spec.empty()) {
-    if (!o.scenario.empty()) throw Refusal("--spec", "give --scenario or --spec, not both");
-    if (!o.vary.empty()) throw Refusal("--vary", "the campaign file has the varied fields: edit it, or use --scenario");
-    s = study::load_campaign_spec(o.spec);
-  } else {
-    if (o.scenario.empty()) throw Refusal("--scenario", "give --scenario (with --vary) or --spec, or --resume DIR");
-    s.scenario = study::base_scenario_json(o.scenario, &s.compare);
-    s.scenario_source = o.scenario;
-    s.samples_origin = "--samples";  // the flag is where a campaign of the command line takes it
-  }
-  // Every mistake at once: the --vary arguments that do not parse, and what the campaign's own
-  // check finds in the others.
-  std::vector<Error> errors;
-  for (const std::string& v : o.vary) {
-    try {
-      s.vary.push_back(study::parse_vary_argument(v));
-    } catch (const Refusal& e) {
-      errors.insert(errors.end(), e.errors().begin(), e.errors().end());
-    }
-  }
-  if (o.samples) {
-    s.samples = *o.samples;
-    s.samples_origin = "--samples";
-  }
-  if (o.seed) s.seed = *o.seed;
-  if (o.dt) s.dt = o.dt;
-  if (o.duration) s.duration = o.duration;
-  if (o.controller) s.controller = o.controller;
-  if (!o.compare.empty()) s.compare = o.compare;  // kind names, replacing the file's list
-  if (o.worst) s.worst = *o.worst;
-  if (o.rank_by) s.rank_by = *o.rank_by;
-  if (!o.formats.empty()) s.formats = o.formats;
-  if (o.mat_version) s.mat_version = *o.mat_version;
-  s.hstsim_version.clear();
-  if (!errors.empty()) {
-    try {
-      const study::Campaign check(s, load_plugin_library);
-    } catch (const Refusal& e) {
-      errors.insert(errors.end(), e.errors().begin(), e.errors().end());
-    }
-    throw Refusal(std::move(errors));
-  }
-  return s;
 }
 
 int report(const char* cmd, const std::string& dir, const study::BatchResult& r, bool shard, ProgressBar& bar) {
@@ -108,13 +62,11 @@ int batch_command(const BatchOptions& o) {
   run.on_progress = [&bar](const study::Progress& p) {
     if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));
   };
-  run.renderer = lazy_renderer("batch");
+  run.plots = study::campaign_plotter(lazy_renderer("batch"));
   run.plugins = load_plugin_library;
   return guarded("batch", [&] {
     if (!o.resume.empty()) {
-      if (!o.scenario.empty() || !o.spec.empty() || !o.vary.empty() || o.samples || o.seed || o.dt || o.duration ||
-          o.controller || o.worst || o.rank_by || !o.formats.empty() || o.mat_version || !o.shard.empty() ||
-          !o.out.empty())
+      if (o.campaign.any() || !o.shard.empty() || !o.out.empty())
         throw Refusal("--resume", "takes the campaign from " + o.resume + "/campaign.json: only --jobs and --quiet go with it");
       catch_stop_signals();
       const study::BatchResult r = study::resume_campaign(o.resume, run);
@@ -122,7 +74,7 @@ int batch_command(const BatchOptions& o) {
     }
     if (o.out.empty()) throw Refusal("--out", "is required: the directory the campaign writes");
     const study::Shard shard = o.shard.empty() ? study::Shard{} : study::parse_shard(o.shard);
-    const study::CampaignSpec spec = spec_of(o);
+    const study::CampaignSpec spec = study::campaign_spec_of(o.campaign, load_plugin_library);
     catch_stop_signals();
     const study::BatchResult r = study::start_campaign(spec, shard, o.out, run);
     return report("batch", o.out, r, shard.count > 1, bar);
@@ -131,7 +83,7 @@ int batch_command(const BatchOptions& o) {
 
 int batch_merge_command(const BatchMergeOptions& o) {
   return guarded("batch-merge", [&] {
-    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, lazy_renderer("batch-merge"), load_plugin_library);
+    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, study::campaign_plotter(lazy_renderer("batch-merge")), load_plugin_library);
     ProgressBar quiet(false);
     return report("batch-merge", o.out, r, false, quiet);
   });

@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "server/render/snapshot_look.hpp"
+#include "server/study/campaign_flags.hpp"
 
 namespace hstsim::cli {
 
@@ -55,21 +56,9 @@ struct SnapshotOptions {
 };
 
 struct BatchOptions {
-  std::string scenario;                 // file or preset name (or --spec)
-  std::string spec;                     // campaign file
+  study::CampaignFlags campaign;        // --scenario, --spec, --vary, --samples, ... (the spec)
   std::string resume;                   // a campaign directory to finish
   std::string out;
-  std::vector<std::string> vary;        // PATH[,PATH...]=DIST
-  std::optional<std::uint64_t> samples;
-  std::optional<std::uint64_t> seed;
-  std::optional<double> dt;             // s
-  std::optional<double> duration;       // s
-  std::optional<std::string> controller;
-  std::vector<std::string> compare;     // controller kinds side by side on every sample
-  std::optional<int> worst;
-  std::optional<std::string> rank_by;
-  std::vector<std::string> formats;     // results files: csv (always), mat (results.mat); empty: the spec's
-  std::optional<std::string> mat_version;  // of results.mat: 5 or 7.3
   std::string shard;                    // "i/N", empty = the whole campaign
   int jobs = 0;                         // 0 = every core this process may use
   bool progress = true;

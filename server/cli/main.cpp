@@ -146,25 +146,25 @@ CLI::App* add_snapshot(CLI::App& app, SnapshotOptions& snap) {
 CLI::App* add_batch(CLI::App& app, BatchOptions& batch) {
   CLI::App* batch_cmd = app.add_subcommand(
       "batch", "a campaign: many runs of a scenario with fields drawn from distributions; results.csv, summary.json, worst/, plots/");
-  batch_cmd->add_option("--scenario", batch.scenario, "base scenario: file or preset name");
-  batch_cmd->add_option("--spec", batch.spec, "campaign file (JSON) instead of --scenario and --vary");
-  batch_cmd->add_option("--vary", batch.vary,
+  batch_cmd->add_option("--scenario", batch.campaign.scenario, "base scenario: file or preset name");
+  batch_cmd->add_option("--spec", batch.campaign.spec, "campaign file (JSON) instead of --scenario and --vary");
+  batch_cmd->add_option("--vary", batch.campaign.vary,
                         "PATH[,PATH...]=DIST, e.g. 'faults[0].from=uniform(100,900)'; DIST: uniform(a,b), loguniform(a,b), "
                         "normal(mu,sigma), int(a,b), choice(x,...), grid(a,b,n) (repeatable)");
-  batch_cmd->add_option("--samples", batch.samples, "random draws (per grid point when grids are given)");
-  batch_cmd->add_option("--seed", batch.seed, "seed of the draws (default 1)");
-  add_scenario_overrides(batch_cmd, batch.dt, batch.duration, batch.controller);
-  batch_cmd->add_option("--compare", batch.compare,
+  batch_cmd->add_option("--samples", batch.campaign.samples, "random draws (per grid point when grids are given)");
+  batch_cmd->add_option("--seed", batch.campaign.seed, "seed of the draws (default 1)");
+  add_scenario_overrides(batch_cmd, batch.campaign.dt, batch.campaign.duration, batch.campaign.controller);
+  batch_cmd->add_option("--compare", batch.campaign.compare,
                         "controllers side by side on every sample, e.g. adaptive,fixed_gain,pid,plugin:FILE.so: one results row each")
       ->delimiter(',')
       ->check(kControllerChoice);
-  batch_cmd->add_option("--worst", batch.worst, "how many worst samples to keep as scenario files (default 10)");
-  batch_cmd->add_option("--rank-by", batch.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
-  batch_cmd->add_option("--format", batch.formats,
+  batch_cmd->add_option("--worst", batch.campaign.worst, "how many worst samples to keep as scenario files (default 10)");
+  batch_cmd->add_option("--rank-by", batch.campaign.rank_by, "the metric that ranks the worst samples and the plots show (default max_abs_e_after_100s)");
+  batch_cmd->add_option("--format", batch.campaign.formats,
                         "results files: csv (results.csv, always written), mat (results.mat too, for MATLAB), or csv,mat")
       ->delimiter(',')
       ->check(CLI::IsMember(hstsim::codec::kTraceFileFormats.list()));
-  batch_cmd->add_option("--mat-version", batch.mat_version, "results.mat version: 5, or 7.3 (HDF5) where matio has it")
+  batch_cmd->add_option("--mat-version", batch.campaign.mat_version, "results.mat version: 5, or 7.3 (HDF5) where matio has it")
       ->check(CLI::IsMember(hstsim::codec::kMatVersions.list()));
   batch_cmd->add_option("--jobs", batch.jobs, "worker threads (default: every core this process may use)")->check(CLI::Range(1, 1024));
   batch_cmd->add_option("--shard", batch.shard, "run only shard i of N (i/N, from 0): the samples with number mod N = i");

@@ -3,10 +3,13 @@ find_package(NLopt CONFIG REQUIRED)
 # Counter-based random numbers: Random123's Philox (Debian librandom123-dev, header-only).
 find_path(HSTSIM_RANDOM123_DIR Random123/philox.h REQUIRED DOC "Random123 headers (Debian package librandom123-dev)")
 
-add_library(hstsim_study STATIC
+# The campaign runner without the renderer: the spec, the draws, the worker pool, results.csv,
+# summary.json, worst/ and results.mat; the plots come in through BatchOptions::plots. The
+# Python module (hstsim.batch) links this alone.
+add_library(hstsim_campaign STATIC
   campaign.cpp
   campaign_directory.cpp
-  campaign_plots.cpp
+  campaign_flags.cpp
   campaign_spec.cpp
   campaign_summary.cpp
   campaign_table.cpp
@@ -19,6 +22,13 @@ add_library(hstsim_study STATIC
   text_file.cpp
   sample_scheduler.cpp
   scenario_path.cpp
+)
+target_include_directories(hstsim_campaign PRIVATE ${HSTSIM_RANDOM123_DIR})
+target_link_libraries(hstsim_campaign PUBLIC hstsim_codec Threads::Threads PRIVATE hstsim_version hstsim_warnings)
+
+# The campaign's plots and hstsim tune, over the runner and the renderer (hstsim batch, tune).
+add_library(hstsim_study STATIC
+  campaign_plots.cpp
   slurm_array.cpp
   tune_directory.cpp
   tune_evaluation.cpp
@@ -28,4 +38,4 @@ add_library(hstsim_study STATIC
   tune_spec.cpp
 )
 target_include_directories(hstsim_study PRIVATE ${HSTSIM_RANDOM123_DIR})
-target_link_libraries(hstsim_study PUBLIC hstsim_codec hstsim_render Threads::Threads PRIVATE NLopt::nlopt hstsim_version hstsim_warnings)
+target_link_libraries(hstsim_study PUBLIC hstsim_campaign hstsim_render PRIVATE NLopt::nlopt hstsim_version hstsim_warnings)

@@ -8,7 +8,6 @@
 
 #include "hstsim_version.hpp"
 #include "server/codec/json_reader.hpp"
-#include "server/study/campaign_plots.hpp"
 #include "server/study/campaign_summary.hpp"
 #include "server/study/campaign_table.hpp"
 #include "server/study/results_file.hpp"
@@ -119,8 +118,7 @@ void drop_incomplete(const std::string& path, const std::string& header, const T
 }
 
 /// Summary, worst samples and plots, from results.csv.
-void finish(const Campaign& c, const std::string& dir, const std::function<render::Renderer*()>& renderer,
-            BatchResult& result) {
+void finish(const Campaign& c, const std::string& dir, const CampaignPlotter& plots, BatchResult& result) {
   const std::vector<ControllerRows> table = read_campaign_table(c, in_dir(dir, kResultsFile));
   const std::vector<WorstSample> worst = select_worst(c, table);
   for (const ControllerRows& r : table) result.runs_not_finished += r.count - r.finished;
@@ -129,12 +127,11 @@ void finish(const Campaign& c, const std::string& dir, const std::function<rende
   if (c.wants_mat())
     write_results_mat(c, in_dir(dir, kResultsFile), in_dir(dir, "results.mat"),
                       codec::parse_mat_version(c.spec().mat_version, "mat_version"));
-  render::Renderer* r = renderer ? renderer() : nullptr;
-  if (!r) {
+  if (!plots) {
     result.warnings.push_back("no plots: no off-screen renderer");
   } else {
     try {
-      write_campaign_plots(c, table, dir, *r);
+      plots(c, table, dir);
     } catch (const std::exception& e) {
       result.warnings.push_back(std::string("no plots: ") + e.what());
     }
@@ -196,7 +193,7 @@ BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const s
   claim_directory(dir, "--out");
   write_record(c, shard, dir);
   BatchResult result = run_into(c, shard, dir, in_dir(dir, kResultsFile), nullptr, o);
-  if (result.complete && shard.count == 1) finish(c, dir, o.renderer, result);
+  if (result.complete && shard.count == 1) finish(c, dir, o.plots, result);
   return result;
 }
 
@@ -232,7 +229,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
       merge_results({table, staged}, table, header);
       fs::remove(staged);
     }
-    if (result.complete && rec.shard.count == 1) finish(c, dir, o.renderer, result);
+    if (result.complete && rec.shard.count == 1) finish(c, dir, o.plots, result);
     return result;
   } catch (const std::runtime_error& e) {  // a failure of the run, not a refusal: reported, rows kept
     BatchResult failed;
@@ -242,7 +239,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
 }
 
 BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::string& out,
-                            const std::function<render::Renderer*()>& renderer, const codec::PluginLoader& plugins) {
+                            const CampaignPlotter& plots, const codec::PluginLoader& plugins) {
   if (dirs.empty()) throw Refusal("batch-merge", "no shard directories given");
   std::vector<CampaignRecord> recs;
   for (const std::string& d : dirs) recs.push_back(read_campaign_record(d));
@@ -284,7 +281,7 @@ BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::str
     write_record(c, whole, out);
     result.complete = true;
     result.progress.total = result.progress.done = c.total();
-    finish(c, out, renderer, result);
+    finish(c, out, plots, result);
   } catch (const Refusal&) {
     std::error_code ec;
     fs::remove(in_dir(out, kResultsFile), ec);

@@ -16,18 +16,25 @@
 #include <string>
 #include <vector>
 
-#include "server/render/renderer.hpp"
 #include "server/study/campaign.hpp"
+#include "server/study/campaign_table.hpp"
 #include "server/study/sample_scheduler.hpp"
 
 namespace hstsim::study {
+
+/// Draws a complete campaign's plots into dir/plots/ (campaign_plots.hpp makes one over the
+/// renderer); throws std::exception when it cannot, which becomes the warning "no plots: ...".
+/// A function, so that this library runs campaigns without linking the renderer (the Python
+/// module's hstsim.batch draws no plots).
+using CampaignPlotter =
+    std::function<void(const Campaign&, const std::vector<ControllerRows>& table, const std::string& dir)>;
 
 struct BatchOptions {
   int jobs = 1;
   const std::atomic<bool>* stop = nullptr;              // SIGINT/SIGTERM: stop cleanly
   std::function<void(const Progress&)> on_progress;     // from worker threads, serialised
-  /// Draws the plots when the campaign is complete; null = none (say so in `warnings`).
-  std::function<render::Renderer*()> renderer;
+  /// Draws the plots when the campaign is complete; null = none (said in `warnings`).
+  CampaignPlotter plots;
   /// Opens a plugin controller's library (hstsim batch); none: a plugin controller is refused.
   codec::PluginLoader plugins;
 };
@@ -53,7 +60,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& options)
 /// exactly the files the unsharded campaign writes. Throws Refusal naming the
 /// directory for shards of different campaigns, missing or repeated shards, unfinished shards.
 BatchResult merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out,
-                            const std::function<render::Renderer*()>& renderer, const codec::PluginLoader& plugins = {});
+                            const CampaignPlotter& plots, const codec::PluginLoader& plugins = {});
 
 /// campaign.json of a directory: the spec and the shard. Throws Refusal.
 struct CampaignRecord {

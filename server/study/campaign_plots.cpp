@@ -195,4 +195,13 @@ void write_campaign_plots(const Campaign& campaign, const std::vector<Controller
   }
 }
 
+CampaignPlotter campaign_plotter(std::function<render::Renderer*()> renderer) {
+  return [renderer = std::move(renderer)](const Campaign& campaign, const std::vector<ControllerRows>& table,
+                                          const std::string& dir) {
+    render::Renderer* r = renderer ? renderer() : nullptr;
+    if (!r) throw std::runtime_error("no off-screen renderer");
+    write_campaign_plots(campaign, table, dir, *r);
+  };
+}
+
 }  // namespace hstsim::study

@@ -7,12 +7,14 @@
 // Lengths in mm, forces in kN. Words and booleans drawn from a choice are placed at their index
 // in the choice (the axis title says which is which).
 
+#include <functional>
 #include <string>
 #include <vector>
 
 #include "server/render/figure.hpp"
 #include "server/render/renderer.hpp"
 #include "server/study/campaign.hpp"
+#include "server/study/campaign_directory.hpp"
 #include "server/study/campaign_table.hpp"
 
 namespace hstsim::study {
@@ -42,5 +44,9 @@ std::vector<std::string> plot_files(const Campaign& campaign);
 /// std::runtime_error.
 void write_campaign_plots(const Campaign& campaign, const std::vector<ControllerRows>& table, const std::string& dir,
                           render::Renderer& renderer);
+
+/// hstsim batch's plotter: the renderer made on first use; none there ("no off-screen
+/// renderer") is thrown as the warning's reason.
+CampaignPlotter campaign_plotter(std::function<render::Renderer*()> renderer);
 
 }  // namespace hstsim::study

@@ -22,6 +22,7 @@
 #include "server/codec/scenario_codec.hpp"
 #include "server/render/renderer.hpp"
 #include "server/study/campaign_directory.hpp"
+#include "server/study/campaign_plots.hpp"
 
 namespace {
 
@@ -77,7 +78,7 @@ void BM_Campaign(benchmark::State& state) {
     fs::remove_all(dir);
     study::BatchOptions o;
     o.jobs = jobs;
-    o.renderer = [] { return renderer.get(); };
+    o.plots = study::campaign_plotter([] { return renderer.get(); });
     const auto t0 = std::chrono::steady_clock::now();
     const study::BatchResult r = study::start_campaign(spec(), {}, dir.string(), o);
     total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
