@@ -167,7 +167,7 @@ target_link_libraries(hstsim PRIVATE hstsim_study hstsim_from_modules)
 target_link_options(hstsim PRIVATE -Wl,--as-needed)
 add_dependencies(hstsim hstsim_render_module hstsim_mat_module)
 
-# server/python: the hstsim Python module (run, compare, Simulation, a Python callable as the
+# server/python: the hstsim Python module (run, compare, batch, Simulation, a Python callable as the
 # law), built into build/<preset>/python.
 if(HSTSIM_BUILD_PYTHON)
   add_subdirectory(python)

@@ -1,4 +1,4 @@
-// The hstsim Python module: run, compare (python_run.cpp), a Python callable as the law
+// The hstsim Python module: run, compare (python_run.cpp), batch (python_batch.cpp), a Python callable as the law
 // (python_law.cpp), and Simulation, a run stepped under program control with the server's
 // commands (faults, gains) parsed by the server's codec, refused with its words.
 
@@ -12,6 +12,7 @@
 #include "engine/core/simulation.hpp"
 #include "server/codec/api_codec.hpp"
 #include "server/codec/run_status.hpp"
+#include "server/python/python_batch.hpp"
 #include "server/python/python_run.hpp"
 #include "hstsim_version.hpp"
 
@@ -108,6 +109,7 @@ PYBIND11_MODULE(hstsim, m) {
   });
   bind_observation(m);
   bind_run(m);
+  bind_batch(m);
   py::class_<PySimulation>(m, "Simulation", "A run stepped under program control, with the server's commands.")
       .def(py::init([](py::object scenario, std::optional<double> duration, std::optional<double> dt,
                        std::optional<double> output_every, py::object controller, std::optional<double> period,

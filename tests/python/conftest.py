@@ -13,3 +13,8 @@ def hstsim_bin():
 @pytest.fixture
 def discrete_pid():
     return os.environ.get("HSTSIM_DISCRETE_PID", "build/release/tests/plugins/libtest_discrete_pid.so")
+
+
+@pytest.fixture
+def sliding_mode():
+    return os.environ.get("HSTSIM_SLIDING_MODE", "build/release/assets/controllers/libsliding_mode.so")
