@@ -199,6 +199,17 @@ Figure build_track_figure(const SessionTrack& session, const std::vector<TrackPa
     }
     f.panels.push_back(std::move(panel));
   }
+  const std::size_t drawn = comparing ? session.runs.size() : 1;
+  for (std::size_t i = 0; i < drawn; ++i) {
+    const RunTrack& r = session.runs[i];
+    for (const RunTrack::Diagnostic& d : r.diagnostics) {
+      Panel panel;
+      panel.title = "diag_" + d.name + " (" + (comparing ? r.name + ", " : "") + "the law's diagnostic channel)";
+      panel.y_label = d.name;
+      panel.series.push_back(make_series("", r.t, d.v, window(r.t, from, to), 1.0, compared_run_color(i), false));
+      f.panels.push_back(std::move(panel));
+    }
+  }
   return f;
 }
 

@@ -38,6 +38,13 @@ struct RunTrack {
   std::vector<double> nu0;           // N, the control law's per-motor command
   std::vector<double> healthy_true;  // motors, k_nu: motors following the command
   std::vector<double> healthy_est;   // motors, 1 / rho_knu estimate; NaN without failure compensation
+  /// A plugin law's diagnostic channels (named as its declaration, trace.csv's diag_<name>), each
+  /// of t's length, in the law's own units; none for every other law.
+  struct Diagnostic {
+    std::string name;
+    std::vector<double> v;
+  };
+  std::vector<Diagnostic> diagnostics;
 
   void reserve(std::size_t n, const TrackColumnSet& which);
   /// One row of the columns in `which` (the health values only when which.health).
@@ -69,6 +76,9 @@ struct SessionTrack {
 /// legend names the runs (with "diverged at T s" for one that did); the distance and healthy
 /// panels draw run 0, named in their titles. Without one of the three panels, the figure is run
 /// 0's alone, as a single run's.
+/// After the panels asked for comes one panel per diagnostic channel of each drawn run whose law
+/// declares any ("diag_s", named for its run in a comparison), in the run's colour: a run
+/// without channels gets exactly the figure it always had.
 Figure build_track_figure(const SessionTrack& session, const std::vector<TrackPanel>& panels, double from, double to);
 
 /// The palette index of run i of a session: run 0 keeps the colour of a single run's curves (0);

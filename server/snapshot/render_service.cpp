@@ -1,5 +1,7 @@
 #include "server/snapshot/render_service.hpp"
 
+#include "engine/core/trace_shape.hpp"
+
 #include <algorithm>
 #include <condition_variable>
 #include <cstdio>
@@ -35,7 +37,8 @@ render::SessionTrack history_track(const runtime::SimRunner& runner, double& fro
   };
   render::SessionTrack track;
   using L = LightSample;
-  for (const runtime::RunHistory& run : read.runs) {
+  for (std::size_t k = 0; k < read.runs.size(); ++k) {
+    const runtime::RunHistory& run = read.runs[k];
     const runtime::HistoryColumns& h = run.columns;
     render::RunTrack& r = track.runs.emplace_back();
     r.name = run.name;
@@ -49,6 +52,8 @@ render::SessionTrack history_track(const runtime::SimRunner& runner, double& fro
     r.nu0 = h.c[L::nu0];
     r.healthy_true = h.c[L::healthy];
     r.healthy_est = h.c[L::healthy_est];
+    const std::vector<std::string> names = trace_shape(read.session->run_scenario(k).controller).diagnostics;
+    for (std::size_t i = 0; i < names.size(); ++i) r.diagnostics.push_back({names[i], h.c[L::diag0 + static_cast<int>(i)]});
   }
   // The modes and the line of the load the histories are of, and every fault the live run has
   // (injected ones too).

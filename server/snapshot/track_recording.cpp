@@ -4,6 +4,7 @@
 #include <iterator>
 #include <stdexcept>
 
+#include "engine/core/trace_shape.hpp"
 #include "engine/runtime/session_stepper.hpp"
 
 namespace hstsim::snapshot {
@@ -24,7 +25,12 @@ class WindowRecorder final : public runtime::StepObserver {
       // curve reaches the left edge.
       runs_[k].keep_from = from - sc.dt * (1.0 + 1e-9);
       runs_[k].track.name = info.name(k);
-      runs_[k].track.reserve(static_cast<std::size_t>((to - from) / sc.dt) + 16, which_[k]);
+      const std::size_t steps = static_cast<std::size_t>((to - from) / sc.dt) + 16;
+      runs_[k].track.reserve(steps, which_[k]);
+      for (const std::string& name : trace_shape(sc.controller).diagnostics) {
+        runs_[k].track.diagnostics.push_back({name, {}});
+        runs_[k].track.diagnostics.back().v.reserve(steps);
+      }
     }
   }
 
@@ -80,10 +86,13 @@ class WindowRecorder final : public runtime::StepObserver {
   void keep(const Simulation& sim, std::size_t k) {
     const render::TrackColumnSet& which = which_[k];
     render::RunTrack& c = runs_[k].track;
-    // The healthy panel needs the estimates, which cost a pass over the adaptive state per step.
-    if (which.health) {
+    // The healthy panel needs the estimates, which cost a pass over the adaptive state per step;
+    // a plugin law's diagnostic channels are asked for in the same sample.
+    if (which.health || !c.diagnostics.empty()) {
       sim.light_sample(light_);
       c.append(sim.point(), which, light_.c[LightSample::healthy], light_.c[LightSample::healthy_est]);
+      for (std::size_t i = 0; i < c.diagnostics.size(); ++i)
+        c.diagnostics[i].v.push_back(light_.c[LightSample::diag0 + static_cast<int>(i)]);
     } else {
       c.append(sim.point(), which);
     }

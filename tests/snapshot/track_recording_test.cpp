@@ -10,6 +10,7 @@
 #include <map>
 
 #include "engine/core/line.hpp"
+#include "engine/plugin/plugin_library.hpp"
 #include "engine/runtime/headless_run.hpp"
 #include "paper_cases.hpp"
 #include "server/codec/comparison.hpp"
@@ -136,6 +137,49 @@ TEST(TrackRecording, ALineRunCarriesItsProfileAndTheTrainIsWhereTheRunLeftIt) {
   const int col = static_cast<int>(out.layout.x_of_km(f.profile->train_km));
   for (int y = out.layout.profile.y0; y < out.layout.profile.y1; ++y) lit += img.at(col, y) == train;
   EXPECT_GT(lit, out.layout.profile.height() / 2);
+}
+
+// A plugin law's diagnostic channels: recorded with the run and drawn after the panels asked for,
+// one panel each, the curve where its values are (t_seen is the instant the law was asked at, t:
+// the diagonal of its panel).
+TEST(TrackRecording, APluginLawsDiagnosticChannelsAreRecordedAndDrawnInPanelsOfTheirOwn) {
+  Scenario sc = case1(30.0);
+  sc.controller.kind = ControllerKind::plugin;
+  sc.controller.plugin.library = PID_DIAGNOSTICS_PLUGIN;
+  sc.controller.plugin.law = load_plugin_library(PID_DIAGNOSTICS_PLUGIN);
+  const SessionRecording r = record_one(sc, {TrackPanel::error}, 10.0, 20.0);
+  const render::RunTrack& run = r.track.runs[0];
+  ASSERT_EQ(run.diagnostics.size(), 3u);
+  EXPECT_EQ(run.diagnostics[0].name, "integral");
+  EXPECT_EQ(run.diagnostics[1].name, "t_seen");
+  EXPECT_EQ(run.diagnostics[2].name, "stage");
+  ASSERT_EQ(run.diagnostics[1].v.size(), run.t.size());
+  for (std::size_t k = 0; k < run.t.size(); ++k) ASSERT_EQ(run.diagnostics[1].v[k], run.t[k]) << k;
+
+  const render::Figure f = render::build_track_figure(r.track, {TrackPanel::error}, 10.0, 20.0);
+  ASSERT_EQ(f.panels.size(), 4u);
+  EXPECT_EQ(f.panels[0].title, "position tracking error");
+  EXPECT_EQ(f.panels[2].title, "diag_t_seen (the law's diagnostic channel)");
+  EXPECT_EQ(f.panels[2].y_label, "t_seen");
+  const auto renderer = render::make_renderer("osmesa");
+  const render::RenderResult out = renderer->render(f, render::RenderOptions{});
+  ASSERT_EQ(out.layout.panels.size(), 4u);
+  const render::test::Image img = render::test::decode_png(out.png);
+  const render::ThemeStyle& st = render::theme_style(render::Theme::light);
+  const render::Rgba ink = st.palette[0];
+  for (double t : {11.0, 13.0, 15.0, 17.0, 19.0}) {
+    EXPECT_GE(render::test::max_alpha_near(img, out.layout.x_of(t), out.layout.y_of(2, t), ink, st.plot_background, 2), 0.8)
+        << "the diagonal at t = " << t;
+    EXPECT_LT(render::test::max_alpha_near(img, out.layout.x_of(t), out.layout.y_of(2, t < 15 ? t + 4 : t - 4), ink,
+                                           st.plot_background, 2),
+              0.5)
+        << "off the diagonal at t = " << t;
+  }
+  // Without channels the same window is the one panel asked for.
+  EXPECT_EQ(render::build_track_figure(record_one(case1(30.0), {TrackPanel::error}, 10.0, 20.0).track, {TrackPanel::error},
+                                       10.0, 20.0)
+                .panels.size(),
+            1u);
 }
 
 TEST(TrackRecording, IntervalsHoldTheModesAndTheScheduledFaults) {
