@@ -20,3 +20,7 @@ foreach(way 1 2 3 4 5)
   add_dependencies(cli_tests test_bad_diagnostics_${way})
 endforeach()
 gtest_discover_tests(cli_tests DISCOVERY_TIMEOUT 60)
+# The README's campaign over faults with the sliding-mode plugin, its documented command as it stands there.
+add_test(NAME readme_plugin_campaign COMMAND ${CMAKE_CURRENT_SOURCE_DIR}/readme_plugin_campaign_test.sh
+         $<TARGET_FILE:hstsim> ${PROJECT_SOURCE_DIR} ${PROJECT_BINARY_DIR})
+set_tests_properties(readme_plugin_campaign PROPERTIES LABELS "plugin;campaign" TIMEOUT 600)
