@@ -59,6 +59,16 @@ test('a server with plugin laws offers each law by name, sent as controller.plug
   assert.equal(m.compareEntry('pid'), 'pid');
 });
 
+test('the select shows the law a session runs: its kind, or its plugin law by name', () => {
+  const served = { ...meta, enums: { ...meta.enums, session_controller_kind: [...meta.enums.session_controller_kind, 'plugin'] },
+    controllers: [{ name: 'pid', form: 'continuous' }] };
+  for (const { value } of m.controllerKindChoices(served)) assert.equal(m.choiceOf(m.controllerOf(value)), value);
+  assert.equal(m.choiceOf({ kind: 'plugin', plugin: { name: 'pid', config: {} }, period: 0.01 }), 'plugin:pid');
+  assert.equal(m.choiceOf({ kind: 'fixed_gain', r1: 1 }), 'fixed_gain');
+  assert.equal(m.choiceOf({ kind: 'plugin', plugin: { library: 'libx.so' } }), undefined, 'no choice: the select keeps its own');
+  assert.equal(m.choiceOf(undefined), undefined);
+});
+
 test('the fault kinds are the table\'s, its force kind as the page\'s forms of a force', () => {
   const labelled = { ...meta, labels: { fault_kind: { effectiveness: 'loss of effectiveness' } } };
   const choices = m.faultKindChoices(labelled);

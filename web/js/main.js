@@ -14,7 +14,7 @@ import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, set
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
-import { controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
+import { choiceOf, controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
 import {
   eventRefreshes, faultMarks, Glide, liveView, modeIntervals, rangeView, RedrawGate, spanView, viewLabel, zoomedRange,
 } from './view_model.js';
@@ -328,7 +328,7 @@ async function refreshAll() {
 async function refreshScenario() {
   try {
     app.scenario = await getJson('api/scenario');
-    scenarioPanel.setController(app.scenario?.controller?.kind);
+    scenarioPanel.setController(choiceOf(app.scenario?.controller));
     updateMarkers();
     applyState(app.state);
   } catch { /* idem */ }

@@ -36,6 +36,17 @@ export function controllerOf(choice) {
   return { kind: 'plugin', plugin: { name: choice.slice(PLUGIN_CHOICE.length) } };
 }
 
+/**
+ * The choice of controllerKindChoices that a scenario's controller (GET /api/scenario) is, so that
+ * the select shows the law running: its kind, or "plugin:NAME" for a plugin law named by the
+ * server's --controllers (a server runs no other).
+ */
+export function choiceOf(controller) {
+  if (controller?.kind !== 'plugin') return controller?.kind;
+  const name = controller.plugin?.name;
+  return name ? PLUGIN_CHOICE + name : undefined;
+}
+
 /** A choice as an entry of a scenario's compare list: the kind, or a plugin law by its name. */
 export function compareEntry(choice) {
   if (!choice.startsWith(PLUGIN_CHOICE)) return choice;
