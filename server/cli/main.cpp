@@ -80,9 +80,11 @@ CLI::App* add_serve(CLI::App& app, ServeOptions& serve) {
   serve_cmd->add_option("--bind", serve.bind, "address to listen on")->envname("HSTSIM_BIND");
   serve_cmd->add_option("--port", serve.port, "TCP port (0 = any free port)")->check(CLI::Range(0, 65535))->envname("HSTSIM_PORT");
   serve_cmd->add_option("--scenario", serve.scenario, "scenario file or preset name loaded at start");
-  serve_cmd->add_option("--compare", serve.compare, "controllers side by side in the live run, e.g. adaptive,fixed_gain,pid")
+  serve_cmd->add_option("--compare", serve.compare,
+                        "controllers side by side in the live run, e.g. adaptive,fixed_gain,pid,plugin:NAME (NAME: a law of "
+                        "--controllers, by the name it declares)")
       ->delimiter(',')
-      ->check(CLI::IsMember(hstsim::kControllerKinds.list()));
+      ->check(kControllerChoice);
   serve_cmd->add_option("--token", serve.token, "require this bearer token for state-changing calls and /ws")
       ->envname("HSTSIM_TOKEN");
   serve_cmd->add_option("--web-root", serve.web_root, "directory of the dashboard's static files")->envname("HSTSIM_WEB_ROOT");

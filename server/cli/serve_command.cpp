@@ -1,6 +1,7 @@
 // hstsim serve: the dashboard, the REST API and /ws on one port, around the root session's
 // SimRunner and those clients create, all stepped by one pool of simulation threads.
 
+#include <algorithm>
 #include <cstdio>
 #include <filesystem>
 #include <chrono>
@@ -12,8 +13,10 @@
 #include "engine/runtime/sim_scheduler.hpp"
 #include "server/cli/cli_options.hpp"
 #include "engine/plugin/plugin_library.hpp"
+#include "server/codec/controller_choice.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/plugin_catalog.hpp"
+#include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/http/http_server.hpp"
 #include "server/snapshot/render_service.hpp"
@@ -26,6 +29,29 @@
 #endif
 
 namespace hstsim::cli {
+
+namespace {
+
+/// --compare as a scenario's "compare" list: each a kind, or plugin:NAME, a law of --controllers
+/// by the name it declares (a server opens no other library, not even one its own command line
+/// names), its run named NAME.
+nlohmann::json compare_list(const std::vector<std::string>& entries) {
+  nlohmann::json list = nlohmann::json::array();
+  for (const std::string& e : entries) {
+    const codec::ControllerChoice c = codec::parse_controller_choice(e, "--compare");
+    if (c.kind == ControllerKind::plugin)
+      list.push_back({{"name", c.library}, {"kind", "plugin"}, {"plugin", {{"name", c.library}}}});
+    else
+      list.push_back(e);
+  }
+  return list;
+}
+
+bool names_a_plugin(const std::vector<std::string>& entries) {
+  return std::any_of(entries.begin(), entries.end(), [](const std::string& e) { return e.rfind("plugin:", 0) == 0; });
+}
+
+}  // namespace
 
 int serve_command(const ServeOptions& o) {
   // The plugin laws first: the scenario may name one of them.
@@ -42,12 +68,20 @@ int serve_command(const ServeOptions& o) {
   try {
     // A comparison (the file's compare list, or --compare) is one run per controller.
     codec::ScenarioRequest request;
-    request.source = o.scenario;
-    request.compare = o.compare;
+    if (names_a_plugin(o.compare)) {
+      nlohmann::json file = codec::scenario_source_json(o.scenario);
+      file["compare"] = compare_list(o.compare);
+      request.source = std::move(file);
+    } else {
+      request.source = o.scenario;
+      request.compare = o.compare;
+    }
     request.named_plugins = controllers.loader();
     initial = codec::load_scenario_request(request);
   } catch (const Refusal& e) {
-    std::fprintf(stderr, "hstsim serve: --scenario: %s%s%s\n", e.path() == "scenario" ? "" : e.path().c_str(),
+    // A law --compare names that --controllers did not load is the flag's mistake.
+    const char* flag = names_a_plugin(o.compare) && e.path() == "controller.plugin.name" ? "--compare" : "--scenario";
+    std::fprintf(stderr, "hstsim serve: %s: %s%s%s\n", flag, e.path() == "scenario" ? "" : e.path().c_str(),
                  e.path() == "scenario" ? "" : ": ", e.what());
     return 2;
   }

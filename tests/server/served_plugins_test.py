@@ -1,7 +1,7 @@
 #!/usr/bin/env python3
 """hstsim serve --controllers DIR against the real binary over real sockets: the start-up
 refusals (no directory, no library in it, a library that is no plugin or speaks another ABI),
-GET /api/controllers and its schema, sessions and comparisons naming a law by name, a library
+GET /api/controllers and its schema, sessions and comparisons naming a law by name (also serve --compare plugin:NAME), a library
 path sent by a client refused, a plugin's declared parameter changed live over REST and Foxglove
 (the law's command follows it), a change its set_param refuses leaving everything as it was, and
 hstsim run applying a scenario's params as the server does.
@@ -221,6 +221,31 @@ def check_served(binary, pid, tunable, tmp):
         proc.wait(timeout=10)
 
 
+def check_compare_at_start(binary, pid, tmp):
+    """serve --compare takes plugin:NAME, a law of --controllers by its name, beside the kinds;
+    a name it did not load, or no --controllers, is refused at start naming the field."""
+    d = os.path.join(tmp, "compare")
+    os.mkdir(d)
+    shutil.copy(pid, d)
+    proc, port = start(binary, "--controllers", d, "--compare", "adaptive,plugin:pid")
+    try:
+        c = Client(port)
+        state = c.get("/api/state")
+        assert [r["name"] for r in state["runs"]] == ["adaptive", "pid"], state["runs"]
+        assert c.call("POST", "/api/control", {"action": "step", "steps": 10})[0] == 200
+        state = c.get("/api/state")
+        assert [(r["controller"], r["status"], r["steps"]) for r in state["runs"]] == [("adaptive", "ok", 10), ("plugin", "ok", 10)], state["runs"]
+        status, body = c.call("POST", "/api/gains", {"plugin.pid.kp": 5e5})  # the compared law's parameter
+        assert status == 200, body
+    finally:
+        proc.terminate()
+        proc.wait(timeout=10)
+    code, err = refused_at_start(binary, "--controllers", d, "--compare", "adaptive,plugin:nope")
+    assert code == 2 and "--compare: controller.plugin.name" in err and "pid" in err, err
+    code, err = refused_at_start(binary, "--compare", "adaptive,plugin:pid")
+    assert code == 2 and "--compare: controller.plugin.name" in err and "without any" in err, err
+
+
 def check_run_agrees(binary, tunable, tmp):
     """hstsim run applies a scenario's params as the server does, and refuses a law by name."""
     sc = os.path.join(tmp, "tunable.json")
@@ -246,6 +271,7 @@ def main(binary, pid, tunable, wrong_abi, no_entry):
         check_start_up_refusals(binary, pid, tunable, wrong_abi, no_entry, tmp)
         check_without_controllers(binary, pid)
         check_served(binary, pid, tunable, tmp)
+        check_compare_at_start(binary, pid, tmp)
         check_run_agrees(binary, tunable, tmp)
     finally:
         shutil.rmtree(tmp)
