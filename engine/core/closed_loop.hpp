@@ -179,6 +179,10 @@ class ClosedLoop {
     if (!plugin_instance_ || changes.empty()) return std::nullopt;
     return plugin_instance_.set_params(before, changes);
   }
+  /// Gives those parameters back their values in `c` (PluginInstance::restore_params).
+  void restore_plugin_params(const ControllerSpec& c, const std::map<std::string, double>& changes) {
+    if (plugin_instance_ && !changes.empty()) plugin_instance_.restore_params(c, changes);
+  }
   /// The plugin law's name for messages ("" for a built-in law).
   const char* plugin_name() const { return k_.plugin && plugin_instance_.law()->name ? plugin_instance_.law()->name : ""; }
 

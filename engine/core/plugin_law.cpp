@@ -117,6 +117,13 @@ std::optional<Error> PluginInstance::set_params(const ControllerSpec& before, co
   return std::nullopt;
 }
 
+void PluginInstance::restore_params(const ControllerSpec& c, const std::map<std::string, double>& changes) {
+  for (const auto& change : changes) {
+    const int i = plugin_param_index(*law_, change.first, true);
+    if (i >= 0) law_->set_param(self_, i, plugin_param_value(c, i));
+  }
+}
+
 std::string plugin_gain_name(const hstsim_controller& law, int index) {
   return "plugin." + std::string(law_name(law)) + "." + law.params[index].name;
 }

@@ -52,6 +52,9 @@ class PluginInstance {
   /// skipped) with set_param(). When the law refuses one, those set before it get back the
   /// values they had in `before` and the refusal is returned, naming the flat name.
   std::optional<Error> set_params(const ControllerSpec& before, const std::map<std::string, double>& changes);
+  /// Gives the declared parameters named in `changes` back their values in `c` (their keys only
+  /// are read), as set_params() does after a refusal.
+  void restore_params(const ControllerSpec& c, const std::map<std::string, double>& changes);
   void* self() const { return self_; }
   explicit operator bool() const { return self_ != nullptr; }
 

@@ -625,10 +625,29 @@ std::optional<Error> Simulation::repair(int id) {
   return std::nullopt;
 }
 
-std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
+std::optional<Error> Simulation::offer_plugin_params(const GainUpdate& update) {
+  if (done())
+    return Error{ErrorKind::conflict, "", "the run has ended; reset it first"};
   ControllerSpec next = controller_;
   if (auto err = apply_gains(next, update)) return err;
   if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return err;
+  offered_plugin_params_ = update.plugin;
+  return std::nullopt;
+}
+
+void Simulation::withdraw_plugin_params() {
+  if (!offered_plugin_params_) return;
+  loop_.restore_plugin_params(controller_, *offered_plugin_params_);
+  offered_plugin_params_.reset();
+}
+
+std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
+  ControllerSpec next = controller_;
+  if (auto err = apply_gains(next, update)) return err;
+  const bool offered = offered_plugin_params_ == update.plugin;
+  offered_plugin_params_.reset();
+  if (!offered)
+    if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return err;
   unpack_into(est_);
   controller_ = next;
   bounds_ = design_bounds(sc_, controller_);

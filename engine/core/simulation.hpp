@@ -174,6 +174,13 @@ class Simulation {
   /// run's state forbids it: the run has ended, the fault already ended, the motor has a fault,
   /// the start is in the past). InjectFault with from == now takes effect at once.
   std::optional<Error> apply(const Command& command);
+  /// A comparison's gain update in two phases, so that a plugin law's refusal in one run leaves
+  /// every run as it was: each run first hands the update's plugin parameters to its law
+  /// (offer_plugin_params(), which calls set_param and changes nothing else); when one refuses,
+  /// those that took them get their values back (withdraw_plugin_params()); else each applies the
+  /// update, whose parameters its law then already has.
+  std::optional<Error> offer_plugin_params(const GainUpdate& update);
+  void withdraw_plugin_params();
   /// The id the next injected fault will get.
   int next_fault_id() const { return next_fault_id_; }
 
@@ -274,6 +281,8 @@ class Simulation {
   std::vector<char> fault_was_active_;  // per fault, in the previous segment
   int prev_mode_ = -1;
   int next_fault_id_ = 1;
+  /// Plugin parameters the law took through offer_plugin_params() and the run not yet.
+  std::optional<std::map<std::string, double>> offered_plugin_params_;
   SimStatus status_;
   std::vector<SimEvent> events_;
 };

@@ -152,9 +152,15 @@ std::optional<Error> SessionStepper::compared_gains(const GainUpdate& update) {
       }
     return Error{ErrorKind::invalid, field, "none of the compared controllers that are still running uses it"};
   }
+  // Checked above; only a plugin's set_param can still refuse, so every law is offered its
+  // parameters before any run changes, and a refusal hands the others theirs back.
+  for (std::size_t i = 0; i < takers.size(); ++i)
+    if (auto err = takers[i]->sim->offer_plugin_params(parts[i])) {
+      for (std::size_t j = 0; j < i; ++j) takers[j]->sim->withdraw_plugin_params();
+      return err;
+    }
   for (std::size_t i = 0; i < takers.size(); ++i) {
     Command part = parts[i];
-    // Checked above; only a plugin's set_param can still refuse, the runs before it keeping theirs.
     if (auto err = takers[i]->sim->apply(part)) return err;
   }
   return std::nullopt;

@@ -216,6 +216,26 @@ def check_served(binary, pid, tunable, tmp):
         assert [r["name"] for r in state["runs"]] == ["adaptive", "mine"], state["runs"]
         status, body = c.call("POST", cs + "/api/gains", {"plugin.pid.kp": 6e5})
         assert status == 200, body
+
+        # Two runs of one law that disagree: the second's set_param refuses 7, so neither takes
+        # it (the first, which took it, gets its value back) and both go on as they were.
+        status, made = c.call("POST", "/api/sessions", {"preset": "paper-case2", "compare": [
+            {"name": "a", "kind": "plugin", "plugin": {"name": "tunable"}},
+            {"name": "b", "kind": "plugin", "plugin": {"name": "tunable", "config": {"refuse": 7}}}]})
+        assert status == 201, made
+        ts = f"/s/{made['id']}"
+        c.tokens[ts] = made["token"]
+        assert c.call("POST", ts + "/api/control", {"action": "pause"})[0] == 200
+        status, body = c.call("POST", ts + "/api/gains", {"plugin.tunable.force": 7})
+        assert status == 400 and body["error"]["field"] == "plugin.tunable.force", body
+        assert "refused by the law" in body["error"]["message"], body
+        assert c.get(ts + "/api/gains")["plugin.tunable.force"] == 10, c.get(ts + "/api/gains")
+        assert c.call("POST", ts + "/api/control", {"action": "step", "steps": 3})[0] == 200
+        assert [r["sample"]["nu0"] for r in c.get(ts + "/api/state")["runs"]] == [10, 10]
+        status, body = c.call("POST", ts + "/api/gains", {"plugin.tunable.force": 8})
+        assert status == 200, body
+        assert c.call("POST", ts + "/api/control", {"action": "step", "steps": 3})[0] == 200
+        assert [r["sample"]["nu0"] for r in c.get(ts + "/api/state")["runs"]] == [8, 8]
     finally:
         proc.terminate()
         proc.wait(timeout=10)
