@@ -25,6 +25,14 @@ inline double switching(bool sat, double z2, double inv_eps) {
   return sat ? std::clamp(z2 * inv_eps, -1.0, 1.0) : sgn(z2);
 }
 
+/// Indicator k of the instant, or the constant 1 where every indicator is 1 (no ramp in the
+/// segment): x * 1.0 is x exactly, so the products by it fold away without changing a bit.
+template <bool UnitChi>
+[[gnu::always_inline]] inline double chi(const Exogenous& ex, int k) {
+  if constexpr (UnitChi) return 1.0;
+  return ex.chi[k];
+}
+
 }  // namespace
 
 ClosedLoop::ClosedLoop(const Scenario& model, const ControllerSpec& controller, const DesignBounds& bounds)
@@ -243,7 +251,7 @@ template <bool Fast, int NXi, int NLambda>
   eval_at<Fast, NXi, NLambda>(exogenous(t), y, dy, out, held_nu0);
 }
 
-template <bool Fast, int NXi, int NLambda>
+template <bool Fast, int NXi, int NLambda, bool UnitChi>
 [[gnu::always_inline]] inline void ClosedLoop::eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy,
                                                         StageOutputs& out, const double* held_nu0) {
   const Constants& K = k_;
@@ -264,7 +272,7 @@ template <bool Fast, int NXi, int NLambda>
   const double z2 = (x2 + K.r1 * x1) - ex.z2_ref;
   const LawTerms law = on.pid      ? pid_law(Y, z1, x2 - ex.ref.v, d)
                        : on.plugin ? plugin_law(ex, Y, x1, x2, d)
-                                   : backstepping_law<Fast, NXi, NLambda>(on, ex, Y, x1, x2, z2, d);
+                                   : backstepping_law<Fast, NXi, NLambda, UnitChi>(on, ex, Y, x1, x2, z2, d);
   const double nu0 = held_nu0 ? *held_nu0 : law.u * K.out_scale;
   out.F = plant(on, ex, x2, nu0, law, held_nu0 != nullptr, d);
   // Out of the fast path's code altogether: GCC then keeps eval_impl<true> inlined into step().
@@ -400,7 +408,7 @@ void ClosedLoop::plugin_step(double t, double t_end, StateVector& y, StateVector
 }
 
 // The law of Theorems 1-5 and, with `on.adaptive`, its adaptive laws.
-template <bool Fast, int NXi, int NLambda>
+template <bool Fast, int NXi, int NLambda, bool UnitChi>
 [[gnu::always_inline]] inline ClosedLoop::LawTerms ClosedLoop::backstepping_law(const Switches& on, const Exogenous& ex,
                                                                                   const double* Y, double x1, double x2,
                                                                                   double z2, double* d) const {
@@ -415,8 +423,9 @@ template <bool Fast, int NXi, int NLambda>
   const double ah = est[0], bh = est[1], ch = est[2], vh = est[3], Dh = est[4], rho_h = est[5];
   const double x2sq = x2 * x2;
   // (33)
-  const double zeta = (ah * ex.chi[0] + kGravity * vh * ex.chi[3] + kCurvature * Dh * ex.chi[4] + bh * ex.chi[1] * x2) +
-                      ch * ex.chi[2] * x2sq;
+  const double zeta = (ah * chi<UnitChi>(ex, 0) + kGravity * vh * chi<UnitChi>(ex, 3) +
+                       kCurvature * Dh * chi<UnitChi>(ex, 4) + bh * chi<UnitChi>(ex, 1) * x2) +
+                      ch * chi<UnitChi>(ex, 2) * x2sq;
   const double sw = switching(on.sat, z2, K.inv_eps);
   // Bound on |dbar| of the active pieces: known (43)/(50), or estimated by (54)/(56).
   double lambda = s.lambda_known;
@@ -435,7 +444,7 @@ template <bool Fast, int NXi, int NLambda>
   // xi_size(): n_xi > 0 exactly with failure compensation.
   if (NXi >= 0 ? NXi > 0 : K.failure_comp) robust += Y[StateLayout::rho_knu] * xi_varpi;
   if (on.adaptive) {
-    adaptive_laws<Fast, NXi, NLambda>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
+    adaptive_laws<Fast, NXi, NLambda, UnitChi>(on, ex, Y, z2, x2, x2sq, w, nu_delta, xi_varpi, sw, d);
   } else {
     for (int k = L.est; k < L.size; ++k) d[k] = 0.0;
   }
@@ -465,7 +474,7 @@ template <bool Fast, int NXi, int NLambda>
   return s.k_cmd * nu0 + other;
 }
 
-template <bool Fast, int NXi, int NLambda>
+template <bool Fast, int NXi, int NLambda, bool UnitChi>
 [[gnu::always_inline]] inline void ClosedLoop::adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y,
                                                               double z2, double x2, double x2sq, double w,
                                                               double nu_delta, double xi_varpi, double sw,
@@ -476,11 +485,11 @@ template <bool Fast, int NXi, int NLambda>
   const int n_lambda = NLambda >= 0 ? NLambda : L.n_lambda;
   const int lambda_at = NXi >= 0 ? StateLayout::xi + NXi : L.lambda;
   // (27)-(31)
-  d[L.est + 0] = -G.a * z2 * ex.chi[0];
-  d[L.est + 1] = -G.b * z2 * ex.chi[1] * x2;
-  d[L.est + 2] = -G.c * z2 * ex.chi[2] * x2sq;
-  d[L.est + 3] = -G.theta * z2 * ex.chi[3] * kGravity;
-  d[L.est + 4] = -kCurvature * G.D * z2 * ex.chi[4];
+  d[L.est + 0] = -G.a * z2 * chi<UnitChi>(ex, 0);
+  d[L.est + 1] = -G.b * z2 * chi<UnitChi>(ex, 1) * x2;
+  d[L.est + 2] = -G.c * z2 * chi<UnitChi>(ex, 2) * x2sq;
+  d[L.est + 3] = -G.theta * z2 * chi<UnitChi>(ex, 3) * kGravity;
+  d[L.est + 4] = -kCurvature * G.D * z2 * chi<UnitChi>(ex, 4);
   // (37)/(61); the printed (61) has -nu_Delta in the bracket.
   d[L.est + 5] = -G.rho * z2 * (on.lit > 0 ? w : w - 2.0 * nu_delta);
   // (41), and (44), printed with a minus.
@@ -539,10 +548,15 @@ void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, State
   prepare_step(t, t_end, resync);
   if (fast_) {
     // The paper's shapes: Theorem 1 (no xi), one basis signal, and that with one bound estimate.
+    // Each also without a ramp, where every indicator is 1.
     const StateLayout& L = layout_;
-    if (L.n_xi == 0 && L.n_lambda == 0) return fast_step<0, 0>(t, t_end, y, k1, out, scratch);
-    if (L.n_xi == 2 && L.n_lambda == 0) return fast_step<2, 0>(t, t_end, y, k1, out, scratch);
-    if (L.n_xi == 2 && L.n_lambda == 1) return fast_step<2, 1>(t, t_end, y, k1, out, scratch);
+    const bool unit = !any_ramp_;
+    if (L.n_xi == 0 && L.n_lambda == 0)
+      return unit ? fast_step<0, 0, true>(t, t_end, y, k1, out, scratch) : fast_step<0, 0>(t, t_end, y, k1, out, scratch);
+    if (L.n_xi == 2 && L.n_lambda == 0)
+      return unit ? fast_step<2, 0, true>(t, t_end, y, k1, out, scratch) : fast_step<2, 0>(t, t_end, y, k1, out, scratch);
+    if (L.n_xi == 2 && L.n_lambda == 1)
+      return unit ? fast_step<2, 1, true>(t, t_end, y, k1, out, scratch) : fast_step<2, 1>(t, t_end, y, k1, out, scratch);
     return fast_step<-1, -1>(t, t_end, y, k1, out, scratch);
   }
   if (k_.plugin) return plugin_step(t, t_end, y, k1, out, scratch);
@@ -554,7 +568,7 @@ void ClosedLoop::step(double t, double t_end, bool resync, StateVector& y, State
   eval_impl<false>(t_end, y, k1, out, nullptr);
 }
 
-template <int NXi, int NLambda>
+template <int NXi, int NLambda, bool UnitChi>
 void ClosedLoop::fast_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                            Rk4Scratch<StateVector>& scratch) {
   StageOutputs stage;
@@ -565,7 +579,7 @@ void ClosedLoop::fast_step(double t, double t_end, StateVector& y, StateVector& 
     const Exogenous& ex_half = exogenous(t + 0.5 * (t_end - t));  // exactly what rk4_step computes
     const Exogenous& ex_end = exogenous(t_end);
     auto f = [&](double ts, const StateVector& ys, StateVector& dy) __attribute__((always_inline)) {
-      eval_at<true, NXi, NLambda>(ts == t_end ? ex_end : ex_half, ys, dy, stage, nullptr);
+      eval_at<true, NXi, NLambda, UnitChi>(ts == t_end ? ex_end : ex_half, ys, dy, stage, nullptr);
     };
     // The stages on local copies: the compiler then knows they alias nothing (the member state,
     // the caller's vectors), and keeps the chain from one stage to the next out of memory.
@@ -578,7 +592,7 @@ void ClosedLoop::fast_step(double t, double t_end, StateVector& y, StateVector& 
       k1l[i] = k1[i];
     }
     rk4_step<N>(f, t, t_end, yl, k1l, sl, N);
-    eval_at<true, NXi, NLambda>(ex_end, yl, k1l, out, nullptr);
+    eval_at<true, NXi, NLambda, UnitChi>(ex_end, yl, k1l, out, nullptr);
     for (int i = 0; i < N; ++i) {
       y[i] = yl[i];
       k1[i] = k1l[i];

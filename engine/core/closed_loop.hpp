@@ -218,10 +218,11 @@ class ClosedLoop {
   /// the loops over them unroll; -1: read from layout_.
   template <bool Fast, int NXi = -1, int NLambda = -1>
   void eval_impl(double t, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
-  template <bool Fast, int NXi = -1, int NLambda = -1>
+  /// UnitChi: every indicator is 1 (a segment without ramp), a constant the products fold.
+  template <bool Fast, int NXi = -1, int NLambda = -1, bool UnitChi = false>
   void eval_at(const Exogenous& ex, const StateVector& y, StateVector& dy, StageOutputs& out, const double* held_nu0);
   /// step() on the fast path for one shape of the layout.
-  template <int NXi, int NLambda>
+  template <int NXi, int NLambda, bool UnitChi = false>
   void fast_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                  Rk4Scratch<StateVector>& scratch);
   /// The indicators (6) at (t, x) and the true coefficients they scale, into ex.
@@ -251,13 +252,13 @@ class ClosedLoop {
   /// step() for a plugin law: the stages numbered for it, its discrete call at the step's end.
   void plugin_step(double t, double t_end, StateVector& y, StateVector& k1, StageOutputs& out,
                    Rk4Scratch<StateVector>& scratch);
-  template <bool Fast, int NXi, int NLambda>
+  template <bool Fast, int NXi, int NLambda, bool UnitChi>
   LawTerms backstepping_law(const Switches& on, const Exogenous& ex, const double* Y, double x1, double x2, double z2,
                             double* d) const;
   double plant(const Switches& on, const Exogenous& ex, double x2, double nu0, const LawTerms& law, bool held,
                double* d) const;
   /// dtheta/dt of the adaptive laws (27)-(31), (37)/(61), (41), (44), (54) into d.
-  template <bool Fast, int NXi, int NLambda>
+  template <bool Fast, int NXi, int NLambda, bool UnitChi>
   void adaptive_laws(const Switches& on, const Exogenous& ex, const double* Y, double z2, double x2, double x2sq,
                      double w, double nu_delta, double xi_varpi, double sw, double* d) const;
   /// Conditional integration against windup: zeroes in d the updates that push nu0 further
