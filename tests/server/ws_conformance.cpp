@@ -11,6 +11,7 @@
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
 #include <sys/socket.h>
 #include <unistd.h>
 
@@ -77,6 +78,13 @@ class Conn {
   std::string& in() { return in_; }
   /// One recv() past what is buffered (a timeout gives -1 with EAGAIN).
   ssize_t recv_some(char* buf, std::size_t size) { return ::recv(fd_, buf, size, 0); }
+  /// Waits up to `ms` for something to read; true when there is (data, end or error).
+  bool readable(int ms) {
+    pollfd p{fd_, POLLIN, 0};
+    return ::poll(&p, 1, ms) > 0;
+  }
+  /// One byte, without blocking the test on a server that has gone: false once it is refused.
+  bool send_byte(char b) { return ::send(fd_, &b, 1, MSG_NOSIGNAL) == 1; }
 
  private:
   int fd_ = -1;
@@ -169,6 +177,12 @@ bool open_session(Conn& c) {
   return hello && history && hello->opcode == 1 && hello->payload.find("\"hello\"") != std::string::npos;
 }
 
+/// The opening handshake on `target` (offering a Foxglove subprotocol on /foxglove); true on 101.
+bool open_endpoint(Conn& c, const std::string& target) {
+  const std::string extra = target == "/ws" ? "" : "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n";
+  return handshake(c, extra, "GET", "dGhlIHNhbXBsZSBub25jZQ==", "13", target).rfind("HTTP/1.1 101", 0) == 0;
+}
+
 /// Reads frames until a close frame (returns its code, 1005 for none given, -1 if the
 /// connection ended without one). Text frames in between are ignored.
 int close_code(Conn& c) {
@@ -189,6 +203,28 @@ bool closed_by_server(Conn& c, std::chrono::seconds limit) {
     const ssize_t n = c.recv_some(buf, sizeof buf);
     if (n == 0) return true;
     if (n < 0 && errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return false;  // a reset is no orderly close
+  }
+  return false;
+}
+
+/// Sends `bytes` one at a time, 200 ms apart, keeping what the server sends in c.in(), until the
+/// connection is gone (a byte refused, or a reset) or `limit` passes; returns whether it went.
+/// The server's end of stream is not the end: it may have stopped sending and still read.
+bool trickle_until_closed(Conn& c, const std::string& bytes, std::chrono::seconds limit) {
+  const auto end = std::chrono::steady_clock::now() + limit;
+  bool eof = false;
+  for (std::size_t i = 0; std::chrono::steady_clock::now() < end; ++i) {
+    if (!c.send_byte(bytes[i % bytes.size()])) return true;
+    if (eof) {
+      ::poll(nullptr, 0, 200);
+      continue;
+    }
+    if (!c.readable(200)) continue;
+    char buf[4096];
+    const ssize_t n = c.recv_some(buf, sizeof buf);
+    if (n == 0) eof = true;
+    else if (n > 0) c.in().append(buf, static_cast<std::size_t>(n));
+    else if (errno != EAGAIN && errno != EWOULDBLOCK && errno != EINTR) return true;
   }
   return false;
 }
@@ -472,11 +508,24 @@ std::vector<Case> cases() {
     v.push_back({id("9." + std::to_string(++n)), id("a frame declaring 2^40 bytes closes with 1009 at its header, " + target),
                  [target] {
                    Conn c;
-                   const std::string extra = target == "/ws" ? "" : "Sec-WebSocket-Protocol: foxglove.websocket.v1\r\n";
-                   if (handshake(c, extra, "GET", "dGhlIHNhbXBsZSBub25jZQ==", "13", target).rfind("HTTP/1.1 101", 0) != 0)
-                     return false;
+                   if (!open_endpoint(c, target)) return false;
                    c.send(encode({true, 0, 1, "0123456789"}, true, uint64_t{1} << 40));
                    return close_code(c) == 1009 && closed_by_server(c, std::chrono::seconds(30));
+                 }});
+  }
+  // The same frame trickled, a byte every 200 ms from its first header byte on, its payload
+  // without end: the 1009 comes once the header is complete, and the server ends the connection
+  // (after its closing timeout: its end of stream alone is not enough) although the client never
+  // stops writing. A server that waited for the payload would hold the connection for as long as
+  // the client kept trickling.
+  for (const std::string target : {"/ws", "/foxglove"}) {
+    v.push_back({id("9." + std::to_string(++n)), id("a frame declaring 2^40 bytes, trickled, closes with 1009 and ends, " + target),
+                 [target] {
+                   Conn c;
+                   if (!open_endpoint(c, target)) return false;
+                   const std::string frame = encode({true, 0, 1, std::string(4096, 'x')}, true, uint64_t{1} << 40);
+                   if (!trickle_until_closed(c, frame, std::chrono::seconds(60))) return false;
+                   return close_code(c) == 1009;
                  }});
   }
   return v;
