@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <array>
 #include <iterator>
+#include <sstream>
 #include <utility>
 
 #include "server/codec/api_codec.hpp"
@@ -28,6 +29,33 @@ constexpr std::pair<std::string_view, std::string_view> kEveryAnswer[] = {
     {"Content-Security-Policy",
      "default-src 'self'; style-src 'self' 'unsafe-inline'; img-src 'self' data: blob:; connect-src 'self'"},
 };
+
+using Response = bhttp::response<bhttp::span_body<const char>>;
+
+/// What each answer sets of its own: one rule for the connection's response and for an answer
+/// framed once for every connection (FramedAnswer). `res` carries kEveryAnswer already.
+void set_answer(Response& res, const HttpResponse& answer, unsigned version, bool close, bool head) {
+  res.result(static_cast<bhttp::status>(answer.status));
+  res.version(version);
+  res.set(bhttp::field::content_type, answer.content_type);
+  for (const auto& [name, value] : answer.headers)
+    if (!(name == "Connection" && value == "close")) res.set(name, value);
+  res.keep_alive(!close);
+  const std::string_view body = answer.body_view();
+  if (!head) res.body() = {body.data(), body.size()};
+  res.prepare_payload();
+  if (head) res.content_length(body.size());
+}
+
+/// The whole answer as Beast writes it to a keep-alive HTTP/1.1 GET.
+std::string framed_whole(const HttpResponse& answer) {
+  Response res;
+  for (const auto& [name, value] : kEveryAnswer) res.set(name, value);
+  set_answer(res, answer, 11, false, false);
+  std::ostringstream out;
+  out << res;
+  return std::move(out).str();
+}
 
 }  // namespace
 
@@ -142,23 +170,20 @@ void HttpSession::handle() {
 
 void HttpSession::send(HttpResponse response) {
   answer_ = std::move(response);
-  res_.result(static_cast<bhttp::status>(answer_.status));
-  res_.version(req_.version());
-  res_.set(bhttp::field::content_type, answer_.content_type);
   bool close = !req_.keep_alive() || state_->stopping.load();
-  for (auto& [name, value] : answer_.headers) {
-    if (name == "Connection" && value == "close") close = true;
-    else res_.set(name, value);
-  }
-  res_.keep_alive(!close);
-  const std::string_view body = answer_.body_view();
-  if (req_.method() != bhttp::verb::head) res_.body() = {body.data(), body.size()};
-  res_.prepare_payload();
-  if (req_.method() == bhttp::verb::head) res_.content_length(body.size());
+  for (const auto& [name, value] : answer_.headers) close |= name == "Connection" && value == "close";
+  const bool head = req_.method() == bhttp::verb::head;
   // One reading of the clock for the latency and the write's deadline.
   const auto now = std::chrono::steady_clock::now();
   state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status, std::chrono::duration<double>(now - started_).count());
   deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), *this, now);
+  if (answer_.framed && answer_.shared_body && answer_.headers.empty() && !close && !head && req_.version() == 11) {
+    // The common poll (GET /api/state): the answer framed once per body, written as one buffer.
+    framed_ = answer_.framed->get([this] { return framed_whole(answer_); });
+    net::async_write(socket_, net::buffer(*framed_), beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), false));
+    return;
+  }
+  set_answer(res_, answer_, req_.version(), close, head);
   bhttp::async_write(socket_, res_, beast::bind_front_handler(&HttpSession::on_write, shared_from_this(), close));
 }
 
@@ -171,6 +196,7 @@ void HttpSession::forget_answer() {
   }
   res_.body() = {};
   answer_ = {};
+  framed_.reset();
 }
 
 void HttpSession::on_write(bool close, beast::error_code ec, std::size_t) {

@@ -43,6 +43,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   // connection: the headers every answer carries are set once, the rest per answer.
   HttpResponse answer_;
   bhttp::response<bhttp::span_body<const char>> res_;
+  std::shared_ptr<const std::string> framed_;  // or the whole answer, framed once (FramedAnswer)
   std::string_view route_;  // a label of the route table's, or a literal
   std::chrono::steady_clock::time_point started_;
 };

@@ -5,6 +5,7 @@
 #include <functional>
 #include <map>
 #include <memory>
+#include <mutex>
 #include <string>
 #include <string_view>
 #include <utility>
@@ -32,6 +33,24 @@ struct HttpRequest {
   }
 };
 
+/// An answer as the connection writes it whole (status line, headers, body), kept beside a shared
+/// body so that it is framed once, by the first connection that writes it, and then written as
+/// it is by every other. What framing means is the session's (Beast's); this only keeps it. Any
+/// thread.
+class FramedAnswer {
+ public:
+  template <class Frame>
+  std::shared_ptr<const std::string> get(Frame&& frame) {
+    std::lock_guard lk(mu_);
+    if (!bytes_) bytes_ = std::make_shared<const std::string>(frame());
+    return bytes_;
+  }
+
+ private:
+  std::mutex mu_;
+  std::shared_ptr<const std::string> bytes_;  // guarded by mu_
+};
+
 struct HttpResponse {
   int status = 200;
   std::string content_type = "application/json";
@@ -40,6 +59,9 @@ struct HttpResponse {
   /// When set, the body instead of `body`: one immutable serialization shared by every request
   /// that answers it (GET /api/state between two publications), written without a copy.
   std::shared_ptr<const std::string> shared_body = nullptr;
+  /// With shared_body: where the whole answer of that body is kept once framed (the common case
+  /// of a keep-alive HTTP/1.1 GET with no extra headers), shared like the body.
+  std::shared_ptr<FramedAnswer> framed = nullptr;
 
   std::string_view body_view() const { return shared_body ? std::string_view(*shared_body) : std::string_view(body); }
 };

@@ -15,9 +15,7 @@ void get_health(const ServerContext& ctx, const ApiCall&, const Respond& respond
 }
 
 void get_state(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {
-  HttpResponse r;
-  r.shared_body = ctx.state.body(call.snap);
-  respond(std::move(r));
+  respond(ctx.state.answer(call.snap));
 }
 
 void post_control(const ApiContext& ctx, const ApiCall& call, const Respond& respond) {

@@ -48,6 +48,26 @@ TEST_F(RestApi, HealthAndState) {
   for (const char* k : {"t", "x", "v", "xm", "vm", "e", "ev", "F", "nu0"}) EXPECT_TRUE(s["sample"].contains(k)) << k;
 }
 
+// GET /api/state on a keep-alive HTTP/1.1 connection is written as one buffer framed once per
+// snapshot (FramedAnswer); it must be the very answer the connection frames itself, here for a
+// request that closes the connection, but for its Connection header.
+TEST_F(RestApi, StateFramedOnceIsTheConnectionsOwnAnswer) {
+  const std::string get = "GET /api/state HTTP/1.1\r\nHost: 127.0.0.1:" + std::to_string(port_) + "\r\n";
+  const std::string raw = raw_exchange(port_, get + "\r\n" + get + "\r\n" + get + "Connection: close\r\n\r\n");
+  const std::size_t second = raw.find("HTTP/1.1 ", 1);
+  const std::size_t third = second == std::string::npos ? second : raw.find("HTTP/1.1 ", second + 1);
+  ASSERT_NE(third, std::string::npos) << raw;
+  const std::string framed = raw.substr(0, second), again = raw.substr(second, third - second);
+  std::string own = raw.substr(third);
+  const std::string connection = "Connection: close\r\n";
+  const std::size_t at = own.find(connection);
+  ASSERT_NE(at, std::string::npos) << own;
+  own.erase(at, connection.size());
+  EXPECT_EQ(framed.rfind("HTTP/1.1 200 OK\r\n", 0), 0u) << framed;
+  EXPECT_EQ(framed, own);
+  EXPECT_EQ(again, framed);
+}
+
 // The version is written once (CMake's project version): the health answer, the WebSocket hello,
 // the OpenAPI document and `hstsim --version` all say it.
 TEST_F(RestApi, OneVersionEverywhere) {
