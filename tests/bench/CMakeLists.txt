@@ -21,3 +21,7 @@ target_link_libraries(campaign_bench PRIVATE hstsim_study benchmark::benchmark h
 # same Beast build, answering 1 KiB from memory.
 add_executable(minimal_http_server minimal_http_server.cpp)
 target_link_libraries(minimal_http_server PRIVATE hstsim_beast hstsim_warnings)
+
+# A keep-alive GET load for where wrk is not installed (the machine without the bench group).
+add_executable(http_get_load http_get_load.cpp)
+target_link_libraries(http_get_load PRIVATE Threads::Threads hstsim_warnings)
