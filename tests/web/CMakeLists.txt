@@ -32,7 +32,8 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #   session       which session an address names, its token kept by the browser, steer or watch,
 #                 the watch-only link, creating a session
 #   view_model    the live window's gliding edge, the zoom, the view's label, the mode bands and
-#                 fault markers, when a frame redraws, what an event makes the page read again
+#                 fault markers, when a frame redraws, what an event makes the page read again,
+#                 the stream's counters
 #   trace_cache   which /api/trace answers the frozen views ask for and when, which are drawn, the
 #                 range and store of each frame, a download's query
 #   live_history  the history replacing the store, the batches before it put back, its generation

@@ -1,6 +1,7 @@
 #!/usr/bin/env node
 // web/js/view_model.js without a browser: the live window's gliding edge, the zoom, the view's
-// label, and the mode bands and fault markers a run's events and fault list make.
+// label, the mode bands and fault markers a run's events and fault list make, and the stream's
+// counters.
 //
 //   node tests/web/view_model.test.mjs [WEB_DIR]
 
@@ -127,4 +128,21 @@ test('what an event makes the page read again', () => {
   assert.deepEqual(of({ kind: 'control', action: 'start' }, true), { ...none, markers: true, runs: true }, 'a comparison reads its runs again');
   assert.deepEqual(of({ kind: 'diverged', run: 'pid' }, true), { ...none, runs: true }, 'a run\'s own event');
   assert.deepEqual(of({ kind: 'diverged', run: 'pid' }, false), none);
+});
+
+test("the stream's counters count frames, redraws, batches and what an older load sent", () => {
+  const s = new vm.StreamStats();
+  s.frameSeen();
+  s.frameSeen();
+  s.redrawn(4);
+  s.redrawn(2);
+  s.batchTaken(30);
+  s.batchTaken(0);
+  s.oldDropped();
+  assert.deepEqual(structuredClone(s), {
+    frames: 2, redraws: 2, renderMs: 2, maxRenderMs: 4, batches: 2, samples: 30, dropped: 1,
+  }, 'the last redraw, the slowest, and a batch that added nothing still counted');
+  assert.deepEqual(structuredClone(new vm.StreamStats()), {
+    frames: 0, redraws: 0, renderMs: 0, maxRenderMs: 0, batches: 0, samples: 0, dropped: 0,
+  });
 });

@@ -16,7 +16,8 @@ import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { choiceOf, controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
 import {
-  eventRefreshes, faultMarks, Glide, liveView, modeIntervals, rangeView, RedrawGate, spanView, viewLabel, zoomedRange,
+  eventRefreshes, faultMarks, Glide, liveView, modeIntervals, rangeView, RedrawGate, spanView, StreamStats, viewLabel,
+  zoomedRange,
 } from './view_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
@@ -30,15 +31,7 @@ const $ = (id) => document.getElementById(id);
 const conn = new Connection('ws');
 const store = new ColumnStore();
 const compare = new CompareRuns(); // every run and the load shown; the runs after the primary have stores of their own
-const stats = {
-  frames: 0,     // animation frames seen
-  redraws: 0,    // frames in which the charts were redrawn
-  renderMs: 0,   // time spent in the last redraw
-  maxRenderMs: 0,
-  batches: 0,
-  samples: 0,
-  dropped: 0,   // batches and history answers of an older load than the one shown
-};
+const stats = new StreamStats(); // the stream's counters, for the test hook
 
 // What the panels share (panels.js, compare_panel.js).
 const app = {
@@ -88,7 +81,7 @@ const trace = new TraceCache({
   accept: (msg) => {
     const seen = compare.follow(msg.epoch, msg.runs);
     if (seen === 'new') followNewLoad();
-    if (seen === 'old') stats.dropped++;
+    if (seen === 'old') stats.oldDropped();
     return seen !== 'old';
   },
   build: (msg) => {
@@ -113,7 +106,7 @@ const feed = new LiveHistory(store);
 const redraw = new RedrawGate();
 function frame(now) {
   requestAnimationFrame(frame);
-  stats.frames++;
+  stats.frameSeen();
   const [t0, t1, src] = frameView({
     view: app.view, running: app.state.running, liveEdge: glide.time(now), live: store, gen: feed.gen, cache: trace,
   });
@@ -124,9 +117,7 @@ function frame(now) {
   const a = performance.now();
   board.render(t0, t1, src, runs);
   if (lineStrip.line) lineStrip.setTrain(store.length ? store.at('x', store.length - 1) : NaN);
-  stats.renderMs = performance.now() - a;
-  stats.maxRenderMs = Math.max(stats.maxRenderMs, stats.renderMs);
-  stats.redraws++;
+  stats.redrawn(performance.now() - a);
 }
 requestAnimationFrame(frame);
 
@@ -368,7 +359,7 @@ function applyHistory(msg, now) {
   if (!primary) return;
   const seen = compare.history(msg);
   if (seen === 'old') {
-    stats.dropped++;
+    stats.oldDropped();
     return;
   }
   // The compact encoding sends the history behind the first live batches: they are put back.
@@ -412,11 +403,10 @@ conn.addEventListener('message', (ev) => {
       const before = compare.generation;
       const seen = compare.batch(msg);
       if (seen === 'old') { // in flight when the next load was published
-        stats.dropped++;
+        stats.oldDropped();
         break;
       }
       if (seen === 'new') followNewLoad();
-      stats.batches++;
       if (compare.generation !== before) {
         feed.replaced();
         showRuns();
@@ -425,7 +415,7 @@ conn.addEventListener('message', (ev) => {
         tables.soon(); // the ride table shows a single run too
       }
       const { added, rewound } = feed.batch(msg, app.state.t);
-      stats.samples += added;
+      stats.batchTaken(added);
       if (added) glide.arrived(store.lastT, now, rewound);
       if (msg.state) applyState(msg.state);
       break;

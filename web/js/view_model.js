@@ -1,8 +1,8 @@
 // What the plots show, decided without the DOM: the live window's gliding right edge, the zoom
 // arithmetic, the label of the view, and the mode bands and fault markers from the run's events
-// and fault list, when a frame redraws and what an event makes the page read again. main.js
-// feeds it what arrives and puts its answers on screen;
-// tests/web/view_model.test.mjs runs it under node --test.
+// and fault list, when a frame redraws, what an event makes the page read again and the
+// stream's counters the test hook hands out. main.js feeds it what arrives and puts its answers
+// on screen; tests/web/view_model.test.mjs runs it under node --test.
 
 /**
  * Smooth scrolling: the window's right edge glides from where it is to the newest time over 1.5
@@ -191,4 +191,44 @@ export function eventRefreshes(e, comparing) {
     gains: e.kind === 'gains',
     all: e.kind === 'scenario',
   };
+}
+
+/**
+ * The stream's counters the test hook hands out and the rate benchmark reads (they are not on
+ * the page): animation frames, the redraws among them and their cost, the batches and samples
+ * taken in, and the batches and history answers dropped as being of an older load than the one
+ * shown. Plain data: a copy (structuredClone) is the counters.
+ */
+export class StreamStats {
+  constructor() {
+    this.frames = 0;      // animation frames seen
+    this.redraws = 0;     // frames in which the charts were redrawn
+    this.renderMs = 0;    // time spent in the last redraw
+    this.maxRenderMs = 0;
+    this.batches = 0;
+    this.samples = 0;
+    this.dropped = 0;
+  }
+
+  frameSeen() {
+    this.frames++;
+  }
+
+  /** A redraw that took `ms`. */
+  redrawn(ms) {
+    this.renderMs = ms;
+    this.maxRenderMs = Math.max(this.maxRenderMs, ms);
+    this.redraws++;
+  }
+
+  /** A batch of the load shown, which added `added` samples to the store. */
+  batchTaken(added) {
+    this.batches++;
+    this.samples += added;
+  }
+
+  /** A batch or a history answer of an older load. */
+  oldDropped() {
+    this.dropped++;
+  }
 }
