@@ -19,19 +19,9 @@ namespace {
 
 std::string num(double v) { return format_number(v); }
 
-// The shared checks, and those only a scenario has (time intervals, signals).
+// The shared checks, and those only a scenario has (signals).
 class Checker : public FieldChecker {
  public:
-  // A time interval [from, to) with to possibly +inf, its ends named by the keys.
-  void interval(const std::string& path, double from, double to, const char* from_key = "from",
-                const char* to_key = "to") {
-    non_negative(join_path(path, from_key), from);
-    if (std::isnan(to) || to == -kInf) {
-      fail(join_path(path, to_key), "must be a number or null");
-    } else if (!(to > from)) {
-      fail(join_path(path, to_key), std::string("must be greater than ") + from_key);
-    }
-  }
   void signal(const std::string& path, const Signal& s) {
     for (std::size_t i = 0; i < s.terms.size(); ++i) {
       const SignalTerm& term = s.terms[i];
@@ -56,15 +46,9 @@ class Checker : public FieldChecker {
 
 std::vector<Error> check_fault(const FaultSpec& f, int motors, FaultKeys keys) {
   Checker ck;
-  ck.interval("", f.from, f.to, keys.from, keys.to);
-  if (f.motor < 1 || f.motor > motors)
-    ck.fail("motor", "motor " + std::to_string(f.motor) + " out of range 1.." + std::to_string(motors));
-  if (f.kind == FaultSpec::Kind::effectiveness && !(f.effectiveness >= 0.0 && f.effectiveness <= 1.0))
-    ck.fail("effectiveness", "must be within [0, 1]");
+  check_fields(ck, "", fault_fields(), f, keys, motors);
   ck.signal("force", f.force);
   ck.signal("unparam", f.unparam);
-  if (f.unparam_bound) ck.non_negative("unparam_bound", *f.unparam_bound);
-  if (f.id < 0) ck.fail("id", "must be >= 1");
   return ck.errors;
 }
 
@@ -137,9 +121,7 @@ void check_reference(Checker& ck, const ReferenceSpec& ref) {
     const ReferenceTransition& tr = ref.transitions[i];
     const std::string p = index_path("reference.transitions", i);
     // Every field checked (each reports its own error), then the relations between them.
-    const bool f0 = ck.finite(p + ".t0", tr.t0), f1 = ck.finite(p + ".t1", tr.t1);
-    const bool f2 = ck.finite(p + ".v0", tr.v0), f3 = ck.finite(p + ".v1", tr.v1);
-    if (!(f0 && f1 && f2 && f3)) continue;
+    if (!check_fields(ck, p, transition_fields(), tr)) continue;
     if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
     if (i > 0) {
       const ReferenceTransition& prev = ref.transitions[i - 1];
@@ -183,16 +165,9 @@ void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
         ck.fail(p + ".from", "overlaps modes[" + std::to_string(*last_time) + "] (from must increase along the list)");
       last_time = i;
     }
-    ck.non_negative(p + ".mass", m.mass);
-    ck.finite(p + ".a", m.a);
-    ck.finite(p + ".b", m.b);
-    ck.finite(p + ".c", m.c);
-    ck.finite(p + ".D", m.D);
-    if (ck.finite(p + ".theta_deg", m.theta_deg) && std::abs(m.theta_deg) >= 90.0)
-      ck.fail(p + ".theta_deg", "must be within (-90, 90) degrees");
-    static const char* names[kRampedParams] = {"a", "b", "c", "theta", "D"};
+    check_fields(ck, p, mode_fields(), m);
     for (int k = 0; k < kRampedParams; ++k) {
-      const std::string rp = p + ".ramp." + names[k];
+      const std::string rp = p + ".ramp." + kRampKeys[k];
       ck.non_negative(rp, m.ramp[k]);
       // In the start's unit (s or m), before the next start of the same kind.
       const std::size_t j = next_of_kind(modes, i);
@@ -211,8 +186,7 @@ void check_disturbance(Checker& ck, const std::vector<DisturbanceSpec>& pieces) 
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const DisturbanceSpec& d = pieces[i];
     const std::string p = index_path("disturbance", i);
-    ck.interval(p, d.from, d.to);
-    if (d.bound && !(std::isfinite(*d.bound) && *d.bound >= 0.0)) ck.fail(p + ".bound", "must be >= 0 or null");
+    check_fields(ck, p, disturbance_fields(), d);
     ck.signal(p + ".signal", d.signal);
     std::size_t overlapping = 0;
     for (const DisturbanceSpec& other : pieces)

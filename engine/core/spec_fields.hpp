@@ -1,10 +1,16 @@
 #pragma once
-// The scalar settings of the flat scenario sections (train, initial, limits), each listed once
-// with its key, unit and range. The list drives the codec's reader and writer, the scenario's
-// validation (its paths and messages) and the check of server/INTERFACES.md's tables; the
-// default of each is the struct's own (scenario.hpp). The controller's settings have their list
+// The settings of the scenario's sections, each listed once with its key, unit and range: the
+// flat sections (train, initial, limits) and the elements of its arrays (a reference
+// transition, a mode, a disturbance piece, a fault). The lists drive the codec's reader and
+// writer, the scenario's validation (its paths and messages) and the check of
+// server/INTERFACES.md's tables; the default of each is the struct's own (scenario.hpp). What a
+// list does not hold is a relation between fields or elements (modes in order, a fault's motor
+// among the train's), which validation checks by name. The controller's settings have their list
 // in gain_rules.hpp.
 
+#include <cmath>
+#include <cstring>
+#include <limits>
 #include <optional>
 #include <span>
 #include <string>
@@ -17,18 +23,25 @@ namespace hstsim {
 /// What values a setting may take. Each has one message for what breaks it and one rule text
 /// for documents.
 enum class FieldRange {
-  finite,            // any finite number
-  positive,          // > 0
-  non_negative,      // >= 0
-  positive_or_none,  // > 0, or +infinity (null in a file): no limit
-  fraction_open,     // in (0, 1]
-  fraction_closed,   // in [0, 1]
-  motor_count,       // a whole number within 1..kMaxMotors
+  finite,                // any finite number
+  positive,              // > 0
+  non_negative,          // >= 0
+  positive_or_none,      // > 0, or +infinity (null in a file): no limit
+  non_negative_or_none,  // >= 0, or unset (null in a file): none known
+  fraction_open,         // in (0, 1]
+  fraction_closed,       // in [0, 1]
+  share,                 // within [0, 1]: a fraction delivered
+  angle_deg,             // within (-90, 90) degrees
+  motor_count,           // a whole number within 1..kMaxMotors
+  train_motor,           // one of the train's motors, 1..train.motors (check_fields' `motors`)
+  assigned_id,           // >= 1, or 0: the next free one (take_fault_id)
+  after_start,           // the end of an interval: > its start (SpecField::after), +infinity (null): open
 };
 
 inline constexpr int kMaxMotors = 1024;
 
-/// One scalar setting of a section S: a double or an int member (exactly one is set).
+/// One setting of a section S: a double, an int or an optional double member (exactly one is
+/// set). The other members say how a file gives it.
 template <class S>
 struct SpecField {
   const char* key;   // "mass"
@@ -36,28 +49,81 @@ struct SpecField {
   FieldRange range;
   double S::*number = nullptr;
   int S::*integer = nullptr;
+  std::optional<double> S::*optional = nullptr;  // unset: absent or null in a file
+  bool required = false;                         // a file must give it
+  const char* after = nullptr;                   // after_start: the key of the interval's start
+  /// Whether the field is in force for this value of S (written, checked); null: always.
+  bool (*applies)(const S&) = nullptr;
 
-  double value(const S& s) const { return number ? s.*number : static_cast<double>(s.*integer); }
-  /// Whether a file may hold null for it (read as +infinity).
-  bool nullable() const { return range == FieldRange::positive_or_none; }
+  bool in_force(const S& s) const { return (!applies || applies(s)) && (!optional || (s.*optional).has_value()); }
+  /// The value (NaN for an unset optional).
+  double value(const S& s) const {
+    if (number) return s.*number;
+    if (integer) return static_cast<double>(s.*integer);
+    return (s.*optional).value_or(std::numeric_limits<double>::quiet_NaN());
+  }
+  /// Whether a file may hold null for it read as +infinity.
+  bool nullable() const { return range == FieldRange::positive_or_none || range == FieldRange::after_start; }
+  /// Whether a file may hold null for it at all (+infinity, or unset).
+  bool null_allowed() const { return nullable() || optional; }
 };
 
 std::span<const SpecField<TrainSpec>> train_fields();
 std::span<const SpecField<InitialSpec>> initial_fields();
 std::span<const SpecField<LimitsSpec>> limits_fields();
+/// A transition of the reference: t0, t1, v0, v1, each required.
+std::span<const SpecField<ReferenceTransition>> transition_fields();
+/// A mode's start, by time (from) or by position (at_position): one or the other, checked
+/// against the modes before it (check_modes) and read as one (the codec).
+std::span<const SpecField<ModeSpec>> mode_start_fields();
+/// A mode's coefficients: mass, a, b, c, theta_deg, D.
+std::span<const SpecField<ModeSpec>> mode_fields();
+/// The keys of a mode's `ramp` object, by RampedParam.
+inline constexpr const char* kRampKeys[kRampedParams] = {"a", "b", "c", "theta", "D"};
+std::span<const SpecField<DisturbanceSpec>> disturbance_fields();
+/// A fault's numbers; its force and unparam are signals, its kind the one of force,
+/// effectiveness, lock_in_place given.
+std::span<const SpecField<FaultSpec>> fault_fields();
 
 /// What is wrong with `v` for `range`, as validation reports it ("must be > 0"); nullopt: within.
+/// after_start and train_motor need more than the value: check_fields judges them.
 std::optional<std::string> range_violation(FieldRange range, double v);
 
-/// The rule as the reference tables state it: "> 0", "in (0, 1]", "1..1024".
-std::string range_rule(FieldRange range);
+/// The rule as the reference tables state it: "> 0", "in (0, 1]", "1..1024", "> `from`".
+std::string range_rule(FieldRange range, const char* after = nullptr);
 
-/// Every field of `fields` checked in `s`, errors under "SECTION.key".
+/// The key where it is written: an interval's start and end are renamed by `keys` (a fault
+/// command's "at"/"until"), every other key is itself.
+inline const char* renamed(const char* key, FaultKeys keys) {
+  if (std::strcmp(key, "from") == 0) return keys.from;
+  if (std::strcmp(key, "to") == 0) return keys.to;
+  return key;
+}
+
+/// Every field of `fields` in force in `s` checked, errors at "WHERE.key" ("key" for an empty
+/// `where`); true when none failed. `motors`: the train's, for a train_motor field.
 template <class S>
-void check_fields(FieldChecker& ck, const char* section, std::span<const SpecField<S>> fields, const S& s) {
-  for (const SpecField<S>& f : fields)
-    if (std::optional<std::string> e = range_violation(f.range, f.value(s)))
-      ck.fail(std::string(section) + "." + f.key, std::move(*e));
+bool check_fields(FieldChecker& ck, const std::string& where, std::span<const SpecField<S>> fields, const S& s,
+                  FaultKeys keys = {"from", "to"}, int motors = 0) {
+  const std::size_t before = ck.errors.size();
+  for (const SpecField<S>& f : fields) {
+    if (!f.in_force(s)) continue;
+    const double v = f.value(s);
+    std::optional<std::string> e;
+    if (f.range == FieldRange::after_start) {
+      double start = 0.0;
+      for (const SpecField<S>& g : fields)
+        if (std::strcmp(g.key, f.after) == 0) start = g.value(s);
+      if (std::isnan(v) || v == -kInf) e = "must be a number or null";
+      else if (!(v > start)) e = std::string("must be greater than ") + renamed(f.after, keys);
+    } else if (f.range == FieldRange::train_motor) {
+      if (v < 1 || v > motors) e = "motor " + format_number(v) + " out of range 1.." + std::to_string(motors);
+    } else {
+      e = range_violation(f.range, v);
+    }
+    if (e) ck.fail(join_path(where, renamed(f.key, keys)), std::move(*e));
+  }
+  return ck.errors.size() == before;
 }
 
 }  // namespace hstsim

@@ -16,8 +16,6 @@ using nlohmann::json;
 
 namespace {
 
-constexpr const char* kRampNames[kRampedParams] = {"a", "b", "c", "theta", "D"};
-
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json optional_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
@@ -105,20 +103,39 @@ json effort_curve_to_json(const EffortCurve& c) {
   return {{"max_force", number_or_null(c.max_force)}, {"power", number_or_null(c.power)}};
 }
 
-/// The scalar settings of a section as its field list has them (spec_fields.hpp).
+/// One setting as its field list has it (spec_fields.hpp), at `key` (its own, or as a fault
+/// command renames it).
 template <class S>
-void read_fields(ObjectReader& r, std::span<const SpecField<S>> fields, S& s) {
-  for (const SpecField<S>& f : fields) {
-    if (f.integer) s.*f.integer = r.integer(f.key, s.*f.integer);
-    else if (f.nullable()) s.*f.number = r.number_or_inf(f.key, s.*f.number);
-    else s.*f.number = r.number(f.key, s.*f.number);
-  }
+void read_field(ObjectReader& r, const SpecField<S>& f, const char* key, S& s) {
+  if (f.optional) s.*f.optional = r.optional_number(key);
+  else if (f.integer) s.*f.integer = f.required ? r.required_integer(key) : r.integer(key, s.*f.integer);
+  else if (f.required) s.*f.number = r.required_number(key);
+  else if (f.nullable()) s.*f.number = r.number_or_inf(key, s.*f.number);
+  else s.*f.number = r.number(key, s.*f.number);
 }
 
 template <class S>
+void read_fields(ObjectReader& r, std::span<const SpecField<S>> fields, S& s) {
+  for (const SpecField<S>& f : fields) read_field(r, f, f.key, s);
+}
+
+/// Every setting in force (null for one unset, or +infinity where null means that).
+template <class S>
 void write_fields(json& j, std::span<const SpecField<S>> fields, const S& s) {
-  for (const SpecField<S>& f : fields)
-    j[f.key] = f.integer ? json(s.*f.integer) : f.nullable() ? number_or_null(s.*f.number) : json(s.*f.number);
+  for (const SpecField<S>& f : fields) {
+    if (f.applies && !f.applies(s)) continue;
+    if (f.optional) j[f.key] = optional_or_null(s.*f.optional);
+    else if (f.integer) j[f.key] = s.*f.integer;
+    else j[f.key] = f.nullable() ? number_or_null(s.*f.number) : json(s.*f.number);
+  }
+}
+
+/// An element of an array spec written from its field list.
+template <class S>
+json fields_to_json(std::span<const SpecField<S>> fields, const S& s) {
+  json j = json::object();
+  write_fields(j, fields, s);
+  return j;
 }
 
 void read_train(ObjectReader r, TrainSpec& t) {
@@ -133,8 +150,8 @@ void read_reference(ObjectReader r, ReferenceSpec& ref) {
   ref.x0 = r.number("x0", ref.x0);
   read_array(r, "transitions", ref.transitions, [&](const json& v, const std::string& p, std::size_t) {
     ObjectReader t(v, p, r.errors());
-    const ReferenceTransition tr{t.required_number("t0"), t.required_number("t1"), t.required_number("v0"),
-                                 t.required_number("v1")};
+    ReferenceTransition tr;
+    read_fields(t, transition_fields(), tr);
     t.finish();
     return tr;
   });
@@ -152,15 +169,10 @@ ModeSpec mode_from_json(const json& j, const std::string& path, bool first, Erro
     if (first || r.has("from")) m.from = r.number("from", m.from);
     else r.fail("from", "is required (the start time in s; or at_position, the start position in m)");
   }
-  m.mass = r.number("mass", m.mass);
-  m.a = r.number("a", m.a);
-  m.b = r.number("b", m.b);
-  m.c = r.number("c", m.c);
-  m.theta_deg = r.number("theta_deg", m.theta_deg);
-  m.D = r.number("D", m.D);
+  read_fields(r, mode_fields(), m);
   if (r.has("ramp")) {
     ObjectReader rr = r.object("ramp");
-    for (int k = 0; k < kRampedParams; ++k) m.ramp[k] = rr.number(kRampNames[k], m.ramp[k]);
+    for (int k = 0; k < kRampedParams; ++k) m.ramp[k] = rr.number(kRampKeys[k], m.ramp[k]);
     rr.finish();
   }
   r.finish();
@@ -170,25 +182,16 @@ ModeSpec mode_from_json(const json& j, const std::string& path, bool first, Erro
 DisturbanceSpec disturbance_from_json(const json& j, const std::string& path, ErrorList* errors) {
   ObjectReader r(j, path, errors);
   DisturbanceSpec d;
-  d.from = r.required_number("from");
-  d.to = r.number_or_inf("to", d.to);
-  d.bound = r.optional_number("bound");
+  read_fields(r, disturbance_fields(), d);
   if (!r.has("signal")) r.fail("signal", "is required");
   read_signal(r, "signal", d.signal);
   r.finish();
   return d;
 }
 
-/// The body shared by scenario faults ("from"/"to") and fault commands ("at"/"until"): the kind is
-/// the one field of force, effectiveness, lock_in_place that is given (none: force, the default
-/// total failure).
-FaultSpec fault_body_from_json(ObjectReader& r, FaultKeys keys, double from_default) {
-  FaultSpec f;
-  f.id = r.integer("id", f.id);
-  if (f.id < 0) r.fail("id", "must be >= 1");
-  f.motor = r.required_integer("motor");
-  f.from = r.optional_number(keys.from).value_or(from_default);
-  f.to = r.number_or_inf(keys.to, f.to);
+/// A fault's kind, the one field of force, effectiveness, lock_in_place that is given (none:
+/// force, the default total failure), and its unparameterizable term.
+void read_fault_kind(ObjectReader& r, FaultSpec& f) {
   const int kinds = r.has("force") + r.has("effectiveness") + r.has("lock_in_place");
   if (kinds > 1) {
     r.fail("force", "give only one of force, effectiveness, lock_in_place");
@@ -205,7 +208,20 @@ FaultSpec fault_body_from_json(ObjectReader& r, FaultKeys keys, double from_defa
     f.kind = FaultSpec::Kind::lock_in_place;
   }
   read_signal(r, "unparam", f.unparam);
-  f.unparam_bound = r.optional_number("unparam_bound");
+}
+
+/// The body shared by scenario faults ("from"/"to") and fault commands ("at"/"until"), read in
+/// the order of its field list.
+FaultSpec fault_body_from_json(ObjectReader& r, FaultKeys keys, double from_default) {
+  FaultSpec f;
+  for (const SpecField<FaultSpec>& field : fault_fields()) {
+    const char* key = renamed(field.key, keys);
+    if (field.number == &FaultSpec::effectiveness) read_fault_kind(r, f);
+    else if (field.number == &FaultSpec::from) f.from = r.optional_number(key).value_or(from_default);  // required: the caller's
+    else read_field(r, field, key, f);
+    if (field.range == FieldRange::assigned_id)  // judged as read: an id < 0 leaves nothing to number
+      if (std::optional<std::string> e = range_violation(field.range, f.id)) r.fail(key, std::move(*e));
+  }
   return f;
 }
 
@@ -515,18 +531,10 @@ Scenario scenario_from_text(const std::string& text, const LineResolver& lines) 
 }
 
 json fault_to_json(const FaultSpec& f) {
-  json j;
-  if (f.id) j["id"] = f.id;
-  j["motor"] = f.motor;
-  j["from"] = f.from;
-  j["to"] = number_or_null(f.to);
-  switch (f.kind) {
-    case FaultSpec::Kind::force: j["force"] = signal_to_json(f.force); break;
-    case FaultSpec::Kind::effectiveness: j["effectiveness"] = f.effectiveness; break;
-    case FaultSpec::Kind::lock_in_place: j["lock_in_place"] = true; break;
-  }
+  json j = fields_to_json(fault_fields(), f);  // unparam_bound null: the bound of unparam
+  if (f.kind == FaultSpec::Kind::force) j["force"] = signal_to_json(f.force);
+  if (f.kind == FaultSpec::Kind::lock_in_place) j["lock_in_place"] = true;
   if (!f.unparam.empty()) j["unparam"] = signal_to_json(f.unparam);
-  j["unparam_bound"] = optional_or_null(f.unparam_bound);  // null: the bound of unparam
   return j;
 }
 
@@ -571,25 +579,26 @@ json scenario_to_json(const Scenario& sc) {
   train["traction"] = effort_curve_to_json(sc.train.traction);
   train["braking"] = effort_curve_to_json(sc.train.braking);
   json tr = json::array();
-  for (const ReferenceTransition& t : sc.reference.transitions)
-    tr.push_back({{"t0", t.t0}, {"t1", t.t1}, {"v0", t.v0}, {"v1", t.v1}});
+  for (const ReferenceTransition& t : sc.reference.transitions) tr.push_back(fields_to_json(transition_fields(), t));
   if (!sc.line) j["reference"] = {{"x0", sc.reference.x0}, {"transitions", tr}};
   json modes = json::array();
   for (const ModeSpec& m : sc.line ? std::vector<ModeSpec>{sc.line->base} : sc.modes) {
-    json mj = {{"mass", m.mass}, {"a", m.a}, {"b", m.b}, {"c", m.c}, {"theta_deg", m.theta_deg}, {"D", m.D}};
-    if (m.at_position) mj["at_position"] = *m.at_position;
-    else if (!sc.line) mj["from"] = m.from;
+    json mj = fields_to_json(mode_fields(), m);
+    write_fields(mj, mode_start_fields(), m);
+    if (sc.line) mj.erase("from");  // the line's base mode is in force everywhere
     json ramp = json::object();
     for (int k = 0; k < kRampedParams; ++k)
-      if (m.ramp[k] > 0) ramp[kRampNames[k]] = m.ramp[k];
+      if (m.ramp[k] > 0) ramp[kRampKeys[k]] = m.ramp[k];
     if (!ramp.empty()) mj["ramp"] = ramp;
     modes.push_back(mj);
   }
   j["modes"] = modes;
   json dist = json::array();
-  for (const DisturbanceSpec& d : sc.disturbance)
-    dist.push_back({{"from", d.from}, {"to", number_or_null(d.to)}, {"bound", d.bound ? json(*d.bound) : json(nullptr)},
-                    {"signal", signal_to_json(d.signal)}});
+  for (const DisturbanceSpec& d : sc.disturbance) {
+    json dj = fields_to_json(disturbance_fields(), d);
+    dj["signal"] = signal_to_json(d.signal);
+    dist.push_back(std::move(dj));
+  }
   j["disturbance"] = dist;
   json faults = json::array();
   for (const FaultSpec& f : sc.faults) faults.push_back(fault_to_json(f));

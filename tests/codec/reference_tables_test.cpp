@@ -1,9 +1,11 @@
 // The reference tables of server/INTERFACES.md against the field lists the code reads, writes
-// and validates with (engine/core/spec_fields.hpp, the gain table): a setting added, renamed or
-// given another default or range in one place and not in the other fails here.
+// and validates with (engine/core/spec_fields.hpp, the gain table): the flat sections, the
+// elements of the scenario's arrays and the controller. A setting added, renamed or given another
+// default or range in one place and not in the other fails here.
 
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdlib>
 #include <fstream>
@@ -77,39 +79,90 @@ double default_of(const std::string& cell) {
   return v;
 }
 
+/// The rows of `rows` that state `fields`, checked against them: type and unit, default (the
+/// struct's; "required"; or null/absent for an optional one) and the rule the cell starts with.
+/// Returns the keys it found.
 template <class S>
-void expect_table_matches(const std::string& heading, std::span<const SpecField<S>> fields) {
-  SCOPED_TRACE(heading);
-  const std::vector<Row> rows = table_after(heading);
-  ASSERT_FALSE(rows.empty());
-  static const S kDefaults;
+std::vector<std::string> expect_rows_match(const std::vector<Row>& rows, std::span<const SpecField<S>> fields) {
+  static const S kDefaults{};
+  std::vector<std::string> keys;
   for (const SpecField<S>& f : fields) {
     SCOPED_TRACE(f.key);
     const Row* row = nullptr;
     for (const Row& r : rows)
       if (r.at(0) == code(f.key)) row = &r;
-    ASSERT_NE(row, nullptr) << "no row for the field";
-    ASSERT_GE(row->size(), 4u);
+    EXPECT_NE(row, nullptr) << "no row for the field";
+    if (!row) continue;
+    keys.push_back(row->at(0));
+    if (row->size() < 4u) {
+      ADD_FAILURE() << "a row of " << row->size() << " cells";
+      continue;
+    }
     std::string type = f.integer ? "integer" : "number";
     if (*f.unit) type += std::string(", ") + f.unit;
-    if (f.nullable()) type += ", or null";
+    if (f.null_allowed()) type += ", or null";
     EXPECT_EQ(row->at(1), type);
-    EXPECT_EQ(default_of(row->at(2)), f.value(kDefaults));
-    EXPECT_EQ(row->at(3).rfind(range_rule(f.range), 0), 0u) << "rules " << row->at(3);
+    const std::string& def = row->at(2);
+    if (f.required) {
+      EXPECT_EQ(def, "required");
+    } else if (f.optional) {
+      EXPECT_FALSE((kDefaults.*f.optional).has_value()) << "an optional field set by default";
+      EXPECT_TRUE(def.rfind("null", 0) == 0 || def.rfind("absent", 0) == 0) << "default " << def;
+    } else {
+      EXPECT_EQ(default_of(def), f.value(kDefaults));
+    }
+    EXPECT_EQ(row->at(3).rfind(range_rule(f.range, f.after), 0), 0u) << "rules " << row->at(3);
   }
-  // And no scalar in the document that the list does not have.
+  return keys;
+}
+
+/// And no scalar in the table that the lists do not have.
+void expect_no_other_scalars(const std::vector<Row>& rows, const std::vector<std::string>& keys) {
   for (const Row& r : rows) {
     if (r.at(1).rfind("number", 0) != 0 && r.at(1).rfind("integer", 0) != 0) continue;
-    bool listed = false;
-    for (const SpecField<S>& f : fields) listed = listed || r.at(0) == code(f.key);
-    EXPECT_TRUE(listed) << r.at(0) << " is documented as a scalar setting but not in the field list";
+    EXPECT_NE(std::find(keys.begin(), keys.end(), r.at(0)), keys.end())
+        << r.at(0) << " is documented as a scalar setting but not in the field list";
   }
+}
+
+/// The n-th table under `heading` states exactly the scalars of `fields`.
+template <class S>
+void expect_table_matches(const std::string& heading, std::span<const SpecField<S>> fields, int n = 0) {
+  SCOPED_TRACE(heading);
+  const std::vector<Row> rows = table_after(heading, n);
+  ASSERT_FALSE(rows.empty());
+  expect_no_other_scalars(rows, expect_rows_match(rows, fields));
 }
 
 TEST(ReferenceTables, TrainInitialAndLimitsAreTheFieldLists) {
   expect_table_matches("### `train`", train_fields());
   expect_table_matches("### `initial`", initial_fields());
   expect_table_matches("### `limits`", limits_fields());
+}
+
+TEST(ReferenceTables, TheArraysElementsAreTheFieldLists) {
+  expect_table_matches("### `reference`", transition_fields(), 1);
+  expect_table_matches("### `disturbance`", disturbance_fields());
+  expect_table_matches("### `faults`", fault_fields());
+  {
+    SCOPED_TRACE("modes");
+    const std::vector<Row> rows = table_after("### `modes`");
+    ASSERT_FALSE(rows.empty());
+    std::vector<std::string> keys = expect_rows_match(rows, mode_start_fields());
+    for (const std::string& k : expect_rows_match(rows, mode_fields())) keys.push_back(k);
+    expect_no_other_scalars(rows, keys);
+    // The ramp's keys, as the row names them: "object `{a, b, c, theta, D}` of ...".
+    std::string ramp = "object `{";
+    for (int k = 0; k < kRampedParams; ++k) ramp += std::string(k ? ", " : "") + kRampKeys[k];
+    ramp += "}`";
+    bool found = false;
+    for (const Row& r : rows)
+      if (r.at(0) == code("ramp")) {
+        found = true;
+        EXPECT_EQ(r.at(1).rfind(ramp, 0), 0u) << r.at(1);
+      }
+    EXPECT_TRUE(found) << "no row for ramp";
+  }
 }
 
 TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
