@@ -36,6 +36,4 @@ nlohmann::json scenario_source_json(const std::string& file_or_preset) {
   return j;
 }
 
-Scenario load_scenario(const std::string& file_or_preset) { return scenario_from_json(scenario_source_json(file_or_preset)); }
-
 }  // namespace hstsim::codec

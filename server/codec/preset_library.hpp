@@ -20,13 +20,10 @@ std::vector<std::string> preset_names();
 /// The preset's JSON text, or empty if there is no such preset.
 std::string_view preset_text(std::string_view name);
 
-/// A preset by name, else a scenario file by path. Throws Refusal ("scenario" for a name that
-/// is neither, the field's path for a bad file). A file's `"line": "name"` is read beside it.
-Scenario load_scenario(const std::string& file_or_preset);
 /// The JSON of scenario_source_text, a file's `"line": "name"` read beside the file and put inline
 /// (inline_line), so that the object stands alone. Throws Refusal.
 nlohmann::json scenario_source_json(const std::string& file_or_preset);
-/// The text load_scenario reads: the preset's, else the file's (at most 16 MiB). Throws Refusal
+/// The text scenario_source_json reads: the preset's, else the file's (at most 16 MiB). Throws Refusal
 /// at "scenario".
 std::string scenario_source_text(const std::string& file_or_preset);
 

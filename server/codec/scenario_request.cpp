@@ -102,6 +102,12 @@ LoadedScenario load_scenario_request(const ScenarioRequest& req) {
   return loaded;
 }
 
+Scenario load_scenario(const std::string& file_or_preset) {
+  ScenarioRequest request;
+  request.source = file_or_preset;
+  return load_scenario_request(request).scenario;
+}
+
 std::vector<ComparedRun> runs_of(LoadedScenario loaded) {
   if (!loaded.compare.empty()) return std::move(loaded.compare);
   return {{"", std::move(loaded.scenario)}};

@@ -55,6 +55,11 @@ using LoadedScenario = runtime::LoadScenario;
 /// override's mistake in a comparison names the run ("--dt: must be > 0 (run pid)").
 LoadedScenario load_scenario_request(const ScenarioRequest& request);
 
+/// A preset by name, else a scenario file by path, as load_scenario_request loads it without
+/// flags: the scenario alone (a comparison's base). Throws Refusal ("scenario" for a name that is
+/// neither, the field's path for a bad file). A file's `"line": "name"` is read beside it.
+Scenario load_scenario(const std::string& file_or_preset);
+
 /// What runs: the comparison's runs, or the one scenario as a run named "".
 std::vector<ComparedRun> runs_of(LoadedScenario loaded);
 

@@ -12,7 +12,7 @@
 #include "engine/plugin/plugin_library.hpp"
 #include "engine/runtime/history_store.hpp"
 #include "naive_reference.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 
 namespace {
 

@@ -14,7 +14,7 @@
 #include <vector>
 
 #include "engine/core/simulation.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/render/column_decimation.hpp"
 #include "server/render/png_encoder.hpp"
 #include "server/render/renderer.hpp"

@@ -8,6 +8,7 @@
 #include "server/codec/comparison.hpp"
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace {

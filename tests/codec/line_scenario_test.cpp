@@ -7,7 +7,7 @@
 #include <fstream>
 
 #include "server/codec/line_codec.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/scenario_codec.hpp"
 
 namespace hstsim::codec {

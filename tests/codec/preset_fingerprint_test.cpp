@@ -18,6 +18,7 @@
 #include "engine/core/lyapunov_monitor.hpp"
 #include "engine/core/simulation.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 
 namespace hstsim {
 namespace {

@@ -13,6 +13,7 @@
 
 #include "paper_cases.hpp"
 #include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 
 namespace hstsim::codec {
 namespace {

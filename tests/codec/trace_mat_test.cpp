@@ -11,7 +11,7 @@
 
 #include "engine/runtime/headless_run.hpp"
 #include "server/codec/csv_fields.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/codec/trace_csv.hpp"
 #include "server/codec/trace_mat.hpp"

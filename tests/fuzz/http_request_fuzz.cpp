@@ -11,7 +11,7 @@
 #include <string>
 
 #include "engine/runtime/sim_runner.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/api.hpp"
 #include "server/http/base_path.hpp"
 

@@ -4,7 +4,7 @@
 
 #include <stdexcept>
 
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 
 namespace hstsim::render {
 namespace {

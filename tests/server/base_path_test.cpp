@@ -6,6 +6,7 @@
 #include <string>
 
 #include "server/http/api.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/base_path.hpp"
 #include "server_fixture.hpp"
 

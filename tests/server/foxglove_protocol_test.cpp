@@ -17,7 +17,7 @@
 
 #include "server/codec/api_codec.hpp"
 #include "server/codec/foxglove_codec.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 
 namespace hstsim::http {
 namespace {

@@ -16,6 +16,7 @@
 #include "engine/core/mode_label.hpp"
 #include "hstsim_version.hpp"
 #include "server/render/snapshot_look.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {

@@ -9,7 +9,7 @@
 #include <nlohmann/json.hpp>
 
 #include "engine/runtime/sim_runner.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/http_server.hpp"
 #include "test_client.hpp"
 

@@ -7,7 +7,7 @@
 #include <memory>
 #include <string>
 
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/api_context.hpp"
 #include "server/http/live_session.hpp"
 #include "server/http/request_guard.hpp"

@@ -23,7 +23,7 @@
 #include <sys/wait.h>
 
 #include "manual_clock.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/session_registry.hpp"
 #include "server_fixture.hpp"
 

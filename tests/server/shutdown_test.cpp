@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "server/http/api.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server_fixture.hpp"
 
 namespace hstsim::testing_client {

@@ -7,6 +7,7 @@
 #include <future>
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/api_context.hpp"
 #include "server/http/state_cache.hpp"
 #include "server_fixture.hpp"

@@ -16,7 +16,7 @@
 #include "manual_clock.hpp"
 #include "server/codec/api_codec.hpp"
 #include "server/codec/foxglove_codec.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/http/dashboard_protocol.hpp"
 #include "server/http/tick_schedule.hpp"
 

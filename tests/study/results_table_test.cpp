@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "engine/runtime/headless_run.hpp"
-#include "server/codec/preset_library.hpp"
+#include "server/codec/scenario_request.hpp"
 #include "server/codec/run_report.hpp"
 #include "server/codec/scenario_codec.hpp"
 #include "server/study/campaign.hpp"
