@@ -8,30 +8,9 @@
 set -euo pipefail
 hstsim=$(realpath "$1")
 src=$(realpath "$2")
-work=$(mktemp -d "${TMPDIR:-/tmp}/hstsim-slurm.XXXXXX")
-cleanup() {
-  "$src/docker/slurm/local-cluster.sh" stop "$work/cluster" || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "slurm_campaign_test: $*" >&2
-  for f in "$work"/cluster/log/*.log "$work"/cluster/munge/munged.log "$work"/results/*.out; do
-    [ -f "$f" ] && { echo "--- $f"; tail -n 15 "$f"; } >&2
-  done
-  exit 1
-}
-
-rc=0
-"$src/docker/slurm/local-cluster.sh" start "$work/cluster" || rc=$?
-if [ $rc = 3 ]; then
-  # A machine without a cgroup file system (a bare chroot) cannot run slurmd at all: the
-  # machine's limit, said as such (ctest: skipped), not a result. CI's machine runs it.
-  echo "slurm_campaign_test: skipped: slurmd cannot run on this machine (no cgroup file system)"
-  exit 77
-fi
-[ $rc = 0 ] || fail "the single-node cluster did not start (exit $rc)"
-export SLURM_CONF=$work/cluster/slurm.conf
+name=slurm_campaign
+logs=("results/*.out")
+source "$src/tests/cluster/single_node_slurm.sh"
 
 # Small: 16 samples of 10 s of paper-case2 (the fault start and the initial offset drawn).
 cat > "$work/campaign.json" <<'JSON'

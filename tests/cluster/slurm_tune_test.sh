@@ -8,28 +8,9 @@
 set -euo pipefail
 hstsim=$(realpath "$1")
 src=$(realpath "$2")
-work=$(mktemp -d "${TMPDIR:-/tmp}/hstsim-slurm-tune.XXXXXX")
-cleanup() {
-  "$src/docker/slurm/local-cluster.sh" stop "$work/cluster" || true
-  rm -rf "$work"
-}
-trap cleanup EXIT
-fail() {
-  echo "slurm_tune_test: $*" >&2
-  for f in "$work"/cluster/log/*.log "$work"/*.err; do
-    [ -f "$f" ] && { echo "--- $f"; tail -n 15 "$f"; } >&2
-  done
-  exit 1
-}
-
-rc=0
-"$src/docker/slurm/local-cluster.sh" start "$work/cluster" || rc=$?
-if [ $rc = 3 ]; then
-  echo "slurm_tune_test: skipped: slurmd cannot run on this machine (no cgroup file system)"
-  exit 77
-fi
-[ $rc = 0 ] || fail "the single-node cluster did not start (exit $rc)"
-export SLURM_CONF=$work/cluster/slurm.conf
+name=slurm_tune
+logs=("*.err")
+source "$src/tests/cluster/single_node_slurm.sh"
 
 # Tiny: 6 samples of 5 s of paper-case2 (the fault start and motor drawn), r1 tuned, 4 evaluations.
 cat > "$work/campaign.json" <<'JSON'
