@@ -62,7 +62,7 @@ int batch_command(const BatchOptions& o) {
   run.on_progress = [&bar](const study::Progress& p) {
     if (bar.due()) bar.update(p.total ? static_cast<double>(p.done) / p.total : 1.0, progress_text(p));
   };
-  run.plots = study::campaign_plotter(lazy_renderer("batch"));
+  run.plots.draw = study::campaign_plotter(lazy_renderer("batch"));
   run.plugins = load_plugin_library;
   return guarded("batch", [&] {
     if (!o.resume.empty()) {
@@ -83,7 +83,8 @@ int batch_command(const BatchOptions& o) {
 
 int batch_merge_command(const BatchMergeOptions& o) {
   return guarded("batch-merge", [&] {
-    const study::BatchResult r = study::merge_campaigns(o.shard_dirs, o.out, study::campaign_plotter(lazy_renderer("batch-merge")), load_plugin_library);
+    const study::BatchResult r = study::merge_campaigns(
+        o.shard_dirs, o.out, {study::campaign_plotter(lazy_renderer("batch-merge"))}, load_plugin_library);
     ProgressBar quiet(false);
     return report("batch-merge", o.out, r, false, quiet);
   });

@@ -91,9 +91,7 @@ BatchResult run_batch(const study::CampaignFlags& flags, std::optional<int> jobs
   o.jobs = jobs ? *jobs : py::len(py::module_::import("os").attr("sched_getaffinity")(0));
   if (o.jobs < 1) throw Refusal("jobs", "must be at least 1");
   o.plugins = load_plugin_library;
-  o.plots = [](const study::Campaign&, const std::vector<study::ControllerRows>&, const std::string&) {
-    throw std::runtime_error("hstsim.batch draws none (hstsim batch does)");
-  };
+  o.plots.none_because = "hstsim.batch draws none (hstsim batch does)";
   const std::string dir = out ? *out : temporary_directory();
   struct Cleanup {
     std::string dir;

@@ -118,7 +118,7 @@ void drop_incomplete(const std::string& path, const std::string& header, const T
 }
 
 /// Summary, worst samples and plots, from results.csv.
-void finish(const Campaign& c, const std::string& dir, const CampaignPlotter& plots, BatchResult& result) {
+void finish(const Campaign& c, const std::string& dir, const CampaignPlots& plots, BatchResult& result) {
   const std::vector<ControllerRows> table = read_campaign_table(c, in_dir(dir, kResultsFile));
   const std::vector<WorstSample> worst = select_worst(c, table);
   for (const ControllerRows& r : table) result.runs_not_finished += r.count - r.finished;
@@ -127,11 +127,11 @@ void finish(const Campaign& c, const std::string& dir, const CampaignPlotter& pl
   if (c.wants_mat())
     write_results_mat(c, in_dir(dir, kResultsFile), in_dir(dir, "results.mat"),
                       codec::parse_mat_version(c.spec().mat_version, "mat_version"));
-  if (!plots) {
-    result.warnings.push_back("no plots: no off-screen renderer");
+  if (!plots.draw) {
+    result.warnings.push_back("no plots: " + plots.none_because);
   } else {
     try {
-      plots(c, table, dir);
+      plots.draw(c, table, dir);
     } catch (const std::exception& e) {
       result.warnings.push_back(std::string("no plots: ") + e.what());
     }
@@ -239,7 +239,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& o) {
 }
 
 BatchResult merge_campaigns(const std::vector<std::string>& dirs, const std::string& out,
-                            const CampaignPlotter& plots, const codec::PluginLoader& plugins) {
+                            const CampaignPlots& plots, const codec::PluginLoader& plugins) {
   if (dirs.empty()) throw Refusal("batch-merge", "no shard directories given");
   std::vector<CampaignRecord> recs;
   for (const std::string& d : dirs) recs.push_back(read_campaign_record(d));

@@ -29,12 +29,19 @@ namespace hstsim::study {
 using CampaignPlotter =
     std::function<void(const Campaign&, const std::vector<ControllerRows>& table, const std::string& dir)>;
 
+/// A complete campaign's plots: drawn by `draw`, or, when it is null, none, and the warning
+/// "no plots: <none_because>" says why.
+struct CampaignPlots {
+  CampaignPlotter draw;
+  std::string none_because = "no off-screen renderer";
+};
+
 struct BatchOptions {
   int jobs = 1;
   const std::atomic<bool>* stop = nullptr;              // SIGINT/SIGTERM: stop cleanly
   std::function<void(const Progress&)> on_progress;     // from worker threads, serialised
-  /// Draws the plots when the campaign is complete; null = none (said in `warnings`).
-  CampaignPlotter plots;
+  /// Draws the plots when the campaign is complete, or says why there are none (in `warnings`).
+  CampaignPlots plots;
   /// Opens a plugin controller's library (hstsim batch); none: a plugin controller is refused.
   codec::PluginLoader plugins;
 };
@@ -60,7 +67,7 @@ BatchResult resume_campaign(const std::string& dir, const BatchOptions& options)
 /// exactly the files the unsharded campaign writes. Throws Refusal naming the
 /// directory for shards of different campaigns, missing or repeated shards, unfinished shards.
 BatchResult merge_campaigns(const std::vector<std::string>& shard_dirs, const std::string& out,
-                            const CampaignPlotter& plots, const codec::PluginLoader& plugins = {});
+                            const CampaignPlots& plots, const codec::PluginLoader& plugins = {});
 
 /// campaign.json of a directory: the spec and the shard. Throws Refusal.
 struct CampaignRecord {

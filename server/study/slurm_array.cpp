@@ -135,7 +135,7 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
   const std::string merged = (dir / "merged").string();
   BatchResult r;
   try {
-    r = merge_campaigns(shard_dirs, merged, nullptr, plugins);
+    r = merge_campaigns(shard_dirs, merged, {}, plugins);
   } catch (const Refusal& e) {
     throw std::runtime_error(what + " ended, but its shards do not merge: " + to_string(e.error()));
   }

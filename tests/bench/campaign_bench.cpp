@@ -78,7 +78,7 @@ void BM_Campaign(benchmark::State& state) {
     fs::remove_all(dir);
     study::BatchOptions o;
     o.jobs = jobs;
-    o.plots = study::campaign_plotter([] { return renderer.get(); });
+    o.plots.draw = study::campaign_plotter([] { return renderer.get(); });
     const auto t0 = std::chrono::steady_clock::now();
     const study::BatchResult r = study::start_campaign(spec(), {}, dir.string(), o);
     total = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();

@@ -32,7 +32,7 @@ class CampaignPlots : public test::TempDirTest {
     campaign_ = std::make_unique<Campaign>(test::small_spec(30));
     BatchOptions o;
     o.jobs = 2;
-    o.plots = campaign_plotter([] { return &renderer(); });
+    o.plots.draw = campaign_plotter([] { return &renderer(); });
     const BatchResult r = start_campaign(campaign_->spec(), {}, dir("c"), o);
     ASSERT_TRUE(r.finished) << r.error;
     ASSERT_TRUE(r.warnings.empty()) << r.warnings.front();
