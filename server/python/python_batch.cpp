@@ -40,24 +40,12 @@ std::string temporary_directory() {
   return pattern;
 }
 
-/// The text columns of results.csv: controller, status, message, and drawn words and booleans.
-std::vector<bool> text_columns(const study::Campaign& c) {
-  std::vector<bool> text{false};
-  for (std::size_t k = 0; k < c.columns().size(); ++k) {
-    const study::FieldKind kind = c.field_kind(k);
-    text.push_back(kind == study::FieldKind::text || kind == study::FieldKind::boolean);
-  }
-  text.push_back(true);  // controller
-  text.push_back(true);  // status
-  text.insert(text.end(), study::result_metric_columns().size(), false);
-  text.push_back(true);  // message
-  return text;
-}
-
 py::dict read_results(const study::Campaign& c, const std::string& path) {
   study::ResultsReader in(path);
   const std::vector<std::string> names = study::split_csv_line(in.header());
-  const std::vector<bool> text = text_columns(c);
+  const std::vector<study::ColumnKind> kinds = study::results_column_kinds(c.column_kinds());
+  std::vector<bool> text;
+  for (study::ColumnKind k : kinds) text.push_back(k == study::ColumnKind::text);
   if (text.size() != names.size()) throw std::runtime_error(path + ": its columns are not this campaign's");
   std::vector<std::vector<double>> numbers(names.size());
   std::vector<py::list> words(names.size());
@@ -103,7 +91,7 @@ BatchResult run_batch(const study::CampaignFlags& flags, std::optional<int> jobs
   study::BatchResult r;
   {
     py::gil_scoped_release nogil;
-    r = study::start_campaign(spec, study::Shard{}, dir, o);
+    r = study::start_campaign(campaign, study::Shard{}, dir, o);
   }
   if (!r.error.empty()) throw std::runtime_error(r.error);
   if (!r.finished) throw std::runtime_error("the campaign did not finish");

@@ -241,6 +241,13 @@ std::vector<std::string> Campaign::columns() const {
   return c;
 }
 
+std::vector<ColumnKind> Campaign::column_kinds() const {
+  std::vector<ColumnKind> k;
+  for (const Target& t : targets_)
+    k.push_back(t.kind == FieldKind::text || t.kind == FieldKind::boolean ? ColumnKind::text : ColumnKind::number);
+  return k;
+}
+
 std::vector<json> Campaign::draws(std::uint64_t sample) const {
   const std::uint64_t point = sample / per_point_;
   const std::uint64_t replicate = sample % per_point_;

@@ -23,6 +23,7 @@
 #include "server/codec/scenario_request.hpp"
 #include "server/study/campaign_spec.hpp"
 #include "server/study/distribution.hpp"
+#include "server/study/results_table.hpp"
 #include "server/study/scenario_path.hpp"
 
 namespace hstsim::study {
@@ -64,6 +65,8 @@ class Campaign {
   std::uint64_t samples_per_point() const { return per_point_; }
   /// The results columns of the drawn values, in vary order.
   std::vector<std::string> columns() const;
+  /// What those columns hold: a drawn word or boolean is text, a drawn number a number.
+  std::vector<ColumnKind> column_kinds() const;
   FieldKind field_kind(std::size_t vary) const { return targets_[vary].kind; }
   const Distribution& distribution(std::size_t vary) const { return targets_[vary].dist; }
 

@@ -189,7 +189,10 @@ CampaignRecord read_campaign_record(const std::string& dir) {
 }
 
 BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const std::string& dir, const BatchOptions& o) {
-  const Campaign c(spec, o.plugins);
+  return start_campaign(Campaign(spec, o.plugins), shard, dir, o);
+}
+
+BatchResult start_campaign(const Campaign& c, const Shard& shard, const std::string& dir, const BatchOptions& o) {
   claim_directory(dir, "--out");
   write_record(c, shard, dir);
   BatchResult result = run_into(c, shard, dir, in_dir(dir, kResultsFile), nullptr, o);

@@ -58,6 +58,8 @@ struct BatchResult {
 /// Starts `spec` (its shard) in `dir`, which must not hold a campaign. Throws Refusal
 /// for a bad spec or directory, before anything runs.
 BatchResult start_campaign(const CampaignSpec& spec, const Shard& shard, const std::string& dir, const BatchOptions& options);
+/// The same for a campaign already checked (its plugins opened by options.plugins' loader or its own).
+BatchResult start_campaign(const Campaign& campaign, const Shard& shard, const std::string& dir, const BatchOptions& options);
 
 /// Runs the samples of the campaign in `dir` that are not in its results.csv yet, then finishes
 /// it. Throws Refusal when `dir` holds no campaign this hstsim can resume.

@@ -76,11 +76,11 @@ std::string unique_name(const std::string& name, const std::vector<std::string>&
 
 std::vector<Column> columns_of(const Campaign& c) {
   std::vector<Column> cols;
-  cols.push_back({"sample", "", "", "sample number: its drawn values depend only on the seed and it", true, {}, {}});
+  cols.push_back({"sample", "", "", "sample number: its drawn values depend only on the seed and it", false, {}, {}});
   for (std::size_t k = 0; k < c.columns().size(); ++k) {
     const VarySpec& v = c.spec().vary[k];
     cols.push_back({c.columns()[k], "", "", "drawn from " + c.distribution(k).text + " into " + codec::join_names(v.paths),
-                    c.distribution(k).numeric(), {}, {}});
+                    false, {}, {}});
   }
   cols.push_back({"controller", "", "", "the controller of the row (a compare list's name)", false, {}, {}});
   cols.push_back({"status", "", "",
@@ -88,9 +88,11 @@ std::vector<Column> columns_of(const Campaign& c) {
                   false, {}, {}});
   for (const std::string& m : result_metric_columns()) {
     const ResultColumnInfo info = result_metric_info(m);
-    cols.push_back({m, "", info.unit, info.description, true, {}, {}});
+    cols.push_back({m, "", info.unit, info.description, false, {}, {}});
   }
   cols.push_back({"message", "", "", "validation errors, the divergence's reason, refused commands", false, {}, {}});
+  const std::vector<ColumnKind> kinds = results_column_kinds(c.column_kinds());
+  for (std::size_t k = 0; k < cols.size(); ++k) cols[k].numeric = kinds[k] == ColumnKind::number;
   // The file's other variables keep their names.
   std::vector<std::string> taken = {"units", "description", "metadata"};
   for (Column& col : cols) {

@@ -34,8 +34,14 @@ const std::vector<std::string>& result_metric_columns();
 /// columns (scenario, controller, status, reason).
 const std::vector<std::string>& result_excluded_report_keys();
 
+/// What a column holds: numbers (an empty cell holds none) or text.
+enum class ColumnKind { number, text };
+
 /// The header line (without newline).
 std::string results_header(const std::vector<std::string>& vary_columns);
+/// The kind of each column of the header, in its order, given those of the vary columns:
+/// sample and the metrics are numbers, controller, status and message text.
+std::vector<ColumnKind> results_column_kinds(const std::vector<ColumnKind>& vary_kinds);
 
 /// One row (with its newline). `report` is run_report_to_json's object, or null for an invalid
 /// sample; `message` may be empty.

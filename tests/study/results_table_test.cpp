@@ -57,6 +57,21 @@ TEST(ResultsTable, QuotedFieldsRoundTrip) {
   EXPECT_THROW(split_csv_line("1,\"open"), std::runtime_error);
 }
 
+TEST(ResultsTable, TheColumnKindsFollowTheHeaderAndTheDrawnFields) {
+  CampaignSpec s = test::small_spec(2);
+  s.vary.push_back(parse_vary_argument("controller.switching.kind=choice(sign,sat)"));
+  s.vary.push_back(parse_vary_argument("controller.failure_compensation=choice(true,false)"));
+  const Campaign c(s);
+  const std::vector<std::string> header = split_csv_line(results_header(c.columns()));
+  const std::vector<ColumnKind> kinds = results_column_kinds(c.column_kinds());
+  ASSERT_EQ(kinds.size(), header.size());
+  std::vector<std::string> text;
+  for (std::size_t k = 0; k < header.size(); ++k)
+    if (kinds[k] == ColumnKind::text) text.push_back(header[k]);
+  EXPECT_EQ(text, (std::vector<std::string>{"controller.switching.kind", "controller.failure_compensation", "controller",
+                                            "status", "message"}));
+}
+
 TEST(ResultsTable, ARowHoldsTheDrawnValuesTheStatusAndTheRunsMetrics) {
   const Campaign c(test::small_spec(30));
   const std::vector<std::string> header = split_csv_line(results_header(c.columns()));
