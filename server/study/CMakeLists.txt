@@ -38,4 +38,6 @@ add_library(hstsim_study STATIC
   tune_spec.cpp
 )
 target_include_directories(hstsim_study PRIVATE ${HSTSIM_RANDOM123_DIR})
-target_link_libraries(hstsim_study PUBLIC hstsim_campaign hstsim_render PRIVATE NLopt::nlopt hstsim_version hstsim_warnings)
+# Boost.Process (header-only) starts sbatch and scancel in slurm_array.cpp.
+target_link_libraries(hstsim_study PUBLIC hstsim_campaign hstsim_render
+                      PRIVATE NLopt::nlopt Boost::headers hstsim_version hstsim_warnings)

@@ -1,23 +1,27 @@
 #include "server/study/slurm_array.hpp"
 
-#include <fcntl.h>
-#include <signal.h>
-#include <spawn.h>
 #include <sys/wait.h>
-#include <unistd.h>
 
 #include <chrono>
-#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <stdexcept>
 #include <thread>
+#include <utility>
+
+// Boost.Process on std::filesystem (Boost.Filesystem is not linked); its headers only here,
+// they are heavy to compile.
+#define BOOST_PROCESS_USE_STD_FS
+#include <boost/process/args.hpp>
+#include <boost/process/child.hpp>
+#include <boost/process/env.hpp>
+#include <boost/process/environment.hpp>
+#include <boost/process/io.hpp>
+#include <boost/process/search_path.hpp>
 
 #include "server/study/campaign_directory.hpp"
 #include "server/study/text_file.hpp"
-
-extern char** environ;
 
 namespace hstsim::study {
 
@@ -39,50 +43,36 @@ std::string last_line(const std::string& text) {
   return text.substr(begin == std::string::npos ? 0 : begin + 1, end - (begin == std::string::npos ? 0 : begin + 1) + 1);
 }
 
-/// A child process with stdin from /dev/null and stdout, stderr into files; `env` added to ours.
-pid_t spawn(const std::vector<std::string>& argv, const std::vector<std::string>& env, const fs::path& out, const fs::path& err) {
-  posix_spawn_file_actions_t fa;
-  posix_spawn_file_actions_init(&fa);
-  posix_spawn_file_actions_addopen(&fa, 0, "/dev/null", O_RDONLY, 0);
-  posix_spawn_file_actions_addopen(&fa, 1, out.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  posix_spawn_file_actions_addopen(&fa, 2, err.c_str(), O_WRONLY | O_CREAT | O_TRUNC, 0644);
-  std::vector<char*> args;
-  for (const std::string& a : argv) args.push_back(const_cast<char*>(a.c_str()));
-  args.push_back(nullptr);
-  std::vector<std::string> kept;
-  for (char** e = environ; *e; ++e) {
-    const std::string var = *e;
-    bool replaced = false;
-    for (const std::string& v : env) replaced = replaced || var.compare(0, v.find('=') + 1, v, 0, v.find('=') + 1) == 0;
-    if (!replaced) kept.push_back(var);
-  }
-  kept.insert(kept.end(), env.begin(), env.end());
-  std::vector<char*> envp;
-  for (const std::string& v : kept) envp.push_back(const_cast<char*>(v.c_str()));
-  envp.push_back(nullptr);
-  pid_t pid = 0;
-  const int rc = posix_spawnp(&pid, args[0], &fa, nullptr, args.data(), envp.data());
-  posix_spawn_file_actions_destroy(&fa);
-  if (rc != 0) throw std::runtime_error("cannot start " + argv[0] + ": " + std::strerror(rc));
-  return pid;
+namespace bp = boost::process;
+
+/// A child process with stdin from /dev/null and stdout, stderr into files; `env` set in a
+/// copy of ours. A program without a slash is looked up on PATH.
+bp::child spawn(const std::vector<std::string>& argv, const std::vector<std::pair<std::string, std::string>>& env,
+                const fs::path& out, const fs::path& err) {
+  bp::environment e = boost::this_process::environment();
+  for (const auto& [name, value] : env) e[name] = value;
+  const fs::path program = argv[0].find('/') == std::string::npos ? bp::search_path(argv[0]) : fs::path(argv[0]);
+  if (program.empty()) throw std::runtime_error("cannot start " + argv[0] + ": not found on PATH");
+  std::error_code ec;
+  bp::child c(program, bp::args(std::vector<std::string>(argv.begin() + 1, argv.end())), bp::std_in < bp::null,
+              bp::std_out > out, bp::std_err > err, e, ec);
+  if (ec) throw std::runtime_error("cannot start " + argv[0] + ": " + ec.message());
+  return c;
 }
 
-/// The exit status of `pid`, polled so that a raised `stop` is seen within 0.1 s: then the
-/// child gets SIGTERM, is reaped, and the result is empty.
-std::optional<int> wait_for(pid_t pid, const std::atomic<bool>* stop) {
-  for (;;) {
-    int status = 0;
-    const pid_t r = waitpid(pid, &status, WNOHANG);
-    if (r == pid) return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
-    if (r < 0 && errno != EINTR) throw std::runtime_error(std::string("waitpid: ") + std::strerror(errno));
+/// The exit status of `c` (128 + the signal that ended it, as a shell says), polled so that a
+/// raised `stop` is seen within 0.1 s: then the child is killed and reaped, and the result is
+/// empty.
+std::optional<int> wait_for(bp::child& c, const std::atomic<bool>* stop) {
+  while (c.running()) {
     if (stop && stop->load()) {
-      kill(pid, SIGTERM);
-      while (waitpid(pid, &status, 0) < 0 && errno == EINTR) {
-      }
+      c.terminate();
       return std::nullopt;
     }
     std::this_thread::sleep_for(std::chrono::milliseconds(100));
   }
+  const int status = c.native_exit_code();
+  return WIFEXITED(status) ? WEXITSTATUS(status) : 128 + WTERMSIG(status);
 }
 
 }  // namespace
@@ -101,18 +91,18 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
                                    "--chdir=" + dir.string(), "--export=ALL"};
   argv.insert(argv.end(), slurm.sbatch_options.begin(), slurm.sbatch_options.end());
   argv.push_back(slurm.script);
-  const std::vector<std::string> env = {"CAMPAIGN=" + (dir / "campaign.json").string(), "RESULTS=" + dir.string(),
-                                        "HSTSIM=" + slurm.hstsim};
-  const pid_t pid = spawn(argv, env, dir / "sbatch.out", dir / "sbatch.err");
-  const std::optional<int> rc = wait_for(pid, stop);
+  bp::child sbatch = spawn(
+      argv, {{"CAMPAIGN", (dir / "campaign.json").string()}, {"RESULTS", dir.string()}, {"HSTSIM", slurm.hstsim}},
+      dir / "sbatch.out", dir / "sbatch.err");
+  const std::optional<int> rc = wait_for(sbatch, stop);
   // --parsable prints "id" or "id;cluster" as soon as the job is queued.
   std::string job = last_line(read_text(dir / "sbatch.out"));
   job = job.substr(0, job.find(';'));
   // Ctrl-C reaches sbatch too (one process group), which then ends on its own: stopped either way.
   if (!rc || (stop && stop->load())) {
     if (!job.empty()) {
-      const pid_t c = spawn({slurm.scancel, job}, {}, dir / "scancel.out", dir / "scancel.err");
-      wait_for(c, nullptr);
+      bp::child scancel = spawn({slurm.scancel, job}, {}, dir / "scancel.out", dir / "scancel.err");
+      wait_for(scancel, nullptr);
     }
     throw SlurmInterrupted{};
   }

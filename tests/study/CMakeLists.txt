@@ -11,6 +11,7 @@ add_executable(study_tests
   results_mat_test.cpp
   results_table_test.cpp
   scenario_path_test.cpp
+  slurm_array_test.cpp
   tune_test.cpp
 )
 target_link_libraries(study_tests PRIVATE hstsim_study hstsim_test_png PkgConfig::MATIO GTest::gtest_main hstsim_warnings)
