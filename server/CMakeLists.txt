@@ -31,6 +31,7 @@ add_library(hstsim_codec STATIC
   codec/line_codec.cpp
   codec/line_csv.cpp
   codec/mat_writer.cpp
+  codec/text_file.cpp
   codec/trace_mat.cpp
   codec/trace_export.cpp
   ${HSTSIM_PRESETS_CPP}

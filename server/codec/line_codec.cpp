@@ -4,12 +4,12 @@
 #include <charconv>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <limits>
-#include <sstream>
+#include <stdexcept>
 
 #include "engine/core/line_rules.hpp"
 #include "server/codec/line_csv.hpp"
+#include "server/codec/text_file.hpp"
 
 namespace hstsim::codec {
 
@@ -237,12 +237,14 @@ bool ends_with(const std::string& s, const char* tail) {
 LineSpec load_line_file(const std::string& file, const std::string& shown) {
   const bool is_csv = ends_with(file, ".csv"), is_json = ends_with(file, ".json");
   if (!is_csv && !is_json) throw Refusal(shown, "a line file is .json or .csv");
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Refusal(shown, "cannot read the line file");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (buf.str().size() > 16 * 1024 * 1024) throw Refusal(shown, "line file larger than 16 MiB");
-  return is_csv ? line_from_csv_text(buf.str(), shown) : line_from_json_text(buf.str(), shown);
+  std::string text;
+  try {
+    text = read_text_file(file);
+  } catch (const std::runtime_error& e) {
+    throw Refusal(shown, e.what());
+  }
+  if (text.size() > 16 * 1024 * 1024) throw Refusal(shown, "line file larger than 16 MiB");
+  return is_csv ? line_from_csv_text(text, shown) : line_from_json_text(text, shown);
 }
 
 LineResolver lines_beside(const std::string& scenario_file) {

@@ -6,13 +6,12 @@
 #include <cstdio>
 #include <cstring>
 #include <filesystem>
-#include <fstream>
 #include <memory>
-#include <sstream>
 #include <stdexcept>
 
 #include "server/codec/json_reader.hpp"
 #include "server/codec/mat_file.hpp"
+#include "server/codec/text_file.hpp"
 
 namespace hstsim::codec {
 
@@ -68,11 +67,7 @@ std::string mat_bytes(const std::function<void(const std::string& path)>& write)
     ~Remove() { std::remove(p.c_str()); }
   } remove{path};
   write(path);
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream bytes;
-  bytes << in.rdbuf();
-  if (!in) throw std::runtime_error("cannot read back " + path);
-  return bytes.str();
+  return read_text_file(path);
 }
 
 }  // namespace hstsim::codec

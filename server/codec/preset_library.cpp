@@ -1,9 +1,9 @@
 #include "server/codec/preset_library.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <stdexcept>
 
 #include "server/codec/scenario_codec.hpp"
+#include "server/codec/text_file.hpp"
 
 namespace hstsim::codec {
 
@@ -21,13 +21,15 @@ std::string_view preset_text(std::string_view name) {
 
 std::string scenario_source_text(const std::string& file_or_preset) {
   if (std::string_view text = preset_text(file_or_preset); !text.empty()) return std::string(text);
-  std::ifstream in(file_or_preset, std::ios::binary);
-  if (!in)
+  std::string text;
+  try {
+    text = read_text_file(file_or_preset);
+  } catch (const std::runtime_error&) {
+    // Not a file: for a name, the presets are what was meant.
     throw Refusal("scenario", "\"" + file_or_preset + "\" is neither a readable file nor a preset (" + join_names(preset_names()) + ")");
-  std::ostringstream buf;
-  buf << in.rdbuf();
-  if (buf.str().size() > 16 * 1024 * 1024) throw Refusal("scenario", "file larger than 16 MiB");
-  return buf.str();
+  }
+  if (text.size() > 16 * 1024 * 1024) throw Refusal("scenario", "file larger than 16 MiB");
+  return text;
 }
 
 nlohmann::json scenario_source_json(const std::string& file_or_preset) {

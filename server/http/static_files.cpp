@@ -1,8 +1,8 @@
 #include "server/http/static_files.hpp"
 
-#include <fstream>
-#include <sstream>
+#include <stdexcept>
 
+#include "server/codec/text_file.hpp"
 #include "server/http/api_context.hpp"
 
 namespace hstsim::http {
@@ -57,11 +57,11 @@ HttpResponse StaticFiles::serve(const std::string& path, bool head_only) const {
   HttpResponse r;
   r.content_type = content_type(resolved);
   if (!head_only) {
-    std::ifstream in(resolved, std::ios::binary);
-    if (!in) return not_found();
-    std::ostringstream buf;
-    buf << in.rdbuf();
-    r.body = buf.str();
+    try {
+      r.body = codec::read_text_file(resolved.string());
+    } catch (const std::runtime_error&) {
+      return not_found();  // gone or unreadable since it was found: as if never there
+    }
   }
   r.headers.emplace_back("Cache-Control", "no-cache");
   r.headers.emplace_back("X-Content-Type-Options", "nosniff");

@@ -19,7 +19,6 @@ add_library(hstsim_campaign STATIC
   results_mat.cpp
   results_table.cpp
   sample_runner.cpp
-  text_file.cpp
   sample_scheduler.cpp
   scenario_path.cpp
 )

@@ -8,12 +8,12 @@
 
 #include "hstsim_version.hpp"
 #include "server/codec/json_reader.hpp"
+#include "server/codec/text_file.hpp"
 #include "server/study/campaign_summary.hpp"
 #include "server/study/campaign_table.hpp"
 #include "server/study/results_file.hpp"
 #include "server/study/results_mat.hpp"
 #include "server/study/results_table.hpp"
-#include "server/study/text_file.hpp"
 
 namespace hstsim::study {
 
@@ -37,7 +37,7 @@ json record_json(const Campaign& c, const Shard& shard) {
 }
 
 void write_record(const Campaign& c, const Shard& shard, const std::string& dir) {
-  write_text_file(in_dir(dir, kCampaignFile), record_json(c, shard).dump(2) + "\n");
+  codec::write_text_file(in_dir(dir, kCampaignFile), record_json(c, shard).dump(2) + "\n");
 }
 
 /// `dir` is usable for a new campaign: absent, or without a campaign in it.
@@ -123,7 +123,7 @@ void finish(const Campaign& c, const std::string& dir, const CampaignPlots& plot
   const std::vector<WorstSample> worst = select_worst(c, table);
   for (const ControllerRows& r : table) result.runs_not_finished += r.count - r.finished;
   write_worst_files(c, dir, worst);
-  write_text_file(in_dir(dir, "summary.json"), summary_to_json(c, table, worst).dump(2) + "\n");
+  codec::write_text_file(in_dir(dir, "summary.json"), summary_to_json(c, table, worst).dump(2) + "\n");
   if (c.wants_mat())
     write_results_mat(c, in_dir(dir, kResultsFile), in_dir(dir, "results.mat"),
                       codec::parse_mat_version(c.spec().mat_version, "mat_version"));

@@ -3,12 +3,12 @@
 #include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
+#include <stdexcept>
 
 #include "server/codec/json_reader.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/scenario_codec.hpp"
+#include "server/codec/text_file.hpp"
 
 namespace hstsim::study {
 
@@ -154,12 +154,14 @@ CampaignSpec campaign_spec_from_json(const json& j, const std::string& base_dir)
 }
 
 json read_json_file(const std::string& file, const std::string& path, const std::string& unreadable) {
-  std::ifstream in(file, std::ios::binary);
-  if (!in) throw Refusal(path, unreadable);
-  std::ostringstream buf;
-  buf << in.rdbuf();
+  std::string text;
   try {
-    return json::parse(buf.str());
+    text = codec::read_text_file(file);
+  } catch (const std::runtime_error&) {
+    throw Refusal(path, unreadable);
+  }
+  try {
+    return json::parse(text);
   } catch (const json::exception& e) {
     throw Refusal(path, file + ": malformed JSON: " + e.what());
   }

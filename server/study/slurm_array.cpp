@@ -4,8 +4,6 @@
 
 #include <chrono>
 #include <filesystem>
-#include <fstream>
-#include <sstream>
 #include <stdexcept>
 #include <thread>
 #include <utility>
@@ -20,8 +18,8 @@
 #include <boost/process/io.hpp>
 #include <boost/process/search_path.hpp>
 
+#include "server/codec/text_file.hpp"
 #include "server/study/campaign_directory.hpp"
-#include "server/study/text_file.hpp"
 
 namespace hstsim::study {
 
@@ -29,12 +27,8 @@ namespace fs = std::filesystem;
 
 namespace {
 
-std::string read_text(const fs::path& path) {
-  std::ifstream in(path, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+/// What a child wrote into `path`; nothing when it wrote no such file (a task that never ran).
+std::string output_of(const fs::path& path) { return fs::exists(path) ? codec::read_text_file(path) : std::string(); }
 
 std::string last_line(const std::string& text) {
   std::size_t end = text.find_last_not_of("\r\n \t");
@@ -84,7 +78,7 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
   // its shards may be of another shard count or candidate.
   fs::remove_all(dir);
   fs::create_directories(dir);
-  write_text_file((dir / "campaign.json").string(), campaign_spec_to_json(campaign.spec(), campaign.total()).dump(2) + "\n");
+  codec::write_text_file((dir / "campaign.json").string(), campaign_spec_to_json(campaign.spec(), campaign.total()).dump(2) + "\n");
   const std::uint64_t shards = std::max<std::uint64_t>(1, std::min(slurm.shards, campaign.total()));
 
   std::vector<std::string> argv = {slurm.sbatch, "--parsable", "--wait", "--array=0-" + std::to_string(shards - 1),
@@ -96,7 +90,7 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
       dir / "sbatch.out", dir / "sbatch.err");
   const std::optional<int> rc = wait_for(sbatch, stop);
   // --parsable prints "id" or "id;cluster" as soon as the job is queued.
-  std::string job = last_line(read_text(dir / "sbatch.out"));
+  std::string job = last_line(output_of(dir / "sbatch.out"));
   job = job.substr(0, job.find(';'));
   // Ctrl-C reaches sbatch too (one process group), which then ends on its own: stopped either way.
   if (!rc || (stop && stop->load())) {
@@ -111,11 +105,11 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
                                              " in " + dir.string() + ")";
   if (*rc != 0) {
     std::string m = what + " failed: sbatch --wait exited " + std::to_string(*rc);
-    const std::string said = last_line(read_text(dir / "sbatch.err"));
+    const std::string said = last_line(output_of(dir / "sbatch.err"));
     if (!said.empty()) m += " (" + said + ")";
     for (std::uint64_t k = 0; k < shards && !job.empty(); ++k) {
       const fs::path out = dir / ("hstsim-shard-" + job + "_" + std::to_string(k) + ".out");
-      const std::string tail = last_line(read_text(out));
+      const std::string tail = last_line(output_of(out));
       if (!tail.empty()) m += "; task " + std::to_string(k) + ": " + tail;
     }
     throw std::runtime_error(m);
@@ -130,7 +124,7 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
     throw std::runtime_error(what + " ended, but its shards do not merge: " + to_string(e.error()));
   }
   if (!r.error.empty()) throw std::runtime_error(what + ": merging its shards: " + r.error);
-  const std::string table = read_text(fs::path(merged) / "results.csv");
+  const std::string table = codec::read_text_file((fs::path(merged) / "results.csv").string());
   const std::size_t header_end = table.find('\n');
   return header_end == std::string::npos ? std::string() : table.substr(header_end + 1);
 }

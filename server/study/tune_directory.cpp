@@ -6,9 +6,9 @@
 #include <fstream>
 
 #include "hstsim_version.hpp"
+#include "server/codec/text_file.hpp"
 #include "server/study/results_file.hpp"
 #include "server/study/results_table.hpp"
-#include "server/study/text_file.hpp"
 #include "server/study/tune_evaluation.hpp"
 #include "server/study/tune_plots.hpp"
 
@@ -153,7 +153,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
     s["validation"] = stats_json(plan, tuned ? best_validation : start_validation);
     NominalRun nominal = run_nominal(plan, x, tuned);
     s["nominal"] = nominal.metrics;
-    if (tuned) write_text_file(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
+    if (tuned) codec::write_text_file(in_dir(dir, kScenarioFile), nominal.scenario.dump(2) + "\n");
     return s;
   };
   try {
@@ -174,7 +174,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   // optimizer's evaluations alone, and everything this call did.
   record["tuning_wall_s"] = tuning_wall_s;
   record["wall_s"] = elapsed();
-  write_text_file(in_dir(dir, kSpecFile), record.dump(2) + "\n");
+  codec::write_text_file(in_dir(dir, kSpecFile), record.dump(2) + "\n");
   render::Renderer* renderer = o.renderer ? o.renderer() : nullptr;
   if (!renderer) {
     result.warnings.push_back("no plots: no off-screen renderer");
@@ -253,7 +253,7 @@ TuneResult start_tune(const TuneSpec& spec, const std::string& dir, const TuneOp
   s.hstsim_version.clear();
   const TunePlan plan(s, options.plugins);
   claim_directory(dir);
-  write_text_file(in_dir(dir, kSpecFile), record_json(plan).dump(2) + "\n");
+  codec::write_text_file(in_dir(dir, kSpecFile), record_json(plan).dump(2) + "\n");
   ResultsWriter table(in_dir(dir, kTableFile), tune_csv_header(plan));
   return run_tune(plan, dir, {}, table, options);
 }

@@ -223,7 +223,8 @@ TEST(LineFiles, JsonMistakesNameTheFileAndField) {
   EXPECT_EQ(errors(bad), "lines/x.json: driving.speed_margin_kmh: must be below every speed limit (sections[1] allows 250 km/h)\n");
   EXPECT_EQ(messages_of([] { line_from_json_text("{", "lines/x.json"); }).rfind("lines/x.json: malformed JSON", 0), 0u);
   EXPECT_EQ(messages_of([] { load_line_file("lines/x.txt", "x.txt"); }), "x.txt: a line file is .json or .csv\n");
-  EXPECT_EQ(messages_of([] { load_line_file("/nonexistent/x.csv", "x.csv"); }), "x.csv: cannot read the line file\n");
+  EXPECT_EQ(messages_of([] { load_line_file("/nonexistent/x.csv", "x.csv"); }),
+            "x.csv: cannot read /nonexistent/x.csv: No such file or directory\n");
 }
 
 // The file is held to the engine's own rules, named in its rows and units: what the engine

@@ -86,7 +86,8 @@ TEST(ScenarioRequest, AComparisonRefusesTheControllerOverride) {
 TEST(ScenarioRequest, ALineFilesMistakesAreNamedByTheFlag) {
   codec::ScenarioRequest request;
   request.line_file = "no-such-line.csv";
-  EXPECT_EQ(refusal_of(request), std::vector<std::string>{"--line: no-such-line.csv: cannot read the line file"});
+  EXPECT_EQ(refusal_of(request),
+            std::vector<std::string>{"--line: no-such-line.csv: cannot read no-such-line.csv: No such file or directory"});
 }
 
 TEST(ScenarioRequest, AnUnknownSourceIsNamedAsTheScenario) {
