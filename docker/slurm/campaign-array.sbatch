@@ -9,10 +9,11 @@
 #   sbatch --array=0-3 --export=ALL,CAMPAIGN=/shared/campaign.json,RESULTS=/shared/results campaign-array.sbatch
 # Environment: CAMPAIGN (a campaign file), RESULTS (a directory every node sees), HSTSIM (the
 # binary; default: hstsim on PATH), HSTSIM_JOBS (worker threads; default: the task's CPUs).
+# The task's log is Slurm's default (slurm-JOB_TASK.out) unless sbatch is given --output, as
+# hstsim tune --slurm does (hstsim-shard-JOB_TASK.out, which it quotes when a task fails).
 #SBATCH --job-name=hstsim-shard
 #SBATCH --ntasks=1
 #SBATCH --cpus-per-task=2
-#SBATCH --output=hstsim-shard-%A_%a.out
 set -euo pipefail
 : "${CAMPAIGN:?set CAMPAIGN to the campaign file}" "${RESULTS:?set RESULTS to the results directory}"
 : "${SLURM_ARRAY_TASK_ID:?submit this script as a job array (sbatch --array=0-N)}"

@@ -27,6 +27,10 @@ namespace fs = std::filesystem;
 
 namespace {
 
+/// Array task `task`'s log in job `job`: the name given to sbatch --output (with its patterns
+/// %A and %a) and read back when a task failed.
+std::string task_log(const std::string& job, const std::string& task) { return "hstsim-shard-" + job + "_" + task + ".out"; }
+
 /// What a child wrote into `path`; nothing when it wrote no such file (a task that never ran).
 std::string output_of(const fs::path& path) { return fs::exists(path) ? codec::read_text_file(path) : std::string(); }
 
@@ -84,6 +88,8 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
   std::vector<std::string> argv = {slurm.sbatch, "--parsable", "--wait", "--array=0-" + std::to_string(shards - 1),
                                    "--chdir=" + dir.string(), "--export=ALL"};
   argv.insert(argv.end(), slurm.sbatch_options.begin(), slurm.sbatch_options.end());
+  // After the site's options: the failure report reads the tasks' logs by this name.
+  argv.push_back("--output=" + (dir / task_log("%A", "%a")).string());
   argv.push_back(slurm.script);
   bp::child sbatch = spawn(
       argv, {{"CAMPAIGN", (dir / "campaign.json").string()}, {"RESULTS", dir.string()}, {"HSTSIM", slurm.hstsim}},
@@ -108,7 +114,7 @@ std::string run_campaign_on_slurm(const SlurmArray& slurm, const Campaign& campa
     const std::string said = last_line(output_of(dir / "sbatch.err"));
     if (!said.empty()) m += " (" + said + ")";
     for (std::uint64_t k = 0; k < shards && !job.empty(); ++k) {
-      const fs::path out = dir / ("hstsim-shard-" + job + "_" + std::to_string(k) + ".out");
+      const fs::path out = dir / task_log(job, std::to_string(k));
       const std::string tail = last_line(output_of(out));
       if (!tail.empty()) m += "; task " + std::to_string(k) + ": " + tail;
     }

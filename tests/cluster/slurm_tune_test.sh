@@ -44,7 +44,6 @@ done
 # A task script that fails: the first evaluation is an error naming the job, and the tune stops.
 cat > "$work/failing.sbatch" <<'SH'
 #!/bin/bash
-#SBATCH --output=hstsim-shard-%A_%a.out
 echo "task $SLURM_ARRAY_TASK_ID: no hstsim on this node"
 exit 3
 SH

@@ -65,7 +65,8 @@ TEST_F(SlurmArrayTest, AFailedJobIsReportedWithWhatSbatchAndItsTasksSaid) {
     EXPECT_NE(m.find("; task 1: task 1 broke"), std::string::npos) << m;
     EXPECT_EQ(m.find("task 0:"), std::string::npos) << m;  // it wrote nothing
   }
-  EXPECT_EQ(slurp(dir("args")), "--parsable --wait --array=0-1 --chdir=" + work + " --export=ALL --partition=p " + s.script +
+  EXPECT_EQ(slurp(dir("args")), "--parsable --wait --array=0-1 --chdir=" + work + " --export=ALL --partition=p --output=" + work +
+                                    "/hstsim-shard-%A_%a.out " + s.script +
                                     "\n");
   EXPECT_EQ(slurp(dir("env")), work + "/campaign.json|" + work + "|/opt/hstsim|" + std::getenv("HOME") + "\n");
   EXPECT_TRUE(fs::exists(work + "/campaign.json"));
