@@ -26,7 +26,8 @@ std::string tune_progress_text(const study::TuneProgress& p) {
   std::string best = std::isfinite(p.best) ? study::format_number(p.best) : "none feasible";
   std::string text = p.phase == "validating" ? "validating start and best" :
                      "evaluation " + std::to_string(p.evaluations + 1) + "/" + std::to_string(p.budget);
-  text += ", sample " + std::to_string(p.samples_done) + "/" + std::to_string(p.samples) + ", best " + best;
+  text += p.on_slurm ? std::string(" on Slurm") : ", sample " + std::to_string(p.samples_done) + "/" + std::to_string(p.samples);
+  text += ", best " + best;
   if (p.phase != "validating") text += ", ETA " + (per_eval > 0 ? duration_text(per_eval * left) : std::string("?"));
   return text;
 }

@@ -89,6 +89,7 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   TuneResult result;
   TuneProgress& p = result.progress;
   p.budget = plan.spec().budget;
+  p.on_slurm = o.slurm.has_value();
   auto elapsed = [&] { return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count(); };
   EvaluationOptions eo;
   eo.jobs = o.jobs;
@@ -103,6 +104,8 @@ TuneResult run_tune(const TunePlan& plan, const std::string& dir, std::vector<Ev
   if (o.slurm) eo.slurm = &*o.slurm;
   auto on = [&](const std::string& label) -> const EvaluationOptions& {
     eo.slurm_dir = (fs::path(dir) / "slurm" / label).string();
+    // A job array reports no samples: the progress says, as the array is submitted, what runs.
+    if (o.slurm && o.on_progress) o.on_progress(p);
     return eo;
   };
   OptimizeRequest req;

@@ -29,7 +29,8 @@ struct TuneProgress {
   std::uint64_t budget = 0;
   std::size_t ran = 0;           // evaluated by this call
   double best = std::numeric_limits<double>::quiet_NaN();  // the best feasible objective so far
-  std::uint64_t samples_done = 0, samples = 0;  // of the running evaluation
+  std::uint64_t samples_done = 0, samples = 0;  // of the running evaluation (none counted on Slurm)
+  bool on_slurm = false;         // each campaign runs as a Slurm job array (TuneOptions::slurm)
   double elapsed_s = 0.0;
   std::string phase = "tuning";  // tuning | validating
 };
