@@ -2,17 +2,10 @@
 // error with the command's id) and over REST otherwise; both report a refusal as an ApiError with
 // the server's {message, field}, so panels can show it next to the offending field.
 
+import { ApiError } from './api_error.js';
 import { pageToken } from './session.js';
 
-/** A refusal by the server (4xx/5xx or a WebSocket "error"), or a transport failure. */
-export class ApiError extends Error {
-  constructor(message, field = '', status = 0) {
-    super(message);
-    this.name = 'ApiError';
-    this.field = field || '';
-    this.status = status;
-  }
-}
+export { ApiError };
 
 /**
  * The token the page steers with (sent as a bearer token, and on the WebSocket as ?token=): a
