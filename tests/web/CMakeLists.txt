@@ -38,7 +38,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #                 range and store of each frame, a download's query
 #   live_history  the history replacing the store, the batches before it put back, its generation
 #   pacing        the debounced refreshes and the throttled tables
-foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing)
+#   page_model    the page's state changed through its functions: a state, a full state, the faults,
+#                 the events, the view; the status line, mode bands and markers from it
+foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing page_model)
   add_test(NAME dashboard_${module}
     COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${module}.test.mjs ${PROJECT_SOURCE_DIR}/web)
   set_tests_properties(dashboard_${module} PROPERTIES TIMEOUT 30 LABELS web)

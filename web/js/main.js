@@ -9,16 +9,13 @@ import { ApiError, Commander, getJson, token } from './api.js';
 import { CompareRuns, RUN_COLUMNS } from './compare.js';
 import { setupComparePicker, setupCompareTable } from './compare_panel.js';
 import { Connection } from './connection.js';
-import { num, seconds } from './format.js';
 import { setupEventLog, setupFaultPanel, setupGainPanel, setupScenarioPanel, setupSnapshot, showMessage } from './panels.js';
 import { PlotBoard } from './plots.js';
 import { ColumnStore } from './store.js';
 import { LineStrip } from './line_strip.js';
 import { choiceOf, controllerKindChoices, faultKindChoices, LastAnswer, speedChoices, stepLimits } from './meta.js';
-import {
-  eventRefreshes, faultMarks, Glide, liveView, modeIntervals, rangeView, RedrawGate, spanView, StreamStats, viewLabel,
-  zoomedRange,
-} from './view_model.js';
+import { eventRefreshes, Glide, RedrawGate, StreamStats, zoomedRange } from './view_model.js';
+import { PageModel } from './page_model.js';
 import { LiveHistory } from './live_history.js';
 import { Debouncer, Throttle } from './pacing.js';
 import { testHook } from './test_hook.js';
@@ -33,22 +30,10 @@ const store = new ColumnStore();
 const compare = new CompareRuns(); // every run and the load shown; the runs after the primary have stores of their own
 const stats = new StreamStats(); // the stream's counters, for the test hook
 
-// What the panels share (panels.js, compare_panel.js).
-const app = {
-  cmd: new Commander(conn),
-  comparePicker: setupComparePicker(),
-  state: { t: 0, running: false, speed: 1, status: 'ok', mode: 1, healthy: NaN, healthy_est: NaN, realtime_factor: 0 },
-  meta: { scenario: '', duration: 0, motors: 0 },
-  scenario: null, // GET /api/scenario
-  modes: [],      // GET /api/state's modes: [{mode, from, label}]
-  faults: [],
-  events: [],
-  view: { mode: 'live', t0: 0, t1: 0, span: 120 },
-  visibleRange: () => [board.t0, board.t1],
-  refreshFaults: () => debounce('faults', 100, refreshFaults),
-  refreshGains: () => debounce('gains', 100, refreshGains),
-  vocabulary: () => vocabulary.get(), // GET /api/meta
-};
+// The page's state (page_model.js): changed here through its functions, read by the panels.
+const model = new PageModel();
+const cmd = new Commander(conn);
+const comparePicker = setupComparePicker();
 
 const debouncer = new Debouncer();
 const debounce = (key, ms, fn) => debouncer.call(key, ms, fn);
@@ -65,12 +50,14 @@ const board = new PlotBoard($('plots'), {
 // The line under the train, under the distance plot (line scenarios only).
 const lineStrip = new LineStrip($('plot-x'));
 
-function setView(view) {
-  app.view = view;
+function setRange(t0, t1) {
+  model.zoomTo(t0, t1);
   updateViewLabel();
 }
-const setRange = (t0, t1) => setView(rangeView(app.view, t0, t1));
-const resetZoom = () => setView(liveView(app.view));
+function resetZoom() {
+  model.resetZoom();
+  updateViewLabel();
+}
 
 // The live window's right edge, gliding to the newest time (view_model.js).
 const glide = new Glide();
@@ -108,7 +95,7 @@ function frame(now) {
   requestAnimationFrame(frame);
   stats.frameSeen();
   const [t0, t1, src] = frameView({
-    view: app.view, running: app.state.running, liveEdge: glide.time(now), live: store, gen: feed.gen, cache: trace,
+    view: model.view, running: model.state.running, liveEdge: glide.time(now), live: store, gen: feed.gen, cache: trace,
   });
   // The other runs of a comparison from the live stores, or with a fetched trace, from its runs'.
   const runs = compare.overlays(src === store ? compare.stores : trace.runs);
@@ -122,21 +109,20 @@ function frame(now) {
 requestAnimationFrame(frame);
 
 function updateViewLabel() {
-  $('view-label').textContent = viewLabel(app.view, app.state.running, num);
+  $('view-label').textContent = model.viewLabel();
 }
 
-$('window').addEventListener('change', (e) => setView(spanView(app.view, Number(e.target.value))));
+$('window').addEventListener('change', (e) => {
+  model.setSpan(Number(e.target.value));
+  updateViewLabel();
+});
 $('btn-zoom-reset').addEventListener('click', resetZoom);
 
 // ------------------------------------------------------------------------------------------------
 // Markers: mode intervals from the scenario, fault times from the fault list and the events.
 
-function modeBands() {
-  return modeIntervals(app.modes || [], app.events, app.meta.duration || app.scenario?.duration || 0);
-}
-
 function updateMarkers() {
-  board.setMarkers(modeBands(), faultMarks(app.events, app.faults));
+  board.setMarkers(model.modeBands(), model.faultMarks());
   redraw.markersMoved();
 }
 
@@ -148,30 +134,24 @@ function setText(id, text) {
   if (el.textContent !== text) el.textContent = text;
 }
 
-function currentModeLabel(mode) {
-  const m = modeBands()[mode - 1];
-  return m ? m.label : `mode ${mode}`;
-}
-
 function applyState(s) {
-  const wasRunning = app.state.running;
-  Object.assign(app.state, s);
-  setText('sim-time', app.meta.duration ? `${seconds(s.t)} / ${num(app.meta.duration)} s` : seconds(s.t));
-  setText('rtf', s.running ? `${num(s.realtime_factor, 3)}x` : `paused (${s.speed === 'max' ? 'max' : `${num(s.speed)}x`})`);
-  setText('mode', currentModeLabel(s.mode));
-  setText('healthy-true', num(s.healthy, 4));
-  setText('healthy-est', num(s.healthy_est, 4));
-  setText('run-status', s.status === 'diverged' && s.reason ? `diverged: ${s.reason}` : s.status);
-  $('run-status').dataset.status = s.status;
+  const runningChanged = model.applyState(s);
+  const line = model.statusLine(s);
+  setText('sim-time', line.simTime);
+  setText('rtf', line.rtf);
+  setText('mode', line.mode);
+  setText('healthy-true', line.healthyTrue);
+  setText('healthy-est', line.healthyEst);
+  setText('run-status', line.runStatus);
+  $('run-status').dataset.status = line.status;
   const run = $('btn-run');
-  const label = s.running ? 'Pause' : 'Start';
-  if (run.textContent !== label) run.textContent = label;
-  run.dataset.running = String(!!s.running);
-  $('btn-step').disabled = !!s.running;
+  if (run.textContent !== line.runLabel) run.textContent = line.runLabel;
+  run.dataset.running = String(line.running);
+  $('btn-step').disabled = line.running;
   const speed = $('speed');
-  const sv = s.speed === 'max' ? 'max' : String(s.speed);
+  const sv = model.speedValue();
   if (document.activeElement !== speed && speed.value !== sv && [...speed.options].some((o) => o.value === sv)) speed.value = sv;
-  if (wasRunning !== !!s.running) updateViewLabel();
+  if (runningChanged) updateViewLabel();
   setText('missed', String(conn.missed));
   document.querySelector('.missed-wrap').hidden = conn.missed === 0;
 }
@@ -193,16 +173,18 @@ function connectionBadge(detail) {
 // ------------------------------------------------------------------------------------------------
 // Panels.
 
-const scenarioPanel = setupScenarioPanel(app);
-const faultPanel = setupFaultPanel(app);
-const gainPanel = setupGainPanel(app);
+const scenarioPanel = setupScenarioPanel({ cmd, picker: comparePicker });
+const refreshFaultsSoon = () => debounce('faults', 100, refreshFaults);
+const refreshGainsSoon = () => debounce('gains', 100, refreshGains);
+const faultPanel = setupFaultPanel({ cmd, refresh: refreshFaultsSoon, now: () => model.state.t });
+const gainPanel = setupGainPanel({ cmd, refresh: refreshGainsSoon });
 const eventLog = setupEventLog();
-setupSnapshot(app);
+setupSnapshot({ visibleRange: () => [board.t0, board.t1], vocabulary: () => vocabulary.get() });
 
 async function refreshFaults() {
   try {
-    app.faults = await getJson('api/faults');
-    faultPanel.render(app.faults, app.meta.motors);
+    model.setFaults(await getJson('api/faults'));
+    faultPanel.render(model.faults, model.meta.motors);
     updateMarkers();
   } catch { /* shown on the next successful refresh */ }
 }
@@ -230,12 +212,12 @@ const vocabulary = new LastAnswer(async () => {
 
 function showVocabulary(meta) {
   const speed = $('speed');
-  const sv = app.state.speed === 'max' ? 'max' : String(app.state.speed);
+  const sv = model.speedValue();
   speed.replaceChildren(...speedChoices(meta.ranges.speed_factor).map((c) => new Option(c.label, c.value)));
   if ([...speed.options].some((o) => o.value === sv)) speed.value = sv;
   scenarioPanel.setKinds(controllerKindChoices(meta));
   faultPanel.setKinds(faultKindChoices(meta));
-  app.comparePicker.setKinds(controllerKindChoices(meta).map((c) => c.value));
+  comparePicker.setKinds(controllerKindChoices(meta).map((c) => c.value));
   Object.assign($('step-count'), stepLimits(meta));
 }
 
@@ -252,16 +234,14 @@ function applyFullState(s, fromRest = false) {
     if (seen === 'old') return; // an answer that took longer than the next load
     if (seen === 'new') followNewLoad(false);
   }
-  app.meta = { scenario: s.scenario, duration: s.duration, motors: s.motors };
+  model.applyFullState(s);
   applyRuns(s.runs);
-  app.modes = s.modes || [];
   // GET /api/state carries the line's profile; the WebSocket hello's state does not (null), so a
   // hello asks for it (refreshLine).
   if (fromRest) lineStrip.setLine(s.line);
   setText('scenario-name', s.scenario);
   document.title = `hstsim: ${s.scenario}`;
-  app.faults = s.faults || [];
-  faultPanel.render(app.faults, s.motors);
+  faultPanel.render(model.faults, s.motors);
   gainPanel.show(s.gains || {}, { keepEdits: false });
   applyState({
     t: s.t, running: s.running, speed: s.speed, status: s.status, mode: s.sample?.mode ?? 1,
@@ -287,7 +267,7 @@ function showRuns() {
 /** The runs of a full state (hello, GET /api/state). */
 function applyRuns(runs) {
   if (compare.setRuns(runs)) feed.replaced(); // a fetched trace holds other runs
-  app.comparePicker.follow(runs);
+  comparePicker.follow(runs);
   showRuns();
 }
 
@@ -318,19 +298,19 @@ async function refreshAll() {
 
 async function refreshScenario() {
   try {
-    app.scenario = await getJson('api/scenario');
-    scenarioPanel.setController(choiceOf(app.scenario?.controller));
+    model.setScenario(await getJson('api/scenario'));
+    scenarioPanel.setController(choiceOf(model.scenario?.controller));
     updateMarkers();
-    applyState(app.state);
+    applyState(model.state);
   } catch { /* idem */ }
 }
 
 async function refreshEvents() {
   try {
     const r = await getJson('api/events?since=0');
-    app.events = r.events || [];
+    model.setEvents(r.events || []);
     eventLog.clear();
-    eventLog.add(app.events);
+    eventLog.add(model.events);
     updateMarkers();
   } catch { /* idem */ }
 }
@@ -339,12 +319,11 @@ function onEvent(e) {
   compare.event(e);
   const again = eventRefreshes(e, compare.active);
   if (again.runs) debounce('runs', 100, refreshRuns);
-  app.events.push(e);
-  if (app.events.length > 2000) app.events.splice(0, app.events.length - 2000);
+  model.addEvent(e);
   eventLog.add([e]);
   if (again.markers) updateMarkers();
-  if (again.faults) app.refreshFaults();
-  if (again.gains) app.refreshGains();
+  if (again.faults) refreshFaultsSoon();
+  if (again.gains) refreshGainsSoon();
   if (again.all) debounce('all', 50, refreshAll);
 }
 
@@ -414,7 +393,7 @@ conn.addEventListener('message', (ev) => {
       } else {
         tables.soon(); // the ride table shows a single run too
       }
-      const { added, rewound } = feed.batch(msg, app.state.t);
+      const { added, rewound } = feed.batch(msg, model.state.t);
       stats.batchTaken(added);
       if (added) glide.arrived(store.lastT, now, rewound);
       if (msg.state) applyState(msg.state);
@@ -435,14 +414,14 @@ const toolbarError = $('toolbar-error');
 async function control(body) {
   showMessage(toolbarError, null);
   try {
-    await app.cmd.command('control', body);
+    await cmd.command('control', body);
   } catch (e) {
     showMessage(toolbarError, e);
   }
 }
 
 function toggleRun() {
-  control({ action: app.state.running ? 'pause' : 'start' });
+  control({ action: model.toggleAction() });
 }
 
 $('btn-run').addEventListener('click', toggleRun);
@@ -459,14 +438,14 @@ $('speed').addEventListener('change', async (e) => {
   showMessage(toolbarError, null);
   const v = e.target.value;
   try {
-    await app.cmd.command('speed', { factor: v === 'max' ? 'max' : Number(v) });
+    await cmd.command('speed', { factor: v === 'max' ? 'max' : Number(v) });
   } catch (err) {
     showMessage(toolbarError, err);
   }
 });
 for (const format of ['csv', 'mat']) {
   $(`lnk-${format}`).addEventListener('click', (e) => {
-    e.currentTarget.href = `api/trace?${downloadQuery(format, app.view)}`;
+    e.currentTarget.href = `api/trace?${downloadQuery(format, model.view)}`;
   });
 }
 
@@ -520,7 +499,7 @@ document.addEventListener('keydown', (e) => {
 // ?test in the address: the one hook the end-to-end test reads what the page does not show
 // through (test_hook.js, web/README.md "Test hook").
 if (new URLSearchParams(location.search).has('test')) {
-  globalThis.__hstsimTestHook = testHook({ app, store, board, conn, compare, lineStrip, stats });
+  globalThis.__hstsimTestHook = testHook({ model, store, board, conn, compare, lineStrip, stats });
 }
 
 updateViewLabel();

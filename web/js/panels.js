@@ -64,9 +64,10 @@ function flash(el, text) {
 
 // ----------------------------------------------------------------------------------------------
 // Scenario: presets, file upload, controller (baselines by reloading with controller.kind), each
-// a comparison when the picker (compare_panel.js, app.comparePicker) has two or more ticked.
+// a comparison when the picker (compare_panel.js) has two or more ticked.
 
-export function setupScenarioPanel(app) {
+/** The scenario panel. `cmd` sends the loads, `picker` says whether each is a comparison. */
+export function setupScenarioPanel({ cmd, picker }) {
   const preset = $('preset');
   const desc = $('preset-desc');
   const err = $('scenario-error');
@@ -88,9 +89,9 @@ export function setupScenarioPanel(app) {
   $('btn-load-preset').addEventListener('click', async () => {
     showMessage(err, null);
     try {
-      const compare = app.comparePicker.picked();
-      await app.cmd.command('scenario', compare ? { preset: preset.value, compare } : { preset: preset.value });
-      app.comparePicker.applied();
+      const compare = picker.picked();
+      await cmd.command('scenario', compare ? { preset: preset.value, compare } : { preset: preset.value });
+      picker.applied();
     } catch (e) {
       showMessage(err, e);
     }
@@ -109,11 +110,11 @@ export function setupScenarioPanel(app) {
       return;
     }
     // A file's own comparison stands; else the picker's, if any.
-    const compare = app.comparePicker.picked();
+    const compare = picker.picked();
     if (compare && body && typeof body === 'object' && !Array.isArray(body) && !('compare' in body)) body = { ...body, compare };
     try {
-      await app.cmd.command('scenario', { scenario: body });
-      app.comparePicker.applied();
+      await cmd.command('scenario', { scenario: body });
+      picker.applied();
       flash(desc, `loaded ${f.name}`);
     } catch (e) {
       showMessage(err, `${f.name}: ${e.field ? `${e.field}: ` : ''}${e.message}`);
@@ -127,12 +128,12 @@ export function setupScenarioPanel(app) {
       const sc = await getJson('api/scenario');
       sc.controller = { ...(sc.controller || {}), ...controllerOf(kind.value) };
       // The picker says whether the reload is a comparison (of which controllers) or a plain run.
-      const compare = app.comparePicker.picked();
+      const compare = picker.picked();
       if (compare) sc.compare = compare;
       else delete sc.compare;
-      await app.cmd.command('scenario', { scenario: sc });
+      await cmd.command('scenario', { scenario: sc });
       kindPicked = false;
-      app.comparePicker.applied();
+      picker.applied();
     } catch (e) {
       showMessage(kindErr, e);
     }
@@ -238,7 +239,11 @@ function faultRow(f) {
   return tr;
 }
 
-export function setupFaultPanel(app) {
+/**
+ * The fault panel. `cmd` sends the commands, `refresh` reads the fault list again after one,
+ * `now` is the run's time (an "at" picked starts 10 s ahead of it).
+ */
+export function setupFaultPanel({ cmd, refresh, now }) {
   const form = $('fault-form');
   const fields = { kind: $('fault-kind'), when: $('fault-when'), at: $('fault-at'), unparam: $('fault-unparam') };
   const { kind, when, at, unparam } = fields;
@@ -252,7 +257,7 @@ export function setupFaultPanel(app) {
   unparam.addEventListener('change', sync);
   when.addEventListener('change', () => {
     sync();
-    if (when.value === 'at' && at.value === '') at.value = Math.ceil(app.state.t + 10).toString();
+    if (when.value === 'at' && at.value === '') at.value = Math.ceil(now() + 10).toString();
   });
   sync();
 
@@ -260,9 +265,9 @@ export function setupFaultPanel(app) {
     ev.preventDefault();
     showFieldError(form, err, null);
     try {
-      const r = await app.cmd.command('fault', faultBody(fields));
+      const r = await cmd.command('fault', faultBody(fields));
       flash(ok, `fault ${r.fault_id ?? ''} injected`);
-      app.refreshFaults();
+      refresh();
     } catch (e) {
       showFieldError(form, err, e);
     }
@@ -274,8 +279,8 @@ export function setupFaultPanel(app) {
     showMessage(err, null);
     btn.disabled = true;
     try {
-      await app.cmd.command('repair', { fault_id: Number(btn.dataset.repair) });
-      app.refreshFaults();
+      await cmd.command('repair', { fault_id: Number(btn.dataset.repair) });
+      refresh();
     } catch (e) {
       showMessage(err, e);
       btn.disabled = false;
@@ -369,7 +374,8 @@ function editedGains(rows) {
   return body;
 }
 
-export function setupGainPanel(app) {
+/** The gain panel. `cmd` sends the gains, `refresh` reads them again when the answer has none. */
+export function setupGainPanel({ cmd, refresh }) {
   const form = $('gain-form');
   const host = $('gain-fields');
   const err = $('gains-error');
@@ -433,11 +439,11 @@ export function setupGainPanel(app) {
       return;
     }
     try {
-      const r = await app.cmd.command('gains', body);
+      const r = await cmd.command('gains', body);
       for (const { input } of rows) input.classList.remove('edited');
       sel?.classList.remove('edited');
       if (r.gains) show(r.gains, { keepEdits: false });
-      else app.refreshGains();
+      else refresh();
       flash(ok, `applied ${Object.keys(body).join(', ')}`);
     } catch (e) {
       showFieldError(form, err, e);
@@ -501,7 +507,8 @@ export function setupEventLog() {
 // ----------------------------------------------------------------------------------------------
 // Snapshot: the server's OSMesa render of the current view.
 
-export function setupSnapshot(app) {
+/** The snapshot panel: the plots' `visibleRange()` rendered with the `vocabulary()` of GET /api/meta. */
+export function setupSnapshot({ visibleRange, vocabulary }) {
   const panel = $('panel-snapshot');
   const img = $('snapshot-img');
   const err = $('snapshot-error');
@@ -514,10 +521,10 @@ export function setupSnapshot(app) {
     panel.hidden = false;
     showMessage(err, null);
     btn.disabled = true;
-    const [t0, t1] = app.visibleRange();
+    const [t0, t1] = visibleRange();
     let q;
     try {
-      q = new URLSearchParams(snapshotQuery(await app.vocabulary()));
+      q = new URLSearchParams(snapshotQuery(await vocabulary()));
     } catch (e) {
       showMessage(err, e);
       btn.disabled = false;

@@ -20,13 +20,13 @@ function storeView(s) {
   });
 }
 
-export function testHook({ app, store, board, conn, compare, lineStrip, stats }) {
+export function testHook({ model, store, board, conn, compare, lineStrip, stats }) {
   const chartOf = (id) => board.charts.find((c) => c.panel.id === id);
   return Object.freeze({
     /** Plain data, copied now: the view, the state, the plots' range and markers, the stream, the runs. */
     snapshot: () => structuredClone({
-      view: app.view,
-      state: app.state,
+      view: model.view,
+      state: model.state,
       stats,
       plots: { t0: board.t0, t1: board.t1, draws: board.draws, info: board.info('e'), modes: board.modes, faults: board.faults },
       stream: { url: conn.url, protocol: conn.ws?.protocol ?? '', received: conn.received, missed: conn.missed, lastRunning: conn.lastRunning },
