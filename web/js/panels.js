@@ -3,7 +3,8 @@
 // names (or under the panel when no such field is on screen), and nothing is changed client-side.
 
 import { ApiError, getBlob, getJson } from './api.js';
-import { faultText, num, parseNumber } from './format.js';
+import { FAULT_INPUTS, faultBody, faultRowView, suggestedFaultTime } from './fault_form.js';
+import { num, parseNumber } from './format.js';
 import { controllerOf, snapshotQuery } from './meta.js';
 
 const $ = (id) => document.getElementById(id);
@@ -176,60 +177,33 @@ function syncFaultFields(form, { kind, unparam, when, at }) {
   at.disabled = when.value !== 'at';
 }
 
-/** The request body from the form, or throws ApiError for input that is not a number. */
-function faultBody({ kind, unparam, when }) {
-  const number = (id, field) => {
-    const v = parseNumber($(id).value);
-    if (Number.isNaN(v)) throw new ApiError('not a number', field);
-    return v;
-  };
-  const b = { motor: number('fault-motor', 'motor') };
-  switch (kind.value) {
-    case 'total': b.force = [{ const: 0 }]; break;
-    case 'stuck': b.force = [{ const: number('fault-force', 'force') }]; break;
-    case 'periodic':
-      b.force = [{ sine: { amp: number('fault-amp', 'force'), omega: number('fault-omega', 'force'), phase: number('fault-phase', 'force') } }];
-      break;
-    case 'timevarying': {
-      // The paper's basis (67): A (1 + sin(0.05 t - 30)).
-      const A = number('fault-A', 'force');
-      b.force = [{ const: A }, { sine: { amp: A, omega: 0.05, phase: -30 } }];
-      break;
-    }
-    case 'effectiveness': b.effectiveness = number('fault-eff', 'effectiveness'); break;
-    case 'lock_in_place': b.lock_in_place = true; break;
-    default: break;
-  }
-  if (unparam.checked) {
-    b.unparam = [{ sine: { amp: number('fault-unparam-amp', 'unparam'), omega: number('fault-unparam-omega', 'unparam'), phase: 0 } }];
-    b.unparam_bound = number('fault-unparam-bound', 'unparam');
-  }
-  if (when.value === 'at') b.at = number('fault-at', 'at');
-  if ($('fault-until').value.trim() !== '') b.until = number('fault-until', 'until');
-  return b;
+/** The form's choices and texts as fault_form.js faultBody takes them. */
+function faultValues({ kind, unparam, when }) {
+  const values = { kind: kind.value, unparam: unparam.checked, when: when.value };
+  for (const [name, id] of Object.entries(FAULT_INPUTS)) values[name] = $(id).value;
+  return values;
 }
 
 /** One row of the fault list: id, motor, what, from–to, and Repair while it is active or pending. */
 function faultRow(f) {
+  const { id, state, cells, repairable } = faultRowView(f);
   const tr = document.createElement('tr');
-  tr.dataset.faultId = f.id;
-  const state = f.active ? 'active' : f.pending ? 'pending' : f.cancelled ? 'cancelled' : 'over';
+  tr.dataset.faultId = id;
   tr.className = state;
-  const cells = [f.id, f.motor, faultText(f), `${num(f.from)}–${f.to === null ? 'end' : num(f.to)}`];
   for (const c of cells) {
     const td = document.createElement('td');
-    td.textContent = String(c);
+    td.textContent = c;
     tr.append(td);
   }
   tr.children[2].title = state;
   const td = document.createElement('td');
-  if (f.active || f.pending) {
+  if (repairable) {
     const b = document.createElement('button');
     b.type = 'button';
     b.className = 'small';
-    b.dataset.repair = f.id;
+    b.dataset.repair = id;
     b.textContent = 'Repair';
-    b.title = `repair fault ${f.id} (${state})`;
+    b.title = `repair fault ${id} (${state})`;
     td.append(b);
   } else {
     td.textContent = state;
@@ -239,40 +213,25 @@ function faultRow(f) {
   return tr;
 }
 
-/**
- * The fault panel. `cmd` sends the commands, `refresh` reads the fault list again after one,
- * `now` is the run's time (an "at" picked starts 10 s ahead of it).
- */
-export function setupFaultPanel({ cmd, refresh, now }) {
-  const form = $('fault-form');
-  const fields = { kind: $('fault-kind'), when: $('fault-when'), at: $('fault-at'), unparam: $('fault-unparam') };
-  const { kind, when, at, unparam } = fields;
+/** Injection: the form's body sent, its refusal shown next to the field it names. */
+function bindFaultSubmit(form, fields, { cmd, refresh }) {
   const err = $('fault-error');
-  const ok = $('fault-ok');
-  const list = $('fault-list');
-  clearErrorsOnEdit(form);
-
-  const sync = () => syncFaultFields(form, fields);
-  kind.addEventListener('change', sync);
-  unparam.addEventListener('change', sync);
-  when.addEventListener('change', () => {
-    sync();
-    if (when.value === 'at' && at.value === '') at.value = Math.ceil(now() + 10).toString();
-  });
-  sync();
-
   form.addEventListener('submit', async (ev) => {
     ev.preventDefault();
     showFieldError(form, err, null);
     try {
-      const r = await cmd.command('fault', faultBody(fields));
-      flash(ok, `fault ${r.fault_id ?? ''} injected`);
+      const r = await cmd.command('fault', faultBody(faultValues(fields)));
+      flash($('fault-ok'), `fault ${r.fault_id ?? ''} injected`);
       refresh();
     } catch (e) {
       showFieldError(form, err, e);
     }
   });
+}
 
+/** Repair: a row's button, disabled while the command is on its way. */
+function bindFaultRepair(list, { cmd, refresh }) {
+  const err = $('fault-error');
   list.addEventListener('click', async (ev) => {
     const btn = ev.target.closest('button[data-repair]');
     if (!btn) return;
@@ -286,6 +245,29 @@ export function setupFaultPanel({ cmd, refresh, now }) {
       btn.disabled = false;
     }
   });
+}
+
+/**
+ * The fault panel. `cmd` sends the commands, `refresh` reads the fault list again after one,
+ * `now` is the run's time (an "at" picked starts 10 s ahead of it).
+ */
+export function setupFaultPanel({ cmd, refresh, now }) {
+  const form = $('fault-form');
+  const fields = { kind: $('fault-kind'), when: $('fault-when'), at: $('fault-at'), unparam: $('fault-unparam') };
+  const { kind, when, at, unparam } = fields;
+  const list = $('fault-list');
+  clearErrorsOnEdit(form);
+
+  const sync = () => syncFaultFields(form, fields);
+  kind.addEventListener('change', sync);
+  unparam.addEventListener('change', sync);
+  when.addEventListener('change', () => {
+    sync();
+    if (when.value === 'at' && at.value === '') at.value = suggestedFaultTime(now()).toString();
+  });
+  sync();
+  bindFaultSubmit(form, fields, { cmd, refresh });
+  bindFaultRepair(list, { cmd, refresh });
 
   return {
     render(faults, motors) {
