@@ -4,7 +4,7 @@
 
 import { ApiError, getBlob, getJson } from './api.js';
 import { FAULT_INPUTS, faultBody, faultRowView, suggestedFaultTime } from './fault_form.js';
-import { num, parseNumber } from './format.js';
+import { GainValues, gainsBody, gainsMessage } from './gain_form.js';
 import { controllerOf, snapshotQuery } from './meta.js';
 
 const $ = (id) => document.getElementById(id);
@@ -290,8 +290,6 @@ export function setupFaultPanel({ cmd, refresh, now }) {
 // The gains and their labels come from the server (GET /api/gains/schema: the one table in the
 // engine), so that the panel lists exactly what the server accepts.
 
-function formatGain(v) { return v === undefined || v === null ? '' : String(v); }
-
 /** A gain's row: its symbol, an input, the value in force and the slot for a refusal. */
 function gainRow({ name, symbol, unit, description }) {
   const help = `${name}: ${description}${unit ? ` [${unit}]` : ''}`;
@@ -339,104 +337,89 @@ function switchingRow(kinds) {
   e.className = 'error field-error';
   e.dataset.errorFor = 'switching';
   row.append(l, sel, cur, e);
-  return { row, sel };
+  return { row, name: 'switching', input: sel, cur };
 }
 
-/** The edited gains as a request body, or throws ApiError naming a gain that is not a number. */
-function editedGains(rows) {
-  const body = {};
+/**
+ * The gain panel's rows built from a schema: each input marked "edited" while it differs from
+ * the value in force (`values`, gain_form.js), and put on screen with it.
+ */
+function gainRows(host, schema, values) {
+  const rows = [...schema.gains.map(gainRow), switchingRow(schema.switching || [])];
   for (const { name, input } of rows) {
-    if (!input.classList.contains('edited')) continue;
-    const v = parseNumber(input.value);
-    if (Number.isNaN(v)) throw new ApiError('not a number', name);
-    body[name] = v;
+    const event = name === 'switching' ? 'change' : 'input';
+    input.addEventListener(event, () => input.classList.toggle('edited', values.isEdited(name, input.value)));
   }
-  const sel = $('gain-switching');
-  if (sel?.classList.contains('edited')) body.switching = sel.value;
-  return body;
+  host.replaceChildren(...rows.map((r) => r.row));
+  return rows;
+}
+
+/** The gains in force on screen; the inputs being edited keep their text when `keepEdits`. */
+function showGainRows(rows, values, keepEdits) {
+  for (const { name, input, cur } of rows) {
+    cur.textContent = values.currentText(name);
+    const text = values.inputText(name);
+    if (keepEdits && input.classList.contains('edited')) continue;
+    if (text === null) continue; // the switching law, until the server names it
+    input.value = text;
+    input.classList.remove('edited');
+  }
+}
+
+/** The edited rows as gain_form.js gainsBody takes them. */
+function gainEdits(rows) {
+  return rows.filter((r) => r.input.classList.contains('edited')).map(({ name, input }) => ({ name, text: input.value }));
+}
+
+/**
+ * Applying: the edits sent (a text that is not a number refused before), the rows shown with the
+ * gains the answer names, else read again (`refresh`).
+ */
+function bindGainSubmit(form, { rows, show }, { cmd, refresh }) {
+  const err = $('gains-error');
+  const ok = $('gains-ok');
+  form.addEventListener('submit', async (ev) => {
+    ev.preventDefault();
+    showFieldError(form, err, null);
+    try {
+      const body = gainsBody(gainEdits(rows()));
+      if (!Object.keys(body).length) {
+        flash(ok, gainsMessage(body));
+        return;
+      }
+      const r = await cmd.command('gains', body);
+      for (const { input } of rows()) input.classList.remove('edited');
+      if (r.gains) show(r.gains, { keepEdits: false });
+      else refresh();
+      flash(ok, gainsMessage(body));
+    } catch (e) {
+      showFieldError(form, err, e);
+    }
+  });
 }
 
 /** The gain panel. `cmd` sends the gains, `refresh` reads them again when the answer has none. */
 export function setupGainPanel({ cmd, refresh }) {
   const form = $('gain-form');
-  const host = $('gain-fields');
-  const err = $('gains-error');
-  const ok = $('gains-ok');
-  let current = {};
-  let built = null; // the schema the rows were built from
+  const values = new GainValues();
+  let rows = [];
   clearErrorsOnEdit(form);
 
-  const rows = [];
+  const show = (gains, { keepEdits = true } = {}) => {
+    values.show(gains);
+    showGainRows(rows, values, keepEdits);
+  };
   /** (Re)builds the rows from the server's schema; a no-op when it has not changed. */
-  function build(schema) {
-    const key = JSON.stringify(schema);
-    if (built === key) return;
-    built = key;
-    rows.length = 0;
-    const gains = schema.gains.map(gainRow);
-    for (const { name, input } of gains) {
-      input.addEventListener('input', () => {
-        input.classList.toggle('edited', input.value.trim() !== formatGain(current[name]));
-      });
-    }
-    rows.push(...gains);
-    const { row: switching, sel } = switchingRow(schema.switching || []);
-    sel.addEventListener('change', () => sel.classList.toggle('edited', sel.value !== current.switching));
-    host.replaceChildren(...gains.map((g) => g.row), switching);
-    show(current, { keepEdits: false });
-  }
-
-  function show(gains, { keepEdits = true } = {}) {
-    current = { ...gains };
-    if (!built) return; // shown once the rows exist
-    for (const { name, input, cur } of rows) {
-      const v = gains[name];
-      cur.textContent = v === undefined ? '' : `= ${num(v)}`;
-      if (!(keepEdits && input.classList.contains('edited'))) {
-        input.value = formatGain(v);
-        input.classList.remove('edited');
-      }
-    }
-    const sel = $('gain-switching');
-    $('gain-current-switching').textContent = gains.switching ? `= ${gains.switching}` : '';
-    if (!(keepEdits && sel.classList.contains('edited')) && gains.switching) {
-      sel.value = gains.switching;
-      sel.classList.remove('edited');
-    }
-  }
-
-  form.addEventListener('submit', async (ev) => {
-    ev.preventDefault();
-    showFieldError(form, err, null);
-    const sel = $('gain-switching');
-    let body;
-    try {
-      body = editedGains(rows);
-    } catch (e) {
-      showFieldError(form, err, e);
-      return;
-    }
-    if (!Object.keys(body).length) {
-      flash(ok, 'nothing changed');
-      return;
-    }
-    try {
-      const r = await cmd.command('gains', body);
-      for (const { input } of rows) input.classList.remove('edited');
-      sel?.classList.remove('edited');
-      if (r.gains) show(r.gains, { keepEdits: false });
-      else refresh();
-      flash(ok, `applied ${Object.keys(body).join(', ')}`);
-    } catch (e) {
-      showFieldError(form, err, e);
-    }
-  });
-
+  const build = (schema) => {
+    if (!values.takeSchema(schema)) return;
+    rows = gainRows($('gain-fields'), schema, values);
+    showGainRows(rows, values, false);
+  };
+  bindGainSubmit(form, { rows: () => rows, show }, { cmd, refresh });
   $('btn-gains-revert').addEventListener('click', () => {
-    showFieldError(form, err, null);
+    showFieldError(form, $('gains-error'), null);
     for (const { input } of rows) input.classList.remove('edited');
-    $('gain-switching')?.classList.remove('edited');
-    show(current, { keepEdits: false });
+    show(values.current, { keepEdits: false });
   });
 
   return { show, build };
