@@ -42,8 +42,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #                 the events, the view; the status line, mode bands and markers from it
 #   fault_form    the fault command's body from the form, its refusals by field, the list's rows
 #   gain_form     which gain inputs are edits, what they show, the gains command's body
+#   scenario_form the scenario command of a preset, a file, a controller reload; whose controller shows
 foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing page_model fault_form
-        gain_form)
+        gain_form scenario_form)
   add_test(NAME dashboard_${module}
     COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${module}.test.mjs ${PROJECT_SOURCE_DIR}/web)
   set_tests_properties(dashboard_${module} PROPERTIES TIMEOUT 30 LABELS web)

@@ -5,7 +5,8 @@
 import { ApiError, getBlob, getJson } from './api.js';
 import { FAULT_INPUTS, faultBody, faultRowView, suggestedFaultTime } from './fault_form.js';
 import { GainValues, gainsBody, gainsMessage } from './gain_form.js';
-import { controllerOf, snapshotQuery } from './meta.js';
+import { snapshotQuery } from './meta.js';
+import { ControllerPick, controllerLoad, fileLoad, presetLoad, shownPreset } from './scenario_form.js';
 
 const $ = (id) => document.getElementById(id);
 
@@ -67,37 +68,22 @@ function flash(el, text) {
 // Scenario: presets, file upload, controller (baselines by reloading with controller.kind), each
 // a comparison when the picker (compare_panel.js) has two or more ticked.
 
-/** The scenario panel. `cmd` sends the loads, `picker` says whether each is a comparison. */
-export function setupScenarioPanel({ cmd, picker }) {
-  const preset = $('preset');
-  const desc = $('preset-desc');
-  const err = $('scenario-error');
-  const file = $('scenario-file');
-  const kind = $('controller-kind');
-  const kindErr = $('controller-error');
-  let presets = [];
-
-  // The user's pick stands until it is applied; till then the server's value does not overwrite it.
-  let kindPicked = false;
-  let serverKind = ''; // the session's controller, shown once the kinds are listed
-  kind.addEventListener('change', () => { kindPicked = true; });
-  const describe = () => {
-    const p = presets.find((x) => x.name === preset.value);
-    desc.textContent = p ? p.description : '';
-  };
-  preset.addEventListener('change', describe);
-
+/** Preset: the one picked loaded, a comparison when the picker names one. */
+function bindPresetLoad(preset, err, { cmd, picker }) {
   $('btn-load-preset').addEventListener('click', async () => {
     showMessage(err, null);
     try {
-      const compare = picker.picked();
-      await cmd.command('scenario', compare ? { preset: preset.value, compare } : { preset: preset.value });
+      await cmd.command('scenario', presetLoad(preset.value, picker.picked()));
       picker.applied();
     } catch (e) {
       showMessage(err, e);
     }
   });
+}
 
+/** File: its JSON loaded (refused here when it is not JSON), its name said once it is. */
+function bindFileLoad(desc, err, { cmd, picker }) {
+  const file = $('scenario-file');
   file.addEventListener('change', async () => {
     showMessage(err, null);
     const f = file.files && file.files[0];
@@ -110,11 +96,8 @@ export function setupScenarioPanel({ cmd, picker }) {
       file.value = '';
       return;
     }
-    // A file's own comparison stands; else the picker's, if any.
-    const compare = picker.picked();
-    if (compare && body && typeof body === 'object' && !Array.isArray(body) && !('compare' in body)) body = { ...body, compare };
     try {
-      await cmd.command('scenario', { scenario: body });
+      await cmd.command('scenario', fileLoad(body, picker.picked()));
       picker.applied();
       flash(desc, `loaded ${f.name}`);
     } catch (e) {
@@ -122,23 +105,41 @@ export function setupScenarioPanel({ cmd, picker }) {
     }
     file.value = '';
   });
+}
 
+/** Controller: the running scenario reloaded with the kind picked. */
+function bindControllerLoad(kind, pick, { cmd, picker }) {
+  const err = $('controller-error');
+  kind.addEventListener('change', () => pick.picked());
   $('btn-controller').addEventListener('click', async () => {
-    showMessage(kindErr, null);
+    showMessage(err, null);
     try {
       const sc = await getJson('api/scenario');
-      sc.controller = { ...(sc.controller || {}), ...controllerOf(kind.value) };
-      // The picker says whether the reload is a comparison (of which controllers) or a plain run.
-      const compare = picker.picked();
-      if (compare) sc.compare = compare;
-      else delete sc.compare;
-      await cmd.command('scenario', { scenario: sc });
-      kindPicked = false;
+      await cmd.command('scenario', controllerLoad(sc, kind.value, picker.picked()));
+      pick.applied();
       picker.applied();
     } catch (e) {
-      showMessage(kindErr, e);
+      showMessage(err, e);
     }
   });
+}
+
+/** The scenario panel. `cmd` sends the loads, `picker` says whether each is a comparison. */
+export function setupScenarioPanel({ cmd, picker }) {
+  const preset = $('preset');
+  const desc = $('preset-desc');
+  const err = $('scenario-error');
+  const kind = $('controller-kind');
+  const pick = new ControllerPick();
+  let presets = [];
+  const describe = () => {
+    const p = presets.find((x) => x.name === preset.value);
+    desc.textContent = p ? p.description : '';
+  };
+  preset.addEventListener('change', describe);
+  bindPresetLoad(preset, err, { cmd, picker });
+  bindFileLoad(desc, err, { cmd, picker });
+  bindControllerLoad(kind, pick, { cmd, picker });
 
   return {
     async refresh() {
@@ -147,20 +148,19 @@ export function setupScenarioPanel({ cmd, picker }) {
         presets = list.presets || [];
         const picked = preset.value;
         preset.replaceChildren(...presets.map((p) => new Option(p.name, p.name)));
-        // The running preset, else what was picked before (an uploaded scenario is no preset).
-        preset.value = presets.some((p) => p.name === list.current) ? list.current : (picked || presets[0]?.name || '');
+        preset.value = shownPreset(presets, list.current, picked);
         describe();
       } catch (e) {
         showMessage(err, e);
       }
     },
     setController(k) {
-      if (k) serverKind = k;
-      if (k && !kindPicked) kind.value = k;
+      const shown = pick.session(k);
+      if (shown) kind.value = shown;
     },
     /** The kinds to offer ({value, label}, from GET /api/meta); the pick or the session's stays. */
     setKinds(choices) {
-      const keep = kindPicked ? kind.value : serverKind || kind.value;
+      const keep = pick.keep(kind.value);
       kind.replaceChildren(...choices.map((c) => new Option(c.label, c.value)));
       if (choices.some((c) => c.value === keep)) kind.value = keep;
     },
