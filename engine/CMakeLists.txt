@@ -7,6 +7,7 @@ add_library(hstsim_engine STATIC
   core/failure_projection.cpp
   core/gain_rules.cpp
   core/line.cpp
+  core/line_fields.cpp
   core/line_rules.cpp
   core/line_reference.cpp
   core/lyapunov_monitor.cpp

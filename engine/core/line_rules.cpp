@@ -25,38 +25,64 @@ class Rules {
   bool finite(const std::string& path, double v) { return ck_.finite(path, v); }
   void positive(const std::string& path, double v) { ck_.positive(path, v); }
 
+  /// A value of `range` at `path`; false (reported) when out of it.
+  bool within(const std::string& path, LineRange range, double v) {
+    if (!finite(path, v)) return false;
+    switch (range) {
+      case LineRange::gradient:
+        if (std::abs(v) <= kMaxGradientPermille) return true;
+        fail(path, "must be within -" + format_number(kMaxGradientPermille) + " .. " + format_number(kMaxGradientPermille) + " per mille");
+        return false;
+      case LineRange::curvature:
+        if (v >= 0.0 && v <= kMaxCurvature) return true;
+        fail(path, "must be within 0 .. " + format_number(kMaxCurvature) + " 1/m (a radius of at least " +
+                       format_number(1.0 / kMaxCurvature) + " m)");
+        return false;
+      case LineRange::positive:
+        if (v > 0.0) return true;
+        fail(path, "must be > 0");
+        return false;
+      case LineRange::non_negative:
+        if (v >= 0.0) return true;
+        fail(path, "must be >= 0");
+        return false;
+      default:
+        return true;
+    }
+  }
+
   void sections() {
     const std::vector<LineSection>& s = line_.sections;
     if (s.empty()) fail(n_.line(LineField::sections), "a line needs at least one section");
     if (s.size() > kMaxLineSections)
       fail(n_.line(LineField::sections), "a line holds at most " + std::to_string(kMaxLineSections) + " sections");
     for (std::size_t i = 0; i < s.size(); ++i) {
-      const LineSection& sec = s[i];
-      const bool from = finite(n_.section(i, SectionField::from), sec.from);
-      if (finite(n_.section(i, SectionField::to), sec.to) && from && !(sec.to > sec.from))
-        fail(n_.section(i, SectionField::to),
-             "must be greater than " + n_.field_name(SectionField::from) + " (" + n_.position(sec.from) + ")");
-      if (from && i > 0 && std::isfinite(s[i - 1].to)) contiguous(i);
-      if (finite(n_.section(i, SectionField::gradient), sec.gradient_permille) &&
-          !(std::abs(sec.gradient_permille) <= kMaxGradientPermille))
-        fail(n_.section(i, SectionField::gradient),
-             "must be within -" + format_number(kMaxGradientPermille) + " .. " + format_number(kMaxGradientPermille) + " per mille");
-      if (finite(n_.section(i, SectionField::curvature), sec.curvature) && !(sec.curvature >= 0.0 && sec.curvature <= kMaxCurvature))
-        fail(n_.section(i, SectionField::curvature), "must be within 0 .. " + format_number(kMaxCurvature) + " 1/m (a radius of at least " +
-                                                         format_number(1.0 / kMaxCurvature) + " m)");
-      positive(n_.section(i, SectionField::speed_limit), sec.speed_limit);
+      for (const SectionFileField& f : line_section_fields()) {
+        // Flags and names take any value; a radius is judged as the curvature it gives.
+        if (!f.number || f.range == LineRange::radius) continue;
+        const std::string at = n_.section(i, f);
+        const double v = s[i].*f.number;
+        const bool ok = within(at, f.range, v);
+        if (f.range != LineRange::after_start) continue;
+        const double start = s[i].*f.start;
+        if (!std::isfinite(start)) continue;
+        if (ok && !(v > start))
+          fail(at, "must be greater than " + n_.field_name(section_field(f.start)) + " (" + n_.position(start) + ")");
+        if (i > 0 && std::isfinite(s[i - 1].*f.number)) contiguous(i, f);
+      }
     }
   }
 
-  /// Section i starts where section i - 1 ends.
-  void contiguous(std::size_t i) {
-    const double from = line_.sections[i].from, prev = line_.sections[i - 1].to;
+  /// Section i starts where section i - 1 ends (`end`: the field of a section's end).
+  void contiguous(std::size_t i, const SectionFileField& end) {
+    const double from = line_.sections[i].*end.start, prev = line_.sections[i - 1].*end.number;
+    const std::string at = n_.section(i, section_field(end.start));
     if (from > prev)
-      fail(n_.section(i, SectionField::from), "leaves a gap: the section before (" + n_.section_row(i - 1) + ") ends at " +
-                                                  n_.position(prev) + ", this one starts at " + n_.position(from));
+      fail(at, "leaves a gap: the section before (" + n_.section_row(i - 1) + ") ends at " + n_.position(prev) +
+                   ", this one starts at " + n_.position(from));
     else if (from < prev)
-      fail(n_.section(i, SectionField::from), "overlaps the section before (" + n_.section_row(i - 1) + "), which ends at " +
-                                                  n_.position(prev) + ": this one starts at " + n_.position(from));
+      fail(at, "overlaps the section before (" + n_.section_row(i - 1) + "), which ends at " + n_.position(prev) +
+                   ": this one starts at " + n_.position(from));
   }
 
   void stations() {
@@ -65,9 +91,13 @@ class Rules {
     const std::vector<LineSection>& s = line_.sections;
     const bool ends_known = !s.empty() && std::isfinite(s.front().from) && std::isfinite(s.back().to);
     for (std::size_t i = 0; i < st.size(); ++i) {
-      if (st[i].name.empty()) fail(n_.station(i, StationField::name), "a station needs a name");
-      const std::string at = n_.station(i, StationField::position);
-      if (finite(at, st[i].position)) {
+      for (const StationFileField& f : line_station_fields()) {
+        const std::string at = n_.station(i, f);
+        if (f.text) {
+          if (f.range == LineRange::named && (st[i].*f.text).empty()) fail(at, "a station needs a name");
+          continue;
+        }
+        if (!within(at, f.range, st[i].*f.number) || f.number != &LineStation::position) continue;
         if (ends_known && !(st[i].position >= s.front().from && st[i].position <= s.back().to))
           fail(at, n_.position(st[i].position) + " is outside the line (" + n_.position(s.front().from) + " .. " +
                        n_.position(s.back().to) + ")");
@@ -75,8 +105,6 @@ class Rules {
           fail(at, "stations are listed in order along the line: " + n_.position(st[i].position) + " is not beyond " +
                        st[i - 1].name + " (" + n_.station_row(i - 1) + ", " + n_.position(st[i - 1].position) + ")");
       }
-      const std::string dwell = n_.station(i, StationField::dwell);
-      if (finite(dwell, st[i].dwell) && st[i].dwell < 0.0) fail(dwell, "must be >= 0");
     }
   }
 
@@ -103,20 +131,14 @@ class Rules {
 
 class ScenarioNaming final : public LineNaming {
  public:
-  std::string section(std::size_t i, SectionField f) const override { return section_row(i) + "." + field_name(f); }
-  std::string station(std::size_t i, StationField f) const override {
-    static const char* const names[] = {"name", "position", "dwell"};
-    return station_row(i) + "." + names[static_cast<int>(f)];
-  }
+  std::string section(std::size_t i, const SectionFileField& f) const override { return section_row(i) + "." + f.name; }
+  std::string station(std::size_t i, const StationFileField& f) const override { return station_row(i) + "." + f.name; }
   std::string line(LineField f) const override {
     static const char* const names[] = {"sections",         "stations",         "tunnel_drag_factor",   "driving.max_acceleration",
                                         "driving.max_deceleration", "driving.max_jerk", "driving.speed_margin"};
     return std::string("line.") + names[static_cast<int>(f)];
   }
-  std::string field_name(SectionField f) const override {
-    static const char* const names[] = {"from", "to", "gradient_permille", "curvature", "speed_limit"};
-    return names[static_cast<int>(f)];
-  }
+  std::string field_name(const SectionFileField& f) const override { return f.name; }
   std::string section_row(std::size_t i) const override { return index_path("line.sections", i); }
   std::string station_row(std::size_t i) const override { return index_path("line.stations", i); }
   std::string position(double m) const override { return format_number(m) + " m"; }

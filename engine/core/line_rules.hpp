@@ -9,6 +9,7 @@
 #include <vector>
 
 #include "engine/core/error.hpp"
+#include "engine/core/line_fields.hpp"
 #include "engine/core/line_spec.hpp"
 
 namespace hstsim {
@@ -22,20 +23,19 @@ inline constexpr double kMaxGradientPermille = 100.0;
 /// 1/m: a radius of at least 1 m. A curve's hand does not change its resistance (curvature_degree).
 inline constexpr double kMaxCurvature = 1.0;
 
-enum class SectionField { from, to, gradient, curvature, speed_limit };
-enum class StationField { name, position, dwell };
 enum class LineField { sections, stations, tunnel_drag_factor, max_acceleration, max_deceleration, max_jerk, speed_margin };
 
 /// How a broken rule names its place and the values it quotes.
 class LineNaming {
  public:
   virtual ~LineNaming() = default;
-  /// The path of a field of section or station `i`, or of the line as a whole.
-  virtual std::string section(std::size_t i, SectionField f) const = 0;
-  virtual std::string station(std::size_t i, StationField f) const = 0;
+  /// The path of a field (line_fields.hpp) of section or station `i`, or of the line as a whole.
+  /// A member given in two forms is named by the one the row gave.
+  virtual std::string section(std::size_t i, const SectionFileField& f) const = 0;
+  virtual std::string station(std::size_t i, const StationFileField& f) const = 0;
   virtual std::string line(LineField f) const = 0;
   /// A section's field as a message about another field of its row quotes it ("from", "from_km").
-  virtual std::string field_name(SectionField f) const = 0;
+  virtual std::string field_name(const SectionFileField& f) const = 0;
   /// Another row, as a message quotes it ("sections[2]", "row 5").
   virtual std::string section_row(std::size_t i) const = 0;
   virtual std::string station_row(std::size_t i) const = 0;

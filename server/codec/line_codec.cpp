@@ -49,7 +49,8 @@ void read_driving(ObjectReader r, DrivingSpec& d) {
   r.finish();
 }
 
-std::string km(double m) { return shortest(file_value(m, m / 1000.0, km_to_m)) + " km"; }
+/// A value of field `f` as a message quotes it, in the file's unit ("7 km", "250 km/h").
+std::string quoted(const SectionFileField& f, double v) { return shortest(file_value(f, v)) + " " + f.unit; }
 
 /// "row 14" for a CSV row, or the JSON path of the row.
 std::string row_name(const LineRows& rows, const std::string& row) {
@@ -58,37 +59,68 @@ std::string row_name(const LineRows& rows, const std::string& row) {
   return "row " + row.substr(colon + 1);
 }
 
-LineSection section_from_json(const json& j, const std::string& path, ErrorList* errors) {
+/// A section or a station read by its field list; `second`: whether it gave a member's second
+/// form (curvature_per_m), which its messages then name.
+template <class S>
+S row_from_json(const json& j, const std::string& path, ErrorList* errors, std::span<const LineFileField<S>> fields,
+                bool* second = nullptr) {
   ObjectReader r(j, path, errors);
-  LineSection s;
-  s.from = km_to_m(r.required_number("from_km"));
-  s.to = km_to_m(r.required_number("to_km"));
-  s.gradient_permille = r.number("gradient_permille", 0.0);
-  const std::optional<double> radius = r.optional_number("radius_m");
-  const std::optional<double> curvature = r.optional_number("curvature_per_m");
-  if (radius && curvature) {
-    r.fail("curvature_per_m", "give radius_m or curvature_per_m, not both");
-  } else if (radius) {
-    if (!(*radius > 0)) r.fail("radius_m", "must be > 0 (leave it out, or null, for straight track)");
-    else s.curvature = radius_to_curvature(*radius);
-  } else if (curvature) {
-    s.curvature = *curvature;  // the line's rules judge it (check_line_rows)
+  S s;
+  std::optional<double> first_form;
+  for (const LineFileField<S>& f : fields) {
+    if (f.text) {
+      s.*f.text = f.required ? r.required_string(f.key) : r.string(f.key, s.*f.text);
+    } else if (f.flag) {
+      s.*f.flag = r.boolean(f.key, s.*f.flag);
+    } else if (f.other && !f.second_form) {
+      first_form = r.optional_number(f.key);  // judged with the second form, next
+    } else if (f.other) {
+      const std::optional<double> given = r.optional_number(f.key);
+      const LineFileField<S>& first = *field_by_key(fields, f.other);
+      if (second) *second = given.has_value();
+      if (first_form && given) {
+        r.fail(f.key, std::string("give ") + first.key + " or " + f.key + ", not both");
+      } else if (first_form) {
+        if (first.range == LineRange::radius && !(*first_form > 0))
+          r.fail(first.key, "must be > 0 (leave it out, or null, for straight track)");
+        else
+          s.*f.number = engine_value(first, *first_form);
+      } else if (given) {
+        s.*f.number = engine_value(f, *given);  // the line's rules judge it (check_line_rows)
+      }
+    } else if (f.required) {
+      s.*f.number = engine_value(f, r.required_number(f.key));
+    } else if (const double w = r.number(f.key, NAN); !std::isnan(w)) {
+      s.*f.number = engine_value(f, w);
+    }
   }
-  s.tunnel = r.boolean("tunnel", false);
-  s.speed_limit = kmh_to_ms(r.required_number("speed_limit_kmh"));
-  s.name = r.string("name", "");
   r.finish();
   return s;
 }
 
-LineStation station_from_json(const json& j, const std::string& path, ErrorList* errors) {
-  ObjectReader r(j, path, errors);
-  LineStation st;
-  st.name = r.required_string("name");
-  st.position = km_to_m(r.required_number("position_km"));
-  st.dwell = r.number("dwell_s", 0.0);
-  r.finish();
-  return st;
+/// A section or a station in its file units, every field explicit: a member given in two forms
+/// by its first unless that does not give it back exactly (null for the struct's default).
+template <class S>
+json row_to_json(std::span<const LineFileField<S>> fields, const S& s) {
+  static const S kDefaults{};
+  json j = json::object();
+  for (const LineFileField<S>& f : fields) {
+    if (f.text) {
+      j[f.key] = s.*f.text;
+    } else if (f.flag) {
+      j[f.key] = s.*f.flag;
+    } else if (f.second_form) {
+      continue;  // written with the first
+    } else if (const double v = s.*f.number; f.other && v == kDefaults.*f.number) {
+      j[f.key] = nullptr;
+    } else if (const double w = file_value(f, v); f.other && engine_value(f, w) != v) {
+      const LineFileField<S>& second = *field_by_key(fields, f.other);
+      j[second.key] = file_value(second, v);
+    } else {
+      j[f.key] = w;
+    }
+  }
+  return j;
 }
 
 /// The elements of the array at `key` (required), each read by `read`; their paths in `where`.
@@ -121,28 +153,22 @@ namespace {
 class FileNaming final : public LineNaming {
  public:
   explicit FileNaming(const LineRows& rows) : rows_(rows) {}
-  std::string section(std::size_t i, SectionField f) const override {
-    if (f == SectionField::curvature)
-      return rows_.at(rows_.sections[i], i < rows_.by_curvature.size() && rows_.by_curvature[i] ? "curvature_per_m" : "radius_m");
-    return rows_.at(rows_.sections[i], field_name(f));
+  std::string section(std::size_t i, const SectionFileField& f) const override {
+    const char* key = f.key;
+    if (f.other && f.second_form != (i < rows_.second_form.size() && rows_.second_form[i])) key = f.other;
+    return rows_.at(rows_.sections[i], key);
   }
-  std::string station(std::size_t i, StationField f) const override {
-    static const char* const names[] = {"name", "position_km", "dwell_s"};
-    return rows_.at(rows_.stations[i], names[static_cast<int>(f)]);
-  }
+  std::string station(std::size_t i, const StationFileField& f) const override { return rows_.at(rows_.stations[i], f.key); }
   std::string line(LineField f) const override {
     static const char* const names[] = {"sections",         "stations",         "tunnel_drag_factor",   "driving.max_acceleration",
                                         "driving.max_deceleration", "driving.max_jerk", "driving.speed_margin_kmh"};
     return rows_.at(rows_.whole, names[static_cast<int>(f)]);
   }
-  std::string field_name(SectionField f) const override {
-    static const char* const names[] = {"from_km", "to_km", "gradient_permille", "radius_m", "speed_limit_kmh"};
-    return names[static_cast<int>(f)];
-  }
+  std::string field_name(const SectionFileField& f) const override { return f.key; }
   std::string section_row(std::size_t i) const override { return row_name(rows_, rows_.sections[i]); }
   std::string station_row(std::size_t i) const override { return row_name(rows_, rows_.stations[i]); }
-  std::string position(double m) const override { return km(m); }
-  std::string speed(double v) const override { return shortest(file_value(v, v * 3.6, kmh_to_ms)) + " km/h"; }
+  std::string position(double m) const override { return quoted(section_field(&LineSection::from), m); }
+  std::string speed(double v) const override { return quoted(section_field(&LineSection::speed_limit), v); }
 
  private:
   const LineRows& rows_;
@@ -164,10 +190,15 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   rows.whole = path;
   line.name = r.string("name", line.name);
   line.description = r.string("description", line.description);
-  read_rows(r, "sections", line.sections, rows.sections, section_from_json);
-  if (const json* a = r.get("sections"); a && a->is_array())
-    for (const json& sj : *a) rows.by_curvature.push_back(sj.is_object() && sj.contains("curvature_per_m") && !sj["curvature_per_m"].is_null());
-  read_rows(r, "stations", line.stations, rows.stations, station_from_json);
+  read_rows(r, "sections", line.sections, rows.sections, [&](const json& sj, const std::string& p, ErrorList* e) {
+    bool second = false;
+    LineSection s = row_from_json(sj, p, e, line_section_fields(), &second);
+    rows.second_form.push_back(second);
+    return s;
+  });
+  read_rows(r, "stations", line.stations, rows.stations, [](const json& sj, const std::string& p, ErrorList* e) {
+    return row_from_json(sj, p, e, line_station_fields());
+  });
   line.tunnel_drag_factor = r.number("tunnel_drag_factor", line.tunnel_drag_factor);
   if (r.has("driving")) read_driving(r.object("driving"), line.driving);
   r.finish();
@@ -193,25 +224,9 @@ LineSpec line_from_json_text(const std::string& text, const std::string& file_na
 
 json line_to_json(const LineSpec& line) {
   json sections = json::array();
-  for (const LineSection& s : line.sections) {
-    json sj = {{"from_km", file_value(s.from, s.from / 1000.0, km_to_m)},
-               {"to_km", file_value(s.to, s.to / 1000.0, km_to_m)},
-               {"gradient_permille", s.gradient_permille}};
-    if (s.curvature == 0) {
-      sj["radius_m"] = nullptr;
-    } else {
-      const double r = file_value(s.curvature, 1.0 / s.curvature, radius_to_curvature);
-      if (radius_to_curvature(r) == s.curvature) sj["radius_m"] = r;
-      else sj["curvature_per_m"] = s.curvature;
-    }
-    sj["tunnel"] = s.tunnel;
-    sj["speed_limit_kmh"] = file_value(s.speed_limit, s.speed_limit * 3.6, kmh_to_ms);
-    sj["name"] = s.name;
-    sections.push_back(std::move(sj));
-  }
+  for (const LineSection& s : line.sections) sections.push_back(row_to_json(line_section_fields(), s));
   json stations = json::array();
-  for (const LineStation& st : line.stations)
-    stations.push_back({{"name", st.name}, {"position_km", file_value(st.position, st.position / 1000.0, km_to_m)}, {"dwell_s", st.dwell}});
+  for (const LineStation& st : line.stations) stations.push_back(row_to_json(line_station_fields(), st));
   const DrivingSpec& d = line.driving;
   return {{"name", line.name},
           {"description", line.description},

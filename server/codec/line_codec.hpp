@@ -11,19 +11,29 @@
 #include <vector>
 
 #include "engine/core/line.hpp"
+#include "engine/core/line_fields.hpp"
 #include "server/codec/json_reader.hpp"
 
 namespace hstsim::codec {
 
-/// The file's units and the engine's: a file value w reads as to_engine(w).
+/// The file's units and the engine's: a file value w reads as to_engine(w) (line_fields.hpp).
 namespace line_units {
-inline double km_to_m(double km) { return km * 1000.0; }
-inline double kmh_to_ms(double kmh) { return kmh / 3.6; }
-inline double radius_to_curvature(double radius) { return 1.0 / radius; }
+using hstsim::km_to_m;
+using hstsim::kmh_to_ms;
+using hstsim::radius_to_curvature;
 /// The file value nearest `guess` that reads back to exactly `engine_value`. A line's values
 /// come from a file, so one exists within a few ulps of the division that undoes the
 /// conversion; searched ulp by ulp, so that writing a line and reading it again is exact.
 double file_value(double engine_value, double guess, double (*to_engine)(double));
+/// A file value of field `f` in the engine's units, and back (exactly, as file_value above).
+template <class S>
+double engine_value(const LineFileField<S>& f, double w) {
+  return f.to_engine ? f.to_engine(w) : w;
+}
+template <class S>
+double file_value(const LineFileField<S>& f, double v) {
+  return f.to_file ? file_value(v, f.to_file(v), f.to_engine) : v;
+}
 }  // namespace line_units
 
 /// Where each section and station of a line was written, to name it in a message: a JSON path
@@ -32,7 +42,7 @@ struct LineRows {
   std::string whole;                   // the line itself ("line", "x.csv")
   std::vector<std::string> sections;   // one per LineSpec::sections
   std::vector<std::string> stations;   // one per LineSpec::stations
-  std::vector<bool> by_curvature;      // per section: the file gave curvature_per_m, not radius_m
+  std::vector<bool> second_form;       // per section: the file gave a member's second form (curvature_per_m)
   bool csv = false;                    // "x.csv:14: field" rather than "sections[3].field"
   /// The path of `field` at a row ("x.csv:14: speed_limit_kmh", "line.sections[3].speed_limit_kmh").
   std::string at(const std::string& row, const std::string& field) const;

@@ -1,9 +1,12 @@
 #include "server/codec/line_csv.hpp"
 
+#include <algorithm>
 #include <array>
 #include <charconv>
 #include <cmath>
 #include <sstream>
+#include <stdexcept>
+#include <utility>
 
 #define CSV_IO_NO_THREAD  // a line file is small: no reader thread
 #pragma GCC diagnostic push
@@ -20,16 +23,54 @@ using namespace line_units;
 
 namespace {
 
+// The columns: `kind`, then the keys of a section's fields and those of a station's that a
+// section has not (both have a `name`). The parser takes their count as a constant.
 constexpr int kColumns = 11;
-constexpr std::array<const char*, kColumns> kColumnNames = {"kind",  "from_km",         "to_km", "gradient_permille",
-                                                             "radius_m", "curvature_per_m", "tunnel", "speed_limit_kmh",
-                                                             "name", "position_km",     "dwell_s"};
-enum Column { kind, from_km, to_km, gradient_permille, radius_m, curvature_per_m, tunnel, speed_limit_kmh, name, position_km, dwell_s };
+constexpr int kKind = 0;
+
+std::vector<std::string> all_columns() {
+  std::vector<std::string> names = {"kind"};
+  for (const SectionFileField& f : line_section_fields()) names.push_back(f.key);
+  for (const StationFileField& f : line_station_fields())
+    if (!field_by_key(line_section_fields(), f.key)) names.push_back(f.key);
+  return names;
+}
+
+const std::array<std::string, kColumns>& column_names() {
+  static const std::array<std::string, kColumns> names = [] {
+    const std::vector<std::string> all = all_columns();
+    if (all.size() != kColumns) throw std::runtime_error("a line CSV has " + std::to_string(all.size()) + " columns, not kColumns");
+    std::array<std::string, kColumns> out;
+    std::copy(all.begin(), all.end(), out.begin());
+    return out;
+  }();
+  return names;
+}
+
+int column(const char* key) {
+  const auto& names = column_names();
+  return static_cast<int>(std::find(names.begin(), names.end(), key) - names.begin());
+}
 
 using Reader = io::CSVReader<kColumns, io::trim_chars<' ', '\t'>, io::double_quote_escape<',', '"'>, io::throw_on_overflow,
                              io::single_and_empty_line_comment<'#'>>;
 
-std::string known_columns() { return join_names(kColumnNames); }
+std::string known_columns() { return join_names(column_names()); }
+
+}  // namespace
+
+std::vector<std::string> line_csv_columns() { return all_columns(); }
+
+std::vector<std::string> line_csv_required_columns() {
+  std::vector<std::string> out = {"kind"};
+  for (const SectionFileField& f : line_section_fields())
+    if (f.required && f.number) out.push_back(f.key);
+  for (const StationFileField& f : line_station_fields())
+    if (f.required && f.number) out.push_back(f.key);
+  return out;
+}
+
+namespace {
 
 /// One data row's cells and where it is, with the conversions that report by column.
 struct Row {
@@ -37,12 +78,12 @@ struct Row {
   std::string where;  // "x.csv:14"
   ErrorList* errors;
 
-  std::string path(Column c) const { return where + ": " + kColumnNames[c]; }
-  void fail(Column c, const std::string& message) const { report(errors, path(c), message); }
-  bool empty(Column c) const { return cell[c].empty(); }
+  std::string path(int c) const { return where + ": " + column_names()[c]; }
+  void fail(int c, const std::string& message) const { report(errors, path(c), message); }
+  bool empty(int c) const { return cell[c].empty(); }
 
   /// The number in a cell; empty gives `fallback` (required: reported as missing).
-  double number(Column c, double fallback, bool required = false) const {
+  double number(int c, double fallback, bool required = false) const {
     const std::string& s = cell[c];
     if (s.empty()) {
       if (required) fail(c, "is required");
@@ -57,49 +98,52 @@ struct Row {
     }
     return v;
   }
-  bool flag(Column c) const {
+  bool flag(int c) const {
     const std::string& s = cell[c];
     if (s.empty() || s == "no" || s == "false" || s == "0") return false;
     if (s == "yes" || s == "true" || s == "1") return true;
     fail(c, "expected yes or no (or true/false, 1/0; empty is no), got \"" + s + "\"");
     return false;
   }
-  /// A cell the row's kind does not use must be empty.
-  void unused(std::initializer_list<Column> cs, const char* kind_name) const {
-    for (Column c : cs)
-      if (!empty(c)) fail(c, std::string("a ") + kind_name + " row leaves this column empty (got \"" + cell[c] + "\")");
-  }
 };
 
-LineSection section_of(const Row& row) {
-  LineSection s;
-  s.from = km_to_m(row.number(from_km, 0.0, true));
-  s.to = km_to_m(row.number(to_km, 0.0, true));
-  s.gradient_permille = row.number(gradient_permille, 0.0);
-  if (!row.empty(radius_m) && !row.empty(curvature_per_m)) {
-    row.fail(curvature_per_m, "give radius_m or curvature_per_m, not both");
-  } else if (!row.empty(radius_m)) {
-    const double r = row.number(radius_m, 0.0);
-    if (!(r > 0)) row.fail(radius_m, "must be > 0 (leave it empty for straight track)");
-    else s.curvature = radius_to_curvature(r);
-  } else if (!row.empty(curvature_per_m)) {
-    s.curvature = row.number(curvature_per_m, 0.0);  // the line's rules judge it (check_line_rows)
+/// A section or a station (`kind`) read from its row by its field list; `second`: whether it gave
+/// a member's second form (curvature_per_m). A column its fields do not have must be empty.
+template <class S>
+S row_of(const Row& row, std::span<const LineFileField<S>> fields, const char* kind, bool* second = nullptr) {
+  S s;
+  for (const LineFileField<S>& f : fields) {
+    const int c = column(f.key);
+    if (f.text) {
+      s.*f.text = row.cell[c];
+      if (f.required && s.*f.text == "") row.fail(c, std::string("is required (the ") + kind + "'s " + f.key + ")");
+    } else if (f.flag) {
+      s.*f.flag = row.flag(c);
+    } else if (f.other && !f.second_form) {
+      continue;  // read with the second form
+    } else if (f.other) {
+      const LineFileField<S>& first = *field_by_key(fields, f.other);
+      const int a = column(first.key);
+      if (second) *second = !row.empty(c);
+      if (!row.empty(a) && !row.empty(c)) {
+        row.fail(c, std::string("give ") + first.key + " or " + f.key + ", not both");
+      } else if (!row.empty(a)) {
+        const double w = row.number(a, 0.0);
+        if (first.range == LineRange::radius && !(w > 0)) row.fail(a, "must be > 0 (leave it empty for straight track)");
+        else s.*f.number = engine_value(first, w);
+      } else if (!row.empty(c)) {
+        s.*f.number = engine_value(f, row.number(c, 0.0));  // the line's rules judge it (check_line_rows)
+      }
+    } else if (f.required) {
+      s.*f.number = engine_value(f, row.number(c, 0.0, true));
+    } else if (const double w = row.number(c, NAN); !std::isnan(w)) {
+      s.*f.number = engine_value(f, w);
+    }
   }
-  s.tunnel = row.flag(tunnel);
-  s.speed_limit = kmh_to_ms(row.number(speed_limit_kmh, 0.0, true));
-  s.name = row.cell[name];
-  row.unused({position_km, dwell_s}, "section");
+  for (int c = kKind + 1; c < kColumns; ++c)
+    if (!field_by_key(fields, column_names()[c]) && !row.empty(c))
+      row.fail(c, std::string("a ") + kind + " row leaves this column empty (got \"" + row.cell[c] + "\")");
   return s;
-}
-
-LineStation station_of(const Row& row) {
-  LineStation st;
-  st.name = row.cell[name];
-  if (st.name.empty()) row.fail(name, "is required (the station's name)");
-  st.position = km_to_m(row.number(position_km, 0.0, true));
-  st.dwell = row.number(dwell_s, 0.0);
-  row.unused({from_km, to_km, gradient_permille, radius_m, curvature_per_m, tunnel, speed_limit_kmh}, "station");
-  return st;
 }
 
 /// The `# key: value` settings before the header row (free comments go after it).
@@ -179,33 +223,39 @@ LineSpec line_from_csv_text(const std::string& text, const std::string& file_nam
   read_settings(text, file_name, line, &errors);
   try {
     Reader reader(file_name, text.data(), text.data() + text.size());
-    reader.read_header(io::ignore_missing_column, kColumnNames[0], kColumnNames[1], kColumnNames[2], kColumnNames[3], kColumnNames[4],
-                       kColumnNames[5], kColumnNames[6], kColumnNames[7], kColumnNames[8], kColumnNames[9], kColumnNames[10]);
+    const auto& names = column_names();
+    [&]<std::size_t... I>(std::index_sequence<I...>) {
+      reader.read_header(io::ignore_missing_column, names[I]...);
+    }(std::make_index_sequence<kColumns>());
     const std::string header_at = file_name + ":" + std::to_string(reader.get_file_line());
-    for (Column c : {kind, from_km, to_km, speed_limit_kmh, position_km})
-      if (!reader.has_column(kColumnNames[c]))
-        report(&errors, header_at + ": " + kColumnNames[c], "the header row lacks this column (the columns are " + known_columns() + ")");
+    for (const std::string& c : line_csv_required_columns())
+      if (!reader.has_column(c))
+        report(&errors, header_at + ": " + c, "the header row lacks this column (the columns are " + known_columns() + ")");
     if (!errors.empty()) throw Refusal(std::move(errors));
     for (;;) {
       Row row{{}, "", &errors};
       auto& c = row.cell;
       try {
-        if (!reader.read_row(c[0], c[1], c[2], c[3], c[4], c[5], c[6], c[7], c[8], c[9], c[10])) break;
+        const bool read = [&]<std::size_t... I>(std::index_sequence<I...>) {
+          return reader.read_row(c[I]...);
+        }(std::make_index_sequence<kColumns>());
+        if (!read) break;
       } catch (const io::error::base& e) {
         // A row the parser cannot split: named, and the rest still read.
         errors.push_back(parser_error(e, file_name, reader.get_file_line()));
         continue;
       }
       row.where = file_name + ":" + std::to_string(reader.get_file_line());
-      if (c[kind] == "section") {
-        line.sections.push_back(section_of(row));
+      if (c[kKind] == "section") {
+        bool second = false;
+        line.sections.push_back(row_of(row, line_section_fields(), "section", &second));
         rows.sections.push_back(row.where);
-        rows.by_curvature.push_back(!row.empty(curvature_per_m));
-      } else if (c[kind] == "station") {
-        line.stations.push_back(station_of(row));
+        rows.second_form.push_back(second);
+      } else if (c[kKind] == "station") {
+        line.stations.push_back(row_of(row, line_station_fields(), "station"));
         rows.stations.push_back(row.where);
       } else {
-        row.fail(kind, "must be section or station, got \"" + c[kind] + "\"");
+        row.fail(kKind, "must be section or station, got \"" + c[kKind] + "\"");
       }
     }
   } catch (const io::error::base& e) {
@@ -230,23 +280,28 @@ std::string line_to_csv(const LineSpec& line) {
   out += "# tunnel_drag_factor: " + num(j["tunnel_drag_factor"]) + "\n";
   for (const char* k : {"max_acceleration", "max_deceleration", "max_jerk", "speed_margin_kmh"})
     out += std::string("# driving.") + k + ": " + num(j["driving"][k]) + "\n";
-  for (int c = 0; c < kColumns; ++c) out += std::string(c ? "," : "") + kColumnNames[c];
+  for (int c = 0; c < kColumns; ++c) out += (c ? "," : "") + column_names()[c];
   out += "\n";
+  // A row's cells are its JSON values by column; a column it does not have is empty.
+  const auto row = [&](const char* kind, const nlohmann::json& r) {
+    out += kind;
+    for (int c = kKind + 1; c < kColumns; ++c) {
+      out += ",";
+      const auto v = r.find(column_names()[c]);
+      if (v == r.end() || v->is_null()) continue;
+      if (v->is_boolean()) out += v->get<bool>() ? "yes" : "no";
+      else if (v->is_string()) out += csv_field(v->get<std::string>());
+      else out += num(*v);
+    }
+    out += "\n";
+  };
   // Stations and sections in order along the line; a station at a section's start comes first.
   std::size_t st = 0;
-  const auto station_row = [&](std::size_t i) {
-    const nlohmann::json& s = j["stations"][i];
-    out += "station,,,,,,,," + csv_field(s["name"].get<std::string>()) + "," + num(s["position_km"]) + "," + num(s["dwell_s"]) + "\n";
-  };
   for (std::size_t i = 0; i < line.sections.size(); ++i) {
-    while (st < line.stations.size() && line.stations[st].position <= line.sections[i].from) station_row(st++);
-    const nlohmann::json& s = j["sections"][i];
-    out += "section," + num(s["from_km"]) + "," + num(s["to_km"]) + "," + num(s["gradient_permille"]) + "," +
-           (s.contains("radius_m") ? num(s["radius_m"]) : "") + "," + (s.contains("curvature_per_m") ? num(s["curvature_per_m"]) : "") +
-           "," + (s["tunnel"].get<bool>() ? "yes" : "no") + "," + num(s["speed_limit_kmh"]) + "," +
-           csv_field(s["name"].get<std::string>()) + ",,\n";
+    while (st < line.stations.size() && line.stations[st].position <= line.sections[i].from) row("station", j["stations"][st++]);
+    row("section", j["sections"][i]);
   }
-  while (st < line.stations.size()) station_row(st++);
+  while (st < line.stations.size()) row("station", j["stations"][st++]);
   return out;
 }
 

@@ -7,10 +7,17 @@
 // column.
 
 #include <string>
+#include <vector>
 
 #include "engine/core/line.hpp"
 
 namespace hstsim::codec {
+
+/// The columns: `kind`, then the keys of a section's fields and of a station's
+/// (line_fields.hpp), a key they share once. And those a header row must have: `kind` and the
+/// required numbers (a text left out reads empty).
+std::vector<std::string> line_csv_columns();
+std::vector<std::string> line_csv_required_columns();
 
 /// The line in `text`; throws Refusal with every mistake ("lines/x.csv:14: speed_limit_kmh:
 /// must be > 0"), `file_name` being how the messages name the file.

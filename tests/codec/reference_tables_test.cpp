@@ -1,6 +1,7 @@
 // The reference tables of server/INTERFACES.md against the field lists the code reads, writes
-// and validates with (engine/core/spec_fields.hpp, the gain table): the flat sections, the
-// elements of the scenario's arrays and the controller. A setting added, renamed or given another
+// and validates with (engine/core/spec_fields.hpp, the gain table, engine/core/line_fields.hpp):
+// the flat sections, the elements of the scenario's arrays, the controller and a line file's
+// sections and stations. A setting added, renamed or given another
 // default or range in one place and not in the other fails here.
 
 #include <gtest/gtest.h>
@@ -14,7 +15,10 @@
 #include <vector>
 
 #include "engine/core/gain_rules.hpp"
+#include "engine/core/line_fields.hpp"
 #include "engine/core/spec_fields.hpp"
+#include "server/codec/line_codec.hpp"
+#include "server/codec/line_csv.hpp"
 
 namespace hstsim {
 namespace {
@@ -188,6 +192,75 @@ TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
     }
     EXPECT_EQ(r[4], g.strictly_positive ? "> 0" : ">= 0");
   }
+}
+
+/// The rows of `rows` named `ARRAY[i].KEY` state exactly `fields`: type and file unit, default
+/// (the struct's, in the file's unit; "required"; null for a member of two forms) and the rule the
+/// cell starts with.
+template <class S>
+void expect_line_rows_match(const std::vector<Row>& rows, const std::string& array, std::span<const LineFileField<S>> fields) {
+  static const S kDefaults{};
+  const std::string prefix = "`" + array + "[i].";
+  std::vector<std::string> keys;
+  for (const LineFileField<S>& f : fields) {
+    SCOPED_TRACE(array + "." + f.key);
+    const std::string key = prefix + f.key + "`";
+    keys.push_back(key);
+    const Row* row = nullptr;
+    for (const Row& r : rows)
+      if (r.at(0) == key) row = &r;
+    ASSERT_NE(row, nullptr) << "no row for the field";
+    ASSERT_EQ(row->size(), 4u);
+    std::string type = f.text ? "string" : f.flag ? "boolean" : "number";
+    if (*f.unit) type += std::string(", ") + f.unit;
+    if (f.other) type += ", or null";
+    EXPECT_EQ(row->at(1), type);
+    const std::string& def = row->at(2);
+    if (f.required) {
+      EXPECT_EQ(def, "required");
+    } else if (f.text) {
+      EXPECT_EQ(def, "`\"" + kDefaults.*f.text + "\"`");
+    } else if (f.flag) {
+      EXPECT_EQ(def, kDefaults.*f.flag ? "true" : "false");
+    } else if (f.other) {
+      EXPECT_EQ(def.rfind("null", 0), 0u) << "default " << def;
+    } else {
+      EXPECT_EQ(default_of(def), codec::line_units::file_value(f, kDefaults.*f.number));
+    }
+    const char* start = nullptr;
+    for (const LineFileField<S>& g : fields) {
+      if (f.start && g.number == f.start && !start) start = g.key;
+    }
+    EXPECT_EQ(row->at(3).rfind(line_range_rule(f.range, start), 0), 0u) << "rules " << row->at(3);
+  }
+  for (const Row& r : rows) {
+    if (r.at(0).rfind(prefix, 0) != 0) continue;
+    EXPECT_NE(std::find(keys.begin(), keys.end(), r.at(0)), keys.end()) << r.at(0) << " is documented but not in the field list";
+  }
+}
+
+/// The backquoted list after `after` in `text`, its line breaks as spaces.
+std::string quoted_after(const std::string& text, const std::string& after) {
+  const std::size_t at = text.find(after);
+  if (at == std::string::npos) return "";
+  const std::size_t a = text.find('`', at + after.size()), b = text.find('`', a + 1);
+  std::string list = text.substr(a + 1, b - a - 1);
+  std::replace(list.begin(), list.end(), '\n', ' ');
+  return list;
+}
+
+TEST(ReferenceTables, TheLinesTableIsTheFieldLists) {
+  const std::vector<Row> rows = table_after("### Lines");
+  ASSERT_FALSE(rows.empty());
+  expect_line_rows_match(rows, "sections", line_section_fields());
+  expect_line_rows_match(rows, "stations", line_station_fields());
+  // And the CSV form's columns, as the paragraph after the table lists them.
+  std::ifstream in(HSTSIM_SOURCE_DIR "/server/INTERFACES.md");
+  std::stringstream doc;
+  doc << in.rdbuf();
+  const std::string text = doc.str().substr(doc.str().find("### Lines"));
+  EXPECT_EQ(quoted_after(text, "the columns of the\nsame names ("), codec::join_names(codec::line_csv_columns()));
+  EXPECT_EQ(quoted_after(text, "in any order; "), codec::join_names(codec::line_csv_required_columns()));
 }
 
 }  // namespace
