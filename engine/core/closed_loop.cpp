@@ -122,6 +122,10 @@ void ClosedLoop::compile_signals(double t) {
   }
   ex.plant = {s.m, s.a * ex.chi[0], s.b * ex.chi[1] + ex.delta_b(), s.c * ex.chi[2] + ex.delta_c(),
               kGravity * s.vartheta * ex.chi[3], kCurvature * s.D * ex.chi[4]};
+  const PlantCoefficients& p = ex.plant;
+  ex.other = s.locked_force + ex.fault_force();
+  ex.m_other = p.m * ex.other;
+  ex.drag0 = (p.a + p.g_vartheta + p.curve) - ex.dbar();
 }
 
 // Inlined into prepare_step(), twice: the two instants of a step then share their loads and
@@ -210,6 +214,8 @@ void ClosedLoop::compute_constants() {
     // The total force divided among the motors as for the pid.
     k.out_scale = law.command == HSTSIM_COMMAND_TOTAL_FORCE ? k.inv_motors : 1.0;
   }
+  // seg_->m is the plant's m (set_indicators).
+  k.g_u = seg_ ? seg_->m * seg_->k_cmd * k.out_scale : 0.0;
   const AdaptationGains& g = c.gains;
   assert(g.rho && g.xi && g.rho_knu);  // an effective_controller()
   k.G = {g.a, g.b, g.c, g.theta, g.D, g.rho.value_or(0.0), g.xi.value_or(0.0), g.rho_knu.value_or(0.0), g.lambda};
@@ -461,16 +467,16 @@ template <bool Fast, int NXi, int NLambda, bool UnitChi>
   const Segment& s = *seg_;
   const Constants& K = k_;
   const PlantCoefficients& p = ex.plant;
-  const double other = s.locked_force + ex.fault_force();
-  const double drag = (p.a + p.g_vartheta + p.curve - ex.dbar()) + x2 * (p.b + p.c * x2);
+  const double other = ex.other;
+  const double drag = ex.drag0 + x2 * (p.b + p.c * x2);
   if (on.clamp || held) {
     // The effort curves at this stage's speed x2: the limit moves with the state within a step.
     const double F = s.k_cmd * (on.clamp ? limited_clamp(nu0, x2) : nu0) + other;
     d[layout_.x2] = p.m * F - drag;
     return F;
   }
-  const double g = p.m * s.k_cmd * K.out_scale;  // x2' per unit of u
-  d[layout_.x2] = (g * law.u_w) * law.w - (g * law.u_rest + (drag - p.m * other));
+  const double g = K.g_u;
+  d[layout_.x2] = (g * law.u_w) * law.w - (g * law.u_rest + (drag - ex.m_other));
   return s.k_cmd * nu0 + other;
 }
 

@@ -111,6 +111,11 @@ struct Exogenous {
   double delta_c() const { return signals[SignalTable::kDeltaC]; }          // 1/m
   const double* varpi() const { return &signals[SignalTable::kVarpi]; }     // [1, f_1(t), ...]
   PlantCoefficients plant{};  // the true coefficients with indicators and Delta b, Delta c applied
+  // The plant's terms that do not depend on the state, formed once per instant rather than in
+  // each of the stages that share it (the same operations on the same operands: the same bits).
+  double other = 0.0;    // N, locked_force + fault_force: the force not following the command
+  double m_other = 0.0;  // m/s^2, m other
+  double drag0 = 0.0;    // m/s^2, a + g vartheta + curve - dbar: the resistance at x2 = 0
   double z2_ref = 0.0;  // m/s, xm' + r1 xm
   double w_ref = 0.0;   // m/s^2, (1 + r1 r2) xm + (r1 + r2) xm' + xm''
 };
@@ -283,6 +288,7 @@ class ClosedLoop {
     bool damping = false, sigma = false, projection = false, clamp = false, windup = false;
     double r1 = 0, r2 = 0, c1 = 0, c2 = 0, inv_eps = 0, inv_rho0 = 0, nu_s = 0, k1 = 0, k2 = 0, out_scale = 1;
     double lit = 1, sigma_gain = 0;
+    double g_u = 0;  // m k_cmd out_scale: x2' per unit of the law's output u (this segment)
     double kp = 0, ki = 0, kd = 0, inv_motors = 1;
     bool plugin = false, plugin_discrete = false;
     double plugin_period = 0;
