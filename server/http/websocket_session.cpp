@@ -149,20 +149,35 @@ void WebSocketSession::do_write() {
     return;
   }
   writing_ = std::move(next.data);
-  write_deadline_.expires_after(std::chrono::seconds(state_->limits.ws_write_timeout_s));
-  write_deadline_.async_wait([weak = std::weak_ptr<WebSocketSession>(shared_from_this())](beast::error_code ec) {
-    if (ec) return;  // cancelled: the write finished
-    if (auto self = weak.lock()) {
-      beast::error_code ignored;
-      beast::get_lowest_layer(self->ws_).socket().close(ignored);  // stuck: cut it
-    }
-  });
+  write_started_ = std::chrono::steady_clock::now();
+  watch_write();
   ws_.binary(next.binary);
   ws_.async_write(net::buffer(*writing_), beast::bind_front_handler(&WebSocketSession::on_write, shared_from_this()));
 }
 
+void WebSocketSession::watch_write() {
+  if (deadline_armed_) return;
+  deadline_armed_ = true;
+  write_deadline_.expires_at(write_started_ + std::chrono::seconds(state_->limits.ws_write_timeout_s));
+  // Weak: a connection that is gone needs no deadline (its timer's end cancels the wait).
+  write_deadline_.async_wait([weak = weak_from_this()](beast::error_code ec) {
+    if (ec) return;
+    if (auto self = weak.lock()) self->on_write_deadline();
+  });
+}
+
+void WebSocketSession::on_write_deadline() {
+  deadline_armed_ = false;
+  if (!writing_) return;  // the next write arms it again
+  if (std::chrono::steady_clock::now() - write_started_ >= std::chrono::seconds(state_->limits.ws_write_timeout_s)) {
+    beast::error_code ignored;
+    beast::get_lowest_layer(ws_).socket().close(ignored);  // stuck: cut it
+    return;
+  }
+  watch_write();  // a later write is in flight: its own deadline
+}
+
 void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
-  write_deadline_.cancel();
   writing_.reset();
   if (ec) {
     fail();

@@ -7,6 +7,10 @@
 // batch a little late, and a slow client loses old samples but never stalls the simulation or the
 // others; and bulk frames (a history in parts), sent when neither of the others waits. One write in flight; a write that does not
 // finish within the write timeout, or more than 4 MiB of unsent control messages, cuts the client.
+// The write timeout is one timer per connection that is not armed and cancelled for each write
+// (30 writes a second to each of a thousand clients): it wakes when the oldest write it knows of
+// would be due, and then cuts the client if the write in flight is older than the timeout, or
+// waits for the one in flight, or rests while nothing is being written.
 
 #include <array>
 #include <chrono>
@@ -96,6 +100,8 @@ class WebSocketSession : public WsPeer, public StreamClient, public std::enable_
   void queue_control(WsFrame frame);
   void do_write();
   void on_write(beast::error_code ec, std::size_t bytes);
+  void watch_write();  // arms write_deadline_ unless it is armed
+  void on_write_deadline();
   void fail();
   void stop_sending();  // out of the broadcast, nothing queued
 
@@ -105,7 +111,9 @@ class WebSocketSession : public WsPeer, public StreamClient, public std::enable_
   std::unique_ptr<WsProtocol> protocol_;  // strand only
   const std::string subprotocol_;
   beast::flat_buffer buffer_;
-  net::steady_timer write_deadline_;
+  net::steady_timer write_deadline_;  // strand only, as the members below
+  std::chrono::steady_clock::time_point write_started_{};  // of the write in flight
+  bool deadline_armed_ = false;
   // Strand only.
   std::deque<WsFrame> control_;
   std::size_t control_bytes_ = 0;

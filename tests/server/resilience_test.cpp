@@ -269,6 +269,29 @@ TEST_F(Resilience, StuckHttpReaderIsCutByTheWriteTimeout) {
 
 TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) { stuck_reader_is_cut("/ws", {}, ""); }
 
+// The write timeout is per write, not per connection: a client whose small receive window keeps
+// a write in flight most of the time, but which reads on, outlives many timeouts.
+TEST_F(Resilience, SteadyReaderOutlivesManyWriteTimeouts) {
+  http::ServerOptions o = options();
+  o.ws_write_timeout_s = 1;
+  start(o);
+  json long_run = get_json("/api/scenario");
+  long_run["duration"] = 1e6;
+  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  WsClient narrow(port_, "/ws", {}, 4096);
+  ASSERT_TRUE(narrow.connected());
+  ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  // 300 batches at 30 a second: ten write timeouts at the least, however fast the machine.
+  int batches = 0;
+  while (batches < 300) {
+    auto m = narrow.recv(10s);  // patience, not a rate
+    ASSERT_TRUE(m) << "the reader was cut after " << batches << " batches";
+    batches += m->find("\"type\":\"samples\"") != std::string::npos;
+  }
+  EXPECT_EQ(metric("hstsim_ws_clients"), 1.0);
+}
+
 TEST_F(Resilience, StuckFoxgloveReaderIsCutWhileOthersKeepReceiving) {
   stuck_reader_is_cut("/foxglove", {{"Sec-WebSocket-Protocol", "foxglove.websocket.v1"}},
                       R"({"op":"subscribe","subscriptions":[{"id":1,"channelId":1}]})");
