@@ -91,10 +91,14 @@ void SimScheduler::schedule(Task& task, const Next& next, WallClock::time_point 
   // The worker that ran the slice takes the next task itself. A sleeping one must look again when
   // there is more than one to take, or when the task just placed is due before it would wake
   // (else a paced task could wait for the other worker's max-speed slice).
+  // A new earliest task this worker sees to itself when it comes back with nothing else to run
+  // (it then waits for that task) or with a max-speed slice (which yields by then); a sleeper is
+  // woken for it only when no sleeper waits for it already and this worker will be busy.
   if (sleeping_ == 0) return;
   const bool front_due = !due_.empty() && due_.front().at <= now;
   const bool new_earliest = !due_.empty() && due_.front().task == &task && !front_due;
-  if (max_.size() + (front_due ? 1 : 0) > 1 || new_earliest) work_.notify_one();
+  const bool unwatched = new_earliest && due_.front().at < timed_ && !max_.empty();
+  if (max_.size() + (front_due ? 1 : 0) > 1 || unwatched) work_.notify_one();
 }
 
 void SimScheduler::place(Task& task, const Next& next) {
@@ -130,11 +134,13 @@ SimScheduler::Task* SimScheduler::pick(WallClock::time_point now, WallClock::tim
   }
   if (t) {
     yield_by = due_.empty() ? WallClock::time_point::max() : due_.front().at;
+    // Another task queued for later needs a sleeper waiting for it, as this worker is busy now.
+    if (!due_.empty() && due_.front().at < timed_ && sleeping_ > 0) work_.notify_one();
     return t;
   }
   // Nothing due: sleep until the earliest task is, or a while (a wake() notifies anyway; a
   // synthetic clock's wait returns early and the worker looks again).
-  deadline = now + std::chrono::seconds(1);
+  deadline = now + kRecheck;
   if (!due_.empty()) deadline = std::min(deadline, due_.front().at);
   return nullptr;
 }
@@ -143,11 +149,19 @@ void SimScheduler::work() {
   std::unique_lock lk(mu_);
   while (!stop_) {
     WallClock::time_point deadline{}, yield_by{};
-    Task* task = pick(clock_.now(), deadline, yield_by);
+    const WallClock::time_point now = clock_.now();
+    Task* task = pick(now, deadline, yield_by);
     if (!task) {
+      // One sleeper waits for the earliest due task; the others wait for a notification (or the
+      // periodic look). Were all of them to wake at that time for the one slice, each paced step
+      // would cost every worker a context switch, taken from the I/O threads on a small machine.
+      const bool timed = deadline < timed_;
+      if (timed) timed_ = deadline;
+      else deadline = now + kRecheck;
       ++sleeping_;
       clock_.wait_until(lk, work_, deadline);
       --sleeping_;
+      if (timed && timed_ == deadline) timed_ = WallClock::time_point::max();
       continue;
     }
     task->state_ = Task::State::running;

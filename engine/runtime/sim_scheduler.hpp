@@ -15,6 +15,7 @@
 // happens-after the previous one, whichever workers ran them: the task's state needs no lock of
 // its own between slices.
 
+#include <chrono>
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
@@ -89,6 +90,9 @@ class SimScheduler {
     bool operator<(const Due& o) const { return at != o.at ? at > o.at : order > o.order; }
   };
 
+  /// How long a worker sleeps at most before it looks again.
+  static constexpr std::chrono::seconds kRecheck{1};
+
   void work();
   /// The next task to run and when the next queued one falls due (its `yield_by`), or null when
   /// none is to run (the lock held); `deadline` is then when to look again.
@@ -107,6 +111,8 @@ class SimScheduler {
   std::deque<Task*> max_;            // max-speed tasks, in turn
   std::uint64_t order_ = 0;
   int sleeping_ = 0;  // workers waiting in work()
+  // What the one sleeper that waits for a due task waits for (max: no sleeper does).
+  WallClock::time_point timed_ = WallClock::time_point::max();
   bool stop_ = false;
   std::vector<std::thread> workers_;  // last: they start once everything above is constructed
 };
