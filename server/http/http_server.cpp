@@ -147,7 +147,9 @@ struct HttpServer::Impl {
   Api api;
   TickSchedule ticks;
   int ticks_since_expiry = 0;  // the broadcast strand
-  net::io_context ioc;
+  // Told how many threads run it, as the minimal Beast server is: with one, Asio queues the
+  // completions an I/O thread makes for itself without taking the scheduler's lock.
+  net::io_context ioc{std::max(1, opt.threads)};
   net::strand<net::io_context::executor_type> strand;
   net::steady_timer broadcast_timer;
   net::signal_set signals;
