@@ -8,7 +8,6 @@
 
 #include <cerrno>
 #include <cstring>
-#include <pty.h>
 #include <signal.h>
 #include <sys/resource.h>
 #include <sys/wait.h>
@@ -24,17 +23,14 @@
 #include <thread>
 #include <vector>
 
+#include "hstsim_process.hpp"
+
 namespace {
 
 namespace fs = std::filesystem;
 using nlohmann::json;
 
-std::string slurp(const fs::path& p) {
-  std::ifstream in(p, std::ios::binary);
-  std::ostringstream s;
-  s << in.rdbuf();
-  return s.str();
-}
+using cli_test::slurp;
 
 /// A child hstsim with its stderr in a file.
 struct Child {
@@ -286,35 +282,11 @@ TEST_F(BatchCommand, CompareRunsEveryControllerOnEverySample) {
 }
 
 TEST_F(BatchCommand, TheProgressBarShowsDoneFailedRateAndEtaOnATerminalOnly) {
-  int master = -1;
-  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
-  // A machine without pseudo-terminals (a chroot without /dev/pts) cannot show a terminal at all:
-  // that is the machine's limit, not a result; everywhere else the test runs.
-  if (pid < 0 && (errno == ENOENT || errno == ENODEV || errno == ENXIO))
-    GTEST_SKIP() << "no pseudo-terminal can be opened here (forkpty: " << std::strerror(errno) << ")";
-  ASSERT_GE(pid, 0) << std::strerror(errno);
-  if (pid == 0) {
-    std::vector<std::string> a = words("batch --scenario paper-case2 --duration 100 --samples 40 --jobs 1"
-                                       " --vary faults[0].motor=int(1,17) --out " + out("tty"));
-    std::vector<char*> argv;
-    std::string bin = HSTSIM_BIN;
-    argv.push_back(bin.data());
-    for (std::string& x : a) argv.push_back(x.data());
-    argv.push_back(nullptr);
-    execv(HSTSIM_BIN, argv.data());
-    _exit(127);
-  }
-  std::string screen;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(master, buf, sizeof buf);
-    if (n <= 0) break;  // EIO once the child has gone
-    screen.append(buf, static_cast<std::size_t>(n));
-  }
-  int st = 0;
-  waitpid(pid, &st, 0);
-  close(master);
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 0) << screen;
+  const cli_test::Screen tty = cli_test::run_on_terminal(words("batch --scenario paper-case2 --duration 100 --samples 40 --jobs 1"
+                                                              " --vary faults[0].motor=int(1,17) --out " + out("tty")));
+  if (tty.no_terminal) GTEST_SKIP() << tty.why;
+  const std::string& screen = tty.text;
+  ASSERT_EQ(tty.status, 0) << tty.why << screen;
   EXPECT_NE(screen.find("\r["), std::string::npos) << screen;
   EXPECT_NE(screen.find("40/40 samples"), std::string::npos) << screen;
   EXPECT_NE(screen.find(" failed, "), std::string::npos) << screen;

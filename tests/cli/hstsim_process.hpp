@@ -1,13 +1,20 @@
 #pragma once
-// The hstsim binary run as a user runs it (popen), for the tests of its commands.
+// The hstsim binary run as a user runs it (popen, or on a pseudo-terminal), for the tests of its
+// commands.
 
+#include <pty.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
+#include <cerrno>
 #include <cstdio>
+#include <cstdlib>
+#include <cstring>
 #include <filesystem>
 #include <fstream>
 #include <sstream>
 #include <string>
+#include <vector>
 
 namespace cli_test {
 
@@ -30,6 +37,52 @@ inline Result run_hstsim(const std::string& args, const char* redirect) {
 
 /// Runs the hstsim binary with `args`, capturing stderr.
 inline Result hstsim(const std::string& args) { return run_hstsim(args, " 2>&1 >/dev/null"); }
+
+/// What the hstsim binary drew on a pseudo-terminal: its exit status and every byte it wrote.
+/// `no_terminal` says the machine cannot open one (a chroot without /dev/pts): that is the
+/// machine's limit, which the caller reports as a skip, not a result.
+struct Screen {
+  bool no_terminal = false;
+  std::string why;
+  int status = -1;
+  std::string text;
+};
+
+/// Runs the hstsim binary with `args` on a pseudo-terminal, as at a user's terminal, with
+/// `path_prefix` (when given) put in front of PATH, and reads all it draws until it ends.
+inline Screen run_on_terminal(std::vector<std::string> args, const std::string& path_prefix = "") {
+  Screen s;
+  int master = -1;
+  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  if (pid < 0) {
+    s.no_terminal = errno == ENOENT || errno == ENODEV || errno == ENXIO;
+    s.why = std::string("no pseudo-terminal can be opened here (forkpty: ") + std::strerror(errno) + ")";
+    return s;
+  }
+  if (pid == 0) {
+    if (!path_prefix.empty()) {
+      const std::string path = path_prefix + ":" + std::getenv("PATH");
+      ::setenv("PATH", path.c_str(), 1);
+    }
+    std::string bin = HSTSIM_BIN;
+    std::vector<char*> argv{bin.data()};
+    for (std::string& a : args) argv.push_back(a.data());
+    argv.push_back(nullptr);
+    execv(HSTSIM_BIN, argv.data());
+    _exit(127);
+  }
+  char buf[4096];
+  for (;;) {
+    const ssize_t n = read(master, buf, sizeof buf);
+    if (n <= 0) break;  // EIO once the child has gone
+    s.text.append(buf, static_cast<std::size_t>(n));
+  }
+  int st = 0;
+  waitpid(pid, &st, 0);
+  close(master);
+  s.status = WIFEXITED(st) ? WEXITSTATUS(st) : -1;
+  return s;
+}
 
 inline std::string slurp(const std::filesystem::path& p) {
   std::ifstream in(p, std::ios::binary);

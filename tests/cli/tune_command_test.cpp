@@ -5,7 +5,6 @@
 
 #include <fcntl.h>
 #include <gtest/gtest.h>
-#include <pty.h>
 #include <signal.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -85,35 +84,15 @@ TEST_F(TuneCommand, TheProgressOfATuneOnSlurmSaysSoInsteadOfCountingNoSamples) {
   std::ofstream(dir("bin/sbatch")) << "#!/bin/sh\necho 7\nexit 3\n";
   fs::permissions(dir("bin/sbatch"), fs::perms::owner_all);
   std::ofstream(dir("task.sbatch")) << "#!/bin/sh\n";
-  int master = -1;
-  const pid_t pid = forkpty(&master, nullptr, nullptr, nullptr);
+  const cli_test::Screen tty = cli_test::run_on_terminal(
+      {"tune", "--campaign", kCampaign, "--param", "controller.r1=log(0.1,10)", "--optimizer", "cobyla", "--samples", "3",
+       "--duration", "120", "--budget", "6", "--validate-samples", "2", "--slurm", dir("task.sbatch"), "--slurm-shards", "2",
+       "--out", dir("t")},
+      dir("bin"));
   // As the batch command's bar test: a machine without pseudo-terminals cannot show one.
-  if (pid < 0 && (errno == ENOENT || errno == ENODEV || errno == ENXIO))
-    GTEST_SKIP() << "no pseudo-terminal can be opened here (forkpty: " << std::strerror(errno) << ")";
-  ASSERT_GE(pid, 0) << std::strerror(errno);
-  if (pid == 0) {
-    const std::string path = dir("bin") + ":" + std::getenv("PATH");
-    ::setenv("PATH", path.c_str(), 1);
-    std::vector<std::string> a = {HSTSIM_BIN, "tune", "--campaign", kCampaign, "--param", "controller.r1=log(0.1,10)", "--optimizer", "cobyla",
-                                  "--samples", "3", "--duration", "120", "--budget", "6", "--validate-samples", "2",
-                                  "--slurm", dir("task.sbatch"), "--slurm-shards", "2", "--out", dir("t")};
-    std::vector<char*> argv;
-    for (std::string& x : a) argv.push_back(x.data());
-    argv.push_back(nullptr);
-    execv(HSTSIM_BIN, argv.data());
-    _exit(127);
-  }
-  std::string screen;
-  char buf[4096];
-  for (;;) {
-    const ssize_t n = read(master, buf, sizeof buf);
-    if (n <= 0) break;  // EIO once the child has gone
-    screen.append(buf, static_cast<std::size_t>(n));
-  }
-  int st = 0;
-  waitpid(pid, &st, 0);
-  close(master);
-  ASSERT_TRUE(WIFEXITED(st) && WEXITSTATUS(st) == 1) << screen;
+  if (tty.no_terminal) GTEST_SKIP() << tty.why;
+  const std::string& screen = tty.text;
+  ASSERT_EQ(tty.status, 1) << tty.why << screen;
   EXPECT_NE(screen.find("evaluation 1/6 on Slurm, best none feasible"), std::string::npos) << screen;
   EXPECT_EQ(screen.find("sample "), std::string::npos) << screen;
   EXPECT_NE(screen.find("Slurm job 7 (2 array tasks of " + dir("task.sbatch")), std::string::npos) << screen;
