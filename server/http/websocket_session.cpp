@@ -86,9 +86,7 @@ void WebSocketSession::send_control(WsFrame frame) {
 }
 
 void WebSocketSession::deliver(std::shared_ptr<const Broadcast> tick) {
-  // Dispatched: with one I/O thread the broadcast already runs on the session's executor, so a
-  // tick reaches all its clients in one handler instead of one more handler per client.
-  net::dispatch(ws_.get_executor(), [self = shared_from_this(), tick = std::move(tick)] {
+  net::post(ws_.get_executor(), [self = shared_from_this(), tick = std::move(tick)] {
     if (self->closed_ || !self->open_) return;
     WsOutput out;
     self->protocol_->broadcast(*tick, out);

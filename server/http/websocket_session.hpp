@@ -87,7 +87,7 @@ class WebSocketSession : public WsPeer, public StreamClient, public std::enable_
 
   void run(bhttp::request<bhttp::string_body> upgrade);
 
-  // Any thread: they run on the session's strand (deliver at once when the caller is on it).
+  // Any thread: they post onto the session's strand.
   void send_control(WsFrame frame) override;
   void deliver(std::shared_ptr<const Broadcast> tick) override;
   void close() override;
