@@ -43,8 +43,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #   fault_form    the fault command's body from the form, its refusals by field, the list's rows
 #   gain_form     which gain inputs are edits, what they show, the gains command's body
 #   scenario_form the scenario command of a preset, a file, a controller reload; whose controller shows
+#   store         the rows a view hands the plots: as they are when few, else each bucket's extremes
 foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing page_model fault_form
-        gain_form scenario_form)
+        gain_form scenario_form store)
   add_test(NAME dashboard_${module}
     COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${module}.test.mjs ${PROJECT_SOURCE_DIR}/web)
   set_tests_properties(dashboard_${module} PROPERTIES TIMEOUT 30 LABELS web)

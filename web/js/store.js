@@ -121,69 +121,93 @@ export class ColumnStore {
   view(t0, t1, buckets, names) {
     const out = { t: [], points: 0 };
     for (const n of names) out[n] = [];
-    if (!this.length || !(t1 > t0)) return out;
-    let a = Math.max(0, this.lowerBound(t0) - 1);
-    let b = Math.min(this.length, this.lowerBound(t1) + 1); // exclusive, one past t1
+    const [a, b] = this.rowsAround(t0, t1);
     if (b <= a) return out;
     out.points = b - a;
-    const cap = this.capacity;
-    const h = this.head;
-    const T = this.cols.t;
-    const cols = names.map((n) => this.cols[n]);
-    const outs = names.map((n) => out[n]);
-    const nn = names.length;
-    const push = (slot) => {
-      out.t.push(T[slot]);
-      for (let k = 0; k < nn; k++) {
-        const v = cols[k][slot];
-        outs[k].push(Number.isNaN(v) ? null : v);
-      }
-    };
+    const rows = new RowWriter(this, out, names);
     if (b - a <= 2 * buckets + 2) {
-      for (let i = a; i < b; i++) push((h + i) % cap);
+      for (let i = a; i < b; i++) rows.row(i);
       return out;
     }
     // Keep the edge rows exact, decimate the inside.
-    push((h + a) % cap);
+    rows.row(a);
     const width = (t1 - t0) / buckets;
-    const lo = new Float64Array(nn);
-    const hi = new Float64Array(nn);
-    const loAt = new Int32Array(nn);
-    const hiAt = new Int32Array(nn);
-    let i = a + 1;
-    const end = b - 1;
-    while (i < end) {
-      const first = i;
-      const bucket = Math.floor((T[(h + i) % cap] - t0) / width);
-      const limit = t0 + (bucket + 1) * width;
-      for (let k = 0; k < nn; k++) { lo[k] = Infinity; hi[k] = -Infinity; loAt[k] = -1; hiAt[k] = -1; }
-      let last = i;
-      // At least one row per bucket, whatever the rounding of `limit`.
-      while (i < end && (i === first || T[(h + i) % cap] < limit)) {
-        const slot = (h + i) % cap;
-        for (let k = 0; k < nn; k++) {
-          const v = cols[k][slot];
-          if (v < lo[k]) { lo[k] = v; loAt[k] = i; }
-          if (v > hi[k]) { hi[k] = v; hiAt[k] = i; }
-        }
-        last = i;
-        i++;
-      }
-      if (last === first) {
-        push((h + first) % cap);
-        continue;
-      }
-      const tFirst = T[(h + first) % cap];
-      const tLast = T[(h + last) % cap];
-      out.t.push(tFirst, tLast);
-      for (let k = 0; k < nn; k++) {
-        const o = outs[k];
-        if (loAt[k] < 0) { o.push(null, null); continue; } // all NaN in this bucket
-        if (loAt[k] <= hiAt[k]) o.push(lo[k], hi[k]);
-        else o.push(hi[k], lo[k]);
-      }
-    }
-    push((h + b - 1) % cap);
+    for (let i = a + 1; i < b - 1;) i = rows.bucket(i, b - 1, t0 + (Math.floor((this.at('t', i) - t0) / width) + 1) * width);
+    rows.row(b - 1);
     return out;
+  }
+
+  /** The logical rows [a, b) of [t0, t1] with one more on each side ([0, 0) when there are none). */
+  rowsAround(t0, t1) {
+    if (!this.length || !(t1 > t0)) return [0, 0];
+    return [Math.max(0, this.lowerBound(t0) - 1), Math.min(this.length, this.lowerBound(t1) + 1)];
+  }
+}
+
+/** Appends a store's rows to a view (store.view): a row as it is, or a bucket's extremes. */
+class RowWriter {
+  constructor(store, out, names) {
+    this.store = store;
+    this.T = store.cols.t;
+    this.t = out.t;
+    this.cols = names.map((n) => store.cols[n]);
+    this.outs = names.map((n) => out[n]);
+    const nn = names.length;
+    this.lo = new Float64Array(nn);
+    this.hi = new Float64Array(nn);
+    this.loAt = new Int32Array(nn);
+    this.hiAt = new Int32Array(nn);
+  }
+
+  slot(i) { return (this.store.head + i) % this.store.capacity; }
+
+  /** Logical row i, NaN as null. */
+  row(i) {
+    const slot = this.slot(i);
+    this.t.push(this.T[slot]);
+    for (let k = 0; k < this.cols.length; k++) {
+      const v = this.cols[k][slot];
+      this.outs[k].push(Number.isNaN(v) ? null : v);
+    }
+  }
+
+  /**
+   * The bucket that starts at row `first` and holds the rows before `end` with t < `limit` (at
+   * least one, whatever the rounding of `limit`): one row alone as it is, else each channel's
+   * minimum and maximum in the order they occur, at the first and last row's times. Returns the
+   * row after the bucket.
+   */
+  bucket(first, end, limit) {
+    const last = this.extremes(first, end, limit);
+    if (last === first) {
+      this.row(first);
+      return first + 1;
+    }
+    this.t.push(this.T[this.slot(first)], this.T[this.slot(last)]);
+    for (let k = 0; k < this.outs.length; k++) {
+      const o = this.outs[k];
+      if (this.loAt[k] < 0) { o.push(null, null); continue; } // all NaN in this bucket
+      if (this.loAt[k] <= this.hiAt[k]) o.push(this.lo[k], this.hi[k]);
+      else o.push(this.hi[k], this.lo[k]);
+    }
+    return last + 1;
+  }
+
+  /** Each channel's extremes over the bucket from row `first` (lo, hi and their rows); its last row. */
+  extremes(first, end, limit) {
+    const { T, cols, lo, hi, loAt, hiAt } = this;
+    const nn = cols.length;
+    for (let k = 0; k < nn; k++) { lo[k] = Infinity; hi[k] = -Infinity; loAt[k] = -1; hiAt[k] = -1; }
+    let i = first;
+    do {
+      const slot = this.slot(i);
+      for (let k = 0; k < nn; k++) {
+        const v = cols[k][slot];
+        if (v < lo[k]) { lo[k] = v; loAt[k] = i; }
+        if (v > hi[k]) { hi[k] = v; hiAt[k] = i; }
+      }
+      i++;
+    } while (i < end && T[this.slot(i)] < limit);
+    return i - 1;
   }
 }
