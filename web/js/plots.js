@@ -10,12 +10,13 @@
 // cost of a frame does not grow with the history held.
 
 import { num } from './format.js';
+import { chartAxes, chartScales, chartSeries, dragSelection, TEAL } from './chart_options.js';
 
 const uPlot = globalThis.uPlot;
 
 const C = {
   red: '#c62828', blue: '#1565c0', grey: '#6b7280', green: '#2e7d32', orange: '#ef6c00', purple: '#6a1b9a',
-  teal: '#00838f',
+  teal: TEAL,
 };
 
 /**
@@ -73,26 +74,6 @@ export const PANELS = [
 const MODE_FILL = ['rgba(0,0,0,0)', 'rgba(21,101,192,0.10)', 'rgba(239,108,0,0.12)', 'rgba(46,125,50,0.10)',
   'rgba(106,27,154,0.10)', 'rgba(0,131,143,0.10)'];
 
-/**
- * Tick labels with as many decimals as the tick spacing needs (so 79.99, 80, 80.01 stay apart),
- * in exponent form for very large or very small magnitudes.
- */
-export function axisValues(_u, vals, _axis, _space, incr) {
-  const finite = vals.filter((v) => v !== null && Number.isFinite(v));
-  const mag = finite.reduce((m, v) => Math.max(m, Math.abs(v)), 0);
-  const step = incr > 0 ? incr : (finite.length > 1 ? Math.abs(finite[1] - finite[0]) : 1);
-  let stepExp = Math.floor(Math.log10(step || 1));
-  const mant = step / 10 ** stepExp; // 1, 2, 2.5, 5: 2.5 needs one more decimal
-  if (Math.abs(mant - Math.round(mant)) > 1e-6) stepExp -= 1;
-  if (mag >= 1e6 || (mag > 0 && mag < 1e-3)) {
-    const magExp = Math.floor(Math.log10(mag));
-    const digits = Math.min(6, Math.max(0, magExp - stepExp));
-    return vals.map((v) => (v === null ? '' : v === 0 ? '0' : v.toExponential(digits).replace('e+', 'e')));
-  }
-  const decimals = Math.min(8, Math.max(0, -stepExp));
-  return vals.map((v) => (v === null ? '' : v.toFixed(decimals)));
-}
-
 /** Saves the canvas state and clips drawing to the chart's plotting area (restore when done). */
 function clipToPlot(u) {
   const { left, top, width, height } = u.bbox;
@@ -108,6 +89,27 @@ function scaled(col, k) {
   const out = new Array(col.length);
   for (let i = 0; i < col.length; i++) out[i] = col[i] === null ? null : col[i] * k;
   return out;
+}
+
+/** A chart's card: its caption, the host uPlot draws in and, for a panel of every run, its legend. */
+function chartCard(panel) {
+  const card = document.createElement('figure');
+  card.className = `plot-card${panel.big ? ' big' : ''}`;
+  card.id = `plot-${panel.id}`;
+  const cap = document.createElement('figcaption');
+  cap.textContent = panel.title;
+  const host = document.createElement('div');
+  host.className = 'plot-host';
+  card.append(cap, host);
+  let runLegend = null;
+  if (panel.runs) {
+    // A comparison's runs, named in their colours (hidden for a single run).
+    runLegend = document.createElement('ul');
+    runLegend.className = 'run-legend';
+    runLegend.hidden = true;
+    cap.after(runLegend);
+  }
+  return { card, host, runLegend };
 }
 
 export class PlotBoard {
@@ -138,85 +140,44 @@ export class PlotBoard {
   }
 
   makeChart(panel) {
-    const card = document.createElement('figure');
-    card.className = `plot-card${panel.big ? ' big' : ''}`;
-    card.id = `plot-${panel.id}`;
-    const cap = document.createElement('figcaption');
-    cap.textContent = panel.title;
-    const host = document.createElement('div');
-    host.className = 'plot-host';
-    card.append(cap, host);
-    let runLegend = null;
-    if (panel.runs) {
-      // A comparison's runs, named in their colours (hidden for a single run).
-      runLegend = document.createElement('ul');
-      runLegend.className = 'run-legend';
-      runLegend.hidden = true;
-      cap.after(runLegend);
-    }
+    const { card, host, runLegend } = chartCard(panel);
     this.container.append(card);
-
-    const board = this;
-    const series = [{ label: 't [s]', value: (_u, v) => (v === null ? '–' : v.toFixed(2)) }];
-    for (const s of panel.series) {
-      series.push({
-        label: s.label,
-        scale: s.scale || 'y',
-        stroke: s.stroke,
-        width: s.width || 1.25,
-        dash: s.dash,
-        spanGaps: false,
-        points: { show: (u) => u.data[0].length < 4, size: 6 }, // a lone sample shows as a dot
-        paths: s.stepped ? uPlot.paths.stepped({ align: 1 }) : undefined,
-        value: (_u, v) => (v === null ? '–' : num(v, 5)),
-      });
-    }
-    const axes = [
-      { stroke: '#444', grid: { stroke: '#eee' }, ticks: { stroke: '#ddd' }, values: axisValues },
-      { stroke: '#444', grid: { stroke: '#eee' }, ticks: { stroke: '#ddd' }, size: 56, space: 22, label: panel.unit, labelSize: 14, values: axisValues },
-    ];
-    const scales = {
-      x: { time: false, range: () => [board.t0, board.t1] },
-      y: { auto: true },
-    };
-    if (panel.rightAxis) {
-      scales[panel.rightAxis.scale] = { auto: true };
-      axes.push({ scale: panel.rightAxis.scale, side: 1, size: 56, space: 22, grid: { show: false }, stroke: C.teal,
-        label: `ν₀ ${panel.rightAxis.unit}`, labelSize: 14, values: axisValues });
-    }
     const opts = {
       width: Math.max(200, host.clientWidth || this.container.clientWidth || 600),
       height: this.height(panel),
-      scales,
-      axes,
-      series,
+      scales: chartScales(panel, () => [this.t0, this.t1]),
+      axes: chartAxes(panel),
+      series: chartSeries(panel, () => uPlot.paths.stepped({ align: 1 })),
       legend: { live: true },
       cursor: {
         sync: { key: 'hstsim' },
         drag: { x: true, y: false, setScale: false },
         points: { size: 5 },
       },
-      hooks: {
-        setSelect: [(u) => {
-          if (u.select.width > 3) {
-            const a = u.posToVal(u.select.left, 'x');
-            const b = u.posToVal(u.select.left + u.select.width, 'x');
-            u.setSelect({ left: 0, top: 0, width: 0, height: 0 }, false);
-            if (b > a) board.handlers.onSelect(a, b);
-          }
-        }],
-        drawClear: [(u) => board.drawModes(u)],
-        draw: [(u) => {
-          if (panel.big) board.drawModeLabels(u);
-          board.drawFaults(u, panel);
-          if (panel.big) board.draws++;
-        }],
-      },
+      hooks: this.chartHooks(panel),
     };
     const empty = [[], ...panel.series.map(() => [])];
     const u = new uPlot(opts, empty, host);
     this.attachNavigation(u);
     return { panel, u, host, card, runLegend, runs: [] };
+  }
+
+  /** A drag selects a range to zoom to; the mode bands under the grid, labels and faults over it. */
+  chartHooks(panel) {
+    return {
+      setSelect: [(u) => {
+        const sel = dragSelection(u.select, (px) => u.posToVal(px, 'x'));
+        if (!sel) return;
+        u.setSelect({ left: 0, top: 0, width: 0, height: 0 }, false);
+        if (sel.t1 > sel.t0) this.handlers.onSelect(sel.t0, sel.t1);
+      }],
+      drawClear: [(u) => this.drawModes(u)],
+      draw: [(u) => {
+        if (panel.big) this.drawModeLabels(u);
+        this.drawFaults(u, panel);
+        if (panel.big) this.draws++;
+      }],
+    };
   }
 
   /** Wheel zoom, Shift+wheel / Shift+drag / middle-drag pan, double-click reset. */
