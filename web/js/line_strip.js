@@ -4,6 +4,8 @@
 // the line), the speed limit as steps, the stations, and the train's head where the newest
 // sample has it.
 
+import { kmTicks, lineProfile } from './line_geometry.js';
+
 const TUNNEL = '#cdc8be';
 const ELEVATION = '#6e5028';
 const LIMIT = '#1f77b4';
@@ -35,18 +37,9 @@ export class LineStrip {
     this.line = line || null;
     this.card.hidden = !this.line;
     if (this.line) {
-      const s = this.line.sections;
-      this.z = [0];
-      for (let i = 0; i < s.from.length; i++) this.z.push(this.z[i] + s.gradient_permille[i] * 1e-3 * (s.to[i] - s.from[i]));
-      this.x0 = s.from[0];
-      this.x1 = s.to[s.to.length - 1];
-      this.vmax = Math.ceil((Math.max(...s.speed_limit) * 3.6 * 1.15) / 50) * 50;
-      const zlo = Math.min(...this.z), zhi = Math.max(...this.z);
-      const m = Math.max(1, 0.15 * (zhi - zlo));
-      this.zlo = zlo - m;
-      this.zhi = zhi + m;
+      Object.assign(this, lineProfile(this.line));
       this.caption.textContent = `Line ${this.line.name || ''}: speed limit (0–${this.vmax} km/h), elevation ` +
-        `(${Math.round(zlo)} to +${Math.round(zhi)} m), tunnels shaded, train in red`;
+        `(${Math.round(this.zmin)} to +${Math.round(this.zmax)} m), tunnels shaded, train in red`;
     }
     this.draw();
   }
@@ -67,21 +60,36 @@ export class LineStrip {
   draw() {
     if (!this.line || this.card.hidden) return;
     const dpr = devicePixelRatio;
+    const ctx = this.canvas.getContext('2d');
+    const box = this.clear(ctx, dpr);
+    this.drawTunnels(ctx, box);
+    this.drawStations(ctx, box, dpr);
+    this.drawElevation(ctx, box, dpr);
+    this.drawLimit(ctx, box);
+    this.drawAxes(ctx, box, dpr);
+    this.drawTrain(ctx, box, dpr);
+  }
+
+  /** Sizes the canvas to its box in device px and clears it; the plotting band's rows and width. */
+  clear(ctx, dpr) {
     const w = Math.max(100, Math.round(this.canvas.clientWidth * dpr)), h = Math.round(HEIGHT * dpr);
     if (this.canvas.width !== w || this.canvas.height !== h) {
       this.canvas.width = w;
       this.canvas.height = h;
     }
-    const ctx = this.canvas.getContext('2d');
     ctx.clearRect(0, 0, w, h);
-    const top = PAD.top * dpr, bottom = h - PAD.bottom * dpr;
-    const yOfZ = (z) => bottom - ((z - this.zlo) / (this.zhi - this.zlo)) * (bottom - top);
-    const yOfV = (v) => bottom - ((v * 3.6) / this.vmax) * (bottom - top);
+    return { w, top: PAD.top * dpr, bottom: h - PAD.bottom * dpr };
+  }
+
+  drawTunnels(ctx, { top, bottom }) {
     const s = this.line.sections;
     ctx.fillStyle = TUNNEL;
     for (let i = 0; i < s.from.length; i++) {
       if (s.tunnel[i]) ctx.fillRect(Math.floor(this.pxOf(s.from[i])), top, Math.ceil(this.pxOf(s.to[i]) - this.pxOf(s.from[i])), bottom - top);
     }
+  }
+
+  drawStations(ctx, { w, top, bottom }, dpr) {
     ctx.fillStyle = STATION;
     ctx.font = `${Math.round(10 * dpr)}px system-ui, sans-serif`;
     ctx.textBaseline = 'bottom';
@@ -90,6 +98,11 @@ export class LineStrip {
       ctx.fillRect(x, top, Math.max(1, Math.round(dpr)), bottom - top);
       ctx.fillText(st.name, Math.min(x + 3 * dpr, w - ctx.measureText(st.name).width - 2), bottom - 2 * dpr);
     }
+  }
+
+  drawElevation(ctx, { top, bottom }, dpr) {
+    const s = this.line.sections;
+    const yOfZ = (z) => bottom - ((z - this.zlo) / (this.zhi - this.zlo)) * (bottom - top);
     ctx.lineWidth = 1.5 * dpr;
     ctx.strokeStyle = ELEVATION;
     ctx.beginPath();
@@ -99,6 +112,12 @@ export class LineStrip {
       if (i === 0) ctx.moveTo(px, py); else ctx.lineTo(px, py);
     }
     ctx.stroke();
+  }
+
+  /** The speed limit as steps (the line width the elevation's). */
+  drawLimit(ctx, { top, bottom }) {
+    const s = this.line.sections;
+    const yOfV = (v) => bottom - ((v * 3.6) / this.vmax) * (bottom - top);
     ctx.strokeStyle = LIMIT;
     ctx.beginPath();
     for (let i = 0; i < s.from.length; i++) {
@@ -107,24 +126,24 @@ export class LineStrip {
       ctx.lineTo(this.pxOf(s.to[i]), y);
     }
     ctx.stroke();
+  }
+
+  /** The plotting band's frame and the km axis under it. */
+  drawAxes(ctx, { w, top, bottom }, dpr) {
     ctx.strokeStyle = '#444';
     ctx.lineWidth = Math.max(1, Math.round(dpr));
     ctx.strokeRect(PAD.left * dpr, top, w - (PAD.left + PAD.right) * dpr, bottom - top);
-    // The km axis: about one label per 80 css px, at a round step.
     ctx.fillStyle = '#444';
     ctx.textBaseline = 'top';
-    const km = (this.x1 - this.x0) / 1e3;
-    const raw = km / Math.max(1, (w / dpr - PAD.left - PAD.right) / 80);
-    const p = 10 ** Math.floor(Math.log10(raw));
-    const step = [1, 2, 5, 10].map((k) => k * p).find((v) => v >= raw);
-    for (let k = Math.ceil(this.x0 / 1e3 / step) * step; k <= this.x1 / 1e3 + 1e-9; k += step) {
-      const label = `${+k.toFixed(6)}`;
-      ctx.fillText(label, this.pxOf(k * 1e3) - ctx.measureText(label).width / 2, bottom + 3 * dpr);
+    for (const { m, label } of kmTicks(this.x0, this.x1, w / dpr - PAD.left - PAD.right)) {
+      ctx.fillText(label, this.pxOf(m) - ctx.measureText(label).width / 2, bottom + 3 * dpr);
     }
-    if (Number.isFinite(this.trainX)) {
-      const x = this.pxOf(Math.min(Math.max(this.trainX, this.x0), this.x1));
-      ctx.fillStyle = TRAIN;
-      ctx.fillRect(Math.round(x - 1.5 * dpr), top, Math.max(2, Math.round(3 * dpr)), bottom - top);
-    }
+  }
+
+  drawTrain(ctx, { top, bottom }, dpr) {
+    if (!Number.isFinite(this.trainX)) return;
+    const x = this.pxOf(Math.min(Math.max(this.trainX, this.x0), this.x1));
+    ctx.fillStyle = TRAIN;
+    ctx.fillRect(Math.round(x - 1.5 * dpr), top, Math.max(2, Math.round(3 * dpr)), bottom - top);
   }
 }
