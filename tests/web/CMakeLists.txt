@@ -46,8 +46,9 @@ set_tests_properties(dashboard_e2e_nginx PROPERTIES
 #   store         the rows a view hands the plots: as they are when few, else each bucket's extremes
 #   chart_options a chart's series, axes and scales from its panel, the tick labels, a drag's range
 #   line_geometry the line strip's elevation profile, its axes' ranges, the km axis' steps
+#   link_state    the batches lost between those that arrived, the waits before reconnecting
 foreach(module compare_runs ride_panel session view_model trace_cache live_history pacing page_model fault_form
-        gain_form scenario_form store chart_options line_geometry)
+        gain_form scenario_form store chart_options line_geometry link_state)
   add_test(NAME dashboard_${module}
     COMMAND ${HSTSIM_NODE} ${CMAKE_CURRENT_SOURCE_DIR}/${module}.test.mjs ${PROJECT_SOURCE_DIR}/web)
   set_tests_properties(dashboard_${module} PROPERTIES TIMEOUT 30 LABELS web)

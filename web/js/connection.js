@@ -11,6 +11,7 @@
 
 import { token } from './api.js';
 import { BINARY_SUBPROTOCOL, HistoryParts, decodeColumnsFrame } from './columns_frame.js';
+import { BatchGaps, retryDelay } from './link_state.js';
 
 export class Connection extends EventTarget {
   constructor(path = 'ws') {
@@ -23,13 +24,16 @@ export class Connection extends EventTarget {
     this.state = 'connecting';
     this.attempt = 0;
     this.timer = 0;
-    this.lastSeq = 0; // samples batch sequence
-    this.missed = 0;  // batches lost to gaps in seq since the page loaded
-    this.lastRunning = false;
+    this.gaps = new BatchGaps();
     this.stopped = false;
     this.received = { text: 0, binary: 0, bytes: 0, textSamples: 0 }; // frames and bytes since the page loaded
     this.historyParts = new HistoryParts();
   }
+
+  /** Batches lost to gaps in seq since the page loaded. */
+  get missed() { return this.gaps.missed; }
+  /** Whether the last batch was of a running simulation. */
+  get lastRunning() { return this.gaps.lastRunning; }
 
   isOpen() { return this.ws !== null && this.ws.readyState === WebSocket.OPEN && this.state === 'open'; }
 
@@ -61,57 +65,54 @@ export class Connection extends EventTarget {
       return;
     }
     this.ws = ws;
-    ws.onopen = () => {
-      this.attempt = 0;
-      this.lastSeq = 0; // a new session numbers its batches afresh
-      this.lastRunning = false;
-      this.historyParts = new HistoryParts();
-      this.setState('open');
-    };
+    ws.onopen = () => this.opened();
     ws.onmessage = (ev) => {
-      let msg;
-      try {
-        if (typeof ev.data === 'string') {
-          this.received.text++;
-          this.received.bytes += ev.data.length;
-          msg = JSON.parse(ev.data);
-          if (msg.type === 'samples') this.received.textSamples++;
-        } else {
-          this.received.binary++;
-          this.received.bytes += ev.data.byteLength;
-          msg = decodeColumnsFrame(ev.data);
-          if (msg.type === 'history') {
-            msg = this.historyParts.add(msg);
-            if (!msg) return;
-          }
-        }
-      } catch {
-        return;
-      }
-      if (msg.type === 'samples' && typeof msg.seq === 'number') {
-        // The server numbers every batch it takes, also the empty ones it does not send while
-        // paused: only a gap between two batches of a running simulation is a loss.
-        const running = !!(msg.state && msg.state.running && msg.state.status === 'ok');
-        if (this.lastSeq && msg.seq > this.lastSeq + 1 && running && this.lastRunning) this.missed += msg.seq - this.lastSeq - 1;
-        this.lastSeq = msg.seq;
-        this.lastRunning = running;
-      }
+      const msg = this.decode(ev.data);
+      if (!msg) return;
+      this.gaps.take(msg);
       this.dispatchEvent(new CustomEvent('message', { detail: msg }));
     };
-    ws.onclose = () => {
-      if (this.ws !== ws) return;
-      this.ws = null;
-      this.dispatchEvent(new CustomEvent('close'));
-      if (!this.stopped) this.retry();
-      else this.setState('closed');
-    };
+    ws.onclose = () => this.closed(ws);
     ws.onerror = () => { /* onclose follows and schedules the retry */ };
+  }
+
+  opened() {
+    this.attempt = 0;
+    this.gaps.connected();
+    this.historyParts = new HistoryParts();
+    this.setState('open');
+  }
+
+  /** A frame as a message, counted; null for one that is not (yet) a whole message. */
+  decode(data) {
+    try {
+      if (typeof data === 'string') {
+        this.received.text++;
+        this.received.bytes += data.length;
+        const msg = JSON.parse(data);
+        if (msg.type === 'samples') this.received.textSamples++;
+        return msg;
+      }
+      this.received.binary++;
+      this.received.bytes += data.byteLength;
+      const msg = decodeColumnsFrame(data);
+      return msg.type === 'history' ? this.historyParts.add(msg) : msg;
+    } catch {
+      return null;
+    }
+  }
+
+  closed(ws) {
+    if (this.ws !== ws) return;
+    this.ws = null;
+    this.dispatchEvent(new CustomEvent('close'));
+    if (!this.stopped) this.retry();
+    else this.setState('closed');
   }
 
   retry() {
     this.attempt++;
-    // 0.5, 1, 2, 4, 5, 5 ... s, with a little jitter so many tabs do not stampede a restart.
-    const delay = Math.min(5000, 500 * 2 ** (this.attempt - 1)) * (0.9 + 0.2 * Math.random());
+    const delay = retryDelay(this.attempt);
     this.setState('waiting', { delay });
     this.timer = setTimeout(() => this.open(), delay);
   }
