@@ -654,10 +654,14 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
     return s.scenario === 'paper-case2' && s.t === 0 && s.runs.map((r) => r.name).join() === kinds.join();
   });
   assert.equal(await page.locator('#scenario-error').isVisible(), false);
-  await page.selectOption('#speed', '100');
-  await setRunning(true);
-  await waitFor('past 450 s', async () => (await server.state()).t > 450, 20000);
-  await setRunning(false);
+  // 450 s stepped from the toolbar rather than run: at 100x the pause of a loaded machine came
+  // late, past 600 s, and the history on reconnecting below (the last ten minutes) then no longer
+  // started at 0.
+  const stepCount0 = await page.inputValue('#step-count');
+  await page.fill('#step-count', '450000');
+  await page.click('#btn-step');
+  await waitFor('450 s stepped', async () => Math.abs((await server.state()).t - 450) < 1e-6, 30000);
+  await page.fill('#step-count', stepCount0);
   const s = await server.state();
   assert.ok(s.runs.every((r) => r.metrics.max_abs_e_after_100s > 0), 'metrics past 100 s');
 
@@ -792,15 +796,16 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
     return st.length > 1000 && st.lastT > t + 1 ? st.lastT : null;
   }, tAway));
   assert.ok(Math.abs(primaryEnd - tEnd) < 0.011, `the history ends where the run stands: ${primaryEnd} vs ${tEnd}`);
+  let held = null; // what the stores last held, for the message
   const filled = await waitFor('each run\'s history in its store', async () => {
-    const r = await js((away) => __hstsimTestHook.snapshot().runs.others.map((name) => {
+    const r = held = await js((away) => __hstsimTestHook.snapshot().runs.others.map((name) => {
       const st = __hstsimTestHook.store(name);
       let gap = 0; // its samples of the 2 s away (thinned, as the history of a long run is)
       for (let i = st.lowerBound(away + 0.005); i < st.length && st.at('t', i) <= away + 2 + 1e-9; ++i) ++gap;
       return { name, n: st.length, first: st.firstT, last: st.lastT, gap, e: st.last('e'), F: st.last('F') };
     }), tAway);
     return r.length === 2 && r.every((x) => x.n > 1000 && x.first < 1 && x.last === primaryEnd && x.gap > 0) ? r : null;
-  });
+    }).catch((e) => assert.fail(`${e.message}; the primary's ends at ${primaryEnd}, the others': ${JSON.stringify(held)}`));
   // Each store holds its own run: the history keeps every peak (min/max thinning), so its largest
   // |e| after 100 s is that run's metric (sampled at 100 Hz where the metric sees every step).
   const s2 = await server.state();
