@@ -22,6 +22,13 @@
 // times, the stream's counters, the charts' scales to find a curve's pixels) through the page's
 // one test hook, window.__hstsimTestHook, which the page installs when its address has ?test
 // (web/js/test_hook.js, web/README.md "Test hook"): read-only, and one action, dropLink().
+//
+// The page's time is Playwright's clock (clock.install on the browser context before the page
+// loads: Date, performance.now, timers and animation frames), flowing as real time. Where a
+// check must not depend on how fast a loaded machine is, the test stops that clock, does what it
+// needs while the page's timers wait (the reconnect backoff), and moves it on by a stated amount
+// (holdPageClock, runPageClock): a dropped link then stays down until the test has stepped the
+// run, and the page reconnects on the attempt the test lets happen.
 
 import assert from 'node:assert/strict';
 import { spawn } from 'node:child_process';
@@ -179,6 +186,49 @@ const js = (fn, arg) => page.evaluate(fn, arg);
 /** The test hook's snapshot of the page (plain data, copied). */
 const snap = () => js(() => __hstsimTestHook.snapshot());
 
+/**
+ * Stops the page's clock where it stands: no timer of the page (the reconnect's backoff, the
+ * debounced refreshes, the animation frames) fires until runPageClock or resumePageClock.
+ */
+async function holdPageClock() {
+  for (;;) {
+    const now = await js(() => Date.now());
+    try {
+      // A little ahead of the time read: the clock, still flowing, may have passed it meanwhile.
+      await browser.clock.pauseAt(now + 50);
+      return;
+    } catch (e) {
+      if (!/past/.test(e.message)) throw e;
+    }
+  }
+}
+/** Moves the held clock on by `ms`, firing the page's timers due meanwhile in their order. */
+const runPageClock = (ms) => browser.clock.runFor(ms);
+/** The page's clock flows as real time again. */
+const resumePageClock = () => browser.clock.resume();
+/** The longest first wait before reconnecting (web/js/link_state.js retryDelay: 0.5 s +- 10 %). */
+const FIRST_RETRY_MS = 550;
+
+/**
+ * Drops the page's link (the test hook) with its clock held: the link stays down, showing its
+ * wait, while `meanwhile` runs; then the clock runs past the first retry and flows again.
+ */
+async function dropLinkWhile(meanwhile) {
+  tolerateWsFailures = true;
+  await holdPageClock();
+  try {
+    await js(() => __hstsimTestHook.dropLink());
+    await waitFor('the link to drop and wait', async () => (await page.getAttribute('#conn-status', 'data-state')) === 'waiting', 5000);
+    await meanwhile();
+    assert.equal(await page.getAttribute('#conn-status', 'data-state'), 'waiting', 'still down: its clock held, the page has not retried');
+    await runPageClock(FIRST_RETRY_MS);
+  } finally {
+    await resumePageClock();
+  }
+  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
+  tolerateWsFailures = false;
+}
+
 /** Starts or pauses with the page's run/pause button (a precondition of several tests). */
 async function setRunning(on) {
   if ((await server.state()).running !== on) await page.click('#btn-run');
@@ -206,6 +256,7 @@ before(async () => {
     args: ['--headless', '--no-sandbox', '--disable-gpu', '--disable-background-networking', '--disable-quic',
       '--no-first-run', '--disable-component-update', '--disable-sync', ...(proxy ? proxy.chromiumArgs : [])],
   });
+  await browser.clock.install(); // the page's time, flowing as real time until a test holds it
   page = browser.pages()[0] || await browser.newPage();
   // Which runtime and browser this run used, so that drift (a newer Node.js, a Chromium update)
   // shows in the log at once; the same line goes to a file that ./dev.sh test prints.
@@ -220,6 +271,8 @@ before(async () => {
     if (m.type() !== 'error' && m.type() !== 'warning') return;
     const t = m.text();
     if (tolerateWsFailures && /WebSocket connection to .* failed|ERR_CONNECTION_REFUSED/.test(t)) return;
+    // The browser's echo of a 502 that nginx gives while hstsim is down (the response rule below).
+    if (tolerateWsFailures && proxy && /the server responded with a status of 502/.test(t)) return;
     problems.push(`console ${m.type()}: ${t}`);
   });
   page.on('pageerror', (e) => problems.push(`page error: ${e.message}`));
@@ -783,12 +836,9 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
   // The histories of the other runs come with the reconnection, as the primary's does: the 2 s
   // stepped while the link is down reach every run's store only through it.
   const tAway = (await server.state()).t;
-  tolerateWsFailures = true;
-  await js(() => __hstsimTestHook.dropLink());
-  await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
-  assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
-  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
-  tolerateWsFailures = false;
+  await dropLinkWhile(async () => {
+    assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
+  });
   const tEnd = (await server.state()).t;
   assert.ok(Math.abs(tEnd - (tAway + 2)) < 1e-6, `stepped 2 s while away: ${tAway} -> ${tEnd}`);
   const primaryEnd = await waitFor('the primary\'s history', async () => js((t) => {
@@ -805,7 +855,7 @@ test('a comparison picked on loading: every run drawn in its colour, named, its 
       return { name, n: st.length, first: st.firstT, last: st.lastT, gap, e: st.last('e'), F: st.last('F') };
     }), tAway);
     return r.length === 2 && r.every((x) => x.n > 1000 && x.first < 1 && x.last === primaryEnd && x.gap > 0) ? r : null;
-    }).catch((e) => assert.fail(`${e.message}; the primary's ends at ${primaryEnd}, the others': ${JSON.stringify(held)}`));
+  }).catch((e) => assert.fail(`${e.message}; the primary's ends at ${primaryEnd}, the others': ${JSON.stringify(held)}`));
   // Each store holds its own run: the history keeps every peak (min/max thinning), so its largest
   // |e| after 100 s is that run's metric (sampled at 100 Hz where the metric sees every step).
   const s2 = await server.state();
@@ -1183,11 +1233,20 @@ test('New session: a run of its own at s/ID/, steered from this browser; its wat
 test('after the server restarts, the page reconnects and re-fetches the history', { timeout: 40000 }, async () => {
   const port = server.port;
   tolerateWsFailures = true;
-  await server.stop();
-  await waitFor('the link to show the outage', async () => ['waiting', 'reconnecting'].includes(
-    await page.getAttribute('#conn-status', 'data-state')), 10000);
-  await page.waitForTimeout(1000);
-  await server.start({ port, scenario: 'paper-case1' });
+  // The page's clock held: it attempts to reconnect when the test lets it, however long the
+  // server takes to stop and start on a loaded machine.
+  await holdPageClock();
+  try {
+    await server.stop();
+    await waitFor('the link to show the outage', async () => (await page.getAttribute('#conn-status', 'data-state')) === 'waiting', 10000);
+    // Its first attempt, while the server is down, fails; the next wait is twice as long.
+    await runPageClock(FIRST_RETRY_MS);
+    await waitFor('the second, longer wait', async () => /^reconnecting in (0\.9|1\.0|1\.1) s$/.test(await text('#conn-status')), 10000);
+    await server.start({ port, scenario: 'paper-case1' });
+    await runPageClock(2 * FIRST_RETRY_MS);
+  } finally {
+    await resumePageClock();
+  }
   await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
   tolerateWsFailures = false;
   await waitFor('the new session on the page', async () => (await text('#scenario-name')) === 'paper-case1');
@@ -1199,12 +1258,9 @@ test('after the server restarts, the page reconnects and re-fetches the history'
   // the server sends on reconnecting (the stream alone would leave a gap).
   await setRunning(false);
   const t1 = (await server.state()).t;
-  tolerateWsFailures = true;
-  await js(() => __hstsimTestHook.dropLink());
-  await waitFor('the link to drop', async () => (await page.getAttribute('#conn-status', 'data-state')) !== 'open', 5000, 10);
-  assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
-  await page.waitForSelector('#conn-status[data-state="open"]', { timeout: 15000 });
-  tolerateWsFailures = false;
+  await dropLinkWhile(async () => {
+    assert.equal((await server.post('/api/control', { action: 'step', steps: 2000 })).status, 200); // 2 s while away
+  });
   const gap = await waitFor('the 2 s missed while away in the store', async () => {
     const r = await js((t) => {
       const s = __hstsimTestHook.store();
