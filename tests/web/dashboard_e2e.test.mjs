@@ -325,6 +325,16 @@ test('the page loads from the server alone, connects and shows no console errors
   assert.equal(await text('#healthy-true'), '16');
   assert.equal(await text('#healthy-est'), '20', 'case 2 starts at 80 % of the truth: 1/rho_knu = 20');
   assert.equal(await js(() => typeof globalThis.uPlot), 'function', 'uPlot was served by hstsim');
+  // The page's globals beyond a fresh window's (a same-origin frame's, Playwright's clock aside):
+  // uPlot's IIFE build and, with ?test, the test hook; its own state stays in its modules.
+  const added = () => js(() => {
+    const frame = document.createElement('iframe');
+    document.body.append(frame);
+    const fresh = new Set(Object.getOwnPropertyNames(frame.contentWindow));
+    frame.remove();
+    return Object.getOwnPropertyNames(globalThis).filter((n) => !fresh.has(n) && !n.startsWith('__pw')).sort();
+  });
+  assert.deepEqual(await added(), ['__hstsimTestHook', 'uPlot']);
   await page.waitForTimeout(500);
   assert.deepEqual(problems, []);
   assert.deepEqual(external, [], `nothing is fetched from outside ${pageOrigin}`);
