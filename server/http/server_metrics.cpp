@@ -72,6 +72,14 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<Registry>()) {
   clients_gauge_ = gauge(r, "hstsim_ws_clients", "Open WebSocket sessions");
   batches_sent_ = counter(r, "hstsim_ws_batches_sent_total", "Sample batches written to WebSocket clients");
   batches_dropped_ = counter(r, "hstsim_ws_batches_dropped_total", "Sample batches a slow client lost (replaced by a newer one)");
+  // Around the 33 ms period and the 50 ms a viewer's gaps should stay under (issue 27).
+  tick_interval_ = &BuildHistogram().Name("hstsim_ws_tick_interval_seconds").Help("Time between two ticks of the WebSocket stream").Register(r).Add(
+      {}, Histogram::BucketBoundaries{0.03, 0.033, 0.035, 0.04, 0.05, 0.075, 0.1, 0.2, 0.5});
+  tick_delivery_ = &BuildHistogram()
+                        .Name("hstsim_ws_tick_delivery_seconds")
+                        .Help("Time from a tick's batch to the last client's write of it (or its drop)")
+                        .Register(r)
+                        .Add({}, Histogram::BucketBoundaries{0.001, 0.002, 0.005, 0.01, 0.02, 0.03, 0.05, 0.1, 0.2, 0.5, 1.0});
   auto& renders = BuildCounter().Name("hstsim_renders_total").Help("Snapshot renders by result").Register(r);
   renders_ok_ = &renders.Add({{"result", "ok"}});
   renders_failed_ = &renders.Add({{"result", "error"}});
@@ -109,6 +117,8 @@ void ServerMetrics::ws_batch_dropped() {
   ++dropped_;
   batches_dropped_->Increment();
 }
+void ServerMetrics::ws_tick_interval(double seconds) { tick_interval_->Observe(seconds); }
+void ServerMetrics::ws_tick_delivered(double seconds) { tick_delivery_->Observe(seconds); }
 void ServerMetrics::render(bool ok, double seconds) {
   (ok ? renders_ok_ : renders_failed_)->Increment();
   if (ok) render_seconds_->Observe(seconds);

@@ -39,6 +39,10 @@ class ServerMetrics {
   void ws_closed();
   void ws_batch_sent(std::size_t clients);
   void ws_batch_dropped();
+  /// The time between two broadcast ticks, and from a tick's batch to its last client's write
+  /// (tick_delivery.hpp); once per tick each, so a histogram's lock costs nothing per write.
+  void ws_tick_interval(double seconds);
+  void ws_tick_delivered(double seconds);
   void render(bool ok, double seconds);
 
   /// The text exposition, with the runner's (null: none) and the sessions' figures sampled now.
@@ -54,6 +58,8 @@ class ServerMetrics {
   prometheus::Gauge* clients_gauge_;
   prometheus::Counter* batches_sent_;
   prometheus::Counter* batches_dropped_;
+  prometheus::Histogram* tick_interval_;
+  prometheus::Histogram* tick_delivery_;
   prometheus::Counter* renders_ok_;
   prometheus::Counter* renders_failed_;
   prometheus::Histogram* render_seconds_;
