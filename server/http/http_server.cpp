@@ -6,6 +6,7 @@
 #include <cstdio>
 #include <filesystem>
 #include <mutex>
+#include <optional>
 #include <stdexcept>
 #include <thread>
 
@@ -60,7 +61,7 @@ struct HttpServer::Impl {
         files(opt.web_root.empty() ? nullptr : std::make_unique<StaticFiles>(opt.web_root)),
         sessions(session_options(opt, root), opt.session_clock ? *opt.session_clock : runtime::WallClock::steady()),
         api(sessions, guard, metrics, files.get(), snapshots, mount, opt.lines_dir, opt.controllers),
-        ticks(runtime::WallClock::steady(), opt.broadcast_hz),
+        ticks(clock, opt.broadcast_hz),
         strand(net::make_strand(ioc)),
         broadcast_timer(strand),
         signals(strand, SIGINT, SIGTERM),
@@ -85,6 +86,9 @@ struct HttpServer::Impl {
   /// One tick of every session's stream (stream_broadcaster.hpp), each fanned out to its clients;
   /// about once a second, the idle sessions end.
   void broadcast() {
+    const auto now = clock.now();
+    if (last_tick) metrics.ws_tick_interval(std::chrono::duration<double>(now - *last_tick).count());
+    last_tick = now;
     const double wall_ms =
         std::chrono::duration<double, std::milli>(std::chrono::system_clock::now().time_since_epoch()).count();
     for (const std::shared_ptr<LiveSession>& s : sessions.all()) broadcast(*s, wall_ms);
@@ -95,8 +99,12 @@ struct HttpServer::Impl {
   }
 
   void broadcast(LiveSession& session, double wall_ms) {
-    auto b = std::make_shared<const Broadcast>(session.broadcaster().tick(session.client_count(), wall_ms));
-    if (!b->batch && b->events.empty() && !b->gains_changed) return;
+    Broadcast tick = session.broadcaster().tick(session.client_count(), wall_ms);
+    if (!tick.batch && tick.events.empty() && !tick.gains_changed) return;
+    if (tick.batch)
+      tick.delivery = std::make_shared<const TickDelivery>(
+          clock, [m = &metrics](runtime::WallClock::duration d) { m->ws_tick_delivered(std::chrono::duration<double>(d).count()); });
+    auto b = std::make_shared<const Broadcast>(std::move(tick));
     // The clients as they are once the tick has taken its events, not before: with several I/O
     // threads, a client that registers (then reads its hello's last_event) while the tick is
     // being made still gets the tick's events its hello did not count. One that registers later
@@ -145,8 +153,10 @@ struct HttpServer::Impl {
   // them, refer to the sessions and the Api (ServerState::api, each /ws protocol's lines).
   SessionRegistry sessions;
   Api api;
+  const runtime::WallClock& clock = runtime::WallClock::steady();
   TickSchedule ticks;
-  int ticks_since_expiry = 0;  // the broadcast strand
+  int ticks_since_expiry = 0;  // the broadcast strand, as last_tick
+  std::optional<runtime::WallClock::time_point> last_tick;
   // Told how many threads run it, as the minimal Beast server is: with one, Asio queues the
   // completions an I/O thread makes for itself without taking the scheduler's lock.
   net::io_context ioc{std::max(1, opt.threads)};

@@ -11,6 +11,7 @@
 #include <vector>
 
 #include "engine/runtime/sim_runner.hpp"
+#include "server/http/tick_delivery.hpp"
 
 namespace hstsim::http {
 
@@ -50,6 +51,9 @@ struct Broadcast {
   std::vector<std::vector<StampedPayload>> run_samples;
   std::shared_ptr<const runtime::Snapshot> gains_changed;  // the snapshot, when its gains differ
                                                            // from the previous tick's; else null
+  /// Held by each session until its batch of this tick has left (tick_delivery.hpp); null when
+  /// nobody measures it (the server sets it for a tick with a batch).
+  std::shared_ptr<const TickDelivery> delivery;
 };
 
 class StreamBroadcaster {

@@ -90,7 +90,7 @@ void WebSocketSession::deliver(std::shared_ptr<const Broadcast> tick) {
     if (self->closed_ || !self->open_) return;
     WsOutput out;
     self->protocol_->broadcast(*tick, out);
-    self->flush(out);
+    self->flush(out, tick->delivery);
   });
 }
 
@@ -102,7 +102,7 @@ void WebSocketSession::close() {
   });
 }
 
-void WebSocketSession::flush(WsOutput& out) {
+void WebSocketSession::flush(WsOutput& out, std::shared_ptr<const TickDelivery> delivery) {
   for (WsFrame& f : out.control) queue_control(std::move(f));
   if (!closed_)
     for (WsFrame& f : out.bulk) bulk_.push_back(std::move(f));
@@ -110,10 +110,10 @@ void WebSocketSession::flush(WsOutput& out) {
     // A client behind by more than the depth loses its oldest unsent tick (what is left of it).
     if (stream_ticks_.size() >= std::max<std::size_t>(state_->limits.ws_stream_depth, 1)) {
       state_->metrics.ws_batch_dropped();
-      stream_.erase(stream_.begin(), stream_.begin() + static_cast<std::ptrdiff_t>(stream_ticks_.front()));
+      stream_.erase(stream_.begin(), stream_.begin() + static_cast<std::ptrdiff_t>(stream_ticks_.front().frames));
       stream_ticks_.pop_front();
     }
-    stream_ticks_.push_back(out.stream.size());
+    stream_ticks_.push_back({out.stream.size(), std::move(delivery)});
     stream_.insert(stream_.end(), std::make_move_iterator(out.stream.begin()), std::make_move_iterator(out.stream.end()));
   }
   do_write();
@@ -141,7 +141,10 @@ void WebSocketSession::do_write() {
   } else if (!stream_.empty()) {
     next = std::move(stream_.front());
     stream_.pop_front();
-    if (--stream_ticks_.front() == 0) stream_ticks_.pop_front();
+    if (--stream_ticks_.front().frames == 0) {
+      writing_tick_ = std::move(stream_ticks_.front().delivery);
+      stream_ticks_.pop_front();
+    }
   } else if (!bulk_.empty()) {
     next = std::move(bulk_.front());
     bulk_.pop_front();
@@ -179,6 +182,7 @@ void WebSocketSession::on_write_deadline() {
 
 void WebSocketSession::on_write(beast::error_code ec, std::size_t) {
   writing_.reset();
+  writing_tick_.reset();  // its batch has left (or never will: the connection failed)
   if (ec) {
     fail();
     return;

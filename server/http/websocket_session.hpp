@@ -96,7 +96,8 @@ class WebSocketSession : public WsPeer, public StreamClient, public std::enable_
   void on_accept(beast::error_code ec);
   void do_read();
   void on_read(beast::error_code ec, std::size_t bytes);
-  void flush(WsOutput& out);
+  /// `delivery`: the tick that `out.stream` is a batch of, held until that batch has left.
+  void flush(WsOutput& out, std::shared_ptr<const TickDelivery> delivery = nullptr);
   void queue_control(WsFrame frame);
   void do_write();
   void on_write(beast::error_code ec, std::size_t bytes);
@@ -118,9 +119,14 @@ class WebSocketSession : public WsPeer, public StreamClient, public std::enable_
   std::deque<WsFrame> control_;
   std::size_t control_bytes_ = 0;
   std::deque<WsFrame> stream_;
-  std::deque<std::size_t> stream_ticks_;  // frames of stream_ per tick, oldest first (front: unsent ones)
+  struct StreamTick {
+    std::size_t frames;  // of stream_ (front: the unsent ones)
+    std::shared_ptr<const TickDelivery> delivery;
+  };
+  std::deque<StreamTick> stream_ticks_;  // oldest first
   std::deque<WsFrame> bulk_;  // shared frames (the memoized history): not counted in control_bytes_
   std::shared_ptr<const std::string> writing_;
+  std::shared_ptr<const TickDelivery> writing_tick_;  // when writing_ is a tick's last frame
   bool open_ = false;
   bool closed_ = false;
 };

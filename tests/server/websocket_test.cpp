@@ -6,6 +6,7 @@
 
 #include <atomic>
 #include <chrono>
+#include <cmath>
 #include <map>
 #include <string>
 #include <thread>
@@ -469,6 +470,57 @@ TEST_F(WebSocketOnAClock, StuckClientDoesNotStallOthersOrTheRunner) {
     clock_.advance(20ms);
     std::this_thread::sleep_for(5ms);
   }
+  reading_thread.join();
+}
+
+// hstsim_ws_tick_delivery_seconds is the time to a tick's LAST client: while one client is stuck,
+// each tick waits for it until a newer one replaces it in its queue, which is at least
+// ws_stream_depth (4) ticks of 33 ms later, however fast the reader is. The tick schedule never
+// runs faster than its period, so "over 0.1 s" is a bound of the structure, not a timing.
+TEST_F(WebSocket, TickDeliveryWaitsForTheLastClient) {
+  const char* kDelivered = "hstsim_ws_tick_delivery_seconds_count";
+  // The count of deliveries within 0.1 s, whatever digits the exposition prints the bound with.
+  auto fast_count = [this] {
+    const std::string body = request(port_, "GET", "/metrics").body, head = "hstsim_ws_tick_delivery_seconds_bucket{le=\"";
+    for (auto pos = body.find("\n" + head); pos != std::string::npos; pos = body.find("\n" + head, pos + 1)) {
+      const std::size_t le = pos + 1 + head.size();
+      if (std::abs(std::stod(body.substr(le)) - 0.1) < 1e-9) return std::stod(body.substr(body.find("} ", le) + 2));
+    }
+    ADD_FAILURE() << "no bucket le=0.1";
+    return -1.0;
+  };
+  json long_run = get_json("/api/scenario");
+  long_run["duration"] = 1e7;
+  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  ASSERT_EQ(post("/api/speed", {{"factor", 50}}).status, 200);
+  WsClient reader(port_);
+  ASSERT_TRUE(reader.connected());
+  ASSERT_EQ(post("/api/control", {{"action", "start"}}).status, 200);
+  for (int batches = 0; batches < 3;) {
+    auto m = reader.recv(10s);  // patience, not a rate
+    ASSERT_TRUE(m);
+    if (m->find("\"type\":\"samples\"") != std::string::npos) ++batches;
+  }
+  EXPECT_GE(metric(kDelivered), 1.0) << "the reader's batches were delivered";
+  EXPECT_GE(metric("hstsim_ws_tick_interval_seconds_count"), 2.0);
+  WsClient stuck(port_, "/ws", {}, 4096);
+  ASSERT_TRUE(stuck.connected());
+  std::atomic<bool> reading{true};
+  std::thread reading_thread([&] {
+    while (reading && reader.recv(20s)) {
+    }
+  });
+  const double dropped0 = metric("hstsim_ws_batches_dropped_total");
+  const auto end = Clock::now() + 20s;  // patience
+  while (metric("hstsim_ws_batches_dropped_total") == dropped0 && Clock::now() < end) std::this_thread::sleep_for(10ms);
+  ASSERT_GT(metric("hstsim_ws_batches_dropped_total"), dropped0) << "the stuck client never blocked";
+  const double delivered0 = metric(kDelivered), fast0 = fast_count();
+  while (metric(kDelivered) < delivered0 + 10 && Clock::now() < end) std::this_thread::sleep_for(10ms);
+  const double delivered = metric(kDelivered) - delivered0, fast = fast_count() - fast0;
+  EXPECT_GE(delivered, 10.0) << "the ticks the stuck client dropped count as delivered";
+  EXPECT_EQ(fast, 0.0) << "a tick reported before its stuck client let go of it";
+  EXPECT_EQ(metric("hstsim_ws_clients"), 2.0) << "the stuck client was held throughout";
+  reading = false;
   reading_thread.join();
 }
 
