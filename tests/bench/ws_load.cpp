@@ -7,6 +7,12 @@
 //                  1 s: batches per second per client, the gaps between a client's consecutive
 //                  batches, delivery latency (now - the batch's "wall" stamp: loopback only, same
 //                  clock) and the batches lost (gaps in the server's "seq").
+// Which side makes a long gap: the gaps between consecutive batches' "wall" stamps are the
+// server's ticks as it made them (its tick timer's lateness), and the client's own lateness is a
+// probe timer on its threads (every 5 ms: how late its handler ran, i.e. how long a batch already
+// in the kernel can wait for the client to read it). The server's side of the delivery is its
+// hstsim_ws_tick_delivery_seconds histogram: ws_fanout.sh scrapes it when this program prints
+// "steady state begins" and "steady state ends".
 // ENCODING json (the default stream) or binary (offers hstsim.binary.v1: the compact encoding,
 // its history in parts behind the live batches; the history counts as arrived with its last part).
 // Usage: ws_load PORT CLIENTS SECONDS [STORM_LIMIT_S=30] [FULL_RATE=30] [ENCODING=json]
@@ -17,6 +23,7 @@
 #include <boost/asio/io_context.hpp>
 #include <boost/asio/ip/tcp.hpp>
 #include <boost/asio/post.hpp>
+#include <boost/asio/steady_timer.hpp>
 #include <boost/asio/strand.hpp>
 #include <boost/beast/core.hpp>
 #include <boost/beast/websocket.hpp>
@@ -73,8 +80,8 @@ struct Client : std::enable_shared_from_this<Client> {
   bool measuring = false, measured = false;  // measured: the steady state has begun
   std::uint64_t batches = 0, bytes = 0, lost = 0, storm_lost = 0;
   std::int64_t last_seq = -1;
-  double last_arrival = -1;
-  std::vector<float> gaps, latencies;  // ms
+  double last_arrival = -1, last_wall = -1;
+  std::vector<float> gaps, wall_gaps, latencies;  // ms
 
   double since_t0() const { return std::chrono::duration<double>(Clock::now() - t0).count(); }
 
@@ -112,7 +119,12 @@ struct Client : std::enable_shared_from_this<Client> {
       if (last_arrival >= 0) gaps.push_back(static_cast<float>(1e3 * (now - last_arrival)));
       if (last_seq >= 0 && seq > last_seq + 1) lost += static_cast<std::uint64_t>(seq - last_seq - 1);
       const auto w = head.find("\"wall\":");
-      if (w != std::string_view::npos) latencies.push_back(static_cast<float>(unix_ms() - std::atof(head.data() + w + 7)));
+      if (w != std::string_view::npos) {
+        const double wall = std::atof(head.data() + w + 7);
+        latencies.push_back(static_cast<float>(unix_ms() - wall));
+        if (last_wall >= 0) wall_gaps.push_back(static_cast<float>(wall - last_wall));
+        last_wall = wall;
+      }
     }
     last_arrival = now;
     last_seq = seq;
@@ -136,6 +148,24 @@ struct Client : std::enable_shared_from_this<Client> {
       }
       self->buf.consume(self->buf.size());
       self->read();
+    });
+  }
+};
+
+/// The client's own lateness: a timer due every 5 ms on the client's io_context, and how late each
+/// of its handlers ran (ms). Written on its strand, read by main after the io threads stopped.
+struct LagProbe {
+  explicit LagProbe(net::io_context& ioc) : timer(net::make_strand(ioc)) {}
+  net::steady_timer timer;
+  bool measuring = false;
+  std::vector<float> lags;
+  void arm(Clock::time_point due) {
+    timer.expires_at(due);
+    timer.async_wait([this, due](beast::error_code ec) {
+      if (ec) return;
+      const auto now = Clock::now();
+      if (measuring) lags.push_back(static_cast<float>(std::chrono::duration<double, std::milli>(now - due).count()));
+      arm(std::max(due + std::chrono::milliseconds(5), now));
     });
   }
 };
@@ -191,6 +221,8 @@ int main(int argc, char** argv) {
     clients.push_back(std::make_shared<Client>(ioc, t0, full_rate, encoding == "binary", targets[static_cast<std::size_t>(i) % targets.size()]));
     clients.back()->start(port);
   }
+  LagProbe probe(ioc);
+  probe.arm(Clock::now());
   // Two threads: one client thread cannot parse 500 x 30 messages per second and would measure
   // its own queueing instead of the server's latency.
   std::thread io([&] { ioc.run(); });
@@ -203,17 +235,23 @@ int main(int argc, char** argv) {
   const double storm = std::chrono::duration<double>(Clock::now() - t0).count();
   std::this_thread::sleep_for(std::chrono::seconds(1));
 
+  std::printf("steady state begins\n");
+  std::fflush(stdout);
   for (auto& c : clients) net::post(c->ws.get_executor(), [c] { c->measuring = c->measured = true; });
+  net::post(probe.timer.get_executor(), [&probe] { probe.measuring = true; });
   const auto m0 = Clock::now();
   std::this_thread::sleep_for(std::chrono::duration<double>(seconds));
   for (auto& c : clients) net::post(c->ws.get_executor(), [c] { c->measuring = false; });
+  net::post(probe.timer.get_executor(), [&probe] { probe.measuring = false; });
   const double wall = std::chrono::duration<double>(Clock::now() - m0).count();
+  std::printf("steady state ends\n");
+  std::fflush(stdout);
   std::this_thread::sleep_for(std::chrono::milliseconds(100));
   ioc.stop();
   io.join();
   io2.join();
 
-  std::vector<float> t_history, t_first, t_full, gaps, latencies;
+  std::vector<float> t_history, t_first, t_full, gaps, wall_gaps, latencies;
   std::vector<double> rates;
   std::uint64_t batches = 0, bytes = 0, lost = 0, storm_lost = 0, history_bytes = 0;
   int failed = 0;
@@ -229,6 +267,7 @@ int main(int argc, char** argv) {
     storm_lost += c->storm_lost;
     rates.push_back(static_cast<double>(c->batches) / wall);
     gaps.insert(gaps.end(), c->gaps.begin(), c->gaps.end());
+    wall_gaps.insert(wall_gaps.end(), c->wall_gaps.begin(), c->wall_gaps.end());
     latencies.insert(latencies.end(), c->latencies.begin(), c->latencies.end());
   }
   std::sort(rates.begin(), rates.end());
@@ -250,5 +289,11 @@ int main(int argc, char** argv) {
               batches ? static_cast<double>(bytes) / static_cast<double>(batches) : 0.0,
               percentile(gaps, 0.5), percentile(gaps, 0.99), gaps.empty() ? 0.0 : *std::max_element(gaps.begin(), gaps.end()),
               percentile(latencies, 0.5), percentile(latencies, 0.99), static_cast<unsigned long long>(lost));
+  std::printf("  which side: gaps between the batches' wall stamps (the server's ticks) p50 %.1f p99 %.1f max %.1f ms; "
+              "the client's lateness (a 5 ms timer on its threads, %zu samples) p50 %.2f p99 %.2f max %.2f ms\n",
+              percentile(wall_gaps, 0.5), percentile(wall_gaps, 0.99),
+              wall_gaps.empty() ? 0.0 : *std::max_element(wall_gaps.begin(), wall_gaps.end()), probe.lags.size(),
+              percentile(probe.lags, 0.5), percentile(probe.lags, 0.99),
+              probe.lags.empty() ? 0.0 : *std::max_element(probe.lags.begin(), probe.lags.end()));
   return failed ? 1 : 0;
 }
