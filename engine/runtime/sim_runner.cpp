@@ -178,10 +178,22 @@ void SimRunner::publish(WallClock::time_point now) {
 
   s->realtime_factor = realtime_factor(s->t, now);
 
+  {
+    std::lock_guard lk(mu_);
+    s->version = ++snapshot_version_;
+  }
+  {
+    std::lock_guard hk(hook_mu_);
+    if (hook_) hook_(s);
+  }
   std::lock_guard lk(mu_);
-  s->version = ++snapshot_version_;
   stats_.realtime_factor = s->realtime_factor;
   snapshot_ = std::move(s);
+}
+
+void SimRunner::on_publish(PublishHook hook) {
+  std::lock_guard hk(hook_mu_);
+  hook_ = std::move(hook);
 }
 
 CommandResult SimRunner::apply(Queued& q) {

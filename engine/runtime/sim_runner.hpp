@@ -17,6 +17,7 @@
 #include <condition_variable>
 #include <cstdint>
 #include <deque>
+#include <functional>
 #include <limits>
 #include <memory>
 #include <mutex>
@@ -120,6 +121,12 @@ class SimRunner : private SimScheduler::Task {
   bool submit(RunnerCommand command, Completion done = {});
 
   std::shared_ptr<const Snapshot> latest() const;
+  /// What to do with each snapshot as it is published (the server serializes it for its readers):
+  /// called on the worker just before latest() gives it (what the hook makes is there for the first
+  /// reader), outside latest()'s lock. Null: nothing. Returns once a call of the hook it replaces
+  /// has ended, so that what that hook refers to may go then. Not from a hook.
+  using PublishHook = std::function<void(const std::shared_ptr<const Snapshot>&)>;
+  void on_publish(PublishHook hook);
   /// The primary run's history (run 0).
   HistoryColumns history(double t0, double t1, std::size_t max_points) const { return history(0, t0, t1, max_points); }
   /// The history of a comparison's run `run` (0 = the primary; an index past the runs: empty).
@@ -241,6 +248,10 @@ class SimRunner : private SimScheduler::Task {
   std::vector<double> lag_samples_;  // wall ms, ring for the p99
   std::size_t lag_next_ = 0;
   std::uint64_t snapshot_version_ = 0;
+
+  // Its own lock, held while the hook runs: latest() never waits on it, on_publish() does.
+  std::mutex hook_mu_;
+  PublishHook hook_;  // guarded by hook_mu_
 };
 
 }  // namespace hstsim::runtime

@@ -12,7 +12,9 @@
 #include <filesystem>
 #include <fstream>
 #include <future>
+#include <mutex>
 #include <thread>
+#include <vector>
 
 #include "manual_clock.hpp"
 #include "runner_test_support.hpp"
@@ -64,6 +66,37 @@ TEST(SimRunner, ItsThreadIsNamedHstsimSim) {
   EXPECT_TRUE(wait_for([&] { return count_named() == 1; }));
 }
 #endif
+
+// The publication hook sees every snapshot latest() gives, once, on the worker, before any
+// reader can (what it makes of it is there for the first), and a hook taken away is not called
+// again once on_publish has returned.
+TEST(SimRunner, PublishHookSeesEachSnapshotOnceUntilTakenAway) {
+  SimRunner r(fixtures::paper_case(2));
+  std::mutex mu;
+  std::vector<std::shared_ptr<const Snapshot>> seen;
+  std::vector<std::uint64_t> latest_then;
+  r.on_publish([&](const std::shared_ptr<const Snapshot>& s) {
+    std::lock_guard lk(mu);
+    seen.push_back(s);
+    latest_then.push_back(r.latest()->version);
+  });
+  const std::uint64_t before = r.latest()->version;
+  call(r, Control{Control::Action::step, 10});
+  call(r, Control{Control::Action::step, 20});
+  {
+    std::lock_guard lk(mu);
+    ASSERT_EQ(seen.size(), 2u);
+    EXPECT_EQ(seen[0]->version, before + 1);
+    EXPECT_EQ(seen[0]->steps, 10u);
+    EXPECT_EQ(seen[1], r.latest());
+    EXPECT_EQ(latest_then, (std::vector<std::uint64_t>{before, before + 1})) << "readers saw it before the hook";
+  }
+  r.on_publish(nullptr);
+  call(r, Control{Control::Action::step, 5});
+  std::lock_guard lk(mu);
+  EXPECT_EQ(seen.size(), 2u);
+  EXPECT_EQ(r.latest()->steps, 35u);
+}
 
 TEST(SimRunner, RunsAtMaxSpeedAndPauses) {
   SimRunner r(fixtures::paper_case(2));
