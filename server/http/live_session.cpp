@@ -9,7 +9,9 @@ LiveSession::LiveSession(runtime::SimRunner& runner, std::string foxglove_id, co
       runner_(runner),
       clock_(clock),
       broadcaster_(runner),
-      last_active_(clock.now().time_since_epoch().count()) {}
+      last_active_(clock.now().time_since_epoch().count()) {
+  serialize_where_published();
+}
 
 LiveSession::LiveSession(std::string id, std::string token, std::unique_ptr<runtime::SimRunner> runner,
                          const runtime::WallClock& clock)
@@ -20,9 +22,16 @@ LiveSession::LiveSession(std::string id, std::string token, std::unique_ptr<runt
       runner_(*owned_),
       clock_(clock),
       broadcaster_(runner_),
-      last_active_(clock.now().time_since_epoch().count()) {}
+      last_active_(clock.now().time_since_epoch().count()) {
+  serialize_where_published();
+}
 
-LiveSession::~LiveSession() = default;
+// Before state_ goes: on_publish waits for a call in progress. The root's runner outlives us.
+LiveSession::~LiveSession() { runner_.on_publish(nullptr); }
+
+void LiveSession::serialize_where_published() {
+  runner_.on_publish([this](const std::shared_ptr<const runtime::Snapshot>& snap) { state_.published(snap); });
+}
 
 void LiveSession::join(const std::shared_ptr<StreamClient>& c) {
   std::lock_guard lk(mu_);

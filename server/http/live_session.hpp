@@ -75,6 +75,9 @@ class LiveSession {
   void end();
 
  private:
+  /// The runner's publications go to state_ (StateCache::published).
+  void serialize_where_published();
+
   const std::string id_, token_, foxglove_id_;
   std::unique_ptr<runtime::SimRunner> owned_;  // null for the root
   runtime::SimRunner& runner_;

@@ -10,7 +10,19 @@ std::string StateCache::serialize(const runtime::Snapshot& snap, const LineSpec*
 }
 
 std::shared_ptr<const StateCache::Text> StateCache::text(const std::shared_ptr<const runtime::Snapshot>& snap) const {
-  return memo_.get(snap, [](const runtime::Snapshot& s) {
+  // A load first: a store by every request would move the flag's cache line between the I/O
+  // thread and the publishing worker for nothing.
+  if (!asked_.load(std::memory_order_relaxed)) asked_.store(true, std::memory_order_relaxed);
+  return made(snap);
+}
+
+void StateCache::published(const std::shared_ptr<const runtime::Snapshot>& snap) const {
+  if (asked_.exchange(false, std::memory_order_relaxed)) made(snap);
+}
+
+std::shared_ptr<const StateCache::Text> StateCache::made(const std::shared_ptr<const runtime::Snapshot>& snap) const {
+  return memo_.get(snap, [this](const runtime::Snapshot& s) {
+    ++made_;
     const std::optional<LineSpec>* line = s.session ? &s.session->scenario.line : nullptr;
     return Text{serialize(s, line && *line ? &**line : nullptr)};
   });

@@ -3,7 +3,12 @@
 // every request until the next publication (the runner publishes at 50 Hz and after every
 // command): many viewers polling the state cost one serialization, not one each. Beside the body
 // it keeps the answer framed whole (FramedAnswer), which the connections write as one buffer.
+// While someone polls, the body is made where the snapshot is published (published(), the
+// runner's hook), so that the first poll after a publication finds it made instead of making it
+// on the I/O thread, where every connection waits behind it.
 
+#include <atomic>
+#include <cstdint>
 #include <memory>
 #include <string>
 
@@ -29,13 +34,25 @@ class StateCache {
   /// Any thread.
   std::shared_ptr<const std::string> body(const std::shared_ptr<const runtime::Snapshot>& snap) const;
 
+  /// A snapshot is being published (the runner's hook, on its worker): its body is made now if the
+  /// one before was asked for since it was published, so that a session nobody polls pays
+  /// nothing. Any thread.
+  void published(const std::shared_ptr<const runtime::Snapshot>& snap) const;
+
+  /// How many bodies it has made, eagerly or for a reader.
+  std::uint64_t serializations() const { return made_.load(); }
+
   /// The serialization the cache holds, made afresh (what a cached answer must equal).
   static std::string serialize(const runtime::Snapshot& snap, const LineSpec* line = nullptr);
 
  private:
+  /// A reader's: marks the body asked for.
   std::shared_ptr<const Text> text(const std::shared_ptr<const runtime::Snapshot>& snap) const;
+  std::shared_ptr<const Text> made(const std::shared_ptr<const runtime::Snapshot>& snap) const;
 
   SnapshotMemo<Text> memo_;
+  mutable std::atomic<bool> asked_{false};  // since the last publication
+  mutable std::atomic<std::uint64_t> made_{0};
 };
 
 }  // namespace hstsim::http

@@ -9,6 +9,7 @@
 #include "server/codec/api_codec.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/http/api_context.hpp"
+#include "server/http/live_session.hpp"
 #include "server/http/state_cache.hpp"
 #include "server_fixture.hpp"
 
@@ -48,6 +49,55 @@ TEST(StateCache, OneSerializationPerSnapshotEqualToAFreshOne) {
   // and does not replace the newer one in the cache.
   EXPECT_EQ(*cache.body(snap), *body);
   EXPECT_EQ(cache.body(next), next_body);
+  runner.stop();
+}
+
+// Made where it is published while someone polls: the poll after a publication finds the body
+// made (no serialization on the reader's thread) and equal to a fresh one; a session nobody asked
+// since its last publication makes nothing.
+TEST(StateCache, MadeAtPublicationOnlyWhenTheOneBeforeWasAsked) {
+  runtime::SimRunner runner(codec::load_scenario("paper-case2"));
+  http::StateCache cache;
+  runner.on_publish([&cache](const std::shared_ptr<const runtime::Snapshot>& s) { cache.published(s); });
+  step(runner, 100);
+  EXPECT_EQ(cache.serializations(), 0u) << "nobody asked: nothing to make";
+
+  const auto first = cache.body(runner.latest());
+  ASSERT_EQ(cache.serializations(), 1u);
+  step(runner, 50);
+  ASSERT_EQ(cache.serializations(), 2u) << "asked before this publication: made as it was published";
+  const auto snap = runner.latest();
+  const auto body = cache.body(snap);
+  EXPECT_EQ(cache.serializations(), 2u) << "the reader must find it made";
+  EXPECT_EQ(*body, http::StateCache::serialize(*snap));
+  EXPECT_NE(*body, *first);
+
+  step(runner, 50);  // asked (above) before it: made now
+  ASSERT_EQ(cache.serializations(), 3u);
+  step(runner, 50);  // not asked since the last one: not made
+  EXPECT_EQ(cache.serializations(), 3u);
+  EXPECT_EQ(*cache.body(runner.latest()), http::StateCache::serialize(*runner.latest()));
+  EXPECT_EQ(cache.serializations(), 4u);
+  runner.on_publish(nullptr);
+  runner.stop();
+}
+
+// A live session's cache is fed by its runner's publications, and stops being fed when it goes
+// (the root's runner outlives the session).
+TEST(StateCache, ALiveSessionsCacheIsMadeWhereItsRunnerPublishes) {
+  runtime::SimRunner runner(codec::load_scenario("paper-case2"));
+  {
+    http::LiveSession session(runner, "root", runtime::WallClock::steady());
+    const http::StateCache& cache = session.state();
+    cache.body(runner.latest());
+    ASSERT_EQ(cache.serializations(), 1u);
+    step(runner, 20);
+    EXPECT_EQ(cache.serializations(), 2u);
+    const auto snap = runner.latest();
+    EXPECT_EQ(*cache.body(snap), http::StateCache::serialize(*snap));
+    EXPECT_EQ(cache.serializations(), 2u);
+  }
+  step(runner, 20);  // the session's hook is gone: this must not reach a destroyed cache
   runner.stop();
 }
 
