@@ -4,6 +4,7 @@
 #include <array>
 #include <iterator>
 #include <sstream>
+#include <thread>
 #include <utility>
 
 #include "server/codec/api_codec.hpp"
@@ -104,8 +105,14 @@ void HttpSession::on_read(beast::error_code ec, std::size_t) {
 }
 
 void HttpSession::handle() {
-  const std::string host(req_[bhttp::field::host]);
-  if (!state_->guard.host_allowed(host)) return reject(bhttp::status::forbidden, "Host", "this server does not answer to that host name");
+  // A client sends the same Host on every request of a connection, and the guard's answer for a
+  // header never changes: checked once per connection, not once per request.
+  const std::string_view host = req_[bhttp::field::host];
+  if (host != allowed_host_ || allowed_host_.empty()) {
+    if (!state_->guard.host_allowed(std::string(host)))
+      return reject(bhttp::status::forbidden, "Host", "this server does not answer to that host name");
+    allowed_host_ = host;
+  }
 
   HttpRequest r;
   r.method = std::string(req_.method_string());
@@ -160,9 +167,16 @@ void HttpSession::handle() {
   route_ = routed.label;
   r.body = std::move(req_.body());
   auto self = shared_from_this();
+  handling_.store(std::this_thread::get_id());
+  struct Handled {
+    std::atomic<std::thread::id>& id;
+    ~Handled() { id.store(std::thread::id()); }
+  } handled{handling_};
   state_->api.handle(r, routed, session, [self](HttpResponse response) {
-    // The answer may come from the simulation or render thread: back onto this session's strand
-    // (a handler answering at once is on it already, and sends without a detour).
+    // A handler answering at once, inside handle() on this thread, sends straight away: dispatch
+    // would do the same, after type-erasing the call and moving the answer twice more.
+    if (self->handling_.load() == std::this_thread::get_id()) return self->send(std::move(response));
+    // The answer may come from the simulation or render thread: back onto this session's strand.
     net::dispatch(self->socket_.get_executor(),
                   [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
   });
@@ -175,7 +189,13 @@ void HttpSession::send(HttpResponse response) {
   const bool head = req_.method() == bhttp::verb::head;
   // One reading of the clock for the latency and the write's deadline.
   const auto now = std::chrono::steady_clock::now();
-  state_->metrics.request(route_.empty() ? "unknown" : route_, answer_.status, std::chrono::duration<double>(now - started_).count());
+  const std::string_view route = route_.empty() ? "unknown" : route_;
+  if (route != series_route_ || answer_.status != series_status_ || !series_.requests) {
+    series_ = state_->metrics.series(route, answer_.status);
+    series_route_ = route;
+    series_status_ = answer_.status;
+  }
+  ServerMetrics::request(series_, std::chrono::duration<double>(now - started_).count());
   deadline_.expires_after(std::chrono::seconds(state_->limits.read_timeout_s), *this, now);
   if (answer_.framed && answer_.shared_body && answer_.headers.empty() && !close && !head && req_.version() == 11) {
     // The common poll (GET /api/state): the answer framed once per body, written as one buffer.

@@ -4,9 +4,11 @@
 // and writes the answer. One request at a time; the session lives as long as an operation holds
 // its shared_from_this(), and other threads reach it only through its strand.
 
+#include <atomic>
 #include <chrono>
 #include <memory>
 #include <optional>
+#include <thread>
 
 #include <boost/beast/http/span_body.hpp>
 
@@ -45,6 +47,14 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   bhttp::response<bhttp::span_body<const char>> res_;
   std::shared_ptr<const std::string> framed_;  // or the whole answer, framed once (FramedAnswer)
   std::string_view route_;  // a label of the route table's, or a literal
+  // The thread running handle() while it calls the Api (none otherwise): an answer given on it
+  // then is given inside handle(), on the session's executor. Read by whichever thread answers.
+  std::atomic<std::thread::id> handling_{};
+  std::string allowed_host_;  // the last Host header the guard allowed on this connection
+  // The metrics series of the last answer (a route and a status), kept for the next one.
+  std::string_view series_route_;
+  int series_status_ = 0;
+  ServerMetrics::RouteSeries series_;
   std::chrono::steady_clock::time_point started_;
 };
 

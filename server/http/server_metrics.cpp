@@ -89,23 +89,22 @@ ServerMetrics::ServerMetrics() : registry_(std::make_shared<Registry>()) {
 
 ServerMetrics::~ServerMetrics() = default;
 
-void ServerMetrics::request(std::string_view route, int status, double seconds) {
-  RouteSeries s{};
-  {
-    std::lock_guard lk(series_mu_);
-    auto by_route = series_.find(route);
-    if (by_route == series_.end()) by_route = series_.emplace(std::string(route), std::map<int, RouteSeries>()).first;
-    auto it = by_route->second.find(status);
-    if (it == by_route->second.end()) {
-      static const Histogram::BucketBoundaries bounds{0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.5, 1.0};
-      it = by_route->second
-               .emplace(status, RouteSeries{&requests_->Add({{"route", std::string(route)}, {"code", std::to_string(status)}}),
-                                            &latency_->Add({{"route", std::string(route)}}, bounds)})
-               .first;
-    }
-    s = it->second;
+ServerMetrics::RouteSeries ServerMetrics::series(std::string_view route, int status) {
+  std::lock_guard lk(series_mu_);
+  auto by_route = series_.find(route);
+  if (by_route == series_.end()) by_route = series_.emplace(std::string(route), std::map<int, RouteSeries>()).first;
+  auto it = by_route->second.find(status);
+  if (it == by_route->second.end()) {
+    static const Histogram::BucketBoundaries bounds{0.0005, 0.001, 0.002, 0.005, 0.01, 0.02, 0.05, 0.1, 0.5, 1.0};
+    it = by_route->second
+             .emplace(status, RouteSeries{&requests_->Add({{"route", std::string(route)}, {"code", std::to_string(status)}}),
+                                          &latency_->Add({{"route", std::string(route)}}, bounds)})
+             .first;
   }
-  // Counters and histograms are thread-safe themselves.
+  return it->second;
+}
+
+void ServerMetrics::request(const RouteSeries& s, double seconds) {
   s.requests->Increment();
   s.latency->Observe(seconds);
 }

@@ -33,8 +33,18 @@ class ServerMetrics {
   ServerMetrics();
   ~ServerMetrics();
 
+  /// The series a request on `route` answered with `status` counts in. Its handles stay valid for
+  /// the life of the metrics, so that a caller answering the same route again (a keep-alive
+  /// connection polling) keeps them instead of looking them up under the lock.
+  struct RouteSeries {
+    prometheus::Counter* requests = nullptr;
+    prometheus::Histogram* latency = nullptr;
+  };
+  RouteSeries series(std::string_view route, int status);
   /// One request on `route` (a route pattern, never a raw path) answered with `status`.
-  void request(std::string_view route, int status, double seconds);
+  void request(std::string_view route, int status, double seconds) { request(series(route, status), seconds); }
+  /// The same on series already looked up. Any thread (counters and histograms are thread-safe).
+  static void request(const RouteSeries& s, double seconds);
   void ws_opened();
   void ws_closed();
   void ws_batch_sent(std::size_t clients);
@@ -65,10 +75,6 @@ class ServerMetrics {
   prometheus::Histogram* render_seconds_;
   // The request series already made, by (route, status): prometheus-cpp's Family::Add builds a
   // label map, hashes it and constructs a histogram on every call, a cost per request.
-  struct RouteSeries {
-    prometheus::Counter* requests;
-    prometheus::Histogram* latency;
-  };
   std::mutex series_mu_;
   std::map<std::string, std::map<int, RouteSeries>, std::less<>> series_;  // guarded by series_mu_
   std::atomic<std::int64_t> clients_{0};

@@ -569,6 +569,42 @@ TEST_F(RestApi, HostAndOriginAreChecked) {
   EXPECT_EQ(post("/api/control", {{"action", "pause"}}, {{"Origin", "http://127.0.0.1:" + std::to_string(port_)}}).status, 200);
 }
 
+// A connection keeps the Host it was allowed, and a request on it with another Host is judged
+// afresh: refused, and the connection closed.
+TEST_F(RestApi, HostIsCheckedOnEveryRequestOfAConnection) {
+  const std::string port = std::to_string(port_);
+  const std::string raw = raw_exchange(port_, "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1:" + port + "\r\n\r\n" +
+                                                  "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1:" + port + "\r\n\r\n" +
+                                                  "GET /api/health HTTP/1.1\r\nHost: evil.example:" + port + "\r\n\r\n" +
+                                                  "GET /api/health HTTP/1.1\r\nHost: 127.0.0.1:" + port + "\r\n\r\n");
+  std::vector<std::string> statuses;
+  for (std::size_t at = raw.find("HTTP/1.1 "); at != std::string::npos; at = raw.find("HTTP/1.1 ", at + 1))
+    statuses.push_back(raw.substr(at + 9, 3));
+  EXPECT_EQ(statuses, (std::vector<std::string>{"200", "200", "403"})) << raw;
+}
+
+// Requests counted per route and status as they are answered, however they alternate on one
+// connection (a connection keeps the series of its last answer).
+TEST_F(RestApi, MetricsCountEachRouteAndStatusOnOneConnection) {
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(port_) + "\r\n\r\n";
+  const std::string state = "GET /api/state HTTP/1.1\r\n" + host, health = "GET /api/health HTTP/1.1\r\n" + host,
+                    missing = "GET /api/nothing HTTP/1.1\r\n" + host;
+  const std::string raw = raw_exchange(port_, state + state + health + state + missing + missing + state + health +
+                                                  "GET /api/health HTTP/1.1\r\nConnection: close\r\n" + host);
+  std::size_t answers = 0;
+  for (std::size_t at = raw.find("HTTP/1.1 "); at != std::string::npos; at = raw.find("HTTP/1.1 ", at + 1)) ++answers;
+  ASSERT_EQ(answers, 9u) << raw;
+  const std::string m = request(port_, "GET", "/metrics").body;
+  const auto count = [&m](const std::string& route, const std::string& code) {
+    const std::string series = "hstsim_http_requests_total{code=\"" + code + "\",route=\"" + route + "\"} ";
+    const std::size_t at = m.find(series);
+    return at == std::string::npos ? std::string("none") : m.substr(at + series.size(), m.find('\n', at) - at - series.size());
+  };
+  EXPECT_EQ(count("GET /api/state", "200"), "4") << m;
+  EXPECT_EQ(count("GET /api/health", "200"), "3") << m;
+  EXPECT_EQ(count("unknown", "404"), "2") << m;
+}
+
 TEST_F(RestApi, MalformedHttpIs400AndHugeHeadersAre431) {
   const std::string r = raw_exchange(port_, "BLAH\r\n\r\n");
   EXPECT_EQ(r.rfind("HTTP/1.1 400 ", 0), 0u) << r.substr(0, 80);
