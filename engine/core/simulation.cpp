@@ -559,21 +559,25 @@ std::uint64_t Simulation::advance(std::uint64_t max_steps) {
   return n;
 }
 
-std::optional<Error> Simulation::apply(const Command& command) {
+std::optional<Error> Simulation::apply(const Command& command) { return apply_checked(command, false); }
+
+std::optional<Error> Simulation::apply(const PluginParamsOffer& offer) { return apply_checked(offer.update, true); }
+
+std::optional<Error> Simulation::apply_checked(const Command& command, bool params_taken) {
   if (done())
     return Error{ErrorKind::conflict, "",
                  "the run has ended (" + std::string(status_.state == RunState::diverged ? "diverged" : "finished") +
                      "); reset it first"};
-  auto err = apply_now(command);
+  auto err = apply_now(command, params_taken);
   if (!err) check_divergence();
   return err;
 }
 
-std::optional<Error> Simulation::apply_now(const Command& command) {
+std::optional<Error> Simulation::apply_now(const Command& command, bool params_taken) {
   std::optional<Error> err;
   if (const auto* inj = std::get_if<InjectFault>(&command)) err = inject(inj->fault);
   else if (const auto* rep = std::get_if<RepairFault>(&command)) err = repair(rep->id);
-  else if (const auto* g = std::get_if<GainUpdate>(&command)) err = change_gains(*g);
+  else if (const auto* g = std::get_if<GainUpdate>(&command)) err = change_gains(*g, params_taken);
   if (err) return err;
   rebuild_segment();
   pack();
@@ -625,28 +629,23 @@ std::optional<Error> Simulation::repair(int id) {
   return std::nullopt;
 }
 
-std::optional<Error> Simulation::offer_plugin_params(const GainUpdate& update) {
+std::variant<PluginParamsOffer, Error> Simulation::offer_plugin_params(const GainUpdate& update) {
   if (done())
     return Error{ErrorKind::conflict, "", "the run has ended; reset it first"};
   ControllerSpec next = controller_;
-  if (auto err = apply_gains(next, update)) return err;
-  if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return err;
-  offered_plugin_params_ = update.plugin;
-  return std::nullopt;
+  if (auto err = apply_gains(next, update)) return *err;
+  if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return *err;
+  return PluginParamsOffer{update, controller_};
 }
 
-void Simulation::withdraw_plugin_params() {
-  if (!offered_plugin_params_) return;
-  loop_.restore_plugin_params(controller_, *offered_plugin_params_);
-  offered_plugin_params_.reset();
+void Simulation::withdraw_plugin_params(const PluginParamsOffer& offer) {
+  loop_.restore_plugin_params(offer.before, offer.update.plugin);
 }
 
-std::optional<Error> Simulation::change_gains(const GainUpdate& update) {
+std::optional<Error> Simulation::change_gains(const GainUpdate& update, bool params_taken) {
   ControllerSpec next = controller_;
   if (auto err = apply_gains(next, update)) return err;
-  const bool offered = offered_plugin_params_ == update.plugin;
-  offered_plugin_params_.reset();
-  if (!offered)
+  if (!params_taken)
     if (auto err = loop_.set_plugin_params(controller_, update.plugin)) return err;
   unpack_into(est_);
   controller_ = next;

@@ -15,6 +15,7 @@
 #include <cstdint>
 #include <optional>
 #include <string>
+#include <variant>
 #include <vector>
 
 #include "engine/core/closed_loop.hpp"
@@ -129,6 +130,13 @@ inline constexpr EnumNames<SimEvent::Kind, 9> kSimEventKinds{
      SimEvent::Kind::fault_repaired, SimEvent::Kind::gains, SimEvent::Kind::command_error, SimEvent::Kind::diverged,
      SimEvent::Kind::finished}};
 
+/// The plugin parameters a run's law took through Simulation::offer_plugin_params(): the update
+/// they came with, and the run's settings when offered, whose values a withdrawal gives back.
+struct PluginParamsOffer {
+  GainUpdate update;
+  ControllerSpec before;
+};
+
 class Simulation {
  public:
   /// Precondition: validate(scenario) is empty (checked with assert in debug builds).
@@ -178,9 +186,12 @@ class Simulation {
   /// every run as it was: each run first hands the update's plugin parameters to its law
   /// (offer_plugin_params(), which calls set_param and changes nothing else); when one refuses,
   /// those that took them get their values back (withdraw_plugin_params()); else each applies the
-  /// update, whose parameters its law then already has.
-  std::optional<Error> offer_plugin_params(const GainUpdate& update);
-  void withdraw_plugin_params();
+  /// update (apply(offer)), whose parameters its law then already has. The offer is the caller's
+  /// to hold between the phases: the run keeps no note of it.
+  std::variant<PluginParamsOffer, Error> offer_plugin_params(const GainUpdate& update);
+  void withdraw_plugin_params(const PluginParamsOffer& offer);
+  /// apply(offer.update), without handing its plugin parameters to the law again.
+  std::optional<Error> apply(const PluginParamsOffer& offer);
   /// The id the next injected fault will get.
   int next_fault_id() const { return next_fault_id_; }
 
@@ -230,10 +241,12 @@ class Simulation {
   double rho_true() const;
   SimEvent& emit(SimEvent::Kind kind, int id, std::string text);
   void emit_fault(SimEvent::Kind kind, const FaultSpec& fault, std::string text);
-  std::optional<Error> apply_now(const Command& command);
+  /// `params_taken`: a gain update's plugin parameters are the law's already (an offer's).
+  std::optional<Error> apply_checked(const Command& command, bool params_taken);
+  std::optional<Error> apply_now(const Command& command, bool params_taken = false);
   std::optional<Error> inject(FaultSpec f);
   std::optional<Error> repair(int id);
-  std::optional<Error> change_gains(const GainUpdate& update);
+  std::optional<Error> change_gains(const GainUpdate& update, bool params_taken);
   StateVector initial_compact(const StateLayout& layout) const;
 
   // The model.
@@ -281,8 +294,6 @@ class Simulation {
   std::vector<char> fault_was_active_;  // per fault, in the previous segment
   int prev_mode_ = -1;
   int next_fault_id_ = 1;
-  /// Plugin parameters the law took through offer_plugin_params() and the run not yet.
-  std::optional<std::map<std::string, double>> offered_plugin_params_;
   SimStatus status_;
   std::vector<SimEvent> events_;
 };

@@ -3,6 +3,7 @@
 #include <algorithm>
 #include <cmath>
 #include <set>
+#include <variant>
 
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/mode_label.hpp"
@@ -154,15 +155,17 @@ std::optional<Error> SessionStepper::compared_gains(const GainUpdate& update) {
   }
   // Checked above; only a plugin's set_param can still refuse, so every law is offered its
   // parameters before any run changes, and a refusal hands the others theirs back.
-  for (std::size_t i = 0; i < takers.size(); ++i)
-    if (auto err = takers[i]->sim->offer_plugin_params(parts[i])) {
-      for (std::size_t j = 0; j < i; ++j) takers[j]->sim->withdraw_plugin_params();
-      return err;
-    }
+  std::vector<PluginParamsOffer> offers;
   for (std::size_t i = 0; i < takers.size(); ++i) {
-    Command part = parts[i];
-    if (auto err = takers[i]->sim->apply(part)) return err;
+    auto offer = takers[i]->sim->offer_plugin_params(parts[i]);
+    if (auto* err = std::get_if<Error>(&offer)) {
+      for (std::size_t j = 0; j < i; ++j) takers[j]->sim->withdraw_plugin_params(offers[j]);
+      return *err;
+    }
+    offers.push_back(std::get<PluginParamsOffer>(std::move(offer)));
   }
+  for (std::size_t i = 0; i < takers.size(); ++i)
+    if (auto err = takers[i]->sim->apply(offers[i])) return err;
   return std::nullopt;
 }
 
