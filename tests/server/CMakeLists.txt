@@ -5,10 +5,12 @@ target_link_libraries(hstsim_test_client PUBLIC hstsim_beast PRIVATE hstsim_warn
 
 add_executable(server_tests api_vocabulary_test.cpp base_path_test.cpp compare_session_test.cpp connection_deadline_test.cpp export_pool_test.cpp export_replay_test.cpp proxy_headers_test.cpp resilience_test.cpp
                             rest_api_test.cpp scenario_refusal_test.cpp trace_query_test.cpp foxglove_protocol_test.cpp route_table_test.cpp shutdown_test.cpp state_cache_test.cpp
-                            session_access_test.cpp sessions_test.cpp stream_broadcaster_test.cpp tick_delivery_test.cpp websocket_test.cpp)
+                            session_access_test.cpp sessions_test.cpp stream_broadcaster_test.cpp tick_delivery_test.cpp
+                            websocket_answer_order_test.cpp websocket_test.cpp)
 target_link_libraries(server_tests PRIVATE hstsim_http hstsim_test_client hstsim_version PkgConfig::MATIO GTest::gtest_main hstsim_warnings)
 target_compile_definitions(server_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
-target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime)  # manual_clock.hpp
+target_include_directories(server_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/runtime  # manual_clock.hpp
+                                                ${PROJECT_SOURCE_DIR}/tests/engine)  # paper_cases.hpp
 add_dependencies(server_tests hstsim pid)
 target_compile_definitions(server_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>")  # a real library the server must not open
 gtest_discover_tests(server_tests DISCOVERY_TIMEOUT 60 PROPERTIES LABELS server)
