@@ -75,16 +75,22 @@ class Resilience : public ServerFixture {
  protected:
   bool state_answered() { return request(port_, "GET", "/api/state").status == 200; }
 
-  /// A client that stops reading on `target` (after sending `first`, if any) is cut by the write
-  /// timeout while a /ws reader keeps getting batches: the same policy for every protocol.
-  void stuck_reader_is_cut(const std::string& target, const std::map<std::string, std::string>& headers,
-                           const std::string& first) {
+  /// A server whose WebSocket writes time out after `write_timeout_s`, with a run that outlasts
+  /// the test loaded (not started).
+  void start_long_run(int write_timeout_s = http::ServerOptions{}.ws_write_timeout_s) {
     http::ServerOptions o = options();
-    o.ws_write_timeout_s = 2;
+    o.ws_write_timeout_s = write_timeout_s;
     start(o);
     json long_run = get_json("/api/scenario");
     long_run["duration"] = 1e6;
     ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  }
+
+  /// A client that stops reading on `target` (after sending `first`, if any) is cut by the write
+  /// timeout while a /ws reader keeps getting batches: the same policy for every protocol.
+  void stuck_reader_is_cut(const std::string& target, const std::map<std::string, std::string>& headers,
+                           const std::string& first) {
+    ASSERT_NO_FATAL_FAILURE(start_long_run(2));
     // Large batches fill a 4 KiB receive window and the server's send buffer within a second.
     WsClient stuck(port_, target, headers, 4096);
     ASSERT_TRUE(stuck.connected());
@@ -166,10 +172,7 @@ TEST_F(Resilience, ClientsVanishingMidFrameOrMidRequest) {
 }
 
 TEST_F(Resilience, CommandFloodIsBoundedAndAnswered) {
-  start();
-  json long_run = get_json("/api/scenario");
-  long_run["duration"] = 1e6;
-  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  ASSERT_NO_FATAL_FAILURE(start_long_run());
   // Keep the simulation thread busy with one long command, then fill the queue behind it (once
   // the thread has taken the command: what it works on no longer counts against the queue).
   ASSERT_TRUE(runner_->submit(runtime::Control{runtime::Control::Action::step, 20000000}));
@@ -272,12 +275,7 @@ TEST_F(Resilience, StuckReaderIsCutWhileOthersKeepReceiving) { stuck_reader_is_c
 // The write timeout is per write, not per connection: a client whose small receive window keeps
 // a write in flight most of the time, but which reads on, outlives many timeouts.
 TEST_F(Resilience, SteadyReaderOutlivesManyWriteTimeouts) {
-  http::ServerOptions o = options();
-  o.ws_write_timeout_s = 1;
-  start(o);
-  json long_run = get_json("/api/scenario");
-  long_run["duration"] = 1e6;
-  ASSERT_EQ(post("/api/scenario", long_run).status, 200);
+  ASSERT_NO_FATAL_FAILURE(start_long_run(1));
   WsClient narrow(port_, "/ws", {}, 4096);
   ASSERT_TRUE(narrow.connected());
   ASSERT_EQ(post("/api/speed", {{"factor", "max"}}).status, 200);
