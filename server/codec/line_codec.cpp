@@ -255,8 +255,8 @@ LineSpec load_line_file(const std::string& file, const std::string& shown) {
   std::string text;
   try {
     text = read_text_file(file);
-  } catch (const std::runtime_error& e) {
-    throw Refusal(shown, e.what());
+  } catch (const ReadError& e) {
+    throw Refusal(shown, "cannot be read: " + e.reason());  // e.what() would name the file again
   }
   if (text.size() > 16 * 1024 * 1024) throw Refusal(shown, "line file larger than 16 MiB");
   return is_csv ? line_from_csv_text(text, shown) : line_from_json_text(text, shown);

@@ -13,12 +13,12 @@ namespace hstsim::codec {
 std::string read_text_file(const std::string& path) {
   // stdio rather than a stream: errno then says why it failed.
   const std::unique_ptr<std::FILE, int (*)(std::FILE*)> f(std::fopen(path.c_str(), "rb"), &std::fclose);
-  if (!f) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  if (!f) throw ReadError(path, std::strerror(errno));
   std::string text;
   char buf[65536];
   std::size_t n = 0;
   while ((n = std::fread(buf, 1, sizeof buf, f.get())) > 0) text.append(buf, n);
-  if (std::ferror(f.get())) throw std::runtime_error("cannot read " + path + ": " + std::strerror(errno));
+  if (std::ferror(f.get())) throw ReadError(path, std::strerror(errno));
   return text;
 }
 

@@ -301,6 +301,12 @@ TEST_F(RunCommand, ALineReplacesTheScenariosModesAndReference) {
   EXPECT_EQ(bad.status, 2);
   EXPECT_EQ(bad.err, "hstsim run: --line: " + (dir_ / "bad.csv").string() + ":2: speed_limit_kmh: must be > 0\n");
   EXPECT_FALSE(fs::exists(dir_ / "d" / "trace.csv"));
+  // A file that cannot be read is named once, as typed.
+  const std::string missing = (dir_ / "no-such-line.csv").string();
+  const Result unread = hstsim("run --quiet --line " + missing + " --out " + (dir_ / "e").string());
+  EXPECT_EQ(unread.status, 2);
+  EXPECT_EQ(unread.err, "hstsim run: --line: " + missing + ": cannot be read: No such file or directory\n");
+  EXPECT_FALSE(fs::exists(dir_ / "e" / "trace.csv"));
 }
 
 }  // namespace

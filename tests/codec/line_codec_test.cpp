@@ -224,7 +224,7 @@ TEST(LineFiles, JsonMistakesNameTheFileAndField) {
   EXPECT_EQ(messages_of([] { line_from_json_text("{", "lines/x.json"); }).rfind("lines/x.json: malformed JSON", 0), 0u);
   EXPECT_EQ(messages_of([] { load_line_file("lines/x.txt", "x.txt"); }), "x.txt: a line file is .json or .csv\n");
   EXPECT_EQ(messages_of([] { load_line_file("/nonexistent/x.csv", "x.csv"); }),
-            "x.csv: cannot read /nonexistent/x.csv: No such file or directory\n");
+            "x.csv: cannot be read: No such file or directory\n");
 }
 
 // The file is held to the engine's own rules, named in its rows and units: what the engine

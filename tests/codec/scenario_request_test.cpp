@@ -87,7 +87,7 @@ TEST(ScenarioRequest, ALineFilesMistakesAreNamedByTheFlag) {
   codec::ScenarioRequest request;
   request.line_file = "no-such-line.csv";
   EXPECT_EQ(refusal_of(request),
-            std::vector<std::string>{"--line: no-such-line.csv: cannot read no-such-line.csv: No such file or directory"});
+            std::vector<std::string>{"--line: no-such-line.csv: cannot be read: No such file or directory"});
 }
 
 TEST(ScenarioRequest, AnUnknownSourceIsNamedAsTheScenario) {
