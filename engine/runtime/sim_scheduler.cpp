@@ -49,7 +49,7 @@ void SimScheduler::add(Task& task) {
     if (task.state_ != Task::State::off) return;
     task.remove_requested_ = false;
     task.woken_while_running_ = false;
-    push_due(task, WallClock::time_point::min());
+    push_due(task, clock_.now());
   }
   work_.notify_one();
 }
@@ -67,7 +67,10 @@ void SimScheduler::wake(Task& task) {
       case Task::State::waiting:
       case Task::State::queued_max:
         unqueue(task);
-        push_due(task, WallClock::time_point::min());
+        // Due now, not before every other due task: a task woken over and over (each command
+        // sent on the previous one's answer) would else keep a paced task whose time has come
+        // from ever running.
+        push_due(task, clock_.now());
         break;
     }
   }
@@ -104,7 +107,7 @@ void SimScheduler::schedule(Task& task, const Next& next, WallClock::time_point 
 void SimScheduler::place(Task& task, const Next& next) {
   if (task.woken_while_running_) {
     task.woken_while_running_ = false;
-    push_due(task, WallClock::time_point::min());
+    push_due(task, clock_.now());
     return;
   }
   switch (next.kind) {

@@ -71,11 +71,11 @@ class SimScheduler {
   unsigned threads() const { return static_cast<unsigned>(workers_.size()); }
   const WallClock& clock() const { return clock_; }
 
-  /// Adds `task`, due at once (its first slice runs as soon as a worker is free). It must stay
-  /// alive until remove() has returned.
+  /// Adds `task`, due now (its first slice runs once a worker is free, after the tasks due before
+  /// it). It must stay alive until remove() has returned.
   void add(Task& task);
-  /// Makes `task` due now, ahead of max-speed slices (a command arrived); if a slice of it is
-  /// running, another follows at once. A removed task stays removed.
+  /// Makes `task` due now (behind tasks due earlier), ahead of max-speed slices (a command came);
+  /// if a slice of it is running, another is due when it ends. A removed task stays removed.
   void wake(Task& task);
   /// Takes `task` off: waits for a slice of it in progress, and no worker touches it afterwards.
   /// Idempotent. Not from the task's own slice.

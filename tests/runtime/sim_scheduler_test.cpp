@@ -132,6 +132,36 @@ TEST(SimScheduler, AMaxSpeedSliceIsToldWhenTheNextTaskFallsDue) {
   s.remove(fast);
 }
 
+// A task woken again as soon as each slice ends (a client that sends each command on the
+// answer to the previous one) is due now, not ahead of every other due task: a paced task whose
+// time has come runs next, instead of waiting for the stream of commands to stop.
+TEST(SimScheduler, ATaskWokenOverAndOverDoesNotStarveAPacedTaskThatIsDue) {
+  testing::ManualClock clock;
+  SimScheduler s(1, clock);
+  const auto due = clock.now() + 10ms;
+  constexpr int kAdvanceAt = 5, kSlices = 200;
+  std::atomic<int> busy_slices{0}, busy_at_paced{-1};
+  RecordingTask paced, busy;
+  paced.next = [&] {
+    if (paced.seen().size() == 1) return SimScheduler::Next::at_time(due);
+    busy_at_paced = busy_slices.load();
+    return SimScheduler::Next::when_woken();
+  };
+  busy.next = [&] {
+    const int n = ++busy_slices;
+    if (n == kAdvanceAt) clock.advance(20ms);  // the paced task is due from here on
+    if (n < kSlices) s.wake(busy);
+    return SimScheduler::Next::when_woken();
+  };
+  s.add(paced);
+  ASSERT_TRUE(wait_for([&] { return paced.seen().size() == 1; }));
+  s.add(busy);
+  ASSERT_TRUE(wait_for([&] { return paced.seen().size() == 2 && busy_slices.load() == kSlices; }));
+  EXPECT_EQ(busy_at_paced.load(), kAdvanceAt) << "the paced task waited behind the woken one's slices";
+  s.remove(paced);
+  s.remove(busy);
+}
+
 /// Stops a runner while the clock moves, also when a test fails half-way: a burst in progress
 /// ends only once the clock passes its end.
 struct StopWhileTicking {
