@@ -41,6 +41,20 @@ const StationFileField kStation[] = {
     {"dwell_s", "s", "dwell", LineRange::non_negative, &St::dwell},
 };
 
+const LineFileField<LineSpec> kLine[] = {
+    {"name", "", "name", LineRange::text, nullptr, nullptr, &LineSpec::name},
+    {"description", "", "description", LineRange::text, nullptr, nullptr, &LineSpec::description},
+    {"tunnel_drag_factor", "", "tunnel_drag_factor", LineRange::positive, &LineSpec::tunnel_drag_factor},
+};
+
+const LineFileField<DrivingSpec> kDriving[] = {
+    {"max_acceleration", "m/s^2", "max_acceleration", LineRange::positive, &DrivingSpec::max_acceleration},
+    {"max_deceleration", "m/s^2", "max_deceleration", LineRange::positive, &DrivingSpec::max_deceleration},
+    {"max_jerk", "m/s^3", "max_jerk", LineRange::positive, &DrivingSpec::max_jerk},
+    {"speed_margin_kmh", "km/h", "speed_margin", LineRange::non_negative, &DrivingSpec::speed_margin, nullptr, nullptr, kmh_to_ms,
+     ms_to_kmh},
+};
+
 template <class S, class M>
 const LineFileField<S>& first_giving(std::span<const LineFileField<S>> fields, M S::*member, M S::*LineFileField<S>::*slot) {
   for (const LineFileField<S>& f : fields)
@@ -52,6 +66,8 @@ const LineFileField<S>& first_giving(std::span<const LineFileField<S>> fields, M
 
 std::span<const SectionFileField> line_section_fields() { return kSection; }
 std::span<const StationFileField> line_station_fields() { return kStation; }
+std::span<const LineFileField<LineSpec>> line_own_fields() { return kLine; }
+std::span<const LineFileField<DrivingSpec>> line_driving_fields() { return kDriving; }
 
 const SectionFileField& section_field(double LineSection::*member) {
   return first_giving(line_section_fields(), member, &SectionFileField::number);

@@ -1,12 +1,12 @@
 #pragma once
-// The fields of a line's sections and stations, each listed once: its key and unit in a line
+// The fields of a line, its sections and stations, each listed once: its key and unit in a line
 // file (kilometres, km/h, metres of radius: the units of a line's documents), its name in the
 // engine's SI struct (line_spec.hpp), the conversion between the two and its range. The lists
-// drive the codec's JSON and CSV readers and writers (their keys, columns and defaults), the
-// names the line's rules give a field (line_rules.hpp) and the check of server/INTERFACES.md's
-// "Lines" table; the default of each is the struct's own. What a list does not hold is a
-// relation between fields or rows (contiguous sections, stations in order along the line), which
-// the rules check by name.
+// drive the codec's JSON and CSV readers and writers (their keys, columns, settings and
+// defaults), the names the line's rules give a field (line_rules.hpp) and the check of
+// server/INTERFACES.md's "Lines" table; the default of each is the struct's own. What a list does
+// not hold is a relation between fields or rows (contiguous sections, stations in order along the
+// line, a speed margin below every limit), which the rules check by name.
 
 #include <cstddef>
 #include <span>
@@ -40,7 +40,7 @@ enum class LineRange {
   named,         // a text that is not empty
 };
 
-/// One field of a section or a station S: a double, a bool or a string member (exactly one is
+/// One field of a line, its driving, a section or a station S: a double, a bool or a string member (exactly one is
 /// set). A member may be given in two forms (a curve by radius_m or by curvature_per_m): the
 /// first form is the one written when it gives back the value exactly, each names the other as
 /// `other`, and a file gives at most one.
@@ -68,6 +68,14 @@ using StationFileField = LineFileField<LineStation>;
 std::span<const SectionFileField> line_section_fields();
 /// A station's fields, in the same order.
 std::span<const StationFileField> line_station_fields();
+/// The line's own fields: name, description, tunnel_drag_factor.
+std::span<const LineFileField<LineSpec>> line_own_fields();
+/// How the train is driven (LineSpec::driving): a JSON file's object at kDrivingKey, a CSV
+/// file's settings and a path's fields named "driving.KEY".
+std::span<const LineFileField<DrivingSpec>> line_driving_fields();
+inline constexpr const char* kDrivingKey = "driving";
+/// "driving.max_jerk": a driving field's key or name (`key_or_name`) as the line names it.
+inline std::string driving_path(const char* key_or_name) { return std::string(kDrivingKey) + "." + key_or_name; }
 
 /// The first field of `fields` that gives `member` (for the curvature: radius_m, its first form).
 /// Throws std::runtime_error for a member no field gives: a mistake of the code.

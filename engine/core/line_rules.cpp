@@ -23,7 +23,6 @@ class Rules {
  private:
   void fail(const std::string& path, const std::string& message) { ck_.fail(path, message); }
   bool finite(const std::string& path, double v) { return ck_.finite(path, v); }
-  void positive(const std::string& path, double v) { ck_.positive(path, v); }
 
   /// A value of `range` at `path`; false (reported) when out of it.
   bool within(const std::string& path, LineRange range, double v) {
@@ -109,18 +108,19 @@ class Rules {
   }
 
   void whole() {
-    positive(n_.line(LineField::tunnel_drag_factor), line_.tunnel_drag_factor);
+    for (const LineFileField<LineSpec>& f : line_own_fields())
+      if (f.number) within(n_.line(f), f.range, line_.*f.number);
     const DrivingSpec& d = line_.driving;
-    positive(n_.line(LineField::max_acceleration), d.max_acceleration);
-    positive(n_.line(LineField::max_deceleration), d.max_deceleration);
-    positive(n_.line(LineField::max_jerk), d.max_jerk);
-    const std::string margin = n_.line(LineField::speed_margin);
-    if (!finite(margin, d.speed_margin)) return;
-    if (d.speed_margin < 0.0) return fail(margin, "must be >= 0");
-    for (std::size_t i = 0; i < line_.sections.size(); ++i) {
-      const double limit = line_.sections[i].speed_limit;
-      if (limit > 0.0 && std::isfinite(limit) && !(d.speed_margin < limit))
-        return fail(margin, "must be below every speed limit (" + n_.section_row(i) + " allows " + n_.speed(limit) + ")");
+    for (const LineFileField<DrivingSpec>& f : line_driving_fields()) {
+      const std::string at = n_.driving(f);
+      if (!within(at, f.range, d.*f.number) || f.number != &DrivingSpec::speed_margin) continue;
+      for (std::size_t i = 0; i < line_.sections.size(); ++i) {
+        const double limit = line_.sections[i].speed_limit;
+        if (limit > 0.0 && std::isfinite(limit) && !(d.speed_margin < limit)) {
+          fail(at, "must be below every speed limit (" + n_.section_row(i) + " allows " + n_.speed(limit) + ")");
+          break;
+        }
+      }
     }
   }
 
@@ -133,11 +133,9 @@ class ScenarioNaming final : public LineNaming {
  public:
   std::string section(std::size_t i, const SectionFileField& f) const override { return section_row(i) + "." + f.name; }
   std::string station(std::size_t i, const StationFileField& f) const override { return station_row(i) + "." + f.name; }
-  std::string line(LineField f) const override {
-    static const char* const names[] = {"sections",         "stations",         "tunnel_drag_factor",   "driving.max_acceleration",
-                                        "driving.max_deceleration", "driving.max_jerk", "driving.speed_margin"};
-    return std::string("line.") + names[static_cast<int>(f)];
-  }
+  std::string line(const LineFileField<LineSpec>& f) const override { return std::string("line.") + f.name; }
+  std::string driving(const LineFileField<DrivingSpec>& f) const override { return "line." + driving_path(f.name); }
+  std::string line(LineField f) const override { return f == LineField::sections ? "line.sections" : "line.stations"; }
   std::string field_name(const SectionFileField& f) const override { return f.name; }
   std::string section_row(std::size_t i) const override { return index_path("line.sections", i); }
   std::string station_row(std::size_t i) const override { return index_path("line.stations", i); }

@@ -23,16 +23,19 @@ inline constexpr double kMaxGradientPermille = 100.0;
 /// 1/m: a radius of at least 1 m. A curve's hand does not change its resistance (curvature_degree).
 inline constexpr double kMaxCurvature = 1.0;
 
-enum class LineField { sections, stations, tunnel_drag_factor, max_acceleration, max_deceleration, max_jerk, speed_margin };
+/// The line's arrays, as a rule about a whole array names them.
+enum class LineField { sections, stations };
 
 /// How a broken rule names its place and the values it quotes.
 class LineNaming {
  public:
   virtual ~LineNaming() = default;
-  /// The path of a field (line_fields.hpp) of section or station `i`, or of the line as a whole.
-  /// A member given in two forms is named by the one the row gave.
+  /// The path of a field (line_fields.hpp) of section or station `i`, of the line itself or of
+  /// its driving, or of an array. A member given in two forms is named by the one the row gave.
   virtual std::string section(std::size_t i, const SectionFileField& f) const = 0;
   virtual std::string station(std::size_t i, const StationFileField& f) const = 0;
+  virtual std::string line(const LineFileField<LineSpec>& f) const = 0;
+  virtual std::string driving(const LineFileField<DrivingSpec>& f) const = 0;
   virtual std::string line(LineField f) const = 0;
   /// A section's field as a message about another field of its row quotes it ("from", "from_km").
   virtual std::string field_name(const SectionFileField& f) const = 0;

@@ -41,14 +41,6 @@ std::string shortest(double v) {
   return std::string(buf, r.ptr);
 }
 
-void read_driving(ObjectReader r, DrivingSpec& d) {
-  d.max_acceleration = r.number("max_acceleration", d.max_acceleration);
-  d.max_deceleration = r.number("max_deceleration", d.max_deceleration);
-  d.max_jerk = r.number("max_jerk", d.max_jerk);
-  if (const std::optional<double> m = r.optional_number("speed_margin_kmh")) d.speed_margin = kmh_to_ms(*m);
-  r.finish();
-}
-
 /// A value of field `f` as a message quotes it, in the file's unit ("7 km", "250 km/h").
 std::string quoted(const SectionFileField& f, double v) { return shortest(file_value(f, v)) + " " + f.unit; }
 
@@ -59,13 +51,10 @@ std::string row_name(const LineRows& rows, const std::string& row) {
   return "row " + row.substr(colon + 1);
 }
 
-/// A section or a station read by its field list; `second`: whether it gave a member's second
-/// form (curvature_per_m), which its messages then name.
+/// The fields of `fields` that `r` gives, read into `s`; `second`: whether it gave a member's
+/// second form (curvature_per_m), which its messages then name.
 template <class S>
-S row_from_json(const json& j, const std::string& path, ErrorList* errors, std::span<const LineFileField<S>> fields,
-                bool* second = nullptr) {
-  ObjectReader r(j, path, errors);
-  S s;
+void read_fields(ObjectReader& r, std::span<const LineFileField<S>> fields, S& s, bool* second = nullptr) {
   std::optional<double> first_form;
   for (const LineFileField<S>& f : fields) {
     if (f.text) {
@@ -94,12 +83,22 @@ S row_from_json(const json& j, const std::string& path, ErrorList* errors, std::
       s.*f.number = engine_value(f, w);
     }
   }
+}
+
+/// A section or a station read by its field list (read_fields).
+template <class S>
+S row_from_json(const json& j, const std::string& path, ErrorList* errors, std::span<const LineFileField<S>> fields,
+                bool* second = nullptr) {
+  ObjectReader r(j, path, errors);
+  S s;
+  read_fields(r, fields, s, second);
   r.finish();
   return s;
 }
 
-/// A section or a station in its file units, every field explicit: a member given in two forms
-/// by its first unless that does not give it back exactly (null for the struct's default).
+/// A line, its driving, a section or a station in its file units, every field explicit: a member
+/// given in two forms by its first unless that does not give it back exactly (null for the
+/// struct's default).
 template <class S>
 json row_to_json(std::span<const LineFileField<S>> fields, const S& s) {
   static const S kDefaults{};
@@ -159,11 +158,9 @@ class FileNaming final : public LineNaming {
     return rows_.at(rows_.sections[i], key);
   }
   std::string station(std::size_t i, const StationFileField& f) const override { return rows_.at(rows_.stations[i], f.key); }
-  std::string line(LineField f) const override {
-    static const char* const names[] = {"sections",         "stations",         "tunnel_drag_factor",   "driving.max_acceleration",
-                                        "driving.max_deceleration", "driving.max_jerk", "driving.speed_margin_kmh"};
-    return rows_.at(rows_.whole, names[static_cast<int>(f)]);
-  }
+  std::string line(const LineFileField<LineSpec>& f) const override { return rows_.at(rows_.whole, f.key); }
+  std::string driving(const LineFileField<DrivingSpec>& f) const override { return rows_.at(rows_.whole, driving_path(f.key)); }
+  std::string line(LineField f) const override { return rows_.at(rows_.whole, f == LineField::sections ? "sections" : "stations"); }
   std::string field_name(const SectionFileField& f) const override { return f.key; }
   std::string section_row(std::size_t i) const override { return row_name(rows_, rows_.sections[i]); }
   std::string station_row(std::size_t i) const override { return row_name(rows_, rows_.stations[i]); }
@@ -188,8 +185,7 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   LineSpec line;
   LineRows rows;
   rows.whole = path;
-  line.name = r.string("name", line.name);
-  line.description = r.string("description", line.description);
+  read_fields(r, line_own_fields(), line);
   read_rows(r, "sections", line.sections, rows.sections, [&](const json& sj, const std::string& p, ErrorList* e) {
     bool second = false;
     LineSection s = row_from_json(sj, p, e, line_section_fields(), &second);
@@ -199,8 +195,11 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   read_rows(r, "stations", line.stations, rows.stations, [](const json& sj, const std::string& p, ErrorList* e) {
     return row_from_json(sj, p, e, line_station_fields());
   });
-  line.tunnel_drag_factor = r.number("tunnel_drag_factor", line.tunnel_drag_factor);
-  if (r.has("driving")) read_driving(r.object("driving"), line.driving);
+  if (r.has(kDrivingKey)) {
+    ObjectReader d = r.object(kDrivingKey);
+    read_fields(d, line_driving_fields(), line.driving);
+    d.finish();
+  }
   r.finish();
   // The rules judge values as read: a row that could not be read would be judged on defaults.
   if (errs->size() == before) check_line_rows(line, rows, errs);
@@ -227,17 +226,11 @@ json line_to_json(const LineSpec& line) {
   for (const LineSection& s : line.sections) sections.push_back(row_to_json(line_section_fields(), s));
   json stations = json::array();
   for (const LineStation& st : line.stations) stations.push_back(row_to_json(line_station_fields(), st));
-  const DrivingSpec& d = line.driving;
-  return {{"name", line.name},
-          {"description", line.description},
-          {"sections", sections},
-          {"stations", stations},
-          {"tunnel_drag_factor", line.tunnel_drag_factor},
-          {"driving",
-           {{"max_acceleration", d.max_acceleration},
-            {"max_deceleration", d.max_deceleration},
-            {"max_jerk", d.max_jerk},
-            {"speed_margin_kmh", file_value(d.speed_margin, d.speed_margin * 3.6, kmh_to_ms)}}}};
+  json j = row_to_json(line_own_fields(), line);
+  j["sections"] = std::move(sections);
+  j["stations"] = std::move(stations);
+  j[kDrivingKey] = row_to_json(line_driving_fields(), line.driving);
+  return j;
 }
 
 namespace {

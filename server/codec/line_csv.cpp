@@ -6,6 +6,7 @@
 #include <cmath>
 #include <sstream>
 #include <stdexcept>
+#include <type_traits>
 #include <utility>
 
 #define CSV_IO_NO_THREAD  // a line file is small: no reader thread
@@ -146,6 +147,14 @@ S row_of(const Row& row, std::span<const LineFileField<S>> fields, const char* k
   return s;
 }
 
+/// The keys of the `# key: value` settings: the line's own fields, then its driving's.
+std::vector<std::string> setting_keys() {
+  std::vector<std::string> keys;
+  for (const LineFileField<LineSpec>& f : line_own_fields()) keys.push_back(f.key);
+  for (const LineFileField<DrivingSpec>& f : line_driving_fields()) keys.push_back(driving_path(f.key));
+  return keys;
+}
+
 /// The `# key: value` settings before the header row (free comments go after it).
 void read_settings(const std::string& text, const std::string& file, LineSpec& line, ErrorList* errors) {
   std::istringstream in(text);
@@ -166,34 +175,29 @@ void read_settings(const std::string& text, const std::string& file, LineSpec& l
     };
     const std::string key = trim(body.substr(0, colon));
     const std::string value = colon == std::string::npos ? "" : trim(body.substr(colon + 1));
-    const auto number = [&](double& out, double (*convert)(double)) {
+    // The settings are the line's own fields and its driving's, by key (a text as it stands).
+    const auto set = [&]<class S>(std::span<const LineFileField<S>> fields, S& s, const std::string& k) {
+      const LineFileField<S>* f = field_by_key(fields, k);
+      if (!f) return false;
+      if (f->text) {
+        s.*f->text = value;
+        return true;
+      }
       double v = 0;
       const auto r = std::from_chars(value.data(), value.data() + value.size(), v);
       if (value.empty() || r.ec != std::errc() || r.ptr != value.data() + value.size() || !std::isfinite(v))
         report(errors, where + ": " + key, "expected a number, got \"" + value + "\"");
       else
-        out = convert ? convert(v) : v;
+        s.*f->number = engine_value(*f, v);
+      return true;
     };
+    const std::string driving = driving_path("");
     if (colon == std::string::npos) {
       report(errors, where, "a comment before the header row is a setting, \"# key: value\" (free comments go after the header row)");
-    } else if (key == "name") {
-      line.name = value;
-    } else if (key == "description") {
-      line.description = value;
-    } else if (key == "tunnel_drag_factor") {
-      number(line.tunnel_drag_factor, nullptr);
-    } else if (key == "driving.max_acceleration") {
-      number(line.driving.max_acceleration, nullptr);
-    } else if (key == "driving.max_deceleration") {
-      number(line.driving.max_deceleration, nullptr);
-    } else if (key == "driving.max_jerk") {
-      number(line.driving.max_jerk, nullptr);
-    } else if (key == "driving.speed_margin_kmh") {
-      number(line.driving.speed_margin, kmh_to_ms);
-    } else {
+    } else if (!set(line_own_fields(), line, key) &&
+               !(key.rfind(driving, 0) == 0 && set(line_driving_fields(), line.driving, key.substr(driving.size())))) {
       report(errors, where + ": " + key,
-             "unknown setting (the settings are name, description, tunnel_drag_factor, driving.max_acceleration, "
-             "driving.max_deceleration, driving.max_jerk, driving.speed_margin_kmh; free comments go after the header row)");
+             "unknown setting (the settings are " + join_names(setting_keys()) + "; free comments go after the header row)");
     }
   }
 }
@@ -275,11 +279,19 @@ std::string line_to_csv(const LineSpec& line) {
     return std::string(buf, r.ptr);
   };
   std::string out;
-  out += "# name: " + line.name + "\n";
-  if (!line.description.empty()) out += "# description: " + line.description + "\n";
-  out += "# tunnel_drag_factor: " + num(j["tunnel_drag_factor"]) + "\n";
-  for (const char* k : {"max_acceleration", "max_deceleration", "max_jerk", "speed_margin_kmh"})
-    out += std::string("# driving.") + k + ": " + num(j["driving"][k]) + "\n";
+  // Each setting as its JSON value; an empty text is left out, but for the name, which heads
+  // the file.
+  const auto settings = [&]<class S>(std::span<const LineFileField<S>> fields, const nlohmann::json& values, const std::string& prefix) {
+    for (const LineFileField<S>& f : fields) {
+      const nlohmann::json& v = values[f.key];
+      bool heads_file = false;
+      if constexpr (std::is_same_v<S, LineSpec>) heads_file = f.text == &LineSpec::name;
+      if (f.text && v.get<std::string>().empty() && !heads_file) continue;
+      out += "# " + prefix + f.key + ": " + (f.text ? v.get<std::string>() : num(v)) + "\n";
+    }
+  };
+  settings(line_own_fields(), j, "");
+  settings(line_driving_fields(), j[kDrivingKey], driving_path(""));
   for (int c = 0; c < kColumns; ++c) out += (c ? "," : "") + column_names()[c];
   out += "\n";
   // A row's cells are its JSON values by column; a column it does not have is empty.

@@ -221,6 +221,8 @@ TEST(LineFiles, JsonMistakesNameTheFileAndField) {
   bad = j;
   bad["driving"]["speed_margin_kmh"] = 260;
   EXPECT_EQ(errors(bad), "lines/x.json: driving.speed_margin_kmh: must be below every speed limit (sections[1] allows 250 km/h)\n");
+  bad["driving"]["speed_margin_kmh"] = nullptr;  // a number, as every other number of a line
+  EXPECT_EQ(errors(bad), "lines/x.json: driving.speed_margin_kmh: expected a number, got null\n");
   EXPECT_EQ(messages_of([] { line_from_json_text("{", "lines/x.json"); }).rfind("lines/x.json: malformed JSON", 0), 0u);
   EXPECT_EQ(messages_of([] { load_line_file("lines/x.txt", "x.txt"); }), "x.txt: a line file is .json or .csv\n");
   EXPECT_EQ(messages_of([] { load_line_file("/nonexistent/x.csv", "x.csv"); }),

@@ -1,7 +1,7 @@
 // The reference tables of server/INTERFACES.md against the field lists the code reads, writes
 // and validates with (engine/core/spec_fields.hpp, the gain table, engine/core/line_fields.hpp):
-// the flat sections, the elements of the scenario's arrays, the controller and a line file's
-// sections and stations. A setting added, renamed or given another
+// the flat sections, the elements of the scenario's arrays, the controller and a line file's own
+// fields, driving, sections and stations. A setting added, renamed or given another
 // default or range in one place and not in the other fails here.
 
 #include <gtest/gtest.h>
@@ -194,17 +194,16 @@ TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
   }
 }
 
-/// The rows of `rows` named `ARRAY[i].KEY` state exactly `fields`: type and file unit, default
-/// (the struct's, in the file's unit; "required"; null for a member of two forms) and the rule the
-/// cell starts with.
+/// The rows of `rows` named `PREFIXKEY` ("sections[i].", "driving.", "" for the line's own) state
+/// exactly `fields`: type and file unit, default (the struct's, in the file's unit; "required";
+/// null for a member of two forms) and the rule the cell starts with.
 template <class S>
-void expect_line_rows_match(const std::vector<Row>& rows, const std::string& array, std::span<const LineFileField<S>> fields) {
+void expect_line_rows_match(const std::vector<Row>& rows, const std::string& prefix, std::span<const LineFileField<S>> fields) {
   static const S kDefaults{};
-  const std::string prefix = "`" + array + "[i].";
   std::vector<std::string> keys;
   for (const LineFileField<S>& f : fields) {
-    SCOPED_TRACE(array + "." + f.key);
-    const std::string key = prefix + f.key + "`";
+    SCOPED_TRACE(prefix + f.key);
+    const std::string key = "`" + prefix + f.key + "`";
     keys.push_back(key);
     const Row* row = nullptr;
     for (const Row& r : rows)
@@ -233,9 +232,13 @@ void expect_line_rows_match(const std::vector<Row>& rows, const std::string& arr
     }
     EXPECT_EQ(row->at(3).rfind(line_range_rule(f.range, start), 0), 0u) << "rules " << row->at(3);
   }
+  // And no other scalar directly under the prefix (the arrays are rows of their own).
   for (const Row& r : rows) {
-    if (r.at(0).rfind(prefix, 0) != 0) continue;
-    EXPECT_NE(std::find(keys.begin(), keys.end(), r.at(0)), keys.end()) << r.at(0) << " is documented but not in the field list";
+    const std::string& k = r.at(0);
+    if (k.rfind("`" + prefix, 0) != 0 || k.find_first_of(".[", prefix.size() + 1) != std::string::npos) continue;
+    const std::string& type = r.at(1);
+    if (type.rfind("number", 0) != 0 && type.rfind("string", 0) != 0 && type.rfind("boolean", 0) != 0) continue;
+    EXPECT_NE(std::find(keys.begin(), keys.end(), k), keys.end()) << k << " is documented but not in the field list";
   }
 }
 
@@ -252,8 +255,10 @@ std::string quoted_after(const std::string& text, const std::string& after) {
 TEST(ReferenceTables, TheLinesTableIsTheFieldLists) {
   const std::vector<Row> rows = table_after("### Lines");
   ASSERT_FALSE(rows.empty());
-  expect_line_rows_match(rows, "sections", line_section_fields());
-  expect_line_rows_match(rows, "stations", line_station_fields());
+  expect_line_rows_match(rows, "", line_own_fields());
+  expect_line_rows_match(rows, "sections[i].", line_section_fields());
+  expect_line_rows_match(rows, "stations[i].", line_station_fields());
+  expect_line_rows_match(rows, driving_path(""), line_driving_fields());
   // And the CSV form's columns, as the paragraph after the table lists them.
   std::ifstream in(HSTSIM_SOURCE_DIR "/server/INTERFACES.md");
   std::stringstream doc;
