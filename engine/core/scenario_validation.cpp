@@ -25,19 +25,9 @@ class Checker : public FieldChecker {
   void signal(const std::string& path, const Signal& s) {
     for (std::size_t i = 0; i < s.terms.size(); ++i) {
       const SignalTerm& term = s.terms[i];
+      const SignalTermShape& shape = signal_term_shape(term.kind);
       const std::string p = index_path(path, i);
-      switch (term.kind) {
-        case SignalTerm::Kind::constant: finite(p + ".const", term.amp); break;
-        case SignalTerm::Kind::sine:
-          finite(p + ".sine.amp", term.amp);
-          finite(p + ".sine.omega", term.omega);
-          finite(p + ".sine.phase", term.phase);
-          break;
-        case SignalTerm::Kind::exp_rise:
-          finite(p + ".exp_rise.amp", term.amp);
-          non_negative(p + ".exp_rise.rate", term.rate);
-          break;
-      }
+      check_fields(*this, shape.bare ? p : p + "." + shape.key, shape.fields, term);
     }
   }
 };
@@ -55,9 +45,7 @@ std::vector<Error> check_fault(const FaultSpec& f, int motors, FaultKeys keys) {
 namespace {
 
 void check_grid(Checker& ck, const Scenario& sc) {
-  ck.positive("duration", sc.duration);
-  ck.positive("dt", sc.dt);
-  ck.positive("output_every", sc.output_every);
+  check_fields(ck, "", grid_fields(), sc);
   if (sc.dt > 0 && sc.duration > 0 && std::isfinite(sc.dt) && std::isfinite(sc.duration)) {
     if (sc.dt > sc.duration) ck.fail("dt", "must not exceed duration");
     if (sc.duration / sc.dt > 1.0e10) ck.fail("dt", "too small for this duration (more than 1e10 steps)");
@@ -72,8 +60,7 @@ constexpr std::size_t kMaxEffortPoints = 256;
 
 // An effort curve: parameters (max_force, and power above the base speed) or a table from v = 0.
 void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve& c) {
-  if (!(c.max_force > 0)) ck.fail(path + ".max_force", "must be > 0 (or null for no limit)");
-  if (!(c.power > 0)) ck.fail(path + ".power", "must be > 0 (or null for no limit)");
+  check_fields(ck, path, effort_curve_fields(), c);
   if (std::isfinite(c.power) && c.max_force == kInf)
     ck.fail(path + ".max_force", "is required with power (the force below the base speed power / max_force)");
   if (c.table.empty()) return;
@@ -85,12 +72,13 @@ void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve&
   for (std::size_t i = 0; i < c.table.size(); ++i) {
     const std::string p = index_path(path + ".table", i);
     const EffortPoint& pt = c.table[i];
-    if (ck.finite(p + ".v", pt.v)) {
+    // The relations of a finite v first: a v that is not finite is told by its field instead.
+    if (std::isfinite(pt.v)) {
       if (i == 0 && pt.v != 0.0) ck.fail(p + ".v", "the first point must be at v = 0");
       if (i > 0 && std::isfinite(c.table[i - 1].v) && !(pt.v > c.table[i - 1].v))
         ck.fail(p + ".v", "must be greater than the previous point's v");
     }
-    ck.non_negative(p + ".force", pt.force);
+    check_fields(ck, p, effort_point_fields(), pt);
   }
 }
 
@@ -116,7 +104,7 @@ void check_line_section(Checker& ck, const Scenario& sc) {
 }
 
 void check_reference(Checker& ck, const ReferenceSpec& ref) {
-  ck.finite("reference.x0", ref.x0);
+  check_fields(ck, "reference", reference_fields(), ref);
   for (std::size_t i = 0; i < ref.transitions.size(); ++i) {
     const ReferenceTransition& tr = ref.transitions[i];
     const std::string p = index_path("reference.transitions", i);

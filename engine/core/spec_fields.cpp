@@ -1,6 +1,7 @@
 #include "engine/core/spec_fields.hpp"
 
 #include <cmath>
+#include <stdexcept>
 
 namespace hstsim {
 
@@ -42,6 +43,11 @@ SpecField<S> when(SpecField<S> f, bool (*applies)(const S&)) {
 }
 
 // In the order the reference tables list them.
+const SpecField<Scenario> kGrid[] = {
+    {"duration", "s", FieldRange::positive, &Scenario::duration},
+    {"dt", "s", FieldRange::positive, &Scenario::dt},
+    {"output_every", "s", FieldRange::positive, &Scenario::output_every},
+};
 const SpecField<T> kTrain[] = {
     {"mass", "kg", FieldRange::positive, &T::mass},
     {"motors", "", FieldRange::motor_count, nullptr, &T::motors},
@@ -49,6 +55,36 @@ const SpecField<T> kTrain[] = {
     {"length", "m", FieldRange::positive, &T::length},
     {"traction_efficiency", "", FieldRange::fraction_open, &T::traction_efficiency},
     {"regen_efficiency", "", FieldRange::fraction_closed, &T::regen_efficiency},
+};
+const SpecField<EffortCurve> kEffortCurve[] = {
+    {"max_force", "N", FieldRange::positive_or_none, &EffortCurve::max_force},
+    {"power", "W", FieldRange::positive_or_none, &EffortCurve::power},
+};
+const SpecField<EffortPoint> kEffortPoint[] = {
+    required<EffortPoint>({"v", "m/s", FieldRange::finite, &EffortPoint::v}),
+    required<EffortPoint>({"force", "N", FieldRange::non_negative, &EffortPoint::force}),
+};
+const SpecField<ReferenceSpec> kReference[] = {
+    {"x0", "m", FieldRange::finite, &ReferenceSpec::x0},
+};
+// A term's numbers are in the unit of the signal it belongs to, but for its frequency, phase and rate.
+using Term = SignalTerm;
+const SpecField<Term> kConstTerm[] = {
+    required<Term>({"const", "", FieldRange::finite, &Term::amp}),
+};
+const SpecField<Term> kSineTerm[] = {
+    required<Term>({"amp", "", FieldRange::finite, &Term::amp}),
+    required<Term>({"omega", "rad/s", FieldRange::finite, &Term::omega}),
+    {"phase", "rad", FieldRange::finite, &Term::phase},
+};
+const SpecField<Term> kExpRiseTerm[] = {
+    required<Term>({"amp", "", FieldRange::finite, &Term::amp}),
+    required<Term>({"rate", "1/s", FieldRange::non_negative, &Term::rate}),
+};
+const SignalTermShape kTermShapes[] = {
+    {Term::Kind::constant, "const", kConstTerm, true},
+    {Term::Kind::sine, "sine", kSineTerm},
+    {Term::Kind::exp_rise, "exp_rise", kExpRiseTerm},
 };
 const SpecField<I> kInitial[] = {
     {"x", "m", FieldRange::finite, &I::x},
@@ -96,7 +132,17 @@ const SpecField<F> kFault[] = {
 
 }  // namespace
 
+std::span<const SpecField<Scenario>> grid_fields() { return kGrid; }
 std::span<const SpecField<TrainSpec>> train_fields() { return kTrain; }
+std::span<const SpecField<EffortCurve>> effort_curve_fields() { return kEffortCurve; }
+std::span<const SpecField<EffortPoint>> effort_point_fields() { return kEffortPoint; }
+std::span<const SpecField<ReferenceSpec>> reference_fields() { return kReference; }
+std::span<const SignalTermShape> signal_term_shapes() { return kTermShapes; }
+const SignalTermShape& signal_term_shape(SignalTerm::Kind kind) {
+  for (const SignalTermShape& s : kTermShapes)
+    if (s.kind == kind) return s;
+  throw std::logic_error("a kind of signal term without a shape");
+}
 std::span<const SpecField<InitialSpec>> initial_fields() { return kInitial; }
 std::span<const SpecField<LimitsSpec>> limits_fields() { return kLimits; }
 std::span<const SpecField<ReferenceTransition>> transition_fields() { return kTransition; }

@@ -1,7 +1,8 @@
 #pragma once
 // The settings of the scenario's sections, each listed once with its key, unit and range: the
-// flat sections (train, initial, limits) and the elements of its arrays (a reference
-// transition, a mode, a disturbance piece, a fault). The lists drive the codec's reader and
+// run's grid, the flat sections (train, initial, limits, the reference's start), the elements of
+// its arrays (a reference transition, a mode, a disturbance piece, a fault), an effort curve and
+// its points, and each kind of a signal's terms. The lists drive the codec's reader and
 // writer, the scenario's validation (its paths and messages) and the check of
 // server/INTERFACES.md's tables; the default of each is the struct's own (scenario.hpp). What a
 // list does not hold is a relation between fields or elements (modes in order, a fault's motor
@@ -68,7 +69,15 @@ struct SpecField {
   bool null_allowed() const { return nullable() || optional; }
 };
 
+/// The run's length and grid: duration, dt, output_every (their relations: check_grid).
+std::span<const SpecField<Scenario>> grid_fields();
 std::span<const SpecField<TrainSpec>> train_fields();
+/// An effort curve's parameters, max_force and power (its table: effort_point_fields).
+std::span<const SpecField<EffortCurve>> effort_curve_fields();
+/// A point of an effort curve's table: v, force, each required.
+std::span<const SpecField<EffortPoint>> effort_point_fields();
+/// The reference's own numbers: x0 (its transitions: transition_fields).
+std::span<const SpecField<ReferenceSpec>> reference_fields();
 std::span<const SpecField<InitialSpec>> initial_fields();
 std::span<const SpecField<LimitsSpec>> limits_fields();
 /// A transition of the reference: t0, t1, v0, v1, each required.
@@ -84,6 +93,20 @@ std::span<const SpecField<DisturbanceSpec>> disturbance_fields();
 /// A fault's numbers; its force and unparam are signals, its kind the one of force,
 /// effectiveness, lock_in_place given.
 std::span<const SpecField<FaultSpec>> fault_fields();
+
+/// One kind of a signal's terms: its key ("sine") and its numbers. A term is an object of one
+/// key, the kind's; its value is an object of the kind's fields, or for a `bare` kind (const) the
+/// value of its one field, whose key is the kind's.
+struct SignalTermShape {
+  SignalTerm::Kind kind;
+  const char* key;
+  std::span<const SpecField<SignalTerm>> fields;
+  bool bare = false;
+};
+/// The kinds of terms: const, sine, exp_rise.
+std::span<const SignalTermShape> signal_term_shapes();
+/// The shape of a term's kind.
+const SignalTermShape& signal_term_shape(SignalTerm::Kind kind);
 
 /// What is wrong with `v` for `range`, as validation reports it ("must be > 0"); nullopt: within.
 /// after_start and train_motor need more than the value: check_fields judges them.

@@ -19,6 +19,41 @@ namespace {
 json number_or_null(double v) { return std::isfinite(v) ? json(v) : json(nullptr); }
 json optional_or_null(const std::optional<double>& v) { return v ? json(*v) : json(nullptr); }
 
+/// One setting as its field list has it (spec_fields.hpp), at `key` (its own, or as a fault
+/// command renames it).
+template <class S>
+void read_field(ObjectReader& r, const SpecField<S>& f, const char* key, S& s) {
+  if (f.optional) s.*f.optional = r.optional_number(key);
+  else if (f.integer) s.*f.integer = f.required ? r.required_integer(key) : r.integer(key, s.*f.integer);
+  else if (f.required) s.*f.number = r.required_number(key);
+  else if (f.nullable()) s.*f.number = r.number_or_inf(key, s.*f.number);
+  else s.*f.number = r.number(key, s.*f.number);
+}
+
+template <class S>
+void read_fields(ObjectReader& r, std::span<const SpecField<S>> fields, S& s) {
+  for (const SpecField<S>& f : fields) read_field(r, f, f.key, s);
+}
+
+/// Every setting in force (null for one unset, or +infinity where null means that).
+template <class S>
+void write_fields(json& j, std::span<const SpecField<S>> fields, const S& s) {
+  for (const SpecField<S>& f : fields) {
+    if (f.applies && !f.applies(s)) continue;
+    if (f.optional) j[f.key] = optional_or_null(s.*f.optional);
+    else if (f.integer) j[f.key] = s.*f.integer;
+    else j[f.key] = f.nullable() ? number_or_null(s.*f.number) : json(s.*f.number);
+  }
+}
+
+/// An element of an array spec written from its field list.
+template <class S>
+json fields_to_json(std::span<const SpecField<S>> fields, const S& s) {
+  json j = json::object();
+  write_fields(j, fields, s);
+  return j;
+}
+
 // Readers. Each takes the value at `path` and an ErrorList (null: throw at the first mistake);
 // a field that cannot be read is reported and keeps its default. Defaults are the engine's
 // (scenario.hpp): a field the file leaves out keeps what a default-constructed struct holds.
@@ -27,20 +62,23 @@ SignalTerm term_from_json(const json& j, const std::string& path, ErrorList* err
   if (j.is_number()) return SignalTerm::constant(j.get<double>());
   ObjectReader r(j, path, errors);
   if (j.is_object() && j.size() != 1) {
-    report(errors, path, "a signal term has exactly one of const, sine, exp_rise");
+    std::vector<const char*> kinds;
+    for (const SignalTermShape& shape : signal_term_shapes()) kinds.push_back(shape.key);
+    report(errors, path, "a signal term has exactly one of " + join_names(kinds));
     return {};
   }
   SignalTerm t;
-  if (r.has("const")) {
-    t = SignalTerm::constant(r.number("const", 0.0));
-  } else if (r.has("sine")) {
-    ObjectReader s = r.object("sine");
-    t = SignalTerm::sine(s.required_number("amp"), s.required_number("omega"), s.number("phase", 0.0));
-    s.finish();
-  } else if (r.has("exp_rise")) {
-    ObjectReader s = r.object("exp_rise");
-    t = SignalTerm::exp_rise(s.required_number("amp"), s.required_number("rate"));
-    s.finish();
+  for (const SignalTermShape& shape : signal_term_shapes()) {
+    if (!r.has(shape.key)) continue;
+    t.kind = shape.kind;
+    if (shape.bare) {
+      read_fields(r, shape.fields, t);
+    } else {
+      ObjectReader s = r.object(shape.key);
+      read_fields(s, shape.fields, t);
+      s.finish();
+    }
+    break;
   }
   r.finish();  // reports an unknown term name
   return t;
@@ -82,11 +120,11 @@ void read_effort_curve(ObjectReader& r, const char* key, EffortCurve& c) {
   const json* v = r.get(key);
   if (!v || v->is_null()) return;
   ObjectReader cr = r.object(key);
-  c.max_force = cr.number_or_inf("max_force", c.max_force);
-  c.power = cr.number_or_inf("power", c.power);
+  read_fields(cr, effort_curve_fields(), c);
   read_array(cr, "table", c.table, [&](const json& pj, const std::string& p, std::size_t) {
     ObjectReader pr(pj, p, r.errors());
-    const EffortPoint pt{pr.required_number("v"), pr.required_number("force")};
+    EffortPoint pt;
+    read_fields(pr, effort_point_fields(), pt);
     pr.finish();
     return pt;
   });
@@ -97,45 +135,10 @@ json effort_curve_to_json(const EffortCurve& c) {
   if (!c.limited()) return nullptr;
   if (!c.table.empty()) {
     json t = json::array();
-    for (const EffortPoint& p : c.table) t.push_back({{"v", p.v}, {"force", p.force}});
+    for (const EffortPoint& p : c.table) t.push_back(fields_to_json(effort_point_fields(), p));
     return {{"table", t}};
   }
-  return {{"max_force", number_or_null(c.max_force)}, {"power", number_or_null(c.power)}};
-}
-
-/// One setting as its field list has it (spec_fields.hpp), at `key` (its own, or as a fault
-/// command renames it).
-template <class S>
-void read_field(ObjectReader& r, const SpecField<S>& f, const char* key, S& s) {
-  if (f.optional) s.*f.optional = r.optional_number(key);
-  else if (f.integer) s.*f.integer = f.required ? r.required_integer(key) : r.integer(key, s.*f.integer);
-  else if (f.required) s.*f.number = r.required_number(key);
-  else if (f.nullable()) s.*f.number = r.number_or_inf(key, s.*f.number);
-  else s.*f.number = r.number(key, s.*f.number);
-}
-
-template <class S>
-void read_fields(ObjectReader& r, std::span<const SpecField<S>> fields, S& s) {
-  for (const SpecField<S>& f : fields) read_field(r, f, f.key, s);
-}
-
-/// Every setting in force (null for one unset, or +infinity where null means that).
-template <class S>
-void write_fields(json& j, std::span<const SpecField<S>> fields, const S& s) {
-  for (const SpecField<S>& f : fields) {
-    if (f.applies && !f.applies(s)) continue;
-    if (f.optional) j[f.key] = optional_or_null(s.*f.optional);
-    else if (f.integer) j[f.key] = s.*f.integer;
-    else j[f.key] = f.nullable() ? number_or_null(s.*f.number) : json(s.*f.number);
-  }
-}
-
-/// An element of an array spec written from its field list.
-template <class S>
-json fields_to_json(std::span<const SpecField<S>> fields, const S& s) {
-  json j = json::object();
-  write_fields(j, fields, s);
-  return j;
+  return fields_to_json(effort_curve_fields(), c);
 }
 
 void read_train(ObjectReader r, TrainSpec& t) {
@@ -147,7 +150,7 @@ void read_train(ObjectReader r, TrainSpec& t) {
 
 void read_reference(ObjectReader r, ReferenceSpec& ref) {
   ref = ReferenceSpec{};  // given: only what it says (no transitions = a constant x0)
-  ref.x0 = r.number("x0", ref.x0);
+  read_fields(r, reference_fields(), ref);
   read_array(r, "transitions", ref.transitions, [&](const json& v, const std::string& p, std::size_t) {
     ObjectReader t(v, p, r.errors());
     ReferenceTransition tr;
@@ -380,7 +383,8 @@ ScheduledCommand schedule_entry_from_json(const json& j, const std::string& path
 /// length and grid are one section.
 std::string section_of(const std::string& path) {
   const std::string head = path.substr(0, path.find_first_of(".["));
-  if (head == "duration" || head == "dt" || head == "output_every") return "grid";
+  for (const SpecField<Scenario>& f : grid_fields())
+    if (head == f.key) return "grid";
   return head;
 }
 
@@ -416,13 +420,9 @@ Signal signal_from_json(const json& j, const std::string& path) { return signal_
 json signal_to_json(const Signal& s) {
   json a = json::array();
   for (const SignalTerm& t : s.terms) {
-    switch (t.kind) {
-      case SignalTerm::Kind::constant: a.push_back({{"const", t.amp}}); break;
-      case SignalTerm::Kind::sine:
-        a.push_back({{"sine", {{"amp", t.amp}, {"omega", t.omega}, {"phase", t.phase}}}});
-        break;
-      case SignalTerm::Kind::exp_rise: a.push_back({{"exp_rise", {{"amp", t.amp}, {"rate", t.rate}}}}); break;
-    }
+    const SignalTermShape& shape = signal_term_shape(t.kind);
+    json term = fields_to_json(shape.fields, t);
+    a.push_back(shape.bare ? term : json{{shape.key, std::move(term)}});
   }
   return a;
 }
@@ -477,9 +477,7 @@ Scenario scenario_from_json(const json& j, const LineResolver& lines) {
                       "/api/scenario; here a scenario has one controller: remove compare");
   sc.name = r.string("name", sc.name);
   sc.description = r.string("description", sc.description);
-  sc.duration = r.number("duration", sc.duration);
-  sc.dt = r.number("dt", sc.dt);
-  sc.output_every = r.number("output_every", sc.output_every);
+  read_fields(r, grid_fields(), sc);
   if (r.has("train")) read_train(r.object("train"), sc.train);
   if (r.has("reference")) read_reference(r.object("reference"), sc.reference);
   read_array(r, "modes", sc.modes, [&](const json& v, const std::string& p, std::size_t i) {
@@ -571,16 +569,18 @@ json scenario_to_json(const Scenario& sc) {
   json j;
   j["name"] = sc.name;
   j["description"] = sc.description;
-  j["duration"] = sc.duration;
-  j["dt"] = sc.dt;
-  j["output_every"] = sc.output_every;
+  write_fields(j, grid_fields(), sc);
   json& train = j["train"];
   write_fields(train, train_fields(), sc.train);
   train["traction"] = effort_curve_to_json(sc.train.traction);
   train["braking"] = effort_curve_to_json(sc.train.braking);
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions) tr.push_back(fields_to_json(transition_fields(), t));
-  if (!sc.line) j["reference"] = {{"x0", sc.reference.x0}, {"transitions", tr}};
+  if (!sc.line) {
+    json& ref = j["reference"];
+    write_fields(ref, reference_fields(), sc.reference);
+    ref["transitions"] = std::move(tr);
+  }
   json modes = json::array();
   for (const ModeSpec& m : sc.line ? std::vector<ModeSpec>{sc.line->base} : sc.modes) {
     json mj = fields_to_json(mode_fields(), m);

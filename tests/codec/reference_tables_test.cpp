@@ -83,18 +83,20 @@ double default_of(const std::string& cell) {
   return v;
 }
 
-/// The rows of `rows` that state `fields`, checked against them: type and unit, default (the
-/// struct's; "required"; or null/absent for an optional one) and the rule the cell starts with.
-/// Returns the keys it found.
+/// The rows of `rows` that state `fields`, named `PREFIXKEY`, checked against them: type and
+/// unit, default (the struct's; "required"; or null/absent for an optional one) and the rule the
+/// cell starts with. Returns the keys it found.
 template <class S>
-std::vector<std::string> expect_rows_match(const std::vector<Row>& rows, std::span<const SpecField<S>> fields) {
+std::vector<std::string> expect_rows_match(const std::vector<Row>& rows, std::span<const SpecField<S>> fields,
+                                           const std::string& prefix = "") {
   static const S kDefaults{};
   std::vector<std::string> keys;
   for (const SpecField<S>& f : fields) {
-    SCOPED_TRACE(f.key);
+    const std::string key = prefix + f.key;
+    SCOPED_TRACE(key);
     const Row* row = nullptr;
     for (const Row& r : rows)
-      if (r.at(0) == code(f.key)) row = &r;
+      if (r.at(0) == code(key.c_str())) row = &r;
     EXPECT_NE(row, nullptr) << "no row for the field";
     if (!row) continue;
     keys.push_back(row->at(0));
@@ -142,6 +144,35 @@ TEST(ReferenceTables, TrainInitialAndLimitsAreTheFieldLists) {
   expect_table_matches("### `train`", train_fields());
   expect_table_matches("### `initial`", initial_fields());
   expect_table_matches("### `limits`", limits_fields());
+}
+
+TEST(ReferenceTables, TheTopLevelAndTheReferencesStartAreTheFieldLists) {
+  expect_table_matches("### Top level", grid_fields());
+  expect_table_matches("### `reference`", reference_fields());
+}
+
+TEST(ReferenceTables, AnEffortCurveIsItsFieldLists) {
+  const std::vector<Row> rows = table_after("### `train`", 1);
+  ASSERT_FALSE(rows.empty());
+  std::vector<std::string> keys = expect_rows_match(rows, effort_curve_fields());
+  for (const std::string& k : expect_rows_match(rows, effort_point_fields(), "table[i].")) keys.push_back(k);
+  expect_no_other_scalars(rows, keys);
+}
+
+TEST(ReferenceTables, ASignalsTermsAreTheirShapes) {
+  const std::vector<Row> rows = table_after("### Signals", 1);
+  ASSERT_FALSE(rows.empty());
+  std::vector<std::string> keys;
+  for (const SignalTermShape& shape : signal_term_shapes()) {
+    SCOPED_TRACE(shape.key);
+    if (shape.bare) {
+      ASSERT_EQ(shape.fields.size(), 1u);
+      EXPECT_STREQ(shape.fields[0].key, shape.key) << "a bare term's one field is keyed by its kind";
+    }
+    for (const std::string& k : expect_rows_match(rows, shape.fields, shape.bare ? "" : std::string(shape.key) + "."))
+      keys.push_back(k);
+  }
+  expect_no_other_scalars(rows, keys);
 }
 
 TEST(ReferenceTables, TheArraysElementsAreTheFieldLists) {
