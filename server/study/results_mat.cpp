@@ -74,25 +74,31 @@ std::string unique_name(const std::string& name, const std::vector<std::string>&
   }
 }
 
+/// What a column that is not a metric holds (a drawn value's says more: columns_of).
+const char* fixed_description(ResultColumnRole role) {
+  switch (role) {
+    case ResultColumnRole::sample: return "sample number: its drawn values depend only on the seed and it";
+    case ResultColumnRole::controller: return "the controller of the row (a compare list's name)";
+    case ResultColumnRole::status:
+      return "finished, diverged, invalid (the drawn scenario failed validation) or error (the run failed otherwise)";
+    case ResultColumnRole::message: return "validation errors, the divergence's reason, refused commands";
+    default: return "";
+  }
+}
+
 std::vector<Column> columns_of(const Campaign& c) {
   std::vector<Column> cols;
-  cols.push_back({"sample", "", "", "sample number: its drawn values depend only on the seed and it", false, {}, {}});
-  for (std::size_t k = 0; k < c.columns().size(); ++k) {
-    const VarySpec& v = c.spec().vary[k];
-    cols.push_back({c.columns()[k], "", "", "drawn from " + c.distribution(k).text + " into " + codec::join_names(v.paths),
-                    false, {}, {}});
+  for (const ResultColumn& rc : results_columns(c.columns(), c.column_kinds())) {
+    Column col{rc.name, "", "", fixed_description(rc.role), rc.kind == ColumnKind::number, {}, {}};
+    if (rc.role == ResultColumnRole::drawn) {
+      col.description = "drawn from " + c.distribution(rc.drawn).text + " into " + codec::join_names(c.spec().vary[rc.drawn].paths);
+    } else if (rc.role == ResultColumnRole::metric) {
+      const ResultColumnInfo info = result_metric_info(rc.name);
+      col.unit = info.unit;
+      col.description = info.description;
+    }
+    cols.push_back(std::move(col));
   }
-  cols.push_back({"controller", "", "", "the controller of the row (a compare list's name)", false, {}, {}});
-  cols.push_back({"status", "", "",
-                  "finished, diverged, invalid (the drawn scenario failed validation) or error (the run failed otherwise)",
-                  false, {}, {}});
-  for (const std::string& m : result_metric_columns()) {
-    const ResultColumnInfo info = result_metric_info(m);
-    cols.push_back({m, "", info.unit, info.description, false, {}, {}});
-  }
-  cols.push_back({"message", "", "", "validation errors, the divergence's reason, refused commands", false, {}, {}});
-  const std::vector<ColumnKind> kinds = results_column_kinds(c.column_kinds());
-  for (std::size_t k = 0; k < cols.size(); ++k) cols[k].numeric = kinds[k] == ColumnKind::number;
   // The file's other variables keep their names.
   std::vector<std::string> taken = {"units", "description", "metadata"};
   for (Column& col : cols) {

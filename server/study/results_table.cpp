@@ -9,7 +9,12 @@ namespace hstsim::study {
 using nlohmann::json;
 
 const std::vector<std::string>& result_fixed_columns() {
-  static const std::vector<std::string> c = {"sample", "controller", "status", "message"};
+  static const std::vector<std::string> c = [] {
+    std::vector<std::string> names;
+    for (const ResultColumn& col : results_columns({}, {}))
+      if (col.role != ResultColumnRole::metric) names.push_back(col.name);
+    return names;
+  }();
   return c;
 }
 
@@ -49,29 +54,20 @@ bool row_sample(const std::string& line, std::uint64_t& sample) {
   return r.ec == std::errc() && r.ptr == line.data() + end && end > 0;
 }
 
-namespace {
-
-struct Column {
-  std::string name;
-  ColumnKind kind;
-};
-
-/// The table's columns in order: the header and the kinds are both read off this.
-std::vector<Column> table_columns(const std::vector<std::string>& vary_names, const std::vector<ColumnKind>& vary_kinds) {
-  std::vector<Column> cols = {{"sample", ColumnKind::number}};
-  for (std::size_t k = 0; k < vary_names.size(); ++k) cols.push_back({vary_names[k], vary_kinds[k]});
-  cols.push_back({"controller", ColumnKind::text});
-  cols.push_back({"status", ColumnKind::text});
-  for (const std::string& m : result_metric_columns()) cols.push_back({m, ColumnKind::number});
-  cols.push_back({"message", ColumnKind::text});
+std::vector<ResultColumn> results_columns(const std::vector<std::string>& vary_names, const std::vector<ColumnKind>& vary_kinds) {
+  using R = ResultColumnRole;
+  std::vector<ResultColumn> cols = {{"sample", ColumnKind::number, R::sample}};
+  for (std::size_t k = 0; k < vary_names.size(); ++k) cols.push_back({vary_names[k], vary_kinds[k], R::drawn, k});
+  cols.push_back({"controller", ColumnKind::text, R::controller});
+  cols.push_back({"status", ColumnKind::text, R::status});
+  for (const std::string& m : result_metric_columns()) cols.push_back({m, ColumnKind::number, R::metric});
+  cols.push_back({"message", ColumnKind::text, R::message});
   return cols;
 }
 
-}  // namespace
-
 std::string results_header(const std::vector<std::string>& vary_columns) {
   std::string h;
-  for (const Column& c : table_columns(vary_columns, std::vector<ColumnKind>(vary_columns.size(), ColumnKind::number))) {
+  for (const ResultColumn& c : results_columns(vary_columns, std::vector<ColumnKind>(vary_columns.size(), ColumnKind::number))) {
     if (!h.empty()) h += ',';
     h += csv_field(c.name);
   }
@@ -80,7 +76,7 @@ std::string results_header(const std::vector<std::string>& vary_columns) {
 
 std::vector<ColumnKind> results_column_kinds(const std::vector<ColumnKind>& vary_kinds) {
   std::vector<ColumnKind> kinds;
-  for (const Column& c : table_columns(std::vector<std::string>(vary_kinds.size()), vary_kinds)) kinds.push_back(c.kind);
+  for (const ResultColumn& c : results_columns(std::vector<std::string>(vary_kinds.size()), vary_kinds)) kinds.push_back(c.kind);
   return kinds;
 }
 

@@ -18,6 +18,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstddef>
 #include <cstdint>
 #include <string>
 #include <vector>
@@ -36,6 +37,18 @@ const std::vector<std::string>& result_excluded_report_keys();
 
 /// What a column holds: numbers (an empty cell holds none) or text.
 enum class ColumnKind { number, text };
+
+/// What a column is, by its place in the row.
+enum class ResultColumnRole { sample, drawn, controller, status, metric, message };
+struct ResultColumn {
+  std::string name;
+  ColumnKind kind;
+  ResultColumnRole role;
+  std::size_t drawn = 0;  // of a drawn value: the index of its vary entry
+};
+/// The table's columns in order, given the names and kinds of the vary columns: the header, the
+/// kinds and every other view of the table (results.mat) are read off this.
+std::vector<ResultColumn> results_columns(const std::vector<std::string>& vary_names, const std::vector<ColumnKind>& vary_kinds);
 
 /// The header line (without newline).
 std::string results_header(const std::vector<std::string>& vary_columns);
