@@ -1,5 +1,5 @@
 #!/usr/bin/env bash
-# Instructions (callgrind's Ir, user space) per GET /api/state on each busy thread of
+# Instructions (callgrind's Ir, user space) and allocations (calls of malloc) per GET /api/state on each busy thread of
 # `hstsim serve`: counts, not times, so builds compare on a loaded machine. The server runs under
 # callgrind (one thread at a time, so few requests per publication); wrk drives it for S seconds;
 # the counters are zeroed before and dumped after wrk's run. PAUSED=1: the simulation paused
@@ -31,5 +31,7 @@ for f in "$out"/cg.*.1-*; do
   elif grep -q "SimRunner::run_slice" <<<"$tree"; then name="simulation worker"
   else continue; fi
   made=$(grep -E '> +\?\?\?:hstsim::http::StateCache::serialize' <<<"$tree" | grep -oE '\([0-9,]+x\)' | head -1 || true)
-  echo "$name: $((ir / req)) Ir per request; state bodies serialized on it: ${made:-(0x)}"
+  # Every allocation is a call of malloc (operator new's included): the calls from all callers.
+  mallocs=$(grep -E '>\s+\S*:malloc \(' <<<"$tree" | grep -oE '\([0-9,]+x\)' | tr -d '(),x' | awk '{s += $1} END {print s + 0}')
+  echo "$name: $((ir / req)) Ir per request; mallocs per request: $(awk -v m="$mallocs" -v r="$req" 'BEGIN {printf "%.2f", m / r}'); state bodies serialized on it: ${made:-(0x)}"
 done
