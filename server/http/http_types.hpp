@@ -53,7 +53,10 @@ class FramedAnswer {
 
 struct HttpResponse {
   int status = 200;
-  std::string content_type = "application/json";
+  /// Always a literal (or other text of static storage): held as a view, so that no answer
+  /// copies it (the common "application/json" is one byte over std::string's inline buffer, so
+  /// each copy would be an allocation).
+  std::string_view content_type = "application/json";
   std::string body;
   std::vector<std::pair<std::string, std::string>> headers;  // extra headers
   /// When set, the body instead of `body`: one immutable serialization shared by every request
