@@ -4,6 +4,8 @@
 // viewers asking at once cost one serialization, not one each. GET /api/state's body and the
 // history a WebSocket client gets on connecting (in either encoding) are made this way.
 
+#include <array>
+#include <cstddef>
 #include <functional>
 #include <memory>
 #include <mutex>
@@ -14,8 +16,13 @@
 
 namespace hstsim::http {
 
-template <class T = std::string>
+/// `Kept`: how many of the newest snapshots' it keeps. More than one where a reader may take a
+/// snapshot just before the next is published and made where it is published (the state's
+/// body); the histories keep one, as they are large and made only for a connecting client.
+template <class T = std::string, std::size_t Kept = 1>
 class SnapshotMemo {
+  static_assert(Kept >= 1);
+
  public:
   using Make = std::function<T(const runtime::Snapshot&)>;
 
@@ -23,25 +30,34 @@ class SnapshotMemo {
   /// new one is made for every publication, so the memo is keyed by the snapshot itself (held, so
   /// that its address cannot be reused). Made outside the lock, so that readers of the current
   /// text never wait on a new one; two threads missing at once both make it, and the newer
-  /// snapshot's is kept. Any thread.
+  /// snapshots' are kept. Any thread.
   std::shared_ptr<const T> get(const std::shared_ptr<const runtime::Snapshot>& snap, const Make& make) const {
     {
       std::lock_guard lk(mu_);
-      if (snap_ == snap) return text_;
+      for (const Entry& e : entries_)
+        if (e.snap == snap) return e.text;
     }
     auto fresh = std::make_shared<const T>(make(*snap));
     std::lock_guard lk(mu_);
-    if (!snap_ || snap->version >= snap_->version) {
-      snap_ = snap;
-      text_ = fresh;
+    for (std::size_t i = 0; i < Kept; ++i) {
+      Entry& e = entries_[i];
+      if (e.snap == snap) return e.text;  // another thread made it meanwhile
+      if (!e.snap || snap->version >= e.snap->version) {
+        for (std::size_t j = Kept - 1; j > i; --j) entries_[j] = std::move(entries_[j - 1]);
+        e = {snap, fresh};
+        break;
+      }
     }
     return fresh;
   }
 
  private:
+  struct Entry {
+    std::shared_ptr<const runtime::Snapshot> snap;
+    std::shared_ptr<const T> text;  // of snap
+  };
   mutable std::mutex mu_;
-  mutable std::shared_ptr<const runtime::Snapshot> snap_;  // guarded by mu_
-  mutable std::shared_ptr<const T> text_;        // guarded by mu_: of snap_
+  mutable std::array<Entry, Kept> entries_;  // guarded by mu_: the newest first
 };
 
 /// A history in the compact encoding: its frames, in order.

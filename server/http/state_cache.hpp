@@ -50,7 +50,9 @@ class StateCache {
   std::shared_ptr<const Text> text(const std::shared_ptr<const runtime::Snapshot>& snap) const;
   std::shared_ptr<const Text> made(const std::shared_ptr<const runtime::Snapshot>& snap) const;
 
-  SnapshotMemo<Text> memo_;
+  /// Two: a request that took the snapshot just before the next was published (and made here)
+  /// finds its body still made.
+  SnapshotMemo<Text, 2> memo_;
   mutable std::atomic<bool> asked_{false};  // since the last publication
   mutable std::atomic<std::uint64_t> made_{0};
 };

@@ -82,6 +82,35 @@ TEST(StateCache, MadeAtPublicationOnlyWhenTheOneBeforeWasAsked) {
   runner.stop();
 }
 
+// A request that took snapshot N just before N+1 was published (and made at publication) still
+// finds N's body: the cache keeps the newest two, so N is not serialized again on the reader's
+// thread.
+TEST(StateCache, ASnapshotReadJustBeforeTheNextIsPublishedIsNotMadeAgain) {
+  runtime::SimRunner runner(codec::load_scenario("paper-case2"));
+  http::StateCache cache;
+  runner.on_publish([&cache](const std::shared_ptr<const runtime::Snapshot>& s) { cache.published(s); });
+  step(runner, 100);
+  const auto n = runner.latest();
+  const auto first = cache.answer(n);
+  ASSERT_EQ(cache.serializations(), 1u);
+  step(runner, 50);  // N+1, made as it is published (N was asked)
+  ASSERT_EQ(cache.serializations(), 2u);
+  ASSERT_NE(runner.latest(), n);
+  const auto again = cache.answer(n);  // the request that took N before the publication
+  EXPECT_EQ(cache.serializations(), 2u) << "N's body must still be held, not serialized again";
+  EXPECT_EQ(again.shared_body.get(), first.shared_body.get());
+  EXPECT_EQ(again.framed.get(), first.framed.get()) << "and its framed answer with it";
+  EXPECT_EQ(*cache.body(runner.latest()), http::StateCache::serialize(*runner.latest()));
+  EXPECT_EQ(cache.serializations(), 2u);
+  // Two back is gone: only the newest two are kept.
+  step(runner, 50);
+  ASSERT_EQ(cache.serializations(), 3u);
+  EXPECT_EQ(*cache.body(n), *first.shared_body);
+  EXPECT_EQ(cache.serializations(), 4u);
+  runner.on_publish(nullptr);
+  runner.stop();
+}
+
 // A live session's cache is fed by its runner's publications, and stops being fed when it goes
 // (the root's runner outlives the session).
 TEST(StateCache, ALiveSessionsCacheIsMadeWhereItsRunnerPublishes) {
