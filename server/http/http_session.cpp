@@ -114,9 +114,15 @@ void HttpSession::handle() {
     allowed_host_ = host;
   }
 
-  HttpRequest r;
-  r.method = std::string(req_.method_string());
-  r.target = std::string(req_.target());
+  // The connection's own request, refilled: its strings and header list keep their storage from
+  // one request to the next. Nothing holds it past handle(): a handler takes what it keeps.
+  HttpRequest& r = request_;
+  const auto method = req_.method_string();
+  const auto target = req_.target();
+  r.method.assign(method.data(), method.size());
+  r.target.assign(target.data(), target.size());
+  r.headers.clear();
+  r.body.clear();
   if (!parse_target(r.target, r.path, r.query)) return reject(bhttp::status::bad_request, "", "malformed request target");
   r.headers.reserve(static_cast<std::size_t>(std::distance(req_.begin(), req_.end())));
   for (const auto& f : req_) r.add_header(f.name_string(), f.value());
@@ -180,6 +186,7 @@ void HttpSession::handle() {
     net::dispatch(self->socket_.get_executor(),
                   [self, response = std::move(response)]() mutable { self->send(std::move(response)); });
   });
+  std::string().swap(r.body);  // a large body is not kept until the next request
 }
 
 void HttpSession::send(HttpResponse response) {

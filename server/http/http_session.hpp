@@ -40,6 +40,7 @@ class HttpSession : public std::enable_shared_from_this<HttpSession> {
   std::shared_ptr<ServerState> state_;
   std::optional<bhttp::request_parser<bhttp::string_body>> parser_;
   bhttp::request<bhttp::string_body> req_;
+  HttpRequest request_;  // req_ as the Api sees it, refilled for every request (handle())
   // The answer being written: res_'s body is a view of answer_'s (its own string or the shared
   // one), so neither is copied; both live until the write completes. res_ lives as long as the
   // connection: the headers every answer carries are set once, the rest per answer.

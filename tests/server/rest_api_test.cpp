@@ -69,6 +69,22 @@ TEST_F(RestApi, StateFramedOnceIsTheConnectionsOwnAnswer) {
   EXPECT_EQ(again, framed);
 }
 
+// A connection keeps the request the Api sees from one request to the next (its storage reused):
+// nothing of one request may reach the next, here the first one's Content-Type and query.
+TEST_F(RestApi, NothingOfARequestReachesTheNextOnItsConnection) {
+  const std::string host = "Host: 127.0.0.1:" + std::to_string(port_) + "\r\n";
+  const std::string body = R"({"factor":2})";
+  const std::string json_post = "POST /api/speed?x=1 HTTP/1.1\r\n" + host + "Content-Type: application/json\r\nContent-Length: " +
+                                std::to_string(body.size()) + "\r\n\r\n" + body;
+  const std::string bare_post = "POST /api/speed HTTP/1.1\r\n" + host + "Content-Length: " + std::to_string(body.size()) +
+                                "\r\nConnection: close\r\n\r\n" + body;
+  const std::string raw = raw_exchange(port_, json_post + bare_post);
+  const std::size_t second = raw.find("HTTP/1.1 ", 1);
+  ASSERT_NE(second, std::string::npos) << raw;
+  EXPECT_EQ(raw.rfind("HTTP/1.1 200 ", 0), 0u) << raw.substr(0, second);
+  EXPECT_EQ(raw.compare(second, 13, "HTTP/1.1 415 "), 0) << "the second request sent no Content-Type: " << raw.substr(second);
+}
+
 // The version is written once (CMake's project version): the health answer, the WebSocket hello,
 // the OpenAPI document and `hstsim --version` all say it.
 TEST_F(RestApi, OneVersionEverywhere) {
