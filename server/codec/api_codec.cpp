@@ -9,6 +9,7 @@
 #include "engine/core/gain_rules.hpp"
 #include "engine/core/plugin_law.hpp"
 #include "server/codec/api_vocabulary.hpp"
+#include "server/codec/history_fields.hpp"
 #include "server/codec/scenario_request.hpp"
 #include "server/codec/preset_library.hpp"
 #include "server/codec/run_status.hpp"
@@ -472,20 +473,47 @@ std::uint64_t epoch_of(const runtime::Snapshot& s) { return epoch_of(s.session);
 
 namespace {
 
-/// "envelope": ..., "resolution": ..., "points": N and the columns: a trace object's fields.
-void append_history_fields(std::string& out, const runtime::HistoryColumns& h, int significant) {
-  out += "\"envelope\":";
-  out += h.envelope ? "true" : "false";
-  out += ",\"resolution\":";
-  append_number(out, h.resolution, 0);
-  out += ",\"points\":" + std::to_string(h.size());
+/// Each visited field as "key":value of a JSON object, a comma before all but the object's first.
+struct JsonFields {
+  std::string& out;
+  bool first;
+  void key(const char* k) {
+    if (!first) out += ',';
+    first = false;
+    out += '"';
+    out += k;
+    out += "\":";
+  }
+  void operator()(const char* k, bool v) {
+    key(k);
+    out += v ? "true" : "false";
+  }
+  void operator()(const char* k, double v) {
+    key(k);
+    append_number(out, v, 0);
+  }
+  void operator()(const char* k, std::size_t v) {
+    key(k);
+    out += std::to_string(v);
+  }
+  void operator()(const char* k, const std::string& v) {
+    key(k);
+    out += json(v).dump();
+  }
+};
+
+/// The history's fields (history_fields.hpp) and the columns: a trace object's fields, after
+/// others of the object unless `first`.
+void append_history_fields(std::string& out, const runtime::HistoryColumns& h, int significant, bool first) {
+  visit_history_fields(h, JsonFields{out, first});
   append_columns(out, h, significant);
 }
 
 /// {"name": NAME, ...the trace object's fields}: one run of a history answer.
 void append_history_run(std::string& out, const runtime::RunHistory& run, int significant) {
-  out += "{\"name\":" + json(run.name).dump() + ",";
-  append_history_fields(out, run.columns, significant);
+  out += '{';
+  visit_run_history_fields(run, JsonFields{out, true});
+  append_columns(out, run.columns, significant);
   out += '}';
 }
 
@@ -503,15 +531,15 @@ void append_histories(std::string& out, const runtime::SessionHistories& h, int 
 
 std::string history_to_json(const runtime::HistoryColumns& h, int significant) {
   std::string out = "{";
-  append_history_fields(out, h, significant);
+  append_history_fields(out, h, significant, true);
   out += '}';
   return out;
 }
 
 std::string run_history_to_json(const runtime::RunHistoryRead& h, int significant) {
   std::string out = "{\"epoch\":" + std::to_string(epoch_of(h.session)) + ",\"name\":";
-  out += json(h.session && h.run ? h.session->name(*h.run) : std::string()).dump() + ",";
-  append_history_fields(out, h.columns, significant);
+  out += json(h.session && h.run ? h.session->name(*h.run) : std::string()).dump();
+  append_history_fields(out, h.columns, significant, false);
   out += '}';
   return out;
 }

@@ -6,6 +6,7 @@
 #include <cstring>
 
 #include "server/codec/api_codec.hpp"
+#include "server/codec/history_fields.hpp"
 
 namespace hstsim::codec {
 
@@ -86,8 +87,9 @@ std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::Ses
   nlohmann::ordered_json runs = nlohmann::ordered_json::array();
   for (const runtime::RunHistory& r : h.runs) {
     parts += parts_of(r.columns);
-    runs.push_back({{"name", r.name}, {"envelope", r.columns.envelope}, {"resolution", r.columns.resolution},
-                    {"points", r.columns.size()}});
+    nlohmann::ordered_json run = nlohmann::ordered_json::object();
+    visit_run_history_fields(r, [&run](const char* key, const auto& value) { run[key] = value; });
+    runs.push_back(std::move(run));
   }
   const std::uint64_t epoch = h.session ? h.session->epoch : 0;
   std::vector<std::shared_ptr<const std::string>> out;

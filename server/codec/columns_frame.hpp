@@ -53,8 +53,8 @@ std::string batch_to_binary(const SamplesMessage& m);
 
 /// The twin of history_message in frames of at most `points_per_part` rows of one run each, run
 /// by run in time order, each with "part" (from 0) and "parts" over all runs and the whole
-/// message's "epoch" and "runs" (each {"name", "envelope", "resolution", "points"}, the columns
-/// left out); a run has at least one part (an empty history is one part of 0 points).
+/// message's "epoch" and "runs" (each run's fields of history_fields.hpp, the columns left out);
+/// a run has at least one part (an empty history is one part of 0 points).
 std::vector<std::shared_ptr<const std::string>> history_parts(const runtime::SessionHistories& h, std::size_t points_per_part);
 
 }  // namespace hstsim::codec

@@ -1,7 +1,8 @@
 // Today's exact bytes of a history's description in both /ws encodings: the JSON message and the
 // header of a compact frame. Each writes the run's {name, envelope, resolution, points} its own
 // way (the JSON by hand with the shortest round-trip number, so a whole resolution is "30"; the
-// frame through the JSON library, "30.0"), and a change to either encoding's bytes fails here.
+// frame through the JSON library, "30.0"); both come from one field list (history_fields.hpp),
+// and a change to either encoding's bytes fails here.
 
 #include <gtest/gtest.h>
 
