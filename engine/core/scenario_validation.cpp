@@ -37,8 +37,8 @@ class Checker : public FieldChecker {
 std::vector<Error> check_fault(const FaultSpec& f, int motors, FaultKeys keys) {
   Checker ck;
   check_fields(ck, "", fault_fields(), f, keys, motors);
-  ck.signal("force", f.force);
-  ck.signal("unparam", f.unparam);
+  ck.signal(member_key::force, f.force);
+  ck.signal(member_key::unparam, f.unparam);
   return ck.errors;
 }
 
@@ -65,12 +65,12 @@ void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve&
     ck.fail(path + ".max_force", "is required with power (the force below the base speed power / max_force)");
   if (c.table.empty()) return;
   if (std::isfinite(c.max_force) || std::isfinite(c.power))
-    ck.fail(path + ".table", "give either max_force and power or a table, not both");
-  if (c.table.size() < 2) ck.fail(path + ".table", "must hold at least 2 points");
+    ck.fail(join_path(path, member_key::table), "give either max_force and power or a table, not both");
+  if (c.table.size() < 2) ck.fail(join_path(path, member_key::table), "must hold at least 2 points");
   if (c.table.size() > kMaxEffortPoints)
-    ck.fail(path + ".table", "must hold at most " + std::to_string(kMaxEffortPoints) + " points");
+    ck.fail(join_path(path, member_key::table), "must hold at most " + std::to_string(kMaxEffortPoints) + " points");
   for (std::size_t i = 0; i < c.table.size(); ++i) {
-    const std::string p = index_path(path + ".table", i);
+    const std::string p = index_path(join_path(path, member_key::table), i);
     const EffortPoint& pt = c.table[i];
     // The relations of a finite v first: a v that is not finite is told by its field instead.
     if (std::isfinite(pt.v)) {
@@ -84,8 +84,8 @@ void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve&
 
 void check_train(Checker& ck, const TrainSpec& t) {
   check_fields(ck, "train", train_fields(), t);
-  check_effort_curve(ck, "train.traction", t.traction);
-  check_effort_curve(ck, "train.braking", t.braking);
+  check_effort_curve(ck, join_path("train", member_key::traction), t.traction);
+  check_effort_curve(ck, join_path("train", member_key::braking), t.braking);
 }
 
 // A line's own rules, then that the modes and the reference are what it makes (apply_line()):
@@ -107,7 +107,7 @@ void check_reference(Checker& ck, const ReferenceSpec& ref) {
   check_fields(ck, "reference", reference_fields(), ref);
   for (std::size_t i = 0; i < ref.transitions.size(); ++i) {
     const ReferenceTransition& tr = ref.transitions[i];
-    const std::string p = index_path("reference.transitions", i);
+    const std::string p = index_path(join_path("reference", member_key::transitions), i);
     // Every field checked (each reports its own error), then the relations between them.
     if (!check_fields(ck, p, transition_fields(), tr)) continue;
     if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
@@ -155,7 +155,7 @@ void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
     }
     check_fields(ck, p, mode_fields(), m);
     for (int k = 0; k < kRampedParams; ++k) {
-      const std::string rp = p + ".ramp." + kRampKeys[k];
+      const std::string rp = join_path(join_path(p, member_key::ramp), kRampKeys[k]);
       ck.non_negative(rp, m.ramp[k]);
       // In the start's unit (s or m), before the next start of the same kind.
       const std::size_t j = next_of_kind(modes, i);
@@ -175,7 +175,7 @@ void check_disturbance(Checker& ck, const std::vector<DisturbanceSpec>& pieces) 
     const DisturbanceSpec& d = pieces[i];
     const std::string p = index_path("disturbance", i);
     check_fields(ck, p, disturbance_fields(), d);
-    ck.signal(p + ".signal", d.signal);
+    ck.signal(join_path(p, member_key::signal), d.signal);
     std::size_t overlapping = 0;
     for (const DisturbanceSpec& other : pieces)
       if (other.from < d.to && d.from < other.to) ++overlapping;
@@ -237,8 +237,8 @@ void check_faults(Checker& ck, const Scenario& sc, FaultIds& ids) {
 }
 
 void check_signals_and_initial(Checker& ck, const Scenario& sc) {
-  ck.signal("uncertainty.delta_b", sc.uncertainty.delta_b);
-  ck.signal("uncertainty.delta_c", sc.uncertainty.delta_c);
+  ck.signal(join_path("uncertainty", member_key::delta_b), sc.uncertainty.delta_b);
+  ck.signal(join_path("uncertainty", member_key::delta_c), sc.uncertainty.delta_c);
   check_fields(ck, "initial", initial_fields(), sc.initial);
 }
 

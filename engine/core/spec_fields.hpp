@@ -89,6 +89,32 @@ std::span<const SpecField<ModeSpec>> mode_start_fields();
 std::span<const SpecField<ModeSpec>> mode_fields();
 /// The keys of a mode's `ramp` object, by RampedParam.
 inline constexpr const char* kRampKeys[kRampedParams] = {"a", "b", "c", "theta", "D"};
+/// The keys of the sections' members that are not one number (an effort curve, an array of
+/// objects, an object, a signal, a flag), each written once: the codec reads and writes them and
+/// validation reports under these, and the check of server/INTERFACES.md finds a row for each
+/// of a section's list below and no other such row in its table.
+namespace member_key {
+inline constexpr const char* traction = "traction";        // the train's effort curves
+inline constexpr const char* braking = "braking";
+inline constexpr const char* table = "table";              // an effort curve's points (effort_point_fields)
+inline constexpr const char* transitions = "transitions";  // the reference's (transition_fields)
+inline constexpr const char* ramp = "ramp";                // a mode's, of kRampKeys
+inline constexpr const char* signal = "signal";            // a disturbance piece's
+inline constexpr const char* force = "force";              // a fault's kinds besides effectiveness
+inline constexpr const char* lock_in_place = "lock_in_place";
+inline constexpr const char* unparam = "unparam";          // a fault's unparameterisable term
+inline constexpr const char* delta_b = "delta_b";          // the uncertainty's signals
+inline constexpr const char* delta_c = "delta_c";
+}  // namespace member_key
+
+inline constexpr const char* kTrainMembers[] = {member_key::traction, member_key::braking};
+inline constexpr const char* kEffortCurveMembers[] = {member_key::table};
+inline constexpr const char* kReferenceMembers[] = {member_key::transitions};
+inline constexpr const char* kModeMembers[] = {member_key::ramp};
+inline constexpr const char* kDisturbanceMembers[] = {member_key::signal};
+inline constexpr const char* kFaultMembers[] = {member_key::force, member_key::lock_in_place, member_key::unparam};
+inline constexpr const char* kUncertaintyMembers[] = {member_key::delta_b, member_key::delta_c};
+
 std::span<const SpecField<DisturbanceSpec>> disturbance_fields();
 /// A fault's numbers; its force and unparam are signals, its kind the one of force,
 /// effectiveness, lock_in_place given.

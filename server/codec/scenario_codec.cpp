@@ -121,7 +121,7 @@ void read_effort_curve(ObjectReader& r, const char* key, EffortCurve& c) {
   if (!v || v->is_null()) return;
   ObjectReader cr = r.object(key);
   read_fields(cr, effort_curve_fields(), c);
-  read_array(cr, "table", c.table, [&](const json& pj, const std::string& p, std::size_t) {
+  read_array(cr, member_key::table, c.table, [&](const json& pj, const std::string& p, std::size_t) {
     ObjectReader pr(pj, p, r.errors());
     EffortPoint pt;
     read_fields(pr, effort_point_fields(), pt);
@@ -136,22 +136,22 @@ json effort_curve_to_json(const EffortCurve& c) {
   if (!c.table.empty()) {
     json t = json::array();
     for (const EffortPoint& p : c.table) t.push_back(fields_to_json(effort_point_fields(), p));
-    return {{"table", t}};
+    return {{member_key::table, t}};
   }
   return fields_to_json(effort_curve_fields(), c);
 }
 
 void read_train(ObjectReader r, TrainSpec& t) {
   read_fields(r, train_fields(), t);
-  read_effort_curve(r, "traction", t.traction);
-  read_effort_curve(r, "braking", t.braking);
+  read_effort_curve(r, member_key::traction, t.traction);
+  read_effort_curve(r, member_key::braking, t.braking);
   r.finish();
 }
 
 void read_reference(ObjectReader r, ReferenceSpec& ref) {
   ref = ReferenceSpec{};  // given: only what it says (no transitions = a constant x0)
   read_fields(r, reference_fields(), ref);
-  read_array(r, "transitions", ref.transitions, [&](const json& v, const std::string& p, std::size_t) {
+  read_array(r, member_key::transitions, ref.transitions, [&](const json& v, const std::string& p, std::size_t) {
     ObjectReader t(v, p, r.errors());
     ReferenceTransition tr;
     read_fields(t, transition_fields(), tr);
@@ -173,8 +173,8 @@ ModeSpec mode_from_json(const json& j, const std::string& path, bool first, Erro
     else r.fail("from", "is required (the start time in s; or at_position, the start position in m)");
   }
   read_fields(r, mode_fields(), m);
-  if (r.has("ramp")) {
-    ObjectReader rr = r.object("ramp");
+  if (r.has(member_key::ramp)) {
+    ObjectReader rr = r.object(member_key::ramp);
     for (int k = 0; k < kRampedParams; ++k) m.ramp[k] = rr.number(kRampKeys[k], m.ramp[k]);
     rr.finish();
   }
@@ -186,8 +186,8 @@ DisturbanceSpec disturbance_from_json(const json& j, const std::string& path, Er
   ObjectReader r(j, path, errors);
   DisturbanceSpec d;
   read_fields(r, disturbance_fields(), d);
-  if (!r.has("signal")) r.fail("signal", "is required");
-  read_signal(r, "signal", d.signal);
+  if (!r.has(member_key::signal)) r.fail(member_key::signal, "is required");
+  read_signal(r, member_key::signal, d.signal);
   r.finish();
   return d;
 }
@@ -195,22 +195,22 @@ DisturbanceSpec disturbance_from_json(const json& j, const std::string& path, Er
 /// A fault's kind, the one field of force, effectiveness, lock_in_place that is given (none:
 /// force, the default total failure), and its unparameterizable term.
 void read_fault_kind(ObjectReader& r, FaultSpec& f) {
-  const int kinds = r.has("force") + r.has("effectiveness") + r.has("lock_in_place");
+  const int kinds = r.has(member_key::force) + r.has("effectiveness") + r.has(member_key::lock_in_place);
   if (kinds > 1) {
-    r.fail("force", "give only one of force, effectiveness, lock_in_place");
-    for (const char* key : {"effectiveness", "lock_in_place"}) r.get(key);  // reported once, above
+    r.fail(member_key::force, "give only one of force, effectiveness, lock_in_place");
+    for (const char* key : {"effectiveness", member_key::lock_in_place}) r.get(key);  // reported once, above
   }
-  if (r.has("force")) {
+  if (r.has(member_key::force)) {
     f.kind = FaultSpec::Kind::force;
-    read_signal(r, "force", f.force);
+    read_signal(r, member_key::force, f.force);
   } else if (r.has("effectiveness")) {
     f.kind = FaultSpec::Kind::effectiveness;
     f.effectiveness = r.required_number("effectiveness");
-  } else if (r.has("lock_in_place")) {
-    if (!r.boolean("lock_in_place", true)) r.fail("lock_in_place", "must be true when given");
+  } else if (r.has(member_key::lock_in_place)) {
+    if (!r.boolean(member_key::lock_in_place, true)) r.fail(member_key::lock_in_place, "must be true when given");
     f.kind = FaultSpec::Kind::lock_in_place;
   }
-  read_signal(r, "unparam", f.unparam);
+  read_signal(r, member_key::unparam, f.unparam);
 }
 
 /// The body shared by scenario faults ("from"/"to") and fault commands ("at"/"until"), read in
@@ -229,8 +229,8 @@ FaultSpec fault_body_from_json(ObjectReader& r, FaultKeys keys, double from_defa
 }
 
 void read_uncertainty(ObjectReader r, UncertaintySpec& u) {
-  read_signal(r, "delta_b", u.delta_b);
-  read_signal(r, "delta_c", u.delta_c);
+  read_signal(r, member_key::delta_b, u.delta_b);
+  read_signal(r, member_key::delta_c, u.delta_c);
   r.finish();
 }
 
@@ -530,9 +530,9 @@ Scenario scenario_from_text(const std::string& text, const LineResolver& lines) 
 
 json fault_to_json(const FaultSpec& f) {
   json j = fields_to_json(fault_fields(), f);  // unparam_bound null: the bound of unparam
-  if (f.kind == FaultSpec::Kind::force) j["force"] = signal_to_json(f.force);
-  if (f.kind == FaultSpec::Kind::lock_in_place) j["lock_in_place"] = true;
-  if (!f.unparam.empty()) j["unparam"] = signal_to_json(f.unparam);
+  if (f.kind == FaultSpec::Kind::force) j[member_key::force] = signal_to_json(f.force);
+  if (f.kind == FaultSpec::Kind::lock_in_place) j[member_key::lock_in_place] = true;
+  if (!f.unparam.empty()) j[member_key::unparam] = signal_to_json(f.unparam);
   return j;
 }
 
@@ -572,14 +572,14 @@ json scenario_to_json(const Scenario& sc) {
   write_fields(j, grid_fields(), sc);
   json& train = j["train"];
   write_fields(train, train_fields(), sc.train);
-  train["traction"] = effort_curve_to_json(sc.train.traction);
-  train["braking"] = effort_curve_to_json(sc.train.braking);
+  train[member_key::traction] = effort_curve_to_json(sc.train.traction);
+  train[member_key::braking] = effort_curve_to_json(sc.train.braking);
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions) tr.push_back(fields_to_json(transition_fields(), t));
   if (!sc.line) {
     json& ref = j["reference"];
     write_fields(ref, reference_fields(), sc.reference);
-    ref["transitions"] = std::move(tr);
+    ref[member_key::transitions] = std::move(tr);
   }
   json modes = json::array();
   for (const ModeSpec& m : sc.line ? std::vector<ModeSpec>{sc.line->base} : sc.modes) {
@@ -589,21 +589,22 @@ json scenario_to_json(const Scenario& sc) {
     json ramp = json::object();
     for (int k = 0; k < kRampedParams; ++k)
       if (m.ramp[k] > 0) ramp[kRampKeys[k]] = m.ramp[k];
-    if (!ramp.empty()) mj["ramp"] = ramp;
+    if (!ramp.empty()) mj[member_key::ramp] = ramp;
     modes.push_back(mj);
   }
   j["modes"] = modes;
   json dist = json::array();
   for (const DisturbanceSpec& d : sc.disturbance) {
     json dj = fields_to_json(disturbance_fields(), d);
-    dj["signal"] = signal_to_json(d.signal);
+    dj[member_key::signal] = signal_to_json(d.signal);
     dist.push_back(std::move(dj));
   }
   j["disturbance"] = dist;
   json faults = json::array();
   for (const FaultSpec& f : sc.faults) faults.push_back(fault_to_json(f));
   j["faults"] = faults;
-  j["uncertainty"] = {{"delta_b", signal_to_json(sc.uncertainty.delta_b)}, {"delta_c", signal_to_json(sc.uncertainty.delta_c)}};
+  j["uncertainty"] = {{member_key::delta_b, signal_to_json(sc.uncertainty.delta_b)},
+                      {member_key::delta_c, signal_to_json(sc.uncertainty.delta_c)}};
   write_fields(j["initial"], initial_fields(), sc.initial);
 
   const ControllerSpec& c = sc.controller;

@@ -1,8 +1,9 @@
 // The reference tables of server/INTERFACES.md against the field lists the code reads, writes
 // and validates with (engine/core/spec_fields.hpp, the gain table, engine/core/line_fields.hpp):
-// the flat sections, the elements of the scenario's arrays, the controller and a line file's own
-// fields, driving, sections and stations. A setting added, renamed or given another
-// default or range in one place and not in the other fails here.
+// the flat sections, the elements of the scenario's arrays, their members that are not numbers
+// (effort curves, arrays of objects, signals: spec_fields.hpp's member lists), the controller
+// and a line file's own fields, driving, sections and stations. A setting added, renamed or
+// given another default or range in one place and not in the other fails here.
 
 #include <gtest/gtest.h>
 
@@ -122,41 +123,88 @@ std::vector<std::string> expect_rows_match(const std::vector<Row>& rows, std::sp
   return keys;
 }
 
+/// Whether a row states one number.
+bool scalar_row(const Row& r) { return r.at(1).rfind("number", 0) == 0 || r.at(1).rfind("integer", 0) == 0; }
+
 /// And no scalar in the table that the lists do not have.
 void expect_no_other_scalars(const std::vector<Row>& rows, const std::vector<std::string>& keys) {
   for (const Row& r : rows) {
-    if (r.at(1).rfind("number", 0) != 0 && r.at(1).rfind("integer", 0) != 0) continue;
+    if (!scalar_row(r)) continue;
     EXPECT_NE(std::find(keys.begin(), keys.end(), r.at(0)), keys.end())
         << r.at(0) << " is documented as a scalar setting but not in the field list";
   }
 }
 
-/// The n-th table under `heading` states exactly the scalars of `fields`.
+/// A row for each of a section's members that are not one number (`members`), and no other such
+/// row directly in the table (a member's own fields, "table[i].v", are rows of their lists).
+void expect_members_match(const std::vector<Row>& rows, std::span<const char* const> members) {
+  for (const char* m : members) {
+    const bool found = std::any_of(rows.begin(), rows.end(), [&](const Row& r) { return r.at(0) == code(m); });
+    EXPECT_TRUE(found) << "no row for the member " << m;
+  }
+  for (const Row& r : rows) {
+    if (scalar_row(r) || r.at(0).find_first_of(".[") != std::string::npos) continue;
+    const bool listed = std::any_of(members.begin(), members.end(), [&](const char* m) { return r.at(0) == code(m); });
+    EXPECT_TRUE(listed) << r.at(0) << " is documented as a member but not in the section's list";
+  }
+}
+
+/// "{k1, k2, ...}": an object's keys as a type cell writes them.
 template <class S>
-void expect_table_matches(const std::string& heading, std::span<const SpecField<S>> fields, int n = 0) {
+std::string braced_keys(std::span<const SpecField<S>> fields) {
+  std::string out = "{";
+  for (const SpecField<S>& f : fields) out += std::string(out.size() > 1 ? ", " : "") + f.key;
+  return out + "}";
+}
+
+/// The type cell of the row of `key`; "" (and a failure) when there is none.
+std::string type_of(const std::vector<Row>& rows, const char* key) {
+  for (const Row& r : rows)
+    if (r.at(0) == code(key)) return r.at(1);
+  ADD_FAILURE() << "no row for " << key;
+  return "";
+}
+
+/// The n-th table under `heading` states exactly the scalars of `fields` and the `members`.
+template <class S>
+void expect_table_matches(const std::string& heading, std::span<const SpecField<S>> fields,
+                          std::span<const char* const> members, int n = 0) {
   SCOPED_TRACE(heading);
   const std::vector<Row> rows = table_after(heading, n);
   ASSERT_FALSE(rows.empty());
   expect_no_other_scalars(rows, expect_rows_match(rows, fields));
+  expect_members_match(rows, members);
 }
 
 TEST(ReferenceTables, TrainInitialAndLimitsAreTheFieldLists) {
-  expect_table_matches("### `train`", train_fields());
-  expect_table_matches("### `initial`", initial_fields());
-  expect_table_matches("### `limits`", limits_fields());
+  expect_table_matches("### `train`", train_fields(), kTrainMembers);
+  expect_table_matches("### `initial`", initial_fields(), {});
+  expect_table_matches("### `limits`", limits_fields(), {});
 }
 
 TEST(ReferenceTables, TheTopLevelAndTheReferencesStartAreTheFieldLists) {
-  expect_table_matches("### Top level", grid_fields());
-  expect_table_matches("### `reference`", reference_fields());
+  {
+    // The top level's sections are read by name (scenario_codec.cpp), not from a list.
+    SCOPED_TRACE("top level");
+    const std::vector<Row> rows = table_after("### Top level");
+    ASSERT_FALSE(rows.empty());
+    expect_no_other_scalars(rows, expect_rows_match(rows, grid_fields()));
+  }
+  expect_table_matches("### `reference`", reference_fields(), kReferenceMembers);
+  const std::string transitions = type_of(table_after("### `reference`"), member_key::transitions);
+  EXPECT_EQ(transitions.rfind("array of `" + braced_keys(transition_fields()) + "`", 0), 0u) << transitions;
 }
 
 TEST(ReferenceTables, AnEffortCurveIsItsFieldLists) {
   const std::vector<Row> rows = table_after("### `train`", 1);
   ASSERT_FALSE(rows.empty());
   std::vector<std::string> keys = expect_rows_match(rows, effort_curve_fields());
-  for (const std::string& k : expect_rows_match(rows, effort_point_fields(), "table[i].")) keys.push_back(k);
+  for (const std::string& k : expect_rows_match(rows, effort_point_fields(), std::string(member_key::table) + "[i]."))
+    keys.push_back(k);
   expect_no_other_scalars(rows, keys);
+  expect_members_match(rows, kEffortCurveMembers);
+  const std::string table = type_of(rows, member_key::table);
+  EXPECT_EQ(table.rfind("array of `" + braced_keys(effort_point_fields()) + "`", 0), 0u) << table;
 }
 
 TEST(ReferenceTables, ASignalsTermsAreTheirShapes) {
@@ -173,12 +221,13 @@ TEST(ReferenceTables, ASignalsTermsAreTheirShapes) {
       keys.push_back(k);
   }
   expect_no_other_scalars(rows, keys);
+  expect_members_match(rows, {});
 }
 
 TEST(ReferenceTables, TheArraysElementsAreTheFieldLists) {
-  expect_table_matches("### `reference`", transition_fields(), 1);
-  expect_table_matches("### `disturbance`", disturbance_fields());
-  expect_table_matches("### `faults`", fault_fields());
+  expect_table_matches("### `reference`", transition_fields(), {}, 1);
+  expect_table_matches("### `disturbance`", disturbance_fields(), kDisturbanceMembers);
+  expect_table_matches("### `faults`", fault_fields(), kFaultMembers);
   {
     SCOPED_TRACE("modes");
     const std::vector<Row> rows = table_after("### `modes`");
@@ -186,18 +235,26 @@ TEST(ReferenceTables, TheArraysElementsAreTheFieldLists) {
     std::vector<std::string> keys = expect_rows_match(rows, mode_start_fields());
     for (const std::string& k : expect_rows_match(rows, mode_fields())) keys.push_back(k);
     expect_no_other_scalars(rows, keys);
+    expect_members_match(rows, kModeMembers);
     // The ramp's keys, as the row names them: "object `{a, b, c, theta, D}` of ...".
     std::string ramp = "object `{";
     for (int k = 0; k < kRampedParams; ++k) ramp += std::string(k ? ", " : "") + kRampKeys[k];
     ramp += "}`";
     bool found = false;
     for (const Row& r : rows)
-      if (r.at(0) == code("ramp")) {
+      if (r.at(0) == code(member_key::ramp)) {
         found = true;
         EXPECT_EQ(r.at(1).rfind(ramp, 0), 0u) << r.at(1);
       }
     EXPECT_TRUE(found) << "no row for ramp";
   }
+}
+
+TEST(ReferenceTables, TheUncertaintyIsItsSignals) {
+  const std::vector<Row> rows = table_after("### `uncertainty`");
+  ASSERT_FALSE(rows.empty());
+  expect_no_other_scalars(rows, {});
+  expect_members_match(rows, kUncertaintyMembers);
 }
 
 TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
