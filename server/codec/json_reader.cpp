@@ -30,6 +30,19 @@ double as_number(const json& j, const std::string& path) {
   return j.get<double>();
 }
 
+std::optional<std::uint64_t> whole_count(const json& j) {
+  if (j.is_number_unsigned()) return j.get<std::uint64_t>();
+  if (j.is_number_integer()) {
+    if (j.get<std::int64_t>() >= 0) return j.get<std::uint64_t>();
+    return std::nullopt;
+  }
+  if (j.is_number_float()) {
+    const double d = j.get<double>();
+    if (d >= 0 && d == std::floor(d) && d < 18446744073709551616.0) return static_cast<std::uint64_t>(d);
+  }
+  return std::nullopt;
+}
+
 namespace {
 const json& empty_object() {
   static const json empty = json::object();

@@ -8,6 +8,7 @@
 
 #include <nlohmann/json.hpp>
 
+#include <cstdint>
 #include <optional>
 #include <set>
 #include <stdexcept>
@@ -41,6 +42,11 @@ const char* type_name(const nlohmann::json& j);
 
 /// A double from a JSON number; throws for other types. Integers are accepted.
 double as_number(const nlohmann::json& j, const std::string& path);
+
+/// A count from a JSON number: a whole number >= 0 below 2^64, also as JSON writes large ones
+/// (1e12) or with a zero fraction (3.0), whose limits are the caller's to name; nullopt for
+/// anything else.
+std::optional<std::uint64_t> whole_count(const nlohmann::json& j);
 
 class ObjectReader {
  public:

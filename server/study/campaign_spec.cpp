@@ -58,14 +58,8 @@ namespace {
 std::uint64_t read_count(codec::ObjectReader& r, const char* key, std::uint64_t fallback) {
   const json* v = r.get(key);
   if (!v) return fallback;
-  if (v->is_number_unsigned()) return v->get<std::uint64_t>();
-  if (v->is_number_integer() && v->get<std::int64_t>() >= 0) return v->get<std::uint64_t>();
-  // 1e12 is a whole number as well, written as JSON writes large ones: the limits on counts are
-  // the campaign's to name, not the reader's. Past 2^64 it is no count at all.
-  if (v->is_number_float()) {
-    const double d = v->get<double>();
-    if (d >= 0 && d == std::floor(d) && d < 18446744073709551616.0) return static_cast<std::uint64_t>(d);
-  }
+  // 1e12 is a count as well: the limits on counts are the campaign's to name, not the reader's.
+  if (const std::optional<std::uint64_t> n = codec::whole_count(*v)) return *n;
   throw Refusal(r.path(key), "expected a whole number >= 0");
 }
 

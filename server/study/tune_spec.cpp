@@ -25,7 +25,7 @@ std::vector<std::string> read_strings(codec::ObjectReader& r, const char* key) {
 std::optional<std::uint64_t> read_count(codec::ObjectReader& r, const char* key) {
   const json* v = r.get(key);
   if (!v || v->is_null()) return std::nullopt;
-  if (v->is_number_unsigned() || (v->is_number_integer() && v->get<std::int64_t>() >= 0)) return v->get<std::uint64_t>();
+  if (const std::optional<std::uint64_t> n = codec::whole_count(*v)) return n;
   throw Refusal(r.path(key), "expected a whole number >= 0");
 }
 

@@ -203,6 +203,25 @@ TEST(TuneSpecFile, TheFileAndTheFlagsGiveTheSameSpecAndItRoundTrips) {
   EXPECT_THROW(tune_spec_from_json(file, ""), Refusal);
 }
 
+TEST(TuneSpecFile, ACountWrittenWithAnExponentIsAWholeNumberAsInACampaign) {
+  json file = tune_spec_to_json(small_tune());
+  file["budget"] = json::parse("1e3");
+  file["validate_samples"] = json::parse("20.0");
+  const TuneSpec read = tune_spec_from_json(file, "");
+  EXPECT_EQ(read.budget, 1000u);
+  EXPECT_EQ(read.validate_samples, std::optional<std::uint64_t>(20));
+  for (const char* bad : {"1.5", "-1", "1e30", "\"ten\""}) {
+    file["budget"] = json::parse(bad);
+    try {
+      tune_spec_from_json(file, "");
+      ADD_FAILURE() << bad << " was taken as a count";
+    } catch (const Refusal& e) {
+      EXPECT_EQ(e.errors()[0].path, "budget") << bad;
+      EXPECT_EQ(e.errors()[0].message, "expected a whole number >= 0") << bad;
+    }
+  }
+}
+
 class TuneRun : public test::TempDirTest {};
 
 TEST_F(TuneRun, DivergedAndInvalidCandidatesAreInfeasibleAndSayWhy) {
