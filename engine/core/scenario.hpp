@@ -232,11 +232,11 @@ ControllerSpec effective_controller(const Scenario& scenario);
 
 /// The resolved designer bounds of ControllerSpec (its unset fields filled in).
 struct DesignBounds {
-  double mass_max;       // kg
-  int max_failed;        // -
-  double delta0;         // N
-  double rho0;           // 1/kg, lower bound on m k_nu (Theorems 2-5) or on m (Theorem 1)
-  double rho0_knu;       // -, lower bound on k_nu
+  double mass_max = 0.0;  // kg
+  int max_failed = 0;     // -
+  double delta0 = 0.0;    // N
+  double rho0 = 0.0;      // 1/kg, lower bound on m k_nu (Theorems 2-5) or on m (Theorem 1)
+  double rho0_knu = 0.0;  // -, lower bound on k_nu
 };
 /// For `controller` (the scenario's, or as gain commands left it) on the scenario's train,
 /// modes and faults: the designer knows the faults the scenario defines, not those injected
