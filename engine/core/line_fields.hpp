@@ -74,6 +74,11 @@ std::span<const LineFileField<LineSpec>> line_own_fields();
 /// file's settings and a path's fields named "driving.KEY".
 std::span<const LineFileField<DrivingSpec>> line_driving_fields();
 inline constexpr const char* kDrivingKey = "driving";
+/// The line's arrays of rows (line_section_fields, line_station_fields): a JSON file's keys, and
+/// the rows the reference table has for them besides their fields'.
+inline constexpr const char* kSectionsKey = "sections";
+inline constexpr const char* kStationsKey = "stations";
+inline constexpr const char* kLineMembers[] = {kSectionsKey, kStationsKey};
 /// "driving.max_jerk": a driving field's key or name (`key_or_name`) as the line names it.
 inline std::string driving_path(const char* key_or_name) { return std::string(kDrivingKey) + "." + key_or_name; }
 

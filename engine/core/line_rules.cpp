@@ -135,10 +135,12 @@ class ScenarioNaming final : public LineNaming {
   std::string station(std::size_t i, const StationFileField& f) const override { return station_row(i) + "." + f.name; }
   std::string line(const LineFileField<LineSpec>& f) const override { return std::string("line.") + f.name; }
   std::string driving(const LineFileField<DrivingSpec>& f) const override { return "line." + driving_path(f.name); }
-  std::string line(LineField f) const override { return f == LineField::sections ? "line.sections" : "line.stations"; }
+  std::string line(LineField f) const override {
+    return join_path("line", f == LineField::sections ? kSectionsKey : kStationsKey);
+  }
   std::string field_name(const SectionFileField& f) const override { return f.name; }
-  std::string section_row(std::size_t i) const override { return index_path("line.sections", i); }
-  std::string station_row(std::size_t i) const override { return index_path("line.stations", i); }
+  std::string section_row(std::size_t i) const override { return index_path(join_path("line", kSectionsKey), i); }
+  std::string station_row(std::size_t i) const override { return index_path(join_path("line", kStationsKey), i); }
   std::string position(double m) const override { return format_number(m) + " m"; }
   std::string speed(double v) const override { return format_number(v) + " m/s"; }
 };

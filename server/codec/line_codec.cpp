@@ -160,7 +160,7 @@ class FileNaming final : public LineNaming {
   std::string station(std::size_t i, const StationFileField& f) const override { return rows_.at(rows_.stations[i], f.key); }
   std::string line(const LineFileField<LineSpec>& f) const override { return rows_.at(rows_.whole, f.key); }
   std::string driving(const LineFileField<DrivingSpec>& f) const override { return rows_.at(rows_.whole, driving_path(f.key)); }
-  std::string line(LineField f) const override { return rows_.at(rows_.whole, f == LineField::sections ? "sections" : "stations"); }
+  std::string line(LineField f) const override { return rows_.at(rows_.whole, f == LineField::sections ? kSectionsKey : kStationsKey); }
   std::string field_name(const SectionFileField& f) const override { return f.key; }
   std::string section_row(std::size_t i) const override { return row_name(rows_, rows_.sections[i]); }
   std::string station_row(std::size_t i) const override { return row_name(rows_, rows_.stations[i]); }
@@ -186,13 +186,13 @@ LineSpec line_from_json(const json& j, const std::string& path, ErrorList* error
   LineRows rows;
   rows.whole = path;
   read_fields(r, line_own_fields(), line);
-  read_rows(r, "sections", line.sections, rows.sections, [&](const json& sj, const std::string& p, ErrorList* e) {
+  read_rows(r, kSectionsKey, line.sections, rows.sections, [&](const json& sj, const std::string& p, ErrorList* e) {
     bool second = false;
     LineSection s = row_from_json(sj, p, e, line_section_fields(), &second);
     rows.second_form.push_back(second);
     return s;
   });
-  read_rows(r, "stations", line.stations, rows.stations, [](const json& sj, const std::string& p, ErrorList* e) {
+  read_rows(r, kStationsKey, line.stations, rows.stations, [](const json& sj, const std::string& p, ErrorList* e) {
     return row_from_json(sj, p, e, line_station_fields());
   });
   if (r.has(kDrivingKey)) {
@@ -227,8 +227,8 @@ json line_to_json(const LineSpec& line) {
   json stations = json::array();
   for (const LineStation& st : line.stations) stations.push_back(row_to_json(line_station_fields(), st));
   json j = row_to_json(line_own_fields(), line);
-  j["sections"] = std::move(sections);
-  j["stations"] = std::move(stations);
+  j[kSectionsKey] = std::move(sections);
+  j[kStationsKey] = std::move(stations);
   j[kDrivingKey] = row_to_json(line_driving_fields(), line.driving);
   return j;
 }

@@ -135,15 +135,17 @@ void expect_no_other_scalars(const std::vector<Row>& rows, const std::vector<std
   }
 }
 
-/// A row for each of a section's members that are not one number (`members`), and no other such
-/// row directly in the table (a member's own fields, "table[i].v", are rows of their lists).
-void expect_members_match(const std::vector<Row>& rows, std::span<const char* const> members) {
+/// A row for each of a section's members that are not one of its fields (`members`), and no other
+/// such row directly in the table (a member's own fields, "table[i].v", are rows of their lists).
+/// `field_row`: whether a row is of a field (a scenario's: a number).
+void expect_members_match(const std::vector<Row>& rows, std::span<const char* const> members,
+                          bool (*field_row)(const Row&) = scalar_row) {
   for (const char* m : members) {
     const bool found = std::any_of(rows.begin(), rows.end(), [&](const Row& r) { return r.at(0) == code(m); });
     EXPECT_TRUE(found) << "no row for the member " << m;
   }
   for (const Row& r : rows) {
-    if (scalar_row(r) || r.at(0).find_first_of(".[") != std::string::npos) continue;
+    if (field_row(r) || r.at(0).find_first_of(".[") != std::string::npos) continue;
     const bool listed = std::any_of(members.begin(), members.end(), [&](const char* m) { return r.at(0) == code(m); });
     EXPECT_TRUE(listed) << r.at(0) << " is documented as a member but not in the section's list";
   }
@@ -347,6 +349,12 @@ TEST(ReferenceTables, TheLinesTableIsTheFieldLists) {
   expect_line_rows_match(rows, "sections[i].", line_section_fields());
   expect_line_rows_match(rows, "stations[i].", line_station_fields());
   expect_line_rows_match(rows, driving_path(""), line_driving_fields());
+  expect_members_match(rows, kLineMembers, [](const Row& r) {
+    for (const char* type : {"number", "string", "boolean"})
+      if (r.at(1).rfind(type, 0) == 0) return true;
+    return false;
+  });
+  for (const char* array : kLineMembers) EXPECT_EQ(type_of(rows, array).rfind("array", 0), 0u) << array;
   // And the CSV form's columns, as the paragraph after the table lists them.
   std::ifstream in(HSTSIM_SOURCE_DIR "/server/INTERFACES.md");
   std::stringstream doc;
