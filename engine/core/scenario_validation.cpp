@@ -83,9 +83,9 @@ void check_effort_curve(Checker& ck, const std::string& path, const EffortCurve&
 }
 
 void check_train(Checker& ck, const TrainSpec& t) {
-  check_fields(ck, "train", train_fields(), t);
-  check_effort_curve(ck, join_path("train", member_key::traction), t.traction);
-  check_effort_curve(ck, join_path("train", member_key::braking), t.braking);
+  check_fields(ck, member_key::train, train_fields(), t);
+  check_effort_curve(ck, join_path(member_key::train, member_key::traction), t.traction);
+  check_effort_curve(ck, join_path(member_key::train, member_key::braking), t.braking);
 }
 
 // A line's own rules, then that the modes and the reference are what it makes (apply_line()):
@@ -98,16 +98,16 @@ void check_line_section(Checker& ck, const Scenario& sc) {
     return;
   }
   const LineExpansion e = expand_line(*sc.line, sc.train);
-  if (sc.modes != e.modes) ck.fail("modes", "must be what the line makes of it (apply_line()), not given with a line");
+  if (sc.modes != e.modes) ck.fail(member_key::modes, "must be what the line makes of it (apply_line()), not given with a line");
   if (sc.reference != e.reference)
-    ck.fail("reference", "must be what the line makes of it (apply_line()), not given with a line");
+    ck.fail(member_key::reference, "must be what the line makes of it (apply_line()), not given with a line");
 }
 
 void check_reference(Checker& ck, const ReferenceSpec& ref) {
-  check_fields(ck, "reference", reference_fields(), ref);
+  check_fields(ck, member_key::reference, reference_fields(), ref);
   for (std::size_t i = 0; i < ref.transitions.size(); ++i) {
     const ReferenceTransition& tr = ref.transitions[i];
-    const std::string p = index_path(join_path("reference", member_key::transitions), i);
+    const std::string p = index_path(join_path(member_key::reference, member_key::transitions), i);
     // Every field checked (each reports its own error), then the relations between them.
     if (!check_fields(ck, p, transition_fields(), tr)) continue;
     if (!(tr.t1 > tr.t0)) ck.fail(p + ".t1", "must be greater than t0");
@@ -131,11 +131,11 @@ std::size_t next_of_kind(const std::vector<ModeSpec>& modes, std::size_t i) {
 // Modes start by time (from) or by position (at_position); each kind in increasing order along
 // the list, the first mode by time at 0 (engine/MODEL.md, "Modes").
 void check_modes(Checker& ck, const std::vector<ModeSpec>& modes) {
-  if (modes.empty()) ck.fail("modes", "must hold at least one mode");
+  if (modes.empty()) ck.fail(member_key::modes, "must hold at least one mode");
   std::optional<std::size_t> last_time, last_position;
   for (std::size_t i = 0; i < modes.size(); ++i) {
     const ModeSpec& m = modes[i];
-    const std::string p = index_path("modes", i);
+    const std::string p = index_path(member_key::modes, i);
     if (m.at_position) {
       if (i == 0) {
         ck.fail(p + ".at_position", "the first mode holds from the start of the run: give it from = 0, not a position");
@@ -173,7 +173,7 @@ void check_disturbance(Checker& ck, const std::vector<DisturbanceSpec>& pieces) 
   std::size_t active_overlap = 0;
   for (std::size_t i = 0; i < pieces.size(); ++i) {
     const DisturbanceSpec& d = pieces[i];
-    const std::string p = index_path("disturbance", i);
+    const std::string p = index_path(member_key::disturbance, i);
     check_fields(ck, p, disturbance_fields(), d);
     ck.signal(join_path(p, member_key::signal), d.signal);
     std::size_t overlapping = 0;
@@ -182,7 +182,7 @@ void check_disturbance(Checker& ck, const std::vector<DisturbanceSpec>& pieces) 
     active_overlap = std::max(active_overlap, overlapping);
   }
   if (active_overlap > static_cast<std::size_t>(kMaxActiveDisturbances))
-    ck.fail("disturbance", "at most " + std::to_string(kMaxActiveDisturbances) + " entries may overlap in time");
+    ck.fail(member_key::disturbance, "at most " + std::to_string(kMaxActiveDisturbances) + " entries may overlap in time");
 }
 
 /// The fault ids a run will give out (take_fault_id), in the order it gives them: the scenario's
@@ -226,7 +226,7 @@ bool check_fault_at(Checker& ck, const std::string& path, const FaultSpec& f, in
 void check_faults(Checker& ck, const Scenario& sc, FaultIds& ids) {
   for (std::size_t i = 0; i < sc.faults.size(); ++i) {
     const FaultSpec& f = sc.faults[i];
-    const std::string p = index_path("faults", i);
+    const std::string p = index_path(member_key::faults, i);
     if (check_fault_at(ck, p, f, sc.train.motors, {"from", "to"})) ids.define(p, f.id, i);
     for (std::size_t j = 0; j < i; ++j) {
       const FaultSpec& g = sc.faults[j];
@@ -237,16 +237,16 @@ void check_faults(Checker& ck, const Scenario& sc, FaultIds& ids) {
 }
 
 void check_signals_and_initial(Checker& ck, const Scenario& sc) {
-  ck.signal(join_path("uncertainty", member_key::delta_b), sc.uncertainty.delta_b);
-  ck.signal(join_path("uncertainty", member_key::delta_c), sc.uncertainty.delta_c);
-  check_fields(ck, "initial", initial_fields(), sc.initial);
+  ck.signal(join_path(member_key::uncertainty, member_key::delta_b), sc.uncertainty.delta_b);
+  ck.signal(join_path(member_key::uncertainty, member_key::delta_c), sc.uncertainty.delta_c);
+  check_fields(ck, member_key::initial, initial_fields(), sc.initial);
 }
 
 void check_controller_section(Checker& ck, const Scenario& sc) {
   const ControllerSpec& c = sc.controller;
-  for (Error& e : check_controller(c, sc.train.motors)) ck.errors.push_back(under("controller", std::move(e)));
-  for (Error& e : check_plugin(c, sc.train.motors, sc.dt)) ck.errors.push_back(under("controller", std::move(e)));
-  for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(index_path("controller.basis", i), c.basis[i]);
+  for (Error& e : check_controller(c, sc.train.motors)) ck.errors.push_back(under(member_key::controller, std::move(e)));
+  for (Error& e : check_plugin(c, sc.train.motors, sc.dt)) ck.errors.push_back(under(member_key::controller, std::move(e)));
+  for (std::size_t i = 0; i < c.basis.size(); ++i) ck.signal(index_path(join_path(member_key::controller, member_key::basis), i), c.basis[i]);
 }
 
 // Static checks only. What depends on the run's state (overlaps, repairing a fault that has
@@ -257,7 +257,7 @@ void check_schedule(Checker& ck, const Scenario& sc, FaultIds& ids) {
   ControllerSpec gains_so_far = sc.controller;
   for (std::size_t i = 0; i < sc.schedule.size(); ++i) {
     const ScheduledCommand& s = sc.schedule[i];
-    const std::string p = index_path("schedule", i);
+    const std::string p = index_path(member_key::schedule, i);
     ck.non_negative(p + ".at", s.at);
     if (i > 0 && s.at < sc.schedule[i - 1].at) ck.fail(p + ".at", "schedule must be sorted by time");
     if (const auto* inj = std::get_if<InjectFault>(&s.command)) {
@@ -279,7 +279,7 @@ void check_schedule(Checker& ck, const Scenario& sc, FaultIds& ids) {
 }
 
 void check_limits(Checker& ck, const LimitsSpec& l) {
-  check_fields(ck, "limits", limits_fields(), l);
+  check_fields(ck, member_key::limits, limits_fields(), l);
 }
 
 }  // namespace

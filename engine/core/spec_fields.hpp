@@ -105,6 +105,36 @@ inline constexpr const char* lock_in_place = "lock_in_place";
 inline constexpr const char* unparam = "unparam";          // a fault's unparameterisable term
 inline constexpr const char* delta_b = "delta_b";          // the uncertainty's signals
 inline constexpr const char* delta_c = "delta_c";
+// The top level's members besides its grid (grid_fields): its texts and its sections.
+inline constexpr const char* name = "name";
+inline constexpr const char* description = "description";
+inline constexpr const char* train = "train";
+inline constexpr const char* reference = "reference";
+inline constexpr const char* modes = "modes";
+inline constexpr const char* disturbance = "disturbance";
+inline constexpr const char* faults = "faults";
+inline constexpr const char* uncertainty = "uncertainty";
+inline constexpr const char* initial = "initial";
+inline constexpr const char* controller = "controller";
+inline constexpr const char* schedule = "schedule";
+inline constexpr const char* limits = "limits";
+inline constexpr const char* compare = "compare";  // read by the runs of a comparison only
+inline constexpr const char* line = "line";
+// The controller's members besides its own numbers (the gain table's, and period).
+inline constexpr const char* kind = "kind";
+inline constexpr const char* gains = "gains";
+inline constexpr const char* basis = "basis";
+inline constexpr const char* failure_compensation = "failure_compensation";
+inline constexpr const char* unknown_disturbance_bounds = "unknown_disturbance_bounds";
+inline constexpr const char* nonlinear_damping = "nonlinear_damping";
+inline constexpr const char* switching = "switching";
+inline constexpr const char* paper_signs = "paper_signs";
+inline constexpr const char* sampling = "sampling";
+inline constexpr const char* bounds = "bounds";
+inline constexpr const char* projection = "projection";
+inline constexpr const char* anti_windup = "anti_windup";
+inline constexpr const char* pid = "pid";
+inline constexpr const char* plugin = "plugin";
 }  // namespace member_key
 
 inline constexpr const char* kTrainMembers[] = {member_key::traction, member_key::braking};
@@ -114,6 +144,16 @@ inline constexpr const char* kModeMembers[] = {member_key::ramp};
 inline constexpr const char* kDisturbanceMembers[] = {member_key::signal};
 inline constexpr const char* kFaultMembers[] = {member_key::force, member_key::lock_in_place, member_key::unparam};
 inline constexpr const char* kUncertaintyMembers[] = {member_key::delta_b, member_key::delta_c};
+inline constexpr const char* kTopLevelMembers[] = {
+    member_key::name,        member_key::description, member_key::train,      member_key::reference,
+    member_key::modes,       member_key::disturbance, member_key::faults,     member_key::uncertainty,
+    member_key::initial,     member_key::controller,  member_key::schedule,   member_key::limits,
+    member_key::compare,     member_key::line};
+inline constexpr const char* kControllerMembers[] = {
+    member_key::kind,        member_key::gains,       member_key::basis,       member_key::failure_compensation,
+    member_key::unknown_disturbance_bounds,           member_key::nonlinear_damping,
+    member_key::switching,   member_key::paper_signs, member_key::sampling,    member_key::bounds,
+    member_key::projection,  member_key::anti_windup, member_key::pid,         member_key::plugin};
 
 std::span<const SpecField<DisturbanceSpec>> disturbance_fields();
 /// A fault's numbers; its force and unparam are signals, its kind the one of force,

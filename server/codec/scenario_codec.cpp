@@ -280,46 +280,46 @@ void write_gains_in(json& j, std::string_view group, const ControllerSpec& c) {
 }
 
 void read_controller(ObjectReader r, ControllerSpec& c) {
-  read_choice(r, "kind", kControllerKinds, c.kind);
+  read_choice(r, member_key::kind, kControllerKinds, c.kind);
   read_gains_in(r, "", c);
-  c.failure_compensation = r.boolean("failure_compensation", c.failure_compensation);
-  c.unknown_disturbance_bounds = r.boolean("unknown_disturbance_bounds", c.unknown_disturbance_bounds);
-  c.paper_signs = r.boolean("paper_signs", c.paper_signs);
-  if (r.has("gains")) {
-    ObjectReader gr = r.object("gains");
-    read_gains_in(gr, "gains", c);
+  c.failure_compensation = r.boolean(member_key::failure_compensation, c.failure_compensation);
+  c.unknown_disturbance_bounds = r.boolean(member_key::unknown_disturbance_bounds, c.unknown_disturbance_bounds);
+  c.paper_signs = r.boolean(member_key::paper_signs, c.paper_signs);
+  if (r.has(member_key::gains)) {
+    ObjectReader gr = r.object(member_key::gains);
+    read_gains_in(gr, member_key::gains, c);
     gr.finish();
   }
-  read_array(r, "basis", c.basis, [&](const json& v, const std::string& p, std::size_t) { return signal_at(v, p, r.errors()); });
-  if (const json* nd = r.get("nonlinear_damping")) {
+  read_array(r, member_key::basis, c.basis, [&](const json& v, const std::string& p, std::size_t) { return signal_at(v, p, r.errors()); });
+  if (const json* nd = r.get(member_key::nonlinear_damping)) {
     if (nd->is_boolean()) {
       c.nonlinear_damping = nd->get<bool>();
     } else if (nd->is_null()) {
       c.nonlinear_damping = false;
     } else {
-      ObjectReader nr = r.object("nonlinear_damping");
+      ObjectReader nr = r.object(member_key::nonlinear_damping);
       c.nonlinear_damping = nr.boolean("enabled", true);
-      read_gains_in(nr, "nonlinear_damping", c);
+      read_gains_in(nr, member_key::nonlinear_damping, c);
       nr.finish();
     }
   }
-  if (r.has("switching")) {
-    ObjectReader sr = r.object("switching");
+  if (r.has(member_key::switching)) {
+    ObjectReader sr = r.object(member_key::switching);
     read_choice(sr, "kind", kSwitchingKinds, c.switching);
-    read_gains_in(sr, "switching", c);
+    read_gains_in(sr, member_key::switching, c);
     sr.finish();
   }
-  read_choice(r, "sampling", kSamplingKinds, c.sampling);
-  read_choice(r, "anti_windup", kAntiWindupKinds, c.anti_windup);
-  if (r.has("bounds")) {
-    ObjectReader br = r.object("bounds");
+  read_choice(r, member_key::sampling, kSamplingKinds, c.sampling);
+  read_choice(r, member_key::anti_windup, kAntiWindupKinds, c.anti_windup);
+  if (r.has(member_key::bounds)) {
+    ObjectReader br = r.object(member_key::bounds);
     c.mass_max = br.optional_number("mass_max");
     c.max_failed_motors = br.optional_integer("max_failed_motors");
-    read_gains_in(br, "bounds", c);
+    read_gains_in(br, member_key::bounds, c);
     br.finish();
   }
-  if (const json* p = r.get("projection"); p && !p->is_null()) {
-    ObjectReader pr = r.object("projection");
+  if (const json* p = r.get(member_key::projection); p && !p->is_null()) {
+    ObjectReader pr = r.object(member_key::projection);
     ProjectionSpec s;
     s.rho_min = pr.number("rho_min", s.rho_min);
     s.rho_max = pr.number_or_inf("rho_max", s.rho_max);
@@ -328,13 +328,13 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
     pr.finish();
     c.projection = s;
   }
-  if (r.has("pid")) {
-    ObjectReader pr = r.object("pid");
-    read_gains_in(pr, "pid", c);
+  if (r.has(member_key::pid)) {
+    ObjectReader pr = r.object(member_key::pid);
+    read_gains_in(pr, member_key::pid, c);
     pr.finish();
   }
-  if (r.has("plugin")) {
-    ObjectReader pr = r.object("plugin");
+  if (r.has(member_key::plugin)) {
+    ObjectReader pr = r.object(member_key::plugin);
     c.plugin.library = pr.string("library", c.plugin.library);
     c.plugin.name = pr.string("name", c.plugin.name);
     // The law's own configuration, handed over as text: only it reads it.
@@ -394,9 +394,9 @@ std::string section_of(const std::string& path) {
 /// reported alongside the reading errors.
 bool judged_unread_values(const std::string& section, const std::set<std::string>& unread) {
   static const std::map<std::string, std::vector<std::string>> depends_on = {
-      {"faults", {"train"}},  // motors
-      {"controller", {"train"}},
-      {"schedule", {"train", "faults", "controller"}},  // motors, fault ids, gains
+      {member_key::faults, {member_key::train}},  // motors
+      {member_key::controller, {member_key::train}},
+      {member_key::schedule, {member_key::train, member_key::faults, member_key::controller}},  // motors, fault ids, gains
   };
   if (unread.count(section) || unread.count("")) return true;
   auto it = depends_on.find(section);
@@ -430,32 +430,32 @@ json signal_to_json(const Signal& s) {
 /// The scenario's `line`: inline, or by name through `lines`; the one mode the file may give is
 /// the line's base (the train on open, level, straight track), and the reference is the line's.
 void read_line(ObjectReader& r, const json& j, Scenario& sc, const LineResolver& lines, ErrorList& errors) {
-  const json* v = r.get("line");
+  const json* v = r.get(member_key::line);
   if (!v || v->is_null()) return;
   const std::size_t before = errors.size();
   LineSpec line;
   if (v->is_string()) {
     if (!lines) {
-      r.fail("line", "a line by name is read by hstsim run (beside the scenario file) or hstsim serve (its lines directory); "
+      r.fail(member_key::line, "a line by name is read by hstsim run (beside the scenario file) or hstsim serve (its lines directory); "
                      "here give the line inline");
       return;
     }
-    json named = {{"line", *v}};
+    json named = {{member_key::line, *v}};
     try {
       inline_line(named, lines);
     } catch (const Refusal& e) {
       for (const Error& err : e.errors()) errors.push_back(err);
       return;
     }
-    line = line_from_json(named["line"], "line", &errors);
+    line = line_from_json(named[member_key::line], member_key::line, &errors);
   } else {
-    line = line_from_json(*v, "line", &errors);
+    line = line_from_json(*v, member_key::line, &errors);
   }
-  if (j.contains("reference"))
-    r.fail("reference", "a line scenario's reference is made from the line's speed limits and stops: remove reference");
-  if (const json* modes = j.contains("modes") ? &j["modes"] : nullptr; modes && modes->is_array()) {
+  if (j.contains(member_key::reference))
+    r.fail(member_key::reference, "a line scenario's reference is made from the line's speed limits and stops: remove reference");
+  if (const json* modes = j.contains(member_key::modes) ? &j[member_key::modes] : nullptr; modes && modes->is_array()) {
     if (modes->size() > 1)
-      r.fail("modes", "a line scenario gives at most one mode, the train on open, level, straight track (the line makes the "
+      r.fail(member_key::modes, "a line scenario gives at most one mode, the train on open, level, straight track (the line makes the "
                       "others)");
     else if (modes->size() == 1 && modes->at(0).is_object())
       for (const char* key : {"from", "at_position"})
@@ -472,32 +472,32 @@ Scenario scenario_from_json(const json& j, const LineResolver& lines) {
   ErrorList errors;
   ObjectReader r(j, "", &errors);
   Scenario sc;  // the engine's defaults: {} is Scenario{}
-  if (r.get("compare"))  // read, so that it is named once, with the reason
-    r.fail("compare", "controllers side by side are read by hstsim run, serve, snapshot and batch and by POST "
+  if (r.get(member_key::compare))  // read, so that it is named once, with the reason
+    r.fail(member_key::compare, "controllers side by side are read by hstsim run, serve, snapshot and batch and by POST "
                       "/api/scenario; here a scenario has one controller: remove compare");
-  sc.name = r.string("name", sc.name);
-  sc.description = r.string("description", sc.description);
+  sc.name = r.string(member_key::name, sc.name);
+  sc.description = r.string(member_key::description, sc.description);
   read_fields(r, grid_fields(), sc);
-  if (r.has("train")) read_train(r.object("train"), sc.train);
-  if (r.has("reference")) read_reference(r.object("reference"), sc.reference);
-  read_array(r, "modes", sc.modes, [&](const json& v, const std::string& p, std::size_t i) {
+  if (r.has(member_key::train)) read_train(r.object(member_key::train), sc.train);
+  if (r.has(member_key::reference)) read_reference(r.object(member_key::reference), sc.reference);
+  read_array(r, member_key::modes, sc.modes, [&](const json& v, const std::string& p, std::size_t i) {
     return mode_from_json(v, p, i == 0, &errors);
   });
-  read_array(r, "disturbance", sc.disturbance,
+  read_array(r, member_key::disturbance, sc.disturbance,
              [&](const json& v, const std::string& p, std::size_t) { return disturbance_from_json(v, p, &errors); });
-  read_array(r, "faults", sc.faults, [&](const json& v, const std::string& p, std::size_t) {
+  read_array(r, member_key::faults, sc.faults, [&](const json& v, const std::string& p, std::size_t) {
     ObjectReader fr(v, p, &errors);
     if (!fr.has("from")) fr.fail("from", "is required");
     FaultSpec f = fault_body_from_json(fr, {"from", "to"}, 0.0);
     fr.finish();
     return f;
   });
-  if (r.has("uncertainty")) read_uncertainty(r.object("uncertainty"), sc.uncertainty);
-  if (r.has("initial")) read_initial(r.object("initial"), sc.initial);
-  if (r.has("controller")) read_controller(r.object("controller"), sc.controller);
-  read_array(r, "schedule", sc.schedule,
+  if (r.has(member_key::uncertainty)) read_uncertainty(r.object(member_key::uncertainty), sc.uncertainty);
+  if (r.has(member_key::initial)) read_initial(r.object(member_key::initial), sc.initial);
+  if (r.has(member_key::controller)) read_controller(r.object(member_key::controller), sc.controller);
+  read_array(r, member_key::schedule, sc.schedule,
              [&](const json& v, const std::string& p, std::size_t) { return schedule_entry_from_json(v, p, &errors); });
-  if (r.has("limits")) read_limits(r.object("limits"), sc.limits);
+  if (r.has(member_key::limits)) read_limits(r.object(member_key::limits), sc.limits);
   read_line(r, j, sc, lines, errors);
   r.finish();
   if (sc.line && errors.empty()) {
@@ -567,17 +567,17 @@ json gain_update_to_json(const GainUpdate& u) {
 
 json scenario_to_json(const Scenario& sc) {
   json j;
-  j["name"] = sc.name;
-  j["description"] = sc.description;
+  j[member_key::name] = sc.name;
+  j[member_key::description] = sc.description;
   write_fields(j, grid_fields(), sc);
-  json& train = j["train"];
+  json& train = j[member_key::train];
   write_fields(train, train_fields(), sc.train);
   train[member_key::traction] = effort_curve_to_json(sc.train.traction);
   train[member_key::braking] = effort_curve_to_json(sc.train.braking);
   json tr = json::array();
   for (const ReferenceTransition& t : sc.reference.transitions) tr.push_back(fields_to_json(transition_fields(), t));
   if (!sc.line) {
-    json& ref = j["reference"];
+    json& ref = j[member_key::reference];
     write_fields(ref, reference_fields(), sc.reference);
     ref[member_key::transitions] = std::move(tr);
   }
@@ -592,62 +592,62 @@ json scenario_to_json(const Scenario& sc) {
     if (!ramp.empty()) mj[member_key::ramp] = ramp;
     modes.push_back(mj);
   }
-  j["modes"] = modes;
+  j[member_key::modes] = modes;
   json dist = json::array();
   for (const DisturbanceSpec& d : sc.disturbance) {
     json dj = fields_to_json(disturbance_fields(), d);
     dj[member_key::signal] = signal_to_json(d.signal);
     dist.push_back(std::move(dj));
   }
-  j["disturbance"] = dist;
+  j[member_key::disturbance] = dist;
   json faults = json::array();
   for (const FaultSpec& f : sc.faults) faults.push_back(fault_to_json(f));
-  j["faults"] = faults;
-  j["uncertainty"] = {{member_key::delta_b, signal_to_json(sc.uncertainty.delta_b)},
+  j[member_key::faults] = faults;
+  j[member_key::uncertainty] = {{member_key::delta_b, signal_to_json(sc.uncertainty.delta_b)},
                       {member_key::delta_c, signal_to_json(sc.uncertainty.delta_c)}};
-  write_fields(j["initial"], initial_fields(), sc.initial);
+  write_fields(j[member_key::initial], initial_fields(), sc.initial);
 
   const ControllerSpec& c = sc.controller;
   json cj;
-  cj["kind"] = controller_kind_name(c.kind);
+  cj[member_key::kind] = controller_kind_name(c.kind);
   write_gains_in(cj, "", c);
-  write_gains_in(cj["gains"], "gains", c);
+  write_gains_in(cj[member_key::gains], member_key::gains, c);
   json basis = json::array();
   for (const Signal& s : c.basis) basis.push_back(signal_to_json(s));
-  cj["basis"] = basis;
-  cj["failure_compensation"] = c.failure_compensation;
-  cj["unknown_disturbance_bounds"] = c.unknown_disturbance_bounds;
-  cj["nonlinear_damping"] = {{"enabled", c.nonlinear_damping}};
-  write_gains_in(cj["nonlinear_damping"], "nonlinear_damping", c);
-  cj["switching"] = {{"kind", kSwitchingKinds.name_of(c.switching)}};
-  write_gains_in(cj["switching"], "switching", c);
-  cj["paper_signs"] = c.paper_signs;
-  cj["sampling"] = kSamplingKinds.name_of(c.sampling);
-  cj["anti_windup"] = kAntiWindupKinds.name_of(c.anti_windup);
+  cj[member_key::basis] = basis;
+  cj[member_key::failure_compensation] = c.failure_compensation;
+  cj[member_key::unknown_disturbance_bounds] = c.unknown_disturbance_bounds;
+  cj[member_key::nonlinear_damping] = {{"enabled", c.nonlinear_damping}};
+  write_gains_in(cj[member_key::nonlinear_damping], member_key::nonlinear_damping, c);
+  cj[member_key::switching] = {{"kind", kSwitchingKinds.name_of(c.switching)}};
+  write_gains_in(cj[member_key::switching], member_key::switching, c);
+  cj[member_key::paper_signs] = c.paper_signs;
+  cj[member_key::sampling] = kSamplingKinds.name_of(c.sampling);
+  cj[member_key::anti_windup] = kAntiWindupKinds.name_of(c.anti_windup);
   json bounds = json::object();
   if (c.mass_max) bounds["mass_max"] = *c.mass_max;
   if (c.max_failed_motors) bounds["max_failed_motors"] = *c.max_failed_motors;
-  write_gains_in(bounds, "bounds", c);
-  cj["bounds"] = bounds;
+  write_gains_in(bounds, member_key::bounds, c);
+  cj[member_key::bounds] = bounds;
   if (c.projection) {
     const ProjectionSpec& p = *c.projection;
-    cj["projection"] = {{"rho_min", p.rho_min}, {"rho_max", number_or_null(p.rho_max)}, {"rho_knu_min", p.rho_knu_min},
+    cj[member_key::projection] = {{"rho_min", p.rho_min}, {"rho_max", number_or_null(p.rho_max)}, {"rho_knu_min", p.rho_knu_min},
                         {"rho_knu_max", number_or_null(p.rho_knu_max)}};
   } else {
-    cj["projection"] = nullptr;
+    cj[member_key::projection] = nullptr;
   }
-  write_gains_in(cj["pid"], "pid", c);
+  write_gains_in(cj[member_key::pid], member_key::pid, c);
   // Only a plugin controller names a library: the other kinds' files stay as they were.
   if (c.kind == ControllerKind::plugin)
   {
-    json& pj = cj["plugin"];
+    json& pj = cj[member_key::plugin];
     if (!c.plugin.library.empty()) pj["library"] = c.plugin.library;
     if (!c.plugin.name.empty()) pj["name"] = c.plugin.name;
     pj["config"] = json::parse(c.plugin.config, nullptr, false);
     if (!c.plugin.params.empty()) pj["params"] = c.plugin.params;
   }
   if (c.period) cj["period"] = *c.period;
-  j["controller"] = cj;
+  j[member_key::controller] = cj;
 
   json sched = json::array();
   for (const ScheduledCommand& s : sc.schedule) {
@@ -655,9 +655,9 @@ json scenario_to_json(const Scenario& sc) {
     if (!e.contains("at")) e["at"] = s.at;
     sched.push_back(e);
   }
-  j["schedule"] = sched;
-  write_fields(j["limits"], limits_fields(), sc.limits);
-  if (sc.line) j["line"] = line_to_json(*sc.line);
+  j[member_key::schedule] = sched;
+  write_fields(j[member_key::limits], limits_fields(), sc.limits);
+  if (sc.line) j[member_key::line] = line_to_json(*sc.line);
   return j;
 }
 

@@ -185,13 +185,7 @@ TEST(ReferenceTables, TrainInitialAndLimitsAreTheFieldLists) {
 }
 
 TEST(ReferenceTables, TheTopLevelAndTheReferencesStartAreTheFieldLists) {
-  {
-    // The top level's sections are read by name (scenario_codec.cpp), not from a list.
-    SCOPED_TRACE("top level");
-    const std::vector<Row> rows = table_after("### Top level");
-    ASSERT_FALSE(rows.empty());
-    expect_no_other_scalars(rows, expect_rows_match(rows, grid_fields()));
-  }
+  expect_table_matches("### Top level", grid_fields(), kTopLevelMembers);
   expect_table_matches("### `reference`", reference_fields(), kReferenceMembers);
   const std::string transitions = type_of(table_after("### `reference`"), member_key::transitions);
   EXPECT_EQ(transitions.rfind("array of `" + braced_keys(transition_fields()) + "`", 0), 0u) << transitions;
@@ -257,6 +251,13 @@ TEST(ReferenceTables, TheUncertaintyIsItsSignals) {
   ASSERT_FALSE(rows.empty());
   expect_no_other_scalars(rows, {});
   expect_members_match(rows, kUncertaintyMembers);
+}
+
+TEST(ReferenceTables, TheControllersMembersAreItsList) {
+  // Its numbers (`r1`, `r2`, `sigma`, `period`) are the gain table's, checked below.
+  const std::vector<Row> rows = table_after("### `controller`");
+  ASSERT_FALSE(rows.empty());
+  expect_members_match(rows, kControllerMembers);
 }
 
 TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {
