@@ -12,6 +12,7 @@
 #include "server/cli/cli_options.hpp"
 #include "server/codec/controller_choice.hpp"
 #include "server/codec/mat_writer.hpp"
+#include "server/codec/number_text.hpp"
 #include "server/codec/trace_format.hpp"
 #include "server/render/snapshot_look.hpp"
 
@@ -30,6 +31,18 @@ const CLI::Validator kControllerChoice(
       }
     },
     "KIND|plugin:FILE.so");
+/// --every-steps by the rule and in the words of GET /api/trace's every_steps (1e3 is 1000 there
+/// too), rewritten as the whole number the option holds.
+const CLI::Validator kEverySteps(
+    [](std::string& text) -> std::string {
+      try {
+        text = std::to_string(hstsim::codec::every_steps_of(hstsim::codec::number_text(text, ""), ""));
+        return "";
+      } catch (const hstsim::Refusal& e) {
+        return e.errors().front().message;
+      }
+    },
+    "1.." + std::to_string(hstsim::codec::kMaxEverySteps));
 const std::string kChoices = hstsim::kControllerKinds.joined() + " or plugin:FILE.so";
 
 /// The overrides `run` and `batch` both take, with one wording and one list of controllers.
@@ -62,7 +75,7 @@ CLI::App* add_run(CLI::App& app, RunOptions& run) {
   run_cmd->add_option("--output-every", run.output_every, "seconds of simulated time between trace rows");
   run_cmd->add_option("--every-steps", run.every_steps,
                       "a trace row every N steps of dt (1: every step) instead of --output-every; the trajectory is unchanged")
-      ->check(CLI::PositiveNumber)
+      ->transform(kEverySteps)
       ->excludes("--output-every");
   run_cmd->add_option("--format", run.formats, "trace files: csv (trace.csv), mat (trace.mat, MATLAB), or csv,mat")
       ->delimiter(',')

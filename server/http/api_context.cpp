@@ -1,9 +1,7 @@
 #include "server/http/api_context.hpp"
 
-#include <charconv>
-#include <cmath>
-
 #include "server/codec/api_codec.hpp"
+#include "server/codec/number_text.hpp"
 #include "server/http/live_session.hpp"
 #include "server/http/request_guard.hpp"
 
@@ -38,12 +36,7 @@ HttpResponse error_response(int status, const std::string& field, const std::str
 std::optional<double> query_number(const HttpRequest& req, const char* name) {
   auto it = req.query.find(name);
   if (it == req.query.end() || it->second.empty()) return std::nullopt;
-  double v = 0.0;
-  const char* b = it->second.data();
-  const char* e = b + it->second.size();
-  auto r = std::from_chars(b, e, v);
-  if (r.ec != std::errc() || r.ptr != e || !std::isfinite(v)) throw Refusal(name, "must be a number");
-  return v;
+  return codec::number_text(it->second, name);
 }
 
 SessionAccess session_access(const RequestGuard& guard, const HttpRequest& req, const LiveSession& session, bool allow_query) {

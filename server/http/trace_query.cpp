@@ -1,7 +1,5 @@
 #include "server/http/trace_query.hpp"
 
-#include <cmath>
-
 #include "server/codec/json_reader.hpp"
 #include "server/http/api_context.hpp"
 
@@ -46,16 +44,12 @@ TraceQuery trace_query_from(const HttpRequest& req) {
     if (q.mat_version == codec::MatVersion::v73 && !codec::mat_v73_available())
       throw Refusal("mat_version", "this server's matio has no HDF5, so no MAT v7.3; use 5");
   }
-  using codec::kMaxTracePoints, codec::kMinTracePoints, codec::kMaxEverySteps, codec::kMinEverySteps;
+  using codec::kMaxTracePoints, codec::kMinTracePoints;
   const double mp = max_points.value_or(q.file() ? static_cast<double>(kMaxTracePoints) : 5000);
-  if (!(mp >= kMinTracePoints && mp <= kMaxTracePoints) || std::floor(mp) != mp)
-    throw Refusal("max_points", "must be an integer within " + std::to_string(kMinTracePoints) + ".." + std::to_string(kMaxTracePoints));
-  q.max_points = static_cast<std::size_t>(mp);
+  q.max_points = static_cast<std::size_t>(codec::integer_within(mp, kMinTracePoints, kMaxTracePoints, "max_points"));
   if (every && !q.file())
     throw Refusal("every_steps", "applies to format=csv and mat only (JSON is the history, for plots)");
-  if (every && (!(*every >= kMinEverySteps && *every <= kMaxEverySteps) || std::floor(*every) != *every))
-    throw Refusal("every_steps", "must be an integer within " + std::to_string(kMinEverySteps) + ".." + std::to_string(kMaxEverySteps));
-  if (every) q.every_steps = static_cast<std::uint64_t>(*every);
+  if (every) q.every_steps = codec::every_steps_of(*every, "every_steps");
   return q;
 }
 

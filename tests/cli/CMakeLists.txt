@@ -3,11 +3,12 @@
 # run is tested directly in tests/runtime, tests/codec, tests/snapshot and tests/study; these
 # check the wiring.
 add_executable(cli_tests batch_command_test.cpp binary_modules_test.cpp plugin_command_test.cpp plugin_diagnostics_test.cpp
-                         run_command_test.cpp snapshot_command_test.cpp tune_command_test.cpp)
+                         every_steps_test.cpp run_command_test.cpp snapshot_command_test.cpp tune_command_test.cpp)
 target_link_libraries(cli_tests PRIVATE hstsim_test_png GTest::gtest_main nlohmann_json::nlohmann_json hstsim_warnings)
 target_include_directories(cli_tests PRIVATE ${PROJECT_SOURCE_DIR}/tests/render)
 target_compile_definitions(cli_tests PRIVATE HSTSIM_BIN="$<TARGET_FILE:hstsim>" HSTSIM_SOURCE_DIR="${PROJECT_SOURCE_DIR}")
 target_link_libraries(cli_tests PRIVATE util)  # forkpty: the progress bar on a terminal
+target_link_libraries(cli_tests PRIVATE hstsim_api)  # GET /api/trace's query, the rule --every-steps shares
 # The plugins as real libraries of this build: the examples and the test laws (tests/plugins).
 target_compile_definitions(cli_tests PRIVATE PID_PLUGIN="$<TARGET_FILE:pid>" SLIDING_MODE_PLUGIN="$<TARGET_FILE:sliding_mode>"
   DISCRETE_COUNTER_PLUGIN="$<TARGET_FILE:test_discrete_counter>" NON_FINITE_PLUGIN="$<TARGET_FILE:test_non_finite>"
