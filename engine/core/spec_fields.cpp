@@ -120,6 +120,12 @@ const SpecField<D> kDisturbance[] = {
     end_after<D>("to", "s", &D::to, "from"),
     optional<D>("bound", "N", FieldRange::non_negative_or_none, &D::bound),
 };
+const SpecField<ProjectionSpec> kProjection[] = {
+    {"rho_min", "kg", FieldRange::non_negative, &ProjectionSpec::rho_min},
+    end_after<ProjectionSpec>("rho_max", "kg", &ProjectionSpec::rho_max, "rho_min"),
+    {"rho_knu_min", "", FieldRange::non_negative, &ProjectionSpec::rho_knu_min},
+    end_after<ProjectionSpec>("rho_knu_max", "", &ProjectionSpec::rho_knu_max, "rho_knu_min"),
+};
 const SpecField<F> kFault[] = {
     when<F>({"id", "", FieldRange::assigned_id, nullptr, &F::id}, [](const F& f) { return f.id != 0; }),  // 0: assigned
     required<F>({"motor", "", FieldRange::train_motor, nullptr, &F::motor}),
@@ -148,6 +154,7 @@ std::span<const SpecField<LimitsSpec>> limits_fields() { return kLimits; }
 std::span<const SpecField<ReferenceTransition>> transition_fields() { return kTransition; }
 std::span<const SpecField<ModeSpec>> mode_start_fields() { return kModeStart; }
 std::span<const SpecField<ModeSpec>> mode_fields() { return kMode; }
+std::span<const SpecField<ProjectionSpec>> projection_fields() { return kProjection; }
 std::span<const SpecField<DisturbanceSpec>> disturbance_fields() { return kDisturbance; }
 std::span<const SpecField<FaultSpec>> fault_fields() { return kFault; }
 

@@ -155,6 +155,10 @@ inline constexpr const char* kControllerMembers[] = {
     member_key::switching,   member_key::paper_signs, member_key::sampling,    member_key::bounds,
     member_key::projection,  member_key::anti_windup, member_key::pid,         member_key::plugin};
 
+/// The controller's `projection`: rho_min, rho_max, rho_knu_min, rho_knu_max, each max null for
+/// none. The codec reads and writes them from this list; their relation (0 <= min < max) is
+/// check_controller's, in its own words.
+std::span<const SpecField<ProjectionSpec>> projection_fields();
 std::span<const SpecField<DisturbanceSpec>> disturbance_fields();
 /// A fault's numbers; its force and unparam are signals, its kind the one of force,
 /// effectiveness, lock_in_place given.

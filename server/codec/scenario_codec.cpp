@@ -321,10 +321,7 @@ void read_controller(ObjectReader r, ControllerSpec& c) {
   if (const json* p = r.get(member_key::projection); p && !p->is_null()) {
     ObjectReader pr = r.object(member_key::projection);
     ProjectionSpec s;
-    s.rho_min = pr.number("rho_min", s.rho_min);
-    s.rho_max = pr.number_or_inf("rho_max", s.rho_max);
-    s.rho_knu_min = pr.number("rho_knu_min", s.rho_knu_min);
-    s.rho_knu_max = pr.number_or_inf("rho_knu_max", s.rho_knu_max);
+    read_fields(pr, projection_fields(), s);
     pr.finish();
     c.projection = s;
   }
@@ -629,13 +626,7 @@ json scenario_to_json(const Scenario& sc) {
   if (c.max_failed_motors) bounds["max_failed_motors"] = *c.max_failed_motors;
   write_gains_in(bounds, member_key::bounds, c);
   cj[member_key::bounds] = bounds;
-  if (c.projection) {
-    const ProjectionSpec& p = *c.projection;
-    cj[member_key::projection] = {{"rho_min", p.rho_min}, {"rho_max", number_or_null(p.rho_max)}, {"rho_knu_min", p.rho_knu_min},
-                        {"rho_knu_max", number_or_null(p.rho_knu_max)}};
-  } else {
-    cj[member_key::projection] = nullptr;
-  }
+  cj[member_key::projection] = c.projection ? fields_to_json(projection_fields(), *c.projection) : json(nullptr);
   write_gains_in(cj[member_key::pid], member_key::pid, c);
   // Only a plugin controller names a library: the other kinds' files stay as they were.
   if (c.kind == ControllerKind::plugin)

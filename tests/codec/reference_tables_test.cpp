@@ -258,6 +258,8 @@ TEST(ReferenceTables, TheControllersMembersAreItsList) {
   const std::vector<Row> rows = table_after("### `controller`");
   ASSERT_FALSE(rows.empty());
   expect_members_match(rows, kControllerMembers);
+  const std::string projection = type_of(rows, member_key::projection);
+  EXPECT_EQ(projection.rfind("`" + braced_keys(projection_fields()) + "`", 0), 0u) << projection;
 }
 
 TEST(ReferenceTables, TheControllersNumericSettingsAreTheGainTable) {

@@ -124,6 +124,20 @@ TEST(ScenarioCodec, EveryFeatureRoundTrips) {
   EXPECT_EQ(scenario_from_text(scenario_to_json(sc).dump()), sc);
 }
 
+// A projection without its maxima (none: +infinity) is written with null there, and null reads
+// back as none; a projection not given is null.
+TEST(ScenarioCodec, AProjectionsOpenMaximaAreNull) {
+  Scenario sc;
+  EXPECT_EQ(scenario_to_json(sc)["controller"]["projection"], json(nullptr));
+  sc.controller.projection = ProjectionSpec{1e3, kInf, 0.01, kInf};
+  const json j = scenario_to_json(sc);
+  EXPECT_EQ(j["controller"]["projection"].dump(), R"({"rho_knu_max":null,"rho_knu_min":0.01,"rho_max":null,"rho_min":1000.0})");
+  EXPECT_EQ(scenario_from_text(j.dump()), sc);
+  const Scenario read = scenario_from_text(R"({"controller": {"projection": {"rho_min": 5, "rho_knu_max": null}}})");
+  ASSERT_TRUE(read.controller.projection);
+  EXPECT_EQ(*read.controller.projection, (ProjectionSpec{5, kInf, 0, kInf}));
+}
+
 // The defaults live in the engine: the JSON {} is a default-constructed Scenario, field by field
 // and run by run.
 TEST(ScenarioDefaults, EmptyObjectIsTheDefaultScenario) {
