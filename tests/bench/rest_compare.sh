@@ -4,12 +4,16 @@
 # (the same Beast build, one I/O thread, 1 KiB from memory), measured alternately in one run with
 # wrk on the same machine. Prints each round, then the medians, the req/s ratio and the p99s.
 #   BUILD=build/release tests/bench/rest_compare.sh [rounds=5] [seconds=10] [connections=32]
+# WRK_THREADS (default 2): wrk's threads. With 2 on 2 cores, wrk and the server's I/O thread are
+# three busy threads, and the p99 is the scheduler's (a 4 ms tick) more than the server's; 1
+# leaves a core to each side, so it compares the servers. State which with the figures.
 set -euo pipefail
 cd "$(dirname "$0")/../.."
 build=${BUILD:-build/release}
 rounds=${1:-5}
 seconds=${2:-10}
 conns=${3:-32}
+wrk_threads=${WRK_THREADS:-2}
 . tests/server/serve_helper.sh
 
 minimal_log=$(mktemp)
@@ -21,12 +25,12 @@ for _ in $(seq 100); do grep -q "listening on" "$minimal_log" && break; sleep 0.
 minimal_url="http://127.0.0.1:$(sed -n 's/listening on //p' "$minimal_log")/"
 curl -sf -H 'Content-Type: application/json' -d '{"action":"start"}' "$HSTSIM_URL/api/control" >/dev/null
 
-echo "load before: $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min); $(nproc) cores; wrk -t2 -c$conns -d${seconds}s on the same cores"
+echo "load before: $(cut -d' ' -f1-3 /proc/loadavg) (1, 5, 15 min); $(nproc) cores; wrk -t$wrk_threads -c$conns -d${seconds}s on the same cores"
 echo "/api/state body: $(curl -s "$HSTSIM_URL/api/state" | wc -c) bytes; minimal body: $(curl -s "$minimal_url" | wc -c) bytes"
 
 # One wrk run: prints "REQ_PER_S P50_MS P99_MS".
 measure() {
-  wrk -t2 -c"$conns" -d"${seconds}s" --latency "$1" | awk '
+  wrk -t"$wrk_threads" -c"$conns" -d"${seconds}s" --latency "$1" | awk '
     function ms(v) { if (v ~ /us$/) return v / 1000; if (v ~ /ms$/) return v + 0; if (v ~ /s$/) return v * 1000; return v }
     $1 == "50%" { p50 = ms($2) } $1 == "99%" { p99 = ms($2) } $1 == "Requests/sec:" { rps = $2 }
     /Non-2xx/ { bad = $NF } /Socket errors/ { err = $0 }
