@@ -83,16 +83,8 @@ std::vector<std::string> words(const std::string& s) {
   return w;
 }
 
-class BatchCommand : public ::testing::Test {
+class BatchCommand : public cli_test::ScratchDirTest<true> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hstsim_batch_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-
   Exit batch(const std::string& args) { return finish(spawn(words(args), dir_ / "stderr.txt")); }
   std::string out(const std::string& name) const { return (dir_ / name).string(); }
 
@@ -108,7 +100,6 @@ class BatchCommand : public ::testing::Test {
     }
     EXPECT_GE(n, 8u);  // campaign.json, results.csv, summary.json, plots, worst files
   }
-  fs::path dir_;
 };
 
 // 200 s of paper-case2 with the fault start, the motor and the stuck force drawn.

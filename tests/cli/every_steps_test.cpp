@@ -30,18 +30,11 @@ std::string http_refusal(const std::string& value) {
   return "";
 }
 
-class EverySteps : public ::testing::Test {
+class EverySteps : public cli_test::ScratchDirTest<false> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hstsim_every_steps_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   cli_test::Result run(const std::string& every) const {
     return cli_test::hstsim("run --quiet --scenario paper-case2 --duration 3 --every-steps " + every + " --out " + dir_.string());
   }
-  fs::path dir_;
 };
 
 TEST_F(EverySteps, TheRunRefusesWhatTheTraceQueryRefusesInItsWords) {

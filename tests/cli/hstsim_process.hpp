@@ -16,6 +16,8 @@
 #include <string>
 #include <vector>
 
+#include <gtest/gtest.h>
+
 namespace cli_test {
 
 struct Result {
@@ -90,5 +92,22 @@ inline std::string slurp(const std::filesystem::path& p) {
   s << in.rdbuf();
   return s.str();
 }
+
+/// A fixture with a directory of its own per test (its suite and name and the process in the
+/// path, so that parallel runs do not meet), empty at the start and removed at the end.
+/// Create = false: the directory does not exist at the start (a command is to make it).
+template <bool Create = true>
+class ScratchDirTest : public ::testing::Test {
+ protected:
+  void SetUp() override {
+    const ::testing::TestInfo* t = ::testing::UnitTest::GetInstance()->current_test_info();
+    dir_ = std::filesystem::temp_directory_path() /
+           ("hstsim_" + std::string(t->test_suite_name()) + "_" + std::to_string(::getpid()) + "_" + t->name());
+    std::filesystem::remove_all(dir_);
+    if (Create) std::filesystem::create_directories(dir_);
+  }
+  void TearDown() override { std::filesystem::remove_all(dir_); }
+  std::filesystem::path dir_;
+};
 
 }  // namespace cli_test

@@ -22,22 +22,14 @@ namespace fs = std::filesystem;
 
 using namespace cli_test;
 
-class PluginCommand : public ::testing::Test {
+class PluginCommand : public cli_test::ScratchDirTest<true> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hstsim_plugin_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
   /// A scenario file in dir_ with this controller object.
   std::string scenario_with(const nlohmann::json& controller, double duration = 2.0) {
     const fs::path file = dir_ / "scenario.json";
     std::ofstream(file) << nlohmann::json{{"duration", duration}, {"controller", controller}}.dump();
     return file.string();
   }
-  fs::path dir_;
 };
 
 // The pid example mirrors the built-in's arithmetic in its order: the same trace, byte for byte.

@@ -21,16 +21,8 @@ namespace fs = std::filesystem;
 
 using namespace cli_test;
 
-class PluginDiagnostics : public ::testing::Test {
+class PluginDiagnostics : public cli_test::ScratchDirTest<true> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hstsim_plugin_diag_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-    fs::create_directories(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 std::vector<std::string> split(const std::string& line) {

@@ -18,15 +18,8 @@ namespace fs = std::filesystem;
 
 using namespace cli_test;
 
-class RunCommand : public ::testing::Test {
+class RunCommand : public cli_test::ScratchDirTest<false> {
  protected:
-  void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("hstsim_run_test_" + std::to_string(::getpid()) + "_" +
-                                       ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(dir_);
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path dir_;
 };
 
 TEST_F(RunCommand, WritesTraceAndMetrics) {

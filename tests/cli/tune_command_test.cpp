@@ -34,17 +34,9 @@ const std::string kCampaign = std::string(HSTSIM_SOURCE_DIR) + "/assets/campaign
 // 3 samples of 120 s, 6 evaluations: a few seconds.
 const std::string kSmall = " --samples 3 --duration 120 --budget 6 --validate-samples 2 --quiet";
 
-class TuneCommand : public ::testing::Test {
+class TuneCommand : public cli_test::ScratchDirTest<true> {
  protected:
-  void SetUp() override {
-    root_ = fs::temp_directory_path() / ("hstsim_tune_cli_" + std::to_string(::getpid()) + "_" +
-                                         ::testing::UnitTest::GetInstance()->current_test_info()->name());
-    fs::remove_all(root_);
-    fs::create_directories(root_);
-  }
-  void TearDown() override { fs::remove_all(root_); }
-  std::string dir(const std::string& name) const { return (root_ / name).string(); }
-  fs::path root_;
+  std::string dir(const std::string& name) const { return (dir_ / name).string(); }
 };
 
 TEST_F(TuneCommand, BadInputIsRefusedBeforeAnythingRunsEveryMistakeNamed) {
